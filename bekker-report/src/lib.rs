@@ -1,0 +1,46 @@
+//! # bekker-report
+//!
+//! One job: compose the soil, shear, vehicle and WES crates into the output of the Bekker
+//! Derived Terramechanics Model (BDTM, Laughery, Gerhart and Goetz, TACOM 1999): every row of
+//! the spreadsheet (soil thrust, ground pressure, soil strength, tractive force and effort,
+//! sinkage, compaction resistance, the three drawbar pulls and their DP/W, cone index,
+//! mobility index and vehicle cone indexes) for any number of vehicles on one soil and
+//! operating point, rendered as the spreadsheet's text table or as JSON. The `bdtm` binary
+//! (feature `cli`, on by default) prints it; the library does no IO.
+//!
+//! ## Units
+//! Inches, pounds-force, psi and degrees, the paper's system; each [`Row`] states its unit.
+//!
+//! ## Invariants
+//! - Every row of a [`Report`] is finite; a row that would not be is a [`ReportError`]
+//!   naming the vehicle and the row.
+//! - Errors name the vehicle, the field and its allowed range; nothing panics.
+//! - [`Scenario::spreadsheet`] is the paper's golden case; its rows reproduce the printed
+//!   spreadsheet within 1e-4 relative except the three rows SPEC §4 marks (*).
+//!
+//! ```
+//! use bekker_report::{Row, Scenario, evaluate};
+//!
+//! let report = evaluate(&Scenario::spreadsheet()?)?;
+//! let track = &report.vehicles[0];
+//! let wheels = &report.vehicles[1];
+//! // The track presses the soil less and so sinks less than the wheels.
+//! assert!(track.rows.get(Row::Sinkage) < wheels.rows.get(Row::Sinkage));
+//! let table = report.render_text();
+//! assert!(table.contains("Drawbar-Pull"));
+//! let json = report.to_json();
+//! assert_eq!(json["vehicles"][1]["kind"], "wheeled");
+//! # Ok::<(), bekker_report::ReportError>(())
+//! ```
+
+mod error;
+mod evaluate;
+mod render;
+mod rows;
+mod scenario;
+
+pub use error::{ReportError, VehicleProblem};
+pub use evaluate::{Report, VehicleReport, evaluate};
+pub use render::{SIGNIFICANT_DIGITS, format_significant};
+pub use rows::{Row, Rows, Section};
+pub use scenario::{Operating, SPREADSHEET_PEAK_STEP, Scenario};

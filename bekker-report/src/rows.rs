@@ -1,0 +1,240 @@
+//! The output rows of BDTM: their JSON keys, spreadsheet labels, units and sections.
+
+/// One output row of the BDTM spreadsheet, per vehicle (SPEC §3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Row {
+    /// A = N·b·l, in².
+    ContactArea,
+    /// A·c (eq. 19), lb.
+    ThrustCohesion,
+    /// W·tan φ (eq. 19), lb.
+    ThrustFriction,
+    /// A·c + W·tan φ (eq. 19, "Avg Soil"), lb.
+    ThrustTotal,
+    /// p = W/A, psi.
+    GroundPressure,
+    /// τmax = c + p·tan φ (eq. 8), psi.
+    SoilStrength,
+    /// τ(i·x) (eq. 10, 16), psi.
+    TractiveForce,
+    /// (1/l)·∫₀ˡ τ(i·x) dx (eq. 18), psi.
+    TractiveEffort,
+    /// z = (p/(kc/b + kφ))^(1/n) (eq. 22), in.
+    Sinkage,
+    /// Rc, the spreadsheet form of eq. 23, lb.
+    CompactionResistance,
+    /// DP = thrust_total − Rc, lb.
+    DrawbarPull,
+    /// DP/W.
+    DpPerWeight,
+    /// H_g − Rc with H_g of eq. 24, lb.
+    DrawbarPullGrouser,
+    /// (H_g − Rc)/W.
+    DpGrouserPerWeight,
+    /// τ(i·x)·A − Rc, lb.
+    DrawbarPullTractive,
+    /// (τ(i·x)·A − Rc)/W.
+    DpTractivePerWeight,
+    /// CI (eq. 25), psi.
+    ConeIndex,
+    /// WES mobility index MI (eq. 20, 21).
+    MobilityIndex,
+    /// VCI1, psi.
+    Vci1,
+    /// VCI50, psi.
+    Vci50,
+    /// CI − VCI1, psi.
+    CiMinusVci1,
+    /// CI − VCI50, psi.
+    CiMinusVci50,
+}
+
+/// A group of rows as the spreadsheet lays them out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Section {
+    /// The contact area (an input row of the spreadsheet).
+    Contact,
+    /// "Soil Thrust H (lb)".
+    SoilThrust,
+    /// "Strength & Pressure".
+    StrengthPressure,
+    /// "Sinkage".
+    Sinkage,
+    /// "Resistance".
+    Resistance,
+    /// "Drawbar-Pull".
+    DrawbarPull,
+    /// "RCI Conversion".
+    RciConversion,
+}
+
+impl Section {
+    /// The section's heading as the spreadsheet prints it.
+    pub fn title(self) -> &'static str {
+        match self {
+            Section::Contact => "Contact",
+            Section::SoilThrust => "Soil Thrust H",
+            Section::StrengthPressure => "Strength & Pressure",
+            Section::Sinkage => "Sinkage",
+            Section::Resistance => "Resistance",
+            Section::DrawbarPull => "Drawbar-Pull",
+            Section::RciConversion => "RCI Conversion (WES, imperial units)",
+        }
+    }
+}
+
+impl Row {
+    /// Every row, in the spreadsheet's order.
+    pub const ALL: [Row; 22] = [
+        Row::ContactArea,
+        Row::ThrustCohesion,
+        Row::ThrustFriction,
+        Row::ThrustTotal,
+        Row::GroundPressure,
+        Row::SoilStrength,
+        Row::TractiveForce,
+        Row::TractiveEffort,
+        Row::Sinkage,
+        Row::CompactionResistance,
+        Row::DrawbarPull,
+        Row::DpPerWeight,
+        Row::DrawbarPullGrouser,
+        Row::DpGrouserPerWeight,
+        Row::DrawbarPullTractive,
+        Row::DpTractivePerWeight,
+        Row::ConeIndex,
+        Row::MobilityIndex,
+        Row::Vci1,
+        Row::Vci50,
+        Row::CiMinusVci1,
+        Row::CiMinusVci50,
+    ];
+
+    /// The row's position in [`Row::ALL`].
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The JSON key of SPEC §3.
+    pub fn key(self) -> &'static str {
+        self.meta().0
+    }
+
+    /// The label the spreadsheet prints.
+    pub fn label(self) -> &'static str {
+        self.meta().1
+    }
+
+    /// The unit, in the internal system (inches, pounds-force, psi); `-` for a pure number.
+    pub fn unit(self) -> &'static str {
+        self.meta().2
+    }
+
+    /// The spreadsheet section the row belongs to.
+    pub fn section(self) -> Section {
+        self.meta().3
+    }
+
+    /// Whether the row needs the vehicle's WES data.
+    pub fn needs_wes(self) -> bool {
+        matches!(
+            self,
+            Row::MobilityIndex | Row::Vci1 | Row::Vci50 | Row::CiMinusVci1 | Row::CiMinusVci50
+        )
+    }
+
+    /// The row whose JSON key is `key`.
+    pub fn from_key(key: &str) -> Option<Row> {
+        Row::ALL.into_iter().find(|row| row.key() == key)
+    }
+
+    fn meta(self) -> (&'static str, &'static str, &'static str, Section) {
+        use Section as S;
+        match self {
+            Row::ContactArea => ("contact_area", "Area", "in^2", S::Contact),
+            Row::ThrustCohesion => ("thrust_cohesion", "Cohesion", "lb", S::SoilThrust),
+            Row::ThrustFriction => ("thrust_friction", "Friction", "lb", S::SoilThrust),
+            Row::ThrustTotal => ("thrust_total", "Avg Soil", "lb", S::SoilThrust),
+            Row::GroundPressure => (
+                "ground_pressure",
+                "Ground Pressure",
+                "psi",
+                S::StrengthPressure,
+            ),
+            Row::SoilStrength => ("soil_strength", "Soil Strength", "psi", S::StrengthPressure),
+            Row::TractiveForce => (
+                "tractive_force",
+                "Tractive Force",
+                "psi",
+                S::StrengthPressure,
+            ),
+            Row::TractiveEffort => (
+                "tractive_effort",
+                "Tractive effort",
+                "psi",
+                S::StrengthPressure,
+            ),
+            Row::Sinkage => ("sinkage", "Veh Sinkage", "in", S::Sinkage),
+            Row::CompactionResistance => {
+                ("compaction_resistance", "Compaction", "lb", S::Resistance)
+            }
+            Row::DrawbarPull => ("drawbar_pull", "DP", "lb", S::DrawbarPull),
+            Row::DpPerWeight => ("dp_per_weight", "DP/Weight", "-", S::DrawbarPull),
+            Row::DrawbarPullGrouser => (
+                "drawbar_pull_grouser",
+                "(+)Grouser/Tread",
+                "lb",
+                S::DrawbarPull,
+            ),
+            Row::DpGrouserPerWeight => (
+                "dp_grouser_per_weight",
+                "DP + g/t / Weight",
+                "-",
+                S::DrawbarPull,
+            ),
+            Row::DrawbarPullTractive => (
+                "drawbar_pull_tractive",
+                "DP from Tractive",
+                "lb",
+                S::DrawbarPull,
+            ),
+            Row::DpTractivePerWeight => (
+                "dp_tractive_per_weight",
+                "DP/Weight (tractive)",
+                "-",
+                S::DrawbarPull,
+            ),
+            Row::ConeIndex => ("cone_index", "CI", "psi", S::RciConversion),
+            Row::MobilityIndex => ("mobility_index", "MI", "-", S::RciConversion),
+            Row::Vci1 => ("vci_1", "VCI (1)", "psi", S::RciConversion),
+            Row::Vci50 => ("vci_50", "VCI (50)", "psi", S::RciConversion),
+            Row::CiMinusVci1 => ("ci_minus_vci_1", "CI-VCI(1)", "psi", S::RciConversion),
+            Row::CiMinusVci50 => ("ci_minus_vci_50", "CI-VCI(50)", "psi", S::RciConversion),
+        }
+    }
+}
+
+/// The values of every row for one vehicle; a WES row is absent when the vehicle has no WES
+/// data.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Rows {
+    values: [Option<f64>; 22],
+}
+
+impl Rows {
+    /// The value of `row`, when present.
+    pub fn get(&self, row: Row) -> Option<f64> {
+        self.values[row.index()]
+    }
+
+    /// The present rows with their values, in the spreadsheet's order.
+    pub fn iter(&self) -> impl Iterator<Item = (Row, f64)> + '_ {
+        Row::ALL
+            .into_iter()
+            .filter_map(|row| self.get(row).map(|value| (row, value)))
+    }
+
+    pub(crate) fn set(&mut self, row: Row, value: f64) {
+        self.values[row.index()] = Some(value);
+    }
+}

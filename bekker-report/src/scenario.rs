@@ -1,0 +1,141 @@
+//! A BDTM scenario: one soil, one operating point, any number of vehicles.
+
+use bekker_shear::{PeakRule, Slip};
+use bekker_soil::{Soil, SoilParams};
+use bekker_vehicle::{TrackSpec, Vehicle, WesData, WheeledSpec};
+use bekker_wes::{TrackWes, Transmission, WheelWes};
+
+use crate::error::{ReportError, VehicleProblem};
+
+/// The grid step (in) on which the 1999 spreadsheet tabulated the shear curve to find y_max.
+pub const SPREADSHEET_PEAK_STEP: f64 = 0.1;
+
+/// The operating point shared by every vehicle of a scenario.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Operating {
+    slip: Slip,
+    x: f64,
+    peak_rule: PeakRule,
+}
+
+impl Operating {
+    /// Validates an operating point: slip i in [0, 1] and the distance `x` (in, finite, ≥ 0)
+    /// behind the front of a track at which its tractive force is evaluated. The peak rule is
+    /// the analytic one.
+    pub fn new(slip: f64, x: f64) -> Result<Operating, ReportError> {
+        let slip = Slip::new(slip)?;
+        if !(x.is_finite() && x >= 0.0) {
+            return Err(ReportError::OutOfRange {
+                field: "x",
+                value: x,
+                allowed: "[0, inf) in",
+            });
+        }
+        Ok(Operating {
+            slip,
+            x,
+            peak_rule: PeakRule::Analytic,
+        })
+    }
+
+    /// The same operating point with another peak rule for y_max.
+    pub fn with_peak_rule(self, peak_rule: PeakRule) -> Operating {
+        Operating { peak_rule, ..self }
+    }
+
+    /// The slip.
+    pub fn slip(&self) -> Slip {
+        self.slip
+    }
+
+    /// The operating x, in.
+    pub fn x(&self) -> f64 {
+        self.x
+    }
+
+    /// The peak rule for y_max.
+    pub fn peak_rule(&self) -> PeakRule {
+        self.peak_rule
+    }
+}
+
+/// One soil, one operating point and the vehicles to compare on them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    /// The soil.
+    pub soil: Soil,
+    /// The operating point.
+    pub operating: Operating,
+    /// The vehicles, reported in this order (at least one).
+    pub vehicles: Vec<Vehicle>,
+}
+
+impl Scenario {
+    /// The golden case: the inputs printed in the paper's spreadsheet, with the wheeled
+    /// column's unprinted inputs as its outputs pin them down (SPEC §4).
+    ///
+    /// Soil: c = 0.2 psi, φ = 30°, γ = 0.06 lb/in³, z = 1 in, kφ = 3, kc = 20, n = 0.9,
+    /// K1 = 0.3 /in, K2 = 2, K = 2 in; slip 0.2 at X = 9 in. A 900 lb vehicle on two
+    /// 3 in × 25 in tracks with 2 in grousers, and the same weight on two axles of
+    /// 4 in × 6 in tyre prints (outside radius 10 in, 2 in tread). WES: no bogies, 12 in²
+    /// shoes, 5 in clearance, 15 hp, automatic transmission.
+    pub fn spreadsheet() -> Result<Scenario, ReportError> {
+        let soil = Soil::new(SoilParams {
+            cohesion: 0.2,
+            friction_angle_deg: 30.0,
+            kc: 20.0,
+            kphi: 3.0,
+            n: 0.9,
+            k1: 0.3,
+            k2: 2.0,
+            shear_modulus_k: Some(2.0),
+            unit_weight: Some(0.06),
+            cone_depth: 1.0,
+        })?;
+        let operating = Operating::new(0.2, 9.0)?;
+        let in_vehicle = |name: &str| {
+            let name = name.to_owned();
+            move |problem: VehicleProblem| ReportError::Vehicle {
+                vehicle: name.clone(),
+                problem,
+            }
+        };
+        let track_wes = TrackWes::new(0, 12.0, 5.0, 15.0, Transmission::Automatic)
+            .map_err(VehicleProblem::from)
+            .map_err(in_vehicle("tracked"))?;
+        let tracked = Vehicle::track(
+            "tracked",
+            TrackSpec {
+                width: 3.0,
+                length: 25.0,
+                count: 2,
+                weight: 900.0,
+                grouser_height: 2.0,
+            },
+        )
+        .and_then(|v| v.with_wes(WesData::Track(track_wes)))
+        .map_err(VehicleProblem::from)
+        .map_err(in_vehicle("tracked"))?;
+        let wheel_wes = WheelWes::new(10.0, 5.0, 15.0, Transmission::Automatic, false)
+            .map_err(VehicleProblem::from)
+            .map_err(in_vehicle("wheeled"))?;
+        let wheeled = Vehicle::wheeled(
+            "wheeled",
+            WheeledSpec {
+                tyre_width: 4.0,
+                print_length: 6.0,
+                axles: 2,
+                weight: 900.0,
+                tread_height: 2.0,
+            },
+        )
+        .and_then(|v| v.with_wes(WesData::Wheeled(wheel_wes)))
+        .map_err(VehicleProblem::from)
+        .map_err(in_vehicle("wheeled"))?;
+        Ok(Scenario {
+            soil,
+            operating,
+            vehicles: vec![tracked, wheeled],
+        })
+    }
+}

@@ -1,0 +1,337 @@
+//! Bekker's aperiodic shear-displacement curve (eq. 2 to 10 of the paper) and its slip integral.
+
+use crate::error::{ShearError, check_range};
+use crate::slip::Slip;
+
+/// Largest K2 accepted. Above it the curve's rise is shorter than f64 can resolve against its
+/// decay; published soils stay below a few hundred.
+pub const K2_MAX: f64 = 1e12;
+
+/// How the peak y_max that normalises the curve is found.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum PeakRule {
+    /// The analytic peak at S_m (eq. 7). This is the model.
+    #[default]
+    Analytic,
+    /// The largest bracket value on a grid S = 0, step, 2·step, …, as the 1999 spreadsheet
+    /// tabulated it (step 0.1 in). It sits slightly below the analytic peak, so normalised
+    /// values near S_m can exceed 1 by a few parts in 10^5; use it only to match the
+    /// spreadsheet's printed digits.
+    Tabulated {
+        /// The grid step, in the length unit of S (the spreadsheet's is 0.1 in).
+        step: f64,
+    },
+}
+
+/// Bekker's shear-displacement curve for slippage coefficients K1 and K2.
+///
+/// The paper's bracket is y(S) = e^(a·S) − e^(b·S) with r = √(K2² − 1), a = (−K2 + r)·K1 and
+/// b = (−K2 − r)·K1 (eq. 6). The shear stress is τ(S) = τmax · y(S) / y_max (eq. 10), so only
+/// the shape of y matters. Internally the curve is held in the dimensionless displacement
+/// u = K1·S and scaled by 1/(2r): h(u) = e^(−K2·u)·sinh(r·u)/r, which is finite, non-zero and
+/// continuous at K2 = 1 (the critically damped limit h = u·e^(−u)) and never overflows.
+///
+/// Invariants, for the analytic peak rule: τ(0) = 0, 0 ≤ τ ≤ τmax, τ = τmax exactly at S_m,
+/// τ → 0 as S → ∞.
+///
+/// ```
+/// use bekker_shear::ShearCurve;
+/// // The paper's spreadsheet soil: K1 = 0.3 /in, K2 = 2.
+/// let curve = ShearCurve::new(0.3, 2.0)?;
+/// // S_m = ln(K2 + r) / (K1·r) = ln(2 + √3) / (0.3·√3) = 2.5344866… in.
+/// assert!((curve.peak_displacement() - 2.534486654336488).abs() < 1e-12);
+/// assert!((curve.normalized(curve.peak_displacement())? - 1.0).abs() < 1e-15);
+/// # Ok::<(), bekker_shear::ShearError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShearCurve {
+    k1: f64,
+    k2: f64,
+    /// r = √(K2² − 1), computed as √(K2 − 1)·√(K2 + 1) so that it neither overflows nor
+    /// loses digits near K2 = 1.
+    r: f64,
+    /// α = −K2 + r, written as −1/(K2 + r) to avoid cancellation for large K2.
+    alpha: f64,
+    /// β = −K2 − r.
+    beta: f64,
+    /// u_m = K1·S_m.
+    u_peak: f64,
+    /// The rule that chose `u_ref`.
+    rule: PeakRule,
+    /// The u at which y_max is taken (u_m for the analytic rule).
+    u_ref: f64,
+    /// h(u_ref), the scaled y_max.
+    h_ref: f64,
+}
+
+impl ShearCurve {
+    /// Builds the curve with the analytic peak.
+    ///
+    /// `k1` is K1 in 1/length (finite, > 0); `k2` is K2, dimensionless, in [1, 1e12]. K2 < 1
+    /// makes the curve oscillate and go negative, so it is refused.
+    pub fn new(k1: f64, k2: f64) -> Result<ShearCurve, ShearError> {
+        let k1 = check_range("k1", k1, 0.0, true, f64::MAX, "(0, inf) 1/length")?;
+        let k2 = check_range("k2", k2, 1.0, false, K2_MAX, "[1, 1e12] (dimensionless)")?;
+        let r = (k2 - 1.0).sqrt() * (k2 + 1.0).sqrt();
+        let alpha = -1.0 / (k2 + r);
+        let beta = -(k2 + r);
+        // S_m = ln((K2 + r)/(K2 − r)) / (2·K1·r) = ln(K2 + r)/(K1·r), since (K2 + r)(K2 − r) = 1.
+        // ln(K2 + r) = ln_1p((K2 − 1) + r) keeps the digits near K2 = 1; the limit there is 1.
+        let u_peak = if r > 0.0 {
+            ((k2 - 1.0) + r).ln_1p() / r
+        } else {
+            1.0
+        };
+        let mut curve = ShearCurve {
+            k1,
+            k2,
+            r,
+            alpha,
+            beta,
+            u_peak,
+            rule: PeakRule::Analytic,
+            u_ref: u_peak,
+            h_ref: 0.0,
+        };
+        curve.h_ref = curve.h(u_peak);
+        Ok(curve)
+    }
+
+    /// Returns the same curve normalised by the peak that `rule` finds.
+    ///
+    /// A tabulated step must be a finite number > 0 in the length unit of S.
+    pub fn with_peak_rule(self, rule: PeakRule) -> Result<ShearCurve, ShearError> {
+        let u_ref = match rule {
+            PeakRule::Analytic => self.u_peak,
+            PeakRule::Tabulated { step } => {
+                let step = check_range("peak_step", step, 0.0, true, f64::MAX, "(0, inf) length")?;
+                let s_peak = self.peak_displacement();
+                let below = (s_peak / step).floor() * step;
+                let above = below + step;
+                let (u_below, u_above) = (self.k1 * below, self.k1 * above);
+                if below > 0.0 && self.h(u_below) >= self.h(u_above) {
+                    u_below
+                } else {
+                    u_above
+                }
+            }
+        };
+        let h_ref = self.h(u_ref);
+        if !(h_ref > 0.0 && h_ref.is_finite()) {
+            return Err(ShearError::OutOfRange {
+                field: "peak_step",
+                value: match rule {
+                    PeakRule::Tabulated { step } => step,
+                    PeakRule::Analytic => 0.0,
+                },
+                allowed: "a step small enough that the tabulated peak is non-zero",
+            });
+        }
+        Ok(ShearCurve {
+            rule,
+            u_ref,
+            h_ref,
+            ..self
+        })
+    }
+
+    /// K1, in 1/length.
+    pub fn k1(&self) -> f64 {
+        self.k1
+    }
+
+    /// K2, dimensionless, ≥ 1.
+    pub fn k2(&self) -> f64 {
+        self.k2
+    }
+
+    /// The peak rule in use.
+    pub fn peak_rule(&self) -> PeakRule {
+        self.rule
+    }
+
+    /// The exponents (a, b) of the paper's bracket, in 1/length: a = (−K2 + r)·K1 and
+    /// b = (−K2 − r)·K1, both negative, a = b = −K1 at K2 = 1.
+    pub fn exponents(&self) -> (f64, f64) {
+        (self.alpha * self.k1, self.beta * self.k1)
+    }
+
+    /// The analytic peak S_m of eq. 7, in the length unit of 1/K1.
+    pub fn peak_displacement(&self) -> f64 {
+        self.u_peak / self.k1
+    }
+
+    /// The displacement at which y_max is taken: S_m for the analytic rule, the grid point for
+    /// the tabulated one.
+    pub fn reference_displacement(&self) -> f64 {
+        self.u_ref / self.k1
+    }
+
+    /// The paper's bracket y(S) = e^(a·S) − e^(b·S) (dimensionless) for a displacement
+    /// S ≥ 0. It is identically 0 at K2 = 1, where only [`ShearCurve::normalized`] survives.
+    pub fn y(&self, s: f64) -> Result<f64, ShearError> {
+        let u = self.u(s)?;
+        // y = 2r·h(u) = e^(α·u)·(1 − e^(−2r·u)).
+        Ok((self.alpha * u).exp() * -(-2.0 * self.r * u).exp_m1())
+    }
+
+    /// y_max = y(S_ref), the bracket at the reference displacement (dimensionless).
+    pub fn y_max(&self) -> f64 {
+        2.0 * self.r * self.h_ref
+    }
+
+    /// τ(S) / τmax = y(S) / y_max for a displacement S ≥ 0 (length): 0 at S = 0, 1 at the peak.
+    pub fn normalized(&self, s: f64) -> Result<f64, ShearError> {
+        Ok(self.ratio(self.u(s)?))
+    }
+
+    /// The tractive force per unit area τ(i·x) at distance `x` ≥ 0 (length) behind the front
+    /// of the contact (eq. 10 with S = i·x, eq. 16), for a soil strength `tau_max` ≥ 0
+    /// (stress). The result has the unit of `tau_max`.
+    pub fn tractive_force(&self, tau_max: f64, slip: Slip, x: f64) -> Result<f64, ShearError> {
+        let tau_max = check_tau(tau_max)?;
+        let x = check_range("x", x, 0.0, false, f64::MAX, "[0, inf) length")?;
+        Ok(tau_max * self.ratio(self.k1 * slip.get() * x))
+    }
+
+    /// The mean of τ / τmax over a contact of length `length` > 0 at slip `slip`:
+    /// (1/l)·∫₀ˡ y(i·x)/y_max dx, in closed form. It is 0 at zero slip.
+    pub fn mean_normalized(&self, slip: Slip, length: f64) -> Result<f64, ShearError> {
+        let length = check_length(length)?;
+        let big_u = self.k1 * slip.get() * length;
+        if big_u == 0.0 || big_u.is_infinite() {
+            // Zero slip: no displacement, no force. An infinite K1·i·l: the mean of a curve
+            // that decays to zero over an infinitely long contact.
+            return Ok(0.0);
+        }
+        Ok(self.mean_shape(big_u) / self.h_ref)
+    }
+
+    /// The tractive effort per unit area (eq. 18 divided by the contact area): the mean of
+    /// τ(i·x) over the contact length, (1/l)·∫₀ˡ τ(i·x) dx, in closed form, for a soil strength
+    /// `tau_max` ≥ 0 (stress), slip and contact length `length` > 0. The result has the unit
+    /// of `tau_max`.
+    ///
+    /// ```
+    /// use bekker_shear::{ShearCurve, Slip};
+    /// let curve = ShearCurve::new(0.3, 2.0)?;
+    /// let effort = curve.tractive_effort(3.0, Slip::new(0.2)?, 25.0)?;
+    /// assert!(effort > 0.0 && effort < 3.0);
+    /// assert_eq!(curve.tractive_effort(3.0, Slip::ZERO, 25.0)?, 0.0);
+    /// # Ok::<(), bekker_shear::ShearError>(())
+    /// ```
+    pub fn tractive_effort(
+        &self,
+        tau_max: f64,
+        slip: Slip,
+        length: f64,
+    ) -> Result<f64, ShearError> {
+        let tau_max = check_tau(tau_max)?;
+        Ok(tau_max * self.mean_normalized(slip, length)?)
+    }
+
+    /// Converts a displacement (length) to u = K1·S after checking it.
+    fn u(&self, s: f64) -> Result<f64, ShearError> {
+        let s = check_range("displacement", s, 0.0, false, f64::MAX, "[0, inf) length")?;
+        Ok(self.k1 * s)
+    }
+
+    /// q(u) = (1 − e^(−2r·u)) / (2r), with its limit u at r = 0.
+    fn q(&self, u: f64) -> f64 {
+        if self.r > 0.0 {
+            -(-2.0 * self.r * u).exp_m1() / (2.0 * self.r)
+        } else {
+            u
+        }
+    }
+
+    /// The scaled bracket h(u) = y/(2r) = e^(α·u)·q(u).
+    fn h(&self, u: f64) -> f64 {
+        (self.alpha * u).exp() * self.q(u)
+    }
+
+    /// h(u) / h(u_ref), written as a product of two ratios that neither underflows nor
+    /// overflows.
+    fn ratio(&self, u: f64) -> f64 {
+        if u == 0.0 {
+            return 0.0;
+        }
+        let decay = (self.alpha * (u - self.u_ref)).exp();
+        if decay == 0.0 {
+            // The exact value is below the smallest f64; this also covers u = inf.
+            return 0.0;
+        }
+        let growth = if self.r > 0.0 {
+            (-2.0 * self.r * u).exp_m1() / (-2.0 * self.r * self.u_ref).exp_m1()
+        } else {
+            u / self.u_ref
+        };
+        decay * growth
+    }
+
+    /// (1/U)·∫₀^U h(u) du for a finite U > 0, accurate to a few ulps in every regime.
+    ///
+    /// Three forms of one closed form are used, each where it is well conditioned:
+    /// - a power series when (K2 + r)·U ≤ 1 (short contact or small slip);
+    /// - the difference D = (E(α) − E(β)) / (2r) with E(c) = (e^(c·U) − 1)/c;
+    /// - the complement W = 1 − e^(−K2·U)·(cosh(r·U) + K2·sinh(r·U)/r), which follows from
+    ///   K2² − r² = 1 and is exact at r = 0.
+    ///
+    /// Between the last two the one with the smaller condition number is taken.
+    fn mean_shape(&self, big_u: f64) -> f64 {
+        let (alpha, beta, r, k2) = (self.alpha, self.beta, self.r, self.k2);
+        if -beta * big_u <= 1.0 {
+            return series_mean_shape(alpha, beta, big_u);
+        }
+        let e_alpha = (alpha * big_u).exp();
+        let e_beta = (beta * big_u).exp();
+        // w = e^(−K2·U)·(cosh(r·U) + K2·sinh(r·U)/r), every term positive.
+        let w = 0.5 * (e_alpha + e_beta) + k2 * e_alpha * self.q(big_u);
+        let by_complement = (1.0 - w, w / (1.0 - w));
+        if r == 0.0 {
+            return by_complement.0 / big_u;
+        }
+        let ea = (alpha * big_u).exp_m1() / alpha;
+        let eb = (beta * big_u).exp_m1() / beta;
+        let by_difference = ((ea - eb) / (2.0 * r), ea / (ea - eb));
+        let integral = if by_difference.1 <= by_complement.1 || !(w < 1.0) {
+            by_difference.0
+        } else {
+            by_complement.0
+        };
+        integral / big_u
+    }
+}
+
+/// The series form of (1/U)·∫₀^U h(u) du.
+///
+/// h(u) = Σ_{m≥1} σ_{m−1}·u^m/m! with σ_j = Σ_{i=0}^{j} α^i·β^(j−i), the divided difference
+/// (α^(j+1) − β^(j+1))/(α − β) written without subtraction (α and β have the same sign, so the
+/// sum does not cancel). Hence (1/U)·∫₀^U h = Σ_{m≥1} σ_{m−1}·U^m/(m+1)!. With |β|·U ≤ 1 the
+/// terms alternate and fall faster than 1/m!, and the sum is at least a third of its first
+/// term.
+fn series_mean_shape(alpha: f64, beta: f64, big_u: f64) -> f64 {
+    let mut sigma = 1.0; // σ_0
+    let mut alpha_pow = 1.0; // α^0
+    let mut factor = big_u / 2.0; // U^1 / 2!
+    let mut sum = 0.0;
+    for m in 1..=60u32 {
+        let term = sigma * factor;
+        sum += term;
+        if term.abs() <= 1e-18 * sum.abs() {
+            break;
+        }
+        alpha_pow *= alpha;
+        sigma = beta * sigma + alpha_pow;
+        factor *= big_u / f64::from(m + 2);
+    }
+    sum
+}
+
+fn check_tau(tau_max: f64) -> Result<f64, ShearError> {
+    check_range("tau_max", tau_max, 0.0, false, f64::MAX, "[0, inf) stress")
+}
+
+fn check_length(length: f64) -> Result<f64, ShearError> {
+    check_range("length", length, 0.0, true, f64::MAX, "(0, inf) length")
+}

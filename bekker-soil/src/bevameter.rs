@@ -1,0 +1,97 @@
+//! Bevameter pressure-sinkage parameters and the sinkage and compaction they predict.
+
+use crate::error::{SoilError, check_min, finite};
+
+/// Bekker's pressure-sinkage parameters p = (kc/b + kφ)·z^n, from Bevameter plate tests.
+///
+/// - `kc`: cohesive modulus, lb/in^(n+1), finite, ≥ 0;
+/// - `kphi`: frictional modulus, lb/in^(n+2), finite, ≥ 0 (not both 0);
+/// - `n`: exponent of deformation, dimensionless, finite, > 0.
+///
+/// ```
+/// use bekker_soil::Bevameter;
+/// let soil = Bevameter::new(20.0, 3.0, 0.9)?;
+/// // The spreadsheet track: 6 psi under a 3 in wide track, z = (6 / (20/3 + 3))^(1/0.9).
+/// assert!((soil.sinkage(6.0, 3.0)? - 0.5886546290452669).abs() < 1e-12);
+/// # Ok::<(), bekker_soil::SoilError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bevameter {
+    kc: f64,
+    kphi: f64,
+    n: f64,
+}
+
+impl Bevameter {
+    /// Validates the three parameters (ranges in the type's documentation).
+    pub fn new(kc: f64, kphi: f64, n: f64) -> Result<Bevameter, SoilError> {
+        let kc = check_min("kc", kc, 0.0, false, "[0, inf) lb/in^(n+1)")?;
+        let kphi = check_min("kphi", kphi, 0.0, false, "[0, inf) lb/in^(n+2)")?;
+        let n = check_min("n", n, 0.0, true, "(0, inf) (dimensionless)")?;
+        if kc == 0.0 && kphi == 0.0 {
+            return Err(SoilError::NoBearingStrength);
+        }
+        Ok(Bevameter { kc, kphi, n })
+    }
+
+    /// kc, in lb/in^(n+1).
+    pub fn kc(&self) -> f64 {
+        self.kc
+    }
+
+    /// kφ, in lb/in^(n+2).
+    pub fn kphi(&self) -> f64 {
+        self.kphi
+    }
+
+    /// n, dimensionless.
+    pub fn n(&self) -> f64 {
+        self.n
+    }
+
+    /// The plate modulus kc/b + kφ (lb/in^(n+2)) for a plate or track of width `width` > 0 (in).
+    pub fn modulus(&self, width: f64) -> Result<f64, SoilError> {
+        let width = check_width(width)?;
+        finite("modulus", self.kc / width + self.kphi)
+    }
+
+    /// The sinkage z = (p / (kc/b + kφ))^(1/n) (in, eq. 22) under a pressure `pressure` ≥ 0
+    /// (psi) on a width `width` > 0 (in).
+    pub fn sinkage(&self, pressure: f64, width: f64) -> Result<f64, SoilError> {
+        let pressure = check_min("pressure", pressure, 0.0, false, "[0, inf) psi")?;
+        let modulus = self.modulus(width)?;
+        if pressure == 0.0 {
+            return Ok(0.0);
+        }
+        // In logarithms, so that a ratio raised to a large power 1/n overflows only when the
+        // sinkage itself does.
+        finite("sinkage", ((pressure.ln() - modulus.ln()) / self.n).exp())
+    }
+
+    /// Bekker's compaction resistance of one track or side of width `width` > 0 (in) and
+    /// contact length `length` > 0 (in) carrying `load` ≥ 0 (lb):
+    /// (load/l)^((n+1)/n) / ((n+1)·(kc + b·kφ)^(1/n)), in lb.
+    ///
+    /// This is eq. 23 with the exponent 1/n on (kc + b·kφ) that the printed equation lost.
+    pub fn compaction_resistance(
+        &self,
+        load: f64,
+        width: f64,
+        length: f64,
+    ) -> Result<f64, SoilError> {
+        let load = check_min("weight", load, 0.0, false, "[0, inf) lb")?;
+        let width = check_width(width)?;
+        let length = check_min("length", length, 0.0, true, "(0, inf) in")?;
+        if load == 0.0 {
+            return Ok(0.0);
+        }
+        let n = self.n;
+        let stiffness = self.kc + width * self.kphi;
+        let log = (n + 1.0) / n * (load.ln() - length.ln()) - stiffness.ln() / n - (n + 1.0).ln();
+        finite("compaction_resistance", log.exp())
+    }
+}
+
+fn check_width(width: f64) -> Result<f64, SoilError> {
+    check_min("width", width, 0.0, true, "(0, inf) in")
+}

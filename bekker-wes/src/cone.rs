@@ -1,0 +1,73 @@
+//! Janosi's conversion of Bevameter values to a WES cone index (eq. 25).
+
+use bekker_soil::Bevameter;
+
+use crate::error::{WesError, check_min, finite};
+
+/// The depth span of the cone's reading, 1.5 in, fixed by the conversion.
+const SPAN: f64 = 1.5;
+
+/// The WES cone index (psi) of a soil with Bevameter values `bevameter` at depth `depth` ≥ 0
+/// (in), by Janosi's conversion (eq. 25):
+///
+/// CI = 1.625·[kc/(n+1)·((z+1.5)^(n+1) − z^(n+1))
+///      + 0.517·kφ·((z+1.5)^(n+2)/((n+1)(n+2)) + z^(n+2)/(n+2) − (z+1.5)·z^(n+1)/(n+1))].
+///
+/// The first bracket is ∫ ζ^n dζ and the second ∫∫ t^n dt dζ over the 1.5 in span below z;
+/// both are evaluated in forms that keep their digits when z is much larger than 1.5 in.
+/// Defined in inches and psi only.
+///
+/// ```
+/// use bekker_soil::Bevameter;
+/// use bekker_wes::cone_index;
+/// let ci = cone_index(&Bevameter::new(20.0, 3.0, 0.9)?, 1.0)?;
+/// assert!((ci - 84.5163475685902).abs() < 1e-9);
+/// # Ok::<(), bekker_wes::WesError>(())
+/// ```
+pub fn cone_index(bevameter: &Bevameter, depth: f64) -> Result<f64, WesError> {
+    let z = check_min("cone_depth", depth, 0.0, false, "[0, inf) in")?;
+    let n = bevameter.n();
+    let (single, double) = if z == 0.0 {
+        // ∫₀^1.5 ζ^n dζ and ∫₀^1.5 ζ^(n+1)/(n+1) dζ.
+        (
+            SPAN.powf(n + 1.0) / (n + 1.0),
+            SPAN.powf(n + 2.0) / ((n + 1.0) * (n + 2.0)),
+        )
+    } else {
+        // With t = 1.5/z: ∫ ζ^n = z^(n+1)·((1+t)^(n+1) − 1)/(n+1) and
+        // ∫∫ t^n = z^(n+2)·((1+t)^(n+2) − 1 − (n+2)·t)/((n+1)(n+2)).
+        let t = SPAN / z;
+        let log_z = z.ln();
+        let single = ((n + 1.0) * log_z).exp() * ((n + 1.0) * t.ln_1p()).exp_m1() / (n + 1.0);
+        let double =
+            ((n + 2.0) * log_z).exp() * binomial_tail(n + 2.0, t) / ((n + 1.0) * (n + 2.0));
+        (single, double)
+    };
+    finite(
+        "cone_index",
+        1.625 * (bevameter.kc() * single + 0.517 * bevameter.kphi() * double),
+    )
+}
+
+/// (1 + t)^m − 1 − m·t for t > 0, by its binomial series when t is small (where the direct
+/// form cancels) and directly otherwise.
+fn binomial_tail(m: f64, t: f64) -> f64 {
+    if t >= 0.25 {
+        return (m * t.ln_1p()).exp_m1() - m * t;
+    }
+    // Σ_{k≥2} C(m, k)·t^k with C(m, k) = C(m, k−1)·(m − k + 1)/k.
+    let mut coefficient = m * (m - 1.0) / 2.0;
+    let mut power = t * t;
+    let mut sum = 0.0;
+    for k in 2..200u32 {
+        let term = coefficient * power;
+        sum += term;
+        if term.abs() <= 1e-18 * sum.abs() {
+            break;
+        }
+        let next = f64::from(k + 1);
+        coefficient *= (m - f64::from(k)) / next;
+        power *= t;
+    }
+    sum
+}

@@ -1,0 +1,106 @@
+//! The one-pass and fifty-pass vehicle cone indexes of NRMM.
+
+use serde::Serialize;
+
+use crate::error::{WesError, finite};
+
+/// Which family of VCI formulas applies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum VciKind {
+    /// Tracked vehicles.
+    Tracked,
+    /// Wheeled vehicles.
+    Wheeled,
+}
+
+/// VCI1 and VCI50: the cone index a vehicle needs to pass once and fifty times (psi, in cone
+/// index units like CI).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Vci {
+    /// VCI1, one pass.
+    pub one_pass: f64,
+    /// VCI50, fifty passes.
+    pub fifty_passes: f64,
+}
+
+/// A formula a + b·MI − c/(MI + d).
+struct Formula {
+    name: &'static str,
+    a: f64,
+    b: f64,
+    c: f64,
+    d: f64,
+}
+
+impl Formula {
+    fn eval(&self, mi: f64) -> Result<f64, WesError> {
+        if !(mi.is_finite() && mi + self.d > 0.0) {
+            return Err(WesError::VciDomain {
+                formula: self.name,
+                mobility_index: mi,
+                minimum: -self.d,
+            });
+        }
+        finite(self.name, self.a + self.b * mi - self.c / (mi + self.d))
+    }
+}
+
+const TRACKED: [Formula; 2] = [
+    Formula {
+        name: "vci_1",
+        a: 7.0,
+        b: 0.2,
+        c: 39.2,
+        d: 5.6,
+    },
+    Formula {
+        name: "vci_50",
+        a: 19.27,
+        b: 0.43,
+        c: 125.79,
+        d: 7.08,
+    },
+];
+
+const WHEELED: [Formula; 2] = [
+    Formula {
+        name: "vci_1",
+        a: 11.48,
+        b: 0.2,
+        c: 39.2,
+        d: 3.74,
+    },
+    Formula {
+        name: "vci_50",
+        a: 28.23,
+        b: 0.43,
+        c: 92.67,
+        d: 3.67,
+    },
+];
+
+/// VCI1 and VCI50 from a mobility index:
+/// tracked VCI1 = 7.0 + 0.2·MI − 39.2/(MI + 5.6), VCI50 = 19.27 + 0.43·MI − 125.79/(MI + 7.08);
+/// wheeled VCI1 = 11.48 + 0.2·MI − 39.2/(MI + 3.74), VCI50 = 28.23 + 0.43·MI − 92.67/(MI + 3.67).
+///
+/// Each formula is defined while its denominator is positive; below that the error says so.
+///
+/// ```
+/// use bekker_wes::{VciKind, vehicle_cone_index};
+/// let vci = vehicle_cone_index(VciKind::Wheeled, 0.0)?;
+/// // 11.48 − 39.2/3.74 and 28.23 − 92.67/3.67.
+/// assert!((vci.one_pass - (11.48 - 39.2 / 3.74)).abs() < 1e-12);
+/// assert!(vehicle_cone_index(VciKind::Tracked, -6.0).is_err());
+/// # Ok::<(), bekker_wes::WesError>(())
+/// ```
+pub fn vehicle_cone_index(kind: VciKind, mobility_index: f64) -> Result<Vci, WesError> {
+    let [one, fifty] = match kind {
+        VciKind::Tracked => &TRACKED,
+        VciKind::Wheeled => &WHEELED,
+    };
+    Ok(Vci {
+        one_pass: one.eval(mobility_index)?,
+        fifty_passes: fifty.eval(mobility_index)?,
+    })
+}

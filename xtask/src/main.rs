@@ -1,0 +1,5 @@
+//! Repository tasks, run as `cargo xtask TASK`.
+
+fn main() {
+    println!("xtask: placeholder");
+}
