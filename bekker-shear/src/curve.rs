@@ -294,7 +294,7 @@ impl ShearCurve {
         let ea = (alpha * big_u).exp_m1() / alpha;
         let eb = (beta * big_u).exp_m1() / beta;
         let by_difference = ((ea - eb) / (2.0 * r), ea / (ea - eb));
-        let integral = if by_difference.1 <= by_complement.1 || !(w < 1.0) {
+        let integral = if by_difference.1 <= by_complement.1 || w >= 1.0 {
             by_difference.0
         } else {
             by_complement.0

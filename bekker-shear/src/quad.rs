@@ -1,6 +1,8 @@
 //! A checked wrapper around the `quadrature` crate, and the numerical slip integral that
 //! cross-checks the closed form.
 
+use std::cell::Cell;
+
 use crate::curve::ShearCurve;
 use crate::error::{QuadratureError, ShearError};
 use crate::slip::Slip;
@@ -20,7 +22,8 @@ pub struct Integral {
 /// (tanh-sinh) rule of the `quadrature` crate, to an absolute `tolerance` > 0.
 ///
 /// Unlike the bare crate, which always returns a number, this fails when the error estimate
-/// stays above the tolerance or when the result is not finite.
+/// stays above the tolerance or when the integrand returns NaN or an infinity anywhere it is
+/// evaluated (the ends included), so the integrand must be finite on all of [a, b].
 ///
 /// ```
 /// use bekker_shear::integrate;
@@ -48,8 +51,17 @@ pub fn integrate<F: Fn(f64) -> f64>(
             evaluations: 0,
         });
     }
-    let out = quadrature::double_exponential::integrate(f, a, b, tolerance);
-    if !(out.integral.is_finite() && out.error_estimate.is_finite()) {
+    // The bare rule can pass over a NaN from the integrand, so watch every value.
+    let non_finite = Cell::new(false);
+    let watched = |x: f64| {
+        let y = f(x);
+        if !y.is_finite() {
+            non_finite.set(true);
+        }
+        y
+    };
+    let out = quadrature::double_exponential::integrate(watched, a, b, tolerance);
+    if non_finite.get() || !(out.integral.is_finite() && out.error_estimate.is_finite()) {
         return Err(QuadratureError::NotFinite { a, b });
     }
     if out.error_estimate > tolerance {

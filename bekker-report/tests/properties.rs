@@ -1,0 +1,154 @@
+//! Invariants of the whole report over random valid and invalid scenarios.
+
+use bekker_report::{Operating, ReportError, Row, Scenario, evaluate};
+use bekker_soil::{Soil, SoilParams};
+use bekker_vehicle::{TrackSpec, Vehicle, WesData, WheeledSpec};
+use bekker_wes::{TrackWes, Transmission, WheelWes};
+use proptest::prelude::*;
+use proptest::test_runner::FileFailurePersistence;
+
+fn config() -> ProptestConfig {
+    ProptestConfig {
+        failure_persistence: Some(Box::new(FileFailurePersistence::Direct(
+            "proptest-regressions/properties.txt",
+        ))),
+        ..ProptestConfig::default()
+    }
+}
+
+prop_compose! {
+    /// Soils across and beyond the published range (Wong's tables span n 0.3 to 1.6,
+    /// φ 0 to 40°, c 0 to 10 psi).
+    fn soils()(
+        cohesion in 0.0f64..20.0, phi in 0.0f64..89.9, kc in 0.0f64..500.0,
+        kphi in 0.001f64..500.0, n in 0.1f64..2.0, k1 in 1e-6f64..10.0,
+        k2 in prop_oneof![Just(1.0), 1.0f64..1e4], z in 0.0f64..10.0,
+    ) -> SoilParams {
+        SoilParams {
+            cohesion, friction_angle_deg: phi, kc, kphi, n, k1, k2,
+            shear_modulus_k: Some(1.0), unit_weight: Some(0.06), cone_depth: z,
+        }
+    }
+}
+
+prop_compose! {
+    fn vehicles()(
+        wheeled in any::<bool>(), width in 0.5f64..40.0, length in 1.0f64..300.0,
+        count in 1u32..=4, weight in 1.0f64..1e6, h in 0.0f64..5.0, with_wes in any::<bool>(),
+        bogies in 0u32..12, clearance in 0.0f64..30.0, hp in 0.0f64..1500.0,
+    ) -> Vehicle {
+        let vehicle = if wheeled {
+            Vehicle::wheeled("w", WheeledSpec {
+                tyre_width: width, print_length: length / 4.0, axles: count, weight,
+                tread_height: h,
+            }).unwrap()
+        } else {
+            Vehicle::track("t", TrackSpec { width, length, count, weight, grouser_height: h }).unwrap()
+        };
+        if !with_wes {
+            return vehicle;
+        }
+        let wes = if wheeled {
+            WesData::Wheeled(WheelWes::new(2.0 * width, clearance, hp, Transmission::Manual, h > 1.0).unwrap())
+        } else {
+            WesData::Track(TrackWes::new(bogies, width * 4.0, clearance, hp, Transmission::Automatic).unwrap())
+        };
+        vehicle.with_wes(wes).unwrap()
+    }
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    #[test]
+    fn every_row_is_finite_for_valid_input(
+        soil in soils(), vehicles in proptest::collection::vec(vehicles(), 1..4),
+        slip in 0.0f64..=1.0, x_fraction in 0.0f64..=1.0,
+    ) {
+        let soil = Soil::new(soil).unwrap();
+        // x within every track's length.
+        let shortest = vehicles.iter().map(|v| v.footprint().length).fold(f64::INFINITY, f64::min);
+        let operating = Operating::new(slip, x_fraction * shortest).unwrap();
+        let scenario = Scenario { soil, operating, vehicles };
+        match evaluate(&scenario) {
+            Ok(report) => {
+                for vehicle in &report.vehicles {
+                    for (row, value) in vehicle.rows.iter() {
+                        prop_assert!(value.is_finite(), "{} = {}", row.key(), value);
+                    }
+                    // thrust_total ≥ drawbar_pull, and tractive force ≤ soil strength.
+                    let rows = &vehicle.rows;
+                    prop_assert!(rows.get(Row::ThrustTotal) >= rows.get(Row::DrawbarPull));
+                    prop_assert!(rows.get(Row::TractiveForce).unwrap() <= rows.get(Row::SoilStrength).unwrap() * (1.0 + 1e-12));
+                    prop_assert!(rows.get(Row::TractiveEffort).unwrap() <= rows.get(Row::SoilStrength).unwrap() * (1.0 + 1e-12));
+                    let _ = vehicle.rows.get(Row::Sinkage).unwrap();
+                }
+                prop_assert!(!report.render_text().is_empty());
+            }
+            // The only failure valid input may meet is a VCI formula outside its domain
+            // (a very light vehicle with a high clearance gives MI below the fit's pole).
+            Err(ReportError::Vehicle { problem, .. }) => {
+                let message = problem.to_string();
+                prop_assert!(message.contains("undefined for a mobility index"), "{}", message);
+            }
+            Err(other) => prop_assert!(false, "unexpected error {}", other),
+        }
+    }
+
+    #[test]
+    fn arbitrary_operating_points_are_ok_or_err(slip in any::<f64>(), x in any::<f64>()) {
+        let scenario = Scenario::spreadsheet().unwrap();
+        match Operating::new(slip, x) {
+            Ok(operating) => {
+                prop_assert!((0.0..=1.0).contains(&slip) && x.is_finite() && x >= 0.0);
+                let scenario = Scenario { operating, ..scenario };
+                match evaluate(&scenario) {
+                    Ok(report) => prop_assert!(x <= 25.0 && report.vehicles.len() == 2),
+                    Err(err) => prop_assert!(x > 25.0 && err.to_string().contains("vehicle 'tracked': x ="), "{}", err),
+                }
+            }
+            Err(err) => prop_assert!(!err.to_string().is_empty()),
+        }
+    }
+}
+
+#[test]
+fn limits_of_the_design_card() {
+    // c = 0: thrust_total = W·tan φ; φ = 0: thrust_total = A·c, checked on the full report.
+    let base = Scenario::spreadsheet().unwrap();
+    let params = base.soil.params();
+    for (cohesion, phi) in [(0.0, 30.0), (0.2, 0.0)] {
+        let soil = Soil::new(SoilParams {
+            cohesion,
+            friction_angle_deg: phi,
+            ..params
+        })
+        .unwrap();
+        let report = evaluate(&Scenario {
+            soil,
+            ..base.clone()
+        })
+        .unwrap();
+        for vehicle in &report.vehicles {
+            let total = vehicle.rows.get(Row::ThrustTotal).unwrap();
+            let expected = if cohesion == 0.0 {
+                vehicle.weight * phi.to_radians().tan()
+            } else {
+                vehicle.footprint.area * cohesion
+            };
+            assert!(
+                (total - expected).abs() <= 1e-12 * expected,
+                "{total} vs {expected}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_scenario_without_vehicles_is_an_error() {
+    let scenario = Scenario {
+        vehicles: Vec::new(),
+        ..Scenario::spreadsheet().unwrap()
+    };
+    assert_eq!(evaluate(&scenario).unwrap_err(), ReportError::NoVehicles);
+}
