@@ -1,0 +1,164 @@
+//! Repo-wide invariants, checked as tests (in the manner of rust-analyzer's tidy tests).
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+/// The library crates, each publishable on its own.
+const LIBRARIES: [&str; 5] = [
+    "bekker-shear",
+    "bekker-soil",
+    "bekker-vehicle",
+    "bekker-wes",
+    "bekker-report",
+];
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("xtask sits one level below the workspace root")
+        .to_path_buf()
+}
+
+fn read(path: &Path) -> String {
+    fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()))
+}
+
+/// Every `.rs` file below `dir`, skipping `target`.
+fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    let Ok(entries) = fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let path = entry.path();
+        let name = entry.file_name();
+        if path.is_dir() {
+            if name != "target" && name != ".git" {
+                rust_files(&path, out);
+            }
+        } else if path.extension().is_some_and(|e| e == "rs") {
+            out.push(path);
+        }
+    }
+}
+
+#[test]
+fn every_library_is_publishable() {
+    let root = root();
+    for name in [
+        "LICENSE-MIT",
+        "LICENSE-APACHE",
+        "README.md",
+        "ARCHITECTURE.md",
+        "Cargo.lock",
+    ] {
+        assert!(root.join(name).is_file(), "{name} is missing at the root");
+    }
+    for krate in LIBRARIES {
+        let manifest = read(&root.join(krate).join("Cargo.toml"));
+        for key in [
+            "description = ",
+            "readme = \"README.md\"",
+            "keywords = ",
+            "categories = ",
+            "license.workspace = true",
+            "version.workspace = true",
+        ] {
+            assert!(manifest.contains(key), "{krate}/Cargo.toml lacks `{key}`");
+        }
+        for file in ["README.md", "LICENSE-MIT", "LICENSE-APACHE"] {
+            assert!(
+                root.join(krate).join(file).exists(),
+                "{krate}/{file} is missing"
+            );
+        }
+    }
+    let workspace = read(&root.join("Cargo.toml"));
+    assert!(workspace.contains("license = \"MIT OR Apache-2.0\""));
+    assert!(workspace.contains("missing_docs = \"deny\""));
+}
+
+#[test]
+fn every_library_opens_with_its_job_and_a_doctest() {
+    for krate in LIBRARIES {
+        let lib = read(&root().join(krate).join("src/lib.rs"));
+        assert!(
+            lib.starts_with("//! # "),
+            "{krate}/src/lib.rs must open with a //! heading"
+        );
+        for part in ["One job", "## Units", "## Invariants", "//! ```"] {
+            assert!(lib.contains(part), "{krate}/src/lib.rs lacks `{part}`");
+        }
+    }
+}
+
+#[test]
+fn no_should_panic_or_ignore() {
+    let mut files = Vec::new();
+    rust_files(&root(), &mut files);
+    let this = Path::new(file!()).file_name().map(|n| n.to_owned());
+    for path in files {
+        if path.file_name().map(|n| n.to_owned()) == this {
+            continue;
+        }
+        let text = read(&path);
+        for attribute in ["#[should_panic", "#[ignore"] {
+            assert!(
+                !text.contains(attribute),
+                "{} uses {attribute}",
+                path.display()
+            );
+        }
+    }
+}
+
+#[test]
+fn library_code_has_no_panicking_calls() {
+    // Bad input must be an error, never a panic: library sources (not tests) avoid the calls
+    // that panic on a bad value.
+    let forbidden = [
+        ".unwrap()",
+        ".expect(",
+        "panic!(",
+        "unreachable!(",
+        "todo!(",
+        "unimplemented!(",
+    ];
+    for krate in LIBRARIES {
+        let mut files = Vec::new();
+        rust_files(&root().join(krate).join("src"), &mut files);
+        for path in files {
+            let text = read(&path);
+            // Doc comments may show `?`-free examples; only code lines count.
+            for (number, line) in text.lines().enumerate() {
+                let code = line.trim_start();
+                if code.starts_with("//") {
+                    continue;
+                }
+                for call in forbidden {
+                    assert!(
+                        !code.contains(call),
+                        "{}:{} calls {call}",
+                        path.display(),
+                        number + 1
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn readme_shows_the_two_set_up_commands_and_ci_runs_the_tests() {
+    let readme = read(&root().join("README.md"));
+    assert!(readme.contains("cargo run --release"));
+    assert!(readme.contains("cargo test --workspace"));
+    let ci = read(&root().join(".ci/run"));
+    assert!(ci.contains("cargo test --workspace"));
+    assert!(ci.contains("cargo clippy --workspace --all-targets -- -D warnings"));
+}
+
+#[test]
+fn xtask_is_run_through_a_cargo_alias() {
+    let config = read(&root().join(".cargo/config.toml"));
+    assert!(config.contains("xtask = \"run --package xtask --\""));
+}
