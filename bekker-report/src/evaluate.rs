@@ -4,11 +4,12 @@ use bekker_shear::{PeakRule, ShearCurve, Slip};
 use bekker_soil::{Contact, Soil, SoilParams};
 use bekker_vehicle::{Footprint, Kind, Vehicle};
 use bekker_wes::{VciKind, WesVehicle};
-use serde_json::{Map, Value, json};
 
 use crate::error::{ReportError, VehicleProblem};
 use crate::rows::{Row, Rows};
 use crate::scenario::Scenario;
+use crate::units::UnitSystem;
+use crate::verdict::Verdict;
 
 /// The rows of one vehicle.
 #[derive(Debug, Clone, PartialEq)]
@@ -27,6 +28,8 @@ pub struct VehicleReport {
     pub x: f64,
     /// Every row.
     pub rows: Rows,
+    /// Its verdicts.
+    pub verdict: Verdict,
 }
 
 /// A complete BDTM report: the inputs it was made from and one column per vehicle.
@@ -36,34 +39,27 @@ pub struct Report {
     pub soil: SoilParams,
     /// The operating slip.
     pub slip: Slip,
-    /// The operating x, in.
-    pub x: f64,
+    /// The operating x, in, when given.
+    pub x: Option<f64>,
     /// The peak rule that normalised the shear curve.
     pub peak_rule: PeakRule,
     /// The displacement S at which y_max was taken, in.
     pub peak_displacement: f64,
     /// One report per vehicle, in the scenario's order.
     pub vehicles: Vec<VehicleReport>,
+    /// The unit system the report is printed in.
+    pub units: UnitSystem,
+    /// Remarks carried from the scenario.
+    pub notes: Vec<String>,
 }
 
 impl Report {
-    /// The report as JSON: `{"vehicles":[{"name":…,"kind":"track"|"wheeled","rows":{…}}]}`
-    /// with the row keys of SPEC §3 in the spreadsheet's order; WES rows are absent for a
-    /// vehicle without WES data.
-    pub fn to_json(&self) -> Value {
-        let vehicles = self
-            .vehicles
+    /// The vehicle with the largest drawbar pull (the first of equals).
+    pub fn best_pull(&self) -> Option<&VehicleReport> {
+        let pull = |v: &VehicleReport| v.rows.get(Row::DrawbarPull).unwrap_or(f64::NEG_INFINITY);
+        self.vehicles
             .iter()
-            .map(|vehicle| {
-                let rows: Map<String, Value> = vehicle
-                    .rows
-                    .iter()
-                    .map(|(row, value)| (row.key().to_owned(), json!(value)))
-                    .collect();
-                json!({ "name": vehicle.name, "kind": vehicle.kind.as_str(), "rows": rows })
-            })
-            .collect::<Vec<_>>();
-        json!({ "vehicles": vehicles })
+            .reduce(|best, v| if pull(v) > pull(best) { v } else { best })
     }
 }
 
@@ -113,6 +109,8 @@ pub fn evaluate(scenario: &Scenario) -> Result<Report, ReportError> {
         peak_rule: operating.peak_rule(),
         peak_displacement: shear.reference_displacement(),
         vehicles,
+        units: scenario.units,
+        notes: scenario.notes.clone(),
     })
 }
 
@@ -120,7 +118,7 @@ fn evaluate_vehicle(
     soil: &Soil,
     shear: &ShearCurve,
     slip: Slip,
-    operating_x: f64,
+    operating_x: Option<f64>,
     vehicle: &Vehicle,
     cone_index: &Result<f64, bekker_wes::WesError>,
 ) -> Result<VehicleReport, VehicleProblem> {
@@ -186,6 +184,7 @@ fn evaluate_vehicle(
         weight,
         grouser_height: vehicle.grouser_height(),
         x,
+        verdict: Verdict::of(&rows),
         rows,
     })
 }

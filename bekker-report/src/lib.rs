@@ -35,12 +35,18 @@
 
 mod error;
 mod evaluate;
+mod file;
 mod render;
 mod rows;
 mod scenario;
+mod units;
+mod verdict;
 
 pub use error::{ReportError, VehicleProblem};
 pub use evaluate::{Report, VehicleReport, evaluate};
+pub use file::{FileFormat, ScenarioError, parse_scenario};
 pub use render::{SIGNIFICANT_DIGITS, format_significant};
 pub use rows::{Row, Rows, Section};
 pub use scenario::{Operating, SPREADSHEET_PEAK_STEP, Scenario};
+pub use units::{Dimension, UnitSystem};
+pub use verdict::{Go, Verdict};

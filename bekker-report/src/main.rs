@@ -1,23 +1,95 @@
-//! `bdtm`: prints the Bekker Derived Terramechanics Model report of the paper's spreadsheet
-//! case.
+//! `bdtm`: the Bekker Derived Terramechanics Model on the command line.
+//!
+//! The binary parses and checks its arguments, reads files and writes output; everything
+//! else is the `bekker-report` library. Exit codes: 0 on success, 1 on an IO error (a file
+//! that cannot be read or written), 2 on bad input (arguments, scenario files, values).
 
 use std::io::Write as _;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use bekker_report::{SPREADSHEET_PEAK_STEP, Scenario, evaluate};
+use bekker_report::{
+    FileFormat, Report, SPREADSHEET_PEAK_STEP, Scenario, evaluate, parse_scenario,
+};
 use bekker_shear::PeakRule;
-use clap::{Parser, ValueEnum};
+use bekker_soil::{CATALOGUE, NativeUnits};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 
-/// Bekker's Derived Terramechanics Model (BDTM, TACOM 1999): soil thrust, sinkage, resistance,
-/// drawbar pull and WES indexes of tracked and wheeled vehicles on soft soil.
+const MAIN_EXAMPLES: &str = "\
+Examples:
+  bdtm                                   the paper's spreadsheet case as a table
+  bdtm --format json                     the same as JSON
+  bdtm run examples/spreadsheet.toml     a scenario file (TOML or JSON, imperial or SI)
+  bdtm soils                             the soil catalogue";
+
+const RUN_EXAMPLES: &str = "\
+Example:
+  bdtm run examples/spreadsheet-si.toml --format csv --output report.csv
+
+A scenario names its unit system once and holds one soil, one operating point and any number
+of vehicles:
+
+  units = \"imperial\"            # in, lb, psi, deg  |  \"si\": m, N, Pa, deg
+  [soil]
+  catalogue = \"dry-sand-lll\"    # optional (see `bdtm soils`); keys below override it
+  k1 = 0.3                      # 1/in
+  k2 = 2.0
+  [operating]
+  slip = 0.2
+  x = 9                         # in behind the front of a track
+  [[vehicle]]
+  name = \"tracked\"
+  kind = \"track\"                # or \"wheeled\" (then: axles, and width/length of one tyre print)
+  weight = 900
+  width = 3
+  length = 25
+  count = 2
+  grouser_height = 2
+
+examples/spreadsheet.toml shows every key, WES data included.";
+
+const SOILS_EXAMPLES: &str = "\
+Example:
+  bdtm soils
+Use an entry in a scenario with  [soil] catalogue = \"NAME\"; keys given beside it override
+the entry's values, and K1, K2 default to the paper's 0.3 /in and 2.";
+
+/// Bekker's Derived Terramechanics Model (BDTM, TACOM 1999): soil thrust, sinkage,
+/// resistance, drawbar pull and WES indexes of tracked and wheeled vehicles on soft soil.
 ///
-/// With no arguments, prints the report of the paper's spreadsheet case.
+/// With no subcommand, prints the report of the paper's spreadsheet case.
 #[derive(Debug, Parser)]
-#[command(name = "bdtm", version)]
+#[command(name = "bdtm", version, after_help = MAIN_EXAMPLES)]
 struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+    #[command(flatten)]
+    output: OutputArgs,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Evaluate a scenario file and print or write its report.
+    #[command(after_help = RUN_EXAMPLES)]
+    Run {
+        /// The scenario file: TOML, or JSON when its name ends in .json.
+        scenario: PathBuf,
+        #[command(flatten)]
+        output: OutputArgs,
+    },
+    /// List the soil catalogue: name, values in their published units, source.
+    #[command(after_help = SOILS_EXAMPLES)]
+    Soils,
+}
+
+#[derive(Debug, Args)]
+struct OutputArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     format: Format,
+    /// Write the report to FILE (whole or not at all) instead of standard output.
+    #[arg(long, value_name = "FILE")]
+    output: Option<PathBuf>,
     /// How y_max, the peak of the shear curve, is found: `analytic` (eq. 7, the model) or
     /// `spreadsheet` (the 1999 spreadsheet's 0.1 in grid, which matches its printed digits).
     #[arg(long, value_enum, default_value_t = Peak::Analytic)]
@@ -28,8 +100,12 @@ struct Cli {
 enum Format {
     /// The spreadsheet's aligned text table.
     Table,
-    /// JSON: {"vehicles":[{"name","kind","rows":{...}}]}.
+    /// A Markdown table.
+    Markdown,
+    /// JSON, every row with its unit.
     Json,
+    /// CSV, one line per vehicle and row, with units.
+    Csv,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -40,38 +116,146 @@ enum Peak {
     Spreadsheet,
 }
 
+/// A failure and its exit code.
+enum Failure {
+    /// Bad input: exit 2.
+    Input(String),
+    /// A file could not be read or written: exit 1.
+    Io(String),
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match run(&cli) {
-        Ok(text) => {
-            let mut stdout = std::io::stdout().lock();
-            if stdout.write_all(text.as_bytes()).is_err() {
-                return ExitCode::from(1);
-            }
-            ExitCode::SUCCESS
-        }
-        Err(message) => {
+    let result = match &cli.command {
+        None => golden(&cli.output),
+        Some(Command::Run { scenario, output }) => run(scenario, output),
+        Some(Command::Soils) => Ok(soils()),
+    }
+    .and_then(|text| emit(&text, cli_output(&cli)));
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Input(message)) => {
             eprintln!("bdtm: error: {message}");
             ExitCode::from(2)
+        }
+        Err(Failure::Io(message)) => {
+            eprintln!("bdtm: error: {message}");
+            ExitCode::from(1)
         }
     }
 }
 
-fn run(cli: &Cli) -> Result<String, String> {
-    let mut scenario = Scenario::spreadsheet().map_err(|e| e.to_string())?;
-    if let Peak::Spreadsheet = cli.peak {
+fn cli_output(cli: &Cli) -> Option<&Path> {
+    match &cli.command {
+        Some(Command::Run { output, .. }) => output.output.as_deref(),
+        Some(Command::Soils) => None,
+        None => cli.output.output.as_deref(),
+    }
+}
+
+fn golden(args: &OutputArgs) -> Result<String, Failure> {
+    let scenario = Scenario::spreadsheet().map_err(|e| Failure::Input(e.to_string()))?;
+    report(scenario, args)
+}
+
+fn run(path: &Path, args: &OutputArgs) -> Result<String, Failure> {
+    let shown = path.display();
+    let bytes =
+        std::fs::read(path).map_err(|e| Failure::Io(format!("cannot read {shown}: {e}")))?;
+    let text = String::from_utf8(bytes).map_err(|_| {
+        Failure::Input(format!(
+            "{shown}: not UTF-8 text, so not a TOML or JSON scenario"
+        ))
+    })?;
+    let format = FileFormat::from_file_name(&path.to_string_lossy());
+    let scenario =
+        parse_scenario(&text, format).map_err(|e| Failure::Input(format!("{shown}: {e}")))?;
+    report(scenario, args).map_err(|failure| match failure {
+        Failure::Input(message) => Failure::Input(format!("{shown}: {message}")),
+        io => io,
+    })
+}
+
+fn report(mut scenario: Scenario, args: &OutputArgs) -> Result<String, Failure> {
+    if let Peak::Spreadsheet = args.peak {
         scenario.operating = scenario.operating.with_peak_rule(PeakRule::Tabulated {
             step: SPREADSHEET_PEAK_STEP,
         });
     }
-    let report = evaluate(&scenario).map_err(|e| e.to_string())?;
-    Ok(match cli.format {
+    let report = evaluate(&scenario).map_err(|e| Failure::Input(e.to_string()))?;
+    render(&report, args.format)
+}
+
+fn render(report: &Report, format: Format) -> Result<String, Failure> {
+    Ok(match format {
         Format::Table => report.render_text(),
+        Format::Markdown => report.render_markdown(),
+        Format::Csv => report.render_csv(),
         Format::Json => {
             let mut text = serde_json::to_string_pretty(&report.to_json())
-                .map_err(|e| format!("cannot write JSON: {e}"))?;
+                .map_err(|e| Failure::Input(format!("cannot write JSON: {e}")))?;
             text.push('\n');
             text
         }
+    })
+}
+
+fn soils() -> String {
+    let mut out = String::from(
+        "Soil catalogue (Bekker values as tabulated by Wong; K1, K2 not tabulated: the paper's 0.3 /in and 2 apply)\n\n",
+    );
+    out.push_str(&format!(
+        "{:<22}{:>6}{:>9}{:>9}{:>7}{:>7}{:>6}  {}\n",
+        "name", "n", "kc", "kphi", "c", "phi", "K", "units (kc, kphi, c, K)"
+    ));
+    for entry in CATALOGUE {
+        let [kc, kphi, c, k] = entry.native_units();
+        let k_value = entry
+            .shear_modulus_k
+            .map_or_else(|| "-".to_owned(), |k| k.to_string());
+        out.push_str(&format!(
+            "{:<22}{:>6}{:>9}{:>9}{:>7}{:>7}{:>6}  {kc}, {kphi}, {c}, {k}\n",
+            entry.name,
+            entry.n,
+            entry.kc,
+            entry.kphi,
+            entry.cohesion,
+            entry.friction_angle_deg,
+            k_value
+        ));
+        let native = match entry.native {
+            NativeUnits::Imperial => "imperial",
+            NativeUnits::Si => "SI",
+        };
+        out.push_str(&format!(
+            "{:<22}{} ({native}); {}\n",
+            "", entry.description, entry.source
+        ));
+    }
+    out
+}
+
+/// Prints `text`, or writes it to `path` through a temporary file renamed into place, so
+/// that the file is written whole or not at all.
+fn emit(text: &str, path: Option<&Path>) -> Result<(), Failure> {
+    let Some(path) = path else {
+        let mut stdout = std::io::stdout().lock();
+        return stdout
+            .write_all(text.as_bytes())
+            .and_then(|()| stdout.flush())
+            .map_err(|e| Failure::Io(format!("cannot write to standard output: {e}")));
+    };
+    let shown = path.display();
+    let file_name = path
+        .file_name()
+        .ok_or_else(|| Failure::Io(format!("cannot write {shown}: not a file name")))?;
+    let mut temporary_name = std::ffi::OsString::from(".");
+    temporary_name.push(file_name);
+    temporary_name.push(format!(".{}.tmp", std::process::id()));
+    let temporary = path.with_file_name(temporary_name);
+    let written = std::fs::write(&temporary, text).and_then(|()| std::fs::rename(&temporary, path));
+    written.map_err(|e| {
+        let _ = std::fs::remove_file(&temporary);
+        Failure::Io(format!("cannot write {shown}: {e}"))
     })
 }

@@ -1,14 +1,19 @@
-//! Rendering a report as the spreadsheet's aligned text table.
+//! Rendering a report: the spreadsheet's text table, Markdown, JSON and CSV.
 
 use std::fmt::Write as _;
 
 use bekker_shear::PeakRule;
+use bekker_soil::units::{kc_to_si, kphi_to_si};
+use serde_json::{Map, Value, json};
 
 use crate::evaluate::{Report, VehicleReport};
 use crate::rows::{Row, Section};
+use crate::units::{Dimension, UnitSystem};
+use crate::verdict::Go;
 
-/// Significant digits of the text table: the spreadsheet printed five or six, and six keep the
-/// table stable across machines (f64 differences sit ten digits further down).
+/// Significant digits of the text and Markdown tables: the spreadsheet printed five or six,
+/// and six keep the tables stable across machines (f64 differences sit ten digits further
+/// down). JSON and CSV carry every digit.
 pub const SIGNIFICANT_DIGITS: usize = 6;
 
 /// Formats `value` with `digits` significant digits, without trailing zeros (`0.58865`,
@@ -45,12 +50,242 @@ fn sig(value: f64) -> String {
     format_significant(value, SIGNIFICANT_DIGITS)
 }
 
+/// The verdict lines: label and one cell per vehicle.
+const VERDICTS: [&str; 3] = [
+    "Drawbar pull (DP > 0)",
+    "One pass (CI > VCI1)",
+    "Fifty passes (CI > VCI50)",
+];
+
+/// What the verdicts mean, printed under the text and Markdown tables.
+const LEGEND: &str = "GO / NO-GO: DP > 0 means the vehicle moves itself and can pull; CI > VCI1 (VCI50) means the soil carries one (fifty) passes.";
+
+/// The fixed remarks of every report.
+const REMARKS: [&str; 5] = [
+    "Wheeled vehicles are read per side: N = 2 \"tracks\" of length axles x print length.",
+    "Compaction is the spreadsheet's form of eq. 23: total weight W over one print's length.",
+    "(+)Grouser/Tread is eq. 24 minus compaction; the 1999 spreadsheet printed other values.",
+    "WES rows (CI, MI, VCI) are NRMM's empirical formulas in inches, pounds and psi, in every",
+    "unit system; for small robots they are extrapolations. '-': no WES data for the vehicle.",
+];
+
+/// One row of a rendered table: a label, a unit and a cell per vehicle.
+struct Line {
+    label: String,
+    unit: &'static str,
+    cells: Vec<String>,
+}
+
+/// A group of lines under a heading.
+struct Block {
+    title: &'static str,
+    lines: Vec<Line>,
+}
+
 impl Report {
+    /// A row's value for one vehicle in the report's unit system.
+    pub fn value(&self, vehicle: &VehicleReport, row: Row) -> Option<f64> {
+        vehicle
+            .rows
+            .get(row)
+            .map(|value| row.dimension().from_internal(value, self.units))
+    }
+
+    fn length(&self, value: f64) -> String {
+        sig(Dimension::Length.from_internal(value, self.units))
+    }
+
+    fn verdict_cells(&self, index: usize) -> Vec<String> {
+        self.vehicles
+            .iter()
+            .map(|v| {
+                let go = [
+                    Some(v.verdict.drawbar_pull),
+                    v.verdict.one_pass,
+                    v.verdict.fifty_passes,
+                ][index];
+                go.map_or("-", Go::as_str).to_owned()
+            })
+            .collect()
+    }
+
+    /// The table's content, shared by the text and Markdown renderings.
+    fn blocks(&self) -> Vec<Block> {
+        let u = self.units;
+        let cells = |f: &dyn Fn(&VehicleReport) -> String| -> Vec<String> {
+            self.vehicles.iter().map(f).collect()
+        };
+        let line = |label: &str, unit: &'static str, cells: Vec<String>| Line {
+            label: label.to_owned(),
+            unit,
+            cells,
+        };
+        let length = Dimension::Length.unit(u);
+        let mut blocks = vec![Block {
+            title: "Inputs",
+            lines: vec![
+                line("Kind", "", cells(&|v| v.kind.as_str().to_owned())),
+                line(
+                    "Width b",
+                    length,
+                    cells(&|v| self.length(v.footprint.width)),
+                ),
+                line(
+                    "Length l (track/side)",
+                    length,
+                    cells(&|v| self.length(v.footprint.length)),
+                ),
+                line(
+                    "Number N (tracks/sides)",
+                    "-",
+                    cells(&|v| v.footprint.count.to_string()),
+                ),
+                line(
+                    "Weight W",
+                    Dimension::Force.unit(u),
+                    cells(&|v| sig(Dimension::Force.from_internal(v.weight, u))),
+                ),
+                line(
+                    "Grouser/Tread h",
+                    length,
+                    cells(&|v| self.length(v.grouser_height)),
+                ),
+                line("Evaluation x", length, cells(&|v| self.length(v.x))),
+            ],
+        }];
+        let mut section: Option<Section> = None;
+        for row in Row::ALL {
+            if section != Some(row.section()) {
+                section = Some(row.section());
+                blocks.push(Block {
+                    title: row.section().title(),
+                    lines: Vec::new(),
+                });
+            }
+            let values = cells(&|v| self.value(v, row).map_or_else(|| "-".to_owned(), sig));
+            if let Some(block) = blocks.last_mut() {
+                block.lines.push(line(row.label(), row.unit_in(u), values));
+            }
+        }
+        blocks.push(Block {
+            title: "Verdict",
+            lines: (0..VERDICTS.len())
+                .map(|i| line(VERDICTS[i], "", self.verdict_cells(i)))
+                .collect(),
+        });
+        blocks
+    }
+
+    fn soil_lines(&self) -> [String; 2] {
+        let s = &self.soil;
+        let u = self.units;
+        let (kc, kphi) = match u {
+            UnitSystem::Imperial => (s.kc, s.kphi),
+            UnitSystem::Si => (kc_to_si(s.kc, s.n), kphi_to_si(s.kphi, s.n)),
+        };
+        let force = Dimension::Force.unit(u);
+        let length = Dimension::Length.unit(u);
+        let first = format!(
+            "c = {} {}, phi = {} deg, kc = {} {force}/{length}^{}, kphi = {} {force}/{length}^{}, n = {}",
+            sig(Dimension::Pressure.from_internal(s.cohesion, u)),
+            Dimension::Pressure.unit(u),
+            sig(s.friction_angle_deg),
+            sig(kc),
+            sig(s.n + 1.0),
+            sig(kphi),
+            sig(s.n + 2.0),
+            sig(s.n),
+        );
+        let mut second = format!(
+            "K1 = {} {}, K2 = {}",
+            sig(Dimension::InverseLength.from_internal(s.k1, u)),
+            Dimension::InverseLength.unit(u),
+            sig(s.k2)
+        );
+        if let Some(k) = s.shear_modulus_k {
+            let _ = write!(second, ", K = {} {length}", self.length(k));
+        }
+        if let Some(gamma) = s.unit_weight {
+            let _ = write!(
+                second,
+                ", gamma = {} {}",
+                sig(Dimension::UnitWeight.from_internal(gamma, u)),
+                Dimension::UnitWeight.unit(u)
+            );
+        }
+        let _ = write!(
+            second,
+            ", cone depth z = {} {length}",
+            self.length(s.cone_depth)
+        );
+        [first, second]
+    }
+
+    fn operating_line(&self) -> String {
+        let peak = match self.peak_rule {
+            PeakRule::Analytic => "analytic peak S_m".to_owned(),
+            PeakRule::Tabulated { step } => {
+                format!(
+                    "spreadsheet grid, step {} {}",
+                    self.length(step),
+                    Dimension::Length.unit(self.units)
+                )
+            }
+        };
+        let length = Dimension::Length.unit(self.units);
+        let x = self.x.map_or_else(
+            || "none".to_owned(),
+            |x| format!("{} {length}", self.length(x)),
+        );
+        format!(
+            "slip = {}, x = {x}; y_max at S = {} {length} ({peak})",
+            sig(self.slip.get()),
+            self.length(self.peak_displacement),
+        )
+    }
+
+    fn units_title(&self) -> &'static str {
+        match self.units {
+            UnitSystem::Imperial => "inches, pounds-force, psi, degrees",
+            UnitSystem::Si => "metres, newtons, pascals, degrees; WES rows in psi",
+        }
+    }
+
+    fn pulls_most(&self) -> Option<String> {
+        self.best_pull().map(|v| {
+            let dp = self
+                .value(v, Row::DrawbarPull)
+                .map_or_else(String::new, sig);
+            format!(
+                "{} (DP = {dp} {})",
+                v.name,
+                Row::DrawbarPull.unit_in(self.units)
+            )
+        })
+    }
+
+    fn remarks(&self) -> impl Iterator<Item = &str> {
+        REMARKS
+            .into_iter()
+            .chain(self.notes.iter().map(String::as_str))
+    }
+
     /// The report as an aligned text table laid out like the spreadsheet: rows down, one
-    /// column per vehicle, units shown. Numbers carry six significant digits.
+    /// column per vehicle, units shown, then the verdicts. Numbers carry six significant
+    /// digits.
     pub fn render_text(&self) -> String {
         let mut out = String::new();
-        self.write_header(&mut out);
+        let _ = writeln!(
+            out,
+            "BDTM: Bekker's Derived Terramechanics Model ({})",
+            self.units_title()
+        );
+        let _ = writeln!(out);
+        let [soil1, soil2] = self.soil_lines();
+        let _ = writeln!(out, "Soil       {soil1}");
+        let _ = writeln!(out, "           {soil2}");
+        let _ = writeln!(out, "Operating  {}", self.operating_line());
+        let _ = writeln!(out);
         let label_width = 28;
         let unit_width = 6;
         let width = self
@@ -60,121 +295,157 @@ impl Report {
             .max()
             .unwrap_or(0)
             .max(12);
-        let line = |out: &mut String, label: &str, unit: &str, cells: Vec<String>| {
+        let write_line = |out: &mut String, label: &str, unit: &str, cells: &[String]| {
             let mut text = format!("{label:<label_width$}{unit:<unit_width$}");
             for cell in cells {
                 let _ = write!(text, "{cell:>width$}");
             }
             let _ = writeln!(out, "{}", text.trim_end());
         };
-        let cells = |f: &dyn Fn(&VehicleReport) -> String| -> Vec<String> {
-            self.vehicles.iter().map(f).collect()
-        };
-
-        line(&mut out, "", "unit", cells(&|v| v.name.clone()));
-        let _ = writeln!(out, "Inputs");
-        line(
-            &mut out,
-            "  Kind",
-            "",
-            cells(&|v| v.kind.as_str().to_owned()),
-        );
-        line(
-            &mut out,
-            "  Width b",
-            "in",
-            cells(&|v| sig(v.footprint.width)),
-        );
-        line(
-            &mut out,
-            "  Length l (track/side)",
-            "in",
-            cells(&|v| sig(v.footprint.length)),
-        );
-        line(
-            &mut out,
-            "  Number N (tracks/sides)",
-            "-",
-            cells(&|v| v.footprint.count.to_string()),
-        );
-        line(&mut out, "  Weight W", "lb", cells(&|v| sig(v.weight)));
-        line(
-            &mut out,
-            "  Grouser/Tread h",
-            "in",
-            cells(&|v| sig(v.grouser_height)),
-        );
-        line(&mut out, "  Evaluation x", "in", cells(&|v| sig(v.x)));
-
-        let mut section: Option<Section> = None;
-        for row in Row::ALL {
-            if section != Some(row.section()) {
-                section = Some(row.section());
-                let _ = writeln!(out, "{}", row.section().title());
+        let names: Vec<String> = self.vehicles.iter().map(|v| v.name.clone()).collect();
+        write_line(&mut out, "", "unit", &names);
+        for block in self.blocks() {
+            let _ = writeln!(out, "{}", block.title);
+            for line in block.lines {
+                write_line(
+                    &mut out,
+                    &format!("  {}", line.label),
+                    line.unit,
+                    &line.cells,
+                );
             }
-            let label = format!("  {}", row.label());
-            let values = cells(&|v| v.rows.get(row).map_or_else(|| "-".to_owned(), sig));
-            line(&mut out, &label, row.unit(), values);
         }
-        self.write_notes(&mut out);
+        if let Some(best) = self.pulls_most() {
+            let _ = writeln!(out, "Pulls most: {best}");
+        }
+        let _ = writeln!(out);
+        let _ = writeln!(out, "Notes");
+        let _ = writeln!(out, "  {LEGEND}");
+        for remark in self.remarks() {
+            let _ = writeln!(out, "  {remark}");
+        }
         out
     }
 
-    fn write_header(&self, out: &mut String) {
-        let s = &self.soil;
-        let _ = writeln!(
-            out,
-            "BDTM: Bekker's Derived Terramechanics Model (inches, pounds-force, psi, degrees)"
-        );
-        let _ = writeln!(out);
-        let _ = writeln!(
-            out,
-            "Soil       c = {} psi, phi = {} deg, kc = {} lb/in^{}, kphi = {} lb/in^{}, n = {}",
-            sig(s.cohesion),
-            sig(s.friction_angle_deg),
-            sig(s.kc),
-            sig(s.n + 1.0),
-            sig(s.kphi),
-            sig(s.n + 2.0),
-            sig(s.n),
-        );
-        let mut extra = format!("K1 = {} 1/in, K2 = {}", sig(s.k1), sig(s.k2));
-        if let Some(k) = s.shear_modulus_k {
-            let _ = write!(extra, ", K = {} in", sig(k));
+    /// The report as a Markdown document: a heading, the inputs, one table laid out like the
+    /// spreadsheet and the notes.
+    pub fn render_markdown(&self) -> String {
+        let mut out = String::new();
+        let _ = writeln!(out, "# BDTM report\n");
+        let _ = writeln!(out, "Units: {}.\n", self.units_title());
+        let [soil1, soil2] = self.soil_lines();
+        let _ = writeln!(out, "- Soil: {soil1}; {soil2}");
+        let _ = writeln!(out, "- Operating point: {}\n", self.operating_line());
+        let mut header = String::from("| Row | Unit |");
+        let mut rule = String::from("|---|---|");
+        for v in &self.vehicles {
+            let _ = write!(header, " {} |", markdown_escape(&v.name));
+            rule.push_str("---:|");
         }
-        if let Some(gamma) = s.unit_weight {
-            let _ = write!(extra, ", gamma = {} lb/in^3", sig(gamma));
-        }
-        let _ = write!(extra, ", cone depth z = {} in", sig(s.cone_depth));
-        let _ = writeln!(out, "           {extra}");
-        let peak = match self.peak_rule {
-            PeakRule::Analytic => "analytic peak S_m".to_owned(),
-            PeakRule::Tabulated { step } => {
-                format!("spreadsheet grid, step {} in", sig(step))
+        let _ = writeln!(out, "{header}\n{rule}");
+        let blank = " |".repeat(self.vehicles.len());
+        for block in self.blocks() {
+            let _ = writeln!(out, "| **{}** | |{blank}", markdown_escape(block.title));
+            for line in block.lines {
+                let _ = write!(out, "| {} | {} |", markdown_escape(&line.label), line.unit);
+                for cell in &line.cells {
+                    let _ = write!(out, " {cell} |");
+                }
+                let _ = writeln!(out);
             }
-        };
-        let _ = writeln!(
-            out,
-            "Operating  slip = {}, x = {} in; y_max at S = {} in ({peak})",
-            sig(self.slip.get()),
-            sig(self.x),
-            sig(self.peak_displacement),
-        );
+        }
         let _ = writeln!(out);
+        if let Some(best) = self.pulls_most() {
+            let _ = writeln!(out, "**Pulls most:** {}\n", markdown_escape(&best));
+        }
+        let _ = writeln!(out, "{LEGEND}\n");
+        for remark in self.remarks() {
+            let _ = writeln!(out, "- {}", markdown_escape(remark));
+        }
+        out
     }
 
-    fn write_notes(&self, out: &mut String) {
-        let _ = writeln!(out);
-        let _ = writeln!(out, "Notes");
-        let notes = [
-            "Wheeled vehicles are read per side: N = 2 \"tracks\" of length axles x print length.",
-            "Compaction is the spreadsheet's form of eq. 23: total weight W over one print's length.",
-            "(+)Grouser/Tread is eq. 24 minus compaction; the 1999 spreadsheet printed other values.",
-            "WES rows (CI, MI, VCI) are NRMM's empirical formulas in inches, pounds and psi;",
-            "for small robots they are extrapolations. '-' marks a vehicle without WES data.",
-        ];
-        for note in notes {
-            let _ = writeln!(out, "  {note}");
-        }
+    /// The report as JSON, every number in the report's unit system with every digit:
+    ///
+    /// `{"unit_system", "units": {row: unit}, "vehicles": [{"name", "kind", "rows": {row:
+    /// value}, "verdict": {…}}], "pulls_most", "notes"}`. The row keys are those of SPEC §3,
+    /// in the spreadsheet's order; a vehicle without WES data has no WES rows.
+    pub fn to_json(&self) -> Value {
+        let units: Map<String, Value> = Row::ALL
+            .iter()
+            .map(|row| (row.key().to_owned(), json!(row.unit_in(self.units))))
+            .collect();
+        let vehicles = self
+            .vehicles
+            .iter()
+            .map(|vehicle| {
+                let rows: Map<String, Value> = Row::ALL
+                    .iter()
+                    .filter_map(|&row| {
+                        self.value(vehicle, row)
+                            .map(|value| (row.key().to_owned(), json!(value)))
+                    })
+                    .collect();
+                json!({
+                    "name": vehicle.name,
+                    "kind": vehicle.kind.as_str(),
+                    "rows": rows,
+                    "verdict": vehicle.verdict,
+                })
+            })
+            .collect::<Vec<_>>();
+        json!({
+            "unit_system": self.units.as_str(),
+            "units": units,
+            "vehicles": vehicles,
+            "pulls_most": self.best_pull().map(|v| v.name.clone()),
+            "notes": self.remarks().collect::<Vec<_>>(),
+        })
     }
+
+    /// The report as CSV, one line per vehicle and row, every number with every digit:
+    /// `vehicle,kind,row,value,unit`, then the verdicts as rows `verdict.drawbar_pull`,
+    /// `verdict.one_pass` and `verdict.fifty_passes` with the value `GO` or `NO-GO`.
+    pub fn render_csv(&self) -> String {
+        let mut out = String::from("vehicle,kind,row,value,unit\n");
+        for vehicle in &self.vehicles {
+            let name = csv_field(&vehicle.name);
+            let kind = vehicle.kind.as_str();
+            for row in Row::ALL {
+                if let Some(value) = self.value(vehicle, row) {
+                    let _ = writeln!(
+                        out,
+                        "{name},{kind},{},{value},{}",
+                        row.key(),
+                        row.unit_in(self.units)
+                    );
+                }
+            }
+            let verdicts = [
+                ("drawbar_pull", Some(vehicle.verdict.drawbar_pull)),
+                ("one_pass", vehicle.verdict.one_pass),
+                ("fifty_passes", vehicle.verdict.fifty_passes),
+            ];
+            for (key, go) in verdicts {
+                if let Some(go) = go {
+                    let _ = writeln!(out, "{name},{kind},verdict.{key},{},", go.as_str());
+                }
+            }
+        }
+        out
+    }
+}
+
+/// Quotes a CSV field when it holds a comma, a quote or a line break (RFC 4180).
+fn csv_field(text: &str) -> String {
+    if text.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.to_owned()
+    }
+}
+
+/// Escapes the characters that would break a Markdown table cell.
+fn markdown_escape(text: &str) -> String {
+    text.replace('|', "\\|").replace('\n', " ")
 }

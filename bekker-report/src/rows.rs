@@ -1,5 +1,7 @@
 //! The output rows of BDTM: their JSON keys, spreadsheet labels, units and sections.
 
+use crate::units::{Dimension, UnitSystem};
+
 /// One output row of the BDTM spreadsheet, per vehicle (SPEC §3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Row {
@@ -125,8 +127,18 @@ impl Row {
         self.meta().1
     }
 
-    /// The unit, in the internal system (inches, pounds-force, psi); `-` for a pure number.
+    /// The unit in the internal system (inches, pounds-force, psi); `-` for a pure number.
     pub fn unit(self) -> &'static str {
+        self.dimension().unit(UnitSystem::Imperial)
+    }
+
+    /// The unit in `system`. WES rows stay in psi whatever the system.
+    pub fn unit_in(self, system: UnitSystem) -> &'static str {
+        self.dimension().unit(system)
+    }
+
+    /// The physical dimension of the row.
+    pub fn dimension(self) -> Dimension {
         self.meta().2
     }
 
@@ -148,68 +160,74 @@ impl Row {
         Row::ALL.into_iter().find(|row| row.key() == key)
     }
 
-    fn meta(self) -> (&'static str, &'static str, &'static str, Section) {
+    fn meta(self) -> (&'static str, &'static str, Dimension, Section) {
+        use Dimension::{Area, ConeIndex as Ci, Force, Length, Pressure, Ratio};
         use Section as S;
         match self {
-            Row::ContactArea => ("contact_area", "Area", "in^2", S::Contact),
-            Row::ThrustCohesion => ("thrust_cohesion", "Cohesion", "lb", S::SoilThrust),
-            Row::ThrustFriction => ("thrust_friction", "Friction", "lb", S::SoilThrust),
-            Row::ThrustTotal => ("thrust_total", "Avg Soil", "lb", S::SoilThrust),
+            Row::ContactArea => ("contact_area", "Area", Area, S::Contact),
+            Row::ThrustCohesion => ("thrust_cohesion", "Cohesion", Force, S::SoilThrust),
+            Row::ThrustFriction => ("thrust_friction", "Friction", Force, S::SoilThrust),
+            Row::ThrustTotal => ("thrust_total", "Avg Soil", Force, S::SoilThrust),
             Row::GroundPressure => (
                 "ground_pressure",
                 "Ground Pressure",
-                "psi",
+                Pressure,
                 S::StrengthPressure,
             ),
-            Row::SoilStrength => ("soil_strength", "Soil Strength", "psi", S::StrengthPressure),
+            Row::SoilStrength => (
+                "soil_strength",
+                "Soil Strength",
+                Pressure,
+                S::StrengthPressure,
+            ),
             Row::TractiveForce => (
                 "tractive_force",
                 "Tractive Force",
-                "psi",
+                Pressure,
                 S::StrengthPressure,
             ),
             Row::TractiveEffort => (
                 "tractive_effort",
                 "Tractive effort",
-                "psi",
+                Pressure,
                 S::StrengthPressure,
             ),
-            Row::Sinkage => ("sinkage", "Veh Sinkage", "in", S::Sinkage),
+            Row::Sinkage => ("sinkage", "Veh Sinkage", Length, S::Sinkage),
             Row::CompactionResistance => {
-                ("compaction_resistance", "Compaction", "lb", S::Resistance)
+                ("compaction_resistance", "Compaction", Force, S::Resistance)
             }
-            Row::DrawbarPull => ("drawbar_pull", "DP", "lb", S::DrawbarPull),
-            Row::DpPerWeight => ("dp_per_weight", "DP/Weight", "-", S::DrawbarPull),
+            Row::DrawbarPull => ("drawbar_pull", "DP", Force, S::DrawbarPull),
+            Row::DpPerWeight => ("dp_per_weight", "DP/Weight", Ratio, S::DrawbarPull),
             Row::DrawbarPullGrouser => (
                 "drawbar_pull_grouser",
                 "(+)Grouser/Tread",
-                "lb",
+                Force,
                 S::DrawbarPull,
             ),
             Row::DpGrouserPerWeight => (
                 "dp_grouser_per_weight",
                 "DP + g/t / Weight",
-                "-",
+                Ratio,
                 S::DrawbarPull,
             ),
             Row::DrawbarPullTractive => (
                 "drawbar_pull_tractive",
                 "DP from Tractive",
-                "lb",
+                Force,
                 S::DrawbarPull,
             ),
             Row::DpTractivePerWeight => (
                 "dp_tractive_per_weight",
                 "DP/Weight (tractive)",
-                "-",
+                Ratio,
                 S::DrawbarPull,
             ),
-            Row::ConeIndex => ("cone_index", "CI", "psi", S::RciConversion),
-            Row::MobilityIndex => ("mobility_index", "MI", "-", S::RciConversion),
-            Row::Vci1 => ("vci_1", "VCI (1)", "psi", S::RciConversion),
-            Row::Vci50 => ("vci_50", "VCI (50)", "psi", S::RciConversion),
-            Row::CiMinusVci1 => ("ci_minus_vci_1", "CI-VCI(1)", "psi", S::RciConversion),
-            Row::CiMinusVci50 => ("ci_minus_vci_50", "CI-VCI(50)", "psi", S::RciConversion),
+            Row::ConeIndex => ("cone_index", "CI", Ci, S::RciConversion),
+            Row::MobilityIndex => ("mobility_index", "MI", Ratio, S::RciConversion),
+            Row::Vci1 => ("vci_1", "VCI (1)", Ci, S::RciConversion),
+            Row::Vci50 => ("vci_50", "VCI (50)", Ci, S::RciConversion),
+            Row::CiMinusVci1 => ("ci_minus_vci_1", "CI-VCI(1)", Ci, S::RciConversion),
+            Row::CiMinusVci50 => ("ci_minus_vci_50", "CI-VCI(50)", Ci, S::RciConversion),
         }
     }
 }

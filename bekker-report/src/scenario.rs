@@ -6,6 +6,7 @@ use bekker_vehicle::{TrackSpec, Vehicle, WesData, WheeledSpec};
 use bekker_wes::{TrackWes, Transmission, WheelWes};
 
 use crate::error::{ReportError, VehicleProblem};
+use crate::units::UnitSystem;
 
 /// The grid step (in) on which the 1999 spreadsheet tabulated the shear curve to find y_max.
 pub const SPREADSHEET_PEAK_STEP: f64 = 0.1;
@@ -14,7 +15,7 @@ pub const SPREADSHEET_PEAK_STEP: f64 = 0.1;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Operating {
     slip: Slip,
-    x: f64,
+    x: Option<f64>,
     peak_rule: PeakRule,
 }
 
@@ -33,7 +34,17 @@ impl Operating {
         }
         Ok(Operating {
             slip,
-            x,
+            x: Some(x),
+            peak_rule: PeakRule::Analytic,
+        })
+    }
+
+    /// An operating point without an x, for scenarios whose vehicles are all wheeled or set
+    /// their own x.
+    pub fn without_x(slip: f64) -> Result<Operating, ReportError> {
+        Ok(Operating {
+            slip: Slip::new(slip)?,
+            x: None,
             peak_rule: PeakRule::Analytic,
         })
     }
@@ -48,8 +59,8 @@ impl Operating {
         self.slip
     }
 
-    /// The operating x, in.
-    pub fn x(&self) -> f64 {
+    /// The operating x, in, when given.
+    pub fn x(&self) -> Option<f64> {
         self.x
     }
 
@@ -68,9 +79,24 @@ pub struct Scenario {
     pub operating: Operating,
     /// The vehicles, reported in this order (at least one).
     pub vehicles: Vec<Vehicle>,
+    /// The unit system the report is printed in (the computation is always internal).
+    pub units: UnitSystem,
+    /// Remarks the report should carry (for example where a default value came from).
+    pub notes: Vec<String>,
 }
 
 impl Scenario {
+    /// A scenario printed in imperial units, with no notes.
+    pub fn new(soil: Soil, operating: Operating, vehicles: Vec<Vehicle>) -> Scenario {
+        Scenario {
+            soil,
+            operating,
+            vehicles,
+            units: UnitSystem::Imperial,
+            notes: Vec::new(),
+        }
+    }
+
     /// The golden case: the inputs printed in the paper's spreadsheet, with the wheeled
     /// column's unprinted inputs as its outputs pin them down (SPEC §4).
     ///
@@ -132,10 +158,6 @@ impl Scenario {
         .and_then(|v| v.with_wes(WesData::Wheeled(wheel_wes)))
         .map_err(VehicleProblem::from)
         .map_err(in_vehicle("wheeled"))?;
-        Ok(Scenario {
-            soil,
-            operating,
-            vehicles: vec![tracked, wheeled],
-        })
+        Ok(Scenario::new(soil, operating, vec![tracked, wheeled]))
     }
 }

@@ -1,31 +1,55 @@
-//! The `bdtm` binary as a user runs it.
+//! The `bdtm` binary as a user runs it: outputs, exit codes and messages for bad input.
 
-use std::process::Command;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use bekker_report::{Scenario, evaluate};
 
-fn bdtm(args: &[&str]) -> std::process::Output {
+fn bdtm(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_bdtm"))
         .args(args)
         .output()
         .expect("the bdtm binary runs")
 }
 
-#[test]
-fn no_arguments_print_the_golden_table() {
-    let out = bdtm(&[]);
-    assert!(out.status.success());
-    let expected = evaluate(&Scenario::spreadsheet().unwrap())
-        .unwrap()
-        .render_text();
-    assert_eq!(String::from_utf8(out.stdout).unwrap(), expected);
+fn example(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../examples")
+        .join(name)
+}
+
+/// A fresh path in a per-process scratch folder.
+fn scratch(name: &str) -> PathBuf {
+    static COUNT: AtomicUsize = AtomicUsize::new(0);
+    let dir = std::env::temp_dir().join(format!("bdtm-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(format!("{}-{name}", COUNT.fetch_add(1, Ordering::Relaxed)))
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
 }
 
 #[test]
-fn json_format_prints_parseable_json() {
-    let out = bdtm(&["--format", "json"]);
-    assert!(out.status.success());
-    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+fn no_arguments_print_the_golden_table() {
+    let out = bdtm(&[]);
+    assert_eq!(out.status.code(), Some(0));
+    let expected = evaluate(&Scenario::spreadsheet().unwrap())
+        .unwrap()
+        .render_text();
+    assert_eq!(text(&out.stdout), expected);
+}
+
+#[test]
+fn run_of_the_example_equals_plain_bdtm_in_json() {
+    let plain = bdtm(&["--format", "json"]);
+    let example = example("spreadsheet.toml");
+    let run = bdtm(&["run", example.to_str().unwrap(), "--format", "json"]);
+    assert_eq!(plain.status.code(), Some(0));
+    assert_eq!(run.status.code(), Some(0));
+    assert_eq!(text(&plain.stdout), text(&run.stdout));
+    let json: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
     let expected = evaluate(&Scenario::spreadsheet().unwrap())
         .unwrap()
         .to_json();
@@ -33,12 +57,187 @@ fn json_format_prints_parseable_json() {
 }
 
 #[test]
-fn bad_arguments_exit_non_zero_with_a_message() {
+fn every_format_runs_and_output_files_are_written_whole() {
+    let example = example("spreadsheet-si.toml");
+    for format in ["table", "markdown", "json", "csv"] {
+        let out = bdtm(&["run", example.to_str().unwrap(), "--format", format]);
+        assert_eq!(out.status.code(), Some(0), "{format}");
+        let stdout = text(&out.stdout);
+        assert!(
+            !stdout.contains("NaN") && !stdout.contains("inf"),
+            "{format}"
+        );
+    }
+    let target = scratch("report.csv");
+    let out = bdtm(&[
+        "run",
+        example.to_str().unwrap(),
+        "--format",
+        "csv",
+        "--output",
+        target.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(out.stdout.is_empty());
+    let written = std::fs::read_to_string(&target).unwrap();
+    assert!(written.starts_with("vehicle,kind,row,value,unit\n"));
+    // No temporary file is left beside it.
+    let leftovers: Vec<_> = std::fs::read_dir(target.parent().unwrap())
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty());
+}
+
+#[test]
+fn io_errors_exit_1() {
+    let out = bdtm(&["run", "/nonexistent/scenario.toml"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(text(&out.stderr).contains("cannot read /nonexistent/scenario.toml"));
+    let example = example("spreadsheet.toml");
+    let out = bdtm(&[
+        "run",
+        example.to_str().unwrap(),
+        "--output",
+        "/nonexistent/dir/out.txt",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(text(&out.stderr).contains("cannot write /nonexistent/dir/out.txt"));
+}
+
+#[test]
+fn help_shows_worked_examples() {
+    for args in [&["--help"][..], &["run", "--help"], &["soils", "--help"]] {
+        let out = bdtm(args);
+        assert_eq!(out.status.code(), Some(0));
+        let help = text(&out.stdout);
+        assert!(help.contains("Example"), "{args:?}: {help}");
+        assert!(help.contains("bdtm "), "{args:?}");
+    }
+}
+
+#[test]
+fn soils_lists_the_catalogue_with_units_and_sources() {
+    let out = bdtm(&["soils"]);
+    assert_eq!(out.status.code(), Some(0));
+    let listing = text(&out.stdout);
+    for name in [
+        "dry-sand-lll",
+        "sandy-loam-lll",
+        "clayey-soil-thailand",
+        "sandy-loam-michigan",
+        "snow-us",
+        "lete-sand",
+    ] {
+        assert!(listing.contains(name), "{name}");
+    }
+    assert!(listing.contains("kN/m^(n+1)") && listing.contains("lb/in^(n+1)"));
+    assert!(listing.contains("Wong"));
+}
+
+#[test]
+fn bad_arguments_exit_2() {
     let out = bdtm(&["--format", "pdf"]);
-    assert!(!out.status.success());
-    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = text(&out.stderr);
     assert!(
         stderr.contains("pdf") && stderr.contains("table"),
+        "{stderr}"
+    );
+}
+
+/// The golden scenario with `find` (which must occur once) replaced by `replace`.
+fn mutated(find: &str, replace: &str) -> String {
+    let base = std::fs::read_to_string(example("spreadsheet.toml")).unwrap();
+    assert_eq!(base.matches(find).count(), 1, "`{find}` must occur once");
+    base.replace(find, replace)
+}
+
+fn si_mutated(find: &str, replace: &str) -> String {
+    let base = std::fs::read_to_string(example("spreadsheet-si.toml")).unwrap();
+    assert_eq!(base.matches(find).count(), 1, "`{find}` must occur once");
+    base.replace(find, replace)
+}
+
+#[test]
+fn malformed_scenarios_exit_2_naming_the_field_and_range() {
+    // (file contents, the field's path in the file, the allowed range or fix the message gives)
+    let track_width = "width = 3                     # in, one track";
+    let cases: Vec<(Vec<u8>, &str, &str)> = vec![
+        (mutated("n = 0.9\n", "").into(), "soil.n is missing", "(0, inf)"),
+        (mutated("kc = 20 ", "kc = \"20\" ").into(), "soil.kc", "expected a number, found a string"),
+        (mutated(track_width, "width = -3").into(), "vehicle[0].width = -3", "allowed (0, inf) in"),
+        (mutated("n = 0.9\n", "n = 0\n").into(), "soil.n = 0", "allowed (0, inf)"),
+        (mutated("n = 0.9\n", "n = -1\n").into(), "soil.n = -1", "allowed (0, inf)"),
+        (mutated("friction_angle_deg = 30", "friction_angle_deg = 90").into(), "soil.friction_angle_deg = 90", "[0, 90) deg"),
+        (mutated("k2 = 2.0", "k2 = 0.5").into(), "soil.k2 = 0.5", "[1, 1e12]"),
+        (mutated("slip = 0.2", "slip = 1.5").into(), "operating.slip = 1.5", "[0, 1]"),
+        (mutated("slip = 0.2", "slip = -0.1").into(), "operating.slip = -0.1", "[0, 1]"),
+        (mutated("x = 9 ", "x = 30 ").into(), "operating.x = 30", "[0, 25] in"),
+        (mutated("x = 12 ", "x = 13 ").into(), "vehicle[1].x = 13", "[0, 12] in"),
+        (mutated("cohesion = 0.2", "catalogue = \"dry-sand\"\ncohesion = 0.2").into(), "soil.catalogue", "did you mean \"dry-sand-lll\""),
+        (mutated("friction_angle_deg = 30", "friction_angle = 30").into(), "soil.friction_angle", "did you mean friction_angle_deg"),
+        (Vec::new(), "units is missing", "\"imperial\""),
+        (vec![0xff, 0xfe, 0x00, 0x9c, 0x13, 0x37], "not UTF-8", "TOML or JSON"),
+        (mutated("[operating]", "[operating").into(), "TOML syntax error", "line"),
+        (mutated("units = \"imperial\"", "units = \"metric\"").into(), "units = \"metric\"", "\"si\""),
+        (mutated("kind = \"track\"", "kind = \"tank\"").into(), "vehicle[0].kind = \"tank\"", "allowed \"track\" or \"wheeled\""),
+        (mutated("count = 2", "count = 0").into(), "vehicle[0].count = 0", "a whole number >= 1"),
+        (mutated("axles = 2\n", "").into(), "vehicle[1].axles is missing", "a whole number >= 1"),
+        (mutated("transmission = \"automatic\"\n\n[[vehicle]]", "transmission = \"cvt\"\n\n[[vehicle]]").into(), "vehicle[0].wes.transmission = \"cvt\"", "\"automatic\" or \"manual\""),
+        (mutated("weight = 900                  # lb\nwidth = 3 ", "weight = 0\nwidth = 3 ").into(), "vehicle[0].weight = 0", "(0, inf) lb"),
+        (mutated("cohesion = 0.2", "cohesion = -0.2").into(), "soil.cohesion = -0.2", "[0, inf) psi"),
+        (si_mutated("width = 0.0762 ", "width = -0.0762 ").into(), "vehicle[0].width = -0.0762", "(0, inf) m"),
+        (mutated("kc = 20 ", "kc = 0 ").replace("kphi = 3 ", "kphi = 0 ").into(), "soil", "at least one must be > 0"),
+        (mutated("n = 0.9\n", "n = nan\n").into(), "soil.n = NaN", "a finite number"),
+        (mutated("shoe_area = 12", "radius = 12").into(), "vehicle[0].wes.radius", "use shoe_area"),
+        (mutated("grouser_height = 2            # in\n[vehicle.wes]\nbogies", "grouser_height = -1\n[vehicle.wes]\nbogies").into(), "vehicle[0].grouser_height = -1", "[0, inf) in"),
+        (mutated("name = \"wheeled\"", "name = \"tracked\"").into(), "vehicle[1].name", "names must be unique"),
+        (mutated("bogies = 0", "bogies = 1.5").into(), "vehicle[0].wes.bogies = 1.5", "a whole number >= 0"),
+        (mutated("chains = false", "chains = \"no\"").into(), "vehicle[1].wes.chains", "expected true or false"),
+        (mutated("k2 = 2.0\n", "").into(), "soil.k2 is missing", "[1, 1e12]"),
+        (mutated("count = 2", "axles = 2").into(), "vehicle[0].axles", "use count"),
+        (mutated("[soil]", "[ground]").into(), "ground is not a known key", "the keys here are units, soil, operating, vehicle"),
+        (b"units = \"imperial\"\nvehicle = []\n[soil]\ncatalogue = \"snow-us\"\n[operating]\nslip = 0.1\n".to_vec(), "vehicle", "at least one [[vehicle]]"),
+        (b"units = \"imperial\"\n[soil]\ncatalogue = \"snow-us\"\n[operating]\nslip = 0.1\n[[vehicle]]\nname = \"t\"\nkind = \"track\"\nweight = 900\nwidth = 3\nlength = 25\n".to_vec(), "operating.x is missing", "[0, inf) in"),
+    ];
+    assert!(cases.len() >= 25);
+    for (contents, path, allowed) in cases {
+        let file = scratch("scenario.toml");
+        std::fs::write(&file, &contents).unwrap();
+        let out = bdtm(&["run", file.to_str().unwrap()]);
+        let stderr = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{path}: {stderr}");
+        assert!(out.stdout.is_empty(), "{path}: printed a report");
+        assert!(stderr.contains(path), "expected `{path}` in: {stderr}");
+        assert!(
+            stderr.contains(allowed),
+            "expected `{allowed}` in: {stderr}"
+        );
+        assert!(!stderr.contains("panicked"), "{stderr}");
+    }
+    // A JSON file that is not JSON.
+    let file = scratch("scenario.json");
+    std::fs::write(&file, "{ units: imperial").unwrap();
+    let out = bdtm(&["run", file.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("JSON syntax error"));
+}
+
+#[test]
+fn values_too_extreme_for_f64_are_an_error_naming_the_vehicle_and_row() {
+    // n = 0.001 raises the pressure ratio 6/0.001 to the power 1000.
+    let contents = mutated("kc = 20 ", "kc = 0 ")
+        .replace("n = 0.9\n", "n = 0.001\n")
+        .replace("kphi = 3 ", "kphi = 0.001 ");
+    let file = scratch("overflow.toml");
+    std::fs::write(&file, contents).unwrap();
+    let out = bdtm(&["run", file.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = text(&out.stderr);
+    assert!(
+        stderr.contains("vehicle 'tracked'") && stderr.contains("overflows f64"),
         "{stderr}"
     );
 }

@@ -156,7 +156,10 @@ fn json_has_exactly_the_spec_row_keys() {
         .zip([("tracked", "track"), ("wheeled", "wheeled")])
     {
         let object = vehicle.as_object().unwrap();
-        assert_eq!(object.keys().collect::<Vec<_>>(), ["name", "kind", "rows"]);
+        assert_eq!(
+            object.keys().collect::<Vec<_>>(),
+            ["name", "kind", "rows", "verdict"]
+        );
         assert_eq!(vehicle["name"], name);
         assert_eq!(vehicle["kind"], kind);
         let rows: Vec<&str> = vehicle["rows"]
@@ -167,6 +170,19 @@ fn json_has_exactly_the_spec_row_keys() {
             .collect();
         assert_eq!(rows, spec_keys);
     }
+    // Every row carries its unit.
+    let units = json["units"].as_object().unwrap();
+    assert_eq!(
+        units.keys().map(String::as_str).collect::<Vec<_>>(),
+        spec_keys
+    );
+    assert_eq!(json["units"]["sinkage"], "in");
+    assert_eq!(json["unit_system"], "imperial");
+    assert_eq!(json["pulls_most"], "tracked");
+    // The verdicts: both vehicles move (DP > 0); the track's CI − VCI50 < 0 fails fifty passes.
+    assert_eq!(vehicles[0]["verdict"]["drawbar_pull"], "GO");
+    assert_eq!(vehicles[0]["verdict"]["fifty_passes"], "NO-GO");
+    assert_eq!(vehicles[1]["verdict"]["fifty_passes"], "GO");
 }
 
 #[test]

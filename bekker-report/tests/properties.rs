@@ -69,7 +69,7 @@ proptest! {
         // x within every track's length.
         let shortest = vehicles.iter().map(|v| v.footprint().length).fold(f64::INFINITY, f64::min);
         let operating = Operating::new(slip, x_fraction * shortest).unwrap();
-        let scenario = Scenario { soil, operating, vehicles };
+        let scenario = Scenario::new(soil, operating, vehicles);
         match evaluate(&scenario) {
             Ok(report) => {
                 for vehicle in &report.vehicles {

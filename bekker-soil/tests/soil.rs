@@ -277,3 +277,45 @@ fn friction_angle_newtype_keeps_degrees_and_tangent_together() {
     assert!((phi.tan() - 1.0).abs() < 1e-15);
     assert!((phi.radians() - std::f64::consts::FRAC_PI_4).abs() < 1e-15);
 }
+
+#[test]
+fn catalogue_matches_wongs_si_table() {
+    use bekker_soil::units::{kc_to_si, kphi_to_si};
+    use bekker_soil::{CATALOGUE, CatalogueEntry, NativeUnits};
+    // Wong's SI table lists the same soils as kc in kN/m^(n+1) and kφ in kN/m^(n+2), rounded
+    // to two decimals: dry sand 0.99 and 1528.43; LLL sandy loam 5.27 and 1515.04; Thai clay
+    // 13.19 and 692.15; Michigan sandy loam 52.53 and 1127.97; snow 4.37 and 196.72.
+    let si = [
+        ("dry-sand-lll", 0.99, 1528.43),
+        ("sandy-loam-lll", 5.27, 1515.04),
+        ("clayey-soil-thailand", 13.19, 692.15),
+        ("sandy-loam-michigan", 52.53, 1127.97),
+        ("snow-us", 4.37, 196.72),
+    ];
+    for (name, kc, kphi) in si {
+        let entry = CatalogueEntry::find(name).unwrap();
+        assert_eq!(entry.native, NativeUnits::Imperial);
+        let p = entry.params();
+        // The two-decimal rounding of 0.995 allows 0.6 %; the kφ column agrees to 1e-4.
+        assert!(
+            (kc_to_si(p.kc, p.n) / 1e3 / kc - 1.0).abs() < 6e-3,
+            "{name} kc"
+        );
+        assert!(
+            (kphi_to_si(p.kphi, p.n) / 1e3 / kphi - 1.0).abs() < 1e-4,
+            "{name} kphi"
+        );
+    }
+    // LETE sand is published in SI: c = 1.3 kPa = 0.18855 psi, K = 1.2 cm = 0.47244 in, and
+    // its kc goes back to 102 kN/m^1.79.
+    let lete = CatalogueEntry::find("lete-sand").unwrap().params();
+    assert!((lete.cohesion - 1300.0 / 6894.757293168361).abs() < 1e-12);
+    assert!((lete.shear_modulus_k.unwrap() - 0.012 / 0.0254).abs() < 1e-12);
+    assert!((kc_to_si(lete.kc, lete.n) - 102e3).abs() < 1e-9);
+    // Every entry is a valid soil with the paper's K1 and K2.
+    for entry in CATALOGUE {
+        let soil = Soil::new(entry.params()).unwrap();
+        assert_eq!((soil.shear().k1(), soil.shear().k2()), (0.3, 2.0));
+        assert!(!entry.source.is_empty());
+    }
+}

@@ -34,8 +34,8 @@
 //! let print = wheeled.footprint();
 //! assert_eq!((print.width, print.length, print.count, print.area), (4.0, 12.0, 2, 96.0));
 //! // Wheels are evaluated at the rear of the side print, tracks at the operating x.
-//! assert_eq!(wheeled.evaluation_x(9.0)?, 12.0);
-//! assert_eq!(track.evaluation_x(9.0)?, 9.0);
+//! assert_eq!(wheeled.evaluation_x(Some(9.0))?, 12.0);
+//! assert_eq!(track.evaluation_x(Some(9.0))?, 9.0);
 //! # Ok::<(), bekker_vehicle::VehicleError>(())
 //! ```
 
@@ -65,6 +65,11 @@ pub enum VehicleError {
         /// The contact length l, in.
         length: f64,
     },
+    /// A track vehicle without its own x needs the operating point's x, and none was given.
+    #[error(
+        "x is missing: a track vehicle needs the distance x behind the front of the track at which the tractive force is read, either its own or the operating point's"
+    )]
+    MissingX,
     /// WES data of one kind given to a vehicle of the other kind.
     #[error("WES data for a {data} vehicle cannot be given to a {vehicle} vehicle")]
     WesKind {
@@ -345,11 +350,11 @@ impl Vehicle {
 
     /// The distance x (in) at which the tractive force is evaluated: the vehicle's own x if it
     /// sets one, else `operating_x` for a track and the contact length l for wheels. Fails
-    /// when the x that applies lies outside [0, l].
-    pub fn evaluation_x(&self, operating_x: f64) -> Result<f64, VehicleError> {
+    /// when the x that applies lies outside [0, l], or when a track has neither.
+    pub fn evaluation_x(&self, operating_x: Option<f64>) -> Result<f64, VehicleError> {
         match (self.x, self.gear) {
             (Some(x), _) => Ok(x),
-            (None, Gear::Track { .. }) => self.check_x(operating_x),
+            (None, Gear::Track { .. }) => self.check_x(operating_x.ok_or(VehicleError::MissingX)?),
             (None, Gear::Wheeled { .. }) => Ok(self.footprint.length),
         }
     }

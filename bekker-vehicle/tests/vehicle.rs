@@ -49,23 +49,27 @@ fn evaluation_x_defaults_and_overrides() {
         },
     )
     .unwrap();
-    assert_eq!(track.evaluation_x(9.0).unwrap(), 9.0);
-    assert_eq!(track.evaluation_x(25.0).unwrap(), 25.0);
-    let err = track.evaluation_x(26.0).unwrap_err();
+    assert_eq!(track.evaluation_x(Some(9.0)).unwrap(), 9.0);
+    assert_eq!(
+        track.evaluation_x(None).unwrap_err(),
+        VehicleError::MissingX
+    );
+    assert_eq!(track.evaluation_x(Some(25.0)).unwrap(), 25.0);
+    let err = track.evaluation_x(Some(26.0)).unwrap_err();
     assert_eq!(
         err.to_string(),
         "x = 26 in is out of range: allowed [0, 25] in (the contact length l)"
     );
     let track = track.with_x(3.0).unwrap();
-    assert_eq!(track.evaluation_x(26.0).unwrap(), 3.0);
+    assert_eq!(track.evaluation_x(Some(26.0)).unwrap(), 3.0);
     let wheeled = wheels(4.0, 6.0, 2);
-    assert_eq!(wheeled.evaluation_x(9.0).unwrap(), 12.0);
+    assert_eq!(wheeled.evaluation_x(Some(9.0)).unwrap(), 12.0);
     assert_eq!(
         wheeled
             .clone()
             .with_x(6.0)
             .unwrap()
-            .evaluation_x(9.0)
+            .evaluation_x(Some(9.0))
             .unwrap(),
         6.0
     );

@@ -1,0 +1,985 @@
+//! Scenario files: TOML or JSON text in imperial or SI units, read into a [`Scenario`].
+//!
+//! The file names its unit system once (`units = "imperial" | "si"`); every number is
+//! checked in the file's own units, so that an error names the field by its path in the file
+//! (`vehicle[1].width`), the value as written and the allowed range in the file's units, and
+//! is then converted to the internal system. Unknown keys are errors, with a suggestion when a
+//! known key is close.
+
+use bekker_soil::units::{kc_from_si, kphi_from_si};
+use bekker_soil::{
+    CATALOGUE, CatalogueEntry, PAPER_CONE_DEPTH, PAPER_K1, PAPER_K2, Soil, SoilError, SoilParams,
+};
+use bekker_vehicle::{TrackSpec, Vehicle, VehicleError, WesData, WheeledSpec};
+use bekker_wes::{TrackWes, Transmission, WesError, WheelWes};
+use serde_json::{Map, Value};
+use thiserror::Error;
+
+use crate::scenario::{Operating, Scenario};
+use crate::units::{Dimension, UnitSystem};
+
+/// The syntax of a scenario file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FileFormat {
+    /// TOML (the usual form).
+    Toml,
+    /// JSON with the same structure (`"vehicle"` is an array of objects).
+    Json,
+}
+
+impl FileFormat {
+    /// The format a file name implies: `.json` is JSON, anything else TOML.
+    pub fn from_file_name(name: &str) -> FileFormat {
+        if name.to_ascii_lowercase().ends_with(".json") {
+            FileFormat::Json
+        } else {
+            FileFormat::Toml
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            FileFormat::Toml => "TOML",
+            FileFormat::Json => "JSON",
+        }
+    }
+}
+
+/// Why a scenario file was refused. Every variant names where in the file the problem is.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum ScenarioError {
+    /// The text is not valid TOML or JSON.
+    #[error("{format} syntax error: {message}")]
+    Syntax {
+        /// `TOML` or `JSON`.
+        format: &'static str,
+        /// The parser's message, with its line and column.
+        message: String,
+    },
+    /// A required key is absent.
+    #[error("{path} is missing: expected {expected}")]
+    Missing {
+        /// The key's path in the file.
+        path: String,
+        /// What should be there.
+        expected: String,
+    },
+    /// A value has the wrong type.
+    #[error("{path}: expected {expected}, found {found}")]
+    Type {
+        /// The value's path in the file.
+        path: String,
+        /// What should be there.
+        expected: String,
+        /// What is there.
+        found: &'static str,
+    },
+    /// A key that the format does not have.
+    #[error("{path} is not a known key{hint}")]
+    UnknownKey {
+        /// The key's path in the file.
+        path: String,
+        /// A suggestion (`; did you mean …?`) or the list of valid keys.
+        hint: String,
+    },
+    /// A value outside its allowed range or set.
+    #[error("{path} = {value} is out of range: allowed {allowed}")]
+    OutOfRange {
+        /// The value's path in the file.
+        path: String,
+        /// The value as written.
+        value: String,
+        /// The allowed range or set, in the file's units.
+        allowed: String,
+    },
+    /// A combination of values that the model cannot use.
+    #[error("{path}: {message}")]
+    Invalid {
+        /// Where in the file.
+        path: String,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+impl ScenarioError {
+    /// The path in the file that the error is about (`(file)` for a syntax error).
+    pub fn path(&self) -> &str {
+        match self {
+            ScenarioError::Syntax { .. } => "(file)",
+            ScenarioError::Missing { path, .. }
+            | ScenarioError::Type { path, .. }
+            | ScenarioError::UnknownKey { path, .. }
+            | ScenarioError::OutOfRange { path, .. }
+            | ScenarioError::Invalid { path, .. } => path,
+        }
+    }
+}
+
+type Result<T> = std::result::Result<T, ScenarioError>;
+
+/// Reads a scenario from the text of a file.
+///
+/// ```
+/// use bekker_report::{FileFormat, evaluate, parse_scenario};
+/// let text = r#"
+/// units = "si"
+/// [soil]
+/// catalogue = "lete-sand"
+/// [operating]
+/// slip = 0.2
+/// [[vehicle]]
+/// name = "rover"
+/// kind = "wheeled"
+/// weight = 1500      # N
+/// width = 0.1        # m, tyre print width
+/// length = 0.08      # m, print length of one tyre
+/// axles = 3
+/// "#;
+/// let scenario = parse_scenario(text, FileFormat::Toml)?;
+/// let report = evaluate(&scenario)?;
+/// assert_eq!(report.vehicles[0].footprint.count, 2);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn parse_scenario(text: &str, format: FileFormat) -> Result<Scenario> {
+    let root = match format {
+        FileFormat::Toml => {
+            let table: toml::Table =
+                text.parse()
+                    .map_err(|e: toml::de::Error| ScenarioError::Syntax {
+                        format: format.name(),
+                        message: e.to_string().trim_end().to_owned(),
+                    })?;
+            toml_to_json(toml::Value::Table(table), "")?
+        }
+        FileFormat::Json => serde_json::from_str(text).map_err(|e| ScenarioError::Syntax {
+            format: format.name(),
+            message: e.to_string(),
+        })?,
+    };
+    let root = Table::new("", &root)?;
+    root.check_keys(&["units", "soil", "operating", "vehicle"], &[])?;
+    let units = match root.string("units")? {
+        Some("imperial") => UnitSystem::Imperial,
+        Some("si") => UnitSystem::Si,
+        Some(other) => {
+            return Err(ScenarioError::OutOfRange {
+                path: "units".to_owned(),
+                value: format!("{other:?}"),
+                allowed: "\"imperial\" (in, lb, psi, deg) or \"si\" (m, N, Pa, deg)".to_owned(),
+            });
+        }
+        None => {
+            return Err(ScenarioError::Missing {
+                path: "units".to_owned(),
+                expected: "\"imperial\" (in, lb, psi, deg) or \"si\" (m, N, Pa, deg)".to_owned(),
+            });
+        }
+    };
+    let reader = Reader { units };
+    let mut notes = Vec::new();
+    let soil = reader.soil(&root.required_table("soil")?, &mut notes)?;
+    let operating_table = root.required_table("operating")?;
+    let (slip, operating_x) = reader.operating(&operating_table)?;
+    let vehicles = reader.vehicles(&root, operating_x)?;
+    let operating = match operating_x {
+        Some(x) => Operating::new(slip, x),
+        None => Operating::without_x(slip),
+    }
+    .map_err(|e| invalid("operating", e))?;
+    Ok(Scenario {
+        soil,
+        operating,
+        vehicles,
+        units,
+        notes,
+    })
+}
+
+/// The allowed range of a number.
+#[derive(Debug, Clone, Copy)]
+enum Range {
+    /// (0, inf).
+    Positive,
+    /// [0, inf).
+    NonNegative,
+    /// [0, 1].
+    Unit,
+    /// [0, 90).
+    Angle,
+    /// [1, 1e12].
+    K2,
+}
+
+impl Range {
+    fn contains(self, v: f64) -> bool {
+        v.is_finite()
+            && match self {
+                Range::Positive => v > 0.0,
+                Range::NonNegative => v >= 0.0,
+                Range::Unit => (0.0..=1.0).contains(&v),
+                Range::Angle => (0.0..90.0).contains(&v),
+                Range::K2 => (1.0..=bekker_shear::K2_MAX).contains(&v),
+            }
+    }
+
+    fn text(self) -> &'static str {
+        match self {
+            Range::Positive => "(0, inf)",
+            Range::NonNegative => "[0, inf)",
+            Range::Unit => "[0, 1]",
+            Range::Angle => "[0, 90)",
+            Range::K2 => "[1, 1e12]",
+        }
+    }
+}
+
+/// The unit of a field, which sets its label and its conversion.
+#[derive(Debug, Clone, Copy)]
+enum Unit {
+    /// A dimension with a fixed conversion.
+    Of(Dimension),
+    /// kc: force/length^(n+1).
+    Kc,
+    /// kφ: force/length^(n+2).
+    Kphi,
+}
+
+impl Unit {
+    fn label(self, system: UnitSystem) -> &'static str {
+        let si = system == UnitSystem::Si;
+        match self {
+            Unit::Of(Dimension::Ratio) => "(dimensionless)",
+            Unit::Of(d) => d.unit(system),
+            Unit::Kc => {
+                if si {
+                    "N/m^(n+1)"
+                } else {
+                    "lb/in^(n+1)"
+                }
+            }
+            Unit::Kphi => {
+                if si {
+                    "N/m^(n+2)"
+                } else {
+                    "lb/in^(n+2)"
+                }
+            }
+        }
+    }
+}
+
+/// A number field: its range and unit.
+#[derive(Debug, Clone, Copy)]
+struct Field {
+    range: Range,
+    unit: Unit,
+}
+
+const fn field(range: Range, dimension: Dimension) -> Field {
+    Field {
+        range,
+        unit: Unit::Of(dimension),
+    }
+}
+
+const LENGTH: Field = field(Range::Positive, Dimension::Length);
+const HEIGHT: Field = field(Range::NonNegative, Dimension::Length);
+const WEIGHT: Field = field(Range::Positive, Dimension::Force);
+const POWER: Field = field(Range::NonNegative, Dimension::Power);
+
+/// The keys of each table, for unknown-key checks.
+const SOIL_KEYS: [&str; 11] = [
+    "catalogue",
+    "cohesion",
+    "friction_angle_deg",
+    "kc",
+    "kphi",
+    "n",
+    "k1",
+    "k2",
+    "shear_modulus_k",
+    "unit_weight",
+    "cone_depth",
+];
+const TRACK_KEYS: [&str; 9] = [
+    "name",
+    "kind",
+    "weight",
+    "width",
+    "length",
+    "count",
+    "grouser_height",
+    "x",
+    "wes",
+];
+const WHEELED_KEYS: [&str; 9] = [
+    "name",
+    "kind",
+    "weight",
+    "width",
+    "length",
+    "axles",
+    "grouser_height",
+    "x",
+    "wes",
+];
+const TRACK_WES_KEYS: [&str; 5] = [
+    "bogies",
+    "shoe_area",
+    "clearance",
+    "horsepower",
+    "transmission",
+];
+const WHEEL_WES_KEYS: [&str; 5] = [
+    "radius",
+    "clearance",
+    "horsepower",
+    "transmission",
+    "chains",
+];
+
+/// Reads tables in the file's unit system.
+struct Reader {
+    units: UnitSystem,
+}
+
+impl Reader {
+    /// A number in the file's units, checked, then converted to the internal system (kc and
+    /// kφ need the soil's n for that).
+    fn number(&self, table: &Table, key: &str, spec: Field, n: f64) -> Result<Option<f64>> {
+        let Some(value) = table.number(key)? else {
+            return Ok(None);
+        };
+        if !spec.range.contains(value) {
+            return Err(ScenarioError::OutOfRange {
+                path: table.path_of(key),
+                value: value.to_string(),
+                allowed: format!("{} {}", spec.range.text(), spec.unit.label(self.units)),
+            });
+        }
+        let internal = match (spec.unit, self.units) {
+            (_, UnitSystem::Imperial) => value,
+            (Unit::Of(d), UnitSystem::Si) => d.to_internal(value, UnitSystem::Si),
+            (Unit::Kc, UnitSystem::Si) => kc_from_si(value, n),
+            (Unit::Kphi, UnitSystem::Si) => kphi_from_si(value, n),
+        };
+        Ok(Some(internal))
+    }
+
+    fn required(&self, table: &Table, key: &str, spec: Field, n: f64) -> Result<f64> {
+        self.number(table, key, spec, n)?
+            .ok_or_else(|| self.missing(table, key, spec))
+    }
+
+    fn missing(&self, table: &Table, key: &str, spec: Field) -> ScenarioError {
+        ScenarioError::Missing {
+            path: table.path_of(key),
+            expected: format!(
+                "a number in {} {}",
+                spec.range.text(),
+                spec.unit.label(self.units)
+            ),
+        }
+    }
+
+    fn soil(&self, table: &Table, notes: &mut Vec<String>) -> Result<Soil> {
+        table.check_keys(
+            &SOIL_KEYS,
+            &[("phi", "friction_angle_deg"), ("c", "cohesion")],
+        )?;
+        let entry = match table.string("catalogue")? {
+            None => None,
+            Some(name) => Some(CatalogueEntry::find(name).ok_or_else(|| {
+                let names: Vec<&str> = CATALOGUE.iter().map(|e| e.name).collect();
+                ScenarioError::OutOfRange {
+                    path: table.path_of("catalogue"),
+                    value: format!("{name:?}"),
+                    allowed: format!(
+                        "one of {}{} (bdtm soils lists them)",
+                        names.join(", "),
+                        suggestion(name, &names)
+                            .map_or_else(String::new, |s| format!("; did you mean {s:?}?"))
+                    ),
+                }
+            })?),
+        };
+        let base = entry.map(CatalogueEntry::params);
+        let n = match self.number(table, "n", field(Range::Positive, Dimension::Ratio), 0.0)? {
+            Some(n) => n,
+            None => base.map(|b| b.n).ok_or_else(|| {
+                self.missing(table, "n", field(Range::Positive, Dimension::Ratio))
+            })?,
+        };
+        let value = |key: &str, spec: Field, from_base: Option<f64>| -> Result<f64> {
+            match self.number(table, key, spec, n)? {
+                Some(v) => Ok(v),
+                None => from_base.ok_or_else(|| self.missing(table, key, spec)),
+            }
+        };
+        let cohesion = value(
+            "cohesion",
+            field(Range::NonNegative, Dimension::Pressure),
+            base.map(|b| b.cohesion),
+        )?;
+        let friction_angle_deg = value(
+            "friction_angle_deg",
+            field(Range::Angle, Dimension::Angle),
+            base.map(|b| b.friction_angle_deg),
+        )?;
+        let modulus = |unit| Field {
+            range: Range::NonNegative,
+            unit,
+        };
+        let kc = value("kc", modulus(Unit::Kc), base.map(|b| b.kc))?;
+        let kphi = value("kphi", modulus(Unit::Kphi), base.map(|b| b.kphi))?;
+        let k1_field = field(Range::Positive, Dimension::InverseLength);
+        let k2_field = field(Range::K2, Dimension::Ratio);
+        let (k1, k2) = (
+            self.number(table, "k1", k1_field, n)?,
+            self.number(table, "k2", k2_field, n)?,
+        );
+        let (k1, k2) = match (k1, k2, entry) {
+            (Some(k1), Some(k2), _) => (k1, k2),
+            (k1, k2, Some(entry)) => {
+                notes.push(format!(
+                    "K1 = 0.3 /in and K2 = 2 are the paper's values where not given: the catalogue soil {} has none.",
+                    entry.name
+                ));
+                (k1.unwrap_or(PAPER_K1), k2.unwrap_or(PAPER_K2))
+            }
+            (None, _, None) => return Err(self.missing(table, "k1", k1_field)),
+            (_, None, None) => return Err(self.missing(table, "k2", k2_field)),
+        };
+        if let Some(entry) = entry {
+            notes.push(format!(
+                "Soil from the catalogue: {} ({}); source: {}.",
+                entry.name, entry.description, entry.source
+            ));
+        }
+        let shear_modulus_k = self
+            .number(table, "shear_modulus_k", LENGTH, n)?
+            .or(base.and_then(|b| b.shear_modulus_k));
+        let unit_weight = self.number(
+            table,
+            "unit_weight",
+            field(Range::NonNegative, Dimension::UnitWeight),
+            n,
+        )?;
+        let cone_depth = self
+            .number(table, "cone_depth", HEIGHT, n)?
+            .unwrap_or(PAPER_CONE_DEPTH);
+        Soil::new(SoilParams {
+            cohesion,
+            friction_angle_deg,
+            kc,
+            kphi,
+            n,
+            k1,
+            k2,
+            shear_modulus_k,
+            unit_weight,
+            cone_depth,
+        })
+        .map_err(|e| soil_error(table, e))
+    }
+
+    fn operating(&self, table: &Table) -> Result<(f64, Option<f64>)> {
+        table.check_keys(&["slip", "x"], &[])?;
+        let slip_field = field(Range::Unit, Dimension::Ratio);
+        let slip = self.required(table, "slip", slip_field, 0.0)?;
+        let x = self.number(table, "x", HEIGHT, 0.0)?;
+        Ok((slip, x))
+    }
+
+    fn vehicles(&self, root: &Table, operating_x: Option<f64>) -> Result<Vec<Vehicle>> {
+        let list = root.required_array("vehicle")?;
+        if list.is_empty() {
+            return Err(ScenarioError::Invalid {
+                path: "vehicle".to_owned(),
+                message: "needs at least one [[vehicle]]".to_owned(),
+            });
+        }
+        let mut vehicles: Vec<Vehicle> = Vec::with_capacity(list.len());
+        for (i, value) in list.iter().enumerate() {
+            let table = Table::new(&format!("vehicle[{i}]"), value)?;
+            let vehicle = self.vehicle(&table, operating_x)?;
+            if vehicles.iter().any(|v| v.name() == vehicle.name()) {
+                return Err(ScenarioError::Invalid {
+                    path: table.path_of("name"),
+                    message: format!(
+                        "the name {:?} is used by an earlier vehicle: names must be unique",
+                        vehicle.name()
+                    ),
+                });
+            }
+            vehicles.push(vehicle);
+        }
+        Ok(vehicles)
+    }
+
+    fn vehicle(&self, table: &Table, operating_x: Option<f64>) -> Result<Vehicle> {
+        let name = table
+            .string("name")?
+            .ok_or_else(|| ScenarioError::Missing {
+                path: table.path_of("name"),
+                expected: "a string naming the vehicle".to_owned(),
+            })?;
+        let kind = table
+            .string("kind")?
+            .ok_or_else(|| ScenarioError::Missing {
+                path: table.path_of("kind"),
+                expected: "\"track\" or \"wheeled\"".to_owned(),
+            })?;
+        let weight_of = |t: &Table| self.required(t, "weight", WEIGHT, 0.0);
+        let wrap = |e: VehicleError| vehicle_error(table, e);
+        let vehicle = match kind {
+            "track" => {
+                table.check_keys(
+                    &TRACK_KEYS,
+                    &[("axles", "count (a track vehicle has tracks, not axles)")],
+                )?;
+                let count = table.integer("count", 1)?.unwrap_or(2);
+                let vehicle = Vehicle::track(
+                    name,
+                    TrackSpec {
+                        width: self.required(table, "width", LENGTH, 0.0)?,
+                        length: self.required(table, "length", LENGTH, 0.0)?,
+                        count,
+                        weight: weight_of(table)?,
+                        grouser_height: self
+                            .number(table, "grouser_height", HEIGHT, 0.0)?
+                            .unwrap_or(0.0),
+                    },
+                )
+                .map_err(wrap)?;
+                match table.optional_table("wes")? {
+                    None => vehicle,
+                    Some(wes) => vehicle
+                        .with_wes(WesData::Track(self.track_wes(&wes)?))
+                        .map_err(wrap)?,
+                }
+            }
+            "wheeled" => {
+                table.check_keys(
+                    &WHEELED_KEYS,
+                    &[("count", "axles (a wheeled vehicle has 2 tyres per axle)")],
+                )?;
+                let axles = table
+                    .integer("axles", 1)?
+                    .ok_or_else(|| ScenarioError::Missing {
+                        path: table.path_of("axles"),
+                        expected: "a whole number >= 1 (two tyres per axle)".to_owned(),
+                    })?;
+                let vehicle = Vehicle::wheeled(
+                    name,
+                    WheeledSpec {
+                        tyre_width: self.required(table, "width", LENGTH, 0.0)?,
+                        print_length: self.required(table, "length", LENGTH, 0.0)?,
+                        axles,
+                        weight: weight_of(table)?,
+                        tread_height: self
+                            .number(table, "grouser_height", HEIGHT, 0.0)?
+                            .unwrap_or(0.0),
+                    },
+                )
+                .map_err(wrap)?;
+                match table.optional_table("wes")? {
+                    None => vehicle,
+                    Some(wes) => vehicle
+                        .with_wes(WesData::Wheeled(self.wheel_wes(&wes)?))
+                        .map_err(wrap)?,
+                }
+            }
+            other => {
+                return Err(ScenarioError::OutOfRange {
+                    path: table.path_of("kind"),
+                    value: format!("{other:?}"),
+                    allowed: format!(
+                        "\"track\" or \"wheeled\"{}",
+                        suggestion(other, &["track", "wheeled"])
+                            .map_or_else(String::new, |s| format!("; did you mean {s:?}?"))
+                    ),
+                });
+            }
+        };
+        let length = vehicle.footprint().length;
+        let shown = |v: f64| Dimension::Length.from_internal(v, self.units);
+        let beyond = |path: String, x: f64, whose: &str| ScenarioError::OutOfRange {
+            path,
+            value: shown(x).to_string(),
+            allowed: format!(
+                "[0, {}] {} (the contact length l{whose})",
+                shown(length),
+                Dimension::Length.unit(self.units)
+            ),
+        };
+        let vehicle = match self.number(table, "x", HEIGHT, 0.0)? {
+            Some(x) if x > length => return Err(beyond(table.path_of("x"), x, "")),
+            Some(x) => vehicle.with_x(x).map_err(wrap)?,
+            None => vehicle,
+        };
+        if vehicle.x().is_none() && vehicle.kind() == bekker_vehicle::Kind::Track {
+            match operating_x {
+                None => {
+                    return Err(ScenarioError::Missing {
+                        path: "operating.x".to_owned(),
+                        expected: format!(
+                            "a number in [0, inf) {}: the distance behind the front of the track at which the tractive force is read (track {} has no x of its own)",
+                            Dimension::Length.unit(self.units),
+                            table.path
+                        ),
+                    });
+                }
+                Some(x) if x > length => {
+                    return Err(beyond(
+                        "operating.x".to_owned(),
+                        x,
+                        &format!(" of {}", table.path),
+                    ));
+                }
+                Some(_) => {}
+            }
+        }
+        Ok(vehicle)
+    }
+
+    fn transmission(&self, table: &Table) -> Result<Transmission> {
+        match table.string("transmission")? {
+            Some("automatic") => Ok(Transmission::Automatic),
+            Some("manual") => Ok(Transmission::Manual),
+            Some(other) => Err(ScenarioError::OutOfRange {
+                path: table.path_of("transmission"),
+                value: format!("{other:?}"),
+                allowed: "\"automatic\" or \"manual\"".to_owned(),
+            }),
+            None => Err(ScenarioError::Missing {
+                path: table.path_of("transmission"),
+                expected: "\"automatic\" or \"manual\"".to_owned(),
+            }),
+        }
+    }
+
+    fn track_wes(&self, table: &Table) -> Result<TrackWes> {
+        table.check_keys(
+            &TRACK_WES_KEYS,
+            &[("radius", "shoe_area (radius is for wheels)")],
+        )?;
+        let bogies = table
+            .integer("bogies", 0)?
+            .ok_or_else(|| ScenarioError::Missing {
+                path: table.path_of("bogies"),
+                expected: "a whole number >= 0 (bogies in contact with the ground)".to_owned(),
+            })?;
+        TrackWes::new(
+            bogies,
+            self.required(
+                table,
+                "shoe_area",
+                field(Range::Positive, Dimension::Area),
+                0.0,
+            )?,
+            self.required(table, "clearance", HEIGHT, 0.0)?,
+            self.required(table, "horsepower", POWER, 0.0)?,
+            self.transmission(table)?,
+        )
+        .map_err(|e| wes_error(table, e))
+    }
+
+    fn wheel_wes(&self, table: &Table) -> Result<WheelWes> {
+        table.check_keys(
+            &WHEEL_WES_KEYS,
+            &[("bogies", "radius (bogies are for tracks)")],
+        )?;
+        WheelWes::new(
+            self.required(table, "radius", LENGTH, 0.0)?,
+            self.required(table, "clearance", HEIGHT, 0.0)?,
+            self.required(table, "horsepower", POWER, 0.0)?,
+            self.transmission(table)?,
+            table.boolean("chains")?.unwrap_or(false),
+        )
+        .map_err(|e| wes_error(table, e))
+    }
+}
+
+fn invalid(path: &str, error: impl std::fmt::Display) -> ScenarioError {
+    ScenarioError::Invalid {
+        path: path.to_owned(),
+        message: error.to_string(),
+    }
+}
+
+fn soil_error(table: &Table, error: SoilError) -> ScenarioError {
+    match error {
+        SoilError::OutOfRange { field, .. } => invalid(&table.path_of(field), error),
+        other => invalid(&table.path, other),
+    }
+}
+
+fn vehicle_error(table: &Table, error: VehicleError) -> ScenarioError {
+    match error {
+        VehicleError::OutOfRange { field, .. } => invalid(&table.path_of(field), error),
+        other => invalid(&table.path, other),
+    }
+}
+
+fn wes_error(table: &Table, error: WesError) -> ScenarioError {
+    match error {
+        WesError::OutOfRange { field, .. } => invalid(&table.path_of(field), error),
+        other => invalid(&table.path, other),
+    }
+}
+
+/// A table of the file, with its path.
+struct Table<'a> {
+    path: String,
+    map: &'a Map<String, Value>,
+}
+
+impl<'a> Table<'a> {
+    fn new(path: &str, value: &'a Value) -> Result<Table<'a>> {
+        match value {
+            Value::Object(map) => Ok(Table {
+                path: path.to_owned(),
+                map,
+            }),
+            other => Err(ScenarioError::Type {
+                path: if path.is_empty() {
+                    "(file)".to_owned()
+                } else {
+                    path.to_owned()
+                },
+                expected: "a table".to_owned(),
+                found: type_name(other),
+            }),
+        }
+    }
+
+    fn path_of(&self, key: &str) -> String {
+        if self.path.is_empty() {
+            key.to_owned()
+        } else {
+            format!("{}.{key}", self.path)
+        }
+    }
+
+    /// Fails on the first key not in `allowed`, suggesting a close one; `hints` map keys that
+    /// belong elsewhere to advice.
+    fn check_keys(&self, allowed: &[&str], hints: &[(&str, &str)]) -> Result<()> {
+        for key in self.map.keys() {
+            if allowed.contains(&key.as_str()) {
+                continue;
+            }
+            let hint = if let Some((_, advice)) = hints.iter().find(|(k, _)| k == key) {
+                format!("; use {advice}")
+            } else if let Some(close) = suggestion(key, allowed) {
+                format!("; did you mean {close}?")
+            } else {
+                format!("; the keys here are {}", allowed.join(", "))
+            };
+            return Err(ScenarioError::UnknownKey {
+                path: self.path_of(key),
+                hint,
+            });
+        }
+        Ok(())
+    }
+
+    fn get(&self, key: &str) -> Option<&'a Value> {
+        self.map.get(key)
+    }
+
+    fn type_error(&self, key: &str, expected: &str, found: &Value) -> ScenarioError {
+        ScenarioError::Type {
+            path: self.path_of(key),
+            expected: expected.to_owned(),
+            found: type_name(found),
+        }
+    }
+
+    fn number(&self, key: &str) -> Result<Option<f64>> {
+        match self.get(key) {
+            None => Ok(None),
+            Some(Value::Number(n)) => Ok(n.as_f64()),
+            // Non-finite TOML floats (nan, inf) arrive as strings tagged by `toml_to_json`.
+            Some(other) => Err(self.type_error(key, "a number", other)),
+        }
+    }
+
+    fn integer(&self, key: &str, min: u32) -> Result<Option<u32>> {
+        let Some(value) = self.number(key)? else {
+            return Ok(None);
+        };
+        if value.fract() == 0.0 && value >= f64::from(min) && value <= f64::from(u32::MAX) {
+            Ok(Some(value as u32))
+        } else {
+            Err(ScenarioError::OutOfRange {
+                path: self.path_of(key),
+                value: value.to_string(),
+                allowed: format!("a whole number >= {min}"),
+            })
+        }
+    }
+
+    fn string(&self, key: &str) -> Result<Option<&'a str>> {
+        match self.get(key) {
+            None => Ok(None),
+            Some(Value::String(s)) => Ok(Some(s)),
+            Some(other) => Err(self.type_error(key, "a string", other)),
+        }
+    }
+
+    fn boolean(&self, key: &str) -> Result<Option<bool>> {
+        match self.get(key) {
+            None => Ok(None),
+            Some(Value::Bool(b)) => Ok(Some(*b)),
+            Some(other) => Err(self.type_error(key, "true or false", other)),
+        }
+    }
+
+    fn optional_table(&self, key: &str) -> Result<Option<Table<'a>>> {
+        self.get(key)
+            .map(|value| Table::new(&self.path_of(key), value))
+            .transpose()
+    }
+
+    fn required_table(&self, key: &str) -> Result<Table<'a>> {
+        self.optional_table(key)?
+            .ok_or_else(|| ScenarioError::Missing {
+                path: self.path_of(key),
+                expected: format!("a [{key}] table"),
+            })
+    }
+
+    fn required_array(&self, key: &str) -> Result<&'a Vec<Value>> {
+        match self.get(key) {
+            None => Err(ScenarioError::Missing {
+                path: self.path_of(key),
+                expected: format!("one or more [[{key}]] tables"),
+            }),
+            Some(Value::Array(items)) => Ok(items),
+            Some(other) => {
+                Err(self.type_error(key, &format!("an array of [[{key}]] tables"), other))
+            }
+        }
+    }
+}
+
+fn type_name(value: &Value) -> &'static str {
+    match value {
+        Value::Null => "null",
+        Value::Bool(_) => "a boolean",
+        Value::Number(_) => "a number",
+        Value::String(_) => "a string",
+        Value::Array(_) => "an array",
+        Value::Object(_) => "a table",
+    }
+}
+
+/// Converts a TOML value to the JSON tree both formats are read from.
+fn toml_to_json(value: toml::Value, path: &str) -> Result<Value> {
+    Ok(match value {
+        toml::Value::String(s) => Value::String(s),
+        toml::Value::Integer(i) => Value::from(i),
+        toml::Value::Float(f) => match serde_json::Number::from_f64(f) {
+            Some(n) => Value::Number(n),
+            None => {
+                return Err(ScenarioError::OutOfRange {
+                    path: path.to_owned(),
+                    value: f.to_string(),
+                    allowed: "a finite number".to_owned(),
+                });
+            }
+        },
+        toml::Value::Boolean(b) => Value::Bool(b),
+        toml::Value::Datetime(_) => {
+            return Err(ScenarioError::Type {
+                path: path.to_owned(),
+                expected: "a number, string, boolean or table".to_owned(),
+                found: "a date-time",
+            });
+        }
+        toml::Value::Array(items) => Value::Array(
+            items
+                .into_iter()
+                .enumerate()
+                .map(|(i, item)| toml_to_json(item, &format!("{path}[{i}]")))
+                .collect::<Result<_>>()?,
+        ),
+        toml::Value::Table(table) => Value::Object(
+            table
+                .into_iter()
+                .map(|(key, item)| {
+                    let child = if path.is_empty() {
+                        key.clone()
+                    } else {
+                        format!("{path}.{key}")
+                    };
+                    Ok((key, toml_to_json(item, &child)?))
+                })
+                .collect::<Result<_>>()?,
+        ),
+    })
+}
+
+/// The known word closest to `word`, when it is close enough to be a likely typo: an edit
+/// distance of at most a third of its length (and at least 1), or a prefix of three or more
+/// letters.
+fn suggestion<'k>(word: &str, known: &[&'k str]) -> Option<&'k str> {
+    let word = word.to_ascii_lowercase();
+    let limit = (word.chars().count() / 3).max(1);
+    known
+        .iter()
+        .map(|k| (edit_distance(&word, k), *k))
+        .filter(|(d, k)| {
+            *d <= limit
+                || (word.len() >= 3 && (k.starts_with(word.as_str()) || word.starts_with(*k)))
+        })
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, k)| k)
+}
+
+/// The optimal-string-alignment distance between two strings, by characters: insertions,
+/// deletions, substitutions and swaps of neighbours each count 1 (`widht` is 1 from `width`).
+fn edit_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
+    let b: Vec<char> = b.chars().collect();
+    let width = b.len() + 1;
+    let mut d = vec![0usize; (a.len() + 1) * width];
+    for i in 0..=a.len() {
+        d[i * width] = i;
+    }
+    for (j, cell) in d.iter_mut().enumerate().take(width) {
+        *cell = j;
+    }
+    for i in 1..=a.len() {
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            let mut best = (d[(i - 1) * width + j] + 1)
+                .min(d[i * width + j - 1] + 1)
+                .min(d[(i - 1) * width + j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                best = best.min(d[(i - 2) * width + j - 2] + 1);
+            }
+            d[i * width + j] = best;
+        }
+    }
+    d[a.len() * width + b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{edit_distance, suggestion};
+
+    #[test]
+    fn suggestions_catch_typos_and_prefixes() {
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+        assert_eq!(suggestion("widht", &["width", "weight"]), Some("width"));
+        assert_eq!(
+            suggestion("friction_angle", &["friction_angle_deg", "cohesion"]),
+            Some("friction_angle_deg")
+        );
+        assert_eq!(suggestion("zzz", &["width", "weight"]), None);
+    }
+}

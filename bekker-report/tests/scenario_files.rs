@@ -1,0 +1,167 @@
+//! Scenario files: the examples against the embedded golden case, SI against imperial, and
+//! every output format of the golden scenario as a snapshot.
+
+use std::path::{Path, PathBuf};
+
+use bekker_report::{FileFormat, Report, Row, Scenario, UnitSystem, evaluate, parse_scenario};
+
+fn example(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../examples")
+        .join(name)
+}
+
+fn report_of(name: &str) -> Report {
+    let text = std::fs::read_to_string(example(name)).unwrap();
+    evaluate(&parse_scenario(&text, FileFormat::from_file_name(name)).unwrap()).unwrap()
+}
+
+fn golden() -> Report {
+    evaluate(&Scenario::spreadsheet().unwrap()).unwrap()
+}
+
+#[test]
+fn spreadsheet_toml_is_the_embedded_golden_case() {
+    let from_file = report_of("spreadsheet.toml");
+    assert_eq!(from_file.to_json(), golden().to_json());
+    assert_eq!(from_file.render_text(), golden().render_text());
+}
+
+#[test]
+fn si_file_gives_the_same_rows_converted() {
+    let si = report_of("spreadsheet-si.toml");
+    let imperial = golden();
+    assert_eq!(si.units, UnitSystem::Si);
+    for (a, b) in si.vehicles.iter().zip(&imperial.vehicles) {
+        for row in Row::ALL {
+            let (x, y) = (a.rows.get(row).unwrap(), b.rows.get(row).unwrap());
+            // Internal values: the SI file converted in equals the imperial one.
+            assert!(
+                (x - y).abs() <= 1e-9 * y.abs(),
+                "{} internal: {x} vs {y}",
+                row.key()
+            );
+            // Printed values: the imperial ones converted out.
+            let printed = si.value(a, row).unwrap();
+            let expected = row.dimension().from_internal(y, UnitSystem::Si);
+            assert!(
+                (printed - expected).abs() <= 1e-9 * expected.abs(),
+                "{} printed",
+                row.key()
+            );
+        }
+    }
+    // Spot checks with the conversion factors by hand: 900 lb = 4003.3994537 N, the track's
+    // drawbar pull 525.5224 lb = 2337.6409 N and its sinkage 0.5886546 in = 0.014951828 m.
+    let track = &si.vehicles[0];
+    assert!(
+        (si.value(track, Row::DrawbarPull).unwrap() - 525.522444441192 * 4.4482216152605).abs()
+            < 1e-6
+    );
+    assert!((si.value(track, Row::Sinkage).unwrap() - 0.5886546290452669 * 0.0254).abs() < 1e-12);
+    // WES rows stay in psi.
+    assert_eq!(
+        si.value(track, Row::ConeIndex),
+        track.rows.get(Row::ConeIndex)
+    );
+    assert_eq!(si.to_json()["units"]["cone_index"], "psi");
+    assert_eq!(si.to_json()["units"]["drawbar_pull"], "N");
+}
+
+#[test]
+fn json_scenario_with_the_same_structure() {
+    let text = std::fs::read_to_string(example("spreadsheet.toml")).unwrap();
+    let table: toml::Table = text.parse().unwrap();
+    let json = serde_json::to_string(&table).unwrap();
+    let scenario = parse_scenario(&json, FileFormat::Json).unwrap();
+    assert_eq!(evaluate(&scenario).unwrap().to_json(), golden().to_json());
+}
+
+#[test]
+fn catalogue_soil_with_overrides_and_paper_defaults() {
+    let text = r#"
+        units = "imperial"
+        [soil]
+        catalogue = "dry-sand-lll"
+        cohesion = 0.0
+        [operating]
+        slip = 0.2
+        x = 9
+        [[vehicle]]
+        name = "t"
+        kind = "track"
+        weight = 900
+        width = 3
+        length = 25
+    "#;
+    let scenario = parse_scenario(text, FileFormat::Toml).unwrap();
+    let p = scenario.soil.params();
+    // The override wins; the rest is the catalogue's (n = 1.1, kc = 0.1, kφ = 3.9, φ = 28°),
+    // K1 and K2 the paper's, count the default 2.
+    assert_eq!(
+        (p.cohesion, p.n, p.kc, p.kphi, p.friction_angle_deg),
+        (0.0, 1.1, 0.1, 3.9, 28.0)
+    );
+    assert_eq!((p.k1, p.k2), (0.3, 2.0));
+    assert_eq!(scenario.vehicles[0].footprint().count, 2);
+    let report = evaluate(&scenario).unwrap();
+    assert!(
+        report
+            .notes
+            .iter()
+            .any(|n| n.contains("K1 = 0.3 /in and K2 = 2 are the paper's"))
+    );
+    assert!(report.render_text().contains("dry-sand-lll"));
+}
+
+/// Rounds every number in a JSON tree to 10 significant digits, so that a snapshot does not
+/// depend on the last bits of a platform's exp and ln.
+fn rounded(value: serde_json::Value) -> serde_json::Value {
+    use serde_json::Value;
+    match value {
+        Value::Number(n) => {
+            let x = n.as_f64().unwrap();
+            let r: f64 = format!("{x:.9e}").parse().unwrap();
+            serde_json::json!(r)
+        }
+        Value::Array(items) => Value::Array(items.into_iter().map(rounded).collect()),
+        Value::Object(map) => {
+            Value::Object(map.into_iter().map(|(k, v)| (k, rounded(v))).collect())
+        }
+        other => other,
+    }
+}
+
+/// Rounds the value column of the CSV rendering the same way.
+fn rounded_csv(csv: &str) -> String {
+    csv.lines()
+        .map(|line| {
+            let fields: Vec<&str> = line.split(',').collect();
+            match fields[3].parse::<f64>() {
+                Ok(x) => {
+                    let r: f64 = format!("{x:.9e}").parse().unwrap();
+                    format!(
+                        "{},{},{},{r},{}",
+                        fields[0], fields[1], fields[2], fields[4]
+                    )
+                }
+                Err(_) => line.to_owned(),
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn every_format_of_the_golden_scenario() {
+    let report = golden();
+    insta::assert_snapshot!("format_table", report.render_text());
+    insta::assert_snapshot!("format_markdown", report.render_markdown());
+    insta::assert_snapshot!(
+        "format_json",
+        serde_json::to_string_pretty(&rounded(report.to_json())).unwrap()
+    );
+    insta::assert_snapshot!("format_csv", rounded_csv(&report.render_csv()));
+    let si = report_of("spreadsheet-si.toml");
+    insta::assert_snapshot!("format_table_si", si.render_text());
+}
