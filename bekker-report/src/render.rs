@@ -405,9 +405,11 @@ impl Report {
 
     /// The report as CSV, one line per vehicle and row, every number with every digit:
     /// `vehicle,kind,row,value,unit`, then the verdicts as rows `verdict.drawbar_pull`,
-    /// `verdict.one_pass` and `verdict.fifty_passes` with the value `GO` or `NO-GO`.
+    /// `verdict.one_pass` and `verdict.fifty_passes` with the value `GO` or `NO-GO`, and
+    /// `verdict.pulls_most` = `yes` for the vehicle with the largest drawbar pull.
     pub fn render_csv(&self) -> String {
         let mut out = String::from("vehicle,kind,row,value,unit\n");
+        let best = self.best_pull().map(|v| v.name.as_str());
         for vehicle in &self.vehicles {
             let name = csv_field(&vehicle.name);
             let kind = vehicle.kind.as_str();
@@ -430,6 +432,9 @@ impl Report {
                 if let Some(go) = go {
                     let _ = writeln!(out, "{name},{kind},verdict.{key},{},", go.as_str());
                 }
+            }
+            if best == Some(vehicle.name.as_str()) {
+                let _ = writeln!(out, "{name},{kind},verdict.pulls_most,yes,");
             }
         }
         out

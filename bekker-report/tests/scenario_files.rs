@@ -165,3 +165,18 @@ fn every_format_of_the_golden_scenario() {
     let si = report_of("spreadsheet-si.toml");
     insta::assert_snapshot!("format_table_si", si.render_text());
 }
+
+#[test]
+fn readme_scenario_example_is_a_valid_scenario() {
+    let readme =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../README.md"))
+            .unwrap();
+    let start = readme
+        .find("```toml\n")
+        .expect("the README shows a scenario")
+        + "```toml\n".len();
+    let end = start + readme[start..].find("```").unwrap();
+    let scenario = parse_scenario(&readme[start..end], FileFormat::Toml).unwrap();
+    let report = evaluate(&scenario).unwrap();
+    assert_eq!(report.vehicles.len(), 2);
+}
