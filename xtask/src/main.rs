@@ -3,24 +3,78 @@
 //! The repo-wide invariants (crate metadata, documentation headers, forbidden attributes)
 //! are `#[test]`s in `xtask/tests/tidy.rs`, so `cargo test --workspace` checks them.
 
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+
+use bekker_report::evaluate;
+use xtask::validate::{Examples, Validation};
 
 const HELP: &str = "\
 cargo xtask TASK
 
 Tasks:
-  help    print this message
+  validate [--check]   compare the model with the paper's golden case and the claims of its
+                       Examples 1 and 2; write validation/REPORT.md (with --check: only
+                       compare, and fail when the committed report is stale). Exits 1 when a
+                       golden row fails or a claim's verdict differs from the committed report.
+  help                 print this message
 ";
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_default()
+}
+
+fn validate(check: bool) -> Result<bool, String> {
+    let root = root();
+    let examples = Examples::load(|name| {
+        let path = root.join("examples").join(name);
+        std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))
+    })?;
+    let validation = Validation::run(&examples, &evaluate)?;
+    let markdown = validation.markdown();
+    print!("{markdown}");
+    let report_path = root.join("validation/REPORT.md");
+    let committed = std::fs::read_to_string(&report_path).ok();
+    let problems = validation.problems(committed.as_deref(), check);
+    for problem in &problems {
+        eprintln!("validate: {problem}");
+    }
+    if !check {
+        std::fs::create_dir_all(root.join("validation")).map_err(|e| e.to_string())?;
+        std::fs::write(&report_path, &markdown)
+            .map_err(|e| format!("cannot write {}: {e}", report_path.display()))?;
+        eprintln!("validate: wrote {}", report_path.display());
+    }
+    let ok = problems.is_empty();
+    Ok(ok)
+}
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    match args.first().map(String::as_str) {
-        None | Some("help" | "--help" | "-h") => {
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    match args.as_slice() {
+        [] | ["help" | "--help" | "-h"] => {
             print!("{HELP}");
             ExitCode::SUCCESS
         }
-        Some(other) => {
-            eprintln!("xtask: unknown task '{other}'\n\n{HELP}");
+        ["validate", rest @ ..] if rest.iter().all(|a| *a == "--check") => {
+            match validate(!rest.is_empty()) {
+                Ok(true) => ExitCode::SUCCESS,
+                Ok(false) => ExitCode::from(1),
+                Err(message) => {
+                    eprintln!("validate: error: {message}");
+                    ExitCode::from(2)
+                }
+            }
+        }
+        _ => {
+            eprintln!(
+                "xtask: unknown task or option: {}\n\n{HELP}",
+                args.join(" ")
+            );
             ExitCode::from(2)
         }
     }

@@ -155,6 +155,7 @@ fn readme_shows_the_two_set_up_commands_and_ci_runs_the_tests() {
     let ci = read(&root().join(".ci/run"));
     assert!(ci.contains("cargo test --workspace"));
     assert!(ci.contains("cargo clippy --workspace --all-targets -- -D warnings"));
+    assert!(ci.contains("cargo xtask validate --check"));
 }
 
 #[test]
