@@ -29,6 +29,9 @@ pub enum ReportError {
     /// The operating point's slip or peak rule is invalid.
     #[error("operating point: {0}")]
     Shear(#[from] ShearError),
+    /// A chart could not be drawn.
+    #[error(transparent)]
+    Chart(crate::chart::ChartError),
     /// One vehicle could not be evaluated.
     #[error("vehicle '{vehicle}': {problem}")]
     Vehicle {

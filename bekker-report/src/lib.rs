@@ -33,6 +33,7 @@
 //! # Ok::<(), bekker_report::ReportError>(())
 //! ```
 
+mod chart;
 mod error;
 mod evaluate;
 mod file;
@@ -42,6 +43,10 @@ mod scenario;
 mod units;
 mod verdict;
 
+pub use chart::{
+    ChartError, ChartFile, ChartKind, FORCE_SLIPS, LineChart, SHEAR_CHARACTERS, Series,
+    SeriesStyle, chart,
+};
 pub use error::{ReportError, VehicleProblem};
 pub use evaluate::{Report, VehicleReport, evaluate};
 pub use file::{FileFormat, ScenarioError, parse_scenario};

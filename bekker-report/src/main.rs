@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use bekker_report::{
-    FileFormat, Report, SPREADSHEET_PEAK_STEP, Scenario, evaluate, parse_scenario,
+    ChartKind, FileFormat, Report, SPREADSHEET_PEAK_STEP, Scenario, chart, evaluate, parse_scenario,
 };
 use bekker_shear::PeakRule;
 use bekker_soil::{CATALOGUE, NativeUnits};
@@ -20,7 +20,8 @@ Examples:
   bdtm                                   the paper's spreadsheet case as a table
   bdtm --format json                     the same as JSON
   bdtm run examples/spreadsheet.toml     a scenario file (TOML or JSON, imperial or SI)
-  bdtm soils                             the soil catalogue";
+  bdtm soils                             the soil catalogue
+  bdtm chart all --out charts            BDTM's charts as SVG and CSV";
 
 const RUN_EXAMPLES: &str = "\
 Example:
@@ -47,6 +48,15 @@ of vehicles:
   grouser_height = 2
 
 examples/spreadsheet.toml shows every key, WES data included.";
+
+const CHART_EXAMPLES: &str = "\
+Examples:
+  bdtm chart all --out charts                        every chart of the spreadsheet case
+  bdtm chart dpw-vs-k examples/spreadsheet-si.toml   DP/W against kphi, in SI units
+
+Charts: dpw-vs-k (paper Figure 5), tractive-force (Figure 6, one per vehicle),
+tractive-effort-vs-slip (Figure 7), dp-vs-slip (drawbar pull from tractive force against
+slip). Each is written as NAME.svg with NAME.csv, the plotted points.";
 
 const SOILS_EXAMPLES: &str = "\
 Example:
@@ -80,6 +90,21 @@ enum Command {
     /// List the soil catalogue: name, values in their published units, source.
     #[command(after_help = SOILS_EXAMPLES)]
     Soils,
+    /// Draw BDTM's charts as SVG files, each with a CSV of its points.
+    #[command(after_help = CHART_EXAMPLES)]
+    Chart {
+        /// Which chart: dpw-vs-k, tractive-force, tractive-effort-vs-slip, dp-vs-slip or all.
+        #[arg(value_parser = ["dpw-vs-k", "tractive-force", "tractive-effort-vs-slip", "dp-vs-slip", "all"])]
+        kind: String,
+        /// The scenario file (the paper's spreadsheet case when omitted).
+        scenario: Option<PathBuf>,
+        /// The folder to write the files to (created if missing).
+        #[arg(long, value_name = "DIR", default_value = ".")]
+        out: PathBuf,
+        /// How y_max is found, as for `run`.
+        #[arg(long, value_enum, default_value_t = Peak::Analytic)]
+        peak: Peak,
+    },
 }
 
 #[derive(Debug, Args)]
@@ -130,6 +155,12 @@ fn main() -> ExitCode {
         None => golden(&cli.output),
         Some(Command::Run { scenario, output }) => run(scenario, output),
         Some(Command::Soils) => Ok(soils()),
+        Some(Command::Chart {
+            kind,
+            scenario,
+            out,
+            peak,
+        }) => charts(kind, scenario.as_deref(), out, *peak),
     }
     .and_then(|text| emit(&text, cli_output(&cli)));
     match result {
@@ -148,7 +179,7 @@ fn main() -> ExitCode {
 fn cli_output(cli: &Cli) -> Option<&Path> {
     match &cli.command {
         Some(Command::Run { output, .. }) => output.output.as_deref(),
-        Some(Command::Soils) => None,
+        Some(Command::Soils | Command::Chart { .. }) => None,
         None => cli.output.output.as_deref(),
     }
 }
@@ -158,7 +189,8 @@ fn golden(args: &OutputArgs) -> Result<String, Failure> {
     report(scenario, args)
 }
 
-fn run(path: &Path, args: &OutputArgs) -> Result<String, Failure> {
+/// Reads and checks a scenario file.
+fn load(path: &Path) -> Result<Scenario, Failure> {
     let shown = path.display();
     let bytes =
         std::fs::read(path).map_err(|e| Failure::Io(format!("cannot read {shown}: {e}")))?;
@@ -168,20 +200,61 @@ fn run(path: &Path, args: &OutputArgs) -> Result<String, Failure> {
         ))
     })?;
     let format = FileFormat::from_file_name(&path.to_string_lossy());
-    let scenario =
-        parse_scenario(&text, format).map_err(|e| Failure::Input(format!("{shown}: {e}")))?;
-    report(scenario, args).map_err(|failure| match failure {
-        Failure::Input(message) => Failure::Input(format!("{shown}: {message}")),
-        io => io,
-    })
+    parse_scenario(&text, format).map_err(|e| Failure::Input(format!("{shown}: {e}")))
 }
 
-fn report(mut scenario: Scenario, args: &OutputArgs) -> Result<String, Failure> {
-    if let Peak::Spreadsheet = args.peak {
+/// Prefixes an input failure with the file it came from.
+fn in_file(path: Option<&Path>, failure: Failure) -> Failure {
+    match (path, failure) {
+        (Some(path), Failure::Input(message)) => {
+            Failure::Input(format!("{}: {message}", path.display()))
+        }
+        (_, failure) => failure,
+    }
+}
+
+fn run(path: &Path, args: &OutputArgs) -> Result<String, Failure> {
+    report(load(path)?, args).map_err(|f| in_file(Some(path), f))
+}
+
+fn with_peak(mut scenario: Scenario, peak: Peak) -> Scenario {
+    if let Peak::Spreadsheet = peak {
         scenario.operating = scenario.operating.with_peak_rule(PeakRule::Tabulated {
             step: SPREADSHEET_PEAK_STEP,
         });
     }
+    scenario
+}
+
+fn charts(kind: &str, path: Option<&Path>, out: &Path, peak: Peak) -> Result<String, Failure> {
+    let scenario = match path {
+        Some(path) => load(path)?,
+        None => Scenario::spreadsheet().map_err(|e| Failure::Input(e.to_string()))?,
+    };
+    let scenario = with_peak(scenario, peak);
+    let kinds: Vec<ChartKind> = match ChartKind::from_name(kind) {
+        Some(kind) => vec![kind],
+        None => ChartKind::ALL.to_vec(),
+    };
+    std::fs::create_dir_all(out)
+        .map_err(|e| Failure::Io(format!("cannot create {}: {e}", out.display())))?;
+    let mut written = String::new();
+    for kind in kinds {
+        let files =
+            chart(&scenario, kind).map_err(|e| in_file(path, Failure::Input(e.to_string())))?;
+        for file in files {
+            for (extension, text) in [("svg", &file.svg), ("csv", &file.csv)] {
+                let target = out.join(format!("{}.{extension}", file.stem));
+                emit(text, Some(&target))?;
+                written.push_str(&format!("wrote {}\n", target.display()));
+            }
+        }
+    }
+    Ok(written)
+}
+
+fn report(scenario: Scenario, args: &OutputArgs) -> Result<String, Failure> {
+    let scenario = with_peak(scenario, args.peak);
     let report = evaluate(&scenario).map_err(|e| Failure::Input(e.to_string()))?;
     render(&report, args.format)
 }

@@ -241,3 +241,34 @@ fn values_too_extreme_for_f64_are_an_error_naming_the_vehicle_and_row() {
         "{stderr}"
     );
 }
+
+#[test]
+fn chart_all_writes_every_svg_with_its_csv() {
+    let out = scratch("charts");
+    let result = bdtm(&["chart", "all", "--out", out.to_str().unwrap()]);
+    assert_eq!(result.status.code(), Some(0), "{}", text(&result.stderr));
+    let mut svgs = 0;
+    for entry in std::fs::read_dir(&out).unwrap().flatten() {
+        let path = entry.path();
+        if path.extension().is_some_and(|e| e == "svg") {
+            svgs += 1;
+            assert!(
+                path.with_extension("csv").is_file(),
+                "{} has no CSV",
+                path.display()
+            );
+        }
+    }
+    assert!(svgs >= 5, "{svgs} SVG files");
+    let example = example("spreadsheet-si.toml");
+    let result = bdtm(&[
+        "chart",
+        "dp-vs-slip",
+        example.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(result.status.code(), Some(0));
+    let bad = bdtm(&["chart", "pie"]);
+    assert_eq!(bad.status.code(), Some(2));
+}

@@ -14,6 +14,8 @@
 //! - A [`Soil`] holds only valid values: c ≥ 0, 0 ≤ φ < 90°, kc, kφ ≥ 0 and not both 0,
 //!   n > 0, K1 > 0, 1 ≤ K2 ≤ 10^12, z ≥ 0; a [`Contact`] has b, l, W > 0 and N ≥ 1.
 //! - With c = 0 the thrust is W·tan φ; with φ = 0 it is A·c.
+//! - The fits ([`fit_bevameter`], [`fit_mohr_coulomb`], [`fit_shear`]) work in the units of
+//!   their data and refuse data that cannot determine their parameters.
 //! - The [`CATALOGUE`] keeps each soil's numbers in their published units with their source;
 //!   [`CatalogueEntry::params`] converts them.
 //! - Every result is finite: a value too large for f64 is a [`SoilError::Overflow`], never
@@ -40,6 +42,7 @@ mod bevameter;
 mod catalogue;
 mod contact;
 mod error;
+mod fit;
 mod mohr;
 mod soil;
 pub mod units;
@@ -48,5 +51,9 @@ pub use bevameter::Bevameter;
 pub use catalogue::{CATALOGUE, CatalogueEntry, NativeUnits, PAPER_CONE_DEPTH, PAPER_K1, PAPER_K2};
 pub use contact::Contact;
 pub use error::SoilError;
+pub use fit::{
+    BevameterFit, Estimate, FitError, FitQuality, MohrCoulombFit, PlatePoint, ShearFit,
+    fit_bevameter, fit_mohr_coulomb, fit_shear,
+};
 pub use mohr::{FrictionAngle, MohrCoulomb};
 pub use soil::{Soil, SoilParams, Thrust};

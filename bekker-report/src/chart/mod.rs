@@ -1,0 +1,423 @@
+//! BDTM's charts (paper, "Charts" section, Figures 5 to 7) and one more, each as an SVG
+//! picture plus a CSV of exactly the plotted points.
+
+mod svg;
+
+use std::fmt::Write as _;
+
+use bekker_shear::{ShearCurve, Slip};
+use bekker_soil::units::{kc_to_si, kphi_to_si};
+use bekker_soil::{Soil, SoilParams};
+
+pub use svg::{ChartError, LineChart, Series, SeriesStyle};
+
+use crate::error::ReportError;
+use crate::evaluate::{Report, evaluate};
+use crate::rows::Row;
+use crate::scenario::{Operating, Scenario};
+use crate::units::{Dimension, UnitSystem};
+
+/// The charts `bdtm chart` draws.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ChartKind {
+    /// DP/W and DP_tractive/W against the soil modulus kφ (kc scaled with it), one curve per
+    /// vehicle (paper Figure 5).
+    DpwVsK,
+    /// Tractive force along the contact at 10, 20, 30, 40 and 100 % slip, one chart per
+    /// vehicle (paper Figure 6).
+    TractiveForce,
+    /// Tractive effort against slip for three soils of different shear character (paper
+    /// Figure 7).
+    TractiveEffortVsSlip,
+    /// Drawbar pull from tractive force against slip, one curve per vehicle.
+    DpVsSlip,
+}
+
+impl ChartKind {
+    /// Every chart, in the paper's order.
+    pub const ALL: [ChartKind; 4] = [
+        ChartKind::DpwVsK,
+        ChartKind::TractiveForce,
+        ChartKind::TractiveEffortVsSlip,
+        ChartKind::DpVsSlip,
+    ];
+
+    /// The name used on the command line and in file names.
+    pub fn name(self) -> &'static str {
+        match self {
+            ChartKind::DpwVsK => "dpw-vs-k",
+            ChartKind::TractiveForce => "tractive-force",
+            ChartKind::TractiveEffortVsSlip => "tractive-effort-vs-slip",
+            ChartKind::DpVsSlip => "dp-vs-slip",
+        }
+    }
+
+    /// The chart of a name.
+    pub fn from_name(name: &str) -> Option<ChartKind> {
+        ChartKind::ALL.into_iter().find(|k| k.name() == name)
+    }
+}
+
+/// One drawn chart: the picture and the points behind it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChartFile {
+    /// The file name without extension (`dpw-vs-k`, `tractive-force-tracked`, …).
+    pub stem: String,
+    /// The chart as an SVG document.
+    pub svg: String,
+    /// Exactly the plotted points, with a header that names each column and its unit.
+    pub csv: String,
+    /// The chart's description.
+    pub chart: LineChart,
+}
+
+/// The slips of the tractive-force chart (the paper's 10, 20, 30, 40 and 100 %).
+pub const FORCE_SLIPS: [f64; 5] = [0.1, 0.2, 0.3, 0.4, 1.0];
+
+/// The three shear characters of the tractive-effort chart: (label, K1 in 1/in, K2).
+pub const SHEAR_CHARACTERS: [(&str, f64, f64); 3] = [
+    ("A loose frictional", 2.0, 20.0),
+    ("B mixed (the spreadsheet's)", 0.3, 2.0),
+    ("C cohesive or plastic", 0.05, 1.05),
+];
+
+/// Samples per curve.
+const SAMPLES: usize = 101;
+
+/// Draws one kind of chart for `scenario`.
+///
+/// ```
+/// use bekker_report::{ChartKind, Scenario, chart};
+/// let files = chart(&Scenario::spreadsheet()?, ChartKind::TractiveForce)?;
+/// // One chart per vehicle.
+/// assert_eq!(files.len(), 2);
+/// assert!(files[0].svg.starts_with("<svg") && files[0].csv.starts_with("slip,"));
+/// # Ok::<(), bekker_report::ReportError>(())
+/// ```
+pub fn chart(scenario: &Scenario, kind: ChartKind) -> Result<Vec<ChartFile>, ReportError> {
+    let base = evaluate(scenario)?;
+    let plain = match kind {
+        ChartKind::DpwVsK => vec![dpw_vs_k(scenario, &base)?],
+        ChartKind::TractiveForce => tractive_force(scenario, &base)?,
+        ChartKind::TractiveEffortVsSlip => vec![tractive_effort_vs_slip(scenario, &base)?],
+        ChartKind::DpVsSlip => vec![dp_vs_slip(scenario, &base)?],
+    };
+    plain
+        .into_iter()
+        .map(|(stem, chart, csv)| {
+            Ok(ChartFile {
+                stem,
+                svg: chart.to_svg().map_err(ReportError::Chart)?,
+                csv,
+                chart,
+            })
+        })
+        .collect()
+}
+
+/// `n` evenly spaced values from `a` to `b`, ends included.
+fn grid(a: f64, b: f64, n: usize) -> impl Iterator<Item = f64> {
+    (0..n).map(move |i| a + (b - a) * i as f64 / (n - 1) as f64)
+}
+
+/// The scenario with its Bevameter moduli kc and kφ both scaled by `scale` > 0: a softer or
+/// firmer soil of the same character (n and kc/kφ kept).
+fn with_moduli_scaled(scenario: &Scenario, scale: f64) -> Result<Scenario, ReportError> {
+    let params = scenario.soil.params();
+    let soil = Soil::new(SoilParams {
+        kc: params.kc * scale,
+        kphi: params.kphi * scale,
+        ..params
+    })?
+    .with_shear(*scenario.soil.shear());
+    Ok(Scenario {
+        soil,
+        ..scenario.clone()
+    })
+}
+
+/// The scenario at another slip.
+fn with_slip(scenario: &Scenario, slip: f64) -> Result<Scenario, ReportError> {
+    let operating = match scenario.operating.x() {
+        Some(x) => Operating::new(slip, x)?,
+        None => Operating::without_x(slip)?,
+    }
+    .with_peak_rule(scenario.operating.peak_rule());
+    Ok(Scenario {
+        operating,
+        ..scenario.clone()
+    })
+}
+
+fn get(report: &Report, vehicle: usize, row: Row) -> f64 {
+    report.vehicles[vehicle].rows.get(row).unwrap_or(f64::NAN)
+}
+
+/// The modulus scale at which a vehicle's DP crosses 0, if it does: DP grows with the
+/// moduli, since the compaction resistance falls as their power −1/n.
+fn break_even_scale(scenario: &Scenario, vehicle: usize) -> Result<Option<f64>, ReportError> {
+    let dp = |s: f64| -> Result<f64, ReportError> {
+        Ok(get(
+            &evaluate(&with_moduli_scaled(scenario, s)?)?,
+            vehicle,
+            Row::DrawbarPull,
+        ))
+    };
+    let (mut lo, mut hi) = (1e-9, 1e9);
+    if dp(lo)? >= 0.0 || dp(hi)? < 0.0 {
+        return Ok(None);
+    }
+    for _ in 0..100 {
+        let mid = (lo * hi).sqrt();
+        if dp(mid)? >= 0.0 { hi = mid } else { lo = mid }
+    }
+    Ok(Some(hi))
+}
+
+/// Figure 5: DP/W against the soil modulus. kc and kφ are scaled together (the soil's n and
+/// kc/kφ kept), the x axis shows kφ (kc when kφ = 0), from a quarter of the softest vehicle's
+/// break-even modulus to twice the largest of it and the scenario's.
+fn dpw_vs_k(
+    scenario: &Scenario,
+    base: &Report,
+) -> Result<(String, LineChart, String), ReportError> {
+    let units = scenario.units;
+    let params = scenario.soil.params();
+    let mut breaks = Vec::new();
+    for i in 0..base.vehicles.len() {
+        if let Some(s) = break_even_scale(scenario, i)? {
+            breaks.push(s);
+        }
+    }
+    let low = breaks.iter().copied().fold(f64::INFINITY, f64::min);
+    let high = breaks.iter().copied().fold(1.0, f64::max);
+    let (s0, s1) = if low.is_finite() {
+        (0.25 * low, 2.0 * high)
+    } else {
+        (0.05, 2.0)
+    };
+    // Below DP/W = -1 the curves only plunge: the chart stops there, the CSV does not.
+    let on_kphi = params.kphi > 0.0;
+    let (modulus, unit) = match (on_kphi, units) {
+        (true, UnitSystem::Imperial) => (params.kphi, "lb/in^(n+2)".to_owned()),
+        (true, UnitSystem::Si) => (kphi_to_si(params.kphi, params.n), "N/m^(n+2)".to_owned()),
+        (false, UnitSystem::Imperial) => (params.kc, "lb/in^(n+1)".to_owned()),
+        (false, UnitSystem::Si) => (kc_to_si(params.kc, params.n), "N/m^(n+1)".to_owned()),
+    };
+    let name = if on_kphi { "kphi" } else { "kc" };
+    let mut series: Vec<Series> = Vec::new();
+    for (i, v) in base.vehicles.iter().enumerate() {
+        // Two curves per vehicle, filled below: DP/W solid, DP_tractive/W dashed.
+        for (suffix, style) in [
+            ("DP/W", SeriesStyle::Line),
+            ("DP_tractive/W", SeriesStyle::Dashed),
+        ] {
+            series.push(Series {
+                name: format!("{} {suffix}", v.name),
+                points: Vec::new(),
+                style,
+                colour: i,
+            });
+        }
+    }
+    let mut csv = format!("vehicle,{name} [{unit}],dp_per_weight [-],dp_tractive_per_weight [-]\n");
+    // Log-spaced, so that the soft end where the vehicles turn NO-GO is resolved.
+    for i in 0..SAMPLES {
+        let s = s0 * (s1 / s0).powf(i as f64 / (SAMPLES - 1) as f64);
+        let report = evaluate(&with_moduli_scaled(scenario, s)?)?;
+        let x = s * modulus;
+        for (j, v) in report.vehicles.iter().enumerate() {
+            let (a, b) = (
+                get(&report, j, Row::DpPerWeight),
+                get(&report, j, Row::DpTractivePerWeight),
+            );
+            series[2 * j].points.push((x, a));
+            series[2 * j + 1].points.push((x, b));
+            let _ = writeln!(csv, "{},{x},{a},{b}", csv_name(&v.name));
+        }
+    }
+    let other = if on_kphi {
+        format!("kc = {} kphi", short(params.kc / params.kphi))
+    } else {
+        "kphi = 0".to_owned()
+    };
+    let chart = LineChart {
+        title: "Traction coefficient against soil modulus".to_owned(),
+        x_label: format!("{name} ({unit}); n = {}, {other}", short(params.n)),
+        y_label: "DP / W (-)".to_owned(),
+        series,
+        vertical_marks: vec![(modulus, format!("scenario {name} = {}", short(modulus)))],
+        shade_below_zero: Some("NO-GO (DP/W < 0)".to_owned()),
+        y_floor: Some(-1.0),
+    };
+    Ok(("dpw-vs-k".to_owned(), chart, csv))
+}
+
+fn tractive_force(
+    scenario: &Scenario,
+    base: &Report,
+) -> Result<Vec<(String, LineChart, String)>, ReportError> {
+    let units = scenario.units;
+    let length_unit = Dimension::Length.unit(units);
+    let stress_unit = Dimension::Pressure.unit(units);
+    let shear = scenario
+        .soil
+        .shear()
+        .with_peak_rule(scenario.operating.peak_rule())?;
+    let mut out = Vec::new();
+    for v in &base.vehicles {
+        let tau_max = v.rows.get(Row::SoilStrength).unwrap_or(f64::NAN);
+        let l = v.footprint.length;
+        let mut csv = format!("slip,x [{length_unit}],tractive_force [{stress_unit}]\n");
+        let mut series = Vec::new();
+        for (i, &slip) in FORCE_SLIPS.iter().enumerate() {
+            let mut points = Vec::new();
+            for x in grid(0.0, l, SAMPLES) {
+                let force = shear.tractive_force(tau_max, Slip::new(slip)?, x)?;
+                let (sx, sf) = (
+                    Dimension::Length.from_internal(x, units),
+                    Dimension::Pressure.from_internal(force, units),
+                );
+                points.push((sx, sf));
+                let _ = writeln!(csv, "{slip},{sx},{sf}");
+            }
+            series.push(Series {
+                name: format!("{:.0} % slip", slip * 100.0),
+                points,
+                style: SeriesStyle::Line,
+                colour: i,
+            });
+        }
+        let chart = LineChart {
+            title: format!("Tractive force under the contact: {} ({})", v.name, v.kind),
+            x_label: format!("distance x behind the front of the contact ({length_unit})"),
+            y_label: format!("tractive force tau ({stress_unit})"),
+            series,
+            vertical_marks: Vec::new(),
+            shade_below_zero: None,
+            y_floor: None,
+        };
+        out.push((format!("tractive-force-{}", file_name(&v.name)), chart, csv));
+    }
+    Ok(out)
+}
+
+fn tractive_effort_vs_slip(
+    scenario: &Scenario,
+    base: &Report,
+) -> Result<(String, LineChart, String), ReportError> {
+    let units = scenario.units;
+    let stress_unit = Dimension::Pressure.unit(units);
+    let first = &base.vehicles[0];
+    let tau_max = first.rows.get(Row::SoilStrength).unwrap_or(f64::NAN);
+    let l = first.footprint.length;
+    let mut csv = format!(
+        "soil,k1 [{}],k2,slip,tractive_effort [{stress_unit}]\n",
+        Dimension::InverseLength.unit(units)
+    );
+    let mut series = Vec::new();
+    for (i, (label, k1, k2)) in SHEAR_CHARACTERS.iter().enumerate() {
+        let curve = ShearCurve::new(*k1, *k2)?;
+        let k1_shown = Dimension::InverseLength.from_internal(*k1, units);
+        let mut points = Vec::new();
+        for slip in grid(0.0, 1.0, SAMPLES) {
+            let effort = curve.tractive_effort(tau_max, Slip::new(slip)?, l)?;
+            let shown = Dimension::Pressure.from_internal(effort, units);
+            points.push((100.0 * slip, shown));
+            let _ = writeln!(csv, "{},{k1_shown},{k2},{slip},{shown}", csv_name(label));
+        }
+        series.push(Series {
+            name: format!(
+                "{label}: K1 = {} {}, K2 = {k2}",
+                short(k1_shown),
+                Dimension::InverseLength.unit(units)
+            ),
+            points,
+            style: SeriesStyle::Line,
+            colour: i,
+        });
+    }
+    let chart = LineChart {
+        title: format!(
+            "Tractive effort against slip ({}: tau_max = {} {stress_unit}, l = {} {})",
+            first.name,
+            short(Dimension::Pressure.from_internal(tau_max, units)),
+            short(Dimension::Length.from_internal(l, units)),
+            Dimension::Length.unit(units)
+        ),
+        x_label: "slip i (%)".to_owned(),
+        y_label: format!("tractive effort per unit area ({stress_unit})"),
+        series,
+        vertical_marks: Vec::new(),
+        shade_below_zero: None,
+        y_floor: None,
+    };
+    Ok(("tractive-effort-vs-slip".to_owned(), chart, csv))
+}
+
+fn dp_vs_slip(
+    scenario: &Scenario,
+    base: &Report,
+) -> Result<(String, LineChart, String), ReportError> {
+    let units = scenario.units;
+    let force_unit = Dimension::Force.unit(units);
+    let mut csv = format!("vehicle,slip,drawbar_pull_tractive [{force_unit}]\n");
+    let mut series: Vec<Series> = base
+        .vehicles
+        .iter()
+        .enumerate()
+        .map(|(i, v)| Series {
+            name: format!("{} DP from tractive force", v.name),
+            points: Vec::new(),
+            style: SeriesStyle::Line,
+            colour: i,
+        })
+        .collect();
+    for slip in grid(0.0, 1.0, SAMPLES) {
+        let report = evaluate(&with_slip(scenario, slip)?)?;
+        for (i, v) in report.vehicles.iter().enumerate() {
+            let dp =
+                Dimension::Force.from_internal(get(&report, i, Row::DrawbarPullTractive), units);
+            series[i].points.push((100.0 * slip, dp));
+            let _ = writeln!(csv, "{},{slip},{dp}", csv_name(&v.name));
+        }
+    }
+    let operating = 100.0 * scenario.operating.slip().get();
+    let chart = LineChart {
+        title: "Drawbar pull from tractive force against slip".to_owned(),
+        x_label: "slip i (%)".to_owned(),
+        y_label: format!("drawbar pull tau(i x) A - Rc ({force_unit})"),
+        series,
+        vertical_marks: vec![(operating, format!("operating slip {} %", short(operating)))],
+        shade_below_zero: Some("NO-GO (DP < 0)".to_owned()),
+        y_floor: None,
+    };
+    Ok(("dp-vs-slip".to_owned(), chart, csv))
+}
+
+/// A number for a legend: four significant digits.
+fn short(value: f64) -> String {
+    crate::render::format_significant(value, 4)
+}
+
+/// A vehicle name as a file-name part: letters, digits, `-` and `_`, the rest `_`.
+fn file_name(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// A CSV field, quoted when needed (RFC 4180).
+fn csv_name(text: &str) -> String {
+    if text.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.to_owned()
+    }
+}

@@ -1,0 +1,267 @@
+//! BDTM's charts: every SVG parses and draws its curves, every CSV point is the library's
+//! own number, and the curves have the physics' shapes.
+
+use std::path::Path;
+
+use bekker_report::{
+    ChartFile, ChartKind, FORCE_SLIPS, FileFormat, Row, SHEAR_CHARACTERS, Scenario, chart,
+    evaluate, parse_scenario,
+};
+use bekker_shear::{ShearCurve, Slip};
+use bekker_soil::{Soil, SoilParams};
+
+fn golden() -> Scenario {
+    Scenario::spreadsheet().unwrap()
+}
+
+fn all(scenario: &Scenario) -> Vec<ChartFile> {
+    ChartKind::ALL
+        .iter()
+        .flat_map(|&k| chart(scenario, k).unwrap())
+        .collect()
+}
+
+/// The CSV's data rows, split into fields (the header dropped).
+fn rows(csv: &str) -> Vec<Vec<String>> {
+    csv.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(str::to_owned).collect())
+        .collect()
+}
+
+fn num(s: &str) -> f64 {
+    s.parse().unwrap()
+}
+
+#[test]
+fn all_charts_of_the_golden_case_parse_and_draw_their_curves() {
+    let files = all(&golden());
+    // dpw-vs-k, two tractive-force charts (one per vehicle), tractive-effort, dp-vs-slip.
+    assert_eq!(files.len(), 5);
+    let stems: Vec<&str> = files.iter().map(|f| f.stem.as_str()).collect();
+    assert_eq!(
+        stems,
+        [
+            "dpw-vs-k",
+            "tractive-force-tracked",
+            "tractive-force-wheeled",
+            "tractive-effort-vs-slip",
+            "dp-vs-slip"
+        ]
+    );
+    for file in &files {
+        let document =
+            roxmltree::Document::parse(&file.svg).unwrap_or_else(|e| panic!("{}: {e}", file.stem));
+        let curves = document
+            .descendants()
+            .filter(|n| n.has_tag_name("polyline"))
+            .count();
+        assert!(
+            curves >= file.chart.series.len(),
+            "{}: {curves} polylines",
+            file.stem
+        );
+        let text: String = document.descendants().filter_map(|n| n.text()).collect();
+        // Title, both axis titles with their units, and every legend entry.
+        assert!(text.contains(&file.chart.title), "{}", file.stem);
+        assert!(
+            text.contains(&file.chart.x_label) && text.contains(&file.chart.y_label),
+            "{}",
+            file.stem
+        );
+        for series in &file.chart.series {
+            assert!(
+                text.contains(&series.name),
+                "{}: legend {}",
+                file.stem,
+                series.name
+            );
+        }
+        assert!(rows(&file.csv).len() >= 101, "{}", file.stem);
+    }
+}
+
+#[test]
+fn charts_are_byte_identical_across_runs() {
+    assert_eq!(all(&golden()), all(&golden()));
+}
+
+#[test]
+fn tractive_force_points_are_the_kernel_and_zero_at_the_front() {
+    let scenario = golden();
+    let report = evaluate(&scenario).unwrap();
+    let curve = ShearCurve::new(0.3, 2.0).unwrap();
+    for (file, vehicle) in chart(&scenario, ChartKind::TractiveForce)
+        .unwrap()
+        .iter()
+        .zip(&report.vehicles)
+    {
+        let tau_max = vehicle.rows.get(Row::SoilStrength).unwrap();
+        let l = vehicle.footprint.length;
+        let data = rows(&file.csv);
+        assert_eq!(data.len(), FORCE_SLIPS.len() * 101);
+        for row in data.iter().step_by(7) {
+            let (slip, x, force) = (num(&row[0]), num(&row[1]), num(&row[2]));
+            let expected = curve
+                .tractive_force(tau_max, Slip::new(slip).unwrap(), x)
+                .unwrap();
+            assert!(
+                (force - expected).abs() <= 1e-12 * tau_max,
+                "{}: slip {slip} x {x}",
+                file.stem
+            );
+        }
+        for &slip in &FORCE_SLIPS {
+            let along: Vec<(f64, f64)> = data
+                .iter()
+                .filter(|r| num(&r[0]) == slip)
+                .map(|r| (num(&r[1]), num(&r[2])))
+                .collect();
+            // No displacement at the front of the contact, so no force there.
+            assert_eq!(along[0], (0.0, 0.0));
+            // The force peaks where S = i·x reaches S_m, when that lies on the contact.
+            let x_peak = curve.peak_displacement() / slip;
+            if x_peak < l {
+                let (x_max, _) = along
+                    .iter()
+                    .copied()
+                    .fold((0.0, f64::MIN), |a, b| if b.1 > a.1 { b } else { a });
+                assert!(
+                    (x_max - x_peak).abs() <= l / 100.0,
+                    "{} at {slip}: peak at {x_max}, S_m/i = {x_peak}",
+                    file.stem
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn tractive_effort_rises_from_zero_and_matches_the_kernel() {
+    let scenario = golden();
+    let report = evaluate(&scenario).unwrap();
+    let (tau_max, l) = (
+        report.vehicles[0].rows.get(Row::SoilStrength).unwrap(),
+        report.vehicles[0].footprint.length,
+    );
+    let file = &chart(&scenario, ChartKind::TractiveEffortVsSlip).unwrap()[0];
+    let data = rows(&file.csv);
+    for (label, k1, k2) in SHEAR_CHARACTERS {
+        let curve = ShearCurve::new(k1, k2).unwrap();
+        let points: Vec<(f64, f64)> = data
+            .iter()
+            .filter(|r| r[0] == label)
+            .map(|r| (num(&r[3]), num(&r[4])))
+            .collect();
+        assert_eq!(points.len(), 101, "{label}");
+        assert_eq!(points[0], (0.0, 0.0), "{label}: effort at zero slip");
+        assert!(
+            points[1].1 > 0.0 && points[2].1 > points[1].1,
+            "{label}: rises from zero"
+        );
+        for &(slip, effort) in points.iter().step_by(10) {
+            let expected = curve
+                .tractive_effort(tau_max, Slip::new(slip).unwrap(), l)
+                .unwrap();
+            assert!(
+                (effort - expected).abs() <= 1e-12 * tau_max,
+                "{label} at {slip}"
+            );
+        }
+        assert!(
+            file.chart
+                .series
+                .iter()
+                .any(|s| s.name.contains(&format!("K1 = {k1}"))
+                    && s.name.contains(&format!("K2 = {k2}")))
+        );
+    }
+}
+
+#[test]
+fn dp_vs_slip_meets_the_report_at_the_operating_slip() {
+    let scenario = golden();
+    let report = evaluate(&scenario).unwrap();
+    let file = &chart(&scenario, ChartKind::DpVsSlip).unwrap()[0];
+    for vehicle in &report.vehicles {
+        let at = rows(&file.csv)
+            .into_iter()
+            .find(|r| r[0] == vehicle.name && num(&r[1]) == 0.2)
+            .unwrap();
+        let expected = vehicle.rows.get(Row::DrawbarPullTractive).unwrap();
+        assert!((num(&at[2]) - expected).abs() <= 1e-9 * expected.abs());
+    }
+    assert_eq!(file.chart.vertical_marks[0].0, 20.0);
+}
+
+#[test]
+fn dpw_vs_k_points_are_the_report_of_the_scaled_soil_and_cross_zero() {
+    let scenario = golden();
+    let file = &chart(&scenario, ChartKind::DpwVsK).unwrap()[0];
+    let data = rows(&file.csv);
+    let params = scenario.soil.params();
+    for row in data.iter().step_by(13) {
+        let kphi = num(&row[1]);
+        // kc scales with kφ, keeping the scenario's ratio kc/kφ.
+        let scale = kphi / params.kphi;
+        let soil = Soil::new(SoilParams {
+            kc: params.kc * scale,
+            kphi,
+            ..params
+        })
+        .unwrap();
+        let report = evaluate(&Scenario {
+            soil,
+            ..scenario.clone()
+        })
+        .unwrap();
+        let vehicle = report.vehicles.iter().find(|v| v.name == row[0]).unwrap();
+        assert!((num(&row[2]) - vehicle.rows.get(Row::DpPerWeight).unwrap()).abs() <= 1e-12);
+        assert!(
+            (num(&row[3]) - vehicle.rows.get(Row::DpTractivePerWeight).unwrap()).abs() <= 1e-12
+        );
+    }
+    // The range shows every vehicle go from NO-GO to GO.
+    for name in ["tracked", "wheeled"] {
+        let dpw: Vec<f64> = data
+            .iter()
+            .filter(|r| r[0] == name)
+            .map(|r| num(&r[2]))
+            .collect();
+        assert!(dpw[0] < 0.0 && *dpw.last().unwrap() > 0.0, "{name}");
+        assert!(
+            dpw.windows(2).all(|w| w[1] >= w[0]),
+            "{name}: DP/W grows with the modulus"
+        );
+    }
+    assert_eq!(file.chart.vertical_marks[0].0, 3.0);
+}
+
+#[test]
+fn si_scenarios_chart_in_si_units() {
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/spreadsheet-si.toml"),
+    )
+    .unwrap();
+    let scenario = parse_scenario(&text, FileFormat::Toml).unwrap();
+    let files = all(&scenario);
+    assert!(files[0].chart.x_label.contains("N/m^(n+2)"));
+    assert!(files[1].csv.starts_with("slip,x [m],tractive_force [Pa]"));
+    assert!(files[4].chart.y_label.contains("(N)"));
+}
+
+#[test]
+fn committed_charts_in_docs_are_current() {
+    // docs/render-charts.sh writes them; the README shows them.
+    let docs = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/charts");
+    for file in all(&golden()) {
+        let committed = std::fs::read_to_string(docs.join(format!("{}.svg", file.stem))).unwrap();
+        assert!(
+            committed == file.svg,
+            "docs/charts/{}.svg is stale: run docs/render-charts.sh",
+            file.stem
+        );
+        let csv = std::fs::read_to_string(docs.join(format!("{}.csv", file.stem))).unwrap();
+        assert!(csv == file.csv, "docs/charts/{}.csv is stale", file.stem);
+    }
+}

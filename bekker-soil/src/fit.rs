@@ -1,0 +1,664 @@
+//! Soil parameters from field measurements: Bevameter plate tests, the Mohr-Coulomb failure
+//! line and shear-displacement curves, fitted by least squares.
+//!
+//! Every fit works in whatever consistent units the data are in and returns its parameters in
+//! those units (kc in force/length^(n+1) of the data, K1 in 1/length of the data, …), with
+//! standard errors, R² and the residuals' RMS. Data that cannot determine the parameters is
+//! refused with a [`FitError`] that says why.
+
+use bekker_shear::ShearCurve;
+use nalgebra::{DMatrix, DVector};
+use thiserror::Error;
+
+/// Why a fit was refused.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum FitError {
+    /// A measurement is not a finite number > 0 (or ≥ 0 where zero is allowed).
+    #[error("point {index} ({field} = {value}): allowed {allowed}")]
+    BadPoint {
+        /// The point's position in the data, from 1.
+        index: usize,
+        /// The column.
+        field: &'static str,
+        /// The value given.
+        value: f64,
+        /// The allowed range.
+        allowed: &'static str,
+    },
+    /// Fewer points than the fit has parameters.
+    #[error("{points} points cannot determine {parameters} parameters: give at least {parameters}")]
+    TooFewPoints {
+        /// How many points were given.
+        points: usize,
+        /// How many parameters the fit has.
+        parameters: usize,
+    },
+    /// The data do not vary enough to determine a parameter.
+    #[error("the data cannot determine the fit: {0}")]
+    IllPosed(&'static str),
+    /// The best fit is not physical (for example a falling failure line).
+    #[error("the best fit is not physical: {0}")]
+    Unphysical(String),
+    /// The iterative fit did not converge.
+    #[error("the fit did not converge: {0}")]
+    NoConvergence(&'static str),
+}
+
+/// One fitted parameter.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Estimate {
+    /// The value, in the units of the data.
+    pub value: f64,
+    /// Its standard error, when the data have more points than parameters.
+    pub std_error: Option<f64>,
+}
+
+/// How well a fit matches its data.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FitQuality {
+    /// The coefficient of determination of the fitted quantity, 1 − SSR/SST.
+    pub r_squared: f64,
+    /// The root mean square of the residuals, in the unit of the fitted quantity.
+    pub rms: f64,
+    /// The residuals (model − measurement), in the order of the points.
+    pub residuals: Vec<f64>,
+    /// Remarks (for example a parameter held at a bound).
+    pub notes: Vec<String>,
+}
+
+/// One Bevameter reading: plate width b, sinkage z and pressure p (all > 0).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlatePoint {
+    /// Plate width b (length).
+    pub plate_width: f64,
+    /// Sinkage z (length).
+    pub sinkage: f64,
+    /// Pressure p (stress).
+    pub pressure: f64,
+}
+
+/// The fit of p = (kc/b + kφ)·z^n.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BevameterFit {
+    /// kc, force/length^(n+1).
+    pub kc: Estimate,
+    /// kφ, force/length^(n+2).
+    pub kphi: Estimate,
+    /// n, dimensionless.
+    pub n: Estimate,
+    /// The modulus kc/b + kφ of each plate width, from the fit: (b, modulus).
+    pub plate_moduli: Vec<(f64, f64)>,
+    /// How well it fits (residuals in pressure).
+    pub quality: FitQuality,
+}
+
+/// The fit of τ = c + p·tan φ.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MohrCoulombFit {
+    /// Cohesion c (stress).
+    pub cohesion: Estimate,
+    /// Friction angle φ, degrees.
+    pub friction_angle_deg: Estimate,
+    /// How well it fits (residuals in shear strength).
+    pub quality: FitQuality,
+}
+
+/// The fits of one shear-displacement curve: Bekker's K1, K2 and Janosi's K.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShearFit {
+    /// The peak shear stress of Bekker's curve (stress).
+    pub tau_peak: Estimate,
+    /// K1 (1/length).
+    pub k1: Estimate,
+    /// K2 (dimensionless, ≥ 1).
+    pub k2: Estimate,
+    /// How well Bekker's curve fits.
+    pub quality: FitQuality,
+    /// The asymptotic stress of Janosi's curve τmax·(1 − e^(−S/K)) (stress).
+    pub janosi_tau_max: Estimate,
+    /// Janosi's K (length).
+    pub janosi_k: Estimate,
+    /// How well Janosi's curve fits.
+    pub janosi_quality: FitQuality,
+}
+
+fn check(index: usize, field: &'static str, value: f64, allow_zero: bool) -> Result<f64, FitError> {
+    let ok = value.is_finite()
+        && if allow_zero {
+            value >= 0.0
+        } else {
+            value > 0.0
+        };
+    if ok {
+        Ok(value)
+    } else {
+        Err(FitError::BadPoint {
+            index: index + 1,
+            field,
+            value,
+            allowed: if allow_zero { "[0, inf)" } else { "(0, inf)" },
+        })
+    }
+}
+
+/// Fits Bekker's pressure-sinkage law p = (kc/b + kφ)·z^n to plate tests of two or more
+/// widths: n common to all plates, kc and kφ from the plate moduli.
+///
+/// The fit starts from the straight lines ln p = ln k_b + n·ln z (one k_b per plate, one n)
+/// and k_b = kc/b + kφ, which is Bekker's two-plate method when there are two plates, then
+/// minimises the relative pressure residuals over all points by Levenberg-Marquardt. A kc
+/// or kφ that comes out negative is held at 0 and the fit repeated (a note says so).
+///
+/// ```
+/// use bekker_soil::{PlatePoint, fit_bevameter};
+/// // Readings of p = (20/b + 3)·z^0.9 on 2 in and 4 in plates.
+/// let points: Vec<PlatePoint> = [2.0, 4.0].iter().flat_map(|&b| {
+///     [0.5, 1.0, 2.0].map(move |z: f64| PlatePoint {
+///         plate_width: b, sinkage: z, pressure: (20.0 / b + 3.0) * z.powf(0.9),
+///     })
+/// }).collect();
+/// let fit = fit_bevameter(&points)?;
+/// assert!((fit.n.value - 0.9).abs() < 1e-9 && (fit.kc.value - 20.0).abs() < 1e-7);
+/// # Ok::<(), bekker_soil::FitError>(())
+/// ```
+pub fn fit_bevameter(points: &[PlatePoint]) -> Result<BevameterFit, FitError> {
+    for (i, p) in points.iter().enumerate() {
+        check(i, "plate_width", p.plate_width, false)?;
+        check(i, "sinkage", p.sinkage, false)?;
+        check(i, "pressure", p.pressure, false)?;
+    }
+    if points.len() < 3 {
+        return Err(FitError::TooFewPoints {
+            points: points.len(),
+            parameters: 3,
+        });
+    }
+    let mut widths: Vec<f64> = Vec::new();
+    for p in points {
+        if !widths.contains(&p.plate_width) {
+            widths.push(p.plate_width);
+        }
+    }
+    if widths.len() < 2 {
+        return Err(FitError::IllPosed(
+            "all points have one plate width; kc and kphi need two or more",
+        ));
+    }
+    let plate_of = |p: &PlatePoint| widths.iter().position(|&w| w == p.plate_width).unwrap_or(0);
+    let n_varies = widths.iter().any(|&w| {
+        let mut z = points
+            .iter()
+            .filter(|p| p.plate_width == w)
+            .map(|p| p.sinkage);
+        let first = z.next();
+        z.any(|v| Some(v) != first)
+    });
+    if !n_varies {
+        return Err(FitError::IllPosed(
+            "every plate has a single sinkage, so the exponent n is undetermined",
+        ));
+    }
+    // ln p = ln k_j + n·ln z, linear in (ln k_1 … ln k_m, n).
+    let m = widths.len();
+    let design = DMatrix::from_fn(points.len(), m + 1, |i, j| {
+        if j == m {
+            points[i].sinkage.ln()
+        } else if plate_of(&points[i]) == j {
+            1.0
+        } else {
+            0.0
+        }
+    });
+    let target = DVector::from_iterator(points.len(), points.iter().map(|p| p.pressure.ln()));
+    let logs = least_squares(&design, &target)?;
+    let n0 = logs[m];
+    // k_j = kc/b_j + kφ, linear in (kc, kφ).
+    let moduli_design = DMatrix::from_fn(m, 2, |i, j| if j == 0 { 1.0 / widths[i] } else { 1.0 });
+    let moduli = DVector::from_iterator(m, (0..m).map(|j| logs[j].exp()));
+    let start = least_squares(&moduli_design, &moduli)?;
+
+    let model = |kc: f64, kphi: f64, n: f64, p: &PlatePoint| {
+        (kc / p.plate_width + kphi) * p.sinkage.powf(n)
+    };
+    let relative = |x: &DVector<f64>| -> Option<DVector<f64>> {
+        let r = DVector::from_iterator(
+            points.len(),
+            points
+                .iter()
+                .map(|p| model(x[0], x[1], x[2], p) / p.pressure - 1.0),
+        );
+        r.iter().all(|v| v.is_finite()).then_some(r)
+    };
+    let mut notes = Vec::new();
+    let mut x = levenberg_marquardt(&relative, DVector::from_vec(vec![start[0], start[1], n0]))?;
+    // Hold a negative modulus at zero and fit the other two.
+    for (index, name) in [(0usize, "kc"), (1, "kphi")] {
+        if x[index] < 0.0 {
+            notes.push(format!(
+                "{name} held at 0: the unconstrained fit gave {:.6} (the moduli of the plates do not support it)",
+                x[index]
+            ));
+            let other = 1 - index;
+            let reduced = |y: &DVector<f64>| {
+                let mut full = DVector::from_vec(vec![0.0, 0.0, y[1]]);
+                full[other] = y[0];
+                relative(&full)
+            };
+            let y =
+                levenberg_marquardt(&reduced, DVector::from_vec(vec![x[other].max(1e-12), x[2]]))?;
+            x = DVector::from_vec(vec![0.0, 0.0, y[1]]);
+            x[other] = y[0];
+        }
+    }
+    if x[0] < 0.0 || x[1] < 0.0 || x[2] <= 0.0 {
+        return Err(FitError::Unphysical(format!(
+            "kc = {}, kphi = {}, n = {} (each must be >= 0 and n > 0)",
+            x[0], x[1], x[2]
+        )));
+    }
+    let absolute = |x: &DVector<f64>| {
+        DVector::from_iterator(
+            points.len(),
+            points
+                .iter()
+                .map(|p| model(x[0], x[1], x[2], p) - p.pressure),
+        )
+    };
+    let free: Vec<usize> = (0..3).filter(|&i| !(i < 2 && x[i] == 0.0)).collect();
+    let errors = standard_errors(
+        &|y: &DVector<f64>| Some(relative(y)?.component_mul(&pressures(points))),
+        &x,
+        &free,
+    );
+    let residuals: Vec<f64> = absolute(&x).iter().copied().collect();
+    let measured: Vec<f64> = points.iter().map(|p| p.pressure).collect();
+    Ok(BevameterFit {
+        kc: Estimate {
+            value: x[0],
+            std_error: errors[0],
+        },
+        kphi: Estimate {
+            value: x[1],
+            std_error: errors[1],
+        },
+        n: Estimate {
+            value: x[2],
+            std_error: errors[2],
+        },
+        plate_moduli: widths.iter().map(|&b| (b, x[0] / b + x[1])).collect(),
+        quality: quality(&measured, residuals, notes),
+    })
+}
+
+fn pressures(points: &[PlatePoint]) -> DVector<f64> {
+    DVector::from_iterator(points.len(), points.iter().map(|p| p.pressure))
+}
+
+/// Fits the Mohr-Coulomb failure line τ = c + p·tan φ to (normal pressure ≥ 0, shear
+/// strength ≥ 0) pairs by least squares on the relative residuals (the error of a shear-box
+/// reading grows with the strength it reads), or on the plain residuals when a strength is 0.
+/// A negative intercept is held at c = 0 (a note says so); a falling line is refused.
+///
+/// ```
+/// use bekker_soil::fit_mohr_coulomb;
+/// let tan30 = 30f64.to_radians().tan();
+/// let points: Vec<(f64, f64)> = [1.0, 3.0, 6.0, 10.0].iter().map(|&p| (p, 0.2 + p * tan30)).collect();
+/// let fit = fit_mohr_coulomb(&points)?;
+/// assert!((fit.cohesion.value - 0.2).abs() < 1e-12);
+/// assert!((fit.friction_angle_deg.value - 30.0).abs() < 1e-9);
+/// # Ok::<(), bekker_soil::FitError>(())
+/// ```
+pub fn fit_mohr_coulomb(points: &[(f64, f64)]) -> Result<MohrCoulombFit, FitError> {
+    for (i, &(p, tau)) in points.iter().enumerate() {
+        check(i, "normal_pressure", p, true)?;
+        check(i, "shear_strength", tau, true)?;
+    }
+    if points.len() < 2 {
+        return Err(FitError::TooFewPoints {
+            points: points.len(),
+            parameters: 2,
+        });
+    }
+    if points.iter().all(|&(p, _)| p == points[0].0) {
+        return Err(FitError::IllPosed(
+            "every point has the same normal pressure, so the slope tan(phi) is undetermined",
+        ));
+    }
+    let count = points.len();
+    // Row weights 1/τ turn the problem into one on relative residuals.
+    let relative = points.iter().all(|&(_, tau)| tau > 0.0);
+    let weight = |tau: f64| if relative { 1.0 / tau } else { 1.0 };
+    let target = DVector::from_iterator(count, points.iter().map(|&(_, tau)| tau * weight(tau)));
+    let full = DMatrix::from_fn(count, 2, |i, j| {
+        weight(points[i].1) * if j == 0 { 1.0 } else { points[i].0 }
+    });
+    let mut notes = Vec::new();
+    let mut line = least_squares(&full, &target)?;
+    let mut design = full.clone();
+    let through_origin = line[0] < 0.0;
+    if through_origin {
+        notes.push(format!(
+            "c held at 0: the unconstrained line crosses the axis at {:.6}",
+            line[0]
+        ));
+        design = full.columns(1, 1).into_owned();
+        let slope = least_squares(&design, &target)?;
+        line = DVector::from_vec(vec![0.0, slope[0]]);
+    }
+    let (c, slope) = (line[0], line[1]);
+    if slope < 0.0 {
+        return Err(FitError::Unphysical(format!(
+            "the shear strength falls with normal pressure (slope {slope:.6}): not a Mohr-Coulomb soil"
+        )));
+    }
+    // Standard errors: σ²·(XᵀX)⁻¹ of the weighted system.
+    let parameters = design.ncols();
+    let dof = count.saturating_sub(parameters);
+    let weighted_residuals = if through_origin {
+        &design * DVector::from_vec(vec![slope]) - &target
+    } else {
+        &design * &line - &target
+    };
+    let covariance = (dof > 0)
+        .then(|| (design.transpose() * &design).try_inverse())
+        .flatten()
+        .map(|inverse| inverse * (weighted_residuals.norm_squared() / dof as f64));
+    let (se_c, se_slope) = match covariance {
+        None => (None, None),
+        Some(cov) if through_origin => (None, Some(cov[(0, 0)].sqrt())),
+        Some(cov) => (Some(cov[(0, 0)].sqrt()), Some(cov[(1, 1)].sqrt())),
+    };
+    // φ = atan(slope); its standard error by the derivative 1/(1 + slope²), in degrees.
+    let phi = slope.atan().to_degrees();
+    let se_phi = se_slope.map(|s| (s / (1.0 + slope * slope)).to_degrees());
+    let residuals: Vec<f64> = points.iter().map(|&(p, tau)| c + slope * p - tau).collect();
+    let measured: Vec<f64> = points.iter().map(|&(_, tau)| tau).collect();
+    Ok(MohrCoulombFit {
+        cohesion: Estimate {
+            value: c,
+            std_error: se_c,
+        },
+        friction_angle_deg: Estimate {
+            value: phi,
+            std_error: se_phi,
+        },
+        quality: quality(&measured, residuals, notes),
+    })
+}
+
+/// Fits Bekker's shear-displacement curve τ = τ_peak·y(S)/y_max (K1 > 0, K2 ≥ 1) and, for
+/// comparison, Janosi's τ = τmax·(1 − e^(−S/K)) to (displacement ≥ 0, shear stress ≥ 0)
+/// pairs measured at one normal pressure, by Levenberg-Marquardt from several starting
+/// shapes (K2 = 1.01 to 100, K1 set so that the peak sits at the largest measured stress).
+///
+/// ```
+/// use bekker_shear::ShearCurve;
+/// use bekker_soil::fit_shear;
+/// let curve = ShearCurve::new(0.3, 2.0)?;
+/// let points: Vec<(f64, f64)> = (1..=30).map(|i| {
+///     let s = 0.5 * i as f64;
+///     (s, 4.0 * curve.normalized(s).unwrap())
+/// }).collect();
+/// let fit = fit_shear(&points)?;
+/// assert!((fit.k1.value - 0.3).abs() < 1e-7 && (fit.k2.value - 2.0).abs() < 1e-6);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn fit_shear(points: &[(f64, f64)]) -> Result<ShearFit, FitError> {
+    for (i, &(s, tau)) in points.iter().enumerate() {
+        check(i, "displacement", s, true)?;
+        check(i, "shear_stress", tau, true)?;
+    }
+    if points.len() < 3 {
+        return Err(FitError::TooFewPoints {
+            points: points.len(),
+            parameters: 3,
+        });
+    }
+    let (s_peak, tau_peak) = points
+        .iter()
+        .copied()
+        .fold((0.0, 0.0), |best, p| if p.1 > best.1 { p } else { best });
+    if tau_peak <= 0.0 {
+        return Err(FitError::IllPosed("every shear stress is 0"));
+    }
+    if s_peak <= 0.0 {
+        return Err(FitError::IllPosed(
+            "the largest stress is at zero displacement",
+        ));
+    }
+    let distinct = {
+        let mut s: Vec<f64> = points.iter().map(|p| p.0).collect();
+        s.sort_by(f64::total_cmp);
+        s.dedup();
+        s.len()
+    };
+    if distinct < 3 {
+        return Err(FitError::IllPosed(
+            "fewer than three distinct displacements",
+        ));
+    }
+    let measured: Vec<f64> = points.iter().map(|p| p.1).collect();
+
+    // Bekker: q = (ln τ_peak, ln K1, ln(K2 − 1)).
+    let bekker = |tau: f64, k1: f64, k2: f64| -> Option<DVector<f64>> {
+        let curve = ShearCurve::new(k1, k2).ok()?;
+        let r: Option<Vec<f64>> = points
+            .iter()
+            .map(|&(s, t)| curve.normalized(s).ok().map(|y| tau * y - t))
+            .collect();
+        Some(DVector::from_vec(r?))
+    };
+    let transformed = |q: &DVector<f64>| bekker(q[0].exp(), q[1].exp(), 1.0 + q[2].exp());
+    let mut best: Option<(f64, DVector<f64>)> = None;
+    for k2 in [1.01, 1.2, 1.5, 2.0, 3.0, 5.0, 10.0, 30.0, 100.0] {
+        let curve_k1 =
+            ShearCurve::new(1.0, k2).map_err(|_| FitError::NoConvergence("bad start"))?;
+        // Place the start's peak at the largest measured stress: S_m scales as 1/K1.
+        let k1 = curve_k1.peak_displacement() / s_peak;
+        let start = DVector::from_vec(vec![tau_peak.ln(), k1.ln(), (k2 - 1.0f64).ln()]);
+        let fitted = levenberg_marquardt(&transformed, start)
+            .ok()
+            .and_then(|q| transformed(&q).map(|r| (r.norm_squared(), q)));
+        if let Some((cost, q)) = fitted
+            && best.as_ref().is_none_or(|(c, _)| cost < *c)
+        {
+            best = Some((cost, q));
+        }
+    }
+    let (_, q) = best.ok_or(FitError::NoConvergence("no starting shape converged"))?;
+    let x = DVector::from_vec(vec![q[0].exp(), q[1].exp(), 1.0 + q[2].exp()]);
+    let errors = standard_errors(
+        &|y: &DVector<f64>| bekker(y[0], y[1], y[2].max(1.0)),
+        &x,
+        &[0, 1, 2],
+    );
+    let residuals: Vec<f64> = bekker(x[0], x[1], x[2])
+        .ok_or(FitError::NoConvergence("the fitted curve is invalid"))?
+        .iter()
+        .copied()
+        .collect();
+    let mut notes = Vec::new();
+    if x[2] < 1.0 + 1e-9 {
+        notes.push("K2 at its bound 1 (a critically damped curve)".to_owned());
+    }
+
+    // Janosi: q = (ln τmax, ln K).
+    let janosi = |tau: f64, k: f64| -> Option<DVector<f64>> {
+        let r = DVector::from_iterator(
+            points.len(),
+            points.iter().map(|&(s, t)| -tau * (-s / k).exp_m1() - t),
+        );
+        r.iter().all(|v| v.is_finite()).then_some(r)
+    };
+    let rise = points
+        .iter()
+        .filter(|p| p.1 >= 0.63 * tau_peak)
+        .map(|p| p.0)
+        .fold(f64::INFINITY, f64::min)
+        .max(s_peak * 1e-3);
+    let jq = levenberg_marquardt(
+        &|q: &DVector<f64>| janosi(q[0].exp(), q[1].exp()),
+        DVector::from_vec(vec![tau_peak.ln(), rise.ln()]),
+    )?;
+    let jx = DVector::from_vec(vec![jq[0].exp(), jq[1].exp()]);
+    let jerrors = standard_errors(&|y: &DVector<f64>| janosi(y[0], y[1]), &jx, &[0, 1]);
+    let jresiduals: Vec<f64> = janosi(jx[0], jx[1])
+        .ok_or(FitError::NoConvergence(
+            "the fitted Janosi curve is invalid",
+        ))?
+        .iter()
+        .copied()
+        .collect();
+    Ok(ShearFit {
+        tau_peak: Estimate {
+            value: x[0],
+            std_error: errors[0],
+        },
+        k1: Estimate {
+            value: x[1],
+            std_error: errors[1],
+        },
+        k2: Estimate {
+            value: x[2],
+            std_error: errors[2],
+        },
+        quality: quality(&measured, residuals, notes),
+        janosi_tau_max: Estimate {
+            value: jx[0],
+            std_error: jerrors[0],
+        },
+        janosi_k: Estimate {
+            value: jx[1],
+            std_error: jerrors[1],
+        },
+        janosi_quality: quality(&measured, jresiduals, Vec::new()),
+    })
+}
+
+fn quality(measured: &[f64], residuals: Vec<f64>, notes: Vec<String>) -> FitQuality {
+    let count = measured.len().max(1) as f64;
+    let mean = measured.iter().sum::<f64>() / count;
+    let sst: f64 = measured.iter().map(|m| (m - mean).powi(2)).sum();
+    let ssr: f64 = residuals.iter().map(|r| r * r).sum();
+    FitQuality {
+        r_squared: if sst > 0.0 { 1.0 - ssr / sst } else { 1.0 },
+        rms: (ssr / count).sqrt(),
+        residuals,
+        notes,
+    }
+}
+
+/// Least squares of `design`·x ≈ `target` by SVD; refuses a rank-deficient design.
+fn least_squares(design: &DMatrix<f64>, target: &DVector<f64>) -> Result<DVector<f64>, FitError> {
+    let svd = design.clone().svd(true, true);
+    let largest = svd.singular_values.max();
+    if largest.is_nan() || largest <= 0.0 || svd.rank(largest * 1e-12) < design.ncols() {
+        return Err(FitError::IllPosed("the measurements do not vary enough"));
+    }
+    svd.solve(target, largest * 1e-12)
+        .map_err(|_| FitError::IllPosed("the least-squares system is singular"))
+}
+
+/// The Jacobian of `residuals` at `x` by central differences.
+fn jacobian(
+    residuals: &dyn Fn(&DVector<f64>) -> Option<DVector<f64>>,
+    x: &DVector<f64>,
+    r: &DVector<f64>,
+) -> Option<DMatrix<f64>> {
+    let mut jac = DMatrix::zeros(r.len(), x.len());
+    for j in 0..x.len() {
+        let h = 1e-6 * x[j].abs().max(1e-6);
+        let mut plus = x.clone();
+        let mut minus = x.clone();
+        plus[j] += h;
+        minus[j] -= h;
+        let (rp, rm) = (residuals(&plus)?, residuals(&minus)?);
+        jac.set_column(j, &((rp - rm) / (2.0 * h)));
+    }
+    Some(jac)
+}
+
+/// Minimises ‖r(x)‖² by Levenberg-Marquardt with Marquardt's diagonal scaling.
+fn levenberg_marquardt(
+    residuals: &dyn Fn(&DVector<f64>) -> Option<DVector<f64>>,
+    start: DVector<f64>,
+) -> Result<DVector<f64>, FitError> {
+    let mut x = start;
+    let mut r = residuals(&x).ok_or(FitError::NoConvergence("the starting point is invalid"))?;
+    let mut cost = r.norm_squared();
+    let mut lambda = 1e-3;
+    for _ in 0..500 {
+        if cost == 0.0 {
+            break;
+        }
+        let Some(jac) = jacobian(residuals, &x, &r) else {
+            return Err(FitError::NoConvergence("the Jacobian is not finite"));
+        };
+        let jtj = jac.transpose() * &jac;
+        let gradient = jac.transpose() * &r;
+        let mut improved = false;
+        for _ in 0..30 {
+            let mut a = jtj.clone();
+            for i in 0..x.len() {
+                a[(i, i)] += lambda * jtj[(i, i)].max(1e-300);
+            }
+            let Some(step) = a.lu().solve(&(-&gradient)) else {
+                lambda *= 10.0;
+                continue;
+            };
+            let trial = &x + &step;
+            match residuals(&trial) {
+                Some(rt) if rt.norm_squared() < cost => {
+                    let small = step.norm() <= 1e-15 * (x.norm() + 1e-15);
+                    x = trial;
+                    r = rt;
+                    let previous = cost;
+                    cost = r.norm_squared();
+                    lambda = (lambda / 10.0).max(1e-15);
+                    improved = true;
+                    if small || previous - cost <= 1e-30 + 1e-16 * previous {
+                        return Ok(x);
+                    }
+                    break;
+                }
+                _ => lambda *= 10.0,
+            }
+        }
+        if !improved {
+            // No step lowers the cost: a minimum to working precision.
+            return Ok(x);
+        }
+    }
+    Ok(x)
+}
+
+/// Standard errors of the parameters `free` of a fit at `x`: √diag(σ²·(JᵀJ)⁻¹) with
+/// σ² = SSR/(m − p); `None` where there are no degrees of freedom or JᵀJ is singular.
+fn standard_errors(
+    residuals: &dyn Fn(&DVector<f64>) -> Option<DVector<f64>>,
+    x: &DVector<f64>,
+    free: &[usize],
+) -> Vec<Option<f64>> {
+    let mut errors = vec![None; x.len()];
+    let Some(r) = residuals(x) else { return errors };
+    let dof = r.len().saturating_sub(free.len());
+    if dof == 0 {
+        return errors;
+    }
+    let Some(full) = jacobian(residuals, x, &r) else {
+        return errors;
+    };
+    let jac = full.select_columns(free);
+    let Some(inverse) = (jac.transpose() * &jac).try_inverse() else {
+        return errors;
+    };
+    let sigma2 = r.norm_squared() / dof as f64;
+    for (k, &i) in free.iter().enumerate() {
+        let variance = sigma2 * inverse[(k, k)];
+        if variance.is_finite() && variance >= 0.0 {
+            errors[i] = Some(variance.sqrt());
+        }
+    }
+    errors
+}

@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Draws the golden case's charts into docs/charts/ (SVG and CSV, committed) and renders each
+# SVG to PNG in a scratch folder for a look (needs rsvg-convert: apt-get install librsvg2-bin).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo run --release --quiet -- chart all --out docs/charts
+png=${1:-$(mktemp -d)}
+mkdir -p "$png"
+for svg in docs/charts/*.svg; do
+    rsvg-convert "$svg" -o "$png/$(basename "${svg%.svg}").png"
+done
+echo "PNG renderings in $png"
