@@ -926,7 +926,7 @@ fn toml_to_json(value: toml::Value, path: &str) -> Result<Value> {
 /// The known word closest to `word`, when it is close enough to be a likely typo: an edit
 /// distance of at most a third of its length (and at least 1), or a prefix of three or more
 /// letters.
-fn suggestion<'k>(word: &str, known: &[&'k str]) -> Option<&'k str> {
+pub(crate) fn suggestion<'k>(word: &str, known: &[&'k str]) -> Option<&'k str> {
     let word = word.to_ascii_lowercase();
     let limit = (word.chars().count() / 3).max(1);
     known

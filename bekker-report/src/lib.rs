@@ -37,6 +37,7 @@ mod chart;
 mod error;
 mod evaluate;
 mod file;
+mod measure;
 mod render;
 mod rows;
 mod scenario;
@@ -50,6 +51,7 @@ pub use chart::{
 pub use error::{ReportError, VehicleProblem};
 pub use evaluate::{Report, VehicleReport, evaluate};
 pub use file::{FileFormat, ScenarioError, parse_scenario};
+pub use measure::{FitKind, FitReport, FittedParameter, MeasurementError, fit_measurements};
 pub use render::{SIGNIFICANT_DIGITS, format_significant};
 pub use rows::{Row, Rows, Section};
 pub use scenario::{Operating, SPREADSHEET_PEAK_STEP, Scenario};

@@ -9,7 +9,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use bekker_report::{
-    ChartKind, FileFormat, Report, SPREADSHEET_PEAK_STEP, Scenario, chart, evaluate, parse_scenario,
+    ChartKind, FileFormat, FitKind, Report, SPREADSHEET_PEAK_STEP, Scenario, UnitSystem, chart,
+    evaluate, fit_measurements, parse_scenario,
 };
 use bekker_shear::PeakRule;
 use bekker_soil::{CATALOGUE, NativeUnits};
@@ -21,7 +22,8 @@ Examples:
   bdtm --format json                     the same as JSON
   bdtm run examples/spreadsheet.toml     a scenario file (TOML or JSON, imperial or SI)
   bdtm soils                             the soil catalogue
-  bdtm chart all --out charts            BDTM's charts as SVG and CSV";
+  bdtm chart all --out charts            BDTM's charts as SVG and CSV
+  bdtm fit bevameter plates.csv          soil parameters from field measurements";
 
 const RUN_EXAMPLES: &str = "\
 Example:
@@ -48,6 +50,18 @@ of vehicles:
   grouser_height = 2
 
 examples/spreadsheet.toml shows every key, WES data included.";
+
+const FIT_EXAMPLES: &str = "\
+Examples:
+  bdtm fit bevameter examples/measurements/plates.csv
+  bdtm fit mohr-coulomb examples/measurements/shear-box.csv --format toml
+  bdtm fit shear examples/measurements/shear-curve.csv --chart shear-fit.svg
+  bdtm fit bevameter plates-si.csv --units si --format json
+
+bevameter: columns plate_width,sinkage,pressure with two or more plate widths; fits
+p = (kc/b + kphi) z^n (n common to all plates). mohr-coulomb: normal_pressure,shear_strength;
+fits tau = c + p tan(phi). shear: displacement,shear_stress at one normal pressure; fits
+Bekker's K1, K2 (K2 >= 1) and Janosi's K. Lines starting with # are comments.";
 
 const CHART_EXAMPLES: &str = "\
 Examples:
@@ -90,6 +104,28 @@ enum Command {
     /// List the soil catalogue: name, values in their published units, source.
     #[command(after_help = SOILS_EXAMPLES)]
     Soils,
+    /// Fit soil parameters to field measurements in a CSV file.
+    #[command(after_help = FIT_EXAMPLES)]
+    Fit {
+        /// What the file holds: bevameter (plate_width,sinkage,pressure), mohr-coulomb
+        /// (normal_pressure,shear_strength) or shear (displacement,shear_stress).
+        #[arg(value_parser = ["bevameter", "mohr-coulomb", "shear"])]
+        kind: String,
+        /// The CSV file of measurements.
+        file: PathBuf,
+        /// The unit system of the file's values (and of the fitted parameters).
+        #[arg(long, value_enum, default_value_t = Units::Imperial)]
+        units: Units,
+        /// Output: a table, a ready [soil] TOML fragment, or JSON keyed by scenario field.
+        #[arg(long, value_enum, default_value_t = FitFormat::Table)]
+        format: FitFormat,
+        /// Also draw the data and the fitted curve to this SVG file.
+        #[arg(long, value_name = "FILE.svg")]
+        chart: Option<PathBuf>,
+        /// Write the result to FILE instead of standard output.
+        #[arg(long, value_name = "FILE")]
+        output: Option<PathBuf>,
+    },
     /// Draw BDTM's charts as SVG files, each with a CSV of its points.
     #[command(after_help = CHART_EXAMPLES)]
     Chart {
@@ -134,6 +170,24 @@ enum Format {
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
+enum Units {
+    /// in, lb, psi, deg.
+    Imperial,
+    /// m, N, Pa, deg.
+    Si,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum FitFormat {
+    /// A table with standard errors, R^2 and RMS.
+    Table,
+    /// A [soil] fragment to paste into a scenario file.
+    Toml,
+    /// JSON keyed by scenario field names.
+    Json,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
 enum Peak {
     /// The analytic peak S_m of eq. 7.
     Analytic,
@@ -161,6 +215,14 @@ fn main() -> ExitCode {
             out,
             peak,
         }) => charts(kind, scenario.as_deref(), out, *peak),
+        Some(Command::Fit {
+            kind,
+            file,
+            units,
+            format,
+            chart,
+            ..
+        }) => fit(kind, file, *units, *format, chart.as_deref()),
     }
     .and_then(|text| emit(&text, cli_output(&cli)));
     match result {
@@ -179,6 +241,7 @@ fn main() -> ExitCode {
 fn cli_output(cli: &Cli) -> Option<&Path> {
     match &cli.command {
         Some(Command::Run { output, .. }) => output.output.as_deref(),
+        Some(Command::Fit { output, .. }) => output.as_deref(),
         Some(Command::Soils | Command::Chart { .. }) => None,
         None => cli.output.output.as_deref(),
     }
@@ -187,6 +250,48 @@ fn cli_output(cli: &Cli) -> Option<&Path> {
 fn golden(args: &OutputArgs) -> Result<String, Failure> {
     let scenario = Scenario::spreadsheet().map_err(|e| Failure::Input(e.to_string()))?;
     report(scenario, args)
+}
+
+fn fit(
+    kind: &str,
+    path: &Path,
+    units: Units,
+    format: FitFormat,
+    chart: Option<&Path>,
+) -> Result<String, Failure> {
+    let kind = match kind {
+        "bevameter" => FitKind::Bevameter,
+        "mohr-coulomb" => FitKind::MohrCoulomb,
+        _ => FitKind::Shear,
+    };
+    let units = match units {
+        Units::Imperial => UnitSystem::Imperial,
+        Units::Si => UnitSystem::Si,
+    };
+    let shown = path.display();
+    let bytes =
+        std::fs::read(path).map_err(|e| Failure::Io(format!("cannot read {shown}: {e}")))?;
+    let text = String::from_utf8(bytes)
+        .map_err(|_| Failure::Input(format!("{shown}: not UTF-8 text, so not a CSV file")))?;
+    let report = fit_measurements(kind, &text, units)
+        .map_err(|e| Failure::Input(format!("{shown}: {e}")))?;
+    if let Some(target) = chart {
+        let svg = report
+            .chart()
+            .to_svg()
+            .map_err(|e| Failure::Input(e.to_string()))?;
+        emit(&svg, Some(target))?;
+    }
+    Ok(match format {
+        FitFormat::Table => report.render_text(),
+        FitFormat::Toml => report.render_toml(),
+        FitFormat::Json => {
+            let mut text = serde_json::to_string_pretty(&report.to_json())
+                .map_err(|e| Failure::Input(format!("cannot write JSON: {e}")))?;
+            text.push('\n');
+            text
+        }
+    })
 }
 
 /// Reads and checks a scenario file.

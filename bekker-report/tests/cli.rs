@@ -272,3 +272,130 @@ fn chart_all_writes_every_svg_with_its_csv() {
     let bad = bdtm(&["chart", "pie"]);
     assert_eq!(bad.status.code(), Some(2));
 }
+
+fn measurements(name: &str) -> String {
+    example(&format!("measurements/{name}"))
+        .to_str()
+        .unwrap()
+        .to_owned()
+}
+
+#[test]
+fn fits_go_straight_into_a_scenario() {
+    // The README's recipe: three fits' [soil] fragments, one [soil] header, then the rest.
+    let mut scenario = String::from("units = \"imperial\"\n[soil]\n");
+    for (kind, file) in [
+        ("bevameter", "plates.csv"),
+        ("mohr-coulomb", "shear-box.csv"),
+        ("shear", "shear-curve.csv"),
+    ] {
+        let out = bdtm(&["fit", kind, &measurements(file), "--format", "toml"]);
+        assert_eq!(out.status.code(), Some(0), "{kind}: {}", text(&out.stderr));
+        let fragment = text(&out.stdout);
+        assert!(fragment.contains("[soil]"));
+        let table: toml::Table = fragment.parse().unwrap();
+        assert!(table["soil"].as_table().unwrap().len() >= 2);
+        scenario.extend(
+            fragment
+                .lines()
+                .filter(|l| *l != "[soil]")
+                .map(|l| format!("{l}\n")),
+        );
+    }
+    scenario.push_str("[operating]\nslip = 0.2\nx = 9\n[[vehicle]]\nname = \"t\"\nkind = \"track\"\nweight = 900\nwidth = 3\nlength = 25\n");
+    let file = scratch("fitted.toml");
+    std::fs::write(&file, &scenario).unwrap();
+    let out = bdtm(&["run", file.to_str().unwrap(), "--format", "json"]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}\n{scenario}",
+        text(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    // The fitted soil is the spreadsheet's within the noise: the track's DP near 525.5 lb.
+    let dp = json["vehicles"][0]["rows"]["drawbar_pull"]
+        .as_f64()
+        .unwrap();
+    assert!((dp - 525.5).abs() < 10.0, "{dp}");
+}
+
+#[test]
+fn fit_json_uses_scenario_field_names_and_charts_parse() {
+    let chart = scratch("fit.svg");
+    let out = bdtm(&[
+        "fit",
+        "shear",
+        &measurements("shear-curve.csv"),
+        "--format",
+        "json",
+        "--chart",
+        chart.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in ["k1", "k2", "shear_modulus_k"] {
+        assert!(json[key].as_f64().is_some(), "{key}");
+    }
+    assert!(json["std_errors"]["k1"].as_f64().unwrap() > 0.0);
+    let svg = std::fs::read_to_string(&chart).unwrap();
+    assert!(roxmltree::Document::parse(&svg).is_ok());
+    let table = bdtm(&["fit", "bevameter", &measurements("plates.csv")]);
+    let shown = text(&table.stdout);
+    assert!(shown.contains("kc") && shown.contains("std error") && shown.contains("R^2"));
+}
+
+#[test]
+fn ill_posed_measurements_exit_2_with_a_reason() {
+    let cases: [(&str, &str, &str); 9] = [
+        (
+            "bevameter",
+            "plate_width,sinkage,pressure\n3,0.5,4\n3,1,7\n3,2,13\n",
+            "one plate width",
+        ),
+        (
+            "bevameter",
+            "plate_width,sinkage,pressure\n2,0.5,4\n4,0,7\n4,2,13\n",
+            "line 3: sinkage = 0 is out of range: allowed (0, inf)",
+        ),
+        (
+            "bevameter",
+            "plate_width,sinkage,pressure\n2,0.5,4\n4,1,7\n",
+            "2 points cannot determine 3 parameters",
+        ),
+        (
+            "mohr-coulomb",
+            "normal_pressure,shear_strength\n1,NaN\n2,1.3\n",
+            "line 2: shear_strength = NaN is out of range: allowed a finite number",
+        ),
+        (
+            "mohr-coulomb",
+            "normal_pressure,shear_strength\n2,1\n2,1\n2,1\n",
+            "same normal pressure",
+        ),
+        (
+            "mohr-coulomb",
+            "normal_pressure,shear_strength\n1,-1\n2,1.3\n",
+            "line 2: shear_strength = -1 is out of range: allowed [0, inf)",
+        ),
+        ("shear", "", "the file is empty"),
+        (
+            "shear",
+            "displacement,stress\n1,2\n",
+            "no column `shear_stress`",
+        ),
+        (
+            "shear",
+            "displacement,shear_stress,extra\n1,2,3\n",
+            "unknown column `extra`",
+        ),
+    ];
+    for (kind, contents, message) in cases {
+        let file = scratch("measurements.csv");
+        std::fs::write(&file, contents).unwrap();
+        let out = bdtm(&["fit", kind, file.to_str().unwrap()]);
+        let stderr = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{kind} {contents:?}: {stderr}");
+        assert!(stderr.contains(message), "expected `{message}` in {stderr}");
+    }
+}

@@ -1,0 +1,545 @@
+//! Field measurements in CSV text, fitted to soil parameters, and the fits rendered as a
+//! table, a `[soil]` TOML fragment, JSON or a chart.
+
+use std::fmt::Write as _;
+
+use bekker_shear::ShearCurve;
+use bekker_soil::{
+    Estimate, FitError, FitQuality, PlatePoint, fit_bevameter, fit_mohr_coulomb, fit_shear,
+};
+use serde_json::{Map, Value, json};
+use thiserror::Error;
+
+use crate::chart::{LineChart, Series, SeriesStyle};
+use crate::render::format_significant;
+use crate::units::{Dimension, UnitSystem};
+
+/// Which measurements are fitted.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FitKind {
+    /// Bevameter plate tests: `plate_width,sinkage,pressure`, two or more plate widths.
+    Bevameter,
+    /// Shear strength at several normal pressures: `normal_pressure,shear_strength`.
+    MohrCoulomb,
+    /// One shear-displacement curve: `displacement,shear_stress`.
+    Shear,
+}
+
+impl FitKind {
+    /// The CSV columns the fit reads.
+    pub fn columns(self) -> &'static [&'static str] {
+        match self {
+            FitKind::Bevameter => &["plate_width", "sinkage", "pressure"],
+            FitKind::MohrCoulomb => &["normal_pressure", "shear_strength"],
+            FitKind::Shear => &["displacement", "shear_stress"],
+        }
+    }
+
+    fn dimensions(self) -> &'static [Dimension] {
+        match self {
+            FitKind::Bevameter => &[Dimension::Length, Dimension::Length, Dimension::Pressure],
+            FitKind::MohrCoulomb => &[Dimension::Pressure, Dimension::Pressure],
+            FitKind::Shear => &[Dimension::Length, Dimension::Pressure],
+        }
+    }
+
+    /// The name used on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            FitKind::Bevameter => "bevameter",
+            FitKind::MohrCoulomb => "mohr-coulomb",
+            FitKind::Shear => "shear",
+        }
+    }
+}
+
+/// Why measurements could not be read or fitted.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum MeasurementError {
+    /// A line of the file is malformed.
+    #[error("line {line}: {message}")]
+    Line {
+        /// The line number, from 1.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// The file has no header or no data.
+    #[error("{0}")]
+    Empty(String),
+    /// The fit refused the data.
+    #[error("{0}")]
+    Fit(String),
+}
+
+/// One fitted parameter, named as in a scenario file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FittedParameter {
+    /// The scenario key (`kc`, `friction_angle_deg`, `k1`, …), or a descriptive key for a
+    /// parameter that scenarios do not take (`tau_peak`, `janosi_tau_max`).
+    pub key: &'static str,
+    /// The value and its standard error.
+    pub estimate: Estimate,
+    /// The unit, in the file's system.
+    pub unit: String,
+    /// Whether a scenario's `[soil]` table takes it.
+    pub scenario_field: bool,
+}
+
+/// A fit of measurements, ready to render.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FitReport {
+    /// What was fitted.
+    pub kind: FitKind,
+    /// The unit system of the file (and of the parameters).
+    pub units: UnitSystem,
+    /// The parameters.
+    pub parameters: Vec<FittedParameter>,
+    /// The quality of the main fit.
+    pub quality: FitQuality,
+    /// The unit of the residuals.
+    pub residual_unit: &'static str,
+    /// The quality of the comparison fit (Janosi's curve for a shear fit).
+    pub comparison: Option<FitQuality>,
+    /// The measured points, in the file's units, one row per point.
+    pub points: Vec<Vec<f64>>,
+}
+
+/// Reads `text` as CSV with the columns of `kind` (any order; `#` comments and blank lines
+/// skipped) and fits it. Values are in the units of `units`; the parameters come out in them.
+///
+/// ```
+/// use bekker_report::{FitKind, UnitSystem, fit_measurements};
+/// let csv = "normal_pressure,shear_strength\n1,0.777\n2,1.355\n4,2.509\n";
+/// let fit = fit_measurements(FitKind::MohrCoulomb, csv, UnitSystem::Imperial)?;
+/// assert_eq!(fit.parameters[0].key, "cohesion");
+/// assert!(fit.render_toml().contains("friction_angle_deg = "));
+/// # Ok::<(), bekker_report::MeasurementError>(())
+/// ```
+pub fn fit_measurements(
+    kind: FitKind,
+    text: &str,
+    units: UnitSystem,
+) -> Result<FitReport, MeasurementError> {
+    let (lines, points) = read_csv(kind, text)?;
+    let in_line = |error: FitError| match error {
+        FitError::BadPoint {
+            index,
+            field,
+            value,
+            allowed,
+        } => MeasurementError::Line {
+            line: lines.get(index.saturating_sub(1)).copied().unwrap_or(0),
+            message: format!("{field} = {value} is out of range: allowed {allowed}"),
+        },
+        other => MeasurementError::Fit(other.to_string()),
+    };
+    let length = Dimension::Length.unit(units);
+    let stress = Dimension::Pressure.unit(units);
+    let force = Dimension::Force.unit(units);
+    let param = |key, estimate, unit: String, scenario_field| FittedParameter {
+        key,
+        estimate,
+        unit,
+        scenario_field,
+    };
+    let (parameters, quality, comparison, residual_unit) = match kind {
+        FitKind::Bevameter => {
+            let plates: Vec<PlatePoint> = points
+                .iter()
+                .map(|p| PlatePoint {
+                    plate_width: p[0],
+                    sinkage: p[1],
+                    pressure: p[2],
+                })
+                .collect();
+            let fit = fit_bevameter(&plates).map_err(in_line)?;
+            (
+                vec![
+                    param("kc", fit.kc, format!("{force}/{length}^(n+1)"), true),
+                    param("kphi", fit.kphi, format!("{force}/{length}^(n+2)"), true),
+                    param("n", fit.n, "-".to_owned(), true),
+                ],
+                fit.quality,
+                None,
+                stress,
+            )
+        }
+        FitKind::MohrCoulomb => {
+            let pairs: Vec<(f64, f64)> = points.iter().map(|p| (p[0], p[1])).collect();
+            let fit = fit_mohr_coulomb(&pairs).map_err(in_line)?;
+            (
+                vec![
+                    param("cohesion", fit.cohesion, stress.to_owned(), true),
+                    param(
+                        "friction_angle_deg",
+                        fit.friction_angle_deg,
+                        "deg".to_owned(),
+                        true,
+                    ),
+                ],
+                fit.quality,
+                None,
+                stress,
+            )
+        }
+        FitKind::Shear => {
+            let pairs: Vec<(f64, f64)> = points.iter().map(|p| (p[0], p[1])).collect();
+            let fit = fit_shear(&pairs).map_err(in_line)?;
+            (
+                vec![
+                    param("k1", fit.k1, format!("1/{length}"), true),
+                    param("k2", fit.k2, "-".to_owned(), true),
+                    param("shear_modulus_k", fit.janosi_k, length.to_owned(), true),
+                    param("tau_peak", fit.tau_peak, stress.to_owned(), false),
+                    param(
+                        "janosi_tau_max",
+                        fit.janosi_tau_max,
+                        stress.to_owned(),
+                        false,
+                    ),
+                ],
+                fit.quality,
+                Some(fit.janosi_quality),
+                stress,
+            )
+        }
+    };
+    Ok(FitReport {
+        kind,
+        units,
+        parameters,
+        quality,
+        residual_unit,
+        comparison,
+        points,
+    })
+}
+
+/// The data rows of a measurement CSV with their line numbers.
+type Rows = (Vec<usize>, Vec<Vec<f64>>);
+
+fn read_csv(kind: FitKind, text: &str) -> Result<Rows, MeasurementError> {
+    let expected = kind.columns();
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, line)| (i + 1, line.trim()))
+        .filter(|(_, line)| !line.is_empty() && !line.starts_with('#'));
+    let Some((header_line, header)) = lines.next() else {
+        return Err(MeasurementError::Empty(format!(
+            "the file is empty: expected a header line `{}` and data lines",
+            expected.join(",")
+        )));
+    };
+    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let mut order = Vec::new();
+    for column in expected {
+        match names.iter().position(|n| n == column) {
+            Some(i) => order.push(i),
+            None => {
+                return Err(MeasurementError::Line {
+                    line: header_line,
+                    message: format!(
+                        "the header has no column `{column}`: expected the columns {}",
+                        expected.join(",")
+                    ),
+                });
+            }
+        }
+    }
+    if let Some(unknown) = names.iter().find(|n| !expected.contains(n)) {
+        let hint = crate::file::suggestion(unknown, expected)
+            .map_or_else(String::new, |s| format!("; did you mean {s}?"));
+        return Err(MeasurementError::Line {
+            line: header_line,
+            message: format!("unknown column `{unknown}`{hint}"),
+        });
+    }
+    let mut numbers = Vec::new();
+    let mut line_numbers = Vec::new();
+    for (line, content) in lines {
+        let fields: Vec<&str> = content.split(',').map(str::trim).collect();
+        if fields.len() != names.len() {
+            return Err(MeasurementError::Line {
+                line,
+                message: format!(
+                    "{} fields where the header has {}",
+                    fields.len(),
+                    names.len()
+                ),
+            });
+        }
+        let mut row = Vec::with_capacity(expected.len());
+        for (&column, &index) in expected.iter().zip(&order) {
+            let field = fields[index];
+            let value: f64 = field.parse().map_err(|_| MeasurementError::Line {
+                line,
+                message: format!("{column} = {field:?} is not a number"),
+            })?;
+            if !value.is_finite() {
+                return Err(MeasurementError::Line {
+                    line,
+                    message: format!("{column} = {field} is out of range: allowed a finite number"),
+                });
+            }
+            let positive = kind == FitKind::Bevameter;
+            if (positive && value <= 0.0) || value < 0.0 {
+                return Err(MeasurementError::Line {
+                    line,
+                    message: if positive {
+                        format!(
+                            "{column} = {field} is out of range: allowed (0, inf) (a zero reading cannot be fitted in logarithms; drop the line)"
+                        )
+                    } else {
+                        format!("{column} = {field} is out of range: allowed [0, inf)")
+                    },
+                });
+            }
+            row.push(value);
+        }
+        numbers.push(row);
+        line_numbers.push(line);
+    }
+    if numbers.is_empty() {
+        return Err(MeasurementError::Empty(
+            "the file has a header but no data lines".to_owned(),
+        ));
+    }
+    Ok((line_numbers, numbers))
+}
+
+fn value_text(estimate: &Estimate) -> (String, String) {
+    (
+        format_significant(estimate.value, 7),
+        estimate
+            .std_error
+            .map_or_else(|| "-".to_owned(), |e| format_significant(e, 3)),
+    )
+}
+
+impl FitReport {
+    fn title(&self) -> &'static str {
+        match self.kind {
+            FitKind::Bevameter => "Bevameter fit: p = (kc/b + kphi) z^n",
+            FitKind::MohrCoulomb => "Mohr-Coulomb fit: tau = c + p tan(phi)",
+            FitKind::Shear => "Shear fit: Bekker's curve (K1, K2) and Janosi's (K)",
+        }
+    }
+
+    /// The fit as a text table: parameters with standard errors and units, R², RMS, notes.
+    pub fn render_text(&self) -> String {
+        let mut out = format!(
+            "{} ({} units, {} points)\n\n",
+            self.title(),
+            self.units.as_str(),
+            self.points.len()
+        );
+        let _ = writeln!(
+            out,
+            "{:<20}{:>16}{:>14}  unit",
+            "parameter", "value", "std error"
+        );
+        for p in &self.parameters {
+            let (value, error) = value_text(&p.estimate);
+            let _ = writeln!(out, "{:<20}{value:>16}{error:>14}  {}", p.key, p.unit);
+        }
+        let _ = writeln!(
+            out,
+            "\nR^2 = {}, RMS of residuals = {} {}",
+            format_significant(self.quality.r_squared, 8),
+            format_significant(self.quality.rms, 4),
+            self.residual_unit
+        );
+        if let Some(janosi) = &self.comparison {
+            let _ = writeln!(
+                out,
+                "Janosi's curve for comparison: R^2 = {}, RMS = {} {}",
+                format_significant(janosi.r_squared, 8),
+                format_significant(janosi.rms, 4),
+                self.residual_unit
+            );
+            if janosi.r_squared < 0.9 {
+                let _ = writeln!(
+                    out,
+                    "Note: Janosi's curve rises monotonically and cannot follow a peak that falls off; its K is only indicative here."
+                );
+            }
+        }
+        for note in &self.quality.notes {
+            let _ = writeln!(out, "Note: {note}");
+        }
+        out
+    }
+
+    /// The scenario fields of the fit as a ready `[soil]` TOML fragment, in the file's units,
+    /// with the standard errors and the fit's quality in comments.
+    pub fn render_toml(&self) -> String {
+        let mut out = format!(
+            "# {} (units = \"{}\"): R^2 = {}, RMS = {} {}\n[soil]\n",
+            self.title(),
+            self.units.as_str(),
+            format_significant(self.quality.r_squared, 8),
+            format_significant(self.quality.rms, 4),
+            self.residual_unit
+        );
+        for p in self.parameters.iter().filter(|p| p.scenario_field) {
+            let (_, error) = value_text(&p.estimate);
+            let _ = writeln!(
+                out,
+                "{} = {}    # {}, std error {error}",
+                p.key, p.estimate.value, p.unit
+            );
+        }
+        out
+    }
+
+    /// The fit as JSON: the scenario fields under their scenario names, then `std_errors`,
+    /// `units` (of each parameter), `r_squared`, `rms`, `unit_system` and `notes`.
+    pub fn to_json(&self) -> Value {
+        let mut object = Map::new();
+        for p in &self.parameters {
+            object.insert(p.key.to_owned(), json!(p.estimate.value));
+        }
+        let errors: Map<String, Value> = self
+            .parameters
+            .iter()
+            .map(|p| (p.key.to_owned(), json!(p.estimate.std_error)))
+            .collect();
+        let units: Map<String, Value> = self
+            .parameters
+            .iter()
+            .map(|p| (p.key.to_owned(), json!(p.unit)))
+            .collect();
+        object.insert("std_errors".to_owned(), Value::Object(errors));
+        object.insert("units".to_owned(), Value::Object(units));
+        object.insert("r_squared".to_owned(), json!(self.quality.r_squared));
+        object.insert("rms".to_owned(), json!(self.quality.rms));
+        object.insert("unit_system".to_owned(), json!(self.units.as_str()));
+        object.insert("notes".to_owned(), json!(self.quality.notes));
+        Value::Object(object)
+    }
+
+    fn value(&self, key: &str) -> f64 {
+        self.parameters
+            .iter()
+            .find(|p| p.key == key)
+            .map_or(f64::NAN, |p| p.estimate.value)
+    }
+
+    /// The measurements and the fitted curves as a chart.
+    pub fn chart(&self) -> LineChart {
+        let dims = self.kind.dimensions();
+        let unit = |i: usize| dims[i].unit(self.units);
+        let mut series = Vec::new();
+        let span = |column: usize| self.points.iter().map(|p| p[column]).fold(0.0, f64::max);
+        let curve = |f: &dyn Fn(f64) -> f64, top: f64| -> Vec<(f64, f64)> {
+            (0..=120)
+                .map(|i| top * f64::from(i) / 120.0)
+                .map(|x| (x, f(x)))
+                .collect()
+        };
+        let (x_label, y_label) = match self.kind {
+            FitKind::Bevameter => {
+                let mut widths: Vec<f64> = Vec::new();
+                for p in &self.points {
+                    if !widths.contains(&p[0]) {
+                        widths.push(p[0]);
+                    }
+                }
+                let (kc, kphi, n) = (self.value("kc"), self.value("kphi"), self.value("n"));
+                for (i, &b) in widths.iter().enumerate() {
+                    let name = format!("b = {} {}", format_significant(b, 4), unit(0));
+                    series.push(Series {
+                        name: format!("{name}: measured"),
+                        points: self
+                            .points
+                            .iter()
+                            .filter(|p| p[0] == b)
+                            .map(|p| (p[1], p[2]))
+                            .collect(),
+                        style: SeriesStyle::Markers,
+                        colour: i,
+                    });
+                    series.push(Series {
+                        name: format!("{name}: fit"),
+                        points: curve(&|z| (kc / b + kphi) * z.powf(n), span(1)),
+                        style: SeriesStyle::Line,
+                        colour: i,
+                    });
+                }
+                (
+                    format!("sinkage z ({})", unit(1)),
+                    format!("pressure p ({})", unit(2)),
+                )
+            }
+            FitKind::MohrCoulomb => {
+                let (c, phi) = (self.value("cohesion"), self.value("friction_angle_deg"));
+                series.push(Series {
+                    name: "measured".to_owned(),
+                    points: self.points.iter().map(|p| (p[0], p[1])).collect(),
+                    style: SeriesStyle::Markers,
+                    colour: 0,
+                });
+                series.push(Series {
+                    name: format!(
+                        "c = {} {}, phi = {} deg",
+                        format_significant(c, 4),
+                        unit(1),
+                        format_significant(phi, 4)
+                    ),
+                    points: curve(&|p| c + p * phi.to_radians().tan(), span(0)),
+                    style: SeriesStyle::Line,
+                    colour: 1,
+                });
+                (
+                    format!("normal pressure p ({})", unit(0)),
+                    format!("shear strength tau ({})", unit(1)),
+                )
+            }
+            FitKind::Shear => {
+                let (k1, k2, tau) = (self.value("k1"), self.value("k2"), self.value("tau_peak"));
+                let (jt, jk) = (self.value("janosi_tau_max"), self.value("shear_modulus_k"));
+                series.push(Series {
+                    name: "measured".to_owned(),
+                    points: self.points.iter().map(|p| (p[0], p[1])).collect(),
+                    style: SeriesStyle::Markers,
+                    colour: 0,
+                });
+                if let Ok(shape) = ShearCurve::new(k1, k2) {
+                    series.push(Series {
+                        name: format!(
+                            "Bekker: K1 = {} 1/{}, K2 = {}",
+                            format_significant(k1, 4),
+                            unit(0),
+                            format_significant(k2, 4)
+                        ),
+                        points: curve(&|s| tau * shape.normalized(s).unwrap_or(f64::NAN), span(0)),
+                        style: SeriesStyle::Line,
+                        colour: 1,
+                    });
+                }
+                series.push(Series {
+                    name: format!("Janosi: K = {} {}", format_significant(jk, 4), unit(0)),
+                    points: curve(&|s| -jt * (-s / jk).exp_m1(), span(0)),
+                    style: SeriesStyle::Dashed,
+                    colour: 2,
+                });
+                (
+                    format!("shear displacement S ({})", unit(0)),
+                    format!("shear stress tau ({})", unit(1)),
+                )
+            }
+        };
+        LineChart {
+            title: self.title().to_owned(),
+            x_label,
+            y_label,
+            series,
+            vertical_marks: Vec::new(),
+            shade_below_zero: None,
+            y_floor: None,
+        }
+    }
+}
