@@ -1,13 +1,13 @@
 //! Evaluation of every BDTM row for every vehicle of a scenario.
 
 use bekker_shear::{PeakRule, ShearCurve, Slip};
-use bekker_soil::{Contact, Soil, SoilParams};
+use bekker_soil::{Contact, RigidWheel, Soil, SoilError, SoilParams};
 use bekker_vehicle::{Footprint, Kind, Vehicle};
 use bekker_wes::{VciKind, WesVehicle};
 
 use crate::error::{ReportError, VehicleProblem};
 use crate::rows::{Row, Rows};
-use crate::scenario::Scenario;
+use crate::scenario::{Compaction, Operating, Scenario};
 use crate::units::UnitSystem;
 use crate::verdict::Verdict;
 
@@ -30,6 +30,8 @@ pub struct VehicleReport {
     pub rows: Rows,
     /// Its verdicts.
     pub verdict: Verdict,
+    /// Warnings about the models' validity for this vehicle.
+    pub warnings: Vec<String>,
 }
 
 /// A complete BDTM report: the inputs it was made from and one column per vehicle.
@@ -43,6 +45,12 @@ pub struct Report {
     pub x: Option<f64>,
     /// The peak rule that normalised the shear curve.
     pub peak_rule: PeakRule,
+    /// The slope θ, degrees.
+    pub slope_deg: f64,
+    /// Whether bulldozing was counted.
+    pub bulldozing: bool,
+    /// The compaction resistance in use.
+    pub compaction: Compaction,
     /// The displacement S at which y_max was taken, in.
     pub peak_displacement: f64,
     /// One report per vehicle, in the scenario's order.
@@ -88,17 +96,11 @@ pub fn evaluate(scenario: &Scenario) -> Result<Report, ReportError> {
         .vehicles
         .iter()
         .map(|vehicle| {
-            evaluate_vehicle(
-                &soil,
-                &shear,
-                operating.slip(),
-                operating.x(),
-                vehicle,
-                &cone_index,
-            )
-            .map_err(|problem| ReportError::Vehicle {
-                vehicle: vehicle.name().to_owned(),
-                problem,
+            evaluate_vehicle(&soil, &shear, &operating, vehicle, &cone_index).map_err(|problem| {
+                ReportError::Vehicle {
+                    vehicle: vehicle.name().to_owned(),
+                    problem,
+                }
             })
         })
         .collect::<Result<Vec<_>, _>>()?;
@@ -107,6 +109,9 @@ pub fn evaluate(scenario: &Scenario) -> Result<Report, ReportError> {
         slip: operating.slip(),
         x: operating.x(),
         peak_rule: operating.peak_rule(),
+        slope_deg: operating.slope_deg(),
+        bulldozing: operating.bulldozing(),
+        compaction: operating.compaction(),
         peak_displacement: shear.reference_displacement(),
         vehicles,
         units: scenario.units,
@@ -114,28 +119,101 @@ pub fn evaluate(scenario: &Scenario) -> Result<Report, ReportError> {
     })
 }
 
+/// The compaction resistance the operating point asks for.
+fn compaction(soil: &Soil, contact: &Contact, mode: Compaction) -> Result<f64, SoilError> {
+    match mode {
+        Compaction::Spreadsheet => soil.compaction_resistance(contact),
+        Compaction::PerTrack => soil.compaction_resistance_per_track(contact),
+    }
+}
+
+/// The drawbar pull A·c + W·cos θ·tan φ − Rc(W·cos θ) − W·sin θ on a slope of θ radians.
+fn drawbar_pull_on_slope(
+    soil: &Soil,
+    footprint: &Footprint,
+    weight: f64,
+    theta: f64,
+    mode: Compaction,
+) -> Result<f64, VehicleProblem> {
+    let contact = Contact::new(
+        footprint.width,
+        footprint.length,
+        footprint.count,
+        weight * theta.cos(),
+    )?;
+    Ok(soil.thrust(&contact)?.total - compaction(soil, &contact, mode)? - weight * theta.sin())
+}
+
+/// The largest slope (degrees) on which the drawbar pull is ≥ 0: scanned down from just
+/// under 90° in half degrees to the first slope that holds, then bisected to 1e-9 degrees
+/// against the half degree above it. 0 when the vehicle cannot move on the flat.
+fn max_slope_deg(
+    soil: &Soil,
+    footprint: &Footprint,
+    weight: f64,
+    mode: Compaction,
+) -> Result<f64, VehicleProblem> {
+    let dp = |deg: f64| drawbar_pull_on_slope(soil, footprint, weight, deg.to_radians(), mode);
+    const TOP: f64 = 90.0 - 1e-9;
+    if dp(TOP)? >= 0.0 {
+        return Ok(TOP);
+    }
+    let mut above = TOP;
+    let mut below = TOP;
+    while below > 0.0 {
+        below = (below - 0.5).max(0.0);
+        if dp(below)? >= 0.0 {
+            break;
+        }
+        above = below;
+    }
+    if dp(below)? < 0.0 {
+        return Ok(0.0);
+    }
+    while above - below > 1e-9 {
+        let mid = 0.5 * (above + below);
+        if dp(mid)? >= 0.0 {
+            below = mid;
+        } else {
+            above = mid;
+        }
+    }
+    Ok(below)
+}
+
 fn evaluate_vehicle(
     soil: &Soil,
     shear: &ShearCurve,
-    slip: Slip,
-    operating_x: Option<f64>,
+    operating: &Operating,
     vehicle: &Vehicle,
     cone_index: &Result<f64, bekker_wes::WesError>,
 ) -> Result<VehicleReport, VehicleProblem> {
+    let slip = operating.slip();
+    let mode = operating.compaction();
     let footprint = vehicle.footprint();
     let weight = vehicle.weight();
-    let contact = Contact::new(footprint.width, footprint.length, footprint.count, weight)?;
-    let x = vehicle.evaluation_x(operating_x)?;
+    let theta = operating.slope_deg().to_radians();
+    // On a slope the soil carries W·cos θ and the vehicle must also lift W·sin θ.
+    let soil_weight = weight * theta.cos();
+    let grade = weight * theta.sin();
+    let contact = Contact::new(
+        footprint.width,
+        footprint.length,
+        footprint.count,
+        soil_weight,
+    )?;
+    let x = vehicle.evaluation_x(operating.x())?;
     let area = contact.area();
 
     let thrust = soil.thrust(&contact)?;
     let strength = soil.strength(&contact)?;
     let tractive_force = shear.tractive_force(strength, slip, x)?;
     let tractive_effort = shear.tractive_effort(strength, slip, footprint.length)?;
-    let resistance = soil.compaction_resistance(&contact)?;
-    let drawbar_pull = thrust.total - resistance;
-    let grouser_pull = soil.grouser_thrust(&contact, vehicle.grouser_height())? - resistance;
-    let tractive_pull = tractive_force * area - resistance;
+    let resistance = compaction(soil, &contact, mode)?;
+    let drawbar_pull = thrust.total - resistance - grade;
+    let grouser_pull =
+        soil.grouser_thrust(&contact, vehicle.grouser_height())? - resistance - grade;
+    let tractive_pull = tractive_force * area - resistance - grade;
     let ci = cone_index.clone()?;
 
     let mut rows = Rows::default();
@@ -177,6 +255,68 @@ fn evaluate_vehicle(
         put(Row::CiMinusVci1, ci - vci.one_pass)?;
         put(Row::CiMinusVci50, ci - vci.fifty_passes)?;
     }
+
+    // Beyond the spreadsheet (SPEC §8).
+    let mut warnings = Vec::new();
+    put(Row::GradeResistance, grade)?;
+    let max_slope = max_slope_deg(soil, &footprint, weight, mode)?;
+    put(Row::MaxSlopeDeg, max_slope)?;
+    if let Some(k) = soil.shear_modulus_k() {
+        let janosi = soil.janosi_thrust(&contact, slip, k)?;
+        put(Row::ThrustJanosi, janosi)?;
+        put(Row::DrawbarPullJanosi, janosi - resistance - grade)?;
+    }
+    let (best_slip, best_mean) = shear.optimum_slip(footprint.length)?;
+    put(Row::OptimumSlip, best_slip.get())?;
+    put(
+        Row::DrawbarPullEffortMax,
+        strength * best_mean * area - resistance - grade,
+    )?;
+    if let (Some(diameter), Some(axles)) = (vehicle.diameter(), vehicle.axles()) {
+        let wheels = f64::from(2 * axles);
+        let wheel = RigidWheel::new(diameter, footprint.width, soil_weight / wheels)?;
+        let contact_w = wheel.contact(soil)?;
+        if contact_w.sinkage > diameter / 4.0 {
+            warnings.push(format!(
+                "rigid-wheel sinkage {:.4} in exceeds D/4 = {:.4} in: Bekker's rigid wheel assumes a small sinkage",
+                contact_w.sinkage,
+                diameter / 4.0
+            ));
+        }
+        let wheel_resistance = wheels * contact_w.compaction_resistance;
+        let bulldozing = if operating.bulldozing() {
+            let gamma = soil.unit_weight().ok_or(SoilError::OutOfRange {
+                field: "unit_weight",
+                value: f64::NAN,
+                allowed: "a value in [0, inf) lb/in^3: bulldozing needs the soil's unit weight",
+            })?;
+            // The leading axle's two wheels push the soil; the others run in their ruts.
+            Some(2.0 * wheel.bulldozing_resistance(soil, &contact_w, gamma)?)
+        } else {
+            None
+        };
+        let arc_area = wheels * footprint.width * contact_w.contact_length;
+        let arc_thrust = arc_area * soil.mohr_coulomb().cohesion()
+            + soil_weight * soil.mohr_coulomb().friction().tan();
+        put(Row::WheelSinkage, contact_w.sinkage)?;
+        put(Row::WheelContactLength, contact_w.contact_length)?;
+        put(Row::WheelCompactionResistance, wheel_resistance)?;
+        if let Some(b) = bulldozing {
+            put(Row::WheelBulldozingResistance, b)?;
+        }
+        put(
+            Row::DrawbarPullRigidWheel,
+            arc_thrust - wheel_resistance - bulldozing.unwrap_or(0.0) - grade,
+        )?;
+    }
+    let gradeability = if max_slope > 0.0 {
+        format!(
+            "climbs slopes up to {:.2} deg (DP >= 0, the soil carrying W cos(theta))",
+            max_slope
+        )
+    } else {
+        "cannot move on the flat (DP < 0 at 0 deg), so climbs no slope".to_owned()
+    };
     Ok(VehicleReport {
         name: vehicle.name().to_owned(),
         kind: vehicle.kind(),
@@ -184,7 +324,8 @@ fn evaluate_vehicle(
         weight,
         grouser_height: vehicle.grouser_height(),
         x,
-        verdict: Verdict::of(&rows),
+        verdict: Verdict::of(&rows, gradeability),
         rows,
+        warnings,
     })
 }

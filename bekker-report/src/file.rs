@@ -15,7 +15,7 @@ use bekker_wes::{TrackWes, Transmission, WesError, WheelWes};
 use serde_json::{Map, Value};
 use thiserror::Error;
 
-use crate::scenario::{Operating, Scenario};
+use crate::scenario::{Compaction, Operating, Scenario};
 use crate::units::{Dimension, UnitSystem};
 
 /// The syntax of a scenario file.
@@ -181,13 +181,16 @@ pub fn parse_scenario(text: &str, format: FileFormat) -> Result<Scenario> {
     let mut notes = Vec::new();
     let soil = reader.soil(&root.required_table("soil")?, &mut notes)?;
     let operating_table = root.required_table("operating")?;
-    let (slip, operating_x) = reader.operating(&operating_table)?;
+    let (slip, operating_x, extras) = reader.operating(&operating_table)?;
     let vehicles = reader.vehicles(&root, operating_x)?;
     let operating = match operating_x {
         Some(x) => Operating::new(slip, x),
         None => Operating::without_x(slip),
     }
-    .map_err(|e| invalid("operating", e))?;
+    .and_then(|o| o.with_slope(extras.slope_deg))
+    .map_err(|e| invalid("operating", e))?
+    .with_bulldozing(extras.bulldozing)
+    .with_compaction(extras.compaction);
     Ok(Scenario {
         soil,
         operating,
@@ -314,7 +317,7 @@ const TRACK_KEYS: [&str; 9] = [
     "x",
     "wes",
 ];
-const WHEELED_KEYS: [&str; 9] = [
+const WHEELED_KEYS: [&str; 10] = [
     "name",
     "kind",
     "weight",
@@ -323,6 +326,7 @@ const WHEELED_KEYS: [&str; 9] = [
     "axles",
     "grouser_height",
     "x",
+    "diameter",
     "wes",
 ];
 const TRACK_WES_KEYS: [&str; 5] = [
@@ -339,6 +343,13 @@ const WHEEL_WES_KEYS: [&str; 5] = [
     "transmission",
     "chains",
 ];
+
+/// The operating point's options beyond the spreadsheet.
+struct Extras {
+    slope_deg: f64,
+    bulldozing: bool,
+    compaction: Compaction,
+}
 
 /// Reads tables in the file's unit system.
 struct Reader {
@@ -485,12 +496,40 @@ impl Reader {
         .map_err(|e| soil_error(table, e))
     }
 
-    fn operating(&self, table: &Table) -> Result<(f64, Option<f64>)> {
-        table.check_keys(&["slip", "x"], &[])?;
+    fn operating(&self, table: &Table) -> Result<(f64, Option<f64>, Extras)> {
+        table.check_keys(&["slip", "x", "slope_deg", "bulldozing", "compaction"], &[])?;
         let slip_field = field(Range::Unit, Dimension::Ratio);
         let slip = self.required(table, "slip", slip_field, 0.0)?;
         let x = self.number(table, "x", HEIGHT, 0.0)?;
-        Ok((slip, x))
+        let slope_deg = self
+            .number(
+                table,
+                "slope_deg",
+                field(Range::Angle, Dimension::Angle),
+                0.0,
+            )?
+            .unwrap_or(0.0);
+        let bulldozing = table.boolean("bulldozing")?.unwrap_or(false);
+        let compaction = match table.string("compaction")? {
+            None | Some("spreadsheet") => Compaction::Spreadsheet,
+            Some("per-track") => Compaction::PerTrack,
+            Some(other) => {
+                return Err(ScenarioError::OutOfRange {
+                    path: table.path_of("compaction"),
+                    value: format!("{other:?}"),
+                    allowed: "\"spreadsheet\" (eq. 23 as the spreadsheet has it) or \"per-track\" (Bekker's sum over the tracks)".to_owned(),
+                });
+            }
+        };
+        Ok((
+            slip,
+            x,
+            Extras {
+                slope_deg,
+                bulldozing,
+                compaction,
+            },
+        ))
     }
 
     fn vehicles(&self, root: &Table, operating_x: Option<f64>) -> Result<Vec<Vehicle>> {
@@ -538,7 +577,13 @@ impl Reader {
             "track" => {
                 table.check_keys(
                     &TRACK_KEYS,
-                    &[("axles", "count (a track vehicle has tracks, not axles)")],
+                    &[
+                        ("axles", "count (a track vehicle has tracks, not axles)"),
+                        (
+                            "diameter",
+                            "a wheeled vehicle for rigid wheels (a track has no diameter)",
+                        ),
+                    ],
                 )?;
                 let count = table.integer("count", 1)?.unwrap_or(2);
                 let vehicle = Vehicle::track(
@@ -585,6 +630,10 @@ impl Reader {
                     },
                 )
                 .map_err(wrap)?;
+                let vehicle = match self.number(table, "diameter", LENGTH, 0.0)? {
+                    Some(d) => vehicle.with_diameter(d).map_err(wrap)?,
+                    None => vehicle,
+                };
                 match table.optional_table("wes")? {
                     None => vehicle,
                     Some(wes) => vehicle

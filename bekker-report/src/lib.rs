@@ -54,6 +54,6 @@ pub use file::{FileFormat, ScenarioError, parse_scenario};
 pub use measure::{FitKind, FitReport, FittedParameter, MeasurementError, fit_measurements};
 pub use render::{SIGNIFICANT_DIGITS, format_significant};
 pub use rows::{Row, Rows, Section};
-pub use scenario::{Operating, SPREADSHEET_PEAK_STEP, Scenario};
+pub use scenario::{Compaction, Operating, SPREADSHEET_PEAK_STEP, Scenario};
 pub use units::{Dimension, UnitSystem};
 pub use verdict::{Go, Verdict};

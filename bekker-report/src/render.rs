@@ -8,6 +8,7 @@ use serde_json::{Map, Value, json};
 
 use crate::evaluate::{Report, VehicleReport};
 use crate::rows::{Row, Section};
+use crate::scenario::Compaction;
 use crate::units::{Dimension, UnitSystem};
 use crate::verdict::Go;
 
@@ -61,9 +62,8 @@ const VERDICTS: [&str; 3] = [
 const LEGEND: &str = "GO / NO-GO: DP > 0 means the vehicle moves itself and can pull; CI > VCI1 (VCI50) means the soil carries one (fifty) passes.";
 
 /// The fixed remarks of every report.
-const REMARKS: [&str; 5] = [
+const REMARKS: [&str; 4] = [
     "Wheeled vehicles are read per side: N = 2 \"tracks\" of length axles x print length.",
-    "Compaction is the spreadsheet's form of eq. 23: total weight W over one print's length.",
     "(+)Grouser/Tread is eq. 24 minus compaction; the 1999 spreadsheet printed other values.",
     "WES rows (CI, MI, VCI) are NRMM's empirical formulas in inches, pounds and psi, in every",
     "unit system; for small robots they are extrapolations. '-': no WES data for the vehicle.",
@@ -155,6 +155,11 @@ impl Report {
         }];
         let mut section: Option<Section> = None;
         for row in Row::ALL {
+            // A row beyond the spreadsheet that no vehicle has (no Janosi K, no rigid
+            // wheels, no bulldozing) is left out.
+            if !row.in_spreadsheet() && self.vehicles.iter().all(|v| v.rows.get(row).is_none()) {
+                continue;
+            }
             if section != Some(row.section()) {
                 section = Some(row.section());
                 blocks.push(Block {
@@ -167,11 +172,20 @@ impl Report {
                 block.lines.push(line(row.label(), row.unit_in(u), values));
             }
         }
+        let mut verdicts: Vec<Line> = (0..VERDICTS.len())
+            .map(|i| line(VERDICTS[i], "", self.verdict_cells(i)))
+            .collect();
+        verdicts.push(line(
+            "Gradeability (max slope)",
+            "deg",
+            cells(&|v| match v.rows.get(Row::MaxSlopeDeg) {
+                Some(deg) if deg > 0.0 => format_significant(deg, 4),
+                _ => "NO-GO".to_owned(),
+            }),
+        ));
         blocks.push(Block {
             title: "Verdict",
-            lines: (0..VERDICTS.len())
-                .map(|i| line(VERDICTS[i], "", self.verdict_cells(i)))
-                .collect(),
+            lines: verdicts,
         });
         blocks
     }
@@ -237,11 +251,23 @@ impl Report {
             || "none".to_owned(),
             |x| format!("{} {length}", self.length(x)),
         );
-        format!(
-            "slip = {}, x = {x}; y_max at S = {} {length} ({peak})",
+        let mut line = format!(
+            "slip = {}, x = {x}; y_max at S = {} {length} ({peak})\n           compaction: {}",
             sig(self.slip.get()),
             self.length(self.peak_displacement),
-        )
+            self.compaction.as_str(),
+        );
+        if self.slope_deg > 0.0 {
+            let _ = write!(
+                line,
+                "; slope {} deg: the soil carries W cos(theta), every DP subtracts W sin(theta)",
+                sig(self.slope_deg)
+            );
+        }
+        if self.bulldozing {
+            line.push_str("; bulldozing counted");
+        }
+        line
     }
 
     fn units_title(&self) -> &'static str {
@@ -264,10 +290,28 @@ impl Report {
         })
     }
 
-    fn remarks(&self) -> impl Iterator<Item = &str> {
-        REMARKS
-            .into_iter()
-            .chain(self.notes.iter().map(String::as_str))
+    fn remarks(&self) -> Vec<String> {
+        let warnings = self.vehicles.iter().flat_map(|v| {
+            v.warnings
+                .iter()
+                .map(move |w| format!("Warning, {}: {w}", v.name))
+        });
+        let compaction = match self.compaction {
+            Compaction::Spreadsheet => {
+                "Compaction is the spreadsheet's form of eq. 23: total weight W over one print's length."
+            }
+            Compaction::PerTrack => {
+                "Compaction is Bekker's per-track sum (W/N on each of N prints): the spreadsheet's / N^(1/n)."
+            }
+        };
+        REMARKS[..1]
+            .iter()
+            .chain(std::iter::once(&compaction))
+            .chain(&REMARKS[1..])
+            .map(|r| (*r).to_owned())
+            .chain(self.notes.iter().cloned())
+            .chain(warnings)
+            .collect()
     }
 
     /// The report as an aligned text table laid out like the spreadsheet: rows down, one
@@ -335,7 +379,11 @@ impl Report {
         let _ = writeln!(out, "Units: {}.\n", self.units_title());
         let [soil1, soil2] = self.soil_lines();
         let _ = writeln!(out, "- Soil: {soil1}; {soil2}");
-        let _ = writeln!(out, "- Operating point: {}\n", self.operating_line());
+        let _ = writeln!(
+            out,
+            "- Operating point: {}\n",
+            self.operating_line().replace("\n           ", "; ")
+        );
         let mut header = String::from("| Row | Unit |");
         let mut rule = String::from("|---|---|");
         for v in &self.vehicles {
@@ -360,7 +408,7 @@ impl Report {
         }
         let _ = writeln!(out, "{LEGEND}\n");
         for remark in self.remarks() {
-            let _ = writeln!(out, "- {}", markdown_escape(remark));
+            let _ = writeln!(out, "- {}", markdown_escape(&remark));
         }
         out
     }
@@ -379,18 +427,21 @@ impl Report {
             .vehicles
             .iter()
             .map(|vehicle| {
-                let rows: Map<String, Value> = Row::ALL
-                    .iter()
-                    .filter_map(|&row| {
-                        self.value(vehicle, row)
-                            .map(|value| (row.key().to_owned(), json!(value)))
-                    })
-                    .collect();
+                let rows_of = |rows: &[Row]| -> Map<String, Value> {
+                    rows.iter()
+                        .filter_map(|&row| {
+                            self.value(vehicle, row)
+                                .map(|value| (row.key().to_owned(), json!(value)))
+                        })
+                        .collect()
+                };
                 json!({
                     "name": vehicle.name,
                     "kind": vehicle.kind.as_str(),
-                    "rows": rows,
+                    "rows": rows_of(&Row::SPREADSHEET),
+                    "beyond": rows_of(&Row::BEYOND),
                     "verdict": vehicle.verdict,
+                    "warnings": vehicle.warnings,
                 })
             })
             .collect::<Vec<_>>();
@@ -399,7 +450,7 @@ impl Report {
             "units": units,
             "vehicles": vehicles,
             "pulls_most": self.best_pull().map(|v| v.name.clone()),
-            "notes": self.remarks().collect::<Vec<_>>(),
+            "notes": self.remarks(),
         })
     }
 

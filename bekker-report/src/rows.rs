@@ -49,6 +49,28 @@ pub enum Row {
     CiMinusVci1,
     /// CI − VCI50, psi.
     CiMinusVci50,
+    /// Grade resistance W·sin θ on the operating slope, lb.
+    GradeResistance,
+    /// Gradeability: the largest slope with drawbar pull ≥ 0, the soil carrying W·cos θ, deg.
+    MaxSlopeDeg,
+    /// Janosi-Hanamoto thrust, lb.
+    ThrustJanosi,
+    /// Janosi-Hanamoto thrust − Rc (− grade resistance), lb.
+    DrawbarPullJanosi,
+    /// The slip at which tractive effort × A − Rc is largest.
+    OptimumSlip,
+    /// The largest tractive effort × A − Rc (− grade resistance) over slip, lb.
+    DrawbarPullEffortMax,
+    /// Bekker's rigid-wheel sinkage of one wheel carrying W/(2·axles), in.
+    WheelSinkage,
+    /// The rigid wheel's contact arc length, in.
+    WheelContactLength,
+    /// The rigid-wheel compaction resistance of all wheels, lb.
+    WheelCompactionResistance,
+    /// The bulldozing resistance of the leading axle's two wheels, lb.
+    WheelBulldozingResistance,
+    /// Thrust on the arc contact area minus the rigid-wheel resistances, lb.
+    DrawbarPullRigidWheel,
 }
 
 /// A group of rows as the spreadsheet lays them out.
@@ -68,6 +90,8 @@ pub enum Section {
     DrawbarPull,
     /// "RCI Conversion".
     RciConversion,
+    /// Rows beyond the spreadsheet (Janosi, slopes, optimum slip, rigid wheels).
+    Beyond,
 }
 
 impl Section {
@@ -81,13 +105,14 @@ impl Section {
             Section::Resistance => "Resistance",
             Section::DrawbarPull => "Drawbar-Pull",
             Section::RciConversion => "RCI Conversion (WES, imperial units)",
+            Section::Beyond => "Beyond the spreadsheet",
         }
     }
 }
 
 impl Row {
-    /// Every row, in the spreadsheet's order.
-    pub const ALL: [Row; 22] = [
+    /// The rows of the 1999 spreadsheet (SPEC §3), in its order.
+    pub const SPREADSHEET: [Row; 22] = [
         Row::ContactArea,
         Row::ThrustCohesion,
         Row::ThrustFriction,
@@ -111,6 +136,63 @@ impl Row {
         Row::CiMinusVci1,
         Row::CiMinusVci50,
     ];
+
+    /// The rows beyond the spreadsheet (SPEC §8).
+    pub const BEYOND: [Row; 11] = [
+        Row::GradeResistance,
+        Row::MaxSlopeDeg,
+        Row::ThrustJanosi,
+        Row::DrawbarPullJanosi,
+        Row::OptimumSlip,
+        Row::DrawbarPullEffortMax,
+        Row::WheelSinkage,
+        Row::WheelContactLength,
+        Row::WheelCompactionResistance,
+        Row::WheelBulldozingResistance,
+        Row::DrawbarPullRigidWheel,
+    ];
+
+    /// Every row: the spreadsheet's, then those beyond it.
+    pub const ALL: [Row; 33] = [
+        Row::ContactArea,
+        Row::ThrustCohesion,
+        Row::ThrustFriction,
+        Row::ThrustTotal,
+        Row::GroundPressure,
+        Row::SoilStrength,
+        Row::TractiveForce,
+        Row::TractiveEffort,
+        Row::Sinkage,
+        Row::CompactionResistance,
+        Row::DrawbarPull,
+        Row::DpPerWeight,
+        Row::DrawbarPullGrouser,
+        Row::DpGrouserPerWeight,
+        Row::DrawbarPullTractive,
+        Row::DpTractivePerWeight,
+        Row::ConeIndex,
+        Row::MobilityIndex,
+        Row::Vci1,
+        Row::Vci50,
+        Row::CiMinusVci1,
+        Row::CiMinusVci50,
+        Row::GradeResistance,
+        Row::MaxSlopeDeg,
+        Row::ThrustJanosi,
+        Row::DrawbarPullJanosi,
+        Row::OptimumSlip,
+        Row::DrawbarPullEffortMax,
+        Row::WheelSinkage,
+        Row::WheelContactLength,
+        Row::WheelCompactionResistance,
+        Row::WheelBulldozingResistance,
+        Row::DrawbarPullRigidWheel,
+    ];
+
+    /// Whether the 1999 spreadsheet has this row.
+    pub fn in_spreadsheet(self) -> bool {
+        self.section() != Section::Beyond
+    }
 
     /// The row's position in [`Row::ALL`].
     pub fn index(self) -> usize {
@@ -228,15 +310,67 @@ impl Row {
             Row::Vci50 => ("vci_50", "VCI (50)", Ci, S::RciConversion),
             Row::CiMinusVci1 => ("ci_minus_vci_1", "CI-VCI(1)", Ci, S::RciConversion),
             Row::CiMinusVci50 => ("ci_minus_vci_50", "CI-VCI(50)", Ci, S::RciConversion),
+            Row::GradeResistance => ("grade_resistance", "Grade resistance", Force, S::Beyond),
+            Row::MaxSlopeDeg => (
+                "max_slope_deg",
+                "Gradeability (DP >= 0)",
+                Dimension::Angle,
+                S::Beyond,
+            ),
+            Row::ThrustJanosi => ("thrust_janosi", "Janosi thrust", Force, S::Beyond),
+            Row::DrawbarPullJanosi => (
+                "drawbar_pull_janosi",
+                "DP from Janosi thrust",
+                Force,
+                S::Beyond,
+            ),
+            Row::OptimumSlip => ("optimum_slip", "Optimum slip", Ratio, S::Beyond),
+            Row::DrawbarPullEffortMax => (
+                "drawbar_pull_effort_max",
+                "DP at optimum slip",
+                Force,
+                S::Beyond,
+            ),
+            Row::WheelSinkage => ("wheel_sinkage", "Rigid wheel sinkage", Length, S::Beyond),
+            Row::WheelContactLength => (
+                "wheel_contact_length",
+                "Rigid wheel contact arc",
+                Length,
+                S::Beyond,
+            ),
+            Row::WheelCompactionResistance => (
+                "wheel_compaction_resistance",
+                "Rigid wheel compaction",
+                Force,
+                S::Beyond,
+            ),
+            Row::WheelBulldozingResistance => (
+                "wheel_bulldozing_resistance",
+                "Bulldozing (front axle)",
+                Force,
+                S::Beyond,
+            ),
+            Row::DrawbarPullRigidWheel => (
+                "drawbar_pull_rigid_wheel",
+                "DP of rigid wheels",
+                Force,
+                S::Beyond,
+            ),
         }
     }
 }
 
 /// The values of every row for one vehicle; a WES row is absent when the vehicle has no WES
 /// data.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rows {
-    values: [Option<f64>; 22],
+    values: [Option<f64>; 33],
+}
+
+impl Default for Rows {
+    fn default() -> Rows {
+        Rows { values: [None; 33] }
+    }
 }
 
 impl Rows {

@@ -11,12 +11,36 @@ use crate::units::UnitSystem;
 /// The grid step (in) on which the 1999 spreadsheet tabulated the shear curve to find y_max.
 pub const SPREADSHEET_PEAK_STEP: f64 = 0.1;
 
+/// Which compaction resistance the drawbar pulls subtract.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Compaction {
+    /// The spreadsheet's eq. 23: the total weight W over one print's length (the golden form).
+    #[default]
+    Spreadsheet,
+    /// Bekker's resistance summed over N prints carrying W/N each: the spreadsheet's value
+    /// divided by N^(1/n).
+    PerTrack,
+}
+
+impl Compaction {
+    /// The name used in scenario files: `spreadsheet` or `per-track`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Compaction::Spreadsheet => "spreadsheet",
+            Compaction::PerTrack => "per-track",
+        }
+    }
+}
+
 /// The operating point shared by every vehicle of a scenario.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Operating {
     slip: Slip,
     x: Option<f64>,
     peak_rule: PeakRule,
+    slope_deg: f64,
+    bulldozing: bool,
+    compaction: Compaction,
 }
 
 impl Operating {
@@ -36,6 +60,9 @@ impl Operating {
             slip,
             x: Some(x),
             peak_rule: PeakRule::Analytic,
+            slope_deg: 0.0,
+            bulldozing: false,
+            compaction: Compaction::Spreadsheet,
         })
     }
 
@@ -46,12 +73,62 @@ impl Operating {
             slip: Slip::new(slip)?,
             x: None,
             peak_rule: PeakRule::Analytic,
+            slope_deg: 0.0,
+            bulldozing: false,
+            compaction: Compaction::Spreadsheet,
+        })
+    }
+
+    /// The same operating point at another slip in [0, 1], every other setting kept.
+    pub fn with_slip(self, slip: f64) -> Result<Operating, ReportError> {
+        Ok(Operating {
+            slip: Slip::new(slip)?,
+            ..self
         })
     }
 
     /// The same operating point with another peak rule for y_max.
     pub fn with_peak_rule(self, peak_rule: PeakRule) -> Operating {
         Operating { peak_rule, ..self }
+    }
+
+    /// The same operating point on a slope of `slope_deg` degrees, in [0, 90). The soil then
+    /// carries W·cos θ and every drawbar pull subtracts the grade resistance W·sin θ.
+    pub fn with_slope(self, slope_deg: f64) -> Result<Operating, ReportError> {
+        if !(slope_deg.is_finite() && (0.0..90.0).contains(&slope_deg)) {
+            return Err(ReportError::OutOfRange {
+                field: "slope_deg",
+                value: slope_deg,
+                allowed: "[0, 90) degrees",
+            });
+        }
+        Ok(Operating { slope_deg, ..self })
+    }
+
+    /// The same operating point with the rigid wheels' bulldozing resistance counted (it
+    /// needs the soil's unit weight).
+    pub fn with_bulldozing(self, bulldozing: bool) -> Operating {
+        Operating { bulldozing, ..self }
+    }
+
+    /// The same operating point with another compaction resistance.
+    pub fn with_compaction(self, compaction: Compaction) -> Operating {
+        Operating { compaction, ..self }
+    }
+
+    /// The slope θ, degrees.
+    pub fn slope_deg(&self) -> f64 {
+        self.slope_deg
+    }
+
+    /// Whether bulldozing is counted.
+    pub fn bulldozing(&self) -> bool {
+        self.bulldozing
+    }
+
+    /// The compaction resistance in use.
+    pub fn compaction(&self) -> Compaction {
+        self.compaction
     }
 
     /// The slip.

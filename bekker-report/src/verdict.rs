@@ -30,7 +30,7 @@ impl Go {
 }
 
 /// A vehicle's verdicts.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 pub struct Verdict {
     /// GO when the drawbar pull (soil thrust minus compaction) is positive.
     pub drawbar_pull: Go,
@@ -38,16 +38,19 @@ pub struct Verdict {
     pub one_pass: Option<Go>,
     /// GO when CI exceeds VCI50 (fifty passes), when the vehicle has WES data.
     pub fifty_passes: Option<Go>,
+    /// The gradeability in words, with the reason when it is 0.
+    pub gradeability: String,
 }
 
 impl Verdict {
-    /// The verdicts that `rows` support.
-    pub fn of(rows: &Rows) -> Verdict {
+    /// The verdicts that `rows` support, with the gradeability in words.
+    pub fn of(rows: &Rows, gradeability: String) -> Verdict {
         let positive = |row: Row| rows.get(row).map(|value| Go::from(value > 0.0));
         Verdict {
             drawbar_pull: positive(Row::DrawbarPull).unwrap_or(Go::NoGo),
             one_pass: positive(Row::CiMinusVci1),
             fifty_passes: positive(Row::CiMinusVci50),
+            gradeability,
         }
     }
 }

@@ -123,7 +123,7 @@ fn spreadsheet_peak_rule_matches_the_printed_tractive_digits() {
 #[test]
 fn json_has_exactly_the_spec_row_keys() {
     let json = golden(PeakRule::Analytic).to_json();
-    let keys: Vec<&str> = Row::ALL.iter().map(|row| row.key()).collect();
+    let keys: Vec<&str> = Row::SPREADSHEET.iter().map(|row| row.key()).collect();
     let spec_keys = [
         "contact_area",
         "thrust_cohesion",
@@ -156,9 +156,10 @@ fn json_has_exactly_the_spec_row_keys() {
         .zip([("tracked", "track"), ("wheeled", "wheeled")])
     {
         let object = vehicle.as_object().unwrap();
+        // The spreadsheet's rows under "rows", exactly; the rows beyond it apart.
         assert_eq!(
             object.keys().collect::<Vec<_>>(),
-            ["name", "kind", "rows", "verdict"]
+            ["name", "kind", "rows", "beyond", "verdict", "warnings"]
         );
         assert_eq!(vehicle["name"], name);
         assert_eq!(vehicle["kind"], kind);
@@ -170,12 +171,11 @@ fn json_has_exactly_the_spec_row_keys() {
             .collect();
         assert_eq!(rows, spec_keys);
     }
-    // Every row carries its unit.
+    // Every row, the spreadsheet's and those beyond it, carries its unit.
     let units = json["units"].as_object().unwrap();
-    assert_eq!(
-        units.keys().map(String::as_str).collect::<Vec<_>>(),
-        spec_keys
-    );
+    let all: Vec<&str> = Row::ALL.iter().map(|row| row.key()).collect();
+    assert_eq!(units.keys().map(String::as_str).collect::<Vec<_>>(), all);
+    assert_eq!(&all[..22], spec_keys);
     assert_eq!(json["units"]["sinkage"], "in");
     assert_eq!(json["unit_system"], "imperial");
     assert_eq!(json["pulls_most"], "tracked");

@@ -33,8 +33,9 @@ fn si_file_gives_the_same_rows_converted() {
     let imperial = golden();
     assert_eq!(si.units, UnitSystem::Si);
     for (a, b) in si.vehicles.iter().zip(&imperial.vehicles) {
-        for row in Row::ALL {
-            let (x, y) = (a.rows.get(row).unwrap(), b.rows.get(row).unwrap());
+        assert_eq!(a.rows.iter().count(), b.rows.iter().count());
+        for (row, y) in b.rows.iter() {
+            let x = a.rows.get(row).unwrap();
             // Internal values: the SI file converted in equals the imperial one.
             assert!(
                 (x - y).abs() <= 1e-9 * y.abs(),

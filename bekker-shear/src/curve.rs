@@ -230,6 +230,50 @@ impl ShearCurve {
         Ok(tau_max * self.mean_normalized(slip, length)?)
     }
 
+    /// The slip in [0, 1] at which the tractive effort over a contact of length `length` > 0
+    /// is largest, and that largest mean of τ/τmax.
+    ///
+    /// With U = K1·i·l the mean M(U) = (1/U)·∫₀^U g has dM/dU = (g(U) − M(U))/U, where g is the
+    /// normalised curve at the rear of the contact. g − M is positive while the mean rises and,
+    /// once negative, stays so (g only falls after its peak), so the mean is unimodal and its
+    /// maximum is the one root of g − M in the bracket (0, K1·l]: bisection finds it to the last
+    /// bits, where a search on the flat maximum itself would stop near √ε. A mean still rising
+    /// at full slip gives 1.
+    ///
+    /// ```
+    /// use bekker_shear::ShearCurve;
+    /// let curve = ShearCurve::new(0.3, 2.0)?;
+    /// let (slip, best) = curve.optimum_slip(25.0)?;
+    /// for i in [0.05, 0.1, 0.3, 0.5, 1.0] {
+    ///     let mean = curve.mean_normalized(bekker_shear::Slip::new(i)?, 25.0)?;
+    ///     assert!(mean <= best);
+    /// }
+    /// assert!(slip.get() > 0.0 && slip.get() < 1.0);
+    /// # Ok::<(), bekker_shear::ShearError>(())
+    /// ```
+    pub fn optimum_slip(&self, length: f64) -> Result<(Slip, f64), ShearError> {
+        let length = check_length(length)?;
+        let top = self.k1 * length;
+        let rising = |u: f64| self.ratio(u) * self.h_ref - self.mean_shape(u) > 0.0;
+        if !top.is_finite() || rising(top) {
+            return Ok((Slip::FULL, self.mean_normalized(Slip::FULL, length)?));
+        }
+        let (mut lo, mut hi) = (0.0, top);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            if mid > 0.0 && rising(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let slip = Slip((0.5 * (lo + hi) / top).clamp(0.0, 1.0));
+        Ok((slip, self.mean_normalized(slip, length)?))
+    }
+
     /// Converts a displacement (length) to u = K1·S after checking it.
     fn u(&self, s: f64) -> Result<f64, ShearError> {
         let s = check_range("displacement", s, 0.0, false, f64::MAX, "[0, inf) length")?;

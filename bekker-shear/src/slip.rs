@@ -13,7 +13,7 @@ use crate::error::{ShearError, check_range};
 /// # Ok::<(), bekker_shear::ShearError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, PartialOrd)]
-pub struct Slip(f64);
+pub struct Slip(pub(crate) f64);
 
 impl Slip {
     /// No slip.

@@ -46,6 +46,7 @@ mod fit;
 mod mohr;
 mod soil;
 pub mod units;
+mod wheel;
 
 pub use bevameter::Bevameter;
 pub use catalogue::{CATALOGUE, CatalogueEntry, NativeUnits, PAPER_CONE_DEPTH, PAPER_K1, PAPER_K2};
@@ -57,3 +58,4 @@ pub use fit::{
 };
 pub use mohr::{FrictionAngle, MohrCoulomb};
 pub use soil::{Soil, SoilParams, Thrust};
+pub use wheel::{RigidWheel, WheelContact, bearing_capacity_factors, janosi_factor};

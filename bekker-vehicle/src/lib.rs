@@ -190,6 +190,7 @@ pub struct Vehicle {
     grouser_height: f64,
     x: Option<f64>,
     wes: Option<WesData>,
+    diameter: Option<f64>,
     footprint: Footprint,
 }
 
@@ -268,6 +269,7 @@ impl Vehicle {
             grouser_height,
             x: None,
             wes: None,
+            diameter: None,
             footprint,
         })
     }
@@ -292,6 +294,33 @@ impl Vehicle {
         }
         self.wes = Some(wes);
         Ok(self)
+    }
+
+    /// Gives a wheeled vehicle rigid wheels of outside diameter `diameter` (in, finite, > 0),
+    /// for Bekker's rigid-wheel rows. A track has no wheel diameter.
+    pub fn with_diameter(mut self, diameter: f64) -> Result<Vehicle, VehicleError> {
+        if self.kind() != Kind::Wheeled {
+            return Err(VehicleError::OutOfRange {
+                field: "diameter",
+                value: diameter,
+                allowed: "only on wheeled vehicles",
+            });
+        }
+        self.diameter = Some(check("diameter", diameter, diameter > 0.0, "(0, inf) in")?);
+        Ok(self)
+    }
+
+    /// The rigid-wheel diameter D, in, when given.
+    pub fn diameter(&self) -> Option<f64> {
+        self.diameter
+    }
+
+    /// The number of axles of a wheeled vehicle.
+    pub fn axles(&self) -> Option<u32> {
+        match self.gear {
+            Gear::Wheeled { axles, .. } => Some(axles),
+            Gear::Track { .. } => None,
+        }
     }
 
     /// The same vehicle with another gross weight (lb, finite, > 0).

@@ -8,7 +8,7 @@
 use std::fmt::Write as _;
 
 use bekker_report::{
-    FileFormat, Operating, Report, ReportError, Row, Scenario, VehicleReport, format_significant,
+    FileFormat, Report, ReportError, Row, Scenario, VehicleReport, format_significant,
     parse_scenario,
 };
 
@@ -96,17 +96,21 @@ pub struct GoldenRow {
     pub status: Status,
 }
 
-/// The golden case's computed values, through the public API.
+/// The golden case's computed values of the spreadsheet's rows, through the public API.
 pub fn golden_values(report: &Report) -> Vec<Computed> {
     report
         .vehicles
         .iter()
         .flat_map(|vehicle| {
-            vehicle.rows.iter().map(|(row, value)| Computed {
-                row,
-                column: vehicle.name.clone(),
-                value,
-            })
+            vehicle
+                .rows
+                .iter()
+                .filter(|(row, _)| row.in_spreadsheet())
+                .map(|(row, value)| Computed {
+                    row,
+                    column: vehicle.name.clone(),
+                    value,
+                })
         })
         .collect()
 }
@@ -383,13 +387,11 @@ fn crossover(
     wheels: &str,
     track: &str,
 ) -> Result<Option<f64>, String> {
-    let x = scenario.operating.x();
     let advantage = |slip: f64| -> Result<f64, String> {
-        let operating = match x {
-            Some(x) => Operating::new(slip, x),
-            None => Operating::without_x(slip),
-        }
-        .map_err(|e| e.to_string())?;
+        let operating = scenario
+            .operating
+            .with_slip(slip)
+            .map_err(|e| e.to_string())?;
         let report = evaluate(&Scenario {
             operating,
             ..scenario.clone()

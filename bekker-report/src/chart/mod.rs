@@ -14,7 +14,7 @@ pub use svg::{ChartError, LineChart, Series, SeriesStyle};
 use crate::error::ReportError;
 use crate::evaluate::{Report, evaluate};
 use crate::rows::Row;
-use crate::scenario::{Operating, Scenario};
+use crate::scenario::Scenario;
 use crate::units::{Dimension, UnitSystem};
 
 /// The charts `bdtm chart` draws.
@@ -136,15 +136,10 @@ fn with_moduli_scaled(scenario: &Scenario, scale: f64) -> Result<Scenario, Repor
     })
 }
 
-/// The scenario at another slip.
+/// The scenario at another slip, every other operating setting kept.
 fn with_slip(scenario: &Scenario, slip: f64) -> Result<Scenario, ReportError> {
-    let operating = match scenario.operating.x() {
-        Some(x) => Operating::new(slip, x)?,
-        None => Operating::without_x(slip)?,
-    }
-    .with_peak_rule(scenario.operating.peak_rule());
     Ok(Scenario {
-        operating,
+        operating: scenario.operating.with_slip(slip)?,
         ..scenario.clone()
     })
 }

@@ -1,0 +1,219 @@
+//! Beyond the spreadsheet: Janosi-Hanamoto thrust, and Bekker's rigid wheel with its
+//! compaction and bulldozing resistances (SPEC §8).
+
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
+
+use bekker_shear::Slip;
+
+use crate::contact::Contact;
+use crate::error::{SoilError, check_min, finite};
+use crate::soil::Soil;
+
+impl Soil {
+    /// Janosi-Hanamoto's thrust (lb) of a contact at slip `slip` with shear deformation modulus
+    /// `modulus_k` > 0 (in): H_J = (A·c + W·tan φ)·[1 − K/(i·l)·(1 − e^(−i·l/K))], with its
+    /// limit 0 at zero slip. It tends to A·c + W·tan φ as i·l/K grows.
+    ///
+    /// ```
+    /// use bekker_shear::Slip;
+    /// use bekker_soil::{Contact, Soil, SoilParams};
+    /// let soil = Soil::new(SoilParams {
+    ///     cohesion: 0.2, friction_angle_deg: 30.0, kc: 20.0, kphi: 3.0, n: 0.9,
+    ///     k1: 0.3, k2: 2.0, shear_modulus_k: Some(2.0), unit_weight: None, cone_depth: 1.0,
+    /// })?;
+    /// let track = Contact::new(3.0, 25.0, 2, 900.0)?;
+    /// // i·l/K = 0.2·25/2 = 2.5: 549.615·(1 − (1 − e^−2.5)/2.5) = 549.615·0.63283 = 347.81 lb.
+    /// let h = soil.janosi_thrust(&track, Slip::new(0.2)?, 2.0)?;
+    /// assert!((h - 347.81).abs() < 0.01);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn janosi_thrust(
+        &self,
+        contact: &Contact,
+        slip: Slip,
+        modulus_k: f64,
+    ) -> Result<f64, SoilError> {
+        let k = check_min("shear_modulus_k", modulus_k, 0.0, true, "(0, inf) in")?;
+        let total = self.thrust(contact)?.total;
+        let t = slip.get() * contact.length() / k;
+        finite("thrust_janosi", total * janosi_factor(t))
+    }
+}
+
+/// 1 − (1 − e^(−t))/t for t ≥ 0, without cancellation: its series t/2 − t²/6 + t³/24 − …
+/// (the k-th term (−1)^(k+1)·t^k/(k+1)!) below t = 0.5, the closed form above.
+pub fn janosi_factor(t: f64) -> f64 {
+    if t == 0.0 {
+        return 0.0;
+    }
+    if t >= 0.5 {
+        return 1.0 + (-t).exp_m1() / t;
+    }
+    let mut term = t / 2.0;
+    let mut sum = 0.0;
+    for k in 1..40u32 {
+        sum += term;
+        if term.abs() <= 1e-18 * sum.abs() {
+            break;
+        }
+        term *= -t / f64::from(k + 2);
+    }
+    sum
+}
+
+/// Bekker's rigid wheel of diameter D and width b under a wheel load W_w, on a soil.
+///
+/// Valid for small sinkage and n < 3; [`RigidWheel::sinkage`] beyond D/4 deserves a warning,
+/// and a sinkage beyond D/2 is outside the model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RigidWheel {
+    diameter: f64,
+    width: f64,
+    load: f64,
+}
+
+/// What a rigid wheel does to the soil.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelContact {
+    /// Sinkage z_w, in.
+    pub sinkage: f64,
+    /// Contact angle α = arccos(1 − 2·z_w/D), radians.
+    pub contact_angle: f64,
+    /// Contact arc length l_w = (D/2)·α, in.
+    pub contact_length: f64,
+    /// Compaction resistance of the wheel, lb.
+    pub compaction_resistance: f64,
+}
+
+impl RigidWheel {
+    /// Validates a wheel: diameter and width (in) and load (lb), each finite and > 0.
+    pub fn new(diameter: f64, width: f64, load: f64) -> Result<RigidWheel, SoilError> {
+        Ok(RigidWheel {
+            diameter: check_min("diameter", diameter, 0.0, true, "(0, inf) in")?,
+            width: check_min("width", width, 0.0, true, "(0, inf) in")?,
+            load: check_min("weight", load, 0.0, true, "(0, inf) lb")?,
+        })
+    }
+
+    /// The diameter D, in.
+    pub fn diameter(&self) -> f64 {
+        self.diameter
+    }
+
+    /// Bekker's sinkage, contact and compaction resistance on `soil`:
+    /// z_w = [3·W_w / ((3 − n)·(kc + b·kφ)·√D)]^(2/(2n+1)) and
+    /// Rc_w = (3·W_w/((3 − n)·√D))^((2n+2)/(2n+1)) / ((n + 1)·(kc + b·kφ)^(1/(2n+1))).
+    /// Fails for n ≥ 3 and for a sinkage beyond D/2, where the model has no meaning.
+    ///
+    /// ```
+    /// use bekker_soil::{RigidWheel, Soil, SoilParams};
+    /// let soil = Soil::new(SoilParams {
+    ///     cohesion: 0.2, friction_angle_deg: 30.0, kc: 20.0, kphi: 3.0, n: 0.9,
+    ///     k1: 0.3, k2: 2.0, shear_modulus_k: None, unit_weight: None, cone_depth: 1.0,
+    /// })?;
+    /// let wheel = RigidWheel::new(20.0, 4.0, 225.0)?.contact(&soil)?;
+    /// assert!(wheel.sinkage > 0.0 && wheel.sinkage < 5.0);
+    /// # Ok::<(), bekker_soil::SoilError>(())
+    /// ```
+    pub fn contact(&self, soil: &Soil) -> Result<WheelContact, SoilError> {
+        let bevameter = soil.bevameter();
+        let n = bevameter.n();
+        if n >= 3.0 {
+            return Err(SoilError::OutOfRange {
+                field: "n",
+                value: n,
+                allowed: "(0, 3) for Bekker's rigid wheel (its sinkage formula needs 3 − n > 0)",
+            });
+        }
+        let stiffness = bevameter.kc() + self.width * bevameter.kphi();
+        // ln(3·W_w/((3 − n)·√D)), shared by both formulas.
+        let log_load = (3.0 * self.load).ln() - (3.0 - n).ln() - 0.5 * self.diameter.ln();
+        let sinkage = finite(
+            "wheel_sinkage",
+            ((log_load - stiffness.ln()) * 2.0 / (2.0 * n + 1.0)).exp(),
+        )?;
+        let compaction_resistance = finite(
+            "wheel_compaction_resistance",
+            ((2.0 * n + 2.0) / (2.0 * n + 1.0) * log_load
+                - stiffness.ln() / (2.0 * n + 1.0)
+                - (n + 1.0).ln())
+            .exp(),
+        )?;
+        if sinkage > self.diameter / 2.0 {
+            return Err(SoilError::OutOfRange {
+                field: "wheel_sinkage",
+                value: sinkage,
+                allowed: "at most D/2 for Bekker's rigid wheel (a larger wheel or a lighter load is needed)",
+            });
+        }
+        let contact_angle = (1.0 - 2.0 * sinkage / self.diameter)
+            .clamp(-1.0, 1.0)
+            .acos();
+        Ok(WheelContact {
+            sinkage,
+            contact_angle,
+            contact_length: self.diameter / 2.0 * contact_angle,
+            compaction_resistance,
+        })
+    }
+
+    /// Bekker's bulldozing resistance of the wheel (lb) at sinkage `contact.sinkage` on a soil
+    /// with unit weight γ (lb/in³):
+    /// R_b = b·sin(α + φ)/(2·sin α·cos φ)·(2·z·c·K_c + γ·z²·K_γ) + (l_o³·γ/3)·(π/2 − φ)
+    ///       + c·l_o²·(1 + tan(π/4 + φ/2)), with l_o = z·tan²(π/4 − φ/2),
+    /// K_c = (N_c − tan φ)·cos² φ, K_γ = (2·N_γ/tan φ + 1)·cos² φ and Terzaghi's N_c, N_q with
+    /// Vesić's N_γ = 2·(N_q + 1)·tan φ (see [`bearing_capacity_factors`]).
+    pub fn bulldozing_resistance(
+        &self,
+        soil: &Soil,
+        contact: &WheelContact,
+        unit_weight: f64,
+    ) -> Result<f64, SoilError> {
+        let gamma = check_min("unit_weight", unit_weight, 0.0, false, "[0, inf) lb/in^3")?;
+        let c = soil.mohr_coulomb().cohesion();
+        let phi = soil.mohr_coulomb().friction().radians();
+        let (nc, _, two_ngamma_over_tan) = bearing_capacity_factors(phi);
+        let cos2 = phi.cos().powi(2);
+        let kc = (nc - phi.tan()) * cos2;
+        let kgamma = (two_ngamma_over_tan + 1.0) * cos2;
+        let z = contact.sinkage;
+        let alpha = contact.contact_angle;
+        if z == 0.0 || alpha == 0.0 {
+            return Ok(0.0);
+        }
+        let lo = z * (FRAC_PI_4 - phi / 2.0).tan().powi(2);
+        let wedge = self.width * (alpha + phi).sin() / (2.0 * alpha.sin() * phi.cos())
+            * (2.0 * z * c * kc + gamma * z * z * kgamma);
+        let rest = lo.powi(3) * gamma / 3.0 * (FRAC_PI_2 - phi)
+            + c * lo * lo * (1.0 + (FRAC_PI_4 + phi / 2.0).tan());
+        finite("wheel_bulldozing_resistance", wedge + rest)
+    }
+}
+
+/// Terzaghi's bearing-capacity factors at a friction angle φ (radians) in [0, π/2):
+/// N_q = e^(2·(3π/4 − φ/2)·tan φ) / (2·cos²(π/4 + φ/2)), N_c = (N_q − 1)·cot φ (its limit
+/// 3π/2 + 1 = 5.71 at φ = 0), and 2·N_γ/tan φ = 4·(N_q + 1) from Vesić's
+/// N_γ = 2·(N_q + 1)·tan φ (returned divided by tan φ so that it stays finite at φ = 0).
+/// Returns (N_c, N_q, 2·N_γ/tan φ).
+///
+/// ```
+/// use bekker_soil::bearing_capacity_factors;
+/// // Terzaghi's table: N_c = 5.7, N_q = 1.0 at 0°; N_c = 37.2, N_q = 22.5 at 30°.
+/// let (nc, nq, _) = bearing_capacity_factors(0.0);
+/// assert!((nc - 5.71).abs() < 0.01 && (nq - 1.0).abs() < 1e-12);
+/// let (nc, nq, _) = bearing_capacity_factors(30f64.to_radians());
+/// assert!((nc - 37.2).abs() < 0.1 && (nq - 22.5).abs() < 0.1);
+/// ```
+pub fn bearing_capacity_factors(phi: f64) -> (f64, f64, f64) {
+    let nq = (2.0 * (3.0 * FRAC_PI_4 - phi / 2.0) * phi.tan()).exp()
+        / (2.0 * (FRAC_PI_4 + phi / 2.0).cos().powi(2));
+    let nc = if phi.abs() < 1e-6 {
+        // The limit of (N_q − 1)/tan φ: 3π/2 + 1, with the first-order term.
+        1.5 * std::f64::consts::PI
+            + 1.0
+            + phi * (9.0 * std::f64::consts::PI.powi(2) / 8.0 + 3.0 * std::f64::consts::FRAC_PI_2)
+    } else {
+        (nq - 1.0) / phi.tan()
+    };
+    (nc, nq, 4.0 * (nq + 1.0))
+}
