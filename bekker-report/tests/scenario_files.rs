@@ -181,3 +181,22 @@ fn readme_scenario_example_is_a_valid_scenario() {
     let report = evaluate(&scenario).unwrap();
     assert_eq!(report.vehicles.len(), 2);
 }
+
+#[test]
+fn readme_worked_case_is_the_rovers_report() {
+    let readme =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../README.md"))
+            .unwrap();
+    let start = readme
+        .find("```text\nBeyond the spreadsheet")
+        .expect("the README shows the worked case")
+        + "```text\n".len();
+    let end = start + readme[start..].find("```").unwrap();
+    let table = report_of("rover-lete-sand.toml").render_text();
+    for line in readme[start..end].lines() {
+        assert!(
+            table.contains(line),
+            "README line not in the report: {line}"
+        );
+    }
+}
