@@ -86,17 +86,12 @@ pub fn evaluate(scenario: &Scenario) -> Result<Report, ReportError> {
         return Err(ReportError::NoVehicles);
     }
     let operating = scenario.operating;
-    let shear = scenario
-        .soil
-        .shear()
-        .with_peak_rule(operating.peak_rule())?;
-    let soil = scenario.soil.with_shear(shear);
-    let cone_index = bekker_wes::cone_index(soil.bevameter(), soil.cone_depth());
+    let context = SoilContext::new(&scenario.soil, &operating)?;
     let vehicles = scenario
         .vehicles
         .iter()
         .map(|vehicle| {
-            evaluate_vehicle(&soil, &shear, &operating, vehicle, &cone_index).map_err(|problem| {
+            evaluate_vehicle(&context, &operating, vehicle).map_err(|problem| {
                 ReportError::Vehicle {
                     vehicle: vehicle.name().to_owned(),
                     problem,
@@ -105,17 +100,83 @@ pub fn evaluate(scenario: &Scenario) -> Result<Report, ReportError> {
         })
         .collect::<Result<Vec<_>, _>>()?;
     Ok(Report {
-        soil: soil.params(),
+        soil: context.soil.params(),
         slip: operating.slip(),
         x: operating.x(),
         peak_rule: operating.peak_rule(),
         slope_deg: operating.slope_deg(),
         bulldozing: operating.bulldozing(),
         compaction: operating.compaction(),
-        peak_displacement: shear.reference_displacement(),
+        peak_displacement: context.shear.reference_displacement(),
         vehicles,
         units: scenario.units,
         notes: scenario.notes.clone(),
+    })
+}
+
+/// What every vehicle's rows need of the soil, prepared once per soil and operating point:
+/// the soil with the operating point's peak rule, its shear curve (tan φ, r, S_m and y_max
+/// live in these) and its cone index.
+#[derive(Debug, Clone)]
+pub(crate) struct SoilContext {
+    pub(crate) soil: Soil,
+    pub(crate) shear: ShearCurve,
+    pub(crate) cone_index: Result<f64, bekker_wes::WesError>,
+}
+
+impl SoilContext {
+    pub(crate) fn new(soil: &Soil, operating: &Operating) -> Result<SoilContext, ReportError> {
+        let shear = soil.shear().with_peak_rule(operating.peak_rule())?;
+        let soil = soil.with_shear(shear);
+        let cone_index = bekker_wes::cone_index(soil.bevameter(), soil.cone_depth());
+        Ok(SoilContext {
+            soil,
+            shear,
+            cone_index,
+        })
+    }
+}
+
+/// Which rows to compute.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum RowSet {
+    /// Every row, the iterative ones (gradeability, optimum slip) included.
+    All,
+    /// Every row with a closed form; the iterative rows are left out.
+    ClosedForm,
+}
+
+fn evaluate_vehicle(
+    context: &SoilContext,
+    operating: &Operating,
+    vehicle: &Vehicle,
+) -> Result<VehicleReport, VehicleProblem> {
+    let mut warnings = Vec::new();
+    let mut rows = Rows::default();
+    vehicle_rows(
+        context,
+        operating,
+        vehicle,
+        RowSet::All,
+        Some(&mut warnings),
+        &mut rows,
+    )?;
+    let max_slope = rows.get(Row::MaxSlopeDeg).unwrap_or(0.0);
+    let gradeability = if max_slope > 0.0 {
+        format!("climbs slopes up to {max_slope:.2} deg (DP >= 0, the soil carrying W cos(theta))")
+    } else {
+        "cannot move on the flat (DP < 0 at 0 deg), so climbs no slope".to_owned()
+    };
+    Ok(VehicleReport {
+        name: vehicle.name().to_owned(),
+        kind: vehicle.kind(),
+        footprint: vehicle.footprint(),
+        weight: vehicle.weight(),
+        grouser_height: vehicle.grouser_height(),
+        x: vehicle.evaluation_x(operating.x())?,
+        verdict: Verdict::of(&rows, gradeability),
+        rows,
+        warnings,
     })
 }
 
@@ -181,21 +242,25 @@ fn max_slope_deg(
     Ok(below)
 }
 
-fn evaluate_vehicle(
-    soil: &Soil,
-    shear: &ShearCurve,
+/// Every row of one vehicle, the single code path of reports and sweeps. It allocates
+/// nothing unless `warnings` is given and there is something to warn about.
+pub(crate) fn vehicle_rows(
+    context: &SoilContext,
     operating: &Operating,
     vehicle: &Vehicle,
-    cone_index: &Result<f64, bekker_wes::WesError>,
-) -> Result<VehicleReport, VehicleProblem> {
+    set: RowSet,
+    mut warnings: Option<&mut Vec<String>>,
+    rows: &mut Rows,
+) -> Result<(), VehicleProblem> {
+    let (soil, shear) = (&context.soil, &context.shear);
     let slip = operating.slip();
     let mode = operating.compaction();
     let footprint = vehicle.footprint();
     let weight = vehicle.weight();
-    let theta = operating.slope_deg().to_radians();
+    let (cos, sin) = operating.slope_cos_sin();
     // On a slope the soil carries W·cos θ and the vehicle must also lift W·sin θ.
-    let soil_weight = weight * theta.cos();
-    let grade = weight * theta.sin();
+    let soil_weight = weight * cos;
+    let grade = weight * sin;
     let contact = Contact::new(
         footprint.width,
         footprint.length,
@@ -214,9 +279,9 @@ fn evaluate_vehicle(
     let grouser_pull =
         soil.grouser_thrust(&contact, vehicle.grouser_height())? - resistance - grade;
     let tractive_pull = tractive_force * area - resistance - grade;
-    let ci = cone_index.clone()?;
+    let ci = context.cone_index.clone()?;
 
-    let mut rows = Rows::default();
+    *rows = Rows::default();
     let mut put = |row: Row, value: f64| {
         if value.is_finite() {
             rows.set(row, value);
@@ -257,26 +322,31 @@ fn evaluate_vehicle(
     }
 
     // Beyond the spreadsheet (SPEC §8).
-    let mut warnings = Vec::new();
     put(Row::GradeResistance, grade)?;
-    let max_slope = max_slope_deg(soil, &footprint, weight, mode)?;
-    put(Row::MaxSlopeDeg, max_slope)?;
+    if set == RowSet::All {
+        put(
+            Row::MaxSlopeDeg,
+            max_slope_deg(soil, &footprint, weight, mode)?,
+        )?;
+    }
     if let Some(k) = soil.shear_modulus_k() {
         let janosi = soil.janosi_thrust(&contact, slip, k)?;
         put(Row::ThrustJanosi, janosi)?;
         put(Row::DrawbarPullJanosi, janosi - resistance - grade)?;
     }
-    let (best_slip, best_mean) = shear.optimum_slip(footprint.length)?;
-    put(Row::OptimumSlip, best_slip.get())?;
-    put(
-        Row::DrawbarPullEffortMax,
-        strength * best_mean * area - resistance - grade,
-    )?;
+    if set == RowSet::All {
+        let (best_slip, best_mean) = shear.optimum_slip(footprint.length)?;
+        put(Row::OptimumSlip, best_slip.get())?;
+        put(
+            Row::DrawbarPullEffortMax,
+            strength * best_mean * area - resistance - grade,
+        )?;
+    }
     if let (Some(diameter), Some(axles)) = (vehicle.diameter(), vehicle.axles()) {
         let wheels = f64::from(2 * axles);
         let wheel = RigidWheel::new(diameter, footprint.width, soil_weight / wheels)?;
         let contact_w = wheel.contact(soil)?;
-        if contact_w.sinkage > diameter / 4.0 {
+        if let (Some(warnings), true) = (warnings.as_mut(), contact_w.sinkage > diameter / 4.0) {
             warnings.push(format!(
                 "rigid-wheel sinkage {:.4} in exceeds D/4 = {:.4} in: Bekker's rigid wheel assumes a small sinkage",
                 contact_w.sinkage,
@@ -309,23 +379,5 @@ fn evaluate_vehicle(
             arc_thrust - wheel_resistance - bulldozing.unwrap_or(0.0) - grade,
         )?;
     }
-    let gradeability = if max_slope > 0.0 {
-        format!(
-            "climbs slopes up to {:.2} deg (DP >= 0, the soil carrying W cos(theta))",
-            max_slope
-        )
-    } else {
-        "cannot move on the flat (DP < 0 at 0 deg), so climbs no slope".to_owned()
-    };
-    Ok(VehicleReport {
-        name: vehicle.name().to_owned(),
-        kind: vehicle.kind(),
-        footprint,
-        weight,
-        grouser_height: vehicle.grouser_height(),
-        x,
-        verdict: Verdict::of(&rows, gradeability),
-        rows,
-        warnings,
-    })
+    Ok(())
 }

@@ -41,6 +41,7 @@ mod measure;
 mod render;
 mod rows;
 mod scenario;
+mod sweep;
 mod units;
 mod verdict;
 
@@ -55,5 +56,9 @@ pub use measure::{FitKind, FitReport, FittedParameter, MeasurementError, fit_mea
 pub use render::{SIGNIFICANT_DIGITS, format_significant};
 pub use rows::{Row, Rows, Section};
 pub use scenario::{Compaction, Operating, SPREADSHEET_PEAK_STEP, Scenario};
+pub use sweep::{
+    Axis, CsvSink, OperatingField, SoilField, Sweep, SweepError, SweepPath, SweepSummary,
+    VehicleField, VehicleSummary,
+};
 pub use units::{Dimension, UnitSystem};
 pub use verdict::{Go, Verdict};

@@ -4,13 +4,15 @@
 //! else is the `bekker-report` library. Exit codes: 0 on success, 1 on an IO error (a file
 //! that cannot be read or written), 2 on bad input (arguments, scenario files, values).
 
-use std::io::Write as _;
+use std::io::{IsTerminal as _, Write as _};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::time::Instant;
 
 use bekker_report::{
-    ChartKind, FileFormat, FitKind, Report, SPREADSHEET_PEAK_STEP, Scenario, UnitSystem, chart,
-    evaluate, fit_measurements, parse_scenario,
+    Axis, ChartKind, FileFormat, FitKind, Report, SPREADSHEET_PEAK_STEP, Scenario, Sweep,
+    SweepSummary, UnitSystem, chart, evaluate, fit_measurements, parse_scenario,
 };
 use bekker_shear::PeakRule;
 use bekker_soil::{CATALOGUE, NativeUnits};
@@ -23,7 +25,9 @@ Examples:
   bdtm run examples/spreadsheet.toml     a scenario file (TOML or JSON, imperial or SI)
   bdtm soils                             the soil catalogue
   bdtm chart all --out charts            BDTM's charts as SVG and CSV
-  bdtm fit bevameter plates.csv          soil parameters from field measurements";
+  bdtm fit bevameter plates.csv          soil parameters from field measurements
+  bdtm sweep examples/spreadsheet.toml --vary vehicle.weight=200..2000:10
+                                         a design-space sweep";
 
 const RUN_EXAMPLES: &str = "\
 Example:
@@ -50,6 +54,20 @@ of vehicles:
   grouser_height = 2
 
 examples/spreadsheet.toml shows every key, WES data included.";
+
+const SWEEP_EXAMPLES: &str = "\
+Examples:
+  bdtm sweep examples/spreadsheet.toml --vary vehicle.weight=200..2000:10 --output sweep.csv
+  bdtm sweep examples/spreadsheet.toml --vary vehicle.weight=200..2000:100 \\
+      --vary operating.slip=0.01..1:100 --vary soil.kphi=0.5..10:100 \\
+      --vary vehicle.length=10..30:10 --output none --summary json
+
+PATH: soil.cohesion, soil.friction_angle_deg, soil.kc, soil.kphi, soil.n, soil.k1, soil.k2,
+operating.slip, operating.x, operating.slope_deg, vehicle.weight, vehicle.width,
+vehicle.length, vehicle.diameter, vehicle.grouser_height (every vehicle), or
+vehicle[NAME].FIELD for one. Invalid configurations (x beyond the contact, say) are skipped
+and counted. The summary gives each vehicle's share of GO configurations (DP > 0) and its
+best DP/W.";
 
 const FIT_EXAMPLES: &str = "\
 Examples:
@@ -126,6 +144,29 @@ enum Command {
         #[arg(long, value_name = "FILE")]
         output: Option<PathBuf>,
     },
+    /// Sweep a design space: every combination of the --vary axes, for every vehicle.
+    #[command(after_help = SWEEP_EXAMPLES)]
+    Sweep {
+        /// The scenario whose values the axes vary.
+        scenario: PathBuf,
+        /// An axis: PATH=START..END:COUNT (COUNT values, ends included, in the scenario's
+        /// units). Repeat for a Cartesian product; the last axis varies fastest.
+        #[arg(long = "vary", value_name = "PATH=START..END:COUNT", required = true)]
+        vary: Vec<String>,
+        /// Worker threads (0: all cores).
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
+        /// Where the CSV goes: a file (written whole or not at all), or `none` for the summary
+        /// alone. Standard output when omitted.
+        #[arg(long, value_name = "FILE.csv|none")]
+        output: Option<String>,
+        /// The summary's format.
+        #[arg(long, value_enum, default_value_t = SummaryFormat::Text)]
+        summary: SummaryFormat,
+        /// Also compute the iterative rows (gradeability, optimum slip): many times slower.
+        #[arg(long)]
+        all_rows: bool,
+    },
     /// Draw BDTM's charts as SVG files, each with a CSV of its points.
     #[command(after_help = CHART_EXAMPLES)]
     Chart {
@@ -167,6 +208,14 @@ enum Format {
     Json,
     /// CSV, one line per vehicle and row, with units.
     Csv,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum SummaryFormat {
+    /// Lines of text.
+    Text,
+    /// One JSON object.
+    Json,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -223,6 +272,21 @@ fn main() -> ExitCode {
             chart,
             ..
         }) => fit(kind, file, *units, *format, chart.as_deref()),
+        Some(Command::Sweep {
+            scenario,
+            vary,
+            threads,
+            output,
+            summary,
+            all_rows,
+        }) => sweep(
+            scenario,
+            vary,
+            *threads,
+            output.as_deref(),
+            *summary,
+            *all_rows,
+        ),
     }
     .and_then(|text| emit(&text, cli_output(&cli)));
     match result {
@@ -242,7 +306,7 @@ fn cli_output(cli: &Cli) -> Option<&Path> {
     match &cli.command {
         Some(Command::Run { output, .. }) => output.output.as_deref(),
         Some(Command::Fit { output, .. }) => output.as_deref(),
-        Some(Command::Soils | Command::Chart { .. }) => None,
+        Some(Command::Soils | Command::Chart { .. } | Command::Sweep { .. }) => None,
         None => cli.output.output.as_deref(),
     }
 }
@@ -291,6 +355,206 @@ fn fit(
             text.push('\n');
             text
         }
+    })
+}
+
+fn sweep(
+    path: &Path,
+    vary: &[String],
+    threads: usize,
+    output: Option<&str>,
+    summary_format: SummaryFormat,
+    all_rows: bool,
+) -> Result<String, Failure> {
+    let scenario = load(path)?;
+    let axes = vary
+        .iter()
+        .map(|spec| Axis::parse(spec))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| Failure::Input(e.to_string()))?;
+    let plan =
+        Sweep::new(scenario, axes.clone(), all_rows).map_err(|e| Failure::Input(e.to_string()))?;
+    let progress = AtomicU64::new(0);
+    let done = AtomicBool::new(false);
+    let started = Instant::now();
+    let threads_used = if threads == 0 {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    } else {
+        threads
+    };
+    let outcome = std::thread::scope(|scope| {
+        if std::io::stderr().is_terminal() {
+            scope.spawn(|| show_progress(&progress, &done, plan.configs(), started));
+        }
+        let pool = |e: rayon::ThreadPoolBuildError| {
+            std::io::Error::other(format!("cannot start {threads_used} threads: {e}"))
+        };
+        let result: Result<SweepSummary, Failure> = match output {
+            Some("none") => plan
+                .run::<std::io::Error>(threads_used, None, &progress)
+                .map_err(pool)
+                .and_then(|inner| inner)
+                .map_err(|e| Failure::Io(e.to_string())),
+            Some(file) => write_whole(Path::new(file), |writer| {
+                writer.write_all(plan.csv_header().as_bytes())?;
+                let mut sink = |text: &str| writer.write_all(text.as_bytes());
+                plan.run(threads_used, Some(&mut sink), &progress)
+                    .map_err(pool)?
+            }),
+            None => {
+                let mut stdout = std::io::BufWriter::new(std::io::stdout().lock());
+                let run = stdout
+                    .write_all(plan.csv_header().as_bytes())
+                    .and_then(|()| {
+                        let mut sink = |text: &str| stdout.write_all(text.as_bytes());
+                        plan.run(threads_used, Some(&mut sink), &progress)
+                            .map_err(pool)?
+                    });
+                run.and_then(|summary| stdout.flush().map(|()| summary))
+                    .map_err(|e| Failure::Io(format!("cannot write the sweep's CSV: {e}")))
+            }
+        };
+        done.store(true, Ordering::Relaxed);
+        result
+    });
+    let seconds = started.elapsed().as_secs_f64();
+    let summary = outcome?;
+    let text = render_summary(&summary, &axes, seconds, threads_used, summary_format);
+    if output.is_none() {
+        // The CSV went to standard output: the summary goes to standard error.
+        eprint!("{text}");
+        Ok(String::new())
+    } else {
+        Ok(text)
+    }
+}
+
+fn render_summary(
+    summary: &SweepSummary,
+    axes: &[Axis],
+    seconds: f64,
+    threads: usize,
+    format: SummaryFormat,
+) -> String {
+    let rate = if seconds > 0.0 {
+        summary.configs as f64 / seconds
+    } else {
+        0.0
+    };
+    match format {
+        SummaryFormat::Json => {
+            let vehicles: Vec<serde_json::Value> = summary
+                .vehicles
+                .iter()
+                .map(|v| {
+                    let best = v.best.as_ref().map(|(dpw, at)| {
+                        let at: serde_json::Map<String, serde_json::Value> = axes
+                            .iter()
+                            .zip(at)
+                            .map(|(a, x)| (a.name.clone(), serde_json::json!(x)))
+                            .collect();
+                        serde_json::json!({ "dp_per_weight": dpw, "at": at })
+                    });
+                    serde_json::json!({
+                        "name": v.name,
+                        "evaluated": v.evaluated,
+                        "skipped": v.skipped,
+                        "go_share": v.go_share(),
+                        "best": best,
+                    })
+                })
+                .collect();
+            let object = serde_json::json!({
+                "configs": summary.configs,
+                "skipped": summary.skipped,
+                "seconds": seconds,
+                "configs_per_second": rate,
+                "threads": threads,
+                "vehicles": vehicles,
+            });
+            format!("{object}\n")
+        }
+        SummaryFormat::Text => {
+            let mut out = format!(
+                "{} configurations ({} skipped) in {seconds:.3} s on {threads} threads: {:.3e} configurations per second\n",
+                summary.configs, summary.skipped, rate
+            );
+            for v in &summary.vehicles {
+                out.push_str(&format!(
+                    "{}: {} evaluated, {} skipped, GO in {:.2} %",
+                    v.name,
+                    v.evaluated,
+                    v.skipped,
+                    100.0 * v.go_share()
+                ));
+                if let Some((dpw, at)) = &v.best {
+                    let at: Vec<String> = axes
+                        .iter()
+                        .zip(at)
+                        .map(|(a, x)| format!("{} = {x}", a.name))
+                        .collect();
+                    out.push_str(&format!("; best DP/W {dpw:.6} at {}", at.join(", ")));
+                }
+                out.push('\n');
+            }
+            out
+        }
+    }
+}
+
+/// A progress bar on standard error, once the sweep has run for a second.
+fn show_progress(progress: &AtomicU64, done: &AtomicBool, total: u64, started: Instant) {
+    let mut shown = false;
+    while !done.load(Ordering::Relaxed) {
+        std::thread::sleep(std::time::Duration::from_millis(200));
+        let elapsed = started.elapsed().as_secs_f64();
+        if elapsed < 1.0 {
+            continue;
+        }
+        let count = progress.load(Ordering::Relaxed);
+        let fraction = if total > 0 {
+            count as f64 / total as f64
+        } else {
+            1.0
+        };
+        let filled = (fraction * 40.0) as usize;
+        eprint!(
+            "\r[{}{}] {:5.1} % {:.2e} configs/s",
+            "#".repeat(filled.min(40)),
+            " ".repeat(40 - filled.min(40)),
+            100.0 * fraction,
+            count as f64 / elapsed
+        );
+        shown = true;
+    }
+    if shown {
+        eprintln!();
+    }
+}
+
+/// Writes a file through a temporary file beside it, renamed into place on success.
+fn write_whole<T>(
+    path: &Path,
+    write: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<T>,
+) -> Result<T, Failure> {
+    let shown = path.display();
+    let file_name = path
+        .file_name()
+        .ok_or_else(|| Failure::Io(format!("cannot write {shown}: not a file name")))?;
+    let mut temporary_name = std::ffi::OsString::from(".");
+    temporary_name.push(file_name);
+    temporary_name.push(format!(".{}.tmp", std::process::id()));
+    let temporary = path.with_file_name(temporary_name);
+    let result = std::fs::File::create(&temporary).and_then(|file| {
+        let mut writer = std::io::BufWriter::with_capacity(1 << 20, file);
+        let value = write(&mut writer)?;
+        writer.flush()?;
+        std::fs::rename(&temporary, path)?;
+        Ok(value)
+    });
+    result.map_err(|e| {
+        let _ = std::fs::remove_file(&temporary);
+        Failure::Io(format!("cannot write {shown}: {e}"))
     })
 }
 

@@ -39,6 +39,8 @@ pub struct Operating {
     x: Option<f64>,
     peak_rule: PeakRule,
     slope_deg: f64,
+    /// (cos θ, sin θ) of the slope, computed once.
+    slope_trig: (f64, f64),
     bulldozing: bool,
     compaction: Compaction,
 }
@@ -61,6 +63,7 @@ impl Operating {
             x: Some(x),
             peak_rule: PeakRule::Analytic,
             slope_deg: 0.0,
+            slope_trig: (1.0, 0.0),
             bulldozing: false,
             compaction: Compaction::Spreadsheet,
         })
@@ -74,6 +77,7 @@ impl Operating {
             x: None,
             peak_rule: PeakRule::Analytic,
             slope_deg: 0.0,
+            slope_trig: (1.0, 0.0),
             bulldozing: false,
             compaction: Compaction::Spreadsheet,
         })
@@ -85,6 +89,19 @@ impl Operating {
             slip: Slip::new(slip)?,
             ..self
         })
+    }
+
+    /// The same operating point with another operating x (in, finite, ≥ 0), every other
+    /// setting kept.
+    pub fn with_x(self, x: f64) -> Result<Operating, ReportError> {
+        if !(x.is_finite() && x >= 0.0) {
+            return Err(ReportError::OutOfRange {
+                field: "x",
+                value: x,
+                allowed: "[0, inf) in",
+            });
+        }
+        Ok(Operating { x: Some(x), ..self })
     }
 
     /// The same operating point with another peak rule for y_max.
@@ -102,7 +119,12 @@ impl Operating {
                 allowed: "[0, 90) degrees",
             });
         }
-        Ok(Operating { slope_deg, ..self })
+        let theta = slope_deg.to_radians();
+        Ok(Operating {
+            slope_deg,
+            slope_trig: (theta.cos(), theta.sin()),
+            ..self
+        })
     }
 
     /// The same operating point with the rigid wheels' bulldozing resistance counted (it
@@ -119,6 +141,11 @@ impl Operating {
     /// The slope θ, degrees.
     pub fn slope_deg(&self) -> f64 {
         self.slope_deg
+    }
+
+    /// (cos θ, sin θ) of the slope.
+    pub fn slope_cos_sin(&self) -> (f64, f64) {
+        self.slope_trig
     }
 
     /// Whether bulldozing is counted.

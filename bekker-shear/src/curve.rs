@@ -191,20 +191,33 @@ impl ShearCurve {
     pub fn tractive_force(&self, tau_max: f64, slip: Slip, x: f64) -> Result<f64, ShearError> {
         let tau_max = check_tau(tau_max)?;
         let x = check_range("x", x, 0.0, false, f64::MAX, "[0, inf) length")?;
-        Ok(tau_max * self.ratio(self.k1 * slip.get() * x))
+        Ok(tau_max * self.normalized_at(self.k1 * slip.get() * x))
     }
 
     /// The mean of τ / τmax over a contact of length `length` > 0 at slip `slip`:
     /// (1/l)·∫₀ˡ y(i·x)/y_max dx, in closed form. It is 0 at zero slip.
     pub fn mean_normalized(&self, slip: Slip, length: f64) -> Result<f64, ShearError> {
         let length = check_length(length)?;
-        let big_u = self.k1 * slip.get() * length;
+        Ok(self.mean_normalized_at(self.k1 * slip.get() * length))
+    }
+
+    /// τ/τmax at the dimensionless displacement u = K1·S (finite or infinite, ≥ 0): the
+    /// kernel of [`ShearCurve::tractive_force`], for batch evaluations that have checked
+    /// their inputs once.
+    pub fn normalized_at(&self, u: f64) -> f64 {
+        self.ratio(u)
+    }
+
+    /// The mean of τ/τmax over [0, U] for U = K1·i·l ≥ 0 (0 at U = 0 and U = ∞): the kernel
+    /// of [`ShearCurve::mean_normalized`], for batch evaluations that have checked their
+    /// inputs once.
+    pub fn mean_normalized_at(&self, big_u: f64) -> f64 {
         if big_u == 0.0 || big_u.is_infinite() {
             // Zero slip: no displacement, no force. An infinite K1·i·l: the mean of a curve
             // that decays to zero over an infinitely long contact.
-            return Ok(0.0);
+            return 0.0;
         }
-        Ok(self.mean_shape(big_u) / self.h_ref)
+        self.mean_shape(big_u) / self.h_ref
     }
 
     /// The tractive effort per unit area (eq. 18 divided by the contact area): the mean of
@@ -327,16 +340,26 @@ impl ShearCurve {
         if -beta * big_u <= 1.0 {
             return series_mean_shape(alpha, beta, big_u);
         }
-        let e_alpha = (alpha * big_u).exp();
-        let e_beta = (beta * big_u).exp();
+        // The difference form first: it is well conditioned unless r·U is small, and costs
+        // two expm1. Its condition number is E(α)/(E(α) − E(β)).
+        let ma = (alpha * big_u).exp_m1();
+        let mb = (beta * big_u).exp_m1();
+        if r > 0.0 {
+            let (ea, eb) = (ma / alpha, mb / beta);
+            let condition = ea / (ea - eb);
+            if condition <= 4.0 {
+                return (ea - eb) / (2.0 * r) / big_u;
+            }
+        }
+        // The complement 1 − w, exact at r = 0, where the difference cancels:
         // w = e^(−K2·U)·(cosh(r·U) + K2·sinh(r·U)/r), every term positive.
+        let (e_alpha, e_beta) = (1.0 + ma, 1.0 + mb);
         let w = 0.5 * (e_alpha + e_beta) + k2 * e_alpha * self.q(big_u);
         let by_complement = (1.0 - w, w / (1.0 - w));
         if r == 0.0 {
             return by_complement.0 / big_u;
         }
-        let ea = (alpha * big_u).exp_m1() / alpha;
-        let eb = (beta * big_u).exp_m1() / beta;
+        let (ea, eb) = (ma / alpha, mb / beta);
         let by_difference = ((ea - eb) / (2.0 * r), ea / (ea - eb));
         let integral = if by_difference.1 <= by_complement.1 || w >= 1.0 {
             by_difference.0

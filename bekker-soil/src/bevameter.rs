@@ -20,6 +20,8 @@ pub struct Bevameter {
     kc: f64,
     kphi: f64,
     n: f64,
+    /// ln(n + 1), used by every compaction resistance.
+    ln_n1: f64,
 }
 
 impl Bevameter {
@@ -31,7 +33,12 @@ impl Bevameter {
         if kc == 0.0 && kphi == 0.0 {
             return Err(SoilError::NoBearingStrength);
         }
-        Ok(Bevameter { kc, kphi, n })
+        Ok(Bevameter {
+            kc,
+            kphi,
+            n,
+            ln_n1: (n + 1.0).ln(),
+        })
     }
 
     /// kc, in lb/in^(n+1).
@@ -65,7 +72,10 @@ impl Bevameter {
         }
         // In logarithms, so that a ratio raised to a large power 1/n overflows only when the
         // sinkage itself does.
-        finite("sinkage", ((pressure.ln() - modulus.ln()) / self.n).exp())
+        finite(
+            "sinkage",
+            self.sinkage_from_logs(pressure.ln(), modulus.ln()),
+        )
     }
 
     /// Bekker's compaction resistance of one track or side of width `width` > 0 (in) and
@@ -85,10 +95,26 @@ impl Bevameter {
         if load == 0.0 {
             return Ok(0.0);
         }
-        let n = self.n;
         let stiffness = self.kc + width * self.kphi;
-        let log = (n + 1.0) / n * (load.ln() - length.ln()) - stiffness.ln() / n - (n + 1.0).ln();
-        finite("compaction_resistance", log.exp())
+        finite(
+            "compaction_resistance",
+            self.compaction_from_logs(load.ln(), length.ln(), stiffness.ln()),
+        )
+    }
+
+    /// The sinkage exp((ln p − ln(kc/b + kφ))/n) from the two logarithms: the kernel of
+    /// [`Bevameter::sinkage`], for batch evaluations that reuse logarithms (unchecked; the
+    /// result may be infinite).
+    pub fn sinkage_from_logs(&self, ln_pressure: f64, ln_modulus: f64) -> f64 {
+        ((ln_pressure - ln_modulus) / self.n).exp()
+    }
+
+    /// The compaction resistance from ln(load), ln(length) and ln(kc + b·kφ): the kernel of
+    /// [`Bevameter::compaction_resistance`], for batch evaluations that reuse logarithms
+    /// (unchecked; the result may be infinite).
+    pub fn compaction_from_logs(&self, ln_load: f64, ln_length: f64, ln_stiffness: f64) -> f64 {
+        let n = self.n;
+        ((n + 1.0) / n * (ln_load - ln_length) - ln_stiffness / n - self.ln_n1).exp()
     }
 }
 

@@ -46,6 +46,15 @@ pub struct Thrust {
     pub total: f64,
 }
 
+impl Thrust {
+    /// Eq. 24 from this thrust, the grousers' h/b and arccot(h/b) in radians:
+    /// A·c·(1 + 2h/b) + W·tan φ·(1 + 0.64·(h/b)·arccot(h/b)), lb. The kernel of
+    /// [`Soil::grouser_thrust`], for batch evaluations that reuse arccot(h/b).
+    pub fn with_grousers(&self, h_over_b: f64, arccot: f64) -> f64 {
+        self.cohesion * (1.0 + 2.0 * h_over_b) + self.friction * (1.0 + 0.64 * h_over_b * arccot)
+    }
+}
+
 /// A validated BDTM soil: Mohr-Coulomb strength, Bevameter parameters, the K1/K2 shear curve
 /// and the spreadsheet's other soil inputs.
 ///
@@ -202,9 +211,6 @@ impl Soil {
         // arccot(h/b) = atan2(b, h), which is π/2 at h = 0 and needs no division by h.
         let arccot = b.atan2(h);
         let thrust = self.thrust(contact)?;
-        finite(
-            "grouser_thrust",
-            thrust.cohesion * (1.0 + 2.0 * ratio) + thrust.friction * (1.0 + 0.64 * ratio * arccot),
-        )
+        finite("grouser_thrust", thrust.with_grousers(ratio, arccot))
     }
 }

@@ -39,6 +39,8 @@
 //! # Ok::<(), bekker_vehicle::VehicleError>(())
 //! ```
 
+use std::sync::Arc;
+
 use bekker_wes::{TrackWes, TrackedInput, WesVehicle, WheelWes, WheeledInput};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -136,6 +138,17 @@ pub struct WheeledSpec {
     pub tread_height: f64,
 }
 
+/// A value of the running gear that [`Vehicle::with_gear_value`] can change.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GearField {
+    /// The width of a track or of a tyre print.
+    Width,
+    /// The contact length of a track, or the print length of one tyre.
+    Length,
+    /// The grouser or tread height.
+    GrouserHeight,
+}
+
 /// The running gear, as given.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Gear {
@@ -184,7 +197,7 @@ pub struct Footprint {
 /// A validated vehicle.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Vehicle {
-    name: String,
+    name: Arc<str>,
     gear: Gear,
     weight: f64,
     grouser_height: f64,
@@ -196,7 +209,7 @@ pub struct Vehicle {
 
 impl Vehicle {
     /// Validates a tracked vehicle.
-    pub fn track(name: impl Into<String>, spec: TrackSpec) -> Result<Vehicle, VehicleError> {
+    pub fn track(name: impl Into<Arc<str>>, spec: TrackSpec) -> Result<Vehicle, VehicleError> {
         let width = positive("width", spec.width)?;
         let length = positive("length", spec.length)?;
         let count = at_least_one("count", spec.count)?;
@@ -219,7 +232,7 @@ impl Vehicle {
     }
 
     /// Validates a wheeled vehicle.
-    pub fn wheeled(name: impl Into<String>, spec: WheeledSpec) -> Result<Vehicle, VehicleError> {
+    pub fn wheeled(name: impl Into<Arc<str>>, spec: WheeledSpec) -> Result<Vehicle, VehicleError> {
         let tyre_width = positive("width", spec.tyre_width)?;
         let print_length = positive("length", spec.print_length)?;
         let axles = at_least_one("axles", spec.axles)?;
@@ -243,7 +256,7 @@ impl Vehicle {
     }
 
     fn build(
-        name: String,
+        name: Arc<str>,
         gear: Gear,
         weight: f64,
         grouser_height: f64,
@@ -321,6 +334,165 @@ impl Vehicle {
             Gear::Wheeled { axles, .. } => Some(axles),
             Gear::Track { .. } => None,
         }
+    }
+
+    /// The same vehicle with its running gear rebuilt from its specification with one value
+    /// changed: `width` (of a track or a tyre print, in), `length` (of a track, or of one tyre
+    /// print, in) or `grouser_height` (in). The name is shared, not copied, so this does not
+    /// allocate; the vehicle's own x must still lie on the new contact.
+    pub fn with_gear_value(&self, field: GearField, value: f64) -> Result<Vehicle, VehicleError> {
+        let mut rebuilt = match self.gear {
+            Gear::Track {
+                width,
+                length,
+                count,
+            } => {
+                let mut spec = TrackSpec {
+                    width,
+                    length,
+                    count,
+                    weight: self.weight,
+                    grouser_height: self.grouser_height,
+                };
+                match field {
+                    GearField::Width => spec.width = value,
+                    GearField::Length => spec.length = value,
+                    GearField::GrouserHeight => spec.grouser_height = value,
+                }
+                Vehicle::track(Arc::clone(&self.name), spec)?
+            }
+            Gear::Wheeled {
+                tyre_width,
+                print_length,
+                axles,
+            } => {
+                let mut spec = WheeledSpec {
+                    tyre_width,
+                    print_length,
+                    axles,
+                    weight: self.weight,
+                    tread_height: self.grouser_height,
+                };
+                match field {
+                    GearField::Width => spec.tyre_width = value,
+                    GearField::Length => spec.print_length = value,
+                    GearField::GrouserHeight => spec.tread_height = value,
+                }
+                Vehicle::wheeled(Arc::clone(&self.name), spec)?
+            }
+        };
+        rebuilt.wes = self.wes;
+        rebuilt.diameter = self.diameter;
+        if let Some(x) = self.x {
+            rebuilt = rebuilt.with_x(x)?;
+        }
+        Ok(rebuilt)
+    }
+
+    /// Sets the gross weight in place (lb, finite, > 0); on an error the vehicle is unchanged.
+    pub fn set_weight(&mut self, weight: f64) -> Result<(), VehicleError> {
+        self.weight = positive("weight", weight)?;
+        Ok(())
+    }
+
+    /// Sets one value of the running gear in place, as [`Vehicle::with_gear_value`] does; on an
+    /// error the vehicle is unchanged.
+    pub fn set_gear_value(&mut self, field: GearField, value: f64) -> Result<(), VehicleError> {
+        let (gear, footprint) = match (self.gear, field) {
+            (_, GearField::GrouserHeight) => {
+                self.grouser_height = check("grouser_height", value, value >= 0.0, "[0, inf) in")?;
+                return Ok(());
+            }
+            (
+                Gear::Track {
+                    width,
+                    length,
+                    count,
+                },
+                field,
+            ) => {
+                let (width, length) = match field {
+                    GearField::Width => (positive("width", value)?, length),
+                    _ => (width, positive("length", value)?),
+                };
+                let area = check(
+                    "contact_area",
+                    f64::from(count) * width * length,
+                    true,
+                    "a finite product of the print's sizes",
+                )?;
+                (
+                    Gear::Track {
+                        width,
+                        length,
+                        count,
+                    },
+                    Footprint {
+                        width,
+                        length,
+                        count,
+                        area,
+                    },
+                )
+            }
+            (
+                Gear::Wheeled {
+                    tyre_width,
+                    print_length,
+                    axles,
+                },
+                field,
+            ) => {
+                let (tyre_width, print_length) = match field {
+                    GearField::Width => (positive("width", value)?, print_length),
+                    _ => (tyre_width, positive("length", value)?),
+                };
+                let side = check(
+                    "length",
+                    f64::from(axles) * print_length,
+                    true,
+                    "a finite product of the print's sizes",
+                )?;
+                let area = check(
+                    "contact_area",
+                    2.0 * tyre_width * side,
+                    true,
+                    "a finite product of the print's sizes",
+                )?;
+                (
+                    Gear::Wheeled {
+                        tyre_width,
+                        print_length,
+                        axles,
+                    },
+                    Footprint {
+                        width: tyre_width,
+                        length: side,
+                        count: 2,
+                        area,
+                    },
+                )
+            }
+        };
+        if let Some(x) = self.x
+            && !(0.0..=footprint.length).contains(&x)
+        {
+            return Err(VehicleError::XBeyondContact {
+                x,
+                length: footprint.length,
+            });
+        }
+        self.gear = gear;
+        self.footprint = footprint;
+        Ok(())
+    }
+
+    /// Sets the rigid-wheel diameter in place, as [`Vehicle::with_diameter`] does; on an error
+    /// the vehicle is unchanged.
+    pub fn set_diameter(&mut self, diameter: f64) -> Result<(), VehicleError> {
+        let with = self.clone().with_diameter(diameter)?;
+        self.diameter = with.diameter;
+        Ok(())
     }
 
     /// The same vehicle with another gross weight (lb, finite, > 0).

@@ -1,0 +1,118 @@
+//! Speed of the kernels, of one report and of the batch (sweep) path, and the floor: the
+//! transcendental calls one configuration makes. `cargo bench -p bekker-report`.
+
+use std::hint::black_box;
+use std::sync::atomic::AtomicU64;
+
+use bekker_report::{Axis, Scenario, Sweep, evaluate};
+use bekker_shear::{ShearCurve, Slip};
+use bekker_soil::{Bevameter, Contact, Soil, SoilParams};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+
+fn kernels(c: &mut Criterion) {
+    let curve = ShearCurve::new(0.3, 2.0).unwrap();
+    let slip = Slip::new(0.2).unwrap();
+    c.bench_function("shear/tractive_force", |b| {
+        b.iter(|| curve.tractive_force(black_box(3.6641), slip, black_box(9.0)))
+    });
+    c.bench_function("shear/tractive_effort (closed form)", |b| {
+        b.iter(|| curve.tractive_effort(black_box(3.6641), slip, black_box(25.0)))
+    });
+    c.bench_function("shear/tractive_effort (quadrature)", |b| {
+        b.iter(|| {
+            curve.tractive_effort_by_quadrature(black_box(3.6641), slip, black_box(25.0), 1e-10)
+        })
+    });
+    let bevameter = Bevameter::new(20.0, 3.0, 0.9).unwrap();
+    c.bench_function("soil/sinkage", |b| {
+        b.iter(|| bevameter.sinkage(black_box(6.0), black_box(3.0)))
+    });
+    c.bench_function("soil/compaction_resistance", |b| {
+        b.iter(|| {
+            bevameter.compaction_resistance(black_box(900.0), black_box(3.0), black_box(25.0))
+        })
+    });
+    let soil = Soil::new(SoilParams {
+        cohesion: 0.2,
+        friction_angle_deg: 30.0,
+        kc: 20.0,
+        kphi: 3.0,
+        n: 0.9,
+        k1: 0.3,
+        k2: 2.0,
+        shear_modulus_k: Some(2.0),
+        unit_weight: None,
+        cone_depth: 1.0,
+    })
+    .unwrap();
+    let track = Contact::new(3.0, 25.0, 2, 900.0).unwrap();
+    c.bench_function("soil/grouser_thrust", |b| {
+        b.iter(|| soil.grouser_thrust(black_box(&track), black_box(2.0)))
+    });
+    let scenario = Scenario::spreadsheet().unwrap();
+    c.bench_function("report/evaluate (golden, 2 vehicles, all rows)", |b| {
+        b.iter(|| evaluate(black_box(&scenario)))
+    });
+}
+
+fn batch(c: &mut Criterion) {
+    let scenario = Scenario::spreadsheet().unwrap();
+    // Workload W's axes, shrunk to 10^4 combinations (2·10^4 configurations).
+    let axes: Vec<Axis> = [
+        "vehicle.weight=200..2000:10",
+        "operating.slip=0.01..1:10",
+        "soil.kphi=0.5..10:10",
+        "vehicle.length=10..30:10",
+    ]
+    .iter()
+    .map(|s| Axis::parse(s).unwrap())
+    .collect();
+    let sweep = Sweep::new(scenario, axes, false).unwrap();
+    let mut group = c.benchmark_group("batch");
+    group.throughput(Throughput::Elements(sweep.configs()));
+    group.sample_size(20);
+    group.bench_function("sweep, 1 thread, no output", |b| {
+        b.iter(|| sweep.run::<()>(1, None, &AtomicU64::new(0)))
+    });
+    group.finish();
+}
+
+fn floor(c: &mut Criterion) {
+    // The transcendental calls of one configuration on the batch path: tractive force
+    // (exp, expm1), tractive effort (2 expm1), sinkage (2 ln, exp), compaction (3 ln, exp),
+    // grouser thrust (atan2) and Janosi (expm1): 13 calls.
+    let mut group = c.benchmark_group("floor");
+    group.throughput(Throughput::Elements(1));
+    group.bench_function("13 calls of one configuration", |b| {
+        b.iter(|| {
+            let x = black_box(0.37f64);
+            let y = black_box(1.9f64);
+            x.exp()
+                + x.exp_m1()
+                + (-x).exp_m1()
+                + (x * y).exp_m1()
+                + y.ln()
+                + (y + x).ln()
+                + (x * y).exp()
+                + (y * 2.0).ln()
+                + (y * 3.0).ln()
+                + (y * 4.0).ln()
+                + (x * 0.5).exp()
+                + y.atan2(x)
+                + (-x * y).exp_m1()
+        })
+    });
+    // What no evaluation of a configuration can avoid, whatever it hoists: the sinkage's and
+    // the compaction resistance's exp of a per-configuration logarithm, and that logarithm.
+    group.bench_function("irreducible: 1 ln + 2 exp", |b| {
+        b.iter(|| {
+            let y = black_box(1.9f64);
+            let l = y.ln();
+            (l * 1.11).exp() + (l * 2.11).exp()
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, kernels, batch, floor);
+criterion_main!(benches);

@@ -1,0 +1,191 @@
+//! Extreme but valid inputs: every row finite, and the rows equal to their closed forms,
+//! computed here independently (naively where that is exact enough, by quadrature for the
+//! slip integral), to 1e-9 relative.
+
+use bekker_report::{Operating, Row, Scenario, evaluate};
+use bekker_shear::{ShearCurve, Slip};
+use bekker_soil::{Soil, SoilParams};
+use bekker_vehicle::{TrackSpec, Vehicle};
+
+fn rel(a: f64, b: f64) -> f64 {
+    if a == b {
+        0.0
+    } else {
+        (a - b).abs() / a.abs().max(b.abs())
+    }
+}
+
+struct Case {
+    name: &'static str,
+    params: SoilParams,
+    slip: f64,
+    x: f64,
+    weight: f64,
+}
+
+fn golden() -> SoilParams {
+    SoilParams {
+        cohesion: 0.2,
+        friction_angle_deg: 30.0,
+        kc: 20.0,
+        kphi: 3.0,
+        n: 0.9,
+        k1: 0.3,
+        k2: 2.0,
+        shear_modulus_k: Some(2.0),
+        unit_weight: None,
+        cone_depth: 1.0,
+    }
+}
+
+fn cases() -> Vec<Case> {
+    let g = golden();
+    let case = |name, params, slip, x, weight| Case {
+        name,
+        params,
+        slip,
+        x,
+        weight,
+    };
+    vec![
+        case("slip 0", g, 0.0, 9.0, 900.0),
+        case("slip 1", g, 1.0, 9.0, 900.0),
+        case("x = 0", g, 0.2, 0.0, 900.0),
+        case("x = l", g, 0.2, 25.0, 900.0),
+        case("n = 0.1", SoilParams { n: 0.1, ..g }, 0.2, 9.0, 900.0),
+        case("n = 2", SoilParams { n: 2.0, ..g }, 0.2, 9.0, 900.0),
+        case("K2 = 1", SoilParams { k2: 1.0, ..g }, 0.2, 9.0, 900.0),
+        case(
+            "K2 = 1 + 1e-12",
+            SoilParams {
+                k2: 1.0 + 1e-12,
+                ..g
+            },
+            0.2,
+            9.0,
+            900.0,
+        ),
+        case("K2 = 1e4", SoilParams { k2: 1e4, ..g }, 0.2, 9.0, 900.0),
+        case("K1 = 1e-6", SoilParams { k1: 1e-6, ..g }, 0.2, 9.0, 900.0),
+        case(
+            "phi = 0",
+            SoilParams {
+                friction_angle_deg: 0.0,
+                ..g
+            },
+            0.2,
+            9.0,
+            900.0,
+        ),
+        case(
+            "phi = 89.9",
+            SoilParams {
+                friction_angle_deg: 89.9,
+                ..g
+            },
+            0.2,
+            9.0,
+            900.0,
+        ),
+        case("c = 0", SoilParams { cohesion: 0.0, ..g }, 0.2, 9.0, 900.0),
+        case("kc = 0", SoilParams { kc: 0.0, ..g }, 0.2, 9.0, 900.0),
+        case("W = 1 lb", g, 0.2, 9.0, 1.0),
+        case("W = 1e6 lb", g, 0.2, 9.0, 1e6),
+    ]
+}
+
+/// τ/τmax at u = K1·S by the paper's bracket, or its critically damped limit u·e^(1−u) at
+/// K2 = 1 (and within 1e-9 of it for K2 − 1 ≤ 1e-9, where the bracket cancels).
+fn normalized(k1: f64, k2: f64, s: f64) -> f64 {
+    let u = k1 * s;
+    if k2 - 1.0 <= 1e-9 {
+        return u * (1.0 - u).exp();
+    }
+    let r = (k2 * k2 - 1.0).sqrt();
+    let (a, b) = (-k2 + r, -k2 - r);
+    let um = ((k2 + r) / (k2 - r)).ln() / (2.0 * r);
+    let y = |u: f64| (a * u).exp() - (b * u).exp();
+    y(u) / y(um)
+}
+
+#[test]
+fn extreme_inputs_give_finite_rows_equal_to_their_closed_forms() {
+    let (b, l, count) = (3.0, 25.0, 2.0);
+    for case in cases() {
+        let p = case.params;
+        let soil = Soil::new(p).unwrap();
+        let vehicle = Vehicle::track(
+            "t",
+            TrackSpec {
+                width: b,
+                length: l,
+                count: 2,
+                weight: case.weight,
+                grouser_height: 2.0,
+            },
+        )
+        .unwrap();
+        let scenario = Scenario::new(
+            soil,
+            Operating::new(case.slip, case.x).unwrap(),
+            vec![vehicle],
+        );
+        let report = evaluate(&scenario).unwrap_or_else(|e| panic!("{}: {e}", case.name));
+        let rows = &report.vehicles[0].rows;
+        for (row, value) in rows.iter() {
+            assert!(value.is_finite(), "{}: {} = {value}", case.name, row.key());
+        }
+        let w = case.weight;
+        let tan = p.friction_angle_deg.to_radians().tan();
+        let area = count * b * l;
+        let pressure = w / area;
+        let tau = p.cohesion + pressure * tan;
+        let expected = [
+            (Row::ThrustTotal, area * p.cohesion + w * tan),
+            (Row::GroundPressure, pressure),
+            (Row::SoilStrength, tau),
+            (
+                Row::Sinkage,
+                (pressure / (p.kc / b + p.kphi)).powf(1.0 / p.n),
+            ),
+            (
+                Row::CompactionResistance,
+                (w / l).powf((p.n + 1.0) / p.n)
+                    / ((p.n + 1.0) * (p.kc + b * p.kphi).powf(1.0 / p.n)),
+            ),
+            (
+                Row::TractiveForce,
+                tau * normalized(p.k1, p.k2, case.slip * case.x),
+            ),
+        ];
+        for (row, value) in expected {
+            let got = rows.get(row).unwrap();
+            assert!(
+                rel(got, value) <= 1e-9 || (got - value).abs() <= 1e-300,
+                "{}: {} = {got}, closed form {value}",
+                case.name,
+                row.key()
+            );
+        }
+        // The slip integral against adaptive quadrature.
+        let curve = ShearCurve::new(p.k1, p.k2).unwrap();
+        let numeric = curve
+            .tractive_effort_by_quadrature(tau, Slip::new(case.slip).unwrap(), l, 1e-12)
+            .unwrap();
+        let effort = rows.get(Row::TractiveEffort).unwrap();
+        assert!(
+            rel(effort, numeric.value) <= 1e-9,
+            "{}: effort {effort} vs quadrature {}",
+            case.name,
+            numeric.value
+        );
+        // Drawbar pull is thrust less compaction, consistently.
+        let dp = rows.get(Row::ThrustTotal).unwrap() - rows.get(Row::CompactionResistance).unwrap();
+        assert!(
+            rel(rows.get(Row::DrawbarPull).unwrap(), dp) <= 1e-12
+                || (rows.get(Row::DrawbarPull).unwrap() - dp).abs() < 1e-9,
+            "{}",
+            case.name
+        );
+    }
+}
