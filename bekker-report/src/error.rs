@@ -59,6 +59,14 @@ pub enum VehicleProblem {
     /// A WES conversion refused its inputs.
     #[error(transparent)]
     Wes(#[from] WesError),
+    /// An input that this vehicle's rows need is not given.
+    #[error("{field} is missing: {reason}")]
+    Missing {
+        /// The input (for example `unit_weight`).
+        field: &'static str,
+        /// Why it is needed.
+        reason: &'static str,
+    },
     /// A row came out NaN or infinite (inputs too extreme for f64).
     #[error("row {row} is not finite for these inputs (check their units)")]
     NotFinite {

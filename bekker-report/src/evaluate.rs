@@ -355,10 +355,9 @@ pub(crate) fn vehicle_rows(
         }
         let wheel_resistance = wheels * contact_w.compaction_resistance;
         let bulldozing = if operating.bulldozing() {
-            let gamma = soil.unit_weight().ok_or(SoilError::OutOfRange {
-                field: "unit_weight",
-                value: f64::NAN,
-                allowed: "a value in [0, inf) lb/in^3: bulldozing needs the soil's unit weight",
+            let gamma = soil.unit_weight().ok_or(VehicleProblem::Missing {
+                field: "soil.unit_weight",
+                reason: "bulldozing needs the soil's unit weight (lb/in^3 or N/m^3)",
             })?;
             // The leading axle's two wheels push the soil; the others run in their ruts.
             Some(2.0 * wheel.bulldozing_resistance(soil, &contact_w, gamma)?)
