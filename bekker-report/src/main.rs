@@ -687,17 +687,5 @@ fn emit(text: &str, path: Option<&Path>) -> Result<(), Failure> {
             .and_then(|()| stdout.flush())
             .map_err(|e| Failure::Io(format!("cannot write to standard output: {e}")));
     };
-    let shown = path.display();
-    let file_name = path
-        .file_name()
-        .ok_or_else(|| Failure::Io(format!("cannot write {shown}: not a file name")))?;
-    let mut temporary_name = std::ffi::OsString::from(".");
-    temporary_name.push(file_name);
-    temporary_name.push(format!(".{}.tmp", std::process::id()));
-    let temporary = path.with_file_name(temporary_name);
-    let written = std::fs::write(&temporary, text).and_then(|()| std::fs::rename(&temporary, path));
-    written.map_err(|e| {
-        let _ = std::fs::remove_file(&temporary);
-        Failure::Io(format!("cannot write {shown}: {e}"))
-    })
+    write_whole(path, |writer| writer.write_all(text.as_bytes()))
 }

@@ -153,41 +153,27 @@ impl Row {
     ];
 
     /// Every row: the spreadsheet's, then those beyond it.
-    pub const ALL: [Row; 33] = [
-        Row::ContactArea,
-        Row::ThrustCohesion,
-        Row::ThrustFriction,
-        Row::ThrustTotal,
-        Row::GroundPressure,
-        Row::SoilStrength,
-        Row::TractiveForce,
-        Row::TractiveEffort,
-        Row::Sinkage,
-        Row::CompactionResistance,
-        Row::DrawbarPull,
-        Row::DpPerWeight,
-        Row::DrawbarPullGrouser,
-        Row::DpGrouserPerWeight,
-        Row::DrawbarPullTractive,
-        Row::DpTractivePerWeight,
-        Row::ConeIndex,
-        Row::MobilityIndex,
-        Row::Vci1,
-        Row::Vci50,
-        Row::CiMinusVci1,
-        Row::CiMinusVci50,
-        Row::GradeResistance,
-        Row::MaxSlopeDeg,
-        Row::ThrustJanosi,
-        Row::DrawbarPullJanosi,
-        Row::OptimumSlip,
-        Row::DrawbarPullEffortMax,
-        Row::WheelSinkage,
-        Row::WheelContactLength,
-        Row::WheelCompactionResistance,
-        Row::WheelBulldozingResistance,
-        Row::DrawbarPullRigidWheel,
-    ];
+    pub const ALL: [Row; 33] = {
+        let mut all = [Row::ContactArea; 33];
+        let mut i = 0;
+        while i < 33 {
+            all[i] = if i < 22 {
+                Row::SPREADSHEET[i]
+            } else {
+                Row::BEYOND[i - 22]
+            };
+            i += 1;
+        }
+        all
+    };
+
+    /// Whether the row is found iteratively (gradeability, optimum slip), not in closed form.
+    pub const fn is_iterative(self) -> bool {
+        matches!(
+            self,
+            Row::MaxSlopeDeg | Row::OptimumSlip | Row::DrawbarPullEffortMax
+        )
+    }
 
     /// Whether the 1999 spreadsheet has this row.
     pub fn in_spreadsheet(self) -> bool {

@@ -295,38 +295,18 @@ pub struct Sweep {
 
 /// The rows a sweep computes by default: every row with a closed form (all but the
 /// gradeability and the optimum slip, which are found iteratively).
-const CLOSED_FORM: [Row; 30] = [
-    Row::ContactArea,
-    Row::ThrustCohesion,
-    Row::ThrustFriction,
-    Row::ThrustTotal,
-    Row::GroundPressure,
-    Row::SoilStrength,
-    Row::TractiveForce,
-    Row::TractiveEffort,
-    Row::Sinkage,
-    Row::CompactionResistance,
-    Row::DrawbarPull,
-    Row::DpPerWeight,
-    Row::DrawbarPullGrouser,
-    Row::DpGrouserPerWeight,
-    Row::DrawbarPullTractive,
-    Row::DpTractivePerWeight,
-    Row::ConeIndex,
-    Row::MobilityIndex,
-    Row::Vci1,
-    Row::Vci50,
-    Row::CiMinusVci1,
-    Row::CiMinusVci50,
-    Row::GradeResistance,
-    Row::ThrustJanosi,
-    Row::DrawbarPullJanosi,
-    Row::WheelSinkage,
-    Row::WheelContactLength,
-    Row::WheelCompactionResistance,
-    Row::WheelBulldozingResistance,
-    Row::DrawbarPullRigidWheel,
-];
+const CLOSED_FORM: [Row; 30] = {
+    let mut rows = [Row::ContactArea; 30];
+    let (mut i, mut j) = (0, 0);
+    while i < Row::ALL.len() {
+        if !Row::ALL[i].is_iterative() {
+            rows[j] = Row::ALL[i];
+            j += 1;
+        }
+        i += 1;
+    }
+    rows
+};
 
 /// One memoised value: recomputed only when its key changes.
 #[derive(Debug, Clone, Copy)]
