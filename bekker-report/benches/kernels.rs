@@ -6,7 +6,7 @@ use std::sync::atomic::AtomicU64;
 
 use bekker_report::{Axis, Scenario, Sweep, evaluate};
 use bekker_shear::{ShearCurve, Slip};
-use bekker_soil::{Bevameter, Contact, Soil, SoilParams};
+use bekker_soil::{Bevameter, Contact};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 
 fn kernels(c: &mut Criterion) {
@@ -32,19 +32,7 @@ fn kernels(c: &mut Criterion) {
             bevameter.compaction_resistance(black_box(900.0), black_box(3.0), black_box(25.0))
         })
     });
-    let soil = Soil::new(SoilParams {
-        cohesion: 0.2,
-        friction_angle_deg: 30.0,
-        kc: 20.0,
-        kphi: 3.0,
-        n: 0.9,
-        k1: 0.3,
-        k2: 2.0,
-        shear_modulus_k: Some(2.0),
-        unit_weight: None,
-        cone_depth: 1.0,
-    })
-    .unwrap();
+    let soil = Scenario::spreadsheet().unwrap().soil;
     let track = Contact::new(3.0, 25.0, 2, 900.0).unwrap();
     c.bench_function("soil/grouser_thrust", |b| {
         b.iter(|| soil.grouser_thrust(black_box(&track), black_box(2.0)))

@@ -23,19 +23,12 @@ struct Case {
     weight: f64,
 }
 
+/// The spreadsheet's soil, the base every case changes one value of.
 fn golden() -> SoilParams {
-    SoilParams {
-        cohesion: 0.2,
-        friction_angle_deg: 30.0,
-        kc: 20.0,
-        kphi: 3.0,
-        n: 0.9,
-        k1: 0.3,
-        k2: 2.0,
-        shear_modulus_k: Some(2.0),
-        unit_weight: None,
-        cone_depth: 1.0,
-    }
+    bekker_report::Scenario::spreadsheet()
+        .unwrap()
+        .soil
+        .params()
 }
 
 fn cases() -> Vec<Case> {
