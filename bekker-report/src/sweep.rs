@@ -331,31 +331,66 @@ impl Memo {
     }
 }
 
+/// A direct-mapped cache of a function's values: each key has one slot, chosen by a hash, and
+/// a slot keeps the last key that landed in it. It remembers every value of an input that
+/// takes only a few thousand distinct values over a sweep (a slip times a length, say), in
+/// whatever order the sweep visits them.
+#[derive(Debug, Clone)]
+struct Table {
+    slots: Box<[([u64; 4], f64)]>,
+}
+
+impl Table {
+    /// Slots: a power of two.
+    const SLOTS: usize = 4096;
+
+    fn new() -> Table {
+        Table {
+            slots: vec![([u64::MAX; 4], 0.0); Table::SLOTS].into_boxed_slice(),
+        }
+    }
+
+    fn get(&mut self, key: [u64; 4], compute: impl FnOnce() -> f64) -> f64 {
+        let mixed =
+            key[0] ^ key[1].rotate_left(17) ^ key[2].rotate_left(31) ^ key[3].rotate_left(47);
+        let hash = mixed.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        let slot = &mut self.slots[(hash >> 52) as usize & (Table::SLOTS - 1)];
+        if slot.0 != key {
+            *slot = (key, compute());
+        }
+        slot.1
+    }
+}
+
 /// The memoised pieces of one vehicle's rows: the logarithms, the arccot of the grousers and
 /// the shear kernels, each keyed by exactly the inputs it depends on.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 struct Memos {
-    ln_load: Memo,
-    ln_length: Memo,
+    ln_load: Table,
+    ln_length: Table,
+    ln_pressure: Table,
     ln_modulus: Memo,
     ln_stiffness: Memo,
     arccot: Memo,
-    force: Memo,
-    mean: Memo,
-    janosi: Memo,
+    force: Table,
+    mean: Table,
+    janosi: Table,
 }
 
 impl Memos {
-    const EMPTY: Memos = Memos {
-        ln_load: Memo::EMPTY,
-        ln_length: Memo::EMPTY,
-        ln_modulus: Memo::EMPTY,
-        ln_stiffness: Memo::EMPTY,
-        arccot: Memo::EMPTY,
-        force: Memo::EMPTY,
-        mean: Memo::EMPTY,
-        janosi: Memo::EMPTY,
-    };
+    fn new() -> Memos {
+        Memos {
+            ln_load: Table::new(),
+            ln_length: Table::new(),
+            ln_pressure: Table::new(),
+            ln_modulus: Memo::EMPTY,
+            ln_stiffness: Memo::EMPTY,
+            arccot: Memo::EMPTY,
+            force: Table::new(),
+            mean: Table::new(),
+            janosi: Table::new(),
+        }
+    }
 }
 
 /// The closed-form rows of one vehicle, as [`vehicle_rows`] computes them with
@@ -408,20 +443,23 @@ fn fast_rows(
     let force = strength
         * memos
             .force
-            .get((u.to_bits(), version), || shear.normalized_at(u));
+            .get([u.to_bits(), version, 0, 0], || shear.normalized_at(u));
     let big_u = shear.k1() * slip * l;
     let effort = strength
-        * memos.mean.get((big_u.to_bits(), version), || {
+        * memos.mean.get([big_u.to_bits(), version, 0, 0], || {
             shear.mean_normalized_at(big_u)
         });
     let ln_modulus = memos.ln_modulus.get((b.to_bits(), version), || {
         (bevameter.kc() / b + bevameter.kphi()).ln()
     });
-    let sinkage = bevameter.sinkage_from_logs(pressure.ln(), ln_modulus);
+    let ln_pressure = memos
+        .ln_pressure
+        .get([pressure.to_bits(), 0, 0, 0], || pressure.ln());
+    let sinkage = bevameter.sinkage_from_logs(ln_pressure, ln_modulus);
     let ln_load = memos
         .ln_load
-        .get((soil_weight.to_bits(), 0), || soil_weight.ln());
-    let ln_length = memos.ln_length.get((l.to_bits(), 0), || l.ln());
+        .get([soil_weight.to_bits(), 0, 0, 0], || soil_weight.ln());
+    let ln_length = memos.ln_length.get([l.to_bits(), 0, 0, 0], || l.ln());
     let ln_stiffness = memos.ln_stiffness.get((b.to_bits(), version), || {
         (bevameter.kc() + b * bevameter.kphi()).ln()
     });
@@ -487,7 +525,7 @@ fn fast_rows(
         let janosi = thrust.total
             * memos
                 .janosi
-                .get((t.to_bits(), 0), || bekker_soil::janosi_factor(t));
+                .get([t.to_bits(), 0, 0, 0], || bekker_soil::janosi_factor(t));
         let pull = janosi - resistance - grade;
         if !(janosi.is_finite() && pull.is_finite()) {
             return false;
@@ -618,7 +656,7 @@ impl Sweep {
             .num_threads(threads)
             .build()?;
         let vehicles = self.scenario.vehicles.len();
-        let chunk: u64 = if csv.is_some() { 1024 } else { 16384 };
+        let chunk: u64 = if csv.is_some() { 1024 } else { 1 << 17 };
         let chunks = self.combinations.div_ceil(chunk);
         let window = (pool.current_num_threads() as u64 * 4).max(1);
         let lines = csv.is_some();
@@ -724,7 +762,7 @@ impl Sweep {
         let mut text = String::new();
         let mut index = self.decode(range.start, order);
         let mut values = vec![0.0; self.axes.len()];
-        let mut memos = vec![Memos::EMPTY; scenario.vehicles.len()];
+        let mut memos = vec![Memos::new(); scenario.vehicles.len()];
         let mut soil_version = 0u64;
         let base_soil = scenario.soil.params();
         let mut cached: Option<(SoilParams, Option<SoilContext>)> = None;
