@@ -108,7 +108,14 @@ fn io_errors_exit_1() {
 
 #[test]
 fn help_shows_worked_examples() {
-    for args in [&["--help"][..], &["run", "--help"], &["soils", "--help"]] {
+    for args in [
+        &["--help"][..],
+        &["run", "--help"],
+        &["soils", "--help"],
+        &["chart", "--help"],
+        &["fit", "--help"],
+        &["sweep", "--help"],
+    ] {
         let out = bdtm(args);
         assert_eq!(out.status.code(), Some(0));
         let help = text(&out.stdout);
