@@ -781,6 +781,8 @@ impl Sweep {
             .any(|a| matches!(a.path, SweepPath::Operating(..)));
         let fixed_operating = Some(scenario.operating);
         let mut valid = vec![true; scenario.vehicles.len()];
+        let mut changed = vec![true; self.axes.len()];
+        let mut first = true;
         let mut rows = Rows::default();
         // Which kinds of value changed since the previous combination (all, at first).
         let (mut soil_dirty, mut operating_dirty, mut vehicle_dirty) = (true, true, true);
@@ -809,7 +811,14 @@ impl Sweep {
             }
             for (v, base) in scenario.vehicles.iter().enumerate() {
                 if vehicle_axes && vehicle_dirty {
-                    valid[v] = self.apply_vehicle(&mut vehicles[v], &values);
+                    // Only the axes that moved, unless the vehicle was left invalid (then its
+                    // values are not all applied and every axis is set again).
+                    let only = if valid[v] && !first {
+                        Some(&changed[..])
+                    } else {
+                        None
+                    };
+                    valid[v] = self.apply_vehicle(&mut vehicles[v], &values, only);
                 }
                 let valid = valid[v];
                 let evaluated = match (context, operating, valid) {
@@ -846,7 +855,10 @@ impl Sweep {
             // Advance the odometer, the iteration order's last axis fastest, and note which
             // kinds of value it changes.
             (soil_dirty, operating_dirty, vehicle_dirty) = (false, false, false);
+            changed.iter_mut().for_each(|c| *c = false);
+            first = false;
             for &a in order.iter().rev() {
+                changed[a] = true;
                 match self.axes[a].path {
                     SweepPath::Soil(_) => soil_dirty = true,
                     SweepPath::Operating(_) => operating_dirty = true,
@@ -936,12 +948,20 @@ impl Sweep {
 
     /// Sets the vehicle axes' values that apply to `vehicle` in place; false when one is
     /// invalid for it (the configuration is then skipped).
-    fn apply_vehicle(&self, vehicle: &mut Vehicle, values: &[f64]) -> bool {
+    fn apply_vehicle(
+        &self,
+        vehicle: &mut Vehicle,
+        values: &[f64],
+        changed: Option<&[bool]>,
+    ) -> bool {
         let units = self.scenario.units;
-        for (axis, &v) in self.axes.iter().zip(values) {
+        for (a, (axis, &v)) in self.axes.iter().zip(values).enumerate() {
             let SweepPath::Vehicle(name, field) = &axis.path else {
                 continue;
             };
+            if changed.is_some_and(|c| !c[a]) {
+                continue;
+            }
             if name.as_deref().is_some_and(|n| n != vehicle.name()) {
                 continue;
             }
