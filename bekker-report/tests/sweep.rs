@@ -194,3 +194,71 @@ fn the_command_streams_csv_and_prints_a_json_summary() {
         .unwrap();
     assert_eq!(bad.status.code(), Some(2));
 }
+
+#[test]
+fn invalid_vehicle_values_recover_and_every_order_counts_the_same() {
+    // The track's width runs through an invalid −1 in (outer) while the weight varies inside:
+    // after each invalid configuration the vehicle must be rebuilt whole, not only its
+    // changed value. Both iteration orders (with and without CSV) must agree.
+    let scenario = parse_scenario(&example_text(), FileFormat::Toml).unwrap();
+    let axes: Vec<Axis> = [
+        "vehicle[tracked].width=-1..3:3",
+        "vehicle.weight=100..900:3",
+    ]
+    .iter()
+    .map(|s| Axis::parse(s).unwrap())
+    .collect();
+    let sweep = Sweep::new(scenario.clone(), axes, false).unwrap();
+    let mut csv = String::new();
+    let mut sink = |text: &str| -> Result<(), ()> {
+        csv.push_str(text);
+        Ok(())
+    };
+    let with_csv = sweep
+        .run(1, Some(&mut sink), &AtomicU64::new(0))
+        .unwrap()
+        .unwrap();
+    let without = sweep
+        .run::<()>(2, None, &AtomicU64::new(0))
+        .unwrap()
+        .unwrap();
+    assert_eq!(with_csv, without);
+    // Width −1 is invalid for the track at each of 3 weights; the wheels ignore the axis.
+    assert_eq!(
+        (with_csv.vehicles[0].skipped, with_csv.vehicles[1].skipped),
+        (3, 0)
+    );
+    for line in csv.lines() {
+        let fields: Vec<&str> = line.split(',').collect();
+        if fields[0] != "tracked" {
+            continue;
+        }
+        let (width, weight) = (
+            fields[1].parse::<f64>().unwrap(),
+            fields[2].parse::<f64>().unwrap(),
+        );
+        let text = example_text().replacen(
+            "weight = 900                  # lb\nwidth = 3 ",
+            &format!("weight = {weight:?}\nwidth = {width:?} "),
+            1,
+        );
+        let report = evaluate(&parse_scenario(&text, FileFormat::Toml).unwrap()).unwrap();
+        // Column 3 is contact_area, 13 drawbar_pull: both depend on the width and the weight.
+        assert_eq!(
+            fields[3],
+            report.vehicles[0]
+                .rows
+                .get(Row::ContactArea)
+                .unwrap()
+                .to_string()
+        );
+        assert_eq!(
+            fields[13],
+            report.vehicles[0]
+                .rows
+                .get(Row::DrawbarPull)
+                .unwrap()
+                .to_string()
+        );
+    }
+}
