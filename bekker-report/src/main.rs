@@ -333,10 +333,7 @@ fn fit(
         Units::Si => UnitSystem::Si,
     };
     let shown = path.display();
-    let bytes =
-        std::fs::read(path).map_err(|e| Failure::Io(format!("cannot read {shown}: {e}")))?;
-    let text = String::from_utf8(bytes)
-        .map_err(|_| Failure::Input(format!("{shown}: not UTF-8 text, so not a CSV file")))?;
+    let text = read_text(path, "a CSV file")?;
     let report = fit_measurements(kind, &text, units)
         .map_err(|e| Failure::Input(format!("{shown}: {e}")))?;
     if let Some(target) = chart {
@@ -558,16 +555,20 @@ fn write_whole<T>(
     })
 }
 
-/// Reads and checks a scenario file.
-fn load(path: &Path) -> Result<Scenario, Failure> {
+/// A file's text: an IO failure when it cannot be read, an input failure when it is not text
+/// (`what` says what it should have been).
+fn read_text(path: &Path, what: &str) -> Result<String, Failure> {
     let shown = path.display();
     let bytes =
         std::fs::read(path).map_err(|e| Failure::Io(format!("cannot read {shown}: {e}")))?;
-    let text = String::from_utf8(bytes).map_err(|_| {
-        Failure::Input(format!(
-            "{shown}: not UTF-8 text, so not a TOML or JSON scenario"
-        ))
-    })?;
+    String::from_utf8(bytes)
+        .map_err(|_| Failure::Input(format!("{shown}: not UTF-8 text, so not {what}")))
+}
+
+/// Reads and checks a scenario file.
+fn load(path: &Path) -> Result<Scenario, Failure> {
+    let shown = path.display();
+    let text = read_text(path, "a TOML or JSON scenario")?;
     let format = FileFormat::from_file_name(&path.to_string_lossy());
     parse_scenario(&text, format).map_err(|e| Failure::Input(format!("{shown}: {e}")))
 }

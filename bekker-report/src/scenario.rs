@@ -50,23 +50,7 @@ impl Operating {
     /// behind the front of a track at which its tractive force is evaluated. The peak rule is
     /// the analytic one.
     pub fn new(slip: f64, x: f64) -> Result<Operating, ReportError> {
-        let slip = Slip::new(slip)?;
-        if !(x.is_finite() && x >= 0.0) {
-            return Err(ReportError::OutOfRange {
-                field: "x",
-                value: x,
-                allowed: "[0, inf) in",
-            });
-        }
-        Ok(Operating {
-            slip,
-            x: Some(x),
-            peak_rule: PeakRule::Analytic,
-            slope_deg: 0.0,
-            slope_trig: (1.0, 0.0),
-            bulldozing: false,
-            compaction: Compaction::Spreadsheet,
-        })
+        Operating::without_x(slip)?.with_x(x)
     }
 
     /// An operating point without an x, for scenarios whose vehicles are all wheeled or set

@@ -17,6 +17,7 @@ use rayon::prelude::*;
 use thiserror::Error;
 
 use crate::evaluate::{RowSet, SoilContext, vehicle_rows};
+use crate::render::csv_field;
 use crate::rows::{Row, Rows};
 use crate::scenario::{Operating, Scenario};
 use crate::units::{Dimension, UnitSystem};
@@ -882,11 +883,7 @@ impl Sweep {
         rows: &Rows,
         units: UnitSystem,
     ) {
-        if name.contains([',', '"', '\n', '\r']) {
-            let _ = write!(text, "\"{}\"", name.replace('"', "\"\""));
-        } else {
-            text.push_str(name);
-        }
+        text.push_str(&csv_field(name));
         for value in values {
             let _ = write!(text, ",{value}");
         }

@@ -336,57 +336,14 @@ impl Vehicle {
         }
     }
 
-    /// The same vehicle with its running gear rebuilt from its specification with one value
-    /// changed: `width` (of a track or a tyre print, in), `length` (of a track, or of one tyre
+    /// A copy of the vehicle with one value of its running gear changed, as
+    /// [`Vehicle::set_gear_value`] changes it in place: `width` (of a track or a tyre print, in), `length` (of a track, or of one tyre
     /// print, in) or `grouser_height` (in). The name is shared, not copied, so this does not
     /// allocate; the vehicle's own x must still lie on the new contact.
     pub fn with_gear_value(&self, field: GearField, value: f64) -> Result<Vehicle, VehicleError> {
-        let mut rebuilt = match self.gear {
-            Gear::Track {
-                width,
-                length,
-                count,
-            } => {
-                let mut spec = TrackSpec {
-                    width,
-                    length,
-                    count,
-                    weight: self.weight,
-                    grouser_height: self.grouser_height,
-                };
-                match field {
-                    GearField::Width => spec.width = value,
-                    GearField::Length => spec.length = value,
-                    GearField::GrouserHeight => spec.grouser_height = value,
-                }
-                Vehicle::track(Arc::clone(&self.name), spec)?
-            }
-            Gear::Wheeled {
-                tyre_width,
-                print_length,
-                axles,
-            } => {
-                let mut spec = WheeledSpec {
-                    tyre_width,
-                    print_length,
-                    axles,
-                    weight: self.weight,
-                    tread_height: self.grouser_height,
-                };
-                match field {
-                    GearField::Width => spec.tyre_width = value,
-                    GearField::Length => spec.print_length = value,
-                    GearField::GrouserHeight => spec.tread_height = value,
-                }
-                Vehicle::wheeled(Arc::clone(&self.name), spec)?
-            }
-        };
-        rebuilt.wes = self.wes;
-        rebuilt.diameter = self.diameter;
-        if let Some(x) = self.x {
-            rebuilt = rebuilt.with_x(x)?;
-        }
-        Ok(rebuilt)
+        let mut changed = self.clone();
+        changed.set_gear_value(field, value)?;
+        Ok(changed)
     }
 
     /// Sets the gross weight in place (lb, finite, > 0); on an error the vehicle is unchanged.

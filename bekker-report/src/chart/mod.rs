@@ -13,6 +13,7 @@ pub use svg::{ChartError, LineChart, Series, SeriesStyle};
 
 use crate::error::ReportError;
 use crate::evaluate::{Report, evaluate};
+use crate::render::csv_field;
 use crate::rows::Row;
 use crate::scenario::Scenario;
 use crate::units::{Dimension, UnitSystem};
@@ -228,7 +229,7 @@ fn dpw_vs_k(
             );
             series[2 * j].points.push((x, a));
             series[2 * j + 1].points.push((x, b));
-            let _ = writeln!(csv, "{},{x},{a},{b}", csv_name(&v.name));
+            let _ = writeln!(csv, "{},{x},{a},{b}", csv_field(&v.name));
         }
     }
     let other = if on_kphi {
@@ -319,7 +320,7 @@ fn tractive_effort_vs_slip(
             let effort = curve.tractive_effort(tau_max, Slip::new(slip)?, l)?;
             let shown = Dimension::Pressure.from_internal(effort, units);
             points.push((100.0 * slip, shown));
-            let _ = writeln!(csv, "{},{k1_shown},{k2},{slip},{shown}", csv_name(label));
+            let _ = writeln!(csv, "{},{k1_shown},{k2},{slip},{shown}", csv_field(label));
         }
         series.push(Series {
             name: format!(
@@ -374,7 +375,7 @@ fn dp_vs_slip(
             let dp =
                 Dimension::Force.from_internal(get(&report, i, Row::DrawbarPullTractive), units);
             series[i].points.push((100.0 * slip, dp));
-            let _ = writeln!(csv, "{},{slip},{dp}", csv_name(&v.name));
+            let _ = writeln!(csv, "{},{slip},{dp}", csv_field(&v.name));
         }
     }
     let operating = 100.0 * scenario.operating.slip().get();
@@ -406,13 +407,4 @@ fn file_name(name: &str) -> String {
             }
         })
         .collect()
-}
-
-/// A CSV field, quoted when needed (RFC 4180).
-fn csv_name(text: &str) -> String {
-    if text.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", text.replace('"', "\"\""))
-    } else {
-        text.to_owned()
-    }
 }
