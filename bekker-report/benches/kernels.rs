@@ -1,5 +1,6 @@
 //! Speed of the kernels, of one report and of the batch (sweep) path, and the floor: the
-//! transcendental calls one configuration makes. `cargo bench -p bekker-report`.
+//! transcendental calls one configuration evaluated on its own makes. `cargo bench -p
+//! bekker-report`.
 
 use std::hint::black_box;
 use std::sync::atomic::AtomicU64;
@@ -63,6 +64,24 @@ fn batch(c: &mut Criterion) {
         b.iter(|| sweep.run::<()>(1, None, &AtomicU64::new(0)))
     });
     group.finish();
+    // A slice of W at its own resolution: 100 weights × 100 slips × 10 lengths at one kφ
+    // (2·10^5 configurations), where the weight's segments are W's.
+    let axes: Vec<Axis> = [
+        "vehicle.weight=200..2000:100",
+        "operating.slip=0.01..1:100",
+        "vehicle.length=10..30:10",
+    ]
+    .iter()
+    .map(|s| Axis::parse(s).unwrap())
+    .collect();
+    let sweep = Sweep::new(Scenario::spreadsheet().unwrap(), axes, false).unwrap();
+    let mut group = c.benchmark_group("batch");
+    group.throughput(Throughput::Elements(sweep.configs()));
+    group.sample_size(20);
+    group.bench_function("W slice, 1 thread, no output", |b| {
+        b.iter(|| sweep.run::<()>(1, None, &AtomicU64::new(0)))
+    });
+    group.finish();
 }
 
 fn floor(c: &mut Criterion) {
@@ -90,8 +109,10 @@ fn floor(c: &mut Criterion) {
                 + (-x * y).exp_m1()
         })
     });
-    // What no evaluation of a configuration can avoid, whatever it hoists: the sinkage's and
-    // the compaction resistance's exp of a per-configuration logarithm, and that logarithm.
+    // What an evaluation of one configuration on its own cannot avoid, whatever it hoists
+    // out of the soil: the sinkage's and the compaction resistance's exp of a logarithm of
+    // the load, and that logarithm. A sweep goes below it by computing each stage once per
+    // distinct value of the axes it depends on (see `bekker_report::Sweep`).
     group.bench_function("irreducible: 1 ln + 2 exp", |b| {
         b.iter(|| {
             let y = black_box(1.9f64);

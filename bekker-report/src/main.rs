@@ -156,9 +156,10 @@ enum Command {
         /// Worker threads (0: all cores).
         #[arg(long, default_value_t = 0)]
         threads: usize,
-        /// Where the CSV goes: a file (written whole or not at all), or `none` for the summary
-        /// alone. Standard output when omitted.
-        #[arg(long, value_name = "FILE.csv|none")]
+        /// Where the CSV goes: a file (written whole or not at all), `-` for standard output
+        /// (then the summary goes to standard error), or `none` for the summary alone.
+        /// Standard output when omitted.
+        #[arg(long, value_name = "FILE.csv|-|none")]
         output: Option<String>,
         /// The summary's format.
         #[arg(long, value_enum, default_value_t = SummaryFormat::Text)]
@@ -364,6 +365,8 @@ fn sweep(
     all_rows: bool,
 ) -> Result<String, Failure> {
     let scenario = load(path)?;
+    // `-` is standard output, as when the option is omitted.
+    let output = output.filter(|&o| o != "-");
     let axes = vary
         .iter()
         .map(|spec| Axis::parse(spec))

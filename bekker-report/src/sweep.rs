@@ -1,11 +1,14 @@
 //! Design-space sweeps: the Cartesian product of value ranges of a scenario's inputs,
 //! evaluated for every vehicle, in parallel, with a bounded memory.
 //!
-//! The batch path is the report's own: each configuration goes through the same row code as
-//! `evaluate`, so a sweep's numbers are `bdtm run`'s to the bit. What depends only on the soil
-//! (tan φ, the shear curve's r, S_m and y_max, the cone index) is prepared once per distinct
-//! soil and reused while only operating or vehicle values change; vehicles are changed in
-//! place of copies that share their name, so no configuration allocates.
+//! The batch path computes the report's rows by the report's own operations, so a sweep's
+//! numbers are `bdtm run`'s to the bit. What depends only on the soil (tan φ, the shear
+//! curve's r, S_m and y_max, the cone index) is prepared once per distinct soil; the rest of a
+//! vehicle's closed-form rows is split into stages by the inputs they depend on (see
+//! [`stages`]), and the iteration recomputes a stage only when it moves one of those inputs.
+//! Rigid wheels, per-track compaction and the iterative rows take the report's own code for
+//! every configuration. Vehicles are changed in place, and nothing allocates per
+//! configuration.
 
 use std::fmt::Write as _;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -19,8 +22,13 @@ use thiserror::Error;
 use crate::evaluate::{RowSet, SoilContext, vehicle_rows};
 use crate::render::csv_field;
 use crate::rows::{Row, Rows};
+use crate::scenario::Compaction;
 use crate::scenario::{Operating, Scenario};
 use crate::units::{Dimension, UnitSystem};
+
+mod stages;
+
+use stages::{Geometry, Kinematics, Load, Pulls, Stage, StagePlan, fill_rows};
 
 /// Why a sweep could not be set up.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -261,6 +269,19 @@ impl Tally {
         best: None,
     };
 
+    /// Counts an evaluated configuration, number `combo`, of drawbar pull `dp` and DP/W
+    /// `dpw` (combinations are counted in increasing order: the first of equal DP/W stays).
+    #[inline]
+    fn count(&mut self, dp: f64, dpw: f64, combo: u64) {
+        self.evaluated += 1;
+        if dp > 0.0 {
+            self.go += 1;
+        }
+        if self.best.is_none_or(|(best, _)| dpw > best) {
+            self.best = Some((dpw, combo));
+        }
+    }
+
     fn merge(self, other: Tally) -> Tally {
         let best = match (self.best, other.best) {
             (Some(a), Some(b)) => Some(if b.0 > a.0 || (b.0 == a.0 && b.1 < a.1) {
@@ -292,6 +313,9 @@ pub struct Sweep {
     combinations: u64,
     rows: &'static [Row],
     set: RowSet,
+    /// Whether vehicles may take the staged path (false: every configuration through the
+    /// report's own code, the reference the tests compare the staged path with).
+    staged: bool,
 }
 
 /// The rows a sweep computes by default: every row with a closed form (all but the
@@ -309,232 +333,126 @@ const CLOSED_FORM: [Row; 30] = {
     rows
 };
 
-/// One memoised value: recomputed only when its key changes.
-#[derive(Debug, Clone, Copy)]
-struct Memo {
-    key: (u64, u64),
-    value: f64,
-}
+/// The most values of the innermost axis for which a stage keeps one slot each.
+const MAX_SLOTS: usize = 4096;
 
-impl Memo {
-    /// No key: inputs are never NaN with these bits, so the first look-up computes.
-    const EMPTY: Memo = Memo {
-        key: (u64::MAX, u64::MAX),
-        value: 0.0,
-    };
-
-    fn get(&mut self, key: (u64, u64), compute: impl FnOnce() -> f64) -> f64 {
-        if self.key != key {
-            self.key = key;
-            self.value = compute();
+/// Which of a vehicle's stages an axis feeds.
+fn feeds(path: &SweepPath, stage: StageKind) -> bool {
+    match path {
+        SweepPath::Soil(_) => true,
+        SweepPath::Operating(OperatingField::Slip | OperatingField::X) => {
+            stage == StageKind::Kinematics
         }
-        self.value
+        SweepPath::Operating(OperatingField::SlopeDeg) => stage == StageKind::Load,
+        SweepPath::Vehicle(_, VehicleField::Weight | VehicleField::GrouserHeight) => {
+            stage == StageKind::Load
+        }
+        SweepPath::Vehicle(_, VehicleField::Width | VehicleField::Length) => true,
+        // The vehicles that take the staged path have no diameter and ignore the axis.
+        SweepPath::Vehicle(_, VehicleField::Diameter) => false,
     }
 }
 
-/// A direct-mapped cache of a function's values: each key has one slot, chosen by a hash, and
-/// a slot keeps the last key that landed in it. It remembers every value of an input that
-/// takes only a few thousand distinct values over a sweep (a slip times a length, say), in
-/// whatever order the sweep visits them.
+/// A vehicle's stages (see [`stages`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum StageKind {
+    Geometry,
+    Kinematics,
+    Load,
+}
+
+/// How one vehicle's evaluation depends on the iteration.
 #[derive(Debug, Clone)]
-struct Table {
-    slots: Box<[([u64; 4], f64)]>,
+struct VehiclePlan {
+    /// Whether it takes the staged path: not for rigid wheels, per-track compaction or the
+    /// iterative rows, which go through the report's own code each configuration.
+    staged: bool,
+    /// The innermost position of the axes that change the vehicle.
+    last: Option<usize>,
+    geometry: StagePlan,
+    kinematics: StagePlan,
+    load: StagePlan,
+    /// Whether a step of the innermost axis alone leaves every stage valid (each either keeps
+    /// a slot per inner value or does not depend on it): a segment then runs in two passes,
+    /// one that fills the slots it reads and one that only combines them.
+    steady: bool,
 }
 
-impl Table {
-    /// Slots: a power of two.
-    const SLOTS: usize = 4096;
-
-    fn new() -> Table {
-        Table {
-            slots: vec![([u64::MAX; 4], 0.0); Table::SLOTS].into_boxed_slice(),
-        }
-    }
-
-    fn get(&mut self, key: [u64; 4], compute: impl FnOnce() -> f64) -> f64 {
-        let mixed =
-            key[0] ^ key[1].rotate_left(17) ^ key[2].rotate_left(31) ^ key[3].rotate_left(47);
-        let hash = mixed.wrapping_mul(0x9E37_79B9_7F4A_7C15);
-        let slot = &mut self.slots[(hash >> 52) as usize & (Table::SLOTS - 1)];
-        if slot.0 != key {
-            *slot = (key, compute());
-        }
-        slot.1
-    }
-}
-
-/// The memoised pieces of one vehicle's rows: the logarithms, the arccot of the grousers and
-/// the shear kernels, each keyed by exactly the inputs it depends on.
+/// How a sweep's iteration runs: the order of the axes and what each step makes stale.
 #[derive(Debug, Clone)]
-struct Memos {
-    ln_load: Table,
-    ln_length: Table,
-    ln_pressure: Table,
-    ln_modulus: Memo,
-    ln_stiffness: Memo,
-    arccot: Memo,
-    force: Table,
-    mean: Table,
-    janosi: Table,
+struct Plan {
+    /// The iteration order: a permutation of the axes, the last varying fastest.
+    order: Vec<usize>,
+    /// Each axis's position in `order`.
+    position: Vec<usize>,
+    /// The innermost axis's number of values (1 without axes).
+    inner_count: usize,
+    /// The innermost positions of the soil and of the operating axes.
+    soil_last: Option<usize>,
+    operating_last: Option<usize>,
+    vehicles: Vec<VehiclePlan>,
 }
 
-impl Memos {
-    fn new() -> Memos {
-        Memos {
-            ln_load: Table::new(),
-            ln_length: Table::new(),
-            ln_pressure: Table::new(),
-            ln_modulus: Memo::EMPTY,
-            ln_stiffness: Memo::EMPTY,
-            arccot: Memo::EMPTY,
-            force: Table::new(),
-            mean: Table::new(),
-            janosi: Table::new(),
+/// One vehicle's stage values in one part of a sweep.
+#[derive(Debug, Clone)]
+struct Kernel {
+    geometry: Stage<Geometry>,
+    kinematics: Stage<Kinematics>,
+    load: Stage<Load>,
+}
+
+impl Kernel {
+    fn new(plan: &VehiclePlan, inner_count: usize) -> Kernel {
+        if !plan.staged {
+            return Kernel {
+                geometry: Stage::new(0),
+                kinematics: Stage::new(0),
+                load: Stage::new(0),
+            };
+        }
+        Kernel {
+            geometry: Stage::new(plan.geometry.slots(inner_count)),
+            kinematics: Stage::new(plan.kinematics.slots(inner_count)),
+            load: Stage::new(plan.load.slots(inner_count)),
+        }
+    }
+
+    /// Forgets the stages that a step changing the axes from position `from` inwards makes
+    /// stale.
+    fn step(&mut self, plan: &VehiclePlan, from: usize) {
+        if plan.geometry.stale(from) {
+            self.geometry.invalidate();
+        }
+        if plan.kinematics.stale(from) {
+            self.kinematics.invalidate();
+        }
+        if plan.load.stale(from) {
+            self.load.invalidate();
         }
     }
 }
 
-/// The closed-form rows of one vehicle, as [`vehicle_rows`] computes them with
-/// `RowSet::ClosedForm`, the same operations in the same order (so the same bits), with every
-/// logarithm and shear kernel reused while its inputs do not change. `soil_version` changes
-/// whenever `context` does. Vehicles with rigid wheels take the report's own path. Returns
-/// false for a configuration the report would refuse.
-fn fast_rows(
-    context: &SoilContext,
-    soil_version: u64,
-    operating: &Operating,
-    vehicle: &Vehicle,
-    memos: &mut Memos,
-    rows: &mut Rows,
-) -> bool {
-    if vehicle.diameter().is_some()
-        || operating.compaction() != crate::scenario::Compaction::Spreadsheet
-    {
-        return vehicle_rows(context, operating, vehicle, RowSet::ClosedForm, None, rows).is_ok();
-    }
-    let Ok(cone_index) = context.cone_index else {
-        return false;
-    };
-    let Ok(x) = vehicle.evaluation_x(operating.x()) else {
-        return false;
-    };
-    let (soil, shear) = (&context.soil, &context.shear);
-    let bevameter = soil.bevameter();
-    let footprint = vehicle.footprint();
-    let (b, l) = (footprint.width, footprint.length);
-    let weight = vehicle.weight();
-    let (cos, sin) = operating.slope_cos_sin();
-    let soil_weight = weight * cos;
-    let grade = weight * sin;
-    let area = f64::from(footprint.count) * b * l;
-    let slip = operating.slip().get();
-    let c = soil.mohr_coulomb().cohesion();
-    let tan = soil.mohr_coulomb().friction().tan();
-    let cohesion = area * c;
-    let friction = soil_weight * tan;
-    let thrust = bekker_soil::Thrust {
-        cohesion,
-        friction,
-        total: cohesion + friction,
-    };
-    let pressure = soil_weight / area;
-    let strength = c + pressure * tan;
-    let version = soil_version;
-    let u = shear.k1() * slip * x;
-    let force = strength
-        * memos
-            .force
-            .get([u.to_bits(), version, 0, 0], || shear.normalized_at(u));
-    let big_u = shear.k1() * slip * l;
-    let effort = strength
-        * memos.mean.get([big_u.to_bits(), version, 0, 0], || {
-            shear.mean_normalized_at(big_u)
-        });
-    let ln_modulus = memos.ln_modulus.get((b.to_bits(), version), || {
-        (bevameter.kc() / b + bevameter.kphi()).ln()
-    });
-    let ln_pressure = memos
-        .ln_pressure
-        .get([pressure.to_bits(), 0, 0, 0], || pressure.ln());
-    let sinkage = bevameter.sinkage_from_logs(ln_pressure, ln_modulus);
-    let ln_load = memos
-        .ln_load
-        .get([soil_weight.to_bits(), 0, 0, 0], || soil_weight.ln());
-    let ln_length = memos.ln_length.get([l.to_bits(), 0, 0, 0], || l.ln());
-    let ln_stiffness = memos.ln_stiffness.get((b.to_bits(), version), || {
-        (bevameter.kc() + b * bevameter.kphi()).ln()
-    });
-    let resistance = bevameter.compaction_from_logs(ln_load, ln_length, ln_stiffness);
-    let h = vehicle.grouser_height();
-    let arccot = memos.arccot.get((b.to_bits(), h.to_bits()), || b.atan2(h));
-    let drawbar_pull = thrust.total - resistance - grade;
-    let grouser_pull = thrust.with_grousers(h / b, arccot) - resistance - grade;
-    let tractive_pull = force * area - resistance - grade;
-    *rows = Rows::default();
-    let values = [
-        (Row::ContactArea, area),
-        (Row::ThrustCohesion, thrust.cohesion),
-        (Row::ThrustFriction, thrust.friction),
-        (Row::ThrustTotal, thrust.total),
-        (Row::GroundPressure, pressure),
-        (Row::SoilStrength, strength),
-        (Row::TractiveForce, force),
-        (Row::TractiveEffort, effort),
-        (Row::Sinkage, sinkage),
-        (Row::CompactionResistance, resistance),
-        (Row::DrawbarPull, drawbar_pull),
-        (Row::DpPerWeight, drawbar_pull / weight),
-        (Row::DrawbarPullGrouser, grouser_pull),
-        (Row::DpGrouserPerWeight, grouser_pull / weight),
-        (Row::DrawbarPullTractive, tractive_pull),
-        (Row::DpTractivePerWeight, tractive_pull / weight),
-        (Row::ConeIndex, cone_index),
-        (Row::GradeResistance, grade),
-    ];
-    for (row, value) in values {
-        if !value.is_finite() {
-            return false;
+/// A vehicle of a part of a sweep, changed in place as the axes move.
+#[derive(Debug, Clone)]
+struct Current {
+    vehicle: Vehicle,
+    /// Whether `vehicle` holds the values of every axis as last applied (false at first and
+    /// after an invalid value, which leaves later values unapplied).
+    whole: bool,
+    /// The outermost position of the vehicle's axes that moved since they were last applied.
+    moved: Option<usize>,
+}
+
+/// Whether two axes set the same value of some configuration (the same soil or operating
+/// input, or the same field of a vehicle that both name or that one names and the other
+/// applies to every vehicle).
+fn overlap(a: &SweepPath, b: &SweepPath) -> bool {
+    match (a, b) {
+        (SweepPath::Vehicle(m, f), SweepPath::Vehicle(n, g)) => {
+            f == g && (m.is_none() || n.is_none() || m == n)
         }
-        rows.set(row, value);
+        _ => a == b,
     }
-    if let Some(wes) = vehicle.wes_vehicle() {
-        let kind = match wes {
-            bekker_wes::WesVehicle::Tracked(_) => bekker_wes::VciKind::Tracked,
-            bekker_wes::WesVehicle::Wheeled(_) => bekker_wes::VciKind::Wheeled,
-        };
-        let Ok(mi) = bekker_wes::mobility_index(&wes) else {
-            return false;
-        };
-        let Ok(vci) = bekker_wes::vehicle_cone_index(kind, mi.value) else {
-            return false;
-        };
-        for (row, value) in [
-            (Row::MobilityIndex, mi.value),
-            (Row::Vci1, vci.one_pass),
-            (Row::Vci50, vci.fifty_passes),
-            (Row::CiMinusVci1, cone_index - vci.one_pass),
-            (Row::CiMinusVci50, cone_index - vci.fifty_passes),
-        ] {
-            if !value.is_finite() {
-                return false;
-            }
-            rows.set(row, value);
-        }
-    }
-    if let Some(k) = soil.shear_modulus_k() {
-        let t = slip * l / k;
-        let janosi = thrust.total
-            * memos
-                .janosi
-                .get([t.to_bits(), 0, 0, 0], || bekker_soil::janosi_factor(t));
-        let pull = janosi - resistance - grade;
-        if !(janosi.is_finite() && pull.is_finite()) {
-            return false;
-        }
-        rows.set(Row::ThrustJanosi, janosi);
-        rows.set(Row::DrawbarPullJanosi, pull);
-    }
-    true
 }
 
 /// How expensive it is to change an axis's value: the iteration puts the cheapest innermost,
@@ -570,6 +488,17 @@ impl Sweep {
                 });
             }
         }
+        for (i, a) in axes.iter().enumerate() {
+            if let Some(b) = axes[..i].iter().find(|b| overlap(&a.path, &b.path)) {
+                return Err(SweepError::Spec {
+                    spec: a.name.clone(),
+                    message: format!(
+                        "it sets a value that --vary {} already sets: vary each value once",
+                        b.name
+                    ),
+                });
+            }
+        }
         let combinations = axes
             .iter()
             .try_fold(1u64, |n, a| n.checked_mul(u64::from(a.count)))
@@ -591,6 +520,7 @@ impl Sweep {
             combinations,
             rows,
             set,
+            staged: true,
         })
     }
 
@@ -661,38 +591,45 @@ impl Sweep {
         let chunks = self.combinations.div_ceil(chunk);
         let window = (pool.current_num_threads() as u64 * 4).max(1);
         let lines = csv.is_some();
-        let order = self.order(lines);
+        let plan = self.plan(self.order(lines));
+        let part = |c: u64| {
+            let range = c * chunk..((c + 1) * chunk).min(self.combinations);
+            let done = (range.end - range.start) * vehicles as u64;
+            let part = self.run_range(range, lines, &plan);
+            progress.fetch_add(done, Ordering::Relaxed);
+            part
+        };
+        let merge = |a: Vec<Tally>, b: Vec<Tally>| -> Vec<Tally> {
+            a.into_iter().zip(b).map(|(a, b)| a.merge(b)).collect()
+        };
+        let Some(csv) = csv.as_mut() else {
+            // Without lines nothing needs to go out in order: every chunk in one parallel
+            // pass, the tallies merged as they finish.
+            let total = pool.install(|| {
+                (0..chunks)
+                    .into_par_iter()
+                    .map(|c| part(c).0)
+                    .reduce(|| vec![Tally::EMPTY; vehicles], merge)
+            });
+            return Ok(Ok(self.summary(&total, &plan.order)));
+        };
         let mut total = vec![Tally::EMPTY; vehicles];
         let mut first = 0;
         while first < chunks {
             let last = (first + window).min(chunks);
             // The window's chunks in parallel; their lines then go out in order, so at most a
             // window of chunks is ever held.
-            let parts: Vec<(Vec<Tally>, String)> = pool.install(|| {
-                (first..last)
-                    .into_par_iter()
-                    .map(|c| {
-                        let range = c * chunk..((c + 1) * chunk).min(self.combinations);
-                        let done = (range.end - range.start) * vehicles as u64;
-                        let part = self.run_range(range, lines, &order);
-                        progress.fetch_add(done, Ordering::Relaxed);
-                        part
-                    })
-                    .collect()
-            });
+            let parts: Vec<(Vec<Tally>, String)> =
+                pool.install(|| (first..last).into_par_iter().map(part).collect());
             for (tallies, text) in parts {
-                for (t, part) in total.iter_mut().zip(tallies) {
-                    *t = t.merge(part);
-                }
-                if let Some(sink) = csv.as_mut()
-                    && let Err(e) = sink(&text)
-                {
+                total = merge(total, tallies);
+                if let Err(e) = csv(&text) {
                     return Ok(Err(e));
                 }
             }
             first = last;
         }
-        Ok(Ok(self.summary(&total, &order)))
+        Ok(Ok(self.summary(&total, &plan.order)))
     }
 
     fn summary(&self, tallies: &[Tally], order: &[usize]) -> SweepSummary {
@@ -749,130 +686,364 @@ impl Sweep {
         order
     }
 
+    /// The plan of an iteration in `order`.
+    fn plan(&self, order: Vec<usize>) -> Plan {
+        let axes = order.len();
+        let mut position = vec![0; axes];
+        for (p, &a) in order.iter().enumerate() {
+            position[a] = p;
+        }
+        let inner_count = order.last().map_or(1, |&a| self.axes[a].count as usize);
+        let last = |pick: &dyn Fn(&SweepPath) -> bool| {
+            (0..axes)
+                .filter(|&a| pick(&self.axes[a].path))
+                .map(|a| position[a])
+                .max()
+        };
+        let staged_set = self.staged
+            && self.set == RowSet::ClosedForm
+            && self.scenario.operating.compaction() == Compaction::Spreadsheet;
+        let vehicles = self
+            .scenario
+            .vehicles
+            .iter()
+            .map(|vehicle| {
+                let touches = |path: &SweepPath| match path {
+                    SweepPath::Vehicle(name, _) => {
+                        name.as_deref().is_none_or(|n| n == vehicle.name())
+                    }
+                    _ => true,
+                };
+                let diameter_axis = self.axes.iter().any(|a| {
+                    matches!(a.path, SweepPath::Vehicle(_, VehicleField::Diameter))
+                        && touches(&a.path)
+                });
+                let staged = staged_set
+                    && vehicle.diameter().is_none()
+                    && !(diameter_axis && vehicle.kind() == bekker_vehicle::Kind::Wheeled);
+                let stage = |kind: StageKind| {
+                    StagePlan::new(
+                        (0..axes)
+                            .filter(|&a| {
+                                let path = &self.axes[a].path;
+                                touches(path) && feeds(path, kind)
+                            })
+                            .map(|a| position[a]),
+                        axes,
+                        inner_count,
+                        MAX_SLOTS,
+                    )
+                };
+                let (geometry, kinematics, load) = (
+                    stage(StageKind::Geometry),
+                    stage(StageKind::Kinematics),
+                    stage(StageKind::Load),
+                );
+                let inner_step = axes.saturating_sub(1);
+                VehiclePlan {
+                    staged,
+                    last: last(&|path| matches!(path, SweepPath::Vehicle(..)) && touches(path)),
+                    steady: staged
+                        && [geometry, kinematics, load]
+                            .iter()
+                            .all(|s| !s.stale(inner_step)),
+                    geometry,
+                    kinematics,
+                    load,
+                }
+            })
+            .collect();
+        Plan {
+            soil_last: last(&|path| matches!(path, SweepPath::Soil(_))),
+            operating_last: last(&|path| matches!(path, SweepPath::Operating(_))),
+            order,
+            position,
+            inner_count,
+            vehicles,
+        }
+    }
+
     /// Evaluates the combinations of `range`, tallying per vehicle and, when `lines`, writing
     /// their CSV lines.
     fn run_range(
         &self,
         range: std::ops::Range<u64>,
         lines: bool,
-        order: &[usize],
+        plan: &Plan,
     ) -> (Vec<Tally>, String) {
         let scenario = &self.scenario;
         let units = scenario.units;
+        let order = &plan.order;
         let mut tallies = vec![Tally::EMPTY; scenario.vehicles.len()];
         let mut text = String::new();
         let mut index = self.decode(range.start, order);
-        let mut values = vec![0.0; self.axes.len()];
-        let mut memos = vec![Memos::new(); scenario.vehicles.len()];
-        let mut soil_version = 0u64;
+        let mut values: Vec<f64> = (0..self.axes.len())
+            .map(|a| self.tables[a][index[a] as usize])
+            .collect();
+        let mut kernels: Vec<Kernel> = plan
+            .vehicles
+            .iter()
+            .map(|p| Kernel::new(p, plan.inner_count))
+            .collect();
+        let mut current: Vec<Current> = scenario
+            .vehicles
+            .iter()
+            .map(|v| Current {
+                vehicle: v.clone(),
+                whole: false,
+                moved: Some(0),
+            })
+            .collect();
         let base_soil = scenario.soil.params();
         let mut cached: Option<(SoilParams, Option<SoilContext>)> = None;
-        let mut vehicles: Vec<Vehicle> = scenario.vehicles.clone();
-        let vehicle_axes = self
-            .axes
-            .iter()
-            .any(|a| matches!(a.path, SweepPath::Vehicle(..)));
-        let soil_axes = self
-            .axes
-            .iter()
-            .any(|a| matches!(a.path, SweepPath::Soil(..)));
-        let operating_axes = self
-            .axes
-            .iter()
-            .any(|a| matches!(a.path, SweepPath::Operating(..)));
-        let fixed_operating = Some(scenario.operating);
-        let mut valid = vec![true; scenario.vehicles.len()];
-        let mut changed = vec![true; self.axes.len()];
-        let mut first = true;
+        let mut operating = Some(scenario.operating);
         let mut rows = Rows::default();
-        // Which kinds of value changed since the previous combination (all, at first).
-        let (mut soil_dirty, mut operating_dirty, mut vehicle_dirty) = (true, true, true);
-        let mut operating = fixed_operating;
-        for combo in range {
-            for ((value, table), &k) in values.iter_mut().zip(&self.tables).zip(&index) {
-                *value = table[k as usize];
-            }
+        // The innermost axis runs through segments of configurations in which no other value
+        // changes. Without CSV lines (which go out configuration by configuration), and unless
+        // the soil changes with it, each vehicle runs through a whole segment at a time.
+        let inner = order.last().copied();
+        let inner_position = order.len().saturating_sub(1);
+        let inner_path = inner.map(|a| &self.axes[a].path);
+        let segments = !lines && inner_path.is_some_and(|p| !matches!(p, SweepPath::Soil(_)));
+        let inner_operating = segments && matches!(inner_path, Some(SweepPath::Operating(_)));
+        // The operating points along a segment of an operating axis.
+        let mut operatings: Vec<Option<Operating>> = Vec::new();
+        // The outermost position the last step changed: every axis, at first.
+        let mut from = 0;
+        let mut combo = range.start;
+        while combo < range.end {
             // The soil: rebuilt only when a soil value changes.
-            let fresh = match &cached {
-                None => true,
-                Some(_) if !soil_axes || !soil_dirty => false,
-                Some((p, _)) => *p != self.soil_params(base_soil, &values),
-            };
-            if fresh {
+            if cached.is_none() || plan.soil_last.is_some_and(|last| last >= from) {
                 let params = self.soil_params(base_soil, &values);
-                let context = Soil::new(params)
-                    .ok()
-                    .and_then(|soil| SoilContext::new(&soil, &scenario.operating).ok());
-                cached = Some((params, context));
-                soil_version += 1;
+                if cached.as_ref().is_none_or(|(p, _)| *p != params) {
+                    let context = Soil::new(params)
+                        .ok()
+                        .and_then(|soil| SoilContext::new(&soil, &scenario.operating).ok());
+                    cached = Some((params, context));
+                }
             }
             let context = cached.as_ref().and_then(|(_, c)| c.as_ref());
-            if operating_axes && operating_dirty {
+            if plan.operating_last.is_some_and(|last| last >= from) {
                 operating = self.operating(&values);
             }
+            let first = inner.map_or(0, |a| index[a] as usize);
+            let length = if segments {
+                ((plan.inner_count - first) as u64).min(range.end - combo) as usize
+            } else {
+                1
+            };
+            if inner_operating && let Some(a) = inner {
+                operatings.clear();
+                for k in first..first + length {
+                    values[a] = self.tables[a][k];
+                    operatings.push(self.operating(&values));
+                }
+                values[a] = self.tables[a][first];
+            }
+            // The operating point of the segment's j-th configuration.
+            let operating_at = |j: usize| {
+                if inner_operating {
+                    operatings[j].as_ref()
+                } else {
+                    operating.as_ref()
+                }
+            };
             for (v, base) in scenario.vehicles.iter().enumerate() {
-                if vehicle_axes && vehicle_dirty {
-                    // Only the axes that moved, unless the vehicle was left invalid (then its
-                    // values are not all applied and every axis is set again).
-                    let only = if valid[v] && !first {
-                        Some(&changed[..])
-                    } else {
-                        None
-                    };
-                    valid[v] = self.apply_vehicle(&mut vehicles[v], &values, only);
-                }
-                let valid = valid[v];
-                let evaluated = match (context, operating, valid) {
-                    (Some(c), Some(o), true) => match self.set {
-                        RowSet::ClosedForm => {
-                            fast_rows(c, soil_version, &o, &vehicles[v], &mut memos[v], &mut rows)
-                        }
-                        RowSet::All => {
-                            vehicle_rows(c, &o, &vehicles[v], self.set, None, &mut rows).is_ok()
-                        }
-                    },
-                    _ => false,
-                };
+                let vehicle_plan = &plan.vehicles[v];
+                let now = &mut current[v];
+                let kernel = &mut kernels[v];
                 let tally = &mut tallies[v];
-                if !evaluated {
-                    tally.skipped += 1;
-                    continue;
-                }
-                tally.evaluated += 1;
-                if let (Some(dp), Some(dpw)) =
-                    (rows.get(Row::DrawbarPull), rows.get(Row::DpPerWeight))
-                {
-                    if dp > 0.0 {
-                        tally.go += 1;
+                // A steady vehicle takes the segment's first configuration here (where the
+                // outer axes moved) and the rest in two passes below.
+                let steady = vehicle_plan.steady && length > 1;
+                for j in 0..if steady { 1 } else { length } {
+                    let k = first + j;
+                    // Within a segment only the innermost axis moves.
+                    let step = if j == 0 { from } else { inner_position };
+                    if j > 0
+                        && let Some(a) = inner
+                    {
+                        values[a] = self.tables[a][k];
                     }
-                    if tally.best.is_none_or(|(best, _)| dpw > best) {
-                        tally.best = Some((dpw, combo));
+                    if vehicle_plan.last.is_some_and(|last| last >= step) {
+                        now.moved = Some(now.moved.map_or(step, |m| m.min(step)));
+                    }
+                    kernel.step(vehicle_plan, step);
+                    let (Some(context), Some(operating)) = (context, operating_at(j)) else {
+                        tally.skipped += 1;
+                        continue;
+                    };
+                    let (dp, dpw) = if vehicle_plan.staged {
+                        let Some((load, pulls)) = self.staged(
+                            context,
+                            operating,
+                            vehicle_plan,
+                            kernel,
+                            now,
+                            &values,
+                            plan,
+                            k,
+                        ) else {
+                            tally.skipped += 1;
+                            continue;
+                        };
+                        if lines {
+                            fill_rows(load, &pulls, &mut rows);
+                        }
+                        (load.drawbar_pull(), load.dp_per_weight())
+                    } else {
+                        let evaluated = self.apply(now, &values, plan)
+                            && vehicle_rows(
+                                context,
+                                operating,
+                                &now.vehicle,
+                                self.set,
+                                None,
+                                &mut rows,
+                            )
+                            .is_ok();
+                        // Every row set holds DP and DP/W.
+                        let (true, Some(dp), Some(dpw)) = (
+                            evaluated,
+                            rows.get(Row::DrawbarPull),
+                            rows.get(Row::DpPerWeight),
+                        ) else {
+                            tally.skipped += 1;
+                            continue;
+                        };
+                        (dp, dpw)
+                    };
+                    tally.count(dp, dpw, combo + j as u64);
+                    if lines {
+                        self.write_line(&mut text, base.name(), &values, &rows, units);
                     }
                 }
-                if lines {
-                    self.write_line(&mut text, base.name(), &values, &rows, units);
+                if steady && let (Some(a), Some(context)) = (inner, context) {
+                    // The vehicle's values move with the innermost axis when it is one of them.
+                    let moves = vehicle_plan.last == Some(inner_position);
+                    // First pass: fill the slots the segment reads (most are filled already:
+                    // a slot per inner value survives the outer axes the stage ignores).
+                    for j in 1..length {
+                        let k = first + j;
+                        let Some(operating) = operating_at(j) else {
+                            continue;
+                        };
+                        let (l, q) = (vehicle_plan.load.slot(k), vehicle_plan.kinematics.slot(k));
+                        if kernel.load.filled(l)
+                            && (kernel.load.peek(l).is_none() || kernel.kinematics.filled(q))
+                        {
+                            continue;
+                        }
+                        values[a] = self.tables[a][k];
+                        if moves {
+                            now.moved =
+                                Some(now.moved.map_or(inner_position, |m| m.min(inner_position)));
+                        }
+                        let _ = self.staged(
+                            context,
+                            operating,
+                            vehicle_plan,
+                            kernel,
+                            now,
+                            &values,
+                            plan,
+                            k,
+                        );
+                    }
+                    // Second pass: combine and tally.
+                    for j in 1..length {
+                        let k = first + j;
+                        let pulls = operating_at(j).and_then(|_| {
+                            let load = kernel.load.peek(vehicle_plan.load.slot(k))?;
+                            let kinematics =
+                                kernel.kinematics.peek(vehicle_plan.kinematics.slot(k))?;
+                            Pulls::new(load, kinematics).map(|_| load)
+                        });
+                        let Some(load) = pulls else {
+                            tally.skipped += 1;
+                            continue;
+                        };
+                        tally.count(load.drawbar_pull(), load.dp_per_weight(), combo + j as u64);
+                    }
+                } else if steady {
+                    // No soil: every configuration of the segment is skipped.
+                    tally.skipped += (length - 1) as u64;
+                }
+                if let Some(a) = inner {
+                    values[a] = self.tables[a][first];
                 }
             }
-            // Advance the odometer, the iteration order's last axis fastest, and note which
-            // kinds of value it changes.
-            (soil_dirty, operating_dirty, vehicle_dirty) = (false, false, false);
-            changed.iter_mut().for_each(|c| *c = false);
-            first = false;
-            for &a in order.iter().rev() {
-                changed[a] = true;
-                match self.axes[a].path {
-                    SweepPath::Soil(_) => soil_dirty = true,
-                    SweepPath::Operating(_) => operating_dirty = true,
-                    SweepPath::Vehicle(..) => vehicle_dirty = true,
-                }
+            // Advance the odometer past the segment, the iteration order's last axis
+            // fastest; `from` becomes the outermost position it changes.
+            if let Some(a) = inner {
+                index[a] = (first + length - 1) as u32;
+            }
+            for (p, &a) in order.iter().enumerate().rev() {
+                from = p;
                 index[a] += 1;
-                if index[a] < self.axes[a].count {
+                let wrapped = index[a] == self.axes[a].count;
+                if wrapped {
+                    index[a] = 0;
+                }
+                values[a] = self.tables[a][index[a] as usize];
+                if !wrapped {
                     break;
                 }
-                index[a] = 0;
             }
+            combo += length as u64;
         }
         (tallies, text)
+    }
+
+    /// The staged evaluation of one vehicle: its load and pulls, or `None` for a configuration
+    /// the report would refuse.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn staged<'k>(
+        &self,
+        context: &SoilContext,
+        operating: &Operating,
+        plan: &VehiclePlan,
+        kernel: &'k mut Kernel,
+        now: &mut Current,
+        values: &[f64],
+        sweep: &Plan,
+        inner: usize,
+    ) -> Option<(&'k Load, Pulls)> {
+        // The load first: it depends on every vehicle value, so a vehicle that one of them
+        // makes invalid has no load, and the other stages are then never asked for.
+        let Kernel {
+            geometry,
+            kinematics,
+            load,
+        } = kernel;
+        let load = load.get(plan.load.slot(inner), || {
+            if !self.apply(now, values, sweep) {
+                return None;
+            }
+            let geometry = geometry.get(plan.geometry.slot(inner), || {
+                Geometry::new(context, &now.vehicle)
+            })?;
+            Load::new(context, operating, &now.vehicle, geometry)
+        })?;
+        let kinematics = kinematics.get(plan.kinematics.slot(inner), || {
+            if !self.apply(now, values, sweep) {
+                return None;
+            }
+            Kinematics::new(context, operating, &now.vehicle)
+        })?;
+        Some((load, Pulls::new(load, kinematics)?))
+    }
+
+    /// Brings a vehicle up to date with the axes' `values`: only the values that moved since
+    /// the last call, unless an invalid value left it partly applied. False when a value is
+    /// invalid for it (the configuration is then skipped).
+    fn apply(&self, now: &mut Current, values: &[f64], plan: &Plan) -> bool {
+        if let Some(moved) = now.moved.take() {
+            let from = if now.whole { moved } else { 0 };
+            now.whole = self.apply_vehicle(&mut now.vehicle, values, &plan.position, from);
+        }
+        now.whole
     }
 
     fn write_line(
@@ -943,20 +1114,22 @@ impl Sweep {
         Some(operating)
     }
 
-    /// Sets the vehicle axes' values that apply to `vehicle` in place; false when one is
-    /// invalid for it (the configuration is then skipped).
+    /// Sets the values of the vehicle axes that apply to `vehicle` and sit at iteration
+    /// positions `from` and inwards, in place; false when one is invalid for it (the
+    /// configuration is then skipped).
     fn apply_vehicle(
         &self,
         vehicle: &mut Vehicle,
         values: &[f64],
-        changed: Option<&[bool]>,
+        position: &[usize],
+        from: usize,
     ) -> bool {
         let units = self.scenario.units;
         for (a, (axis, &v)) in self.axes.iter().zip(values).enumerate() {
             let SweepPath::Vehicle(name, field) = &axis.path else {
                 continue;
             };
-            if changed.is_some_and(|c| !c[a]) {
+            if position[a] < from {
                 continue;
             }
             if name.as_deref().is_some_and(|n| n != vehicle.name()) {
@@ -981,5 +1154,212 @@ impl Sweep {
             }
         }
         true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::file::{FileFormat, parse_scenario};
+    use proptest::prelude::*;
+    use proptest::test_runner::FileFailurePersistence;
+
+    /// The golden case's soil and vehicles, a bare track (no WES data, no grousers, one track)
+    /// and a rover on rigid wheels (the report's own path), with or without Janosi's K.
+    fn scenario(janosi: bool) -> Scenario {
+        let k = if janosi { "shear_modulus_k = 2" } else { "" };
+        let text = format!(
+            r#"units = "imperial"
+[soil]
+cohesion = 0.2
+friction_angle_deg = 30
+kc = 20
+kphi = 3
+n = 0.9
+k1 = 0.3
+k2 = 2.0
+{k}
+unit_weight = 0.06
+cone_depth = 1
+[operating]
+slip = 0.2
+x = 9
+[[vehicle]]
+name = "tracked"
+kind = "track"
+weight = 900
+width = 3
+length = 25
+count = 2
+grouser_height = 2
+[vehicle.wes]
+bogies = 0
+shoe_area = 12
+clearance = 5
+horsepower = 15
+transmission = "automatic"
+[[vehicle]]
+name = "wheeled"
+kind = "wheeled"
+weight = 900
+width = 4
+length = 6
+axles = 2
+grouser_height = 2
+x = 12
+[vehicle.wes]
+radius = 10
+clearance = 5
+horsepower = 15
+transmission = "automatic"
+chains = false
+[[vehicle]]
+name = "bare"
+kind = "track"
+weight = 400
+width = 5
+length = 20
+count = 1
+[[vehicle]]
+name = "rover"
+kind = "wheeled"
+weight = 300
+width = 4
+length = 5
+axles = 3
+diameter = 20
+"#
+        );
+        parse_scenario(&text, FileFormat::Toml).unwrap()
+    }
+
+    /// Axis paths with ranges that reach invalid values (a negative weight, a slip above 1, x
+    /// beyond a track, K2 below 1, ...).
+    const POOL: [(&str, f64, f64); 18] = [
+        ("soil.cohesion", -0.1, 0.6),
+        ("soil.friction_angle_deg", 0.0, 40.0),
+        ("soil.kc", 0.0, 40.0),
+        ("soil.kphi", -1.0, 10.0),
+        ("soil.n", 0.2, 1.5),
+        ("soil.k1", 0.0, 1.0),
+        ("soil.k2", 0.5, 3.0),
+        ("operating.slip", -0.1, 1.1),
+        ("operating.x", 0.0, 30.0),
+        ("operating.slope_deg", 0.0, 30.0),
+        ("vehicle.weight", -100.0, 2000.0),
+        ("vehicle.width", 0.0, 6.0),
+        ("vehicle.length", 0.0, 30.0),
+        ("vehicle.grouser_height", -1.0, 3.0),
+        ("vehicle.diameter", 5.0, 30.0),
+        ("vehicle[tracked].weight", 200.0, 1000.0),
+        ("vehicle[bare].length", 10.0, 30.0),
+        ("vehicle[wheeled].width", 1.0, 8.0),
+    ];
+
+    fn axes() -> impl Strategy<Value = Vec<Axis>> {
+        proptest::collection::vec((0..POOL.len(), 0.0f64..1.0, 0.0f64..1.0, 1u32..5), 0..5)
+            .prop_map(|picks| {
+                let mut axes: Vec<Axis> = Vec::new();
+                for (i, a, b, count) in picks {
+                    let (path, lo, hi) = POOL[i];
+                    let (start, end) = (lo + (hi - lo) * a, lo + (hi - lo) * b);
+                    let axis = Axis::parse(&format!("{path}={start}..{end}:{count}")).unwrap();
+                    if !axes.iter().any(|b| overlap(&axis.path, &b.path)) {
+                        axes.push(axis);
+                    }
+                }
+                axes
+            })
+    }
+
+    fn csv(sweep: &Sweep) -> (SweepSummary, String) {
+        let mut text = String::new();
+        let mut sink = |chunk: &str| -> Result<(), ()> {
+            text.push_str(chunk);
+            Ok(())
+        };
+        let summary = sweep
+            .run(1, Some(&mut sink), &AtomicU64::new(0))
+            .unwrap()
+            .unwrap();
+        (summary, text)
+    }
+
+    fn summary(sweep: &Sweep) -> SweepSummary {
+        sweep
+            .run::<()>(1, None, &AtomicU64::new(0))
+            .unwrap()
+            .unwrap()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig {
+            cases: 200,
+            failure_persistence: Some(Box::new(FileFailurePersistence::Direct(
+                "proptest-regressions/sweep.txt",
+            ))),
+            ..ProptestConfig::default()
+        })]
+
+        /// The staged path gives the report's own rows, to the bit, and the same skips, GO
+        /// counts and best configurations, in the CSV order and in the reordered one.
+        #[test]
+        fn the_staged_path_is_the_reports_own(axes in axes(), janosi in any::<bool>(), split in 0.0f64..1.0) {
+            let sweep = Sweep::new(scenario(janosi), axes, false).unwrap();
+            let reference = Sweep { staged: false, ..sweep.clone() };
+            let (staged_summary, staged_text) = csv(&sweep);
+            let (reference_summary, reference_text) = csv(&reference);
+            prop_assert_eq!(&staged_text, &reference_text);
+            prop_assert_eq!(&staged_summary, &reference_summary);
+            prop_assert_eq!(summary(&sweep), summary(&reference));
+            // A part of the sweep that starts anywhere (a chunk's start) starts afresh.
+            for lines in [true, false] {
+                let plan = sweep.plan(sweep.order(lines));
+                let cut = (split * sweep.combinations as f64) as u64;
+                let (whole, whole_text) = sweep.run_range(0..sweep.combinations, lines, &plan);
+                let (head, head_text) = sweep.run_range(0..cut, lines, &plan);
+                let (tail, tail_text) = sweep.run_range(cut..sweep.combinations, lines, &plan);
+                let merged: Vec<Tally> = head.into_iter().zip(tail).map(|(h, t)| h.merge(t)).collect();
+                prop_assert_eq!(merged, whole);
+                prop_assert_eq!(head_text + &tail_text, whole_text);
+            }
+        }
+    }
+
+    #[test]
+    fn an_inner_axis_too_long_for_slots_is_recomputed_at_every_step() {
+        let axes = vec![
+            Axis::parse("vehicle.weight=-10..2000:5000").unwrap(),
+            Axis::parse("operating.slip=0.1..0.3:2").unwrap(),
+        ];
+        let sweep = Sweep::new(scenario(true), axes, false).unwrap();
+        let plan = sweep.plan(sweep.order(false));
+        assert_eq!(plan.order, [1, 0]);
+        assert!(!plan.vehicles[0].load.inner);
+        let reference = Sweep {
+            staged: false,
+            ..sweep.clone()
+        };
+        assert_eq!(summary(&sweep), summary(&reference));
+    }
+
+    #[test]
+    fn axes_that_set_the_same_value_are_refused() {
+        for (a, b) in [
+            ("soil.kc=1..2:2", "soil.kc=3..4:2"),
+            ("vehicle.weight=1..2:2", "vehicle[tracked].weight=3..4:2"),
+            ("vehicle[bare].length=1..2:2", "vehicle[bare].length=3..4:2"),
+        ] {
+            let axes = vec![Axis::parse(a).unwrap(), Axis::parse(b).unwrap()];
+            let err = Sweep::new(scenario(true), axes, false).unwrap_err();
+            assert!(err.to_string().contains("already sets"), "{a} {b}: {err}");
+        }
+        // Different vehicles' weights, or different fields, are independent.
+        let axes = vec![
+            Axis::parse("vehicle[tracked].weight=1..2:2").unwrap(),
+            Axis::parse("vehicle[bare].weight=3..4:2").unwrap(),
+            Axis::parse("vehicle.length=3..4:2").unwrap(),
+        ];
+        assert!(Sweep::new(scenario(true), axes, false).is_ok());
     }
 }

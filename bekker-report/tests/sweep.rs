@@ -188,6 +188,24 @@ fn the_command_streams_csv_and_prints_a_json_summary() {
     let text = String::from_utf8(csv.stdout).unwrap();
     assert_eq!(text.lines().count(), 1 + 8);
     assert!(String::from_utf8_lossy(&csv.stderr).contains("8 configurations"));
+    // `--output -` is standard output too (not a file named "-").
+    let dir = std::env::temp_dir().join(format!("bekker-sweep-dash-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let dash = Command::new(env!("CARGO_BIN_EXE_bdtm"))
+        .current_dir(&dir)
+        .args([
+            "sweep",
+            example.to_str().unwrap(),
+            "--vary",
+            "vehicle.weight=200..2000:4",
+            "--output",
+            "-",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(String::from_utf8(dash.stdout).unwrap(), text);
+    assert!(!dir.join("-").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
     let bad = Command::new(env!("CARGO_BIN_EXE_bdtm"))
         .args(["sweep", example.to_str().unwrap(), "--vary", "nope=1..2:2"])
         .output()

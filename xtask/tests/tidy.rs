@@ -128,8 +128,25 @@ fn library_code_has_no_panicking_calls() {
         rust_files(&root().join(krate).join("src"), &mut files);
         for path in files {
             let text = read(&path);
-            // Doc comments may show `?`-free examples; only code lines count.
-            for (number, line) in text.lines().enumerate() {
+            // Doc comments may show `?`-free examples; only code lines count, up to a file's
+            // unit tests (a `#[cfg(test)] mod tests` at its end), which are tests.
+            let lines: Vec<&str> = text.lines().collect();
+            let end = lines
+                .windows(2)
+                .position(|w| w[0].trim() == "#[cfg(test)]" && w[1].trim() == "mod tests {")
+                .unwrap_or(lines.len());
+            // The unit tests must end the file, or the code after them would go unchecked.
+            if end < lines.len() {
+                let close = lines[end..].iter().position(|l| *l == "}").map(|p| end + p);
+                let last = lines.iter().rposition(|l| !l.trim().is_empty());
+                assert_eq!(
+                    close,
+                    last,
+                    "{}: code follows the unit tests",
+                    path.display()
+                );
+            }
+            for (number, line) in lines[..end].iter().enumerate() {
                 let code = line.trim_start();
                 if code.starts_with("//") {
                     continue;
