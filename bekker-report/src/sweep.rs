@@ -333,8 +333,9 @@ const CLOSED_FORM: [Row; 30] = {
     rows
 };
 
-/// The most values of the innermost axis for which a stage keeps one slot each.
-const MAX_SLOTS: usize = 4096;
+/// The most values of the innermost axis for which a stage keeps one slot each: a slot of the
+/// load is about 150 bytes, so a vehicle's stages hold under 0.5 MB per thread.
+const MAX_SLOTS: usize = 1024;
 
 /// Which of a vehicle's stages an axis feeds.
 fn feeds(path: &SweepPath, stage: StageKind) -> bool {
@@ -347,7 +348,9 @@ fn feeds(path: &SweepPath, stage: StageKind) -> bool {
         SweepPath::Vehicle(_, VehicleField::Weight | VehicleField::GrouserHeight) => {
             stage == StageKind::Load
         }
-        SweepPath::Vehicle(_, VehicleField::Width | VehicleField::Length) => true,
+        // The kinematics see the contact length and x, not the width.
+        SweepPath::Vehicle(_, VehicleField::Width) => stage != StageKind::Kinematics,
+        SweepPath::Vehicle(_, VehicleField::Length) => true,
         // The vehicles that take the staged path have no diameter and ignore the axis.
         SweepPath::Vehicle(_, VehicleField::Diameter) => false,
     }
