@@ -532,12 +532,34 @@ fn show_progress(progress: &AtomicU64, done: &AtomicBool, total: u64, started: I
     }
 }
 
-/// Writes a file through a temporary file beside it, renamed into place on success.
+/// Writes a file through a temporary file beside it, renamed into place on success (so a
+/// failure leaves no half-written file). Through a symbolic link, the file it points to is
+/// replaced, not the link; a device such as /dev/null or a FIFO is written in place.
 fn write_whole<T>(
     path: &Path,
     write: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<T>,
 ) -> Result<T, Failure> {
     let shown = path.display();
+    let fail = |e: std::io::Error| Failure::Io(format!("cannot write {shown}: {e}"));
+    // What the path names, following symbolic links.
+    let real = match std::fs::metadata(path) {
+        // A device (/dev/null, a terminal) or a FIFO is written in place: renaming a file
+        // over it would replace it.
+        Ok(meta) if !meta.is_file() && !meta.is_dir() => {
+            let file = std::fs::OpenOptions::new()
+                .write(true)
+                .open(path)
+                .map_err(fail)?;
+            let mut writer = std::io::BufWriter::with_capacity(1 << 20, file);
+            return write(&mut writer)
+                .and_then(|value| writer.flush().map(|()| value))
+                .map_err(fail);
+        }
+        // A regular file, perhaps through a link: the file is replaced, not the link.
+        Ok(_) => std::fs::canonicalize(path).map_err(fail)?,
+        Err(_) => path.to_owned(),
+    };
+    let path = real.as_path();
     let file_name = path
         .file_name()
         .ok_or_else(|| Failure::Io(format!("cannot write {shown}: not a file name")))?;

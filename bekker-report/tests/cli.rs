@@ -406,3 +406,42 @@ fn ill_posed_measurements_exit_2_with_a_reason() {
         assert!(stderr.contains(message), "expected `{message}` in {stderr}");
     }
 }
+
+/// `--output` through a symbolic link replaces the file it points to, not the link; a FIFO
+/// (as a device such as /dev/null) is written in place, not replaced by a regular file.
+#[cfg(unix)]
+#[test]
+fn output_through_a_link_or_into_a_fifo_keeps_the_path_what_it_was() {
+    use std::os::unix::fs::FileTypeExt;
+    let expected = text(&bdtm(&["--format", "csv"]).stdout);
+    let target = scratch("target.csv");
+    std::fs::write(&target, "old").unwrap();
+    let link = scratch("link.csv");
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    let out = bdtm(&["--format", "csv", "--output", link.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), expected);
+
+    // mkfifo(1) is POSIX; the reader runs beside the writer, which blocks until it opens.
+    let fifo = scratch("fifo.csv");
+    let made = Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .expect("mkfifo runs");
+    assert!(made.success());
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
+    };
+    let out = bdtm(&["--format", "csv", "--output", fifo.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    // Checked before joining: had the FIFO been replaced, the reader would never finish.
+    assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo());
+    assert_eq!(reader.join().unwrap(), expected);
+}

@@ -180,3 +180,38 @@ fn xtask_is_run_through_a_cargo_alias() {
     let config = read(&root().join(".cargo/config.toml"));
     assert!(config.contains("xtask = \"run --package xtask --\""));
 }
+
+#[test]
+fn the_root_holds_only_the_projects_own_entries() {
+    // Scratch output committed by mistake (a folder of test files, a file named "-") shows up
+    // here first. Run where git is, as CI's clean checkout is.
+    let out = std::process::Command::new("git")
+        .args(["ls-files"])
+        .current_dir(root())
+        .output()
+        .expect("git runs");
+    assert!(out.status.success(), "git ls-files failed");
+    let known = [
+        ".cargo",
+        ".ci",
+        ".gitignore",
+        "ARCHITECTURE.md",
+        "Cargo.lock",
+        "Cargo.toml",
+        "LICENSE-APACHE",
+        "LICENSE-MIT",
+        "README.md",
+        "docs",
+        "examples",
+        "fuzz",
+        "validation",
+        "xtask",
+    ];
+    for path in String::from_utf8_lossy(&out.stdout).lines() {
+        let top = path.split('/').next().unwrap_or(path);
+        assert!(
+            known.contains(&top) || LIBRARIES.contains(&top),
+            "{path} is tracked, but {top} is not one of the project's top-level entries"
+        );
+    }
+}
