@@ -3,7 +3,6 @@
 use bekker_shear::{PeakRule, ShearCurve, Slip};
 use bekker_soil::{Contact, RigidWheel, Soil, SoilError, SoilParams};
 use bekker_vehicle::{Footprint, Kind, Vehicle};
-use bekker_wes::{VciKind, WesVehicle};
 
 use crate::error::{ReportError, VehicleProblem};
 use crate::rows::{Row, Rows};
@@ -308,12 +307,8 @@ pub(crate) fn vehicle_rows(
     put(Row::DpTractivePerWeight, tractive_pull / weight)?;
     put(Row::ConeIndex, ci)?;
     if let Some(wes_vehicle) = vehicle.wes_vehicle() {
-        let kind = match wes_vehicle {
-            WesVehicle::Tracked(_) => VciKind::Tracked,
-            WesVehicle::Wheeled(_) => VciKind::Wheeled,
-        };
         let mi = bekker_wes::mobility_index(&wes_vehicle)?.value;
-        let vci = bekker_wes::vehicle_cone_index(kind, mi)?;
+        let vci = bekker_wes::vehicle_cone_index(wes_vehicle.vci_kind(), mi)?;
         put(Row::MobilityIndex, mi)?;
         put(Row::Vci1, vci.one_pass)?;
         put(Row::Vci50, vci.fifty_passes)?;

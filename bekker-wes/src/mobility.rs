@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{WesError, check_min, finite};
+use crate::vci::VciKind;
 
 /// Pounds in one short ton, the ton of NRMM's horsepower-per-ton engine factor.
 const POUNDS_PER_TON: f64 = 2000.0;
@@ -178,6 +179,26 @@ pub enum WesVehicle {
     Tracked(TrackedInput),
     /// A wheeled vehicle (eq. 21).
     Wheeled(WheeledInput),
+}
+
+impl WesVehicle {
+    /// Which of the VCI regressions applies to its mobility index.
+    ///
+    /// ```
+    /// use bekker_wes::{Transmission, VciKind, WesVehicle, WheelWes, WheeledInput};
+    /// let wes = WheelWes::new(10.0, 5.0, 15.0, Transmission::Automatic, false)?;
+    /// let vehicle = WesVehicle::Wheeled(WheeledInput {
+    ///     weight: 900.0, tyre_width: 4.0, tyres: 4, axles: 2, tread_height: 2.0, wes,
+    /// });
+    /// assert_eq!(vehicle.vci_kind(), VciKind::Wheeled);
+    /// # Ok::<(), bekker_wes::WesError>(())
+    /// ```
+    pub fn vci_kind(&self) -> VciKind {
+        match self {
+            WesVehicle::Tracked(_) => VciKind::Tracked,
+            WesVehicle::Wheeled(_) => VciKind::Wheeled,
+        }
+    }
 }
 
 /// A mobility index with every factor that went into it (all dimensionless but CPF in psi).

@@ -151,12 +151,8 @@ impl Load {
         let wes = match vehicle.wes_vehicle() {
             None => None,
             Some(wes) => {
-                let kind = match wes {
-                    bekker_wes::WesVehicle::Tracked(_) => bekker_wes::VciKind::Tracked,
-                    bekker_wes::WesVehicle::Wheeled(_) => bekker_wes::VciKind::Wheeled,
-                };
                 let mi = bekker_wes::mobility_index(&wes).ok()?;
-                let vci = bekker_wes::vehicle_cone_index(kind, mi.value).ok()?;
+                let vci = bekker_wes::vehicle_cone_index(wes.vci_kind(), mi.value).ok()?;
                 Some(Wes {
                     mobility_index: mi.value,
                     vci1: vci.one_pass,
