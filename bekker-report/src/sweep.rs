@@ -405,18 +405,19 @@ struct Kernel {
 }
 
 impl Kernel {
+    /// No slots for a vehicle that takes the report's own path.
     fn new(plan: &VehiclePlan, inner_count: usize) -> Kernel {
-        if !plan.staged {
-            return Kernel {
-                geometry: Stage::new(0),
-                kinematics: Stage::new(0),
-                load: Stage::new(0),
-            };
-        }
+        let slots = |stage: &StagePlan| {
+            if plan.staged {
+                stage.slots(inner_count)
+            } else {
+                0
+            }
+        };
         Kernel {
-            geometry: Stage::new(plan.geometry.slots(inner_count)),
-            kinematics: Stage::new(plan.kinematics.slots(inner_count)),
-            load: Stage::new(plan.load.slots(inner_count)),
+            geometry: Stage::new(slots(&plan.geometry)),
+            kinematics: Stage::new(slots(&plan.kinematics)),
+            load: Stage::new(slots(&plan.load)),
         }
     }
 
@@ -444,6 +445,13 @@ struct Current {
     whole: bool,
     /// The outermost position of the vehicle's axes that moved since they were last applied.
     moved: Option<usize>,
+}
+
+impl Current {
+    /// Notes that the vehicle's axes from iteration position `from` inwards moved.
+    fn mark_moved(&mut self, from: usize) {
+        self.moved = Some(self.moved.map_or(from, |m| m.min(from)));
+    }
 }
 
 /// Whether two axes set the same value of some configuration (the same soil or operating
@@ -826,7 +834,8 @@ impl Sweep {
                 }
             }
             let context = cached.as_ref().and_then(|(_, c)| c.as_ref());
-            if plan.operating_last.is_some_and(|last| last >= from) {
+            // (Along a segment of an operating axis, the operating points are computed below.)
+            if !inner_operating && plan.operating_last.is_some_and(|last| last >= from) {
                 operating = self.operating(&values);
             }
             let first = inner.map_or(0, |a| index[a] as usize);
@@ -869,7 +878,7 @@ impl Sweep {
                         values[a] = self.tables[a][k];
                     }
                     if vehicle_plan.last.is_some_and(|last| last >= step) {
-                        now.moved = Some(now.moved.map_or(step, |m| m.min(step)));
+                        now.mark_moved(step);
                     }
                     kernel.step(vehicle_plan, step);
                     let (Some(context), Some(operating)) = (context, operating_at(j)) else {
@@ -877,16 +886,21 @@ impl Sweep {
                         continue;
                     };
                     let (dp, dpw) = if vehicle_plan.staged {
-                        let Some((load, pulls)) = self.staged(
-                            context,
-                            operating,
-                            vehicle_plan,
-                            kernel,
-                            now,
-                            &values,
-                            plan,
-                            k,
-                        ) else {
+                        let Some((load, pulls)) = self
+                            .fill_stages(
+                                context,
+                                operating,
+                                vehicle_plan,
+                                kernel,
+                                now,
+                                &values,
+                                plan,
+                                k,
+                            )
+                            .and_then(|(load, kinematics)| {
+                                Some((load, Pulls::new(load, kinematics)?))
+                            })
+                        else {
                             tally.skipped += 1;
                             continue;
                         };
@@ -939,10 +953,10 @@ impl Sweep {
                         }
                         values[a] = self.tables[a][k];
                         if moves {
-                            now.moved =
-                                Some(now.moved.map_or(inner_position, |m| m.min(inner_position)));
+                            now.mark_moved(inner_position);
                         }
-                        let _ = self.staged(
+                        // Only the slots count here: the second pass reads them.
+                        self.fill_stages(
                             context,
                             operating,
                             vehicle_plan,
@@ -998,11 +1012,11 @@ impl Sweep {
         (tallies, text)
     }
 
-    /// The staged evaluation of one vehicle: its load and pulls, or `None` for a configuration
-    /// the report would refuse.
+    /// Fills the stages one vehicle's configuration reads, when they are not already, and
+    /// returns its load and kinematics; `None` for a configuration the report would refuse.
     #[allow(clippy::too_many_arguments)]
     #[inline]
-    fn staged<'k>(
+    fn fill_stages<'k>(
         &self,
         context: &SoilContext,
         operating: &Operating,
@@ -1012,7 +1026,7 @@ impl Sweep {
         values: &[f64],
         sweep: &Plan,
         inner: usize,
-    ) -> Option<(&'k Load, Pulls)> {
+    ) -> Option<(&'k Load, &'k Kinematics)> {
         // The load first: it depends on every vehicle value, so a vehicle that one of them
         // makes invalid has no load, and the other stages are then never asked for.
         let Kernel {
@@ -1035,7 +1049,7 @@ impl Sweep {
             }
             Kinematics::new(context, operating, &now.vehicle)
         })?;
-        Some((load, Pulls::new(load, kinematics)?))
+        Some((load, kinematics))
     }
 
     /// Brings a vehicle up to date with the axes' `values`: only the values that moved since
