@@ -541,18 +541,21 @@ fn write_whole<T>(
 ) -> Result<T, Failure> {
     let shown = path.display();
     let fail = |e: std::io::Error| Failure::Io(format!("cannot write {shown}: {e}"));
+    let fill = |file: std::fs::File| {
+        let mut writer = std::io::BufWriter::with_capacity(1 << 20, file);
+        let value = write(&mut writer)?;
+        writer.flush()?;
+        Ok(value)
+    };
     // What the path names, following symbolic links.
     let real = match std::fs::metadata(path) {
         // A device (/dev/null, a terminal) or a FIFO is written in place: renaming a file
         // over it would replace it.
         Ok(meta) if !meta.is_file() && !meta.is_dir() => {
-            let file = std::fs::OpenOptions::new()
+            return std::fs::OpenOptions::new()
                 .write(true)
                 .open(path)
-                .map_err(fail)?;
-            let mut writer = std::io::BufWriter::with_capacity(1 << 20, file);
-            return write(&mut writer)
-                .and_then(|value| writer.flush().map(|()| value))
+                .and_then(fill)
                 .map_err(fail);
         }
         // A regular file, perhaps through a link: the file is replaced, not the link.
@@ -567,17 +570,13 @@ fn write_whole<T>(
     temporary_name.push(file_name);
     temporary_name.push(format!(".{}.tmp", std::process::id()));
     let temporary = path.with_file_name(temporary_name);
-    let result = std::fs::File::create(&temporary).and_then(|file| {
-        let mut writer = std::io::BufWriter::with_capacity(1 << 20, file);
-        let value = write(&mut writer)?;
-        writer.flush()?;
-        std::fs::rename(&temporary, path)?;
-        Ok(value)
-    });
-    result.map_err(|e| {
-        let _ = std::fs::remove_file(&temporary);
-        Failure::Io(format!("cannot write {shown}: {e}"))
-    })
+    std::fs::File::create(&temporary)
+        .and_then(fill)
+        .and_then(|value| std::fs::rename(&temporary, path).map(|()| value))
+        .map_err(|e| {
+            let _ = std::fs::remove_file(&temporary);
+            fail(e)
+        })
 }
 
 /// A file's text: an IO failure when it cannot be read, an input failure when it is not text
