@@ -181,36 +181,39 @@ impl Load {
 
     /// Whether every row this stage gives is finite.
     fn finite(&self) -> bool {
-        let mut all = [
-            self.area,
-            self.cone_index,
-            self.grade,
-            self.cohesion,
-            self.friction,
-            self.total,
-            self.pressure,
-            self.strength,
-            self.sinkage,
-            self.resistance,
-            self.drawbar_pull,
-            self.drawbar_pull / self.weight,
-            self.grouser_pull,
-            self.grouser_pull / self.weight,
-        ]
-        .iter()
-        .all(|v| v.is_finite());
-        if let Some(w) = self.wes {
-            all &= [
-                w.mobility_index,
-                w.vci1,
-                w.vci50,
-                self.cone_index - w.vci1,
-                self.cone_index - w.vci50,
+        self.rows().all(|(_, v)| v.is_finite())
+    }
+
+    /// The rows this stage gives, with their values.
+    fn rows(&self) -> impl Iterator<Item = (Row, f64)> {
+        let w = self.weight;
+        let wes = self.wes.map(|wes| {
+            [
+                (Row::MobilityIndex, wes.mobility_index),
+                (Row::Vci1, wes.vci1),
+                (Row::Vci50, wes.vci50),
+                (Row::CiMinusVci1, self.cone_index - wes.vci1),
+                (Row::CiMinusVci50, self.cone_index - wes.vci50),
             ]
-            .iter()
-            .all(|v| v.is_finite());
-        }
-        all
+        });
+        [
+            (Row::ContactArea, self.area),
+            (Row::ThrustCohesion, self.cohesion),
+            (Row::ThrustFriction, self.friction),
+            (Row::ThrustTotal, self.total),
+            (Row::GroundPressure, self.pressure),
+            (Row::SoilStrength, self.strength),
+            (Row::Sinkage, self.sinkage),
+            (Row::CompactionResistance, self.resistance),
+            (Row::DrawbarPull, self.drawbar_pull),
+            (Row::DpPerWeight, self.drawbar_pull / w),
+            (Row::DrawbarPullGrouser, self.grouser_pull),
+            (Row::DpGrouserPerWeight, self.grouser_pull / w),
+            (Row::ConeIndex, self.cone_index),
+            (Row::GradeResistance, self.grade),
+        ]
+        .into_iter()
+        .chain(wes.into_iter().flatten())
     }
 
     /// The drawbar pull DP from the soil thrust, lb.
@@ -243,17 +246,36 @@ impl Pulls {
             let thrust = load.total * factor;
             (thrust, thrust - load.resistance - load.grade)
         });
+        let pulls = Pulls {
+            force,
+            effort,
+            tractive_pull,
+            janosi,
+        };
+        // The values of `rows`, checked without building them: this runs once per
+        // configuration, where the iterator costs about a tenth of a sweep's instructions.
         let finite = force.is_finite()
             && effort.is_finite()
             && tractive_pull.is_finite()
             && (tractive_pull / load.weight).is_finite()
             && janosi.is_none_or(|(t, p)| t.is_finite() && p.is_finite());
-        finite.then_some(Pulls {
-            force,
-            effort,
-            tractive_pull,
-            janosi,
-        })
+        debug_assert_eq!(finite, pulls.rows(load).all(|(_, v)| v.is_finite()));
+        finite.then_some(pulls)
+    }
+
+    /// The rows it gives, with their values.
+    fn rows(&self, load: &Load) -> impl Iterator<Item = (Row, f64)> {
+        let janosi = self
+            .janosi
+            .map(|(thrust, pull)| [(Row::ThrustJanosi, thrust), (Row::DrawbarPullJanosi, pull)]);
+        [
+            (Row::TractiveForce, self.force),
+            (Row::TractiveEffort, self.effort),
+            (Row::DrawbarPullTractive, self.tractive_pull),
+            (Row::DpTractivePerWeight, self.tractive_pull / load.weight),
+        ]
+        .into_iter()
+        .chain(janosi.into_iter().flatten())
     }
 }
 
@@ -261,43 +283,8 @@ impl Pulls {
 /// `RowSet::ClosedForm`.
 pub(super) fn fill_rows(load: &Load, pulls: &Pulls, rows: &mut Rows) {
     *rows = Rows::default();
-    let w = load.weight;
-    for (row, value) in [
-        (Row::ContactArea, load.area),
-        (Row::ThrustCohesion, load.cohesion),
-        (Row::ThrustFriction, load.friction),
-        (Row::ThrustTotal, load.total),
-        (Row::GroundPressure, load.pressure),
-        (Row::SoilStrength, load.strength),
-        (Row::TractiveForce, pulls.force),
-        (Row::TractiveEffort, pulls.effort),
-        (Row::Sinkage, load.sinkage),
-        (Row::CompactionResistance, load.resistance),
-        (Row::DrawbarPull, load.drawbar_pull),
-        (Row::DpPerWeight, load.drawbar_pull / w),
-        (Row::DrawbarPullGrouser, load.grouser_pull),
-        (Row::DpGrouserPerWeight, load.grouser_pull / w),
-        (Row::DrawbarPullTractive, pulls.tractive_pull),
-        (Row::DpTractivePerWeight, pulls.tractive_pull / w),
-        (Row::ConeIndex, load.cone_index),
-        (Row::GradeResistance, load.grade),
-    ] {
+    for (row, value) in load.rows().chain(pulls.rows(load)) {
         rows.set(row, value);
-    }
-    if let Some(wes) = load.wes {
-        for (row, value) in [
-            (Row::MobilityIndex, wes.mobility_index),
-            (Row::Vci1, wes.vci1),
-            (Row::Vci50, wes.vci50),
-            (Row::CiMinusVci1, load.cone_index - wes.vci1),
-            (Row::CiMinusVci50, load.cone_index - wes.vci50),
-        ] {
-            rows.set(row, value);
-        }
-    }
-    if let Some((thrust, pull)) = pulls.janosi {
-        rows.set(Row::ThrustJanosi, thrust);
-        rows.set(Row::DrawbarPullJanosi, pull);
     }
 }
 
