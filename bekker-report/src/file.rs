@@ -6,17 +6,15 @@
 //! is then converted to the internal system. Unknown keys are errors, with a suggestion when a
 //! known key is close.
 
-use bekker_soil::units::{kc_from_si, kphi_from_si};
 use bekker_soil::{
     CATALOGUE, CatalogueEntry, PAPER_CONE_DEPTH, PAPER_K1, PAPER_K2, Soil, SoilError, SoilParams,
 };
 use bekker_vehicle::{TrackSpec, Vehicle, VehicleError, WesData, WheeledSpec};
-use bekker_wes::{TrackWes, Transmission, WesError, WheelWes};
+use bekker_vehicle::{TrackWes, Transmission, WheelWes};
 use serde_json::{Map, Value};
 use thiserror::Error;
 
-use crate::scenario::{Compaction, Operating, Scenario};
-use crate::units::{Dimension, UnitSystem};
+use crate::model::{Compaction, Dimension, ModulusUnit, Operating, Scenario, UnitSystem};
 
 /// The syntax of a scenario file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -243,32 +241,16 @@ impl Range {
 enum Unit {
     /// A dimension with a fixed conversion.
     Of(Dimension),
-    /// kc: force/length^(n+1).
-    Kc,
-    /// kφ: force/length^(n+2).
-    Kphi,
+    /// kc or kφ, whose dimension depends on n.
+    Modulus(ModulusUnit),
 }
 
 impl Unit {
     fn label(self, system: UnitSystem) -> &'static str {
-        let si = system == UnitSystem::Si;
         match self {
             Unit::Of(Dimension::Ratio) => "(dimensionless)",
             Unit::Of(d) => d.unit(system),
-            Unit::Kc => {
-                if si {
-                    "N/m^(n+1)"
-                } else {
-                    "lb/in^(n+1)"
-                }
-            }
-            Unit::Kphi => {
-                if si {
-                    "N/m^(n+2)"
-                } else {
-                    "lb/in^(n+2)"
-                }
-            }
+            Unit::Modulus(m) => m.unit(system),
         }
     }
 }
@@ -370,11 +352,9 @@ impl Reader {
                 allowed: format!("{} {}", spec.range.text(), spec.unit.label(self.units)),
             });
         }
-        let internal = match (spec.unit, self.units) {
-            (_, UnitSystem::Imperial) => value,
-            (Unit::Of(d), UnitSystem::Si) => d.to_internal(value, UnitSystem::Si),
-            (Unit::Kc, UnitSystem::Si) => kc_from_si(value, n),
-            (Unit::Kphi, UnitSystem::Si) => kphi_from_si(value, n),
+        let internal = match spec.unit {
+            Unit::Of(d) => d.to_internal(value, self.units),
+            Unit::Modulus(m) => m.to_internal(value, n, self.units),
         };
         Ok(Some(internal))
     }
@@ -443,8 +423,16 @@ impl Reader {
             range: Range::NonNegative,
             unit,
         };
-        let kc = value("kc", modulus(Unit::Kc), base.map(|b| b.kc))?;
-        let kphi = value("kphi", modulus(Unit::Kphi), base.map(|b| b.kphi))?;
+        let kc = value(
+            "kc",
+            modulus(Unit::Modulus(ModulusUnit::Kc)),
+            base.map(|b| b.kc),
+        )?;
+        let kphi = value(
+            "kphi",
+            modulus(Unit::Modulus(ModulusUnit::Kphi)),
+            base.map(|b| b.kphi),
+        )?;
         let k1_field = field(Range::Positive, Dimension::InverseLength);
         let k2_field = field(Range::K2, Dimension::Ratio);
         let (k1, k2) = (
@@ -733,7 +721,7 @@ impl Reader {
             self.required(table, "horsepower", POWER, 0.0)?,
             self.transmission(table)?,
         )
-        .map_err(|e| wes_error(table, e))
+        .map_err(|e| vehicle_error(table, e))
     }
 
     fn wheel_wes(&self, table: &Table) -> Result<WheelWes> {
@@ -748,7 +736,7 @@ impl Reader {
             self.transmission(table)?,
             table.boolean("chains")?.unwrap_or(false),
         )
-        .map_err(|e| wes_error(table, e))
+        .map_err(|e| vehicle_error(table, e))
     }
 }
 
@@ -769,13 +757,6 @@ fn soil_error(table: &Table, error: SoilError) -> ScenarioError {
 fn vehicle_error(table: &Table, error: VehicleError) -> ScenarioError {
     match error {
         VehicleError::OutOfRange { field, .. } => invalid(&table.path_of(field), error),
-        other => invalid(&table.path, other),
-    }
-}
-
-fn wes_error(table: &Table, error: WesError) -> ScenarioError {
-    match error {
-        WesError::OutOfRange { field, .. } => invalid(&table.path_of(field), error),
         other => invalid(&table.path, other),
     }
 }

@@ -28,37 +28,41 @@
 //! assert!(track.rows.get(Row::Sinkage) < wheels.rows.get(Row::Sinkage));
 //! let table = report.render_text();
 //! assert!(table.contains("Drawbar-Pull"));
-//! let json = report.to_json();
+//! let json = serde_json::to_value(&report)?;
 //! assert_eq!(json["vehicles"][1]["kind"], "wheeled");
-//! # Ok::<(), bekker_report::ReportError>(())
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
-mod chart;
-mod error;
-mod evaluate;
-mod file;
-mod measure;
+mod model;
 mod render;
-mod rows;
-mod scenario;
-mod sweep;
-mod units;
-mod verdict;
 
+#[cfg(feature = "charts")]
+mod chart;
+#[cfg(feature = "files")]
+mod file;
+#[cfg(feature = "files")]
+mod measure;
+#[cfg(feature = "sweep")]
+mod sweep;
+
+pub use model::{
+    Compaction, Dimension, Go, ModulusUnit, Operating, Report, ReportError, Row, Rows,
+    SPREADSHEET_PEAK_STEP, Scenario, Section, UnitSystem, VehicleProblem, VehicleReport, Verdict,
+    evaluate,
+};
+pub use render::{SIGNIFICANT_DIGITS, format_significant, render_catalogue};
+
+#[cfg(feature = "charts")]
 pub use chart::{
     ChartError, ChartFile, ChartKind, FORCE_SLIPS, LineChart, SHEAR_CHARACTERS, Series,
     SeriesStyle, chart,
 };
-pub use error::{ReportError, VehicleProblem};
-pub use evaluate::{Report, VehicleReport, evaluate};
+#[cfg(feature = "files")]
 pub use file::{FileFormat, ScenarioError, parse_scenario};
+#[cfg(feature = "files")]
 pub use measure::{FitKind, FitReport, FittedParameter, MeasurementError, fit_measurements};
-pub use render::{SIGNIFICANT_DIGITS, format_significant};
-pub use rows::{Row, Rows, Section};
-pub use scenario::{Compaction, Operating, SPREADSHEET_PEAK_STEP, Scenario};
+#[cfg(feature = "sweep")]
 pub use sweep::{
-    Axis, CsvSink, OperatingField, SoilField, Sweep, SweepError, SweepPath, SweepSummary,
+    Axis, CsvSink, OperatingField, SoilField, Sweep, SweepError, SweepPath, SweepRun, SweepSummary,
     VehicleField, VehicleSummary,
 };
-pub use units::{Dimension, UnitSystem};
-pub use verdict::{Go, Verdict};

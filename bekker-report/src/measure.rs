@@ -3,19 +3,22 @@
 
 use std::fmt::Write as _;
 
+#[cfg(feature = "charts")]
 use bekker_shear::ShearCurve;
 use bekker_soil::{
     Estimate, FitError, FitQuality, PlatePoint, fit_bevameter, fit_mohr_coulomb, fit_shear,
 };
-use serde_json::{Map, Value, json};
+use serde::ser::{Serialize, SerializeMap, Serializer};
 use thiserror::Error;
 
+#[cfg(feature = "charts")]
 use crate::chart::{LineChart, Series, SeriesStyle};
+use crate::model::{Dimension, UnitSystem};
 use crate::render::format_significant;
-use crate::units::{Dimension, UnitSystem};
 
 /// Which measurements are fitted.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum FitKind {
     /// Bevameter plate tests: `plate_width,sinkage,pressure`, two or more plate widths.
     Bevameter,
@@ -35,6 +38,7 @@ impl FitKind {
         }
     }
 
+    #[cfg(feature = "charts")]
     fn dimensions(self) -> &'static [Dimension] {
         match self {
             FitKind::Bevameter => &[Dimension::Length, Dimension::Length, Dimension::Pressure],
@@ -395,32 +399,7 @@ impl FitReport {
         out
     }
 
-    /// The fit as JSON: the scenario fields under their scenario names, then `std_errors`,
-    /// `units` (of each parameter), `r_squared`, `rms`, `unit_system` and `notes`.
-    pub fn to_json(&self) -> Value {
-        let mut object = Map::new();
-        for p in &self.parameters {
-            object.insert(p.key.to_owned(), json!(p.estimate.value));
-        }
-        let errors: Map<String, Value> = self
-            .parameters
-            .iter()
-            .map(|p| (p.key.to_owned(), json!(p.estimate.std_error)))
-            .collect();
-        let units: Map<String, Value> = self
-            .parameters
-            .iter()
-            .map(|p| (p.key.to_owned(), json!(p.unit)))
-            .collect();
-        object.insert("std_errors".to_owned(), Value::Object(errors));
-        object.insert("units".to_owned(), Value::Object(units));
-        object.insert("r_squared".to_owned(), json!(self.quality.r_squared));
-        object.insert("rms".to_owned(), json!(self.quality.rms));
-        object.insert("unit_system".to_owned(), json!(self.units.as_str()));
-        object.insert("notes".to_owned(), json!(self.quality.notes));
-        Value::Object(object)
-    }
-
+    #[cfg(feature = "charts")]
     fn value(&self, key: &str) -> f64 {
         self.parameters
             .iter()
@@ -429,6 +408,7 @@ impl FitReport {
     }
 
     /// The measurements and the fitted curves as a chart.
+    #[cfg(feature = "charts")]
     pub fn chart(&self) -> LineChart {
         let dims = self.kind.dimensions();
         let unit = |i: usize| dims[i].unit(self.units);
@@ -541,5 +521,70 @@ impl FitReport {
             shade_below_zero: None,
             y_floor: None,
         }
+    }
+}
+
+/// The fit as JSON: the scenario fields under their scenario names, then `std_errors`,
+/// `units` (of each parameter), `r_squared`, `rms`, `unit_system` and `notes`.
+///
+/// ```
+/// use bekker_report::{FitKind, UnitSystem, fit_measurements};
+/// let csv = "normal_pressure,shear_strength\n1,0.777\n2,1.355\n4,2.509\n";
+/// let fit = fit_measurements(FitKind::MohrCoulomb, csv, UnitSystem::Imperial)?;
+/// let json = serde_json::to_value(&fit)?;
+/// assert_eq!(json["units"]["cohesion"], "psi");
+/// assert_eq!(json["unit_system"], "imperial");
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+impl Serialize for FitReport {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        FitJson {
+            values: Keyed(&self.parameters, Column::Value),
+            std_errors: Keyed(&self.parameters, Column::StdError),
+            units: Keyed(&self.parameters, Column::Unit),
+            r_squared: self.quality.r_squared,
+            rms: self.quality.rms,
+            unit_system: self.units.as_str(),
+            notes: &self.quality.notes,
+        }
+        .serialize(serializer)
+    }
+}
+
+/// The shape of a fit's JSON.
+#[derive(serde::Serialize)]
+struct FitJson<'a> {
+    #[serde(flatten)]
+    values: Keyed<'a>,
+    std_errors: Keyed<'a>,
+    units: Keyed<'a>,
+    r_squared: f64,
+    rms: f64,
+    unit_system: &'static str,
+    notes: &'a [String],
+}
+
+/// What [`Keyed`] gives of each parameter.
+#[derive(Clone, Copy)]
+enum Column {
+    Value,
+    StdError,
+    Unit,
+}
+
+/// One column of every parameter, keyed by the parameter's key.
+struct Keyed<'a>(&'a [FittedParameter], Column);
+
+impl Serialize for Keyed<'_> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_map(Some(self.0.len()))?;
+        for p in self.0 {
+            match self.1 {
+                Column::Value => map.serialize_entry(p.key, &p.estimate.value)?,
+                Column::StdError => map.serialize_entry(p.key, &p.estimate.std_error)?,
+                Column::Unit => map.serialize_entry(p.key, &p.unit)?,
+            }
+        }
+        map.end()
     }
 }

@@ -3,14 +3,14 @@
 use std::fmt::Write as _;
 
 use bekker_shear::PeakRule;
-use bekker_soil::units::{kc_to_si, kphi_to_si};
-use serde_json::{Map, Value, json};
+use bekker_soil::{CATALOGUE, NativeUnits};
+use bekker_vehicle::Kind;
+use serde::ser::{Serialize, SerializeMap, Serializer};
 
-use crate::evaluate::{Report, VehicleReport};
-use crate::rows::{Row, Section};
-use crate::scenario::Compaction;
-use crate::units::{Dimension, UnitSystem};
-use crate::verdict::Go;
+use crate::model::{
+    Compaction, Dimension, Go, ModulusUnit, Report, Row, Section, UnitSystem, VehicleReport,
+    Verdict,
+};
 
 /// Significant digits of the text and Markdown tables: the spreadsheet printed five or six,
 /// and six keep the tables stable across machines (f64 differences sit ten digits further
@@ -193,21 +193,21 @@ impl Report {
     fn soil_lines(&self) -> [String; 2] {
         let s = &self.soil;
         let u = self.units;
-        let (kc, kphi) = match u {
-            UnitSystem::Imperial => (s.kc, s.kphi),
-            UnitSystem::Si => (kc_to_si(s.kc, s.n), kphi_to_si(s.kphi, s.n)),
+        let modulus = |unit: ModulusUnit, value: f64| {
+            format!(
+                "{} {}",
+                sig(unit.from_internal(value, s.n, u)),
+                unit.unit_with_exponent(u, &sig(unit.exponent(s.n)))
+            )
         };
-        let force = Dimension::Force.unit(u);
         let length = Dimension::Length.unit(u);
         let first = format!(
-            "c = {} {}, phi = {} deg, kc = {} {force}/{length}^{}, kphi = {} {force}/{length}^{}, n = {}",
+            "c = {} {}, phi = {} deg, kc = {}, kphi = {}, n = {}",
             sig(Dimension::Pressure.from_internal(s.cohesion, u)),
             Dimension::Pressure.unit(u),
             sig(s.friction_angle_deg),
-            sig(kc),
-            sig(s.n + 1.0),
-            sig(kphi),
-            sig(s.n + 2.0),
+            modulus(ModulusUnit::Kc, s.kc),
+            modulus(ModulusUnit::Kphi, s.kphi),
             sig(s.n),
         );
         let mut second = format!(
@@ -413,47 +413,6 @@ impl Report {
         out
     }
 
-    /// The report as JSON, every number in the report's unit system with every digit:
-    ///
-    /// `{"unit_system", "units": {row: unit}, "vehicles": [{"name", "kind", "rows": {row:
-    /// value}, "verdict": {…}}], "pulls_most", "notes"}`. The row keys are those of SPEC §3,
-    /// in the spreadsheet's order; a vehicle without WES data has no WES rows.
-    pub fn to_json(&self) -> Value {
-        let units: Map<String, Value> = Row::ALL
-            .iter()
-            .map(|row| (row.key().to_owned(), json!(row.unit_in(self.units))))
-            .collect();
-        let vehicles = self
-            .vehicles
-            .iter()
-            .map(|vehicle| {
-                let rows_of = |rows: &[Row]| -> Map<String, Value> {
-                    rows.iter()
-                        .filter_map(|&row| {
-                            self.value(vehicle, row)
-                                .map(|value| (row.key().to_owned(), json!(value)))
-                        })
-                        .collect()
-                };
-                json!({
-                    "name": vehicle.name,
-                    "kind": vehicle.kind.as_str(),
-                    "rows": rows_of(&Row::SPREADSHEET),
-                    "beyond": rows_of(&Row::BEYOND),
-                    "verdict": vehicle.verdict,
-                    "warnings": vehicle.warnings,
-                })
-            })
-            .collect::<Vec<_>>();
-        json!({
-            "unit_system": self.units.as_str(),
-            "units": units,
-            "vehicles": vehicles,
-            "pulls_most": self.best_pull().map(|v| v.name.clone()),
-            "notes": self.remarks(),
-        })
-    }
-
     /// The report as CSV, one line per vehicle and row, every number with every digit:
     /// `vehicle,kind,row,value,unit`, then the verdicts as rows `verdict.drawbar_pull`,
     /// `verdict.one_pass` and `verdict.fifty_passes` with the value `GO` or `NO-GO`, and
@@ -490,6 +449,152 @@ impl Report {
         }
         out
     }
+}
+
+/// The report as JSON, every number in the report's unit system with every digit:
+///
+/// `{"unit_system", "units": {row: unit}, "vehicles": [{"name", "kind", "rows": {row: value},
+/// "beyond": {row: value}, "verdict": {…}, "warnings"}], "pulls_most", "notes"}`. The row keys
+/// are the JSON keys of [`Row::key`], in the spreadsheet's order; a vehicle without WES data
+/// has no WES rows.
+///
+/// ```
+/// use bekker_report::{Scenario, evaluate};
+/// let report = evaluate(&Scenario::spreadsheet()?)?;
+/// let json = serde_json::to_value(&report)?;
+/// assert_eq!(json["vehicles"][1]["kind"], "wheeled");
+/// assert_eq!(json["units"]["drawbar_pull"], "lb");
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+impl Serialize for Report {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        ReportJson {
+            unit_system: self.units.as_str(),
+            units: Units(self.units),
+            vehicles: self
+                .vehicles
+                .iter()
+                .map(|vehicle| VehicleJson {
+                    name: &vehicle.name,
+                    kind: vehicle.kind,
+                    rows: Values {
+                        report: self,
+                        vehicle,
+                        rows: &Row::SPREADSHEET,
+                    },
+                    beyond: Values {
+                        report: self,
+                        vehicle,
+                        rows: &Row::BEYOND,
+                    },
+                    verdict: &vehicle.verdict,
+                    warnings: &vehicle.warnings,
+                })
+                .collect(),
+            pulls_most: self.best_pull().map(|v| v.name.as_str()),
+            notes: self.remarks(),
+        }
+        .serialize(serializer)
+    }
+}
+
+/// The shape of a report's JSON.
+#[derive(serde::Serialize)]
+struct ReportJson<'a> {
+    unit_system: &'static str,
+    units: Units,
+    vehicles: Vec<VehicleJson<'a>>,
+    pulls_most: Option<&'a str>,
+    notes: Vec<String>,
+}
+
+/// The shape of one vehicle's JSON.
+#[derive(serde::Serialize)]
+struct VehicleJson<'a> {
+    name: &'a str,
+    #[serde(serialize_with = "kind_name")]
+    kind: Kind,
+    rows: Values<'a>,
+    beyond: Values<'a>,
+    verdict: &'a Verdict,
+    warnings: &'a [String],
+}
+
+fn kind_name<S: Serializer>(kind: &Kind, serializer: S) -> Result<S::Ok, S::Error> {
+    serializer.serialize_str(kind.as_str())
+}
+
+/// Every row's unit in a unit system, keyed by the row's JSON key in the spreadsheet's order.
+struct Units(UnitSystem);
+
+impl Serialize for Units {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_map(Row::ALL.iter().map(|row| (row.key(), row.unit_in(self.0))))
+    }
+}
+
+/// A vehicle's present rows among `rows`, in the report's unit system, keyed by JSON key.
+struct Values<'a> {
+    report: &'a Report,
+    vehicle: &'a VehicleReport,
+    rows: &'a [Row],
+}
+
+impl Serialize for Values<'_> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_map(None)?;
+        for &row in self.rows {
+            if let Some(value) = self.report.value(self.vehicle, row) {
+                map.serialize_entry(row.key(), &value)?;
+            }
+        }
+        map.end()
+    }
+}
+
+/// The soil catalogue as a text table: each entry's name, values in their published units and
+/// source (what `bdtm soils` prints).
+///
+/// ```
+/// let table = bekker_report::render_catalogue();
+/// assert!(table.lines().any(|line| line.starts_with("dry-sand-lll")));
+/// ```
+pub fn render_catalogue() -> String {
+    let mut out = String::from(
+        "Soil catalogue (Bekker values as tabulated by Wong; K1, K2 not tabulated: the paper's 0.3 /in and 2 apply)\n\n",
+    );
+    let _ = writeln!(
+        out,
+        "{:<22}{:>6}{:>9}{:>9}{:>7}{:>7}{:>6}  units (kc, kphi, c, K)",
+        "name", "n", "kc", "kphi", "c", "phi", "K"
+    );
+    for entry in CATALOGUE {
+        let [kc, kphi, c, k] = entry.native_units();
+        let k_value = entry
+            .shear_modulus_k
+            .map_or_else(|| "-".to_owned(), |k| k.to_string());
+        let _ = writeln!(
+            out,
+            "{:<22}{:>6}{:>9}{:>9}{:>7}{:>7}{:>6}  {kc}, {kphi}, {c}, {k}",
+            entry.name,
+            entry.n,
+            entry.kc,
+            entry.kphi,
+            entry.cohesion,
+            entry.friction_angle_deg,
+            k_value
+        );
+        let native = match entry.native {
+            NativeUnits::Imperial => "imperial",
+            NativeUnits::Si => "SI",
+        };
+        let _ = writeln!(
+            out,
+            "{:<22}{} ({native}); {}",
+            "", entry.description, entry.source
+        );
+    }
+    out
 }
 
 /// Quotes a CSV field when it holds a comma, a quote or a line break (RFC 4180).

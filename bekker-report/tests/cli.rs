@@ -50,9 +50,8 @@ fn run_of_the_example_equals_plain_bdtm_in_json() {
     assert_eq!(run.status.code(), Some(0));
     assert_eq!(text(&plain.stdout), text(&run.stdout));
     let json: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
-    let expected = evaluate(&Scenario::spreadsheet().unwrap())
-        .unwrap()
-        .to_json();
+    let expected =
+        serde_json::to_value(evaluate(&Scenario::spreadsheet().unwrap()).unwrap()).unwrap();
     assert_eq!(json, expected);
 }
 

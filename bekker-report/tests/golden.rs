@@ -122,7 +122,7 @@ fn spreadsheet_peak_rule_matches_the_printed_tractive_digits() {
 
 #[test]
 fn json_has_exactly_the_spec_row_keys() {
-    let json = golden(PeakRule::Analytic).to_json();
+    let json = serde_json::to_value(golden(PeakRule::Analytic)).unwrap();
     let keys: Vec<&str> = Row::SPREADSHEET.iter().map(|row| row.key()).collect();
     let spec_keys = [
         "contact_area",

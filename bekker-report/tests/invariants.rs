@@ -168,7 +168,7 @@ proptest! {
     #[test]
     fn every_valid_report_renders_in_every_format(i in inputs()) {
         let report = evaluate(&parse_scenario(&toml(&i, false), FileFormat::Toml).unwrap()).unwrap();
-        for text in [report.render_text(), report.render_markdown(), report.render_csv(), report.to_json().to_string()] {
+        for text in [report.render_text(), report.render_markdown(), report.render_csv(), serde_json::to_value(&report).unwrap().to_string()] {
             prop_assert!(!text.is_empty());
             for word in text.split(|c: char| c.is_whitespace() || c == ',' || c == '|' || c == ':' || c == '"') {
                 prop_assert!(!matches!(word, "NaN" | "inf" | "-inf" | "null,"), "{} in {}", word, text);

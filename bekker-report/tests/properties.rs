@@ -3,7 +3,7 @@
 use bekker_report::{Operating, ReportError, Row, Scenario, evaluate};
 use bekker_soil::{Soil, SoilParams};
 use bekker_vehicle::{TrackSpec, Vehicle, WesData, WheeledSpec};
-use bekker_wes::{TrackWes, Transmission, WheelWes};
+use bekker_vehicle::{TrackWes, Transmission, WheelWes};
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
 

@@ -23,7 +23,10 @@ fn golden() -> Report {
 #[test]
 fn spreadsheet_toml_is_the_embedded_golden_case() {
     let from_file = report_of("spreadsheet.toml");
-    assert_eq!(from_file.to_json(), golden().to_json());
+    assert_eq!(
+        serde_json::to_value(&from_file).unwrap(),
+        serde_json::to_value(golden()).unwrap()
+    );
     assert_eq!(from_file.render_text(), golden().render_text());
 }
 
@@ -65,8 +68,14 @@ fn si_file_gives_the_same_rows_converted() {
         si.value(track, Row::ConeIndex),
         track.rows.get(Row::ConeIndex)
     );
-    assert_eq!(si.to_json()["units"]["cone_index"], "psi");
-    assert_eq!(si.to_json()["units"]["drawbar_pull"], "N");
+    assert_eq!(
+        serde_json::to_value(&si).unwrap()["units"]["cone_index"],
+        "psi"
+    );
+    assert_eq!(
+        serde_json::to_value(&si).unwrap()["units"]["drawbar_pull"],
+        "N"
+    );
 }
 
 #[test]
@@ -75,7 +84,10 @@ fn json_scenario_with_the_same_structure() {
     let table: toml::Table = text.parse().unwrap();
     let json = serde_json::to_string(&table).unwrap();
     let scenario = parse_scenario(&json, FileFormat::Json).unwrap();
-    assert_eq!(evaluate(&scenario).unwrap().to_json(), golden().to_json());
+    assert_eq!(
+        serde_json::to_value(evaluate(&scenario).unwrap()).unwrap(),
+        serde_json::to_value(golden()).unwrap()
+    );
 }
 
 #[test]
@@ -160,7 +172,7 @@ fn every_format_of_the_golden_scenario() {
     insta::assert_snapshot!("format_markdown", report.render_markdown());
     insta::assert_snapshot!(
         "format_json",
-        serde_json::to_string_pretty(&rounded(report.to_json())).unwrap()
+        serde_json::to_string_pretty(&rounded(serde_json::to_value(&report).unwrap())).unwrap()
     );
     insta::assert_snapshot!("format_csv", rounded_csv(&report.render_csv()));
     let si = report_of("spreadsheet-si.toml");

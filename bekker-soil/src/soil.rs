@@ -1,7 +1,6 @@
 //! The complete BDTM soil and the thrust, sinkage and resistance it gives a contact patch.
 
 use bekker_shear::ShearCurve;
-use serde::{Deserialize, Serialize};
 
 use crate::bevameter::Bevameter;
 use crate::contact::Contact;
@@ -10,7 +9,8 @@ use crate::mohr::{FrictionAngle, MohrCoulomb};
 
 /// The soil inputs of BDTM as plain numbers, before validation. Units: inches, pounds-force,
 /// psi, degrees. [`Soil::new`] validates them.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SoilParams {
     /// Cohesion c, psi, ≥ 0.
     pub cohesion: f64,

@@ -41,9 +41,11 @@
 
 use std::sync::Arc;
 
-use bekker_wes::{TrackWes, TrackedInput, WesVehicle, WheelWes, WheeledInput};
-use serde::{Deserialize, Serialize};
 use thiserror::Error;
+
+mod wes;
+
+pub use wes::{TrackWes, Transmission, WheelWes};
 
 /// Why a vehicle was refused.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -83,8 +85,9 @@ pub enum VehicleError {
 }
 
 /// The kind of running gear.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum Kind {
     /// Tracks.
     Track,
@@ -182,7 +185,8 @@ pub enum WesData {
 }
 
 /// The footprint BDTM computes with: `count` prints of `width` × `length`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Footprint {
     /// Width b of one print (track or tyre), in.
     pub width: f64,
@@ -514,36 +518,6 @@ impl Vehicle {
             (Some(x), _) => Ok(x),
             (None, Gear::Track { .. }) => self.check_x(operating_x.ok_or(VehicleError::MissingX)?),
             (None, Gear::Wheeled { .. }) => Ok(self.footprint.length),
-        }
-    }
-
-    /// The vehicle as the WES mobility index sees it, when it has WES data.
-    pub fn wes_vehicle(&self) -> Option<WesVehicle> {
-        match (self.wes?, self.gear) {
-            (WesData::Track(wes), Gear::Track { width, .. }) => {
-                Some(WesVehicle::Tracked(TrackedInput {
-                    weight: self.weight,
-                    contact_area: self.footprint.area,
-                    track_width: width,
-                    grouser_height: self.grouser_height,
-                    wes,
-                }))
-            }
-            (
-                WesData::Wheeled(wes),
-                Gear::Wheeled {
-                    tyre_width, axles, ..
-                },
-            ) => Some(WesVehicle::Wheeled(WheeledInput {
-                weight: self.weight,
-                tyre_width,
-                tyres: 2 * axles,
-                axles,
-                tread_height: self.grouser_height,
-                wes,
-            })),
-            // `with_wes` refuses data of the other kind.
-            _ => None,
         }
     }
 

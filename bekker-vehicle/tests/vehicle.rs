@@ -1,7 +1,6 @@
 //! Tests of the footprints BDTM computes with.
 
 use bekker_vehicle::*;
-use bekker_wes::{TrackWes, Transmission, WesVehicle, WheelWes};
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
 
@@ -90,13 +89,7 @@ fn wes_data_must_match_the_kind() {
     );
     let wheel_wes = WheelWes::new(10.0, 5.0, 15.0, Transmission::Automatic, false).unwrap();
     let with = wheeled.with_wes(WesData::Wheeled(wheel_wes)).unwrap();
-    match with.wes_vehicle() {
-        Some(WesVehicle::Wheeled(input)) => {
-            // Two tyres per axle; the tread height is the vehicle's grouser height.
-            assert_eq!((input.tyres, input.axles, input.tread_height), (4, 2, 1.0));
-        }
-        other => panic!("expected wheeled WES input, got {other:?}"),
-    }
+    assert_eq!(with.wes(), Some(WesData::Wheeled(wheel_wes)));
 }
 
 #[test]

@@ -22,7 +22,7 @@ const SPAN: f64 = 1.5;
 /// use bekker_wes::cone_index;
 /// let ci = cone_index(&Bevameter::new(20.0, 3.0, 0.9)?, 1.0)?;
 /// assert!((ci - 84.5163475685902).abs() < 1e-9);
-/// # Ok::<(), bekker_wes::WesError>(())
+/// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn cone_index(bevameter: &Bevameter, depth: f64) -> Result<f64, WesError> {
     let z = check_min("cone_depth", depth, 0.0, false, "[0, inf) in")?;

@@ -1,6 +1,5 @@
 //! The one error type of this crate.
 
-use bekker_soil::SoilError;
 use thiserror::Error;
 
 /// Why a WES conversion was refused.
@@ -35,9 +34,6 @@ pub enum WesError {
         /// The quantity that overflowed.
         quantity: &'static str,
     },
-    /// The soil's Bevameter values are invalid.
-    #[error(transparent)]
-    Soil(#[from] SoilError),
 }
 
 /// Checks that `value` is finite and ≥ `min` (> `min` when `open_min`).

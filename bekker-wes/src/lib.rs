@@ -30,7 +30,7 @@
 //! let vci = bekker_wes::vehicle_cone_index(VciKind::Tracked, mi.value)?;
 //! // The soil is strong enough for one pass but not for fifty.
 //! assert!(ci > vci.one_pass && ci < vci.fifty_passes);
-//! # Ok::<(), bekker_wes::WesError>(())
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
 mod cone;
@@ -38,12 +38,14 @@ mod error;
 mod mobility;
 mod vci;
 
+/// The WES data types live with the vehicle they describe; they are re-exported here.
+pub use bekker_vehicle::{TrackWes, Transmission, WheelWes};
 pub use cone::cone_index;
 pub use error::WesError;
 pub use mobility::{
-    MobilityIndex, TrackWes, TrackedInput, Transmission, WesVehicle, WheelWes, WheeledInput,
-    bogie_factor, clearance_factor, engine_factor, mobility_index, tracked_grouser_factor,
-    tracked_mobility_index, tracked_weight_factor, wheeled_grouser_factor, wheeled_mobility_index,
+    MobilityIndex, TrackedInput, WesVehicle, WheeledInput, bogie_factor, clearance_factor,
+    engine_factor, mobility_index, tracked_grouser_factor, tracked_mobility_index,
+    tracked_weight_factor, transmission_factor, wheeled_grouser_factor, wheeled_mobility_index,
     wheeled_weight_factor,
 };
 pub use vci::{Vci, VciKind, vehicle_cone_index};

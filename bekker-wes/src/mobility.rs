@@ -1,144 +1,25 @@
 //! The WES mobility index of tracked and wheeled vehicles (eq. 20, 21) and its factors.
 
-use serde::{Deserialize, Serialize};
+use bekker_vehicle::{Gear, TrackWes, Transmission, Vehicle, WesData, WheelWes};
 
 use crate::error::{WesError, check_min, finite};
 use crate::vci::VciKind;
 
+/// The transmission factor XF of the mobility index: 1.0 automatic, 1.05 manual.
+///
+/// ```
+/// use bekker_wes::{Transmission, transmission_factor};
+/// assert_eq!(transmission_factor(Transmission::Manual), 1.05);
+/// ```
+pub fn transmission_factor(transmission: Transmission) -> f64 {
+    match transmission {
+        Transmission::Automatic => 1.0,
+        Transmission::Manual => 1.05,
+    }
+}
+
 /// Pounds in one short ton, the ton of NRMM's horsepower-per-ton engine factor.
 const POUNDS_PER_TON: f64 = 2000.0;
-
-/// The transmission, which sets the transmission factor XF.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Transmission {
-    /// Automatic (hydraulic) transmission: XF = 1.0 (the spreadsheet's code 1).
-    Automatic,
-    /// Manual transmission: XF = 1.05.
-    Manual,
-}
-
-impl Transmission {
-    /// The transmission factor XF: 1.0 automatic, 1.05 manual.
-    pub fn factor(self) -> f64 {
-        match self {
-            Transmission::Automatic => 1.0,
-            Transmission::Manual => 1.05,
-        }
-    }
-}
-
-/// The WES inputs of a tracked vehicle that its footprint does not give.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TrackWes {
-    bogies: u32,
-    shoe_area: f64,
-    clearance: f64,
-    horsepower: f64,
-    transmission: Transmission,
-}
-
-impl TrackWes {
-    /// Validates: `bogies` in contact with the ground (0 for none, as on a small robot),
-    /// `shoe_area` of one track shoe (in², finite, > 0), ground `clearance` (in, finite, ≥ 0),
-    /// engine `horsepower` (hp, finite, ≥ 0) and the transmission.
-    pub fn new(
-        bogies: u32,
-        shoe_area: f64,
-        clearance: f64,
-        horsepower: f64,
-        transmission: Transmission,
-    ) -> Result<TrackWes, WesError> {
-        Ok(TrackWes {
-            bogies,
-            shoe_area: check_min("shoe_area", shoe_area, 0.0, true, "(0, inf) in^2")?,
-            clearance: check_clearance(clearance)?,
-            horsepower: check_horsepower(horsepower)?,
-            transmission,
-        })
-    }
-
-    /// Bogies in contact with the ground.
-    pub fn bogies(&self) -> u32 {
-        self.bogies
-    }
-
-    /// Area of one track shoe, in².
-    pub fn shoe_area(&self) -> f64 {
-        self.shoe_area
-    }
-
-    /// Ground clearance, in.
-    pub fn clearance(&self) -> f64 {
-        self.clearance
-    }
-
-    /// Engine power, hp.
-    pub fn horsepower(&self) -> f64 {
-        self.horsepower
-    }
-
-    /// The transmission.
-    pub fn transmission(&self) -> Transmission {
-        self.transmission
-    }
-}
-
-/// The WES inputs of a wheeled vehicle that its footprint does not give.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WheelWes {
-    radius: f64,
-    clearance: f64,
-    horsepower: f64,
-    transmission: Transmission,
-    chains: bool,
-}
-
-impl WheelWes {
-    /// Validates: outside tyre `radius` (in, finite, > 0), ground `clearance` (in, finite,
-    /// ≥ 0), engine `horsepower` (hp, finite, ≥ 0), the transmission and whether the tyres
-    /// carry chains.
-    pub fn new(
-        radius: f64,
-        clearance: f64,
-        horsepower: f64,
-        transmission: Transmission,
-        chains: bool,
-    ) -> Result<WheelWes, WesError> {
-        Ok(WheelWes {
-            radius: check_min("radius", radius, 0.0, true, "(0, inf) in")?,
-            clearance: check_clearance(clearance)?,
-            horsepower: check_horsepower(horsepower)?,
-            transmission,
-            chains,
-        })
-    }
-
-    /// Outside tyre radius, in.
-    pub fn radius(&self) -> f64 {
-        self.radius
-    }
-
-    /// Ground clearance, in.
-    pub fn clearance(&self) -> f64 {
-        self.clearance
-    }
-
-    /// Engine power, hp.
-    pub fn horsepower(&self) -> f64 {
-        self.horsepower
-    }
-
-    /// The transmission.
-    pub fn transmission(&self) -> Transmission {
-        self.transmission
-    }
-
-    /// Whether the tyres carry chains.
-    pub fn chains(&self) -> bool {
-        self.chains
-    }
-}
 
 /// What the tracked mobility index needs of the vehicle's geometry, plus its WES data.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -182,6 +63,50 @@ pub enum WesVehicle {
 }
 
 impl WesVehicle {
+    /// The vehicle as the mobility index sees it, when it has WES data (its WES data is always
+    /// of its own kind: `Vehicle::with_wes` refuses the other).
+    ///
+    /// ```
+    /// use bekker_vehicle::{TrackSpec, TrackWes, Transmission, Vehicle, WesData};
+    /// use bekker_wes::WesVehicle;
+    /// let track = Vehicle::track("tracked", TrackSpec {
+    ///     width: 3.0, length: 25.0, count: 2, weight: 900.0, grouser_height: 2.0,
+    /// })?;
+    /// assert_eq!(WesVehicle::of(&track), None);
+    /// let wes = TrackWes::new(0, 12.0, 5.0, 15.0, Transmission::Automatic)?;
+    /// let Some(WesVehicle::Tracked(input)) = WesVehicle::of(&track.with_wes(WesData::Track(wes))?)
+    /// else { unreachable!() };
+    /// assert_eq!((input.contact_area, input.track_width), (150.0, 3.0));
+    /// # Ok::<(), bekker_vehicle::VehicleError>(())
+    /// ```
+    pub fn of(vehicle: &Vehicle) -> Option<WesVehicle> {
+        match (vehicle.wes()?, vehicle.gear()) {
+            (WesData::Track(wes), Gear::Track { width, .. }) => {
+                Some(WesVehicle::Tracked(TrackedInput {
+                    weight: vehicle.weight(),
+                    contact_area: vehicle.footprint().area,
+                    track_width: width,
+                    grouser_height: vehicle.grouser_height(),
+                    wes,
+                }))
+            }
+            (
+                WesData::Wheeled(wes),
+                Gear::Wheeled {
+                    tyre_width, axles, ..
+                },
+            ) => Some(WesVehicle::Wheeled(WheeledInput {
+                weight: vehicle.weight(),
+                tyre_width,
+                tyres: 2 * axles,
+                axles,
+                tread_height: vehicle.grouser_height(),
+                wes,
+            })),
+            _ => None,
+        }
+    }
+
     /// Which of the VCI regressions applies to its mobility index.
     ///
     /// ```
@@ -191,7 +116,7 @@ impl WesVehicle {
     ///     weight: 900.0, tyre_width: 4.0, tyres: 4, axles: 2, tread_height: 2.0, wes,
     /// });
     /// assert_eq!(vehicle.vci_kind(), VciKind::Wheeled);
-    /// # Ok::<(), bekker_wes::WesError>(())
+    /// # Ok::<(), bekker_vehicle::VehicleError>(())
     /// ```
     pub fn vci_kind(&self) -> VciKind {
         match self {
@@ -202,7 +127,8 @@ impl WesVehicle {
 }
 
 /// A mobility index with every factor that went into it (all dimensionless but CPF in psi).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct MobilityIndex {
     /// CPF, contact pressure factor (psi).
     pub contact_pressure_factor: f64,
@@ -301,7 +227,7 @@ pub fn engine_factor(horsepower: f64, weight: f64) -> f64 {
 /// })?;
 /// // 6 psi · 1.0 / (0.03 · 1.1) + 0 − 0.5 = 181.318…
 /// assert!((mi.value - (6.0 / 0.033 - 0.5)).abs() < 1e-12);
-/// # Ok::<(), bekker_wes::WesError>(())
+/// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn tracked_mobility_index(input: &TrackedInput) -> Result<MobilityIndex, WesError> {
     let weight = check_weight(input.weight)?;
@@ -320,10 +246,10 @@ pub fn tracked_mobility_index(input: &TrackedInput) -> Result<MobilityIndex, Wes
         weight_factor: tracked_weight_factor(weight),
         track_factor: width / 100.0,
         grouser_factor: tracked_grouser_factor(grouser),
-        load_factor: bogie_factor(weight, wes.bogies, wes.shoe_area),
-        clearance_factor: clearance_factor(wes.clearance),
-        engine_factor: engine_factor(wes.horsepower, weight),
-        transmission_factor: wes.transmission.factor(),
+        load_factor: bogie_factor(weight, wes.bogies(), wes.shoe_area()),
+        clearance_factor: clearance_factor(wes.clearance()),
+        engine_factor: engine_factor(wes.horsepower(), weight),
+        transmission_factor: transmission_factor(wes.transmission()),
         value: 0.0,
     };
     combine(factors)
@@ -341,7 +267,7 @@ pub fn tracked_mobility_index(input: &TrackedInput) -> Result<MobilityIndex, Wes
 /// })?;
 /// // 5.625 psi · (0.553 · 0.45) / (0.14 · 1.05) + 0.45 − 0.5 = 9.47232…
 /// assert!((mi.value - (5.625 * 0.553 * 0.45 / (0.14 * 1.05) - 0.05)).abs() < 1e-12);
-/// # Ok::<(), bekker_wes::WesError>(())
+/// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn wheeled_mobility_index(input: &WheeledInput) -> Result<MobilityIndex, WesError> {
     let weight = check_weight(input.weight)?;
@@ -352,14 +278,14 @@ pub fn wheeled_mobility_index(input: &WheeledInput) -> Result<MobilityIndex, Wes
     let wes = &input.wes;
     let kips = weight / 1000.0;
     let factors = MobilityIndex {
-        contact_pressure_factor: weight / (tyre_width * wes.radius * tyres),
+        contact_pressure_factor: weight / (tyre_width * wes.radius() * tyres),
         weight_factor: wheeled_weight_factor(kips / axles),
         track_factor: (10.0 + tyre_width) / 100.0,
-        grouser_factor: wheeled_grouser_factor(tread, wes.chains),
+        grouser_factor: wheeled_grouser_factor(tread, wes.chains()),
         load_factor: kips / axles,
-        clearance_factor: clearance_factor(wes.clearance),
-        engine_factor: engine_factor(wes.horsepower, weight),
-        transmission_factor: wes.transmission.factor(),
+        clearance_factor: clearance_factor(wes.clearance()),
+        engine_factor: engine_factor(wes.horsepower(), weight),
+        transmission_factor: transmission_factor(wes.transmission()),
         value: 0.0,
     };
     combine(factors)
@@ -392,14 +318,6 @@ fn check_weight(weight: f64) -> Result<f64, WesError> {
 
 fn check_grouser(height: f64) -> Result<f64, WesError> {
     check_min("grouser_height", height, 0.0, false, "[0, inf) in")
-}
-
-fn check_clearance(clearance: f64) -> Result<f64, WesError> {
-    check_min("clearance", clearance, 0.0, false, "[0, inf) in")
-}
-
-fn check_horsepower(horsepower: f64) -> Result<f64, WesError> {
-    check_min("horsepower", horsepower, 0.0, false, "[0, inf) hp")
 }
 
 fn check_count(field: &'static str, count: u32) -> Result<f64, WesError> {

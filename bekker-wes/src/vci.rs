@@ -1,12 +1,11 @@
 //! The one-pass and fifty-pass vehicle cone indexes of NRMM.
 
-use serde::Serialize;
-
 use crate::error::{WesError, finite};
 
 /// Which family of VCI formulas applies.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum VciKind {
     /// Tracked vehicles.
     Tracked,
@@ -16,7 +15,8 @@ pub enum VciKind {
 
 /// VCI1 and VCI50: the cone index a vehicle needs to pass once and fifty times (psi, in cone
 /// index units like CI).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Vci {
     /// VCI1, one pass.
     pub one_pass: f64,

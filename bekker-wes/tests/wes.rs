@@ -61,8 +61,8 @@ fn grouser_bogie_clearance_engine_and_transmission_factors() {
     assert_eq!(engine_factor(4.0, 900.0), 1.05);
     assert_eq!(engine_factor(5.0, 1000.0), 1.0);
     // XF: 1.0 automatic, 1.05 manual.
-    assert_eq!(Transmission::Automatic.factor(), 1.0);
-    assert_eq!(Transmission::Manual.factor(), 1.05);
+    assert_eq!(transmission_factor(Transmission::Automatic), 1.0);
+    assert_eq!(transmission_factor(Transmission::Manual), 1.05);
 }
 
 #[test]
@@ -280,5 +280,33 @@ proptest! {
         // Inside a band MI = 12.5·X·WF(X) + X/2 − 1 here (CPF = 2.5·X, TF = 0.2, WLF = X/2,
         // CF = 1), so dMI/dX ≤ 12.5·(0.556·60 − 3.115) + 0.5 < 400 per kip up to 60 kips.
         prop_assert!((a - b).abs() <= 400.0 * weight_step, "{} vs {}", a, b);
+    }
+}
+
+#[test]
+fn a_wheeled_vehicle_is_read_per_tyre_and_axle() {
+    use bekker_vehicle::{Vehicle, WesData, WheeledSpec};
+    let wheeled = Vehicle::wheeled(
+        "w",
+        WheeledSpec {
+            tyre_width: 4.0,
+            print_length: 6.0,
+            axles: 2,
+            weight: 900.0,
+            tread_height: 1.0,
+        },
+    )
+    .unwrap();
+    // No WES data: no WES vehicle.
+    assert_eq!(WesVehicle::of(&wheeled), None);
+    let wes = WheelWes::new(10.0, 5.0, 15.0, Transmission::Automatic, false).unwrap();
+    let with = wheeled.with_wes(WesData::Wheeled(wes)).unwrap();
+    match WesVehicle::of(&with) {
+        Some(WesVehicle::Wheeled(input)) => {
+            // Two tyres per axle; the tread height is the vehicle's grouser height.
+            assert_eq!((input.tyres, input.axles, input.tread_height), (4, 2, 1.0));
+            assert_eq!((input.weight, input.tyre_width), (900.0, 4.0));
+        }
+        other => panic!("expected wheeled WES input, got {other:?}"),
     }
 }

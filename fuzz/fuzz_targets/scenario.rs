@@ -29,7 +29,7 @@ fuzz_target!(|data: &[u8]| {
         assert_finite_text(&report.render_text());
         assert_finite_text(&report.render_markdown());
         assert_finite_text(&report.render_csv());
-        let json = serde_json::to_string(&report.to_json()).expect("a report serialises");
+        let json = serde_json::to_string(&report).expect("a report serialises");
         assert_finite_text(&json);
         for vehicle in &report.vehicles {
             for (_, value) in vehicle.rows.iter() {

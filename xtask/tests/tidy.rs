@@ -133,7 +133,7 @@ fn library_code_has_no_panicking_calls() {
             let lines: Vec<&str> = text.lines().collect();
             let end = lines
                 .windows(2)
-                .position(|w| w[0].trim() == "#[cfg(test)]" && w[1].trim() == "mod tests {")
+                .position(|w| is_test_cfg(w[0]) && w[1].trim() == "mod tests {")
                 .unwrap_or(lines.len());
             // The unit tests must end the file, or the code after them would go unchecked.
             if end < lines.len() {
@@ -159,6 +159,105 @@ fn library_code_has_no_panicking_calls() {
                         number + 1
                     );
                 }
+            }
+        }
+    }
+}
+
+/// Whether a line is the `cfg` attribute of a unit-test module (`#[cfg(test)]`, or
+/// `#[cfg(all(test, feature = "…"))]` for tests that need a feature).
+fn is_test_cfg(line: &str) -> bool {
+    let line = line.trim();
+    line == "#[cfg(test)]" || (line.starts_with("#[cfg(all(test, ") && line.ends_with("))]"))
+}
+
+/// The code lines of a Rust file (comments left out).
+fn code_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
+    text.lines()
+        .enumerate()
+        .map(|(i, line)| (i + 1, line.trim_start()))
+        .filter(|(_, line)| !line.starts_with("//"))
+}
+
+/// The report crate's model module, the only place where rows are composed.
+fn model_dir() -> PathBuf {
+    root().join("bekker-report/src/model")
+}
+
+#[test]
+fn only_the_model_composes_rows() {
+    // The kernels a row is made of: the soil's thrust, strength, sinkage and compaction, the
+    // shear curve's tractive force and effort, Janosi's thrust, the rigid wheel, the WES
+    // conversions. Outside the model a front end asks the model for rows (or for a stage's
+    // value), never the physics crates for a row's ingredients. Writing a row is held to the
+    // model by the compiler (`Rows::set` is visible to the model alone).
+    let kernels = [
+        ".thrust(",
+        ".strength(",
+        ".sinkage(",
+        "compaction_resistance",
+        "grouser_thrust",
+        "with_grousers",
+        "_from_logs(",
+        "janosi_thrust",
+        "janosi_factor",
+        ".tractive_force(",
+        ".tractive_effort(",
+        "normalized_at(",
+        "mean_normalized",
+        "optimum_slip(",
+        "RigidWheel",
+        "cone_index(",
+        "mobility_index(",
+        "vehicle_cone_index(",
+    ];
+    let model = model_dir();
+    let mut files = Vec::new();
+    rust_files(&root().join("bekker-report/src"), &mut files);
+    let outside: Vec<&PathBuf> = files.iter().filter(|p| !p.starts_with(&model)).collect();
+    assert!(outside.len() > 5, "the front ends were not found");
+    for path in outside {
+        let text = read(path);
+        for (number, line) in code_lines(&text) {
+            for kernel in kernels {
+                assert!(
+                    !line.contains(kernel),
+                    "{}:{number} calls {kernel}: rows are composed in bekker-report/src/model alone",
+                    path.display()
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_model_imports_no_front_end() {
+    // The front ends of the report crate and the heavy dependencies they bring.
+    let front_ends = [
+        "crate::render",
+        "crate::chart",
+        "crate::file",
+        "crate::measure",
+        "crate::sweep",
+        "crate::cli",
+        "plotters",
+        "rayon",
+        "toml",
+        "clap",
+        "serde_json",
+    ];
+    let mut files = Vec::new();
+    rust_files(&model_dir(), &mut files);
+    assert!(files.len() >= 5, "the model module was not found");
+    for path in &files {
+        let text = read(path);
+        for (number, line) in code_lines(&text) {
+            for front in front_ends {
+                assert!(
+                    !line.contains(front),
+                    "{}:{number} names {front}: the model imports no front end",
+                    path.display()
+                );
             }
         }
     }

@@ -5,21 +5,35 @@ mod svg;
 
 use std::fmt::Write as _;
 
-use bekker_shear::{ShearCurve, Slip};
-use bekker_soil::units::{kc_to_si, kphi_to_si};
+use bekker_shear::PeakRule;
 use bekker_soil::{Soil, SoilParams};
 
-pub use svg::{ChartError, LineChart, Series, SeriesStyle};
+pub use svg::{LineChart, Series, SeriesStyle};
 
-use crate::error::ReportError;
-use crate::evaluate::{Report, evaluate};
+use crate::model::stages::{Geometry, Kinematics, Load, Pulls, SoilContext};
+use crate::model::{Dimension, ModulusUnit, Report, ReportError, Row, Scenario, evaluate};
 use crate::render::csv_field;
-use crate::rows::Row;
-use crate::scenario::Scenario;
-use crate::units::{Dimension, UnitSystem};
+
+/// Why a chart could not be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ChartError {
+    /// The scenario's report, which every chart starts from, could not be made.
+    #[error(transparent)]
+    Report(#[from] ReportError),
+    /// The drawing failed.
+    #[error("cannot draw the chart '{title}': {reason}")]
+    Draw {
+        /// The chart's title.
+        title: String,
+        /// What went wrong.
+        reason: String,
+    },
+}
 
 /// The charts `bdtm chart` draws.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum ChartKind {
     /// DP/W and DP_tractive/W against the soil modulus kφ (kc scaled with it), one curve per
     /// vehicle (paper Figure 5).
@@ -93,9 +107,9 @@ const SAMPLES: usize = 101;
 /// // One chart per vehicle.
 /// assert_eq!(files.len(), 2);
 /// assert!(files[0].svg.starts_with("<svg") && files[0].csv.starts_with("slip,"));
-/// # Ok::<(), bekker_report::ReportError>(())
+/// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn chart(scenario: &Scenario, kind: ChartKind) -> Result<Vec<ChartFile>, ReportError> {
+pub fn chart(scenario: &Scenario, kind: ChartKind) -> Result<Vec<ChartFile>, ChartError> {
     let base = evaluate(scenario)?;
     let plain = match kind {
         ChartKind::DpwVsK => vec![dpw_vs_k(scenario, &base)?],
@@ -108,7 +122,7 @@ pub fn chart(scenario: &Scenario, kind: ChartKind) -> Result<Vec<ChartFile>, Rep
         .map(|(stem, chart, csv)| {
             Ok(ChartFile {
                 stem,
-                svg: chart.to_svg().map_err(ReportError::Chart)?,
+                svg: chart.to_svg()?,
                 csv,
                 chart,
             })
@@ -194,12 +208,13 @@ fn dpw_vs_k(
     };
     // Below DP/W = -1 the curves only plunge: the chart stops there, the CSV does not.
     let on_kphi = params.kphi > 0.0;
-    let (modulus, unit) = match (on_kphi, units) {
-        (true, UnitSystem::Imperial) => (params.kphi, "lb/in^(n+2)".to_owned()),
-        (true, UnitSystem::Si) => (kphi_to_si(params.kphi, params.n), "N/m^(n+2)".to_owned()),
-        (false, UnitSystem::Imperial) => (params.kc, "lb/in^(n+1)".to_owned()),
-        (false, UnitSystem::Si) => (kc_to_si(params.kc, params.n), "N/m^(n+1)".to_owned()),
+    let (shown, internal) = if on_kphi {
+        (ModulusUnit::Kphi, params.kphi)
+    } else {
+        (ModulusUnit::Kc, params.kc)
     };
+    let modulus = shown.from_internal(internal, params.n, units);
+    let unit = shown.unit(units);
     let name = if on_kphi { "kphi" } else { "kc" };
     let mut series: Vec<Series> = Vec::new();
     for (i, v) in base.vehicles.iter().enumerate() {
@@ -256,20 +271,19 @@ fn tractive_force(
     let units = scenario.units;
     let length_unit = Dimension::Length.unit(units);
     let stress_unit = Dimension::Pressure.unit(units);
-    let shear = scenario
-        .soil
-        .shear()
-        .with_peak_rule(scenario.operating.peak_rule())?;
+    let operating = &scenario.operating;
+    let context = SoilContext::new(&scenario.soil, operating)?;
     let mut out = Vec::new();
-    for v in &base.vehicles {
-        let tau_max = v.rows.get(Row::SoilStrength).unwrap_or(f64::NAN);
+    for (v, vehicle) in base.vehicles.iter().zip(&scenario.vehicles) {
+        let load = vehicle_load(&context, operating, vehicle)?;
         let l = v.footprint.length;
         let mut csv = format!("slip,x [{length_unit}],tractive_force [{stress_unit}]\n");
         let mut series = Vec::new();
         for (i, &slip) in FORCE_SLIPS.iter().enumerate() {
             let mut points = Vec::new();
             for x in grid(0.0, l, SAMPLES) {
-                let force = shear.tractive_force(tau_max, Slip::new(slip)?, x)?;
+                let kinematics = Kinematics::at(&context, slip, x, l);
+                let force = pulls(vehicle, &load, &kinematics)?.force();
                 let (sx, sf) = (
                     Dimension::Length.from_internal(x, units),
                     Dimension::Pressure.from_internal(force, units),
@@ -305,19 +319,31 @@ fn tractive_effort_vs_slip(
     let units = scenario.units;
     let stress_unit = Dimension::Pressure.unit(units);
     let first = &base.vehicles[0];
+    let vehicle = &scenario.vehicles[0];
     let tau_max = first.rows.get(Row::SoilStrength).unwrap_or(f64::NAN);
     let l = first.footprint.length;
+    let params = scenario.soil.params();
+    // The shear characters' curves take the analytic peak S_m of eq. 7, whatever the
+    // scenario's peak rule.
+    let operating = scenario.operating.with_peak_rule(PeakRule::Analytic);
     let mut csv = format!(
         "soil,k1 [{}],k2,slip,tractive_effort [{stress_unit}]\n",
         Dimension::InverseLength.unit(units)
     );
     let mut series = Vec::new();
     for (i, (label, k1, k2)) in SHEAR_CHARACTERS.iter().enumerate() {
-        let curve = ShearCurve::new(*k1, *k2)?;
+        let soil = Soil::new(SoilParams {
+            k1: *k1,
+            k2: *k2,
+            ..params
+        })?;
+        let context = SoilContext::new(&soil, &operating)?;
+        let load = vehicle_load(&context, &operating, vehicle)?;
         let k1_shown = Dimension::InverseLength.from_internal(*k1, units);
         let mut points = Vec::new();
         for slip in grid(0.0, 1.0, SAMPLES) {
-            let effort = curve.tractive_effort(tau_max, Slip::new(slip)?, l)?;
+            let kinematics = Kinematics::at(&context, slip, l, l);
+            let effort = pulls(vehicle, &load, &kinematics)?.effort();
             let shown = Dimension::Pressure.from_internal(effort, units);
             points.push((100.0 * slip, shown));
             let _ = writeln!(csv, "{},{k1_shown},{k2},{slip},{shown}", csv_field(label));
@@ -389,6 +415,32 @@ fn dp_vs_slip(
         y_floor: None,
     };
     Ok(("dp-vs-slip".to_owned(), chart, csv))
+}
+
+/// A vehicle's load stage on the soil of `context`.
+fn vehicle_load(
+    context: &SoilContext,
+    operating: &crate::model::Operating,
+    vehicle: &bekker_vehicle::Vehicle,
+) -> Result<Load, ReportError> {
+    let in_vehicle = |problem| ReportError::Vehicle {
+        vehicle: vehicle.name().to_owned(),
+        problem,
+    };
+    let geometry = Geometry::new(context, vehicle).map_err(in_vehicle)?;
+    Load::new(context, operating, vehicle, &geometry).map_err(in_vehicle)
+}
+
+/// The pulls of a vehicle's load at `kinematics`.
+fn pulls(
+    vehicle: &bekker_vehicle::Vehicle,
+    load: &Load,
+    kinematics: &Kinematics,
+) -> Result<Pulls, ReportError> {
+    Pulls::new(load, kinematics).map_err(|e| ReportError::Vehicle {
+        vehicle: vehicle.name().to_owned(),
+        problem: e.into(),
+    })
 }
 
 /// A number for a legend: four significant digits.

@@ -6,6 +6,8 @@
 use plotters::prelude::*;
 use plotters::series::DashedLineSeries;
 
+use super::ChartError;
+
 /// How a series is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SeriesStyle {
@@ -48,16 +50,6 @@ pub struct LineChart {
     /// The lowest y shown, when the data reach further down than is useful to see (the CSV
     /// still holds every point).
     pub y_floor: Option<f64>,
-}
-
-/// Why a chart could not be drawn.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("cannot draw the chart '{title}': {reason}")]
-pub struct ChartError {
-    /// The chart's title.
-    pub title: String,
-    /// What went wrong.
-    pub reason: String,
 }
 
 /// The palette: eight colours that stay distinct in print and for common colour blindness.
@@ -164,7 +156,7 @@ impl LineChart {
 
     /// The chart as an SVG document.
     pub fn to_svg(&self) -> Result<String, ChartError> {
-        let fail = |reason: String| ChartError {
+        let fail = |reason: String| ChartError::Draw {
             title: self.title.clone(),
             reason,
         };

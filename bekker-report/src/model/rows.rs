@@ -1,6 +1,6 @@
 //! The output rows of BDTM: their JSON keys, spreadsheet labels, units and sections.
 
-use crate::units::{Dimension, UnitSystem};
+use super::units::{Dimension, UnitSystem};
 
 /// One output row of the BDTM spreadsheet, per vehicle (SPEC §3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -372,7 +372,8 @@ impl Rows {
             .filter_map(|row| self.get(row).map(|value| (row, value)))
     }
 
-    pub(crate) fn set(&mut self, row: Row, value: f64) {
+    /// Only the model writes rows: the compiler holds every other module to reading them.
+    pub(super) fn set(&mut self, row: Row, value: f64) {
         self.values[row.index()] = Some(value);
     }
 }

@@ -1,4 +1,4 @@
-//! The one error type of this crate.
+//! The model's errors: why a report could not be made, and what went wrong with one vehicle.
 
 use bekker_shear::ShearError;
 use bekker_soil::SoilError;
@@ -29,9 +29,6 @@ pub enum ReportError {
     /// The operating point's slip or peak rule is invalid.
     #[error("operating point: {0}")]
     Shear(#[from] ShearError),
-    /// A chart could not be drawn.
-    #[error(transparent)]
-    Chart(crate::chart::ChartError),
     /// One vehicle could not be evaluated.
     #[error("vehicle '{vehicle}': {problem}")]
     Vehicle {

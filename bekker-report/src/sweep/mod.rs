@@ -13,22 +13,22 @@
 use std::fmt::Write as _;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use bekker_soil::units::{kc_from_si, kphi_from_si};
 use bekker_soil::{Soil, SoilParams};
 use bekker_vehicle::{GearField, Vehicle};
 use rayon::prelude::*;
 use thiserror::Error;
 
-use crate::evaluate::{RowSet, SoilContext, vehicle_rows};
+use crate::model::stages::{
+    Geometry, Kinematics, Load, Pulls, RowSet, SoilContext, closed_form_rows, vehicle_rows,
+};
+use crate::model::{
+    Compaction, Dimension, ModulusUnit, Operating, Row, Rows, Scenario, UnitSystem,
+};
 use crate::render::csv_field;
-use crate::rows::{Row, Rows};
-use crate::scenario::Compaction;
-use crate::scenario::{Operating, Scenario};
-use crate::units::{Dimension, UnitSystem};
 
-mod stages;
+mod memo;
 
-use stages::{Geometry, Kinematics, Load, Pulls, Stage, StagePlan, fill_rows};
+use memo::{Stage, StagePlan};
 
 /// Why a sweep could not be set up.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -249,6 +249,131 @@ pub struct SweepSummary {
     pub skipped: u64,
     /// One summary per vehicle.
     pub vehicles: Vec<VehicleSummary>,
+}
+
+/// A finished sweep with the axes it ran over and how long it took: what `bdtm sweep` prints
+/// as text ([`SweepRun::render_text`]) or JSON (its `Serialize`: `configs`, `skipped`,
+/// `seconds`, `configs_per_second`, `threads` and per vehicle `name`, `evaluated`, `skipped`,
+/// `go_share` and `best` = `{dp_per_weight, at: {axis: value}}` or null).
+#[derive(Debug, Clone, Copy)]
+pub struct SweepRun<'a> {
+    /// The counts.
+    pub summary: &'a SweepSummary,
+    /// The axes, in the order given.
+    pub axes: &'a [Axis],
+    /// The wall-clock time it took, s.
+    pub seconds: f64,
+    /// The worker threads it ran on.
+    pub threads: usize,
+}
+
+impl SweepRun<'_> {
+    /// Configurations per second (0 for a run too short to time).
+    pub fn rate(&self) -> f64 {
+        if self.seconds > 0.0 {
+            self.summary.configs as f64 / self.seconds
+        } else {
+            0.0
+        }
+    }
+
+    /// The summary as lines of text: the totals, then one line per vehicle with its GO share
+    /// and its best DP/W with the axis values where it occurs.
+    pub fn render_text(&self) -> String {
+        let summary = self.summary;
+        let mut out = format!(
+            "{} configurations ({} skipped) in {:.3} s on {} threads: {:.3e} configurations per second\n",
+            summary.configs,
+            summary.skipped,
+            self.seconds,
+            self.threads,
+            self.rate()
+        );
+        for v in &summary.vehicles {
+            let _ = write!(
+                out,
+                "{}: {} evaluated, {} skipped, GO in {:.2} %",
+                v.name,
+                v.evaluated,
+                v.skipped,
+                100.0 * v.go_share()
+            );
+            if let Some((dpw, at)) = &v.best {
+                let at: Vec<String> = self
+                    .axes
+                    .iter()
+                    .zip(at)
+                    .map(|(a, x)| format!("{} = {x}", a.name))
+                    .collect();
+                let _ = write!(out, "; best DP/W {dpw:.6} at {}", at.join(", "));
+            }
+            out.push('\n');
+        }
+        out
+    }
+}
+
+impl serde::Serialize for SweepRun<'_> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        RunJson {
+            configs: self.summary.configs,
+            skipped: self.summary.skipped,
+            seconds: self.seconds,
+            configs_per_second: self.rate(),
+            threads: self.threads,
+            vehicles: self
+                .summary
+                .vehicles
+                .iter()
+                .map(|v| VehicleJson {
+                    name: &v.name,
+                    evaluated: v.evaluated,
+                    skipped: v.skipped,
+                    go_share: v.go_share(),
+                    best: v.best.as_ref().map(|(dpw, at)| BestJson {
+                        dp_per_weight: *dpw,
+                        at: AxisValues(self.axes, at),
+                    }),
+                })
+                .collect(),
+        }
+        .serialize(serializer)
+    }
+}
+
+/// The shape of a sweep's JSON summary.
+#[derive(serde::Serialize)]
+struct RunJson<'a> {
+    configs: u64,
+    skipped: u64,
+    seconds: f64,
+    configs_per_second: f64,
+    threads: usize,
+    vehicles: Vec<VehicleJson<'a>>,
+}
+
+#[derive(serde::Serialize)]
+struct VehicleJson<'a> {
+    name: &'a str,
+    evaluated: u64,
+    skipped: u64,
+    go_share: f64,
+    best: Option<BestJson<'a>>,
+}
+
+#[derive(serde::Serialize)]
+struct BestJson<'a> {
+    dp_per_weight: f64,
+    at: AxisValues<'a>,
+}
+
+/// Axis values keyed by the axes' names.
+struct AxisValues<'a>(&'a [Axis], &'a [f64]);
+
+impl serde::Serialize for AxisValues<'_> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_map(self.0.iter().zip(self.1).map(|(a, x)| (&a.name, x)))
+    }
 }
 
 /// Per-vehicle tallies of a part of the sweep.
@@ -556,25 +681,12 @@ impl Sweep {
 
     fn axis_unit(&self, path: &SweepPath) -> &'static str {
         let units = self.scenario.units;
-        let si = units == UnitSystem::Si;
         match path {
             SweepPath::Soil(SoilField::Cohesion) => Dimension::Pressure.unit(units),
             SweepPath::Soil(SoilField::FrictionAngleDeg)
             | SweepPath::Operating(OperatingField::SlopeDeg) => "deg",
-            SweepPath::Soil(SoilField::Kc) => {
-                if si {
-                    "N/m^(n+1)"
-                } else {
-                    "lb/in^(n+1)"
-                }
-            }
-            SweepPath::Soil(SoilField::Kphi) => {
-                if si {
-                    "N/m^(n+2)"
-                } else {
-                    "lb/in^(n+2)"
-                }
-            }
+            SweepPath::Soil(SoilField::Kc) => ModulusUnit::Kc.unit(units),
+            SweepPath::Soil(SoilField::Kphi) => ModulusUnit::Kphi.unit(units),
             SweepPath::Soil(SoilField::N | SoilField::K2)
             | SweepPath::Operating(OperatingField::Slip) => "-",
             SweepPath::Soil(SoilField::K1) => Dimension::InverseLength.unit(units),
@@ -898,14 +1010,14 @@ impl Sweep {
                                 k,
                             )
                             .and_then(|(load, kinematics)| {
-                                Some((load, Pulls::new(load, kinematics)?))
+                                Some((load, Pulls::new(load, kinematics).ok()?))
                             })
                         else {
                             tally.skipped += 1;
                             continue;
                         };
                         if lines {
-                            fill_rows(load, &pulls, &mut rows);
+                            closed_form_rows(load, &pulls, &mut rows);
                         }
                         (load.drawbar_pull(), load.dp_per_weight())
                     } else {
@@ -974,7 +1086,7 @@ impl Sweep {
                             let load = kernel.load.peek(vehicle_plan.load.slot(k))?;
                             let kinematics =
                                 kernel.kinematics.peek(vehicle_plan.kinematics.slot(k))?;
-                            Pulls::new(load, kinematics).map(|_| load)
+                            Pulls::new(load, kinematics).ok().map(|_| load)
                         });
                         let Some(load) = pulls else {
                             tally.skipped += 1;
@@ -1039,15 +1151,15 @@ impl Sweep {
                 return None;
             }
             let geometry = geometry.get(plan.geometry.slot(inner), || {
-                Geometry::new(context, &now.vehicle)
+                Geometry::new(context, &now.vehicle).ok()
             })?;
-            Load::new(context, operating, &now.vehicle, geometry)
+            Load::new(context, operating, &now.vehicle, geometry).ok()
         })?;
         let kinematics = kinematics.get(plan.kinematics.slot(inner), || {
             if !self.apply(now, values, sweep) {
                 return None;
             }
-            Kinematics::new(context, operating, &now.vehicle)
+            Kinematics::new(context, operating, &now.vehicle).ok()
         })?;
         Some((load, kinematics))
     }
@@ -1088,7 +1200,7 @@ impl Sweep {
 
     /// The soil's parameters with the soil axes' values, converted to the internal system.
     fn soil_params(&self, base: SoilParams, values: &[f64]) -> SoilParams {
-        let si = self.scenario.units == UnitSystem::Si;
+        let units = self.scenario.units;
         let mut p = base;
         let pressure = |v: f64| Dimension::Pressure.to_internal(v, self.scenario.units);
         // n first: kc and kφ convert from SI with the configuration's n.
@@ -1101,12 +1213,12 @@ impl Sweep {
             match axis.path {
                 SweepPath::Soil(SoilField::Cohesion) => p.cohesion = pressure(v),
                 SweepPath::Soil(SoilField::FrictionAngleDeg) => p.friction_angle_deg = v,
-                SweepPath::Soil(SoilField::Kc) => p.kc = if si { kc_from_si(v, p.n) } else { v },
+                SweepPath::Soil(SoilField::Kc) => p.kc = ModulusUnit::Kc.to_internal(v, p.n, units),
                 SweepPath::Soil(SoilField::Kphi) => {
-                    p.kphi = if si { kphi_from_si(v, p.n) } else { v }
+                    p.kphi = ModulusUnit::Kphi.to_internal(v, p.n, units)
                 }
                 SweepPath::Soil(SoilField::K1) => {
-                    p.k1 = Dimension::InverseLength.to_internal(v, self.scenario.units)
+                    p.k1 = Dimension::InverseLength.to_internal(v, units)
                 }
                 SweepPath::Soil(SoilField::K2) => p.k2 = v,
                 _ => {}
@@ -1174,10 +1286,10 @@ impl Sweep {
     }
 }
 
-#[cfg(test)]
+#[cfg(all(test, feature = "files"))]
 mod tests {
     use super::*;
-    use crate::file::{FileFormat, parse_scenario};
+    use crate::{FileFormat, parse_scenario};
     use proptest::prelude::*;
     use proptest::test_runner::FileFailurePersistence;
 

@@ -1,6 +1,9 @@
 //! Unit systems of scenario files and reports, and the dimension of every row.
 
-use bekker_soil::units::{METRES_PER_INCH, NEWTONS_PER_POUND, PASCALS_PER_PSI};
+use bekker_soil::units::{
+    METRES_PER_INCH, NEWTONS_PER_POUND, PASCALS_PER_PSI, kc_from_si, kc_to_si, kphi_from_si,
+    kphi_to_si,
+};
 
 /// The unit system a scenario file is written in and its report is printed in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -127,6 +130,74 @@ impl Dimension {
             Dimension::Angle => "deg",
             Dimension::Power => "hp",
             Dimension::ConeIndex => "psi",
+        }
+    }
+}
+
+/// One of the Bevameter moduli, whose dimension depends on the soil's n (kc in
+/// force/length^(n+1), kφ in force/length^(n+2)), so that no fixed [`Dimension`] converts it:
+/// its unit label and its conversion live here and nowhere else.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ModulusUnit {
+    /// The cohesive modulus kc: lb/in^(n+1) or N/m^(n+1).
+    Kc,
+    /// The frictional modulus kφ: lb/in^(n+2) or N/m^(n+2).
+    Kphi,
+}
+
+impl ModulusUnit {
+    /// The unit's label in `system`, with the exponent written in terms of n.
+    ///
+    /// ```
+    /// use bekker_report::{ModulusUnit, UnitSystem};
+    /// assert_eq!(ModulusUnit::Kphi.unit(UnitSystem::Si), "N/m^(n+2)");
+    /// assert_eq!(ModulusUnit::Kc.unit(UnitSystem::Imperial), "lb/in^(n+1)");
+    /// ```
+    pub fn unit(self, system: UnitSystem) -> &'static str {
+        match (self, system) {
+            (ModulusUnit::Kc, UnitSystem::Imperial) => "lb/in^(n+1)",
+            (ModulusUnit::Kc, UnitSystem::Si) => "N/m^(n+1)",
+            (ModulusUnit::Kphi, UnitSystem::Imperial) => "lb/in^(n+2)",
+            (ModulusUnit::Kphi, UnitSystem::Si) => "N/m^(n+2)",
+        }
+    }
+
+    /// The unit's label in `system` with the soil's exponent as a number (`lb/in^1.9`).
+    pub fn unit_with_exponent(self, system: UnitSystem, exponent: &str) -> String {
+        let force = Dimension::Force.unit(system);
+        let length = Dimension::Length.unit(system);
+        format!("{force}/{length}^{exponent}")
+    }
+
+    /// The exponent of the length in the unit, for a soil of exponent `n`.
+    pub fn exponent(self, n: f64) -> f64 {
+        match self {
+            ModulusUnit::Kc => n + 1.0,
+            ModulusUnit::Kphi => n + 2.0,
+        }
+    }
+
+    /// Converts an internal (imperial) value of a soil of exponent `n` to `system`.
+    pub fn from_internal(self, value: f64, n: f64, system: UnitSystem) -> f64 {
+        match (self, system) {
+            (_, UnitSystem::Imperial) => value,
+            (ModulusUnit::Kc, UnitSystem::Si) => kc_to_si(value, n),
+            (ModulusUnit::Kphi, UnitSystem::Si) => kphi_to_si(value, n),
+        }
+    }
+
+    /// Converts a value given in `system` for a soil of exponent `n` to the internal system.
+    ///
+    /// ```
+    /// use bekker_report::{ModulusUnit, UnitSystem};
+    /// let si = ModulusUnit::Kphi.from_internal(3.0, 0.9, UnitSystem::Si);
+    /// assert!((ModulusUnit::Kphi.to_internal(si, 0.9, UnitSystem::Si) - 3.0).abs() < 1e-12);
+    /// ```
+    pub fn to_internal(self, value: f64, n: f64, system: UnitSystem) -> f64 {
+        match (self, system) {
+            (_, UnitSystem::Imperial) => value,
+            (ModulusUnit::Kc, UnitSystem::Si) => kc_from_si(value, n),
+            (ModulusUnit::Kphi, UnitSystem::Si) => kphi_from_si(value, n),
         }
     }
 }

@@ -2,11 +2,10 @@
 
 use bekker_shear::{PeakRule, Slip};
 use bekker_soil::{Soil, SoilParams};
-use bekker_vehicle::{TrackSpec, Vehicle, WesData, WheeledSpec};
-use bekker_wes::{TrackWes, Transmission, WheelWes};
+use bekker_vehicle::{TrackSpec, TrackWes, Transmission, Vehicle, WesData, WheelWes, WheeledSpec};
 
-use crate::error::{ReportError, VehicleProblem};
-use crate::units::UnitSystem;
+use super::error::{ReportError, VehicleProblem};
+use super::units::UnitSystem;
 
 /// The grid step (in) on which the 1999 spreadsheet tabulated the shear curve to find y_max.
 pub const SPREADSHEET_PEAK_STEP: f64 = 0.1;
@@ -103,12 +102,7 @@ impl Operating {
                 allowed: "[0, 90) degrees",
             });
         }
-        let theta = slope_deg.to_radians();
-        Ok(Operating {
-            slope_deg,
-            slope_trig: (theta.cos(), theta.sin()),
-            ..self
-        })
+        Ok(self.on_slope(slope_deg))
     }
 
     /// The same operating point with the rigid wheels' bulldozing resistance counted (it
@@ -120,6 +114,18 @@ impl Operating {
     /// The same operating point with another compaction resistance.
     pub fn with_compaction(self, compaction: Compaction) -> Operating {
         Operating { compaction, ..self }
+    }
+
+    /// The same operating point on a slope of `slope_deg` degrees that the caller knows to lie
+    /// in [0, 90) (the gradeability search).
+    pub(crate) fn on_slope(self, slope_deg: f64) -> Operating {
+        debug_assert!((0.0..90.0).contains(&slope_deg));
+        let theta = slope_deg.to_radians();
+        Operating {
+            slope_deg,
+            slope_trig: (theta.cos(), theta.sin()),
+            ..self
+        }
     }
 
     /// The slope θ, degrees.

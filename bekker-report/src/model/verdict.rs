@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use crate::rows::{Row, Rows};
+use super::rows::{Row, Rows};
 
 /// Whether a vehicle can do something.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

@@ -1,0 +1,307 @@
+//! The command line's arguments: every subcommand with its own options, the kinds of chart,
+//! fit and format as clap value enums.
+
+use std::path::PathBuf;
+
+use bekker_report::{ChartKind, FitKind, UnitSystem};
+use clap::builder::PossibleValue;
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+const MAIN_EXAMPLES: &str = "\
+Examples:
+  bdtm                                   the paper's spreadsheet case as a table
+  bdtm --format json                     the same as JSON
+  bdtm run examples/spreadsheet.toml     a scenario file (TOML or JSON, imperial or SI)
+  bdtm soils                             the soil catalogue
+  bdtm chart all --out charts            BDTM's charts as SVG and CSV
+  bdtm fit bevameter plates.csv          soil parameters from field measurements
+  bdtm sweep examples/spreadsheet.toml --vary vehicle.weight=200..2000:10
+                                         a design-space sweep";
+
+const RUN_EXAMPLES: &str = "\
+Example:
+  bdtm run examples/spreadsheet-si.toml --format csv --output report.csv
+
+A scenario names its unit system once and holds one soil, one operating point and any number
+of vehicles:
+
+  units = \"imperial\"            # in, lb, psi, deg  |  \"si\": m, N, Pa, deg
+  [soil]
+  catalogue = \"dry-sand-lll\"    # optional (see `bdtm soils`); keys below override it
+  k1 = 0.3                      # 1/in
+  k2 = 2.0
+  [operating]
+  slip = 0.2
+  x = 9                         # in behind the front of a track
+  [[vehicle]]
+  name = \"tracked\"
+  kind = \"track\"                # or \"wheeled\" (then: axles, and width/length of one tyre print)
+  weight = 900
+  width = 3
+  length = 25
+  count = 2
+  grouser_height = 2
+
+examples/spreadsheet.toml shows every key, WES data included.";
+
+const SWEEP_EXAMPLES: &str = "\
+Examples:
+  bdtm sweep examples/spreadsheet.toml --vary vehicle.weight=200..2000:10 --output sweep.csv
+  bdtm sweep examples/spreadsheet.toml --vary vehicle.weight=200..2000:100 \\
+      --vary operating.slip=0.01..1:100 --vary soil.kphi=0.5..10:100 \\
+      --vary vehicle.length=10..30:10 --output none --summary json
+
+PATH: soil.cohesion, soil.friction_angle_deg, soil.kc, soil.kphi, soil.n, soil.k1, soil.k2,
+operating.slip, operating.x, operating.slope_deg, vehicle.weight, vehicle.width,
+vehicle.length, vehicle.diameter, vehicle.grouser_height (every vehicle), or
+vehicle[NAME].FIELD for one. Invalid configurations (x beyond the contact, say) are skipped
+and counted. The summary gives each vehicle's share of GO configurations (DP > 0) and its
+best DP/W.";
+
+const FIT_EXAMPLES: &str = "\
+Examples:
+  bdtm fit bevameter examples/measurements/plates.csv
+  bdtm fit mohr-coulomb examples/measurements/shear-box.csv --format toml
+  bdtm fit shear examples/measurements/shear-curve.csv --chart shear-fit.svg
+  bdtm fit bevameter plates-si.csv --units si --format json
+
+bevameter: columns plate_width,sinkage,pressure with two or more plate widths; fits
+p = (kc/b + kphi) z^n (n common to all plates). mohr-coulomb: normal_pressure,shear_strength;
+fits tau = c + p tan(phi). shear: displacement,shear_stress at one normal pressure; fits
+Bekker's K1, K2 (K2 >= 1) and Janosi's K. Lines starting with # are comments.";
+
+const CHART_EXAMPLES: &str = "\
+Examples:
+  bdtm chart all --out charts                        every chart of the spreadsheet case
+  bdtm chart dpw-vs-k examples/spreadsheet-si.toml   DP/W against kphi, in SI units
+
+Charts: dpw-vs-k (paper Figure 5), tractive-force (Figure 6, one per vehicle),
+tractive-effort-vs-slip (Figure 7), dp-vs-slip (drawbar pull from tractive force against
+slip). Each is written as NAME.svg with NAME.csv, the plotted points.";
+
+const SOILS_EXAMPLES: &str = "\
+Example:
+  bdtm soils
+Use an entry in a scenario with  [soil] catalogue = \"NAME\"; keys given beside it override
+the entry's values, and K1, K2 default to the paper's 0.3 /in and 2.";
+
+/// Bekker's Derived Terramechanics Model (BDTM, TACOM 1999): soil thrust, sinkage,
+/// resistance, drawbar pull and WES indexes of tracked and wheeled vehicles on soft soil.
+///
+/// With no subcommand, prints the report of the paper's spreadsheet case; the options below
+/// apply to it alone (each subcommand takes its own).
+#[derive(Debug, Parser)]
+#[command(
+    name = "bdtm",
+    version,
+    after_help = MAIN_EXAMPLES,
+    args_conflicts_with_subcommands = true
+)]
+pub(crate) struct Cli {
+    #[command(subcommand)]
+    pub(crate) command: Option<Command>,
+    #[command(flatten)]
+    pub(crate) output: OutputArgs,
+}
+
+#[derive(Debug, Subcommand)]
+pub(crate) enum Command {
+    /// Evaluate a scenario file and print or write its report.
+    #[command(after_help = RUN_EXAMPLES)]
+    Run {
+        /// The scenario file: TOML, or JSON when its name ends in .json.
+        scenario: PathBuf,
+        #[command(flatten)]
+        output: OutputArgs,
+    },
+    /// List the soil catalogue: name, values in their published units, source.
+    #[command(after_help = SOILS_EXAMPLES)]
+    Soils,
+    /// Fit soil parameters to field measurements in a CSV file.
+    #[command(after_help = FIT_EXAMPLES)]
+    Fit(FitArgs),
+    /// Sweep a design space: every combination of the --vary axes, for every vehicle.
+    #[command(after_help = SWEEP_EXAMPLES)]
+    Sweep(SweepArgs),
+    /// Draw BDTM's charts as SVG files, each with a CSV of its points.
+    #[command(after_help = CHART_EXAMPLES)]
+    Chart(ChartArgs),
+}
+
+/// The options of `bdtm fit`.
+#[derive(Debug, Args)]
+pub(crate) struct FitArgs {
+    /// What the file holds: bevameter (plate_width,sinkage,pressure), mohr-coulomb
+    /// (normal_pressure,shear_strength) or shear (displacement,shear_stress).
+    #[arg(value_enum)]
+    pub(crate) kind: FitKind,
+    /// The CSV file of measurements.
+    pub(crate) file: PathBuf,
+    /// The unit system of the file's values (and of the fitted parameters).
+    #[arg(long, value_enum, default_value_t = Units::Imperial)]
+    pub(crate) units: Units,
+    /// Output: a table, a ready [soil] TOML fragment, or JSON keyed by scenario field.
+    #[arg(long, value_enum, default_value_t = FitFormat::Table)]
+    pub(crate) format: FitFormat,
+    /// Also draw the data and the fitted curve to this SVG file.
+    #[arg(long, value_name = "FILE.svg")]
+    pub(crate) chart: Option<PathBuf>,
+    /// Write the result to FILE instead of standard output.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) output: Option<PathBuf>,
+}
+
+/// The options of `bdtm sweep`.
+#[derive(Debug, Args)]
+pub(crate) struct SweepArgs {
+    /// The scenario whose values the axes vary.
+    pub(crate) scenario: PathBuf,
+    /// An axis: PATH=START..END:COUNT (COUNT values, ends included, in the scenario's
+    /// units). Repeat for a Cartesian product; the last axis varies fastest.
+    #[arg(long = "vary", value_name = "PATH=START..END:COUNT", required = true)]
+    pub(crate) vary: Vec<String>,
+    /// Worker threads (0: all cores).
+    #[arg(long, default_value_t = 0)]
+    pub(crate) threads: usize,
+    /// Where the CSV goes: a file (written whole or not at all), `-` for standard output
+    /// (then the summary goes to standard error), or `none` for the summary alone.
+    /// Standard output when omitted.
+    #[arg(long, value_name = "FILE.csv|-|none")]
+    pub(crate) output: Option<String>,
+    /// The summary's format.
+    #[arg(long, value_enum, default_value_t = SummaryFormat::Text)]
+    pub(crate) summary: SummaryFormat,
+    /// Also compute the iterative rows (gradeability, optimum slip): many times slower.
+    #[arg(long)]
+    pub(crate) all_rows: bool,
+}
+
+/// The options of `bdtm chart`.
+#[derive(Debug, Args)]
+pub(crate) struct ChartArgs {
+    /// Which chart: dpw-vs-k, tractive-force, tractive-effort-vs-slip, dp-vs-slip or all.
+    #[arg(value_enum)]
+    pub(crate) kind: Charts,
+    /// The scenario file (the paper's spreadsheet case when omitted).
+    pub(crate) scenario: Option<PathBuf>,
+    /// The folder to write the files to (created if missing).
+    #[arg(long, value_name = "DIR", default_value = ".")]
+    pub(crate) out: PathBuf,
+    /// How y_max is found, as for `run`.
+    #[arg(long, value_enum, default_value_t = Peak::Analytic)]
+    pub(crate) peak: Peak,
+}
+
+/// The options of a report: `bdtm` alone and `bdtm run`.
+#[derive(Debug, Args)]
+pub(crate) struct OutputArgs {
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub(crate) format: Format,
+    /// Write the report to FILE (whole or not at all) instead of standard output.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) output: Option<PathBuf>,
+    /// How y_max, the peak of the shear curve, is found: `analytic` (eq. 7, the model) or
+    /// `spreadsheet` (the 1999 spreadsheet's 0.1 in grid, which matches its printed digits).
+    #[arg(long, value_enum, default_value_t = Peak::Analytic)]
+    pub(crate) peak: Peak,
+}
+
+/// The charts a `bdtm chart` call draws: one kind, or all of them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Charts {
+    /// Every chart.
+    All,
+    /// One kind.
+    One(ChartKind),
+}
+
+impl Charts {
+    /// `all`, then every kind of [`ChartKind::ALL`].
+    const CHOICES: [Charts; ChartKind::ALL.len() + 1] = {
+        let mut choices = [Charts::All; ChartKind::ALL.len() + 1];
+        let mut i = 0;
+        while i < ChartKind::ALL.len() {
+            choices[i + 1] = Charts::One(ChartKind::ALL[i]);
+            i += 1;
+        }
+        choices
+    };
+
+    /// The kinds to draw.
+    pub(crate) fn kinds(self) -> Vec<ChartKind> {
+        match self {
+            Charts::All => ChartKind::ALL.to_vec(),
+            Charts::One(kind) => vec![kind],
+        }
+    }
+}
+
+impl ValueEnum for Charts {
+    fn value_variants<'a>() -> &'a [Self] {
+        &Charts::CHOICES
+    }
+
+    fn to_possible_value(&self) -> Option<PossibleValue> {
+        match self {
+            Charts::All => Some(PossibleValue::new("all").help("every chart")),
+            Charts::One(kind) => kind.to_possible_value(),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum Format {
+    /// The spreadsheet's aligned text table.
+    Table,
+    /// A Markdown table.
+    Markdown,
+    /// JSON, every row with its unit.
+    Json,
+    /// CSV, one line per vehicle and row, with units.
+    Csv,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum SummaryFormat {
+    /// Lines of text.
+    Text,
+    /// One JSON object.
+    Json,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum Units {
+    /// in, lb, psi, deg.
+    Imperial,
+    /// m, N, Pa, deg.
+    Si,
+}
+
+impl Units {
+    /// The library's unit system.
+    pub(crate) fn system(self) -> UnitSystem {
+        match self {
+            Units::Imperial => UnitSystem::Imperial,
+            Units::Si => UnitSystem::Si,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum FitFormat {
+    /// A table with standard errors, R^2 and RMS.
+    Table,
+    /// A [soil] fragment to paste into a scenario file.
+    Toml,
+    /// JSON keyed by scenario field names.
+    Json,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum Peak {
+    /// The analytic peak S_m of eq. 7.
+    Analytic,
+    /// The spreadsheet's grid of S in 0.1 in steps.
+    Spreadsheet,
+}

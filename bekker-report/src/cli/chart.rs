@@ -1,0 +1,35 @@
+//! `bdtm chart`: BDTM's charts as SVG files, each with the CSV of its points.
+
+use std::path::PathBuf;
+
+use bekker_report::{Scenario, chart};
+
+use super::args::ChartArgs;
+use super::output::{Failure, emit, in_file, load};
+use super::run::with_peak;
+
+/// Draws the charts `args` asks for into `args.out`; the text is the list of files written.
+pub(crate) fn charts(args: &ChartArgs) -> Result<(String, Option<PathBuf>), Failure> {
+    let path = args.scenario.as_deref();
+    let scenario = match path {
+        Some(path) => load(path)?,
+        None => Scenario::spreadsheet().map_err(|e| Failure::Input(e.to_string()))?,
+    };
+    let scenario = with_peak(scenario, args.peak);
+    let out = &args.out;
+    std::fs::create_dir_all(out)
+        .map_err(|e| Failure::Io(format!("cannot create {}: {e}", out.display())))?;
+    let mut written = String::new();
+    for kind in args.kind.kinds() {
+        let files =
+            chart(&scenario, kind).map_err(|e| in_file(path, Failure::Input(e.to_string())))?;
+        for file in files {
+            for (extension, text) in [("svg", &file.svg), ("csv", &file.csv)] {
+                let target = out.join(format!("{}.{extension}", file.stem));
+                emit(text, Some(&target))?;
+                written.push_str(&format!("wrote {}\n", target.display()));
+            }
+        }
+    }
+    Ok((written, None))
+}

@@ -1,0 +1,30 @@
+//! `bdtm fit`: soil parameters fitted to field measurements.
+
+use std::path::PathBuf;
+
+use bekker_report::fit_measurements;
+
+use super::args::{FitArgs, FitFormat};
+use super::output::{Failure, emit, json_text, read_text};
+
+/// The fit of the measurements in `args.file`, and where it goes; the chart, when asked for,
+/// is written first.
+pub(crate) fn fit(args: &FitArgs) -> Result<(String, Option<PathBuf>), Failure> {
+    let shown = args.file.display();
+    let text = read_text(&args.file, "a CSV file")?;
+    let report = fit_measurements(args.kind, &text, args.units.system())
+        .map_err(|e| Failure::Input(format!("{shown}: {e}")))?;
+    if let Some(target) = &args.chart {
+        let svg = report
+            .chart()
+            .to_svg()
+            .map_err(|e| Failure::Input(e.to_string()))?;
+        emit(&svg, Some(target))?;
+    }
+    let text = match args.format {
+        FitFormat::Table => report.render_text(),
+        FitFormat::Toml => report.render_toml(),
+        FitFormat::Json => json_text(&report)?,
+    };
+    Ok((text, args.output.clone()))
+}

@@ -1,0 +1,150 @@
+//! A scenario's report: every vehicle's rows, composed by the staged kernel, with its
+//! verdicts.
+
+use bekker_shear::{PeakRule, Slip};
+use bekker_soil::SoilParams;
+use bekker_vehicle::{Footprint, Kind, Vehicle};
+
+use super::error::{ReportError, VehicleProblem};
+use super::rows::{Row, Rows};
+use super::scenario::{Compaction, Operating, Scenario};
+use super::stages::{RowSet, SoilContext, vehicle_rows};
+use super::units::UnitSystem;
+use super::verdict::Verdict;
+
+/// The rows of one vehicle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VehicleReport {
+    /// The vehicle's name.
+    pub name: String,
+    /// Track or wheeled.
+    pub kind: Kind,
+    /// The footprint it was evaluated with.
+    pub footprint: Footprint,
+    /// Its gross weight W, lb.
+    pub weight: f64,
+    /// Its grouser or tread height h, in.
+    pub grouser_height: f64,
+    /// The x at which its tractive force was evaluated, in.
+    pub x: f64,
+    /// Every row.
+    pub rows: Rows,
+    /// Its verdicts.
+    pub verdict: Verdict,
+    /// Warnings about the models' validity for this vehicle.
+    pub warnings: Vec<String>,
+}
+
+/// A complete BDTM report: the inputs it was made from and one column per vehicle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Report {
+    /// The soil's inputs.
+    pub soil: SoilParams,
+    /// The operating slip.
+    pub slip: Slip,
+    /// The operating x, in, when given.
+    pub x: Option<f64>,
+    /// The peak rule that normalised the shear curve.
+    pub peak_rule: PeakRule,
+    /// The slope θ, degrees.
+    pub slope_deg: f64,
+    /// Whether bulldozing was counted.
+    pub bulldozing: bool,
+    /// The compaction resistance in use.
+    pub compaction: Compaction,
+    /// The displacement S at which y_max was taken, in.
+    pub peak_displacement: f64,
+    /// One report per vehicle, in the scenario's order.
+    pub vehicles: Vec<VehicleReport>,
+    /// The unit system the report is printed in.
+    pub units: UnitSystem,
+    /// Remarks carried from the scenario.
+    pub notes: Vec<String>,
+}
+
+impl Report {
+    /// The vehicle with the largest drawbar pull (the first of equals).
+    pub fn best_pull(&self) -> Option<&VehicleReport> {
+        let pull = |v: &VehicleReport| v.rows.get(Row::DrawbarPull).unwrap_or(f64::NEG_INFINITY);
+        self.vehicles
+            .iter()
+            .reduce(|best, v| if pull(v) > pull(best) { v } else { best })
+    }
+}
+
+/// Evaluates every row for every vehicle of `scenario`.
+///
+/// ```
+/// use bekker_report::{Row, Scenario, evaluate};
+/// let report = evaluate(&Scenario::spreadsheet()?)?;
+/// let track = &report.vehicles[0].rows;
+/// // DP = A·c + W·tan φ − Rc is positive for the spreadsheet's track.
+/// assert!(track.get(Row::DrawbarPull).unwrap() > 0.0);
+/// # Ok::<(), bekker_report::ReportError>(())
+/// ```
+pub fn evaluate(scenario: &Scenario) -> Result<Report, ReportError> {
+    if scenario.vehicles.is_empty() {
+        return Err(ReportError::NoVehicles);
+    }
+    let operating = scenario.operating;
+    let context = SoilContext::new(&scenario.soil, &operating)?;
+    let vehicles = scenario
+        .vehicles
+        .iter()
+        .map(|vehicle| {
+            evaluate_vehicle(&context, &operating, vehicle).map_err(|problem| {
+                ReportError::Vehicle {
+                    vehicle: vehicle.name().to_owned(),
+                    problem,
+                }
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Report {
+        soil: context.soil.params(),
+        slip: operating.slip(),
+        x: operating.x(),
+        peak_rule: operating.peak_rule(),
+        slope_deg: operating.slope_deg(),
+        bulldozing: operating.bulldozing(),
+        compaction: operating.compaction(),
+        peak_displacement: context.shear.reference_displacement(),
+        vehicles,
+        units: scenario.units,
+        notes: scenario.notes.clone(),
+    })
+}
+
+fn evaluate_vehicle(
+    context: &SoilContext,
+    operating: &Operating,
+    vehicle: &Vehicle,
+) -> Result<VehicleReport, VehicleProblem> {
+    let mut warnings = Vec::new();
+    let mut rows = Rows::default();
+    vehicle_rows(
+        context,
+        operating,
+        vehicle,
+        RowSet::All,
+        Some(&mut warnings),
+        &mut rows,
+    )?;
+    let max_slope = rows.get(Row::MaxSlopeDeg).unwrap_or(0.0);
+    let gradeability = if max_slope > 0.0 {
+        format!("climbs slopes up to {max_slope:.2} deg (DP >= 0, the soil carrying W cos(theta))")
+    } else {
+        "cannot move on the flat (DP < 0 at 0 deg), so climbs no slope".to_owned()
+    };
+    Ok(VehicleReport {
+        name: vehicle.name().to_owned(),
+        kind: vehicle.kind(),
+        footprint: vehicle.footprint(),
+        weight: vehicle.weight(),
+        grouser_height: vehicle.grouser_height(),
+        x: vehicle.evaluation_x(operating.x())?,
+        verdict: Verdict::of(&rows, gradeability),
+        rows,
+        warnings,
+    })
+}

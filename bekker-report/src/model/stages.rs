@@ -1,0 +1,588 @@
+//! The staged kernel: the one place where a vehicle's rows are composed.
+//!
+//! A vehicle's rows are split into stages by the inputs they depend on, so that a caller that
+//! changes one input (a sweep, a chart) recomputes only the stages that read it:
+//!
+//! - [`SoilContext`]: the soil and the operating point's peak rule (the shear curve with its
+//!   r, S_m and y_max, tan φ, the cone index of eq. 25).
+//! - [`Geometry`]: the soil and the footprint's width, length and count (contact area, the
+//!   cohesion term A·c of eq. 19, the logarithms of the plate modulus kc/b + kφ, of kc + b·kφ and
+//!   of the length, which the sinkage of eq. 22 and the compaction of eq. 23 raise to 1/n).
+//! - [`Kinematics`]: the soil, the slip, x and the contact length (τ/τmax at i·x, eq. 10, its
+//!   mean over the contact, eq. 18, Janosi's factor).
+//! - [`Load`]: the soil, the weight, the slope, the footprint and the grousers (pressure,
+//!   strength, sinkage, compaction, the soil-thrust drawbar pulls of eq. 19 and 24, the WES
+//!   rows).
+//! - [`Pulls`]: what combines the kinematics with the load (tractive force and effort, the
+//!   tractive and Janosi drawbar pulls): a few multiplications.
+//! - On demand, the rows found by iteration or by another contact model: the gradeability
+//!   ([`max_slope_deg`], the slope at which [`Load`]'s drawbar pull reaches 0), the optimum
+//!   slip ([`Optimum`]) and Bekker's rigid wheel ([`RigidWheelRows`]).
+//!
+//! [`vehicle_rows`] composes them into a vehicle's [`Rows`]; the report calls it once per
+//! vehicle and a sweep fills the same stages with its memoisation. Every stage refuses what
+//! the report refuses, with the same error, so a sweep skips exactly the configurations that
+//! `bdtm run` would refuse.
+
+use bekker_shear::ShearCurve;
+use bekker_soil::{Contact, RigidWheel, Soil, SoilError, janosi_factor};
+use bekker_vehicle::Vehicle;
+use bekker_wes::{WesError, WesVehicle};
+
+use super::error::{ReportError, VehicleProblem};
+use super::rows::{Row, Rows};
+use super::scenario::{Compaction, Operating};
+
+/// What every vehicle's rows need of the soil, prepared once per soil and operating point:
+/// the soil with the operating point's peak rule, its shear curve (tan φ, r, S_m and y_max
+/// live in these) and its cone index.
+#[derive(Debug, Clone)]
+pub(crate) struct SoilContext {
+    pub(crate) soil: Soil,
+    pub(crate) shear: ShearCurve,
+    pub(crate) cone_index: Result<f64, WesError>,
+}
+
+impl SoilContext {
+    pub(crate) fn new(soil: &Soil, operating: &Operating) -> Result<SoilContext, ReportError> {
+        let shear = soil.shear().with_peak_rule(operating.peak_rule())?;
+        let soil = soil.with_shear(shear);
+        let cone_index = bekker_wes::cone_index(soil.bevameter(), soil.cone_depth());
+        Ok(SoilContext {
+            soil,
+            shear,
+            cone_index,
+        })
+    }
+}
+
+/// A value that must be finite, else the soil's overflow error for `quantity` (the error the
+/// checked functions of `bekker-soil` give for it).
+fn finite(quantity: &'static str, value: f64) -> Result<f64, VehicleProblem> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(VehicleProblem::Soil(SoilError::Overflow { quantity }))
+    }
+}
+
+/// What depends on the soil and the footprint's width, length and count only.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Geometry {
+    /// A = N·b·l, in².
+    area: f64,
+    /// A·c, lb.
+    cohesion: f64,
+    /// ln(kc/b + kφ).
+    ln_modulus: f64,
+    /// ln(kc + b·kφ).
+    ln_stiffness: f64,
+    /// ln l.
+    ln_length: f64,
+}
+
+impl Geometry {
+    pub(crate) fn new(
+        context: &SoilContext,
+        vehicle: &Vehicle,
+    ) -> Result<Geometry, VehicleProblem> {
+        let bevameter = context.soil.bevameter();
+        let footprint = vehicle.footprint();
+        let (b, l) = (footprint.width, footprint.length);
+        let area = finite("contact_area", f64::from(footprint.count) * b * l)?;
+        let modulus = finite("modulus", bevameter.kc() / b + bevameter.kphi())?;
+        Ok(Geometry {
+            area,
+            cohesion: area * context.soil.mohr_coulomb().cohesion(),
+            ln_modulus: modulus.ln(),
+            ln_stiffness: (bevameter.kc() + b * bevameter.kphi()).ln(),
+            ln_length: l.ln(),
+        })
+    }
+}
+
+/// What depends on the soil, the slip, x and the contact length only: the dimensionless
+/// kernels that the soil strength and the thrust multiply.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Kinematics {
+    /// τ/τmax at i·x (eq. 10).
+    force: f64,
+    /// The mean of τ/τmax over the contact length (eq. 18 over τmax·A).
+    mean: f64,
+    /// Janosi's factor 1 − (1 − e^(−t))/t at t = i·l/K, when the soil has a K.
+    janosi: Option<f64>,
+}
+
+impl Kinematics {
+    /// Fails when the x that applies lies outside the contact.
+    pub(crate) fn new(
+        context: &SoilContext,
+        operating: &Operating,
+        vehicle: &Vehicle,
+    ) -> Result<Kinematics, VehicleProblem> {
+        let x = vehicle.evaluation_x(operating.x())?;
+        Ok(Kinematics::at(
+            context,
+            operating.slip().get(),
+            x,
+            vehicle.footprint().length,
+        ))
+    }
+
+    /// At a slip in [0, 1] and an x in [0, l] on a contact of length l > 0 (in), which the
+    /// caller has checked (a chart's curve along the contact).
+    #[cfg_attr(not(feature = "charts"), allow(dead_code, reason = "read by charts"))]
+    pub(crate) fn at(context: &SoilContext, slip: f64, x: f64, l: f64) -> Kinematics {
+        let shear = &context.shear;
+        Kinematics {
+            force: shear.normalized_at(shear.k1() * slip * x),
+            mean: shear.mean_normalized_at(shear.k1() * slip * l),
+            janosi: context
+                .soil
+                .shear_modulus_k()
+                .map(|k| janosi_factor(slip * l / k)),
+        }
+    }
+}
+
+/// The WES rows.
+#[derive(Debug, Clone, Copy)]
+struct Wes {
+    mobility_index: f64,
+    vci1: f64,
+    vci50: f64,
+}
+
+/// What depends on the soil, the weight, the slope, the footprint and the grousers, and not
+/// on the slip or x.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Load {
+    weight: f64,
+    /// W·cos θ, the weight the soil carries, lb.
+    soil_weight: f64,
+    area: f64,
+    cone_index: f64,
+    grade: f64,
+    cohesion: f64,
+    friction: f64,
+    total: f64,
+    pressure: f64,
+    strength: f64,
+    sinkage: f64,
+    resistance: f64,
+    drawbar_pull: f64,
+    grouser_pull: f64,
+    wes: Option<Wes>,
+}
+
+impl Load {
+    /// Fails, as the report does, when a row would not be finite or the WES formulas refuse
+    /// the vehicle.
+    pub(crate) fn new(
+        context: &SoilContext,
+        operating: &Operating,
+        vehicle: &Vehicle,
+        geometry: &Geometry,
+    ) -> Result<Load, VehicleProblem> {
+        let soil = &context.soil;
+        let bevameter = soil.bevameter();
+        let footprint = vehicle.footprint();
+        let b = footprint.width;
+        let weight = vehicle.weight();
+        let (cos, sin) = operating.slope_cos_sin();
+        // On a slope the soil carries W·cos θ and the vehicle must also lift W·sin θ.
+        let soil_weight = weight * cos;
+        let grade = weight * sin;
+        let area = geometry.area;
+        let c = soil.mohr_coulomb().cohesion();
+        let tan = soil.mohr_coulomb().friction().tan();
+        let pressure = finite("ground_pressure", soil_weight / area)?;
+        // Eq. 19: H = A·c + W·tan φ.
+        let thrust = bekker_soil::Thrust {
+            cohesion: geometry.cohesion,
+            friction: soil_weight * tan,
+            total: finite("thrust_total", geometry.cohesion + soil_weight * tan)?,
+        };
+        // Eq. 8: τmax = c + p·tan φ.
+        let strength = finite("soil_strength", c + pressure * tan)?;
+        // Eq. 23 with its exponent restored, in logarithms so that it overflows only when the
+        // resistance itself does.
+        let compaction = |load: f64| {
+            if load == 0.0 {
+                0.0
+            } else {
+                bevameter.compaction_from_logs(load.ln(), geometry.ln_length, geometry.ln_stiffness)
+            }
+        };
+        let resistance = match operating.compaction() {
+            Compaction::Spreadsheet => finite("compaction_resistance", compaction(soil_weight))?,
+            Compaction::PerTrack => {
+                let count = f64::from(footprint.count);
+                let one = finite("compaction_resistance", compaction(soil_weight / count))?;
+                finite("compaction_resistance", count * one)?
+            }
+        };
+        // Eq. 24, with arccot(h/b) = atan2(b, h), π/2 at h = 0.
+        let h = vehicle.grouser_height();
+        let grousers = finite("grouser_thrust", thrust.with_grousers(h / b, b.atan2(h)))?;
+        let cone_index = context.cone_index.clone()?;
+        // Eq. 22: z = (p/(kc/b + kφ))^(1/n).
+        let sinkage = if pressure == 0.0 {
+            0.0
+        } else {
+            finite(
+                "sinkage",
+                bevameter.sinkage_from_logs(pressure.ln(), geometry.ln_modulus),
+            )?
+        };
+        let wes = match WesVehicle::of(vehicle) {
+            None => None,
+            Some(wes) => {
+                let mi = bekker_wes::mobility_index(&wes)?.value;
+                let vci = bekker_wes::vehicle_cone_index(wes.vci_kind(), mi)?;
+                Some(Wes {
+                    mobility_index: mi,
+                    vci1: vci.one_pass,
+                    vci50: vci.fifty_passes,
+                })
+            }
+        };
+        let load = Load {
+            weight,
+            soil_weight,
+            area,
+            cone_index,
+            grade,
+            cohesion: thrust.cohesion,
+            friction: thrust.friction,
+            total: thrust.total,
+            pressure,
+            strength,
+            sinkage,
+            resistance,
+            drawbar_pull: thrust.total - resistance - grade,
+            grouser_pull: grousers - resistance - grade,
+            wes,
+        };
+        match load.rows().find(|(_, v)| !v.is_finite()) {
+            Some((row, _)) => Err(VehicleProblem::NotFinite { row: row.key() }),
+            None => Ok(load),
+        }
+    }
+
+    /// The rows this stage gives, with their values, in the spreadsheet's order.
+    fn rows(&self) -> impl Iterator<Item = (Row, f64)> {
+        let w = self.weight;
+        let wes = self.wes.map(|wes| {
+            [
+                (Row::MobilityIndex, wes.mobility_index),
+                (Row::Vci1, wes.vci1),
+                (Row::Vci50, wes.vci50),
+                (Row::CiMinusVci1, self.cone_index - wes.vci1),
+                (Row::CiMinusVci50, self.cone_index - wes.vci50),
+            ]
+        });
+        [
+            (Row::ContactArea, self.area),
+            (Row::ThrustCohesion, self.cohesion),
+            (Row::ThrustFriction, self.friction),
+            (Row::ThrustTotal, self.total),
+            (Row::GroundPressure, self.pressure),
+            (Row::SoilStrength, self.strength),
+            (Row::Sinkage, self.sinkage),
+            (Row::CompactionResistance, self.resistance),
+            (Row::DrawbarPull, self.drawbar_pull),
+            (Row::DpPerWeight, self.drawbar_pull / w),
+            (Row::DrawbarPullGrouser, self.grouser_pull),
+            (Row::DpGrouserPerWeight, self.grouser_pull / w),
+            (Row::ConeIndex, self.cone_index),
+        ]
+        .into_iter()
+        .chain(wes.into_iter().flatten())
+        .chain(std::iter::once((Row::GradeResistance, self.grade)))
+    }
+
+    /// The drawbar pull DP from the soil thrust, lb.
+    #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
+    pub(crate) fn drawbar_pull(&self) -> f64 {
+        self.drawbar_pull
+    }
+
+    /// DP/W.
+    #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
+    pub(crate) fn dp_per_weight(&self) -> f64 {
+        self.drawbar_pull / self.weight
+    }
+}
+
+/// A row of [`Pulls`] that came out NaN or infinite: the cheap error of the per-configuration
+/// stage, which converts to the report's [`VehicleProblem::NotFinite`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct NotFinite(&'static str);
+
+impl From<NotFinite> for VehicleProblem {
+    fn from(NotFinite(row): NotFinite) -> VehicleProblem {
+        VehicleProblem::NotFinite { row }
+    }
+}
+
+/// What combines the kinematics with the load.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Pulls {
+    force: f64,
+    effort: f64,
+    tractive_pull: f64,
+    janosi: Option<(f64, f64)>,
+}
+
+impl Pulls {
+    /// Fails when a row would not be finite.
+    #[inline]
+    pub(crate) fn new(load: &Load, kinematics: &Kinematics) -> Result<Pulls, NotFinite> {
+        let force = load.strength * kinematics.force;
+        let effort = load.strength * kinematics.mean;
+        let tractive_pull = force * load.area - load.resistance - load.grade;
+        let janosi = kinematics.janosi.map(|factor| {
+            let thrust = load.total * factor;
+            (thrust, thrust - load.resistance - load.grade)
+        });
+        let pulls = Pulls {
+            force,
+            effort,
+            tractive_pull,
+            janosi,
+        };
+        // The values of `rows`, checked without building them: this runs once per
+        // configuration of a sweep, where the iterator costs about a tenth of its instructions.
+        let finite = force.is_finite()
+            && effort.is_finite()
+            && tractive_pull.is_finite()
+            && (tractive_pull / load.weight).is_finite()
+            && janosi.is_none_or(|(t, p)| t.is_finite() && p.is_finite());
+        debug_assert_eq!(finite, pulls.rows(load).all(|(_, v)| v.is_finite()));
+        if finite {
+            Ok(pulls)
+        } else {
+            let row = pulls.rows(load).find(|(_, v)| !v.is_finite());
+            Err(NotFinite(
+                row.map_or("tractive_force", |(row, _)| row.key()),
+            ))
+        }
+    }
+
+    /// The tractive force τ(i·x), psi.
+    #[cfg_attr(not(feature = "charts"), allow(dead_code, reason = "read by charts"))]
+    pub(crate) fn force(&self) -> f64 {
+        self.force
+    }
+
+    /// The tractive effort per unit area (1/l)·∫τ(i·x)dx, psi.
+    #[cfg_attr(not(feature = "charts"), allow(dead_code, reason = "read by charts"))]
+    pub(crate) fn effort(&self) -> f64 {
+        self.effort
+    }
+
+    /// The rows it gives, with their values.
+    fn rows(&self, load: &Load) -> impl Iterator<Item = (Row, f64)> {
+        let janosi = self
+            .janosi
+            .map(|(thrust, pull)| [(Row::ThrustJanosi, thrust), (Row::DrawbarPullJanosi, pull)]);
+        [
+            (Row::TractiveForce, self.force),
+            (Row::TractiveEffort, self.effort),
+            (Row::DrawbarPullTractive, self.tractive_pull),
+            (Row::DpTractivePerWeight, self.tractive_pull / load.weight),
+        ]
+        .into_iter()
+        .chain(janosi.into_iter().flatten())
+    }
+}
+
+/// Writes the closed-form rows of a configuration into `rows` (every row but the iterative
+/// ones and the rigid wheel's).
+pub(crate) fn closed_form_rows(load: &Load, pulls: &Pulls, rows: &mut Rows) {
+    *rows = Rows::default();
+    for (row, value) in load.rows().chain(pulls.rows(load)) {
+        rows.set(row, value);
+    }
+}
+
+/// The largest slope (degrees) on which [`Load`]'s drawbar pull is ≥ 0, the soil carrying
+/// W·cos θ: scanned down from just under 90° in half degrees to the first slope that holds,
+/// then bisected to 1e-9 degrees against the half degree above it. 0 when the vehicle cannot
+/// move on the flat.
+pub(crate) fn max_slope_deg(
+    context: &SoilContext,
+    operating: &Operating,
+    vehicle: &Vehicle,
+    geometry: &Geometry,
+) -> Result<f64, VehicleProblem> {
+    let dp = |deg: f64| {
+        Load::new(context, &operating.on_slope(deg), vehicle, geometry).map(|l| l.drawbar_pull)
+    };
+    const TOP: f64 = 90.0 - 1e-9;
+    if dp(TOP)? >= 0.0 {
+        return Ok(TOP);
+    }
+    let mut above = TOP;
+    let mut below = TOP;
+    while below > 0.0 {
+        below = (below - 0.5).max(0.0);
+        if dp(below)? >= 0.0 {
+            break;
+        }
+        above = below;
+    }
+    if dp(below)? < 0.0 {
+        return Ok(0.0);
+    }
+    while above - below > 1e-9 {
+        let mid = 0.5 * (above + below);
+        if dp(mid)? >= 0.0 {
+            below = mid;
+        } else {
+            above = mid;
+        }
+    }
+    Ok(below)
+}
+
+/// The optimum slip: the slip at which the tractive effort × A − Rc is largest, and that
+/// drawbar pull (less the grade resistance).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Optimum {
+    slip: f64,
+    drawbar_pull: f64,
+}
+
+impl Optimum {
+    pub(crate) fn new(
+        context: &SoilContext,
+        vehicle: &Vehicle,
+        load: &Load,
+    ) -> Result<Optimum, VehicleProblem> {
+        let (slip, mean) = context.shear.optimum_slip(vehicle.footprint().length)?;
+        Ok(Optimum {
+            slip: slip.get(),
+            drawbar_pull: load.strength * mean * load.area - load.resistance - load.grade,
+        })
+    }
+}
+
+/// Bekker's rigid wheel: each of a wheeled vehicle's 2·axles wheels carrying W·cos θ/(2·axles).
+#[derive(Debug, Clone)]
+pub(crate) struct RigidWheelRows {
+    sinkage: f64,
+    contact_length: f64,
+    resistance: f64,
+    bulldozing: Option<f64>,
+    drawbar_pull: f64,
+    /// The warning when the sinkage is too large for the model.
+    warning: Option<String>,
+}
+
+impl RigidWheelRows {
+    /// `None` for a vehicle without a wheel diameter.
+    pub(crate) fn new(
+        context: &SoilContext,
+        operating: &Operating,
+        vehicle: &Vehicle,
+        load: &Load,
+    ) -> Result<Option<RigidWheelRows>, VehicleProblem> {
+        let (Some(diameter), Some(axles)) = (vehicle.diameter(), vehicle.axles()) else {
+            return Ok(None);
+        };
+        let soil = &context.soil;
+        let width = vehicle.footprint().width;
+        let count = 2 * axles;
+        let wheels = f64::from(count);
+        let wheel = RigidWheel::new(diameter, width, load.soil_weight / wheels)?;
+        let contact = wheel.contact(soil)?;
+        let warning = (contact.sinkage > diameter / 4.0).then(|| {
+            format!(
+                "rigid-wheel sinkage {:.4} in exceeds D/4 = {:.4} in: Bekker's rigid wheel assumes a small sinkage",
+                contact.sinkage,
+                diameter / 4.0
+            )
+        });
+        let resistance = wheels * contact.compaction_resistance;
+        let bulldozing = if operating.bulldozing() {
+            let gamma = soil.unit_weight().ok_or(VehicleProblem::Missing {
+                field: "soil.unit_weight",
+                reason: "bulldozing needs the soil's unit weight (lb/in^3 or N/m^3)",
+            })?;
+            // The leading axle's two wheels push the soil; the others run in their ruts.
+            Some(2.0 * wheel.bulldozing_resistance(soil, &contact, gamma)?)
+        } else {
+            None
+        };
+        // Eq. 19 on the arcs' contact area.
+        let arcs = Contact::new(width, contact.contact_length, count, load.soil_weight)?;
+        let thrust = soil.thrust(&arcs)?.total;
+        Ok(Some(RigidWheelRows {
+            sinkage: contact.sinkage,
+            contact_length: contact.contact_length,
+            resistance,
+            bulldozing,
+            drawbar_pull: thrust - resistance - bulldozing.unwrap_or(0.0) - load.grade,
+            warning,
+        }))
+    }
+}
+
+/// Which rows to compute.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum RowSet {
+    /// Every row, the iterative ones (gradeability, optimum slip) included.
+    All,
+    /// Every row with a closed form; the iterative rows are left out.
+    #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "chosen by sweeps"))]
+    ClosedForm,
+}
+
+/// Every row of one vehicle: the stages filled once and composed. It allocates nothing
+/// unless `warnings` is given and there is something to warn about.
+pub(crate) fn vehicle_rows(
+    context: &SoilContext,
+    operating: &Operating,
+    vehicle: &Vehicle,
+    set: RowSet,
+    warnings: Option<&mut Vec<String>>,
+    rows: &mut Rows,
+) -> Result<(), VehicleProblem> {
+    let geometry = Geometry::new(context, vehicle)?;
+    let kinematics = Kinematics::new(context, operating, vehicle)?;
+    let load = Load::new(context, operating, vehicle, &geometry)?;
+    let pulls = Pulls::new(&load, &kinematics)?;
+    closed_form_rows(&load, &pulls, rows);
+    let mut put = |row: Row, value: f64| {
+        if value.is_finite() {
+            rows.set(row, value);
+            Ok(())
+        } else {
+            Err(VehicleProblem::NotFinite { row: row.key() })
+        }
+    };
+    if set == RowSet::All {
+        put(
+            Row::MaxSlopeDeg,
+            max_slope_deg(context, operating, vehicle, &geometry)?,
+        )?;
+        let optimum = Optimum::new(context, vehicle, &load)?;
+        put(Row::OptimumSlip, optimum.slip)?;
+        put(Row::DrawbarPullEffortMax, optimum.drawbar_pull)?;
+    }
+    if let Some(wheel) = RigidWheelRows::new(context, operating, vehicle, &load)? {
+        if let (Some(warnings), Some(warning)) = (warnings, wheel.warning) {
+            warnings.push(warning);
+        }
+        put(Row::WheelSinkage, wheel.sinkage)?;
+        put(Row::WheelContactLength, wheel.contact_length)?;
+        put(Row::WheelCompactionResistance, wheel.resistance)?;
+        if let Some(b) = wheel.bulldozing {
+            put(Row::WheelBulldozingResistance, b)?;
+        }
+        put(Row::DrawbarPullRigidWheel, wheel.drawbar_pull)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,138 @@
+//! The sweep's memoisation of the model's stages: a slot per value of the innermost axis for
+//! a stage that depends on it, and a generation count that forgets every slot at once when an
+//! input of the stage moves. A layer over the model's stages, never a computation of its own:
+//! the sweep's differential test proves it transparent.
+
+/// One stage's values for one vehicle: a slot per value of the innermost axis when the stage
+/// depends on it (so that the values survive while the outer axes it does not depend on
+/// change), else one slot. A slot holds the generation it was computed in; a change of an
+/// input starts a new generation, which empties every slot at once.
+#[derive(Debug, Clone)]
+pub(super) struct Stage<T> {
+    generation: u64,
+    slots: Vec<(u64, Option<T>)>,
+}
+
+impl<T: Copy> Stage<T> {
+    pub(super) fn new(slots: usize) -> Stage<T> {
+        Stage {
+            generation: 1,
+            slots: vec![(0, None); slots],
+        }
+    }
+
+    /// Forgets every slot.
+    pub(super) fn invalidate(&mut self) {
+        self.generation += 1;
+    }
+
+    /// Whether `slot` holds a value of the current generation.
+    #[inline]
+    pub(super) fn filled(&self, slot: usize) -> bool {
+        self.slots[slot].0 == self.generation
+    }
+
+    /// The value in `slot`, which must be filled (see [`Stage::filled`]).
+    #[inline]
+    pub(super) fn peek(&self, slot: usize) -> Option<&T> {
+        debug_assert!(self.filled(slot));
+        self.slots[slot].1.as_ref()
+    }
+
+    /// The value in `slot`, computed when the slot is empty.
+    #[inline]
+    pub(super) fn get(&mut self, slot: usize, compute: impl FnOnce() -> Option<T>) -> Option<&T> {
+        let entry = &mut self.slots[slot];
+        if entry.0 != self.generation {
+            *entry = (self.generation, compute());
+        }
+        entry.1.as_ref()
+    }
+}
+
+/// How one stage of one vehicle depends on the iteration: `inner` when it depends on the
+/// innermost axis and keeps a slot per value of it; `last` the innermost position (in the
+/// iteration order) of the other axes it depends on. A step of the odometer changes the axes
+/// from some position inwards: the stage is stale when that position is at or before `last`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct StagePlan {
+    pub(super) inner: bool,
+    pub(super) last: Option<usize>,
+}
+
+impl StagePlan {
+    /// The plan of a stage that depends on the axes at `positions`, in an iteration of
+    /// `axes` axes whose innermost one has `inner_count` values; a slot per value is kept only
+    /// up to `max_slots` values (beyond, the stage is recomputed at every step).
+    pub(super) fn new(
+        positions: impl Iterator<Item = usize>,
+        axes: usize,
+        inner_count: usize,
+        max_slots: usize,
+    ) -> StagePlan {
+        let positions: Vec<usize> = positions.collect();
+        let innermost = axes.checked_sub(1);
+        let inner = inner_count <= max_slots && innermost.is_some_and(|i| positions.contains(&i));
+        let last = positions
+            .into_iter()
+            .filter(|&p| !(inner && Some(p) == innermost))
+            .max();
+        StagePlan { inner, last }
+    }
+
+    /// How many slots the stage needs.
+    pub(super) fn slots(&self, inner_count: usize) -> usize {
+        if self.inner { inner_count } else { 1 }
+    }
+
+    /// The slot for the innermost axis's value `k`.
+    pub(super) fn slot(&self, k: usize) -> usize {
+        if self.inner { k } else { 0 }
+    }
+
+    /// Whether a step that changed the axes from position `from` inwards makes it stale.
+    pub(super) fn stale(&self, from: usize) -> bool {
+        self.last.is_some_and(|last| last >= from)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_stage_keeps_a_slot_per_inner_value_only_when_it_depends_on_it() {
+        // Three axes; the innermost (position 2) has 5 values.
+        let weight_like = StagePlan::new([0, 2].into_iter(), 3, 5, 4096);
+        assert_eq!(
+            weight_like,
+            StagePlan {
+                inner: true,
+                last: Some(0)
+            }
+        );
+        assert_eq!(weight_like.slots(5), 5);
+        assert!(weight_like.stale(0) && !weight_like.stale(1));
+        let slip_like = StagePlan::new([1].into_iter(), 3, 5, 4096);
+        assert_eq!(slip_like.slot(3), 0);
+        assert!(slip_like.stale(1) && !slip_like.stale(2));
+        // Too many inner values: no slots, recomputed at every step.
+        let big = StagePlan::new([0, 2].into_iter(), 3, 5000, 4096);
+        assert!(!big.inner && big.stale(2));
+        // No dependence: never stale (computed once).
+        assert!(!StagePlan::new([].into_iter(), 3, 5, 4096).stale(0));
+    }
+
+    #[test]
+    fn a_new_generation_empties_every_slot() {
+        let mut stage = Stage::<u32>::new(2);
+        assert!(!stage.filled(1));
+        assert_eq!(stage.get(1, || Some(7)), Some(&7));
+        assert_eq!(stage.get(1, || Some(8)), Some(&7));
+        assert!(stage.filled(1) && !stage.filled(0));
+        assert_eq!(stage.peek(1), Some(&7));
+        stage.invalidate();
+        assert_eq!(stage.get(1, || None), None);
+        assert_eq!(stage.get(1, || Some(9)), None);
+    }
+}

@@ -1,0 +1,138 @@
+//! The WES data of a vehicle: what the WES / NRMM mobility index needs of a vehicle beyond
+//! its footprint (bogies, shoes, clearance, engine, transmission, tyres). `bekker-wes` turns
+//! it into a mobility index; this crate only describes and validates it.
+
+use crate::{VehicleError, check};
+
+/// The transmission (the WES mobility index reads it as its transmission factor XF).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum Transmission {
+    /// Automatic (hydraulic) transmission: XF = 1.0 (the spreadsheet's code 1).
+    Automatic,
+    /// Manual transmission: XF = 1.05.
+    Manual,
+}
+
+/// The WES inputs of a tracked vehicle that its footprint does not give.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct TrackWes {
+    bogies: u32,
+    shoe_area: f64,
+    clearance: f64,
+    horsepower: f64,
+    transmission: Transmission,
+}
+
+impl TrackWes {
+    /// Validates: `bogies` in contact with the ground (0 for none, as on a small robot),
+    /// `shoe_area` of one track shoe (in², finite, > 0), ground `clearance` (in, finite, ≥ 0),
+    /// engine `horsepower` (hp, finite, ≥ 0) and the transmission.
+    pub fn new(
+        bogies: u32,
+        shoe_area: f64,
+        clearance: f64,
+        horsepower: f64,
+        transmission: Transmission,
+    ) -> Result<TrackWes, VehicleError> {
+        Ok(TrackWes {
+            bogies,
+            shoe_area: check("shoe_area", shoe_area, shoe_area > 0.0, "(0, inf) in^2")?,
+            clearance: check_clearance(clearance)?,
+            horsepower: check_horsepower(horsepower)?,
+            transmission,
+        })
+    }
+
+    /// Bogies in contact with the ground.
+    pub fn bogies(&self) -> u32 {
+        self.bogies
+    }
+
+    /// Area of one track shoe, in².
+    pub fn shoe_area(&self) -> f64 {
+        self.shoe_area
+    }
+
+    /// Ground clearance, in.
+    pub fn clearance(&self) -> f64 {
+        self.clearance
+    }
+
+    /// Engine power, hp.
+    pub fn horsepower(&self) -> f64 {
+        self.horsepower
+    }
+
+    /// The transmission.
+    pub fn transmission(&self) -> Transmission {
+        self.transmission
+    }
+}
+
+/// The WES inputs of a wheeled vehicle that its footprint does not give.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct WheelWes {
+    radius: f64,
+    clearance: f64,
+    horsepower: f64,
+    transmission: Transmission,
+    chains: bool,
+}
+
+impl WheelWes {
+    /// Validates: outside tyre `radius` (in, finite, > 0), ground `clearance` (in, finite,
+    /// ≥ 0), engine `horsepower` (hp, finite, ≥ 0), the transmission and whether the tyres
+    /// carry chains.
+    pub fn new(
+        radius: f64,
+        clearance: f64,
+        horsepower: f64,
+        transmission: Transmission,
+        chains: bool,
+    ) -> Result<WheelWes, VehicleError> {
+        Ok(WheelWes {
+            radius: check("radius", radius, radius > 0.0, "(0, inf) in")?,
+            clearance: check_clearance(clearance)?,
+            horsepower: check_horsepower(horsepower)?,
+            transmission,
+            chains,
+        })
+    }
+
+    /// Outside tyre radius, in.
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+
+    /// Ground clearance, in.
+    pub fn clearance(&self) -> f64 {
+        self.clearance
+    }
+
+    /// Engine power, hp.
+    pub fn horsepower(&self) -> f64 {
+        self.horsepower
+    }
+
+    /// The transmission.
+    pub fn transmission(&self) -> Transmission {
+        self.transmission
+    }
+
+    /// Whether the tyres carry chains.
+    pub fn chains(&self) -> bool {
+        self.chains
+    }
+}
+
+fn check_clearance(clearance: f64) -> Result<f64, VehicleError> {
+    check("clearance", clearance, clearance >= 0.0, "[0, inf) in")
+}
+
+fn check_horsepower(horsepower: f64) -> Result<f64, VehicleError> {
+    check("horsepower", horsepower, horsepower >= 0.0, "[0, inf) hp")
+}
