@@ -264,9 +264,21 @@ impl Load {
             grouser_pull: grousers - resistance - grade,
             wes,
         };
-        match load.rows().find(|(_, v)| !v.is_finite()) {
-            Some((row, _)) => Err(VehicleProblem::NotFinite { row: row.key() }),
-            None => Ok(load),
+        // Σ v·0 is 0 exactly when every v is finite (an infinity or a NaN makes it NaN): one
+        // pass without branches, the row named only on the error path.
+        if load.rows().map(|(_, v)| v * 0.0).sum::<f64>() == 0.0 {
+            Ok(load)
+        } else {
+            Err(load.first_not_finite())
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn first_not_finite(&self) -> VehicleProblem {
+        let row = self.rows().find(|(_, v)| !v.is_finite());
+        VehicleProblem::NotFinite {
+            row: row.map_or(Row::ContactArea.key(), |(row, _)| row.key()),
         }
     }
 
@@ -336,22 +348,23 @@ pub(crate) struct Pulls {
 }
 
 impl Pulls {
-    /// Fails when a row would not be finite.
-    #[inline]
+    /// Fails when a row would not be finite, naming the first such row.
     pub(crate) fn new(load: &Load, kinematics: &Kinematics) -> Result<Pulls, NotFinite> {
-        let force = load.strength * kinematics.force;
-        let effort = load.strength * kinematics.mean;
-        let tractive_pull = force * load.area - load.resistance - load.grade;
-        let janosi = kinematics.janosi.map(|factor| {
-            let thrust = load.total * factor;
-            (thrust, thrust - load.resistance - load.grade)
-        });
-        let pulls = Pulls {
+        Pulls::finite(load, kinematics)
+            .ok_or_else(|| Pulls::combine(load, kinematics).first_not_finite(load))
+    }
+
+    /// The pulls when every row is finite: the per-configuration stage of a sweep, which only
+    /// needs to know whether to skip.
+    #[inline(always)]
+    pub(crate) fn finite(load: &Load, kinematics: &Kinematics) -> Option<Pulls> {
+        let pulls = Pulls::combine(load, kinematics);
+        let Pulls {
             force,
             effort,
             tractive_pull,
             janosi,
-        };
+        } = pulls;
         // The values of `rows`, checked without building them: this runs once per
         // configuration of a sweep, where the iterator costs about a tenth of its instructions.
         let finite = force.is_finite()
@@ -360,14 +373,31 @@ impl Pulls {
             && (tractive_pull / load.weight).is_finite()
             && janosi.is_none_or(|(t, p)| t.is_finite() && p.is_finite());
         debug_assert_eq!(finite, pulls.rows(load).all(|(_, v)| v.is_finite()));
-        if finite {
-            Ok(pulls)
-        } else {
-            let row = pulls.rows(load).find(|(_, v)| !v.is_finite());
-            Err(NotFinite(
-                row.map_or("tractive_force", |(row, _)| row.key()),
-            ))
+        finite.then_some(pulls)
+    }
+
+    #[inline(always)]
+    fn combine(load: &Load, kinematics: &Kinematics) -> Pulls {
+        let force = load.strength * kinematics.force;
+        let tractive_pull = force * load.area - load.resistance - load.grade;
+        Pulls {
+            force,
+            effort: load.strength * kinematics.mean,
+            tractive_pull,
+            janosi: kinematics.janosi.map(|factor| {
+                let thrust = load.total * factor;
+                (thrust, thrust - load.resistance - load.grade)
+            }),
         }
+    }
+
+    /// The first of its rows that is not finite: the error path, kept out of the
+    /// per-configuration code.
+    #[cold]
+    #[inline(never)]
+    fn first_not_finite(&self, load: &Load) -> NotFinite {
+        let row = self.rows(load).find(|(_, v)| !v.is_finite());
+        NotFinite(row.map_or(Row::TractiveForce.key(), |(row, _)| row.key()))
     }
 
     /// The tractive force τ(i·x), psi.

@@ -1010,7 +1010,7 @@ impl Sweep {
                                 k,
                             )
                             .and_then(|(load, kinematics)| {
-                                Some((load, Pulls::new(load, kinematics).ok()?))
+                                Some((load, Pulls::finite(load, kinematics)?))
                             })
                         else {
                             tally.skipped += 1;
@@ -1086,7 +1086,7 @@ impl Sweep {
                             let load = kernel.load.peek(vehicle_plan.load.slot(k))?;
                             let kinematics =
                                 kernel.kinematics.peek(vehicle_plan.kinematics.slot(k))?;
-                            Pulls::new(load, kinematics).ok().map(|_| load)
+                            Pulls::finite(load, kinematics).map(|_| load)
                         });
                         let Some(load) = pulls else {
                             tally.skipped += 1;
