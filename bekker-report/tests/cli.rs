@@ -444,3 +444,48 @@ fn output_through_a_link_or_into_a_fifo_keeps_the_path_what_it_was() {
     assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo());
     assert_eq!(reader.join().unwrap(), expected);
 }
+
+#[test]
+fn a_report_option_before_a_subcommand_is_refused() {
+    // `bdtm --format json run FILE` once printed a table and exited 0: the options before a
+    // subcommand are those of `bdtm` alone, and clap refuses them with a subcommand.
+    let file = example("spreadsheet.toml");
+    let file = file.to_str().unwrap();
+    for args in [
+        vec!["--format", "json", "run", file],
+        vec!["--peak", "spreadsheet", "chart", "all"],
+        vec!["--output", "x.json", "soils"],
+    ] {
+        let out = bdtm(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(out.stdout.is_empty(), "{args:?} printed {}", text(&out.stdout));
+        let option = args[0];
+        let message = text(&out.stderr);
+        assert!(
+            message.contains("cannot be used with") && message.contains(option),
+            "{args:?}: {message}"
+        );
+    }
+    // After the subcommand the option applies.
+    let out = bdtm(&["run", file, "--format", "json"]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(text(&out.stdout).starts_with("{\n  \"unit_system\": \"imperial\""));
+}
+
+#[test]
+fn chart_and_fit_kinds_are_the_librarys() {
+    // Every kind of chart and fit is accepted by name, and a misspelt one is refused with the
+    // list (clap's value enums, no fallback to a default).
+    let out = bdtm(&["chart", "dpw-vs-kk"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains(
+        "[possible values: dpw-vs-k, tractive-force, tractive-effort-vs-slip, dp-vs-slip, all]"
+    ));
+    let out = bdtm(&["fit", "shears", "x.csv"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("[possible values: bevameter, mohr-coulomb, shear]"),
+        "{}",
+        text(&out.stderr)
+    );
+}

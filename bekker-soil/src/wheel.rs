@@ -63,7 +63,7 @@ pub fn janosi_factor(t: f64) -> f64 {
 
 /// Bekker's rigid wheel of diameter D and width b under a wheel load W_w, on a soil.
 ///
-/// Valid for small sinkage and n < 3; [`RigidWheel::sinkage`] beyond D/4 deserves a warning,
+/// Valid for small sinkage and n < 3; a sinkage ([`WheelContact::sinkage`]) beyond D/4 deserves a warning,
 /// and a sinkage beyond D/2 is outside the model.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RigidWheel {

@@ -272,6 +272,8 @@ fn readme_shows_the_two_set_up_commands_and_ci_runs_the_tests() {
     assert!(ci.contains("cargo test --workspace"));
     assert!(ci.contains("cargo clippy --workspace --all-targets -- -D warnings"));
     assert!(ci.contains("cargo xtask validate --check"));
+    assert!(ci.contains("cargo build -p bekker-report --no-default-features"));
+    assert!(ci.contains("RUSTDOCFLAGS=\"-D warnings\" cargo doc --workspace --no-deps"));
 }
 
 #[test]

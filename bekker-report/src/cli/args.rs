@@ -140,8 +140,13 @@ pub(crate) struct FitArgs {
     /// The unit system of the file's values (and of the fitted parameters).
     #[arg(long, value_enum, default_value_t = Units::Imperial)]
     pub(crate) units: Units,
-    /// Output: a table, a ready [soil] TOML fragment, or JSON keyed by scenario field.
-    #[arg(long, value_enum, default_value_t = FitFormat::Table)]
+    /// The output's form (`[soil]` in the help is the scenario file's table, not a link).
+    #[arg(
+        long,
+        value_enum,
+        default_value_t = FitFormat::Table,
+        help = "Output: a table, a ready [soil] TOML fragment, or JSON keyed by scenario field"
+    )]
     pub(crate) format: FitFormat,
     /// Also draw the data and the fitted curve to this SVG file.
     #[arg(long, value_name = "FILE.svg")]
@@ -217,12 +222,12 @@ pub(crate) enum Charts {
 }
 
 impl Charts {
-    /// `all`, then every kind of [`ChartKind::ALL`].
+    /// Every kind of [`ChartKind::ALL`], then `all`.
     const CHOICES: [Charts; ChartKind::ALL.len() + 1] = {
         let mut choices = [Charts::All; ChartKind::ALL.len() + 1];
         let mut i = 0;
         while i < ChartKind::ALL.len() {
-            choices[i + 1] = Charts::One(ChartKind::ALL[i]);
+            choices[i] = Charts::One(ChartKind::ALL[i]);
             i += 1;
         }
         choices
@@ -244,7 +249,7 @@ impl ValueEnum for Charts {
 
     fn to_possible_value(&self) -> Option<PossibleValue> {
         match self {
-            Charts::All => Some(PossibleValue::new("all").help("every chart")),
+            Charts::All => Some(PossibleValue::new("all").help("Every chart, in the paper's order")),
             Charts::One(kind) => kind.to_possible_value(),
         }
     }
@@ -292,7 +297,8 @@ impl Units {
 pub(crate) enum FitFormat {
     /// A table with standard errors, R^2 and RMS.
     Table,
-    /// A [soil] fragment to paste into a scenario file.
+    /// A fragment of the scenario file's soil table.
+    #[value(help = "A [soil] fragment to paste into a scenario file")]
     Toml,
     /// JSON keyed by scenario field names.
     Json,
