@@ -16,7 +16,8 @@
 //!   naming the vehicle and the row.
 //! - Errors name the vehicle, the field and its allowed range; nothing panics.
 //! - [`Scenario::spreadsheet`] is the paper's golden case; its rows reproduce the printed
-//!   spreadsheet within 1e-4 relative except the three rows SPEC §4 marks (*).
+//!   spreadsheet within 1e-4 relative except the rows the paper marks (*) and the grouser rows
+//!   (validation/REPORT.md).
 //!
 //! ```
 //! use bekker_report::{Row, Scenario, evaluate};

@@ -107,8 +107,10 @@ fn rigid_wheels_bulldozing_and_scenario_keys() {
         Row::WheelBulldozingResistance,
         Row::DrawbarPullRigidWheel,
     ] {
-        assert!(rows.get(row).unwrap().is_finite(), "{}", row.key());
+        assert!(rows.get(row).unwrap() > 0.0, "{}", row.key());
     }
+    // The hand value of the sinkage at D = 20 in: (675 / (2.1·32·√20))^(1/1.4) = 1.78244 in.
+    assert!((rows.get(Row::WheelSinkage).unwrap() - 1.782_435_938).abs() < 1e-8);
     // No Janosi K in this soil: no Janosi rows.
     assert_eq!(rows.get(Row::ThrustJanosi), None);
     // The rigid-wheel drawbar pull is the arc thrust less compaction and bulldozing.
@@ -122,20 +124,33 @@ fn rigid_wheels_bulldozing_and_scenario_keys() {
     let without = text.replace("unit_weight = 0.06", "");
     let err = evaluate(&parse_scenario(&without, FileFormat::Toml).unwrap()).unwrap_err();
     assert!(err.to_string().contains("unit_weight"), "{err}");
-    // A deep rut warns.
+    // Bekker's rigid-wheel sinkage of one of the four wheels, W_w = 225 lb on b = 4 in:
+    // z = (3·W_w / ((3 − n)·(kc + b·kφ)·√D))^(2/(2n + 1)) = (675 / (2.1·32·√D))^(1/1.4).
+    let sinkage = |d: f64| (675.0 / (2.1 * 32.0 * d.sqrt())).powf(1.0 / 1.4);
+    // D = 6 in: z = 2.740 in, past D/4 = 1.5 in (a warning) but within D/2 = 3 in.
+    let rut = text.replace("diameter = 20", "diameter = 6");
+    let report = evaluate(&parse_scenario(&rut, FileFormat::Toml).unwrap()).unwrap();
+    let z = report.vehicles[0].rows.get(Row::WheelSinkage).unwrap();
+    assert!((z - sinkage(6.0)).abs() < 1e-12 * z, "{z}");
+    assert!((z - 2.740).abs() < 1e-3, "{z}");
+    assert_eq!(
+        report.vehicles[0].warnings,
+        [format!(
+            "rigid-wheel sinkage {z:.4} in exceeds D/4 = 1.5000 in: Bekker's rigid wheel assumes a small sinkage"
+        )]
+    );
+    // D = 3 in: z = 3.510 in, past D/2 = 1.5 in, where the model has no meaning: an error.
     let small = text.replace("diameter = 20", "diameter = 3");
-    let deep = evaluate(&parse_scenario(&small, FileFormat::Toml).unwrap());
-    match deep {
-        Ok(report) => assert!(
-            report.vehicles[0]
-                .warnings
-                .iter()
-                .any(|w| w.contains("D/4")),
-            "{:?}",
-            report.vehicles[0].warnings
-        ),
-        Err(err) => assert!(err.to_string().contains("D/2"), "{err}"),
-    }
+    let err = evaluate(&parse_scenario(&small, FileFormat::Toml).unwrap()).unwrap_err();
+    let message = err.to_string();
+    let value = message
+        .strip_prefix("vehicle 'rover': wheel_sinkage = ")
+        .and_then(|rest| {
+            rest.split_once(" is out of range: allowed at most D/2 for Bekker's rigid wheel")
+        })
+        .and_then(|(value, _)| value.parse::<f64>().ok());
+    let value = value.unwrap_or_else(|| panic!("unexpected message: {message}"));
+    assert!((value - sinkage(3.0)).abs() < 1e-12 * value, "{message}");
     let bad_slope = text.replace("bulldozing = true", "slope_deg = 95");
     assert!(
         parse_scenario(&bad_slope, FileFormat::Toml)

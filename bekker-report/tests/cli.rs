@@ -458,7 +458,11 @@ fn a_report_option_before_a_subcommand_is_refused() {
     ] {
         let out = bdtm(&args);
         assert_eq!(out.status.code(), Some(2), "{args:?}");
-        assert!(out.stdout.is_empty(), "{args:?} printed {}", text(&out.stdout));
+        assert!(
+            out.stdout.is_empty(),
+            "{args:?} printed {}",
+            text(&out.stdout)
+        );
         let option = args[0];
         let message = text(&out.stderr);
         assert!(

@@ -1,10 +1,10 @@
-//! The golden case: the 1999 spreadsheet's printed output (SPEC §4, read off the paper's
+//! The golden case: the 1999 spreadsheet's printed output (read off the paper's
 //! "BDTM Spreadsheet / Output" slide), row by row, for the tracked and the wheeled column.
 
 use bekker_report::{Report, Row, SPREADSHEET_PEAK_STEP, Scenario, evaluate};
 use bekker_shear::PeakRule;
 
-/// The printed values, (row, track, wheeled), for every row not marked (*) in SPEC §4.
+/// The printed values, (row, track, wheeled), for every row the paper does not mark (*).
 /// `contact_area` is the spreadsheet's input row "Area" (150 for the track; 96 = 2·4·12 for
 /// the wheels, the hidden input its outputs pin down).
 const PRINTED: [(Row, f64, f64); 19] = [
@@ -66,7 +66,7 @@ fn starred_rows_follow_their_formulas() {
     let report = golden(PeakRule::Analytic);
     let (track, wheeled) = (&report.vehicles[0].rows, &report.vehicles[1].rows);
     // Grouser rows (*): the spreadsheet printed 572.103 and 451.656 (DP/W 0.63567 and
-    // 0.50184), which no reading of eq. 24 reproduces (SPEC §4). Eq. 24 itself, by hand for
+    // 0.50184), which no reading of eq. 24 reproduces. Eq. 24 itself, by hand for
     // the track: 30·(1 + 2·2/3) + 519.615·(1 + 0.64·(2/3)·atan(3/2)) − 24.0928 = 783.41; for
     // the wheels (h/b = 1/2): 19.2·2 + 519.615·(1 + 0.32·atan(2)) − 101.70 = 640.41.
     let grouser_track = track.get(Row::DrawbarPullGrouser).unwrap();

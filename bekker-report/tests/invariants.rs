@@ -169,7 +169,9 @@ proptest! {
     fn every_valid_report_renders_in_every_format(i in inputs()) {
         let report = evaluate(&parse_scenario(&toml(&i, false), FileFormat::Toml).unwrap()).unwrap();
         for text in [report.render_text(), report.render_markdown(), report.render_csv(), serde_json::to_value(&report).unwrap().to_string()] {
-            prop_assert!(!text.is_empty());
+            // Each rendering carries the model's main output: the tables its section, CSV and
+            // JSON its key.
+            prop_assert!(text.contains("Drawbar-Pull") || text.contains("drawbar_pull"), "{}", text);
             for word in text.split(|c: char| c.is_whitespace() || c == ',' || c == '|' || c == ':' || c == '"') {
                 prop_assert!(!matches!(word, "NaN" | "inf" | "-inf" | "null,"), "{} in {}", word, text);
             }

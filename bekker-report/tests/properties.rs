@@ -61,29 +61,57 @@ proptest! {
     #![proptest_config(config())]
 
     #[test]
-    fn every_row_is_finite_for_valid_input(
+    fn the_rows_of_valid_input_hold_their_equations(
         soil in soils(), vehicles in proptest::collection::vec(vehicles(), 1..4),
         slip in 0.0f64..=1.0, x_fraction in 0.0f64..=1.0,
     ) {
+        let params = soil;
         let soil = Soil::new(soil).unwrap();
         // x within every track's length.
         let shortest = vehicles.iter().map(|v| v.footprint().length).fold(f64::INFINITY, f64::min);
         let operating = Operating::new(slip, x_fraction * shortest).unwrap();
-        let scenario = Scenario::new(soil, operating, vehicles);
+        let scenario = Scenario::new(soil, operating, vehicles.clone());
         match evaluate(&scenario) {
             Ok(report) => {
-                for vehicle in &report.vehicles {
-                    for (row, value) in vehicle.rows.iter() {
-                        prop_assert!(value.is_finite(), "{} = {}", row.key(), value);
-                    }
-                    // thrust_total ≥ drawbar_pull, and tractive force ≤ soil strength.
+                let tan = params.friction_angle_deg.to_radians().tan();
+                let close = |a: f64, b: f64, tol: f64| (a - b).abs() <= tol * a.abs().max(b.abs()).max(1e-300);
+                for (vehicle, input) in report.vehicles.iter().zip(&vehicles) {
                     let rows = &vehicle.rows;
-                    prop_assert!(rows.get(Row::ThrustTotal) >= rows.get(Row::DrawbarPull));
-                    prop_assert!(rows.get(Row::TractiveForce).unwrap() <= rows.get(Row::SoilStrength).unwrap() * (1.0 + 1e-12));
-                    prop_assert!(rows.get(Row::TractiveEffort).unwrap() <= rows.get(Row::SoilStrength).unwrap() * (1.0 + 1e-12));
-                    let _ = vehicle.rows.get(Row::Sinkage).unwrap();
+                    let get = |row: Row| rows.get(row).unwrap();
+                    let print = input.footprint();
+                    let w = input.weight();
+                    // Every spreadsheet row is there, the WES rows exactly when the vehicle
+                    // has WES data.
+                    for row in Row::SPREADSHEET {
+                        prop_assert_eq!(rows.get(row).is_some(), !row.needs_wes() || input.wes().is_some(), "{}", row.key());
+                    }
+                    // The equations of the rows, recomputed here from the inputs: A = N·b·l,
+                    // p = W/A, eq. 19, eq. 8, eq. 22 and DP = H − Rc on the flat.
+                    let area = f64::from(print.count) * print.width * print.length;
+                    prop_assert!(close(get(Row::ContactArea), area, 1e-15));
+                    prop_assert!(close(get(Row::GroundPressure), w / area, 1e-15));
+                    prop_assert!(close(get(Row::ThrustTotal), area * params.cohesion + w * tan, 1e-12));
+                    prop_assert!(close(get(Row::SoilStrength), params.cohesion + w / area * tan, 1e-12));
+                    let z = (w / area / (params.kc / print.width + params.kphi)).powf(1.0 / params.n);
+                    prop_assert!(close(get(Row::Sinkage), z, 1e-9), "sinkage {} vs {z}", get(Row::Sinkage));
+                    prop_assert_eq!(get(Row::DrawbarPull), get(Row::ThrustTotal) - get(Row::CompactionResistance));
+                    prop_assert_eq!(get(Row::DpPerWeight), get(Row::DrawbarPull) / w);
+                    // The tractive force and effort never exceed the soil strength, and the
+                    // tractive pull is the force over the area less the resistance.
+                    let strength = get(Row::SoilStrength);
+                    prop_assert!(get(Row::TractiveForce) <= strength * (1.0 + 1e-12));
+                    prop_assert!(get(Row::TractiveEffort) <= strength * (1.0 + 1e-12));
+                    prop_assert_eq!(
+                        get(Row::DrawbarPullTractive),
+                        get(Row::TractiveForce) * area - get(Row::CompactionResistance)
+                    );
                 }
-                prop_assert!(!report.render_text().is_empty());
+                // The table shows every vehicle's column.
+                let table = report.render_text();
+                prop_assert!(table.contains("Drawbar-Pull"));
+                for vehicle in &report.vehicles {
+                    prop_assert!(table.contains(&vehicle.name));
+                }
             }
             // The only failure valid input may meet is a VCI formula outside its domain
             // (a very light vehicle with a high clearance gives MI below the fit's pole).
@@ -107,7 +135,19 @@ proptest! {
                     Err(err) => prop_assert!(x > 25.0 && err.to_string().contains("vehicle 'tracked': x ="), "{}", err),
                 }
             }
-            Err(err) => prop_assert!(!err.to_string().is_empty()),
+            // The message names the first input out of range and its allowed range.
+            Err(err) => {
+                let message = err.to_string();
+                if (0.0..=1.0).contains(&slip) {
+                    prop_assert!(!(x.is_finite() && x >= 0.0));
+                    prop_assert_eq!(message, format!("x = {x} is out of range: allowed [0, inf) in"));
+                } else {
+                    prop_assert_eq!(
+                        message,
+                        format!("operating point: slip = {slip} is out of range: allowed [0, 1] (a ratio, not a percentage)")
+                    );
+                }
+            }
         }
     }
 }

@@ -47,7 +47,8 @@ pub const PAPER_CONE_DEPTH: f64 = 1.0;
 
 const WONG: &str = "Wong, Theory of Ground Vehicles, table of Bekker soil values (Bekker; Land Locomotion Laboratory)";
 
-/// The catalogue (SPEC §7).
+/// The catalogue: Bekker values as tabulated by Wong, *Theory of Ground Vehicles*, with each
+/// entry's source.
 pub const CATALOGUE: [CatalogueEntry; 6] = [
     CatalogueEntry {
         name: "dry-sand-lll",

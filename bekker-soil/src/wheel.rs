@@ -1,5 +1,6 @@
 //! Beyond the spreadsheet: Janosi-Hanamoto thrust, and Bekker's rigid wheel with its
-//! compaction and bulldozing resistances (SPEC §8).
+//! compaction and bulldozing resistances (Bekker's rigid wheel as Wong gives it, *Theory of
+//! Ground Vehicles*, ch. 2).
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 

@@ -59,7 +59,7 @@ fn spreadsheet_track_by_hand() {
 
 #[test]
 fn spreadsheet_compaction_is_n_to_the_one_over_n_times_bekkers_sum() {
-    // SPEC §3: (W/l)^((n+1)/n) / [N·(W/(N·l))^((n+1)/n)] = N^((n+1)/n − 1) = N^(1/n).
+    // The spreadsheet's form of eq. 23 against Bekker's per-track sum: (W/l)^((n+1)/n) / [N·(W/(N·l))^((n+1)/n)] = N^((n+1)/n − 1) = N^(1/n).
     let soil = Soil::new(params(0.2, 30.0)).unwrap();
     for count in [1, 2, 3, 6] {
         let contact = Contact::new(3.0, 25.0, count, 900.0).unwrap();

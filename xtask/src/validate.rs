@@ -43,7 +43,8 @@ pub const PRINTED: [(Row, Option<f64>, Option<f64>); 22] = [
     (Row::CiMinusVci50, Some(-12.06), Some(59.265)),
 ];
 
-/// The known deviations of SPEC §4: (row, column, reason).
+/// The known deviations from the paper's printed spreadsheet, the rows it marks with (*) and
+/// the grouser rows no reading of eq. 24 reproduces: (row, column, reason).
 const DEVIATIONS: [(Row, &str, &str); 5] = [
     (Row::DrawbarPullGrouser, "tracked", GROUSER),
     (Row::DrawbarPullGrouser, "wheeled", GROUSER),

@@ -249,7 +249,9 @@ impl ValueEnum for Charts {
 
     fn to_possible_value(&self) -> Option<PossibleValue> {
         match self {
-            Charts::All => Some(PossibleValue::new("all").help("Every chart, in the paper's order")),
+            Charts::All => {
+                Some(PossibleValue::new("all").help("Every chart, in the paper's order"))
+            }
             Charts::One(kind) => kind.to_possible_value(),
         }
     }

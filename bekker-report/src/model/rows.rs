@@ -2,7 +2,7 @@
 
 use super::units::{Dimension, UnitSystem};
 
-/// One output row of the BDTM spreadsheet, per vehicle (SPEC §3).
+/// One output row of the BDTM spreadsheet, per vehicle, or a row beyond it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Row {
     /// A = N·b·l, in².
@@ -111,7 +111,7 @@ impl Section {
 }
 
 impl Row {
-    /// The rows of the 1999 spreadsheet (SPEC §3), in its order.
+    /// The rows of the 1999 spreadsheet, in its order.
     pub const SPREADSHEET: [Row; 22] = [
         Row::ContactArea,
         Row::ThrustCohesion,
@@ -137,7 +137,8 @@ impl Row {
         Row::CiMinusVci50,
     ];
 
-    /// The rows beyond the spreadsheet (SPEC §8).
+    /// The rows beyond the spreadsheet: slopes, Janosi's thrust, the optimum slip and Bekker's
+    /// rigid wheel.
     pub const BEYOND: [Row; 11] = [
         Row::GradeResistance,
         Row::MaxSlopeDeg,
@@ -185,7 +186,7 @@ impl Row {
         self as usize
     }
 
-    /// The JSON key of SPEC §3.
+    /// The row's key in JSON and CSV output (`drawbar_pull`, `dp_per_weight`, …).
     pub fn key(self) -> &'static str {
         self.meta().0
     }

@@ -192,7 +192,8 @@ impl Scenario {
     }
 
     /// The golden case: the inputs printed in the paper's spreadsheet, with the wheeled
-    /// column's unprinted inputs as its outputs pin them down (SPEC §4).
+    /// column's unprinted inputs as its printed outputs pin them down (validation/REPORT.md
+    /// lists every printed number and how it is reproduced).
     ///
     /// Soil: c = 0.2 psi, φ = 30°, γ = 0.06 lb/in³, z = 1 in, kφ = 3, kc = 20, n = 0.9,
     /// K1 = 0.3 /in, K2 = 2, K = 2 in; slip 0.2 at X = 9 in. A 900 lb vehicle on two
