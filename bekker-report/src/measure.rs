@@ -13,7 +13,7 @@ use thiserror::Error;
 
 #[cfg(feature = "charts")]
 use crate::chart::{LineChart, Series, SeriesStyle};
-use crate::model::{Dimension, UnitSystem};
+use crate::model::{Dimension, ModulusUnit, UnitSystem};
 use crate::render::format_significant;
 
 /// Which measurements are fitted.
@@ -141,7 +141,6 @@ pub fn fit_measurements(
     };
     let length = Dimension::Length.unit(units);
     let stress = Dimension::Pressure.unit(units);
-    let force = Dimension::Force.unit(units);
     let param = |key, estimate, unit: String, scenario_field| FittedParameter {
         key,
         estimate,
@@ -161,8 +160,13 @@ pub fn fit_measurements(
             let fit = fit_bevameter(&plates).map_err(in_line)?;
             (
                 vec![
-                    param("kc", fit.kc, format!("{force}/{length}^(n+1)"), true),
-                    param("kphi", fit.kphi, format!("{force}/{length}^(n+2)"), true),
+                    param("kc", fit.kc, ModulusUnit::Kc.unit(units).to_owned(), true),
+                    param(
+                        "kphi",
+                        fit.kphi,
+                        ModulusUnit::Kphi.unit(units).to_owned(),
+                        true,
+                    ),
                     param("n", fit.n, "-".to_owned(), true),
                 ],
                 fit.quality,

@@ -350,21 +350,36 @@ pub(crate) struct Pulls {
 impl Pulls {
     /// Fails when a row would not be finite, naming the first such row.
     pub(crate) fn new(load: &Load, kinematics: &Kinematics) -> Result<Pulls, NotFinite> {
-        Pulls::finite(load, kinematics)
-            .ok_or_else(|| Pulls::combine(load, kinematics).first_not_finite(load))
+        match Pulls::combine(load, kinematics) {
+            (pulls, true) => Ok(pulls),
+            (pulls, false) => Err(pulls.first_not_finite(load)),
+        }
     }
 
     /// The pulls when every row is finite: the per-configuration stage of a sweep, which only
     /// needs to know whether to skip.
-    #[inline(always)]
+    #[inline]
     pub(crate) fn finite(load: &Load, kinematics: &Kinematics) -> Option<Pulls> {
-        let pulls = Pulls::combine(load, kinematics);
-        let Pulls {
+        let (pulls, finite) = Pulls::combine(load, kinematics);
+        finite.then_some(pulls)
+    }
+
+    /// The pulls, and whether every row they give is finite.
+    #[inline]
+    fn combine(load: &Load, kinematics: &Kinematics) -> (Pulls, bool) {
+        let force = load.strength * kinematics.force;
+        let effort = load.strength * kinematics.mean;
+        let tractive_pull = force * load.area - load.resistance - load.grade;
+        let janosi = kinematics.janosi.map(|factor| {
+            let thrust = load.total * factor;
+            (thrust, thrust - load.resistance - load.grade)
+        });
+        let pulls = Pulls {
             force,
             effort,
             tractive_pull,
             janosi,
-        } = pulls;
+        };
         // The values of `rows`, checked without building them: this runs once per
         // configuration of a sweep, where the iterator costs about a tenth of its instructions.
         let finite = force.is_finite()
@@ -373,22 +388,7 @@ impl Pulls {
             && (tractive_pull / load.weight).is_finite()
             && janosi.is_none_or(|(t, p)| t.is_finite() && p.is_finite());
         debug_assert_eq!(finite, pulls.rows(load).all(|(_, v)| v.is_finite()));
-        finite.then_some(pulls)
-    }
-
-    #[inline(always)]
-    fn combine(load: &Load, kinematics: &Kinematics) -> Pulls {
-        let force = load.strength * kinematics.force;
-        let tractive_pull = force * load.area - load.resistance - load.grade;
-        Pulls {
-            force,
-            effort: load.strength * kinematics.mean,
-            tractive_pull,
-            janosi: kinematics.janosi.map(|factor| {
-                let thrust = load.total * factor;
-                (thrust, thrust - load.resistance - load.grade)
-            }),
-        }
+        (pulls, finite)
     }
 
     /// The first of its rows that is not finite: the error path, kept out of the
