@@ -5,11 +5,26 @@
 //! the spreadsheet (soil thrust, ground pressure, soil strength, tractive force and effort,
 //! sinkage, compaction resistance, the three drawbar pulls and their DP/W, cone index,
 //! mobility index and vehicle cone indexes) for any number of vehicles on one soil and
-//! operating point, rendered as the spreadsheet's text table or as JSON. The `bdtm` binary
-//! (feature `cli`, on by default) prints it; the library does no IO.
+//! operating point, rendered as the spreadsheet's text table, Markdown, CSV or JSON (serde).
+//! The library does no IO.
+//!
+//! Its model ([`Scenario`], [`evaluate`], [`Report`], [`Row`]) holds the only composition of
+//! the rows: a staged kernel (geometry, kinematics, load, pulls, and on demand the
+//! gradeability, the optimum slip and the rigid wheel) that the report fills once per vehicle
+//! and a sweep memoises.
+//!
+//! ## Features
+//! All on by default; with `default-features = false` the crate is the model and its
+//! renderings, with none of the dependencies below.
+//! - `files`: scenario files in TOML or JSON (`parse_scenario`) and field measurements in
+//!   CSV (`fit_measurements`); toml, serde_json.
+//! - `charts`: BDTM's charts as SVG (`chart`); plotters.
+//! - `sweep`: parallel design-space sweeps (`Sweep`); rayon.
+//! - `cli`: the `bdtm` binary; clap (and the three above).
 //!
 //! ## Units
-//! Inches, pounds-force, psi and degrees, the paper's system; each [`Row`] states its unit.
+//! Computed in inches, pounds-force, psi and degrees, the paper's system; each [`Row`] states
+//! its unit, and a report prints in its scenario's [`UnitSystem`] (imperial or SI).
 //!
 //! ## Invariants
 //! - Every row of a [`Report`] is finite; a row that would not be is a [`ReportError`]
