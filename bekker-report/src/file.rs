@@ -6,15 +6,19 @@
 //! is then converted to the internal system. Unknown keys are errors, with a suggestion when a
 //! known key is close.
 
+use bekker_shear::ShearInput;
 use bekker_soil::{
-    CATALOGUE, CatalogueEntry, PAPER_CONE_DEPTH, PAPER_K1, PAPER_K2, Soil, SoilError, SoilParams,
+    CATALOGUE, CatalogueEntry, PAPER_CONE_DEPTH, PAPER_K1, PAPER_K2, Soil, SoilError, SoilInput,
+    SoilParams,
 };
-use bekker_vehicle::{TrackSpec, Vehicle, VehicleError, WesData, WheeledSpec};
+use bekker_vehicle::{TrackSpec, Vehicle, VehicleError, VehicleInput, WesData, WheeledSpec};
 use bekker_vehicle::{TrackWes, Transmission, WheelWes};
 use serde_json::{Map, Value};
 use thiserror::Error;
 
-use crate::model::{Compaction, Dimension, ModulusUnit, Operating, Scenario, UnitSystem};
+use crate::model::{
+    Compaction, Dimension, ModulusUnit, Operating, OperatingInput, Scenario, UnitSystem,
+};
 
 /// The syntax of a scenario file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -198,40 +202,32 @@ pub fn parse_scenario(text: &str, format: FileFormat) -> Result<Scenario> {
     })
 }
 
-/// The allowed range of a number.
+/// The input of a model crate that a number of the file gives: the crate that validates it
+/// states its range, unit-free, and this boundary formats it in the file's units.
 #[derive(Debug, Clone, Copy)]
-enum Range {
-    /// (0, inf).
-    Positive,
-    /// [0, inf).
-    NonNegative,
-    /// [0, 1].
-    Unit,
-    /// [0, 90).
-    Angle,
-    /// [1, 1e12].
-    K2,
+enum Input {
+    Soil(SoilInput),
+    Shear(ShearInput),
+    Operating(OperatingInput),
+    Vehicle(VehicleInput),
 }
 
-impl Range {
-    fn contains(self, v: f64) -> bool {
-        v.is_finite()
-            && match self {
-                Range::Positive => v > 0.0,
-                Range::NonNegative => v >= 0.0,
-                Range::Unit => (0.0..=1.0).contains(&v),
-                Range::Angle => (0.0..90.0).contains(&v),
-                Range::K2 => (1.0..=bekker_shear::K2_MAX).contains(&v),
-            }
+impl Input {
+    fn contains(self, value: f64) -> bool {
+        match self {
+            Input::Soil(i) => i.contains(value),
+            Input::Shear(i) => i.contains(value),
+            Input::Operating(i) => i.contains(value),
+            Input::Vehicle(i) => i.contains(value),
+        }
     }
 
-    fn text(self) -> &'static str {
+    fn allowed(self) -> &'static str {
         match self {
-            Range::Positive => "(0, inf)",
-            Range::NonNegative => "[0, inf)",
-            Range::Unit => "[0, 1]",
-            Range::Angle => "[0, 90)",
-            Range::K2 => "[1, 1e12]",
+            Input::Soil(i) => i.allowed(),
+            Input::Shear(i) => i.allowed(),
+            Input::Operating(i) => i.allowed(),
+            Input::Vehicle(i) => i.allowed(),
         }
     }
 }
@@ -255,24 +251,37 @@ impl Unit {
     }
 }
 
-/// A number field: its range and unit.
+/// A number field: the input it gives (and so its range) and its unit in the file.
 #[derive(Debug, Clone, Copy)]
 struct Field {
-    range: Range,
+    input: Input,
     unit: Unit,
 }
 
-const fn field(range: Range, dimension: Dimension) -> Field {
+const fn field(input: Input, dimension: Dimension) -> Field {
     Field {
-        range,
+        input,
         unit: Unit::Of(dimension),
     }
 }
 
-const LENGTH: Field = field(Range::Positive, Dimension::Length);
-const HEIGHT: Field = field(Range::NonNegative, Dimension::Length);
-const WEIGHT: Field = field(Range::Positive, Dimension::Force);
-const POWER: Field = field(Range::NonNegative, Dimension::Power);
+const fn soil(input: SoilInput, dimension: Dimension) -> Field {
+    field(Input::Soil(input), dimension)
+}
+
+const fn vehicle(input: VehicleInput, dimension: Dimension) -> Field {
+    field(Input::Vehicle(input), dimension)
+}
+
+const WEIGHT: Field = vehicle(VehicleInput::Weight, Dimension::Force);
+const WIDTH: Field = vehicle(VehicleInput::Width, Dimension::Length);
+const LENGTH: Field = vehicle(VehicleInput::Length, Dimension::Length);
+const GROUSER_HEIGHT: Field = vehicle(VehicleInput::GrouserHeight, Dimension::Length);
+const DIAMETER: Field = vehicle(VehicleInput::Diameter, Dimension::Length);
+const VEHICLE_X: Field = vehicle(VehicleInput::X, Dimension::Length);
+const CLEARANCE: Field = vehicle(VehicleInput::Clearance, Dimension::Length);
+const HORSEPOWER: Field = vehicle(VehicleInput::Horsepower, Dimension::Power);
+const RADIUS: Field = vehicle(VehicleInput::Radius, Dimension::Length);
 
 /// The keys of each table, for unknown-key checks.
 const SOIL_KEYS: [&str; 11] = [
@@ -345,11 +354,11 @@ impl Reader {
         let Some(value) = table.number(key)? else {
             return Ok(None);
         };
-        if !spec.range.contains(value) {
+        if !spec.input.contains(value) {
             return Err(ScenarioError::OutOfRange {
                 path: table.path_of(key),
                 value: value.to_string(),
-                allowed: format!("{} {}", spec.range.text(), spec.unit.label(self.units)),
+                allowed: format!("{} {}", spec.input.allowed(), spec.unit.label(self.units)),
             });
         }
         let internal = match spec.unit {
@@ -369,7 +378,7 @@ impl Reader {
             path: table.path_of(key),
             expected: format!(
                 "a number in {} {}",
-                spec.range.text(),
+                spec.input.allowed(),
                 spec.unit.label(self.units)
             ),
         }
@@ -397,11 +406,12 @@ impl Reader {
             })?),
         };
         let base = entry.map(CatalogueEntry::params);
-        let n = match self.number(table, "n", field(Range::Positive, Dimension::Ratio), 0.0)? {
+        let n_field = soil(SoilInput::N, Dimension::Ratio);
+        let n = match self.number(table, "n", n_field, 0.0)? {
             Some(n) => n,
-            None => base.map(|b| b.n).ok_or_else(|| {
-                self.missing(table, "n", field(Range::Positive, Dimension::Ratio))
-            })?,
+            None => base
+                .map(|b| b.n)
+                .ok_or_else(|| self.missing(table, "n", n_field))?,
         };
         let value = |key: &str, spec: Field, from_base: Option<f64>| -> Result<f64> {
             match self.number(table, key, spec, n)? {
@@ -411,30 +421,30 @@ impl Reader {
         };
         let cohesion = value(
             "cohesion",
-            field(Range::NonNegative, Dimension::Pressure),
+            soil(SoilInput::Cohesion, Dimension::Pressure),
             base.map(|b| b.cohesion),
         )?;
         let friction_angle_deg = value(
             "friction_angle_deg",
-            field(Range::Angle, Dimension::Angle),
+            soil(SoilInput::FrictionAngleDeg, Dimension::Angle),
             base.map(|b| b.friction_angle_deg),
         )?;
-        let modulus = |unit| Field {
-            range: Range::NonNegative,
-            unit,
+        let modulus = |input, unit| Field {
+            input: Input::Soil(input),
+            unit: Unit::Modulus(unit),
         };
         let kc = value(
             "kc",
-            modulus(Unit::Modulus(ModulusUnit::Kc)),
+            modulus(SoilInput::Kc, ModulusUnit::Kc),
             base.map(|b| b.kc),
         )?;
         let kphi = value(
             "kphi",
-            modulus(Unit::Modulus(ModulusUnit::Kphi)),
+            modulus(SoilInput::Kphi, ModulusUnit::Kphi),
             base.map(|b| b.kphi),
         )?;
-        let k1_field = field(Range::Positive, Dimension::InverseLength);
-        let k2_field = field(Range::K2, Dimension::Ratio);
+        let k1_field = field(Input::Shear(ShearInput::K1), Dimension::InverseLength);
+        let k2_field = field(Input::Shear(ShearInput::K2), Dimension::Ratio);
         let (k1, k2) = (
             self.number(table, "k1", k1_field, n)?,
             self.number(table, "k2", k2_field, n)?,
@@ -458,16 +468,26 @@ impl Reader {
             ));
         }
         let shear_modulus_k = self
-            .number(table, "shear_modulus_k", LENGTH, n)?
+            .number(
+                table,
+                "shear_modulus_k",
+                soil(SoilInput::ShearModulusK, Dimension::Length),
+                n,
+            )?
             .or(base.and_then(|b| b.shear_modulus_k));
         let unit_weight = self.number(
             table,
             "unit_weight",
-            field(Range::NonNegative, Dimension::UnitWeight),
+            soil(SoilInput::UnitWeight, Dimension::UnitWeight),
             n,
         )?;
         let cone_depth = self
-            .number(table, "cone_depth", HEIGHT, n)?
+            .number(
+                table,
+                "cone_depth",
+                soil(SoilInput::ConeDepth, Dimension::Length),
+                n,
+            )?
             .unwrap_or(PAPER_CONE_DEPTH);
         Soil::new(SoilParams {
             cohesion,
@@ -486,14 +506,15 @@ impl Reader {
 
     fn operating(&self, table: &Table) -> Result<(f64, Option<f64>, Extras)> {
         table.check_keys(&["slip", "x", "slope_deg", "bulldozing", "compaction"], &[])?;
-        let slip_field = field(Range::Unit, Dimension::Ratio);
+        let slip_field = field(Input::Shear(ShearInput::Slip), Dimension::Ratio);
         let slip = self.required(table, "slip", slip_field, 0.0)?;
-        let x = self.number(table, "x", HEIGHT, 0.0)?;
+        let x_field = field(Input::Operating(OperatingInput::X), Dimension::Length);
+        let x = self.number(table, "x", x_field, 0.0)?;
         let slope_deg = self
             .number(
                 table,
                 "slope_deg",
-                field(Range::Angle, Dimension::Angle),
+                field(Input::Operating(OperatingInput::SlopeDeg), Dimension::Angle),
                 0.0,
             )?
             .unwrap_or(0.0);
@@ -577,12 +598,12 @@ impl Reader {
                 let vehicle = Vehicle::track(
                     name,
                     TrackSpec {
-                        width: self.required(table, "width", LENGTH, 0.0)?,
+                        width: self.required(table, "width", WIDTH, 0.0)?,
                         length: self.required(table, "length", LENGTH, 0.0)?,
                         count,
                         weight: weight_of(table)?,
                         grouser_height: self
-                            .number(table, "grouser_height", HEIGHT, 0.0)?
+                            .number(table, "grouser_height", GROUSER_HEIGHT, 0.0)?
                             .unwrap_or(0.0),
                     },
                 )
@@ -608,17 +629,17 @@ impl Reader {
                 let vehicle = Vehicle::wheeled(
                     name,
                     WheeledSpec {
-                        tyre_width: self.required(table, "width", LENGTH, 0.0)?,
+                        tyre_width: self.required(table, "width", WIDTH, 0.0)?,
                         print_length: self.required(table, "length", LENGTH, 0.0)?,
                         axles,
                         weight: weight_of(table)?,
                         tread_height: self
-                            .number(table, "grouser_height", HEIGHT, 0.0)?
+                            .number(table, "grouser_height", GROUSER_HEIGHT, 0.0)?
                             .unwrap_or(0.0),
                     },
                 )
                 .map_err(wrap)?;
-                let vehicle = match self.number(table, "diameter", LENGTH, 0.0)? {
+                let vehicle = match self.number(table, "diameter", DIAMETER, 0.0)? {
                     Some(d) => vehicle.with_diameter(d).map_err(wrap)?,
                     None => vehicle,
                 };
@@ -652,7 +673,7 @@ impl Reader {
                 Dimension::Length.unit(self.units)
             ),
         };
-        let vehicle = match self.number(table, "x", HEIGHT, 0.0)? {
+        let vehicle = match self.number(table, "x", VEHICLE_X, 0.0)? {
             Some(x) if x > length => return Err(beyond(table.path_of("x"), x, "")),
             Some(x) => vehicle.with_x(x).map_err(wrap)?,
             None => vehicle,
@@ -714,11 +735,11 @@ impl Reader {
             self.required(
                 table,
                 "shoe_area",
-                field(Range::Positive, Dimension::Area),
+                vehicle(VehicleInput::ShoeArea, Dimension::Area),
                 0.0,
             )?,
-            self.required(table, "clearance", HEIGHT, 0.0)?,
-            self.required(table, "horsepower", POWER, 0.0)?,
+            self.required(table, "clearance", CLEARANCE, 0.0)?,
+            self.required(table, "horsepower", HORSEPOWER, 0.0)?,
             self.transmission(table)?,
         )
         .map_err(|e| vehicle_error(table, e))
@@ -730,9 +751,9 @@ impl Reader {
             &[("bogies", "radius (bogies are for tracks)")],
         )?;
         WheelWes::new(
-            self.required(table, "radius", LENGTH, 0.0)?,
-            self.required(table, "clearance", HEIGHT, 0.0)?,
-            self.required(table, "horsepower", POWER, 0.0)?,
+            self.required(table, "radius", RADIUS, 0.0)?,
+            self.required(table, "clearance", CLEARANCE, 0.0)?,
+            self.required(table, "horsepower", HORSEPOWER, 0.0)?,
             self.transmission(table)?,
             table.boolean("chains")?.unwrap_or(false),
         )

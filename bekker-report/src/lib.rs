@@ -62,9 +62,9 @@ mod measure;
 mod sweep;
 
 pub use model::{
-    Compaction, Dimension, Go, ModulusUnit, Operating, Report, ReportError, Row, Rows,
-    SPREADSHEET_PEAK_STEP, Scenario, Section, UnitSystem, VehicleProblem, VehicleReport, Verdict,
-    evaluate,
+    Compaction, Dimension, Go, ModulusUnit, Operating, OperatingInput, Report, ReportError, Row,
+    Rows, SPREADSHEET_PEAK_STEP, Scenario, Section, UnitSystem, VehicleProblem, VehicleReport,
+    Verdict, evaluate,
 };
 pub use render::{SIGNIFICANT_DIGITS, format_significant, render_catalogue};
 

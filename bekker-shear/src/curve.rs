@@ -1,6 +1,7 @@
 //! Bekker's aperiodic shear-displacement curve (eq. 2 to 10 of the paper) and its slip integral.
 
 use crate::error::{ShearError, check_range};
+use crate::input::ShearInput;
 use crate::slip::Slip;
 
 /// Largest K2 accepted. Above it the curve's rise is shorter than f64 can resolve against its
@@ -70,8 +71,8 @@ impl ShearCurve {
     /// `k1` is K1 in 1/length (finite, > 0); `k2` is K2, dimensionless, in [1, 1e12]. K2 < 1
     /// makes the curve oscillate and go negative, so it is refused.
     pub fn new(k1: f64, k2: f64) -> Result<ShearCurve, ShearError> {
-        let k1 = check_range("k1", k1, 0.0, true, f64::MAX, "(0, inf) 1/length")?;
-        let k2 = check_range("k2", k2, 1.0, false, K2_MAX, "[1, 1e12] (dimensionless)")?;
+        let k1 = ShearInput::K1.check(k1)?;
+        let k2 = ShearInput::K2.check(k2)?;
         let r = (k2 - 1.0).sqrt() * (k2 + 1.0).sqrt();
         let alpha = -1.0 / (k2 + r);
         let beta = -(k2 + r);
@@ -104,7 +105,8 @@ impl ShearCurve {
         let u_ref = match rule {
             PeakRule::Analytic => self.u_peak,
             PeakRule::Tabulated { step } => {
-                let step = check_range("peak_step", step, 0.0, true, f64::MAX, "(0, inf) length")?;
+                let step =
+                    check_range("peak_step", step, 0.0, true, f64::MAX, "(0, inf)", "length")?;
                 let s_peak = self.peak_displacement();
                 let below = (s_peak / step).floor() * step;
                 let above = below + step;
@@ -125,6 +127,7 @@ impl ShearCurve {
                     PeakRule::Analytic => 0.0,
                 },
                 allowed: "a step small enough that the tabulated peak is non-zero",
+                unit: "",
             });
         }
         Ok(ShearCurve {
@@ -190,7 +193,7 @@ impl ShearCurve {
     /// (stress). The result has the unit of `tau_max`.
     pub fn tractive_force(&self, tau_max: f64, slip: Slip, x: f64) -> Result<f64, ShearError> {
         let tau_max = check_tau(tau_max)?;
-        let x = check_range("x", x, 0.0, false, f64::MAX, "[0, inf) length")?;
+        let x = check_range("x", x, 0.0, false, f64::MAX, "[0, inf)", "length")?;
         Ok(tau_max * self.normalized_at(self.k1 * slip.get() * x))
     }
 
@@ -289,7 +292,15 @@ impl ShearCurve {
 
     /// Converts a displacement (length) to u = K1·S after checking it.
     fn u(&self, s: f64) -> Result<f64, ShearError> {
-        let s = check_range("displacement", s, 0.0, false, f64::MAX, "[0, inf) length")?;
+        let s = check_range(
+            "displacement",
+            s,
+            0.0,
+            false,
+            f64::MAX,
+            "[0, inf)",
+            "length",
+        )?;
         Ok(self.k1 * s)
     }
 
@@ -396,9 +407,17 @@ fn series_mean_shape(alpha: f64, beta: f64, big_u: f64) -> f64 {
 }
 
 fn check_tau(tau_max: f64) -> Result<f64, ShearError> {
-    check_range("tau_max", tau_max, 0.0, false, f64::MAX, "[0, inf) stress")
+    check_range(
+        "tau_max",
+        tau_max,
+        0.0,
+        false,
+        f64::MAX,
+        "[0, inf)",
+        "stress",
+    )
 }
 
 fn check_length(length: f64) -> Result<f64, ShearError> {
-    check_range("length", length, 0.0, true, f64::MAX, "(0, inf) length")
+    check_range("length", length, 0.0, true, f64::MAX, "(0, inf)", "length")
 }

@@ -10,14 +10,16 @@ use thiserror::Error;
 #[non_exhaustive]
 pub enum ShearError {
     /// An input lies outside its allowed range (this includes NaN and infinities).
-    #[error("{field} = {value} is out of range: allowed {allowed}")]
+    #[error("{field} = {value} is out of range: allowed {allowed}{}", unit_suffix(.unit))]
     OutOfRange {
         /// The input's name, as a user writes it (for example `k2`).
         field: &'static str,
         /// The value that was given.
         value: f64,
-        /// The allowed range, with its unit.
+        /// The allowed range or set, unit-free (`[1, 1e12]`).
         allowed: &'static str,
+        /// What the value is measured in (`length`), empty for nothing.
+        unit: &'static str,
     },
     /// A numerical integration did not reach its tolerance or produced a non-finite value.
     #[error(transparent)]
@@ -67,7 +69,8 @@ pub enum QuadratureError {
     },
 }
 
-/// Checks that `value` is finite and lies in `[min, max]` (or `(min, max]` when `open_min`).
+/// Checks that `value` is finite and lies in `[min, max]` (or `(min, max]` when `open_min`);
+/// the error states the range `allowed` and its `unit`.
 pub(crate) fn check_range(
     field: &'static str,
     value: f64,
@@ -75,6 +78,7 @@ pub(crate) fn check_range(
     open_min: bool,
     max: f64,
     allowed: &'static str,
+    unit: &'static str,
 ) -> Result<f64, ShearError> {
     let above_min = if open_min { value > min } else { value >= min };
     if value.is_finite() && above_min && value <= max {
@@ -84,6 +88,16 @@ pub(crate) fn check_range(
             field,
             value,
             allowed,
+            unit,
         })
+    }
+}
+
+/// " unit", or nothing for an empty unit: how an error joins a range and its unit.
+fn unit_suffix(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
     }
 }

@@ -35,10 +35,12 @@
 
 mod curve;
 mod error;
+mod input;
 mod quad;
 mod slip;
 
 pub use curve::{K2_MAX, PeakRule, ShearCurve};
 pub use error::{QuadratureError, ShearError};
+pub use input::ShearInput;
 pub use quad::{Integral, integrate, integrate_pieces};
 pub use slip::Slip;

@@ -1,6 +1,7 @@
 //! The slip ratio as a validated newtype.
 
-use crate::error::{ShearError, check_range};
+use crate::error::ShearError;
+use crate::input::ShearInput;
 
 /// Travel-reduction slip i = 1 − v_actual / v_track (eq. 14), a pure number in [0, 1].
 ///
@@ -23,15 +24,7 @@ impl Slip {
 
     /// Validates a slip ratio: a finite number in [0, 1].
     pub fn new(slip: f64) -> Result<Slip, ShearError> {
-        check_range(
-            "slip",
-            slip,
-            0.0,
-            false,
-            1.0,
-            "[0, 1] (a ratio, not a percentage)",
-        )
-        .map(Slip)
+        ShearInput::Slip.check(slip).map(Slip)
     }
 
     /// The slip as a plain number in [0, 1].

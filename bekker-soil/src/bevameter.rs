@@ -1,5 +1,6 @@
 //! Bevameter pressure-sinkage parameters and the sinkage and compaction they predict.
 
+use crate::SoilInput;
 use crate::error::{SoilError, check_min, finite};
 
 /// Bekker's pressure-sinkage parameters p = (kc/b + kφ)·z^n, from Bevameter plate tests.
@@ -27,9 +28,9 @@ pub struct Bevameter {
 impl Bevameter {
     /// Validates the three parameters (ranges in the type's documentation).
     pub fn new(kc: f64, kphi: f64, n: f64) -> Result<Bevameter, SoilError> {
-        let kc = check_min("kc", kc, 0.0, false, "[0, inf) lb/in^(n+1)")?;
-        let kphi = check_min("kphi", kphi, 0.0, false, "[0, inf) lb/in^(n+2)")?;
-        let n = check_min("n", n, 0.0, true, "(0, inf) (dimensionless)")?;
+        let kc = SoilInput::Kc.check(kc)?;
+        let kphi = SoilInput::Kphi.check(kphi)?;
+        let n = SoilInput::N.check(n)?;
         if kc == 0.0 && kphi == 0.0 {
             return Err(SoilError::NoBearingStrength);
         }
@@ -65,7 +66,7 @@ impl Bevameter {
     /// The sinkage z = (p / (kc/b + kφ))^(1/n) (in, eq. 22) under a pressure `pressure` ≥ 0
     /// (psi) on a width `width` > 0 (in).
     pub fn sinkage(&self, pressure: f64, width: f64) -> Result<f64, SoilError> {
-        let pressure = check_min("pressure", pressure, 0.0, false, "[0, inf) psi")?;
+        let pressure = check_min("pressure", pressure, 0.0, false, "[0, inf)", "psi")?;
         let modulus = self.modulus(width)?;
         if pressure == 0.0 {
             return Ok(0.0);
@@ -89,9 +90,9 @@ impl Bevameter {
         width: f64,
         length: f64,
     ) -> Result<f64, SoilError> {
-        let load = check_min("weight", load, 0.0, false, "[0, inf) lb")?;
+        let load = check_min("weight", load, 0.0, false, "[0, inf)", "lb")?;
         let width = check_width(width)?;
-        let length = check_min("length", length, 0.0, true, "(0, inf) in")?;
+        let length = check_min("length", length, 0.0, true, "(0, inf)", "in")?;
         if load == 0.0 {
             return Ok(0.0);
         }
@@ -119,5 +120,5 @@ impl Bevameter {
 }
 
 fn check_width(width: f64) -> Result<f64, SoilError> {
-    check_min("width", width, 0.0, true, "(0, inf) in")
+    check_min("width", width, 0.0, true, "(0, inf)", "in")
 }

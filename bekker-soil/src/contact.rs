@@ -27,16 +27,17 @@ pub struct Contact {
 impl Contact {
     /// Validates a contact patch (ranges in the type's documentation).
     pub fn new(width: f64, length: f64, count: u32, weight: f64) -> Result<Contact, SoilError> {
-        let width = check_min("width", width, 0.0, true, "(0, inf) in")?;
-        let length = check_min("length", length, 0.0, true, "(0, inf) in")?;
+        let width = check_min("width", width, 0.0, true, "(0, inf)", "in")?;
+        let length = check_min("length", length, 0.0, true, "(0, inf)", "in")?;
         if count == 0 {
             return Err(SoilError::OutOfRange {
                 field: "count",
                 value: 0.0,
                 allowed: "a whole number >= 1",
+                unit: "",
             });
         }
-        let weight = check_min("weight", weight, 0.0, true, "(0, inf) lb")?;
+        let weight = check_min("weight", weight, 0.0, true, "(0, inf)", "lb")?;
         let area = finite("contact_area", f64::from(count) * width * length)?;
         finite("ground_pressure", weight / area)?;
         Ok(Contact {

@@ -8,14 +8,16 @@ use thiserror::Error;
 #[non_exhaustive]
 pub enum SoilError {
     /// An input lies outside its allowed range (this includes NaN and infinities).
-    #[error("{field} = {value} is out of range: allowed {allowed}")]
+    #[error("{field} = {value} is out of range: allowed {allowed}{}", unit_suffix(.unit))]
     OutOfRange {
         /// The input's name, as a user writes it (for example `friction_angle_deg`).
         field: &'static str,
         /// The value that was given.
         value: f64,
-        /// The allowed range, with its unit.
+        /// The allowed range or set, unit-free (`[0, inf)`).
         allowed: &'static str,
+        /// The unit of the value and the range (`psi`), empty for none.
+        unit: &'static str,
     },
     /// kc and kφ are both zero, so the soil carries no load and sinkage is unbounded.
     #[error(
@@ -33,13 +35,15 @@ pub enum SoilError {
     Shear(#[from] ShearError),
 }
 
-/// Checks that `value` is finite and ≥ `min` (> `min` when `open_min`).
+/// Checks that `value` is finite and ≥ `min` (> `min` when `open_min`); the error states the
+/// range `allowed` and its `unit`.
 pub(crate) fn check_min(
     field: &'static str,
     value: f64,
     min: f64,
     open_min: bool,
     allowed: &'static str,
+    unit: &'static str,
 ) -> Result<f64, SoilError> {
     let above = if open_min { value > min } else { value >= min };
     if value.is_finite() && above {
@@ -49,7 +53,17 @@ pub(crate) fn check_min(
             field,
             value,
             allowed,
+            unit,
         })
+    }
+}
+
+/// " unit", or nothing for an empty unit: how an error joins a range and its unit.
+fn unit_suffix(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
     }
 }
 

@@ -43,6 +43,7 @@ mod catalogue;
 mod contact;
 mod error;
 mod fit;
+mod input;
 mod mohr;
 mod soil;
 pub mod units;
@@ -56,6 +57,7 @@ pub use fit::{
     BevameterFit, Estimate, FitError, FitQuality, MohrCoulombFit, PlatePoint, ShearFit,
     fit_bevameter, fit_mohr_coulomb, fit_shear,
 };
+pub use input::SoilInput;
 pub use mohr::{FrictionAngle, MohrCoulomb};
 pub use soil::{Soil, SoilParams, Thrust};
 pub use wheel::{RigidWheel, WheelContact, bearing_capacity_factors, janosi_factor};

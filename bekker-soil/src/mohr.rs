@@ -1,6 +1,7 @@
 //! Mohr-Coulomb strength (eq. 8) and the friction angle newtype.
 
 use crate::error::{SoilError, check_min};
+use crate::input::SoilInput;
 
 /// An angle of internal friction φ in [0°, 90°), with its tangent computed once.
 ///
@@ -23,18 +24,11 @@ pub struct FrictionAngle {
 impl FrictionAngle {
     /// Validates an angle in degrees: a finite number in [0, 90).
     pub fn from_degrees(degrees: f64) -> Result<FrictionAngle, SoilError> {
-        if degrees.is_finite() && (0.0..90.0).contains(&degrees) {
-            Ok(FrictionAngle {
-                degrees,
-                tan: degrees.to_radians().tan(),
-            })
-        } else {
-            Err(SoilError::OutOfRange {
-                field: "friction_angle_deg",
-                value: degrees,
-                allowed: "[0, 90) degrees",
-            })
-        }
+        let degrees = SoilInput::FrictionAngleDeg.check(degrees)?;
+        Ok(FrictionAngle {
+            degrees,
+            tan: degrees.to_radians().tan(),
+        })
     }
 
     /// The angle in degrees, in [0, 90).
@@ -71,7 +65,7 @@ pub struct MohrCoulomb {
 impl MohrCoulomb {
     /// Validates a cohesion c (psi, finite, ≥ 0) and pairs it with a friction angle.
     pub fn new(cohesion: f64, friction: FrictionAngle) -> Result<MohrCoulomb, SoilError> {
-        let cohesion = check_min("cohesion", cohesion, 0.0, false, "[0, inf) psi")?;
+        let cohesion = SoilInput::Cohesion.check(cohesion)?;
         Ok(MohrCoulomb { cohesion, friction })
     }
 
@@ -87,7 +81,7 @@ impl MohrCoulomb {
 
     /// The soil strength τmax = c + p·tan φ (psi) at a normal pressure `pressure` ≥ 0 (psi).
     pub fn strength(&self, pressure: f64) -> Result<f64, SoilError> {
-        let pressure = check_min("pressure", pressure, 0.0, false, "[0, inf) psi")?;
+        let pressure = check_min("pressure", pressure, 0.0, false, "[0, inf)", "psi")?;
         crate::error::finite(
             "soil_strength",
             self.cohesion + pressure * self.friction.tan,

@@ -5,6 +5,7 @@ use bekker_shear::ShearCurve;
 use crate::bevameter::Bevameter;
 use crate::contact::Contact;
 use crate::error::{SoilError, check_min, finite};
+use crate::input::SoilInput;
 use crate::mohr::{FrictionAngle, MohrCoulomb};
 
 /// The soil inputs of BDTM as plain numbers, before validation. Units: inches, pounds-force,
@@ -88,13 +89,13 @@ impl Soil {
         let shear = ShearCurve::new(params.k1, params.k2)?;
         let shear_modulus_k = params
             .shear_modulus_k
-            .map(|k| check_min("shear_modulus_k", k, 0.0, true, "(0, inf) in"))
+            .map(|k| SoilInput::ShearModulusK.check(k))
             .transpose()?;
         let unit_weight = params
             .unit_weight
-            .map(|g| check_min("unit_weight", g, 0.0, false, "[0, inf) lb/in^3"))
+            .map(|g| SoilInput::UnitWeight.check(g))
             .transpose()?;
-        let cone_depth = check_min("cone_depth", params.cone_depth, 0.0, false, "[0, inf) in")?;
+        let cone_depth = SoilInput::ConeDepth.check(params.cone_depth)?;
         Ok(Soil {
             mohr_coulomb,
             bevameter,
@@ -205,7 +206,14 @@ impl Soil {
     /// over N prints that each carry W/N (lb):
     /// H_g = A·c·(1 + 2h/b) + W·tan φ·(1 + 0.64·(h/b)·arccot(h/b)), arccot in radians.
     pub fn grouser_thrust(&self, contact: &Contact, grouser_height: f64) -> Result<f64, SoilError> {
-        let h = check_min("grouser_height", grouser_height, 0.0, false, "[0, inf) in")?;
+        let h = check_min(
+            "grouser_height",
+            grouser_height,
+            0.0,
+            false,
+            "[0, inf)",
+            "in",
+        )?;
         let b = contact.width();
         let ratio = h / b;
         // arccot(h/b) = atan2(b, h), which is π/2 at h = 0 and needs no division by h.

@@ -34,7 +34,7 @@ impl Soil {
         slip: Slip,
         modulus_k: f64,
     ) -> Result<f64, SoilError> {
-        let k = check_min("shear_modulus_k", modulus_k, 0.0, true, "(0, inf) in")?;
+        let k = check_min("shear_modulus_k", modulus_k, 0.0, true, "(0, inf)", "in")?;
         let total = self.thrust(contact)?.total;
         let t = slip.get() * contact.length() / k;
         finite("thrust_janosi", total * janosi_factor(t))
@@ -90,9 +90,9 @@ impl RigidWheel {
     /// Validates a wheel: diameter and width (in) and load (lb), each finite and > 0.
     pub fn new(diameter: f64, width: f64, load: f64) -> Result<RigidWheel, SoilError> {
         Ok(RigidWheel {
-            diameter: check_min("diameter", diameter, 0.0, true, "(0, inf) in")?,
-            width: check_min("width", width, 0.0, true, "(0, inf) in")?,
-            load: check_min("weight", load, 0.0, true, "(0, inf) lb")?,
+            diameter: check_min("diameter", diameter, 0.0, true, "(0, inf)", "in")?,
+            width: check_min("width", width, 0.0, true, "(0, inf)", "in")?,
+            load: check_min("weight", load, 0.0, true, "(0, inf)", "lb")?,
         })
     }
 
@@ -124,6 +124,7 @@ impl RigidWheel {
                 field: "n",
                 value: n,
                 allowed: "(0, 3) for Bekker's rigid wheel (its sinkage formula needs 3 − n > 0)",
+                unit: "",
             });
         }
         let stiffness = bevameter.kc() + self.width * bevameter.kphi();
@@ -145,6 +146,7 @@ impl RigidWheel {
                 field: "wheel_sinkage",
                 value: sinkage,
                 allowed: "at most D/2 for Bekker's rigid wheel (a larger wheel or a lighter load is needed)",
+                unit: "",
             });
         }
         let contact_angle = (1.0 - 2.0 * sinkage / self.diameter)
@@ -170,7 +172,14 @@ impl RigidWheel {
         contact: &WheelContact,
         unit_weight: f64,
     ) -> Result<f64, SoilError> {
-        let gamma = check_min("unit_weight", unit_weight, 0.0, false, "[0, inf) lb/in^3")?;
+        let gamma = check_min(
+            "unit_weight",
+            unit_weight,
+            0.0,
+            false,
+            "[0, inf)",
+            "lb/in^3",
+        )?;
         let c = soil.mohr_coulomb().cohesion();
         let phi = soil.mohr_coulomb().friction().radians();
         let (nc, _, two_ngamma_over_tan) = bearing_capacity_factors(phi);

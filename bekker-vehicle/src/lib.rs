@@ -43,8 +43,10 @@ use std::sync::Arc;
 
 use thiserror::Error;
 
+mod input;
 mod wes;
 
+pub use input::VehicleInput;
 pub use wes::{TrackWes, Transmission, WheelWes};
 
 /// Why a vehicle was refused.
@@ -52,14 +54,16 @@ pub use wes::{TrackWes, Transmission, WheelWes};
 #[non_exhaustive]
 pub enum VehicleError {
     /// An input lies outside its allowed range (this includes NaN and infinities).
-    #[error("{field} = {value} is out of range: allowed {allowed}")]
+    #[error("{field} = {value} is out of range: allowed {allowed}{}", unit_suffix(.unit))]
     OutOfRange {
         /// The input's name, as a user writes it (for example `width`).
         field: &'static str,
         /// The value that was given.
         value: f64,
-        /// The allowed range, with its unit.
+        /// The allowed range or set, unit-free (`(0, inf)`).
         allowed: &'static str,
+        /// The unit of the value and the range (`in`), empty for none.
+        unit: &'static str,
     },
     /// The evaluation distance x lies beyond the contact.
     #[error("x = {x} in is out of range: allowed [0, {length}] in (the contact length l)")]
@@ -214,8 +218,8 @@ pub struct Vehicle {
 impl Vehicle {
     /// Validates a tracked vehicle.
     pub fn track(name: impl Into<Arc<str>>, spec: TrackSpec) -> Result<Vehicle, VehicleError> {
-        let width = positive("width", spec.width)?;
-        let length = positive("length", spec.length)?;
+        let width = VehicleInput::Width.check(spec.width)?;
+        let length = VehicleInput::Length.check(spec.length)?;
         let count = at_least_one("count", spec.count)?;
         Vehicle::build(
             name.into(),
@@ -237,8 +241,8 @@ impl Vehicle {
 
     /// Validates a wheeled vehicle.
     pub fn wheeled(name: impl Into<Arc<str>>, spec: WheeledSpec) -> Result<Vehicle, VehicleError> {
-        let tyre_width = positive("width", spec.tyre_width)?;
-        let print_length = positive("length", spec.print_length)?;
+        let tyre_width = VehicleInput::Width.check(spec.tyre_width)?;
+        let print_length = VehicleInput::Length.check(spec.print_length)?;
         let axles = at_least_one("axles", spec.axles)?;
         let side_length = f64::from(axles) * print_length;
         Vehicle::build(
@@ -266,18 +270,13 @@ impl Vehicle {
         grouser_height: f64,
         footprint: Footprint,
     ) -> Result<Vehicle, VehicleError> {
-        let weight = positive("weight", weight)?;
-        let grouser_height = check(
-            "grouser_height",
-            grouser_height,
-            grouser_height >= 0.0,
-            "[0, inf) in",
-        )?;
+        let weight = VehicleInput::Weight.check(weight)?;
+        let grouser_height = VehicleInput::GrouserHeight.check(grouser_height)?;
         for (field, value) in [
             ("length", footprint.length),
             ("contact_area", footprint.area),
         ] {
-            check(field, value, true, "a finite product of the print's sizes")?;
+            finite_product(field, value)?;
         }
         Ok(Vehicle {
             name,
@@ -321,9 +320,10 @@ impl Vehicle {
                 field: "diameter",
                 value: diameter,
                 allowed: "only on wheeled vehicles",
+                unit: "",
             });
         }
-        self.diameter = Some(check("diameter", diameter, diameter > 0.0, "(0, inf) in")?);
+        self.diameter = Some(VehicleInput::Diameter.check(diameter)?);
         Ok(self)
     }
 
@@ -352,7 +352,7 @@ impl Vehicle {
 
     /// Sets the gross weight in place (lb, finite, > 0); on an error the vehicle is unchanged.
     pub fn set_weight(&mut self, weight: f64) -> Result<(), VehicleError> {
-        self.weight = positive("weight", weight)?;
+        self.weight = VehicleInput::Weight.check(weight)?;
         Ok(())
     }
 
@@ -361,7 +361,7 @@ impl Vehicle {
     pub fn set_gear_value(&mut self, field: GearField, value: f64) -> Result<(), VehicleError> {
         let (gear, footprint) = match (self.gear, field) {
             (_, GearField::GrouserHeight) => {
-                self.grouser_height = check("grouser_height", value, value >= 0.0, "[0, inf) in")?;
+                self.grouser_height = VehicleInput::GrouserHeight.check(value)?;
                 return Ok(());
             }
             (
@@ -373,15 +373,10 @@ impl Vehicle {
                 field,
             ) => {
                 let (width, length) = match field {
-                    GearField::Width => (positive("width", value)?, length),
-                    _ => (width, positive("length", value)?),
+                    GearField::Width => (VehicleInput::Width.check(value)?, length),
+                    _ => (width, VehicleInput::Length.check(value)?),
                 };
-                let area = check(
-                    "contact_area",
-                    f64::from(count) * width * length,
-                    true,
-                    "a finite product of the print's sizes",
-                )?;
+                let area = finite_product("contact_area", f64::from(count) * width * length)?;
                 (
                     Gear::Track {
                         width,
@@ -405,21 +400,11 @@ impl Vehicle {
                 field,
             ) => {
                 let (tyre_width, print_length) = match field {
-                    GearField::Width => (positive("width", value)?, print_length),
-                    _ => (tyre_width, positive("length", value)?),
+                    GearField::Width => (VehicleInput::Width.check(value)?, print_length),
+                    _ => (tyre_width, VehicleInput::Length.check(value)?),
                 };
-                let side = check(
-                    "length",
-                    f64::from(axles) * print_length,
-                    true,
-                    "a finite product of the print's sizes",
-                )?;
-                let area = check(
-                    "contact_area",
-                    2.0 * tyre_width * side,
-                    true,
-                    "a finite product of the print's sizes",
-                )?;
+                let side = finite_product("length", f64::from(axles) * print_length)?;
+                let area = finite_product("contact_area", 2.0 * tyre_width * side)?;
                 (
                     Gear::Wheeled {
                         tyre_width,
@@ -458,7 +443,7 @@ impl Vehicle {
 
     /// The same vehicle with another gross weight (lb, finite, > 0).
     pub fn with_weight(mut self, weight: f64) -> Result<Vehicle, VehicleError> {
-        self.weight = positive("weight", weight)?;
+        self.weight = VehicleInput::Weight.check(weight)?;
         Ok(self)
     }
 
@@ -531,30 +516,27 @@ impl Vehicle {
     }
 }
 
-fn check(
-    field: &'static str,
-    value: f64,
-    ok: bool,
-    allowed: &'static str,
-) -> Result<f64, VehicleError> {
-    if value.is_finite() && ok {
+/// `value` when finite: a product of valid sizes that did not overflow.
+fn finite_product(field: &'static str, value: f64) -> Result<f64, VehicleError> {
+    if value.is_finite() {
         Ok(value)
     } else {
         Err(VehicleError::OutOfRange {
             field,
             value,
-            allowed,
+            allowed: "a finite product of the print's sizes",
+            unit: "",
         })
     }
 }
 
-fn positive(field: &'static str, value: f64) -> Result<f64, VehicleError> {
-    let allowed = if field == "weight" {
-        "(0, inf) lb"
+/// " unit", or nothing for an empty unit: how an error joins a range and its unit.
+fn unit_suffix(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
     } else {
-        "(0, inf) in"
-    };
-    check(field, value, value > 0.0, allowed)
+        format!(" {unit}")
+    }
 }
 
 fn at_least_one(field: &'static str, count: u32) -> Result<u32, VehicleError> {
@@ -565,6 +547,7 @@ fn at_least_one(field: &'static str, count: u32) -> Result<u32, VehicleError> {
             field,
             value: 0.0,
             allowed: "a whole number >= 1",
+            unit: "",
         })
     }
 }

@@ -2,7 +2,7 @@
 //! its footprint (bogies, shoes, clearance, engine, transmission, tyres). `bekker-wes` turns
 //! it into a mobility index; this crate only describes and validates it.
 
-use crate::{VehicleError, check};
+use crate::{VehicleError, VehicleInput};
 
 /// The transmission (the WES mobility index reads it as its transmission factor XF).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -39,9 +39,9 @@ impl TrackWes {
     ) -> Result<TrackWes, VehicleError> {
         Ok(TrackWes {
             bogies,
-            shoe_area: check("shoe_area", shoe_area, shoe_area > 0.0, "(0, inf) in^2")?,
-            clearance: check_clearance(clearance)?,
-            horsepower: check_horsepower(horsepower)?,
+            shoe_area: VehicleInput::ShoeArea.check(shoe_area)?,
+            clearance: VehicleInput::Clearance.check(clearance)?,
+            horsepower: VehicleInput::Horsepower.check(horsepower)?,
             transmission,
         })
     }
@@ -95,9 +95,9 @@ impl WheelWes {
         chains: bool,
     ) -> Result<WheelWes, VehicleError> {
         Ok(WheelWes {
-            radius: check("radius", radius, radius > 0.0, "(0, inf) in")?,
-            clearance: check_clearance(clearance)?,
-            horsepower: check_horsepower(horsepower)?,
+            radius: VehicleInput::Radius.check(radius)?,
+            clearance: VehicleInput::Clearance.check(clearance)?,
+            horsepower: VehicleInput::Horsepower.check(horsepower)?,
             transmission,
             chains,
         })
@@ -127,12 +127,4 @@ impl WheelWes {
     pub fn chains(&self) -> bool {
         self.chains
     }
-}
-
-fn check_clearance(clearance: f64) -> Result<f64, VehicleError> {
-    check("clearance", clearance, clearance >= 0.0, "[0, inf) in")
-}
-
-fn check_horsepower(horsepower: f64) -> Result<f64, VehicleError> {
-    check("horsepower", horsepower, horsepower >= 0.0, "[0, inf) hp")
 }

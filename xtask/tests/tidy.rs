@@ -264,6 +264,22 @@ fn the_model_imports_no_front_end() {
 }
 
 #[test]
+fn scenario_files_take_their_ranges_from_the_model_crates() {
+    // Each input's allowed range is stated once, unit-free, by the crate that validates it
+    // (`SoilInput`, `ShearInput`, `VehicleInput`, `OperatingInput`); the scenario-file boundary
+    // only formats it in the file's units.
+    let text = read(&root().join("bekker-report/src/file.rs"));
+    for range in ["(0, inf)", "[0, inf)", "[0, 1]", "[0, 90)", "[1, 1e12]"] {
+        for (number, line) in code_lines(&text) {
+            assert!(
+                !line.contains(range),
+                "bekker-report/src/file.rs:{number} states the range {range}"
+            );
+        }
+    }
+}
+
+#[test]
 fn readme_shows_the_two_set_up_commands_and_ci_runs_the_tests() {
     let readme = read(&root().join("README.md"));
     assert!(readme.contains("cargo run --release"));

@@ -14,14 +14,16 @@ pub enum ReportError {
     #[error("the scenario has no vehicle: add at least one")]
     NoVehicles,
     /// An operating-point input lies outside its allowed range.
-    #[error("{field} = {value} is out of range: allowed {allowed}")]
+    #[error("{field} = {value} is out of range: allowed {allowed} {unit}")]
     OutOfRange {
         /// The input's name (for example `x`).
         field: &'static str,
         /// The value that was given.
         value: f64,
-        /// The allowed range, with its unit.
+        /// The allowed range, unit-free.
         allowed: &'static str,
+        /// The unit of the value and the range.
+        unit: &'static str,
     },
     /// The soil is invalid.
     #[error("soil: {0}")]

@@ -31,6 +31,73 @@ impl Compaction {
     }
 }
 
+/// An input of the operating point (the slip is `bekker_shear::ShearInput::Slip`), with its
+/// allowed range, stated once and unit-free: [`Operating`] validates with it, and scenario
+/// files check a value in their own unit system with it before converting.
+///
+/// ```
+/// use bekker_report::OperatingInput;
+/// assert_eq!(OperatingInput::SlopeDeg.allowed(), "[0, 90)");
+/// assert!(OperatingInput::X.contains(0.0) && !OperatingInput::X.contains(-1.0));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OperatingInput {
+    /// The distance x behind the front of a track at which the tractive force is read, in,
+    /// ≥ 0.
+    X,
+    /// The slope θ, degrees, in [0, 90).
+    SlopeDeg,
+}
+
+impl OperatingInput {
+    /// The input's name as a user writes it (`slope_deg`).
+    pub fn name(self) -> &'static str {
+        match self {
+            OperatingInput::X => "x",
+            OperatingInput::SlopeDeg => "slope_deg",
+        }
+    }
+
+    /// The allowed range, unit-free.
+    pub fn allowed(self) -> &'static str {
+        match self {
+            OperatingInput::X => "[0, inf)",
+            OperatingInput::SlopeDeg => "[0, 90)",
+        }
+    }
+
+    /// Whether `value` lies in the allowed range (NaN and infinities never do).
+    pub fn contains(self, value: f64) -> bool {
+        value.is_finite()
+            && match self {
+                OperatingInput::X => value >= 0.0,
+                OperatingInput::SlopeDeg => (0.0..90.0).contains(&value),
+            }
+    }
+
+    /// The unit of the internal system: `in` or `degrees`.
+    pub fn unit(self) -> &'static str {
+        match self {
+            OperatingInput::X => "in",
+            OperatingInput::SlopeDeg => "degrees",
+        }
+    }
+
+    /// `value` when it lies in the allowed range, else the error that names the input.
+    fn check(self, value: f64) -> Result<f64, ReportError> {
+        if self.contains(value) {
+            Ok(value)
+        } else {
+            Err(ReportError::OutOfRange {
+                field: self.name(),
+                value,
+                allowed: self.allowed(),
+                unit: self.unit(),
+            })
+        }
+    }
+}
+
 /// The operating point shared by every vehicle of a scenario.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Operating {
@@ -77,13 +144,7 @@ impl Operating {
     /// The same operating point with another operating x (in, finite, ≥ 0), every other
     /// setting kept.
     pub fn with_x(self, x: f64) -> Result<Operating, ReportError> {
-        if !(x.is_finite() && x >= 0.0) {
-            return Err(ReportError::OutOfRange {
-                field: "x",
-                value: x,
-                allowed: "[0, inf) in",
-            });
-        }
+        let x = OperatingInput::X.check(x)?;
         Ok(Operating { x: Some(x), ..self })
     }
 
@@ -95,14 +156,7 @@ impl Operating {
     /// The same operating point on a slope of `slope_deg` degrees, in [0, 90). The soil then
     /// carries W·cos θ and every drawbar pull subtracts the grade resistance W·sin θ.
     pub fn with_slope(self, slope_deg: f64) -> Result<Operating, ReportError> {
-        if !(slope_deg.is_finite() && (0.0..90.0).contains(&slope_deg)) {
-            return Err(ReportError::OutOfRange {
-                field: "slope_deg",
-                value: slope_deg,
-                allowed: "[0, 90) degrees",
-            });
-        }
-        Ok(self.on_slope(slope_deg))
+        Ok(self.on_slope(OperatingInput::SlopeDeg.check(slope_deg)?))
     }
 
     /// The same operating point with the rigid wheels' bulldozing resistance counted (it

@@ -1,0 +1,103 @@
+//! The soil inputs, each with its allowed range, stated once and unit-free: this crate
+//! validates with it, and a front end checks a value in its own unit system with it before
+//! converting (the bounds are 0, 90° and infinity, which no unit changes).
+
+use crate::SoilError;
+
+/// A soil input of BDTM (the shear curve's K1 and K2 are `bekker_shear::ShearInput`s).
+///
+/// ```
+/// use bekker_soil::SoilInput;
+/// assert_eq!(SoilInput::FrictionAngleDeg.allowed(), "[0, 90)");
+/// assert!(SoilInput::Kc.contains(0.0) && !SoilInput::N.contains(0.0));
+/// assert_eq!(SoilInput::Kphi.unit(), "lb/in^(n+2)");
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SoilInput {
+    /// Cohesion c, psi, ≥ 0.
+    Cohesion,
+    /// Angle of internal friction φ, degrees, in [0, 90).
+    FrictionAngleDeg,
+    /// Cohesive modulus kc, lb/in^(n+1), ≥ 0.
+    Kc,
+    /// Frictional modulus kφ, lb/in^(n+2), ≥ 0.
+    Kphi,
+    /// Exponent of deformation n, > 0.
+    N,
+    /// Janosi's shear deformation modulus K, in, > 0.
+    ShearModulusK,
+    /// Unit weight γ, lb/in³, ≥ 0.
+    UnitWeight,
+    /// Depth of the cone index, in, ≥ 0.
+    ConeDepth,
+}
+
+impl SoilInput {
+    /// The input's name as a user writes it (`friction_angle_deg`).
+    pub fn name(self) -> &'static str {
+        match self {
+            SoilInput::Cohesion => "cohesion",
+            SoilInput::FrictionAngleDeg => "friction_angle_deg",
+            SoilInput::Kc => "kc",
+            SoilInput::Kphi => "kphi",
+            SoilInput::N => "n",
+            SoilInput::ShearModulusK => "shear_modulus_k",
+            SoilInput::UnitWeight => "unit_weight",
+            SoilInput::ConeDepth => "cone_depth",
+        }
+    }
+
+    /// The allowed range, unit-free: `(0, inf)`, `[0, inf)` or `[0, 90)`.
+    pub fn allowed(self) -> &'static str {
+        match self {
+            SoilInput::FrictionAngleDeg => "[0, 90)",
+            SoilInput::N | SoilInput::ShearModulusK => "(0, inf)",
+            SoilInput::Cohesion
+            | SoilInput::Kc
+            | SoilInput::Kphi
+            | SoilInput::UnitWeight
+            | SoilInput::ConeDepth => "[0, inf)",
+        }
+    }
+
+    /// Whether `value` lies in the allowed range (NaN and infinities never do).
+    pub fn contains(self, value: f64) -> bool {
+        value.is_finite()
+            && match self {
+                SoilInput::FrictionAngleDeg => (0.0..90.0).contains(&value),
+                SoilInput::N | SoilInput::ShearModulusK => value > 0.0,
+                SoilInput::Cohesion
+                | SoilInput::Kc
+                | SoilInput::Kphi
+                | SoilInput::UnitWeight
+                | SoilInput::ConeDepth => value >= 0.0,
+            }
+    }
+
+    /// The unit of this crate's system (`psi`, `degrees`, `lb/in^(n+1)`, …).
+    pub fn unit(self) -> &'static str {
+        match self {
+            SoilInput::Cohesion => "psi",
+            SoilInput::FrictionAngleDeg => "degrees",
+            SoilInput::Kc => "lb/in^(n+1)",
+            SoilInput::Kphi => "lb/in^(n+2)",
+            SoilInput::N => "(dimensionless)",
+            SoilInput::ShearModulusK | SoilInput::ConeDepth => "in",
+            SoilInput::UnitWeight => "lb/in^3",
+        }
+    }
+
+    /// `value` when it lies in the allowed range, else the error that names the input.
+    pub(crate) fn check(self, value: f64) -> Result<f64, SoilError> {
+        if self.contains(value) {
+            Ok(value)
+        } else {
+            Err(SoilError::OutOfRange {
+                field: self.name(),
+                value,
+                allowed: self.allowed(),
+                unit: self.unit(),
+            })
+        }
+    }
+}
