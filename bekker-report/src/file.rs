@@ -684,7 +684,8 @@ impl Reader {
                     return Err(ScenarioError::Missing {
                         path: "operating.x".to_owned(),
                         expected: format!(
-                            "a number in [0, inf) {}: the distance behind the front of the track at which the tractive force is read (track {} has no x of its own)",
+                            "a number in {} {}: the distance behind the front of the track at which the tractive force is read (track {} has no x of its own)",
+                            OperatingInput::X.allowed(),
                             Dimension::Length.unit(self.units),
                             table.path
                         ),
