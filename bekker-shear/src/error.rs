@@ -10,7 +10,7 @@ use thiserror::Error;
 #[non_exhaustive]
 pub enum ShearError {
     /// An input lies outside its allowed range (this includes NaN and infinities).
-    #[error("{field} = {value} is out of range: allowed {allowed}{}", unit_suffix(.unit))]
+    #[error("{field} = {value} is out of range: allowed {allowed}{}{unit}", if unit.is_empty() { "" } else { " " })]
     OutOfRange {
         /// The input's name, as a user writes it (for example `k2`).
         field: &'static str,
@@ -90,14 +90,5 @@ pub(crate) fn check_range(
             allowed,
             unit,
         })
-    }
-}
-
-/// " unit", or nothing for an empty unit: how an error joins a range and its unit.
-fn unit_suffix(unit: &str) -> String {
-    if unit.is_empty() {
-        String::new()
-    } else {
-        format!(" {unit}")
     }
 }

@@ -8,7 +8,7 @@ use thiserror::Error;
 #[non_exhaustive]
 pub enum SoilError {
     /// An input lies outside its allowed range (this includes NaN and infinities).
-    #[error("{field} = {value} is out of range: allowed {allowed}{}", unit_suffix(.unit))]
+    #[error("{field} = {value} is out of range: allowed {allowed}{}{unit}", if unit.is_empty() { "" } else { " " })]
     OutOfRange {
         /// The input's name, as a user writes it (for example `friction_angle_deg`).
         field: &'static str,
@@ -55,15 +55,6 @@ pub(crate) fn check_min(
             allowed,
             unit,
         })
-    }
-}
-
-/// " unit", or nothing for an empty unit: how an error joins a range and its unit.
-fn unit_suffix(unit: &str) -> String {
-    if unit.is_empty() {
-        String::new()
-    } else {
-        format!(" {unit}")
     }
 }
 

@@ -54,7 +54,7 @@ pub use wes::{TrackWes, Transmission, WheelWes};
 #[non_exhaustive]
 pub enum VehicleError {
     /// An input lies outside its allowed range (this includes NaN and infinities).
-    #[error("{field} = {value} is out of range: allowed {allowed}{}", unit_suffix(.unit))]
+    #[error("{field} = {value} is out of range: allowed {allowed}{}{unit}", if unit.is_empty() { "" } else { " " })]
     OutOfRange {
         /// The input's name, as a user writes it (for example `width`).
         field: &'static str,
@@ -527,15 +527,6 @@ fn finite_product(field: &'static str, value: f64) -> Result<f64, VehicleError> 
             allowed: "a finite product of the print's sizes",
             unit: "",
         })
-    }
-}
-
-/// " unit", or nothing for an empty unit: how an error joins a range and its unit.
-fn unit_suffix(unit: &str) -> String {
-    if unit.is_empty() {
-        String::new()
-    } else {
-        format!(" {unit}")
     }
 }
 
