@@ -20,9 +20,9 @@
 //!   slip ([`Optimum`]) and Bekker's rigid wheel ([`RigidWheelRows`]).
 //!
 //! [`vehicle_rows`] composes them into a vehicle's [`Rows`]; the report calls it once per
-//! vehicle and a sweep fills the same stages with its memoisation. Every stage refuses what
-//! the report refuses, with the same error, so a sweep skips exactly the configurations that
-//! `bdtm run` would refuse.
+//! vehicle and a sweep fills the same stages with its memoisation. A stage fails with the
+//! report's own error, so a sweep skips exactly the configurations whose rows (of the row set
+//! it computes) the report refuses.
 
 use bekker_shear::ShearCurve;
 use bekker_soil::{Contact, RigidWheel, Soil, SoilError, janosi_factor};
@@ -198,10 +198,11 @@ impl Load {
         let tan = soil.mohr_coulomb().friction().tan();
         let pressure = finite("ground_pressure", soil_weight / area)?;
         // Eq. 19: H = A·c + W·tan φ.
+        let friction = soil_weight * tan;
         let thrust = bekker_soil::Thrust {
             cohesion: geometry.cohesion,
-            friction: soil_weight * tan,
-            total: finite("thrust_total", geometry.cohesion + soil_weight * tan)?,
+            friction,
+            total: finite("thrust_total", geometry.cohesion + friction)?,
         };
         // Eq. 8: τmax = c + p·tan φ.
         let strength = finite("soil_strength", c + pressure * tan)?;
@@ -273,6 +274,8 @@ impl Load {
         }
     }
 
+    /// The error that names the first row that is not finite: the error path, kept out of
+    /// the code that builds a load.
     #[cold]
     #[inline(never)]
     fn first_not_finite(&self) -> VehicleProblem {
