@@ -362,6 +362,7 @@ impl Pulls {
     /// The pulls when every row is finite: the per-configuration stage of a sweep, which only
     /// needs to know whether to skip.
     #[inline]
+    #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
     pub(crate) fn finite(load: &Load, kinematics: &Kinematics) -> Option<Pulls> {
         let (pulls, finite) = Pulls::combine(load, kinematics);
         finite.then_some(pulls)
