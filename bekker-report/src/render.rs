@@ -197,7 +197,7 @@ impl Report {
             format!(
                 "{} {}",
                 sig(unit.from_internal(value, s.n, u)),
-                unit.unit_with_exponent(u, &sig(unit.exponent(s.n)))
+                unit.unit_with_exponent(u, s.n, sig)
             )
         };
         let length = Dimension::Length.unit(u);

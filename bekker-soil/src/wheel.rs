@@ -8,6 +8,7 @@ use bekker_shear::Slip;
 
 use crate::contact::Contact;
 use crate::error::{SoilError, check_min, finite};
+use crate::input::SoilInput;
 use crate::soil::Soil;
 
 impl Soil {
@@ -34,7 +35,7 @@ impl Soil {
         slip: Slip,
         modulus_k: f64,
     ) -> Result<f64, SoilError> {
-        let k = check_min("shear_modulus_k", modulus_k, 0.0, true, "(0, inf)", "in")?;
+        let k = SoilInput::ShearModulusK.check(modulus_k)?;
         let total = self.thrust(contact)?.total;
         let t = slip.get() * contact.length() / k;
         finite("thrust_janosi", total * janosi_factor(t))
@@ -172,14 +173,7 @@ impl RigidWheel {
         contact: &WheelContact,
         unit_weight: f64,
     ) -> Result<f64, SoilError> {
-        let gamma = check_min(
-            "unit_weight",
-            unit_weight,
-            0.0,
-            false,
-            "[0, inf)",
-            "lb/in^3",
-        )?;
+        let gamma = SoilInput::UnitWeight.check(unit_weight)?;
         let c = soil.mohr_coulomb().cohesion();
         let phi = soil.mohr_coulomb().friction().radians();
         let (nc, _, two_ngamma_over_tan) = bearing_capacity_factors(phi);

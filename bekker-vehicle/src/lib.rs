@@ -420,13 +420,8 @@ impl Vehicle {
                 )
             }
         };
-        if let Some(x) = self.x
-            && !(0.0..=footprint.length).contains(&x)
-        {
-            return Err(VehicleError::XBeyondContact {
-                x,
-                length: footprint.length,
-            });
+        if let Some(x) = self.x {
+            check_x(x, footprint.length)?;
         }
         self.gear = gear;
         self.footprint = footprint;
@@ -507,12 +502,17 @@ impl Vehicle {
     }
 
     fn check_x(&self, x: f64) -> Result<f64, VehicleError> {
-        let length = self.footprint.length;
-        if x.is_finite() && (0.0..=length).contains(&x) {
-            Ok(x)
-        } else {
-            Err(VehicleError::XBeyondContact { x, length })
-        }
+        check_x(x, self.footprint.length)
+    }
+}
+
+/// `x` when it lies on a contact of length `length`: in [`VehicleInput::X`]'s range and at most
+/// the length.
+fn check_x(x: f64, length: f64) -> Result<f64, VehicleError> {
+    if VehicleInput::X.contains(x) && x <= length {
+        Ok(x)
+    } else {
+        Err(VehicleError::XBeyondContact { x, length })
     }
 }
 

@@ -162,19 +162,30 @@ impl ModulusUnit {
         }
     }
 
-    /// The unit's label in `system` with the soil's exponent as a number (`lb/in^1.9`).
-    pub fn unit_with_exponent(self, system: UnitSystem, exponent: &str) -> String {
-        let force = Dimension::Force.unit(system);
-        let length = Dimension::Length.unit(system);
-        format!("{force}/{length}^{exponent}")
-    }
-
-    /// The exponent of the length in the unit, for a soil of exponent `n`.
-    pub fn exponent(self, n: f64) -> f64 {
-        match self {
+    /// The unit's label in `system` for a soil of exponent `n`, the exponent written by
+    /// `show` (`lb/in^1.9`).
+    ///
+    /// ```
+    /// use bekker_report::{ModulusUnit, UnitSystem};
+    /// let label = ModulusUnit::Kphi.unit_with_exponent(UnitSystem::Si, 0.9, |e| e.to_string());
+    /// assert_eq!(label, "N/m^2.9");
+    /// ```
+    pub fn unit_with_exponent(
+        self,
+        system: UnitSystem,
+        n: f64,
+        show: impl Fn(f64) -> String,
+    ) -> String {
+        let exponent = match self {
             ModulusUnit::Kc => n + 1.0,
             ModulusUnit::Kphi => n + 2.0,
-        }
+        };
+        format!(
+            "{}/{}^{}",
+            Dimension::Force.unit(system),
+            Dimension::Length.unit(system),
+            show(exponent)
+        )
     }
 
     /// Converts an internal (imperial) value of a soil of exponent `n` to `system`.
