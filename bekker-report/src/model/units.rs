@@ -176,11 +176,15 @@ impl ModulusUnit {
         n: f64,
         show: impl Fn(f64) -> String,
     ) -> String {
+        let exponent = match self {
+            ModulusUnit::Kc => n + 1.0,
+            ModulusUnit::Kphi => n + 2.0,
+        };
         format!(
             "{}/{}^{}",
             Dimension::Force.unit(system),
             Dimension::Length.unit(system),
-            show(self.exponent(n))
+            show(exponent)
         )
     }
 
