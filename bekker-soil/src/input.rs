@@ -30,6 +30,14 @@ pub enum SoilInput {
     UnitWeight,
     /// Depth of the cone index, in, ≥ 0.
     ConeDepth,
+    /// Wong and Reece's a0 of the angle of maximum stress θm = (a0 + a1·i)·θ1, dimensionless,
+    /// in (0, 1).
+    ThetaMA0,
+    /// Wong and Reece's a1 of the angle of maximum stress θm = (a0 + a1·i)·θ1, dimensionless,
+    /// in [0, 1).
+    ThetaMA1,
+    /// The slip-sinkage coefficient n1 of n(i) = n + n1·i (Ding et al.), dimensionless, ≥ 0.
+    SlipSinkageN1,
 }
 
 impl SoilInput {
@@ -44,19 +52,25 @@ impl SoilInput {
             SoilInput::ShearModulusK => "shear_modulus_k",
             SoilInput::UnitWeight => "unit_weight",
             SoilInput::ConeDepth => "cone_depth",
+            SoilInput::ThetaMA0 => "theta_m_a0",
+            SoilInput::ThetaMA1 => "theta_m_a1",
+            SoilInput::SlipSinkageN1 => "slip_sinkage_n1",
         }
     }
 
-    /// The allowed range, unit-free: `(0, inf)`, `[0, inf)` or `[0, 90)`.
+    /// The allowed range, unit-free: `(0, inf)`, `[0, inf)`, `[0, 90)`, `(0, 1)` or `[0, 1)`.
     pub fn allowed(self) -> &'static str {
         match self {
             SoilInput::FrictionAngleDeg => "[0, 90)",
+            SoilInput::ThetaMA0 => "(0, 1)",
+            SoilInput::ThetaMA1 => "[0, 1)",
             SoilInput::N | SoilInput::ShearModulusK => "(0, inf)",
             SoilInput::Cohesion
             | SoilInput::Kc
             | SoilInput::Kphi
             | SoilInput::UnitWeight
-            | SoilInput::ConeDepth => "[0, inf)",
+            | SoilInput::ConeDepth
+            | SoilInput::SlipSinkageN1 => "[0, inf)",
         }
     }
 
@@ -65,12 +79,15 @@ impl SoilInput {
         value.is_finite()
             && match self {
                 SoilInput::FrictionAngleDeg => (0.0..90.0).contains(&value),
+                SoilInput::ThetaMA0 => value > 0.0 && value < 1.0,
+                SoilInput::ThetaMA1 => (0.0..1.0).contains(&value),
                 SoilInput::N | SoilInput::ShearModulusK => value > 0.0,
                 SoilInput::Cohesion
                 | SoilInput::Kc
                 | SoilInput::Kphi
                 | SoilInput::UnitWeight
-                | SoilInput::ConeDepth => value >= 0.0,
+                | SoilInput::ConeDepth
+                | SoilInput::SlipSinkageN1 => value >= 0.0,
             }
     }
 
@@ -81,7 +98,9 @@ impl SoilInput {
             SoilInput::FrictionAngleDeg => "degrees",
             SoilInput::Kc => "lb/in^(n+1)",
             SoilInput::Kphi => "lb/in^(n+2)",
-            SoilInput::N => "(dimensionless)",
+            SoilInput::N | SoilInput::ThetaMA0 | SoilInput::ThetaMA1 | SoilInput::SlipSinkageN1 => {
+                "(dimensionless)"
+            }
             SoilInput::ShearModulusK | SoilInput::ConeDepth => "in",
             SoilInput::UnitWeight => "lb/in^3",
         }

@@ -48,6 +48,7 @@ mod mohr;
 mod soil;
 pub mod units;
 mod wheel;
+mod wong_reece;
 
 pub use bevameter::Bevameter;
 pub use catalogue::{CATALOGUE, CatalogueEntry, NativeUnits, PAPER_CONE_DEPTH, PAPER_K1, PAPER_K2};
@@ -61,3 +62,4 @@ pub use input::SoilInput;
 pub use mohr::{FrictionAngle, MohrCoulomb};
 pub use soil::{Soil, SoilParams, Thrust};
 pub use wheel::{RigidWheel, WheelContact, bearing_capacity_factors, janosi_factor};
+pub use wong_reece::{DrivenWheel, WheelForces, WongReece};

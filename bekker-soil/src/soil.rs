@@ -7,6 +7,7 @@ use crate::contact::Contact;
 use crate::error::{SoilError, check_min, finite};
 use crate::input::SoilInput;
 use crate::mohr::{FrictionAngle, MohrCoulomb};
+use crate::wong_reece::WongReece;
 
 /// The soil inputs of BDTM as plain numbers, before validation. Units: inches, pounds-force,
 /// psi, degrees. [`Soil::new`] validates them.
@@ -78,6 +79,7 @@ pub struct Soil {
     shear_modulus_k: Option<f64>,
     unit_weight: Option<f64>,
     cone_depth: f64,
+    wong_reece: WongReece,
 }
 
 impl Soil {
@@ -103,6 +105,7 @@ impl Soil {
             shear_modulus_k,
             unit_weight,
             cone_depth,
+            wong_reece: WongReece::default(),
         })
     }
 
@@ -151,6 +154,17 @@ impl Soil {
     /// The unit weight γ in lb/in³, when given.
     pub fn unit_weight(&self) -> Option<f64> {
         self.unit_weight
+    }
+
+    /// The coefficients of Wong and Reece's driven rigid wheel (the defaults for sand unless
+    /// [`Soil::with_wong_reece`] set others).
+    pub fn wong_reece(&self) -> WongReece {
+        self.wong_reece
+    }
+
+    /// The same soil with other coefficients for Wong and Reece's driven rigid wheel.
+    pub fn with_wong_reece(self, wong_reece: WongReece) -> Soil {
+        Soil { wong_reece, ..self }
     }
 
     /// The cone-index depth z, in inches.

@@ -102,6 +102,16 @@ impl RigidWheel {
         self.diameter
     }
 
+    /// The width b, in.
+    pub fn width(&self) -> f64 {
+        self.width
+    }
+
+    /// The wheel load W_w, lb.
+    pub fn load(&self) -> f64 {
+        self.load
+    }
+
     /// Bekker's sinkage, contact and compaction resistance on `soil`:
     /// z_w = [3·W_w / ((3 − n)·(kc + b·kφ)·√D)]^(2/(2n+1)) and
     /// Rc_w = (3·W_w/((3 − n)·√D))^((2n+2)/(2n+1)) / ((n + 1)·(kc + b·kφ)^(1/(2n+1))).
