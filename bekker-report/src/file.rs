@@ -8,8 +8,8 @@
 
 use bekker_shear::ShearInput;
 use bekker_soil::{
-    CATALOGUE, CatalogueEntry, PAPER_CONE_DEPTH, PAPER_K1, PAPER_K2, Soil, SoilError, SoilInput,
-    SoilParams,
+    CATALOGUE, CatalogueEntry, NGamma, PAPER_CONE_DEPTH, PAPER_K1, PAPER_K2, Soil, SoilError,
+    SoilInput, SoilParams, WongReece,
 };
 use bekker_vehicle::{TrackSpec, Vehicle, VehicleError, VehicleInput, WesData, WheeledSpec};
 use bekker_vehicle::{TrackWes, Transmission, WheelWes};
@@ -18,6 +18,7 @@ use thiserror::Error;
 
 use crate::model::{
     Compaction, Dimension, ModulusUnit, Operating, OperatingInput, Scenario, UnitSystem,
+    VciConvention,
 };
 
 /// The syntax of a scenario file.
@@ -192,7 +193,20 @@ pub fn parse_scenario(text: &str, format: FileFormat) -> Result<Scenario> {
     .and_then(|o| o.with_slope(extras.slope_deg))
     .map_err(|e| invalid("operating", e))?
     .with_bulldozing(extras.bulldozing)
-    .with_compaction(extras.compaction);
+    .with_compaction(extras.compaction)
+    .with_vci(extras.vci)
+    .with_n_gamma(extras.n_gamma)
+    .with_bearing_capacity(extras.bearing_capacity);
+    if extras.vci != VciConvention::Nrmm
+        && let Some(i) = vehicles.iter().position(
+            |v| matches!(v.wes(), Some(WesData::Wheeled(tyres)) if tyres.deflection().is_some()),
+        )
+    {
+        return Err(ScenarioError::Invalid {
+            path: format!("vehicle[{i}].wes.deflection"),
+            message: "the tyre deflection is read only by NRMM's VCI: set [operating] vci = \"nrmm\", or leave the deflection out".to_owned(),
+        });
+    }
     Ok(Scenario {
         soil,
         operating,
@@ -282,9 +296,11 @@ const VEHICLE_X: Field = vehicle(VehicleInput::X, Dimension::Length);
 const CLEARANCE: Field = vehicle(VehicleInput::Clearance, Dimension::Length);
 const HORSEPOWER: Field = vehicle(VehicleInput::Horsepower, Dimension::Power);
 const RADIUS: Field = vehicle(VehicleInput::Radius, Dimension::Length);
+const INTERNAL_RESISTANCE: Field = vehicle(VehicleInput::InternalResistance, Dimension::Ratio);
+const DEFLECTION: Field = vehicle(VehicleInput::Deflection, Dimension::Ratio);
 
 /// The keys of each table, for unknown-key checks.
-const SOIL_KEYS: [&str; 11] = [
+const SOIL_KEYS: [&str; 14] = [
     "catalogue",
     "cohesion",
     "friction_angle_deg",
@@ -296,8 +312,11 @@ const SOIL_KEYS: [&str; 11] = [
     "shear_modulus_k",
     "unit_weight",
     "cone_depth",
+    "theta_m_a0",
+    "theta_m_a1",
+    "slip_sinkage_n1",
 ];
-const TRACK_KEYS: [&str; 9] = [
+const TRACK_KEYS: [&str; 10] = [
     "name",
     "kind",
     "weight",
@@ -306,9 +325,10 @@ const TRACK_KEYS: [&str; 9] = [
     "count",
     "grouser_height",
     "x",
+    "internal_resistance",
     "wes",
 ];
-const WHEELED_KEYS: [&str; 10] = [
+const WHEELED_KEYS: [&str; 11] = [
     "name",
     "kind",
     "weight",
@@ -318,6 +338,7 @@ const WHEELED_KEYS: [&str; 10] = [
     "grouser_height",
     "x",
     "diameter",
+    "internal_resistance",
     "wes",
 ];
 const TRACK_WES_KEYS: [&str; 5] = [
@@ -327,12 +348,13 @@ const TRACK_WES_KEYS: [&str; 5] = [
     "horsepower",
     "transmission",
 ];
-const WHEEL_WES_KEYS: [&str; 5] = [
+const WHEEL_WES_KEYS: [&str; 6] = [
     "radius",
     "clearance",
     "horsepower",
     "transmission",
     "chains",
+    "deflection",
 ];
 
 /// The operating point's options beyond the spreadsheet.
@@ -340,6 +362,9 @@ struct Extras {
     slope_deg: f64,
     bulldozing: bool,
     compaction: Compaction,
+    vci: VciConvention,
+    n_gamma: NGamma,
+    bearing_capacity: bool,
 }
 
 /// Reads tables in the file's unit system.
@@ -489,6 +514,22 @@ impl Reader {
                 n,
             )?
             .unwrap_or(PAPER_CONE_DEPTH);
+        let sand = WongReece::default();
+        let ratio = |key: &str, input: SoilInput, default: f64| -> Result<f64> {
+            Ok(self
+                .number(table, key, soil(input, Dimension::Ratio), n)?
+                .unwrap_or(default))
+        };
+        let wong_reece = WongReece::new(
+            ratio("theta_m_a0", SoilInput::ThetaMA0, sand.theta_m_a0())?,
+            ratio("theta_m_a1", SoilInput::ThetaMA1, sand.theta_m_a1())?,
+            ratio(
+                "slip_sinkage_n1",
+                SoilInput::SlipSinkageN1,
+                sand.slip_sinkage_n1(),
+            )?,
+        )
+        .map_err(|e| soil_error(table, e))?;
         Soil::new(SoilParams {
             cohesion,
             friction_angle_deg,
@@ -501,11 +542,24 @@ impl Reader {
             unit_weight,
             cone_depth,
         })
+        .map(|soil| soil.with_wong_reece(wong_reece))
         .map_err(|e| soil_error(table, e))
     }
 
     fn operating(&self, table: &Table) -> Result<(f64, Option<f64>, Extras)> {
-        table.check_keys(&["slip", "x", "slope_deg", "bulldozing", "compaction"], &[])?;
+        table.check_keys(
+            &[
+                "slip",
+                "x",
+                "slope_deg",
+                "bulldozing",
+                "compaction",
+                "vci",
+                "n_gamma",
+                "bearing_capacity",
+            ],
+            &[],
+        )?;
         let slip_field = field(Input::Shear(ShearInput::Slip), Dimension::Ratio);
         let slip = self.required(table, "slip", slip_field, 0.0)?;
         let x_field = field(Input::Operating(OperatingInput::X), Dimension::Length);
@@ -530,6 +584,29 @@ impl Reader {
                 });
             }
         };
+        let vci = match table.string("vci")? {
+            None | Some("spreadsheet") => VciConvention::Spreadsheet,
+            Some("nrmm") => VciConvention::Nrmm,
+            Some(other) => {
+                return Err(ScenarioError::OutOfRange {
+                    path: table.path_of("vci"),
+                    value: format!("{other:?}"),
+                    allowed: "\"spreadsheet\" (the spreadsheet's VCI formulas at every MI) or \"nrmm\" (Priddy and Willoughby's 4.1 MI^0.446 beyond MI = 115 and the tyre deflection factor)".to_owned(),
+                });
+            }
+        };
+        let n_gamma = match table.string("n_gamma")? {
+            None | Some("vesic") => NGamma::Vesic,
+            Some("ltv") => NGamma::Ltv,
+            Some(other) => {
+                return Err(ScenarioError::OutOfRange {
+                    path: table.path_of("n_gamma"),
+                    value: format!("{other:?}"),
+                    allowed: "\"vesic\" (Vesic's 2 (N_q + 1) tan phi) or \"ltv\" (the LTV white paper's 2 (N_q + 1) tan phi / (1 + 0.4 sin 4 phi))".to_owned(),
+                });
+            }
+        };
+        let bearing_capacity = table.boolean("bearing_capacity")?.unwrap_or(false);
         Ok((
             slip,
             x,
@@ -537,6 +614,9 @@ impl Reader {
                 slope_deg,
                 bulldozing,
                 compaction,
+                vci,
+                n_gamma,
+                bearing_capacity,
             },
         ))
     }
@@ -662,6 +742,10 @@ impl Reader {
                 });
             }
         };
+        let vehicle = match self.number(table, "internal_resistance", INTERNAL_RESISTANCE, 0.0)? {
+            Some(f) => vehicle.with_internal_resistance(f).map_err(wrap)?,
+            None => vehicle,
+        };
         let length = vehicle.footprint().length;
         let shown = |v: f64| Dimension::Length.from_internal(v, self.units);
         let beyond = |path: String, x: f64, whose: &str| ScenarioError::OutOfRange {
@@ -751,6 +835,7 @@ impl Reader {
             &WHEEL_WES_KEYS,
             &[("bogies", "radius (bogies are for tracks)")],
         )?;
+        let deflection = self.number(table, "deflection", DEFLECTION, 0.0)?;
         WheelWes::new(
             self.required(table, "radius", RADIUS, 0.0)?,
             self.required(table, "clearance", CLEARANCE, 0.0)?,
@@ -758,6 +843,10 @@ impl Reader {
             self.transmission(table)?,
             table.boolean("chains")?.unwrap_or(false),
         )
+        .and_then(|tyres| match deflection {
+            Some(d) => tyres.with_deflection(d),
+            None => Ok(tyres),
+        })
         .map_err(|e| vehicle_error(table, e))
     }
 }

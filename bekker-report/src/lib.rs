@@ -63,8 +63,8 @@ mod sweep;
 
 pub use model::{
     Compaction, Dimension, Go, ModulusUnit, Operating, OperatingInput, Report, ReportError, Row,
-    Rows, SPREADSHEET_PEAK_STEP, Scenario, Section, UnitSystem, VehicleProblem, VehicleReport,
-    Verdict, evaluate,
+    Rows, SPREADSHEET_PEAK_STEP, Scenario, Section, UnitSystem, VciConvention, VehicleProblem,
+    VehicleReport, Verdict, evaluate,
 };
 pub use render::{SIGNIFICANT_DIGITS, format_significant, render_catalogue};
 

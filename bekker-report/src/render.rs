@@ -3,13 +3,13 @@
 use std::fmt::Write as _;
 
 use bekker_shear::PeakRule;
-use bekker_soil::{CATALOGUE, NativeUnits};
+use bekker_soil::{CATALOGUE, NGamma, NativeUnits};
 use bekker_vehicle::Kind;
 use serde::ser::{Serialize, SerializeMap, Serializer};
 
 use crate::model::{
-    Compaction, Dimension, Go, ModulusUnit, Report, Row, Section, UnitSystem, VehicleReport,
-    Verdict,
+    Compaction, Dimension, Go, ModulusUnit, Report, Row, Section, UnitSystem, VciConvention,
+    VehicleReport, Verdict,
 };
 
 /// Significant digits of the text and Markdown tables: the spreadsheet printed five or six,
@@ -267,6 +267,15 @@ impl Report {
         if self.bulldozing {
             line.push_str("; bulldozing counted");
         }
+        if self.vci != VciConvention::Spreadsheet {
+            let _ = write!(line, "; VCI: {}", self.vci.as_str());
+        }
+        if self.n_gamma != NGamma::Vesic {
+            let _ = write!(line, "; N_gamma: {}", self.n_gamma.as_str());
+        }
+        if self.bearing_capacity {
+            line.push_str("; bearing capacity reported");
+        }
         line
     }
 
@@ -304,11 +313,25 @@ impl Report {
                 "Compaction is Bekker's per-track sum (W/N on each of N prints): the spreadsheet's / N^(1/n)."
             }
         };
+        let wr = &self.wong_reece;
+        let wong_reece = self
+            .vehicles
+            .iter()
+            .any(|v| v.rows.get(Row::WrSinkage).is_some())
+            .then(|| {
+                format!(
+                    "Wong-Reece rows: theta_m = ({} + {} i) theta1, n(i) = n + {} i (a0 = 0.43, a1 = 0.32 are Wong and Reece's for sand, 1967; n1 as Ding et al., 2011, on depths in metres).",
+                    sig(wr.theta_m_a0()),
+                    sig(wr.theta_m_a1()),
+                    sig(wr.slip_sinkage_n1())
+                )
+            });
         REMARKS[..1]
             .iter()
             .chain(std::iter::once(&compaction))
             .chain(&REMARKS[1..])
             .map(|r| (*r).to_owned())
+            .chain(wong_reece)
             .chain(self.notes.iter().cloned())
             .chain(warnings)
             .collect()

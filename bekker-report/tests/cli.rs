@@ -483,7 +483,7 @@ fn chart_and_fit_kinds_are_the_librarys() {
     let out = bdtm(&["chart", "dpw-vs-kk"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(text(&out.stderr).contains(
-        "[possible values: dpw-vs-k, tractive-force, tractive-effort-vs-slip, dp-vs-slip, all]"
+        "[possible values: dpw-vs-k, tractive-force, tractive-effort-vs-slip, dp-vs-slip, wheel-vs-slip, all]"
     ));
     let out = bdtm(&["fit", "shears", "x.csv"]);
     assert_eq!(out.status.code(), Some(2));
@@ -492,4 +492,35 @@ fn chart_and_fit_kinds_are_the_librarys() {
         "{}",
         text(&out.stderr)
     );
+}
+
+#[test]
+fn the_wheel_chart_needs_a_wong_reece_wheel() {
+    // The golden case has no rigid wheels: asked for alone, the chart is refused; within
+    // `all` it is skipped with a line that says why, and the other charts are drawn.
+    let dir = scratch("wheel-chart");
+    let out_dir = dir.to_str().unwrap();
+    let out = bdtm(&["chart", "wheel-vs-slip", "--out", out_dir]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("wheel-vs-slip: no wheeled vehicle with a diameter"));
+    let out = bdtm(&["chart", "all", "--out", out_dir]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let listing = text(&out.stdout);
+    assert!(listing.contains("skipped wheel-vs-slip") && listing.contains("dpw-vs-k.svg"));
+    // The LRV example draws it: DP/W, T/(W_w r) and z/D against slip.
+    let lrv = example("lrv-lunar.toml");
+    let out = bdtm(&[
+        "chart",
+        "wheel-vs-slip",
+        lrv.to_str().unwrap(),
+        "--out",
+        out_dir,
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let csv = std::fs::read_to_string(dir.join("wheel-vs-slip-lrv.csv")).unwrap();
+    assert!(csv.starts_with("slip,wr_dp_per_weight [-],wr_torque [N.m],wr_sinkage [m]"));
+    assert_eq!(csv.lines().count(), 102);
+    let svg = std::fs::read_to_string(dir.join("wheel-vs-slip-lrv.svg")).unwrap();
+    assert!(svg.contains("torque T/(W_w r)") && svg.contains("sinkage z/D"));
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -30,6 +30,12 @@ pub enum SoilError {
         /// The quantity that overflowed.
         quantity: &'static str,
     },
+    /// A driven rigid wheel would sink past its axle: no entry angle up to 90° carries its
+    /// load.
+    #[error(
+        "the wheel would sink past its axle under Wong and Reece's stresses (even an entry angle of 90 degrees does not carry its load): a larger or wider wheel, or a lighter load, is needed"
+    )]
+    SinksPastAxle,
     /// The K1/K2 shear coefficients are invalid.
     #[error(transparent)]
     Shear(#[from] ShearError),

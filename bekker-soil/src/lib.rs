@@ -61,5 +61,5 @@ pub use fit::{
 pub use input::SoilInput;
 pub use mohr::{FrictionAngle, MohrCoulomb};
 pub use soil::{Soil, SoilParams, Thrust};
-pub use wheel::{RigidWheel, WheelContact, bearing_capacity_factors, janosi_factor};
+pub use wheel::{NGamma, RigidWheel, WheelContact, bearing_capacity_factors, janosi_factor};
 pub use wong_reece::{DrivenWheel, WheelForces, WongReece};

@@ -172,21 +172,35 @@ impl RigidWheel {
     }
 
     /// Bekker's bulldozing resistance of the wheel (lb) at sinkage `contact.sinkage` on a soil
-    /// with unit weight γ (lb/in³):
-    /// R_b = b·sin(α + φ)/(2·sin α·cos φ)·(2·z·c·K_c + γ·z²·K_γ) + (l_o³·γ/3)·(π/2 − φ)
-    ///       + c·l_o²·(1 + tan(π/4 + φ/2)), with l_o = z·tan²(π/4 − φ/2),
-    /// K_c = (N_c − tan φ)·cos² φ, K_γ = (2·N_γ/tan φ + 1)·cos² φ and Terzaghi's N_c, N_q with
-    /// Vesić's N_γ = 2·(N_q + 1)·tan φ (see [`bearing_capacity_factors`]).
+    /// with unit weight γ (lb/in³), with Vesić's N_γ: see
+    /// [`RigidWheel::bulldozing_resistance_with`].
     pub fn bulldozing_resistance(
         &self,
         soil: &Soil,
         contact: &WheelContact,
         unit_weight: f64,
     ) -> Result<f64, SoilError> {
+        self.bulldozing_resistance_with(soil, contact, unit_weight, NGamma::Vesic)
+    }
+
+    /// Bekker's bulldozing resistance of the wheel (lb) at sinkage `contact.sinkage` on a soil
+    /// with unit weight γ (lb/in³):
+    /// R_b = b·sin(α + φ)/(2·sin α·cos φ)·(2·z·c·K_c + γ·z²·K_γ) + (l_o³·γ/3)·(π/2 − φ)
+    ///       + c·l_o²·(1 + tan(π/4 + φ/2)), with l_o = z·tan²(π/4 − φ/2),
+    /// K_c = (N_c − tan φ)·cos² φ, K_γ = (2·N_γ/tan φ + 1)·cos² φ, Terzaghi's N_c, N_q (see
+    /// [`bearing_capacity_factors`]) and the N_γ of `n_gamma`.
+    pub fn bulldozing_resistance_with(
+        &self,
+        soil: &Soil,
+        contact: &WheelContact,
+        unit_weight: f64,
+        n_gamma: NGamma,
+    ) -> Result<f64, SoilError> {
         let gamma = SoilInput::UnitWeight.check(unit_weight)?;
         let c = soil.mohr_coulomb().cohesion();
         let phi = soil.mohr_coulomb().friction().radians();
-        let (nc, _, two_ngamma_over_tan) = bearing_capacity_factors(phi);
+        let (nc, _, _) = bearing_capacity_factors(phi);
+        let two_ngamma_over_tan = n_gamma.two_over_tan(phi);
         let cos2 = phi.cos().powi(2);
         let kc = (nc - phi.tan()) * cos2;
         let kgamma = (two_ngamma_over_tan + 1.0) * cos2;
@@ -230,4 +244,89 @@ pub fn bearing_capacity_factors(phi: f64) -> (f64, f64, f64) {
         (nq - 1.0) / phi.tan()
     };
     (nc, nq, 4.0 * (nq + 1.0))
+}
+
+/// Which N_γ the bearing-capacity terms use, each named by its source.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum NGamma {
+    /// Vesić's N_γ = 2·(N_q + 1)·tan φ (A. S. Vesić, "Analysis of ultimate loads of shallow
+    /// foundations", J. Soil Mech. Found. Div. ASCE 99, 1973), as Wong's *Theory of Ground
+    /// Vehicles* uses it for Bekker's bulldozing.
+    #[default]
+    Vesic,
+    /// N_γ = 2·(N_q + 1)·tan φ/(1 + 0.4·sin 4φ), the form of NASA's terramechanics white paper
+    /// for the Lunar Terrain Vehicle.
+    Ltv,
+}
+
+impl NGamma {
+    /// The name used in scenario files: `vesic` or `ltv`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            NGamma::Vesic => "vesic",
+            NGamma::Ltv => "ltv",
+        }
+    }
+
+    /// 2·N_γ/tan φ at a friction angle φ (radians) in [0, π/2), which stays finite at φ = 0:
+    /// 4·(N_q + 1), divided by 1 + 0.4·sin 4φ for the LTV form.
+    ///
+    /// ```
+    /// use bekker_soil::{NGamma, bearing_capacity_factors};
+    /// let phi = 30f64.to_radians();
+    /// let (_, nq, vesic) = bearing_capacity_factors(phi);
+    /// assert_eq!(NGamma::Vesic.two_over_tan(phi), vesic);
+    /// // sin 120° = √3/2: the LTV form divides by 1 + 0.2·√3.
+    /// let ltv = NGamma::Ltv.two_over_tan(phi);
+    /// assert!((ltv - 4.0 * (nq + 1.0) / (1.0 + 0.2 * 3f64.sqrt())).abs() < 1e-12 * ltv);
+    /// ```
+    pub fn two_over_tan(self, phi: f64) -> f64 {
+        let (_, nq, vesic) = bearing_capacity_factors(phi);
+        debug_assert!((vesic - 4.0 * (nq + 1.0)).abs() <= 1e-12 * vesic);
+        match self {
+            NGamma::Vesic => vesic,
+            NGamma::Ltv => vesic / (1.0 + 0.4 * (4.0 * phi).sin()),
+        }
+    }
+
+    /// N_γ itself at φ (radians).
+    pub fn value(self, phi: f64) -> f64 {
+        self.two_over_tan(phi) * phi.tan() / 2.0
+    }
+}
+
+impl Soil {
+    /// Terzaghi's bearing capacity (psi) of a strip footing of width `width` (in, > 0) at the
+    /// depth `depth` (in, ≥ 0) in this soil of unit weight `unit_weight` (lb/in³, ≥ 0):
+    /// q = c·N_c + γ·z·N_q + ½·γ·b·N_γ, with Terzaghi's N_c, N_q and the N_γ of `n_gamma`.
+    ///
+    /// ```
+    /// use bekker_soil::{NGamma, Soil, SoilParams};
+    /// let clay = Soil::new(SoilParams {
+    ///     cohesion: 1.0, friction_angle_deg: 0.0, kc: 20.0, kphi: 3.0, n: 0.9,
+    ///     k1: 0.3, k2: 2.0, shear_modulus_k: None, unit_weight: None, cone_depth: 1.0,
+    /// })?;
+    /// // φ = 0: N_c = 3π/2 + 1, N_q = 1, N_γ = 0, so q = 5.712·c + γ·z.
+    /// let q = clay.bearing_capacity(3.0, 2.0, 0.06, NGamma::Vesic)?;
+    /// assert!((q - (1.5 * std::f64::consts::PI + 1.0 + 0.12)).abs() < 1e-12);
+    /// # Ok::<(), bekker_soil::SoilError>(())
+    /// ```
+    pub fn bearing_capacity(
+        &self,
+        width: f64,
+        depth: f64,
+        unit_weight: f64,
+        n_gamma: NGamma,
+    ) -> Result<f64, SoilError> {
+        let b = check_min("width", width, 0.0, true, "(0, inf)", "in")?;
+        let z = check_min("sinkage", depth, 0.0, false, "[0, inf)", "in")?;
+        let gamma = SoilInput::UnitWeight.check(unit_weight)?;
+        let phi = self.mohr_coulomb().friction().radians();
+        let (nc, nq, _) = bearing_capacity_factors(phi);
+        let c = self.mohr_coulomb().cohesion();
+        finite(
+            "bearing_capacity",
+            c * nc + gamma * z * nq + 0.5 * gamma * b * n_gamma.value(phi),
+        )
+    }
 }

@@ -384,12 +384,7 @@ impl RigidWheel {
         let (mut b, mut fb) = (top, balance(top)?);
         let mut iterations = 1;
         if fb < 0.0 {
-            return Err(SoilError::OutOfRange {
-                field: "wr_sinkage",
-                value: self.diameter() / 2.0,
-                allowed: "less than the wheel's radius: Wong and Reece's wheel would sink past its axle (a larger wheel or a lighter load is needed)",
-                unit: "in",
-            });
+            return Err(SoilError::SinksPastAxle);
         }
         // A first guess from W ∝ θ1^(2n+1) (the front region of a wheel with a small entry
         // angle), then steps down until the balance is negative: the bracket [a, b].

@@ -34,6 +34,11 @@ pub enum VehicleInput {
     Horsepower,
     /// The outside tyre radius (WES), in, > 0.
     Radius,
+    /// The running gear's internal (rolling) resistance as a fraction of the weight W, in
+    /// [0, 1).
+    InternalResistance,
+    /// The tyre deflection (WES, NRMM's VCI) as a fraction of the section height, in (0, 1).
+    Deflection,
 }
 
 impl VehicleInput {
@@ -50,51 +55,55 @@ impl VehicleInput {
             VehicleInput::Clearance => "clearance",
             VehicleInput::Horsepower => "horsepower",
             VehicleInput::Radius => "radius",
+            VehicleInput::InternalResistance => "internal_resistance",
+            VehicleInput::Deflection => "deflection",
         }
     }
 
-    /// Whether 0 is excluded: every input is either > 0 or ≥ 0, and finite.
-    fn positive(self) -> bool {
+    /// The allowed range, unit-free: `(0, inf)`, `[0, inf)`, `[0, 1)` or `(0, 1)`.
+    pub fn allowed(self) -> &'static str {
         match self {
             VehicleInput::Weight
             | VehicleInput::Width
             | VehicleInput::Length
             | VehicleInput::Diameter
             | VehicleInput::ShoeArea
-            | VehicleInput::Radius => true,
+            | VehicleInput::Radius => "(0, inf)",
             VehicleInput::GrouserHeight
             | VehicleInput::X
             | VehicleInput::Clearance
-            | VehicleInput::Horsepower => false,
-        }
-    }
-
-    /// The allowed range, unit-free: `(0, inf)` or `[0, inf)`.
-    pub fn allowed(self) -> &'static str {
-        if self.positive() {
-            "(0, inf)"
-        } else {
-            "[0, inf)"
+            | VehicleInput::Horsepower => "[0, inf)",
+            VehicleInput::InternalResistance => "[0, 1)",
+            VehicleInput::Deflection => "(0, 1)",
         }
     }
 
     /// Whether `value` lies in the allowed range (NaN and infinities never do).
     pub fn contains(self, value: f64) -> bool {
         value.is_finite()
-            && if self.positive() {
-                value > 0.0
-            } else {
-                value >= 0.0
+            && match self.allowed() {
+                "(0, inf)" => value > 0.0,
+                "[0, inf)" => value >= 0.0,
+                "[0, 1)" => (0.0..1.0).contains(&value),
+                _ => value > 0.0 && value < 1.0,
             }
     }
 
-    /// The unit of this crate's system: `lb`, `in`, `in^2` or `hp`.
+    /// The unit of this crate's system: `lb`, `in`, `in^2`, `hp` or a fraction.
     pub fn unit(self) -> &'static str {
         match self {
             VehicleInput::Weight => "lb",
             VehicleInput::ShoeArea => "in^2",
             VehicleInput::Horsepower => "hp",
-            _ => "in",
+            VehicleInput::InternalResistance => "(fraction of the weight)",
+            VehicleInput::Deflection => "(fraction of the section height)",
+            VehicleInput::Width
+            | VehicleInput::Length
+            | VehicleInput::GrouserHeight
+            | VehicleInput::X
+            | VehicleInput::Diameter
+            | VehicleInput::Clearance
+            | VehicleInput::Radius => "in",
         }
     }
 

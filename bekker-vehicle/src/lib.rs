@@ -212,6 +212,7 @@ pub struct Vehicle {
     x: Option<f64>,
     wes: Option<WesData>,
     diameter: Option<f64>,
+    internal_resistance: Option<f64>,
     footprint: Footprint,
 }
 
@@ -286,6 +287,7 @@ impl Vehicle {
             x: None,
             wes: None,
             diameter: None,
+            internal_resistance: None,
             footprint,
         })
     }
@@ -325,6 +327,24 @@ impl Vehicle {
         }
         self.diameter = Some(VehicleInput::Diameter.check(diameter)?);
         Ok(self)
+    }
+
+    /// Gives the vehicle an internal (rolling) resistance of `fraction` of its weight (in
+    /// [0, 1)), which every drawbar pull then subtracts.
+    pub fn with_internal_resistance(mut self, fraction: f64) -> Result<Vehicle, VehicleError> {
+        self.internal_resistance = Some(VehicleInput::InternalResistance.check(fraction)?);
+        Ok(self)
+    }
+
+    /// Sets the internal resistance (a fraction of the weight, in [0, 1)) in place.
+    pub fn set_internal_resistance(&mut self, fraction: f64) -> Result<(), VehicleError> {
+        self.internal_resistance = Some(VehicleInput::InternalResistance.check(fraction)?);
+        Ok(())
+    }
+
+    /// The internal resistance as a fraction of the weight, when given.
+    pub fn internal_resistance(&self) -> Option<f64> {
+        self.internal_resistance
     }
 
     /// The rigid-wheel diameter D, in, when given.

@@ -81,6 +81,7 @@ pub struct WheelWes {
     horsepower: f64,
     transmission: Transmission,
     chains: bool,
+    deflection: Option<f64>,
 }
 
 impl WheelWes {
@@ -100,7 +101,22 @@ impl WheelWes {
             horsepower: VehicleInput::Horsepower.check(horsepower)?,
             transmission,
             chains,
+            deflection: None,
         })
+    }
+
+    /// The same tyres with a deflection δ/h (a fraction of the section height, in (0, 1)),
+    /// which NRMM's VCI reads.
+    pub fn with_deflection(self, deflection: f64) -> Result<WheelWes, VehicleError> {
+        Ok(WheelWes {
+            deflection: Some(VehicleInput::Deflection.check(deflection)?),
+            ..self
+        })
+    }
+
+    /// The tyre deflection δ/h, when given.
+    pub fn deflection(&self) -> Option<f64> {
+        self.deflection
     }
 
     /// Outside tyre radius, in.

@@ -104,3 +104,57 @@ pub fn vehicle_cone_index(kind: VciKind, mobility_index: f64) -> Result<Vci, Wes
         fifty_passes: fifty.eval(mobility_index)?,
     })
 }
+
+/// The largest mobility index on which the spreadsheet's wheeled VCI formulas were fitted;
+/// NRMM switches to a power law beyond it.
+pub const WHEELED_MI_FITTED_MAX: f64 = 115.0;
+
+/// NRMM's vehicle cone indexes (A. Priddy and W. E. Willoughby, "Clarification of vehicle
+/// cone index with reference to mean maximum pressure", J. Terramechanics 43, 2006): the
+/// spreadsheet's formulas, except that a wheeled vehicle's VCI1 beyond MI = 115 is
+/// 4.1·MI^0.446, and that a wheeled VCI1 is multiplied by the tyre deflection factor
+/// (0.15/(δ/h))^0.25 when the deflection `deflection` = δ/h (in (0, 1)) is given. VCI50 is the
+/// spreadsheet's.
+///
+/// ```
+/// use bekker_wes::{VciKind, vehicle_cone_index, vehicle_cone_index_nrmm};
+/// // Below MI = 115 and with no deflection, NRMM's numbers are the spreadsheet's.
+/// let low = vehicle_cone_index_nrmm(VciKind::Wheeled, 40.0, None)?;
+/// assert_eq!(low, vehicle_cone_index(VciKind::Wheeled, 40.0)?);
+/// // MI = 200: 4.1·200^0.446 = 4.1·e^(0.446·ln 200) = 4.1·10.623 = 43.556 psi.
+/// let high = vehicle_cone_index_nrmm(VciKind::Wheeled, 200.0, None)?;
+/// assert!((high.one_pass - 43.556).abs() < 0.001);
+/// // A tyre deflected to 30 % of its section: (0.15/0.30)^0.25 = 0.8409.
+/// let soft = vehicle_cone_index_nrmm(VciKind::Wheeled, 40.0, Some(0.3))?;
+/// assert!((soft.one_pass / low.one_pass - 0.5f64.powf(0.25)).abs() < 1e-12);
+/// # Ok::<(), bekker_wes::WesError>(())
+/// ```
+pub fn vehicle_cone_index_nrmm(
+    kind: VciKind,
+    mobility_index: f64,
+    deflection: Option<f64>,
+) -> Result<Vci, WesError> {
+    let spreadsheet = vehicle_cone_index(kind, mobility_index)?;
+    if kind == VciKind::Tracked {
+        return Ok(spreadsheet);
+    }
+    let mut one_pass = if mobility_index > WHEELED_MI_FITTED_MAX {
+        finite("vci_1", 4.1 * mobility_index.powf(0.446))?
+    } else {
+        spreadsheet.one_pass
+    };
+    if let Some(d) = deflection {
+        if !(d > 0.0 && d < 1.0) {
+            return Err(WesError::OutOfRange {
+                field: "deflection",
+                value: d,
+                allowed: "(0, 1) (a fraction of the section height)",
+            });
+        }
+        one_pass = finite("vci_1", one_pass * (0.15 / d).powf(0.25))?;
+    }
+    Ok(Vci {
+        one_pass,
+        fifty_passes: spreadsheet.fifty_passes,
+    })
+}

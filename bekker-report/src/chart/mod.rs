@@ -5,13 +5,15 @@ mod svg;
 
 use std::fmt::Write as _;
 
-use bekker_shear::PeakRule;
-use bekker_soil::{Soil, SoilParams};
+use bekker_shear::{PeakRule, Slip};
+use bekker_soil::{Soil, SoilError, SoilParams};
 
 pub use svg::{LineChart, Series, SeriesStyle};
 
-use crate::model::stages::{Geometry, Kinematics, Load, Pulls, SoilContext};
-use crate::model::{Dimension, ModulusUnit, Report, ReportError, Row, Scenario, evaluate};
+use crate::model::stages::{Geometry, Kinematics, Load, Pulls, SoilContext, WongReeceRows};
+use crate::model::{
+    Dimension, ModulusUnit, Report, ReportError, Row, Scenario, VehicleProblem, evaluate,
+};
 use crate::render::csv_field;
 
 /// Why a chart could not be made.
@@ -46,15 +48,20 @@ pub enum ChartKind {
     TractiveEffortVsSlip,
     /// Drawbar pull from tractive force against slip, one curve per vehicle.
     DpVsSlip,
+    /// Wong and Reece's driven rigid wheel against slip: DP/W, the torque coefficient
+    /// T/(W_w·r) and the sinkage ratio z/D, one chart per wheeled vehicle with a diameter on a
+    /// soil with Janosi's K (none otherwise).
+    WheelVsSlip,
 }
 
 impl ChartKind {
     /// Every chart, in the paper's order.
-    pub const ALL: [ChartKind; 4] = [
+    pub const ALL: [ChartKind; 5] = [
         ChartKind::DpwVsK,
         ChartKind::TractiveForce,
         ChartKind::TractiveEffortVsSlip,
         ChartKind::DpVsSlip,
+        ChartKind::WheelVsSlip,
     ];
 
     /// The name used on the command line and in file names.
@@ -64,6 +71,7 @@ impl ChartKind {
             ChartKind::TractiveForce => "tractive-force",
             ChartKind::TractiveEffortVsSlip => "tractive-effort-vs-slip",
             ChartKind::DpVsSlip => "dp-vs-slip",
+            ChartKind::WheelVsSlip => "wheel-vs-slip",
         }
     }
 
@@ -116,6 +124,7 @@ pub fn chart(scenario: &Scenario, kind: ChartKind) -> Result<Vec<ChartFile>, Cha
         ChartKind::TractiveForce => tractive_force(scenario, &base)?,
         ChartKind::TractiveEffortVsSlip => vec![tractive_effort_vs_slip(scenario, &base)?],
         ChartKind::DpVsSlip => vec![dp_vs_slip(scenario, &base)?],
+        ChartKind::WheelVsSlip => wheel_vs_slip(scenario)?,
     };
     plain
         .into_iter()
@@ -415,6 +424,116 @@ fn dp_vs_slip(
         y_floor: None,
     };
     Ok(("dp-vs-slip".to_owned(), chart, csv))
+}
+
+/// Wong and Reece's driven rigid wheel against slip, one chart per wheeled vehicle with a
+/// diameter on a soil with K: DP/W of all wheels, one wheel's torque coefficient T/(W_w·r)
+/// and its sinkage ratio z/D, all dimensionless on one axis. A slip at which the wheel would
+/// sink past its axle is a gap (an empty cell in the CSV).
+fn wheel_vs_slip(scenario: &Scenario) -> Result<Vec<(String, LineChart, String)>, ReportError> {
+    let units = scenario.units;
+    let (force, torque, length) = (
+        Dimension::Force.unit(units),
+        Dimension::Torque.unit(units),
+        Dimension::Length.unit(units),
+    );
+    let context = SoilContext::new(&scenario.soil, &scenario.operating)?;
+    let mut out = Vec::new();
+    for vehicle in &scenario.vehicles {
+        let (Some(diameter), Some(axles)) = (vehicle.diameter(), vehicle.axles()) else {
+            continue;
+        };
+        if context.soil.shear_modulus_k().is_none() {
+            continue;
+        }
+        let in_vehicle = |problem| ReportError::Vehicle {
+            vehicle: vehicle.name().to_owned(),
+            problem,
+        };
+        let load = vehicle_load(&context, &scenario.operating, vehicle)?;
+        let wheel_load = load.soil_weight() / f64::from(2 * axles);
+        let r = diameter / 2.0;
+        let mut csv = format!(
+            "slip,wr_dp_per_weight [-],wr_torque [{torque}],wr_sinkage [{length}],torque_coefficient [-],sinkage_ratio [-]\n"
+        );
+        let names = ["DP/W (all wheels)", "torque T/(W_w r)", "sinkage z/D"];
+        let styles = [SeriesStyle::Line, SeriesStyle::Dashed, SeriesStyle::Line];
+        let mut series: Vec<Series> = (0..3)
+            .map(|i| Series {
+                name: names[i].to_owned(),
+                points: Vec::new(),
+                style: styles[i],
+                colour: i,
+            })
+            .collect();
+        let mut gaps = 0;
+        for slip in grid(0.0, 1.0, SAMPLES) {
+            let rows = Slip::new(slip)
+                .map_err(ReportError::Shear)
+                .and_then(|i| WongReeceRows::new(&context, i, vehicle, &load).map_err(in_vehicle));
+            match rows {
+                Ok(Some(rows)) => {
+                    let values = [
+                        rows.dp_per_weight(),
+                        rows.torque() / (wheel_load * r),
+                        rows.rut_depth() / diameter,
+                    ];
+                    for (s, v) in series.iter_mut().zip(values) {
+                        s.points.push((100.0 * slip, v));
+                    }
+                    let _ = writeln!(
+                        csv,
+                        "{slip},{},{},{},{},{}",
+                        values[0],
+                        Dimension::Torque.from_internal(rows.torque(), units),
+                        Dimension::Length.from_internal(rows.rut_depth(), units),
+                        values[1],
+                        values[2]
+                    );
+                }
+                Ok(None) => break,
+                Err(ReportError::Vehicle {
+                    problem: VehicleProblem::Soil(SoilError::SinksPastAxle),
+                    ..
+                }) => {
+                    gaps += 1;
+                    let _ = writeln!(csv, "{slip},,,,,");
+                }
+                Err(e) => return Err(e),
+            }
+        }
+        let operating = 100.0 * scenario.operating.slip().get();
+        let wr = context.soil.wong_reece();
+        let chart = LineChart {
+            title: format!(
+                "Driven rigid wheel (Wong-Reece): {}, D = {} {length}, W_w = {} {force}{}",
+                vehicle.name(),
+                short(Dimension::Length.from_internal(diameter, units)),
+                short(Dimension::Force.from_internal(wheel_load, units)),
+                if gaps > 0 {
+                    format!("; {gaps} slips sink past the axle (gaps)")
+                } else {
+                    String::new()
+                }
+            ),
+            x_label: format!(
+                "slip i (%); theta_m = ({} + {} i) theta1",
+                short(wr.theta_m_a0()),
+                short(wr.theta_m_a1())
+            ),
+            y_label: "DP/W, T/(W_w r), z/D (-)".to_owned(),
+            series,
+            vertical_marks: vec![(operating, format!("operating slip {} %", short(operating)))],
+            shade_below_zero: Some("DP < 0".to_owned()),
+            y_floor: None,
+        };
+        out.push((
+            format!("wheel-vs-slip-{}", file_name(vehicle.name())),
+            chart,
+            csv,
+        ));
+    }
+    Ok(out)
 }
 
 /// A vehicle's load stage on the soil of `context`.

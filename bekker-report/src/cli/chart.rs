@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use bekker_report::{Scenario, chart};
+use bekker_report::{ChartKind, Scenario, chart};
 
 use super::args::ChartArgs;
 use super::output::{Failure, emit, in_file, load};
@@ -20,9 +20,20 @@ pub(crate) fn charts(args: &ChartArgs) -> Result<(String, Option<PathBuf>), Fail
     std::fs::create_dir_all(out)
         .map_err(|e| Failure::Io(format!("cannot create {}: {e}", out.display())))?;
     let mut written = String::new();
-    for kind in args.kind.kinds() {
+    let kinds = args.kind.kinds();
+    for &kind in &kinds {
         let files =
             chart(&scenario, kind).map_err(|e| in_file(path, Failure::Input(e.to_string())))?;
+        if files.is_empty() && kind == ChartKind::WheelVsSlip {
+            let why = "no wheeled vehicle with a diameter on a soil with shear_modulus_k, so no Wong-Reece wheel to draw";
+            if kinds.len() == 1 {
+                return Err(in_file(
+                    path,
+                    Failure::Input(format!("wheel-vs-slip: {why}")),
+                ));
+            }
+            written.push_str(&format!("skipped wheel-vs-slip: {why}\n"));
+        }
         for file in files {
             for (extension, text) in [("svg", &file.svg), ("csv", &file.csv)] {
                 let target = out.join(format!("{}.{extension}", file.stem));

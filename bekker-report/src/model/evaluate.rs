@@ -2,12 +2,12 @@
 //! verdicts.
 
 use bekker_shear::{PeakRule, Slip};
-use bekker_soil::SoilParams;
+use bekker_soil::{NGamma, SoilParams, WongReece};
 use bekker_vehicle::{Footprint, Kind, Vehicle};
 
 use super::error::{ReportError, VehicleProblem};
 use super::rows::{Row, Rows};
-use super::scenario::{Compaction, Operating, Scenario};
+use super::scenario::{Compaction, Operating, Scenario, VciConvention};
 use super::stages::{RowSet, SoilContext, vehicle_rows};
 use super::units::UnitSystem;
 use super::verdict::Verdict;
@@ -52,6 +52,14 @@ pub struct Report {
     pub bulldozing: bool,
     /// The compaction resistance in use.
     pub compaction: Compaction,
+    /// The vehicle cone index convention in use.
+    pub vci: VciConvention,
+    /// The N_γ of the bulldozing and bearing-capacity rows.
+    pub n_gamma: NGamma,
+    /// Whether the bearing capacity was reported.
+    pub bearing_capacity: bool,
+    /// The coefficients of Wong and Reece's driven rigid wheel.
+    pub wong_reece: WongReece,
     /// The displacement S at which y_max was taken, in.
     pub peak_displacement: f64,
     /// One report per vehicle, in the scenario's order.
@@ -108,6 +116,10 @@ pub fn evaluate(scenario: &Scenario) -> Result<Report, ReportError> {
         slope_deg: operating.slope_deg(),
         bulldozing: operating.bulldozing(),
         compaction: operating.compaction(),
+        vci: operating.vci(),
+        n_gamma: operating.n_gamma(),
+        bearing_capacity: operating.bearing_capacity(),
+        wong_reece: context.soil.wong_reece(),
         peak_displacement: context.shear.reference_displacement(),
         vehicles,
         units: scenario.units,

@@ -17,6 +17,8 @@ mod verdict;
 pub use error::{ReportError, VehicleProblem};
 pub use evaluate::{Report, VehicleReport, evaluate};
 pub use rows::{Row, Rows, Section};
-pub use scenario::{Compaction, Operating, OperatingInput, SPREADSHEET_PEAK_STEP, Scenario};
+pub use scenario::{
+    Compaction, Operating, OperatingInput, SPREADSHEET_PEAK_STEP, Scenario, VciConvention,
+};
 pub use units::{Dimension, ModulusUnit, UnitSystem};
 pub use verdict::{Go, Verdict};

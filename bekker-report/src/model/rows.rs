@@ -51,6 +51,9 @@ pub enum Row {
     CiMinusVci50,
     /// Grade resistance W·sin θ on the operating slope, lb.
     GradeResistance,
+    /// The running gear's internal (rolling) resistance, a given fraction of W, lb: every
+    /// drawbar pull subtracts it.
+    InternalResistance,
     /// Gradeability: the largest slope with drawbar pull ≥ 0, the soil carrying W·cos θ, deg.
     MaxSlopeDeg,
     /// Janosi-Hanamoto thrust, lb.
@@ -61,6 +64,9 @@ pub enum Row {
     OptimumSlip,
     /// The largest tractive effort × A − Rc (− grade resistance) over slip, lb.
     DrawbarPullEffortMax,
+    /// Terzaghi's bearing capacity of a strip footing of the print's width at its sinkage,
+    /// psi.
+    BearingCapacity,
     /// Bekker's rigid-wheel sinkage of one wheel carrying W/(2·axles), in.
     WheelSinkage,
     /// The rigid wheel's contact arc length, in.
@@ -71,6 +77,22 @@ pub enum Row {
     WheelBulldozingResistance,
     /// Thrust on the arc contact area minus the rigid-wheel resistances, lb.
     DrawbarPullRigidWheel,
+    /// Janosi-Hanamoto thrust of every rigid wheel over its own contact arc, lb.
+    WheelThrustJanosi,
+    /// The rigid wheels' Janosi thrust minus the rigid-wheel resistances, lb.
+    DrawbarPullRigidWheelJanosi,
+    /// Wong and Reece's entry angle θ1 of a driven rigid wheel, deg.
+    WrEntryAngleDeg,
+    /// Wong and Reece's sinkage r·(1 − cos θ1), in.
+    WrSinkage,
+    /// Wong and Reece's drawbar pull of all wheels (less grade and internal resistance), lb.
+    WrDrawbarPull,
+    /// Wong and Reece's drawbar pull over the weight.
+    WrDpPerWeight,
+    /// Wong and Reece's driving torque of one wheel, lb·in.
+    WrTorque,
+    /// Wong and Reece's tractive efficiency DP_w·(1 − i)·r/T of one wheel.
+    WrTractiveEfficiency,
 }
 
 /// A group of rows as the spreadsheet lays them out.
@@ -90,7 +112,8 @@ pub enum Section {
     DrawbarPull,
     /// "RCI Conversion".
     RciConversion,
-    /// Rows beyond the spreadsheet (Janosi, slopes, optimum slip, rigid wheels).
+    /// Rows beyond the spreadsheet (Janosi, slopes, optimum slip, bearing capacity, rigid
+    /// wheels by Bekker and by Wong and Reece).
     Beyond,
 }
 
@@ -137,27 +160,41 @@ impl Row {
         Row::CiMinusVci50,
     ];
 
-    /// The rows beyond the spreadsheet: slopes, Janosi's thrust, the optimum slip and Bekker's
+    /// The rows beyond the spreadsheet: slopes, internal resistance, Janosi's thrust, the
+    /// optimum slip, the bearing capacity, Bekker's rigid wheel and Wong and Reece's driven
     /// rigid wheel.
-    pub const BEYOND: [Row; 11] = [
+    pub const BEYOND: [Row; 21] = [
         Row::GradeResistance,
+        Row::InternalResistance,
         Row::MaxSlopeDeg,
         Row::ThrustJanosi,
         Row::DrawbarPullJanosi,
         Row::OptimumSlip,
         Row::DrawbarPullEffortMax,
+        Row::BearingCapacity,
         Row::WheelSinkage,
         Row::WheelContactLength,
         Row::WheelCompactionResistance,
         Row::WheelBulldozingResistance,
         Row::DrawbarPullRigidWheel,
+        Row::WheelThrustJanosi,
+        Row::DrawbarPullRigidWheelJanosi,
+        Row::WrEntryAngleDeg,
+        Row::WrSinkage,
+        Row::WrDrawbarPull,
+        Row::WrDpPerWeight,
+        Row::WrTorque,
+        Row::WrTractiveEfficiency,
     ];
 
+    /// How many rows there are.
+    pub const COUNT: usize = 43;
+
     /// Every row: the spreadsheet's, then those beyond it.
-    pub const ALL: [Row; 33] = {
-        let mut all = [Row::ContactArea; 33];
+    pub const ALL: [Row; Row::COUNT] = {
+        let mut all = [Row::ContactArea; Row::COUNT];
         let mut i = 0;
-        while i < 33 {
+        while i < Row::COUNT {
             all[i] = if i < 22 {
                 Row::SPREADSHEET[i]
             } else {
@@ -168,11 +205,20 @@ impl Row {
         all
     };
 
-    /// Whether the row is found iteratively (gradeability, optimum slip), not in closed form.
+    /// Whether the row is found iteratively (gradeability, optimum slip, Wong and Reece's
+    /// wheel), not in closed form.
     pub const fn is_iterative(self) -> bool {
         matches!(
             self,
-            Row::MaxSlopeDeg | Row::OptimumSlip | Row::DrawbarPullEffortMax
+            Row::MaxSlopeDeg
+                | Row::OptimumSlip
+                | Row::DrawbarPullEffortMax
+                | Row::WrEntryAngleDeg
+                | Row::WrSinkage
+                | Row::WrDrawbarPull
+                | Row::WrDpPerWeight
+                | Row::WrTorque
+                | Row::WrTractiveEfficiency
         )
     }
 
@@ -230,7 +276,7 @@ impl Row {
     }
 
     fn meta(self) -> (&'static str, &'static str, Dimension, Section) {
-        use Dimension::{Area, ConeIndex as Ci, Force, Length, Pressure, Ratio};
+        use Dimension::{Angle, Area, ConeIndex as Ci, Force, Length, Pressure, Ratio, Torque};
         use Section as S;
         match self {
             Row::ContactArea => ("contact_area", "Area", Area, S::Contact),
@@ -298,6 +344,12 @@ impl Row {
             Row::CiMinusVci1 => ("ci_minus_vci_1", "CI-VCI(1)", Ci, S::RciConversion),
             Row::CiMinusVci50 => ("ci_minus_vci_50", "CI-VCI(50)", Ci, S::RciConversion),
             Row::GradeResistance => ("grade_resistance", "Grade resistance", Force, S::Beyond),
+            Row::InternalResistance => (
+                "internal_resistance",
+                "Internal resistance",
+                Force,
+                S::Beyond,
+            ),
             Row::MaxSlopeDeg => (
                 "max_slope_deg",
                 "Gradeability (DP >= 0)",
@@ -318,6 +370,7 @@ impl Row {
                 Force,
                 S::Beyond,
             ),
+            Row::BearingCapacity => ("bearing_capacity", "Bearing capacity", Pressure, S::Beyond),
             Row::WheelSinkage => ("wheel_sinkage", "Rigid wheel sinkage", Length, S::Beyond),
             Row::WheelContactLength => (
                 "wheel_contact_length",
@@ -343,6 +396,34 @@ impl Row {
                 Force,
                 S::Beyond,
             ),
+            Row::WheelThrustJanosi => (
+                "wheel_thrust_janosi",
+                "Janosi thrust (arcs)",
+                Force,
+                S::Beyond,
+            ),
+            Row::DrawbarPullRigidWheelJanosi => (
+                "drawbar_pull_rigid_wheel_janosi",
+                "DP rigid wheels (Janosi)",
+                Force,
+                S::Beyond,
+            ),
+            Row::WrEntryAngleDeg => (
+                "wr_entry_angle_deg",
+                "Wong-Reece entry angle",
+                Angle,
+                S::Beyond,
+            ),
+            Row::WrSinkage => ("wr_sinkage", "Wong-Reece sinkage", Length, S::Beyond),
+            Row::WrDrawbarPull => ("wr_drawbar_pull", "Wong-Reece DP", Force, S::Beyond),
+            Row::WrDpPerWeight => ("wr_dp_per_weight", "Wong-Reece DP/W", Ratio, S::Beyond),
+            Row::WrTorque => ("wr_torque", "Wong-Reece torque/wheel", Torque, S::Beyond),
+            Row::WrTractiveEfficiency => (
+                "wr_tractive_efficiency",
+                "Wong-Reece efficiency",
+                Ratio,
+                S::Beyond,
+            ),
         }
     }
 }
@@ -351,12 +432,14 @@ impl Row {
 /// data.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rows {
-    values: [Option<f64>; 33],
+    values: [Option<f64>; Row::COUNT],
 }
 
 impl Default for Rows {
     fn default() -> Rows {
-        Rows { values: [None; 33] }
+        Rows {
+            values: [None; Row::COUNT],
+        }
     }
 }
 
@@ -376,5 +459,30 @@ impl Rows {
     /// Only the model writes rows: the compiler holds every other module to reading them.
     pub(super) fn set(&mut self, row: Row, value: f64) {
         self.values[row.index()] = Some(value);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `Row::index` is the row's position in `Row::ALL` (the enum is declared in that order),
+    /// and every label and unit fits the text table's columns (28 characters with the two of
+    /// indentation, 6 for the unit).
+    #[test]
+    fn rows_are_declared_in_report_order_and_fit_the_table() {
+        for (i, row) in Row::ALL.into_iter().enumerate() {
+            assert_eq!(row.index(), i, "{row:?}");
+            assert!(
+                row.label().chars().count() <= 25,
+                "{row:?}: {}",
+                row.label()
+            );
+            for system in [UnitSystem::Imperial, UnitSystem::Si] {
+                assert!(row.unit_in(system).len() < 6, "{row:?}");
+            }
+        }
+        let keys: std::collections::BTreeSet<&str> = Row::ALL.iter().map(|r| r.key()).collect();
+        assert_eq!(keys.len(), Row::COUNT);
     }
 }

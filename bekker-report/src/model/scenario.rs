@@ -1,7 +1,7 @@
 //! A BDTM scenario: one soil, one operating point, any number of vehicles.
 
 use bekker_shear::{PeakRule, Slip};
-use bekker_soil::{Soil, SoilParams};
+use bekker_soil::{NGamma, Soil, SoilParams};
 use bekker_vehicle::{TrackSpec, TrackWes, Transmission, Vehicle, WesData, WheelWes, WheeledSpec};
 
 use super::error::{ReportError, VehicleProblem};
@@ -27,6 +27,30 @@ impl Compaction {
         match self {
             Compaction::Spreadsheet => "spreadsheet",
             Compaction::PerTrack => "per-track",
+        }
+    }
+}
+
+/// Which vehicle cone index formulas the WES rows use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum VciConvention {
+    /// The spreadsheet's formulas (Rula and Nuttall's) at every mobility index: the golden
+    /// form. A wheeled vehicle with MI beyond 115, where the formulas were not fitted, gets a
+    /// warning.
+    #[default]
+    Spreadsheet,
+    /// NRMM's: VCI1 = 4.1·MI^0.446 for wheeled vehicles with MI > 115, and the tyre
+    /// deflection factor (0.15/(δ/h))^0.25 on a wheeled VCI1 when the deflection is given
+    /// (Priddy and Willoughby, J. Terramechanics 43, 2006).
+    Nrmm,
+}
+
+impl VciConvention {
+    /// The name used in scenario files: `spreadsheet` or `nrmm`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            VciConvention::Spreadsheet => "spreadsheet",
+            VciConvention::Nrmm => "nrmm",
         }
     }
 }
@@ -109,6 +133,9 @@ pub struct Operating {
     slope_trig: (f64, f64),
     bulldozing: bool,
     compaction: Compaction,
+    vci: VciConvention,
+    n_gamma: NGamma,
+    bearing_capacity: bool,
 }
 
 impl Operating {
@@ -130,6 +157,9 @@ impl Operating {
             slope_trig: (1.0, 0.0),
             bulldozing: false,
             compaction: Compaction::Spreadsheet,
+            vci: VciConvention::Spreadsheet,
+            n_gamma: NGamma::Vesic,
+            bearing_capacity: false,
         })
     }
 
@@ -168,6 +198,41 @@ impl Operating {
     /// The same operating point with another compaction resistance.
     pub fn with_compaction(self, compaction: Compaction) -> Operating {
         Operating { compaction, ..self }
+    }
+
+    /// The same operating point with another convention for the vehicle cone indexes.
+    pub fn with_vci(self, vci: VciConvention) -> Operating {
+        Operating { vci, ..self }
+    }
+
+    /// The same operating point with another N_γ for the bulldozing and bearing-capacity
+    /// rows.
+    pub fn with_n_gamma(self, n_gamma: NGamma) -> Operating {
+        Operating { n_gamma, ..self }
+    }
+
+    /// The same operating point with Terzaghi's bearing capacity of every print reported
+    /// (it needs the soil's unit weight), and a warning where the ground pressure exceeds it.
+    pub fn with_bearing_capacity(self, bearing_capacity: bool) -> Operating {
+        Operating {
+            bearing_capacity,
+            ..self
+        }
+    }
+
+    /// The vehicle cone index convention.
+    pub fn vci(&self) -> VciConvention {
+        self.vci
+    }
+
+    /// The N_γ in use.
+    pub fn n_gamma(&self) -> NGamma {
+        self.n_gamma
+    }
+
+    /// Whether the bearing capacity is reported.
+    pub fn bearing_capacity(&self) -> bool {
+        self.bearing_capacity
     }
 
     /// The same operating point on a slope of `slope_deg` degrees that the caller knows to lie

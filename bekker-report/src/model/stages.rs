@@ -24,14 +24,14 @@
 //! report's own error, so a sweep skips exactly the configurations whose rows (of the row set
 //! it computes) the report refuses.
 
-use bekker_shear::ShearCurve;
+use bekker_shear::{ShearCurve, Slip};
 use bekker_soil::{Contact, RigidWheel, Soil, SoilError, janosi_factor};
-use bekker_vehicle::Vehicle;
+use bekker_vehicle::{Kind, Vehicle, WesData};
 use bekker_wes::{WesError, WesVehicle};
 
 use super::error::{ReportError, VehicleProblem};
 use super::rows::{Row, Rows};
-use super::scenario::{Compaction, Operating};
+use super::scenario::{Compaction, Operating, VciConvention};
 
 /// What every vehicle's rows need of the soil, prepared once per soil and operating point:
 /// the soil with the operating point's peak rule, its shear curve (tan φ, r, S_m and y_max
@@ -163,6 +163,13 @@ pub(crate) struct Load {
     area: f64,
     cone_index: f64,
     grade: f64,
+    /// The internal resistance, lb, when the vehicle gives one.
+    internal: Option<f64>,
+    /// What every drawbar pull subtracts beside the soil's resistances: the grade and the
+    /// internal resistance, lb.
+    losses: f64,
+    /// Terzaghi's bearing capacity of the print, psi, when asked for.
+    bearing: Option<f64>,
     cohesion: f64,
     friction: f64,
     total: f64,
@@ -240,7 +247,18 @@ impl Load {
             None => None,
             Some(wes) => {
                 let mi = bekker_wes::mobility_index(&wes)?.value;
-                let vci = bekker_wes::vehicle_cone_index(wes.vci_kind(), mi)?;
+                let vci = match operating.vci() {
+                    VciConvention::Spreadsheet => {
+                        bekker_wes::vehicle_cone_index(wes.vci_kind(), mi)?
+                    }
+                    VciConvention::Nrmm => {
+                        let deflection = match vehicle.wes() {
+                            Some(WesData::Wheeled(tyres)) => tyres.deflection(),
+                            _ => None,
+                        };
+                        bekker_wes::vehicle_cone_index_nrmm(wes.vci_kind(), mi, deflection)?
+                    }
+                };
                 Some(Wes {
                     mobility_index: mi,
                     vci1: vci.one_pass,
@@ -248,12 +266,26 @@ impl Load {
                 })
             }
         };
+        let internal = vehicle.internal_resistance().map(|f| f * weight);
+        let losses = grade + internal.unwrap_or(0.0);
+        let bearing = if operating.bearing_capacity() {
+            let gamma = soil.unit_weight().ok_or(VehicleProblem::Missing {
+                field: "soil.unit_weight",
+                reason: "the bearing capacity needs the soil's unit weight (lb/in^3 or N/m^3)",
+            })?;
+            Some(soil.bearing_capacity(b, sinkage, gamma, operating.n_gamma())?)
+        } else {
+            None
+        };
         let load = Load {
             weight,
             soil_weight,
             area,
             cone_index,
             grade,
+            internal,
+            losses,
+            bearing,
             cohesion: thrust.cohesion,
             friction: thrust.friction,
             total: thrust.total,
@@ -261,8 +293,8 @@ impl Load {
             strength,
             sinkage,
             resistance,
-            drawbar_pull: thrust.total - resistance - grade,
-            grouser_pull: grousers - resistance - grade,
+            drawbar_pull: thrust.total - resistance - losses,
+            grouser_pull: grousers - resistance - losses,
             wes,
         };
         // Σ v·0 is 0 exactly when every v is finite (an infinity or a NaN makes it NaN): one
@@ -315,6 +347,8 @@ impl Load {
         .into_iter()
         .chain(wes.into_iter().flatten())
         .chain(std::iter::once((Row::GradeResistance, self.grade)))
+        .chain(self.internal.map(|v| (Row::InternalResistance, v)))
+        .chain(self.bearing.map(|v| (Row::BearingCapacity, v)))
     }
 
     /// The drawbar pull DP from the soil thrust, lb.
@@ -327,6 +361,12 @@ impl Load {
     #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
     pub(crate) fn dp_per_weight(&self) -> f64 {
         self.drawbar_pull / self.weight
+    }
+
+    /// W·cos θ, the weight the soil carries, lb.
+    #[cfg_attr(not(feature = "charts"), allow(dead_code, reason = "read by charts"))]
+    pub(crate) fn soil_weight(&self) -> f64 {
+        self.soil_weight
     }
 }
 
@@ -373,10 +413,10 @@ impl Pulls {
     fn combine(load: &Load, kinematics: &Kinematics) -> (Pulls, bool) {
         let force = load.strength * kinematics.force;
         let effort = load.strength * kinematics.mean;
-        let tractive_pull = force * load.area - load.resistance - load.grade;
+        let tractive_pull = force * load.area - load.resistance - load.losses;
         let janosi = kinematics.janosi.map(|factor| {
             let thrust = load.total * factor;
-            (thrust, thrust - load.resistance - load.grade)
+            (thrust, thrust - load.resistance - load.losses)
         });
         let pulls = Pulls {
             force,
@@ -498,7 +538,7 @@ impl Optimum {
         let (slip, mean) = context.shear.optimum_slip(vehicle.footprint().length)?;
         Ok(Optimum {
             slip: slip.get(),
-            drawbar_pull: load.strength * mean * load.area - load.resistance - load.grade,
+            drawbar_pull: load.strength * mean * load.area - load.resistance - load.losses,
         })
     }
 }
@@ -511,6 +551,9 @@ pub(crate) struct RigidWheelRows {
     resistance: f64,
     bulldozing: Option<f64>,
     drawbar_pull: f64,
+    /// Janosi's thrust of every wheel over its own arc, and its drawbar pull, when the soil
+    /// has a K.
+    janosi: Option<(f64, f64)>,
     /// The warning when the sinkage is too large for the model.
     warning: Option<String>,
 }
@@ -546,21 +589,118 @@ impl RigidWheelRows {
                 reason: "bulldozing needs the soil's unit weight (lb/in^3 or N/m^3)",
             })?;
             // The leading axle's two wheels push the soil; the others run in their ruts.
-            Some(2.0 * wheel.bulldozing_resistance(soil, &contact, gamma)?)
+            Some(
+                2.0 * wheel.bulldozing_resistance_with(
+                    soil,
+                    &contact,
+                    gamma,
+                    operating.n_gamma(),
+                )?,
+            )
         } else {
             None
         };
         // Eq. 19 on the arcs' contact area.
         let arcs = Contact::new(width, contact.contact_length, count, load.soil_weight)?;
         let thrust = soil.thrust(&arcs)?.total;
+        let resistances = resistance + bulldozing.unwrap_or(0.0) + load.losses;
+        // Janosi's thrust per wheel over its arc l = (D/2)·acos(1 − 2z/D), summed over the
+        // wheels (the arcs' contact carries every wheel's load and area, so this is the sum).
+        let janosi = match soil.shear_modulus_k() {
+            None => None,
+            Some(k) => {
+                let h = soil.janosi_thrust(&arcs, operating.slip(), k)?;
+                Some((h, h - resistances))
+            }
+        };
         Ok(Some(RigidWheelRows {
             sinkage: contact.sinkage,
             contact_length: contact.contact_length,
             resistance,
             bulldozing,
-            drawbar_pull: thrust - resistance - bulldozing.unwrap_or(0.0) - load.grade,
+            drawbar_pull: thrust - resistances,
+            janosi,
             warning,
         }))
+    }
+}
+
+/// Wong and Reece's driven rigid wheel: each of a wheeled vehicle's 2·axles wheels carrying
+/// W·cos θ/(2·axles), on a soil with Janosi's K.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct WongReeceRows {
+    entry_angle_deg: f64,
+    sinkage: f64,
+    /// All wheels' drawbar pull, less the grade and internal resistance, lb.
+    drawbar_pull: f64,
+    dp_per_weight: f64,
+    /// One wheel's torque, lb·in.
+    torque: f64,
+    efficiency: Option<f64>,
+}
+
+impl WongReeceRows {
+    /// `None` for a vehicle without a wheel diameter or a soil without K.
+    pub(crate) fn new(
+        context: &SoilContext,
+        slip: Slip,
+        vehicle: &Vehicle,
+        load: &Load,
+    ) -> Result<Option<WongReeceRows>, VehicleProblem> {
+        let (Some(diameter), Some(axles), Some(k)) = (
+            vehicle.diameter(),
+            vehicle.axles(),
+            context.soil.shear_modulus_k(),
+        ) else {
+            return Ok(None);
+        };
+        let wheels = f64::from(2 * axles);
+        let wheel = RigidWheel::new(
+            diameter,
+            vehicle.footprint().width,
+            load.soil_weight / wheels,
+        )?;
+        let driven = wheel.wong_reece(&context.soil, slip, k)?;
+        let drawbar_pull = wheels * driven.forces.drawbar_pull - load.losses;
+        Ok(Some(WongReeceRows {
+            entry_angle_deg: driven.entry_angle.to_degrees(),
+            sinkage: driven.sinkage,
+            drawbar_pull,
+            dp_per_weight: drawbar_pull / load.weight,
+            torque: driven.forces.torque,
+            efficiency: driven.tractive_efficiency(slip, diameter / 2.0),
+        }))
+    }
+
+    /// The rows it gives, with their values.
+    fn rows(&self) -> impl Iterator<Item = (Row, f64)> {
+        [
+            (Row::WrEntryAngleDeg, self.entry_angle_deg),
+            (Row::WrSinkage, self.sinkage),
+            (Row::WrDrawbarPull, self.drawbar_pull),
+            (Row::WrDpPerWeight, self.dp_per_weight),
+            (Row::WrTorque, self.torque),
+        ]
+        .into_iter()
+        .chain(self.efficiency.map(|e| (Row::WrTractiveEfficiency, e)))
+    }
+
+    /// All wheels' drawbar pull over the weight.
+    #[cfg_attr(not(feature = "charts"), allow(dead_code, reason = "read by charts"))]
+    pub(crate) fn dp_per_weight(&self) -> f64 {
+        self.dp_per_weight
+    }
+
+    /// One wheel's torque, lb·in.
+    #[cfg_attr(not(feature = "charts"), allow(dead_code, reason = "read by charts"))]
+    pub(crate) fn torque(&self) -> f64 {
+        self.torque
+    }
+
+    /// The wheel's sinkage, in.
+    #[cfg_attr(not(feature = "charts"), allow(dead_code, reason = "read by charts"))]
+    pub(crate) fn rut_depth(&self) -> f64 {
+        self.sinkage
     }
 }
 
@@ -581,7 +721,7 @@ pub(crate) fn vehicle_rows(
     operating: &Operating,
     vehicle: &Vehicle,
     set: RowSet,
-    warnings: Option<&mut Vec<String>>,
+    mut warnings: Option<&mut Vec<String>>,
     rows: &mut Rows,
 ) -> Result<(), VehicleProblem> {
     let geometry = Geometry::new(context, vehicle)?;
@@ -607,7 +747,7 @@ pub(crate) fn vehicle_rows(
         put(Row::DrawbarPullEffortMax, optimum.drawbar_pull)?;
     }
     if let Some(wheel) = RigidWheelRows::new(context, operating, vehicle, &load)? {
-        if let (Some(warnings), Some(warning)) = (warnings, wheel.warning) {
+        if let (Some(warnings), Some(warning)) = (warnings.as_deref_mut(), wheel.warning) {
             warnings.push(warning);
         }
         put(Row::WheelSinkage, wheel.sinkage)?;
@@ -617,6 +757,37 @@ pub(crate) fn vehicle_rows(
             put(Row::WheelBulldozingResistance, b)?;
         }
         put(Row::DrawbarPullRigidWheel, wheel.drawbar_pull)?;
+        if let Some((thrust, pull)) = wheel.janosi {
+            put(Row::WheelThrustJanosi, thrust)?;
+            put(Row::DrawbarPullRigidWheelJanosi, pull)?;
+        }
+    }
+    if set == RowSet::All
+        && let Some(driven) = WongReeceRows::new(context, operating.slip(), vehicle, &load)?
+    {
+        for (row, value) in driven.rows() {
+            put(row, value)?;
+        }
+    }
+    if let Some(warnings) = warnings {
+        if let Some(q) = load.bearing
+            && load.pressure > q
+        {
+            warnings.push(format!(
+                "the ground pressure {:.4} psi exceeds Terzaghi's bearing capacity {q:.4} psi of the print: the soil fails in bearing",
+                load.pressure
+            ));
+        }
+        if let (VciConvention::Spreadsheet, Some(mi), Kind::Wheeled) = (
+            operating.vci(),
+            rows.get(Row::MobilityIndex),
+            vehicle.kind(),
+        ) && mi > bekker_wes::WHEELED_MI_FITTED_MAX
+        {
+            warnings.push(format!(
+                "MI = {mi:.2} lies beyond 115, where the spreadsheet's wheeled VCI formulas were fitted: [operating] vci = \"nrmm\" uses NRMM's 4.1 MI^0.446 there"
+            ));
+        }
     }
     Ok(())
 }

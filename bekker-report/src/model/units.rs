@@ -48,6 +48,8 @@ pub enum Dimension {
     Power,
     /// A WES cone index: psi in both systems, since the WES formulas are imperial only.
     ConeIndex,
+    /// A torque: lb·in or N·m.
+    Torque,
 }
 
 impl Dimension {
@@ -60,6 +62,7 @@ impl Dimension {
             Dimension::Pressure => PASCALS_PER_PSI,
             Dimension::UnitWeight => NEWTONS_PER_POUND / METRES_PER_INCH.powi(3),
             Dimension::InverseLength => 1.0 / METRES_PER_INCH,
+            Dimension::Torque => NEWTONS_PER_POUND * METRES_PER_INCH,
             Dimension::Ratio | Dimension::Angle | Dimension::Power | Dimension::ConeIndex => 1.0,
         }
     }
@@ -124,6 +127,13 @@ impl Dimension {
                     "1/m"
                 } else {
                     "1/in"
+                }
+            }
+            Dimension::Torque => {
+                if si {
+                    "N.m"
+                } else {
+                    "lb.in"
                 }
             }
             Dimension::Ratio => "-",

@@ -13,7 +13,7 @@
 use std::fmt::Write as _;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use bekker_soil::{Soil, SoilParams};
+use bekker_soil::{Soil, SoilParams, WongReece};
 use bekker_vehicle::{GearField, Vehicle};
 use rayon::prelude::*;
 use thiserror::Error;
@@ -64,6 +64,12 @@ pub enum SoilField {
     K1,
     /// K2.
     K2,
+    /// Wong and Reece's a0.
+    ThetaMA0,
+    /// Wong and Reece's a1.
+    ThetaMA1,
+    /// Ding's slip-sinkage n1.
+    SlipSinkageN1,
 }
 
 /// An operating input a sweep can vary.
@@ -90,6 +96,8 @@ pub enum VehicleField {
     Diameter,
     /// The grouser or tread height.
     GrouserHeight,
+    /// The internal resistance, a fraction of the weight.
+    InternalResistance,
 }
 
 /// What an axis varies.
@@ -173,7 +181,7 @@ impl Axis {
     }
 }
 
-const PATHS: &str = "soil.cohesion, soil.friction_angle_deg, soil.kc, soil.kphi, soil.n, soil.k1, soil.k2, operating.slip, operating.x, operating.slope_deg, vehicle.weight, vehicle.width, vehicle.length, vehicle.diameter, vehicle.grouser_height or vehicle[NAME].FIELD";
+const PATHS: &str = "soil.cohesion, soil.friction_angle_deg, soil.kc, soil.kphi, soil.n, soil.k1, soil.k2, soil.theta_m_a0, soil.theta_m_a1, soil.slip_sinkage_n1, operating.slip, operating.x, operating.slope_deg, vehicle.weight, vehicle.width, vehicle.length, vehicle.diameter, vehicle.grouser_height, vehicle.internal_resistance or vehicle[NAME].FIELD";
 
 fn parse_path(name: &str) -> Result<SweepPath, String> {
     let vehicle_field = |field: &str| match field {
@@ -182,6 +190,7 @@ fn parse_path(name: &str) -> Result<SweepPath, String> {
         "length" => Some(VehicleField::Length),
         "diameter" => Some(VehicleField::Diameter),
         "grouser_height" => Some(VehicleField::GrouserHeight),
+        "internal_resistance" => Some(VehicleField::InternalResistance),
         _ => None,
     };
     let path = match name {
@@ -192,6 +201,9 @@ fn parse_path(name: &str) -> Result<SweepPath, String> {
         "soil.n" => SweepPath::Soil(SoilField::N),
         "soil.k1" => SweepPath::Soil(SoilField::K1),
         "soil.k2" => SweepPath::Soil(SoilField::K2),
+        "soil.theta_m_a0" => SweepPath::Soil(SoilField::ThetaMA0),
+        "soil.theta_m_a1" => SweepPath::Soil(SoilField::ThetaMA1),
+        "soil.slip_sinkage_n1" => SweepPath::Soil(SoilField::SlipSinkageN1),
         "operating.slip" => SweepPath::Operating(OperatingField::Slip),
         "operating.x" => SweepPath::Operating(OperatingField::X),
         "operating.slope_deg" => SweepPath::Operating(OperatingField::SlopeDeg),
@@ -203,7 +215,7 @@ fn parse_path(name: &str) -> Result<SweepPath, String> {
                     .split_once("].")
                     .ok_or_else(|| format!("expected vehicle[NAME].FIELD, got {name:?}"))?;
                 let field = vehicle_field(field).ok_or_else(|| {
-                    format!("{field:?} is not a vehicle field a sweep can vary: weight, width, length, diameter or grouser_height")
+                    format!("{field:?} is not a vehicle field a sweep can vary: weight, width, length, diameter, grouser_height or internal_resistance")
                 })?;
                 SweepPath::Vehicle(Some(vehicle.to_owned()), field)
             } else {
@@ -445,8 +457,8 @@ pub struct Sweep {
 
 /// The rows a sweep computes by default: every row with a closed form (all but the
 /// gradeability and the optimum slip, which are found iteratively).
-const CLOSED_FORM: [Row; 30] = {
-    let mut rows = [Row::ContactArea; 30];
+const CLOSED_FORM: [Row; CLOSED_FORM_COUNT] = {
+    let mut rows = [Row::ContactArea; CLOSED_FORM_COUNT];
     let (mut i, mut j) = (0, 0);
     while i < Row::ALL.len() {
         if !Row::ALL[i].is_iterative() {
@@ -456,6 +468,21 @@ const CLOSED_FORM: [Row; 30] = {
         i += 1;
     }
     rows
+};
+
+/// What a soil is built from: its parameters and Wong and Reece's [a0, a1, n1].
+type SoilKey = (SoilParams, [f64; 3]);
+
+/// How many rows have a closed form.
+const CLOSED_FORM_COUNT: usize = {
+    let (mut i, mut count) = (0, 0);
+    while i < Row::ALL.len() {
+        if !Row::ALL[i].is_iterative() {
+            count += 1;
+        }
+        i += 1;
+    }
+    count
 };
 
 /// The most values of the innermost axis for which a stage keeps one slot each: a slot of the
@@ -470,9 +497,10 @@ fn feeds(path: &SweepPath, stage: StageKind) -> bool {
             stage == StageKind::Kinematics
         }
         SweepPath::Operating(OperatingField::SlopeDeg) => stage == StageKind::Load,
-        SweepPath::Vehicle(_, VehicleField::Weight | VehicleField::GrouserHeight) => {
-            stage == StageKind::Load
-        }
+        SweepPath::Vehicle(
+            _,
+            VehicleField::Weight | VehicleField::GrouserHeight | VehicleField::InternalResistance,
+        ) => stage == StageKind::Load,
         // The kinematics see the contact length and x, not the width.
         SweepPath::Vehicle(_, VehicleField::Width) => stage != StageKind::Kinematics,
         SweepPath::Vehicle(_, VehicleField::Length) => true,
@@ -596,7 +624,8 @@ fn overlap(a: &SweepPath, b: &SweepPath) -> bool {
 fn change_cost(path: &SweepPath) -> u8 {
     match path {
         SweepPath::Vehicle(_, VehicleField::Weight)
-        | SweepPath::Vehicle(_, VehicleField::GrouserHeight) => 0,
+        | SweepPath::Vehicle(_, VehicleField::GrouserHeight)
+        | SweepPath::Vehicle(_, VehicleField::InternalResistance) => 0,
         SweepPath::Operating(OperatingField::SlopeDeg) => 1,
         SweepPath::Operating(OperatingField::Slip) | SweepPath::Operating(OperatingField::X) => 2,
         SweepPath::Vehicle(_, VehicleField::Length)
@@ -687,8 +716,15 @@ impl Sweep {
             | SweepPath::Operating(OperatingField::SlopeDeg) => "deg",
             SweepPath::Soil(SoilField::Kc) => ModulusUnit::Kc.unit(units),
             SweepPath::Soil(SoilField::Kphi) => ModulusUnit::Kphi.unit(units),
-            SweepPath::Soil(SoilField::N | SoilField::K2)
-            | SweepPath::Operating(OperatingField::Slip) => "-",
+            SweepPath::Soil(
+                SoilField::N
+                | SoilField::K2
+                | SoilField::ThetaMA0
+                | SoilField::ThetaMA1
+                | SoilField::SlipSinkageN1,
+            )
+            | SweepPath::Operating(OperatingField::Slip)
+            | SweepPath::Vehicle(_, VehicleField::InternalResistance) => "-",
             SweepPath::Soil(SoilField::K1) => Dimension::InverseLength.unit(units),
             SweepPath::Operating(OperatingField::X) => Dimension::Length.unit(units),
             SweepPath::Vehicle(_, VehicleField::Weight) => Dimension::Force.unit(units),
@@ -918,7 +954,8 @@ impl Sweep {
             })
             .collect();
         let base_soil = scenario.soil.params();
-        let mut cached: Option<(SoilParams, Option<SoilContext>)> = None;
+        let base_wheel = scenario.soil.wong_reece();
+        let mut cached: Option<(SoilKey, Option<SoilContext>)> = None;
         let mut operating = Some(scenario.operating);
         let mut rows = Rows::default();
         // The innermost axis runs through segments of configurations in which no other value
@@ -938,11 +975,16 @@ impl Sweep {
             // The soil: rebuilt only when a soil value changes.
             if cached.is_none() || plan.soil_last.is_some_and(|last| last >= from) {
                 let params = self.soil_params(base_soil, &values);
-                if cached.as_ref().is_none_or(|(p, _)| *p != params) {
+                let wheel = self.wong_reece(base_wheel, &values);
+                if cached.as_ref().is_none_or(|(p, _)| *p != (params, wheel)) {
+                    let [a0, a1, n1] = wheel;
                     let context = Soil::new(params)
                         .ok()
-                        .and_then(|soil| SoilContext::new(&soil, &scenario.operating).ok());
-                    cached = Some((params, context));
+                        .zip(WongReece::new(a0, a1, n1).ok())
+                        .and_then(|(soil, wheel)| {
+                            SoilContext::new(&soil.with_wong_reece(wheel), &scenario.operating).ok()
+                        });
+                    cached = Some(((params, wheel), context));
                 }
             }
             let context = cached.as_ref().and_then(|(_, c)| c.as_ref());
@@ -1227,6 +1269,21 @@ impl Sweep {
         p
     }
 
+    /// Wong and Reece's coefficients [a0, a1, n1] with the soil axes' values (validated when
+    /// the soil is built).
+    fn wong_reece(&self, base: WongReece, values: &[f64]) -> [f64; 3] {
+        let mut w = [base.theta_m_a0(), base.theta_m_a1(), base.slip_sinkage_n1()];
+        for (axis, &v) in self.axes.iter().zip(values) {
+            match axis.path {
+                SweepPath::Soil(SoilField::ThetaMA0) => w[0] = v,
+                SweepPath::Soil(SoilField::ThetaMA1) => w[1] = v,
+                SweepPath::Soil(SoilField::SlipSinkageN1) => w[2] = v,
+                _ => {}
+            }
+        }
+        w
+    }
+
     /// The operating point with the operating axes' values; `None` when one is invalid.
     fn operating(&self, values: &[f64]) -> Option<Operating> {
         let mut operating = self.scenario.operating;
@@ -1272,6 +1329,7 @@ impl Sweep {
                 VehicleField::GrouserHeight => {
                     vehicle.set_gear_value(GearField::GrouserHeight, length)
                 }
+                VehicleField::InternalResistance => vehicle.set_internal_resistance(v),
                 // A track has no wheel diameter: the axis applies to wheeled vehicles only.
                 VehicleField::Diameter => match vehicle.kind() {
                     bekker_vehicle::Kind::Wheeled => vehicle.set_diameter(length),
@@ -1364,7 +1422,7 @@ diameter = 20
 
     /// Axis paths with ranges that reach invalid values (a negative weight, a slip above 1, x
     /// beyond a track, K2 below 1, ...).
-    const POOL: [(&str, f64, f64); 18] = [
+    const POOL: [(&str, f64, f64); 22] = [
         ("soil.cohesion", -0.1, 0.6),
         ("soil.friction_angle_deg", 0.0, 40.0),
         ("soil.kc", 0.0, 40.0),
@@ -1383,6 +1441,10 @@ diameter = 20
         ("vehicle[tracked].weight", 200.0, 1000.0),
         ("vehicle[bare].length", 10.0, 30.0),
         ("vehicle[wheeled].width", 1.0, 8.0),
+        ("vehicle.internal_resistance", -0.1, 0.3),
+        ("soil.theta_m_a0", 0.0, 0.9),
+        ("soil.theta_m_a1", 0.0, 0.5),
+        ("soil.slip_sinkage_n1", -0.1, 0.5),
     ];
 
     fn axes() -> impl Strategy<Value = Vec<Axis>> {
