@@ -4,7 +4,9 @@
 //! It validates the soil inputs and computes what the soil gives a loaded contact patch:
 //! Mohr-Coulomb strength τmax = c + p·tan φ (eq. 8), soil thrust A·c + W·tan φ (eq. 19),
 //! Bevameter sinkage (eq. 22), the spreadsheet's compaction resistance (eq. 23) and the
-//! grouser thrust (eq. 24).
+//! grouser thrust (eq. 24). Beyond the spreadsheet: Janosi's thrust, Bekker's rigid wheel,
+//! Terzaghi's bearing capacity and Wong and Reece's driven rigid wheel
+//! ([`RigidWheel::wong_reece`]).
 //!
 //! ## Units
 //! Inches, pounds-force, psi and degrees (the paper's system): kc in lb/in^(n+1), kφ in

@@ -82,9 +82,9 @@ impl WongReece {
         let n1 = SoilInput::SlipSinkageN1.check(slip_sinkage_n1)?;
         if a0 + a1 > 1.0 {
             return Err(SoilError::OutOfRange {
-                field: "theta_m_a0 + theta_m_a1",
-                value: a0 + a1,
-                allowed: "at most 1 (the angle of maximum stress may not pass the entry angle at full slip)",
+                field: "theta_m_a1",
+                value: a1,
+                allowed: "at most 1 - theta_m_a0 (so that theta_m = (a0 + a1 i) theta1 stays behind the entry angle at full slip)",
                 unit: "",
             });
         }
