@@ -603,14 +603,16 @@ impl RigidWheelRows {
         // Eq. 19 on the arcs' contact area.
         let arcs = Contact::new(width, contact.contact_length, count, load.soil_weight)?;
         let thrust = soil.thrust(&arcs)?.total;
-        let resistances = resistance + bulldozing.unwrap_or(0.0) + load.losses;
+        // Subtracted one by one, in the spreadsheet's order, so that the rows keep their last
+        // digit.
+        let less_resistances = |h: f64| h - resistance - bulldozing.unwrap_or(0.0) - load.losses;
         // Janosi's thrust per wheel over its arc l = (D/2)·acos(1 − 2z/D), summed over the
         // wheels (the arcs' contact carries every wheel's load and area, so this is the sum).
         let janosi = match soil.shear_modulus_k() {
             None => None,
             Some(k) => {
                 let h = soil.janosi_thrust(&arcs, operating.slip(), k)?;
-                Some((h, h - resistances))
+                Some((h, less_resistances(h)))
             }
         };
         Ok(Some(RigidWheelRows {
@@ -618,7 +620,7 @@ impl RigidWheelRows {
             contact_length: contact.contact_length,
             resistance,
             bulldozing,
-            drawbar_pull: thrust - resistances,
+            drawbar_pull: less_resistances(thrust),
             janosi,
             warning,
         }))
