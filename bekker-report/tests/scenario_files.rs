@@ -212,3 +212,48 @@ fn readme_worked_case_is_the_rovers_report() {
         );
     }
 }
+
+/// Every example's default report, as the text table prints it (six significant digits, so
+/// stable across machines): a change to any example's rows shows up here.
+#[test]
+fn every_example_report() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples");
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n.ends_with(".toml"))
+        .collect();
+    names.sort();
+    assert!(names.len() >= 9, "{names:?}");
+    for name in names {
+        let text = report_of(&name).render_text();
+        insta::assert_snapshot!(format!("example_{}", name.trim_end_matches(".toml")), text);
+    }
+}
+
+/// The new keys of Wong and Reece's wheel and of the conventions read the same from JSON as
+/// from TOML.
+#[test]
+fn json_takes_the_wheel_and_convention_keys() {
+    let toml = std::fs::read_to_string(example("lrv-lunar.toml")).unwrap();
+    let from_toml = evaluate(&parse_scenario(&toml, FileFormat::Toml).unwrap()).unwrap();
+    let json = r#"{
+        "units": "si",
+        "soil": {"cohesion": 170, "friction_angle_deg": 33.0026, "kc": 1400, "kphi": 820000,
+                 "n": 1, "k1": 11.811, "k2": 2, "shear_modulus_k": 0.0178,
+                 "theta_m_a0": 0.43, "theta_m_a1": 0.32, "slip_sinkage_n1": 0},
+        "operating": {"slip": 0.2, "vci": "spreadsheet", "n_gamma": "vesic",
+                      "bearing_capacity": false},
+        "vehicle": [{"name": "lrv", "kind": "wheeled", "weight": 1036, "width": 0.229,
+                     "length": 0.15, "axles": 2, "diameter": 0.813,
+                     "internal_resistance": 0}]
+    }"#;
+    let from_json = evaluate(&parse_scenario(json, FileFormat::Json).unwrap()).unwrap();
+    let (a, b) = (&from_toml.vehicles[0].rows, &from_json.vehicles[0].rows);
+    for (row, value) in a.iter() {
+        assert_eq!(b.get(row), Some(value), "{row:?}");
+    }
+    // The JSON gives an internal resistance of 0, which shows as a row of 0 N.
+    assert_eq!(b.get(Row::InternalResistance), Some(0.0));
+    assert!(a.get(Row::WrTorque).is_some());
+}

@@ -15,7 +15,7 @@
 //!   over 0..θ1.
 //!
 //! θ1 is the root of the vertical balance W_w(θ1) = the wheel's load, bracketed in (0, π/2]
-//! and refined to 1e-12 rad (relative, for entry angles below 1 rad); a wheel whose balance
+//! and refined to 1e-12 rad (and 1e-12 relative); a wheel whose balance
 //! needs θ1 > π/2 sinks past its axle and is refused. The integrand has a kink at θm, so each
 //! integral is the sum of two pieces, [0, θm] and [θm, θ1], each integrated by the checked
 //! tanh-sinh rule of `bekker-shear` to an absolute tolerance of 1e-12 of the integral's scale
@@ -409,12 +409,12 @@ impl RigidWheel {
         }
         // Dekker's method: the secant through the last two iterates while it falls inside
         // the bracket and shrinks the balance, else a bisection of the bracket; superlinear on
-        // this nearly straight line. The bracket is in ln θ1, so its width is θ1's relative
-        // precision.
+        // this nearly straight line. The bracket is in ln θ1: its width times max(θ1, 1) bounds
+        // θ1's error both in radians and relative, and it is refined below 1e-12.
         let (mut last, mut f_last) = (b, fb);
         let (mut now, mut f_now) = (a, fa);
         let mut slow = 0;
-        while b - a > 1e-12 && fb != 0.0 {
+        while (b - a) * b.exp().max(1.0) > 1e-12 && fb != 0.0 {
             if iterations > 400 {
                 return Err(SoilError::Overflow {
                     quantity: "wr_entry_angle_deg",
@@ -428,9 +428,9 @@ impl RigidWheel {
             };
             let fx = balance(x)?;
             iterations += 1;
-            // A balance within 1e-12 holds θ1 to about 1e-12/(2n + 1) relative (the slope of
-            // the line), which is as close as the quadrature's own tolerance can tell.
-            if fx.abs() <= 1e-12 {
+            // A balance within 1e-12/max(θ1, 1) holds θ1 to that over 2n + 1 ≥ 1 (the slope of
+            // the line) relative, so to 1e-12 rad: as close as the quadrature can tell.
+            if fx.abs() * x.exp().max(1.0) <= 1e-12 {
                 (a, b, fb) = (x, x, 0.0);
                 break;
             }
@@ -554,6 +554,16 @@ mod tests {
             assert!(driven.entry_angle > 0.0 && driven.entry_angle < FRAC_PI_2);
             let r = 10.0;
             assert!((driven.sinkage - r * (1.0 - driven.entry_angle.cos())).abs() < 1e-12 * r);
+            // θ1 is bracketed to 1e-12: 4e-12 relative either side, the load (which grows as
+            // about θ1^(2n+1), 11e-12 relative here) is passed, above the quadrature's 1e-12.
+            let t1 = driven.entry_angle;
+            let at = |t: f64| {
+                wheel
+                    .wong_reece_forces(&golden(), slip(i), 2.0, t)
+                    .unwrap()
+                    .vertical
+            };
+            assert!(at(t1 * (1.0 - 4e-12)) < load && at(t1 * (1.0 + 4e-12)) > load);
             // The root search is superlinear: far fewer balances than a bisection's ~40.
             assert!(driven.iterations < 15, "{driven:?}");
         }
