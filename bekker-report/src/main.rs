@@ -4,7 +4,8 @@
 //! else is the `bekker-report` library. One module per subcommand (`cli/`), the arguments in
 //! `cli/args.rs`, file reading and writing in `cli/output.rs`. Exit codes: 0 on success, 1 on
 //! an IO error (a file that cannot be read or written), 2 on bad input (arguments, scenario
-//! files, values).
+//! files, values); a standard output closed by its reader (`bdtm … | head`) ends the command
+//! quietly with 0.
 
 use std::process::ExitCode;
 
@@ -36,5 +37,6 @@ fn main() -> ExitCode {
             eprintln!("bdtm: error: {message}");
             ExitCode::from(1)
         }
+        Err(Failure::ClosedOutput) => ExitCode::SUCCESS,
     }
 }

@@ -62,12 +62,33 @@ const VERDICTS: [&str; 3] = [
 const LEGEND: &str = "GO / NO-GO: DP > 0 means the vehicle moves itself and can pull; CI > VCI1 (VCI50) means the soil carries one (fifty) passes.";
 
 /// The fixed remarks of every report.
-const REMARKS: [&str; 4] = [
+const REMARKS: [&str; 3] = [
     "Wheeled vehicles are read per side: N = 2 \"tracks\" of length axles x print length.",
     "(+)Grouser/Tread is eq. 24 minus compaction; the 1999 spreadsheet printed other values.",
-    "WES rows (CI, MI, VCI) are NRMM's empirical formulas in inches, pounds and psi, in every",
-    "unit system; for small robots they are extrapolations. '-': no WES data for the vehicle.",
+    "WES rows (CI, MI, VCI) are NRMM's empirical formulas in inches, pounds and psi, in every unit system; for small robots they are extrapolations. '-': no WES data for the vehicle.",
 ];
+
+/// The widest line of the text report's notes, indentation included: a longer note is
+/// wrapped at spaces (each note is one line in Markdown and one string in JSON).
+const NOTE_WIDTH: usize = 94;
+
+/// `note` indented by two spaces and wrapped at spaces to lines of at most [`NOTE_WIDTH`]
+/// characters (a word longer than that stands on a line of its own).
+fn wrap_note(note: &str) -> String {
+    let mut out = String::new();
+    let mut line = String::from(" ");
+    for word in note.split_whitespace() {
+        if line.chars().count() + 1 + word.chars().count() > NOTE_WIDTH && line.trim() != "" {
+            out.push_str(&line);
+            out.push('\n');
+            line = String::from(" ");
+        }
+        line.push(' ');
+        line.push_str(word);
+    }
+    out.push_str(&line);
+    out
+}
 
 /// One row of a rendered table: a label, a unit and a cell per vehicle.
 struct Line {
@@ -389,7 +410,7 @@ impl Report {
         let _ = writeln!(out, "Notes");
         let _ = writeln!(out, "  {LEGEND}");
         for remark in self.remarks() {
-            let _ = writeln!(out, "  {remark}");
+            let _ = writeln!(out, "{}", wrap_note(&remark));
         }
         out
     }

@@ -524,3 +524,30 @@ fn the_wheel_chart_needs_a_wong_reece_wheel() {
     assert!(svg.contains("torque T/(W_w r)") && svg.contains("sinkage z/D"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_closed_standard_output_ends_the_command_quietly() {
+    // `bdtm sweep … | head -2`: the reader takes two lines and goes away; the sweep (60 MB of
+    // CSV, far beyond a pipe's buffer) then meets a broken pipe and must end with exit 0 and
+    // nothing on standard error, as Unix filters do.
+    use std::io::{BufRead as _, BufReader};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_bdtm"))
+        .args([
+            "sweep",
+            example("spreadsheet.toml").to_str().unwrap(),
+            "--vary",
+            "vehicle.weight=200..2000:100000",
+        ])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let stdout = child.stdout.take().unwrap();
+    let mut lines = BufReader::new(stdout).lines();
+    assert!(lines.next().unwrap().unwrap().starts_with("vehicle,"));
+    assert!(lines.next().is_some());
+    drop(lines);
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_eq!(text(&out.stderr), "");
+}

@@ -257,3 +257,32 @@ fn json_takes_the_wheel_and_convention_keys() {
     assert_eq!(b.get(Row::InternalResistance), Some(0.0));
     assert!(a.get(Row::WrTorque).is_some());
 }
+
+/// Each note is one Markdown bullet and one JSON string, never split mid-sentence; the text
+/// table wraps it at spaces, continuing under its first word.
+#[test]
+fn a_note_is_one_bullet() {
+    let report = report_of("spreadsheet-si.toml");
+    let markdown = report.render_markdown();
+    let notes = markdown.split("**Pulls most:**").nth(1).unwrap();
+    assert!(notes.contains("psi, in every unit system; for small robots they are extrapolations"));
+    // After the legend paragraph, every line is a bullet of its own.
+    for line in notes.lines().skip(3).filter(|l| !l.trim().is_empty()) {
+        assert!(line.starts_with("- "), "{line:?}");
+    }
+    let json = serde_json::to_value(&report).unwrap();
+    let wes: Vec<&str> = json["notes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|n| n.as_str())
+        .filter(|n| n.contains("unit system; for small robots"))
+        .collect();
+    assert_eq!(wes.len(), 1);
+    assert!(wes[0].starts_with("WES rows"));
+    let text = report.render_text();
+    // The legend line (the first) is printed as it is; the notes after it are wrapped.
+    for line in text.split("\nNotes\n").nth(1).unwrap().lines().skip(1) {
+        assert!(line.chars().count() <= 94, "{line}");
+    }
+}

@@ -12,6 +12,19 @@ pub(crate) enum Failure {
     Input(String),
     /// A file could not be read or written: exit 1.
     Io(String),
+    /// Standard output was closed by its reader (`bdtm … | head`): the command ends quietly
+    /// with exit 0, as Unix filters do.
+    ClosedOutput,
+}
+
+/// The failure of a write to standard output: quiet when the reader has gone, else an IO
+/// failure about `what`.
+pub(crate) fn stdout_failure(what: &str, e: std::io::Error) -> Failure {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        Failure::ClosedOutput
+    } else {
+        Failure::Io(format!("cannot write {what} to standard output: {e}"))
+    }
 }
 
 /// Writes a file through a temporary file beside it, renamed into place on success (so a
@@ -105,7 +118,7 @@ pub(crate) fn emit(text: &str, path: Option<&Path>) -> Result<(), Failure> {
         return stdout
             .write_all(text.as_bytes())
             .and_then(|()| stdout.flush())
-            .map_err(|e| Failure::Io(format!("cannot write to standard output: {e}")));
+            .map_err(|e| stdout_failure("the output", e));
     };
     write_whole(path, |writer| writer.write_all(text.as_bytes()))
 }

@@ -9,7 +9,7 @@ use std::time::Instant;
 use bekker_report::{Axis, Sweep, SweepRun, SweepSummary};
 
 use super::args::{SummaryFormat, SweepArgs};
-use super::output::{Failure, load, write_whole};
+use super::output::{Failure, load, stdout_failure, write_whole};
 
 /// Runs the sweep `args` describes: the CSV goes where `--output` says, the summary to
 /// standard output (to standard error when the CSV goes to standard output).
@@ -62,7 +62,7 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(String, Option<PathBuf>), Failu
                             .map_err(pool)?
                     });
                 run.and_then(|summary| stdout.flush().map(|()| summary))
-                    .map_err(|e| Failure::Io(format!("cannot write the sweep's CSV: {e}")))
+                    .map_err(|e| stdout_failure("the sweep's CSV", e))
             }
         };
         done.store(true, Ordering::Relaxed);
