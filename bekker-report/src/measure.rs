@@ -378,11 +378,46 @@ impl FitReport {
         for note in &self.quality.notes {
             let _ = writeln!(out, "Note: {note}");
         }
+        for p in self.parameters.iter().filter(|p| p.scenario_field) {
+            if let Some(reason) = self.ill_determined(p) {
+                let _ = writeln!(
+                    out,
+                    "Note: {} is ill-determined ({reason}): --format toml leaves it out.",
+                    p.key
+                );
+            }
+        }
         out
     }
 
+    /// Why a scenario field of the fit is too poorly determined to be used, if it is: a
+    /// standard error above half its value, or Janosi's K when Janosi's curve explains less
+    /// than 90 % of the data's variance (the table's own warning).
+    fn ill_determined(&self, parameter: &FittedParameter) -> Option<String> {
+        if parameter.key == "shear_modulus_k"
+            && let Some(janosi) = &self.comparison
+            && janosi.r_squared < 0.9
+        {
+            return Some(format!(
+                "Janosi's curve explains the data with R^2 = {} only (< 0.9)",
+                format_significant(janosi.r_squared, 3)
+            ));
+        }
+        let estimate = parameter.estimate;
+        match estimate.std_error {
+            Some(e) if e > 0.5 * estimate.value.abs() => Some(format!(
+                "its standard error {} is {} % of the value (> 50 %)",
+                format_significant(e, 3),
+                format_significant(100.0 * e / estimate.value.abs(), 3)
+            )),
+            _ => None,
+        }
+    }
+
     /// The scenario fields of the fit as a ready `[soil]` TOML fragment, in the file's units,
-    /// with the standard errors and the fit's quality in comments.
+    /// with the standard errors and the fit's quality in comments. A field the data determine
+    /// too poorly (see the table's notes) is written commented out, with the reason, so that
+    /// pasting the fragment never puts a meaningless value into a scenario.
     pub fn render_toml(&self) -> String {
         let mut out = format!(
             "# {} (units = \"{}\"): R^2 = {}, RMS = {} {}\n[soil]\n",
@@ -394,11 +429,22 @@ impl FitReport {
         );
         for p in self.parameters.iter().filter(|p| p.scenario_field) {
             let (_, error) = value_text(&p.estimate);
-            let _ = writeln!(
-                out,
-                "{} = {}    # {}, std error {error}",
-                p.key, p.estimate.value, p.unit
-            );
+            match self.ill_determined(p) {
+                None => {
+                    let _ = writeln!(
+                        out,
+                        "{} = {}    # {}, std error {error}",
+                        p.key, p.estimate.value, p.unit
+                    );
+                }
+                Some(reason) => {
+                    let _ = writeln!(
+                        out,
+                        "# {} = {}    # {}, std error {error}: left out, ill-determined: {reason}",
+                        p.key, p.estimate.value, p.unit
+                    );
+                }
+            }
         }
         out
     }

@@ -551,3 +551,31 @@ fn a_closed_standard_output_ends_the_command_quietly() {
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
     assert_eq!(text(&out.stderr), "");
 }
+
+#[test]
+fn an_ill_determined_fit_parameter_stays_out_of_the_toml_fragment() {
+    // The example shear curve has a peak that Janosi's monotone curve cannot follow
+    // (R^2 = 0.018): its K is written commented out, with the reason, and the fragment still
+    // parses as TOML without it.
+    let curve = example("measurements/shear-curve.csv");
+    let out = bdtm(&["fit", "shear", curve.to_str().unwrap(), "--format", "toml"]);
+    assert_eq!(out.status.code(), Some(0));
+    let fragment = text(&out.stdout);
+    let table: toml::Table = fragment.parse().unwrap();
+    let soil = table["soil"].as_table().unwrap();
+    assert!(soil.contains_key("k1") && soil.contains_key("k2"));
+    assert!(!soil.contains_key("shear_modulus_k"), "{fragment}");
+    assert!(fragment.contains("# shear_modulus_k = ") && fragment.contains("ill-determined"));
+    // Data that follow Janosi's curve, tau = 2·(1 − e^(−j/0.5)) psi, keep their K.
+    let path = scratch("janosi.csv");
+    let mut csv = String::from("displacement,shear_stress\n");
+    for k in 1..=30 {
+        let j = 0.1 * f64::from(k);
+        csv.push_str(&format!("{j},{}\n", 2.0 * (1.0 - (-j / 0.5).exp())));
+    }
+    std::fs::write(&path, csv).unwrap();
+    let out = bdtm(&["fit", "shear", path.to_str().unwrap(), "--format", "toml"]);
+    let table: toml::Table = text(&out.stdout).parse().unwrap();
+    let k = table["soil"]["shear_modulus_k"].as_float().unwrap();
+    assert!((k - 0.5).abs() < 1e-3, "{k}");
+}
