@@ -20,6 +20,7 @@ use crate::model::{
     Compaction, Dimension, ModulusUnit, Operating, OperatingInput, Scenario, UnitSystem,
     VciConvention,
 };
+use crate::suggest::suggestion;
 
 /// The syntax of a scenario file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -162,7 +163,7 @@ pub fn parse_scenario(text: &str, format: FileFormat) -> Result<Scenario> {
         })?,
     };
     let root = Table::new("", &root)?;
-    root.check_keys(&["units", "soil", "operating", "vehicle"], &[])?;
+    root.check_keys(&ROOT_KEYS, &[])?;
     let units = match root.string("units")? {
         Some("imperial") => UnitSystem::Imperial,
         Some("si") => UnitSystem::Si,
@@ -300,6 +301,7 @@ const INTERNAL_RESISTANCE: Field = vehicle(VehicleInput::InternalResistance, Dim
 const DEFLECTION: Field = vehicle(VehicleInput::Deflection, Dimension::Ratio);
 
 /// The keys of each table, for unknown-key checks.
+const ROOT_KEYS: [&str; 4] = ["units", "soil", "operating", "vehicle"];
 const SOIL_KEYS: [&str; 14] = [
     "catalogue",
     "cohesion",
@@ -315,6 +317,16 @@ const SOIL_KEYS: [&str; 14] = [
     "theta_m_a0",
     "theta_m_a1",
     "slip_sinkage_n1",
+];
+const OPERATING_KEYS: [&str; 8] = [
+    "slip",
+    "x",
+    "slope_deg",
+    "bulldozing",
+    "compaction",
+    "vci",
+    "n_gamma",
+    "bearing_capacity",
 ];
 const TRACK_KEYS: [&str; 10] = [
     "name",
@@ -547,19 +559,7 @@ impl Reader {
     }
 
     fn operating(&self, table: &Table) -> Result<(f64, Option<f64>, Extras)> {
-        table.check_keys(
-            &[
-                "slip",
-                "x",
-                "slope_deg",
-                "bulldozing",
-                "compaction",
-                "vci",
-                "n_gamma",
-                "bearing_capacity",
-            ],
-            &[],
-        )?;
+        table.check_keys(&OPERATING_KEYS, &[])?;
         let slip_field = field(Input::Shear(ShearInput::Slip), Dimension::Ratio);
         let slip = self.required(table, "slip", slip_field, 0.0)?;
         let x_field = field(Input::Operating(OperatingInput::X), Dimension::Length);
@@ -1064,63 +1064,51 @@ fn toml_to_json(value: toml::Value, path: &str) -> Result<Value> {
     })
 }
 
-/// The known word closest to `word`, when it is close enough to be a likely typo: an edit
-/// distance of at most a third of its length (and at least 1), or a prefix of three or more
-/// letters.
-pub(crate) fn suggestion<'k>(word: &str, known: &[&'k str]) -> Option<&'k str> {
-    let word = word.to_ascii_lowercase();
-    let limit = (word.chars().count() / 3).max(1);
-    known
-        .iter()
-        .map(|k| (edit_distance(&word, k), *k))
-        .filter(|(d, k)| {
-            *d <= limit
-                || (word.len() >= 3 && (k.starts_with(word.as_str()) || word.starts_with(*k)))
-        })
-        .min_by_key(|(d, _)| *d)
-        .map(|(_, k)| k)
-}
-
-/// The optimal-string-alignment distance between two strings, by characters: insertions,
-/// deletions, substitutions and swaps of neighbours each count 1 (`widht` is 1 from `width`).
-fn edit_distance(a: &str, b: &str) -> usize {
-    let a: Vec<char> = a.chars().collect();
-    let b: Vec<char> = b.chars().collect();
-    let width = b.len() + 1;
-    let mut d = vec![0usize; (a.len() + 1) * width];
-    for i in 0..=a.len() {
-        d[i * width] = i;
-    }
-    for (j, cell) in d.iter_mut().enumerate().take(width) {
-        *cell = j;
-    }
-    for i in 1..=a.len() {
-        for j in 1..=b.len() {
-            let cost = usize::from(a[i - 1] != b[j - 1]);
-            let mut best = (d[(i - 1) * width + j] + 1)
-                .min(d[i * width + j - 1] + 1)
-                .min(d[(i - 1) * width + j - 1] + cost);
-            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
-                best = best.min(d[(i - 2) * width + j - 2] + 1);
-            }
-            d[i * width + j] = best;
-        }
-    }
-    d[a.len() * width + b.len()]
-}
-
 #[cfg(test)]
 mod tests {
-    use super::{edit_distance, suggestion};
+    use super::*;
 
+    /// examples/every-key.toml uses every key of every table, so that a key added to the
+    /// parser without a place in it fails here; and it is a valid scenario.
     #[test]
-    fn suggestions_catch_typos_and_prefixes() {
-        assert_eq!(edit_distance("kitten", "sitting"), 3);
-        assert_eq!(suggestion("widht", &["width", "weight"]), Some("width"));
-        assert_eq!(
-            suggestion("friction_angle", &["friction_angle_deg", "cohesion"]),
-            Some("friction_angle_deg")
+    fn the_every_key_example_has_every_key() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/every-key.toml");
+        let text = std::fs::read_to_string(path).unwrap();
+        let root: toml::Table = text.parse().unwrap();
+        let keys = |table: &toml::Table, expected: &[&str], what: &str| {
+            for key in expected {
+                assert!(table.contains_key(*key), "{what} lacks {key}");
+            }
+        };
+        keys(&root, &ROOT_KEYS, "the file");
+        keys(root["soil"].as_table().unwrap(), &SOIL_KEYS, "[soil]");
+        keys(
+            root["operating"].as_table().unwrap(),
+            &OPERATING_KEYS,
+            "[operating]",
         );
-        assert_eq!(suggestion("zzz", &["width", "weight"]), None);
+        let vehicles = root["vehicle"].as_array().unwrap();
+        let of_kind = |kind: &str| {
+            vehicles
+                .iter()
+                .map(|v| v.as_table().unwrap())
+                .find(|v| v["kind"].as_str() == Some(kind))
+                .unwrap()
+        };
+        let (track, wheeled) = (of_kind("track"), of_kind("wheeled"));
+        keys(track, &TRACK_KEYS, "the track");
+        keys(wheeled, &WHEELED_KEYS, "the wheeled vehicle");
+        keys(
+            track["wes"].as_table().unwrap(),
+            &TRACK_WES_KEYS,
+            "the track's wes",
+        );
+        keys(
+            wheeled["wes"].as_table().unwrap(),
+            &WHEEL_WES_KEYS,
+            "the wheeled vehicle's wes",
+        );
+        let scenario = parse_scenario(&text, FileFormat::Toml).unwrap();
+        crate::model::evaluate(&scenario).unwrap();
     }
 }

@@ -58,6 +58,8 @@ mod chart;
 mod file;
 #[cfg(feature = "files")]
 mod measure;
+#[cfg(any(feature = "files", feature = "sweep"))]
+mod suggest;
 #[cfg(feature = "sweep")]
 mod sweep;
 
@@ -66,7 +68,7 @@ pub use model::{
     Rows, SPREADSHEET_PEAK_STEP, Scenario, Section, UnitSystem, VciConvention, VehicleProblem,
     VehicleReport, Verdict, evaluate,
 };
-pub use render::{SIGNIFICANT_DIGITS, format_significant, render_catalogue};
+pub use render::{Catalogue, SIGNIFICANT_DIGITS, format_significant, render_catalogue};
 
 #[cfg(feature = "charts")]
 pub use chart::{

@@ -21,7 +21,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         None => cli::run::golden(&cli.output),
         Some(Command::Run { scenario, output }) => cli::run::run(scenario, output),
-        Some(Command::Soils) => Ok((bekker_report::render_catalogue(), None)),
+        Some(Command::Soils { format }) => cli::run::soils(*format),
         Some(Command::Chart(args)) => cli::chart::charts(args),
         Some(Command::Fit(args)) => cli::fit::fit(args),
         Some(Command::Sweep(args)) => cli::sweep::sweep(args),

@@ -258,7 +258,7 @@ fn read_csv(kind: FitKind, text: &str) -> Result<Rows, MeasurementError> {
         }
     }
     if let Some(unknown) = names.iter().find(|n| !expected.contains(n)) {
-        let hint = crate::file::suggestion(unknown, expected)
+        let hint = crate::suggest::suggestion(unknown, expected)
             .map_or_else(String::new, |s| format!("; did you mean {s}?"));
         return Err(MeasurementError::Line {
             line: header_line,

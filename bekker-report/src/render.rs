@@ -12,40 +12,7 @@ use crate::model::{
     VehicleReport, Verdict,
 };
 
-/// Significant digits of the text and Markdown tables: the spreadsheet printed five or six,
-/// and six keep the tables stable across machines (f64 differences sit ten digits further
-/// down). JSON and CSV carry every digit.
-pub const SIGNIFICANT_DIGITS: usize = 6;
-
-/// Formats `value` with `digits` significant digits, without trailing zeros (`0.58865`,
-/// `549.615`, `-12.0528`); zero prints as `0`.
-///
-/// ```
-/// use bekker_report::format_significant;
-/// assert_eq!(format_significant(549.6152422706632, 6), "549.615");
-/// assert_eq!(format_significant(0.000123456789, 3), "0.000123");
-/// assert_eq!(format_significant(-0.0, 6), "0");
-/// ```
-pub fn format_significant(value: f64, digits: usize) -> String {
-    if value == 0.0 || !value.is_finite() {
-        return if value.is_finite() {
-            "0".to_owned()
-        } else {
-            value.to_string()
-        };
-    }
-    let digits = digits.max(1);
-    // Round first, so that 9.999996 becomes 10 with the decimals of 10.
-    let rounded: f64 = format!("{value:.*e}", digits - 1).parse().unwrap_or(value);
-    let magnitude = rounded.abs().log10().floor() as i64;
-    let decimals = (digits as i64 - 1 - magnitude).max(0) as usize;
-    let mut text = format!("{rounded:.decimals$}");
-    if text.contains('.') {
-        let trimmed = text.trim_end_matches('0').trim_end_matches('.').len();
-        text.truncate(trimmed);
-    }
-    if text == "-0" { "0".to_owned() } else { text }
-}
+pub use crate::model::{SIGNIFICANT_DIGITS, format_significant};
 
 fn sig(value: f64) -> String {
     format_significant(value, SIGNIFICANT_DIGITS)
@@ -269,11 +236,11 @@ impl Report {
         };
         let length = Dimension::Length.unit(self.units);
         let x = self.x.map_or_else(
-            || "none".to_owned(),
-            |x| format!("{} {length}", self.length(x)),
+            || "x per vehicle (the Evaluation x row)".to_owned(),
+            |x| format!("x = {} {length}", self.length(x)),
         );
         let mut line = format!(
-            "slip = {}, x = {x}; y_max at S = {} {length} ({peak})\n           compaction: {}",
+            "slip = {}, {x}; y_max at S = {} {length} ({peak})\n           compaction: {}",
             sig(self.slip.get()),
             self.length(self.peak_displacement),
             self.compaction.as_str(),
@@ -639,6 +606,76 @@ pub fn render_catalogue() -> String {
         );
     }
     out
+}
+
+/// The soil catalogue as serde data, what `bdtm soils --format json` prints: a list of
+/// entries, each with its name, description, values in their published units (and those
+/// units), and its source.
+///
+/// ```
+/// let json = serde_json::to_value(bekker_report::Catalogue)?;
+/// let lll = json.as_array().unwrap().iter().find(|e| e["name"] == "dry-sand-lll").unwrap();
+/// assert_eq!(lll["native_units"], "imperial");
+/// assert_eq!(lll["units"]["kphi"], "lb/in^(n+2)");
+/// # Ok::<(), serde_json::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Catalogue;
+
+/// One catalogue entry's JSON.
+#[derive(serde::Serialize)]
+struct CatalogueJson {
+    name: &'static str,
+    description: &'static str,
+    native_units: &'static str,
+    n: f64,
+    kc: f64,
+    kphi: f64,
+    cohesion: f64,
+    friction_angle_deg: f64,
+    shear_modulus_k: Option<f64>,
+    units: CatalogueUnits,
+    source: &'static str,
+}
+
+/// The units of a catalogue entry's numbers.
+#[derive(serde::Serialize)]
+struct CatalogueUnits {
+    kc: &'static str,
+    kphi: &'static str,
+    cohesion: &'static str,
+    friction_angle_deg: &'static str,
+    shear_modulus_k: &'static str,
+}
+
+impl Serialize for Catalogue {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_seq(CATALOGUE.iter().map(|entry| {
+            let [kc, kphi, cohesion, k] = entry.native_units();
+            CatalogueJson {
+                name: entry.name,
+                description: entry.description,
+                native_units: match entry.native {
+                    NativeUnits::Imperial => "imperial",
+                    NativeUnits::Si => "si",
+                },
+                n: entry.n,
+                kc: entry.kc,
+                kphi: entry.kphi,
+                cohesion: entry.cohesion,
+                friction_angle_deg: entry.friction_angle_deg,
+                shear_modulus_k: entry.shear_modulus_k,
+                units: CatalogueUnits {
+                    kc,
+                    kphi,
+                    cohesion,
+                    friction_angle_deg: "deg",
+                    shear_modulus_k: k,
+                },
+                source: entry.source,
+            }
+        }))
+    }
 }
 
 /// Quotes a CSV field when it holds a comma, a quote or a line break (RFC 4180).

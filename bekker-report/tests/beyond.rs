@@ -136,7 +136,8 @@ fn rigid_wheels_bulldozing_and_scenario_keys() {
     assert_eq!(
         report.vehicles[0].warnings,
         [format!(
-            "rigid-wheel sinkage {z:.4} in exceeds D/4 = 1.5000 in: Bekker's rigid wheel assumes a small sinkage"
+            "rigid-wheel sinkage {} in exceeds D/4 = 1.5 in: Bekker's rigid wheel assumes a small sinkage",
+            bekker_report::format_significant(z, 5)
         )]
     );
     // D = 3 in: z = 3.510 in, past D/2 = 1.5 in, where the model has no meaning: an error.

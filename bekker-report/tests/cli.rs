@@ -579,3 +579,125 @@ fn an_ill_determined_fit_parameter_stays_out_of_the_toml_fragment() {
     let k = table["soil"]["shear_modulus_k"].as_float().unwrap();
     assert!((k - 0.5).abs() < 1e-3, "{k}");
 }
+
+#[test]
+fn a_misspelt_sweep_path_gets_a_suggestion() {
+    let file = example("spreadsheet.toml");
+    let file = file.to_str().unwrap();
+    for (path, hint) in [
+        (
+            "soil.kphii=1..2:3",
+            "unknown PATH \"soil.kphii\" (did you mean \"soil.kphi\"?)",
+        ),
+        (
+            "operating.slipp=0..1:3",
+            "(did you mean \"operating.slip\"?)",
+        ),
+        (
+            "vehicle[tracked].wieght=1..2:3",
+            "\"wieght\" is not a vehicle field a sweep can vary (did you mean \"weight\"?)",
+        ),
+    ] {
+        let out = bdtm(&["sweep", file, "--vary", path, "--output", "none"]);
+        assert_eq!(out.status.code(), Some(2));
+        assert!(text(&out.stderr).contains(hint), "{}", text(&out.stderr));
+    }
+}
+
+#[test]
+fn soils_as_json_and_the_format_from_the_output_extension() {
+    let out = bdtm(&["soils", "--format", "json"]);
+    assert_eq!(out.status.code(), Some(0));
+    let soils: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let names: Vec<&str> = soils
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["name"].as_str().unwrap())
+        .collect();
+    assert!(names.contains(&"dry-sand-lll") && names.contains(&"lete-sand"));
+    // --output r.json without --format writes JSON; .csv writes CSV; a clash is refused.
+    let json = scratch("r.json");
+    let out = bdtm(&["--output", json.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0));
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(report["unit_system"], "imperial");
+    let csv = scratch("r.csv");
+    let out = bdtm(&[
+        "run",
+        example("spreadsheet.toml").to_str().unwrap(),
+        "--output",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(
+        std::fs::read_to_string(&csv)
+            .unwrap()
+            .starts_with("vehicle,")
+    );
+    let clash = scratch("clash.json");
+    let out = bdtm(&["--output", clash.to_str().unwrap(), "--format", "csv"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("names a json file, but --format csv was asked"));
+    assert!(!clash.exists());
+    let fragment = scratch("fit.toml");
+    let plates = example("measurements/plates.csv");
+    let out = bdtm(&[
+        "fit",
+        "bevameter",
+        plates.to_str().unwrap(),
+        "--output",
+        fragment.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(
+        std::fs::read_to_string(&fragment)
+            .unwrap()
+            .contains("[soil]")
+    );
+}
+
+#[test]
+fn computed_values_in_errors_and_warnings_are_in_the_files_units() {
+    // The rover of examples/rover-lete-sand.toml (SI) made 100 and 1000 times heavier: its
+    // rigid wheels first sink past D/4 (a warning), then past D/2 (an error). Both name the
+    // sinkage in metres with its unit, as the same scenario in inches would in inches.
+    let rover = std::fs::read_to_string(example("rover-lete-sand.toml")).unwrap();
+    let heavy = |factor: &str| {
+        let path = scratch(&format!("rover-{factor}.toml"));
+        std::fs::write(
+            &path,
+            rover.replace("weight = 1500 ", &format!("weight = {factor} ")),
+        )
+        .unwrap();
+        path
+    };
+    let out = bdtm(&["run", heavy("150000").to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0));
+    let report = text(&out.stdout);
+    let warning = report
+        .lines()
+        .find(|l| l.contains("rigid-wheel sinkage"))
+        .unwrap();
+    assert!(warning.contains(" m exceeds D/4 = 0.1 m"), "{warning}");
+    let out = bdtm(&["run", heavy("1500000").to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let message = text(&out.stderr);
+    let value: f64 = message
+        .split("wheel_sinkage = ")
+        .nth(1)
+        .and_then(|rest| rest.split(' ').next())
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        message.contains(&format!("wheel_sinkage = {value} m is out of range")),
+        "{message}"
+    );
+    // Bekker's z = [3·W_w/((3 − n)·(kc + b·kφ)·√D)]^(2/(2n + 1)) in SI: W_w = 1.5 MN·cos 10°/6,
+    // n = 0.79, kc + b·kφ = 102000 + 0.1·5301000 N/m^1.79, D = 0.4 m: 0.8703 m.
+    let ww = 1.5e6 * 10f64.to_radians().cos() / 6.0;
+    let z = (3.0 * ww / (2.21 * (102000.0 + 0.1 * 5301000.0) * 0.4f64.sqrt())).powf(2.0 / 2.58);
+    assert!((value - z).abs() < 1e-9 * z, "{value} against {z}");
+}

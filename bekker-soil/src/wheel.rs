@@ -157,7 +157,7 @@ impl RigidWheel {
                 field: "wheel_sinkage",
                 value: sinkage,
                 allowed: "at most D/2 for Bekker's rigid wheel (a larger wheel or a lighter load is needed)",
-                unit: "",
+                unit: "in",
             });
         }
         let contact_angle = (1.0 - 2.0 * sinkage / self.diameter)

@@ -7,6 +7,8 @@ use bekker_report::{ChartKind, FitKind, UnitSystem};
 use clap::builder::PossibleValue;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
+use super::output::Failure;
+
 const MAIN_EXAMPLES: &str = "\
 Examples:
   bdtm                                   the paper's spreadsheet case as a table
@@ -42,7 +44,7 @@ of vehicles:
   count = 2
   grouser_height = 2
 
-examples/spreadsheet.toml shows every key, WES data included.";
+examples/every-key.toml shows every key a scenario takes, WES data included.";
 
 const SWEEP_EXAMPLES: &str = "\
 Examples:
@@ -80,8 +82,9 @@ tractive-effort-vs-slip (Figure 7), dp-vs-slip (drawbar pull from tractive force
 slip). Each is written as NAME.svg with NAME.csv, the plotted points.";
 
 const SOILS_EXAMPLES: &str = "\
-Example:
+Examples:
   bdtm soils
+  bdtm soils --format json
 Use an entry in a scenario with  [soil] catalogue = \"NAME\"; keys given beside it override
 the entry's values, and K1, K2 default to the paper's 0.3 /in and 2.";
 
@@ -116,7 +119,12 @@ pub(crate) enum Command {
     },
     /// List the soil catalogue: name, values in their published units, source.
     #[command(after_help = SOILS_EXAMPLES)]
-    Soils,
+    Soils {
+        /// Output: the table, or JSON (each entry's values in their published units, with
+        /// those units).
+        #[arg(long, value_enum, default_value_t = CatalogueFormat::Table)]
+        format: CatalogueFormat,
+    },
     /// Fit soil parameters to field measurements in a CSV file.
     #[command(after_help = FIT_EXAMPLES)]
     Fit(FitArgs),
@@ -144,10 +152,9 @@ pub(crate) struct FitArgs {
     #[arg(
         long,
         value_enum,
-        default_value_t = FitFormat::Table,
-        help = "Output: a table, a ready [soil] TOML fragment, or JSON keyed by scenario field"
+        help = "Output: a table, a ready [soil] TOML fragment, or JSON keyed by scenario field [default: from the --output file's extension (.toml, .json), else table]"
     )]
-    pub(crate) format: FitFormat,
+    pub(crate) format: Option<FitFormat>,
     /// Also draw the data and the fitted curve to this SVG file.
     #[arg(long, value_name = "FILE.svg")]
     pub(crate) chart: Option<PathBuf>,
@@ -200,9 +207,10 @@ pub(crate) struct ChartArgs {
 /// The options of a report: `bdtm` alone and `bdtm run`.
 #[derive(Debug, Args)]
 pub(crate) struct OutputArgs {
-    /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Table)]
-    pub(crate) format: Format,
+    /// Output format [default: from the --output file's extension (.json, .csv, .md),
+    /// else table].
+    #[arg(long, value_enum)]
+    pub(crate) format: Option<Format>,
     /// Write the report to FILE (whole or not at all) instead of standard output.
     #[arg(long, value_name = "FILE")]
     pub(crate) output: Option<PathBuf>,
@@ -270,6 +278,14 @@ pub(crate) enum Format {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum CatalogueFormat {
+    /// The catalogue's table.
+    Table,
+    /// A JSON list of the entries.
+    Json,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub(crate) enum SummaryFormat {
     /// Lines of text.
     Text,
@@ -312,4 +328,70 @@ pub(crate) enum Peak {
     Analytic,
     /// The spreadsheet's grid of S in 0.1 in steps.
     Spreadsheet,
+}
+
+/// The output format: the one asked for, else the one the output file's extension names, else
+/// `default`; an extension that names another format than the one asked for is refused.
+/// `by_extension` maps a lower-case extension to its format.
+pub(crate) fn resolve_format<F: ValueEnum + Copy + PartialEq>(
+    asked: Option<F>,
+    output: Option<&std::path::Path>,
+    by_extension: impl Fn(&str) -> Option<F>,
+    default: F,
+) -> Result<F, Failure> {
+    let name = |f: F| {
+        f.to_possible_value()
+            .map_or_else(String::new, |v| v.get_name().to_owned())
+    };
+    let extension = output
+        .and_then(|p| p.extension())
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let implied = extension.as_deref().and_then(&by_extension);
+    match (asked, implied) {
+        (Some(asked), Some(implied)) if asked != implied => Err(Failure::Input(format!(
+            "--output {} names a {} file, but --format {} was asked: give matching ones, or leave out --format to take it from the extension",
+            output.map_or_else(String::new, |p| p.display().to_string()),
+            name(implied),
+            name(asked)
+        ))),
+        (Some(asked), _) => Ok(asked),
+        (None, Some(implied)) => Ok(implied),
+        (None, None) => Ok(default),
+    }
+}
+
+impl OutputArgs {
+    /// The report's format (see [`resolve_format`]).
+    pub(crate) fn resolved_format(&self) -> Result<Format, Failure> {
+        resolve_format(
+            self.format,
+            self.output.as_deref(),
+            |e| match e {
+                "json" => Some(Format::Json),
+                "csv" => Some(Format::Csv),
+                "md" | "markdown" => Some(Format::Markdown),
+                "txt" => Some(Format::Table),
+                _ => None,
+            },
+            Format::Table,
+        )
+    }
+}
+
+impl FitArgs {
+    /// The fit's format (see [`resolve_format`]).
+    pub(crate) fn resolved_format(&self) -> Result<FitFormat, Failure> {
+        resolve_format(
+            self.format,
+            self.output.as_deref(),
+            |e| match e {
+                "toml" => Some(FitFormat::Toml),
+                "json" => Some(FitFormat::Json),
+                "txt" => Some(FitFormat::Table),
+                _ => None,
+            },
+            FitFormat::Table,
+        )
+    }
 }

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use bekker_report::{ChartKind, Scenario, chart};
+use bekker_report::{ChartError, ChartKind, Scenario, chart};
 
 use super::args::ChartArgs;
 use super::output::{Failure, emit, in_file, load};
@@ -22,8 +22,13 @@ pub(crate) fn charts(args: &ChartArgs) -> Result<(String, Option<PathBuf>), Fail
     let mut written = String::new();
     let kinds = args.kind.kinds();
     for &kind in &kinds {
-        let files =
-            chart(&scenario, kind).map_err(|e| in_file(path, Failure::Input(e.to_string())))?;
+        let files = chart(&scenario, kind).map_err(|e| {
+            let message = match e {
+                ChartError::Report(e) => e.in_units(scenario.units),
+                other => other.to_string(),
+            };
+            in_file(path, Failure::Input(message))
+        })?;
         if files.is_empty() && kind == ChartKind::WheelVsSlip {
             let why = "no wheeled vehicle with a diameter on a soil with shear_modulus_k, so no Wong-Reece wheel to draw";
             if kinds.len() == 1 {

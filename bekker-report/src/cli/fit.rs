@@ -11,6 +11,7 @@ use super::output::{Failure, emit, json_text, read_text};
 /// is written first.
 pub(crate) fn fit(args: &FitArgs) -> Result<(String, Option<PathBuf>), Failure> {
     let shown = args.file.display();
+    args.resolved_format()?;
     let text = read_text(&args.file, "a CSV file")?;
     let report = fit_measurements(args.kind, &text, args.units.system())
         .map_err(|e| Failure::Input(format!("{shown}: {e}")))?;
@@ -21,7 +22,8 @@ pub(crate) fn fit(args: &FitArgs) -> Result<(String, Option<PathBuf>), Failure> 
             .map_err(|e| Failure::Input(e.to_string()))?;
         emit(&svg, Some(target))?;
     }
-    let text = match args.format {
+    let format = args.resolved_format()?;
+    let text = match format {
         FitFormat::Table => report.render_text(),
         FitFormat::Toml => report.render_toml(),
         FitFormat::Json => json_text(&report)?,

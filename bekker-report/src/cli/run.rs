@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use bekker_report::{Report, SPREADSHEET_PEAK_STEP, Scenario, evaluate};
 use bekker_shear::PeakRule;
 
-use super::args::{Format, OutputArgs, Peak};
+use super::args::{CatalogueFormat, Format, OutputArgs, Peak};
 use super::output::{Failure, in_file, json_text, load};
 
 /// The report of the paper's spreadsheet case, and where it goes.
@@ -20,6 +20,15 @@ pub(crate) fn run(path: &Path, args: &OutputArgs) -> Result<(String, Option<Path
     Ok((text, args.output.clone()))
 }
 
+/// The soil catalogue as a table or as JSON.
+pub(crate) fn soils(format: CatalogueFormat) -> Result<(String, Option<PathBuf>), Failure> {
+    let text = match format {
+        CatalogueFormat::Table => bekker_report::render_catalogue(),
+        CatalogueFormat::Json => json_text(&bekker_report::Catalogue)?,
+    };
+    Ok((text, None))
+}
+
 /// The scenario with the peak rule `peak` asks for.
 pub(crate) fn with_peak(mut scenario: Scenario, peak: Peak) -> Scenario {
     if peak == Peak::Spreadsheet {
@@ -32,8 +41,8 @@ pub(crate) fn with_peak(mut scenario: Scenario, peak: Peak) -> Scenario {
 
 fn report(scenario: Scenario, args: &OutputArgs) -> Result<String, Failure> {
     let scenario = with_peak(scenario, args.peak);
-    let report = evaluate(&scenario).map_err(|e| Failure::Input(e.to_string()))?;
-    render(&report, args.format)
+    let report = evaluate(&scenario).map_err(|e| Failure::Input(e.in_units(scenario.units)))?;
+    render(&report, args.resolved_format()?)
 }
 
 fn render(report: &Report, format: Format) -> Result<String, Failure> {

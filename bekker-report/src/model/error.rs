@@ -6,6 +6,8 @@ use bekker_vehicle::VehicleError;
 use bekker_wes::WesError;
 use thiserror::Error;
 
+use super::units::{Dimension, UnitSystem};
+
 /// Why a report could not be made.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
@@ -72,4 +74,89 @@ pub enum VehicleProblem {
         /// The row's JSON key.
         row: &'static str,
     },
+}
+
+impl ReportError {
+    /// The message, with every value that carries an internal unit (in, lb, psi, …)
+    /// converted to `system` and labelled with its unit there: what a front end shows for a
+    /// scenario written in `system`. A computed value (a sinkage the model refuses, say) is
+    /// then in the file's units, like the inputs' own range errors.
+    ///
+    /// ```
+    /// use bekker_report::{ReportError, UnitSystem, VehicleProblem};
+    /// use bekker_soil::SoilError;
+    /// let error = ReportError::Vehicle {
+    ///     vehicle: "rover".into(),
+    ///     problem: VehicleProblem::Soil(SoilError::OutOfRange {
+    ///         field: "wheel_sinkage", value: 10.0, allowed: "at most D/2", unit: "in",
+    ///     }),
+    /// };
+    /// assert_eq!(
+    ///     error.in_units(UnitSystem::Si),
+    ///     "vehicle 'rover': wheel_sinkage = 0.254 m is out of range: allowed at most D/2"
+    /// );
+    /// ```
+    pub fn in_units(&self, system: UnitSystem) -> String {
+        match self {
+            ReportError::Vehicle { vehicle, problem } => {
+                let problem = match problem {
+                    VehicleProblem::Soil(SoilError::OutOfRange {
+                        field,
+                        value,
+                        allowed,
+                        unit,
+                    })
+                    | VehicleProblem::Vehicle(VehicleError::OutOfRange {
+                        field,
+                        value,
+                        allowed,
+                        unit,
+                    }) => out_of_range(field, *value, allowed, unit, system),
+                    _ => None,
+                }
+                .unwrap_or_else(|| problem.to_string());
+                format!("vehicle '{vehicle}': {problem}")
+            }
+            ReportError::Soil(SoilError::OutOfRange {
+                field,
+                value,
+                allowed,
+                unit,
+            }) => out_of_range(field, *value, allowed, unit, system)
+                .map_or_else(|| self.to_string(), |m| format!("soil: {m}")),
+            other => other.to_string(),
+        }
+    }
+}
+
+/// An out-of-range message with the value (and a range written in numbers) in `system`, when
+/// `unit` is one of the internal system's.
+fn out_of_range(
+    field: &str,
+    value: f64,
+    allowed: &str,
+    unit: &str,
+    system: UnitSystem,
+) -> Option<String> {
+    let dimension = [
+        Dimension::Length,
+        Dimension::Area,
+        Dimension::Force,
+        Dimension::Pressure,
+        Dimension::UnitWeight,
+        Dimension::InverseLength,
+    ]
+    .into_iter()
+    .find(|d| d.unit(UnitSystem::Imperial) == unit)?;
+    let shown = dimension.unit(system);
+    let value = dimension.from_internal(value, system);
+    // A range in numbers ("(0, inf)") takes the unit after it; a range in words does not.
+    let range_unit = if allowed.starts_with(['(', '[']) {
+        format!(" {shown}")
+    } else {
+        String::new()
+    };
+    Some(format!(
+        "{field} = {value} {shown} is out of range: allowed {allowed}{range_unit}"
+    ))
 }

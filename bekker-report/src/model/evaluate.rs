@@ -100,7 +100,7 @@ pub fn evaluate(scenario: &Scenario) -> Result<Report, ReportError> {
         .vehicles
         .iter()
         .map(|vehicle| {
-            evaluate_vehicle(&context, &operating, vehicle).map_err(|problem| {
+            evaluate_vehicle(&context, &operating, vehicle, scenario.units).map_err(|problem| {
                 ReportError::Vehicle {
                     vehicle: vehicle.name().to_owned(),
                     problem,
@@ -131,6 +131,7 @@ fn evaluate_vehicle(
     context: &SoilContext,
     operating: &Operating,
     vehicle: &Vehicle,
+    units: UnitSystem,
 ) -> Result<VehicleReport, VehicleProblem> {
     let mut warnings = Vec::new();
     let mut rows = Rows::default();
@@ -157,6 +158,6 @@ fn evaluate_vehicle(
         x: vehicle.evaluation_x(operating.x())?,
         verdict: Verdict::of(&rows, gradeability),
         rows,
-        warnings,
+        warnings: warnings.into_iter().map(|w| w.render(units)).collect(),
     })
 }

@@ -8,6 +8,7 @@
 
 mod error;
 mod evaluate;
+mod number;
 mod rows;
 mod scenario;
 pub(crate) mod stages;
@@ -16,6 +17,7 @@ mod verdict;
 
 pub use error::{ReportError, VehicleProblem};
 pub use evaluate::{Report, VehicleReport, evaluate};
+pub use number::{SIGNIFICANT_DIGITS, format_significant};
 pub use rows::{Row, Rows, Section};
 pub use scenario::{
     Compaction, Operating, OperatingInput, SPREADSHEET_PEAK_STEP, Scenario, VciConvention,

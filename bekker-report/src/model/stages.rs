@@ -32,6 +32,7 @@ use bekker_wes::{WesError, WesVehicle};
 use super::error::{ReportError, VehicleProblem};
 use super::rows::{Row, Rows};
 use super::scenario::{Compaction, Operating, VciConvention};
+use super::units::{Dimension, UnitSystem};
 
 /// What every vehicle's rows need of the soil, prepared once per soil and operating point:
 /// the soil with the operating point's peak rule, its shear curve (tan φ, r, S_m and y_max
@@ -555,7 +556,7 @@ pub(crate) struct RigidWheelRows {
     /// has a K.
     janosi: Option<(f64, f64)>,
     /// The warning when the sinkage is too large for the model.
-    warning: Option<String>,
+    warning: Option<Warning>,
 }
 
 impl RigidWheelRows {
@@ -575,12 +576,9 @@ impl RigidWheelRows {
         let wheels = f64::from(count);
         let wheel = RigidWheel::new(diameter, width, load.soil_weight / wheels)?;
         let contact = wheel.contact(soil)?;
-        let warning = (contact.sinkage > diameter / 4.0).then(|| {
-            format!(
-                "rigid-wheel sinkage {:.4} in exceeds D/4 = {:.4} in: Bekker's rigid wheel assumes a small sinkage",
-                contact.sinkage,
-                diameter / 4.0
-            )
+        let warning = (contact.sinkage > diameter / 4.0).then_some(Warning::DeepRigidWheel {
+            sinkage: contact.sinkage,
+            quarter_diameter: diameter / 4.0,
         });
         let resistance = wheels * contact.compaction_resistance;
         let bulldozing = if operating.bulldozing() {
@@ -706,6 +704,59 @@ impl WongReeceRows {
     }
 }
 
+/// A warning about a model's validity for one vehicle, with its numbers in the internal
+/// system: [`Warning::render`] words it in a report's unit system.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Warning {
+    /// Bekker's rigid wheel sinks more than D/4 (in).
+    DeepRigidWheel { sinkage: f64, quarter_diameter: f64 },
+    /// The print's ground pressure exceeds Terzaghi's bearing capacity (psi).
+    BearingFailure { pressure: f64, capacity: f64 },
+    /// A wheeled MI beyond the fitted range of the spreadsheet's VCI formulas.
+    MobilityIndexBeyondFit { mobility_index: f64 },
+}
+
+impl Warning {
+    /// The warning's text, its numbers in `system` with their units.
+    pub(crate) fn render(self, system: UnitSystem) -> String {
+        let length = |v: f64| {
+            format!(
+                "{} {}",
+                super::number::format_significant(Dimension::Length.from_internal(v, system), 5),
+                Dimension::Length.unit(system)
+            )
+        };
+        let pressure = |v: f64| {
+            format!(
+                "{} {}",
+                super::number::format_significant(Dimension::Pressure.from_internal(v, system), 5),
+                Dimension::Pressure.unit(system)
+            )
+        };
+        match self {
+            Warning::DeepRigidWheel {
+                sinkage,
+                quarter_diameter,
+            } => format!(
+                "rigid-wheel sinkage {} exceeds D/4 = {}: Bekker's rigid wheel assumes a small sinkage",
+                length(sinkage),
+                length(quarter_diameter)
+            ),
+            Warning::BearingFailure {
+                pressure: p,
+                capacity,
+            } => format!(
+                "the ground pressure {} exceeds Terzaghi's bearing capacity {} of the print: the soil fails in bearing",
+                pressure(p),
+                pressure(capacity)
+            ),
+            Warning::MobilityIndexBeyondFit { mobility_index } => format!(
+                "MI = {mobility_index:.2} lies beyond 115, where the spreadsheet's wheeled VCI formulas were fitted: [operating] vci = \"nrmm\" uses NRMM's 4.1 MI^0.446 there"
+            ),
+        }
+    }
+}
+
 /// Which rows to compute.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum RowSet {
@@ -723,7 +774,7 @@ pub(crate) fn vehicle_rows(
     operating: &Operating,
     vehicle: &Vehicle,
     set: RowSet,
-    mut warnings: Option<&mut Vec<String>>,
+    mut warnings: Option<&mut Vec<Warning>>,
     rows: &mut Rows,
 ) -> Result<(), VehicleProblem> {
     let geometry = Geometry::new(context, vehicle)?;
@@ -775,10 +826,10 @@ pub(crate) fn vehicle_rows(
         if let Some(q) = load.bearing
             && load.pressure > q
         {
-            warnings.push(format!(
-                "the ground pressure {:.4} psi exceeds Terzaghi's bearing capacity {q:.4} psi of the print: the soil fails in bearing",
-                load.pressure
-            ));
+            warnings.push(Warning::BearingFailure {
+                pressure: load.pressure,
+                capacity: q,
+            });
         }
         if let (VciConvention::Spreadsheet, Some(mi), Kind::Wheeled) = (
             operating.vci(),
@@ -786,9 +837,7 @@ pub(crate) fn vehicle_rows(
             vehicle.kind(),
         ) && mi > bekker_wes::WHEELED_MI_FITTED_MAX
         {
-            warnings.push(format!(
-                "MI = {mi:.2} lies beyond 115, where the spreadsheet's wheeled VCI formulas were fitted: [operating] vci = \"nrmm\" uses NRMM's 4.1 MI^0.446 there"
-            ));
+            warnings.push(Warning::MobilityIndexBeyondFit { mobility_index: mi });
         }
     }
     Ok(())

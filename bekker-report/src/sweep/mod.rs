@@ -183,6 +183,39 @@ impl Axis {
 
 const PATHS: &str = "soil.cohesion, soil.friction_angle_deg, soil.kc, soil.kphi, soil.n, soil.k1, soil.k2, soil.theta_m_a0, soil.theta_m_a1, soil.slip_sinkage_n1, operating.slip, operating.x, operating.slope_deg, vehicle.weight, vehicle.width, vehicle.length, vehicle.diameter, vehicle.grouser_height, vehicle.internal_resistance or vehicle[NAME].FIELD";
 
+/// The vehicle fields of `vehicle.FIELD` and `vehicle[NAME].FIELD`.
+const VEHICLE_FIELDS: [&str; 6] = [
+    "weight",
+    "width",
+    "length",
+    "diameter",
+    "grouser_height",
+    "internal_resistance",
+];
+
+/// Every PATH of every vehicle and the soil and operating ones, for suggestions.
+const PATH_NAMES: [&str; 19] = [
+    "soil.cohesion",
+    "soil.friction_angle_deg",
+    "soil.kc",
+    "soil.kphi",
+    "soil.n",
+    "soil.k1",
+    "soil.k2",
+    "soil.theta_m_a0",
+    "soil.theta_m_a1",
+    "soil.slip_sinkage_n1",
+    "operating.slip",
+    "operating.x",
+    "operating.slope_deg",
+    "vehicle.weight",
+    "vehicle.width",
+    "vehicle.length",
+    "vehicle.diameter",
+    "vehicle.grouser_height",
+    "vehicle.internal_resistance",
+];
+
 fn parse_path(name: &str) -> Result<SweepPath, String> {
     let vehicle_field = |field: &str| match field {
         "weight" => Some(VehicleField::Weight),
@@ -215,11 +248,15 @@ fn parse_path(name: &str) -> Result<SweepPath, String> {
                     .split_once("].")
                     .ok_or_else(|| format!("expected vehicle[NAME].FIELD, got {name:?}"))?;
                 let field = vehicle_field(field).ok_or_else(|| {
-                    format!("{field:?} is not a vehicle field a sweep can vary: weight, width, length, diameter, grouser_height or internal_resistance")
+                    let hint = crate::suggest::suggestion(field, &VEHICLE_FIELDS)
+                        .map_or_else(String::new, |s| format!(" (did you mean {s:?}?)"));
+                    format!("{field:?} is not a vehicle field a sweep can vary{hint}: weight, width, length, diameter, grouser_height or internal_resistance")
                 })?;
                 SweepPath::Vehicle(Some(vehicle.to_owned()), field)
             } else {
-                return Err(format!("unknown PATH {name:?}: allowed {PATHS}"));
+                let hint = crate::suggest::suggestion(name, &PATH_NAMES)
+                    .map_or_else(String::new, |s| format!(" (did you mean {s:?}?)"));
+                return Err(format!("unknown PATH {name:?}{hint}: allowed {PATHS}"));
             }
         }
     };
