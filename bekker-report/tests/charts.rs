@@ -99,7 +99,8 @@ fn tractive_force_points_are_the_kernel_and_zero_at_the_front() {
         let tau_max = vehicle.rows.get(Row::SoilStrength).unwrap();
         let l = vehicle.footprint.length;
         let data = rows(&file.csv);
-        assert_eq!(data.len(), FORCE_SLIPS.len() * 101);
+        // 101 even samples a curve, and more where it bends.
+        assert!(data.len() >= FORCE_SLIPS.len() * 101, "{}", data.len());
         for row in data.iter().step_by(7) {
             let (slip, x, force) = (num(&row[0]), num(&row[1]), num(&row[2]));
             let expected = curve
@@ -153,7 +154,11 @@ fn tractive_effort_rises_from_zero_and_matches_the_kernel() {
             .filter(|r| r[0] == label)
             .map(|r| (num(&r[3]), num(&r[4])))
             .collect();
-        assert_eq!(points.len(), 101, "{label}");
+        assert!(points.len() >= 101, "{label}");
+        assert!(
+            points.windows(2).all(|w| w[0].0 < w[1].0),
+            "{label}: in order of slip"
+        );
         assert_eq!(points[0], (0.0, 0.0), "{label}: effort at zero slip");
         assert!(
             points[1].1 > 0.0 && points[2].1 > points[1].1,
@@ -264,4 +269,164 @@ fn committed_charts_in_docs_are_current() {
         let csv = std::fs::read_to_string(docs.join(format!("{}.csv", file.stem))).unwrap();
         assert!(csv == file.csv, "docs/charts/{}.csv is stale", file.stem);
     }
+}
+
+/// The legend's swatches: the 2-point horizontal polylines right of the plot (the plot is
+/// 900 shown pixels wide, drawn at 4x), keyed by their stroke colour.
+fn legend_swatches(svg: &str) -> std::collections::BTreeMap<String, usize> {
+    let document = roxmltree::Document::parse(svg).unwrap();
+    let mut swatches = std::collections::BTreeMap::new();
+    for node in document
+        .descendants()
+        .filter(|n| n.has_tag_name("polyline"))
+    {
+        let points: Vec<(i64, i64)> = node
+            .attribute("points")
+            .unwrap()
+            .split_whitespace()
+            .map(|p| {
+                let (x, y) = p.split_once(',').unwrap();
+                (x.parse().unwrap(), y.parse().unwrap())
+            })
+            .collect();
+        if points.len() == 2 && points[0].1 == points[1].1 && points[0].0 >= 3600 {
+            *swatches
+                .entry(node.attribute("stroke").unwrap().to_owned())
+                .or_insert(0) += 1;
+        }
+    }
+    swatches
+}
+
+/// The texts of the SVG that read as numbers: the tick labels.
+fn tick_labels(svg: &str) -> Vec<String> {
+    let document = roxmltree::Document::parse(svg).unwrap();
+    document
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text())
+        .map(|t| t.trim().to_owned())
+        .filter(|t| t.parse::<f64>().is_ok())
+        .collect()
+}
+
+#[test]
+fn every_chart_reads_well() {
+    let mut scenarios = vec![golden()];
+    for name in [
+        "spreadsheet-si.toml",
+        "rover-lete-sand.toml",
+        "lrv-lunar.toml",
+    ] {
+        let text = std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../examples")
+                .join(name),
+        )
+        .unwrap();
+        scenarios.push(parse_scenario(&text, FileFormat::Toml).unwrap());
+    }
+    for scenario in &scenarios {
+        for file in all(scenario) {
+            let stem = &file.stem;
+            // Tick labels are formatted numbers: no float noise, no long digit runs.
+            let ticks = tick_labels(&file.svg);
+            assert!(ticks.len() >= 6, "{stem}: {ticks:?}");
+            for tick in &ticks {
+                assert!(
+                    tick.len() <= 8 && !tick.contains("000000") && tick != "-0",
+                    "{stem}: tick {tick:?}"
+                );
+            }
+            // Every series its own colour, and every swatch drawn as its series is: a dashed
+            // series (and the dashed operating-slip marker) has two dashes in the legend.
+            let colours: std::collections::BTreeSet<usize> =
+                file.chart.series.iter().map(|s| s.colour).collect();
+            assert_eq!(colours.len(), file.chart.series.len(), "{stem}");
+            let swatches = legend_swatches(&file.svg);
+            let dashed = file
+                .chart
+                .series
+                .iter()
+                .filter(|s| s.style == bekker_report::SeriesStyle::Dashed)
+                .count()
+                + file.chart.vertical_marks.len();
+            let solid = file
+                .chart
+                .series
+                .iter()
+                .filter(|s| s.style == bekker_report::SeriesStyle::Line)
+                .count();
+            let pieces: usize = swatches.values().sum();
+            assert_eq!(pieces, 2 * dashed + solid, "{stem}: {swatches:?}");
+            // What the floor cuts off is said; without a floor nothing is cut.
+            let lowest = file
+                .chart
+                .series
+                .iter()
+                .flat_map(|s| s.points.iter())
+                .map(|p| p.1)
+                .filter(|y| y.is_finite())
+                .fold(f64::INFINITY, f64::min);
+            match file.chart.y_floor {
+                Some(floor) if lowest < floor => {
+                    assert!(
+                        file.svg.contains("cut off (the CSV has every point)"),
+                        "{stem}"
+                    )
+                }
+                _ => assert!(!file.svg.contains("cut off"), "{stem}"),
+            }
+            // Drawn at 4x and shown at 1x, so that the curves are smooth zoomed in.
+            assert!(file.svg.contains("viewBox=\"0 0 "), "{stem}");
+        }
+    }
+}
+
+#[test]
+fn the_charts_of_the_issue_reads() {
+    let files = all(&golden());
+    let by_stem = |stem: &str| files.iter().find(|f| f.stem == stem).unwrap();
+    // dpw-vs-k: a zero tick on the y axis, the data reach below the floor of -1 and the
+    // legend says so; the modulus ratio is a length in the file's units.
+    let dpw = by_stem("dpw-vs-k");
+    assert!(tick_labels(&dpw.svg).contains(&"0".to_owned()));
+    assert!(
+        dpw.chart.x_label.contains("kc/kphi = 6.667 in"),
+        "{}",
+        dpw.chart.x_label
+    );
+    let si = parse_scenario(
+        &std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/spreadsheet-si.toml"),
+        )
+        .unwrap(),
+        FileFormat::Toml,
+    )
+    .unwrap();
+    let si_dpw = chart(&si, ChartKind::DpwVsK).unwrap().remove(0);
+    // 6.667 in = 0.1693 m, and the ticks of kφ in N/m^2.9 in engineering notation.
+    assert!(si_dpw.chart.x_label.contains("kc/kphi = 0.1693 m"));
+    assert!(tick_labels(&si_dpw.svg).iter().any(|t| t.ends_with("e3")));
+    // tractive-force: the title names the running gear, not the kind twice.
+    let force = by_stem("tractive-force-tracked");
+    assert!(
+        force.chart.title.ends_with("tracked (2 tracks, 3 x 25 in)"),
+        "{}",
+        force.chart.title
+    );
+    let wheeled = by_stem("tractive-force-wheeled");
+    assert!(
+        wheeled
+            .chart
+            .title
+            .ends_with("wheeled (2 axles, 4 x 6 in prints)")
+    );
+    // tractive-effort-vs-slip: curve A rises to its peak within the first few % of slip,
+    // and is sampled there (ten points or more below 1 %).
+    let effort = by_stem("tractive-effort-vs-slip");
+    let a = &effort.chart.series[0];
+    assert!(a.points.iter().filter(|p| p.0 > 0.0 && p.0 < 1.0).count() >= 10);
+    // dp-vs-slip: a plain y label.
+    assert_eq!(by_stem("dp-vs-slip").chart.y_label, "drawbar pull (lb)");
 }

@@ -701,3 +701,53 @@ fn computed_values_in_errors_and_warnings_are_in_the_files_units() {
     let z = (3.0 * ww / (2.21 * (102000.0 + 0.1 * 5301000.0) * 0.4f64.sqrt())).powf(2.0 / 2.58);
     assert!((value - z).abs() < 1e-9 * z, "{value} against {z}");
 }
+
+#[test]
+fn chart_all_draws_what_can_be_drawn() {
+    // The rover's rigid wheels sink past D/2 on the softest soils of the kphi scan, which
+    // once stopped `chart all` with nothing written: every chart is drawn now.
+    let dir = scratch("rover-charts");
+    let rover = example("rover-lete-sand.toml");
+    let out = bdtm(&[
+        "chart",
+        "all",
+        rover.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    for stem in [
+        "dpw-vs-k",
+        "tractive-force-rover",
+        "tractive-effort-vs-slip",
+        "dp-vs-slip",
+        "wheel-vs-slip-rover",
+    ] {
+        assert!(dir.join(format!("{stem}.svg")).exists(), "{stem}");
+    }
+    // The LRV under 60 kN: its wheels sink past the axle beyond about 62 % slip. Those slips
+    // are gaps: empty cells in the CSV, said in the title, and the axis still runs to 100 %.
+    let lrv = std::fs::read_to_string(example("lrv-lunar.toml")).unwrap();
+    let heavy = scratch("lrv-heavy.toml");
+    std::fs::write(&heavy, lrv.replace("weight = 1036 ", "weight = 60000 ")).unwrap();
+    let out = bdtm(&[
+        "chart",
+        "wheel-vs-slip",
+        heavy.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let csv = std::fs::read_to_string(dir.join("wheel-vs-slip-lrv.csv")).unwrap();
+    let gaps = csv.lines().filter(|l| l.ends_with(",,,,,")).count();
+    assert!(
+        gaps > 10 && csv.lines().any(|l| l.starts_with("1,,")),
+        "{gaps}"
+    );
+    let svg = std::fs::read_to_string(dir.join("wheel-vs-slip-lrv.svg")).unwrap();
+    assert!(svg.contains(&format!("{gaps} slips sink past the axle (gaps)")));
+    assert!(
+        svg.contains(">\n100\n<") || svg.contains(">100<"),
+        "the x axis reaches 100 %"
+    );
+}

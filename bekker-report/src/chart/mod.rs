@@ -7,13 +7,12 @@ use std::fmt::Write as _;
 
 use bekker_shear::{PeakRule, Slip};
 use bekker_soil::{Soil, SoilError, SoilParams};
+use bekker_vehicle::{Gear, Vehicle};
 
 pub use svg::{LineChart, Series, SeriesStyle};
 
 use crate::model::stages::{Geometry, Kinematics, Load, Pulls, SoilContext, WongReeceRows};
-use crate::model::{
-    Dimension, ModulusUnit, Report, ReportError, Row, Scenario, VehicleProblem, evaluate,
-};
+use crate::model::{Dimension, ModulusUnit, Operating, ReportError, Scenario, VehicleProblem};
 use crate::render::csv_field;
 
 /// Why a chart could not be made.
@@ -104,10 +103,16 @@ pub const SHEAR_CHARACTERS: [(&str, f64, f64); 3] = [
     ("C cohesive or plastic", 0.05, 1.05),
 ];
 
-/// Samples per curve.
+/// Evenly spaced samples a curve starts from; where it bends, more are added (see
+/// [`sample`]).
 const SAMPLES: usize = 101;
 
-/// Draws one kind of chart for `scenario`.
+/// The most samples of one curve.
+const MAX_SAMPLES: usize = 801;
+
+/// Draws one kind of chart for `scenario`. A chart draws what can be drawn: where the model
+/// refuses a vehicle's point (a value that is not finite, a rigid wheel past its axle) the
+/// curve has a gap, and the CSV an empty cell.
 ///
 /// ```
 /// use bekker_report::{ChartKind, Scenario, chart};
@@ -118,12 +123,14 @@ const SAMPLES: usize = 101;
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn chart(scenario: &Scenario, kind: ChartKind) -> Result<Vec<ChartFile>, ChartError> {
-    let base = evaluate(scenario)?;
+    if scenario.vehicles.is_empty() {
+        return Err(ReportError::NoVehicles.into());
+    }
     let plain = match kind {
-        ChartKind::DpwVsK => vec![dpw_vs_k(scenario, &base)?],
-        ChartKind::TractiveForce => tractive_force(scenario, &base)?,
-        ChartKind::TractiveEffortVsSlip => vec![tractive_effort_vs_slip(scenario, &base)?],
-        ChartKind::DpVsSlip => vec![dp_vs_slip(scenario, &base)?],
+        ChartKind::DpwVsK => vec![dpw_vs_k(scenario)?],
+        ChartKind::TractiveForce => tractive_force(scenario)?,
+        ChartKind::TractiveEffortVsSlip => vec![tractive_effort_vs_slip(scenario)?],
+        ChartKind::DpVsSlip => vec![dp_vs_slip(scenario)?],
         ChartKind::WheelVsSlip => wheel_vs_slip(scenario)?,
     };
     plain
@@ -139,72 +146,179 @@ pub fn chart(scenario: &Scenario, kind: ChartKind) -> Result<Vec<ChartFile>, Cha
         .collect()
 }
 
+/// Samples curves y_k(t) on t in [a, b] for a chart: [`SAMPLES`] evenly spaced values, then,
+/// pass by pass, the midpoints of the intervals next to every point where a curve bends (its
+/// value lies off the chord of its neighbours by more than 1/500 of the curves' range, in the
+/// plotted coordinates) or where a curve starts or stops (a gap's edge), up to
+/// [`MAX_SAMPLES`]. `f(t)` gives the plotted x and the curves' values, NaN where a curve has
+/// no value.
+fn sample<E>(
+    a: f64,
+    b: f64,
+    mut f: impl FnMut(f64) -> Result<(f64, Vec<f64>), E>,
+) -> Result<Vec<(f64, f64, Vec<f64>)>, E> {
+    let mut points = Vec::with_capacity(MAX_SAMPLES);
+    for t in grid(a, b, SAMPLES) {
+        let (x, ys) = f(t)?;
+        points.push((t, x, ys));
+    }
+    for _ in 0..8 {
+        let finite = || {
+            points
+                .iter()
+                .flat_map(|p| p.2.iter())
+                .filter(|y| y.is_finite())
+        };
+        let (lo, hi) = finite().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &y| {
+            (lo.min(y), hi.max(y))
+        });
+        let (x_lo, x_hi) = (points[0].1, points[points.len() - 1].1);
+        let (y_span, x_span) = ((hi - lo).max(1e-300), (x_hi - x_lo).abs().max(1e-300));
+        let mut refine = vec![false; points.len()];
+        for j in 1..points.len() - 1 {
+            let (p, q, r) = (&points[j - 1], &points[j], &points[j + 1]);
+            let bends = (0..q.2.len()).any(|k| {
+                let (y0, y1, y2) = (p.2[k], q.2[k], r.2[k]);
+                if !(y0.is_finite() && y1.is_finite() && y2.is_finite()) {
+                    return y0.is_finite() != y2.is_finite();
+                }
+                // The middle point's distance from the chord, in fractions of the plot.
+                let w = (q.1 - p.1) / (r.1 - p.1);
+                let chord = y0 + w * (y2 - y0);
+                let off = ((y1 - chord) / y_span).abs();
+                let wide = ((r.1 - p.1) / x_span).abs() > 1e-4;
+                off > 2e-3 && wide
+            });
+            if bends {
+                refine[j - 1] = true;
+                refine[j] = true;
+            }
+        }
+        let wanted = refine.iter().filter(|&&r| r).count();
+        if wanted == 0 || points.len() + wanted > MAX_SAMPLES {
+            break;
+        }
+        let mut next = Vec::with_capacity(points.len() + wanted);
+        for j in 0..points.len() {
+            let last = j + 1 == points.len();
+            let t = points[j].0;
+            next.push(points[j].clone());
+            if !last && refine[j] {
+                let mid = 0.5 * (t + points[j + 1].0);
+                let (x, ys) = f(mid)?;
+                next.push((mid, x, ys));
+            }
+        }
+        points = next;
+    }
+    Ok(points)
+}
+
 /// `n` evenly spaced values from `a` to `b`, ends included.
 fn grid(a: f64, b: f64, n: usize) -> impl Iterator<Item = f64> {
     (0..n).map(move |i| a + (b - a) * i as f64 / (n - 1) as f64)
 }
 
-/// The scenario with its Bevameter moduli kc and kφ both scaled by `scale` > 0: a softer or
+/// The soil with its Bevameter moduli kc and kφ both scaled by `scale` > 0: a softer or
 /// firmer soil of the same character (n and kc/kφ kept).
-fn with_moduli_scaled(scenario: &Scenario, scale: f64) -> Result<Scenario, ReportError> {
-    let params = scenario.soil.params();
-    let soil = Soil::new(SoilParams {
+fn moduli_scaled(soil: &Soil, scale: f64) -> Result<Soil, ReportError> {
+    let params = soil.params();
+    Ok(Soil::new(SoilParams {
         kc: params.kc * scale,
         kphi: params.kphi * scale,
         ..params
     })?
-    .with_shear(*scenario.soil.shear());
-    Ok(Scenario {
-        soil,
-        ..scenario.clone()
-    })
+    .with_shear(*soil.shear())
+    .with_wong_reece(soil.wong_reece()))
 }
 
-/// The scenario at another slip, every other operating setting kept.
-fn with_slip(scenario: &Scenario, slip: f64) -> Result<Scenario, ReportError> {
-    Ok(Scenario {
-        operating: scenario.operating.with_slip(slip)?,
-        ..scenario.clone()
-    })
+/// A vehicle's closed-form stages at an operating point: its load and its pulls.
+fn stages(
+    context: &SoilContext,
+    operating: &Operating,
+    vehicle: &Vehicle,
+) -> Result<(Load, Pulls), VehicleProblem> {
+    let geometry = Geometry::new(context, vehicle)?;
+    let kinematics = Kinematics::new(context, operating, vehicle)?;
+    let load = Load::new(context, operating, vehicle, &geometry)?;
+    let pulls = Pulls::new(&load, &kinematics)?;
+    Ok((load, pulls))
 }
 
-fn get(report: &Report, vehicle: usize, row: Row) -> f64 {
-    report.vehicles[vehicle].rows.get(row).unwrap_or(f64::NAN)
+/// DP/W and DP_tractive/W of a vehicle, NaN where the model refuses it.
+fn pulls_per_weight(context: &SoilContext, operating: &Operating, vehicle: &Vehicle) -> [f64; 2] {
+    match stages(context, operating, vehicle) {
+        Ok((load, pulls)) => [
+            load.dp_per_weight(),
+            pulls.tractive_pull() / vehicle.weight(),
+        ],
+        Err(_) => [f64::NAN; 2],
+    }
 }
 
 /// The modulus scale at which a vehicle's DP crosses 0, if it does: DP grows with the
 /// moduli, since the compaction resistance falls as their power −1/n.
-fn break_even_scale(scenario: &Scenario, vehicle: usize) -> Result<Option<f64>, ReportError> {
+fn break_even_scale(scenario: &Scenario, vehicle: &Vehicle) -> Result<Option<f64>, ReportError> {
     let dp = |s: f64| -> Result<f64, ReportError> {
-        Ok(get(
-            &evaluate(&with_moduli_scaled(scenario, s)?)?,
-            vehicle,
-            Row::DrawbarPull,
-        ))
+        let context = SoilContext::new(&moduli_scaled(&scenario.soil, s)?, &scenario.operating)?;
+        Ok(pulls_per_weight(&context, &scenario.operating, vehicle)[0])
     };
     let (mut lo, mut hi) = (1e-9, 1e9);
-    if dp(lo)? >= 0.0 || dp(hi)? < 0.0 {
+    let (at_lo, at_hi) = (dp(lo)?, dp(hi)?);
+    if !(at_lo < 0.0 && at_hi >= 0.0) {
         return Ok(None);
     }
     for _ in 0..100 {
         let mid = (lo * hi).sqrt();
+        // A refused point counts as not yet GO.
         if dp(mid)? >= 0.0 { hi = mid } else { lo = mid }
     }
     Ok(Some(hi))
 }
 
+/// A CSV cell: the value, or nothing where the model has none.
+fn cell(value: f64) -> String {
+    if value.is_finite() {
+        value.to_string()
+    } else {
+        String::new()
+    }
+}
+
+/// A vehicle's running gear in words, for a title: "2 tracks, 3 x 25 in" or "2 axles,
+/// 4 x 6 in prints".
+fn gear(vehicle: &Vehicle, units: crate::model::UnitSystem) -> String {
+    let length = |v: f64| short(Dimension::Length.from_internal(v, units));
+    let unit = Dimension::Length.unit(units);
+    match vehicle.gear() {
+        Gear::Track {
+            width,
+            length: l,
+            count,
+        } => format!("{count} tracks, {} x {} {unit}", length(width), length(l)),
+        Gear::Wheeled {
+            tyre_width,
+            print_length,
+            axles,
+        } => format!(
+            "{axles} axles, {} x {} {unit} prints",
+            length(tyre_width),
+            length(print_length)
+        ),
+    }
+}
+
 /// Figure 5: DP/W against the soil modulus. kc and kφ are scaled together (the soil's n and
 /// kc/kφ kept), the x axis shows kφ (kc when kφ = 0), from a quarter of the softest vehicle's
-/// break-even modulus to twice the largest of it and the scenario's.
-fn dpw_vs_k(
-    scenario: &Scenario,
-    base: &Report,
-) -> Result<(String, LineChart, String), ReportError> {
+/// break-even modulus to twice the largest of it and the scenario's. The chart stops at
+/// DP/W = −1 and says so; the CSV has every point.
+fn dpw_vs_k(scenario: &Scenario) -> Result<(String, LineChart, String), ReportError> {
     let units = scenario.units;
+    let operating = &scenario.operating;
     let params = scenario.soil.params();
     let mut breaks = Vec::new();
-    for i in 0..base.vehicles.len() {
-        if let Some(s) = break_even_scale(scenario, i)? {
+    for vehicle in &scenario.vehicles {
+        if let Some(s) = break_even_scale(scenario, vehicle)? {
             breaks.push(s);
         }
     }
@@ -215,7 +329,6 @@ fn dpw_vs_k(
     } else {
         (0.05, 2.0)
     };
-    // Below DP/W = -1 the curves only plunge: the chart stops there, the CSV does not.
     let on_kphi = params.kphi > 0.0;
     let (shown, internal) = if on_kphi {
         (ModulusUnit::Kphi, params.kphi)
@@ -225,45 +338,65 @@ fn dpw_vs_k(
     let modulus = shown.from_internal(internal, params.n, units);
     let unit = shown.unit(units);
     let name = if on_kphi { "kphi" } else { "kc" };
+    // Log-spaced, so that the soft end where the vehicles turn NO-GO is resolved.
+    let points = sample(0.0, 1.0, |t| -> Result<(f64, Vec<f64>), ReportError> {
+        let s = s0 * (s1 / s0).powf(t);
+        let context = SoilContext::new(&moduli_scaled(&scenario.soil, s)?, operating)?;
+        let ys = scenario
+            .vehicles
+            .iter()
+            .flat_map(|v| pulls_per_weight(&context, operating, v))
+            .collect();
+        Ok((s * modulus, ys))
+    })?;
+    let mut csv = format!("vehicle,{name} [{unit}],dp_per_weight [-],dp_tractive_per_weight [-]\n");
     let mut series: Vec<Series> = Vec::new();
-    for (i, v) in base.vehicles.iter().enumerate() {
-        // Two curves per vehicle, filled below: DP/W solid, DP_tractive/W dashed.
-        for (suffix, style) in [
+    for (i, v) in scenario.vehicles.iter().enumerate() {
+        for (j, (suffix, style)) in [
             ("DP/W", SeriesStyle::Line),
             ("DP_tractive/W", SeriesStyle::Dashed),
-        ] {
+        ]
+        .into_iter()
+        .enumerate()
+        {
             series.push(Series {
-                name: format!("{} {suffix}", v.name),
-                points: Vec::new(),
+                name: format!("{} {suffix}", v.name()),
+                points: points
+                    .iter()
+                    .map(|(_, x, ys)| (*x, ys[2 * i + j]))
+                    .collect(),
                 style,
-                colour: i,
+                colour: 2 * i + j,
             });
         }
-    }
-    let mut csv = format!("vehicle,{name} [{unit}],dp_per_weight [-],dp_tractive_per_weight [-]\n");
-    // Log-spaced, so that the soft end where the vehicles turn NO-GO is resolved.
-    for i in 0..SAMPLES {
-        let s = s0 * (s1 / s0).powf(i as f64 / (SAMPLES - 1) as f64);
-        let report = evaluate(&with_moduli_scaled(scenario, s)?)?;
-        let x = s * modulus;
-        for (j, v) in report.vehicles.iter().enumerate() {
-            let (a, b) = (
-                get(&report, j, Row::DpPerWeight),
-                get(&report, j, Row::DpTractivePerWeight),
+        for (_, x, ys) in &points {
+            let _ = writeln!(
+                csv,
+                "{},{x},{},{}",
+                csv_field(v.name()),
+                cell(ys[2 * i]),
+                cell(ys[2 * i + 1])
             );
-            series[2 * j].points.push((x, a));
-            series[2 * j + 1].points.push((x, b));
-            let _ = writeln!(csv, "{},{x},{a},{b}", csv_field(&v.name));
         }
     }
+    // kc/kφ in the shown units has the dimension of a length.
     let other = if on_kphi {
-        format!("kc = {} kphi", short(params.kc / params.kphi))
+        let ratio = ModulusUnit::Kc.from_internal(params.kc, params.n, units)
+            / ModulusUnit::Kphi.from_internal(params.kphi, params.n, units);
+        format!(
+            "kc/kphi = {} {}",
+            short(ratio),
+            Dimension::Length.unit(units)
+        )
     } else {
         "kphi = 0".to_owned()
     };
     let chart = LineChart {
         title: "Traction coefficient against soil modulus".to_owned(),
-        x_label: format!("{name} ({unit}); n = {}, {other}", short(params.n)),
+        x_label: format!(
+            "{name} ({unit}), kc scaled with it; n = {}, {other}",
+            short(params.n)
+        ),
         y_label: "DP / W (-)".to_owned(),
         series,
         vertical_marks: vec![(modulus, format!("scenario {name} = {}", short(modulus)))],
@@ -273,42 +406,48 @@ fn dpw_vs_k(
     Ok(("dpw-vs-k".to_owned(), chart, csv))
 }
 
-fn tractive_force(
-    scenario: &Scenario,
-    base: &Report,
-) -> Result<Vec<(String, LineChart, String)>, ReportError> {
+/// Figure 6: the tractive force along the contact at the paper's slips, one chart per
+/// vehicle.
+fn tractive_force(scenario: &Scenario) -> Result<Vec<(String, LineChart, String)>, ReportError> {
     let units = scenario.units;
     let length_unit = Dimension::Length.unit(units);
     let stress_unit = Dimension::Pressure.unit(units);
     let operating = &scenario.operating;
     let context = SoilContext::new(&scenario.soil, operating)?;
     let mut out = Vec::new();
-    for (v, vehicle) in base.vehicles.iter().zip(&scenario.vehicles) {
+    for vehicle in &scenario.vehicles {
         let load = vehicle_load(&context, operating, vehicle)?;
-        let l = v.footprint.length;
+        let l = vehicle.footprint().length;
+        let points = sample(0.0, l, |x| -> Result<(f64, Vec<f64>), ReportError> {
+            let ys = FORCE_SLIPS
+                .iter()
+                .map(|&slip| {
+                    let kinematics = Kinematics::at(&context, slip, x, l);
+                    pulls(vehicle, &load, &kinematics)
+                        .map(|p| Dimension::Pressure.from_internal(p.force(), units))
+                })
+                .collect::<Result<Vec<f64>, ReportError>>()?;
+            Ok((Dimension::Length.from_internal(x, units), ys))
+        })?;
         let mut csv = format!("slip,x [{length_unit}],tractive_force [{stress_unit}]\n");
         let mut series = Vec::new();
         for (i, &slip) in FORCE_SLIPS.iter().enumerate() {
-            let mut points = Vec::new();
-            for x in grid(0.0, l, SAMPLES) {
-                let kinematics = Kinematics::at(&context, slip, x, l);
-                let force = pulls(vehicle, &load, &kinematics)?.force();
-                let (sx, sf) = (
-                    Dimension::Length.from_internal(x, units),
-                    Dimension::Pressure.from_internal(force, units),
-                );
-                points.push((sx, sf));
-                let _ = writeln!(csv, "{slip},{sx},{sf}");
+            for (_, x, ys) in &points {
+                let _ = writeln!(csv, "{slip},{x},{}", cell(ys[i]));
             }
             series.push(Series {
                 name: format!("{:.0} % slip", slip * 100.0),
-                points,
+                points: points.iter().map(|(_, x, ys)| (*x, ys[i])).collect(),
                 style: SeriesStyle::Line,
                 colour: i,
             });
         }
         let chart = LineChart {
-            title: format!("Tractive force under the contact: {} ({})", v.name, v.kind),
+            title: format!(
+                "Tractive force under the contact: {} ({})",
+                vehicle.name(),
+                gear(vehicle, units)
+            ),
             x_label: format!("distance x behind the front of the contact ({length_unit})"),
             y_label: format!("tractive force tau ({stress_unit})"),
             series,
@@ -316,21 +455,24 @@ fn tractive_force(
             shade_below_zero: None,
             y_floor: None,
         };
-        out.push((format!("tractive-force-{}", file_name(&v.name)), chart, csv));
+        out.push((
+            format!("tractive-force-{}", file_name(vehicle.name())),
+            chart,
+            csv,
+        ));
     }
     Ok(out)
 }
 
+/// Figure 7: the slip integral against slip for three shear characters, on the first
+/// vehicle's contact.
 fn tractive_effort_vs_slip(
     scenario: &Scenario,
-    base: &Report,
 ) -> Result<(String, LineChart, String), ReportError> {
     let units = scenario.units;
     let stress_unit = Dimension::Pressure.unit(units);
-    let first = &base.vehicles[0];
     let vehicle = &scenario.vehicles[0];
-    let tau_max = first.rows.get(Row::SoilStrength).unwrap_or(f64::NAN);
-    let l = first.footprint.length;
+    let l = vehicle.footprint().length;
     let params = scenario.soil.params();
     // The shear characters' curves take the analytic peak S_m of eq. 7, whatever the
     // scenario's peak rule.
@@ -340,6 +482,7 @@ fn tractive_effort_vs_slip(
         Dimension::InverseLength.unit(units)
     );
     let mut series = Vec::new();
+    let mut tau_max = f64::NAN;
     for (i, (label, k1, k2)) in SHEAR_CHARACTERS.iter().enumerate() {
         let soil = Soil::new(SoilParams {
             k1: *k1,
@@ -348,14 +491,23 @@ fn tractive_effort_vs_slip(
         })?;
         let context = SoilContext::new(&soil, &operating)?;
         let load = vehicle_load(&context, &operating, vehicle)?;
+        tau_max = load.soil_strength();
         let k1_shown = Dimension::InverseLength.from_internal(*k1, units);
-        let mut points = Vec::new();
-        for slip in grid(0.0, 1.0, SAMPLES) {
+        let points = sample(0.0, 1.0, |slip| -> Result<(f64, Vec<f64>), ReportError> {
             let kinematics = Kinematics::at(&context, slip, l, l);
             let effort = pulls(vehicle, &load, &kinematics)?.effort();
-            let shown = Dimension::Pressure.from_internal(effort, units);
-            points.push((100.0 * slip, shown));
-            let _ = writeln!(csv, "{},{k1_shown},{k2},{slip},{shown}", csv_field(label));
+            Ok((
+                100.0 * slip,
+                vec![Dimension::Pressure.from_internal(effort, units)],
+            ))
+        })?;
+        for (slip, _, ys) in &points {
+            let _ = writeln!(
+                csv,
+                "{},{k1_shown},{k2},{slip},{}",
+                csv_field(label),
+                cell(ys[0])
+            );
         }
         series.push(Series {
             name: format!(
@@ -363,7 +515,7 @@ fn tractive_effort_vs_slip(
                 short(k1_shown),
                 Dimension::InverseLength.unit(units)
             ),
-            points,
+            points: points.iter().map(|(_, x, ys)| (*x, ys[0])).collect(),
             style: SeriesStyle::Line,
             colour: i,
         });
@@ -371,7 +523,7 @@ fn tractive_effort_vs_slip(
     let chart = LineChart {
         title: format!(
             "Tractive effort against slip ({}: tau_max = {} {stress_unit}, l = {} {})",
-            first.name,
+            vehicle.name(),
             short(Dimension::Pressure.from_internal(tau_max, units)),
             short(Dimension::Length.from_internal(l, units)),
             Dimension::Length.unit(units)
@@ -386,38 +538,41 @@ fn tractive_effort_vs_slip(
     Ok(("tractive-effort-vs-slip".to_owned(), chart, csv))
 }
 
-fn dp_vs_slip(
-    scenario: &Scenario,
-    base: &Report,
-) -> Result<(String, LineChart, String), ReportError> {
+/// The drawbar pull from the tractive force against slip, one curve per vehicle.
+fn dp_vs_slip(scenario: &Scenario) -> Result<(String, LineChart, String), ReportError> {
     let units = scenario.units;
     let force_unit = Dimension::Force.unit(units);
+    let context = SoilContext::new(&scenario.soil, &scenario.operating)?;
+    let points = sample(0.0, 1.0, |slip| -> Result<(f64, Vec<f64>), ReportError> {
+        let operating = scenario.operating.with_slip(slip)?;
+        let ys = scenario
+            .vehicles
+            .iter()
+            .map(|v| match stages(&context, &operating, v) {
+                Ok((_, pulls)) => Dimension::Force.from_internal(pulls.tractive_pull(), units),
+                Err(_) => f64::NAN,
+            })
+            .collect();
+        Ok((100.0 * slip, ys))
+    })?;
     let mut csv = format!("vehicle,slip,drawbar_pull_tractive [{force_unit}]\n");
-    let mut series: Vec<Series> = base
-        .vehicles
-        .iter()
-        .enumerate()
-        .map(|(i, v)| Series {
-            name: format!("{} DP from tractive force", v.name),
-            points: Vec::new(),
+    let mut series = Vec::new();
+    for (i, v) in scenario.vehicles.iter().enumerate() {
+        for (slip, _, ys) in &points {
+            let _ = writeln!(csv, "{},{slip},{}", csv_field(v.name()), cell(ys[i]));
+        }
+        series.push(Series {
+            name: v.name().to_owned(),
+            points: points.iter().map(|(_, x, ys)| (*x, ys[i])).collect(),
             style: SeriesStyle::Line,
             colour: i,
-        })
-        .collect();
-    for slip in grid(0.0, 1.0, SAMPLES) {
-        let report = evaluate(&with_slip(scenario, slip)?)?;
-        for (i, v) in report.vehicles.iter().enumerate() {
-            let dp =
-                Dimension::Force.from_internal(get(&report, i, Row::DrawbarPullTractive), units);
-            series[i].points.push((100.0 * slip, dp));
-            let _ = writeln!(csv, "{},{slip},{dp}", csv_field(&v.name));
-        }
+        });
     }
     let operating = 100.0 * scenario.operating.slip().get();
     let chart = LineChart {
-        title: "Drawbar pull from tractive force against slip".to_owned(),
+        title: "Drawbar pull from the tractive force, tau(i x) A - Rc, against slip".to_owned(),
         x_label: "slip i (%)".to_owned(),
-        y_label: format!("drawbar pull tau(i x) A - Rc ({force_unit})"),
+        y_label: format!("drawbar pull ({force_unit})"),
         series,
         vertical_marks: vec![(operating, format!("operating slip {} %", short(operating)))],
         shade_below_zero: Some("NO-GO (DP < 0)".to_owned()),
@@ -497,6 +652,9 @@ fn wheel_vs_slip(scenario: &Scenario) -> Result<Vec<(String, LineChart, String)>
                     ..
                 }) => {
                     gaps += 1;
+                    for s in &mut series {
+                        s.points.push((100.0 * slip, f64::NAN));
+                    }
                     let _ = writeln!(csv, "{slip},,,,,");
                 }
                 Err(e) => return Err(e),
@@ -539,8 +697,8 @@ fn wheel_vs_slip(scenario: &Scenario) -> Result<Vec<(String, LineChart, String)>
 /// A vehicle's load stage on the soil of `context`.
 fn vehicle_load(
     context: &SoilContext,
-    operating: &crate::model::Operating,
-    vehicle: &bekker_vehicle::Vehicle,
+    operating: &Operating,
+    vehicle: &Vehicle,
 ) -> Result<Load, ReportError> {
     let in_vehicle = |problem| ReportError::Vehicle {
         vehicle: vehicle.name().to_owned(),
@@ -551,11 +709,7 @@ fn vehicle_load(
 }
 
 /// The pulls of a vehicle's load at `kinematics`.
-fn pulls(
-    vehicle: &bekker_vehicle::Vehicle,
-    load: &Load,
-    kinematics: &Kinematics,
-) -> Result<Pulls, ReportError> {
+fn pulls(vehicle: &Vehicle, load: &Load, kinematics: &Kinematics) -> Result<Pulls, ReportError> {
     Pulls::new(load, kinematics).map_err(|e| ReportError::Vehicle {
         vehicle: vehicle.name().to_owned(),
         problem: e.into(),

@@ -1,7 +1,10 @@
 //! A small line-chart description and its SVG rendering with plotters.
 //!
 //! The output is a pure function of the description: no timestamps, no random ids, so the
-//! same chart is the same bytes on every run.
+//! same chart is the same bytes on every run. The picture is drawn at [`SCALE`] times its
+//! shown size and scaled down by the SVG's viewBox, so that plotters' whole-pixel coordinates
+//! are a quarter of a shown pixel and the curves stay smooth when zoomed in. The legend
+//! stands to the right of the plot, where it hides no curve.
 
 use plotters::prelude::*;
 use plotters::series::DashedLineSeries;
@@ -24,11 +27,13 @@ pub enum SeriesStyle {
 pub struct Series {
     /// The legend text.
     pub name: String,
-    /// The points, in drawing order.
+    /// The points, in drawing order; a point whose y is not finite is a gap in the line (a
+    /// value the model refuses there).
     pub points: Vec<(f64, f64)>,
     /// How it is drawn.
     pub style: SeriesStyle,
-    /// The palette index of its colour (series that belong together share one).
+    /// The palette index of its colour: give each series of a chart its own (the palette has
+    /// seven colours that colour-blind readers tell apart).
     pub colour: usize,
 }
 
@@ -43,47 +48,112 @@ pub struct LineChart {
     pub y_label: String,
     /// The series.
     pub series: Vec<Series>,
-    /// Vertical marks at an x, with their legend text (for example the operating slip).
+    /// Vertical marks at an x, with their legend text (for example the operating slip),
+    /// drawn dashed in grey.
     pub vertical_marks: Vec<(f64, String)>,
     /// Shade the region y < 0 and label it with this text.
     pub shade_below_zero: Option<String>,
-    /// The lowest y shown, when the data reach further down than is useful to see (the CSV
-    /// still holds every point).
+    /// The lowest y shown, when the data reach further down than is useful to see: the
+    /// legend then says what is cut off (the CSV still holds every point).
     pub y_floor: Option<f64>,
 }
 
-/// The palette: eight colours that stay distinct in print and for common colour blindness.
-const PALETTE: [RGBColor; 8] = [
+/// The palette: Okabe and Ito's colours for colour-blind readers (blue, vermillion, bluish
+/// green, reddish purple, orange, sky blue, black), yellow left out for its contrast on white.
+const PALETTE: [RGBColor; 7] = [
     RGBColor(0, 114, 178),
     RGBColor(213, 94, 0),
     RGBColor(0, 158, 115),
     RGBColor(204, 121, 167),
-    RGBColor(86, 180, 233),
     RGBColor(230, 159, 0),
-    RGBColor(120, 120, 120),
+    RGBColor(86, 180, 233),
     RGBColor(0, 0, 0),
 ];
 
-/// A tick label: four significant digits, no `-0`.
-fn tick(value: f64) -> String {
-    crate::render::format_significant(value, 4)
+/// The colour of the vertical marks: a grey no series uses.
+const MARK: RGBColor = RGBColor(110, 110, 110);
+
+/// How many drawn pixels make one shown pixel.
+pub const SCALE: u32 = 4;
+
+/// The plot's shown size in pixels (the legend is added to its right).
+const PLOT: (u32, u32) = (900, 560);
+
+/// A tick label for `value` on an axis spanning `span`: as many decimals as the tick step
+/// needs, trailing zeros dropped, zero as `0` (never float noise such as
+/// `-0.000000000000000222`), and engineering notation (`820e3`) for large or tiny numbers.
+pub(crate) fn tick(value: f64, span: f64) -> String {
+    let span = if span > 0.0 && span.is_finite() {
+        span
+    } else {
+        value.abs().max(1.0)
+    };
+    if value.abs() <= 1e-9 * span || !value.is_finite() {
+        return "0".to_owned();
+    }
+    let step = span / 10.0;
+    let largest = value.abs().max(span);
+    if !(1e-3..1e5).contains(&largest) {
+        // Engineering notation: an exponent that is a multiple of 3 (from the tick step, so
+        // that the ticks' mantissas are whole where the step is), and the mantissa's decimals
+        // from the step in that unit.
+        let exponent = 3 * (step.log10() / 3.0).floor() as i32;
+        let unit = 10f64.powi(exponent);
+        let decimals = decimals_for(step / unit);
+        let mantissa = trim(format!("{:.decimals$}", value / unit));
+        return if exponent == 0 {
+            mantissa
+        } else {
+            format!("{mantissa}e{exponent}")
+        };
+    }
+    trim(format!("{value:.*}", decimals_for(step)))
 }
 
-/// The picture's size in pixels.
-const SIZE: (u32, u32) = (900, 560);
+/// The decimals that show a step of `step` (one more than its first significant digit).
+fn decimals_for(step: f64) -> usize {
+    if step >= 1.0 {
+        0
+    } else {
+        ((-step.log10()).ceil() as usize + 1).min(12)
+    }
+}
+
+/// Drops trailing zeros after a decimal point, and a `-` before a zero.
+fn trim(mut text: String) -> String {
+    if text.contains('.') {
+        let kept = text.trim_end_matches('0').trim_end_matches('.').len();
+        text.truncate(kept);
+    }
+    if text.trim_start_matches('-').chars().all(|c| c == '0') {
+        "0".to_owned()
+    } else {
+        text
+    }
+}
+
+/// One legend entry: its text and how its swatch is drawn.
+enum Swatch {
+    Line(RGBColor),
+    Dashed(RGBColor),
+    Marker(RGBColor),
+    Shade(RGBAColor),
+    /// A remark with no swatch.
+    None,
+}
 
 impl LineChart {
     fn ranges(&self) -> Option<((f64, f64), (f64, f64))> {
-        let points = self
-            .series
-            .iter()
-            .flat_map(|s| s.points.iter())
-            .filter(|(x, y)| x.is_finite() && y.is_finite());
         let mut x = (f64::INFINITY, f64::NEG_INFINITY);
         let mut y = (f64::INFINITY, f64::NEG_INFINITY);
-        for &(px, py) in points {
-            x = (x.0.min(px), x.1.max(px));
-            y = (y.0.min(py), y.1.max(py));
+        // The x range spans the gaps too, so that a stretch the model refuses shows as one.
+        for &(px, py) in self.series.iter().flat_map(|s| s.points.iter()) {
+            if px.is_finite() {
+                x = (x.0.min(px), x.1.max(px));
+                if py.is_finite() {
+                    y = (y.0.min(py), y.1.max(py));
+                }
+            }
         }
         for &(mark, _) in &self.vertical_marks {
             x = (x.0.min(mark), x.1.max(mark));
@@ -93,6 +163,7 @@ impl LineChart {
         }
         if let Some(floor) = self.y_floor {
             y.0 = y.0.max(floor);
+            y.1 = y.1.max(floor);
         }
         if self.shade_below_zero.is_some() {
             y = (y.0.min(0.0), y.1.max(0.0));
@@ -105,53 +176,44 @@ impl LineChart {
         Some(((x0, x1), pad(y)))
     }
 
-    /// The corner where a legend box would cover the least of the curves (measured along
-    /// them, so that a steep stretch with few samples still counts).
-    fn legend_corner(&self, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> SeriesLabelPosition {
-        let entries = self.series.len()
-            + self.vertical_marks.len()
-            + usize::from(self.shade_below_zero.is_some());
-        let (width, height) = (0.42, (0.05 * entries as f64 + 0.04).min(0.9));
-        let normal = |(x, y): (f64, f64)| ((x - x0) / (x1 - x0), (y - y0) / (y1 - y0));
-        let mut along = Vec::new();
+    /// Whether the floor hides some of the data.
+    fn cuts(&self) -> Option<f64> {
+        let floor = self.y_floor?;
+        self.series
+            .iter()
+            .flat_map(|s| s.points.iter())
+            .any(|&(_, y)| y.is_finite() && y < floor)
+            .then_some(floor)
+    }
+
+    /// The legend's entries, in drawing order.
+    fn legend(&self) -> Vec<(String, Swatch)> {
+        let mut entries = Vec::new();
+        if let Some(label) = &self.shade_below_zero {
+            entries.push((label.clone(), Swatch::Shade(shade())));
+        }
+        for (_, label) in &self.vertical_marks {
+            entries.push((label.clone(), Swatch::Dashed(MARK)));
+        }
         for series in &self.series {
-            for pair in series.points.windows(2) {
-                let (a, b) = (normal(pair[0]), normal(pair[1]));
-                for k in 0..16 {
-                    let t = f64::from(k) / 16.0;
-                    along.push((a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1)));
-                }
-            }
+            let colour = PALETTE[series.colour % PALETTE.len()];
+            let swatch = match series.style {
+                SeriesStyle::Line => Swatch::Line(colour),
+                SeriesStyle::Dashed => Swatch::Dashed(colour),
+                SeriesStyle::Markers => Swatch::Marker(colour),
+            };
+            entries.push((series.name.clone(), swatch));
         }
-        let corners = [
-            (
-                SeriesLabelPosition::UpperRight,
-                (1.0 - width, 1.0),
-                (1.0 - height, 1.0),
-            ),
-            (
-                SeriesLabelPosition::LowerRight,
-                (1.0 - width, 1.0),
-                (0.0, height),
-            ),
-            (
-                SeriesLabelPosition::UpperLeft,
-                (0.0, width),
-                (1.0 - height, 1.0),
-            ),
-            (SeriesLabelPosition::LowerLeft, (0.0, width), (0.0, height)),
-        ];
-        let mut best = (SeriesLabelPosition::UpperRight, usize::MAX);
-        for (position, (ax, bx), (ay, by)) in corners {
-            let covered = along
-                .iter()
-                .filter(|(x, y)| (ax..=bx).contains(x) && (ay..=by).contains(y))
-                .count();
-            if covered < best.1 {
-                best = (position, covered);
-            }
+        if let Some(floor) = self.cuts() {
+            entries.push((
+                format!(
+                    "below {} cut off (the CSV has every point)",
+                    tick(floor, floor.abs())
+                ),
+                Swatch::None,
+            ));
         }
-        best.0
+        entries
     }
 
     /// The chart as an SVG document.
@@ -163,102 +225,204 @@ impl LineChart {
         let ((x0, x1), (y0, y1)) = self
             .ranges()
             .ok_or_else(|| fail("no finite points".to_owned()))?;
+        let legend = self.legend();
+        // The legend's width from its longest text (about 7.2 shown pixels a character).
+        let longest = legend
+            .iter()
+            .map(|(text, _)| text.chars().count())
+            .max()
+            .unwrap_or(0);
+        let legend_width = (longest as u32 * 72 / 10 + 64).clamp(160, 520);
+        let shown = (PLOT.0 + legend_width, PLOT.1);
+        let s = SCALE;
         let mut svg = String::new();
         {
-            let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+            let root =
+                SVGBackend::with_string(&mut svg, (shown.0 * s, shown.1 * s)).into_drawing_area();
             root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
-            let mut chart = ChartBuilder::on(&root)
-                .caption(&self.title, ("sans-serif", 24))
-                .margin(18)
-                .x_label_area_size(52)
-                .y_label_area_size(78)
+            let (plot_area, legend_area) = root.split_horizontally(PLOT.0 * s);
+            let font = |size: u32| ("sans-serif", size * s);
+            let mut chart = ChartBuilder::on(&plot_area)
+                .caption(&self.title, font(20))
+                .margin(18 * s)
+                .x_label_area_size(52 * s)
+                .y_label_area_size(78 * s)
                 .build_cartesian_2d(x0..x1, y0..y1)
                 .map_err(|e| fail(e.to_string()))?;
+            let (x_span, y_span) = (x1 - x0, y1 - y0);
             chart
                 .configure_mesh()
                 .x_desc(&self.x_label)
                 .y_desc(&self.y_label)
-                .axis_desc_style(("sans-serif", 17))
-                .label_style(("sans-serif", 14))
-                .light_line_style(RGBColor(235, 235, 235))
-                .x_label_formatter(&|v| tick(*v))
-                .y_label_formatter(&|v| tick(*v))
+                .axis_desc_style(font(16))
+                .label_style(font(14))
+                .axis_style(BLACK.stroke_width(s))
+                .bold_line_style(RGBColor(215, 215, 215).stroke_width(s))
+                .light_line_style(RGBColor(240, 240, 240).stroke_width(s))
+                .x_label_formatter(&|v| tick(*v, x_span))
+                .y_label_formatter(&|v| tick(*v, y_span))
                 .draw()
                 .map_err(|e| fail(e.to_string()))?;
-            if let Some(label) = &self.shade_below_zero {
-                let shade = RGBColor(214, 39, 40).mix(0.12);
+            if self.shade_below_zero.is_some() {
                 chart
                     .draw_series(std::iter::once(Rectangle::new(
                         [(x0, y0), (x1, 0.0)],
-                        shade.filled(),
+                        shade().filled(),
                     )))
-                    .map_err(|e| fail(e.to_string()))?
-                    .label(label.as_str())
-                    .legend(move |(x, y)| {
-                        Rectangle::new([(x, y - 6), (x + 20, y + 6)], shade.filled())
-                    });
+                    .map_err(|e| fail(e.to_string()))?;
                 chart
                     .draw_series(LineSeries::new(
                         [(x0, 0.0), (x1, 0.0)],
-                        BLACK.stroke_width(1),
+                        BLACK.stroke_width(s),
                     ))
                     .map_err(|e| fail(e.to_string()))?;
             }
-            for (i, (x, label)) in self.vertical_marks.iter().enumerate() {
-                let colour = PALETTE[(6 + i) % PALETTE.len()];
+            for (x, _) in &self.vertical_marks {
                 chart
                     .draw_series(DashedLineSeries::new(
                         [(*x, y0), (*x, y1)],
-                        8,
-                        5,
-                        colour.stroke_width(2),
+                        8 * s,
+                        5 * s,
+                        MARK.stroke_width(2 * s),
                     ))
-                    .map_err(|e| fail(e.to_string()))?
-                    .label(label.as_str())
-                    .legend(move |(lx, ly)| {
-                        PathElement::new(vec![(lx, ly), (lx + 20, ly)], colour.stroke_width(2))
-                    });
+                    .map_err(|e| fail(e.to_string()))?;
             }
             for series in &self.series {
                 let colour = PALETTE[series.colour % PALETTE.len()];
-                let points = series
+                let style = colour.stroke_width(2 * s);
+                // A point the model refuses (a non-finite y) breaks the line into pieces.
+                for piece in series
                     .points
-                    .iter()
-                    .copied()
-                    .filter(|(x, y)| x.is_finite() && y.is_finite());
-                let drawn = match series.style {
-                    SeriesStyle::Line => chart
-                        .draw_series(LineSeries::new(points, colour.stroke_width(2)))
-                        .map_err(|e| fail(e.to_string()))?,
-                    SeriesStyle::Dashed => chart
-                        .draw_series(DashedLineSeries::new(points, 10, 6, colour.stroke_width(2)))
-                        .map_err(|e| fail(e.to_string()))?,
-                    SeriesStyle::Markers => chart
-                        .draw_series(points.map(|p| Circle::new(p, 4, colour.filled())))
-                        .map_err(|e| fail(e.to_string()))?,
-                };
-                let drawn = drawn.label(series.name.as_str());
-                match series.style {
-                    SeriesStyle::Markers => {
-                        drawn.legend(move |(x, y)| Circle::new((x + 10, y), 4, colour.filled()));
+                    .split(|(x, y)| !(x.is_finite() && y.is_finite()))
+                    .flat_map(|piece| clip(piece, y0, y1))
+                {
+                    let points = piece.into_iter();
+                    match series.style {
+                        SeriesStyle::Line => chart
+                            .draw_series(LineSeries::new(points, style))
+                            .map(|_| ()),
+                        SeriesStyle::Dashed => chart
+                            .draw_series(DashedLineSeries::new(points, 10 * s, 6 * s, style))
+                            .map(|_| ()),
+                        SeriesStyle::Markers => chart
+                            .draw_series(points.map(|p| Circle::new(p, 4 * s, colour.filled())))
+                            .map(|_| ()),
                     }
-                    SeriesStyle::Line | SeriesStyle::Dashed => {
-                        drawn.legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-                        });
-                    }
+                    .map_err(|e| fail(e.to_string()))?;
                 }
             }
-            chart
-                .configure_series_labels()
-                .position(self.legend_corner((x0, x1), (y0, y1)))
-                .label_font(("sans-serif", 14))
-                .background_style(WHITE.mix(0.85))
-                .border_style(RGBColor(160, 160, 160))
-                .draw()
-                .map_err(|e| fail(e.to_string()))?;
+            draw_legend(&legend_area, &legend).map_err(|e| fail(e.to_string()))?;
             root.present().map_err(|e| fail(e.to_string()))?;
         }
-        Ok(svg)
+        // Shown at a quarter of the drawn size: the viewBox keeps the drawn coordinates.
+        let drawn = format!(
+            "<svg width=\"{}\" height=\"{}\" viewBox=\"0 0 {} {}\"",
+            shown.0 * s,
+            shown.1 * s,
+            shown.0 * s,
+            shown.1 * s
+        );
+        let show = format!(
+            "<svg width=\"{}\" height=\"{}\" viewBox=\"0 0 {} {}\"",
+            shown.0,
+            shown.1,
+            shown.0 * s,
+            shown.1 * s
+        );
+        if !svg.starts_with(&drawn) {
+            return Err(fail("unexpected SVG header from plotters".to_owned()));
+        }
+        Ok(svg.replacen(&drawn, &show, 1))
     }
+}
+
+/// A piece of a curve cut to the band y0 ≤ y ≤ y1: the parts inside, each ended where it
+/// crosses an edge (so that a curve that plunges below the floor stops at the floor instead of
+/// running along it).
+fn clip(piece: &[(f64, f64)], y0: f64, y1: f64) -> Vec<Vec<(f64, f64)>> {
+    let inside = |y: f64| (y0..=y1).contains(&y);
+    let edge = |(xa, ya): (f64, f64), (xb, yb): (f64, f64)| {
+        let target = if ya < y0 || yb < y0 { y0 } else { y1 };
+        let t = (target - ya) / (yb - ya);
+        (xa + t * (xb - xa), target)
+    };
+    let mut out: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut current: Vec<(f64, f64)> = Vec::new();
+    for (i, &p) in piece.iter().enumerate() {
+        let previous = i.checked_sub(1).map(|j| piece[j]);
+        match (previous, inside(p.1)) {
+            (Some(q), true) if !inside(q.1) => current.push(edge(q, p)),
+            (Some(q), false) if inside(q.1) => {
+                current.push(edge(q, p));
+                out.push(std::mem::take(&mut current));
+            }
+            _ => {}
+        }
+        if inside(p.1) {
+            current.push(p);
+        }
+    }
+    if !current.is_empty() {
+        out.push(current);
+    }
+    out
+}
+
+/// The shade of the NO-GO region.
+fn shade() -> RGBAColor {
+    RGBColor(214, 39, 40).mix(0.12)
+}
+
+/// Draws the legend's entries, one a line, on the area to the right of the plot: each
+/// swatch as its series is drawn (a dashed series has a dashed swatch).
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    entries: &[(String, Swatch)],
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let s = SCALE as i32;
+    let top = 60 * s;
+    let line = 24 * s;
+    let text_style = ("sans-serif", 14 * SCALE).into_font().color(&BLACK).pos(
+        plotters::style::text_anchor::Pos::new(
+            plotters::style::text_anchor::HPos::Left,
+            plotters::style::text_anchor::VPos::Center,
+        ),
+    );
+    for (i, (text, swatch)) in entries.iter().enumerate() {
+        let y = top + i as i32 * line;
+        let (x0, x1) = (4 * s, 34 * s);
+        match swatch {
+            Swatch::Line(colour) => {
+                area.draw(&PathElement::new(
+                    vec![(x0, y), (x1, y)],
+                    colour.stroke_width(2 * SCALE),
+                ))?;
+            }
+            Swatch::Dashed(colour) => {
+                // Two dashes and a gap, as the dashed lines are drawn.
+                for (a, b) in [(x0, x0 + 12 * s), (x0 + 18 * s, x1)] {
+                    area.draw(&PathElement::new(
+                        vec![(a, y), (b, y)],
+                        colour.stroke_width(2 * SCALE),
+                    ))?;
+                }
+            }
+            Swatch::Marker(colour) => {
+                area.draw(&Circle::new(((x0 + x1) / 2, y), 4 * SCALE, colour.filled()))?;
+            }
+            Swatch::Shade(colour) => {
+                area.draw(&Rectangle::new(
+                    [(x0, y - 7 * s), (x1, y + 7 * s)],
+                    colour.filled(),
+                ))?;
+            }
+            Swatch::None => {}
+        }
+        area.draw(&Text::new(
+            text.as_str(),
+            (x1 + 8 * s, y),
+            text_style.clone(),
+        ))?;
+    }
+    Ok(())
 }

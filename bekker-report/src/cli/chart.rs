@@ -21,14 +21,28 @@ pub(crate) fn charts(args: &ChartArgs) -> Result<(String, Option<PathBuf>), Fail
         .map_err(|e| Failure::Io(format!("cannot create {}: {e}", out.display())))?;
     let mut written = String::new();
     let kinds = args.kind.kinds();
+    let mut failed = Vec::new();
     for &kind in &kinds {
-        let files = chart(&scenario, kind).map_err(|e| {
-            let message = match e {
-                ChartError::Report(e) => e.in_units(scenario.units),
-                other => other.to_string(),
-            };
-            in_file(path, Failure::Input(message))
-        })?;
+        let files = match chart(&scenario, kind) {
+            Ok(files) => files,
+            Err(e) => {
+                let message = match e {
+                    ChartError::Report(e) => e.in_units(scenario.units),
+                    other => other.to_string(),
+                };
+                let failure = in_file(path, Failure::Input(format!("{}: {message}", kind.name())));
+                if kinds.len() == 1 {
+                    return Err(failure);
+                }
+                // One chart's trouble does not stop the others: it is reported, and the
+                // command fails once they are drawn.
+                if let Failure::Input(message) = &failure {
+                    eprintln!("bdtm: error: {message}");
+                }
+                failed.push(kind.name());
+                continue;
+            }
+        };
         if files.is_empty() && kind == ChartKind::WheelVsSlip {
             let why = "no wheeled vehicle with a diameter on a soil with shear_modulus_k, so no Wong-Reece wheel to draw";
             if kinds.len() == 1 {
@@ -46,6 +60,15 @@ pub(crate) fn charts(args: &ChartArgs) -> Result<(String, Option<PathBuf>), Fail
                 written.push_str(&format!("wrote {}\n", target.display()));
             }
         }
+    }
+    if !failed.is_empty() {
+        emit(&written, None)?;
+        return Err(Failure::Input(format!(
+            "{} of {} charts could not be drawn: {} (the others are written)",
+            failed.len(),
+            kinds.len(),
+            failed.join(", ")
+        )));
     }
     Ok((written, None))
 }

@@ -369,6 +369,12 @@ impl Load {
     pub(crate) fn soil_weight(&self) -> f64 {
         self.soil_weight
     }
+
+    /// The soil strength τmax = c + p·tan φ, psi.
+    #[cfg_attr(not(feature = "charts"), allow(dead_code, reason = "read by charts"))]
+    pub(crate) fn soil_strength(&self) -> f64 {
+        self.strength
+    }
 }
 
 /// A row of [`Pulls`] that came out NaN or infinite: the cheap error of the per-configuration
@@ -455,6 +461,13 @@ impl Pulls {
     #[cfg_attr(not(feature = "charts"), allow(dead_code, reason = "read by charts"))]
     pub(crate) fn effort(&self) -> f64 {
         self.effort
+    }
+
+    /// The drawbar pull from the tractive force, τ(i·x)·A − Rc (less the grade and internal
+    /// resistance), lb.
+    #[cfg_attr(not(feature = "charts"), allow(dead_code, reason = "read by charts"))]
+    pub(crate) fn tractive_pull(&self) -> f64 {
+        self.tractive_pull
     }
 
     /// The rows it gives, with their values.
