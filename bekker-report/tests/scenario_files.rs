@@ -286,3 +286,16 @@ fn a_note_is_one_bullet() {
         assert!(line.chars().count() <= 94, "{line}");
     }
 }
+
+/// A scenario without an operating x says where each vehicle's x comes from, not "none".
+#[test]
+fn the_header_says_where_x_comes_from() {
+    let text = report_of("rover-lete-sand.toml").render_text();
+    let operating = text.lines().find(|l| l.starts_with("Operating")).unwrap();
+    assert!(
+        operating.contains("x per vehicle (the Evaluation x row)"),
+        "{operating}"
+    );
+    assert!(!text.contains("x = none"));
+    assert!(text.contains("Evaluation x"));
+}

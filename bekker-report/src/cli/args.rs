@@ -16,7 +16,8 @@ Examples:
   bdtm run examples/spreadsheet.toml     a scenario file (TOML or JSON, imperial or SI)
   bdtm soils                             the soil catalogue
   bdtm chart all --out charts            BDTM's charts as SVG and CSV
-  bdtm fit bevameter plates.csv          soil parameters from field measurements
+  bdtm fit bevameter examples/measurements/plates.csv
+                                         soil parameters from field measurements
   bdtm sweep examples/spreadsheet.toml --vary vehicle.weight=200..2000:10
                                          a design-space sweep";
 
@@ -65,7 +66,7 @@ Examples:
   bdtm fit bevameter examples/measurements/plates.csv
   bdtm fit mohr-coulomb examples/measurements/shear-box.csv --format toml
   bdtm fit shear examples/measurements/shear-curve.csv --chart shear-fit.svg
-  bdtm fit bevameter plates-si.csv --units si --format json
+  bdtm fit bevameter examples/measurements/plates-si.csv --units si --format json
 
 bevameter: columns plate_width,sinkage,pressure with two or more plate widths; fits
 p = (kc/b + kphi) z^n (n common to all plates). mohr-coulomb: normal_pressure,shear_strength;
