@@ -300,6 +300,9 @@ const RADIUS: Field = vehicle(VehicleInput::Radius, Dimension::Length);
 const INTERNAL_RESISTANCE: Field = vehicle(VehicleInput::InternalResistance, Dimension::Ratio);
 const DEFLECTION: Field = vehicle(VehicleInput::Deflection, Dimension::Ratio);
 
+/// The longest vehicle name a scenario may give, in characters.
+pub(crate) const MAX_NAME: usize = 200;
+
 /// The keys of each table, for unknown-key checks.
 const ROOT_KEYS: [&str; 4] = ["units", "soil", "operating", "vehicle"];
 const SOIL_KEYS: [&str; 14] = [
@@ -391,10 +394,12 @@ impl Reader {
         let Some(value) = table.number(key)? else {
             return Ok(None);
         };
+        // -0 is 0: it would print as -0 in CSV and JSON.
+        let value = value + 0.0;
         if !spec.input.contains(value) {
             return Err(ScenarioError::OutOfRange {
                 path: table.path_of(key),
-                value: value.to_string(),
+                value: number_text(value),
                 allowed: format!("{} {}", spec.input.allowed(), spec.unit.label(self.units)),
             });
         }
@@ -630,10 +635,11 @@ impl Reader {
             });
         }
         let mut vehicles: Vec<Vehicle> = Vec::with_capacity(list.len());
+        let mut names = std::collections::HashSet::with_capacity(list.len());
         for (i, value) in list.iter().enumerate() {
             let table = Table::new(&format!("vehicle[{i}]"), value)?;
             let vehicle = self.vehicle(&table, operating_x)?;
-            if vehicles.iter().any(|v| v.name() == vehicle.name()) {
+            if !names.insert(vehicle.name().to_owned()) {
                 return Err(ScenarioError::Invalid {
                     path: table.path_of("name"),
                     message: format!(
@@ -654,6 +660,21 @@ impl Reader {
                 path: table.path_of("name"),
                 expected: "a string naming the vehicle".to_owned(),
             })?;
+        let length = name.chars().count();
+        if length == 0 || length > MAX_NAME || name.chars().any(char::is_control) {
+            let shown: String = name.chars().take(40).collect();
+            return Err(ScenarioError::OutOfRange {
+                path: table.path_of("name"),
+                value: if length > 40 {
+                    format!("{shown:?}… ({length} characters)")
+                } else {
+                    format!("{name:?}")
+                },
+                allowed: format!(
+                    "1 to {MAX_NAME} characters, none of them a control character (tab, line break, escape, …)"
+                ),
+            });
+        }
         let kind = table
             .string("kind")?
             .ok_or_else(|| ScenarioError::Missing {
@@ -750,7 +771,7 @@ impl Reader {
         let shown = |v: f64| Dimension::Length.from_internal(v, self.units);
         let beyond = |path: String, x: f64, whose: &str| ScenarioError::OutOfRange {
             path,
-            value: shown(x).to_string(),
+            value: number_text(shown(x)),
             allowed: format!(
                 "[0, {}] {} (the contact length l{whose})",
                 shown(length),
@@ -848,6 +869,16 @@ impl Reader {
             None => Ok(tyres),
         })
         .map_err(|e| vehicle_error(table, e))
+    }
+}
+
+/// A number as an error message shows it: as written for the usual magnitudes, in
+/// scientific notation far from 1 (`1e-320`, not three hundred digits).
+fn number_text(value: f64) -> String {
+    if value != 0.0 && value.is_finite() && !(1e-5..1e15).contains(&value.abs()) {
+        format!("{value:e}")
+    } else {
+        value.to_string()
     }
 }
 
@@ -957,7 +988,7 @@ impl<'a> Table<'a> {
         } else {
             Err(ScenarioError::OutOfRange {
                 path: self.path_of(key),
-                value: value.to_string(),
+                value: number_text(value),
                 allowed: format!("a whole number >= {min}"),
             })
         }

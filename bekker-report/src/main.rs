@@ -18,6 +18,7 @@ use cli::output::{Failure, emit};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    cli::output::remove_temporaries_on_signals();
     let result = match &cli.command {
         None => cli::run::golden(&cli.output),
         Some(Command::Run { scenario, output }) => cli::run::run(scenario, output),

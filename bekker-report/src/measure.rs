@@ -141,9 +141,13 @@ pub fn fit_measurements(
     };
     let length = Dimension::Length.unit(units);
     let stress = Dimension::Pressure.unit(units);
-    let param = |key, estimate, unit: String, scenario_field| FittedParameter {
+    // A zero is printed as 0, never -0.
+    let param = |key, estimate: Estimate, unit: String, scenario_field| FittedParameter {
         key,
-        estimate,
+        estimate: Estimate {
+            value: estimate.value + 0.0,
+            std_error: estimate.std_error.map(|e| e + 0.0),
+        },
         unit,
         scenario_field,
     };
@@ -214,6 +218,20 @@ pub fn fit_measurements(
             )
         }
     };
+    // Every number the report prints is finite, or the data are refused (a fit of readings
+    // at the ends of f64's range can lose its way even with its data scaled).
+    let numbers = parameters
+        .iter()
+        .flat_map(|p| std::iter::once(p.estimate.value).chain(p.estimate.std_error))
+        .chain([quality.r_squared, quality.rms])
+        .chain(quality.residuals.iter().copied())
+        .chain(comparison.iter().flat_map(|c| [c.r_squared, c.rms]));
+    if numbers.clone().any(|v| !v.is_finite()) {
+        return Err(MeasurementError::Fit(
+            "the fit's numbers are not finite for these readings: rescale them (another unit) and fit again"
+                .to_owned(),
+        ));
+    }
     Ok(FitReport {
         kind,
         units,
@@ -242,6 +260,14 @@ fn read_csv(kind: FitKind, text: &str) -> Result<Rows, MeasurementError> {
         )));
     };
     let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    for (i, name) in names.iter().enumerate() {
+        if names[..i].contains(name) {
+            return Err(MeasurementError::Line {
+                line: header_line,
+                message: format!("the column `{name}` is given twice: each column once"),
+            });
+        }
+    }
     let mut order = Vec::new();
     for column in expected {
         match names.iter().position(|n| n == column) {
@@ -346,12 +372,13 @@ impl FitReport {
         );
         let _ = writeln!(
             out,
-            "{:<20}{:>16}{:>14}  unit",
+            "{:<20}{:>16}  {:>12}  unit",
             "parameter", "value", "std error"
         );
         for p in &self.parameters {
             let (value, error) = value_text(&p.estimate);
-            let _ = writeln!(out, "{:<20}{value:>16}{error:>14}  {}", p.key, p.unit);
+            // Two spaces always part the columns, whatever the numbers' widths.
+            let _ = writeln!(out, "{:<20}{value:>16}  {error:>12}  {}", p.key, p.unit);
         }
         let _ = writeln!(
             out,
@@ -433,14 +460,14 @@ impl FitReport {
                 None => {
                     let _ = writeln!(
                         out,
-                        "{} = {}    # {}, std error {error}",
+                        "{} = {:?}    # {}, std error {error}",
                         p.key, p.estimate.value, p.unit
                     );
                 }
                 Some(reason) => {
                     let _ = writeln!(
                         out,
-                        "# {} = {}    # {}, std error {error}: left out, ill-determined: {reason}",
+                        "# {} = {:?}    # {}, std error {error}: left out, ill-determined: {reason}",
                         p.key, p.estimate.value, p.unit
                     );
                 }

@@ -349,7 +349,8 @@ impl Report {
             .map(|v| v.name.chars().count() + 2)
             .max()
             .unwrap_or(0)
-            .max(12);
+            // A format width must fit in 16 bits: a longer name is printed unpadded.
+            .clamp(12, usize::from(u16::MAX));
         let write_line = |out: &mut String, label: &str, unit: &str, cells: &[String]| {
             let mut text = format!("{label:<label_width$}{unit:<unit_width$}");
             for cell in cells {
@@ -689,5 +690,8 @@ pub(crate) fn csv_field(text: &str) -> String {
 
 /// Escapes the characters that would break a Markdown table cell.
 fn markdown_escape(text: &str) -> String {
-    text.replace('|', "\\|").replace('\n', " ")
+    text.replace('|', "\\|")
+        .chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect()
 }

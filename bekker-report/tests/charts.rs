@@ -317,6 +317,7 @@ fn every_chart_reads_well() {
         "spreadsheet-si.toml",
         "rover-lete-sand.toml",
         "lrv-lunar.toml",
+        "example1-clay-vehicles.toml",
     ] {
         let text = std::fs::read_to_string(
             Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -340,9 +341,17 @@ fn every_chart_reads_well() {
             }
             // Every series its own colour, and every swatch drawn as its series is: a dashed
             // series (and the dashed operating-slip marker) has two dashes in the legend.
+            // (dpw-vs-k of more than three vehicles: a colour per vehicle, its two curves
+            // solid and dashed.)
             let colours: std::collections::BTreeSet<usize> =
                 file.chart.series.iter().map(|s| s.colour).collect();
-            assert_eq!(colours.len(), file.chart.series.len(), "{stem}");
+            let vehicles = scenario.vehicles.len();
+            assert!(
+                colours.len() == file.chart.series.len()
+                    || (stem == "dpw-vs-k" && colours.len() == vehicles && vehicles > 3),
+                "{stem}"
+            );
+            assert!(colours.iter().all(|&c| c < 7), "{stem}");
             let swatches = legend_swatches(&file.svg);
             let dashed = file
                 .chart

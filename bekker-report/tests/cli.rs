@@ -751,3 +751,318 @@ fn chart_all_draws_what_can_be_drawn() {
         "the x axis reaches 100 %"
     );
 }
+
+#[test]
+fn fits_of_readings_at_the_ends_of_f64_print_finite_numbers_in_their_columns() {
+    // The same shear-box readings at 1 psi, at 1e-320 psi and at 1e300 psi: the fit runs in
+    // units of the largest reading, so φ is the same 46.93° each time and c scales with the
+    // data (once nalgebra's SVD panicked on the first, and R^2 came out NaN on the second).
+    let readings = [(1.0, 2.0), (3.0, 4.0), (6.0, 7.5)];
+    let mut angles = Vec::new();
+    for scale in [1.0, 1e-320, 1e300] {
+        let path = scratch("scaled.csv");
+        let mut csv = String::from("normal_pressure,shear_strength\n");
+        for (p, tau) in readings {
+            csv.push_str(&format!("{:e},{:e}\n", p * scale, tau * scale));
+        }
+        std::fs::write(&path, csv).unwrap();
+        let out = bdtm(&[
+            "fit",
+            "mohr-coulomb",
+            path.to_str().unwrap(),
+            "--format",
+            "json",
+        ]);
+        assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+        let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert!(json["r_squared"].as_f64().unwrap().is_finite() && json["rms"].is_f64());
+        angles.push(json["friction_angle_deg"].as_f64().unwrap());
+        let table = bdtm(&["fit", "mohr-coulomb", path.to_str().unwrap()]);
+        let table = self::text(&table.stdout);
+        for word in table.split_whitespace() {
+            assert!(!matches!(word, "NaN" | "inf" | "-inf" | "-0"), "{table}");
+        }
+        // Value and standard error stand apart: two spaces at least between them.
+        let line = table.lines().find(|l| l.starts_with("cohesion")).unwrap();
+        assert_eq!(line.split_whitespace().count(), 4, "{line}");
+    }
+    assert!((angles[0] - 46.92589).abs() < 1e-5, "{angles:?}");
+    assert!(
+        angles.iter().all(|a| (a - angles[0]).abs() < 1e-9),
+        "{angles:?}"
+    );
+    // An exact line: its tiny standard errors print in scientific notation, apart.
+    let path = scratch("exact.csv");
+    std::fs::write(&path, "normal_pressure,shear_strength\n1,1\n2,1.5\n4,2.5\n").unwrap();
+    let table = text(&bdtm(&["fit", "mohr-coulomb", path.to_str().unwrap()]).stdout);
+    let line = table.lines().find(|l| l.starts_with("cohesion")).unwrap();
+    let fields: Vec<&str> = line.split_whitespace().collect();
+    assert_eq!(fields[1], "0.5", "{line}");
+    assert!(fields[2].contains("e-1"), "{line}");
+}
+
+/// A scenario file of `count` tracked vehicles named v0, v1, … on the golden soil.
+fn many_vehicles(count: usize) -> PathBuf {
+    let golden = std::fs::read_to_string(example("spreadsheet.toml")).unwrap();
+    let head = golden.split("[[vehicle]]").next().unwrap().to_owned();
+    let mut text = head;
+    for i in 0..count {
+        text.push_str(&format!(
+            "[[vehicle]]\nname = \"v{i}\"\nkind = \"track\"\nweight = {}\nwidth = 3\nlength = 25\n",
+            500 + i % 1000
+        ));
+    }
+    let path = scratch(&format!("many-{count}.toml"));
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn many_vehicles_cost_linear_time_and_charts_refuse_what_they_cannot_show() {
+    // `bdtm run` once checked names pairwise: 4x the vehicles must cost about 4x, not 16x
+    // (the ratio of the medians of three runs, with room for noise; no wall-clock limit).
+    let time = |path: &Path| {
+        let mut runs: Vec<f64> = (0..3)
+            .map(|_| {
+                let started = std::time::Instant::now();
+                let out = bdtm(&["run", path.to_str().unwrap(), "--format", "csv"]);
+                assert_eq!(out.status.code(), Some(0));
+                started.elapsed().as_secs_f64()
+            })
+            .collect();
+        runs.sort_by(f64::total_cmp);
+        runs[1]
+    };
+    let (small, large) = (many_vehicles(1500), many_vehicles(6000));
+    let ratio = time(&large) / time(&small);
+    assert!(ratio < 9.0, "4x the vehicles took {ratio:.1}x the time");
+    // 10,000 vehicles: the charts with a curve per vehicle refuse with the limit, the others
+    // are drawn, and `chart all` reports each refusal and exits 2.
+    let dir = scratch("many-charts");
+    let out = bdtm(&[
+        "chart",
+        "all",
+        many_vehicles(10_000).to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let message = text(&out.stderr);
+    assert!(
+        message.contains("dpw-vs-k draws at most 7 vehicles"),
+        "{message}"
+    );
+    assert!(
+        message.contains("tractive-force draws at most 100 vehicles"),
+        "{message}"
+    );
+    assert!(
+        message.contains("4 of 5 charts could not be drawn"),
+        "{message}"
+    );
+    assert!(dir.join("tractive-effort-vs-slip.svg").exists());
+}
+
+#[test]
+fn vehicle_names_are_bounded_and_charts_never_overwrite_one_another() {
+    let golden = std::fs::read_to_string(example("spreadsheet.toml")).unwrap();
+    let head = golden.split("[[vehicle]]").next().unwrap().to_owned();
+    let with_names = |names: &[&str]| {
+        let mut text = head.clone();
+        for name in names {
+            text.push_str(&format!(
+                "[[vehicle]]\nname = {}\nkind = \"track\"\nweight = 900\nwidth = 3\nlength = 25\n",
+                serde_json::to_string(name).unwrap()
+            ));
+        }
+        let path = scratch("names.toml");
+        std::fs::write(&path, text).unwrap();
+        path
+    };
+    // A name of 65,534 characters (once a panic of the table format) and one with an escape
+    // or a carriage return are refused, naming the field and the limit.
+    let long = "x".repeat(65_534);
+    for name in [long.as_str(), "a\u{1b}[31mred", "two\rlines"] {
+        let out = bdtm(&["run", with_names(&[name]).to_str().unwrap()]);
+        assert_eq!(out.status.code(), Some(2));
+        let message = text(&out.stderr);
+        assert!(
+            message.contains("vehicle[0].name") && message.contains("1 to 200 characters"),
+            "{message}"
+        );
+        assert!(
+            message.len() < 400,
+            "the message echoes a bounded part of the name"
+        );
+    }
+    // a/b, a_b and a b all map to the file name a_b: the charts get a_b, a_b-2, a_b-3.
+    let dir = scratch("collide");
+    let out = bdtm(&[
+        "chart",
+        "tractive-force",
+        with_names(&["a/b", "a_b", "a b"]).to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    for stem in [
+        "tractive-force-a_b",
+        "tractive-force-a_b-2",
+        "tractive-force-a_b-3",
+    ] {
+        let svg = std::fs::read_to_string(dir.join(format!("{stem}.svg"))).unwrap();
+        assert!(svg.contains("Tractive force under the contact"), "{stem}");
+    }
+    let titles: std::collections::BTreeSet<String> = ["a_b", "a_b-2", "a_b-3"]
+        .iter()
+        .map(|s| std::fs::read_to_string(dir.join(format!("tractive-force-{s}.csv"))).unwrap())
+        .collect();
+    assert_eq!(
+        titles.len(),
+        1,
+        "the three vehicles are alike, so are their points"
+    );
+}
+
+#[test]
+fn outputs_never_replace_inputs_and_keep_their_permissions() {
+    use std::os::unix::fs::PermissionsExt as _;
+    let dir = scratch("outputs");
+    std::fs::create_dir_all(&dir).unwrap();
+    let scenario = dir.join("s.toml");
+    std::fs::copy(example("spreadsheet.toml"), &scenario).unwrap();
+    let plates = dir.join("p.csv");
+    std::fs::copy(example("measurements/plates.csv"), &plates).unwrap();
+    let original = std::fs::read(&scenario).unwrap();
+    let link = dir.join("link.toml");
+    std::os::unix::fs::symlink(&scenario, &link).unwrap();
+    let path = |p: &Path| p.to_str().unwrap().to_owned();
+    // The scenario (directly or through a link) and the measurements are inputs: refused.
+    for args in [
+        vec![
+            "run".to_owned(),
+            path(&scenario),
+            "--output".to_owned(),
+            path(&scenario),
+        ],
+        vec![
+            "run".to_owned(),
+            path(&scenario),
+            "--output".to_owned(),
+            path(&link),
+        ],
+        vec![
+            "fit".to_owned(),
+            "bevameter".to_owned(),
+            path(&plates),
+            "--chart".to_owned(),
+            path(&plates),
+        ],
+        vec![
+            "sweep".to_owned(),
+            path(&scenario),
+            "--vary".to_owned(),
+            "vehicle.weight=1..2:2".to_owned(),
+            "--output".to_owned(),
+            path(&link),
+        ],
+    ] {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let out = bdtm(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(
+            text(&out.stderr).contains("writing it would replace the input"),
+            "{args:?}"
+        );
+    }
+    assert_eq!(std::fs::read(&scenario).unwrap(), original);
+    // A dangling or looping link is refused, and stays a link.
+    let dangling = dir.join("dangling");
+    std::os::unix::fs::symlink(dir.join("nowhere"), &dangling).unwrap();
+    let out = bdtm(&["run", &path(&scenario), "--output", &path(&dangling)]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(text(&out.stderr).contains("leads to no file"));
+    assert!(
+        std::fs::symlink_metadata(&dangling)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    // A 0600 target stays 0600.
+    let secret = dir.join("secret.txt");
+    std::fs::write(&secret, "old").unwrap();
+    std::fs::set_permissions(&secret, std::fs::Permissions::from_mode(0o600)).unwrap();
+    let out = bdtm(&["run", &path(&scenario), "--output", &path(&secret)]);
+    assert_eq!(out.status.code(), Some(0));
+    let mode = std::fs::metadata(&secret).unwrap().permissions().mode() & 0o777;
+    assert_eq!(mode, 0o600);
+    // `-` is standard output and `none` no output, for run as for sweep.
+    let out = bdtm(&["run", &path(&scenario), "--output", "-"]);
+    assert!(text(&out.stdout).starts_with("BDTM"));
+    let out = bdtm(&["run", &path(&scenario), "--output", "none"]);
+    assert_eq!((out.status.code(), out.stdout.len()), (Some(0), 0));
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    assert!(
+        !names
+            .iter()
+            .any(|n| n == "-" || n == "none" || n.ends_with(".tmp")),
+        "{names:?}"
+    );
+}
+
+#[test]
+fn a_signal_during_a_sweep_leaves_the_old_file_and_no_temporary_file() {
+    for signal in ["-TERM", "-INT"] {
+        let dir = scratch("signal");
+        std::fs::create_dir_all(&dir).unwrap();
+        let target = dir.join("old.csv");
+        std::fs::write(&target, "the old file\n").unwrap();
+        let mut child = Command::new(env!("CARGO_BIN_EXE_bdtm"))
+            .args([
+                "sweep",
+                example("spreadsheet.toml").to_str().unwrap(),
+                "--vary",
+                "vehicle.weight=200..2000:20000000",
+                "--output",
+                target.to_str().unwrap(),
+            ])
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        // Wait for the temporary file: random-named beside the target, never PID-named.
+        let started = std::time::Instant::now();
+        let temporary = loop {
+            let found = std::fs::read_dir(&dir)
+                .unwrap()
+                .map(|e| e.unwrap().file_name().into_string().unwrap())
+                .find(|n| n.starts_with(".old.csv.") && n.ends_with(".tmp"));
+            if let Some(name) = found {
+                break name;
+            }
+            assert!(
+                started.elapsed().as_secs() < 60,
+                "no temporary file appeared"
+            );
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        };
+        assert!(!temporary.contains(&child.id().to_string()), "{temporary}");
+        std::thread::sleep(std::time::Duration::from_millis(200));
+        let killed = Command::new("kill")
+            .args([signal, &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(killed.success());
+        let status = child.wait().unwrap();
+        assert_eq!(status.code(), Some(130), "{signal}");
+        assert_eq!(std::fs::read_to_string(&target).unwrap(), "the old file\n");
+        let left: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        assert_eq!(left, ["old.csv"], "{signal}");
+    }
+}

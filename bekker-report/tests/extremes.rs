@@ -182,3 +182,38 @@ fn extreme_inputs_give_finite_rows_equal_to_their_closed_forms() {
         );
     }
 }
+
+/// A library user may name a vehicle anything: every output format takes a name of 70,000
+/// characters (a format width once overflowed its 16 bits), and a name with control
+/// characters still gives well-formed SVG and a Markdown table on one line a row.
+#[test]
+fn any_name_renders_in_every_format() {
+    for name in ["n".repeat(70_000), "esc\u{1b}[31m and cr\r".to_owned()] {
+        let mut scenario = bekker_report::Scenario::spreadsheet().unwrap();
+        let track = scenario.vehicles[0].clone();
+        scenario.vehicles = vec![
+            bekker_vehicle::Vehicle::track(
+                name.as_str(),
+                bekker_vehicle::TrackSpec {
+                    width: 3.0,
+                    length: 25.0,
+                    count: 2,
+                    weight: track.weight(),
+                    grouser_height: 0.0,
+                },
+            )
+            .unwrap(),
+        ];
+        let report = bekker_report::evaluate(&scenario).unwrap();
+        assert!(report.render_text().contains(&name[..40.min(name.len())]));
+        let markdown = report.render_markdown();
+        assert!(!markdown.contains('\r') && !markdown.contains('\u{1b}'));
+        assert!(!report.render_csv().is_empty());
+        serde_json::to_string(&report).unwrap();
+        for file in
+            bekker_report::chart(&scenario, bekker_report::ChartKind::TractiveForce).unwrap()
+        {
+            roxmltree::Document::parse(&file.svg).unwrap();
+        }
+    }
+}

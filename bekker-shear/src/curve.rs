@@ -95,6 +95,11 @@ impl ShearCurve {
             h_ref: 0.0,
         };
         curve.h_ref = curve.h(u_peak);
+        // A K1 so small that the peak's displacement S_m = u/K1 overflows has no curve to
+        // speak of (every report would print S_m = inf).
+        if !curve.peak_displacement().is_finite() {
+            return Err(ShearError::PeakOverflow { k1 });
+        }
         Ok(curve)
     }
 

@@ -9,6 +9,14 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum ShearError {
+    /// K1 is so small that the peak's displacement S_m = ln(K2 + r)/(K1·r) overflows.
+    #[error(
+        "k1 = {k1:e} is too small: the peak displacement S_m = ln(K2 + r)/(K1 r) overflows (K1 must be about 1e-300 or more)"
+    )]
+    PeakOverflow {
+        /// The K1 that was given.
+        k1: f64,
+    },
     /// An input lies outside its allowed range (this includes NaN and infinities).
     #[error("{field} = {value} is out of range: allowed {allowed}{}{unit}", if unit.is_empty() { "" } else { " " })]
     OutOfRange {

@@ -174,48 +174,57 @@ pub fn fit_bevameter(points: &[PlatePoint]) -> Result<BevameterFit, FitError> {
             parameters: 3,
         });
     }
-    let mut widths: Vec<f64> = Vec::new();
-    for p in points {
-        if !widths.contains(&p.plate_width) {
-            widths.push(p.plate_width);
-        }
-    }
+    // The distinct plate widths, sorted, and each point's plate: O(N log N) for any number
+    // of plates.
+    let mut widths: Vec<f64> = points.iter().map(|p| p.plate_width).collect();
+    widths.sort_by(f64::total_cmp);
+    widths.dedup();
     if widths.len() < 2 {
         return Err(FitError::IllPosed(
             "all points have one plate width; kc and kphi need two or more",
         ));
     }
-    let plate_of = |p: &PlatePoint| widths.iter().position(|&w| w == p.plate_width).unwrap_or(0);
-    let n_varies = widths.iter().any(|&w| {
-        let mut z = points
-            .iter()
-            .filter(|p| p.plate_width == w)
-            .map(|p| p.sinkage);
-        let first = z.next();
-        z.any(|v| Some(v) != first)
-    });
-    if !n_varies {
+    let m = widths.len();
+    let plate: Vec<usize> = points
+        .iter()
+        .map(|p| widths.partition_point(|&w| w < p.plate_width))
+        .collect();
+    // ln p = ln k_j + n·ln z, linear in (ln k_1 … ln k_m, n): its least squares in closed
+    // form. n is the pooled slope of ln p on ln z within the plates, and ln k_j the plate's
+    // mean of ln p − n·ln z (the normal equations of the indicator columns).
+    let mut sums = vec![(0usize, 0.0f64, 0.0f64); m];
+    for (p, &j) in points.iter().zip(&plate) {
+        let entry = &mut sums[j];
+        entry.0 += 1;
+        entry.1 += p.sinkage.ln();
+        entry.2 += p.pressure.ln();
+    }
+    let means: Vec<(f64, f64)> = sums
+        .iter()
+        .map(|&(count, z, p)| (z / count as f64, p / count as f64))
+        .collect();
+    let (mut sxy, mut sxx) = (0.0, 0.0);
+    for (p, &j) in points.iter().zip(&plate) {
+        let (dz, dp) = (p.sinkage.ln() - means[j].0, p.pressure.ln() - means[j].1);
+        sxy += dz * dp;
+        sxx += dz * dz;
+    }
+    // Relative to the spread of ln z, so that rounding in the means is not taken for data.
+    let spread = points
+        .iter()
+        .map(|p| p.sinkage.ln().abs())
+        .fold(0.0f64, f64::max)
+        .max(1.0);
+    if sxx.is_nan() || sxx <= 1e-24 * spread * spread * points.len() as f64 {
         return Err(FitError::IllPosed(
             "every plate has a single sinkage, so the exponent n is undetermined",
         ));
     }
-    // ln p = ln k_j + n·ln z, linear in (ln k_1 … ln k_m, n).
-    let m = widths.len();
-    let design = DMatrix::from_fn(points.len(), m + 1, |i, j| {
-        if j == m {
-            points[i].sinkage.ln()
-        } else if plate_of(&points[i]) == j {
-            1.0
-        } else {
-            0.0
-        }
-    });
-    let target = DVector::from_iterator(points.len(), points.iter().map(|p| p.pressure.ln()));
-    let logs = least_squares(&design, &target)?;
-    let n0 = logs[m];
+    let n0 = sxy / sxx;
+    let logs: Vec<f64> = means.iter().map(|&(z, p)| p - n0 * z).collect();
     // k_j = kc/b_j + kφ, linear in (kc, kφ).
     let moduli_design = DMatrix::from_fn(m, 2, |i, j| if j == 0 { 1.0 / widths[i] } else { 1.0 });
-    let moduli = DVector::from_iterator(m, (0..m).map(|j| logs[j].exp()));
+    let moduli = DVector::from_iterator(m, logs.iter().map(|l| l.exp()));
     let start = least_squares(&moduli_design, &moduli)?;
 
     let model = |kc: f64, kphi: f64, n: f64, p: &PlatePoint| {
@@ -325,6 +334,19 @@ pub fn fit_mohr_coulomb(points: &[(f64, f64)]) -> Result<MohrCoulombFit, FitErro
             "every point has the same normal pressure, so the slope tan(phi) is undetermined",
         ));
     }
+    // The fit runs in units of the largest pressure and strength, so that readings near the
+    // ends of f64's range (1e-320, 1e300) neither overflow nor underflow its products.
+    let original = points;
+    let pressure_scale = points.iter().fold(0.0f64, |m, p| m.max(p.0));
+    let strength_scale = match points.iter().fold(0.0f64, |m, p| m.max(p.1)) {
+        0.0 => 1.0,
+        largest => largest,
+    };
+    let scaled: Vec<(f64, f64)> = points
+        .iter()
+        .map(|&(p, tau)| (p / pressure_scale, tau / strength_scale))
+        .collect();
+    let points = &scaled[..];
     let count = points.len();
     // Row weights 1/τ turn the problem into one on relative residuals.
     let relative = points.iter().all(|&(_, tau)| tau > 0.0);
@@ -340,13 +362,17 @@ pub fn fit_mohr_coulomb(points: &[(f64, f64)]) -> Result<MohrCoulombFit, FitErro
     if through_origin {
         notes.push(format!(
             "c held at 0: the unconstrained line crosses the axis at {:.6}",
-            line[0]
+            line[0] * strength_scale
         ));
         design = full.columns(1, 1).into_owned();
         let slope = least_squares(&design, &target)?;
         line = DVector::from_vec(vec![0.0, slope[0]]);
     }
-    let (c, slope) = (line[0], line[1]);
+    let (c_scaled, slope_scaled) = (line[0], line[1]);
+    let (c, slope) = (
+        c_scaled * strength_scale,
+        slope_scaled * (strength_scale / pressure_scale),
+    );
     if slope < 0.0 {
         return Err(FitError::Unphysical(format!(
             "the shear strength falls with normal pressure (slope {slope:.6}): not a Mohr-Coulomb soil"
@@ -356,7 +382,7 @@ pub fn fit_mohr_coulomb(points: &[(f64, f64)]) -> Result<MohrCoulombFit, FitErro
     let parameters = design.ncols();
     let dof = count.saturating_sub(parameters);
     let weighted_residuals = if through_origin {
-        &design * DVector::from_vec(vec![slope]) - &target
+        &design * DVector::from_vec(vec![slope_scaled]) - &target
     } else {
         &design * &line - &target
     };
@@ -364,16 +390,23 @@ pub fn fit_mohr_coulomb(points: &[(f64, f64)]) -> Result<MohrCoulombFit, FitErro
         .then(|| (design.transpose() * &design).try_inverse())
         .flatten()
         .map(|inverse| inverse * (weighted_residuals.norm_squared() / dof as f64));
+    let slope_unit = strength_scale / pressure_scale;
     let (se_c, se_slope) = match covariance {
         None => (None, None),
-        Some(cov) if through_origin => (None, Some(cov[(0, 0)].sqrt())),
-        Some(cov) => (Some(cov[(0, 0)].sqrt()), Some(cov[(1, 1)].sqrt())),
+        Some(cov) if through_origin => (None, Some(cov[(0, 0)].sqrt() * slope_unit)),
+        Some(cov) => (
+            Some(cov[(0, 0)].sqrt() * strength_scale),
+            Some(cov[(1, 1)].sqrt() * slope_unit),
+        ),
     };
     // φ = atan(slope); its standard error by the derivative 1/(1 + slope²), in degrees.
     let phi = slope.atan().to_degrees();
     let se_phi = se_slope.map(|s| (s / (1.0 + slope * slope)).to_degrees());
-    let residuals: Vec<f64> = points.iter().map(|&(p, tau)| c + slope * p - tau).collect();
-    let measured: Vec<f64> = points.iter().map(|&(_, tau)| tau).collect();
+    let residuals: Vec<f64> = points
+        .iter()
+        .map(|&(p, tau)| (c_scaled + slope_scaled * p - tau) * strength_scale)
+        .collect();
+    let measured: Vec<f64> = original.iter().map(|&(_, tau)| tau).collect();
     Ok(MohrCoulombFit {
         cohesion: Estimate {
             value: c,
@@ -537,27 +570,67 @@ pub fn fit_shear(points: &[(f64, f64)]) -> Result<ShearFit, FitError> {
 }
 
 fn quality(measured: &[f64], residuals: Vec<f64>, notes: Vec<String>) -> FitQuality {
+    // In units of the largest reading, so that readings near 1e300 do not overflow their
+    // squares and readings near 1e-300 do not underflow them.
+    let scale = measured
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()))
+        .max(f64::MIN_POSITIVE);
     let count = measured.len().max(1) as f64;
-    let mean = measured.iter().sum::<f64>() / count;
-    let sst: f64 = measured.iter().map(|m| (m - mean).powi(2)).sum();
-    let ssr: f64 = residuals.iter().map(|r| r * r).sum();
+    let mean = measured.iter().map(|m| m / scale).sum::<f64>() / count;
+    let sst: f64 = measured.iter().map(|m| (m / scale - mean).powi(2)).sum();
+    let ssr: f64 = residuals.iter().map(|r| (r / scale).powi(2)).sum();
     FitQuality {
         r_squared: if sst > 0.0 { 1.0 - ssr / sst } else { 1.0 },
-        rms: (ssr / count).sqrt(),
+        rms: (ssr / count).sqrt() * scale,
         residuals,
         notes,
     }
 }
 
-/// Least squares of `design`·x ≈ `target` by SVD; refuses a rank-deficient design.
+/// Least squares of `design`·x ≈ `target` by SVD; refuses a rank-deficient design. The
+/// columns and the target are first scaled to a largest entry of 1 (nalgebra's SVD loses its
+/// way on entries near the ends of f64's range), and the solution scaled back.
 fn least_squares(design: &DMatrix<f64>, target: &DVector<f64>) -> Result<DVector<f64>, FitError> {
-    let svd = design.clone().svd(true, true);
-    let largest = svd.singular_values.max();
-    if largest.is_nan() || largest <= 0.0 || svd.rank(largest * 1e-12) < design.ncols() {
-        return Err(FitError::IllPosed("the measurements do not vary enough"));
+    let ill = || FitError::IllPosed("the measurements do not vary enough");
+    let largest_of =
+        |values: &mut dyn Iterator<Item = f64>| values.fold(0.0f64, |m, v| m.max(v.abs()));
+    let column_scales: Vec<f64> = design
+        .column_iter()
+        .map(|c| largest_of(&mut c.iter().copied()))
+        .collect();
+    let target_scale = largest_of(&mut target.iter().copied());
+    if design.iter().chain(target.iter()).any(|v| !v.is_finite()) || column_scales.contains(&0.0) {
+        return Err(ill());
     }
-    svd.solve(target, largest * 1e-12)
-        .map_err(|_| FitError::IllPosed("the least-squares system is singular"))
+    let target_scale = if target_scale > 0.0 {
+        target_scale
+    } else {
+        1.0
+    };
+    let mut scaled = design.clone();
+    for (j, mut column) in scaled.column_iter_mut().enumerate() {
+        column /= column_scales[j];
+    }
+    let svd = scaled.svd(true, true);
+    let largest = svd.singular_values.max();
+    if !largest.is_finite() || largest <= 0.0 || svd.rank(largest * 1e-12) < design.ncols() {
+        return Err(ill());
+    }
+    let y = svd
+        .solve(&(target / target_scale), largest * 1e-12)
+        .map_err(|_| FitError::IllPosed("the least-squares system is singular"))?;
+    let x = DVector::from_iterator(
+        y.len(),
+        y.iter()
+            .zip(&column_scales)
+            .map(|(v, s)| v * target_scale / s),
+    );
+    if x.iter().all(|v| v.is_finite()) {
+        Ok(x)
+    } else {
+        Err(ill())
+    }
 }
 
 /// The Jacobian of `residuals` at `x` by central differences.

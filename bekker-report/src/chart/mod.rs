@@ -22,6 +22,20 @@ pub enum ChartError {
     /// The scenario's report, which every chart starts from, could not be made.
     #[error(transparent)]
     Report(#[from] ReportError),
+    /// The chart would hold more vehicles than it can show apart.
+    #[error(
+        "{chart} draws at most {most} vehicles ({why}); this scenario has {vehicles}: chart a selection of them, or use bdtm sweep for many"
+    )]
+    TooMany {
+        /// The chart's name.
+        chart: &'static str,
+        /// The scenario's vehicles.
+        vehicles: usize,
+        /// The most the chart draws.
+        most: usize,
+        /// Why.
+        why: &'static str,
+    },
     /// The drawing failed.
     #[error("cannot draw the chart '{title}': {reason}")]
     Draw {
@@ -103,6 +117,13 @@ pub const SHEAR_CHARACTERS: [(&str, f64, f64); 3] = [
     ("C cohesive or plastic", 0.05, 1.05),
 ];
 
+/// The colours of the palette (see [`LineChart`]): a chart with one curve per vehicle draws
+/// at most this many vehicles.
+const PALETTE_SIZE: usize = 7;
+
+/// The most vehicles a chart of one file per vehicle draws in one call.
+const MAX_CHART_FILES: usize = 100;
+
 /// Evenly spaced samples a curve starts from; where it bends, more are added (see
 /// [`sample`]).
 const SAMPLES: usize = 101;
@@ -125,6 +146,25 @@ const MAX_SAMPLES: usize = 801;
 pub fn chart(scenario: &Scenario, kind: ChartKind) -> Result<Vec<ChartFile>, ChartError> {
     if scenario.vehicles.is_empty() {
         return Err(ReportError::NoVehicles.into());
+    }
+    let vehicles = scenario.vehicles.len();
+    let (most, why) = match kind {
+        ChartKind::DpwVsK | ChartKind::DpVsSlip => (
+            PALETTE_SIZE,
+            "each vehicle's curve has its own colour, and the palette has seven",
+        ),
+        ChartKind::TractiveForce | ChartKind::WheelVsSlip => {
+            (MAX_CHART_FILES, "one chart per vehicle")
+        }
+        ChartKind::TractiveEffortVsSlip => (usize::MAX, ""),
+    };
+    if vehicles > most {
+        return Err(ChartError::TooMany {
+            chart: kind.name(),
+            vehicles,
+            most,
+            why,
+        });
     }
     let plain = match kind {
         ChartKind::DpwVsK => vec![dpw_vs_k(scenario)?],
@@ -351,6 +391,9 @@ fn dpw_vs_k(scenario: &Scenario) -> Result<(String, LineChart, String), ReportEr
     })?;
     let mut csv = format!("vehicle,{name} [{unit}],dp_per_weight [-],dp_tractive_per_weight [-]\n");
     let mut series: Vec<Series> = Vec::new();
+    // Every curve its own colour while the palette lasts (three vehicles); beyond, each
+    // vehicle its own colour, its two curves told apart by the dash.
+    let own_colours = 2 * scenario.vehicles.len() <= PALETTE_SIZE;
     for (i, v) in scenario.vehicles.iter().enumerate() {
         for (j, (suffix, style)) in [
             ("DP/W", SeriesStyle::Line),
@@ -366,7 +409,7 @@ fn dpw_vs_k(scenario: &Scenario) -> Result<(String, LineChart, String), ReportEr
                     .map(|(_, x, ys)| (*x, ys[2 * i + j]))
                     .collect(),
                 style,
-                colour: 2 * i + j,
+                colour: if own_colours { 2 * i + j } else { i },
             });
         }
         for (_, x, ys) in &points {
@@ -461,7 +504,26 @@ fn tractive_force(scenario: &Scenario) -> Result<Vec<(String, LineChart, String)
             csv,
         ));
     }
-    Ok(out)
+    Ok(unique_stems(out))
+}
+
+/// The charts with their file stems made unique: vehicles whose names map to one file name
+/// (`a/b`, `a_b` and `a b` all give `a_b`) get `-2`, `-3`, … after the first, in order, so
+/// that no chart overwrites another.
+fn unique_stems(charts: Vec<(String, LineChart, String)>) -> Vec<(String, LineChart, String)> {
+    let mut used = std::collections::HashSet::new();
+    charts
+        .into_iter()
+        .map(|(stem, chart, csv)| {
+            let mut unique = stem.clone();
+            let mut k = 1;
+            while !used.insert(unique.clone()) {
+                k += 1;
+                unique = format!("{stem}-{k}");
+            }
+            (unique, chart, csv)
+        })
+        .collect()
 }
 
 /// Figure 7: the slip integral against slip for three shear characters, on the first
@@ -691,7 +753,7 @@ fn wheel_vs_slip(scenario: &Scenario) -> Result<Vec<(String, LineChart, String)>
             csv,
         ));
     }
-    Ok(out)
+    Ok(unique_stems(out))
 }
 
 /// A vehicle's load stage on the soil of `context`.

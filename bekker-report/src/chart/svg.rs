@@ -243,7 +243,7 @@ impl LineChart {
             let (plot_area, legend_area) = root.split_horizontally(PLOT.0 * s);
             let font = |size: u32| ("sans-serif", size * s);
             let mut chart = ChartBuilder::on(&plot_area)
-                .caption(&self.title, font(20))
+                .caption(clean(&self.title), font(20))
                 .margin(18 * s)
                 .x_label_area_size(52 * s)
                 .y_label_area_size(78 * s)
@@ -252,8 +252,8 @@ impl LineChart {
             let (x_span, y_span) = (x1 - x0, y1 - y0);
             chart
                 .configure_mesh()
-                .x_desc(&self.x_label)
-                .y_desc(&self.y_label)
+                .x_desc(clean(&self.x_label))
+                .y_desc(clean(&self.y_label))
                 .axis_desc_style(font(16))
                 .label_style(font(14))
                 .axis_style(BLACK.stroke_width(s))
@@ -366,6 +366,14 @@ fn clip(piece: &[(f64, f64)], y0: f64, y1: f64) -> Vec<Vec<(f64, f64)>> {
         out.push(current);
     }
     out
+}
+
+/// A text for the SVG: control characters (which XML does not allow, and which a vehicle
+/// name given to the library may hold) as U+FFFD.
+fn clean(text: &str) -> String {
+    text.chars()
+        .map(|c| if c.is_control() { '\u{fffd}' } else { c })
+        .collect()
 }
 
 /// The shade of the NO-GO region.

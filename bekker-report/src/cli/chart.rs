@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use bekker_report::{ChartError, ChartKind, Scenario, chart};
 
 use super::args::ChartArgs;
-use super::output::{Failure, emit, in_file, load};
+use super::output::{Failure, emit, in_file, load, not_an_input};
 use super::run::with_peak;
 
 /// Draws the charts `args` asks for into `args.out`; the text is the list of files written.
@@ -30,7 +30,13 @@ pub(crate) fn charts(args: &ChartArgs) -> Result<(String, Option<PathBuf>), Fail
                     ChartError::Report(e) => e.in_units(scenario.units),
                     other => other.to_string(),
                 };
-                let failure = in_file(path, Failure::Input(format!("{}: {message}", kind.name())));
+                // The chart's name leads the message (once).
+                let message = if message.starts_with(kind.name()) {
+                    message
+                } else {
+                    format!("{}: {message}", kind.name())
+                };
+                let failure = in_file(path, Failure::Input(message));
                 if kinds.len() == 1 {
                     return Err(failure);
                 }
@@ -56,6 +62,9 @@ pub(crate) fn charts(args: &ChartArgs) -> Result<(String, Option<PathBuf>), Fail
         for file in files {
             for (extension, text) in [("svg", &file.svg), ("csv", &file.csv)] {
                 let target = out.join(format!("{}.{extension}", file.stem));
+                if let Some(path) = path {
+                    not_an_input(&target, &[path])?;
+                }
                 emit(text, Some(&target))?;
                 written.push_str(&format!("wrote {}\n", target.display()));
             }

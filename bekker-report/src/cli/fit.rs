@@ -5,13 +5,32 @@ use std::path::PathBuf;
 use bekker_report::fit_measurements;
 
 use super::args::{FitArgs, FitFormat};
-use super::output::{Failure, emit, json_text, read_text};
+use super::output::{Failure, emit, json_text, not_an_input, read_text};
 
 /// The fit of the measurements in `args.file`, and where it goes; the chart, when asked for,
 /// is written first.
 pub(crate) fn fit(args: &FitArgs) -> Result<(String, Option<PathBuf>), Failure> {
     let shown = args.file.display();
     args.resolved_format()?;
+    if let Some(chart) = &args.chart {
+        not_an_input(chart, &[&args.file])?;
+    }
+    if let Some(output) = &args.output {
+        let chart = args.chart.as_deref();
+        not_an_input(
+            output,
+            &[Some(args.file.as_path()), chart]
+                .into_iter()
+                .flatten()
+                .collect::<Vec<_>>(),
+        )?;
+        if chart.is_some_and(|c| c == output) {
+            return Err(Failure::Input(format!(
+                "--output and --chart are both {}: give each its own file",
+                output.display()
+            )));
+        }
+    }
     let text = read_text(&args.file, "a CSV file")?;
     let report = fit_measurements(args.kind, &text, args.units.system())
         .map_err(|e| Failure::Input(format!("{shown}: {e}")))?;

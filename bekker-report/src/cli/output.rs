@@ -27,59 +27,156 @@ pub(crate) fn stdout_failure(what: &str, e: std::io::Error) -> Failure {
     }
 }
 
+/// The temporary files being written, which the signal handler removes.
+static PENDING: std::sync::Mutex<Vec<std::path::PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+/// Removes the temporary files being written when the user stops the command (Ctrl-C,
+/// SIGTERM, SIGHUP), then exits with 130: the files they would have replaced stay as they
+/// were, and nothing is left behind.
+pub(crate) fn remove_temporaries_on_signals() {
+    let _ = ctrlc::set_handler(|| {
+        if let Ok(mut pending) = PENDING.lock() {
+            for path in pending.drain(..) {
+                let _ = std::fs::remove_file(path);
+            }
+        }
+        std::process::exit(130);
+    });
+}
+
+/// Refuses an output `target` that is one of the command's `inputs` (the same file, also
+/// through links): writing it would replace the input with the output.
+pub(crate) fn not_an_input(target: &Path, inputs: &[&Path]) -> Result<(), Failure> {
+    use std::os::unix::fs::MetadataExt as _;
+    let Ok(written) = std::fs::metadata(target) else {
+        return Ok(());
+    };
+    for input in inputs {
+        if let Ok(read) = std::fs::metadata(input)
+            && read.dev() == written.dev()
+            && read.ino() == written.ino()
+        {
+            return Err(Failure::Input(format!(
+                "{} is the input {}: writing it would replace the input; give another file",
+                target.display(),
+                input.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// An error of the `tempfile` crate in the operating system's own words, without the
+/// temporary file's name, which the user never gave (the crate appends ` at path "…"`).
+fn without_path(error: &std::io::Error) -> String {
+    let text = error.to_string();
+    match text.split_once(" at path \"") {
+        Some((words, _)) => words.to_owned(),
+        None => text,
+    }
+}
+
 /// Writes a file through a temporary file beside it, renamed into place on success (so a
-/// failure leaves no half-written file). Through a symbolic link, the file it points to is
-/// replaced, not the link; a device such as /dev/null or a FIFO is written in place.
+/// failure leaves no half-written file, and a signal removes the temporary file). The
+/// temporary file is created new with a random name (O_EXCL, so that nothing planted at its
+/// name is followed) and given the target's permissions. Through a symbolic link, the file it
+/// points to is replaced, not the link; a link that leads nowhere (dangling or looping) is
+/// refused; a device such as /dev/null or a FIFO is written in place.
 pub(crate) fn write_whole<T>(
     path: &Path,
-    write: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<T>,
+    write: impl FnOnce(&mut std::io::BufWriter<&mut std::fs::File>) -> std::io::Result<T>,
 ) -> Result<T, Failure> {
     let shown = path.display();
     let fail = |e: std::io::Error| Failure::Io(format!("cannot write {shown}: {e}"));
-    let fill = |file: std::fs::File| {
-        let mut writer = std::io::BufWriter::with_capacity(1 << 20, file);
-        let value = write(&mut writer)?;
-        writer.flush()?;
-        Ok(value)
-    };
-    // What the path names, following symbolic links.
+    let is_link = std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink());
     let real = match std::fs::metadata(path) {
         // A device (/dev/null, a terminal) or a FIFO is written in place: renaming a file
         // over it would replace it.
         Ok(meta) if !meta.is_file() && !meta.is_dir() => {
-            return std::fs::OpenOptions::new()
+            let mut file = std::fs::OpenOptions::new()
                 .write(true)
                 .open(path)
-                .and_then(fill)
-                .map_err(fail);
+                .map_err(fail)?;
+            let mut writer = std::io::BufWriter::with_capacity(1 << 20, &mut file);
+            let value = write(&mut writer).map_err(fail)?;
+            std::io::Write::flush(&mut writer).map_err(fail)?;
+            return Ok(value);
         }
         // A regular file, perhaps through a link: the file is replaced, not the link.
         Ok(_) => std::fs::canonicalize(path).map_err(fail)?,
+        Err(_) if is_link => {
+            return Err(Failure::Io(format!(
+                "cannot write {shown}: it is a symbolic link that leads to no file (dangling or looping); give the file itself"
+            )));
+        }
         Err(_) => path.to_owned(),
     };
-    let path = real.as_path();
-    let file_name = path
+    let file_name = real
         .file_name()
         .ok_or_else(|| Failure::Io(format!("cannot write {shown}: not a file name")))?;
-    let mut temporary_name = std::ffi::OsString::from(".");
-    temporary_name.push(file_name);
-    temporary_name.push(format!(".{}.tmp", std::process::id()));
-    let temporary = path.with_file_name(temporary_name);
-    std::fs::File::create(&temporary)
-        .and_then(fill)
-        .and_then(|value| std::fs::rename(&temporary, path).map(|()| value))
-        .map_err(|e| {
-            let _ = std::fs::remove_file(&temporary);
-            fail(e)
-        })
+    let directory = match real.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_owned(),
+        _ => std::path::PathBuf::from("."),
+    };
+    let mut prefix = std::ffi::OsString::from(".");
+    prefix.push(file_name);
+    prefix.push(".");
+    // A new file gets 0666 less the umask, as any file the command creates; a replaced one
+    // keeps its own permissions.
+    let kept = std::fs::metadata(&real).ok().map(|m| m.permissions());
+    let mut temporary = tempfile::Builder::new()
+        .prefix(&prefix)
+        .suffix(".tmp")
+        .permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666))
+        .tempfile_in(&directory)
+        // The operating system's own words, without the temporary file's name.
+        .map_err(|e| Failure::Io(format!("cannot write {shown}: {}", without_path(&e))))?;
+    let temporary_path = temporary.path().to_owned();
+    if let Ok(mut pending) = PENDING.lock() {
+        pending.push(temporary_path.clone());
+    }
+    let forget = || {
+        if let Ok(mut pending) = PENDING.lock() {
+            pending.retain(|p| p != &temporary_path);
+        }
+    };
+    let result = (|| {
+        let value = {
+            let mut writer = std::io::BufWriter::with_capacity(1 << 20, temporary.as_file_mut());
+            let value = write(&mut writer)?;
+            std::io::Write::flush(&mut writer)?;
+            value
+        };
+        if let Some(permissions) = kept {
+            std::fs::set_permissions(&temporary_path, permissions)?;
+        }
+        temporary.persist(&real).map_err(|e| e.error)?;
+        Ok(value)
+    })();
+    forget();
+    result.map_err(fail)
 }
+
+/// The largest input file (a scenario or measurements), in bytes: 16 MiB.
+pub(crate) const MAX_INPUT_BYTES: u64 = 16 << 20;
 
 /// A file's text: an IO failure when it cannot be read, an input failure when it is not text
 /// (`what` says what it should have been).
 pub(crate) fn read_text(path: &Path, what: &str) -> Result<String, Failure> {
+    use std::io::Read as _;
     let shown = path.display();
-    let bytes =
-        std::fs::read(path).map_err(|e| Failure::Io(format!("cannot read {shown}: {e}")))?;
+    let io = |e: std::io::Error| Failure::Io(format!("cannot read {shown}: {e}"));
+    // Read at most one byte past the limit (a FIFO has no length to ask for first).
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|file| file.take(MAX_INPUT_BYTES + 1).read_to_end(&mut bytes))
+        .map_err(io)?;
+    if bytes.len() as u64 > MAX_INPUT_BYTES {
+        return Err(Failure::Input(format!(
+            "{shown}: larger than {} MiB, the most an input file may hold",
+            MAX_INPUT_BYTES >> 20
+        )));
+    }
     String::from_utf8(bytes)
         .map_err(|_| Failure::Input(format!("{shown}: not UTF-8 text, so not {what}")))
 }
@@ -113,7 +210,11 @@ pub(crate) fn json_text(value: &impl serde::Serialize) -> Result<String, Failure
 /// Prints `text`, or writes it to `path` through a temporary file renamed into place, so
 /// that the file is written whole or not at all.
 pub(crate) fn emit(text: &str, path: Option<&Path>) -> Result<(), Failure> {
-    let Some(path) = path else {
+    // `-` is standard output and `none` no output, for every command's --output.
+    if path.is_some_and(|p| p == Path::new("none")) {
+        return Ok(());
+    }
+    let Some(path) = path.filter(|p| *p != Path::new("-")) else {
         let mut stdout = std::io::stdout().lock();
         return stdout
             .write_all(text.as_bytes())

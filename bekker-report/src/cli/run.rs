@@ -6,7 +6,7 @@ use bekker_report::{Report, SPREADSHEET_PEAK_STEP, Scenario, evaluate};
 use bekker_shear::PeakRule;
 
 use super::args::{CatalogueFormat, Format, OutputArgs, Peak};
-use super::output::{Failure, in_file, json_text, load};
+use super::output::{Failure, in_file, json_text, load, not_an_input};
 
 /// The report of the paper's spreadsheet case, and where it goes.
 pub(crate) fn golden(args: &OutputArgs) -> Result<(String, Option<PathBuf>), Failure> {
@@ -16,6 +16,9 @@ pub(crate) fn golden(args: &OutputArgs) -> Result<(String, Option<PathBuf>), Fai
 
 /// The report of the scenario file at `path`, and where it goes.
 pub(crate) fn run(path: &Path, args: &OutputArgs) -> Result<(String, Option<PathBuf>), Failure> {
+    if let Some(output) = &args.output {
+        not_an_input(output, &[path])?;
+    }
     let text = report(load(path)?, args).map_err(|f| in_file(Some(path), f))?;
     Ok((text, args.output.clone()))
 }

@@ -9,7 +9,10 @@ use std::time::Instant;
 use bekker_report::{Axis, Sweep, SweepRun, SweepSummary};
 
 use super::args::{SummaryFormat, SweepArgs};
-use super::output::{Failure, load, stdout_failure, write_whole};
+use super::output::{Failure, load, not_an_input, stdout_failure, write_whole};
+
+/// The most worker threads a sweep starts: more only cost their start-up.
+const MAX_THREADS: usize = 256;
 
 /// Runs the sweep `args` describes: the CSV goes where `--output` says, the summary to
 /// standard output (to standard error when the CSV goes to standard output).
@@ -18,6 +21,9 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(String, Option<PathBuf>), Failu
     let scenario = load(&args.scenario)?;
     // `-` is standard output, as when the option is omitted.
     let output = args.output.as_deref().filter(|&o| o != "-");
+    if let Some(file) = output.filter(|&o| o != "none") {
+        not_an_input(Path::new(file), &[&args.scenario])?;
+    }
     let axes = vary
         .iter()
         .map(|spec| Axis::parse(spec))
@@ -28,11 +34,13 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(String, Option<PathBuf>), Failu
     let progress = AtomicU64::new(0);
     let done = AtomicBool::new(false);
     let started = Instant::now();
-    let threads_used = if threads == 0 {
-        std::thread::available_parallelism().map_or(1, |n| n.get())
-    } else {
-        threads
-    };
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if threads > MAX_THREADS {
+        return Err(Failure::Input(format!(
+            "--threads {threads}: at most {MAX_THREADS} (this machine has {cores} cores; 0 takes them all)"
+        )));
+    }
+    let threads_used = if threads == 0 { cores } else { threads };
     let outcome = std::thread::scope(|scope| {
         if std::io::stderr().is_terminal() {
             scope.spawn(|| show_progress(&progress, &done, plan.configs(), started));

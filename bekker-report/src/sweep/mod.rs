@@ -156,12 +156,18 @@ impl Axis {
                 _ => Err(fail(format!("{what} {text:?} is not a finite number"))),
             }
         };
-        let count: u32 = count
+        let whole: u64 = count
             .trim()
             .parse()
             .ok()
             .filter(|&c| c >= 1)
             .ok_or_else(|| fail(format!("COUNT {count:?} is not a whole number >= 1")))?;
+        let count = u32::try_from(whole).map_err(|_| {
+            fail(format!(
+                "COUNT {whole} makes the sweep too large: an axis has at most {} values (and a sweep at most 2^63 configurations)",
+                u32::MAX
+            ))
+        })?;
         Ok(Axis {
             path: parse_path(name.trim()).map_err(fail)?,
             name: name.trim().to_owned(),
