@@ -37,7 +37,7 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(String, Option<PathBuf>), Failu
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     if threads > MAX_THREADS {
         return Err(Failure::Input(format!(
-            "--threads {threads}: at most {MAX_THREADS} (this machine has {cores} cores; 0 takes them all)"
+            "--threads {threads}: at most {MAX_THREADS} (0 takes every core of the machine)"
         )));
     }
     let threads_used = if threads == 0 { cores } else { threads };
