@@ -950,8 +950,15 @@ impl<'a> Table<'a> {
             } else {
                 format!("; the keys here are {}", allowed.join(", "))
             };
+            // A key is echoed whole up to 60 characters, then shortened with its length.
+            let shown = if key.chars().count() > 60 {
+                let start: String = key.chars().take(40).collect();
+                format!("{start}… ({} characters)", key.chars().count())
+            } else {
+                key.clone()
+            };
             return Err(ScenarioError::UnknownKey {
-                path: self.path_of(key),
+                path: self.path_of(&shown),
                 hint,
             });
         }

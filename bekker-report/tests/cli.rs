@@ -1066,3 +1066,32 @@ fn a_signal_during_a_sweep_leaves_the_old_file_and_no_temporary_file() {
         assert_eq!(left, ["old.csv"], "{signal}");
     }
 }
+
+#[test]
+fn a_huge_unknown_key_is_refused_at_once_and_the_message_stays_short() {
+    // A 10 MB key: no "did you mean" is looked for (that work grows with the key's length
+    // times each known key's), and the message echoes 40 characters of it.
+    let golden = std::fs::read_to_string(example("spreadsheet.toml")).unwrap();
+    let key = "k".repeat(10 << 20);
+    let path = scratch("huge-key.toml");
+    std::fs::write(
+        &path,
+        golden.replace("[operating]", &format!("{key} = 1\n[operating]")),
+    )
+    .unwrap();
+    let out = bdtm(&["run", path.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let message = text(&out.stderr);
+    assert!(
+        message.contains("(10485760 characters) is not a known key"),
+        "{}",
+        &message[..message.len().min(300)]
+    );
+    assert!(message.len() < 1000);
+    // And a file over 16 MiB is refused before it is parsed.
+    let big = scratch("big.toml");
+    std::fs::write(&big, "#".repeat(17 << 20)).unwrap();
+    let out = bdtm(&["run", big.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("larger than 16 MiB, the most an input file may hold"));
+}

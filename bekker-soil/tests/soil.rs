@@ -319,3 +319,24 @@ fn catalogue_matches_wongs_si_table() {
         assert!(!entry.source.is_empty());
     }
 }
+
+/// A Bevameter file with 20,000 plate widths (40,000 readings of p = (20/b + 3)·z^0.9): once
+/// a dense design of points × plates (6.4 GB), now grouped in O(N log N); the fit recovers the
+/// soil.
+#[test]
+fn a_bevameter_fit_of_many_plates_is_near_linear() {
+    let points: Vec<bekker_soil::PlatePoint> = (0..20_000)
+        .flat_map(|k| {
+            let b = 1.0 + 0.001 * f64::from(k);
+            [0.5, 1.0].map(|z: f64| bekker_soil::PlatePoint {
+                plate_width: b,
+                sinkage: z,
+                pressure: (20.0 / b + 3.0) * z.powf(0.9),
+            })
+        })
+        .collect();
+    let fit = bekker_soil::fit_bevameter(&points).unwrap();
+    assert!((fit.n.value - 0.9).abs() < 1e-9, "{}", fit.n.value);
+    assert!((fit.kc.value - 20.0).abs() < 1e-6 && (fit.kphi.value - 3.0).abs() < 1e-6);
+    assert_eq!(fit.plate_moduli.len(), 20_000);
+}
