@@ -431,11 +431,20 @@ impl FitReport {
             ));
         }
         let estimate = parameter.estimate;
+        let share = |e: f64| 100.0 * e / estimate.value.abs();
         match estimate.std_error {
-            Some(e) if e > 0.5 * estimate.value.abs() => Some(format!(
+            Some(e) if e > 0.0 && estimate.value == 0.0 => Some(format!(
+                "it is 0 within a standard error of {}",
+                format_significant(e, 3)
+            )),
+            Some(e) if e > 0.5 * estimate.value.abs() && share(e).is_finite() => Some(format!(
                 "its standard error {} is {} % of the value (> 50 %)",
                 format_significant(e, 3),
-                format_significant(100.0 * e / estimate.value.abs(), 3)
+                format_significant(share(e), 3)
+            )),
+            Some(e) if e > 0.5 * estimate.value.abs() => Some(format!(
+                "its standard error {} dwarfs the value",
+                format_significant(e, 3)
             )),
             _ => None,
         }
