@@ -578,39 +578,33 @@ impl Reader {
             )?
             .unwrap_or(0.0);
         let bulldozing = table.boolean("bulldozing")?.unwrap_or(false);
-        let compaction = match table.string("compaction")? {
-            None | Some("spreadsheet") => Compaction::Spreadsheet,
-            Some("per-track") => Compaction::PerTrack,
-            Some(other) => {
-                return Err(ScenarioError::OutOfRange {
-                    path: table.path_of("compaction"),
-                    value: format!("{other:?}"),
-                    allowed: "\"spreadsheet\" (eq. 23 as the spreadsheet has it) or \"per-track\" (Bekker's sum over the tracks)".to_owned(),
-                });
-            }
-        };
-        let vci = match table.string("vci")? {
-            None | Some("spreadsheet") => VciConvention::Spreadsheet,
-            Some("nrmm") => VciConvention::Nrmm,
-            Some(other) => {
-                return Err(ScenarioError::OutOfRange {
-                    path: table.path_of("vci"),
-                    value: format!("{other:?}"),
-                    allowed: "\"spreadsheet\" (the spreadsheet's VCI formulas at every MI) or \"nrmm\" (Priddy and Willoughby's 4.1 MI^0.446 beyond MI = 115 and the tyre deflection factor)".to_owned(),
-                });
-            }
-        };
-        let n_gamma = match table.string("n_gamma")? {
-            None | Some("vesic") => NGamma::Vesic,
-            Some("ltv") => NGamma::Ltv,
-            Some(other) => {
-                return Err(ScenarioError::OutOfRange {
-                    path: table.path_of("n_gamma"),
-                    value: format!("{other:?}"),
-                    allowed: "\"vesic\" (Vesic's 2 (N_q + 1) tan phi) or \"ltv\" (the LTV white paper's 2 (N_q + 1) tan phi / (1 + 0.4 sin 4 phi))".to_owned(),
-                });
-            }
-        };
+        let compaction = table
+            .choice(
+                "compaction",
+                &[
+                    ("spreadsheet", Compaction::Spreadsheet),
+                    ("per-track", Compaction::PerTrack),
+                ],
+                "\"spreadsheet\" (eq. 23 as the spreadsheet has it) or \"per-track\" (Bekker's sum over the tracks)",
+            )?
+            .unwrap_or_default();
+        let vci = table
+            .choice(
+                "vci",
+                &[
+                    ("spreadsheet", VciConvention::Spreadsheet),
+                    ("nrmm", VciConvention::Nrmm),
+                ],
+                "\"spreadsheet\" (the spreadsheet's VCI formulas at every MI) or \"nrmm\" (Priddy and Willoughby's 4.1 MI^0.446 beyond MI = 115 and the tyre deflection factor)",
+            )?
+            .unwrap_or_default();
+        let n_gamma = table
+            .choice(
+                "n_gamma",
+                &[("vesic", NGamma::Vesic), ("ltv", NGamma::Ltv)],
+                "\"vesic\" (Vesic's 2 (N_q + 1) tan phi) or \"ltv\" (the LTV white paper's 2 (N_q + 1) tan phi / (1 + 0.4 sin 4 phi))",
+            )?
+            .unwrap_or_default();
         let bearing_capacity = table.boolean("bearing_capacity")?.unwrap_or(false);
         Ok((
             slip,
@@ -967,6 +961,27 @@ impl<'a> Table<'a> {
 
     fn get(&self, key: &str) -> Option<&'a Value> {
         self.map.get(key)
+    }
+
+    /// One of the named `options` for the string at `key`, `None` when it is absent; another
+    /// string is out of range, with the options described by `allowed`.
+    fn choice<T: Copy>(
+        &self,
+        key: &str,
+        options: &[(&str, T)],
+        allowed: &str,
+    ) -> Result<Option<T>> {
+        let Some(given) = self.string(key)? else {
+            return Ok(None);
+        };
+        match options.iter().find(|(name, _)| *name == given) {
+            Some(&(_, value)) => Ok(Some(value)),
+            None => Err(ScenarioError::OutOfRange {
+                path: self.path_of(key),
+                value: format!("{given:?}"),
+                allowed: allowed.to_owned(),
+            }),
+        }
     }
 
     fn type_error(&self, key: &str, expected: &str, found: &Value) -> ScenarioError {
