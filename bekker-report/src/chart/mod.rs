@@ -11,7 +11,9 @@ use bekker_vehicle::{Gear, Vehicle};
 
 pub use svg::{LineChart, Series, SeriesStyle};
 
-use crate::model::stages::{Geometry, Kinematics, Load, Pulls, SoilContext, WongReeceRows};
+use crate::model::stages::{
+    Geometry, Kinematics, Load, Pulls, SoilContext, WongReeceRows, closed_stages,
+};
 use crate::model::{Dimension, ModulusUnit, Operating, ReportError, Scenario, VehicleProblem};
 use crate::render::csv_field;
 
@@ -272,23 +274,10 @@ fn moduli_scaled(soil: &Soil, scale: f64) -> Result<Soil, ReportError> {
     .with_wong_reece(soil.wong_reece()))
 }
 
-/// A vehicle's closed-form stages at an operating point: its load and its pulls.
-fn stages(
-    context: &SoilContext,
-    operating: &Operating,
-    vehicle: &Vehicle,
-) -> Result<(Load, Pulls), VehicleProblem> {
-    let geometry = Geometry::new(context, vehicle)?;
-    let kinematics = Kinematics::new(context, operating, vehicle)?;
-    let load = Load::new(context, operating, vehicle, &geometry)?;
-    let pulls = Pulls::new(&load, &kinematics)?;
-    Ok((load, pulls))
-}
-
 /// DP/W and DP_tractive/W of a vehicle, NaN where the model refuses it.
 fn pulls_per_weight(context: &SoilContext, operating: &Operating, vehicle: &Vehicle) -> [f64; 2] {
-    match stages(context, operating, vehicle) {
-        Ok((load, pulls)) => [
+    match closed_stages(context, operating, vehicle) {
+        Ok((_, load, pulls)) => [
             load.dp_per_weight(),
             pulls.tractive_pull() / vehicle.weight(),
         ],
@@ -610,8 +599,8 @@ fn dp_vs_slip(scenario: &Scenario) -> Result<(String, LineChart, String), Report
         let ys = scenario
             .vehicles
             .iter()
-            .map(|v| match stages(&context, &operating, v) {
-                Ok((_, pulls)) => Dimension::Force.from_internal(pulls.tractive_pull(), units),
+            .map(|v| match closed_stages(&context, &operating, v) {
+                Ok((_, _, pulls)) => Dimension::Force.from_internal(pulls.tractive_pull(), units),
                 Err(_) => f64::NAN,
             })
             .collect();

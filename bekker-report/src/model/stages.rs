@@ -780,6 +780,20 @@ pub(crate) enum RowSet {
     ClosedForm,
 }
 
+/// A vehicle's closed-form stages at an operating point, filled once: its geometry, load and
+/// pulls (what [`vehicle_rows`] starts from, and a chart's point).
+pub(crate) fn closed_stages(
+    context: &SoilContext,
+    operating: &Operating,
+    vehicle: &Vehicle,
+) -> Result<(Geometry, Load, Pulls), VehicleProblem> {
+    let geometry = Geometry::new(context, vehicle)?;
+    let kinematics = Kinematics::new(context, operating, vehicle)?;
+    let load = Load::new(context, operating, vehicle, &geometry)?;
+    let pulls = Pulls::new(&load, &kinematics)?;
+    Ok((geometry, load, pulls))
+}
+
 /// Every row of one vehicle: the stages filled once and composed. It allocates nothing
 /// unless `warnings` is given and there is something to warn about.
 pub(crate) fn vehicle_rows(
@@ -790,10 +804,7 @@ pub(crate) fn vehicle_rows(
     mut warnings: Option<&mut Vec<Warning>>,
     rows: &mut Rows,
 ) -> Result<(), VehicleProblem> {
-    let geometry = Geometry::new(context, vehicle)?;
-    let kinematics = Kinematics::new(context, operating, vehicle)?;
-    let load = Load::new(context, operating, vehicle, &geometry)?;
-    let pulls = Pulls::new(&load, &kinematics)?;
+    let (geometry, load, pulls) = closed_stages(context, operating, vehicle)?;
     closed_form_rows(&load, &pulls, rows);
     let mut put = |row: Row, value: f64| {
         if value.is_finite() {

@@ -187,8 +187,6 @@ impl Axis {
     }
 }
 
-const PATHS: &str = "soil.cohesion, soil.friction_angle_deg, soil.kc, soil.kphi, soil.n, soil.k1, soil.k2, soil.theta_m_a0, soil.theta_m_a1, soil.slip_sinkage_n1, operating.slip, operating.x, operating.slope_deg, vehicle.weight, vehicle.width, vehicle.length, vehicle.diameter, vehicle.grouser_height, vehicle.internal_resistance or vehicle[NAME].FIELD";
-
 /// The vehicle fields of `vehicle.FIELD` and `vehicle[NAME].FIELD`.
 const VEHICLE_FIELDS: [&str; 6] = [
     "weight",
@@ -256,13 +254,20 @@ fn parse_path(name: &str) -> Result<SweepPath, String> {
                 let field = vehicle_field(field).ok_or_else(|| {
                     let hint = crate::suggest::suggestion(field, &VEHICLE_FIELDS)
                         .map_or_else(String::new, |s| format!(" (did you mean {s:?}?)"));
-                    format!("{field:?} is not a vehicle field a sweep can vary{hint}: weight, width, length, diameter, grouser_height or internal_resistance")
+                    let (last, rest) = VEHICLE_FIELDS.split_last().unwrap_or((&"", &[]));
+                    format!(
+                        "{field:?} is not a vehicle field a sweep can vary{hint}: {} or {last}",
+                        rest.join(", ")
+                    )
                 })?;
                 SweepPath::Vehicle(Some(vehicle.to_owned()), field)
             } else {
                 let hint = crate::suggest::suggestion(name, &PATH_NAMES)
                     .map_or_else(String::new, |s| format!(" (did you mean {s:?}?)"));
-                return Err(format!("unknown PATH {name:?}{hint}: allowed {PATHS}"));
+                return Err(format!(
+                    "unknown PATH {name:?}{hint}: allowed {} or vehicle[NAME].FIELD",
+                    PATH_NAMES.join(", ")
+                ));
             }
         }
     };
