@@ -16,11 +16,13 @@ use bekker_vehicle::{TrackWes, Transmission, WheelWes};
 use serde_json::{Map, Value};
 use thiserror::Error;
 
+use crate::inputs::SweepPath;
 use crate::model::{
     Compaction, Dimension, ModulusUnit, Operating, OperatingInput, Scenario, UnitSystem,
     VciConvention,
 };
 use crate::suggest::suggestion;
+use crate::uncertainty::{Correlation, Distribution, Spread, Uncertain, Uncertainty};
 
 /// The syntax of a scenario file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -147,6 +149,42 @@ type Result<T> = std::result::Result<T, ScenarioError>;
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn parse_scenario(text: &str, format: FileFormat) -> Result<Scenario> {
+    parse_scenario_and_uncertainty(text, format).map(|(scenario, _)| scenario)
+}
+
+/// Reads a scenario and its `[uncertainty]` table (empty when the file has none) from the
+/// text of a file. Each entry is a PATH of `bdtm sweep` with a distribution around the
+/// scenario's value, in the file's units:
+///
+/// ```
+/// use bekker_report::{Distribution, FileFormat, Spread, parse_scenario_and_uncertainty};
+/// let text = r#"
+/// units = "imperial"
+/// [soil]
+/// catalogue = "lete-sand"
+/// [operating]
+/// slip = 0.2
+/// [[vehicle]]
+/// name = "rover"
+/// kind = "wheeled"
+/// weight = 340
+/// width = 4
+/// length = 3
+/// axles = 3
+/// [uncertainty]
+/// "soil.kphi" = { dist = "lognormal", cv = 0.25 }
+/// "soil.friction_angle_deg" = { dist = "uniform", low = 28, high = 33 }
+/// correlation = [["soil.kphi", "soil.friction_angle_deg", 0.5]]
+/// "#;
+/// let (_, uncertainty) = parse_scenario_and_uncertainty(text, FileFormat::Toml)?;
+/// assert_eq!(uncertainty.inputs[0].distribution, Distribution::Lognormal(Spread::Cv(0.25)));
+/// assert_eq!(uncertainty.correlations[0].rho, 0.5);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn parse_scenario_and_uncertainty(
+    text: &str,
+    format: FileFormat,
+) -> Result<(Scenario, Uncertainty)> {
     let root = match format {
         FileFormat::Toml => {
             let table: toml::Table =
@@ -208,13 +246,209 @@ pub fn parse_scenario(text: &str, format: FileFormat) -> Result<Scenario> {
             message: "the tyre deflection is read only by NRMM's VCI: set [operating] vci = \"nrmm\", or leave the deflection out".to_owned(),
         });
     }
-    Ok(Scenario {
-        soil,
-        operating,
-        vehicles,
-        units,
-        notes,
-    })
+    let uncertainty = match root.optional_table("uncertainty")? {
+        Some(table) => read_uncertainty(&table)?,
+        None => Uncertainty::default(),
+    };
+    Ok((
+        Scenario {
+            soil,
+            operating,
+            vehicles,
+            units,
+            notes,
+        },
+        uncertainty,
+    ))
+}
+
+/// The distributions an `[uncertainty]` entry may name, with the keys each takes.
+const DISTRIBUTIONS: &str = "\"normal\" (sd or cv), \"lognormal\" (cv or sd), \"uniform\" (low, high) or \"triangular\" (low, mode, high)";
+
+/// Reads the `[uncertainty]` table: its numbers checked here, in the file's units, against
+/// the scenario by `Risk::new`.
+fn read_uncertainty(table: &Table) -> Result<Uncertainty> {
+    let mut uncertainty = Uncertainty::default();
+    for (key, value) in table.map {
+        if key == "correlation" {
+            continue;
+        }
+        let entry_path = format!("uncertainty.\"{key}\"");
+        let path = SweepPath::parse(key).map_err(|message| ScenarioError::UnknownKey {
+            path: entry_path.clone(),
+            hint: format!(
+                "; an entry is a PATH of bdtm sweep or \"correlation\": {}",
+                message.trim_start_matches("unknown PATH ")
+            ),
+        })?;
+        let entry = Table::new(&entry_path, value)?;
+        entry.check_keys(&["dist", "sd", "cv", "low", "high", "mode"], &[])?;
+        let positive = |name: &str| -> Result<Option<f64>> {
+            match entry.number(name)? {
+                Some(v) if !(v > 0.0 && v.is_finite()) => Err(ScenarioError::OutOfRange {
+                    path: entry.path_of(name),
+                    value: number_text(v),
+                    allowed: "(0, inf)".to_owned(),
+                }),
+                other => Ok(other),
+            }
+        };
+        let finite = |name: &str| -> Result<f64> {
+            match entry.number(name)? {
+                Some(v) if v.is_finite() => Ok(v),
+                Some(v) => Err(ScenarioError::OutOfRange {
+                    path: entry.path_of(name),
+                    value: number_text(v),
+                    allowed: "a finite number".to_owned(),
+                }),
+                None => Err(ScenarioError::Missing {
+                    path: entry.path_of(name),
+                    expected: "a number".to_owned(),
+                }),
+            }
+        };
+        // Only the keys of the named distribution.
+        let only = |keys: &[&str]| -> Result<()> {
+            match entry
+                .map
+                .keys()
+                .find(|k| k.as_str() != "dist" && !keys.contains(&k.as_str()))
+            {
+                Some(k) => Err(ScenarioError::Invalid {
+                    path: entry.path_of(k),
+                    message: format!(
+                        "a {} distribution takes {}",
+                        entry.string("dist").ok().flatten().unwrap_or("this"),
+                        keys.join(", ")
+                    ),
+                }),
+                None => Ok(()),
+            }
+        };
+        let spread = || -> Result<Spread> {
+            only(&["sd", "cv"])?;
+            match (positive("sd")?, positive("cv")?) {
+                (Some(sd), None) => Ok(Spread::Sd(sd)),
+                (None, Some(cv)) => Ok(Spread::Cv(cv)),
+                _ => Err(ScenarioError::Invalid {
+                    path: entry_path.clone(),
+                    message: "give one of sd (in the input's unit) and cv (a fraction of the scenario's value)".to_owned(),
+                }),
+            }
+        };
+        let dist = entry
+            .string("dist")?
+            .ok_or_else(|| ScenarioError::Missing {
+                path: entry.path_of("dist"),
+                expected: DISTRIBUTIONS.to_owned(),
+            })?;
+        let distribution = match dist {
+            "normal" => Distribution::Normal(spread()?),
+            "lognormal" => Distribution::Lognormal(spread()?),
+            "uniform" | "triangular" => {
+                let (low, high) = (finite("low")?, finite("high")?);
+                if low >= high {
+                    return Err(ScenarioError::OutOfRange {
+                        path: entry.path_of("high"),
+                        value: number_text(high),
+                        allowed: format!("> low = {}", number_text(low)),
+                    });
+                }
+                if dist == "uniform" {
+                    only(&["low", "high"])?;
+                    Distribution::Uniform { low, high }
+                } else {
+                    only(&["low", "mode", "high"])?;
+                    let mode = finite("mode")?;
+                    if !(low..=high).contains(&mode) {
+                        return Err(ScenarioError::OutOfRange {
+                            path: entry.path_of("mode"),
+                            value: number_text(mode),
+                            allowed: format!(
+                                "[low, high] = [{}, {}]",
+                                number_text(low),
+                                number_text(high)
+                            ),
+                        });
+                    }
+                    Distribution::Triangular { low, mode, high }
+                }
+            }
+            other => {
+                return Err(ScenarioError::OutOfRange {
+                    path: entry.path_of("dist"),
+                    value: format!("{other:?}"),
+                    allowed: DISTRIBUTIONS.to_owned(),
+                });
+            }
+        };
+        uncertainty.inputs.push(Uncertain {
+            path,
+            name: key.clone(),
+            distribution,
+        });
+    }
+    if let Some(value) = table.get("correlation") {
+        let expected = "an array of [PATH, PATH, rho] triples";
+        let Value::Array(items) = value else {
+            return Err(table.type_error("correlation", expected, value));
+        };
+        for (k, item) in items.iter().enumerate() {
+            let path = format!("uncertainty.correlation[{k}]");
+            let triple = match item {
+                Value::Array(t) if t.len() == 3 => t,
+                other => {
+                    return Err(ScenarioError::Type {
+                        path,
+                        expected: "[PATH, PATH, rho]".to_owned(),
+                        found: type_name(other),
+                    });
+                }
+            };
+            let name = |v: &Value| match v {
+                Value::String(s) if table.map.contains_key(s) && s != "correlation" => {
+                    Ok(s.clone())
+                }
+                Value::String(s) => Err(ScenarioError::Invalid {
+                    path: path.clone(),
+                    message: format!(
+                        "{s:?} is not an entry of [uncertainty]: a correlation pairs two of its entries"
+                    ),
+                }),
+                other => Err(ScenarioError::Type {
+                    path: path.clone(),
+                    expected: "a PATH string".to_owned(),
+                    found: type_name(other),
+                }),
+            };
+            let (a, b) = (name(&triple[0])?, name(&triple[1])?);
+            let rho = match &triple[2] {
+                Value::Number(n) => n.as_f64().unwrap_or(f64::NAN),
+                other => {
+                    return Err(ScenarioError::Type {
+                        path,
+                        expected: "rho, a number in [-1, 1]".to_owned(),
+                        found: type_name(other),
+                    });
+                }
+            };
+            if rho.is_nan() || rho.abs() > 1.0 {
+                return Err(ScenarioError::OutOfRange {
+                    path,
+                    value: number_text(rho),
+                    allowed: "[-1, 1]".to_owned(),
+                });
+            }
+            if a == b {
+                return Err(ScenarioError::Invalid {
+                    path,
+                    message: format!("{a:?} is paired with itself"),
+                });
+            }
+            uncertainty.correlations.push(Correlation { a, b, rho });
+        }
+    }
+    Ok(uncertainty)
 }
 
 /// The input of a model crate that a number of the file gives: the crate that validates it
@@ -304,7 +538,7 @@ const DEFLECTION: Field = vehicle(VehicleInput::Deflection, Dimension::Ratio);
 pub(crate) const MAX_NAME: usize = 200;
 
 /// The keys of each table, for unknown-key checks.
-const ROOT_KEYS: [&str; 4] = ["units", "soil", "operating", "vehicle"];
+const ROOT_KEYS: [&str; 5] = ["units", "soil", "operating", "vehicle", "uncertainty"];
 const SOIL_KEYS: [&str; 14] = [
     "catalogue",
     "cohesion",

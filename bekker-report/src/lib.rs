@@ -56,12 +56,18 @@ mod render;
 mod chart;
 #[cfg(feature = "files")]
 mod file;
+#[cfg(any(feature = "files", feature = "sweep"))]
+mod inputs;
 #[cfg(feature = "files")]
 mod measure;
+#[cfg(feature = "risk")]
+mod risk;
 #[cfg(any(feature = "files", feature = "sweep"))]
 mod suggest;
 #[cfg(feature = "sweep")]
 mod sweep;
+#[cfg(any(feature = "files", feature = "sweep"))]
+mod uncertainty;
 
 pub use model::{
     Compaction, Dimension, Go, ModulusUnit, Operating, OperatingInput, Report, ReportError, Row,
@@ -75,12 +81,20 @@ pub use chart::{
     ChartError, ChartFile, ChartKind, FORCE_SLIPS, LineChart, SHEAR_CHARACTERS, Series,
     SeriesStyle, chart,
 };
+#[cfg(all(feature = "charts", feature = "risk"))]
+pub use chart::{risk_charts, risk_grid_chart};
 #[cfg(feature = "files")]
-pub use file::{FileFormat, ScenarioError, parse_scenario};
+pub use file::{FileFormat, ScenarioError, parse_scenario, parse_scenario_and_uncertainty};
+#[cfg(any(feature = "files", feature = "sweep"))]
+pub use inputs::{OperatingField, SoilField, SweepPath, VehicleField};
 #[cfg(feature = "files")]
 pub use measure::{FitKind, FitReport, FittedParameter, MeasurementError, fit_measurements};
-#[cfg(feature = "sweep")]
-pub use sweep::{
-    Axis, CsvSink, OperatingField, SoilField, Sweep, SweepError, SweepPath, SweepRun, SweepSummary,
-    VehicleField, VehicleSummary,
+#[cfg(feature = "risk")]
+pub use risk::{
+    Grid, GridPoint, Histogram, Quantiles, Risk, RiskError, RiskOptions, RiskReport, SobolIndex,
+    VehicleRisk,
 };
+#[cfg(feature = "sweep")]
+pub use sweep::{Axis, CsvSink, Sweep, SweepError, SweepRun, SweepSummary, VehicleSummary};
+#[cfg(any(feature = "files", feature = "sweep"))]
+pub use uncertainty::{Correlation, Distribution, Spread, Uncertain, Uncertainty};

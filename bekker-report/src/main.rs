@@ -26,6 +26,7 @@ fn main() -> ExitCode {
         Some(Command::Chart(args)) => cli::chart::charts(args),
         Some(Command::Fit(args)) => cli::fit::fit(args),
         Some(Command::Sweep(args)) => cli::sweep::sweep(args),
+        Some(Command::Risk(args)) => cli::risk::risk(args),
     }
     .and_then(|(text, target)| emit(&text, target.as_deref()));
     match result {

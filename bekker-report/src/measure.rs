@@ -606,6 +606,7 @@ impl FitReport {
             vertical_marks: Vec::new(),
             shade_below_zero: None,
             y_floor: None,
+            x_names: Vec::new(),
         }
     }
 }

@@ -63,6 +63,9 @@ pub struct ShearCurve {
     u_ref: f64,
     /// h(u_ref), the scaled y_max.
     h_ref: f64,
+    /// e^(−2r·u_ref) − 1, the denominator of every [`ShearCurve::normalized_at`] (0 at r = 0,
+    /// where it is not used).
+    growth_ref: f64,
 }
 
 impl ShearCurve {
@@ -93,8 +96,9 @@ impl ShearCurve {
             rule: PeakRule::Analytic,
             u_ref: u_peak,
             h_ref: 0.0,
+            growth_ref: 0.0,
         };
-        curve.h_ref = curve.h(u_peak);
+        (curve.h_ref, curve.growth_ref) = curve.h_and_growth(u_peak);
         // A K1 so small that the peak's displacement S_m = u/K1 overflows has no curve to
         // speak of (every report would print S_m = inf).
         if !curve.peak_displacement().is_finite() {
@@ -108,6 +112,19 @@ impl ShearCurve {
     /// A tabulated step must be a finite number > 0 in the length unit of S.
     pub fn with_peak_rule(self, rule: PeakRule) -> Result<ShearCurve, ShearError> {
         let u_ref = match rule {
+            // The analytic curve already holds h(u_m): the same values, without computing them
+            // again.
+            PeakRule::Analytic if self.rule == PeakRule::Analytic && self.u_ref == self.u_peak => {
+                if !(self.h_ref > 0.0 && self.h_ref.is_finite()) {
+                    return Err(ShearError::OutOfRange {
+                        field: "peak_step",
+                        value: 0.0,
+                        allowed: "a step small enough that the tabulated peak is non-zero",
+                        unit: "",
+                    });
+                }
+                return Ok(self);
+            }
             PeakRule::Analytic => self.u_peak,
             PeakRule::Tabulated { step } => {
                 let step =
@@ -123,7 +140,7 @@ impl ShearCurve {
                 }
             }
         };
-        let h_ref = self.h(u_ref);
+        let (h_ref, growth_ref) = self.h_and_growth(u_ref);
         if !(h_ref > 0.0 && h_ref.is_finite()) {
             return Err(ShearError::OutOfRange {
                 field: "peak_step",
@@ -139,6 +156,7 @@ impl ShearCurve {
             rule,
             u_ref,
             h_ref,
+            growth_ref,
             ..self
         })
     }
@@ -323,6 +341,17 @@ impl ShearCurve {
         (self.alpha * u).exp() * self.q(u)
     }
 
+    /// h(u) and e^(−2r·u) − 1 (0 at r = 0): h computed exactly as [`ShearCurve::h`] does,
+    /// with the exponential it shares with [`ShearCurve::ratio`]'s denominator.
+    fn h_and_growth(&self, u: f64) -> (f64, f64) {
+        if self.r > 0.0 {
+            let growth = (-2.0 * self.r * u).exp_m1();
+            ((self.alpha * u).exp() * (-growth / (2.0 * self.r)), growth)
+        } else {
+            (self.h(u), 0.0)
+        }
+    }
+
     /// h(u) / h(u_ref), written as a product of two ratios that neither underflows nor
     /// overflows.
     fn ratio(&self, u: f64) -> f64 {
@@ -335,7 +364,7 @@ impl ShearCurve {
             return 0.0;
         }
         let growth = if self.r > 0.0 {
-            (-2.0 * self.r * u).exp_m1() / (-2.0 * self.r * self.u_ref).exp_m1()
+            (-2.0 * self.r * u).exp_m1() / self.growth_ref
         } else {
             u / self.u_ref
         };

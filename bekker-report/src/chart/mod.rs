@@ -1,6 +1,8 @@
 //! BDTM's charts (paper, "Charts" section, Figures 5 to 7) and one more, each as an SVG
 //! picture plus a CSV of exactly the plotted points.
 
+#[cfg(feature = "risk")]
+mod risk;
 mod svg;
 
 use std::fmt::Write as _;
@@ -9,6 +11,8 @@ use bekker_shear::{PeakRule, Slip};
 use bekker_soil::{Soil, SoilError, SoilParams};
 use bekker_vehicle::{Gear, Vehicle};
 
+#[cfg(feature = "risk")]
+pub use risk::{risk_charts, risk_grid_chart};
 pub use svg::{LineChart, Series, SeriesStyle};
 
 use crate::model::stages::{
@@ -434,6 +438,7 @@ fn dpw_vs_k(scenario: &Scenario) -> Result<(String, LineChart, String), ReportEr
         vertical_marks: vec![(modulus, format!("scenario {name} = {}", short(modulus)))],
         shade_below_zero: Some("NO-GO (DP/W < 0)".to_owned()),
         y_floor: Some(-1.0),
+        x_names: Vec::new(),
     };
     Ok(("dpw-vs-k".to_owned(), chart, csv))
 }
@@ -486,6 +491,7 @@ fn tractive_force(scenario: &Scenario) -> Result<Vec<(String, LineChart, String)
             vertical_marks: Vec::new(),
             shade_below_zero: None,
             y_floor: None,
+            x_names: Vec::new(),
         };
         out.push((
             format!("tractive-force-{}", file_name(vehicle.name())),
@@ -585,6 +591,7 @@ fn tractive_effort_vs_slip(
         vertical_marks: Vec::new(),
         shade_below_zero: None,
         y_floor: None,
+        x_names: Vec::new(),
     };
     Ok(("tractive-effort-vs-slip".to_owned(), chart, csv))
 }
@@ -628,6 +635,7 @@ fn dp_vs_slip(scenario: &Scenario) -> Result<(String, LineChart, String), Report
         vertical_marks: vec![(operating, format!("operating slip {} %", short(operating)))],
         shade_below_zero: Some("NO-GO (DP < 0)".to_owned()),
         y_floor: None,
+        x_names: Vec::new(),
     };
     Ok(("dp-vs-slip".to_owned(), chart, csv))
 }
@@ -735,6 +743,7 @@ fn wheel_vs_slip(scenario: &Scenario) -> Result<Vec<(String, LineChart, String)>
             vertical_marks: vec![(operating, format!("operating slip {} %", short(operating)))],
             shade_below_zero: Some("DP < 0".to_owned()),
             y_floor: None,
+            x_names: Vec::new(),
         };
         out.push((
             format!("wheel-vs-slip-{}", file_name(vehicle.name())),

@@ -20,6 +20,9 @@ pub enum SeriesStyle {
     Dashed,
     /// A marker at each point, no line (measurements).
     Markers,
+    /// A filled bar from 0 to each point's y, as wide as this percentage of the smallest
+    /// step between the points' x (100: bars that touch, a histogram).
+    Bars(u8),
 }
 
 /// One named series of (x, y) points.
@@ -56,6 +59,9 @@ pub struct LineChart {
     /// The lowest y shown, when the data reach further down than is useful to see: the
     /// legend then says what is cut off (the CSV still holds every point).
     pub y_floor: Option<f64>,
+    /// Names for the x values 1, 2, …, shown as the x axis's labels in place of numbers
+    /// (a bar chart of named inputs); empty for a numeric axis.
+    pub x_names: Vec<String>,
 }
 
 /// The palette: Okabe and Ito's colours for colour-blind readers (blue, vermillion, bluish
@@ -165,8 +171,11 @@ impl LineChart {
             y.0 = y.0.max(floor);
             y.1 = y.1.max(floor);
         }
-        if self.shade_below_zero.is_some() {
+        if self.shade_below_zero.is_some() || self.has_bars() {
             y = (y.0.min(0.0), y.1.max(0.0));
+        }
+        if let Some(step) = self.bar_step() {
+            x = (x.0 - step / 2.0, x.1 + step / 2.0);
         }
         let pad = |(lo, hi): (f64, f64)| {
             let span = if hi > lo { hi - lo } else { lo.abs().max(1.0) };
@@ -174,6 +183,25 @@ impl LineChart {
         };
         let (x0, x1) = if x.1 > x.0 { x } else { pad(x) };
         Some(((x0, x1), pad(y)))
+    }
+
+    fn has_bars(&self) -> bool {
+        self.series
+            .iter()
+            .any(|s| matches!(s.style, SeriesStyle::Bars(_)))
+    }
+
+    /// The smallest step between consecutive x of the bar series (1 for a single bar).
+    fn bar_step(&self) -> Option<f64> {
+        let steps = self
+            .series
+            .iter()
+            .filter(|s| matches!(s.style, SeriesStyle::Bars(_)))
+            .flat_map(|s| s.points.windows(2).map(|w| (w[1].0 - w[0].0).abs()))
+            .filter(|d| *d > 0.0 && d.is_finite())
+            .fold(f64::INFINITY, f64::min);
+        self.has_bars()
+            .then_some(if steps.is_finite() { steps } else { 1.0 })
     }
 
     /// Whether the floor hides some of the data.
@@ -201,6 +229,7 @@ impl LineChart {
                 SeriesStyle::Line => Swatch::Line(colour),
                 SeriesStyle::Dashed => Swatch::Dashed(colour),
                 SeriesStyle::Markers => Swatch::Marker(colour),
+                SeriesStyle::Bars(_) => Swatch::Shade(colour.mix(0.75)),
             };
             entries.push((series.name.clone(), swatch));
         }
@@ -250,19 +279,34 @@ impl LineChart {
                 .build_cartesian_2d(x0..x1, y0..y1)
                 .map_err(|e| fail(e.to_string()))?;
             let (x_span, y_span) = (x1 - x0, y1 - y0);
-            chart
-                .configure_mesh()
-                .x_desc(clean(&self.x_label))
+            let x_format = |v: &f64| {
+                if self.x_names.is_empty() {
+                    return tick(*v, x_span);
+                }
+                // A name at each whole x that has one, nothing between.
+                let k = v.round();
+                if (v - k).abs() < 1e-9 && k >= 1.0 && k <= self.x_names.len() as f64 {
+                    clean(&self.x_names[k as usize - 1])
+                } else {
+                    String::new()
+                }
+            };
+            let y_format = |v: &f64| tick(*v, y_span);
+            let mut mesh = chart.configure_mesh();
+            mesh.x_desc(clean(&self.x_label))
                 .y_desc(clean(&self.y_label))
                 .axis_desc_style(font(16))
                 .label_style(font(14))
                 .axis_style(BLACK.stroke_width(s))
                 .bold_line_style(RGBColor(215, 215, 215).stroke_width(s))
                 .light_line_style(RGBColor(240, 240, 240).stroke_width(s))
-                .x_label_formatter(&|v| tick(*v, x_span))
-                .y_label_formatter(&|v| tick(*v, y_span))
-                .draw()
-                .map_err(|e| fail(e.to_string()))?;
+                .x_label_formatter(&x_format)
+                .y_label_formatter(&y_format);
+            if !self.x_names.is_empty() {
+                // One label place per name (plotters picks the places it labels).
+                mesh.x_labels(self.x_names.len() + 1);
+            }
+            mesh.draw().map_err(|e| fail(e.to_string()))?;
             if self.shade_below_zero.is_some() {
                 chart
                     .draw_series(std::iter::once(Rectangle::new(
@@ -307,6 +351,17 @@ impl LineChart {
                         SeriesStyle::Markers => chart
                             .draw_series(points.map(|p| Circle::new(p, 4 * s, colour.filled())))
                             .map(|_| ()),
+                        SeriesStyle::Bars(percent) => {
+                            let half = self.bar_step().unwrap_or(1.0) * f64::from(percent) / 200.0;
+                            chart
+                                .draw_series(points.map(|(x, y)| {
+                                    Rectangle::new(
+                                        [(x - half, 0.0f64.clamp(y0, y1)), (x + half, y)],
+                                        colour.mix(0.75).filled(),
+                                    )
+                                }))
+                                .map(|_| ())
+                        }
                     }
                     .map_err(|e| fail(e.to_string()))?;
                 }

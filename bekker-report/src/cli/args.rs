@@ -19,7 +19,32 @@ Examples:
   bdtm fit bevameter examples/measurements/plates.csv
                                          soil parameters from field measurements
   bdtm sweep examples/spreadsheet.toml --vary vehicle.weight=200..2000:10
-                                         a design-space sweep";
+                                         a design-space sweep
+  bdtm risk examples/uncertain-clay.toml the probability of GO under soil uncertainty";
+
+const RISK_EXAMPLES: &str = "\
+Examples:
+  bdtm risk examples/uncertain-clay.toml
+  bdtm risk examples/uncertain-clay.toml --samples 1000000 --format json --chart risk
+  bdtm risk examples/uncertain-clay.toml --target-ci 0.005
+  bdtm risk examples/uncertain-clay.toml --vary vehicle.weight=5000..40000:8 --chart risk
+
+The scenario's [uncertainty] table gives a distribution around the scenario's value for each
+uncertain input, keyed by the PATHs of bdtm sweep, in the file's units:
+
+  [uncertainty]
+  \"soil.kphi\" = { dist = \"normal\", sd = 0.3 }
+  \"soil.kc\" = { dist = \"lognormal\", cv = 0.2 }
+  \"soil.friction_angle_deg\" = { dist = \"uniform\", low = 28, high = 32 }
+  \"soil.cohesion\" = { dist = \"triangular\", low = 0.1, mode = 0.2, high = 0.4 }
+  correlation = [[\"soil.kc\", \"soil.kphi\", -0.8]]
+
+A draw outside an input's allowed range is drawn again (and counted). `bdtm fit ... --format
+toml` writes such a table from the fit's standard errors and correlations. Per vehicle: P(GO)
+(DP > 0) with its 95 % Wilson interval, P(CI > VCI1) and P(CI > VCI50) with WES data, the
+5/25/50/75/95 % quantiles of DP/W, sinkage and drawbar pull, and the first-order and total
+Sobol indices of DP/W (Saltelli's design, Jansen's estimators, bootstrap intervals): the input
+with the largest total index is the one to measure better.";
 
 const RUN_EXAMPLES: &str = "\
 Example:
@@ -132,6 +157,9 @@ pub(crate) enum Command {
     /// Sweep a design space: every combination of the --vary axes, for every vehicle.
     #[command(after_help = SWEEP_EXAMPLES)]
     Sweep(SweepArgs),
+    /// Monte Carlo over the scenario's [uncertainty] table: P(GO), quantiles, Sobol indices.
+    #[command(after_help = RISK_EXAMPLES)]
+    Risk(RiskArgs),
     /// Draw BDTM's charts as SVG files, each with a CSV of its points.
     #[command(after_help = CHART_EXAMPLES)]
     Chart(ChartArgs),
@@ -187,6 +215,70 @@ pub(crate) struct SweepArgs {
     /// Also compute the iterative rows (gradeability, optimum slip): many times slower.
     #[arg(long)]
     pub(crate) all_rows: bool,
+}
+
+/// The options of `bdtm risk`.
+#[derive(Debug, Args)]
+pub(crate) struct RiskArgs {
+    /// The scenario, with an [uncertainty] table.
+    pub(crate) scenario: PathBuf,
+    /// The number of samples (rows of Saltelli's design), 10 to 10^8.
+    #[arg(long, default_value_t = 100_000)]
+    pub(crate) samples: u64,
+    /// The seed: one seed gives the same numbers on any number of threads.
+    #[arg(long, default_value_t = 1)]
+    pub(crate) seed: u64,
+    /// Worker threads (0: all cores).
+    #[arg(long, default_value_t = 0)]
+    pub(crate) threads: usize,
+    /// Grow the samples until every P(GO) interval is narrower than W (in (0, 1)).
+    #[arg(long, value_name = "W")]
+    pub(crate) target_ci: Option<f64>,
+    /// Leave out the Sobol indices: one evaluation a sample instead of (inputs + 2).
+    #[arg(long)]
+    pub(crate) no_sobol: bool,
+    /// An axis of a design grid, PATH=START..END:COUNT as for bdtm sweep: the analysis at
+    /// every point. Repeat for a Cartesian product; the last axis varies fastest.
+    #[arg(long = "vary", value_name = "PATH=START..END:COUNT")]
+    pub(crate) vary: Vec<String>,
+    /// Output [default: from the --output file's extension (.json, .csv), else table].
+    #[arg(long, value_enum)]
+    pub(crate) format: Option<RiskFormat>,
+    /// Write the result to FILE instead of standard output.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) output: Option<PathBuf>,
+    /// Also draw the charts to this folder (created if missing): per vehicle a histogram of
+    /// DP/W and a bar chart of the Sobol indices; with --vary, P(GO) against the first axis.
+    #[arg(long, value_name = "DIR")]
+    pub(crate) chart: Option<PathBuf>,
+}
+
+impl RiskArgs {
+    /// The format asked for, or the one the output file's extension implies.
+    pub(crate) fn resolved_format(&self) -> Result<RiskFormat, Failure> {
+        resolve_format(
+            self.format,
+            self.output.as_deref(),
+            |e| match e {
+                "json" => Some(RiskFormat::Json),
+                "csv" => Some(RiskFormat::Csv),
+                "txt" => Some(RiskFormat::Table),
+                _ => None,
+            },
+            RiskFormat::Table,
+        )
+    }
+}
+
+/// The output forms of `bdtm risk`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum RiskFormat {
+    /// A text table.
+    Table,
+    /// JSON.
+    Json,
+    /// CSV, one line per vehicle (and grid point).
+    Csv,
 }
 
 /// The options of `bdtm chart`.

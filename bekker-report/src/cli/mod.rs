@@ -5,5 +5,6 @@ pub(crate) mod args;
 pub(crate) mod chart;
 pub(crate) mod fit;
 pub(crate) mod output;
+pub(crate) mod risk;
 pub(crate) mod run;
 pub(crate) mod sweep;

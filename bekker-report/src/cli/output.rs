@@ -4,7 +4,9 @@
 use std::io::Write as _;
 use std::path::Path;
 
-use bekker_report::{FileFormat, Scenario, parse_scenario};
+use bekker_report::{
+    FileFormat, Scenario, Uncertainty, parse_scenario, parse_scenario_and_uncertainty,
+};
 
 /// A failure and its exit code.
 pub(crate) enum Failure {
@@ -187,6 +189,15 @@ pub(crate) fn load(path: &Path) -> Result<Scenario, Failure> {
     let text = read_text(path, "a TOML or JSON scenario")?;
     let format = FileFormat::from_file_name(&path.to_string_lossy());
     parse_scenario(&text, format).map_err(|e| Failure::Input(format!("{shown}: {e}")))
+}
+
+/// Reads and checks a scenario file with its `[uncertainty]` table.
+pub(crate) fn load_uncertain(path: &Path) -> Result<(Scenario, Uncertainty), Failure> {
+    let shown = path.display();
+    let text = read_text(path, "a TOML or JSON scenario")?;
+    let format = FileFormat::from_file_name(&path.to_string_lossy());
+    parse_scenario_and_uncertainty(&text, format)
+        .map_err(|e| Failure::Input(format!("{shown}: {e}")))
 }
 
 /// Prefixes an input failure with the file it came from.

@@ -183,6 +183,56 @@ pub(crate) struct Load {
     wes: Option<Wes>,
 }
 
+/// What the load takes from the vehicle and the operating point alone, whatever the soil:
+/// the WES rows and the grouser geometry of eq. 24. Computed once per vehicle by a caller
+/// that evaluates one vehicle on many soils.
+#[derive(Debug, Clone)]
+pub(crate) struct VehicleTerms {
+    wes: Result<Option<Wes>, WesError>,
+    /// h/b.
+    grouser_ratio: f64,
+    /// arccot(h/b) = atan2(b, h), π/2 at h = 0.
+    grouser_angle: f64,
+}
+
+impl VehicleTerms {
+    pub(crate) fn new(operating: &Operating, vehicle: &Vehicle) -> VehicleTerms {
+        let b = vehicle.footprint().width;
+        let h = vehicle.grouser_height();
+        VehicleTerms {
+            wes: VehicleTerms::wes(operating, vehicle),
+            grouser_ratio: h / b,
+            grouser_angle: b.atan2(h),
+        }
+    }
+
+    fn wes(operating: &Operating, vehicle: &Vehicle) -> Result<Option<Wes>, WesError> {
+        Ok(match WesVehicle::of(vehicle) {
+            None => None,
+            Some(wes) => {
+                let mi = bekker_wes::mobility_index(&wes)?.value;
+                let vci = match operating.vci() {
+                    VciConvention::Spreadsheet => {
+                        bekker_wes::vehicle_cone_index(wes.vci_kind(), mi)?
+                    }
+                    VciConvention::Nrmm => {
+                        let deflection = match vehicle.wes() {
+                            Some(WesData::Wheeled(tyres)) => tyres.deflection(),
+                            _ => None,
+                        };
+                        bekker_wes::vehicle_cone_index_nrmm(wes.vci_kind(), mi, deflection)?
+                    }
+                };
+                Some(Wes {
+                    mobility_index: mi,
+                    vci1: vci.one_pass,
+                    vci50: vci.fifty_passes,
+                })
+            }
+        })
+    }
+}
+
 impl Load {
     /// Fails, as the report does, when a row would not be finite or the WES formulas refuse
     /// the vehicle.
@@ -191,6 +241,19 @@ impl Load {
         operating: &Operating,
         vehicle: &Vehicle,
         geometry: &Geometry,
+    ) -> Result<Load, VehicleProblem> {
+        let terms = VehicleTerms::new(operating, vehicle);
+        Load::with_terms(context, operating, vehicle, geometry, &terms)
+    }
+
+    /// [`Load::new`] with the vehicle's `terms` computed beforehand (for this vehicle and
+    /// operating point).
+    pub(crate) fn with_terms(
+        context: &SoilContext,
+        operating: &Operating,
+        vehicle: &Vehicle,
+        geometry: &Geometry,
+        terms: &VehicleTerms,
     ) -> Result<Load, VehicleProblem> {
         let soil = &context.soil;
         let bevameter = soil.bevameter();
@@ -232,8 +295,10 @@ impl Load {
             }
         };
         // Eq. 24, with arccot(h/b) = atan2(b, h), π/2 at h = 0.
-        let h = vehicle.grouser_height();
-        let grousers = finite("grouser_thrust", thrust.with_grousers(h / b, b.atan2(h)))?;
+        let grousers = finite(
+            "grouser_thrust",
+            thrust.with_grousers(terms.grouser_ratio, terms.grouser_angle),
+        )?;
         let cone_index = context.cone_index.clone()?;
         // Eq. 22: z = (p/(kc/b + kφ))^(1/n).
         let sinkage = if pressure == 0.0 {
@@ -244,29 +309,7 @@ impl Load {
                 bevameter.sinkage_from_logs(pressure.ln(), geometry.ln_modulus),
             )?
         };
-        let wes = match WesVehicle::of(vehicle) {
-            None => None,
-            Some(wes) => {
-                let mi = bekker_wes::mobility_index(&wes)?.value;
-                let vci = match operating.vci() {
-                    VciConvention::Spreadsheet => {
-                        bekker_wes::vehicle_cone_index(wes.vci_kind(), mi)?
-                    }
-                    VciConvention::Nrmm => {
-                        let deflection = match vehicle.wes() {
-                            Some(WesData::Wheeled(tyres)) => tyres.deflection(),
-                            _ => None,
-                        };
-                        bekker_wes::vehicle_cone_index_nrmm(wes.vci_kind(), mi, deflection)?
-                    }
-                };
-                Some(Wes {
-                    mobility_index: mi,
-                    vci1: vci.one_pass,
-                    vci50: vci.fifty_passes,
-                })
-            }
-        };
+        let wes = terms.wes.clone()?;
         let internal = vehicle.internal_resistance().map(|f| f * weight);
         let losses = grade + internal.unwrap_or(0.0);
         let bearing = if operating.bearing_capacity() {
@@ -362,6 +405,19 @@ impl Load {
     #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
     pub(crate) fn dp_per_weight(&self) -> f64 {
         self.drawbar_pull / self.weight
+    }
+
+    /// The sinkage z of eq. 22, in.
+    #[cfg_attr(not(feature = "risk"), allow(dead_code, reason = "read by risk"))]
+    pub(crate) fn sinkage(&self) -> f64 {
+        self.sinkage
+    }
+
+    /// CI − VCI1 and CI − VCI50, psi, when the vehicle has WES data.
+    #[cfg_attr(not(feature = "risk"), allow(dead_code, reason = "read by risk"))]
+    pub(crate) fn cone_index_margins(&self) -> Option<(f64, f64)> {
+        self.wes
+            .map(|wes| (self.cone_index - wes.vci1, self.cone_index - wes.vci50))
     }
 
     /// W·cos θ, the weight the soil carries, lb.

@@ -14,16 +14,15 @@ use std::fmt::Write as _;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use bekker_soil::{Soil, SoilParams, WongReece};
-use bekker_vehicle::{GearField, Vehicle};
+use bekker_vehicle::Vehicle;
 use rayon::prelude::*;
 use thiserror::Error;
 
+use crate::inputs::{self, OperatingField, SweepPath, VehicleField};
 use crate::model::stages::{
     Geometry, Kinematics, Load, Pulls, RowSet, SoilContext, closed_form_rows, vehicle_rows,
 };
-use crate::model::{
-    Compaction, Dimension, ModulusUnit, Operating, Row, Rows, Scenario, UnitSystem,
-};
+use crate::model::{Compaction, Operating, Row, Rows, Scenario, UnitSystem};
 use crate::render::csv_field;
 
 mod memo;
@@ -45,70 +44,6 @@ pub enum SweepError {
     /// The product of the axes is too large to count.
     #[error("the sweep has more than 2^63 configurations")]
     TooLarge,
-}
-
-/// A soil input a sweep can vary.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SoilField {
-    /// c.
-    Cohesion,
-    /// φ, degrees.
-    FrictionAngleDeg,
-    /// kc.
-    Kc,
-    /// kφ.
-    Kphi,
-    /// n.
-    N,
-    /// K1.
-    K1,
-    /// K2.
-    K2,
-    /// Wong and Reece's a0.
-    ThetaMA0,
-    /// Wong and Reece's a1.
-    ThetaMA1,
-    /// Ding's slip-sinkage n1.
-    SlipSinkageN1,
-}
-
-/// An operating input a sweep can vary.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum OperatingField {
-    /// The slip.
-    Slip,
-    /// The operating x.
-    X,
-    /// The slope, degrees.
-    SlopeDeg,
-}
-
-/// A vehicle input a sweep can vary.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum VehicleField {
-    /// The gross weight.
-    Weight,
-    /// The track or tyre-print width.
-    Width,
-    /// The track length, or one tyre's print length.
-    Length,
-    /// The rigid-wheel diameter (wheeled vehicles).
-    Diameter,
-    /// The grouser or tread height.
-    GrouserHeight,
-    /// The internal resistance, a fraction of the weight.
-    InternalResistance,
-}
-
-/// What an axis varies.
-#[derive(Debug, Clone, PartialEq)]
-pub enum SweepPath {
-    /// A soil input.
-    Soil(SoilField),
-    /// An operating input.
-    Operating(OperatingField),
-    /// A vehicle input, of every vehicle (`None`) or of the one named.
-    Vehicle(Option<String>, VehicleField),
 }
 
 /// One axis: `count` values from `start` to `end`, ends included, in the scenario's units.
@@ -169,7 +104,7 @@ impl Axis {
             ))
         })?;
         Ok(Axis {
-            path: parse_path(name.trim()).map_err(fail)?,
+            path: SweepPath::parse(name.trim()).map_err(fail)?,
             name: name.trim().to_owned(),
             start: number(start, "START")?,
             end: number(end, "END")?,
@@ -185,93 +120,6 @@ impl Axis {
             self.start + (self.end - self.start) * f64::from(k) / f64::from(self.count - 1)
         }
     }
-}
-
-/// The vehicle fields of `vehicle.FIELD` and `vehicle[NAME].FIELD`.
-const VEHICLE_FIELDS: [&str; 6] = [
-    "weight",
-    "width",
-    "length",
-    "diameter",
-    "grouser_height",
-    "internal_resistance",
-];
-
-/// Every PATH of every vehicle and the soil and operating ones, for suggestions.
-const PATH_NAMES: [&str; 19] = [
-    "soil.cohesion",
-    "soil.friction_angle_deg",
-    "soil.kc",
-    "soil.kphi",
-    "soil.n",
-    "soil.k1",
-    "soil.k2",
-    "soil.theta_m_a0",
-    "soil.theta_m_a1",
-    "soil.slip_sinkage_n1",
-    "operating.slip",
-    "operating.x",
-    "operating.slope_deg",
-    "vehicle.weight",
-    "vehicle.width",
-    "vehicle.length",
-    "vehicle.diameter",
-    "vehicle.grouser_height",
-    "vehicle.internal_resistance",
-];
-
-fn parse_path(name: &str) -> Result<SweepPath, String> {
-    let vehicle_field = |field: &str| match field {
-        "weight" => Some(VehicleField::Weight),
-        "width" => Some(VehicleField::Width),
-        "length" => Some(VehicleField::Length),
-        "diameter" => Some(VehicleField::Diameter),
-        "grouser_height" => Some(VehicleField::GrouserHeight),
-        "internal_resistance" => Some(VehicleField::InternalResistance),
-        _ => None,
-    };
-    let path = match name {
-        "soil.cohesion" => SweepPath::Soil(SoilField::Cohesion),
-        "soil.friction_angle_deg" => SweepPath::Soil(SoilField::FrictionAngleDeg),
-        "soil.kc" => SweepPath::Soil(SoilField::Kc),
-        "soil.kphi" => SweepPath::Soil(SoilField::Kphi),
-        "soil.n" => SweepPath::Soil(SoilField::N),
-        "soil.k1" => SweepPath::Soil(SoilField::K1),
-        "soil.k2" => SweepPath::Soil(SoilField::K2),
-        "soil.theta_m_a0" => SweepPath::Soil(SoilField::ThetaMA0),
-        "soil.theta_m_a1" => SweepPath::Soil(SoilField::ThetaMA1),
-        "soil.slip_sinkage_n1" => SweepPath::Soil(SoilField::SlipSinkageN1),
-        "operating.slip" => SweepPath::Operating(OperatingField::Slip),
-        "operating.x" => SweepPath::Operating(OperatingField::X),
-        "operating.slope_deg" => SweepPath::Operating(OperatingField::SlopeDeg),
-        _ => {
-            if let Some(field) = name.strip_prefix("vehicle.").and_then(vehicle_field) {
-                SweepPath::Vehicle(None, field)
-            } else if let Some(rest) = name.strip_prefix("vehicle[") {
-                let (vehicle, field) = rest
-                    .split_once("].")
-                    .ok_or_else(|| format!("expected vehicle[NAME].FIELD, got {name:?}"))?;
-                let field = vehicle_field(field).ok_or_else(|| {
-                    let hint = crate::suggest::suggestion(field, &VEHICLE_FIELDS)
-                        .map_or_else(String::new, |s| format!(" (did you mean {s:?}?)"));
-                    let (last, rest) = VEHICLE_FIELDS.split_last().unwrap_or((&"", &[]));
-                    format!(
-                        "{field:?} is not a vehicle field a sweep can vary{hint}: {} or {last}",
-                        rest.join(", ")
-                    )
-                })?;
-                SweepPath::Vehicle(Some(vehicle.to_owned()), field)
-            } else {
-                let hint = crate::suggest::suggestion(name, &PATH_NAMES)
-                    .map_or_else(String::new, |s| format!(" (did you mean {s:?}?)"));
-                return Err(format!(
-                    "unknown PATH {name:?}{hint}: allowed {} or vehicle[NAME].FIELD",
-                    PATH_NAMES.join(", ")
-                ));
-            }
-        }
-    };
-    Ok(path)
 }
 
 /// The summary of one vehicle's configurations.
@@ -493,6 +341,8 @@ pub type CsvSink<'a, E> = &'a mut dyn FnMut(&str) -> Result<(), E>;
 pub struct Sweep {
     scenario: Scenario,
     axes: Vec<Axis>,
+    /// Every axis's PATH, in the axes' order.
+    paths: Vec<SweepPath>,
     /// Every axis's values, computed once.
     tables: Vec<Vec<f64>>,
     combinations: u64,
@@ -658,7 +508,7 @@ impl Current {
 /// Whether two axes set the same value of some configuration (the same soil or operating
 /// input, or the same field of a vehicle that both name or that one names and the other
 /// applies to every vehicle).
-fn overlap(a: &SweepPath, b: &SweepPath) -> bool {
+pub(crate) fn overlap(a: &SweepPath, b: &SweepPath) -> bool {
     match (a, b) {
         (SweepPath::Vehicle(m, f), SweepPath::Vehicle(n, g)) => {
             f == g && (m.is_none() || n.is_none() || m == n)
@@ -728,6 +578,7 @@ impl Sweep {
             .collect();
         Ok(Sweep {
             scenario,
+            paths: axes.iter().map(|a| a.path.clone()).collect(),
             axes,
             tables,
             combinations,
@@ -747,37 +598,13 @@ impl Sweep {
         let units = self.scenario.units;
         let mut header = String::from("vehicle");
         for axis in &self.axes {
-            let _ = write!(header, ",{} [{}]", axis.name, self.axis_unit(&axis.path));
+            let _ = write!(header, ",{} [{}]", axis.name, axis.path.unit(units));
         }
         for row in self.rows {
             let _ = write!(header, ",{} [{}]", row.key(), row.unit_in(units));
         }
         header.push('\n');
         header
-    }
-
-    fn axis_unit(&self, path: &SweepPath) -> &'static str {
-        let units = self.scenario.units;
-        match path {
-            SweepPath::Soil(SoilField::Cohesion) => Dimension::Pressure.unit(units),
-            SweepPath::Soil(SoilField::FrictionAngleDeg)
-            | SweepPath::Operating(OperatingField::SlopeDeg) => "deg",
-            SweepPath::Soil(SoilField::Kc) => ModulusUnit::Kc.unit(units),
-            SweepPath::Soil(SoilField::Kphi) => ModulusUnit::Kphi.unit(units),
-            SweepPath::Soil(
-                SoilField::N
-                | SoilField::K2
-                | SoilField::ThetaMA0
-                | SoilField::ThetaMA1
-                | SoilField::SlipSinkageN1,
-            )
-            | SweepPath::Operating(OperatingField::Slip)
-            | SweepPath::Vehicle(_, VehicleField::InternalResistance) => "-",
-            SweepPath::Soil(SoilField::K1) => Dimension::InverseLength.unit(units),
-            SweepPath::Operating(OperatingField::X) => Dimension::Length.unit(units),
-            SweepPath::Vehicle(_, VehicleField::Weight) => Dimension::Force.unit(units),
-            SweepPath::Vehicle(_, _) => Dimension::Length.unit(units),
-        }
     }
 
     /// Runs the sweep on `threads` threads (0: all cores). With `csv`, every configuration's
@@ -1022,8 +849,8 @@ impl Sweep {
         while combo < range.end {
             // The soil: rebuilt only when a soil value changes.
             if cached.is_none() || plan.soil_last.is_some_and(|last| last >= from) {
-                let params = self.soil_params(base_soil, &values);
-                let wheel = self.wong_reece(base_wheel, &values);
+                let params = inputs::soil_params(units, base_soil, &self.paths, &values);
+                let wheel = inputs::wong_reece(base_wheel, &self.paths, &values);
                 if cached.as_ref().is_none_or(|(p, _)| *p != (params, wheel)) {
                     let [a0, a1, n1] = wheel;
                     let context = Soil::new(params)
@@ -1038,7 +865,7 @@ impl Sweep {
             let context = cached.as_ref().and_then(|(_, c)| c.as_ref());
             // (Along a segment of an operating axis, the operating points are computed below.)
             if !inner_operating && plan.operating_last.is_some_and(|last| last >= from) {
-                operating = self.operating(&values);
+                operating = inputs::operating(units, scenario.operating, &self.paths, &values);
             }
             let first = inner.map_or(0, |a| index[a] as usize);
             let length = if segments {
@@ -1050,7 +877,12 @@ impl Sweep {
                 operatings.clear();
                 for k in first..first + length {
                     values[a] = self.tables[a][k];
-                    operatings.push(self.operating(&values));
+                    operatings.push(inputs::operating(
+                        units,
+                        scenario.operating,
+                        &self.paths,
+                        &values,
+                    ));
                 }
                 values[a] = self.tables[a][first];
             }
@@ -1260,7 +1092,10 @@ impl Sweep {
     fn apply(&self, now: &mut Current, values: &[f64], plan: &Plan) -> bool {
         if let Some(moved) = now.moved.take() {
             let from = if now.whole { moved } else { 0 };
-            now.whole = self.apply_vehicle(&mut now.vehicle, values, &plan.position, from);
+            let units = self.scenario.units;
+            now.whole = inputs::apply_vehicle(units, &mut now.vehicle, &self.paths, values, |a| {
+                plan.position[a] < from
+            });
         }
         now.whole
     }
@@ -1286,109 +1121,6 @@ impl Sweep {
             }
         }
         text.push('\n');
-    }
-
-    /// The soil's parameters with the soil axes' values, converted to the internal system.
-    fn soil_params(&self, base: SoilParams, values: &[f64]) -> SoilParams {
-        let units = self.scenario.units;
-        let mut p = base;
-        let pressure = |v: f64| Dimension::Pressure.to_internal(v, self.scenario.units);
-        // n first: kc and kφ convert from SI with the configuration's n.
-        for (axis, &v) in self.axes.iter().zip(values) {
-            if axis.path == SweepPath::Soil(SoilField::N) {
-                p.n = v;
-            }
-        }
-        for (axis, &v) in self.axes.iter().zip(values) {
-            match axis.path {
-                SweepPath::Soil(SoilField::Cohesion) => p.cohesion = pressure(v),
-                SweepPath::Soil(SoilField::FrictionAngleDeg) => p.friction_angle_deg = v,
-                SweepPath::Soil(SoilField::Kc) => p.kc = ModulusUnit::Kc.to_internal(v, p.n, units),
-                SweepPath::Soil(SoilField::Kphi) => {
-                    p.kphi = ModulusUnit::Kphi.to_internal(v, p.n, units)
-                }
-                SweepPath::Soil(SoilField::K1) => {
-                    p.k1 = Dimension::InverseLength.to_internal(v, units)
-                }
-                SweepPath::Soil(SoilField::K2) => p.k2 = v,
-                _ => {}
-            }
-        }
-        p
-    }
-
-    /// Wong and Reece's coefficients [a0, a1, n1] with the soil axes' values (validated when
-    /// the soil is built).
-    fn wong_reece(&self, base: WongReece, values: &[f64]) -> [f64; 3] {
-        let mut w = [base.theta_m_a0(), base.theta_m_a1(), base.slip_sinkage_n1()];
-        for (axis, &v) in self.axes.iter().zip(values) {
-            match axis.path {
-                SweepPath::Soil(SoilField::ThetaMA0) => w[0] = v,
-                SweepPath::Soil(SoilField::ThetaMA1) => w[1] = v,
-                SweepPath::Soil(SoilField::SlipSinkageN1) => w[2] = v,
-                _ => {}
-            }
-        }
-        w
-    }
-
-    /// The operating point with the operating axes' values; `None` when one is invalid.
-    fn operating(&self, values: &[f64]) -> Option<Operating> {
-        let mut operating = self.scenario.operating;
-        for (axis, &v) in self.axes.iter().zip(values) {
-            operating = match axis.path {
-                SweepPath::Operating(OperatingField::Slip) => operating.with_slip(v).ok()?,
-                SweepPath::Operating(OperatingField::X) => operating
-                    .with_x(Dimension::Length.to_internal(v, self.scenario.units))
-                    .ok()?,
-                SweepPath::Operating(OperatingField::SlopeDeg) => operating.with_slope(v).ok()?,
-                _ => operating,
-            };
-        }
-        Some(operating)
-    }
-
-    /// Sets the values of the vehicle axes that apply to `vehicle` and sit at iteration
-    /// positions `from` and inwards, in place; false when one is invalid for it (the
-    /// configuration is then skipped).
-    fn apply_vehicle(
-        &self,
-        vehicle: &mut Vehicle,
-        values: &[f64],
-        position: &[usize],
-        from: usize,
-    ) -> bool {
-        let units = self.scenario.units;
-        for (a, (axis, &v)) in self.axes.iter().zip(values).enumerate() {
-            let SweepPath::Vehicle(name, field) = &axis.path else {
-                continue;
-            };
-            if position[a] < from {
-                continue;
-            }
-            if name.as_deref().is_some_and(|n| n != vehicle.name()) {
-                continue;
-            }
-            let length = Dimension::Length.to_internal(v, units);
-            let applied = match field {
-                VehicleField::Weight => vehicle.set_weight(Dimension::Force.to_internal(v, units)),
-                VehicleField::Width => vehicle.set_gear_value(GearField::Width, length),
-                VehicleField::Length => vehicle.set_gear_value(GearField::Length, length),
-                VehicleField::GrouserHeight => {
-                    vehicle.set_gear_value(GearField::GrouserHeight, length)
-                }
-                VehicleField::InternalResistance => vehicle.set_internal_resistance(v),
-                // A track has no wheel diameter: the axis applies to wheeled vehicles only.
-                VehicleField::Diameter => match vehicle.kind() {
-                    bekker_vehicle::Kind::Wheeled => vehicle.set_diameter(length),
-                    bekker_vehicle::Kind::Track => Ok(()),
-                },
-            };
-            if applied.is_err() {
-                return false;
-            }
-        }
-        true
     }
 }
 

@@ -1,0 +1,89 @@
+//! `bdtm risk`: Monte Carlo over a scenario's `[uncertainty]` table, printed or written, with
+//! its charts.
+
+use std::path::PathBuf;
+
+use bekker_report::{Axis, Risk, RiskOptions, risk_charts, risk_grid_chart};
+
+use super::args::{RiskArgs, RiskFormat};
+use super::output::{Failure, emit, json_text, load_uncertain, not_an_input};
+
+/// The most worker threads a run starts.
+const MAX_THREADS: usize = 256;
+
+/// Runs the analysis `args` describes; the text is the report (and the charts written).
+pub(crate) fn risk(args: &RiskArgs) -> Result<(String, Option<PathBuf>), Failure> {
+    let format = args.resolved_format()?;
+    let input = |e: &dyn std::fmt::Display| Failure::Input(e.to_string());
+    if args.threads > MAX_THREADS {
+        return Err(Failure::Input(format!(
+            "--threads {}: at most {MAX_THREADS} (0 takes every core of the machine)",
+            args.threads
+        )));
+    }
+    if let Some(output) = &args.output {
+        not_an_input(output, &[&args.scenario])?;
+    }
+    let (scenario, uncertainty) = load_uncertain(&args.scenario)?;
+    let shown = args.scenario.display();
+    let risk =
+        Risk::new(scenario, &uncertainty).map_err(|e| Failure::Input(format!("{shown}: {e}")))?;
+    let options = RiskOptions {
+        samples: args.samples,
+        seed: args.seed,
+        sobol: !args.no_sobol,
+        target_width: args.target_ci,
+    };
+    let axes = args
+        .vary
+        .iter()
+        .map(|spec| Axis::parse(spec))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| input(&e))?;
+    let units = risk.scenario().units;
+    let (text, charts) = if axes.is_empty() {
+        let report = risk.run(&options, args.threads).map_err(|e| input(&e))?;
+        let text = match format {
+            RiskFormat::Table => report.render_text(),
+            RiskFormat::Json => json_text(&report)?,
+            RiskFormat::Csv => report.render_csv(),
+        };
+        let charts = match &args.chart {
+            Some(_) => risk_charts(&report).map_err(|e| input(&e))?,
+            None => Vec::new(),
+        };
+        (text, charts)
+    } else {
+        let grid = risk
+            .run_grid(&axes, &options, args.threads)
+            .map_err(|e| input(&e))?;
+        let axis_units: Vec<&str> = axes.iter().map(|a| a.path.unit(units)).collect();
+        let text = match format {
+            RiskFormat::Table => grid.render_text(),
+            RiskFormat::Json => json_text(&grid)?,
+            RiskFormat::Csv => grid.render_csv(&axis_units),
+        };
+        let charts = match &args.chart {
+            Some(_) => vec![risk_grid_chart(&grid, &axes, units).map_err(|e| input(&e))?],
+            None => Vec::new(),
+        };
+        (text, charts)
+    };
+    let mut written = String::new();
+    if let Some(dir) = &args.chart {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| Failure::Io(format!("cannot create {}: {e}", dir.display())))?;
+        for file in charts {
+            for (extension, body) in [("svg", &file.svg), ("csv", &file.csv)] {
+                let target = dir.join(format!("{}.{extension}", file.stem));
+                not_an_input(&target, &[&args.scenario])?;
+                emit(body, Some(&target))?;
+                written.push_str(&format!("wrote {}\n", target.display()));
+            }
+        }
+    }
+    if !written.is_empty() {
+        eprint!("{written}");
+    }
+    Ok((text, args.output.clone()))
+}

@@ -1,0 +1,449 @@
+//! The inputs a sweep or a risk analysis can vary, named by PATHs (`soil.kphi`,
+//! `vehicle[rover].weight`), and the one place where a PATH's value, in a scenario's units,
+//! is applied to the soil, the operating point or a vehicle. `bdtm sweep`'s axes and the
+//! `[uncertainty]` table of a scenario file are keyed by these PATHs.
+
+use bekker_shear::ShearInput;
+use bekker_soil::{SoilInput, SoilParams, WongReece};
+use bekker_vehicle::{Gear, GearField, Vehicle, VehicleInput};
+
+use crate::model::{Dimension, ModulusUnit, Operating, OperatingInput, Scenario, UnitSystem};
+
+/// A soil input a sweep or a risk analysis can vary.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SoilField {
+    /// c.
+    Cohesion,
+    /// φ, degrees.
+    FrictionAngleDeg,
+    /// kc.
+    Kc,
+    /// kφ.
+    Kphi,
+    /// n.
+    N,
+    /// K1.
+    K1,
+    /// K2.
+    K2,
+    /// Wong and Reece's a0.
+    ThetaMA0,
+    /// Wong and Reece's a1.
+    ThetaMA1,
+    /// Ding's slip-sinkage n1.
+    SlipSinkageN1,
+}
+
+/// An operating input a sweep or a risk analysis can vary.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OperatingField {
+    /// The slip.
+    Slip,
+    /// The operating x.
+    X,
+    /// The slope, degrees.
+    SlopeDeg,
+}
+
+/// A vehicle input a sweep or a risk analysis can vary.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VehicleField {
+    /// The gross weight.
+    Weight,
+    /// The track or tyre-print width.
+    Width,
+    /// The track length, or one tyre's print length.
+    Length,
+    /// The rigid-wheel diameter (wheeled vehicles).
+    Diameter,
+    /// The grouser or tread height.
+    GrouserHeight,
+    /// The internal resistance, a fraction of the weight.
+    InternalResistance,
+}
+
+/// What an axis varies.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SweepPath {
+    /// A soil input.
+    Soil(SoilField),
+    /// An operating input.
+    Operating(OperatingField),
+    /// A vehicle input, of every vehicle (`None`) or of the one named.
+    Vehicle(Option<String>, VehicleField),
+}
+
+/// The vehicle fields of `vehicle.FIELD` and `vehicle[NAME].FIELD`.
+pub(crate) const VEHICLE_FIELDS: [&str; 6] = [
+    "weight",
+    "width",
+    "length",
+    "diameter",
+    "grouser_height",
+    "internal_resistance",
+];
+
+/// Every PATH of every vehicle and the soil and operating ones, for suggestions.
+pub(crate) const PATH_NAMES: [&str; 19] = [
+    "soil.cohesion",
+    "soil.friction_angle_deg",
+    "soil.kc",
+    "soil.kphi",
+    "soil.n",
+    "soil.k1",
+    "soil.k2",
+    "soil.theta_m_a0",
+    "soil.theta_m_a1",
+    "soil.slip_sinkage_n1",
+    "operating.slip",
+    "operating.x",
+    "operating.slope_deg",
+    "vehicle.weight",
+    "vehicle.width",
+    "vehicle.length",
+    "vehicle.diameter",
+    "vehicle.grouser_height",
+    "vehicle.internal_resistance",
+];
+
+pub(crate) fn parse_path(name: &str) -> Result<SweepPath, String> {
+    let vehicle_field = |field: &str| match field {
+        "weight" => Some(VehicleField::Weight),
+        "width" => Some(VehicleField::Width),
+        "length" => Some(VehicleField::Length),
+        "diameter" => Some(VehicleField::Diameter),
+        "grouser_height" => Some(VehicleField::GrouserHeight),
+        "internal_resistance" => Some(VehicleField::InternalResistance),
+        _ => None,
+    };
+    let path = match name {
+        "soil.cohesion" => SweepPath::Soil(SoilField::Cohesion),
+        "soil.friction_angle_deg" => SweepPath::Soil(SoilField::FrictionAngleDeg),
+        "soil.kc" => SweepPath::Soil(SoilField::Kc),
+        "soil.kphi" => SweepPath::Soil(SoilField::Kphi),
+        "soil.n" => SweepPath::Soil(SoilField::N),
+        "soil.k1" => SweepPath::Soil(SoilField::K1),
+        "soil.k2" => SweepPath::Soil(SoilField::K2),
+        "soil.theta_m_a0" => SweepPath::Soil(SoilField::ThetaMA0),
+        "soil.theta_m_a1" => SweepPath::Soil(SoilField::ThetaMA1),
+        "soil.slip_sinkage_n1" => SweepPath::Soil(SoilField::SlipSinkageN1),
+        "operating.slip" => SweepPath::Operating(OperatingField::Slip),
+        "operating.x" => SweepPath::Operating(OperatingField::X),
+        "operating.slope_deg" => SweepPath::Operating(OperatingField::SlopeDeg),
+        _ => {
+            if let Some(field) = name.strip_prefix("vehicle.").and_then(vehicle_field) {
+                SweepPath::Vehicle(None, field)
+            } else if let Some(rest) = name.strip_prefix("vehicle[") {
+                let (vehicle, field) = rest
+                    .split_once("].")
+                    .ok_or_else(|| format!("expected vehicle[NAME].FIELD, got {name:?}"))?;
+                let field = vehicle_field(field).ok_or_else(|| {
+                    let hint = crate::suggest::suggestion(field, &VEHICLE_FIELDS)
+                        .map_or_else(String::new, |s| format!(" (did you mean {s:?}?)"));
+                    let (last, rest) = VEHICLE_FIELDS.split_last().unwrap_or((&"", &[]));
+                    format!(
+                        "{field:?} is not a vehicle field a sweep can vary{hint}: {} or {last}",
+                        rest.join(", ")
+                    )
+                })?;
+                SweepPath::Vehicle(Some(vehicle.to_owned()), field)
+            } else {
+                let hint = crate::suggest::suggestion(name, &PATH_NAMES)
+                    .map_or_else(String::new, |s| format!(" (did you mean {s:?}?)"));
+                return Err(format!(
+                    "unknown PATH {name:?}{hint}: allowed {} or vehicle[NAME].FIELD",
+                    PATH_NAMES.join(", ")
+                ));
+            }
+        }
+    };
+    Ok(path)
+}
+
+impl SweepPath {
+    /// Reads a PATH (`soil.kphi`, `operating.slip`, `vehicle.weight`,
+    /// `vehicle[rover].width`); the error says what is allowed, with a suggestion when a
+    /// known PATH is close.
+    ///
+    /// ```
+    /// use bekker_report::{SoilField, SweepPath};
+    /// assert_eq!(SweepPath::parse("soil.kphi"), Ok(SweepPath::Soil(SoilField::Kphi)));
+    /// assert!(SweepPath::parse("soil.kpi").unwrap_err().contains("soil.kphi"));
+    /// ```
+    pub fn parse(name: &str) -> Result<SweepPath, String> {
+        parse_path(name)
+    }
+
+    /// The range a value of this input may take, unit-free (the bounds are 0, 1, 90° and
+    /// infinity, which no unit changes): `(0, inf)`, `[0, 90)`, …, as the crate that
+    /// validates the input states it.
+    pub fn allowed(&self) -> &'static str {
+        match self {
+            SweepPath::Soil(field) => match field.input() {
+                Ok(input) => input.allowed(),
+                Err(input) => input.allowed(),
+            },
+            SweepPath::Operating(OperatingField::Slip) => "[0, 1]",
+            SweepPath::Operating(OperatingField::X) => OperatingInput::X.allowed(),
+            SweepPath::Operating(OperatingField::SlopeDeg) => OperatingInput::SlopeDeg.allowed(),
+            SweepPath::Vehicle(_, field) => field.input().allowed(),
+        }
+    }
+
+    /// Whether `value` lies in [`SweepPath::allowed`] (NaN and infinities never do). A value
+    /// inside may still be refused in combination with others (an x beyond the track, kc and
+    /// kφ both 0).
+    pub fn contains(&self, value: f64) -> bool {
+        match self {
+            SweepPath::Soil(field) => match field.input() {
+                Ok(input) => input.contains(value),
+                Err(input) => input.contains(value),
+            },
+            SweepPath::Operating(OperatingField::Slip) => {
+                value.is_finite() && (0.0..=1.0).contains(&value)
+            }
+            SweepPath::Operating(OperatingField::X) => OperatingInput::X.contains(value),
+            SweepPath::Operating(OperatingField::SlopeDeg) => {
+                OperatingInput::SlopeDeg.contains(value)
+            }
+            SweepPath::Vehicle(_, field) => field.input().contains(value),
+        }
+    }
+
+    /// The ends of [`SweepPath::allowed`] as numbers (`inf` for an open top).
+    pub(crate) fn bounds(&self) -> (f64, f64) {
+        let allowed = self.allowed();
+        let inner = allowed.trim_matches(|c| "[]()".contains(c));
+        let mut ends = inner.split(',').map(|t| t.trim().parse::<f64>());
+        match (ends.next(), ends.next()) {
+            (Some(Ok(low)), Some(Ok(high))) => (low, high),
+            _ => (f64::NEG_INFINITY, f64::INFINITY),
+        }
+    }
+
+    /// The unit of the input's values in `units`.
+    pub fn unit(&self, units: UnitSystem) -> &'static str {
+        match self {
+            SweepPath::Soil(SoilField::Cohesion) => Dimension::Pressure.unit(units),
+            SweepPath::Soil(SoilField::FrictionAngleDeg)
+            | SweepPath::Operating(OperatingField::SlopeDeg) => "deg",
+            SweepPath::Soil(SoilField::Kc) => ModulusUnit::Kc.unit(units),
+            SweepPath::Soil(SoilField::Kphi) => ModulusUnit::Kphi.unit(units),
+            SweepPath::Soil(
+                SoilField::N
+                | SoilField::K2
+                | SoilField::ThetaMA0
+                | SoilField::ThetaMA1
+                | SoilField::SlipSinkageN1,
+            )
+            | SweepPath::Operating(OperatingField::Slip)
+            | SweepPath::Vehicle(_, VehicleField::InternalResistance) => "-",
+            SweepPath::Soil(SoilField::K1) => Dimension::InverseLength.unit(units),
+            SweepPath::Operating(OperatingField::X) => Dimension::Length.unit(units),
+            SweepPath::Vehicle(_, VehicleField::Weight) => Dimension::Force.unit(units),
+            SweepPath::Vehicle(_, _) => Dimension::Length.unit(units),
+        }
+    }
+
+    /// Whether this input is a value of the vehicle named `name` (a vehicle PATH without a
+    /// name is a value of every vehicle).
+    pub(crate) fn touches(&self, name: &str) -> bool {
+        match self {
+            SweepPath::Vehicle(vehicle, _) => vehicle.as_deref().is_none_or(|n| n == name),
+            _ => true,
+        }
+    }
+
+    /// The scenario's value of this input, in the scenario's units: for a vehicle PATH the
+    /// values of the vehicles it names, in their order; empty when the scenario has none (an
+    /// operating x the vehicles take from themselves, a track's diameter).
+    pub fn nominal(&self, scenario: &Scenario) -> Vec<f64> {
+        let units = scenario.units;
+        let soil = scenario.soil.params();
+        let wheel = scenario.soil.wong_reece();
+        let operating = &scenario.operating;
+        let single = |v: Option<f64>| v.into_iter().collect::<Vec<f64>>();
+        match self {
+            SweepPath::Soil(field) => vec![match field {
+                SoilField::Cohesion => Dimension::Pressure.from_internal(soil.cohesion, units),
+                SoilField::FrictionAngleDeg => soil.friction_angle_deg,
+                SoilField::Kc => ModulusUnit::Kc.from_internal(soil.kc, soil.n, units),
+                SoilField::Kphi => ModulusUnit::Kphi.from_internal(soil.kphi, soil.n, units),
+                SoilField::N => soil.n,
+                SoilField::K1 => Dimension::InverseLength.from_internal(soil.k1, units),
+                SoilField::K2 => soil.k2,
+                SoilField::ThetaMA0 => wheel.theta_m_a0(),
+                SoilField::ThetaMA1 => wheel.theta_m_a1(),
+                SoilField::SlipSinkageN1 => wheel.slip_sinkage_n1(),
+            }],
+            SweepPath::Operating(OperatingField::Slip) => vec![operating.slip().get()],
+            SweepPath::Operating(OperatingField::X) => single(
+                operating
+                    .x()
+                    .map(|x| Dimension::Length.from_internal(x, units)),
+            ),
+            SweepPath::Operating(OperatingField::SlopeDeg) => vec![operating.slope_deg()],
+            SweepPath::Vehicle(_, field) => scenario
+                .vehicles
+                .iter()
+                .filter(|v| self.touches(v.name()))
+                .filter_map(|v| {
+                    let length = |x: f64| Dimension::Length.from_internal(x, units);
+                    let footprint = v.footprint();
+                    match field {
+                        VehicleField::Weight => {
+                            Some(Dimension::Force.from_internal(v.weight(), units))
+                        }
+                        VehicleField::Width => Some(length(footprint.width)),
+                        VehicleField::Length => Some(length(match v.gear() {
+                            Gear::Track { length, .. } => length,
+                            Gear::Wheeled { print_length, .. } => print_length,
+                        })),
+                        VehicleField::Diameter => v.diameter().map(length),
+                        VehicleField::GrouserHeight => Some(length(v.grouser_height())),
+                        VehicleField::InternalResistance => {
+                            Some(v.internal_resistance().unwrap_or(0.0))
+                        }
+                    }
+                })
+                .collect(),
+        }
+    }
+}
+
+impl SoilField {
+    /// The crate input that validates this field's values.
+    fn input(self) -> Result<SoilInput, ShearInput> {
+        Ok(match self {
+            SoilField::Cohesion => SoilInput::Cohesion,
+            SoilField::FrictionAngleDeg => SoilInput::FrictionAngleDeg,
+            SoilField::Kc => SoilInput::Kc,
+            SoilField::Kphi => SoilInput::Kphi,
+            SoilField::N => SoilInput::N,
+            SoilField::K1 => return Err(ShearInput::K1),
+            SoilField::K2 => return Err(ShearInput::K2),
+            SoilField::ThetaMA0 => SoilInput::ThetaMA0,
+            SoilField::ThetaMA1 => SoilInput::ThetaMA1,
+            SoilField::SlipSinkageN1 => SoilInput::SlipSinkageN1,
+        })
+    }
+}
+
+impl VehicleField {
+    /// The vehicle input that validates this field's values.
+    fn input(self) -> VehicleInput {
+        match self {
+            VehicleField::Weight => VehicleInput::Weight,
+            VehicleField::Width => VehicleInput::Width,
+            VehicleField::Length => VehicleInput::Length,
+            VehicleField::Diameter => VehicleInput::Diameter,
+            VehicleField::GrouserHeight => VehicleInput::GrouserHeight,
+            VehicleField::InternalResistance => VehicleInput::InternalResistance,
+        }
+    }
+}
+
+/// The soil's parameters with the soil PATHs' `values` (in `units`), converted to the
+/// internal system; n first, since kc and kφ convert from SI with the sample's n.
+pub(crate) fn soil_params(
+    units: UnitSystem,
+    base: SoilParams,
+    paths: &[SweepPath],
+    values: &[f64],
+) -> SoilParams {
+    let mut p = base;
+    let pressure = |v: f64| Dimension::Pressure.to_internal(v, units);
+    for (path, &v) in paths.iter().zip(values) {
+        if *path == SweepPath::Soil(SoilField::N) {
+            p.n = v;
+        }
+    }
+    for (path, &v) in paths.iter().zip(values) {
+        match path {
+            SweepPath::Soil(SoilField::Cohesion) => p.cohesion = pressure(v),
+            SweepPath::Soil(SoilField::FrictionAngleDeg) => p.friction_angle_deg = v,
+            SweepPath::Soil(SoilField::Kc) => p.kc = ModulusUnit::Kc.to_internal(v, p.n, units),
+            SweepPath::Soil(SoilField::Kphi) => {
+                p.kphi = ModulusUnit::Kphi.to_internal(v, p.n, units)
+            }
+            SweepPath::Soil(SoilField::K1) => p.k1 = Dimension::InverseLength.to_internal(v, units),
+            SweepPath::Soil(SoilField::K2) => p.k2 = v,
+            _ => {}
+        }
+    }
+    p
+}
+
+/// Wong and Reece's coefficients [a0, a1, n1] with the soil PATHs' `values` (validated when
+/// the soil is built).
+pub(crate) fn wong_reece(base: WongReece, paths: &[SweepPath], values: &[f64]) -> [f64; 3] {
+    let mut w = [base.theta_m_a0(), base.theta_m_a1(), base.slip_sinkage_n1()];
+    for (path, &v) in paths.iter().zip(values) {
+        match path {
+            SweepPath::Soil(SoilField::ThetaMA0) => w[0] = v,
+            SweepPath::Soil(SoilField::ThetaMA1) => w[1] = v,
+            SweepPath::Soil(SoilField::SlipSinkageN1) => w[2] = v,
+            _ => {}
+        }
+    }
+    w
+}
+
+/// The operating point with the operating PATHs' `values` (in `units`); `None` when one is
+/// invalid.
+pub(crate) fn operating(
+    units: UnitSystem,
+    base: Operating,
+    paths: &[SweepPath],
+    values: &[f64],
+) -> Option<Operating> {
+    let mut operating = base;
+    for (path, &v) in paths.iter().zip(values) {
+        operating = match path {
+            SweepPath::Operating(OperatingField::Slip) => operating.with_slip(v).ok()?,
+            SweepPath::Operating(OperatingField::X) => operating
+                .with_x(Dimension::Length.to_internal(v, units))
+                .ok()?,
+            SweepPath::Operating(OperatingField::SlopeDeg) => operating.with_slope(v).ok()?,
+            _ => operating,
+        };
+    }
+    Some(operating)
+}
+
+/// Sets, in place, the values of the vehicle PATHs that apply to `vehicle`, skipping the
+/// PATHs whose index `skip` picks; false when one is invalid for it (the configuration is
+/// then refused, and the vehicle may be left partly changed).
+pub(crate) fn apply_vehicle(
+    units: UnitSystem,
+    vehicle: &mut Vehicle,
+    paths: &[SweepPath],
+    values: &[f64],
+    skip: impl Fn(usize) -> bool,
+) -> bool {
+    for (a, (path, &v)) in paths.iter().zip(values).enumerate() {
+        let SweepPath::Vehicle(name, field) = path else {
+            continue;
+        };
+        if skip(a) || name.as_deref().is_some_and(|n| n != vehicle.name()) {
+            continue;
+        }
+        let length = Dimension::Length.to_internal(v, units);
+        let applied = match field {
+            VehicleField::Weight => vehicle.set_weight(Dimension::Force.to_internal(v, units)),
+            VehicleField::Width => vehicle.set_gear_value(GearField::Width, length),
+            VehicleField::Length => vehicle.set_gear_value(GearField::Length, length),
+            VehicleField::GrouserHeight => vehicle.set_gear_value(GearField::GrouserHeight, length),
+            VehicleField::InternalResistance => vehicle.set_internal_resistance(v),
+            // A track has no wheel diameter: the PATH applies to wheeled vehicles only.
+            VehicleField::Diameter => match vehicle.kind() {
+                bekker_vehicle::Kind::Wheeled => vehicle.set_diameter(length),
+                bekker_vehicle::Kind::Track => Ok(()),
+            },
+        };
+        if applied.is_err() {
+            return false;
+        }
+    }
+    true
+}

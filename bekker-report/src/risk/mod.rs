@@ -1,0 +1,1124 @@
+//! Monte Carlo over a scenario's uncertain inputs: the probability of GO (DP > 0) with its
+//! Wilson interval, P(CI > VCI1) and P(CI > VCI50), quantiles of DP/W, sinkage and drawbar
+//! pull, and the first-order and total Sobol indices of DP/W, which say which input to
+//! measure better.
+//!
+//! Every sample is evaluated by the model's own stages ([`crate::model::stages`]: the soil
+//! context, geometry, load, kinematics and pulls, the closed-form rows of a vehicle), so a
+//! sample's rows are `bdtm run`'s for the scenario with the sample's values. The samples come
+//! in blocks; block k draws from ChaCha8 seeded with the seed on stream k, so one seed gives
+//! the same numbers on any number of threads.
+//!
+//! With Sobol indices, each of the `samples` rows of Saltelli's design (2002) draws two
+//! independent samples A and B and evaluates f(A), f(B) and f(A_B^i) for every input i (A
+//! with its i-th latent score taken from B): (d + 2) evaluations a row. The probabilities
+//! and quantiles are those of the A samples. With correlated inputs the scores swapped are
+//! the independent factors of the copula's Cholesky decomposition, in the order of the
+//! `[uncertainty]` table: the first input of a correlated group carries what it shares with
+//! the later ones (Mara and Tarantola's "full" index), the later ones their own part only.
+
+use std::time::Instant;
+
+use bekker_soil::{Soil, WongReece};
+use bekker_vehicle::Vehicle;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::Serialize;
+use serde::ser::{SerializeMap, SerializeStruct};
+use thiserror::Error;
+
+use crate::inputs::{self, SweepPath};
+use crate::model::stages::{Geometry, Kinematics, Load, Pulls, SoilContext, VehicleTerms};
+use crate::model::{Dimension, Operating, Scenario, UnitSystem};
+use crate::sweep::Axis;
+use crate::uncertainty::{Distribution, Uncertainty};
+
+mod render;
+mod sample;
+mod stats;
+
+use sample::{Joint, Marginal};
+use stats::SobolSums;
+
+/// Why a risk analysis could not be set up or run. Each names the `[uncertainty]` entry or
+/// option it is about.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum RiskError {
+    /// An entry of the `[uncertainty]` table cannot be used with the scenario.
+    #[error("uncertainty.\"{entry}\": {message}")]
+    Entry {
+        /// The entry's PATH as written.
+        entry: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A correlation cannot be used.
+    #[error("uncertainty.correlation: {message}")]
+    Correlation {
+        /// What is wrong, naming the pair.
+        message: String,
+    },
+    /// The table has no entry.
+    #[error(
+        "the scenario has no [uncertainty] entry: add one, e.g. \"soil.kphi\" = {{ dist = \"normal\", cv = 0.2 }}"
+    )]
+    Empty,
+    /// An option is out of range.
+    #[error("{option} = {value} is out of range: allowed {allowed}")]
+    Option {
+        /// The option (`--samples`).
+        option: &'static str,
+        /// The value given.
+        value: String,
+        /// The allowed range.
+        allowed: String,
+    },
+    /// The joint distribution leaves the allowed ranges so often that a sample could not be
+    /// drawn.
+    #[error(
+        "no sample inside the allowed ranges after {tries} draws: the distributions of {inputs} leave them too often together; narrow them"
+    )]
+    Support {
+        /// How many draws were tried.
+        tries: u32,
+        /// The inputs, named.
+        inputs: String,
+    },
+    /// A `--vary` axis also names an uncertain input whose distribution is given by its
+    /// ends, which would not move with it.
+    #[error("--vary {axis}: {message}")]
+    Axis {
+        /// The axis as written.
+        axis: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The thread pool could not be built.
+    #[error("could not start the threads: {0}")]
+    Threads(String),
+}
+
+/// How to run a risk analysis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RiskOptions {
+    /// The number of samples (rows of the design), in [10, 10^8].
+    pub samples: u64,
+    /// The seed of the generator.
+    pub seed: u64,
+    /// Whether to compute the Sobol indices ((d + 2) evaluations a sample instead of 1).
+    pub sobol: bool,
+    /// When given, the samples grow until every P(GO) interval is narrower than this (in
+    /// (0, 1)), up to [`RiskOptions::MAX_SAMPLES`].
+    pub target_width: Option<f64>,
+}
+
+impl RiskOptions {
+    /// The default number of samples.
+    pub const DEFAULT_SAMPLES: u64 = 100_000;
+    /// The most samples a run takes (each holds three single-precision values per vehicle
+    /// for the quantiles: 1.2 GB a vehicle at this count).
+    pub const MAX_SAMPLES: u64 = 100_000_000;
+    /// The fewest samples a run takes.
+    pub const MIN_SAMPLES: u64 = 10;
+
+    /// 10^5 samples with Sobol indices, seed 1.
+    pub fn new() -> RiskOptions {
+        RiskOptions {
+            samples: RiskOptions::DEFAULT_SAMPLES,
+            seed: 1,
+            sobol: true,
+            target_width: None,
+        }
+    }
+
+    fn check(&self) -> Result<(), RiskError> {
+        if !(RiskOptions::MIN_SAMPLES..=RiskOptions::MAX_SAMPLES).contains(&self.samples) {
+            return Err(RiskError::Option {
+                option: "--samples",
+                value: self.samples.to_string(),
+                allowed: format!(
+                    "[{}, {}]",
+                    RiskOptions::MIN_SAMPLES,
+                    RiskOptions::MAX_SAMPLES
+                ),
+            });
+        }
+        if let Some(w) = self.target_width
+            && !(w > 0.0 && w < 1.0)
+        {
+            return Err(RiskError::Option {
+                option: "--target-ci",
+                value: w.to_string(),
+                allowed: "(0, 1), the width of the 95 % interval of P(GO)".to_owned(),
+            });
+        }
+        Ok(())
+    }
+}
+
+impl Default for RiskOptions {
+    fn default() -> RiskOptions {
+        RiskOptions::new()
+    }
+}
+
+/// The 5, 25, 50, 75 and 95 % quantiles of a quantity, in the report's units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Quantiles(pub [f64; 5]);
+
+impl Quantiles {
+    /// The probabilities, in percent.
+    pub const PERCENT: [u32; 5] = [5, 25, 50, 75, 95];
+}
+
+impl Serialize for Quantiles {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_map(Some(5))?;
+        for (p, v) in Quantiles::PERCENT.iter().zip(self.0) {
+            map.serialize_entry(&p.to_string(), &v)?;
+        }
+        map.end()
+    }
+}
+
+/// The Sobol indices of DP/W for one input, with their 95 % bootstrap intervals.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SobolIndex {
+    /// The first-order index S_i: the share of DP/W's variance that the input alone explains.
+    pub first: f64,
+    /// The total index S_Ti: the share it takes part in, interactions included.
+    pub total: f64,
+    /// The 95 % interval of `first`.
+    pub first_interval: [f64; 2],
+    /// The 95 % interval of `total`.
+    pub total_interval: [f64; 2],
+}
+
+/// A histogram of the DP/W samples, for the chart.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Histogram {
+    /// The lower end of the first bin.
+    pub low: f64,
+    /// The width of a bin.
+    pub width: f64,
+    /// The number of samples in each bin.
+    pub counts: Vec<u64>,
+    /// Samples below the first bin and above the last (the 0.5 % tails are left out).
+    pub outside: [u64; 2],
+}
+
+/// One vehicle's risk.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VehicleRisk {
+    /// The vehicle's name.
+    pub name: String,
+    /// The samples evaluated (of A): the others the model refused (see `refused`).
+    pub evaluated: u64,
+    /// Samples whose rows the model refused (a row not finite, an x beyond the contact).
+    pub refused: u64,
+    /// P(DP > 0).
+    pub p_go: f64,
+    /// Its 95 % Wilson interval.
+    pub p_go_interval: [f64; 2],
+    /// P(CI > VCI1), with WES data.
+    pub p_vci1: Option<f64>,
+    /// P(CI > VCI50), with WES data.
+    pub p_vci50: Option<f64>,
+    /// Quantiles of DP/W.
+    pub dp_per_weight: Option<Quantiles>,
+    /// Quantiles of the sinkage, in the report's length unit.
+    pub sinkage: Option<Quantiles>,
+    /// Quantiles of the drawbar pull, in the report's force unit.
+    pub drawbar_pull: Option<Quantiles>,
+    /// The Sobol indices of DP/W, per uncertain input in the table's order (empty without
+    /// Sobol indices or when DP/W does not vary).
+    pub sobol: Vec<(String, SobolIndex)>,
+    /// Design rows left out of the Sobol sums because a swapped sample fell outside an
+    /// allowed range or was refused.
+    pub sobol_dropped: u64,
+    /// DP/W's histogram.
+    pub histogram: Option<Histogram>,
+}
+
+/// A risk analysis's result.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RiskReport {
+    /// The samples (rows of the design).
+    pub samples: u64,
+    /// The seed.
+    pub seed: u64,
+    /// Draws refused for lying outside an allowed range, and drawn again.
+    pub redrawn: u64,
+    /// Evaluations of one vehicle for one sample, the Sobol design's included.
+    pub evaluations: u64,
+    /// The wall time, seconds.
+    pub seconds: f64,
+    /// The uncertain inputs, as written.
+    pub inputs: Vec<String>,
+    /// The report's unit system.
+    pub units: UnitSystem,
+    /// Per vehicle, in the scenario's order.
+    pub vehicles: Vec<VehicleRisk>,
+}
+
+impl RiskReport {
+    /// Evaluations per second.
+    pub fn samples_per_second(&self) -> f64 {
+        if self.seconds > 0.0 {
+            self.evaluations as f64 / self.seconds
+        } else {
+            0.0
+        }
+    }
+
+    /// The widest P(GO) interval of the vehicles.
+    pub fn widest_interval(&self) -> f64 {
+        self.vehicles
+            .iter()
+            .map(|v| v.p_go_interval[1] - v.p_go_interval[0])
+            .fold(0.0, f64::max)
+    }
+}
+
+/// A prepared risk analysis: a scenario and the joint distribution of its uncertain inputs.
+#[derive(Debug, Clone)]
+pub struct Risk {
+    scenario: Scenario,
+    uncertainty: Uncertainty,
+    joint: Joint,
+    names: Vec<String>,
+}
+
+impl Risk {
+    /// Checks `uncertainty` against `scenario`: every entry names an input the scenario has,
+    /// once; a distribution around it that leaves at least 0.1 % in the allowed range; the
+    /// correlations pair two entries, once, and form a positive definite matrix.
+    ///
+    /// ```
+    /// use bekker_report::{Distribution, Risk, RiskOptions, Scenario, Spread, SweepPath};
+    /// use bekker_report::{Uncertain, Uncertainty};
+    /// let uncertainty = Uncertainty {
+    ///     inputs: vec![Uncertain {
+    ///         path: SweepPath::parse("soil.kphi")?,
+    ///         name: "soil.kphi".into(),
+    ///         distribution: Distribution::Lognormal(Spread::Cv(0.3)),
+    ///     }],
+    ///     correlations: vec![],
+    /// };
+    /// let risk = Risk::new(Scenario::spreadsheet()?, &uncertainty)?;
+    /// let options = RiskOptions { samples: 2000, ..RiskOptions::new() };
+    /// let report = risk.run(&options, 1)?;
+    /// // The golden case's vehicles cross its soil whatever kφ within 30 %.
+    /// assert!(report.vehicles.iter().all(|v| v.p_go > 0.99));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn new(scenario: Scenario, uncertainty: &Uncertainty) -> Result<Risk, RiskError> {
+        if uncertainty.inputs.is_empty() {
+            return Err(RiskError::Empty);
+        }
+        let mut marginals = Vec::new();
+        let mut paths: Vec<SweepPath> = Vec::new();
+        let mut names: Vec<String> = Vec::new();
+        for entry in &uncertainty.inputs {
+            let fail = |message: String| RiskError::Entry {
+                entry: entry.name.clone(),
+                message,
+            };
+            if let SweepPath::Vehicle(Some(name), _) = &entry.path
+                && !scenario.vehicles.iter().any(|v| v.name() == name)
+            {
+                let names: Vec<&str> = scenario.vehicles.iter().map(Vehicle::name).collect();
+                return Err(fail(format!(
+                    "no vehicle named {name:?}: the scenario has {}",
+                    names.join(", ")
+                )));
+            }
+            if let Some(other) = uncertainty.inputs[..marginals.len()]
+                .iter()
+                .find(|o| crate::sweep::overlap(&o.path, &entry.path))
+            {
+                return Err(fail(format!(
+                    "it sets a value that \"{}\" already sets: give each value one distribution",
+                    other.name
+                )));
+            }
+            let nominal = entry.path.nominal(&scenario);
+            let value = match nominal.as_slice() {
+                [] => {
+                    return Err(fail(
+                        "the scenario gives no value for it to vary around (an operating x the vehicles take from themselves, or a diameter no vehicle has)".to_owned(),
+                    ));
+                }
+                [first, rest @ ..] => {
+                    if rest.iter().any(|v| v != first) {
+                        return Err(fail(format!(
+                            "the vehicles it names have different values ({}): name one vehicle, vehicle[NAME].FIELD",
+                            nominal
+                                .iter()
+                                .map(|v| v.to_string())
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        )));
+                    }
+                    *first
+                }
+            };
+            let marginal = Marginal::new(entry.distribution, value).map_err(fail)?;
+            let (low, high) = entry.path.bounds();
+            let mass = marginal.mass(low, high);
+            if mass.is_nan() || mass < 1e-3 {
+                return Err(fail(format!(
+                    "less than 0.1 % of the {} distribution around {value} lies in the allowed range {}",
+                    entry.distribution.name(),
+                    entry.path.allowed()
+                )));
+            }
+            marginals.push(marginal);
+            paths.push(entry.path.clone());
+            names.push(entry.name.clone());
+        }
+        let d = marginals.len();
+        let cholesky = if uncertainty.correlations.is_empty() {
+            None
+        } else {
+            let mut matrix = vec![0.0; d * d];
+            for i in 0..d {
+                matrix[i * d + i] = 1.0;
+            }
+            let index = |name: &str| {
+                names.iter().position(|n| n == name).ok_or_else(|| RiskError::Correlation {
+                    message: format!(
+                        "{name:?} is not an entry of the [uncertainty] table: the entries are {}",
+                        names.join(", ")
+                    ),
+                })
+            };
+            for c in &uncertainty.correlations {
+                let (i, j) = (index(&c.a)?, index(&c.b)?);
+                let pair = format!("[{:?}, {:?}, {}]", c.a, c.b, c.rho);
+                if i == j {
+                    return Err(RiskError::Correlation {
+                        message: format!("{pair} pairs an input with itself"),
+                    });
+                }
+                if c.rho.is_nan() || c.rho.abs() > 1.0 {
+                    return Err(RiskError::Correlation {
+                        message: format!("{pair}: ρ must lie in [-1, 1]"),
+                    });
+                }
+                if matrix[i * d + j] != 0.0 {
+                    return Err(RiskError::Correlation {
+                        message: format!("{pair}: the pair is given twice"),
+                    });
+                }
+                matrix[i * d + j] = c.rho;
+                matrix[j * d + i] = c.rho;
+            }
+            Some(sample::cholesky(&matrix, d).map_err(|row| {
+                // The pair of that row with the strongest correlation is the likeliest culprit.
+                let partner = (0..row)
+                    .max_by(|&a, &b| {
+                        matrix[row * d + a]
+                            .abs()
+                            .total_cmp(&matrix[row * d + b].abs())
+                    })
+                    .unwrap_or(0);
+                RiskError::Correlation {
+                    message: format!(
+                        "the correlations are not positive definite (a Cholesky factor does not exist) once \"{}\" is added: check its pair with \"{}\" (ρ = {}) and the correlations around them",
+                        names[row],
+                        names[partner],
+                        matrix[row * d + partner]
+                    ),
+                }
+            })?)
+        };
+        Ok(Risk {
+            scenario,
+            uncertainty: uncertainty.clone(),
+            joint: Joint {
+                marginals,
+                paths,
+                cholesky,
+            },
+            names,
+        })
+    }
+
+    /// The scenario.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// Runs the analysis on `threads` threads (0: all cores).
+    pub fn run(&self, options: &RiskOptions, threads: usize) -> Result<RiskReport, RiskError> {
+        options.check()?;
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|e| RiskError::Threads(e.to_string()))?;
+        let start = Instant::now();
+        let mut options = *options;
+        let mut report = pool.install(|| self.run_once(&options))?;
+        // With a target width, as many samples again as the widest interval asks for, from
+        // the same seed: the report is then the one `--samples` of that count gives.
+        if let Some(target) = options.target_width {
+            for _ in 0..8 {
+                let widest = report.widest_interval();
+                if widest < target || options.samples == RiskOptions::MAX_SAMPLES {
+                    break;
+                }
+                let grow = (widest / target).powi(2) * 1.1;
+                options.samples = ((options.samples as f64 * grow).ceil() as u64)
+                    .clamp(options.samples + 1, RiskOptions::MAX_SAMPLES);
+                report = pool.install(|| self.run_once(&options))?;
+            }
+        }
+        report.seconds = start.elapsed().as_secs_f64();
+        Ok(report)
+    }
+
+    /// The analysis at every point of a design grid: the scenario with the axes' values
+    /// (in the scenario's units, the last axis fastest), the uncertain inputs around them.
+    /// A point whose scenario is invalid carries the error in words.
+    pub fn run_grid(
+        &self,
+        axes: &[Axis],
+        options: &RiskOptions,
+        threads: usize,
+    ) -> Result<Grid, RiskError> {
+        options.check()?;
+        for axis in axes {
+            if let Some(entry) = self
+                .uncertainty
+                .inputs
+                .iter()
+                .find(|e| crate::sweep::overlap(&e.path, &axis.path))
+                && matches!(
+                    entry.distribution,
+                    Distribution::Uniform { .. } | Distribution::Triangular { .. }
+                )
+            {
+                return Err(RiskError::Axis {
+                    axis: axis.name.clone(),
+                    message: format!(
+                        "\"{}\" is uncertain with a {} distribution between fixed ends, which would not move with the axis: give it a normal or lognormal distribution, or vary another input",
+                        entry.name,
+                        entry.distribution.name()
+                    ),
+                });
+            }
+        }
+        // The sweep checks the axes (vehicle names, overlaps, size).
+        crate::sweep::Sweep::new(self.scenario.clone(), axes.to_vec(), false).map_err(|e| {
+            RiskError::Axis {
+                axis: axes.first().map_or_else(String::new, |a| a.name.clone()),
+                message: e.to_string(),
+            }
+        })?;
+        let start = Instant::now();
+        let count: u64 = axes.iter().map(|a| u64::from(a.count)).product();
+        let paths: Vec<SweepPath> = axes.iter().map(|a| a.path.clone()).collect();
+        let mut points = Vec::new();
+        for combo in 0..count {
+            let mut rest = combo;
+            let mut values = vec![0.0; axes.len()];
+            for (a, axis) in axes.iter().enumerate().rev() {
+                let n = u64::from(axis.count);
+                values[a] = axis.value((rest % n) as u32);
+                rest /= n;
+            }
+            let result = match self.at(&paths, &values) {
+                Ok(risk) => risk.run(options, threads).map_err(|e| e.to_string()),
+                Err(message) => Err(message),
+            };
+            points.push(GridPoint {
+                at: axes.iter().map(|a| a.name.clone()).zip(values).collect(),
+                result,
+            });
+        }
+        Ok(Grid {
+            points,
+            seconds: start.elapsed().as_secs_f64(),
+        })
+    }
+
+    /// This analysis on the scenario with `values` of `paths` (in the scenario's units).
+    fn at(&self, paths: &[SweepPath], values: &[f64]) -> Result<Risk, String> {
+        let s = &self.scenario;
+        let units = s.units;
+        let params = inputs::soil_params(units, s.soil.params(), paths, values);
+        let [a0, a1, n1] = inputs::wong_reece(s.soil.wong_reece(), paths, values);
+        let soil = Soil::new(params)
+            .and_then(|soil| Ok(soil.with_wong_reece(WongReece::new(a0, a1, n1)?)))
+            .map_err(|e| format!("soil: {e}"))?;
+        let operating = inputs::operating(units, s.operating, paths, values)
+            .ok_or_else(|| "an operating value is out of range".to_owned())?;
+        let mut vehicles = s.vehicles.clone();
+        for v in &mut vehicles {
+            if !inputs::apply_vehicle(units, v, paths, values, |_| false) {
+                return Err(format!(
+                    "a value is out of range for vehicle '{}'",
+                    v.name()
+                ));
+            }
+        }
+        let scenario = Scenario {
+            soil,
+            operating,
+            vehicles,
+            units,
+            notes: s.notes.clone(),
+        };
+        Risk::new(scenario, &self.uncertainty).map_err(|e| e.to_string())
+    }
+
+    /// One run of `options.samples`, on the current thread pool.
+    fn run_once(&self, options: &RiskOptions) -> Result<RiskReport, RiskError> {
+        let n = options.samples;
+        let vehicles = self.scenario.vehicles.len();
+        let block = n.div_ceil(256).max(8);
+        let blocks = n.div_ceil(block);
+        let window = (rayon::current_num_threads() as u64 * 4).max(1);
+        let per_sample = if options.sobol {
+            self.joint.dimension() as u64 + 2
+        } else {
+            1
+        };
+        // The quantile samples, reserved at their final size: blocks are appended in order.
+        let capacity = usize::try_from(n).unwrap_or(usize::MAX);
+        let mut kept: Vec<[Vec<f32>; 3]> = (0..vehicles)
+            .map(|_| std::array::from_fn(|_| Vec::with_capacity(capacity)))
+            .collect();
+        let mut totals: Vec<Tally> = (0..vehicles)
+            .map(|_| Tally::new(self.joint.dimension()))
+            .collect();
+        let mut sobol_blocks: Vec<Vec<SobolSums>> = vec![Vec::new(); vehicles];
+        let mut redrawn = 0;
+        let mut first = 0;
+        while first < blocks {
+            let last = (first + window).min(blocks);
+            let parts: Vec<Result<BlockResult, RiskError>> = (first..last)
+                .into_par_iter()
+                .map(|b| {
+                    let range = b * block..((b + 1) * block).min(n);
+                    self.run_block(b, range, options)
+                })
+                .collect();
+            for part in parts {
+                let part = part?;
+                redrawn += part.redrawn;
+                for (v, tally) in part.tallies.into_iter().enumerate() {
+                    let [dpw, sinkage, dp] = &tally.kept;
+                    kept[v][0].extend_from_slice(dpw);
+                    kept[v][1].extend_from_slice(sinkage);
+                    kept[v][2].extend_from_slice(dp);
+                    sobol_blocks[v].push(tally.sobol.clone());
+                    totals[v].merge(tally);
+                }
+            }
+            first = last;
+        }
+        let units = self.scenario.units;
+        let d = self.joint.dimension();
+        let results = self
+            .scenario
+            .vehicles
+            .iter()
+            .zip(totals)
+            .zip(kept)
+            .zip(sobol_blocks)
+            .enumerate()
+            .map(|(v, (((vehicle, tally), kept), blocks))| {
+                let [mut dpw, mut sinkage, mut dp] = kept;
+                let histogram = histogram(&mut dpw);
+                let ps = [0.05, 0.25, 0.5, 0.75, 0.95];
+                let convert = |q: Option<[f64; 5]>, dimension: Dimension| {
+                    q.map(|q| Quantiles(q.map(|x| dimension.from_internal(x, units))))
+                };
+                let sobol = if options.sobol {
+                    match tally.sobol.indices() {
+                        Some(indices) => {
+                            let intervals =
+                                stats::bootstrap(&blocks, d, options.seed ^ (v as u64) << 32);
+                            self.names
+                                .iter()
+                                .cloned()
+                                .zip(indices.into_iter().zip(intervals))
+                                .map(|(name, ((first, total), (fi, ti)))| {
+                                    (
+                                        name,
+                                        SobolIndex {
+                                            first,
+                                            total,
+                                            first_interval: fi,
+                                            total_interval: ti,
+                                        },
+                                    )
+                                })
+                                .collect()
+                        }
+                        None => Vec::new(),
+                    }
+                } else {
+                    Vec::new()
+                };
+                let share = |count: u64, of: u64| (of > 0).then(|| count as f64 / of as f64);
+                VehicleRisk {
+                    name: vehicle.name().to_owned(),
+                    evaluated: tally.evaluated,
+                    refused: tally.refused,
+                    p_go: share(tally.go, tally.evaluated).unwrap_or(0.0),
+                    p_go_interval: stats::wilson(tally.go, tally.evaluated),
+                    p_vci1: share(tally.vci[0], tally.wes),
+                    p_vci50: share(tally.vci[1], tally.wes),
+                    dp_per_weight: convert(stats::quantiles(&mut dpw, ps), Dimension::Ratio),
+                    sinkage: convert(stats::quantiles(&mut sinkage, ps), Dimension::Length),
+                    drawbar_pull: convert(stats::quantiles(&mut dp, ps), Dimension::Force),
+                    sobol,
+                    sobol_dropped: tally.sobol_dropped,
+                    histogram,
+                }
+            })
+            .collect();
+        Ok(RiskReport {
+            samples: n,
+            seed: options.seed,
+            redrawn,
+            evaluations: n * per_sample * vehicles as u64,
+            seconds: 0.0,
+            inputs: self.names.clone(),
+            units,
+            vehicles: results,
+        })
+    }
+
+    /// The samples `range` of block `b`.
+    fn run_block(
+        &self,
+        b: u64,
+        range: std::ops::Range<u64>,
+        options: &RiskOptions,
+    ) -> Result<BlockResult, RiskError> {
+        let joint = &self.joint;
+        let d = joint.dimension();
+        let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
+        rng.set_stream(b);
+        let mut evaluator = Evaluator::new(self);
+        let vehicles = self.scenario.vehicles.len();
+        let size = (range.end - range.start) as usize;
+        let mut tallies: Vec<Tally> = (0..vehicles)
+            .map(|_| {
+                let mut t = Tally::new(d);
+                for k in &mut t.kept {
+                    k.reserve_exact(size);
+                }
+                t
+            })
+            .collect();
+        let (mut la, mut lb, mut lab) = (vec![0.0; d], vec![0.0; d], vec![0.0; d]);
+        let (mut xa, mut xb, mut xab) = (vec![0.0; d], vec![0.0; d], vec![0.0; d]);
+        let mut fa = vec![None; vehicles];
+        let mut fb = vec![None; vehicles];
+        let mut fs = vec![None; vehicles];
+        let mut fab: Vec<Vec<f64>> = vec![vec![0.0; d]; vehicles];
+        let mut fab_ok = vec![true; vehicles];
+        let mut redrawn = 0;
+        let support = || RiskError::Support {
+            tries: sample::MAX_REDRAWS,
+            inputs: self.names.join(", "),
+        };
+        for _ in range {
+            redrawn += joint.draw(&mut rng, &mut la, &mut xa).ok_or_else(support)?;
+            evaluator.evaluate(&xa, &mut fa);
+            for (tally, outcome) in tallies.iter_mut().zip(&fa) {
+                tally.count(outcome.as_ref());
+            }
+            if !options.sobol {
+                continue;
+            }
+            redrawn += joint.draw(&mut rng, &mut lb, &mut xb).ok_or_else(support)?;
+            evaluator.evaluate(&xb, &mut fb);
+            fab_ok.iter_mut().for_each(|ok| *ok = true);
+            for i in 0..d {
+                lab.copy_from_slice(&la);
+                lab[i] = lb[i];
+                let valid = if joint.cholesky.is_none() {
+                    // Independent inputs: only the i-th value changes, to B's, which is valid.
+                    xab.copy_from_slice(&xa);
+                    xab[i] = xb[i];
+                    true
+                } else {
+                    joint.values(&lab, &mut xab)
+                };
+                if !valid {
+                    fab_ok.iter_mut().for_each(|ok| *ok = false);
+                    continue;
+                }
+                evaluator.evaluate(&xab, &mut fs);
+                for v in 0..vehicles {
+                    match fs[v] {
+                        Some(o) => fab[v][i] = o.dp_per_weight,
+                        None => fab_ok[v] = false,
+                    }
+                }
+            }
+            for v in 0..vehicles {
+                let tally = &mut tallies[v];
+                match (&fa[v], &fb[v], fab_ok[v]) {
+                    (Some(a), Some(b), true) => {
+                        tally.sobol.add(a.dp_per_weight, b.dp_per_weight, &fab[v])
+                    }
+                    _ => tally.sobol_dropped += 1,
+                }
+            }
+        }
+        Ok(BlockResult { tallies, redrawn })
+    }
+}
+
+/// A design grid's results.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid {
+    /// The points, the last axis fastest.
+    pub points: Vec<GridPoint>,
+    /// The wall time, seconds.
+    pub seconds: f64,
+}
+
+/// One point of a design grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GridPoint {
+    /// The axes' values here, in the scenario's units.
+    pub at: Vec<(String, f64)>,
+    /// The analysis, or why the scenario is invalid here.
+    pub result: Result<RiskReport, String>,
+}
+
+/// What one evaluation of one vehicle gives.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Outcome {
+    drawbar_pull: f64,
+    dp_per_weight: f64,
+    sinkage: f64,
+    margins: Option<(f64, f64)>,
+}
+
+/// One vehicle's counts and kept values over some samples.
+#[derive(Debug, Clone)]
+struct Tally {
+    evaluated: u64,
+    refused: u64,
+    go: u64,
+    /// Samples with WES rows, and how many of them have CI > VCI1 and CI > VCI50.
+    wes: u64,
+    vci: [u64; 2],
+    /// DP/W, sinkage and drawbar pull of each evaluated A sample, in the internal system.
+    kept: [Vec<f32>; 3],
+    sobol: SobolSums,
+    sobol_dropped: u64,
+}
+
+impl Tally {
+    fn new(d: usize) -> Tally {
+        Tally {
+            evaluated: 0,
+            refused: 0,
+            go: 0,
+            wes: 0,
+            vci: [0; 2],
+            kept: [Vec::new(), Vec::new(), Vec::new()],
+            sobol: SobolSums::new(d),
+            sobol_dropped: 0,
+        }
+    }
+
+    #[inline]
+    fn count(&mut self, outcome: Option<&Outcome>) {
+        let Some(o) = outcome else {
+            self.refused += 1;
+            return;
+        };
+        self.evaluated += 1;
+        self.go += u64::from(o.drawbar_pull > 0.0);
+        if let Some((one, fifty)) = o.margins {
+            self.wes += 1;
+            self.vci[0] += u64::from(one > 0.0);
+            self.vci[1] += u64::from(fifty > 0.0);
+        }
+        self.kept[0].push(o.dp_per_weight as f32);
+        self.kept[1].push(o.sinkage as f32);
+        self.kept[2].push(o.drawbar_pull as f32);
+    }
+
+    /// Adds another tally's counts and Sobol sums (not its kept values, which the caller
+    /// moves).
+    fn merge(&mut self, other: Tally) {
+        self.evaluated += other.evaluated;
+        self.refused += other.refused;
+        self.go += other.go;
+        self.wes += other.wes;
+        self.vci[0] += other.vci[0];
+        self.vci[1] += other.vci[1];
+        self.sobol.merge(&other.sobol);
+        self.sobol_dropped += other.sobol_dropped;
+    }
+}
+
+struct BlockResult {
+    tallies: Vec<Tally>,
+    redrawn: u64,
+}
+
+/// Evaluates samples: the scenario's soil, operating point and vehicles with a sample's
+/// values, through the model's stages. What no uncertain input changes is prepared once.
+struct Evaluator<'r> {
+    risk: &'r Risk,
+    /// The soil context when no soil input is uncertain.
+    fixed_soil: Option<Result<SoilContext, ()>>,
+    soil_uncertain: bool,
+    operating_uncertain: bool,
+    vehicle_uncertain: bool,
+    vehicles: Vec<Vehicle>,
+    /// Each vehicle's terms when neither it nor the operating point is uncertain.
+    terms: Vec<Option<VehicleTerms>>,
+}
+
+impl<'r> Evaluator<'r> {
+    fn new(risk: &'r Risk) -> Evaluator<'r> {
+        let paths = &risk.joint.paths;
+        let soil_uncertain = paths.iter().any(|p| matches!(p, SweepPath::Soil(_)));
+        let s = &risk.scenario;
+        Evaluator {
+            risk,
+            fixed_soil: (!soil_uncertain)
+                .then(|| SoilContext::new(&s.soil, &s.operating).map_err(|_| ())),
+            soil_uncertain,
+            operating_uncertain: paths.iter().any(|p| matches!(p, SweepPath::Operating(_))),
+            vehicle_uncertain: paths.iter().any(|p| matches!(p, SweepPath::Vehicle(..))),
+            vehicles: s.vehicles.clone(),
+            terms: s
+                .vehicles
+                .iter()
+                .map(|v| {
+                    let fixed = !paths
+                        .iter()
+                        .any(|p| matches!(p, SweepPath::Vehicle(..) | SweepPath::Operating(_)));
+                    fixed.then(|| VehicleTerms::new(&s.operating, v))
+                })
+                .collect(),
+        }
+    }
+
+    /// Each vehicle's outcome for the sample `values` (`None` where the model refuses it).
+    #[inline]
+    fn evaluate(&mut self, values: &[f64], out: &mut [Option<Outcome>]) {
+        let risk = self.risk;
+        let s = &risk.scenario;
+        let paths = &risk.joint.paths;
+        let units = s.units;
+        let built;
+        let context = if self.soil_uncertain {
+            let params = inputs::soil_params(units, s.soil.params(), paths, values);
+            let [a0, a1, n1] = inputs::wong_reece(s.soil.wong_reece(), paths, values);
+            built = Soil::new(params)
+                .ok()
+                .zip(WongReece::new(a0, a1, n1).ok())
+                .and_then(|(soil, wheel)| {
+                    SoilContext::new(&soil.with_wong_reece(wheel), &s.operating).ok()
+                });
+            built.as_ref()
+        } else {
+            self.fixed_soil.as_ref().and_then(|c| c.as_ref().ok())
+        };
+        let operating: Option<Operating> = if self.operating_uncertain {
+            inputs::operating(units, s.operating, paths, values)
+        } else {
+            Some(s.operating)
+        };
+        for (v, slot) in out.iter_mut().enumerate() {
+            let vehicle = &mut self.vehicles[v];
+            let applied = !self.vehicle_uncertain
+                || inputs::apply_vehicle(units, vehicle, paths, values, |_| false);
+            *slot = match (context, &operating, applied) {
+                (Some(context), Some(operating), true) => match &self.terms[v] {
+                    Some(terms) => outcome(context, operating, vehicle, terms),
+                    None => outcome(
+                        context,
+                        operating,
+                        vehicle,
+                        &VehicleTerms::new(operating, vehicle),
+                    ),
+                },
+                _ => None,
+            };
+        }
+    }
+}
+
+/// One vehicle's closed-form rows by the model's stages, reduced to what the analysis
+/// keeps; `None` when the report would refuse them.
+#[inline]
+fn outcome(
+    context: &SoilContext,
+    operating: &Operating,
+    vehicle: &Vehicle,
+    terms: &VehicleTerms,
+) -> Option<Outcome> {
+    let geometry = Geometry::new(context, vehicle).ok()?;
+    let load = Load::with_terms(context, operating, vehicle, &geometry, terms).ok()?;
+    let kinematics = Kinematics::new(context, operating, vehicle).ok()?;
+    Pulls::finite(&load, &kinematics)?;
+    Some(Outcome {
+        drawbar_pull: load.drawbar_pull(),
+        dp_per_weight: load.dp_per_weight(),
+        sinkage: load.sinkage(),
+        margins: load.cone_index_margins(),
+    })
+}
+
+/// DP/W's histogram: 40 bins between the 0.5 % and 99.5 % quantiles.
+fn histogram(values: &mut [f32]) -> Option<Histogram> {
+    let [low, high] = stats::quantiles(values, [0.005, 0.995])?;
+    const BINS: usize = 40;
+    let width = if high > low {
+        (high - low) / BINS as f64
+    } else {
+        // Every sample alike: one bin around it.
+        low.abs().max(1e-9) * 1e-3
+    };
+    let mut counts = vec![0u64; BINS];
+    let mut outside = [0u64; 2];
+    for &v in values.iter() {
+        let k = ((f64::from(v) - low) / width).floor();
+        if k < 0.0 {
+            outside[0] += 1;
+        } else if k >= BINS as f64 {
+            // The largest value belongs to the last bin.
+            if f64::from(v) <= high {
+                counts[BINS - 1] += 1;
+            } else {
+                outside[1] += 1;
+            }
+        } else {
+            counts[k as usize] += 1;
+        }
+    }
+    Some(Histogram {
+        low,
+        width,
+        counts,
+        outside,
+    })
+}
+
+impl Serialize for RiskReport {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut s = serializer.serialize_struct("RiskReport", 9)?;
+        s.serialize_field("samples", &self.samples)?;
+        s.serialize_field("seed", &self.seed)?;
+        s.serialize_field("redrawn", &self.redrawn)?;
+        s.serialize_field("evaluations", &self.evaluations)?;
+        s.serialize_field("seconds", &self.seconds)?;
+        s.serialize_field("samples_per_second", &self.samples_per_second())?;
+        s.serialize_field("units", self.units.as_str())?;
+        s.serialize_field("inputs", &self.inputs)?;
+        s.serialize_field("vehicles", &self.vehicles)?;
+        s.end()
+    }
+}
+
+impl Serialize for VehicleRisk {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        struct QuantileTable<'a>(&'a VehicleRisk);
+        impl Serialize for QuantileTable<'_> {
+            fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+                let v = self.0;
+                let mut map = serializer.serialize_map(None)?;
+                map.serialize_entry("dp_per_weight", &v.dp_per_weight)?;
+                map.serialize_entry("sinkage", &v.sinkage)?;
+                map.serialize_entry("drawbar_pull", &v.drawbar_pull)?;
+                map.end()
+            }
+        }
+        struct SobolTable<'a>(&'a [(String, SobolIndex)]);
+        impl Serialize for SobolTable<'_> {
+            fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+                let mut map = serializer.serialize_map(Some(self.0.len()))?;
+                for (name, index) in self.0 {
+                    map.serialize_entry(name, index)?;
+                }
+                map.end()
+            }
+        }
+        let mut s = serializer.serialize_struct("VehicleRisk", 10)?;
+        s.serialize_field("name", &self.name)?;
+        s.serialize_field("evaluated", &self.evaluated)?;
+        s.serialize_field("refused", &self.refused)?;
+        s.serialize_field("p_go", &self.p_go)?;
+        s.serialize_field("p_go_interval", &self.p_go_interval)?;
+        s.serialize_field("p_vci1", &self.p_vci1)?;
+        s.serialize_field("p_vci50", &self.p_vci50)?;
+        s.serialize_field("quantiles", &QuantileTable(self))?;
+        s.serialize_field("sobol", &SobolTable(&self.sobol))?;
+        s.serialize_field("sobol_dropped", &self.sobol_dropped)?;
+        s.end()
+    }
+}
+
+impl Serialize for Grid {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        struct Point<'a>(&'a GridPoint);
+        impl Serialize for Point<'_> {
+            fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+                struct At<'a>(&'a [(String, f64)]);
+                impl Serialize for At<'_> {
+                    fn serialize<S: serde::Serializer>(
+                        &self,
+                        serializer: S,
+                    ) -> Result<S::Ok, S::Error> {
+                        let mut map = serializer.serialize_map(Some(self.0.len()))?;
+                        for (k, v) in self.0 {
+                            map.serialize_entry(k, v)?;
+                        }
+                        map.end()
+                    }
+                }
+                let mut map = serializer.serialize_map(None)?;
+                map.serialize_entry("at", &At(&self.0.at))?;
+                match &self.0.result {
+                    Ok(report) => {
+                        map.serialize_entry("samples", &report.samples)?;
+                        map.serialize_entry("seed", &report.seed)?;
+                        map.serialize_entry("redrawn", &report.redrawn)?;
+                        map.serialize_entry("vehicles", &report.vehicles)?;
+                    }
+                    Err(message) => map.serialize_entry("error", message)?,
+                }
+                map.end()
+            }
+        }
+        let evaluations: u64 = self
+            .points
+            .iter()
+            .filter_map(|p| p.result.as_ref().ok())
+            .map(|r| r.evaluations)
+            .sum();
+        let mut map = serializer.serialize_map(None)?;
+        map.serialize_entry("evaluations", &evaluations)?;
+        map.serialize_entry("seconds", &self.seconds)?;
+        map.serialize_entry(
+            "samples_per_second",
+            &if self.seconds > 0.0 {
+                evaluations as f64 / self.seconds
+            } else {
+                0.0
+            },
+        )?;
+        let points: Vec<Point> = self.points.iter().map(Point).collect();
+        map.serialize_entry("grid", &points)?;
+        map.end()
+    }
+}

@@ -1,0 +1,271 @@
+//! Drawing the uncertain inputs: each marginal as a function of a standard normal score, the
+//! scores correlated through the Cholesky factor of the copula's correlation matrix, and a
+//! draw outside an input's allowed range redrawn whole.
+
+use rand::Rng;
+use rand_distr::StandardNormal;
+
+use crate::inputs::SweepPath;
+use crate::uncertainty::{Distribution, Spread};
+
+/// The standard normal distribution function Φ(z).
+pub(crate) fn normal_cdf(z: f64) -> f64 {
+    0.5 * libm::erfc(-z / std::f64::consts::SQRT_2)
+}
+
+/// One input's distribution, as a function of a standard normal score.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Marginal {
+    Normal { mean: f64, sd: f64 },
+    Lognormal { mu: f64, sigma: f64 },
+    Uniform { low: f64, high: f64 },
+    Triangular { low: f64, mode: f64, high: f64 },
+}
+
+impl Marginal {
+    /// The marginal of `distribution` around `nominal`; `Err` says what is wrong with the two.
+    pub(crate) fn new(distribution: Distribution, nominal: f64) -> Result<Marginal, String> {
+        let sd_of = |spread: Spread| match spread {
+            Spread::Sd(sd) => sd,
+            Spread::Cv(cv) => cv * nominal.abs(),
+        };
+        let inside = |low: f64, high: f64| {
+            if (low..=high).contains(&nominal) {
+                Ok(())
+            } else {
+                Err(format!(
+                    "the scenario's value {nominal} lies outside [{low}, {high}]: a distribution is around the scenario's value"
+                ))
+            }
+        };
+        let marginal = match distribution {
+            Distribution::Normal(spread) => {
+                let sd = sd_of(spread);
+                if !(sd > 0.0 && sd.is_finite()) {
+                    return Err(format!(
+                        "cv of a scenario value {nominal} gives sd = {sd}: give sd instead"
+                    ));
+                }
+                Marginal::Normal { mean: nominal, sd }
+            }
+            Distribution::Lognormal(spread) => {
+                if nominal.is_nan() || nominal <= 0.0 {
+                    return Err(format!(
+                        "a lognormal input needs a scenario value > 0, not {nominal}"
+                    ));
+                }
+                let cv = match spread {
+                    Spread::Cv(cv) => cv,
+                    Spread::Sd(sd) => sd / nominal,
+                };
+                let sigma2 = (cv * cv).ln_1p();
+                if !(sigma2 > 0.0 && sigma2.is_finite()) {
+                    return Err(format!("cv = {cv} gives no spread"));
+                }
+                Marginal::Lognormal {
+                    mu: nominal.ln() - sigma2 / 2.0,
+                    sigma: sigma2.sqrt(),
+                }
+            }
+            Distribution::Uniform { low, high } => {
+                inside(low, high)?;
+                Marginal::Uniform { low, high }
+            }
+            Distribution::Triangular { low, mode, high } => {
+                inside(low, high)?;
+                Marginal::Triangular { low, mode, high }
+            }
+        };
+        Ok(marginal)
+    }
+
+    /// The value at normal score `z`.
+    #[inline]
+    pub(crate) fn at(&self, z: f64) -> f64 {
+        match *self {
+            Marginal::Normal { mean, sd } => mean + sd * z,
+            Marginal::Lognormal { mu, sigma } => (mu + sigma * z).exp(),
+            Marginal::Uniform { low, high } => low + (high - low) * normal_cdf(z),
+            Marginal::Triangular { low, mode, high } => triangular(low, mode, high, normal_cdf(z)),
+        }
+    }
+
+    /// The probability that a value lies in [low, high].
+    pub(crate) fn mass(&self, low: f64, high: f64) -> f64 {
+        let cdf = |x: f64| match *self {
+            Marginal::Normal { mean, sd } => normal_cdf((x - mean) / sd),
+            Marginal::Lognormal { mu, sigma } => {
+                if x <= 0.0 {
+                    0.0
+                } else {
+                    normal_cdf((x.ln() - mu) / sigma)
+                }
+            }
+            Marginal::Uniform { low, high } => ((x - low) / (high - low)).clamp(0.0, 1.0),
+            Marginal::Triangular { low, mode, high } => {
+                if x <= low {
+                    0.0
+                } else if x >= high {
+                    1.0
+                } else if x <= mode {
+                    (x - low).powi(2) / ((high - low) * (mode - low))
+                } else {
+                    1.0 - (high - x).powi(2) / ((high - low) * (high - mode))
+                }
+            }
+        };
+        cdf(high) - cdf(low)
+    }
+}
+
+/// The inverse distribution function of the triangular distribution at u in [0, 1].
+fn triangular(low: f64, mode: f64, high: f64, u: f64) -> f64 {
+    let width = high - low;
+    let split = (mode - low) / width;
+    if u < split {
+        low + (u * width * (mode - low)).sqrt()
+    } else {
+        high - ((1.0 - u) * width * (high - mode)).sqrt()
+    }
+}
+
+/// The most draws of one sample before the run is refused (a distribution that leaves the
+/// allowed range this often is refused when the analysis is set up, on its own; together
+/// inputs could still do it).
+pub(crate) const MAX_REDRAWS: u32 = 10_000;
+
+/// The uncertain inputs' joint distribution.
+#[derive(Debug, Clone)]
+pub(crate) struct Joint {
+    pub(crate) marginals: Vec<Marginal>,
+    pub(crate) paths: Vec<SweepPath>,
+    /// The lower Cholesky factor of the scores' correlation matrix, row-major, when there
+    /// are correlations.
+    pub(crate) cholesky: Option<Vec<f64>>,
+}
+
+impl Joint {
+    pub(crate) fn dimension(&self) -> usize {
+        self.marginals.len()
+    }
+
+    /// Independent standard normal scores into `latent`.
+    #[inline]
+    pub(crate) fn latent<R: Rng>(&self, rng: &mut R, latent: &mut [f64]) {
+        for e in latent.iter_mut() {
+            *e = rng.sample(StandardNormal);
+        }
+    }
+
+    /// The inputs' values of latent scores, into `values`; false when one lies outside its
+    /// allowed range.
+    #[inline]
+    pub(crate) fn values(&self, latent: &[f64], values: &mut [f64]) -> bool {
+        let d = self.marginals.len();
+        let mut valid = true;
+        for i in 0..d {
+            let z = match &self.cholesky {
+                None => latent[i],
+                Some(l) => (0..=i).map(|j| l[i * d + j] * latent[j]).sum(),
+            };
+            let v = self.marginals[i].at(z);
+            values[i] = v;
+            valid &= self.paths[i].contains(v);
+        }
+        valid
+    }
+
+    /// A draw inside every allowed range, its latent scores in `latent` and values in
+    /// `values`; the number of draws refused before it, or `None` after
+    /// [`MAX_REDRAWS`].
+    pub(crate) fn draw<R: Rng>(
+        &self,
+        rng: &mut R,
+        latent: &mut [f64],
+        values: &mut [f64],
+    ) -> Option<u64> {
+        for redrawn in 0..MAX_REDRAWS {
+            self.latent(rng, latent);
+            if self.values(latent, values) {
+                return Some(u64::from(redrawn));
+            }
+        }
+        None
+    }
+}
+
+/// The lower Cholesky factor of a correlation matrix (row-major, d × d), or the index of the
+/// first row at which the matrix is not positive definite.
+pub(crate) fn cholesky(matrix: &[f64], d: usize) -> Result<Vec<f64>, usize> {
+    let m = nalgebra::DMatrix::from_row_slice(d, d, matrix);
+    match m.clone().cholesky() {
+        Some(c) => {
+            let l = c.l();
+            Ok((0..d)
+                .flat_map(|i| (0..d).map(move |j| (i, j)))
+                .map(|(i, j)| l[(i, j)])
+                .collect())
+        }
+        None => {
+            // The first leading block that is not positive definite names the row.
+            let row = (1..=d)
+                .find(|&k| m.view((0, 0), (k, k)).clone_owned().cholesky().is_none())
+                .unwrap_or(d);
+            Err(row - 1)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_normal_distribution_function_has_its_known_values() {
+        // Φ(0) = 1/2 by symmetry; Φ(1.959963984540054) = 0.975, the two-sided 95 % point
+        // (Abramowitz and Stegun, table 26.1).
+        assert!((normal_cdf(0.0) - 0.5).abs() < 1e-15);
+        assert!((normal_cdf(1.959963984540054) - 0.975).abs() < 1e-12);
+        assert!((normal_cdf(-1.959963984540054) - 0.025).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_triangular_inverse_lands_on_its_ends_and_its_mode() {
+        // u = 0 and u = 1 are the ends; u = (mode − low)/(high − low) is the mode.
+        assert_eq!(triangular(1.0, 2.0, 5.0, 0.0), 1.0);
+        assert_eq!(triangular(1.0, 2.0, 5.0, 1.0), 5.0);
+        assert!((triangular(1.0, 2.0, 5.0, 0.25) - 2.0).abs() < 1e-12);
+        // And inverts the distribution function that `mass` integrates.
+        let m = Marginal::Triangular {
+            low: 1.0,
+            mode: 2.0,
+            high: 5.0,
+        };
+        for u in [0.1, 0.3, 0.7, 0.9] {
+            let x = triangular(1.0, 2.0, 5.0, u);
+            assert!((m.mass(1.0, x) - u).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn a_lognormal_keeps_the_nominal_value_as_its_mean() {
+        // E[exp(μ + σZ)] = exp(μ + σ²/2) = nominal by the construction of μ.
+        let Ok(Marginal::Lognormal { mu, sigma }) =
+            Marginal::new(Distribution::Lognormal(Spread::Cv(0.3)), 20.0)
+        else {
+            panic!("a valid lognormal");
+        };
+        assert!(((mu + sigma * sigma / 2.0).exp() - 20.0).abs() < 1e-12);
+        assert!((sigma * sigma - (1.09f64).ln()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_matrix_that_is_not_positive_definite_names_its_row() {
+        // ρ12 = ρ13 = 0.9 and ρ23 = −0.9 cannot hold together: the 3 × 3 determinant is
+        // 1 − 3·0.81 − 2·0.729 < 0, while the leading 2 × 2 block is fine.
+        let m = [1.0, 0.9, 0.9, 0.9, 1.0, -0.9, 0.9, -0.9, 1.0];
+        assert_eq!(cholesky(&m, 3), Err(2));
+        let l = cholesky(&[1.0, 0.5, 0.5, 1.0], 2).unwrap();
+        assert!((l[2] - 0.5).abs() < 1e-15 && (l[3] - 0.75f64.sqrt()).abs() < 1e-15);
+    }
+}
