@@ -269,8 +269,11 @@ const DISTRIBUTIONS: &str = "\"normal\" (sd or cv), \"lognormal\" (cv or sd), \"
 /// the scenario by `Risk::new`.
 fn read_uncertainty(table: &Table) -> Result<Uncertainty> {
     let mut uncertainty = Uncertainty::default();
+    // `correlation`, or `correlation-NAME` for a list that `bdtm fit` wrote (so that the
+    // lists of several fits can stand in one table).
+    let is_correlation = |key: &str| key == "correlation" || key.starts_with("correlation-");
     for (key, value) in table.map {
-        if key == "correlation" {
+        if is_correlation(key) {
             continue;
         }
         let entry_path = format!("uncertainty.\"{key}\"");
@@ -288,7 +291,7 @@ fn read_uncertainty(table: &Table) -> Result<Uncertainty> {
                 Some(v) if !(v > 0.0 && v.is_finite()) => Err(ScenarioError::OutOfRange {
                     path: entry.path_of(name),
                     value: number_text(v),
-                    allowed: "(0, inf)".to_owned(),
+                    allowed: "a number > 0".to_owned(),
                 }),
                 other => Ok(other),
             }
@@ -388,13 +391,13 @@ fn read_uncertainty(table: &Table) -> Result<Uncertainty> {
             distribution,
         });
     }
-    if let Some(value) = table.get("correlation") {
+    for (list, value) in table.map.iter().filter(|(k, _)| is_correlation(k)) {
         let expected = "an array of [PATH, PATH, rho] triples";
         let Value::Array(items) = value else {
-            return Err(table.type_error("correlation", expected, value));
+            return Err(table.type_error(list, expected, value));
         };
         for (k, item) in items.iter().enumerate() {
-            let path = format!("uncertainty.correlation[{k}]");
+            let path = format!("uncertainty.{list}[{k}]");
             let triple = match item {
                 Value::Array(t) if t.len() == 3 => t,
                 other => {
@@ -406,7 +409,7 @@ fn read_uncertainty(table: &Table) -> Result<Uncertainty> {
                 }
             };
             let name = |v: &Value| match v {
-                Value::String(s) if table.map.contains_key(s) && s != "correlation" => {
+                Value::String(s) if table.map.contains_key(s) && !is_correlation(s) => {
                     Ok(s.clone())
                 }
                 Value::String(s) => Err(ScenarioError::Invalid {

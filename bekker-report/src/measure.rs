@@ -482,6 +482,55 @@ impl FitReport {
                 }
             }
         }
+        out.push_str(&self.uncertainty_toml());
+        out
+    }
+
+    /// The `[uncertainty]` fragment of the fit, for `bdtm risk`: each well-determined
+    /// scenario field with a standard error as a normal distribution with that standard
+    /// deviation around the fitted value, and the correlations of their estimates from the
+    /// fit's covariance. Empty when no field has a standard error.
+    fn uncertainty_toml(&self) -> String {
+        let uncertain: Vec<&FittedParameter> = self
+            .parameters
+            .iter()
+            .filter(|p| p.scenario_field && self.ill_determined(p).is_none())
+            .filter(|p| {
+                p.estimate
+                    .std_error
+                    .is_some_and(|e| e > 0.0 && e.is_finite())
+            })
+            .collect();
+        if uncertain.is_empty() {
+            return String::new();
+        }
+        let mut out = String::from(
+            "\n# The fit's standard errors as distributions around the values above (for bdtm risk).\n[uncertainty]\n",
+        );
+        for p in &uncertain {
+            let sd = p.estimate.std_error.unwrap_or(0.0);
+            let _ = writeln!(
+                out,
+                "\"soil.{}\" = {{ dist = \"normal\", sd = {sd:?} }}    # {}",
+                p.key, p.unit
+            );
+        }
+        let included = |key: &str| uncertain.iter().any(|p| p.key == key);
+        let pairs: Vec<String> = self
+            .quality
+            .correlations
+            .iter()
+            .filter(|(a, b, _)| included(a) && included(b))
+            .map(|(a, b, rho)| format!("[\"soil.{a}\", \"soil.{b}\", {rho:?}]"))
+            .collect();
+        if !pairs.is_empty() {
+            let _ = writeln!(
+                out,
+                "# The correlations of the estimates, from the fit's covariance.\ncorrelation-{} = [{}]",
+                self.kind.name(),
+                pairs.join(", ")
+            );
+        }
         out
     }
 

@@ -288,8 +288,10 @@ fn measurements(name: &str) -> String {
 
 #[test]
 fn fits_go_straight_into_a_scenario() {
-    // The README's recipe: three fits' [soil] fragments, one [soil] header, then the rest.
-    let mut scenario = String::from("units = \"imperial\"\n[soil]\n");
+    // The README's recipe: three fits' [soil] parts under one [soil] header, then their
+    // [uncertainty] parts under one [uncertainty] header, then the rest.
+    let mut soil = String::from("units = \"imperial\"\n[soil]\n");
+    let mut uncertainty = String::from("[uncertainty]\n");
     for (kind, file) in [
         ("bevameter", "plates.csv"),
         ("mohr-coulomb", "shear-box.csv"),
@@ -301,13 +303,16 @@ fn fits_go_straight_into_a_scenario() {
         assert!(fragment.contains("[soil]"));
         let table: toml::Table = fragment.parse().unwrap();
         assert!(table["soil"].as_table().unwrap().len() >= 2);
-        scenario.extend(
-            fragment
+        let (soil_part, uncertainty_part) = fragment.split_once("[uncertainty]\n").unwrap();
+        soil.extend(
+            soil_part
                 .lines()
                 .filter(|l| *l != "[soil]")
                 .map(|l| format!("{l}\n")),
         );
+        uncertainty.push_str(uncertainty_part);
     }
+    let mut scenario = soil + &uncertainty;
     scenario.push_str("[operating]\nslip = 0.2\nx = 9\n[[vehicle]]\nname = \"t\"\nkind = \"track\"\nweight = 900\nwidth = 3\nlength = 25\n");
     let file = scratch("fitted.toml");
     std::fs::write(&file, &scenario).unwrap();

@@ -296,7 +296,10 @@ fn bad_entries_are_refused_naming_the_entry() {
             "\"soil.kphi\" = { dist = \"normal\", sd = 0 }",
             "uncertainty.\"soil.kphi\".sd",
         ),
-        ("\"soil.kphi\" = { dist = \"normal\", sd = -1 }", "(0, inf)"),
+        (
+            "\"soil.kphi\" = { dist = \"normal\", sd = -1 }",
+            "a number > 0",
+        ),
         (
             "\"soil.kphi\" = { dist = \"normal\", sd = 1, cv = 0.1 }",
             "give one of sd",
@@ -355,5 +358,89 @@ fn bad_entries_are_refused_naming_the_entry() {
     for (table, expected) in cases {
         let message = parse(table);
         assert!(message.contains(expected), "{table}\n gave: {message}");
+    }
+}
+
+/// The `[uncertainty]` fragment that `bdtm fit --format toml` writes is read back by the
+/// scenario parser unchanged: each standard error as the sd of a normal distribution and each
+/// correlation of the estimates, to the last digit, in both unit systems; and `Risk` takes it.
+#[test]
+fn the_fits_uncertainty_fragment_is_read_back_unchanged() {
+    use bekker_report::{Distribution, FitKind, Spread, UnitSystem, fit_measurements};
+    let plates = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/measurements/plates.csv"
+    );
+    let plates_si = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/measurements/plates-si.csv"
+    );
+    for (file, units, name, rest) in [
+        (
+            plates,
+            UnitSystem::Imperial,
+            "imperial",
+            "cohesion = 0.2\nfriction_angle_deg = 30\nk1 = 0.3\nk2 = 2\n",
+        ),
+        (
+            plates_si,
+            UnitSystem::Si,
+            "si",
+            "cohesion = 1379\nfriction_angle_deg = 30\nk1 = 11.8\nk2 = 2\n",
+        ),
+    ] {
+        let csv = std::fs::read_to_string(file).unwrap();
+        let fit = fit_measurements(FitKind::Bevameter, &csv, units).unwrap();
+        let fragment = fit.render_toml();
+        assert!(fragment.contains("[uncertainty]"), "{fragment}");
+        let (weight, width, length) = if name == "si" {
+            (4000.0, 0.076, 0.635)
+        } else {
+            (900.0, 3.0, 25.0)
+        };
+        let text = format!(
+            "units = \"{name}\"\n{}\n[operating]\nslip = 0.2\n[[vehicle]]\nname = \"t\"\nkind = \"track\"\nweight = {weight}\nwidth = {width}\nlength = {length}\ncount = 2\nx = 0\n",
+            fragment.replacen("[soil]\n", &format!("[soil]\n{rest}"), 1)
+        );
+        let (scenario, uncertainty) =
+            parse_scenario_and_uncertainty(&text, FileFormat::Toml).unwrap();
+        let names: Vec<&str> = uncertainty.inputs.iter().map(|u| u.name.as_str()).collect();
+        assert_eq!(names, ["soil.kc", "soil.kphi", "soil.n"]);
+        for (input, parameter) in uncertainty.inputs.iter().zip(&fit.parameters) {
+            assert_eq!(
+                input.distribution,
+                Distribution::Normal(Spread::Sd(parameter.estimate.std_error.unwrap()))
+            );
+        }
+        let read: Vec<(String, String, f64)> = uncertainty
+            .correlations
+            .iter()
+            .map(|c| (c.a.clone(), c.b.clone(), c.rho))
+            .collect();
+        let written: Vec<(String, String, f64)> = fit
+            .quality
+            .correlations
+            .iter()
+            .map(|(a, b, rho)| (format!("soil.{a}"), format!("soil.{b}"), *rho))
+            .collect();
+        assert_eq!(read, written);
+        // Three parameters fitted together: three pairs, each a correlation.
+        assert_eq!(read.len(), 3);
+        assert!(
+            read.iter()
+                .all(|(_, _, rho)| rho.abs() <= 1.0 && *rho != 0.0),
+            "{read:?}"
+        );
+        let risk = Risk::new(scenario, &uncertainty).unwrap();
+        let report = risk
+            .run(
+                &RiskOptions {
+                    samples: 1000,
+                    ..RiskOptions::new()
+                },
+                1,
+            )
+            .unwrap();
+        assert_eq!(report.vehicles[0].evaluated, 1000);
     }
 }

@@ -65,6 +65,10 @@ pub struct FitQuality {
     pub residuals: Vec<f64>,
     /// Remarks (for example a parameter held at a bound).
     pub notes: Vec<String>,
+    /// The correlations of the fitted parameters' estimates, from the fit's covariance, each
+    /// pair once by the parameters' names (`kc`, `kphi`): what a Monte Carlo over the fitted
+    /// soil must keep (kc and kφ from one plate series are strongly correlated).
+    pub correlations: Vec<(&'static str, &'static str, f64)>,
 }
 
 /// One Bevameter reading: plate width b, sinkage z and pressure p (all > 0).
@@ -275,7 +279,7 @@ pub fn fit_bevameter(points: &[PlatePoint]) -> Result<BevameterFit, FitError> {
         )
     };
     let free: Vec<usize> = (0..3).filter(|&i| !(i < 2 && x[i] == 0.0)).collect();
-    let errors = standard_errors(
+    let (errors, correlations) = errors_and_correlations(
         &|y: &DVector<f64>| Some(relative(y)?.component_mul(&pressures(points))),
         &x,
         &free,
@@ -296,7 +300,10 @@ pub fn fit_bevameter(points: &[PlatePoint]) -> Result<BevameterFit, FitError> {
             std_error: errors[2],
         },
         plate_moduli: widths.iter().map(|&b| (b, x[0] / b + x[1])).collect(),
-        quality: quality(&measured, residuals, notes),
+        quality: FitQuality {
+            correlations: named(correlations, &["kc", "kphi", "n"]),
+            ..quality(&measured, residuals, notes)
+        },
     })
 }
 
@@ -391,6 +398,19 @@ pub fn fit_mohr_coulomb(points: &[(f64, f64)]) -> Result<MohrCoulombFit, FitErro
         .flatten()
         .map(|inverse| inverse * (weighted_residuals.norm_squared() / dof as f64));
     let slope_unit = strength_scale / pressure_scale;
+    // φ = atan(slope) rises with the slope, so to first order c and φ correlate as c and the
+    // slope do.
+    let correlations = match &covariance {
+        Some(cov) if !through_origin => {
+            let rho = cov[(0, 1)] / (cov[(0, 0)] * cov[(1, 1)]).sqrt();
+            if rho.is_finite() {
+                vec![("cohesion", "friction_angle_deg", rho.clamp(-1.0, 1.0))]
+            } else {
+                Vec::new()
+            }
+        }
+        _ => Vec::new(),
+    };
     let (se_c, se_slope) = match covariance {
         None => (None, None),
         Some(cov) if through_origin => (None, Some(cov[(0, 0)].sqrt() * slope_unit)),
@@ -416,7 +436,10 @@ pub fn fit_mohr_coulomb(points: &[(f64, f64)]) -> Result<MohrCoulombFit, FitErro
             value: phi,
             std_error: se_phi,
         },
-        quality: quality(&measured, residuals, notes),
+        quality: FitQuality {
+            correlations,
+            ..quality(&measured, residuals, notes)
+        },
     })
 }
 
@@ -501,7 +524,7 @@ pub fn fit_shear(points: &[(f64, f64)]) -> Result<ShearFit, FitError> {
     }
     let (_, q) = best.ok_or(FitError::NoConvergence("no starting shape converged"))?;
     let x = DVector::from_vec(vec![q[0].exp(), q[1].exp(), 1.0 + q[2].exp()]);
-    let errors = standard_errors(
+    let (errors, correlations) = errors_and_correlations(
         &|y: &DVector<f64>| bekker(y[0], y[1], y[2].max(1.0)),
         &x,
         &[0, 1, 2],
@@ -556,7 +579,10 @@ pub fn fit_shear(points: &[(f64, f64)]) -> Result<ShearFit, FitError> {
             value: x[2],
             std_error: errors[2],
         },
-        quality: quality(&measured, residuals, notes),
+        quality: FitQuality {
+            correlations: named(correlations, &["tau_peak", "k1", "k2"]),
+            ..quality(&measured, residuals, notes)
+        },
         janosi_tau_max: Estimate {
             value: jx[0],
             std_error: jerrors[0],
@@ -585,6 +611,7 @@ fn quality(measured: &[f64], residuals: Vec<f64>, notes: Vec<String>) -> FitQual
         rms: (ssr / count).sqrt() * scale,
         residuals,
         notes,
+        correlations: Vec::new(),
     }
 }
 
@@ -713,18 +740,32 @@ fn standard_errors(
     x: &DVector<f64>,
     free: &[usize],
 ) -> Vec<Option<f64>> {
+    errors_and_correlations(residuals, x, free).0
+}
+
+/// The standard errors of the parameters `free` (the others held) and the correlations of
+/// each pair of them (by index), from σ²·(JᵀJ)⁻¹.
+#[allow(clippy::type_complexity)]
+fn errors_and_correlations(
+    residuals: &dyn Fn(&DVector<f64>) -> Option<DVector<f64>>,
+    x: &DVector<f64>,
+    free: &[usize],
+) -> (Vec<Option<f64>>, Vec<(usize, usize, f64)>) {
     let mut errors = vec![None; x.len()];
-    let Some(r) = residuals(x) else { return errors };
+    let mut correlations = Vec::new();
+    let Some(r) = residuals(x) else {
+        return (errors, correlations);
+    };
     let dof = r.len().saturating_sub(free.len());
     if dof == 0 {
-        return errors;
+        return (errors, correlations);
     }
     let Some(full) = jacobian(residuals, x, &r) else {
-        return errors;
+        return (errors, correlations);
     };
     let jac = full.select_columns(free);
     let Some(inverse) = (jac.transpose() * &jac).try_inverse() else {
-        return errors;
+        return (errors, correlations);
     };
     let sigma2 = r.norm_squared() / dof as f64;
     for (k, &i) in free.iter().enumerate() {
@@ -732,6 +773,23 @@ fn standard_errors(
         if variance.is_finite() && variance >= 0.0 {
             errors[i] = Some(variance.sqrt());
         }
+        for (m, &j) in free.iter().enumerate().take(k) {
+            let rho = inverse[(k, m)] / (inverse[(k, k)] * inverse[(m, m)]).sqrt();
+            if rho.is_finite() {
+                correlations.push((j, i, rho.clamp(-1.0, 1.0)));
+            }
+        }
     }
-    errors
+    (errors, correlations)
+}
+
+/// Index pairs of `correlations` named by `names`.
+fn named(
+    correlations: Vec<(usize, usize, f64)>,
+    names: &[&'static str],
+) -> Vec<(&'static str, &'static str, f64)> {
+    correlations
+        .into_iter()
+        .map(|(i, j, rho)| (names[i], names[j], rho))
+        .collect()
 }

@@ -409,7 +409,7 @@ impl Load {
 
     /// The sinkage z of eq. 22, in.
     #[cfg_attr(not(feature = "risk"), allow(dead_code, reason = "read by risk"))]
-    pub(crate) fn sinkage(&self) -> f64 {
+    pub(crate) fn sinkage_in(&self) -> f64 {
         self.sinkage
     }
 

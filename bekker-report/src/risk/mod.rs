@@ -974,7 +974,7 @@ fn outcome(
     Some(Outcome {
         drawbar_pull: load.drawbar_pull(),
         dp_per_weight: load.dp_per_weight(),
-        sinkage: load.sinkage(),
+        sinkage: load.sinkage_in(),
         margins: load.cone_index_margins(),
     })
 }
