@@ -157,7 +157,7 @@ pub(crate) enum Command {
     /// Sweep a design space: every combination of the --vary axes, for every vehicle.
     #[command(after_help = SWEEP_EXAMPLES)]
     Sweep(SweepArgs),
-    /// Monte Carlo over the scenario's [uncertainty] table: P(GO), quantiles, Sobol indices.
+    /// Monte Carlo over the scenario's `[uncertainty]` table: P(GO), quantiles, Sobol indices.
     #[command(after_help = RISK_EXAMPLES)]
     Risk(RiskArgs),
     /// Draw BDTM's charts as SVG files, each with a CSV of its points.
@@ -220,7 +220,7 @@ pub(crate) struct SweepArgs {
 /// The options of `bdtm risk`.
 #[derive(Debug, Args)]
 pub(crate) struct RiskArgs {
-    /// The scenario, with an [uncertainty] table.
+    /// The scenario, with an `[uncertainty]` table.
     pub(crate) scenario: PathBuf,
     /// The number of samples (rows of Saltelli's design), 10 to 10^8.
     #[arg(long, default_value_t = 100_000)]
