@@ -4,7 +4,7 @@
 //! `[uncertainty]` table of a scenario file are keyed by these PATHs.
 
 use bekker_shear::ShearInput;
-use bekker_soil::{SoilInput, SoilParams, WongReece};
+use bekker_soil::{Soil, SoilError, SoilInput, SoilParams, WongReece};
 use bekker_vehicle::{Gear, GearField, Vehicle, VehicleInput};
 
 use crate::model::{Dimension, ModulusUnit, Operating, OperatingInput, Scenario, UnitSystem};
@@ -211,6 +211,7 @@ impl SweepPath {
     }
 
     /// The ends of [`SweepPath::allowed`] as numbers (`inf` for an open top).
+    #[cfg_attr(not(feature = "risk"), allow(dead_code, reason = "read by risk"))]
     pub(crate) fn bounds(&self) -> (f64, f64) {
         let allowed = self.allowed();
         let inner = allowed.trim_matches(|c| "[]()".contains(c));
@@ -345,6 +346,10 @@ impl VehicleField {
 
 /// The soil's parameters with the soil PATHs' `values` (in `units`), converted to the
 /// internal system; n first, since kc and kφ convert from SI with the sample's n.
+#[cfg_attr(
+    not(feature = "sweep"),
+    allow(dead_code, reason = "read by sweeps and risk")
+)]
 pub(crate) fn soil_params(
     units: UnitSystem,
     base: SoilParams,
@@ -376,6 +381,10 @@ pub(crate) fn soil_params(
 
 /// Wong and Reece's coefficients [a0, a1, n1] with the soil PATHs' `values` (validated when
 /// the soil is built).
+#[cfg_attr(
+    not(feature = "sweep"),
+    allow(dead_code, reason = "read by sweeps and risk")
+)]
 pub(crate) fn wong_reece(base: WongReece, paths: &[SweepPath], values: &[f64]) -> [f64; 3] {
     let mut w = [base.theta_m_a0(), base.theta_m_a1(), base.slip_sinkage_n1()];
     for (path, &v) in paths.iter().zip(values) {
@@ -389,8 +398,22 @@ pub(crate) fn wong_reece(base: WongReece, paths: &[SweepPath], values: &[f64]) -
     w
 }
 
+/// The soil of `params` with Wong and Reece's coefficients [a0, a1, n1] (the results of
+/// [`soil_params`] and [`wong_reece`]), validated.
+#[cfg_attr(
+    not(feature = "sweep"),
+    allow(dead_code, reason = "read by sweeps and risk")
+)]
+pub(crate) fn soil(params: SoilParams, [a0, a1, n1]: [f64; 3]) -> Result<Soil, SoilError> {
+    Ok(Soil::new(params)?.with_wong_reece(WongReece::new(a0, a1, n1)?))
+}
+
 /// The operating point with the operating PATHs' `values` (in `units`); `None` when one is
 /// invalid.
+#[cfg_attr(
+    not(feature = "sweep"),
+    allow(dead_code, reason = "read by sweeps and risk")
+)]
 pub(crate) fn operating(
     units: UnitSystem,
     base: Operating,
@@ -414,6 +437,10 @@ pub(crate) fn operating(
 /// Sets, in place, the values of the vehicle PATHs that apply to `vehicle`, skipping the
 /// PATHs whose index `skip` picks; false when one is invalid for it (the configuration is
 /// then refused, and the vehicle may be left partly changed).
+#[cfg_attr(
+    not(feature = "sweep"),
+    allow(dead_code, reason = "read by sweeps and risk")
+)]
 pub(crate) fn apply_vehicle(
     units: UnitSystem,
     vehicle: &mut Vehicle,

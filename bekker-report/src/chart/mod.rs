@@ -179,17 +179,19 @@ pub fn chart(scenario: &Scenario, kind: ChartKind) -> Result<Vec<ChartFile>, Cha
         ChartKind::DpVsSlip => vec![dp_vs_slip(scenario)?],
         ChartKind::WheelVsSlip => wheel_vs_slip(scenario)?,
     };
-    plain
-        .into_iter()
-        .map(|(stem, chart, csv)| {
-            Ok(ChartFile {
-                stem,
-                svg: chart.to_svg()?,
-                csv,
-                chart,
-            })
+    plain.into_iter().map(ChartFile::drawn).collect()
+}
+
+impl ChartFile {
+    /// The file of a chart named `stem` with the CSV of its points, its SVG drawn.
+    fn drawn((stem, chart, csv): (String, LineChart, String)) -> Result<ChartFile, ChartError> {
+        Ok(ChartFile {
+            stem,
+            svg: chart.to_svg()?,
+            csv,
+            chart,
         })
-        .collect()
+    }
 }
 
 /// Samples curves y_k(t) on t in [a, b] for a chart: [`SAMPLES`] evenly spaced values, then,

@@ -135,14 +135,7 @@ pub fn risk_charts(report: &RiskReport) -> Result<Vec<ChartFile>, ChartError> {
     }
     unique_stems(plain)
         .into_iter()
-        .map(|(stem, chart, csv)| {
-            Ok(ChartFile {
-                stem,
-                svg: chart.to_svg()?,
-                csv,
-                chart,
-            })
-        })
+        .map(ChartFile::drawn)
         .collect()
 }
 
@@ -224,10 +217,5 @@ pub fn risk_grid_chart(
         y_floor: None,
         x_names: Vec::new(),
     };
-    Ok(ChartFile {
-        stem: "risk-p-go".to_owned(),
-        svg: chart.to_svg()?,
-        csv,
-        chart,
-    })
+    ChartFile::drawn(("risk-p-go".to_owned(), chart, csv))
 }

@@ -19,7 +19,6 @@
 
 use std::time::Instant;
 
-use bekker_soil::{Soil, WongReece};
 use bekker_vehicle::Vehicle;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -549,11 +548,11 @@ impl Risk {
     fn at(&self, paths: &[SweepPath], values: &[f64]) -> Result<Risk, String> {
         let s = &self.scenario;
         let units = s.units;
-        let params = inputs::soil_params(units, s.soil.params(), paths, values);
-        let [a0, a1, n1] = inputs::wong_reece(s.soil.wong_reece(), paths, values);
-        let soil = Soil::new(params)
-            .and_then(|soil| Ok(soil.with_wong_reece(WongReece::new(a0, a1, n1)?)))
-            .map_err(|e| format!("soil: {e}"))?;
+        let soil = inputs::soil(
+            inputs::soil_params(units, s.soil.params(), paths, values),
+            inputs::wong_reece(s.soil.wong_reece(), paths, values),
+        )
+        .map_err(|e| format!("soil: {e}"))?;
         let operating = inputs::operating(units, s.operating, paths, values)
             .ok_or_else(|| "an operating value is out of range".to_owned())?;
         let mut vehicles = s.vehicles.clone();
@@ -615,8 +614,8 @@ impl Risk {
                     kept[v][0].extend_from_slice(dpw);
                     kept[v][1].extend_from_slice(sinkage);
                     kept[v][2].extend_from_slice(dp);
-                    sobol_blocks[v].push(tally.sobol.clone());
-                    totals[v].merge(tally);
+                    totals[v].merge(&tally);
+                    sobol_blocks[v].push(tally.sobol);
                 }
             }
             first = last;
@@ -854,8 +853,8 @@ impl Tally {
     }
 
     /// Adds another tally's counts and Sobol sums (not its kept values, which the caller
-    /// moves).
-    fn merge(&mut self, other: Tally) {
+    /// appends in order).
+    fn merge(&mut self, other: &Tally) {
         self.evaluated += other.evaluated;
         self.refused += other.refused;
         self.go += other.go;
@@ -876,8 +875,9 @@ struct BlockResult {
 /// values, through the model's stages. What no uncertain input changes is prepared once.
 struct Evaluator<'r> {
     risk: &'r Risk,
-    /// The soil context when no soil input is uncertain.
-    fixed_soil: Option<Result<SoilContext, ()>>,
+    /// The soil context when no soil input is uncertain (`None` also when the scenario's
+    /// soil is refused, which refuses every sample).
+    fixed_soil: Option<SoilContext>,
     soil_uncertain: bool,
     operating_uncertain: bool,
     vehicle_uncertain: bool,
@@ -890,24 +890,26 @@ impl<'r> Evaluator<'r> {
     fn new(risk: &'r Risk) -> Evaluator<'r> {
         let paths = &risk.joint.paths;
         let soil_uncertain = paths.iter().any(|p| matches!(p, SweepPath::Soil(_)));
+        let operating_uncertain = paths.iter().any(|p| matches!(p, SweepPath::Operating(_)));
+        let vehicle_uncertain = paths.iter().any(|p| matches!(p, SweepPath::Vehicle(..)));
+        // The WES rows and grouser geometry, once per vehicle, unless a sample changes them.
+        let fixed_terms = !(operating_uncertain || vehicle_uncertain);
         let s = &risk.scenario;
         Evaluator {
             risk,
-            fixed_soil: (!soil_uncertain)
-                .then(|| SoilContext::new(&s.soil, &s.operating).map_err(|_| ())),
+            fixed_soil: if soil_uncertain {
+                None
+            } else {
+                SoilContext::new(&s.soil, &s.operating).ok()
+            },
             soil_uncertain,
-            operating_uncertain: paths.iter().any(|p| matches!(p, SweepPath::Operating(_))),
-            vehicle_uncertain: paths.iter().any(|p| matches!(p, SweepPath::Vehicle(..))),
+            operating_uncertain,
+            vehicle_uncertain,
             vehicles: s.vehicles.clone(),
             terms: s
                 .vehicles
                 .iter()
-                .map(|v| {
-                    let fixed = !paths
-                        .iter()
-                        .any(|p| matches!(p, SweepPath::Vehicle(..) | SweepPath::Operating(_)));
-                    fixed.then(|| VehicleTerms::new(&s.operating, v))
-                })
+                .map(|v| fixed_terms.then(|| VehicleTerms::new(&s.operating, v)))
                 .collect(),
         }
     }
@@ -921,17 +923,15 @@ impl<'r> Evaluator<'r> {
         let units = s.units;
         let built;
         let context = if self.soil_uncertain {
-            let params = inputs::soil_params(units, s.soil.params(), paths, values);
-            let [a0, a1, n1] = inputs::wong_reece(s.soil.wong_reece(), paths, values);
-            built = Soil::new(params)
-                .ok()
-                .zip(WongReece::new(a0, a1, n1).ok())
-                .and_then(|(soil, wheel)| {
-                    SoilContext::new(&soil.with_wong_reece(wheel), &s.operating).ok()
-                });
+            built = inputs::soil(
+                inputs::soil_params(units, s.soil.params(), paths, values),
+                inputs::wong_reece(s.soil.wong_reece(), paths, values),
+            )
+            .ok()
+            .and_then(|soil| SoilContext::new(&soil, &s.operating).ok());
             built.as_ref()
         } else {
-            self.fixed_soil.as_ref().and_then(|c| c.as_ref().ok())
+            self.fixed_soil.as_ref()
         };
         let operating: Option<Operating> = if self.operating_uncertain {
             inputs::operating(units, s.operating, paths, values)
@@ -1014,6 +1014,15 @@ fn histogram(values: &mut [f32]) -> Option<Histogram> {
     })
 }
 
+/// Named values as a JSON object, in their order.
+struct Pairs<'a, V>(&'a [(String, V)]);
+
+impl<V: Serialize> Serialize for Pairs<'_, V> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_map(self.0.iter().map(|(name, value)| (name, value)))
+    }
+}
+
 impl Serialize for RiskReport {
     fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         let mut s = serializer.serialize_struct("RiskReport", 9)?;
@@ -1043,16 +1052,6 @@ impl Serialize for VehicleRisk {
                 map.end()
             }
         }
-        struct SobolTable<'a>(&'a [(String, SobolIndex)]);
-        impl Serialize for SobolTable<'_> {
-            fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-                let mut map = serializer.serialize_map(Some(self.0.len()))?;
-                for (name, index) in self.0 {
-                    map.serialize_entry(name, index)?;
-                }
-                map.end()
-            }
-        }
         let mut s = serializer.serialize_struct("VehicleRisk", 10)?;
         s.serialize_field("name", &self.name)?;
         s.serialize_field("evaluated", &self.evaluated)?;
@@ -1062,7 +1061,7 @@ impl Serialize for VehicleRisk {
         s.serialize_field("p_vci1", &self.p_vci1)?;
         s.serialize_field("p_vci50", &self.p_vci50)?;
         s.serialize_field("quantiles", &QuantileTable(self))?;
-        s.serialize_field("sobol", &SobolTable(&self.sobol))?;
+        s.serialize_field("sobol", &Pairs(&self.sobol))?;
         s.serialize_field("sobol_dropped", &self.sobol_dropped)?;
         s.end()
     }
@@ -1073,21 +1072,8 @@ impl Serialize for Grid {
         struct Point<'a>(&'a GridPoint);
         impl Serialize for Point<'_> {
             fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-                struct At<'a>(&'a [(String, f64)]);
-                impl Serialize for At<'_> {
-                    fn serialize<S: serde::Serializer>(
-                        &self,
-                        serializer: S,
-                    ) -> Result<S::Ok, S::Error> {
-                        let mut map = serializer.serialize_map(Some(self.0.len()))?;
-                        for (k, v) in self.0 {
-                            map.serialize_entry(k, v)?;
-                        }
-                        map.end()
-                    }
-                }
                 let mut map = serializer.serialize_map(None)?;
-                map.serialize_entry("at", &At(&self.0.at))?;
+                map.serialize_entry("at", &Pairs(&self.0.at))?;
                 match &self.0.result {
                     Ok(report) => {
                         map.serialize_entry("samples", &report.samples)?;

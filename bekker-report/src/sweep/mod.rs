@@ -13,7 +13,7 @@
 use std::fmt::Write as _;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use bekker_soil::{Soil, SoilParams, WongReece};
+use bekker_soil::SoilParams;
 use bekker_vehicle::Vehicle;
 use rayon::prelude::*;
 use thiserror::Error;
@@ -852,13 +852,9 @@ impl Sweep {
                 let params = inputs::soil_params(units, base_soil, &self.paths, &values);
                 let wheel = inputs::wong_reece(base_wheel, &self.paths, &values);
                 if cached.as_ref().is_none_or(|(p, _)| *p != (params, wheel)) {
-                    let [a0, a1, n1] = wheel;
-                    let context = Soil::new(params)
+                    let context = inputs::soil(params, wheel)
                         .ok()
-                        .zip(WongReece::new(a0, a1, n1).ok())
-                        .and_then(|(soil, wheel)| {
-                            SoilContext::new(&soil.with_wong_reece(wheel), &scenario.operating).ok()
-                        });
+                        .and_then(|soil| SoilContext::new(&soil, &scenario.operating).ok());
                     cached = Some(((params, wheel), context));
                 }
             }
