@@ -398,6 +398,25 @@ pub(crate) fn wong_reece(base: WongReece, paths: &[SweepPath], values: &[f64]) -
     w
 }
 
+/// Why `path` cannot apply to `scenario`: it names a vehicle the scenario does not have.
+#[cfg_attr(
+    not(feature = "sweep"),
+    allow(dead_code, reason = "read by sweeps and risk")
+)]
+pub(crate) fn unknown_vehicle(path: &SweepPath, scenario: &Scenario) -> Option<String> {
+    let SweepPath::Vehicle(Some(name), _) = path else {
+        return None;
+    };
+    if scenario.vehicles.iter().any(|v| v.name() == name) {
+        return None;
+    }
+    let names: Vec<&str> = scenario.vehicles.iter().map(Vehicle::name).collect();
+    Some(format!(
+        "no vehicle named {name:?}: the scenario has {}",
+        names.join(", ")
+    ))
+}
+
 /// The soil of `params` with Wong and Reece's coefficients [a0, a1, n1] (the results of
 /// [`soil_params`] and [`wong_reece`]), validated.
 #[cfg_attr(

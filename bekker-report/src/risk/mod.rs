@@ -325,14 +325,8 @@ impl Risk {
                 entry: entry.name.clone(),
                 message,
             };
-            if let SweepPath::Vehicle(Some(name), _) = &entry.path
-                && !scenario.vehicles.iter().any(|v| v.name() == name)
-            {
-                let names: Vec<&str> = scenario.vehicles.iter().map(Vehicle::name).collect();
-                return Err(fail(format!(
-                    "no vehicle named {name:?}: the scenario has {}",
-                    names.join(", ")
-                )));
+            if let Some(message) = inputs::unknown_vehicle(&entry.path, &scenario) {
+                return Err(fail(message));
             }
             if let Some(other) = uncertainty.inputs[..marginals.len()]
                 .iter()
@@ -510,15 +504,13 @@ impl Risk {
                 });
             }
         }
-        // The sweep checks the axes (vehicle names, overlaps, size).
-        crate::sweep::Sweep::new(self.scenario.clone(), axes.to_vec(), false).map_err(|e| {
-            RiskError::Axis {
+        // The sweep's checks of the axes (vehicle names, overlaps, size).
+        let count =
+            crate::sweep::check_axes(&self.scenario, axes).map_err(|e| RiskError::Axis {
                 axis: axes.first().map_or_else(String::new, |a| a.name.clone()),
                 message: e.to_string(),
-            }
-        })?;
+            })?;
         let start = Instant::now();
-        let count: u64 = axes.iter().map(|a| u64::from(a.count)).product();
         let paths: Vec<SweepPath> = axes.iter().map(|a| a.path.clone()).collect();
         let mut points = Vec::new();
         for combo in 0..count {

@@ -505,6 +505,34 @@ impl Current {
     }
 }
 
+/// Checks `axes` against `scenario` (each vehicle they name exists, no value is varied twice,
+/// the product can be counted) and returns their number of combinations.
+pub(crate) fn check_axes(scenario: &Scenario, axes: &[Axis]) -> Result<u64, SweepError> {
+    for axis in axes {
+        if let Some(message) = inputs::unknown_vehicle(&axis.path, scenario) {
+            return Err(SweepError::Spec {
+                spec: axis.name.clone(),
+                message,
+            });
+        }
+    }
+    for (i, a) in axes.iter().enumerate() {
+        if let Some(b) = axes[..i].iter().find(|b| overlap(&a.path, &b.path)) {
+            return Err(SweepError::Spec {
+                spec: a.name.clone(),
+                message: format!(
+                    "it sets a value that --vary {} already sets: vary each value once",
+                    b.name
+                ),
+            });
+        }
+    }
+    axes.iter()
+        .try_fold(1u64, |n, a| n.checked_mul(u64::from(a.count)))
+        .filter(|&n| n < (1 << 63))
+        .ok_or(SweepError::TooLarge)
+}
+
 /// Whether two axes set the same value of some configuration (the same soil or operating
 /// input, or the same field of a vehicle that both name or that one names and the other
 /// applies to every vehicle).
@@ -537,36 +565,7 @@ impl Sweep {
     /// Prepares the sweep of `axes` over `scenario`. With `all_rows` the iterative rows
     /// (gradeability and optimum slip) are computed too, at a large cost per configuration.
     pub fn new(scenario: Scenario, axes: Vec<Axis>, all_rows: bool) -> Result<Sweep, SweepError> {
-        for axis in &axes {
-            if let SweepPath::Vehicle(Some(name), _) = &axis.path
-                && !scenario.vehicles.iter().any(|v| v.name() == name)
-            {
-                let names: Vec<&str> = scenario.vehicles.iter().map(Vehicle::name).collect();
-                return Err(SweepError::Spec {
-                    spec: axis.name.clone(),
-                    message: format!(
-                        "no vehicle named {name:?}: the scenario has {}",
-                        names.join(", ")
-                    ),
-                });
-            }
-        }
-        for (i, a) in axes.iter().enumerate() {
-            if let Some(b) = axes[..i].iter().find(|b| overlap(&a.path, &b.path)) {
-                return Err(SweepError::Spec {
-                    spec: a.name.clone(),
-                    message: format!(
-                        "it sets a value that --vary {} already sets: vary each value once",
-                        b.name
-                    ),
-                });
-            }
-        }
-        let combinations = axes
-            .iter()
-            .try_fold(1u64, |n, a| n.checked_mul(u64::from(a.count)))
-            .filter(|&n| n < (1 << 63))
-            .ok_or(SweepError::TooLarge)?;
+        let combinations = check_axes(&scenario, &axes)?;
         let (rows, set): (&'static [Row], RowSet) = if all_rows {
             (&Row::ALL, RowSet::All)
         } else {
