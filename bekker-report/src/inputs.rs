@@ -357,12 +357,28 @@ pub(crate) fn soil_params(
     values: &[f64],
 ) -> SoilParams {
     let mut p = base;
-    let pressure = |v: f64| Dimension::Pressure.to_internal(v, units);
     for (path, &v) in paths.iter().zip(values) {
         if *path == SweepPath::Soil(SoilField::N) {
             p.n = v;
         }
     }
+    if units == UnitSystem::Imperial {
+        // The internal system: no conversion (and none of the SI moduli's powers of n, which
+        // the compiler would otherwise compute ahead of the loop for every sample).
+        for (path, &v) in paths.iter().zip(values) {
+            match path {
+                SweepPath::Soil(SoilField::Cohesion) => p.cohesion = v,
+                SweepPath::Soil(SoilField::FrictionAngleDeg) => p.friction_angle_deg = v,
+                SweepPath::Soil(SoilField::Kc) => p.kc = v,
+                SweepPath::Soil(SoilField::Kphi) => p.kphi = v,
+                SweepPath::Soil(SoilField::K1) => p.k1 = v,
+                SweepPath::Soil(SoilField::K2) => p.k2 = v,
+                _ => {}
+            }
+        }
+        return p;
+    }
+    let pressure = |v: f64| Dimension::Pressure.to_internal(v, units);
     for (path, &v) in paths.iter().zip(values) {
         match path {
             SweepPath::Soil(SoilField::Cohesion) => p.cohesion = pressure(v),

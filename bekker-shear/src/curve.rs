@@ -161,6 +161,32 @@ impl ShearCurve {
         })
     }
 
+    /// The same curve for another K1 (1/length, finite, > 0): equal to
+    /// `ShearCurve::new(k1, self.k2())` with this curve's peak rule, computed without the
+    /// transcendental functions when the rule is the analytic one (the curve's shape in u = K1·S
+    /// depends on K2 alone).
+    ///
+    /// ```
+    /// use bekker_shear::ShearCurve;
+    /// let curve = ShearCurve::new(0.3, 2.0)?;
+    /// assert_eq!(curve.with_k1(0.5)?, ShearCurve::new(0.5, 2.0)?);
+    /// assert!(curve.with_k1(0.0).is_err());
+    /// # Ok::<(), bekker_shear::ShearError>(())
+    /// ```
+    pub fn with_k1(self, k1: f64) -> Result<ShearCurve, ShearError> {
+        if self.rule != PeakRule::Analytic || self.u_ref != self.u_peak {
+            return ShearCurve::new(k1, self.k2)?.with_peak_rule(self.rule);
+        }
+        let curve = ShearCurve {
+            k1: ShearInput::K1.check(k1)?,
+            ..self
+        };
+        if !curve.peak_displacement().is_finite() {
+            return Err(ShearError::PeakOverflow { k1 });
+        }
+        Ok(curve)
+    }
+
     /// K1, in 1/length.
     pub fn k1(&self) -> f64 {
         self.k1

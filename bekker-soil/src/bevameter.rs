@@ -42,6 +42,25 @@ impl Bevameter {
         })
     }
 
+    /// The same n with other moduli, validated as [`Bevameter::new`] validates them (the
+    /// same value or the same error), without computing ln(n + 1) again.
+    ///
+    /// ```
+    /// use bekker_soil::Bevameter;
+    /// let soil = Bevameter::new(20.0, 3.0, 0.9)?;
+    /// assert_eq!(soil.with_moduli(10.0, 2.0)?, Bevameter::new(10.0, 2.0, 0.9)?);
+    /// assert!(soil.with_moduli(0.0, 0.0).is_err());
+    /// # Ok::<(), bekker_soil::SoilError>(())
+    /// ```
+    pub fn with_moduli(self, kc: f64, kphi: f64) -> Result<Bevameter, SoilError> {
+        let kc = SoilInput::Kc.check(kc)?;
+        let kphi = SoilInput::Kphi.check(kphi)?;
+        if kc == 0.0 && kphi == 0.0 {
+            return Err(SoilError::NoBearingStrength);
+        }
+        Ok(Bevameter { kc, kphi, ..self })
+    }
+
     /// kc, in lb/in^(n+1).
     pub fn kc(&self) -> f64 {
         self.kc

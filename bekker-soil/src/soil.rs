@@ -1,6 +1,6 @@
 //! The complete BDTM soil and the thrust, sinkage and resistance it gives a contact patch.
 
-use bekker_shear::ShearCurve;
+use bekker_shear::{PeakRule, ShearCurve};
 
 use crate::bevameter::Bevameter;
 use crate::contact::Contact;
@@ -107,6 +107,80 @@ impl Soil {
             cone_depth,
             wong_reece: WongReece::default(),
         })
+    }
+
+    /// Sets this soil's inputs to `params`: afterwards it equals `Soil::new(params)` with its
+    /// Wong-Reece coefficients, or, when `Soil::new(params)` fails, the call returns that
+    /// error and the soil is unchanged. Only the parts whose inputs changed (by their bits)
+    /// are computed, so a caller that moves a few inputs of many soils (a sweep, the samples
+    /// of a risk analysis) pays only for the parts it moves. The shear curve keeps its peak
+    /// rule when K2 is unchanged (and K1 too, for a tabulated rule); otherwise it is built
+    /// with the analytic peak.
+    ///
+    /// ```
+    /// use bekker_soil::{Soil, SoilParams};
+    /// let params = SoilParams {
+    ///     cohesion: 0.2, friction_angle_deg: 30.0, kc: 20.0, kphi: 3.0, n: 0.9,
+    ///     k1: 0.3, k2: 2.0, shear_modulus_k: None, unit_weight: None, cone_depth: 1.0,
+    /// };
+    /// let mut soil = Soil::new(params)?;
+    /// let wetter = SoilParams { cohesion: 0.5, kc: 10.0, ..params };
+    /// soil.set_params(wetter)?;
+    /// assert_eq!(soil, Soil::new(wetter)?);
+    /// assert!(soil.set_params(SoilParams { n: 0.0, ..params }).is_err());
+    /// assert_eq!(soil, Soil::new(wetter)?);
+    /// # Ok::<(), bekker_soil::SoilError>(())
+    /// ```
+    pub fn set_params(&mut self, params: SoilParams) -> Result<(), SoilError> {
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
+        let optional = |old: Option<f64>, new: Option<f64>| match (old, new) {
+            (Some(a), Some(b)) => same(a, b),
+            (None, None) => true,
+            _ => false,
+        };
+        // An input out of range: the error of `Soil::new`, which names the first such field.
+        let refused = |e: SoilError| Soil::new(params).err().unwrap_or(e);
+        let line = self.mohr_coulomb;
+        let friction = if same(line.friction().degrees(), params.friction_angle_deg) {
+            line.friction()
+        } else {
+            FrictionAngle::from_degrees(params.friction_angle_deg).map_err(refused)?
+        };
+        let mohr_coulomb = if same(line.cohesion(), params.cohesion) && friction == line.friction()
+        {
+            line
+        } else {
+            MohrCoulomb::new(params.cohesion, friction).map_err(refused)?
+        };
+        let b = self.bevameter;
+        let bevameter = if !same(b.n(), params.n) {
+            Bevameter::new(params.kc, params.kphi, params.n).map_err(refused)?
+        } else if same(b.kc(), params.kc) && same(b.kphi(), params.kphi) {
+            b
+        } else {
+            b.with_moduli(params.kc, params.kphi).map_err(refused)?
+        };
+        let curve = self.shear;
+        let shear = if !same(curve.k2(), params.k2) {
+            ShearCurve::new(params.k1, params.k2).map_err(|e| refused(e.into()))?
+        } else if same(curve.k1(), params.k1) {
+            curve
+        } else if curve.peak_rule() == PeakRule::Analytic {
+            curve.with_k1(params.k1).map_err(|e| refused(e.into()))?
+        } else {
+            ShearCurve::new(params.k1, params.k2).map_err(|e| refused(e.into()))?
+        };
+        if !(optional(self.shear_modulus_k, params.shear_modulus_k)
+            && optional(self.unit_weight, params.unit_weight)
+            && same(self.cone_depth, params.cone_depth))
+        {
+            *self = Soil::new(params)?.with_wong_reece(self.wong_reece);
+            return Ok(());
+        }
+        self.mohr_coulomb = mohr_coulomb;
+        self.bevameter = bevameter;
+        self.shear = shear;
+        Ok(())
     }
 
     /// The inputs this soil was built from.

@@ -187,8 +187,66 @@ fn config() -> ProptestConfig {
     }
 }
 
+/// A value for one field of a moved soil: the old one (kept), a valid new one, or one out of
+/// range (negative, NaN).
+fn moved(old: f64) -> impl Strategy<Value = f64> {
+    prop_oneof![
+        4 => Just(old),
+        4 => 0.01f64..80.0,
+        1 => Just(-1.0),
+        1 => Just(f64::NAN),
+    ]
+}
+
+/// A soil and the inputs of another that keeps some of its values.
+fn soil_moves() -> impl Strategy<Value = (SoilParams, SoilParams)> {
+    soils().prop_flat_map(|p| {
+        let fields = [
+            p.cohesion,
+            p.friction_angle_deg,
+            p.kc,
+            p.kphi,
+            p.n,
+            p.k1,
+            p.k2,
+        ];
+        let moves: Vec<_> = fields.iter().map(|&v| moved(v)).collect();
+        (Just(p), moves, moved(p.cone_depth)).prop_map(|(p, v, depth)| {
+            let q = SoilParams {
+                cohesion: v[0],
+                friction_angle_deg: v[1],
+                kc: v[2],
+                kphi: v[3],
+                n: v[4],
+                k1: v[5],
+                k2: v[6].max(0.5),
+                cone_depth: depth,
+                ..p
+            };
+            (p, q)
+        })
+    })
+}
+
 proptest! {
     #![proptest_config(config())]
+
+    /// `Soil::set_params` reuses the parts whose inputs are unchanged; the soil it leaves is
+    /// the one `Soil::new` builds, and its error the one `Soil::new` gives (the soil then
+    /// unchanged).
+    #[test]
+    fn setting_inputs_equals_building_afresh((p, q) in soil_moves()) {
+        let start = Soil::new(p).unwrap();
+        let mut soil = start;
+        match (soil.set_params(q), Soil::new(q)) {
+            (Ok(()), Ok(fresh)) => prop_assert_eq!(soil, fresh),
+            (Err(e), Err(fresh)) => {
+                prop_assert_eq!(e.to_string(), fresh.to_string());
+                prop_assert_eq!(soil, start);
+            }
+            (set, fresh) => prop_assert!(false, "set_params {set:?}, Soil::new {fresh:?}"),
+        }
+    }
 
     #[test]
     fn cohesionless_thrust_is_w_tan_phi(soil in soils(), contact in contacts()) {

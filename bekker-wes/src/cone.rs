@@ -25,28 +25,82 @@ const SPAN: f64 = 1.5;
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn cone_index(bevameter: &Bevameter, depth: f64) -> Result<f64, WesError> {
-    let z = check_min("cone_depth", depth, 0.0, false, "[0, inf) in")?;
-    let n = bevameter.n();
-    let (single, double) = if z == 0.0 {
-        // ∫₀^1.5 ζ^n dζ and ∫₀^1.5 ζ^(n+1)/(n+1) dζ.
-        (
-            SPAN.powf(n + 1.0) / (n + 1.0),
-            SPAN.powf(n + 2.0) / ((n + 1.0) * (n + 2.0)),
+    ConeTerms::new(bevameter.n(), depth)?.cone_index(bevameter.kc(), bevameter.kphi())
+}
+
+/// The part of Janosi's conversion (eq. 25) that depends on n and the depth z only: the two
+/// integrals ∫ ζ^n dζ and ∫∫ t^n dt dζ over the 1.5 in span below z, which the cone index
+/// weighs by kc and 0.517·kφ. A caller that evaluates many soils of one n and depth (a sweep
+/// over kc and kφ, the samples of a risk analysis that keep n) computes them once;
+/// [`cone_index`] is `ConeTerms::new(n, z)?.cone_index(kc, kφ)`.
+///
+/// ```
+/// use bekker_wes::{ConeTerms, cone_index};
+/// use bekker_soil::Bevameter;
+/// let terms = ConeTerms::new(0.9, 1.0)?;
+/// let direct = cone_index(&Bevameter::new(20.0, 3.0, 0.9)?, 1.0)?;
+/// assert_eq!(terms.cone_index(20.0, 3.0)?, direct);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConeTerms {
+    n: f64,
+    depth: f64,
+    /// ∫ ζ^n dζ over [z, z + 1.5], in^(n+1).
+    single: f64,
+    /// ∫∫ t^n dt dζ over the same span, in^(n+2).
+    double: f64,
+}
+
+impl ConeTerms {
+    /// The integrals for an exponent `n` > 0 (finite; a validated [`Bevameter`]'s n) and a
+    /// depth `depth` ≥ 0 (in); the error names the depth when it is out of range, and the
+    /// cone index when an integral overflows.
+    pub fn new(n: f64, depth: f64) -> Result<ConeTerms, WesError> {
+        let z = check_min("cone_depth", depth, 0.0, false, "[0, inf) in")?;
+        let (single, double) = if z == 0.0 {
+            // ∫₀^1.5 ζ^n dζ and ∫₀^1.5 ζ^(n+1)/(n+1) dζ.
+            (
+                SPAN.powf(n + 1.0) / (n + 1.0),
+                SPAN.powf(n + 2.0) / ((n + 1.0) * (n + 2.0)),
+            )
+        } else {
+            // With t = 1.5/z: ∫ ζ^n = z^(n+1)·((1+t)^(n+1) − 1)/(n+1) and
+            // ∫∫ t^n = z^(n+2)·((1+t)^(n+2) − 1 − (n+2)·t)/((n+1)(n+2)).
+            let t = SPAN / z;
+            let log_z = z.ln();
+            let single = ((n + 1.0) * log_z).exp() * ((n + 1.0) * t.ln_1p()).exp_m1() / (n + 1.0);
+            let double =
+                ((n + 2.0) * log_z).exp() * binomial_tail(n + 2.0, t) / ((n + 1.0) * (n + 2.0));
+            (single, double)
+        };
+        Ok(ConeTerms {
+            n,
+            depth: z,
+            single: finite("cone_index", single)?,
+            double: finite("cone_index", double)?,
+        })
+    }
+
+    /// The n these terms were computed for.
+    pub fn n(&self) -> f64 {
+        self.n
+    }
+
+    /// The depth z (in) these terms were computed for.
+    pub fn depth(&self) -> f64 {
+        self.depth
+    }
+
+    /// The cone index (psi) of a soil with these terms' n and depth and the moduli `kc`
+    /// (lb/in^(n+1)) and `kphi` (lb/in^(n+2)), both ≥ 0: 1.625·(kc·∫ζ^n + 0.517·kφ·∫∫t^n).
+    /// The error names the cone index when it overflows.
+    pub fn cone_index(&self, kc: f64, kphi: f64) -> Result<f64, WesError> {
+        finite(
+            "cone_index",
+            1.625 * (kc * self.single + 0.517 * kphi * self.double),
         )
-    } else {
-        // With t = 1.5/z: ∫ ζ^n = z^(n+1)·((1+t)^(n+1) − 1)/(n+1) and
-        // ∫∫ t^n = z^(n+2)·((1+t)^(n+2) − 1 − (n+2)·t)/((n+1)(n+2)).
-        let t = SPAN / z;
-        let log_z = z.ln();
-        let single = ((n + 1.0) * log_z).exp() * ((n + 1.0) * t.ln_1p()).exp_m1() / (n + 1.0);
-        let double =
-            ((n + 2.0) * log_z).exp() * binomial_tail(n + 2.0, t) / ((n + 1.0) * (n + 2.0));
-        (single, double)
-    };
-    finite(
-        "cone_index",
-        1.625 * (bevameter.kc() * single + 0.517 * bevameter.kphi() * double),
-    )
+    }
 }
 
 /// (1 + t)^m − 1 − m·t for t > 0, by its binomial series when t is small (where the direct

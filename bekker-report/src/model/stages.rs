@@ -5,9 +5,9 @@
 //!
 //! - [`SoilContext`]: the soil and the operating point's peak rule (the shear curve with its
 //!   r, S_m and y_max, tan φ, the cone index of eq. 25).
-//! - [`Geometry`]: the soil and the footprint's width, length and count (contact area, the
-//!   cohesion term A·c of eq. 19, the logarithms of the plate modulus kc/b + kφ, of kc + b·kφ and
-//!   of the length, which the sinkage of eq. 22 and the compaction of eq. 23 raise to 1/n).
+//! - [`Geometry`]: kc, kφ and the footprint's width, length and count (contact area, the
+//!   logarithms of the plate modulus kc/b + kφ, of kc + b·kφ and of the length, which the
+//!   sinkage of eq. 22 and the compaction of eq. 23 raise to 1/n).
 //! - [`Kinematics`]: the soil, the slip, x and the contact length (τ/τmax at i·x, eq. 10, its
 //!   mean over the contact, eq. 18, Janosi's factor).
 //! - [`Load`]: the soil, the weight, the slope, the footprint and the grousers (pressure,
@@ -24,10 +24,10 @@
 //! report's own error, so a sweep skips exactly the configurations whose rows (of the row set
 //! it computes) the report refuses.
 
-use bekker_shear::{ShearCurve, Slip};
-use bekker_soil::{Contact, RigidWheel, Soil, SoilError, janosi_factor};
+use bekker_shear::{PeakRule, ShearCurve, Slip};
+use bekker_soil::{Contact, RigidWheel, Soil, SoilError, SoilParams, WongReece, janosi_factor};
 use bekker_vehicle::{Kind, Vehicle, WesData};
-use bekker_wes::{WesError, WesVehicle};
+use bekker_wes::{ConeTerms, WesError, WesVehicle};
 
 use super::error::{ReportError, VehicleProblem};
 use super::rows::{Row, Rows};
@@ -41,6 +41,12 @@ use super::units::{Dimension, UnitSystem};
 pub(crate) struct SoilContext {
     pub(crate) soil: Soil,
     pub(crate) shear: ShearCurve,
+    /// The part of the cone index that depends on n and the depth only.
+    #[cfg_attr(
+        not(feature = "sweep"),
+        allow(dead_code, reason = "read by sweeps and risk")
+    )]
+    cone_terms: Result<ConeTerms, WesError>,
     pub(crate) cone_index: Result<f64, WesError>,
 }
 
@@ -48,12 +54,117 @@ impl SoilContext {
     pub(crate) fn new(soil: &Soil, operating: &Operating) -> Result<SoilContext, ReportError> {
         let shear = soil.shear().with_peak_rule(operating.peak_rule())?;
         let soil = soil.with_shear(shear);
-        let cone_index = bekker_wes::cone_index(soil.bevameter(), soil.cone_depth());
+        let cone_terms = ConeTerms::new(soil.bevameter().n(), soil.cone_depth());
         Ok(SoilContext {
+            cone_index: SoilContext::cone_index_of(&soil, &cone_terms),
             soil,
             shear,
-            cone_index,
+            cone_terms,
         })
+    }
+
+    fn cone_index_of(soil: &Soil, terms: &Result<ConeTerms, WesError>) -> Result<f64, WesError> {
+        let bevameter = soil.bevameter();
+        terms
+            .clone()
+            .and_then(|t| t.cone_index(bevameter.kc(), bevameter.kphi()))
+    }
+
+    /// Sets the soil to the one of `params` with Wong and Reece's coefficients `[a0, a1, n1]`
+    /// (the results of `inputs::soil_params` and `inputs::wong_reece`) at `operating`'s peak
+    /// rule: afterwards the context equals the one that building the soil afresh and
+    /// [`SoilContext::new`] give, computed from this one's parts, so that only the parts
+    /// whose inputs moved are computed again (the shear curve when K1 or K2 moved, the cone
+    /// index's integrals when n did). False where building it afresh fails; the context is
+    /// then not to be used.
+    #[cfg_attr(
+        not(feature = "sweep"),
+        allow(dead_code, reason = "read by sweeps and risk")
+    )]
+    pub(crate) fn update(
+        &mut self,
+        params: SoilParams,
+        [a0, a1, n1]: [f64; 3],
+        operating: &Operating,
+    ) -> bool {
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
+        let before = self.shear;
+        if self.soil.set_params(params).is_err() {
+            return false;
+        }
+        let wheel = self.soil.wong_reece();
+        if !(same(wheel.theta_m_a0(), a0)
+            && same(wheel.theta_m_a1(), a1)
+            && same(wheel.slip_sinkage_n1(), n1))
+        {
+            match WongReece::new(a0, a1, n1) {
+                Ok(wheel) => self.soil = self.soil.with_wong_reece(wheel),
+                Err(_) => return false,
+            }
+        }
+        let rule = operating.peak_rule();
+        // `Soil::set_params` keeps the curve, with its peak rule, when K1 and K2 did not move,
+        // and otherwise rescales or builds it with the analytic peak.
+        let curve = *self.soil.shear();
+        if !(curve == before && before.peak_rule() == rule) {
+            let shear = if rule == PeakRule::Analytic && curve.peak_rule() == PeakRule::Analytic {
+                // The rule only checks the curve.
+                curve.with_peak_rule(rule)
+            } else {
+                ShearCurve::new(params.k1, params.k2).and_then(|curve| curve.with_peak_rule(rule))
+            };
+            match shear {
+                Ok(shear) => {
+                    self.shear = shear;
+                    self.soil = self.soil.with_shear(shear);
+                }
+                Err(_) => return false,
+            }
+        }
+        let bevameter = self.soil.bevameter();
+        let terms_hold = matches!(&self.cone_terms, Ok(terms)
+            if same(terms.n(), bevameter.n()) && same(terms.depth(), self.soil.cone_depth()));
+        if !terms_hold {
+            self.cone_terms = ConeTerms::new(bevameter.n(), self.soil.cone_depth());
+        }
+        self.cone_index = SoilContext::cone_index_of(&self.soil, &self.cone_terms);
+        true
+    }
+
+    /// The bits of the soil values [`Geometry::new`] reads: kc and kφ.
+    #[cfg_attr(not(feature = "risk"), allow(dead_code, reason = "read by risk"))]
+    pub(crate) fn geometry_key(&self) -> [u64; 2] {
+        let bevameter = self.soil.bevameter();
+        [bevameter.kc().to_bits(), bevameter.kphi().to_bits()]
+    }
+
+    /// The bits of the soil values [`Kinematics::new`] reads: the shear curve (K1, K2 and the
+    /// peak its rule found) and Janosi's K.
+    #[cfg_attr(not(feature = "risk"), allow(dead_code, reason = "read by risk"))]
+    pub(crate) fn kinematics_key(&self) -> [u64; 4] {
+        let shear = &self.shear;
+        [
+            shear.k1().to_bits(),
+            shear.k2().to_bits(),
+            shear.reference_displacement().to_bits(),
+            self.soil.shear_modulus_k().map_or(u64::MAX, f64::to_bits),
+        ]
+    }
+
+    /// The bits of the soil values [`Load::with_terms`] reads: c, φ, kc, kφ, n (with them
+    /// the cone index), the cone depth and the unit weight.
+    #[cfg_attr(not(feature = "risk"), allow(dead_code, reason = "read by risk"))]
+    pub(crate) fn load_key(&self) -> [u64; 7] {
+        let p = self.soil.params();
+        [
+            p.cohesion.to_bits(),
+            p.friction_angle_deg.to_bits(),
+            p.kc.to_bits(),
+            p.kphi.to_bits(),
+            p.n.to_bits(),
+            p.cone_depth.to_bits(),
+            p.unit_weight.map_or(u64::MAX, f64::to_bits),
+        ]
     }
 }
 
@@ -67,13 +178,11 @@ fn finite(quantity: &'static str, value: f64) -> Result<f64, VehicleProblem> {
     }
 }
 
-/// What depends on the soil and the footprint's width, length and count only.
+/// What depends on kc, kφ and the footprint's width, length and count only.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Geometry {
     /// A = N·b·l, in².
     area: f64,
-    /// A·c, lb.
-    cohesion: f64,
     /// ln(kc/b + kφ).
     ln_modulus: f64,
     /// ln(kc + b·kφ).
@@ -94,7 +203,6 @@ impl Geometry {
         let modulus = finite("modulus", bevameter.kc() / b + bevameter.kphi())?;
         Ok(Geometry {
             area,
-            cohesion: area * context.soil.mohr_coulomb().cohesion(),
             ln_modulus: modulus.ln(),
             ln_stiffness: (bevameter.kc() + b * bevameter.kphi()).ln(),
             ln_length: l.ln(),
@@ -184,8 +292,9 @@ pub(crate) struct Load {
 }
 
 /// What the load takes from the vehicle and the operating point alone, whatever the soil:
-/// the WES rows and the grouser geometry of eq. 24. Computed once per vehicle by a caller
-/// that evaluates one vehicle on many soils.
+/// the WES rows, the grouser geometry of eq. 24 and the logarithms of the weight the soil
+/// carries and of the ground pressure. Computed once per vehicle by a caller that evaluates
+/// one vehicle on many soils.
 #[derive(Debug, Clone)]
 pub(crate) struct VehicleTerms {
     wes: Result<Option<Wes>, WesError>,
@@ -193,16 +302,26 @@ pub(crate) struct VehicleTerms {
     grouser_ratio: f64,
     /// arccot(h/b) = atan2(b, h), π/2 at h = 0.
     grouser_angle: f64,
+    /// ln(W·cos θ), for the compaction of eq. 23 (−inf at W·cos θ = 0, where it is not used).
+    ln_soil_weight: f64,
+    /// ln(W·cos θ / A), for the sinkage of eq. 22 (not used at a zero pressure).
+    ln_pressure: f64,
 }
 
 impl VehicleTerms {
     pub(crate) fn new(operating: &Operating, vehicle: &Vehicle) -> VehicleTerms {
-        let b = vehicle.footprint().width;
+        let footprint = vehicle.footprint();
+        let (b, l) = (footprint.width, footprint.length);
         let h = vehicle.grouser_height();
+        // The same products as the load's, so that their logarithms are of the same values.
+        let soil_weight = vehicle.weight() * operating.slope_cos_sin().0;
+        let area = f64::from(footprint.count) * b * l;
         VehicleTerms {
             wes: VehicleTerms::wes(operating, vehicle),
             grouser_ratio: h / b,
             grouser_angle: b.atan2(h),
+            ln_soil_weight: soil_weight.ln(),
+            ln_pressure: (soil_weight / area).ln(),
         }
     }
 
@@ -270,27 +389,32 @@ impl Load {
         let pressure = finite("ground_pressure", soil_weight / area)?;
         // Eq. 19: H = A·c + W·tan φ.
         let friction = soil_weight * tan;
+        let cohesion = area * c;
         let thrust = bekker_soil::Thrust {
-            cohesion: geometry.cohesion,
+            cohesion,
             friction,
-            total: finite("thrust_total", geometry.cohesion + friction)?,
+            total: finite("thrust_total", cohesion + friction)?,
         };
         // Eq. 8: τmax = c + p·tan φ.
         let strength = finite("soil_strength", c + pressure * tan)?;
         // Eq. 23 with its exponent restored, in logarithms so that it overflows only when the
         // resistance itself does.
-        let compaction = |load: f64| {
+        let compaction = |load: f64, ln_load: f64| {
             if load == 0.0 {
                 0.0
             } else {
-                bevameter.compaction_from_logs(load.ln(), geometry.ln_length, geometry.ln_stiffness)
+                bevameter.compaction_from_logs(ln_load, geometry.ln_length, geometry.ln_stiffness)
             }
         };
         let resistance = match operating.compaction() {
-            Compaction::Spreadsheet => finite("compaction_resistance", compaction(soil_weight))?,
+            Compaction::Spreadsheet => finite(
+                "compaction_resistance",
+                compaction(soil_weight, terms.ln_soil_weight),
+            )?,
             Compaction::PerTrack => {
                 let count = f64::from(footprint.count);
-                let one = finite("compaction_resistance", compaction(soil_weight / count))?;
+                let one_load = soil_weight / count;
+                let one = finite("compaction_resistance", compaction(one_load, one_load.ln()))?;
                 finite("compaction_resistance", count * one)?
             }
         };
@@ -306,7 +430,7 @@ impl Load {
         } else {
             finite(
                 "sinkage",
-                bevameter.sinkage_from_logs(pressure.ln(), geometry.ln_modulus),
+                bevameter.sinkage_from_logs(terms.ln_pressure, geometry.ln_modulus),
             )?
         };
         let wes = terms.wes.clone()?;
@@ -341,13 +465,64 @@ impl Load {
             grouser_pull: grousers - resistance - losses,
             wes,
         };
-        // Σ v·0 is 0 exactly when every v is finite (an infinity or a NaN makes it NaN): one
-        // pass without branches, the row named only on the error path.
-        if load.rows().map(|(_, v)| v * 0.0).sum::<f64>() == 0.0 {
+        if load.finite() {
             Ok(load)
         } else {
             Err(load.first_not_finite())
         }
+    }
+
+    /// Whether every row of [`Load::rows`] is finite, checked without building them (this
+    /// runs for every sample of a risk analysis): Σ v·0 is 0 exactly when every v is finite
+    /// (an infinity or a NaN makes it NaN), one pass without branches.
+    #[inline]
+    fn finite(&self) -> bool {
+        let w = self.weight;
+        let (wes, margins) = self.wes.map_or((0.0, 0.0), |wes| {
+            (
+                wes.mobility_index + wes.vci1 + wes.vci50,
+                (self.cone_index - wes.vci1) + (self.cone_index - wes.vci50),
+            )
+        });
+        let values = [
+            self.area,
+            self.cohesion,
+            self.friction,
+            self.total,
+            self.pressure,
+            self.strength,
+            self.sinkage,
+            self.resistance,
+            self.drawbar_pull,
+            self.drawbar_pull / w,
+            self.grouser_pull,
+            self.grouser_pull / w,
+            self.cone_index,
+            self.grade,
+            self.internal.unwrap_or(0.0),
+            self.bearing.unwrap_or(0.0),
+        ];
+        // The WES rows enter as sums: a sum of finite values may overflow, so they are
+        // checked one by one when the sum is not finite.
+        let finite = values.iter().map(|v| v * 0.0).sum::<f64>() == 0.0
+            && ((wes + margins) * 0.0 == 0.0 || self.wes_rows_finite());
+        debug_assert_eq!(finite, self.rows().all(|(_, v)| v.is_finite()));
+        finite
+    }
+
+    #[cold]
+    fn wes_rows_finite(&self) -> bool {
+        self.wes.is_none_or(|wes| {
+            [
+                wes.mobility_index,
+                wes.vci1,
+                wes.vci50,
+                self.cone_index - wes.vci1,
+                self.cone_index - wes.vci50,
+            ]
+            .iter()
+            .all(|v| v.is_finite())
+        })
     }
 
     /// The error that names the first row that is not finite: the error path, kept out of

@@ -288,6 +288,9 @@ pub struct Risk {
     uncertainty: Uncertainty,
     joint: Joint,
     names: Vec<String>,
+    /// Whether samples reuse the stages whose soil inputs they share (always, but in the
+    /// test that proves it transparent).
+    memoise: bool,
 }
 
 impl Risk {
@@ -437,6 +440,7 @@ impl Risk {
                 cholesky,
             },
             names,
+            memoise: true,
         })
     }
 
@@ -563,7 +567,9 @@ impl Risk {
             units,
             notes: s.notes.clone(),
         };
-        Risk::new(scenario, &self.uncertainty).map_err(|e| e.to_string())
+        let mut risk = Risk::new(scenario, &self.uncertainty).map_err(|e| e.to_string())?;
+        risk.memoise = self.memoise;
+        Ok(risk)
     }
 
     /// One run of `options.samples`, on the current thread pool.
@@ -723,15 +729,18 @@ impl Risk {
         };
         for _ in range {
             redrawn += joint.draw(&mut rng, &mut la, &mut xa).ok_or_else(support)?;
-            evaluator.evaluate(&xa, &mut fa);
+            if options.sobol {
+                redrawn += joint.draw(&mut rng, &mut lb, &mut xb).ok_or_else(support)?;
+                // B before A, so that A's stages are the ones at hand for its rows A_B^i.
+                evaluator.evaluate(&xb, &mut fb, false);
+            }
+            evaluator.evaluate(&xa, &mut fa, true);
             for (tally, outcome) in tallies.iter_mut().zip(&fa) {
                 tally.count(outcome.as_ref());
             }
             if !options.sobol {
                 continue;
             }
-            redrawn += joint.draw(&mut rng, &mut lb, &mut xb).ok_or_else(support)?;
-            evaluator.evaluate(&xb, &mut fb);
             fab_ok.iter_mut().for_each(|ok| *ok = true);
             for i in 0..d {
                 lab.copy_from_slice(&la);
@@ -742,13 +751,13 @@ impl Risk {
                     xab[i] = xb[i];
                     true
                 } else {
-                    joint.values(&lab, &mut xab)
+                    joint.values_moved(&xa, &lab, i, &mut xab)
                 };
                 if !valid {
                     fab_ok.iter_mut().for_each(|ok| *ok = false);
                     continue;
                 }
-                evaluator.evaluate(&xab, &mut fs);
+                evaluator.evaluate(&xab, &mut fs, false);
                 for v in 0..vehicles {
                     match fs[v] {
                         Some(o) => fab[v][i] = o.dp_per_weight,
@@ -863,19 +872,78 @@ struct BlockResult {
     redrawn: u64,
 }
 
+/// A stage's value for the inputs it reads, remembered for two sets of them: the A sample's
+/// (pinned while its Saltelli rows A_B^i are evaluated, each of which moves one input of A's)
+/// and the last one computed. A cached value is the value the stage gives for those inputs
+/// (the stages are pure functions of them), so the memo changes no result, only how often a
+/// stage runs (`tests/risk.rs` compares it with stages computed afresh).
+#[derive(Debug, Clone)]
+struct Memo<K, V> {
+    pinned: Option<(K, V)>,
+    last: Option<(K, V)>,
+}
+
+impl<K: PartialEq + Copy, V> Memo<K, V> {
+    const EMPTY: Memo<K, V> = Memo {
+        pinned: None,
+        last: None,
+    };
+
+    #[inline]
+    fn get(&mut self, key: K, compute: impl FnOnce() -> V) -> &V {
+        if let Some((k, v)) = &self.pinned
+            && *k == key
+        {
+            return v;
+        }
+        if !self.last.as_ref().is_some_and(|(k, _)| *k == key) {
+            self.last = None;
+        }
+        &self.last.get_or_insert_with(|| (key, compute())).1
+    }
+
+    /// Keeps the value for `key`, the last one computed or looked up, as the pinned one.
+    fn pin(&mut self, key: K) {
+        if self.last.as_ref().is_some_and(|(k, _)| *k == key) {
+            self.pinned = self.last.take();
+        }
+    }
+}
+
+/// One vehicle's stages remembered by the soil values they read, for a vehicle and an
+/// operating point that no sample changes.
+#[derive(Debug, Clone)]
+struct VehicleMemo {
+    geometry: Memo<[u64; 2], Option<Geometry>>,
+    kinematics: Memo<[u64; 4], Option<Kinematics>>,
+    load: Memo<([u64; 7], [u64; 2]), Option<Load>>,
+}
+
 /// Evaluates samples: the scenario's soil, operating point and vehicles with a sample's
-/// values, through the model's stages. What no uncertain input changes is prepared once.
+/// values, through the model's stages. What no uncertain input changes is prepared once; the
+/// soil of a sample is built from the last one's parts ([`SoilContext::update`]), and with a
+/// fixed vehicle and operating point each stage runs only when a soil value it reads moved.
 struct Evaluator<'r> {
     risk: &'r Risk,
     /// The soil context when no soil input is uncertain (`None` also when the scenario's
     /// soil is refused, which refuses every sample).
     fixed_soil: Option<SoilContext>,
+    /// The last sample's soil context, from which the next is updated.
+    last_soil: Option<SoilContext>,
+    /// The last A sample's soil context, from which its rows A_B^i are updated (each moves
+    /// one of its inputs).
+    pinned_soil: Option<SoilContext>,
     soil_uncertain: bool,
     operating_uncertain: bool,
     vehicle_uncertain: bool,
     vehicles: Vec<Vehicle>,
     /// Each vehicle's terms when neither it nor the operating point is uncertain.
     terms: Vec<Option<VehicleTerms>>,
+    /// Each vehicle's stages by their soil inputs, when neither it nor the operating point is
+    /// uncertain.
+    memos: Vec<VehicleMemo>,
+    /// Whether to use `memos` (false in the test that proves them transparent).
+    memoise: bool,
 }
 
 impl<'r> Evaluator<'r> {
@@ -887,13 +955,16 @@ impl<'r> Evaluator<'r> {
         // The WES rows and grouser geometry, once per vehicle, unless a sample changes them.
         let fixed_terms = !(operating_uncertain || vehicle_uncertain);
         let s = &risk.scenario;
+        let scenario_soil = SoilContext::new(&s.soil, &s.operating).ok();
         Evaluator {
             risk,
             fixed_soil: if soil_uncertain {
                 None
             } else {
-                SoilContext::new(&s.soil, &s.operating).ok()
+                scenario_soil.clone()
             },
+            last_soil: scenario_soil,
+            pinned_soil: None,
             soil_uncertain,
             operating_uncertain,
             vehicle_uncertain,
@@ -903,25 +974,61 @@ impl<'r> Evaluator<'r> {
                 .iter()
                 .map(|v| fixed_terms.then(|| VehicleTerms::new(&s.operating, v)))
                 .collect(),
+            memos: vec![
+                VehicleMemo {
+                    geometry: Memo::EMPTY,
+                    kinematics: Memo::EMPTY,
+                    load: Memo::EMPTY,
+                };
+                s.vehicles.len()
+            ],
+            memoise: fixed_terms && risk.memoise,
         }
     }
 
     /// Each vehicle's outcome for the sample `values` (`None` where the model refuses it).
+    /// `pin` keeps this sample's stages for the samples that follow (an A sample, before its
+    /// rows A_B^i).
     #[inline]
-    fn evaluate(&mut self, values: &[f64], out: &mut [Option<Outcome>]) {
+    fn evaluate(&mut self, values: &[f64], out: &mut [Option<Outcome>], pin: bool) {
         let risk = self.risk;
         let s = &risk.scenario;
         let paths = &risk.joint.paths;
         let units = s.units;
-        let built;
+        if self.soil_uncertain {
+            let params = inputs::soil_params(units, s.soil.params(), paths, values);
+            let wheel = inputs::wong_reece(s.soil.wong_reece(), paths, values);
+            // A row A_B^i starts from its A sample's soil, which it differs from in input i.
+            if !pin
+                && self.memoise
+                && let Some(pinned) = &self.pinned_soil
+            {
+                match &mut self.last_soil {
+                    Some(last) => last.clone_from(pinned),
+                    None => self.last_soil = Some(pinned.clone()),
+                }
+            }
+            let updated = match &mut self.last_soil {
+                Some(last) if self.memoise => last.update(params, wheel, &s.operating),
+                _ => false,
+            };
+            if !updated {
+                self.last_soil = inputs::soil(params, wheel)
+                    .ok()
+                    .and_then(|soil| SoilContext::new(&soil, &s.operating).ok());
+            }
+            if self.last_soil.is_none() {
+                for slot in out.iter_mut() {
+                    *slot = None;
+                }
+                return;
+            }
+            if pin && self.memoise {
+                self.pinned_soil.clone_from(&self.last_soil);
+            }
+        }
         let context = if self.soil_uncertain {
-            built = inputs::soil(
-                inputs::soil_params(units, s.soil.params(), paths, values),
-                inputs::wong_reece(s.soil.wong_reece(), paths, values),
-            )
-            .ok()
-            .and_then(|soil| SoilContext::new(&soil, &s.operating).ok());
-            built.as_ref()
+            self.last_soil.as_ref()
         } else {
             self.fixed_soil.as_ref()
         };
@@ -936,6 +1043,9 @@ impl<'r> Evaluator<'r> {
                 || inputs::apply_vehicle(units, vehicle, paths, values, |_| false);
             *slot = match (context, &operating, applied) {
                 (Some(context), Some(operating), true) => match &self.terms[v] {
+                    Some(terms) if self.memoise => {
+                        memoised(context, operating, vehicle, terms, &mut self.memos[v], pin)
+                    }
                     Some(terms) => outcome(context, operating, vehicle, terms),
                     None => outcome(
                         context,
@@ -962,7 +1072,53 @@ fn outcome(
     let geometry = Geometry::new(context, vehicle).ok()?;
     let load = Load::with_terms(context, operating, vehicle, &geometry, terms).ok()?;
     let kinematics = Kinematics::new(context, operating, vehicle).ok()?;
-    Pulls::finite(&load, &kinematics)?;
+    summary(&load, &kinematics)
+}
+
+/// [`outcome`] with each stage taken from `memo` when the soil values it reads are those of
+/// a sample it remembers (the vehicle and the operating point are the same for every
+/// sample).
+#[inline]
+fn memoised(
+    context: &SoilContext,
+    operating: &Operating,
+    vehicle: &Vehicle,
+    terms: &VehicleTerms,
+    memo: &mut VehicleMemo,
+    pin: bool,
+) -> Option<Outcome> {
+    let geometry_key = context.geometry_key();
+    let load_key = (context.load_key(), geometry_key);
+    let kinematics_key = context.kinematics_key();
+    let VehicleMemo {
+        geometry,
+        kinematics,
+        load,
+    } = memo;
+    let load = load.get(load_key, || {
+        let geometry = geometry.get(geometry_key, || Geometry::new(context, vehicle).ok());
+        Load::with_terms(context, operating, vehicle, geometry.as_ref()?, terms).ok()
+    });
+    let kinematics = kinematics.get(kinematics_key, || {
+        Kinematics::new(context, operating, vehicle).ok()
+    });
+    let result = match (load, kinematics) {
+        (Some(load), Some(kinematics)) => summary(load, kinematics),
+        _ => None,
+    };
+    if pin {
+        memo.geometry.pin(geometry_key);
+        memo.load.pin(load_key);
+        memo.kinematics.pin(kinematics_key);
+    }
+    result
+}
+
+/// What the analysis keeps of a vehicle's stages; `None` when a row the report prints is not
+/// finite.
+#[inline]
+fn summary(load: &Load, kinematics: &Kinematics) -> Option<Outcome> {
+    Pulls::finite(load, kinematics)?;
     Some(Outcome {
         drawbar_pull: load.drawbar_pull(),
         dp_per_weight: load.dp_per_weight(),
@@ -1098,5 +1254,57 @@ impl Serialize for Grid {
         let points: Vec<Point> = self.points.iter().map(Point).collect();
         map.serialize_entry("grid", &points)?;
         map.end()
+    }
+}
+
+#[cfg(all(test, feature = "files"))]
+mod tests {
+    use super::*;
+    use crate::file::{FileFormat, parse_scenario_and_uncertainty};
+
+    /// The report of `risk` with its wall time zeroed, as JSON.
+    fn report(risk: &Risk, samples: u64) -> String {
+        let options = RiskOptions {
+            samples,
+            ..RiskOptions::new()
+        };
+        let mut report = risk.run(&options, 1).unwrap();
+        report.seconds = 0.0;
+        serde_json::to_string(&report).unwrap()
+    }
+
+    /// The memo (stages and soils carried from sample to sample by the values they read)
+    /// changes no number: the same analysis with every stage computed afresh for every
+    /// sample gives the same report to the last bit. The cases: the golden case in SI with
+    /// every soil input uncertain and two correlated pairs (so that Saltelli's rows move
+    /// several values at once), and Example 1's clay (three vehicles; normal, triangular,
+    /// lognormal and uniform inputs). Breaking a stage's key (the geometry's without kφ)
+    /// makes this test fail.
+    #[test]
+    fn the_memo_is_transparent() {
+        let golden = format!(
+            "{}\n{}",
+            include_str!("../../../examples/spreadsheet-si.toml"),
+            r#"
+[uncertainty]
+"soil.cohesion" = { dist = "normal", cv = 0.3 }
+"soil.friction_angle_deg" = { dist = "uniform", low = 25, high = 35 }
+"soil.kc" = { dist = "lognormal", cv = 0.3 }
+"soil.kphi" = { dist = "lognormal", cv = 0.3 }
+"soil.n" = { dist = "triangular", low = 0.8, mode = 0.9, high = 1.1 }
+"soil.k1" = { dist = "lognormal", cv = 0.2 }
+"soil.k2" = { dist = "normal", sd = 0.3 }
+correlation = [["soil.kc", "soil.kphi", -0.7], ["soil.n", "soil.k2", 0.4]]
+"#
+        );
+        let clay = include_str!("../../../examples/uncertain-clay.toml").to_owned();
+        for (text, samples) in [(golden, 3000), (clay, 3000)] {
+            let (scenario, uncertainty) =
+                parse_scenario_and_uncertainty(&text, FileFormat::Toml).unwrap();
+            let memoised = Risk::new(scenario, &uncertainty).unwrap();
+            let mut fresh = memoised.clone();
+            fresh.memoise = false;
+            assert_eq!(report(&memoised, samples), report(&fresh, samples));
+        }
     }
 }

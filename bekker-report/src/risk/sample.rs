@@ -175,6 +175,36 @@ impl Joint {
         valid
     }
 
+    /// [`Joint::values`] of the latent scores `latent`, which differ from those of the values
+    /// `base` in score `i` only: the values that score `i` does not reach (the independent
+    /// inputs and the ones ahead of it in the Cholesky factor) are copied from `base`, which
+    /// is what computing them would give, and only the others are computed and checked.
+    pub(crate) fn values_moved(
+        &self,
+        base: &[f64],
+        latent: &[f64],
+        i: usize,
+        values: &mut [f64],
+    ) -> bool {
+        let d = self.marginals.len();
+        values.copy_from_slice(base);
+        let mut valid = true;
+        for j in i..d {
+            let z = match &self.cholesky {
+                None if j == i => latent[j],
+                None => break,
+                Some(l) if j == i || l[j * d + i] != 0.0 => {
+                    (0..=j).map(|k| l[j * d + k] * latent[k]).sum()
+                }
+                Some(_) => continue,
+            };
+            let v = self.marginals[j].at(z);
+            values[j] = v;
+            valid &= self.paths[j].contains(v);
+        }
+        valid
+    }
+
     /// A draw inside every allowed range, its latent scores in `latent` and values in
     /// `values`; the number of draws refused before it, or `None` after
     /// [`MAX_REDRAWS`].
@@ -219,6 +249,60 @@ pub(crate) fn cholesky(matrix: &[f64], d: usize) -> Result<Vec<f64>, usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Recomputing only the values that a moved latent score reaches gives what computing
+    /// every value does, for each score of a correlated joint (kc–kφ correlated, the others
+    /// independent).
+    #[test]
+    fn a_moved_score_changes_the_values_it_reaches_only() {
+        use crate::inputs::SweepPath;
+        let paths: Vec<SweepPath> = ["soil.cohesion", "soil.kc", "soil.kphi", "soil.n"]
+            .iter()
+            .map(|p| SweepPath::parse(p).unwrap())
+            .collect();
+        let mut rho = vec![0.0; 16];
+        for i in 0..4 {
+            rho[i * 4 + i] = 1.0;
+        }
+        rho[4 + 2] = -0.7;
+        rho[2 * 4 + 1] = -0.7;
+        let joint = Joint {
+            marginals: vec![
+                Marginal::Normal {
+                    mean: 0.2,
+                    sd: 0.05,
+                },
+                Marginal::Lognormal {
+                    mu: 3.0,
+                    sigma: 0.25,
+                },
+                Marginal::Lognormal {
+                    mu: 1.1,
+                    sigma: 0.3,
+                },
+                Marginal::Normal {
+                    mean: 0.9,
+                    sd: 0.05,
+                },
+            ],
+            paths,
+            cholesky: Some(cholesky(&rho, 4).unwrap()),
+        };
+        let a = [0.3, -1.2, 0.8, 0.1];
+        let b = [-0.4, 0.5, -0.9, 1.3];
+        let mut xa = [0.0; 4];
+        assert!(joint.values(&a, &mut xa));
+        for i in 0..4 {
+            let mut ab = a;
+            ab[i] = b[i];
+            let (mut all, mut moved) = ([0.0; 4], [0.0; 4]);
+            assert_eq!(
+                joint.values(&ab, &mut all),
+                joint.values_moved(&xa, &ab, i, &mut moved)
+            );
+            assert_eq!(all, moved, "score {i}");
+        }
+    }
 
     #[test]
     fn the_normal_distribution_function_has_its_known_values() {

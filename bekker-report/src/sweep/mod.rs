@@ -18,7 +18,7 @@ use bekker_vehicle::Vehicle;
 use rayon::prelude::*;
 use thiserror::Error;
 
-use crate::inputs::{self, OperatingField, SweepPath, VehicleField};
+use crate::inputs::{self, OperatingField, SoilField, SweepPath, VehicleField};
 use crate::model::stages::{
     Geometry, Kinematics, Load, Pulls, RowSet, SoilContext, closed_form_rows, vehicle_rows,
 };
@@ -390,7 +390,21 @@ const MAX_SLOTS: usize = 1024;
 /// Which of a vehicle's stages an axis feeds.
 fn feeds(path: &SweepPath, stage: StageKind) -> bool {
     match path {
-        SweepPath::Soil(_) => true,
+        // What each stage reads of the soil (`stages`): the geometry kc and kφ, the kinematics
+        // the shear curve's K1 and K2, the load every value but those and Wong and Reece's
+        // coefficients (which only the rigid wheel's rows read, off the staged path).
+        SweepPath::Soil(field) => match stage {
+            StageKind::Geometry => matches!(field, SoilField::Kc | SoilField::Kphi),
+            StageKind::Kinematics => matches!(field, SoilField::K1 | SoilField::K2),
+            StageKind::Load => !matches!(
+                field,
+                SoilField::K1
+                    | SoilField::K2
+                    | SoilField::ThetaMA0
+                    | SoilField::ThetaMA1
+                    | SoilField::SlipSinkageN1
+            ),
+        },
         SweepPath::Operating(OperatingField::Slip | OperatingField::X) => {
             stage == StageKind::Kinematics
         }
@@ -557,7 +571,10 @@ fn change_cost(path: &SweepPath) -> u8 {
         SweepPath::Vehicle(_, VehicleField::Length)
         | SweepPath::Vehicle(_, VehicleField::Diameter) => 3,
         SweepPath::Vehicle(_, VehicleField::Width) => 4,
-        SweepPath::Soil(_) => 5,
+        // kc and kφ move the cone index by a sum; n its integrals, K1 and K2 the shear curve.
+        SweepPath::Soil(SoilField::Kc | SoilField::Kphi | SoilField::Cohesion) => 5,
+        SweepPath::Soil(SoilField::FrictionAngleDeg) => 6,
+        SweepPath::Soil(_) => 7,
     }
 }
 
@@ -851,9 +868,15 @@ impl Sweep {
                 let params = inputs::soil_params(units, base_soil, &self.paths, &values);
                 let wheel = inputs::wong_reece(base_wheel, &self.paths, &values);
                 if cached.as_ref().is_none_or(|(p, _)| *p != (params, wheel)) {
-                    let context = inputs::soil(params, wheel)
-                        .ok()
-                        .and_then(|soil| SoilContext::new(&soil, &scenario.operating).ok());
+                    // From the last soil, computing only the parts whose inputs moved.
+                    let context = match cached.take() {
+                        Some((_, Some(mut context))) => context
+                            .update(params, wheel, &scenario.operating)
+                            .then_some(context),
+                        _ => inputs::soil(params, wheel)
+                            .ok()
+                            .and_then(|soil| SoilContext::new(&soil, &scenario.operating).ok()),
+                    };
                     cached = Some(((params, wheel), context));
                 }
             }
