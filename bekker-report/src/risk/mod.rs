@@ -916,7 +916,7 @@ impl<K: PartialEq + Copy, V> Memo<K, V> {
 struct VehicleMemo {
     geometry: Memo<[u64; 2], Option<Geometry>>,
     kinematics: Memo<[u64; 4], Option<Kinematics>>,
-    load: Memo<([u64; 7], [u64; 2]), Option<Load>>,
+    load: Memo<[u64; 7], Option<Load>>,
 }
 
 /// Evaluates samples: the scenario's soil, operating point and vehicles with a sample's
@@ -925,10 +925,9 @@ struct VehicleMemo {
 /// fixed vehicle and operating point each stage runs only when a soil value it reads moved.
 struct Evaluator<'r> {
     risk: &'r Risk,
-    /// The soil context when no soil input is uncertain (`None` also when the scenario's
-    /// soil is refused, which refuses every sample).
-    fixed_soil: Option<SoilContext>,
-    /// The last sample's soil context, from which the next is updated.
+    /// The soil context of the last sample, from which the next is updated: the scenario's
+    /// when no soil input is uncertain (`None` where the model refuses the soil, which
+    /// refuses the sample).
     last_soil: Option<SoilContext>,
     /// The last A sample's soil context, from which its rows A_B^i are updated (each moves
     /// one of its inputs).
@@ -955,15 +954,9 @@ impl<'r> Evaluator<'r> {
         // The WES rows and grouser geometry, once per vehicle, unless a sample changes them.
         let fixed_terms = !(operating_uncertain || vehicle_uncertain);
         let s = &risk.scenario;
-        let scenario_soil = SoilContext::new(&s.soil, &s.operating).ok();
         Evaluator {
             risk,
-            fixed_soil: if soil_uncertain {
-                None
-            } else {
-                scenario_soil.clone()
-            },
-            last_soil: scenario_soil,
+            last_soil: SoilContext::new(&s.soil, &s.operating).ok(),
             pinned_soil: None,
             soil_uncertain,
             operating_uncertain,
@@ -1027,11 +1020,7 @@ impl<'r> Evaluator<'r> {
                 self.pinned_soil.clone_from(&self.last_soil);
             }
         }
-        let context = if self.soil_uncertain {
-            self.last_soil.as_ref()
-        } else {
-            self.fixed_soil.as_ref()
-        };
+        let context = self.last_soil.as_ref();
         let operating: Option<Operating> = if self.operating_uncertain {
             inputs::operating(units, s.operating, paths, values)
         } else {
@@ -1088,7 +1077,8 @@ fn memoised(
     pin: bool,
 ) -> Option<Outcome> {
     let geometry_key = context.geometry_key();
-    let load_key = (context.load_key(), geometry_key);
+    // The load's soil values include the geometry's (kc, kφ).
+    let load_key = context.load_key();
     let kinematics_key = context.kinematics_key();
     let VehicleMemo {
         geometry,

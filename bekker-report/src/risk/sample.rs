@@ -161,18 +161,25 @@ impl Joint {
     /// allowed range.
     #[inline]
     pub(crate) fn values(&self, latent: &[f64], values: &mut [f64]) -> bool {
-        let d = self.marginals.len();
         let mut valid = true;
-        for i in 0..d {
-            let z = match &self.cholesky {
-                None => latent[i],
-                Some(l) => (0..=i).map(|j| l[i * d + j] * latent[j]).sum(),
-            };
-            let v = self.marginals[i].at(z);
-            values[i] = v;
-            valid &= self.paths[i].contains(v);
+        for (j, value) in values.iter_mut().enumerate() {
+            let v = self.value(latent, j);
+            *value = v;
+            valid &= self.paths[j].contains(v);
         }
         valid
+    }
+
+    /// Input `j`'s value of latent scores: its marginal at the correlated score
+    /// Σ_k L[j][k]·latent[k] (the latent score itself for independent inputs).
+    #[inline]
+    fn value(&self, latent: &[f64], j: usize) -> f64 {
+        let d = self.marginals.len();
+        let z = match &self.cholesky {
+            None => latent[j],
+            Some(l) => (0..=j).map(|k| l[j * d + k] * latent[k]).sum(),
+        };
+        self.marginals[j].at(z)
     }
 
     /// [`Joint::values`] of the latent scores `latent`, which differ from those of the values
@@ -190,17 +197,12 @@ impl Joint {
         values.copy_from_slice(base);
         let mut valid = true;
         for j in i..d {
-            let z = match &self.cholesky {
-                None if j == i => latent[j],
-                None => break,
-                Some(l) if j == i || l[j * d + i] != 0.0 => {
-                    (0..=j).map(|k| l[j * d + k] * latent[k]).sum()
-                }
-                Some(_) => continue,
-            };
-            let v = self.marginals[j].at(z);
-            values[j] = v;
-            valid &= self.paths[j].contains(v);
+            let reached = j == i || self.cholesky.as_ref().is_some_and(|l| l[j * d + i] != 0.0);
+            if reached {
+                let v = self.value(latent, j);
+                values[j] = v;
+                valid &= self.paths[j].contains(v);
+            }
         }
         valid
     }
