@@ -24,6 +24,10 @@ use crate::model::{
 use crate::suggest::suggestion;
 use crate::uncertainty::{Correlation, Distribution, Spread, Uncertain, Uncertainty};
 
+mod convert;
+
+pub use convert::{CONVERSION_TOLERANCE, convert_scenario, scenario_toml, scenario_tree};
+
 /// The syntax of a scenario file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FileFormat {
@@ -185,21 +189,7 @@ pub fn parse_scenario_and_uncertainty(
     text: &str,
     format: FileFormat,
 ) -> Result<(Scenario, Uncertainty)> {
-    let root = match format {
-        FileFormat::Toml => {
-            let table: toml::Table =
-                text.parse()
-                    .map_err(|e: toml::de::Error| ScenarioError::Syntax {
-                        format: format.name(),
-                        message: e.to_string().trim_end().to_owned(),
-                    })?;
-            toml_to_json(toml::Value::Table(table), "")?
-        }
-        FileFormat::Json => serde_json::from_str(text).map_err(|e| ScenarioError::Syntax {
-            format: format.name(),
-            message: e.to_string(),
-        })?,
-    };
+    let root = read_tree(text, format)?;
     let root = Table::new("", &root)?;
     root.check_keys(&ROOT_KEYS, &[])?;
     let units = match root.string("units")? {
@@ -260,6 +250,25 @@ pub fn parse_scenario_and_uncertainty(
         },
         uncertainty,
     ))
+}
+
+/// The tree of a file's text: TOML converted to the JSON tree both formats are read from.
+fn read_tree(text: &str, format: FileFormat) -> Result<Value> {
+    Ok(match format {
+        FileFormat::Toml => {
+            let table: toml::Table =
+                text.parse()
+                    .map_err(|e: toml::de::Error| ScenarioError::Syntax {
+                        format: format.name(),
+                        message: e.to_string().trim_end().to_owned(),
+                    })?;
+            toml_to_json(toml::Value::Table(table), "")?
+        }
+        FileFormat::Json => serde_json::from_str(text).map_err(|e| ScenarioError::Syntax {
+            format: format.name(),
+            message: e.to_string(),
+        })?,
+    })
 }
 
 /// The distributions an `[uncertainty]` entry may name, with the keys each takes.

@@ -84,7 +84,10 @@ pub use chart::{
 #[cfg(all(feature = "charts", feature = "risk"))]
 pub use chart::{risk_charts, risk_grid_chart};
 #[cfg(feature = "files")]
-pub use file::{FileFormat, ScenarioError, parse_scenario, parse_scenario_and_uncertainty};
+pub use file::{
+    CONVERSION_TOLERANCE, FileFormat, ScenarioError, convert_scenario, parse_scenario,
+    parse_scenario_and_uncertainty, scenario_toml, scenario_tree,
+};
 #[cfg(any(feature = "files", feature = "sweep"))]
 pub use inputs::{OperatingField, SoilField, SweepPath, VehicleField};
 #[cfg(feature = "files")]

@@ -25,6 +25,13 @@ const VERDICTS: [&str; 3] = [
     "Fifty passes (CI > VCI50)",
 ];
 
+/// The verdict lines' keys, as the CSV rendering names them.
+const VERDICT_KEYS: [&str; 3] = [
+    "verdict.drawbar_pull",
+    "verdict.one_pass",
+    "verdict.fifty_passes",
+];
+
 /// What the verdicts mean, printed under the text and Markdown tables.
 const LEGEND: &str = "GO / NO-GO: DP > 0 means the vehicle moves itself and can pull; CI > VCI1 (VCI50) means the soil carries one (fifty) passes.";
 
@@ -59,6 +66,9 @@ fn wrap_note(note: &str) -> String {
 
 /// One row of a rendered table: a label, a unit and a cell per vehicle.
 struct Line {
+    /// The row's JSON key (`dp_per_weight`) or the verdict's (`verdict.drawbar_pull`); none
+    /// for the inputs.
+    key: Option<&'static str>,
     label: String,
     unit: &'static str,
     cells: Vec<String>,
@@ -104,6 +114,7 @@ impl Report {
             self.vehicles.iter().map(f).collect()
         };
         let line = |label: &str, unit: &'static str, cells: Vec<String>| Line {
+            key: None,
             label: label.to_owned(),
             unit,
             cells,
@@ -157,20 +168,29 @@ impl Report {
             }
             let values = cells(&|v| self.value(v, row).map_or_else(|| "-".to_owned(), sig));
             if let Some(block) = blocks.last_mut() {
-                block.lines.push(line(row.label(), row.unit_in(u), values));
+                block.lines.push(Line {
+                    key: Some(row.key()),
+                    ..line(row.label(), row.unit_in(u), values)
+                });
             }
         }
         let mut verdicts: Vec<Line> = (0..VERDICTS.len())
-            .map(|i| line(VERDICTS[i], "", self.verdict_cells(i)))
+            .map(|i| Line {
+                key: Some(VERDICT_KEYS[i]),
+                ..line(VERDICTS[i], "", self.verdict_cells(i))
+            })
             .collect();
-        verdicts.push(line(
-            "Gradeability (max slope)",
-            "deg",
-            cells(&|v| match v.rows.get(Row::MaxSlopeDeg) {
-                Some(deg) if deg > 0.0 => format_significant(deg, 4),
-                _ => "NO-GO".to_owned(),
-            }),
-        ));
+        verdicts.push(Line {
+            key: Some("verdict.gradeability"),
+            ..line(
+                "Gradeability (max slope)",
+                "deg",
+                cells(&|v| match v.rows.get(Row::MaxSlopeDeg) {
+                    Some(deg) if deg > 0.0 => format_significant(deg, 4),
+                    _ => "NO-GO".to_owned(),
+                }),
+            )
+        });
         blocks.push(Block {
             title: "Verdict",
             lines: verdicts,
@@ -422,6 +442,102 @@ impl Report {
         for remark in self.remarks() {
             let _ = writeln!(out, "- {}", markdown_escape(&remark));
         }
+        out
+    }
+
+    /// The report as an HTML fragment laid out like the spreadsheet, for a page to show: the
+    /// soil and operating lines, one table with rows down and a column per vehicle (the
+    /// cells as the text table prints them), then the notes. Each value row carries its JSON
+    /// key (`data-row="dp_per_weight"`) and each cell its vehicle's index (`data-vehicle`);
+    /// a verdict cell has the class `go` or `nogo`, a negative CI − VCI cell `negative`.
+    /// Every name and note is escaped.
+    ///
+    /// ```
+    /// use bekker_report::{Scenario, evaluate};
+    /// let html = evaluate(&Scenario::spreadsheet()?)?.render_html();
+    /// assert!(html.contains(r#"<tr data-row="dp_per_weight">"#));
+    /// assert!(html.contains(r#"<td class="go" data-vehicle="0">GO</td>"#));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn render_html(&self) -> String {
+        let mut out = String::new();
+        let [soil1, soil2] = self.soil_lines();
+        let _ = writeln!(
+            out,
+            "<p class=\"units\">{}</p>",
+            html_escape(self.units_title())
+        );
+        let _ = writeln!(
+            out,
+            "<p class=\"soil\">Soil: {}<br>{}</p>",
+            html_escape(&soil1),
+            html_escape(&soil2)
+        );
+        let _ = writeln!(
+            out,
+            "<p class=\"operating\">Operating: {}</p>",
+            html_escape(&self.operating_line()).replace("\n           ", "<br>")
+        );
+        out.push_str("<table class=\"report\">\n<thead><tr><th scope=\"col\">Row</th><th scope=\"col\">Unit</th>");
+        for v in &self.vehicles {
+            let _ = write!(out, "<th scope=\"col\">{}</th>", html_escape(&v.name));
+        }
+        out.push_str("</tr></thead>\n");
+        let columns = self.vehicles.len() + 2;
+        for block in self.blocks() {
+            let _ = writeln!(
+                out,
+                "<tbody><tr class=\"section\"><th scope=\"rowgroup\" colspan=\"{columns}\">{}</th></tr>",
+                html_escape(block.title)
+            );
+            for line in block.lines {
+                match line.key {
+                    Some(key) => {
+                        let _ = write!(out, "<tr data-row=\"{key}\">");
+                    }
+                    None => out.push_str("<tr>"),
+                }
+                let _ = write!(
+                    out,
+                    "<th scope=\"row\">{}</th><td class=\"unit\">{}</td>",
+                    html_escape(&line.label),
+                    html_escape(line.unit)
+                );
+                let negative = matches!(line.key, Some("ci_minus_vci_1" | "ci_minus_vci_50"));
+                for (i, cell) in line.cells.iter().enumerate() {
+                    let class = match cell.as_str() {
+                        "GO" => " class=\"go\"",
+                        "NO-GO" => " class=\"nogo\"",
+                        c if negative && c.starts_with('-') && c != "-" => " class=\"negative\"",
+                        _ => "",
+                    };
+                    let _ = write!(
+                        out,
+                        "<td{class} data-vehicle=\"{i}\">{}</td>",
+                        html_escape(cell)
+                    );
+                }
+                out.push_str("</tr>\n");
+            }
+            out.push_str("</tbody>\n");
+        }
+        out.push_str("</table>\n");
+        if let Some(best) = self.pulls_most() {
+            let _ = writeln!(
+                out,
+                "<p class=\"best\">Pulls most: {}</p>",
+                html_escape(&best)
+            );
+        }
+        let _ = writeln!(
+            out,
+            "<ul class=\"notes\">\n<li>{}</li>",
+            html_escape(LEGEND)
+        );
+        for remark in self.remarks() {
+            let _ = writeln!(out, "<li>{}</li>", html_escape(&remark));
+        }
+        out.push_str("</ul>\n");
         out
     }
 
@@ -686,6 +802,24 @@ pub(crate) fn csv_field(text: &str) -> String {
     } else {
         text.to_owned()
     }
+}
+
+/// `text` with the five characters that HTML gives a meaning escaped, control characters as
+/// spaces.
+fn html_escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            c if c.is_control() => out.push(' '),
+            c => out.push(c),
+        }
+    }
+    out
 }
 
 /// Escapes the characters that would break a Markdown table cell.

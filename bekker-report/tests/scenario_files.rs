@@ -299,3 +299,91 @@ fn the_header_says_where_x_comes_from() {
     assert!(!text.contains("x = none"));
     assert!(text.contains("Evaluation x"));
 }
+
+/// Every example, converted to the other unit system by `convert_scenario`, gives the same
+/// rows (internally, to 1e-9 relative: a converted number lies within 5e-12 of the exact
+/// one), and converting back returns the file's tree as written (but for
+/// spreadsheet-si.toml, whose numbers have 15 digits). With the catalogue written out, the
+/// rows are the same too. examples/every-key.toml has every key, so a key whose unit the
+/// conversion table gets wrong fails here.
+#[test]
+fn converting_an_example_between_unit_systems_keeps_its_rows() {
+    use bekker_report::{convert_scenario, scenario_toml, scenario_tree};
+    let parse = |tree: &serde_json::Value| {
+        let text = serde_json::to_string(tree).unwrap();
+        evaluate(&parse_scenario(&text, FileFormat::Json).unwrap()).unwrap()
+    };
+    let close = |a: &Report, b: &Report, what: &str| {
+        for (x, y) in a.vehicles.iter().zip(&b.vehicles) {
+            assert_eq!(x.rows.iter().count(), y.rows.iter().count(), "{what}");
+            for (row, u) in y.rows.iter() {
+                let v = x.rows.get(row).unwrap();
+                assert!(
+                    (u - v).abs() <= 1e-9 * u.abs().max(1e-6),
+                    "{what}: {} {} against {}",
+                    row.key(),
+                    v,
+                    u
+                );
+            }
+        }
+    };
+    // Numbers compared as numbers: 2 and 2.0 are one value (a conversion's float may come
+    // back whole).
+    fn numbers(tree: &serde_json::Value) -> serde_json::Value {
+        use serde_json::Value;
+        match tree {
+            Value::Number(n) => Value::from(n.as_f64().unwrap()),
+            Value::Array(items) => Value::Array(items.iter().map(numbers).collect()),
+            Value::Object(map) => {
+                Value::Object(map.iter().map(|(k, v)| (k.clone(), numbers(v))).collect())
+            }
+            other => other.clone(),
+        }
+    }
+    let mut converted = 0;
+    for entry in std::fs::read_dir(example("")).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_str().unwrap().to_owned();
+        if !name.ends_with(".toml") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        let tree = scenario_tree(&text, FileFormat::Toml).unwrap();
+        let original = parse(&tree);
+        let other = match original.units {
+            UnitSystem::Imperial => UnitSystem::Si,
+            UnitSystem::Si => UnitSystem::Imperial,
+        };
+        let there = convert_scenario(&tree, other, false).unwrap();
+        assert_eq!(there["units"], other.as_str(), "{name}");
+        close(
+            &parse(&there),
+            &original,
+            &format!("{name} in {}", other.as_str()),
+        );
+        let back = convert_scenario(&there, original.units, false).unwrap();
+        close(&parse(&back), &original, &format!("{name} there and back"));
+        // A file of short numbers (up to 11 significant digits) comes back as written, and
+        // every file after one round trip is stable.
+        if !text.contains("1378.95145863367") {
+            assert_eq!(numbers(&back), numbers(&tree), "{name}: there and back");
+        }
+        assert_eq!(
+            numbers(&convert_scenario(&back, other, false).unwrap()),
+            numbers(&there),
+            "{name}: there, back and there again"
+        );
+        let expanded = convert_scenario(&tree, original.units, true).unwrap();
+        close(&parse(&expanded), &original, &format!("{name} expanded"));
+        // The TOML text of a converted tree reads back as the same tree.
+        let toml = scenario_toml(&there).unwrap();
+        assert_eq!(
+            scenario_tree(&toml, FileFormat::Toml).unwrap(),
+            there,
+            "{name}"
+        );
+        converted += 1;
+    }
+    assert!(converted >= 10, "only {converted} examples");
+}
