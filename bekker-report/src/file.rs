@@ -26,7 +26,9 @@ use crate::uncertainty::{Correlation, Distribution, Spread, Uncertain, Uncertain
 
 mod convert;
 
-pub use convert::{CONVERSION_TOLERANCE, convert_scenario, scenario_toml, scenario_tree};
+pub use convert::{
+    CONVERSION_TOLERANCE, convert_scenario, field_units, scenario_toml, scenario_tree,
+};
 
 /// The syntax of a scenario file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

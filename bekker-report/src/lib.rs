@@ -85,7 +85,7 @@ pub use chart::{
 pub use chart::{risk_charts, risk_grid_chart};
 #[cfg(feature = "files")]
 pub use file::{
-    CONVERSION_TOLERANCE, FileFormat, ScenarioError, convert_scenario, parse_scenario,
+    CONVERSION_TOLERANCE, FileFormat, ScenarioError, convert_scenario, field_units, parse_scenario,
     parse_scenario_and_uncertainty, scenario_toml, scenario_tree,
 };
 #[cfg(any(feature = "files", feature = "sweep"))]

@@ -18,7 +18,11 @@ use cli::output::{Failure, emit};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    cli::output::remove_temporaries_on_signals();
+    // The server stops on its own signal handler; every other command removes what it was
+    // writing.
+    if !matches!(cli.command, Some(Command::Serve(_))) {
+        cli::output::remove_temporaries_on_signals();
+    }
     let result = match &cli.command {
         None => cli::run::golden(&cli.output),
         Some(Command::Run { scenario, output }) => cli::run::run(scenario, output),
@@ -27,6 +31,7 @@ fn main() -> ExitCode {
         Some(Command::Fit(args)) => cli::fit::fit(args),
         Some(Command::Sweep(args)) => cli::sweep::sweep(args),
         Some(Command::Risk(args)) => cli::risk::risk(args),
+        Some(Command::Serve(args)) => cli::serve::serve(args),
     }
     .and_then(|(text, target)| emit(&text, target.as_deref()));
     match result {

@@ -476,7 +476,11 @@ impl Report {
         let _ = writeln!(
             out,
             "<p class=\"operating\">Operating: {}</p>",
-            html_escape(&self.operating_line()).replace("\n           ", "<br>")
+            self.operating_line()
+                .split("\n           ")
+                .map(html_escape)
+                .collect::<Vec<_>>()
+                .join("<br>")
         );
         out.push_str("<table class=\"report\">\n<thead><tr><th scope=\"col\">Row</th><th scope=\"col\">Unit</th>");
         for v in &self.vehicles {

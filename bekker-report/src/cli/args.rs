@@ -20,7 +20,8 @@ Examples:
                                          soil parameters from field measurements
   bdtm sweep examples/spreadsheet.toml --vary vehicle.weight=200..2000:10
                                          a design-space sweep
-  bdtm risk examples/uncertain-clay.toml the probability of GO under soil uncertainty";
+  bdtm risk examples/uncertain-clay.toml the probability of GO under soil uncertainty
+  bdtm serve                             the calculator in the browser";
 
 const RISK_EXAMPLES: &str = "\
 Examples:
@@ -107,6 +108,17 @@ Charts: dpw-vs-k (paper Figure 5), tractive-force (Figure 6, one per vehicle),
 tractive-effort-vs-slip (Figure 7), dp-vs-slip (drawbar pull from tractive force against
 slip). Each is written as NAME.svg with NAME.csv, the plotted points.";
 
+const SERVE_EXAMPLES: &str = "\
+Examples:
+  bdtm serve                      the calculator at http://127.0.0.1:8080/
+  bdtm serve --port 0 --open      any free port, opened in the browser
+
+The page evaluates the scenario as you type (the report, the four charts, P(GO) under the
+uncertainty entered beside the soil fields) and downloads it as a TOML file that bdtm run
+reads. The JSON API: POST /api/evaluate, /api/chart/KIND, /api/risk, /api/scenario; GET
+/api/soils, /api/units. Everything runs on this machine; nothing is fetched from the
+internet.";
+
 const SOILS_EXAMPLES: &str = "\
 Examples:
   bdtm soils
@@ -163,6 +175,24 @@ pub(crate) enum Command {
     /// Draw BDTM's charts as SVG files, each with a CSV of its points.
     #[command(after_help = CHART_EXAMPLES)]
     Chart(ChartArgs),
+    /// The calculator in the browser: a page and a JSON API on this machine, until Ctrl-C.
+    #[command(after_help = SERVE_EXAMPLES)]
+    Serve(ServeArgs),
+}
+
+/// The options of `bdtm serve`.
+#[derive(Debug, Args)]
+pub(crate) struct ServeArgs {
+    /// The TCP port to listen on (0: any free port, printed at start).
+    #[arg(long, default_value_t = 8080)]
+    pub(crate) port: u16,
+    /// The address to listen on. The calculator has no authentication: any other address
+    /// than the loopback one lets every machine that reaches it use it.
+    #[arg(long, default_value = "127.0.0.1")]
+    pub(crate) host: String,
+    /// Open the page in the desktop's browser once the server listens.
+    #[arg(long)]
+    pub(crate) open: bool,
 }
 
 /// The options of `bdtm fit`.

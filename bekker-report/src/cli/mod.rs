@@ -7,4 +7,5 @@ pub(crate) mod fit;
 pub(crate) mod output;
 pub(crate) mod risk;
 pub(crate) mod run;
+pub(crate) mod serve;
 pub(crate) mod sweep;

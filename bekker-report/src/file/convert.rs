@@ -71,6 +71,39 @@ const WES_UNITS: [(&str, Unit); 6] = [
     ("deflection", RATIO),
 ];
 
+/// The unit of every number key of a scenario file in `system`, by table: `{"soil":
+/// {"cohesion": "psi", "kc": "lb/in^(n+1)", …}, "operating": {…}, "vehicle": {…}, "wes":
+/// {…}}`, `-` for a pure number, for a front end to label its fields.
+///
+/// ```
+/// use bekker_report::{UnitSystem, field_units};
+/// let units = field_units(UnitSystem::Si);
+/// assert_eq!(units["vehicle"]["weight"], "N");
+/// assert_eq!(units["soil"]["kphi"], "N/m^(n+2)");
+/// ```
+pub fn field_units(system: UnitSystem) -> Value {
+    let table = |units: &[(&str, Unit)]| {
+        Value::Object(
+            units
+                .iter()
+                .map(|(key, unit)| {
+                    let label = match unit {
+                        Unit::Of(Dimension::Ratio) => "-",
+                        unit => unit.label(system),
+                    };
+                    ((*key).to_owned(), Value::from(label))
+                })
+                .collect(),
+        )
+    };
+    let mut out = Map::new();
+    out.insert("soil".to_owned(), table(&SOIL_UNITS));
+    out.insert("operating".to_owned(), table(&OPERATING_UNITS));
+    out.insert("vehicle".to_owned(), table(&VEHICLE_UNITS));
+    out.insert("wes".to_owned(), table(&WES_UNITS));
+    Value::Object(out)
+}
+
 /// The unit of an `[uncertainty]` entry's sd, low, mode and high: its input's.
 fn path_unit(path: &SweepPath) -> Unit {
     match path {

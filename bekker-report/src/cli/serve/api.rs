@@ -1,0 +1,527 @@
+//! The calculator's routes: a request (method, path, query, body) to its answer, with no
+//! network in sight, so that every route is one function of its input.
+//!
+//! Each answer is what the command line prints for the same input: `POST /api/evaluate` is
+//! `bdtm run FILE --format json` byte for byte, `/api/chart/KIND` the SVG of `bdtm chart`,
+//! `/api/risk` the JSON of `bdtm risk`, `/api/soils` that of `bdtm soils --format json`.
+//! Errors are `{"error": MESSAGE, "field": PATH}` with the command line's message (without
+//! the file name a file would have) and the path of the field it is about.
+
+use bekker_report::{
+    Catalogue, ChartError, ChartKind, FileFormat, ReportError, Risk, RiskError, RiskOptions,
+    SPREADSHEET_PEAK_STEP, Scenario, ScenarioError, UnitSystem, Uncertainty, VehicleProblem,
+    chart, convert_scenario, evaluate, parse_scenario_and_uncertainty, scenario_toml,
+    scenario_tree,
+};
+use bekker_shear::PeakRule;
+use bekker_soil::SoilError;
+use bekker_vehicle::VehicleError;
+use serde_json::json;
+
+use super::assets;
+
+/// The largest request body, in bytes: 1 MiB (a larger one is answered 413).
+pub(crate) const MAX_BODY: usize = 1 << 20;
+
+/// The most vehicles one request may evaluate: enough for any comparison a page shows, and
+/// few enough that every answer comes in well under 50 ms.
+pub(crate) const MAX_VEHICLES: usize = 64;
+
+/// The most vehicles a chart may draw (a line each, or a chart each).
+pub(crate) const MAX_CHART_VEHICLES: usize = 16;
+
+/// The most evaluations (samples × vehicles × evaluations per sample) one `/api/risk`
+/// request may ask for: about 40 ms of work on one core.
+pub(crate) const MAX_RISK_EVALUATIONS: u64 = 40_000;
+
+/// The samples `/api/risk` draws when the request does not say.
+pub(crate) const DEFAULT_RISK_SAMPLES: u64 = 2_000;
+
+/// An answer: status, content type, body and extra headers.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct Reply {
+    /// The HTTP status.
+    pub(crate) status: u16,
+    /// The body's media type.
+    pub(crate) content_type: &'static str,
+    /// The body.
+    pub(crate) body: String,
+    /// Other headers (name, value).
+    pub(crate) headers: Vec<(&'static str, String)>,
+}
+
+const JSON: &str = "application/json";
+
+impl Reply {
+    fn ok(content_type: &'static str, body: String) -> Reply {
+        Reply {
+            status: 200,
+            content_type,
+            body,
+            headers: Vec::new(),
+        }
+    }
+
+    /// An error answer: `{"error": message, "field": field}`.
+    pub(crate) fn error(status: u16, message: &str, field: &str) -> Reply {
+        let body = json!({ "error": message, "field": field });
+        Reply {
+            status,
+            content_type: JSON,
+            body: format!("{body}\n"),
+            headers: Vec::new(),
+        }
+    }
+
+    fn bad(message: impl std::fmt::Display, field: &str) -> Reply {
+        Reply::error(400, &message.to_string(), field)
+    }
+}
+
+/// A request as the routes see it.
+pub(crate) struct Request<'a> {
+    /// `GET`, `POST`, …
+    pub(crate) method: &'a str,
+    /// The path and query (`/api/chart/dpw-vs-k?index=1`).
+    pub(crate) url: &'a str,
+    /// The Content-Type header, if any.
+    pub(crate) content_type: Option<&'a str>,
+    /// The body.
+    pub(crate) body: &'a [u8],
+}
+
+/// The answer to `request`.
+pub(crate) fn handle(request: &Request) -> Reply {
+    let (path, query) = request.url.split_once('?').unwrap_or((request.url, ""));
+    let query = match Query::parse(query) {
+        Ok(query) => query,
+        Err(reply) => return reply,
+    };
+    let route = match path {
+        "/" | "/index.html" => Route::Get(Get::Asset("index.html")),
+        "/app.js" => Route::Get(Get::Asset("app.js")),
+        "/style.css" => Route::Get(Get::Asset("style.css")),
+        "/api/soils" => Route::Get(Get::Soils),
+        "/api/units" => Route::Get(Get::Units),
+        "/api/default" => Route::Get(Get::Default),
+        "/api/evaluate" => Route::Post(Post::Evaluate),
+        "/api/risk" => Route::Post(Post::Risk),
+        "/api/scenario" => Route::Post(Post::Scenario),
+        _ => match path.strip_prefix("/api/chart/") {
+            Some(kind) => match ChartKind::ALL.into_iter().find(|k| k.name() == kind) {
+                Some(kind) => Route::Post(Post::Chart(kind)),
+                None => {
+                    let names: Vec<&str> = ChartKind::ALL.iter().map(|k| k.name()).collect();
+                    return Reply::error(
+                        404,
+                        &format!(
+                            "no chart {kind:?}: the charts are {}",
+                            names.join(", ")
+                        ),
+                        "(url)",
+                    );
+                }
+            },
+            None => {
+                return Reply::error(404, &format!("no such page or route: {path}"), "(url)");
+            }
+        },
+    };
+    let reply = match (route, request.method) {
+        (Route::Get(get), "GET" | "HEAD") => get_route(get, &query),
+        (Route::Post(post), "POST") => post_route(post, &query, request),
+        (route, method) => {
+            let allowed = match route {
+                Route::Get(_) => "GET, HEAD",
+                Route::Post(_) => "POST",
+            };
+            let mut reply = Reply::error(
+                405,
+                &format!("{method} is not allowed on {path}: use {allowed}"),
+                "(method)",
+            );
+            reply.headers.push(("Allow", allowed.to_owned()));
+            return reply;
+        }
+    };
+    match query.unused().filter(|_| reply.status == 200) {
+        Some(name) => Reply::bad(
+            format!("{path} takes no query parameter {name:?}"),
+            &format!("(query).{name}"),
+        ),
+        None => reply,
+    }
+}
+
+enum Route {
+    Get(Get),
+    Post(Post),
+}
+
+enum Get {
+    Asset(&'static str),
+    Soils,
+    Units,
+    Default,
+}
+
+enum Post {
+    Evaluate,
+    Chart(ChartKind),
+    Risk,
+    Scenario,
+}
+
+fn get_route(get: Get, query: &Query) -> Reply {
+    match get {
+        Get::Asset(name) => match assets::asset(name) {
+            Some((content_type, body)) => Reply::ok(content_type, body.to_owned()),
+            None => Reply::error(404, &format!("no such page: /{name}"), "(url)"),
+        },
+        Get::Soils => json_reply(&Catalogue),
+        Get::Units => match query.units("system") {
+            Ok(system) => json_reply(&bekker_report::field_units(
+                system.unwrap_or(UnitSystem::Imperial),
+            )),
+            Err(reply) => reply,
+        },
+        Get::Default => {
+            match scenario_tree(assets::DEFAULT_SCENARIO, FileFormat::Toml) {
+                Ok(tree) => json_reply(&tree),
+                Err(e) => Reply::error(500, &e.to_string(), "(file)"),
+            }
+        }
+    }
+}
+
+fn post_route(post: Post, query: &Query, request: &Request) -> Reply {
+    let Ok(text) = std::str::from_utf8(request.body) else {
+        return Reply::bad("the body is not UTF-8 text", "(body)");
+    };
+    // A TOML scenario says so in its Content-Type; anything else is read as JSON.
+    let format = match request.content_type {
+        Some(t) if t.to_ascii_lowercase().contains("toml") => FileFormat::Toml,
+        _ => FileFormat::Json,
+    };
+    match post {
+        Post::Scenario => scenario_route(text, format, query),
+        Post::Evaluate => {
+            let (scenario, _) = match read(text, format, MAX_VEHICLES) {
+                Ok(read) => read,
+                Err(reply) => return reply,
+            };
+            let scenario = match with_peak(scenario, query) {
+                Ok(scenario) => scenario,
+                Err(reply) => return reply,
+            };
+            let report = match evaluate(&scenario) {
+                Ok(report) => report,
+                Err(e) => return report_error(&e, &scenario),
+            };
+            match query.text("format").unwrap_or("json") {
+                "json" => json_reply(&report),
+                "html" => Reply::ok("text/html; charset=utf-8", report.render_html()),
+                "table" => Reply::ok("text/plain; charset=utf-8", report.render_text()),
+                "markdown" => Reply::ok("text/markdown; charset=utf-8", report.render_markdown()),
+                "csv" => Reply::ok("text/csv; charset=utf-8", report.render_csv()),
+                other => Reply::bad(
+                    format!(
+                        "format = {other:?} is out of range: allowed json, html, table, markdown or csv"
+                    ),
+                    "(query).format",
+                ),
+            }
+        }
+        Post::Chart(kind) => {
+            let (scenario, _) = match read(text, format, MAX_CHART_VEHICLES) {
+                Ok(read) => read,
+                Err(reply) => return reply,
+            };
+            let scenario = match with_peak(scenario, query) {
+                Ok(scenario) => scenario,
+                Err(reply) => return reply,
+            };
+            let index = match query.number("index", 0, u64::MAX) {
+                Ok(index) => index.unwrap_or(0),
+                Err(reply) => return reply,
+            };
+            let files = match chart(&scenario, kind) {
+                Ok(files) => files,
+                Err(ChartError::Report(e)) => return report_error(&e, &scenario),
+                Err(e) => return Reply::bad(format!("{}: {e}", kind.name()), "(file)"),
+            };
+            let count = files.len();
+            let Some(file) = usize::try_from(index).ok().and_then(|i| files.into_iter().nth(i))
+            else {
+                let message = if count == 0 {
+                    format!(
+                        "{}: no chart to draw for this scenario (wheel-vs-slip needs a wheeled vehicle with a diameter on a soil with shear_modulus_k)",
+                        kind.name()
+                    )
+                } else {
+                    format!(
+                        "index = {index} is out of range: {} draws {count} chart(s) for this scenario, index 0 to {}",
+                        kind.name(),
+                        count - 1
+                    )
+                };
+                return Reply::bad(message, "(query).index");
+            };
+            let mut reply = Reply::ok("image/svg+xml", file.svg);
+            reply.headers.push(("X-Chart-Count", count.to_string()));
+            reply.headers.push(("X-Chart-Stem", file.stem));
+            reply
+        }
+        Post::Risk => risk_route(text, format, query),
+    }
+}
+
+/// `POST /api/scenario`: the scenario's tree in the unit system `units` (default its own),
+/// with the catalogue soil's values written out when `expand=true`, as JSON or (`format=toml`)
+/// as the text of a TOML scenario file.
+fn scenario_route(text: &str, format: FileFormat, query: &Query) -> Reply {
+    let tree = match scenario_tree(text, format) {
+        Ok(tree) => tree,
+        Err(e) => return scenario_error(&e),
+    };
+    let units = match query.units("units") {
+        Ok(Some(units)) => units,
+        Ok(None) => match tree.get("units").and_then(|u| u.as_str()) {
+            Some("si") => UnitSystem::Si,
+            _ => UnitSystem::Imperial,
+        },
+        Err(reply) => return reply,
+    };
+    let expand = match query.flag("expand") {
+        Ok(expand) => expand,
+        Err(reply) => return reply,
+    };
+    let converted = match convert_scenario(&tree, units, expand) {
+        Ok(tree) => tree,
+        Err(e) => return scenario_error(&e),
+    };
+    match query.text("format").unwrap_or("json") {
+        "json" => json_reply(&converted),
+        "toml" => match scenario_toml(&converted) {
+            Ok(text) => Reply::ok("application/toml; charset=utf-8", text),
+            Err(e) => scenario_error(&e),
+        },
+        other => Reply::bad(
+            format!("format = {other:?} is out of range: allowed json or toml"),
+            "(query).format",
+        ),
+    }
+}
+
+/// `POST /api/risk`: `bdtm risk`'s JSON for the scenario's `[uncertainty]` table, on one
+/// thread, with `samples` (default 2,000) bounded so that the work stays under
+/// [`MAX_RISK_EVALUATIONS`], `seed` (default 1) and `sobol` (default true).
+fn risk_route(text: &str, format: FileFormat, query: &Query) -> Reply {
+    let (scenario, uncertainty) = match read(text, format, MAX_CHART_VEHICLES) {
+        Ok(read) => read,
+        Err(reply) => return reply,
+    };
+    let vehicles = scenario.vehicles.len() as u64;
+    let inputs = uncertainty.inputs.len() as u64;
+    let sobol = match query.text("sobol") {
+        None => true,
+        Some(_) => match query.flag("sobol") {
+            Ok(sobol) => sobol,
+            Err(reply) => return reply,
+        },
+    };
+    let per_sample = vehicles * if sobol { inputs + 2 } else { 1 };
+    let most = (MAX_RISK_EVALUATIONS / per_sample.max(1)).max(10);
+    let samples = match query.number("samples", 10, most) {
+        Ok(samples) => samples.unwrap_or(DEFAULT_RISK_SAMPLES.min(most)),
+        Err(mut reply) => {
+            if let Ok(mut body) = serde_json::from_str::<serde_json::Value>(&reply.body) {
+                body["error"] = json!(format!(
+                    "{} (the server evaluates at most {MAX_RISK_EVALUATIONS} rows a request: samples x vehicles x {} with these inputs; bdtm risk takes any number)",
+                    body["error"].as_str().unwrap_or_default(),
+                    if sobol { "(inputs + 2)" } else { "1" }
+                ));
+                reply.body = format!("{body}\n");
+            }
+            return reply;
+        }
+    };
+    let seed = match query.number("seed", 0, u64::MAX) {
+        Ok(seed) => seed.unwrap_or(1),
+        Err(reply) => return reply,
+    };
+    let risk = match Risk::new(scenario, &uncertainty) {
+        Ok(risk) => risk,
+        Err(e) => return risk_error(&e),
+    };
+    let options = RiskOptions {
+        samples,
+        seed,
+        sobol,
+        target_width: None,
+    };
+    match risk.run(&options, 1) {
+        Ok(report) => json_reply(&report),
+        Err(e) => risk_error(&e),
+    }
+}
+
+/// Reads a scenario with its uncertainty, refusing more than `most` vehicles.
+fn read(text: &str, format: FileFormat, most: usize) -> Result<(Scenario, Uncertainty), Reply> {
+    let (scenario, uncertainty) =
+        parse_scenario_and_uncertainty(text, format).map_err(|e| scenario_error(&e))?;
+    if scenario.vehicles.len() > most {
+        return Err(Reply::bad(
+            format!(
+                "vehicle: {} vehicles, the server takes at most {most} a request (bdtm run takes any number)",
+                scenario.vehicles.len()
+            ),
+            "vehicle",
+        ));
+    }
+    Ok((scenario, uncertainty))
+}
+
+fn with_peak(scenario: Scenario, query: &Query) -> Result<Scenario, Reply> {
+    match query.text("peak").unwrap_or("analytic") {
+        "analytic" => Ok(scenario),
+        "spreadsheet" => Ok(Scenario {
+            operating: scenario.operating.with_peak_rule(PeakRule::Tabulated {
+                step: SPREADSHEET_PEAK_STEP,
+            }),
+            ..scenario
+        }),
+        other => Err(Reply::bad(
+            format!("peak = {other:?} is out of range: allowed analytic or spreadsheet"),
+            "(query).peak",
+        )),
+    }
+}
+
+fn json_reply(value: &impl serde::Serialize) -> Reply {
+    match serde_json::to_string_pretty(value) {
+        Ok(mut text) => {
+            text.push('\n');
+            Reply::ok(JSON, text)
+        }
+        Err(e) => Reply::error(500, &format!("cannot write JSON: {e}"), "(body)"),
+    }
+}
+
+fn scenario_error(error: &ScenarioError) -> Reply {
+    Reply::bad(error, error.path())
+}
+
+/// A report's error as the command line words it (in the scenario's units), with the field
+/// it is about.
+fn report_error(error: &ReportError, scenario: &Scenario) -> Reply {
+    let field = match error {
+        ReportError::NoVehicles => "vehicle".to_owned(),
+        ReportError::OutOfRange { field, .. } => format!("operating.{field}"),
+        ReportError::Soil(SoilError::OutOfRange { field, .. }) => format!("soil.{field}"),
+        ReportError::Soil(_) => "soil".to_owned(),
+        ReportError::Shear(_) => "operating.slip".to_owned(),
+        ReportError::Vehicle { vehicle, problem } => {
+            let index = scenario
+                .vehicles
+                .iter()
+                .position(|v| v.name() == vehicle)
+                .unwrap_or(0);
+            match problem {
+                VehicleProblem::Vehicle(VehicleError::OutOfRange { field, .. }) => {
+                    format!("vehicle[{index}].{field}")
+                }
+                VehicleProblem::Missing { field, .. } => format!("soil.{field}"),
+                _ => format!("vehicle[{index}]"),
+            }
+        }
+        _ => "(file)".to_owned(),
+    };
+    Reply::bad(error.in_units(scenario.units), &field)
+}
+
+fn risk_error(error: &RiskError) -> Reply {
+    let field = match error {
+        RiskError::Entry { entry, .. } => format!("uncertainty.\"{entry}\""),
+        RiskError::Correlation { .. } => "uncertainty.correlation".to_owned(),
+        RiskError::Option { .. } => "(query).samples".to_owned(),
+        _ => "uncertainty".to_owned(),
+    };
+    Reply::bad(error, &field)
+}
+
+/// A URL's query: `name=value` pairs, each read at most once, the rest refused.
+struct Query<'a> {
+    pairs: Vec<(&'a str, &'a str)>,
+    read: std::cell::RefCell<Vec<&'a str>>,
+}
+
+impl<'a> Query<'a> {
+    fn parse(query: &'a str) -> Result<Query<'a>, Reply> {
+        let mut pairs = Vec::new();
+        for pair in query.split('&').filter(|p| !p.is_empty()) {
+            let (name, value) = pair.split_once('=').unwrap_or((pair, ""));
+            if pairs.iter().any(|(n, _)| *n == name) {
+                return Err(Reply::bad(
+                    format!("the query gives {name:?} twice"),
+                    &format!("(query).{name}"),
+                ));
+            }
+            pairs.push((name, value));
+        }
+        Ok(Query {
+            pairs,
+            read: std::cell::RefCell::new(Vec::new()),
+        })
+    }
+
+    fn text(&self, name: &'a str) -> Option<&'a str> {
+        self.read.borrow_mut().push(name);
+        self.pairs.iter().find(|(n, _)| *n == name).map(|(_, v)| *v)
+    }
+
+    fn number(&self, name: &'a str, low: u64, high: u64) -> Result<Option<u64>, Reply> {
+        let Some(text) = self.text(name) else {
+            return Ok(None);
+        };
+        match text.parse::<u64>() {
+            Ok(n) if (low..=high).contains(&n) => Ok(Some(n)),
+            _ => Err(Reply::bad(
+                format!("{name} = {text:?} is out of range: allowed a whole number in [{low}, {high}]"),
+                &format!("(query).{name}"),
+            )),
+        }
+    }
+
+    fn flag(&self, name: &'a str) -> Result<bool, Reply> {
+        match self.text(name) {
+            None | Some("false") => Ok(false),
+            Some("true") => Ok(true),
+            Some(other) => Err(Reply::bad(
+                format!("{name} = {other:?} is out of range: allowed true or false"),
+                &format!("(query).{name}"),
+            )),
+        }
+    }
+
+    fn units(&self, name: &'a str) -> Result<Option<UnitSystem>, Reply> {
+        match self.text(name) {
+            None => Ok(None),
+            Some("imperial") => Ok(Some(UnitSystem::Imperial)),
+            Some("si") => Ok(Some(UnitSystem::Si)),
+            Some(other) => Err(Reply::bad(
+                format!("{name} = {other:?} is out of range: allowed imperial or si"),
+                &format!("(query).{name}"),
+            )),
+        }
+    }
+
+    /// The first parameter the route did not read.
+    fn unused(&self) -> Option<&'a str> {
+        let read = self.read.borrow();
+        self.pairs
+            .iter()
+            .map(|(n, _)| *n)
+            .find(|n| !read.contains(n))
+    }
+}

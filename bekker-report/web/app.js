@@ -1,0 +1,681 @@
+// The BDTM calculator page. The page holds one scenario as the JSON tree of a scenario file
+// (units, soil, operating, vehicle[], uncertainty) and asks the server for everything
+// computed: the report, the charts, P(GO), unit conversions and the TOML text. No number is
+// computed here, so that the page's numbers are the command line's.
+
+const DEBOUNCE_MS = 120;
+
+// Field lists: the scenario file's keys, their labels and kinds. The units come from
+// /api/units, the values from the scenario.
+const SOIL_FIELDS = [
+  ["cohesion", "Cohesion c"],
+  ["friction_angle_deg", "Friction angle φ"],
+  ["kc", "Cohesive modulus kc"],
+  ["kphi", "Frictional modulus kφ"],
+  ["n", "Sinkage exponent n"],
+  ["k1", "Slip coefficient K1"],
+  ["k2", "Slip coefficient K2"],
+  ["shear_modulus_k", "Janosi's shear modulus K"],
+  ["unit_weight", "Unit weight γ"],
+  ["cone_depth", "Cone index depth z"],
+];
+// The soil inputs that may carry an uncertainty (the PATHs of bdtm risk).
+const UNCERTAIN = ["cohesion", "friction_angle_deg", "kc", "kphi", "n", "k1", "k2"];
+const OPERATING_FIELDS = [
+  ["slip", "Slip i", "number"],
+  ["x", "Evaluation x (behind the front)", "number"],
+  ["slope_deg", "Slope θ", "number"],
+  ["compaction", "Compaction resistance", ["spreadsheet", "per-track"]],
+  ["vci", "VCI formulas", ["spreadsheet", "nrmm"]],
+  ["n_gamma", "Bearing factor N_γ", ["vesic", "ltv"]],
+  ["bulldozing", "Count bulldozing resistance", "boolean"],
+  ["bearing_capacity", "Report bearing capacity", "boolean"],
+];
+const VEHICLE_FIELDS = {
+  track: [
+    ["weight", "Weight W"],
+    ["width", "Track width b"],
+    ["length", "Contact length l"],
+    ["count", "Tracks N"],
+    ["grouser_height", "Grouser height h"],
+    ["x", "Evaluation x (own)"],
+    ["internal_resistance", "Internal resistance (fraction of W)"],
+  ],
+  wheeled: [
+    ["weight", "Weight W"],
+    ["width", "Tyre print width b"],
+    ["length", "Print length of one tyre"],
+    ["axles", "Axles"],
+    ["grouser_height", "Tread height h"],
+    ["x", "Evaluation x (own)"],
+    ["diameter", "Rigid wheel diameter D"],
+    ["internal_resistance", "Internal resistance (fraction of W)"],
+  ],
+};
+const WES_FIELDS = {
+  track: [
+    ["bogies", "Bogies in contact", "number"],
+    ["shoe_area", "Shoe area", "number"],
+    ["clearance", "Clearance", "number"],
+    ["horsepower", "Engine power", "number"],
+    ["transmission", "Transmission", ["automatic", "manual"]],
+  ],
+  wheeled: [
+    ["radius", "Tyre outside radius", "number"],
+    ["clearance", "Clearance", "number"],
+    ["horsepower", "Engine power", "number"],
+    ["transmission", "Transmission", ["automatic", "manual"]],
+    ["chains", "Tyre chains", "boolean"],
+    ["deflection", "Tyre deflection (fraction, NRMM VCI)", "number"],
+  ],
+};
+const WES_DEFAULTS = {
+  track: { bogies: 0, shoe_area: 12, clearance: 5, horsepower: 15, transmission: "automatic" },
+  wheeled: { radius: 10, clearance: 5, horsepower: 15, transmission: "automatic", chains: false },
+};
+const CHARTS = [
+  ["dpw-vs-k", "DP/W against kφ (paper Figure 5)"],
+  ["tractive-force", "Tractive force along the contact (Figure 6)"],
+  ["tractive-effort-vs-slip", "Tractive effort against slip (Figure 7)"],
+  ["dp-vs-slip", "Drawbar pull against slip"],
+];
+
+const state = {
+  tree: null,
+  units: null,
+  sequence: 0,
+  timer: null,
+  chartUrls: {},
+  forceVehicle: 0,
+};
+
+const $ = (selector) => document.querySelector(selector);
+
+function element(tag, attributes = {}, children = []) {
+  const node = document.createElement(tag);
+  for (const [name, value] of Object.entries(attributes)) {
+    if (value === false || value === undefined || value === null) continue;
+    if (name === "text") node.textContent = value;
+    else node.setAttribute(name, value === true ? "" : value);
+  }
+  for (const child of children) node.append(child);
+  return node;
+}
+
+// The path of a field as the server names it: soil.kphi, vehicle[1].width,
+// vehicle[1].wes.radius, uncertainty."soil.kphi".sd.
+function idOf(path) {
+  return "f-" + path.replace(/[^A-Za-z0-9_]+/g, "-");
+}
+
+async function api(path, body, contentType = "application/json") {
+  const init = body === undefined
+    ? { method: "GET" }
+    : { method: "POST", body, headers: { "Content-Type": contentType } };
+  const response = await fetch(path, init);
+  const text = await response.text();
+  let json = null;
+  if ((response.headers.get("Content-Type") || "").startsWith("application/json")) {
+    try { json = JSON.parse(text); } catch { json = null; }
+  }
+  return { ok: response.ok, status: response.status, text, json, headers: response.headers };
+}
+
+function unitOf(table, key) {
+  const unit = state.units && state.units[table] && state.units[table][key];
+  return unit && unit !== "-" ? unit : "";
+}
+
+// --- The form -----------------------------------------------------------------------------
+
+function numberText(value) {
+  return value === undefined || value === null ? "" : String(value);
+}
+
+function field(path, label, value, kind, unit) {
+  const id = idOf(path);
+  const wrapper = element("div", { class: "field" });
+  let input;
+  if (Array.isArray(kind)) {
+    input = element("select", { id, "data-path": path, "data-kind": "choice" });
+    input.append(element("option", { value: "", text: "(default)" }));
+    for (const option of kind) input.append(element("option", { value: option, text: option }));
+    input.value = value ?? "";
+  } else if (kind === "boolean") {
+    input = element("input", { id, type: "checkbox", "data-path": path, "data-kind": "boolean" });
+    input.checked = value === true;
+  } else if (kind === "text") {
+    input = element("input", { id, type: "text", "data-path": path, "data-kind": "text" });
+    input.value = value ?? "";
+  } else {
+    input = element("input", {
+      id, type: "text", inputmode: "decimal", "data-path": path, "data-kind": "number",
+      size: 10,
+    });
+    input.value = numberText(value);
+  }
+  const text = unit ? `${label} (${unit})` : label;
+  wrapper.append(element("label", { for: id, text }), input);
+  wrapper.append(element("span", { class: "error", "data-error-for": path, role: "alert" }));
+  return wrapper;
+}
+
+function uncertaintyOf(key) {
+  const table = state.tree.uncertainty || {};
+  return table[`soil.${key}`];
+}
+
+function spreadControls(key) {
+  const path = `uncertainty."soil.${key}"`;
+  const entry = uncertaintyOf(key);
+  const kind = entry ? (entry.dist === "lognormal" ? "cv" : entry.dist === "normal" ? "sd" : "") : "";
+  const wrap = element("div", { class: "spread" });
+  const select = element("select", {
+    id: idOf(path) + "-dist", "data-spread": key, "aria-label": `Uncertainty of soil ${key}: kind`,
+  });
+  select.append(
+    element("option", { value: "", text: "exact" }),
+    element("option", { value: "sd", text: "± sd" }),
+    element("option", { value: "cv", text: "cv" }),
+  );
+  select.value = kind;
+  const amount = element("input", {
+    id: idOf(path), type: "text", inputmode: "decimal", size: 6, "data-spread-value": key,
+    "data-path": path, "aria-label": `Uncertainty of soil ${key}: amount`,
+  });
+  amount.value = entry ? numberText(kind === "cv" ? entry.cv : entry.sd) : "";
+  amount.disabled = kind === "";
+  wrap.append(select, amount,
+    element("span", { class: "error", "data-error-for": path, role: "alert" }));
+  return wrap;
+}
+
+function renderForm() {
+  const tree = state.tree;
+  document.getElementById(`units-${tree.units === "si" ? "si" : "imperial"}`).checked = true;
+  const soil = tree.soil || {};
+  $("#catalogue").value = soil.catalogue || "";
+  const soilFields = $("#soil-fields");
+  soilFields.replaceChildren();
+  for (const [key, label] of SOIL_FIELDS) {
+    const row = field(`soil.${key}`, label, soil[key], "number", unitOf("soil", key));
+    if (UNCERTAIN.includes(key)) {
+      row.classList.add("uncertain");
+      row.append(spreadControls(key));
+    }
+    soilFields.append(row);
+  }
+  const operating = tree.operating || {};
+  const operatingFields = $("#operating-fields");
+  operatingFields.replaceChildren();
+  for (const [key, label, kind] of OPERATING_FIELDS) {
+    operatingFields.append(field(`operating.${key}`, label, operating[key], kind, unitOf("operating", key)));
+  }
+  const vehicles = $("#vehicles");
+  vehicles.replaceChildren();
+  (tree.vehicle || []).forEach((vehicle, i) => vehicles.append(vehicleFieldset(vehicle, i)));
+  const names = (tree.vehicle || []).map((v) => v.name);
+  state.forceVehicle = Math.min(state.forceVehicle, Math.max(0, names.length - 1));
+}
+
+function vehicleFieldset(vehicle, i) {
+  const kind = vehicle.kind === "wheeled" ? "wheeled" : "track";
+  const base = `vehicle[${i}]`;
+  const set = element("fieldset", { class: "vehicle", "data-vehicle": i });
+  set.append(element("legend", { text: `Vehicle ${i + 1}: ${vehicle.name ?? ""}` }));
+  set.append(field(`${base}.name`, "Name", vehicle.name, "text"));
+  set.append(field(`${base}.kind`, "Kind", vehicle.kind, ["track", "wheeled"]));
+  for (const [key, label] of VEHICLE_FIELDS[kind]) {
+    set.append(field(`${base}.${key}`, label, vehicle[key], "number", unitOf("vehicle", key)));
+  }
+  const wesId = idOf(`${base}.wes`) + "-on";
+  const wesToggle = element("div", { class: "field" });
+  const box = element("input", { id: wesId, type: "checkbox", "data-wes": i });
+  box.checked = vehicle.wes !== undefined;
+  wesToggle.append(element("label", { for: wesId, text: "WES data (cone index, VCI)" }), box);
+  wesToggle.append(element("span", { class: "error", "data-error-for": `${base}.wes`, role: "alert" }));
+  set.append(wesToggle);
+  if (vehicle.wes) {
+    for (const [key, label, fieldKind] of WES_FIELDS[kind]) {
+      set.append(field(`${base}.wes.${key}`, label, vehicle.wes[key], fieldKind, unitOf("wes", key)));
+    }
+  }
+  const remove = element("button", {
+    type: "button", "data-remove": i, text: "Remove vehicle",
+    "aria-label": `Remove vehicle ${vehicle.name ?? i + 1}`,
+  });
+  remove.disabled = (state.tree.vehicle || []).length <= 1;
+  set.append(remove, element("span", { class: "error", "data-error-for": base, role: "alert" }));
+  return set;
+}
+
+// Paths into the tree: `vehicle[1].wes.radius` → ["vehicle", 1, "wes", "radius"].
+function segments(path) {
+  const quoted = path.match(/^uncertainty\."([^"]+)"(?:\.(.+))?$/);
+  if (quoted) return ["uncertainty", quoted[1], ...(quoted[2] ? [quoted[2]] : [])];
+  return path.split(".").flatMap((part) => {
+    const m = part.match(/^(.+)\[(\d+)\]$/);
+    return m ? [m[1], Number(m[2])] : [part];
+  });
+}
+
+function setPath(tree, path, value) {
+  const parts = segments(path);
+  let node = tree;
+  for (const part of parts.slice(0, -1)) {
+    if (node[part] === undefined) node[part] = {};
+    node = node[part];
+  }
+  const last = parts[parts.length - 1];
+  if (value === undefined) delete node[last];
+  else node[last] = value;
+}
+
+function valueOf(input) {
+  switch (input.dataset.kind) {
+    case "boolean": return input.checked ? true : undefined;
+    case "choice": return input.value === "" ? undefined : input.value;
+    case "text": return input.value;
+    default: {
+      const text = input.value.trim();
+      if (text === "") return undefined;
+      const number = Number(text);
+      // Text that is not a number goes to the server as it is, which names the field.
+      return Number.isFinite(number) ? number : text;
+    }
+  }
+}
+
+function onInput(event) {
+  const input = event.target;
+  if (input.dataset.spread !== undefined || input.dataset.spreadValue !== undefined) {
+    setSpread(input.dataset.spread ?? input.dataset.spreadValue);
+  } else if (input.dataset.path && input.id !== "catalogue") {
+    setPath(state.tree, input.dataset.path, valueOf(input));
+    if (input.dataset.path.endsWith(".name")) {
+      const legend = input.closest("fieldset").querySelector("legend");
+      const i = Number(input.closest("fieldset").dataset.vehicle);
+      legend.textContent = `Vehicle ${i + 1}: ${input.value}`;
+    }
+  } else {
+    return;
+  }
+  schedule();
+}
+
+function setSpread(key) {
+  const select = document.querySelector(`[data-spread="${key}"]`);
+  const amount = document.querySelector(`[data-spread-value="${key}"]`);
+  amount.disabled = select.value === "";
+  const table = state.tree.uncertainty || {};
+  const name = `soil.${key}`;
+  const text = amount.value.trim();
+  if (select.value === "" || text === "") {
+    delete table[name];
+  } else {
+    const number = Number(text);
+    const value = Number.isFinite(number) ? number : text;
+    table[name] = select.value === "cv" ? { dist: "lognormal", cv: value } : { dist: "normal", sd: value };
+  }
+  if (Object.keys(table).length) state.tree.uncertainty = table;
+  else delete state.tree.uncertainty;
+}
+
+async function onChange(event) {
+  const input = event.target;
+  if (input.id === "catalogue") {
+    await chooseSoil(input.value);
+  } else if (input.dataset.path && input.dataset.path.endsWith(".kind")) {
+    changeKind(Number(input.closest("fieldset").dataset.vehicle), input.value);
+  } else if (input.dataset.wes !== undefined) {
+    const i = Number(input.dataset.wes);
+    const vehicle = state.tree.vehicle[i];
+    if (input.checked) vehicle.wes = { ...WES_DEFAULTS[vehicle.kind === "wheeled" ? "wheeled" : "track"] };
+    else delete vehicle.wes;
+    renderForm();
+    schedule();
+  } else if (input.name === "units") {
+    await convertTo(input.value);
+  } else if (input.id === "upload") {
+    await upload(input.files[0]);
+    input.value = "";
+  } else if (input.dataset.forceVehicle !== undefined) {
+    state.forceVehicle = Number(input.value);
+    drawChart("tractive-force", state.sequence);
+  }
+}
+
+function changeKind(i, kind) {
+  const vehicle = state.tree.vehicle[i];
+  if (kind === "wheeled") {
+    if (vehicle.axles === undefined) vehicle.axles = 2;
+    delete vehicle.count;
+  } else {
+    delete vehicle.axles;
+    delete vehicle.diameter;
+    if (vehicle.count === undefined) vehicle.count = 2;
+  }
+  vehicle.kind = kind;
+  if (vehicle.wes) vehicle.wes = { ...WES_DEFAULTS[kind] };
+  renderForm();
+  schedule();
+}
+
+async function chooseSoil(name) {
+  const soil = state.tree.soil || {};
+  if (name === "") {
+    delete soil.catalogue;
+    state.tree.soil = soil;
+    schedule();
+    return;
+  }
+  // The entry's values replace the soil's; what the catalogue does not hold stays.
+  for (const key of ["cohesion", "friction_angle_deg", "kc", "kphi", "n", "shear_modulus_k"]) {
+    delete soil[key];
+  }
+  soil.catalogue = name;
+  state.tree.soil = soil;
+  const reply = await api("/api/scenario?expand=true", JSON.stringify(state.tree));
+  if (!reply.ok) return showErrors(reply);
+  state.tree = reply.json;
+  renderForm();
+  schedule();
+}
+
+async function convertTo(units) {
+  if (state.tree.units === units) return;
+  const reply = await api(`/api/scenario?units=${units}`, JSON.stringify(state.tree));
+  if (!reply.ok) {
+    renderForm();
+    return showErrors(reply);
+  }
+  state.tree = reply.json;
+  await loadUnits();
+  renderForm();
+  schedule();
+}
+
+async function upload(file) {
+  if (!file) return;
+  const text = await file.text();
+  const type = file.name.toLowerCase().endsWith(".json") ? "application/json" : "application/toml";
+  const reply = await api("/api/scenario?expand=true", text, type);
+  if (!reply.ok) return showErrors(reply, `${file.name}: `);
+  state.tree = reply.json;
+  await loadUnits();
+  renderForm();
+  schedule();
+}
+
+async function download() {
+  const reply = await api("/api/scenario?format=toml", JSON.stringify(state.tree));
+  if (!reply.ok) return showErrors(reply);
+  const blob = new Blob([reply.text], { type: "application/toml" });
+  const link = element("a", { href: URL.createObjectURL(blob), download: "scenario.toml" });
+  document.body.append(link);
+  link.click();
+  link.remove();
+  setTimeout(() => URL.revokeObjectURL(link.href), 10000);
+}
+
+function addVehicle() {
+  const list = state.tree.vehicle || [];
+  const last = list[list.length - 1];
+  const copy = last ? structuredClone(last) : { kind: "track", weight: 900, width: 3, length: 25, count: 2 };
+  const names = new Set(list.map((v) => v.name));
+  let k = list.length + 1;
+  while (names.has(`vehicle ${k}`)) k += 1;
+  copy.name = `vehicle ${k}`;
+  list.push(copy);
+  state.tree.vehicle = list;
+  renderForm();
+  schedule();
+}
+
+function removeVehicle(i) {
+  state.tree.vehicle.splice(i, 1);
+  renderForm();
+  schedule();
+}
+
+// --- Evaluation ---------------------------------------------------------------------------
+
+function schedule() {
+  clearTimeout(state.timer);
+  state.timer = setTimeout(update, DEBOUNCE_MS);
+}
+
+function clearErrors() {
+  for (const node of document.querySelectorAll(".error[data-error-for]")) node.textContent = "";
+  for (const node of document.querySelectorAll("[aria-invalid]")) node.removeAttribute("aria-invalid");
+  const general = $("#general-error");
+  general.hidden = true;
+  general.textContent = "";
+}
+
+// Shows an error beside the field it names (the longest field path that is a prefix of it),
+// or above the form.
+function showErrors(reply, prefix = "") {
+  const error = reply.json || { error: reply.text, field: "(file)" };
+  const target = error.field || "";
+  let best = null;
+  for (const node of document.querySelectorAll(".error[data-error-for]")) {
+    const path = node.dataset.errorFor;
+    if ((target === path || target.startsWith(path + ".") || target.startsWith(path + "[")) &&
+        (!best || path.length > best.dataset.errorFor.length)) {
+      best = node;
+    }
+  }
+  if (best) {
+    best.textContent = error.error;
+    const input = document.querySelector(`[data-path='${best.dataset.errorFor}']`);
+    if (input) input.setAttribute("aria-invalid", "true");
+  } else {
+    const general = $("#general-error");
+    general.textContent = prefix + error.error;
+    general.hidden = false;
+  }
+  return error;
+}
+
+function evaluationTree() {
+  const tree = structuredClone(state.tree);
+  delete tree.uncertainty;
+  return tree;
+}
+
+async function update() {
+  const sequence = ++state.sequence;
+  const body = JSON.stringify(evaluationTree());
+  const reply = await api("/api/evaluate?format=html", body);
+  if (sequence !== state.sequence) return;
+  clearErrors();
+  if (!reply.ok) {
+    showErrors(reply);
+    $("#report").classList.add("stale");
+    $("#status").textContent = "Not evaluated: see the error beside the field. The report shown is the last good one.";
+    return;
+  }
+  $("#report").innerHTML = reply.text;
+  $("#report").classList.remove("stale");
+  $("#status").textContent = "";
+  saveInUrl();
+  await Promise.all([
+    ...CHARTS.map(([kind]) => drawChart(kind, sequence)),
+    runRisk(sequence),
+  ]);
+  if (sequence === state.sequence) document.body.dataset.ready = String(sequence);
+}
+
+async function drawChart(kind, sequence) {
+  const index = kind === "tractive-force" ? `?index=${state.forceVehicle}` : "";
+  const reply = await api(`/api/chart/${kind}${index}`, JSON.stringify(evaluationTree()));
+  if (sequence !== state.sequence) return;
+  const figure = document.getElementById(`chart-${kind}`);
+  const message = figure.querySelector(".chart-error");
+  if (!reply.ok) {
+    message.textContent = (reply.json && reply.json.error) || reply.text;
+    return;
+  }
+  message.textContent = "";
+  const blob = new Blob([reply.text], { type: "image/svg+xml" });
+  if (state.chartUrls[kind]) URL.revokeObjectURL(state.chartUrls[kind]);
+  state.chartUrls[kind] = URL.createObjectURL(blob);
+  figure.querySelector("img").src = state.chartUrls[kind];
+  if (kind === "tractive-force") {
+    const select = figure.querySelector("select");
+    const names = (state.tree.vehicle || []).map((v) => v.name);
+    select.replaceChildren(...names.map((name, i) => element("option", { value: i, text: name })));
+    select.value = String(state.forceVehicle);
+  }
+}
+
+function percent(p) {
+  return p === null || p === undefined ? "-" : `${(100 * p).toFixed(1)} %`;
+}
+
+async function runRisk(sequence) {
+  const panel = $("#risk");
+  if (!state.tree.uncertainty) {
+    panel.replaceChildren(element("p", {
+      class: "hint",
+      text: "Give a spread beside one or more soil values to see the probability of GO and the inputs that drive it.",
+    }));
+    return;
+  }
+  const samples = encodeURIComponent($("#risk-samples").value.trim());
+  const seed = encodeURIComponent($("#risk-seed").value.trim());
+  const reply = await api(`/api/risk?samples=${samples}&seed=${seed}`, JSON.stringify(state.tree));
+  if (sequence !== state.sequence) return;
+  if (!reply.ok) {
+    showErrors(reply);
+    panel.classList.add("stale");
+    return;
+  }
+  panel.classList.remove("stale");
+  const risk = reply.json;
+  const table = element("table", { class: "risk" });
+  const head = element("tr");
+  for (const title of ["Vehicle", "P(GO)", "95 % interval", "P(CI > VCI1)", "P(CI > VCI50)", "DP/W 5 %", "DP/W 50 %", "DP/W 95 %", "Measure next (total Sobol index)"]) {
+    head.append(element("th", { scope: "col", text: title }));
+  }
+  table.append(element("thead", {}, [head]));
+  const body = element("tbody");
+  for (const vehicle of risk.vehicles) {
+    const row = element("tr", { "data-vehicle": vehicle.name });
+    const q = vehicle.quantiles.dp_per_weight;
+    const sobol = Object.entries(vehicle.sobol || {}).sort((a, b) => b[1].total - a[1].total);
+    const drivers = sobol.slice(0, 3).map(([name, s]) => `${name} ${s.total.toFixed(2)}`).join(", ");
+    const go = vehicle.p_go;
+    const cells = [
+      vehicle.name, percent(go),
+      `${percent(vehicle.p_go_interval[0])} – ${percent(vehicle.p_go_interval[1])}`,
+      percent(vehicle.p_vci1), percent(vehicle.p_vci50),
+      q["5"].toPrecision(4), q["50"].toPrecision(4), q["95"].toPrecision(4), drivers || "-",
+    ];
+    cells.forEach((text, k) => {
+      const cell = element(k === 0 ? "th" : "td", { text });
+      if (k === 0) cell.setAttribute("scope", "row");
+      if (k === 1) cell.className = go >= 0.9 ? "go" : go >= 0.5 ? "marginal" : "nogo";
+      if (k === 1) cell.dataset.pGo = String(go);
+      row.append(cell);
+    });
+    body.append(row);
+  }
+  table.append(body);
+  panel.replaceChildren(
+    element("p", { text: `${risk.samples} samples, seed ${risk.seed}, ${risk.redrawn} redrawn (bdtm risk gives the same numbers for this scenario and seed).` }),
+    table,
+  );
+}
+
+// --- The scenario in the URL ----------------------------------------------------------------
+
+function encode(tree) {
+  const bytes = new TextEncoder().encode(JSON.stringify(tree));
+  let text = "";
+  for (const b of bytes) text += String.fromCharCode(b);
+  return btoa(text).replace(/\+/g, "-").replace(/\//g, "_").replace(/=+$/, "");
+}
+
+function decode(text) {
+  const base64 = text.replace(/-/g, "+").replace(/_/g, "/");
+  const binary = atob(base64 + "===".slice((base64.length + 3) % 4));
+  const bytes = Uint8Array.from(binary, (c) => c.charCodeAt(0));
+  return JSON.parse(new TextDecoder().decode(bytes));
+}
+
+function saveInUrl() {
+  history.replaceState(null, "", `#s=${encode(state.tree)}`);
+}
+
+function fromUrl() {
+  const match = location.hash.match(/^#s=([A-Za-z0-9_-]+)$/);
+  if (!match) return null;
+  try {
+    const tree = decode(match[1]);
+    return tree && typeof tree === "object" && !Array.isArray(tree) ? tree : null;
+  } catch {
+    return null;
+  }
+}
+
+// --- Start ----------------------------------------------------------------------------------
+
+async function loadUnits() {
+  const system = state.tree.units === "si" ? "si" : "imperial";
+  const reply = await api(`/api/units?system=${system}`);
+  state.units = reply.json;
+}
+
+function buildCharts() {
+  const charts = $("#charts");
+  for (const [kind, title] of CHARTS) {
+    const figure = element("figure", { id: `chart-${kind}`, class: "chart" });
+    const caption = element("figcaption", { text: title });
+    if (kind === "tractive-force") {
+      const id = "force-vehicle";
+      const select = element("select", { id, "data-force-vehicle": "" });
+      caption.append(" ", element("label", { for: id, text: "for" }), " ", select);
+    }
+    figure.append(caption, element("img", { alt: title }), element("p", { class: "chart-error", role: "alert" }));
+    charts.append(figure);
+  }
+}
+
+async function start() {
+  buildCharts();
+  const soils = await api("/api/soils");
+  for (const soil of soils.json || []) {
+    $("#catalogue").append(element("option", { value: soil.name, text: `${soil.name}: ${soil.description}` }));
+  }
+  state.tree = fromUrl() || (await api("/api/default")).json;
+  await loadUnits();
+  renderForm();
+  const form = $("#form");
+  form.addEventListener("input", onInput);
+  form.addEventListener("change", onChange);
+  form.addEventListener("click", (event) => {
+    const remove = event.target.closest("[data-remove]");
+    if (remove) removeVehicle(Number(remove.dataset.remove));
+  });
+  form.addEventListener("submit", (event) => event.preventDefault());
+  $("#units").addEventListener("change", onChange);
+  $("#upload").addEventListener("change", onChange);
+  $("#charts").addEventListener("change", onChange);
+  $("#add-vehicle").addEventListener("click", addVehicle);
+  $("#download").addEventListener("click", download);
+  $("#share").addEventListener("click", async () => {
+    saveInUrl();
+    try {
+      await navigator.clipboard.writeText(location.href);
+      $("#status").textContent = "Link copied: it opens this scenario.";
+    } catch {
+      $("#status").textContent = "The address bar holds the link to this scenario.";
+    }
+  });
+  for (const id of ["#risk-samples", "#risk-seed"]) $(id).addEventListener("input", schedule);
+  await update();
+}
+
+start();
