@@ -3,7 +3,9 @@
 // computed: the report, the charts, P(GO), unit conversions and the TOML text. No number is
 // computed here, so that the page's numbers are the command line's.
 
-const DEBOUNCE_MS = 120;
+// The wait after a keystroke before the page asks for the new report: long enough to
+// let a number be typed, short enough that report and charts follow within 200 ms.
+const DEBOUNCE_MS = 60;
 
 // Field lists: the scenario file's keys, their labels and kinds. The units come from
 // /api/units, the values from the scenario.
@@ -293,9 +295,10 @@ function onInput(event) {
   } else if (input.dataset.path && input.id !== "catalogue") {
     setPath(state.tree, input.dataset.path, valueOf(input));
     if (input.dataset.path.endsWith(".name")) {
-      const legend = input.closest("fieldset").querySelector("legend");
-      const i = Number(input.closest("fieldset").dataset.vehicle);
-      legend.textContent = `Vehicle ${i + 1}: ${input.value}`;
+      const set = input.closest("fieldset");
+      const i = Number(set.dataset.vehicle);
+      set.querySelector("legend").textContent = `Vehicle ${i + 1}: ${input.value}`;
+      set.querySelector("[data-remove]").setAttribute("aria-label", `Remove vehicle ${input.value}`);
     }
   } else {
     return;
@@ -362,6 +365,7 @@ function changeKind(i, kind) {
 }
 
 async function chooseSoil(name) {
+  document.body.dataset.state = "pending";
   const soil = state.tree.soil || {};
   if (name === "") {
     delete soil.catalogue;
@@ -384,6 +388,7 @@ async function chooseSoil(name) {
 
 async function convertTo(units) {
   if (state.tree.units === units) return;
+  document.body.dataset.state = "pending";
   const reply = await api(`/api/scenario?units=${units}`, JSON.stringify(state.tree));
   if (!reply.ok) {
     renderForm();
@@ -397,10 +402,14 @@ async function convertTo(units) {
 
 async function upload(file) {
   if (!file) return;
+  document.body.dataset.state = "pending";
   const text = await file.text();
   const type = file.name.toLowerCase().endsWith(".json") ? "application/json" : "application/toml";
   const reply = await api("/api/scenario?expand=true", text, type);
-  if (!reply.ok) return showErrors(reply, `${file.name}: `);
+  if (!reply.ok) {
+    document.body.dataset.state = "error";
+    return showErrors(reply, `${file.name}: `);
+  }
   state.tree = reply.json;
   await loadUnits();
   renderForm();
@@ -440,8 +449,15 @@ function removeVehicle(i) {
 
 // --- Evaluation ---------------------------------------------------------------------------
 
+// The page's state for a reader (and the browser tests): `pending` while a change waits for
+// its evaluation, `busy` while it runs, then `ok` or `error`; `data-redraw-ms` is the time
+// from the last change to the new report in the page and the new charts decoded.
 function schedule() {
   clearTimeout(state.timer);
+  // An evaluation still under way is of an older scenario: its answer is dropped.
+  state.sequence += 1;
+  state.changed = performance.now();
+  document.body.dataset.state = "pending";
   state.timer = setTimeout(update, DEBOUNCE_MS);
 }
 
@@ -486,7 +502,11 @@ function evaluationTree() {
 
 async function update() {
   const sequence = ++state.sequence;
+  document.body.dataset.state = "busy";
   const body = JSON.stringify(evaluationTree());
+  // The charts are asked for with the report: a scenario the report refuses, they refuse
+  // too, and their errors are then not shown.
+  const charts = CHARTS.map(([kind]) => fetchChart(kind, body));
   const reply = await api("/api/evaluate?format=html", body);
   if (sequence !== state.sequence) return;
   clearErrors();
@@ -494,6 +514,7 @@ async function update() {
     showErrors(reply);
     $("#report").classList.add("stale");
     $("#status").textContent = "Not evaluated: see the error beside the field. The report shown is the last good one.";
+    document.body.dataset.state = "error";
     return;
   }
   $("#report").innerHTML = reply.text;
@@ -501,15 +522,28 @@ async function update() {
   $("#status").textContent = "";
   saveInUrl();
   await Promise.all([
-    ...CHARTS.map(([kind]) => drawChart(kind, sequence)),
+    ...CHARTS.map(([kind], k) => showChart(kind, charts[k], sequence)),
     runRisk(sequence),
   ]);
-  if (sequence === state.sequence) document.body.dataset.ready = String(sequence);
+  if (sequence !== state.sequence) return;
+  if (state.changed !== undefined) {
+    document.body.dataset.redrawMs = (performance.now() - state.changed).toFixed(1);
+  }
+  document.body.dataset.state = document.querySelector("#risk.stale") ? "error" : "ok";
+}
+
+function fetchChart(kind, body) {
+  const index = kind === "tractive-force" ? `?index=${state.forceVehicle}` : "";
+  return api(`/api/chart/${kind}${index}`, body);
 }
 
 async function drawChart(kind, sequence) {
-  const index = kind === "tractive-force" ? `?index=${state.forceVehicle}` : "";
-  const reply = await api(`/api/chart/${kind}${index}`, JSON.stringify(evaluationTree()));
+  await showChart(kind, fetchChart(kind, JSON.stringify(evaluationTree())), sequence);
+}
+
+// Shows a chart once its SVG has come and been decoded.
+async function showChart(kind, pending, sequence) {
+  const reply = await pending;
   if (sequence !== state.sequence) return;
   const figure = document.getElementById(`chart-${kind}`);
   const message = figure.querySelector(".chart-error");
@@ -521,7 +555,15 @@ async function drawChart(kind, sequence) {
   const blob = new Blob([reply.text], { type: "image/svg+xml" });
   if (state.chartUrls[kind]) URL.revokeObjectURL(state.chartUrls[kind]);
   state.chartUrls[kind] = URL.createObjectURL(blob);
-  figure.querySelector("img").src = state.chartUrls[kind];
+  const image = figure.querySelector("img");
+  image.src = state.chartUrls[kind];
+  // Decoded, so ready for the next paint (a page in the background is not painted, so this
+  // waits for no frame).
+  // (At most a second: a decoding that never ends must not hold the page's state.)
+  await Promise.race([
+    image.decode().catch(() => { /* A newer chart replaced this one. */ }),
+    new Promise((resolve) => setTimeout(resolve, 1000)),
+  ]);
   if (kind === "tractive-force") {
     const select = figure.querySelector("select");
     const names = (state.tree.vehicle || []).map((v) => v.name);
@@ -543,9 +585,12 @@ async function runRisk(sequence) {
     }));
     return;
   }
-  const samples = encodeURIComponent($("#risk-samples").value.trim());
-  const seed = encodeURIComponent($("#risk-seed").value.trim());
-  const reply = await api(`/api/risk?samples=${samples}&seed=${seed}`, JSON.stringify(state.tree));
+  // Without a sample count, the server takes the most it answers quickly.
+  const query = [["samples", $("#risk-samples").value.trim()], ["seed", $("#risk-seed").value.trim()]]
+    .filter(([, value]) => value !== "")
+    .map(([name, value]) => `${name}=${encodeURIComponent(value)}`)
+    .join("&");
+  const reply = await api(`/api/risk${query ? "?" + query : ""}`, JSON.stringify(state.tree));
   if (sequence !== state.sequence) return;
   if (!reply.ok) {
     showErrors(reply);

@@ -3,4 +3,5 @@
 //! The library half holds the tasks' logic so that tests can drive it; `main.rs` parses the
 //! command line and does the file IO.
 
+pub mod browser;
 pub mod validate;

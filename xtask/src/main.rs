@@ -17,6 +17,11 @@ Tasks:
                        Examples 1 and 2; write validation/REPORT.md (with --check: only
                        compare, and fail when the committed report is stale). Exits 1 when a
                        golden row fails or a claim's verdict differs from the committed report.
+  browser-test [--screenshot PATH]
+                       the calculator page of bdtm serve in a real browser: installs
+                       Chromium (apt-get, as root) and playwright-core (npm ci) when missing,
+                       starts bdtm serve and runs xtask/browser/calculator.test.mjs; the
+                       screenshot goes to target/browser/calculator.png or PATH
   help                 print this message
 ";
 
@@ -66,6 +71,24 @@ fn main() -> ExitCode {
                 Ok(false) => ExitCode::from(1),
                 Err(message) => {
                     eprintln!("validate: error: {message}");
+                    ExitCode::from(2)
+                }
+            }
+        }
+        ["browser-test", rest @ ..] => {
+            let screenshot = match rest {
+                [] => None,
+                ["--screenshot", path] => Some(PathBuf::from(path)),
+                _ => {
+                    eprintln!("browser-test: unknown option: {}\n\n{HELP}", rest.join(" "));
+                    return ExitCode::from(2);
+                }
+            };
+            match xtask::browser::run(&root(), &xtask::browser::Options { screenshot }) {
+                Ok(true) => ExitCode::SUCCESS,
+                Ok(false) => ExitCode::from(1),
+                Err(message) => {
+                    eprintln!("browser-test: error: {message}");
                     ExitCode::from(2)
                 }
             }

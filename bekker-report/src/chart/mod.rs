@@ -683,10 +683,23 @@ fn wheel_vs_slip(scenario: &Scenario) -> Result<Vec<(String, LineChart, String)>
             })
             .collect();
         let mut gaps = 0;
-        for slip in grid(0.0, 1.0, SAMPLES) {
-            let rows = Slip::new(slip)
+        let slips: Vec<f64> = grid(0.0, 1.0, SAMPLES).collect();
+        let solve = |&slip: &f64| {
+            Slip::new(slip)
                 .map_err(ReportError::Shear)
-                .and_then(|i| WongReeceRows::new(&context, i, vehicle, &load).map_err(in_vehicle));
+                .and_then(|i| WongReeceRows::new(&context, i, vehicle, &load).map_err(in_vehicle))
+        };
+        // Each slip is a Wong-Reece solve (two quadratures in a root search), so the slips are
+        // solved in parallel where the crate has threads; the results are read in order, as
+        // a sequential loop would.
+        #[cfg(feature = "sweep")]
+        let solved: Vec<_> = {
+            use rayon::prelude::*;
+            slips.par_iter().map(solve).collect()
+        };
+        #[cfg(not(feature = "sweep"))]
+        let solved: Vec<_> = slips.iter().map(solve).collect();
+        for (slip, rows) in slips.into_iter().zip(solved) {
             match rows {
                 Ok(Some(rows)) => {
                     let values = [

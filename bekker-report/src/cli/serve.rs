@@ -23,10 +23,7 @@ pub(crate) fn serve(args: &ServeArgs) -> Result<(String, Option<PathBuf>), Failu
     let server = tiny_http::Server::http(&address)
         .map_err(|e| Failure::Io(format!("cannot listen on {address}: {e}")))?;
     let server = Arc::new(server);
-    let port = server
-        .server_addr()
-        .to_ip()
-        .map_or(args.port, |a| a.port());
+    let port = server.server_addr().to_ip().map_or(args.port, |a| a.port());
     let loopback = matches!(args.host.as_str(), "127.0.0.1" | "localhost" | "::1");
     let shown_host = if args.host.contains(':') {
         format!("[{}]", args.host)

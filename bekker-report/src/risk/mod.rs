@@ -94,6 +94,10 @@ pub enum RiskError {
         /// What is wrong.
         message: String,
     },
+    /// The `--vary` axes cannot be used with the scenario (the sweep's own check, which
+    /// names the axis).
+    #[error(transparent)]
+    Axes(#[from] crate::sweep::SweepError),
     /// The thread pool could not be built.
     #[error("could not start the threads: {0}")]
     Threads(String),
@@ -509,11 +513,7 @@ impl Risk {
             }
         }
         // The sweep's checks of the axes (vehicle names, overlaps, size).
-        let count =
-            crate::sweep::check_axes(&self.scenario, axes).map_err(|e| RiskError::Axis {
-                axis: axes.first().map_or_else(String::new, |a| a.name.clone()),
-                message: e.to_string(),
-            })?;
+        let count = crate::sweep::check_axes(&self.scenario, axes)?;
         let start = Instant::now();
         let paths: Vec<SweepPath> = axes.iter().map(|a| a.path.clone()).collect();
         let mut points = Vec::new();

@@ -9,9 +9,8 @@
 
 use bekker_report::{
     Catalogue, ChartError, ChartKind, FileFormat, ReportError, Risk, RiskError, RiskOptions,
-    SPREADSHEET_PEAK_STEP, Scenario, ScenarioError, UnitSystem, Uncertainty, VehicleProblem,
-    chart, convert_scenario, evaluate, parse_scenario_and_uncertainty, scenario_toml,
-    scenario_tree,
+    SPREADSHEET_PEAK_STEP, Scenario, ScenarioError, Uncertainty, UnitSystem, VehicleProblem, chart,
+    convert_scenario, evaluate, parse_scenario_and_uncertainty, scenario_toml, scenario_tree,
 };
 use bekker_shear::PeakRule;
 use bekker_soil::SoilError;
@@ -31,8 +30,8 @@ pub(crate) const MAX_VEHICLES: usize = 64;
 pub(crate) const MAX_CHART_VEHICLES: usize = 16;
 
 /// The most evaluations (samples × vehicles × evaluations per sample) one `/api/risk`
-/// request may ask for: about 40 ms of work on one core.
-pub(crate) const MAX_RISK_EVALUATIONS: u64 = 40_000;
+/// request may ask for: 20 ms or less of work on one core.
+pub(crate) const MAX_RISK_EVALUATIONS: u64 = 10_000;
 
 /// The samples `/api/risk` draws when the request does not say.
 pub(crate) const DEFAULT_RISK_SAMPLES: u64 = 2_000;
@@ -101,6 +100,7 @@ pub(crate) fn handle(request: &Request) -> Reply {
         "/" | "/index.html" => Route::Get(Get::Asset("index.html")),
         "/app.js" => Route::Get(Get::Asset("app.js")),
         "/style.css" => Route::Get(Get::Asset("style.css")),
+        "/favicon.svg" => Route::Get(Get::Asset("favicon.svg")),
         "/api/soils" => Route::Get(Get::Soils),
         "/api/units" => Route::Get(Get::Units),
         "/api/default" => Route::Get(Get::Default),
@@ -114,10 +114,7 @@ pub(crate) fn handle(request: &Request) -> Reply {
                     let names: Vec<&str> = ChartKind::ALL.iter().map(|k| k.name()).collect();
                     return Reply::error(
                         404,
-                        &format!(
-                            "no chart {kind:?}: the charts are {}",
-                            names.join(", ")
-                        ),
+                        &format!("no chart {kind:?}: the charts are {}", names.join(", ")),
                         "(url)",
                     );
                 }
@@ -185,12 +182,10 @@ fn get_route(get: Get, query: &Query) -> Reply {
             )),
             Err(reply) => reply,
         },
-        Get::Default => {
-            match scenario_tree(assets::DEFAULT_SCENARIO, FileFormat::Toml) {
-                Ok(tree) => json_reply(&tree),
-                Err(e) => Reply::error(500, &e.to_string(), "(file)"),
-            }
-        }
+        Get::Default => match scenario_tree(assets::DEFAULT_SCENARIO, FileFormat::Toml) {
+            Ok(tree) => json_reply(&tree),
+            Err(e) => Reply::error(500, &e.to_string(), "(file)"),
+        },
     }
 }
 
@@ -245,30 +240,67 @@ fn post_route(post: Post, query: &Query, request: &Request) -> Reply {
                 Ok(index) => index.unwrap_or(0),
                 Err(reply) => return reply,
             };
+            let count = scenario.vehicles.len();
+            // A chart per vehicle is drawn for the vehicle `index` alone: a request pays
+            // for the one chart it gets.
+            let per_vehicle = matches!(kind, ChartKind::TractiveForce | ChartKind::WheelVsSlip);
+            let scenario = if per_vehicle {
+                let Some(vehicle) = usize::try_from(index)
+                    .ok()
+                    .and_then(|i| scenario.vehicles.get(i))
+                else {
+                    return Reply::bad(
+                        format!(
+                            "index = {index} is out of range: {} draws a chart per vehicle, index 0 to {} for this scenario",
+                            kind.name(),
+                            count - 1
+                        ),
+                        "(query).index",
+                    );
+                };
+                Scenario {
+                    vehicles: vec![vehicle.clone()],
+                    ..scenario.clone()
+                }
+            } else if index != 0 {
+                return Reply::bad(
+                    format!(
+                        "index = {index} is out of range: {} is one chart of every vehicle, index 0",
+                        kind.name()
+                    ),
+                    "(query).index",
+                );
+            } else {
+                scenario
+            };
             let files = match chart(&scenario, kind) {
                 Ok(files) => files,
                 Err(ChartError::Report(e)) => return report_error(&e, &scenario),
-                Err(e) => return Reply::bad(format!("{}: {e}", kind.name()), "(file)"),
+                Err(e) => {
+                    // The chart's name leads the message once, as on the command line.
+                    let message = e.to_string();
+                    let message = if message.starts_with(kind.name()) {
+                        message
+                    } else {
+                        format!("{}: {message}", kind.name())
+                    };
+                    return Reply::bad(message, "vehicle");
+                }
             };
-            let count = files.len();
-            let Some(file) = usize::try_from(index).ok().and_then(|i| files.into_iter().nth(i))
-            else {
-                let message = if count == 0 {
+            let Some(file) = files.into_iter().next() else {
+                return Reply::bad(
                     format!(
-                        "{}: no chart to draw for this scenario (wheel-vs-slip needs a wheeled vehicle with a diameter on a soil with shear_modulus_k)",
+                        "{}: no chart to draw for vehicle {index} (wheel-vs-slip needs a wheeled vehicle with a diameter on a soil with shear_modulus_k)",
                         kind.name()
-                    )
-                } else {
-                    format!(
-                        "index = {index} is out of range: {} draws {count} chart(s) for this scenario, index 0 to {}",
-                        kind.name(),
-                        count - 1
-                    )
-                };
-                return Reply::bad(message, "(query).index");
+                    ),
+                    &format!("vehicle[{index}]"),
+                );
             };
             let mut reply = Reply::ok("image/svg+xml", file.svg);
-            reply.headers.push(("X-Chart-Count", count.to_string()));
+            reply.headers.push((
+                "X-Chart-Count",
+                if per_vehicle { count } else { 1 }.to_string(),
+            ));
             reply.headers.push(("X-Chart-Stem", file.stem));
             reply
         }
@@ -487,7 +519,9 @@ impl<'a> Query<'a> {
         match text.parse::<u64>() {
             Ok(n) if (low..=high).contains(&n) => Ok(Some(n)),
             _ => Err(Reply::bad(
-                format!("{name} = {text:?} is out of range: allowed a whole number in [{low}, {high}]"),
+                format!(
+                    "{name} = {text:?} is out of range: allowed a whole number in [{low}, {high}]"
+                ),
                 &format!("(query).{name}"),
             )),
         }

@@ -16,6 +16,7 @@ pub(crate) fn asset(name: &str) -> Option<(&'static str, &'static str)> {
             "text/javascript; charset=utf-8",
             include_str!("../../../web/app.js"),
         )),
+        "favicon.svg" => Some(("image/svg+xml", include_str!("../../../web/favicon.svg"))),
         "style.css" => Some((
             "text/css; charset=utf-8",
             include_str!("../../../web/style.css"),

@@ -1,0 +1,674 @@
+//! `bdtm serve` without a browser: the binary started on a free port and asked over HTTP.
+//! Every route, every error status, the examples' reports byte for byte against `bdtm run`,
+//! 1,000 mutated request bodies and 50 concurrent clients.
+
+use std::io::{BufRead as _, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+
+/// A running `bdtm serve`, stopped (SIGTERM) when dropped.
+struct Server {
+    child: Child,
+    url: String,
+    agent: ureq::Agent,
+}
+
+/// An answer: status, content type, a header the test asks for, and the body.
+struct Answer {
+    status: u16,
+    content_type: String,
+    body: String,
+    headers: Vec<(String, String)>,
+}
+
+impl Answer {
+    fn json(&self) -> serde_json::Value {
+        serde_json::from_str(&self.body).unwrap_or_else(|e| panic!("not JSON ({e}): {}", self.body))
+    }
+
+    fn header(&self, name: &str) -> Option<&str> {
+        self.headers
+            .iter()
+            .find(|(n, _)| n.eq_ignore_ascii_case(name))
+            .map(|(_, v)| v.as_str())
+    }
+}
+
+impl Server {
+    fn start(args: &[&str]) -> Server {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_bdtm"))
+            .args(["serve", "--port", "0"])
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut line = String::new();
+        BufReader::new(child.stdout.as_mut().unwrap())
+            .read_line(&mut line)
+            .unwrap();
+        let url = line
+            .split_whitespace()
+            .find(|w| w.starts_with("http://"))
+            .unwrap_or_else(|| panic!("no address in {line:?}"))
+            .trim_end_matches('/')
+            .to_owned();
+        let agent = ureq::Agent::config_builder()
+            .http_status_as_error(false)
+            .build()
+            .into();
+        Server { child, url, agent }
+    }
+
+    fn get(&self, path: &str) -> Answer {
+        let response = self.agent.get(format!("{}{path}", self.url)).call();
+        answer(response.unwrap())
+    }
+
+    fn post(&self, path: &str, content_type: &str, body: &str) -> Answer {
+        let response = self
+            .agent
+            .post(format!("{}{path}", self.url))
+            .header("Content-Type", content_type)
+            .send(body);
+        answer(response.unwrap())
+    }
+
+    fn post_json(&self, path: &str, body: &serde_json::Value) -> Answer {
+        self.post(path, "application/json", &body.to_string())
+    }
+
+    /// Stops the server with SIGTERM; its exit status and standard output after the address.
+    fn stop(mut self) -> (std::process::ExitStatus, String, String) {
+        terminate(&self.child);
+        let status = self.child.wait().unwrap();
+        let mut out = String::new();
+        let mut err = String::new();
+        use std::io::Read as _;
+        self.child
+            .stdout
+            .take()
+            .unwrap()
+            .read_to_string(&mut out)
+            .unwrap();
+        self.child
+            .stderr
+            .take()
+            .unwrap()
+            .read_to_string(&mut err)
+            .unwrap();
+        std::mem::forget(self);
+        (status, out, err)
+    }
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        terminate(&self.child);
+        let _ = self.child.wait();
+    }
+}
+
+fn terminate(child: &Child) {
+    let _ = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status();
+}
+
+fn answer(mut response: ureq::http::Response<ureq::Body>) -> Answer {
+    let status = response.status().as_u16();
+    let headers = response
+        .headers()
+        .iter()
+        .map(|(n, v)| (n.as_str().to_owned(), v.to_str().unwrap_or("").to_owned()))
+        .collect::<Vec<_>>();
+    let content_type = headers
+        .iter()
+        .find(|(n, _)| n.eq_ignore_ascii_case("content-type"))
+        .map(|(_, v)| v.clone())
+        .unwrap_or_default();
+    let body = response
+        .body_mut()
+        .with_config()
+        .limit(64 << 20)
+        .read_to_string()
+        .unwrap();
+    Answer {
+        status,
+        content_type,
+        body,
+        headers,
+    }
+}
+
+fn example(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../examples")
+        .join(name)
+}
+
+fn bdtm(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_bdtm"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// A TOML scenario file as the JSON scenario file has it.
+fn json_of(path: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(path).unwrap();
+    let table: toml::Table = text.parse().unwrap();
+    serde_json::to_value(table).unwrap()
+}
+
+fn golden() -> serde_json::Value {
+    json_of(&example("spreadsheet.toml"))
+}
+
+fn examples() -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(example(""))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    files
+}
+
+/// The page's default scenario is the paper's spreadsheet case as the example file has it.
+#[test]
+fn the_page_opens_on_the_spreadsheet_example() {
+    let web = Path::new(env!("CARGO_MANIFEST_DIR")).join("web/default.toml");
+    assert_eq!(
+        std::fs::read_to_string(web).unwrap(),
+        std::fs::read_to_string(example("spreadsheet.toml")).unwrap()
+    );
+}
+
+/// The acceptance point: for every file in examples/, the API's report is `bdtm run FILE
+/// --format json` byte for byte, posted as JSON (the scenario file's JSON form) and as TOML.
+#[test]
+fn the_api_report_of_each_example_is_bdtm_run_byte_for_byte() {
+    let server = Server::start(&[]);
+    let files = examples();
+    assert!(files.len() >= 10);
+    for file in files {
+        let cli = bdtm(&["run", file.to_str().unwrap(), "--format", "json"]);
+        assert!(cli.status.success(), "{}", file.display());
+        let expected = String::from_utf8(cli.stdout).unwrap();
+        let as_json = server.post_json("/api/evaluate", &json_of(&file));
+        assert_eq!(as_json.status, 200, "{}: {}", file.display(), as_json.body);
+        assert_eq!(as_json.content_type, "application/json");
+        assert_eq!(as_json.body, expected, "{} as JSON", file.display());
+        let text = std::fs::read_to_string(&file).unwrap();
+        let as_toml = server.post("/api/evaluate", "application/toml", &text);
+        assert_eq!(as_toml.body, expected, "{} as TOML", file.display());
+    }
+}
+
+#[test]
+fn every_route_answers() {
+    let server = Server::start(&[]);
+    let page = server.get("/");
+    assert_eq!(page.status, 200);
+    assert!(page.content_type.starts_with("text/html"));
+    assert!(page.body.contains(r#"src="/app.js""#));
+    // No file of the page comes from elsewhere (no CDN): every src and href is local.
+    for attribute in ["src=\"", "href=\""] {
+        for part in page.body.split(attribute).skip(1) {
+            assert!(
+                part.starts_with('/'),
+                "{attribute}{}",
+                &part[..20.min(part.len())]
+            );
+        }
+    }
+    assert_eq!(server.get("/index.html").body, page.body);
+    let script = server.get("/app.js");
+    assert_eq!(script.status, 200);
+    assert!(script.content_type.starts_with("text/javascript"));
+    assert!(!script.body.contains("http://") && !script.body.contains("https://"));
+    assert!(
+        server
+            .get("/style.css")
+            .content_type
+            .starts_with("text/css")
+    );
+
+    // The catalogue is `bdtm soils --format json`.
+    let soils = bdtm(&["soils", "--format", "json"]);
+    assert_eq!(
+        server.get("/api/soils").body,
+        String::from_utf8(soils.stdout).unwrap()
+    );
+    assert_eq!(
+        server.get("/api/units?system=si").json()["vehicle"]["weight"],
+        "N"
+    );
+    assert_eq!(server.get("/api/units").json()["soil"]["cohesion"], "psi");
+    assert_eq!(server.get("/api/default").json(), golden());
+
+    // Every report format is the command line's.
+    for (format, cli) in [("table", "table"), ("markdown", "markdown"), ("csv", "csv")] {
+        let answer = server.post_json(&format!("/api/evaluate?format={format}"), &golden());
+        let out = bdtm(&[
+            "run",
+            example("spreadsheet.toml").to_str().unwrap(),
+            "--format",
+            cli,
+        ]);
+        assert_eq!(
+            answer.body,
+            String::from_utf8(out.stdout).unwrap(),
+            "{format}"
+        );
+    }
+    let html = server.post_json("/api/evaluate?format=html", &golden());
+    assert!(html.body.contains(r#"<tr data-row="dp_per_weight">"#));
+    // The spreadsheet peak rule, as `bdtm run --peak spreadsheet`.
+    let peak = server.post_json("/api/evaluate?peak=spreadsheet", &golden());
+    let out = bdtm(&[
+        "run",
+        example("spreadsheet.toml").to_str().unwrap(),
+        "--format",
+        "json",
+        "--peak",
+        "spreadsheet",
+    ]);
+    assert_eq!(peak.body, String::from_utf8(out.stdout).unwrap());
+
+    // Each chart is the SVG `bdtm chart` writes.
+    let dir = std::env::temp_dir().join(format!("bdtm-serve-{}", std::process::id()));
+    let out = bdtm(&["chart", "all", "--out", dir.to_str().unwrap()]);
+    assert!(out.status.success());
+    for (kind, stem, index) in [
+        ("dpw-vs-k", "dpw-vs-k", 0),
+        ("tractive-force", "tractive-force-tracked", 0),
+        ("tractive-force", "tractive-force-wheeled", 1),
+        ("tractive-effort-vs-slip", "tractive-effort-vs-slip", 0),
+        ("dp-vs-slip", "dp-vs-slip", 0),
+    ] {
+        let answer = server.post_json(&format!("/api/chart/{kind}?index={index}"), &golden());
+        assert_eq!(answer.status, 200, "{kind}: {}", answer.body);
+        assert_eq!(answer.content_type, "image/svg+xml");
+        assert_eq!(answer.header("X-Chart-Stem"), Some(stem));
+        let file = std::fs::read_to_string(dir.join(format!("{stem}.svg"))).unwrap();
+        assert_eq!(answer.body, file, "{kind}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+
+    // Risk: `bdtm risk --format json` for the same samples and seed (but its timing).
+    let file = example("uncertain-clay.toml");
+    let risk = server.post(
+        "/api/risk?samples=200&seed=7",
+        "application/toml",
+        &std::fs::read_to_string(&file).unwrap(),
+    );
+    assert_eq!(risk.status, 200, "{}", risk.body);
+    let out = bdtm(&[
+        "risk",
+        file.to_str().unwrap(),
+        "--samples",
+        "200",
+        "--seed",
+        "7",
+        "--threads",
+        "1",
+        "--format",
+        "json",
+    ]);
+    let without_timing = |mut v: serde_json::Value| {
+        let map = v.as_object_mut().unwrap();
+        map.remove("seconds");
+        map.remove("samples_per_second");
+        v
+    };
+    assert_eq!(
+        without_timing(risk.json()),
+        without_timing(serde_json::from_slice(&out.stdout).unwrap())
+    );
+
+    // The scenario route: SI and back gives the file's tree; TOML text that bdtm run reads.
+    let si = server.post_json("/api/scenario?units=si", &golden());
+    assert_eq!(si.json()["units"], "si");
+    assert_eq!(si.json()["operating"]["x"], 0.2286);
+    let back = server.post_json("/api/scenario?units=imperial", &si.json());
+    assert_eq!(back.json(), golden());
+    let toml = server.post_json("/api/scenario?format=toml", &si.json());
+    assert!(toml.content_type.starts_with("application/toml"));
+    assert!(toml.body.starts_with("units = \"si\""));
+    let lete = serde_json::json!({"units": "si", "soil": {"catalogue": "lete-sand"}});
+    let expanded = server.post_json("/api/scenario?expand=true", &lete).json();
+    assert_eq!(expanded["soil"]["friction_angle_deg"], 31.1);
+    assert_eq!(expanded["soil"]["k2"], 2);
+}
+
+#[test]
+fn every_error_has_its_status_and_names_its_field() {
+    let server = Server::start(&[]);
+    let not_found = server.get("/nowhere");
+    assert_eq!(not_found.status, 404);
+    assert_eq!(not_found.json()["field"], "(url)");
+    let chart = server.post_json("/api/chart/pie", &golden());
+    assert_eq!(chart.status, 404);
+    assert!(chart.json()["error"].as_str().unwrap().contains("dpw-vs-k"));
+    let method = server.get("/api/evaluate");
+    assert_eq!(method.status, 405);
+    assert_eq!(method.header("Allow"), Some("POST"));
+    assert_eq!(
+        server.post("/api/soils", "application/json", "{}").status,
+        405
+    );
+
+    // A negative width: 400 with the command line's message and the field's path.
+    let mut scenario = golden();
+    scenario["vehicle"][1]["width"] = serde_json::json!(-4);
+    let answer = server.post_json("/api/evaluate", &scenario);
+    assert_eq!(answer.status, 400);
+    let error = answer.json();
+    assert_eq!(error["field"], "vehicle[1].width");
+    let file = std::env::temp_dir().join(format!("bdtm-serve-{}.json", std::process::id()));
+    std::fs::write(&file, scenario.to_string()).unwrap();
+    let cli = bdtm(&["run", file.to_str().unwrap()]);
+    let _ = std::fs::remove_file(&file);
+    assert_eq!(cli.status.code(), Some(2));
+    let expected = format!(
+        "bdtm: error: {}: {}\n",
+        file.display(),
+        error["error"].as_str().unwrap()
+    );
+    assert_eq!(String::from_utf8(cli.stderr).unwrap(), expected);
+
+    // Syntax, type and range errors name their place.
+    let syntax = server.post("/api/evaluate", "application/json", "{\"units\": ");
+    assert_eq!(
+        (syntax.status, syntax.json()["field"].clone()),
+        (400, "(file)".into())
+    );
+    let toml = server.post("/api/evaluate", "application/toml", "units = = 3");
+    assert!(
+        toml.json()["error"]
+            .as_str()
+            .unwrap()
+            .starts_with("TOML syntax error")
+    );
+    let mut typed = golden();
+    typed["soil"]["kphi"] = serde_json::json!("three");
+    assert_eq!(
+        server.post_json("/api/evaluate", &typed).json()["field"],
+        "soil.kphi"
+    );
+    let mut slip = golden();
+    slip["operating"]["slip"] = serde_json::json!(1.5);
+    assert_eq!(
+        server.post_json("/api/evaluate", &slip).json()["field"],
+        "operating.slip"
+    );
+    let binary = server.post("/api/evaluate", "application/json", "\u{0}\u{1}");
+    assert_eq!(binary.status, 400);
+
+    // Bounds on the work a request may ask for.
+    let mut many = golden();
+    let vehicle = many["vehicle"][0].clone();
+    many["vehicle"] = serde_json::Value::Array(
+        (0..65)
+            .map(|i| {
+                let mut v = vehicle.clone();
+                v["name"] = serde_json::json!(format!("v{i}"));
+                v
+            })
+            .collect(),
+    );
+    let answer = server.post_json("/api/evaluate", &many);
+    assert_eq!(
+        (answer.status, answer.json()["field"].clone()),
+        (400, "vehicle".into())
+    );
+    let file = std::fs::read_to_string(example("uncertain-clay.toml")).unwrap();
+    let risk = server.post("/api/risk?samples=100000", "application/toml", &file);
+    assert_eq!(risk.status, 400);
+    assert_eq!(risk.json()["field"], "(query).samples");
+    let empty = server.post_json("/api/risk", &golden());
+    assert_eq!(
+        (empty.status, empty.json()["field"].clone()),
+        (400, "uncertainty".into())
+    );
+    let index = server.post_json("/api/chart/tractive-force?index=2", &golden());
+    assert_eq!(
+        (index.status, index.json()["field"].clone()),
+        (400, "(query).index".into())
+    );
+    let unknown = server.post_json("/api/evaluate?colour=red", &golden());
+    assert_eq!(unknown.json()["field"], "(query).colour");
+    let format = server.post_json("/api/evaluate?format=pdf", &golden());
+    assert_eq!(format.json()["field"], "(query).format");
+
+    // A body over 1 MiB is 413, and the server goes on.
+    let large = " ".repeat((1 << 20) + 1);
+    let answer = server.post("/api/evaluate", "application/json", &large);
+    assert_eq!(answer.status, 413);
+    assert_eq!(answer.json()["field"], "(body)");
+    assert_eq!(server.post_json("/api/evaluate", &golden()).status, 200);
+}
+
+/// A small deterministic generator (xorshift64*), so that a failing body can be found again.
+struct Random(u64);
+
+impl Random {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+}
+
+/// One mutation of `text`: a byte changed, removed or repeated, a cut, a number replaced by
+/// an extreme one, a key renamed, or a value nested deep.
+fn mutate(text: &str, random: &mut Random) -> Vec<u8> {
+    let mut bytes = text.as_bytes().to_vec();
+    let at = random.below(bytes.len());
+    match random.below(8) {
+        0 => bytes[at] = (random.next() & 0xff) as u8,
+        1 => {
+            bytes.remove(at);
+        }
+        2 => bytes.truncate(at),
+        3 => {
+            let run = bytes[at..(at + 8).min(bytes.len())].to_vec();
+            bytes.splice(at..at, run);
+        }
+        4 => {
+            let extreme = [
+                "-1",
+                "0",
+                "1e308",
+                "-1e-320",
+                "9999999999999999999",
+                "1e999",
+                "\"x\"",
+                "null",
+                "[]",
+                "{}",
+                "true",
+            ];
+            let text = String::from_utf8_lossy(&bytes).into_owned();
+            let numbers: Vec<usize> = text
+                .char_indices()
+                .filter(|(i, c)| {
+                    c.is_ascii_digit()
+                        && !text[..*i].ends_with(|p: char| p.is_ascii_digit() || p == '.')
+                })
+                .map(|(i, _)| i)
+                .collect();
+            if let Some(&start) = numbers.get(random.below(numbers.len().max(1))) {
+                let end = text[start..]
+                    .find(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '-'))
+                    .map_or(text.len(), |e| start + e);
+                let replacement = extreme[random.below(extreme.len())];
+                return format!("{}{replacement}{}", &text[..start], &text[end..]).into_bytes();
+            }
+        }
+        5 => {
+            let text = String::from_utf8_lossy(&bytes).into_owned();
+            let keys = [
+                "\"width\"",
+                "\"kphi\"",
+                "\"vehicle\"",
+                "\"units\"",
+                "\"slip\"",
+                "\"kind\"",
+            ];
+            let key = keys[random.below(keys.len())];
+            return text.replacen(key, "\"wdith\"", 1).into_bytes();
+        }
+        6 => {
+            let depth = 1 + random.below(2000);
+            let nested = format!("{}1{}", "[".repeat(depth), "]".repeat(depth));
+            let text = String::from_utf8_lossy(&bytes).into_owned();
+            return text.replacen("0.2", &nested, 1).into_bytes();
+        }
+        _ => {
+            let text = String::from_utf8_lossy(&bytes).into_owned();
+            return text.replacen("\"track\"", "\"wheeled\"", 1).into_bytes();
+        }
+    }
+    bytes
+}
+
+/// 1,000 mutated bodies on every POST route: each is answered with 200 or a 4xx error in the
+/// API's shape (never a crash, never a 500), and the server answers afterwards as before.
+#[test]
+fn mutated_bodies_never_crash_the_server() {
+    let server = Server::start(&[]);
+    let base = golden().to_string();
+    let uncertain = std::fs::read_to_string(example("uncertain-clay.toml")).unwrap();
+    let routes = [
+        "/api/evaluate",
+        "/api/evaluate?format=html",
+        "/api/chart/dpw-vs-k",
+        "/api/chart/tractive-force",
+        "/api/chart/dp-vs-slip",
+        "/api/scenario?units=si",
+        "/api/scenario?format=toml",
+        "/api/risk?samples=20",
+    ];
+    let before = server.post_json("/api/evaluate", &golden()).body;
+    let mut random = Random(0x9E37_79B9_7F4A_7C15);
+    let mut statuses = std::collections::BTreeMap::new();
+    for i in 0..1000 {
+        let route = routes[i % routes.len()];
+        let (body, content_type) = if route.starts_with("/api/risk") {
+            (mutate(&uncertain, &mut random), "application/toml")
+        } else {
+            (mutate(&base, &mut random), "application/json")
+        };
+        let response = server
+            .agent
+            .post(format!("{}{route}", server.url))
+            .header("Content-Type", content_type)
+            .send(&body[..])
+            .unwrap_or_else(|e| panic!("request {i} on {route}: {e}"));
+        let answer = answer(response);
+        *statuses.entry(answer.status).or_insert(0) += 1;
+        assert!(
+            answer.status == 200 || answer.status == 400,
+            "request {i} on {route}: {} {}",
+            answer.status,
+            answer.body
+        );
+        if answer.status == 400 {
+            let error = answer.json();
+            assert!(error["error"].as_str().is_some_and(|e| !e.is_empty()));
+            assert!(error["field"].is_string());
+        } else if answer.content_type == "application/json" {
+            let text = &answer.body;
+            assert!(
+                !text.contains("NaN") && !text.contains("inf"),
+                "request {i}: {text}"
+            );
+        }
+    }
+    // Both kinds of answer occur, so the mutations reach past the parser.
+    assert!(
+        statuses.get(&200).copied().unwrap_or(0) > 50,
+        "{statuses:?}"
+    );
+    assert!(
+        statuses.get(&400).copied().unwrap_or(0) > 50,
+        "{statuses:?}"
+    );
+    assert_eq!(server.post_json("/api/evaluate", &golden()).body, before);
+}
+
+/// 50 clients at once, 20 requests each, on different scenarios and routes: every answer
+/// equals the one the same request got alone.
+#[test]
+fn concurrent_clients_get_the_sequential_answers() {
+    let server = Server::start(&[]);
+    let request = |client: usize, k: usize| -> (String, serde_json::Value) {
+        let mut scenario = golden();
+        scenario["soil"]["kphi"] = serde_json::json!(1.0 + (client * 20 + k) as f64 / 100.0);
+        let route = match k % 4 {
+            0 => "/api/evaluate",
+            1 => "/api/evaluate?format=html",
+            2 => "/api/chart/dp-vs-slip",
+            _ => "/api/scenario?units=si",
+        };
+        (route.to_owned(), scenario)
+    };
+    let mut expected = Vec::new();
+    for client in 0..50 {
+        let mut answers = Vec::new();
+        for k in 0..20 {
+            let (route, scenario) = request(client, k);
+            let answer = server.post_json(&route, &scenario);
+            assert_eq!(answer.status, 200);
+            answers.push(answer.body);
+        }
+        expected.push(answers);
+    }
+    let server = &server;
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..50)
+            .map(|client| {
+                scope.spawn(move || {
+                    (0..20)
+                        .map(|k| {
+                            let (route, scenario) = request(client, k);
+                            server.post_json(&route, &scenario).body
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        for (client, handle) in handles.into_iter().enumerate() {
+            let answers = handle.join().unwrap();
+            for (k, answer) in answers.iter().enumerate() {
+                assert!(
+                    answer == &expected[client][k],
+                    "client {client}, request {k}"
+                );
+            }
+        }
+    });
+}
+
+/// SIGTERM stops the server cleanly (exit 0, a last line); a non-loopback address warns.
+#[test]
+fn a_signal_stops_the_server_and_an_open_address_warns() {
+    let server = Server::start(&[]);
+    assert_eq!(server.get("/api/soils").status, 200);
+    let (status, out, err) = server.stop();
+    assert!(status.success(), "{status:?}: {err}");
+    assert_eq!(out, "bdtm serve: stopped\n");
+    assert_eq!(err, "");
+    let open = Server::start(&["--host", "0.0.0.0"]);
+    let (status, _, err) = open.stop();
+    assert!(status.success());
+    assert!(err.contains("no authentication"), "{err}");
+}

@@ -1,0 +1,307 @@
+// The calculator page in a real browser (Chromium through playwright-core), against a running
+// `bdtm serve`. Run by `cargo xtask browser-test`, which starts the server and sets:
+//   BDTM_URL         the server's address (http://127.0.0.1:PORT/)
+//   BDTM_BIN         the bdtm binary, whose reports the page's numbers must equal
+//   BDTM_ROOT        the repository (for examples/)
+//   CHROMIUM         the browser to drive
+//   BDTM_SCREENSHOT  where to write the screenshot of the page at 1280×800
+//   BDTM_SCRATCH     a folder for downloaded and written files
+
+import { test, before, after } from "node:test";
+import assert from "node:assert/strict";
+import { execFileSync } from "node:child_process";
+import fs from "node:fs";
+import path from "node:path";
+import { chromium } from "playwright-core";
+
+const URL = process.env.BDTM_URL;
+const BIN = process.env.BDTM_BIN;
+const ROOT = process.env.BDTM_ROOT;
+const SCRATCH = process.env.BDTM_SCRATCH;
+const SCREENSHOT = process.env.BDTM_SCREENSHOT;
+
+let browser;
+const consoleErrors = [];
+
+before(async () => {
+  for (const [name, value] of Object.entries({ URL, BIN, ROOT, SCRATCH, SCREENSHOT })) {
+    assert.ok(value, `BDTM_${name} is not set: run cargo xtask browser-test`);
+  }
+  browser = await chromium.launch({
+    executablePath: process.env.CHROMIUM,
+    args: ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage"],
+  });
+});
+
+after(async () => {
+  await browser?.close();
+});
+
+async function open(url = URL, viewport = { width: 1280, height: 800 }) {
+  const context = await browser.newContext({ viewport, acceptDownloads: true });
+  const page = await context.newPage();
+  page.on("console", (message) => {
+    if (message.type() === "error") consoleErrors.push(message.text());
+  });
+  page.on("pageerror", (error) => consoleErrors.push(String(error)));
+  await page.goto(url);
+  await settled(page);
+  return page;
+}
+
+// Waits until the page has evaluated its last change (state ok or error).
+async function settled(page) {
+  await page.waitForFunction(() => ["ok", "error"].includes(document.body.dataset.state), null, {
+    timeout: 20000,
+  });
+  return page.evaluate(() => document.body.dataset.state);
+}
+
+// Replaces the text of the input for `fieldPath` as a person types it.
+async function type(page, fieldPath, text) {
+  const input = page.locator(`[data-path='${fieldPath}']`);
+  await input.fill("");
+  await input.pressSequentially(text, { delay: 10 });
+  await settled(page);
+}
+
+function cell(page, row, vehicle) {
+  return page.locator(`#report tr[data-row="${row}"] td[data-vehicle="${vehicle}"]`).innerText();
+}
+
+function bdtm(args) {
+  return execFileSync(BIN, args, { encoding: "utf8" });
+}
+
+// The cells of one row of `bdtm run --format table` (label, unit, then one per vehicle).
+function tableCells(table, label) {
+  const line = table.split("\n").find((l) => l.trimStart().startsWith(label + " "));
+  assert.ok(line, `no line ${label}`);
+  return line.trim().slice(label.length).trim().split(/\s+/).slice(1);
+}
+
+function scratch(name) {
+  fs.mkdirSync(SCRATCH, { recursive: true });
+  return path.join(SCRATCH, name);
+}
+
+const golden = () => fs.readFileSync(path.join(ROOT, "examples", "spreadsheet.toml"), "utf8");
+
+test("the page loads with the spreadsheet case, its report and four charts", async () => {
+  const page = await open();
+  assert.equal(await page.title(), "BDTM calculator · bekker");
+  // The report is `bdtm`'s: DP/W of the golden case in both columns.
+  const table = bdtm([]);
+  assert.deepEqual(
+    [await cell(page, "dp_per_weight", 0), await cell(page, "dp_per_weight", 1)],
+    tableCells(table, "DP/Weight"),
+  );
+  const verdict = page.locator('#report tr[data-row="verdict.fifty_passes"] td[data-vehicle="0"]');
+  assert.equal(await verdict.innerText(), "NO-GO");
+  assert.equal(await verdict.getAttribute("class"), "nogo");
+  const charts = await page.locator("#charts img").evaluateAll((images) =>
+    images.map((img) => img.complete && img.naturalWidth > 0));
+  assert.deepEqual(charts, [true, true, true, true]);
+  // Every input has a label.
+  const unlabelled = await page.evaluate(() =>
+    [...document.querySelectorAll("input, select")].filter((input) =>
+      input.type !== "file" && !input.labels?.length && !input.getAttribute("aria-label"))
+      .map((input) => input.id));
+  assert.deepEqual(unlabelled, []);
+  await page.close();
+});
+
+test("changing kφ gives the DP/W that bdtm run gives for that scenario", async () => {
+  const page = await open();
+  await type(page, "soil.kphi", "5.5");
+  const redraw = await page.evaluate(() => document.body.dataset.redrawMs);
+  console.log(`# report and charts redrawn ${redraw} ms after the last keystroke`);
+  const file = scratch("kphi.toml");
+  fs.writeFileSync(file, golden().replace(/^kphi = 3 /m, "kphi = 5.5 "));
+  const expected = tableCells(bdtm(["run", file]), "DP/Weight");
+  assert.deepEqual([await cell(page, "dp_per_weight", 0), await cell(page, "dp_per_weight", 1)], expected);
+  assert.notDeepEqual(expected, tableCells(bdtm([]), "DP/Weight"));
+  await page.close();
+});
+
+test("a vehicle is added, renamed and removed", async () => {
+  const page = await open();
+  await page.getByRole("button", { name: "Add vehicle" }).click();
+  await settled(page);
+  const heads = () => page.locator("#report thead th").allInnerTexts();
+  assert.deepEqual(await heads(), ["Row", "Unit", "tracked", "wheeled", "vehicle 3"]);
+  await type(page, "vehicle[2].name", "light rover");
+  assert.deepEqual(await heads(), ["Row", "Unit", "tracked", "wheeled", "light rover"]);
+  await type(page, "vehicle[2].weight", "450");
+  assert.equal(await cell(page, "ground_pressure", 2), "4.6875"); // 450 lb / 96 in^2
+  await page.getByRole("button", { name: "Remove vehicle light rover" }).click();
+  await settled(page);
+  assert.deepEqual(await heads(), ["Row", "Unit", "tracked", "wheeled"]);
+  await page.close();
+});
+
+test("a negative width shows its error beside the field and keeps the last good report", async () => {
+  const page = await open();
+  const before = await cell(page, "dp_per_weight", 1);
+  await type(page, "vehicle[1].width", "-4");
+  assert.equal(await page.evaluate(() => document.body.dataset.state), "error");
+  const error = page.locator('[data-error-for="vehicle[1].width"]');
+  const message = await error.innerText();
+  assert.match(message, /vehicle\[1\]\.width = -4 is out of range/);
+  // The same message as the command line's.
+  const file = scratch("negative.toml");
+  fs.writeFileSync(file, golden().replace(/^width = 4 /m, "width = -4 "));
+  let stderr = "";
+  try { bdtm(["run", file]); } catch (e) { stderr = e.stderr; }
+  assert.equal(stderr, `bdtm: error: ${file}: ${message}\n`);
+  assert.equal(await page.locator("[data-path='vehicle[1].width']").getAttribute("aria-invalid"), "true");
+  assert.equal(await cell(page, "dp_per_weight", 1), before);
+  assert.match(await page.locator("#report").getAttribute("class"), /stale/);
+  await type(page, "vehicle[1].width", "4");
+  assert.equal(await error.innerText(), "");
+  await page.close();
+});
+
+test("switching to SI and back changes no number", async () => {
+  const page = await open();
+  const values = () => page.locator("#form [data-path]").evaluateAll((inputs) =>
+    inputs.map((i) => [i.dataset.path, i.type === "checkbox" ? i.checked : i.value]));
+  const before = await values();
+  const report = await page.locator("#report").innerHTML();
+  await page.getByLabel("SI (m, N, Pa)").check();
+  await settled(page);
+  assert.equal(await page.locator("[data-path='vehicle[0].width']").inputValue(), "0.0762");
+  assert.equal(await page.locator("[data-path='soil.cohesion']").inputValue(), "1378.95145863");
+  assert.match(await page.locator("label[for='f-vehicle-0-weight']").innerText(), /\(N\)/);
+  // The SI report is `bdtm run` of the SI example (the golden case in SI).
+  assert.equal(await cell(page, "drawbar_pull", 0),
+    tableCells(bdtm(["run", path.join(ROOT, "examples", "spreadsheet-si.toml")]), "DP")[0]);
+  for (let k = 0; k < 3; k++) {
+    await page.getByLabel("imperial (in, lb, psi)").check();
+    await settled(page);
+    await page.getByLabel("SI (m, N, Pa)").check();
+    await settled(page);
+  }
+  await page.getByLabel("imperial (in, lb, psi)").check();
+  await settled(page);
+  assert.deepEqual(await values(), before);
+  assert.equal(await page.locator("#report").innerHTML(), report);
+  await page.close();
+});
+
+test("the downloaded TOML gives the same report through the command line", async () => {
+  const page = await open();
+  await type(page, "operating.slip", "0.35");
+  await page.getByLabel("SI (m, N, Pa)").check();
+  await settled(page);
+  const [download] = await Promise.all([
+    page.waitForEvent("download"),
+    page.getByRole("button", { name: "Download TOML" }).click(),
+  ]);
+  assert.equal(download.suggestedFilename(), "scenario.toml");
+  const file = scratch("downloaded.toml");
+  await download.saveAs(file);
+  // The page's report is the command line's: the HTML it shows is the CLI's report of the
+  // downloaded file rendered by the same server, and the CLI's table has the page's cells.
+  const html = await page.evaluate(async (text) => {
+    const r = await fetch("/api/evaluate?format=html", {
+      method: "POST", body: text, headers: { "Content-Type": "application/toml" },
+    });
+    // Parsed as the page's report is, so that both are serialised alike.
+    const parsed = document.createElement("div");
+    parsed.innerHTML = await r.text();
+    return parsed.innerHTML;
+  }, fs.readFileSync(file, "utf8"));
+  assert.equal(await page.locator("#report").innerHTML(), html);
+  const table = bdtm(["run", file]);
+  assert.deepEqual(
+    [await cell(page, "dp_per_weight", 0), await cell(page, "dp_per_weight", 1)],
+    tableCells(table, "DP/Weight"),
+  );
+  assert.match(table, /slip = 0\.35/);
+  // The file opens again in the page (upload).
+  const other = await open();
+  await other.locator("#upload").setInputFiles(file);
+  await settled(other);
+  assert.equal(await other.locator("#report").innerHTML(), html);
+  await other.close();
+  await page.close();
+});
+
+test("a shared link reproduces the page", async () => {
+  const page = await open();
+  await type(page, "soil.cohesion", "0.45");
+  await page.getByRole("button", { name: "Add vehicle" }).click();
+  await settled(page);
+  const link = page.url();
+  assert.match(link, /#s=/);
+  const values = (p) => p.locator("#form [data-path]").evaluateAll((inputs) =>
+    inputs.map((i) => [i.dataset.path, i.type === "checkbox" ? i.checked : i.value]));
+  const shared = await open(link);
+  assert.deepEqual(await values(shared), await values(page));
+  assert.equal(await shared.locator("#report").innerHTML(), await page.locator("#report").innerHTML());
+  await shared.close();
+  await page.close();
+});
+
+test("the catalogue fills the soil fields", async () => {
+  const page = await open();
+  await page.getByLabel("Catalogue").selectOption("lete-sand");
+  await settled(page);
+  assert.equal(await page.locator("[data-path='soil.friction_angle_deg']").inputValue(), "31.1");
+  assert.equal(await page.locator("[data-path='soil.n']").inputValue(), "0.79");
+  assert.match(await page.locator("#report p.soil").innerText(), /phi = 31\.1 deg/);
+  await page.close();
+});
+
+test("the P(GO) panel gives bdtm risk's probability", async () => {
+  const page = await open();
+  await page.locator("[data-spread='kphi']").selectOption("cv");
+  await type(page, 'uncertainty."soil.kphi"', "0.3");
+  await page.locator("[data-spread='cohesion']").selectOption("sd");
+  await type(page, 'uncertainty."soil.cohesion"', "0.05");
+  await page.locator("#risk-samples").fill("500");
+  await settled(page);
+  const shown = await page.locator("#risk td[data-p-go]").evaluateAll((cells) =>
+    cells.map((c) => Number(c.dataset.pGo)));
+  assert.equal(shown.length, 2);
+  const [download] = await Promise.all([
+    page.waitForEvent("download"),
+    page.getByRole("button", { name: "Download TOML" }).click(),
+  ]);
+  const file = scratch("risk.toml");
+  await download.saveAs(file);
+  assert.match(fs.readFileSync(file, "utf8"), /\[uncertainty\."soil\.kphi"\]/);
+  const risk = JSON.parse(bdtm(["risk", file, "--samples", "500", "--seed", "1", "--threads", "1", "--format", "json"]));
+  assert.deepEqual(shown, risk.vehicles.map((v) => v.p_go));
+  // Sobol's indices name the inputs to measure better.
+  assert.match(await page.locator("#risk tbody tr").first().innerText(), /soil\.(kphi|cohesion)/);
+  await page.close();
+});
+
+test("the page is usable from the keyboard and on a narrow screen", async () => {
+  const page = await open();
+  await page.locator("[data-path='soil.kphi']").focus();
+  // Tab moves to the kφ spread's kind, then (its amount being off while kφ is exact) to n.
+  await page.keyboard.press("Tab");
+  assert.equal(await page.evaluate(() => document.activeElement.dataset.spread), "kphi");
+  await page.keyboard.press("Tab");
+  assert.equal(await page.evaluate(() => document.activeElement.dataset.path), "soil.n");
+  await page.keyboard.press("Control+A");
+  await page.keyboard.type("1.1");
+  await settled(page);
+  assert.match(await page.locator("#report p.soil").innerText(), /n = 1\.1/);
+  await page.close();
+  const narrow = await open(URL, { width: 390, height: 844 });
+  const overflow = await narrow.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
+  assert.ok(overflow <= 0, `the page is ${overflow} px wider than a 390 px screen`);
+  await narrow.close();
+});
+
+test("a screenshot of the page at 1280×800", async () => {
+  const page = await open();
+  await page.screenshot({ path: SCREENSHOT });
+  assert.ok(fs.statSync(SCREENSHOT).size > 20000);
+  await page.close();
+  assert.deepEqual(consoleErrors.filter((e) => !e.includes("400 (Bad Request)")), []);
+});
