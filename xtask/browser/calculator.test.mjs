@@ -44,16 +44,23 @@ async function open(url = URL, viewport = { width: 1280, height: 800 }) {
     if (message.type() === "error") consoleErrors.push(message.text());
   });
   page.on("pageerror", (error) => consoleErrors.push(String(error)));
-  await page.goto(url);
+  await page.goto(url, { timeout: 90000 });
   await settled(page);
   return page;
 }
 
-// Waits until the page has evaluated its last change (state ok or error).
+// Waits until the page has evaluated its last change (state ok or error). The wait is long
+// because a first start of Chromium on a busy two-core machine is slow; a page that never
+// settles fails with the state it stayed in.
 async function settled(page) {
-  await page.waitForFunction(() => ["ok", "error"].includes(document.body.dataset.state), null, {
-    timeout: 20000,
-  });
+  try {
+    await page.waitForFunction(() => ["ok", "error"].includes(document.body.dataset.state), null, {
+      timeout: 90000,
+    });
+  } catch (error) {
+    const stuck = await page.evaluate(() => document.body.dataset.state).catch(() => "unknown");
+    throw new Error(`the page did not settle (state ${stuck}): ${error.message}`);
+  }
   return page.evaluate(() => document.body.dataset.state);
 }
 

@@ -623,15 +623,28 @@ impl Risk {
         let results = self
             .scenario
             .vehicles
-            .iter()
+            .par_iter()
             .zip(totals)
             .zip(kept)
             .zip(sobol_blocks)
             .enumerate()
             .map(|(v, (((vehicle, tally), kept), blocks))| {
                 let [mut dpw, mut sinkage, mut dp] = kept;
-                let histogram = histogram(&mut dpw);
+                // The three sorts (a selection each) side by side, the histogram after the
+                // DP/W one.
                 let ps = [0.05, 0.25, 0.5, 0.75, 0.95];
+                let ((histogram, dpw_q), (sinkage_q, dp_q)) = rayon::join(
+                    || {
+                        let histogram = histogram(&mut dpw);
+                        (histogram, stats::quantiles(&mut dpw, ps))
+                    },
+                    || {
+                        rayon::join(
+                            || stats::quantiles(&mut sinkage, ps),
+                            || stats::quantiles(&mut dp, ps),
+                        )
+                    },
+                );
                 let convert = |q: Option<[f64; 5]>, dimension: Dimension| {
                     q.map(|q| Quantiles(q.map(|x| dimension.from_internal(x, units))))
                 };
@@ -671,9 +684,9 @@ impl Risk {
                     p_go_interval: stats::wilson(tally.go, tally.evaluated),
                     p_vci1: share(tally.vci[0], tally.wes),
                     p_vci50: share(tally.vci[1], tally.wes),
-                    dp_per_weight: convert(stats::quantiles(&mut dpw, ps), Dimension::Ratio),
-                    sinkage: convert(stats::quantiles(&mut sinkage, ps), Dimension::Length),
-                    drawbar_pull: convert(stats::quantiles(&mut dp, ps), Dimension::Force),
+                    dp_per_weight: convert(dpw_q, Dimension::Ratio),
+                    sinkage: convert(sinkage_q, Dimension::Length),
+                    drawbar_pull: convert(dp_q, Dimension::Force),
                     sobol,
                     sobol_dropped: tally.sobol_dropped,
                     histogram,

@@ -126,22 +126,42 @@ pub(crate) const BOOTSTRAP: usize = 1000;
 /// bootstrap over rows grouped in blocks); per input `([first_lo, first_hi], [total_lo,
 /// total_hi])`. Deterministic in `seed`.
 pub(crate) fn bootstrap(blocks: &[SobolSums], d: usize, seed: u64) -> Vec<([f64; 2], [f64; 2])> {
+    use rayon::prelude::*;
+    /// Replicates whose block picks are drawn at once, then summed in parallel: the picks
+    /// come from one generator in the order of a sequential loop, so the intervals do not
+    /// depend on the number of threads.
+    const CHUNK: usize = 50;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(u64::MAX);
     let mut first: Vec<Vec<f32>> = vec![Vec::with_capacity(BOOTSTRAP); d];
     let mut total: Vec<Vec<f32>> = vec![Vec::with_capacity(BOOTSTRAP); d];
-    if !blocks.is_empty() {
-        for _ in 0..BOOTSTRAP {
-            let mut sums = SobolSums::new(d);
-            for _ in 0..blocks.len() {
-                sums.merge(&blocks[rng.random_range(0..blocks.len())]);
+    let count = blocks.len();
+    if count > 0 {
+        let mut picks = vec![0_usize; CHUNK * count];
+        let mut done = 0;
+        while done < BOOTSTRAP {
+            let replicates = CHUNK.min(BOOTSTRAP - done);
+            let picks = &mut picks[..replicates * count];
+            for pick in picks.iter_mut() {
+                *pick = rng.random_range(0..count);
             }
-            if let Some(indices) = sums.indices() {
+            let indices: Vec<Option<Vec<(f64, f64)>>> = picks
+                .par_chunks(count)
+                .map(|replicate| {
+                    let mut sums = SobolSums::new(d);
+                    for &b in replicate {
+                        sums.merge(&blocks[b]);
+                    }
+                    sums.indices()
+                })
+                .collect();
+            for indices in indices.into_iter().flatten() {
                 for (i, (f, t)) in indices.into_iter().enumerate() {
                     first[i].push(f as f32);
                     total[i].push(t as f32);
                 }
             }
+            done += replicates;
         }
     }
     let interval =
