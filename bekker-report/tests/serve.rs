@@ -213,6 +213,9 @@ fn every_route_answers() {
     assert_eq!(page.status, 200);
     assert!(page.content_type.starts_with("text/html"));
     assert!(page.body.contains(r#"src="/app.js""#));
+    // One request a connection (see cli/serve.rs: tiny_http's kept connections stalled a
+    // browser's request).
+    assert_eq!(page.header("Connection"), Some("close"));
     // No file of the page comes from elsewhere (no CDN): every src and href is local.
     for attribute in ["src=\"", "href=\""] {
         for part in page.body.split(attribute).skip(1) {

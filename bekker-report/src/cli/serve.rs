@@ -122,6 +122,12 @@ fn answer(mut request: tiny_http::Request) {
     let headers = [
         ("Content-Type", reply.content_type.to_owned()),
         ("Cache-Control", "no-store".to_owned()),
+        // One request a connection. With keep-alive, Chromium's page load (a dozen requests
+        // on its six connections, five of them at once) left a request on a kept
+        // connection unread by tiny_http in 1 to 2 of 8 fresh browser starts, and the page
+        // waited for it forever; with each connection closed after its answer, none in 40.
+        // A new connection on the loopback costs a tenth of a millisecond.
+        ("Connection", "close".to_owned()),
         ("X-Content-Type-Options", "nosniff".to_owned()),
     ];
     for (name, value) in headers.into_iter().chain(reply.headers) {
