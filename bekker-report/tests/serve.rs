@@ -675,3 +675,41 @@ fn a_signal_stops_the_server_and_an_open_address_warns() {
     assert!(status.success());
     assert!(err.contains("no authentication"), "{err}");
 }
+
+/// The transport: what is not HTTP is 400, a chunked body 411, a head over 64 KiB 431, and
+/// spare connections that send nothing (a browser opens some) hold up no other request.
+#[test]
+fn the_transport_refuses_what_is_not_http_and_idle_connections_block_nothing() {
+    use std::io::{Read as _, Write as _};
+    let server = Server::start(&[]);
+    let address = server.url.trim_start_matches("http://").to_owned();
+    let raw = |bytes: &[u8]| {
+        let mut stream = std::net::TcpStream::connect(&address).unwrap();
+        stream.write_all(bytes).unwrap();
+        let mut answer = String::new();
+        stream.read_to_string(&mut answer).unwrap();
+        answer
+    };
+    assert!(raw(b"\x00\x01\x02 nonsense\r\n\r\n").starts_with("HTTP/1.1 400 "));
+    let chunked = raw(
+        b"POST /api/evaluate HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n0\r\n\r\n",
+    );
+    assert!(chunked.starts_with("HTTP/1.1 411 "), "{chunked}");
+    let mut long = b"GET / HTTP/1.1\r\nX-Long: ".to_vec();
+    long.extend(std::iter::repeat_n(b'a', 70 << 10));
+    long.extend_from_slice(b"\r\n\r\n");
+    let answer = raw(&long);
+    assert!(
+        answer.starts_with("HTTP/1.1 431 "),
+        "{}",
+        &answer[..answer.len().min(200)]
+    );
+    // Ten spare connections stay open without a byte; requests go on being answered.
+    let idle: Vec<_> = (0..10)
+        .map(|_| std::net::TcpStream::connect(&address).unwrap())
+        .collect();
+    for _ in 0..20 {
+        assert_eq!(server.post_json("/api/evaluate", &golden()).status, 200);
+    }
+    drop(idle);
+}

@@ -44,6 +44,11 @@ async function open(url = URL, viewport = { width: 1280, height: 800 }) {
     if (message.type() === "error") consoleErrors.push(message.text());
   });
   page.on("pageerror", (error) => consoleErrors.push(String(error)));
+  // The requests still unanswered, named when a page does not settle.
+  page.pending = new Map();
+  page.on("request", (r) => page.pending.set(r, `${r.method()} ${r.url()}`));
+  page.on("requestfinished", (r) => page.pending.delete(r));
+  page.on("requestfailed", (r) => page.pending.set(r, `${r.method()} ${r.url()} failed: ${r.failure()?.errorText}`));
   await page.goto(url, { timeout: 90000 });
   await settled(page);
   return page;
@@ -55,11 +60,12 @@ async function open(url = URL, viewport = { width: 1280, height: 800 }) {
 async function settled(page) {
   try {
     await page.waitForFunction(() => ["ok", "error"].includes(document.body.dataset.state), null, {
-      timeout: 90000,
+      timeout: 30000,
     });
   } catch (error) {
     const stuck = await page.evaluate(() => document.body.dataset.state).catch(() => "unknown");
-    throw new Error(`the page did not settle (state ${stuck}): ${error.message}`);
+    const pending = [...(page.pending?.values() ?? [])].join(", ") || "none";
+    throw new Error(`the page did not settle (state ${stuck}; requests unanswered: ${pending}): ${error.message}`);
   }
   return page.evaluate(() => document.body.dataset.state);
 }
