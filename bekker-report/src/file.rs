@@ -194,23 +194,7 @@ pub fn parse_scenario_and_uncertainty(
     let root = read_tree(text, format)?;
     let root = Table::new("", &root)?;
     root.check_keys(&ROOT_KEYS, &[])?;
-    let units = match root.string("units")? {
-        Some("imperial") => UnitSystem::Imperial,
-        Some("si") => UnitSystem::Si,
-        Some(other) => {
-            return Err(ScenarioError::OutOfRange {
-                path: "units".to_owned(),
-                value: format!("{other:?}"),
-                allowed: "\"imperial\" (in, lb, psi, deg) or \"si\" (m, N, Pa, deg)".to_owned(),
-            });
-        }
-        None => {
-            return Err(ScenarioError::Missing {
-                path: "units".to_owned(),
-                expected: "\"imperial\" (in, lb, psi, deg) or \"si\" (m, N, Pa, deg)".to_owned(),
-            });
-        }
-    };
+    let units = unit_system(&root)?;
     let reader = Reader { units };
     let mut notes = Vec::new();
     let soil = reader.soil(&root.required_table("soil")?, &mut notes)?;
@@ -252,6 +236,24 @@ pub fn parse_scenario_and_uncertainty(
         },
         uncertainty,
     ))
+}
+
+/// The file's `units`: `imperial` or `si`, required.
+fn unit_system(root: &Table) -> Result<UnitSystem> {
+    let allowed = "\"imperial\" (in, lb, psi, deg) or \"si\" (m, N, Pa, deg)";
+    match root.string("units")? {
+        Some("imperial") => Ok(UnitSystem::Imperial),
+        Some("si") => Ok(UnitSystem::Si),
+        Some(other) => Err(ScenarioError::OutOfRange {
+            path: "units".to_owned(),
+            value: format!("{other:?}"),
+            allowed: allowed.to_owned(),
+        }),
+        None => Err(ScenarioError::Missing {
+            path: "units".to_owned(),
+            expected: allowed.to_owned(),
+        }),
+    }
 }
 
 /// The tree of a file's text: TOML converted to the JSON tree both formats are read from.

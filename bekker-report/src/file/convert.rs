@@ -9,7 +9,7 @@
 use bekker_soil::{CatalogueEntry, PAPER_K1, PAPER_K2};
 use serde_json::{Map, Value};
 
-use super::{FileFormat, ScenarioError, Table, Unit};
+use super::{FileFormat, ScenarioError, Table, Unit, unit_system};
 use crate::inputs::{OperatingField, SoilField, SweepPath, VehicleField};
 use crate::model::{Dimension, ModulusUnit, UnitSystem};
 
@@ -169,23 +169,7 @@ pub fn scenario_tree(text: &str, format: FileFormat) -> Result<Value> {
 /// ```
 pub fn convert_scenario(tree: &Value, to: UnitSystem, expand_catalogue: bool) -> Result<Value> {
     let root = Table::new("", tree)?;
-    let from = match root.string("units")? {
-        Some("imperial") => UnitSystem::Imperial,
-        Some("si") => UnitSystem::Si,
-        Some(other) => {
-            return Err(ScenarioError::OutOfRange {
-                path: "units".to_owned(),
-                value: format!("{other:?}"),
-                allowed: "\"imperial\" or \"si\"".to_owned(),
-            });
-        }
-        None => {
-            return Err(ScenarioError::Missing {
-                path: "units".to_owned(),
-                expected: "\"imperial\" or \"si\"".to_owned(),
-            });
-        }
-    };
+    let from = unit_system(&root)?;
     let mut out = root.map.clone();
     out.insert("units".to_owned(), Value::from(to.as_str()));
     let soil = root.optional_table("soil")?;
