@@ -14,6 +14,9 @@ use std::process::{Child, Command, Stdio};
 pub struct Options {
     /// Where to write the page's screenshot.
     pub screenshot: Option<PathBuf>,
+    /// Serve with the release build (as a user runs it, for the redraw time the tests
+    /// print) instead of the debug build `cargo test` has already built (CI's choice).
+    pub release: bool,
 }
 
 /// Runs the browser tests; `Ok(false)` when a test failed.
@@ -31,25 +34,16 @@ pub fn run(root: &Path, options: &Options) -> Result<bool, String> {
             "npm ci (the pinned playwright-core)",
         )?;
     }
-    step(
-        Command::new(env!("CARGO"))
-            .args([
-                "build",
-                "--release",
-                "--quiet",
-                "-p",
-                "bekker-report",
-                "--bin",
-                "bdtm",
-            ])
-            .current_dir(root),
-        "cargo build of bdtm",
-    )?;
+    let profile = if options.release { "release" } else { "debug" };
+    let mut build = Command::new(env!("CARGO"));
+    build.args(["build", "--quiet", "-p", "bekker-report", "--bin", "bdtm"]);
+    if options.release {
+        build.arg("--release");
+    }
+    step(build.current_dir(root), "cargo build of bdtm")?;
     let target =
         std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from);
-    // The release build, which `cargo run --release -- serve` runs: the page's redraw time
-    // that the tests print is the one a user sees.
-    let bdtm = target.join("release/bdtm");
+    let bdtm = target.join(profile).join("bdtm");
     let scratch = target.join("browser");
     std::fs::create_dir_all(&scratch)
         .map_err(|e| format!("cannot create {}: {e}", scratch.display()))?;

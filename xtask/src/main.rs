@@ -17,11 +17,12 @@ Tasks:
                        Examples 1 and 2; write validation/REPORT.md (with --check: only
                        compare, and fail when the committed report is stale). Exits 1 when a
                        golden row fails or a claim's verdict differs from the committed report.
-  browser-test [--screenshot PATH]
+  browser-test [--release] [--screenshot PATH]
                        the calculator page of bdtm serve in a real browser: installs
                        Chromium (apt-get, as root) and playwright-core (npm ci) when missing,
-                       starts bdtm serve and runs xtask/browser/calculator.test.mjs; the
-                       screenshot goes to target/browser/calculator.png or PATH
+                       starts bdtm serve (the debug build, or the release one) and runs
+                       xtask/browser/calculator.test.mjs; the screenshot goes to
+                       target/browser/calculator.png or PATH
   help                 print this message
 ";
 
@@ -76,15 +77,25 @@ fn main() -> ExitCode {
             }
         }
         ["browser-test", rest @ ..] => {
-            let screenshot = match rest {
-                [] => None,
-                ["--screenshot", path] => Some(PathBuf::from(path)),
-                _ => {
-                    eprintln!("browser-test: unknown option: {}\n\n{HELP}", rest.join(" "));
-                    return ExitCode::from(2);
-                }
+            let mut options = xtask::browser::Options {
+                screenshot: None,
+                release: false,
             };
-            match xtask::browser::run(&root(), &xtask::browser::Options { screenshot }) {
+            let mut rest = rest.iter();
+            while let Some(arg) = rest.next() {
+                match (*arg, rest.clone().next()) {
+                    ("--release", _) => options.release = true,
+                    ("--screenshot", Some(path)) => {
+                        options.screenshot = Some(PathBuf::from(path));
+                        rest.next();
+                    }
+                    _ => {
+                        eprintln!("browser-test: unknown option: {arg}\n\n{HELP}");
+                        return ExitCode::from(2);
+                    }
+                }
+            }
+            match xtask::browser::run(&root(), &options) {
                 Ok(true) => ExitCode::SUCCESS,
                 Ok(false) => ExitCode::from(1),
                 Err(message) => {
