@@ -3,9 +3,11 @@
 // computed: the report, the charts, P(GO), unit conversions and the TOML text. No number is
 // computed here, so that the page's numbers are the command line's.
 
-// The wait after a keystroke before the page asks for the new report: long enough to
-// let a number be typed, short enough that report and charts follow within 200 ms.
-const DEBOUNCE_MS = 60;
+// The wait after a change before the page asks for the new report: it gathers the events
+// of one keystroke (input and change) and of a paste; each later keystroke asks again, and
+// an answer to an older one is dropped (`state.sequence`), so the wait is kept short for the
+// report and charts to follow the last keystroke within 200 ms.
+const DEBOUNCE_MS = 20;
 
 // Field lists: the scenario file's keys, their labels and kinds. The units come from
 // /api/units, the values from the scenario.
