@@ -2,11 +2,25 @@
 
 use std::path::PathBuf;
 
-use bekker_report::{ChartError, ChartKind, Scenario, chart};
+use bekker_report::{ChartError, ChartKind, Scenario, UnitSystem, chart};
 
 use super::args::ChartArgs;
 use super::output::{Failure, emit, in_file, load, not_an_input};
 use super::run::with_peak;
+
+/// Why the chart `kind` could not be drawn, as the command line and the calculator say it:
+/// a report's error in the scenario's units, led once by the chart's name.
+pub(crate) fn chart_failure(kind: ChartKind, error: &ChartError, units: UnitSystem) -> String {
+    let message = match error {
+        ChartError::Report(e) => e.in_units(units),
+        other => other.to_string(),
+    };
+    if message.starts_with(kind.name()) {
+        message
+    } else {
+        format!("{}: {message}", kind.name())
+    }
+}
 
 /// Draws the charts `args` asks for into `args.out`; the text is the list of files written.
 pub(crate) fn charts(args: &ChartArgs) -> Result<(String, Option<PathBuf>), Failure> {
@@ -26,16 +40,7 @@ pub(crate) fn charts(args: &ChartArgs) -> Result<(String, Option<PathBuf>), Fail
         let files = match chart(&scenario, kind) {
             Ok(files) => files,
             Err(e) => {
-                let message = match e {
-                    ChartError::Report(e) => e.in_units(scenario.units),
-                    other => other.to_string(),
-                };
-                // The chart's name leads the message (once).
-                let message = if message.starts_with(kind.name()) {
-                    message
-                } else {
-                    format!("{}: {message}", kind.name())
-                };
+                let message = chart_failure(kind, &e, scenario.units);
                 let failure = in_file(path, Failure::Input(message));
                 if kinds.len() == 1 {
                     return Err(failure);

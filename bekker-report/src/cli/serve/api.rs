@@ -9,14 +9,16 @@
 
 use bekker_report::{
     Catalogue, ChartError, ChartKind, FileFormat, ReportError, Risk, RiskError, RiskOptions,
-    SPREADSHEET_PEAK_STEP, Scenario, ScenarioError, Uncertainty, UnitSystem, VehicleProblem, chart,
-    convert_scenario, evaluate, parse_scenario_and_uncertainty, scenario_toml, scenario_tree,
+    Scenario, ScenarioError, Uncertainty, UnitSystem, VehicleProblem, chart, convert_scenario,
+    evaluate, parse_scenario_and_uncertainty, scenario_toml, scenario_tree,
 };
-use bekker_shear::PeakRule;
 use bekker_soil::SoilError;
 use bekker_vehicle::VehicleError;
 use serde_json::json;
 
+use super::super::args::Peak;
+use super::super::chart::chart_failure;
+use super::super::run;
 use super::assets;
 
 /// The largest request body, in bytes: 1 MiB (a larger one is answered 413).
@@ -198,204 +200,151 @@ fn post_route(post: Post, query: &Query, request: &Request) -> Reply {
         Some(t) if t.to_ascii_lowercase().contains("toml") => FileFormat::Toml,
         _ => FileFormat::Json,
     };
-    match post {
+    let answer = match post {
         Post::Scenario => scenario_route(text, format, query),
-        Post::Evaluate => {
-            let (scenario, _) = match read(text, format, MAX_VEHICLES) {
-                Ok(read) => read,
-                Err(reply) => return reply,
-            };
-            let scenario = match with_peak(scenario, query) {
-                Ok(scenario) => scenario,
-                Err(reply) => return reply,
-            };
-            let report = match evaluate(&scenario) {
-                Ok(report) => report,
-                Err(e) => return report_error(&e, &scenario),
-            };
-            match query.text("format").unwrap_or("json") {
-                "json" => json_reply(&report),
-                "html" => Reply::ok("text/html; charset=utf-8", report.render_html()),
-                "table" => Reply::ok("text/plain; charset=utf-8", report.render_text()),
-                "markdown" => Reply::ok("text/markdown; charset=utf-8", report.render_markdown()),
-                "csv" => Reply::ok("text/csv; charset=utf-8", report.render_csv()),
-                other => Reply::bad(
-                    format!(
-                        "format = {other:?} is out of range: allowed json, html, table, markdown or csv"
-                    ),
-                    "(query).format",
-                ),
-            }
-        }
-        Post::Chart(kind) => {
-            let (scenario, _) = match read(text, format, MAX_CHART_VEHICLES) {
-                Ok(read) => read,
-                Err(reply) => return reply,
-            };
-            let scenario = match with_peak(scenario, query) {
-                Ok(scenario) => scenario,
-                Err(reply) => return reply,
-            };
-            let index = match query.number("index", 0, u64::MAX) {
-                Ok(index) => index.unwrap_or(0),
-                Err(reply) => return reply,
-            };
-            let count = scenario.vehicles.len();
-            // A chart per vehicle is drawn for the vehicle `index` alone: a request pays
-            // for the one chart it gets.
-            let per_vehicle = matches!(kind, ChartKind::TractiveForce | ChartKind::WheelVsSlip);
-            let scenario = if per_vehicle {
-                let Some(vehicle) = usize::try_from(index)
-                    .ok()
-                    .and_then(|i| scenario.vehicles.get(i))
-                else {
-                    return Reply::bad(
-                        format!(
-                            "index = {index} is out of range: {} draws a chart per vehicle, index 0 to {} for this scenario",
-                            kind.name(),
-                            count - 1
-                        ),
-                        "(query).index",
-                    );
-                };
-                Scenario {
-                    vehicles: vec![vehicle.clone()],
-                    ..scenario.clone()
-                }
-            } else if index != 0 {
-                return Reply::bad(
-                    format!(
-                        "index = {index} is out of range: {} is one chart of every vehicle, index 0",
-                        kind.name()
-                    ),
-                    "(query).index",
-                );
-            } else {
-                scenario
-            };
-            let files = match chart(&scenario, kind) {
-                Ok(files) => files,
-                Err(ChartError::Report(e)) => return report_error(&e, &scenario),
-                Err(e) => {
-                    // The chart's name leads the message once, as on the command line.
-                    let message = e.to_string();
-                    let message = if message.starts_with(kind.name()) {
-                        message
-                    } else {
-                        format!("{}: {message}", kind.name())
-                    };
-                    return Reply::bad(message, "vehicle");
-                }
-            };
-            let Some(file) = files.into_iter().next() else {
-                return Reply::bad(
-                    format!(
-                        "{}: no chart to draw for vehicle {index} (wheel-vs-slip needs a wheeled vehicle with a diameter on a soil with shear_modulus_k)",
-                        kind.name()
-                    ),
-                    &format!("vehicle[{index}]"),
-                );
-            };
-            let mut reply = Reply::ok("image/svg+xml", file.svg);
-            reply.headers.push((
-                "X-Chart-Count",
-                if per_vehicle { count } else { 1 }.to_string(),
-            ));
-            reply.headers.push(("X-Chart-Stem", file.stem));
-            reply
-        }
+        Post::Evaluate => evaluate_route(text, format, query),
+        Post::Chart(kind) => chart_route(kind, text, format, query),
         Post::Risk => risk_route(text, format, query),
+    };
+    answer.unwrap_or_else(|reply| reply)
+}
+
+/// `POST /api/evaluate`: the report in the format the query names (JSON by default).
+fn evaluate_route(text: &str, format: FileFormat, query: &Query) -> Result<Reply, Reply> {
+    let (scenario, _) = read(text, format, MAX_VEHICLES)?;
+    let scenario = with_peak(scenario, query)?;
+    let report = evaluate(&scenario).map_err(|e| report_error(&e, &scenario))?;
+    Ok(match query.text("format").unwrap_or("json") {
+        "json" => json_reply(&report),
+        "html" => Reply::ok("text/html; charset=utf-8", report.render_html()),
+        "table" => Reply::ok("text/plain; charset=utf-8", report.render_text()),
+        "markdown" => Reply::ok("text/markdown; charset=utf-8", report.render_markdown()),
+        "csv" => Reply::ok("text/csv; charset=utf-8", report.render_csv()),
+        other => Reply::bad(
+            format!(
+                "format = {other:?} is out of range: allowed json, html, table, markdown or csv"
+            ),
+            "(query).format",
+        ),
+    })
+}
+
+/// `POST /api/chart/KIND`: the SVG of the chart, for the vehicle `index` of a chart drawn
+/// per vehicle.
+fn chart_route(
+    kind: ChartKind,
+    text: &str,
+    format: FileFormat,
+    query: &Query,
+) -> Result<Reply, Reply> {
+    let (scenario, _) = read(text, format, MAX_CHART_VEHICLES)?;
+    let mut scenario = with_peak(scenario, query)?;
+    let index = query.number("index", 0, u64::MAX, "")?.unwrap_or(0);
+    let count = scenario.vehicles.len();
+    // A chart per vehicle is drawn for the vehicle `index` alone: a request pays for the one
+    // chart it gets.
+    let per_vehicle = matches!(kind, ChartKind::TractiveForce | ChartKind::WheelVsSlip);
+    if per_vehicle {
+        let Some(i) = usize::try_from(index).ok().filter(|&i| i < count) else {
+            return Err(Reply::bad(
+                format!(
+                    "index = {index} is out of range: {} draws a chart per vehicle, index 0 to {} for this scenario",
+                    kind.name(),
+                    count - 1
+                ),
+                "(query).index",
+            ));
+        };
+        let vehicle = scenario.vehicles.swap_remove(i);
+        scenario.vehicles = vec![vehicle];
+    } else if index != 0 {
+        return Err(Reply::bad(
+            format!(
+                "index = {index} is out of range: {} is one chart of every vehicle, index 0",
+                kind.name()
+            ),
+            "(query).index",
+        ));
     }
+    let files = chart(&scenario, kind).map_err(|e| {
+        let field = match &e {
+            ChartError::Report(e) => report_field(e, &scenario),
+            _ => "vehicle".to_owned(),
+        };
+        Reply::bad(chart_failure(kind, &e, scenario.units), &field)
+    })?;
+    let Some(file) = files.into_iter().next() else {
+        return Err(Reply::bad(
+            format!(
+                "{}: no chart to draw for vehicle {index} (wheel-vs-slip needs a wheeled vehicle with a diameter on a soil with shear_modulus_k)",
+                kind.name()
+            ),
+            &format!("vehicle[{index}]"),
+        ));
+    };
+    let mut reply = Reply::ok("image/svg+xml", file.svg);
+    reply.headers.push((
+        "X-Chart-Count",
+        if per_vehicle { count } else { 1 }.to_string(),
+    ));
+    reply.headers.push(("X-Chart-Stem", file.stem));
+    Ok(reply)
 }
 
 /// `POST /api/scenario`: the scenario's tree in the unit system `units` (default its own),
 /// with the catalogue soil's values written out when `expand=true`, as JSON or (`format=toml`)
 /// as the text of a TOML scenario file.
-fn scenario_route(text: &str, format: FileFormat, query: &Query) -> Reply {
-    let tree = match scenario_tree(text, format) {
-        Ok(tree) => tree,
-        Err(e) => return scenario_error(&e),
-    };
-    let units = match query.units("units") {
-        Ok(Some(units)) => units,
-        Ok(None) => match tree.get("units").and_then(|u| u.as_str()) {
+fn scenario_route(text: &str, format: FileFormat, query: &Query) -> Result<Reply, Reply> {
+    let tree = scenario_tree(text, format).map_err(|e| scenario_error(&e))?;
+    let units = match query.units("units")? {
+        Some(units) => units,
+        None => match tree.get("units").and_then(|u| u.as_str()) {
             Some("si") => UnitSystem::Si,
             _ => UnitSystem::Imperial,
         },
-        Err(reply) => return reply,
     };
-    let expand = match query.flag("expand") {
-        Ok(expand) => expand,
-        Err(reply) => return reply,
-    };
-    let converted = match convert_scenario(&tree, units, expand) {
-        Ok(tree) => tree,
-        Err(e) => return scenario_error(&e),
-    };
-    match query.text("format").unwrap_or("json") {
+    let expand = query.flag("expand", false)?;
+    let converted = convert_scenario(&tree, units, expand).map_err(|e| scenario_error(&e))?;
+    Ok(match query.text("format").unwrap_or("json") {
         "json" => json_reply(&converted),
-        "toml" => match scenario_toml(&converted) {
-            Ok(text) => Reply::ok("application/toml; charset=utf-8", text),
-            Err(e) => scenario_error(&e),
-        },
+        "toml" => {
+            let text = scenario_toml(&converted).map_err(|e| scenario_error(&e))?;
+            Reply::ok("application/toml; charset=utf-8", text)
+        }
         other => Reply::bad(
             format!("format = {other:?} is out of range: allowed json or toml"),
             "(query).format",
         ),
-    }
+    })
 }
 
 /// `POST /api/risk`: `bdtm risk`'s JSON for the scenario's `[uncertainty]` table, on one
 /// thread, with `samples` (default 2,000) bounded so that the work stays under
 /// [`MAX_RISK_EVALUATIONS`], `seed` (default 1) and `sobol` (default true).
-fn risk_route(text: &str, format: FileFormat, query: &Query) -> Reply {
-    let (scenario, uncertainty) = match read(text, format, MAX_CHART_VEHICLES) {
-        Ok(read) => read,
-        Err(reply) => return reply,
-    };
+fn risk_route(text: &str, format: FileFormat, query: &Query) -> Result<Reply, Reply> {
+    let (scenario, uncertainty) = read(text, format, MAX_CHART_VEHICLES)?;
     let vehicles = scenario.vehicles.len() as u64;
     let inputs = uncertainty.inputs.len() as u64;
-    let sobol = match query.text("sobol") {
-        None => true,
-        Some(_) => match query.flag("sobol") {
-            Ok(sobol) => sobol,
-            Err(reply) => return reply,
-        },
-    };
+    let sobol = query.flag("sobol", true)?;
     let per_sample = vehicles * if sobol { inputs + 2 } else { 1 };
     let most = (MAX_RISK_EVALUATIONS / per_sample.max(1)).max(10);
-    let samples = match query.number("samples", 10, most) {
-        Ok(samples) => samples.unwrap_or(DEFAULT_RISK_SAMPLES.min(most)),
-        Err(mut reply) => {
-            if let Ok(mut body) = serde_json::from_str::<serde_json::Value>(&reply.body) {
-                body["error"] = json!(format!(
-                    "{} (the server evaluates at most {MAX_RISK_EVALUATIONS} rows a request: samples x vehicles x {} with these inputs; bdtm risk takes any number)",
-                    body["error"].as_str().unwrap_or_default(),
-                    if sobol { "(inputs + 2)" } else { "1" }
-                ));
-                reply.body = format!("{body}\n");
-            }
-            return reply;
-        }
-    };
-    let seed = match query.number("seed", 0, u64::MAX) {
-        Ok(seed) => seed.unwrap_or(1),
-        Err(reply) => return reply,
-    };
-    let risk = match Risk::new(scenario, &uncertainty) {
-        Ok(risk) => risk,
-        Err(e) => return risk_error(&e),
-    };
+    let why = format!(
+        " (the server evaluates at most {MAX_RISK_EVALUATIONS} rows a request: samples x vehicles x {} with these inputs; bdtm risk takes any number)",
+        if sobol { "(inputs + 2)" } else { "1" }
+    );
+    let samples = query
+        .number("samples", 10, most, &why)?
+        .unwrap_or(DEFAULT_RISK_SAMPLES.min(most));
+    let seed = query.number("seed", 0, u64::MAX, "")?.unwrap_or(1);
+    let risk = Risk::new(scenario, &uncertainty).map_err(|e| risk_error(&e))?;
     let options = RiskOptions {
         samples,
         seed,
         sobol,
         target_width: None,
     };
-    match risk.run(&options, 1) {
-        Ok(report) => json_reply(&report),
-        Err(e) => risk_error(&e),
-    }
+    let report = risk.run(&options, 1).map_err(|e| risk_error(&e))?;
+    Ok(json_reply(&report))
 }
 
 /// Reads a scenario with its uncertainty, refusing more than `most` vehicles.
@@ -414,20 +363,19 @@ fn read(text: &str, format: FileFormat, most: usize) -> Result<(Scenario, Uncert
     Ok((scenario, uncertainty))
 }
 
+/// The scenario with the peak rule the query's `peak` names, as `bdtm run --peak` sets it.
 fn with_peak(scenario: Scenario, query: &Query) -> Result<Scenario, Reply> {
-    match query.text("peak").unwrap_or("analytic") {
-        "analytic" => Ok(scenario),
-        "spreadsheet" => Ok(Scenario {
-            operating: scenario.operating.with_peak_rule(PeakRule::Tabulated {
-                step: SPREADSHEET_PEAK_STEP,
-            }),
-            ..scenario
-        }),
-        other => Err(Reply::bad(
-            format!("peak = {other:?} is out of range: allowed analytic or spreadsheet"),
-            "(query).peak",
-        )),
-    }
+    let peak = match query.text("peak").unwrap_or("analytic") {
+        "analytic" => Peak::Analytic,
+        "spreadsheet" => Peak::Spreadsheet,
+        other => {
+            return Err(Reply::bad(
+                format!("peak = {other:?} is out of range: allowed analytic or spreadsheet"),
+                "(query).peak",
+            ));
+        }
+    };
+    Ok(run::with_peak(scenario, peak))
 }
 
 fn json_reply(value: &impl serde::Serialize) -> Reply {
@@ -447,7 +395,15 @@ fn scenario_error(error: &ScenarioError) -> Reply {
 /// A report's error as the command line words it (in the scenario's units), with the field
 /// it is about.
 fn report_error(error: &ReportError, scenario: &Scenario) -> Reply {
-    let field = match error {
+    Reply::bad(
+        error.in_units(scenario.units),
+        &report_field(error, scenario),
+    )
+}
+
+/// The path of the field a report's error is about.
+fn report_field(error: &ReportError, scenario: &Scenario) -> String {
+    match error {
         ReportError::NoVehicles => "vehicle".to_owned(),
         ReportError::OutOfRange { field, .. } => format!("operating.{field}"),
         ReportError::Soil(SoilError::OutOfRange { field, .. }) => format!("soil.{field}"),
@@ -468,8 +424,7 @@ fn report_error(error: &ReportError, scenario: &Scenario) -> Reply {
             }
         }
         _ => "(file)".to_owned(),
-    };
-    Reply::bad(error.in_units(scenario.units), &field)
+    }
 }
 
 fn risk_error(error: &RiskError) -> Reply {
@@ -512,7 +467,9 @@ impl<'a> Query<'a> {
         self.pairs.iter().find(|(n, _)| *n == name).map(|(_, v)| *v)
     }
 
-    fn number(&self, name: &'a str, low: u64, high: u64) -> Result<Option<u64>, Reply> {
+    /// The whole number `name` in [low, high], if given; `why` follows the range in the
+    /// error.
+    fn number(&self, name: &'a str, low: u64, high: u64, why: &str) -> Result<Option<u64>, Reply> {
         let Some(text) = self.text(name) else {
             return Ok(None);
         };
@@ -520,16 +477,18 @@ impl<'a> Query<'a> {
             Ok(n) if (low..=high).contains(&n) => Ok(Some(n)),
             _ => Err(Reply::bad(
                 format!(
-                    "{name} = {text:?} is out of range: allowed a whole number in [{low}, {high}]"
+                    "{name} = {text:?} is out of range: allowed a whole number in [{low}, {high}]{why}"
                 ),
                 &format!("(query).{name}"),
             )),
         }
     }
 
-    fn flag(&self, name: &'a str) -> Result<bool, Reply> {
+    /// The flag `name`, `default` when not given.
+    fn flag(&self, name: &'a str, default: bool) -> Result<bool, Reply> {
         match self.text(name) {
-            None | Some("false") => Ok(false),
+            None => Ok(default),
+            Some("false") => Ok(false),
             Some("true") => Ok(true),
             Some(other) => Err(Reply::bad(
                 format!("{name} = {other:?} is out of range: allowed true or false"),
