@@ -436,6 +436,21 @@ fn every_error_has_its_status_and_names_its_field() {
         (empty.status, empty.json()["field"].clone()),
         (400, "uncertainty".into())
     );
+    // A per-vehicle chart's error names the vehicle of the request (here 1, the one whose
+    // compaction overflows), with the message of bdtm chart.
+    let mut heavy = golden();
+    heavy["vehicle"][1]["weight"] = serde_json::json!(1e300);
+    let answer = server.post_json("/api/chart/tractive-force?index=1", &heavy);
+    assert_eq!(
+        (answer.status, answer.json()["field"].clone()),
+        (400, "vehicle[1]".into())
+    );
+    assert!(
+        answer.json()["error"]
+            .as_str()
+            .unwrap()
+            .starts_with("tractive-force: vehicle 'wheeled': ")
+    );
     let index = server.post_json("/api/chart/tractive-force?index=2", &golden());
     assert_eq!(
         (index.status, index.json()["field"].clone()),

@@ -271,6 +271,11 @@ fn chart_route(
             ChartError::Report(e) => report_field(e, &scenario),
             _ => "vehicle".to_owned(),
         };
+        // The one vehicle of a per-vehicle chart is the request's vehicle `index`.
+        let field = match field.strip_prefix("vehicle[0]") {
+            Some(rest) if per_vehicle => format!("vehicle[{index}]{rest}"),
+            _ => field,
+        };
         Reply::bad(chart_failure(kind, &e, scenario.units), &field)
     })?;
     let Some(file) = files.into_iter().next() else {
