@@ -9,6 +9,16 @@ use bekker_vehicle::{Gear, GearField, Vehicle, VehicleInput};
 
 use crate::model::{Dimension, ModulusUnit, Operating, OperatingInput, Scenario, UnitSystem};
 
+/// What a PATH's values measure: a dimension, or one of the Bevameter moduli, whose unit
+/// depends on n.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Quantity {
+    /// A dimension with a fixed conversion.
+    Of(Dimension),
+    /// kc or kφ.
+    Modulus(ModulusUnit),
+}
+
 /// A soil input a sweep or a risk analysis can vary.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SoilField {
@@ -224,12 +234,20 @@ impl SweepPath {
 
     /// The unit of the input's values in `units`.
     pub fn unit(&self, units: UnitSystem) -> &'static str {
+        match self.quantity() {
+            Quantity::Of(dimension) => dimension.unit(units),
+            Quantity::Modulus(modulus) => modulus.unit(units),
+        }
+    }
+
+    /// What the input's values measure, which sets their unit and conversion.
+    pub(crate) fn quantity(&self) -> Quantity {
         match self {
-            SweepPath::Soil(SoilField::Cohesion) => Dimension::Pressure.unit(units),
+            SweepPath::Soil(SoilField::Cohesion) => Quantity::Of(Dimension::Pressure),
             SweepPath::Soil(SoilField::FrictionAngleDeg)
-            | SweepPath::Operating(OperatingField::SlopeDeg) => "deg",
-            SweepPath::Soil(SoilField::Kc) => ModulusUnit::Kc.unit(units),
-            SweepPath::Soil(SoilField::Kphi) => ModulusUnit::Kphi.unit(units),
+            | SweepPath::Operating(OperatingField::SlopeDeg) => Quantity::Of(Dimension::Angle),
+            SweepPath::Soil(SoilField::Kc) => Quantity::Modulus(ModulusUnit::Kc),
+            SweepPath::Soil(SoilField::Kphi) => Quantity::Modulus(ModulusUnit::Kphi),
             SweepPath::Soil(
                 SoilField::N
                 | SoilField::K2
@@ -238,11 +256,13 @@ impl SweepPath {
                 | SoilField::SlipSinkageN1,
             )
             | SweepPath::Operating(OperatingField::Slip)
-            | SweepPath::Vehicle(_, VehicleField::InternalResistance) => "-",
-            SweepPath::Soil(SoilField::K1) => Dimension::InverseLength.unit(units),
-            SweepPath::Operating(OperatingField::X) => Dimension::Length.unit(units),
-            SweepPath::Vehicle(_, VehicleField::Weight) => Dimension::Force.unit(units),
-            SweepPath::Vehicle(_, _) => Dimension::Length.unit(units),
+            | SweepPath::Vehicle(_, VehicleField::InternalResistance) => {
+                Quantity::Of(Dimension::Ratio)
+            }
+            SweepPath::Soil(SoilField::K1) => Quantity::Of(Dimension::InverseLength),
+            SweepPath::Operating(OperatingField::X) => Quantity::Of(Dimension::Length),
+            SweepPath::Vehicle(_, VehicleField::Weight) => Quantity::Of(Dimension::Force),
+            SweepPath::Vehicle(_, _) => Quantity::Of(Dimension::Length),
         }
     }
 

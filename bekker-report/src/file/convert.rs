@@ -10,7 +10,7 @@ use bekker_soil::{CatalogueEntry, PAPER_K1, PAPER_K2};
 use serde_json::{Map, Value};
 
 use super::{FileFormat, ScenarioError, Table, Unit, unit_system};
-use crate::inputs::{OperatingField, SoilField, SweepPath, VehicleField};
+use crate::inputs::{Quantity, SweepPath};
 use crate::model::{Dimension, ModulusUnit, UnitSystem};
 
 type Result<T> = std::result::Result<T, ScenarioError>;
@@ -106,25 +106,9 @@ pub fn field_units(system: UnitSystem) -> Value {
 
 /// The unit of an `[uncertainty]` entry's sd, low, mode and high: its input's.
 fn path_unit(path: &SweepPath) -> Unit {
-    match path {
-        SweepPath::Soil(field) => match field {
-            SoilField::Cohesion => Unit::Of(Dimension::Pressure),
-            SoilField::FrictionAngleDeg => Unit::Of(Dimension::Angle),
-            SoilField::Kc => Unit::Modulus(ModulusUnit::Kc),
-            SoilField::Kphi => Unit::Modulus(ModulusUnit::Kphi),
-            SoilField::K1 => Unit::Of(Dimension::InverseLength),
-            SoilField::N
-            | SoilField::K2
-            | SoilField::ThetaMA0
-            | SoilField::ThetaMA1
-            | SoilField::SlipSinkageN1 => RATIO,
-        },
-        SweepPath::Operating(OperatingField::Slip) => RATIO,
-        SweepPath::Operating(OperatingField::X) => LENGTH,
-        SweepPath::Operating(OperatingField::SlopeDeg) => Unit::Of(Dimension::Angle),
-        SweepPath::Vehicle(_, VehicleField::Weight) => Unit::Of(Dimension::Force),
-        SweepPath::Vehicle(_, VehicleField::InternalResistance) => RATIO,
-        SweepPath::Vehicle(_, _) => LENGTH,
+    match path.quantity() {
+        Quantity::Of(dimension) => Unit::Of(dimension),
+        Quantity::Modulus(modulus) => Unit::Modulus(modulus),
     }
 }
 
