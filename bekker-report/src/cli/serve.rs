@@ -47,9 +47,6 @@ pub(crate) fn serve(args: &ServeArgs) -> Result<(String, Option<PathBuf>), Failu
             args.host
         );
     }
-    // The first line is the address, for a person and for a program that started the
-    // server on port 0.
-    println!("bdtm serve: listening on {url} (Ctrl-C stops)");
     let stopping = Arc::new(AtomicBool::new(false));
     {
         let stopping = Arc::clone(&stopping);
@@ -72,6 +69,10 @@ pub(crate) fn serve(args: &ServeArgs) -> Result<(String, Option<PathBuf>), Failu
         })
         .map_err(|e| Failure::Io(format!("cannot handle Ctrl-C: {e}")))?;
     }
+    // The first line is the address, for a person and for a program that started the
+    // server on port 0; it comes once Ctrl-C and SIGTERM stop the server cleanly, so that a
+    // program may stop it as soon as it has read the line.
+    println!("bdtm serve: listening on {url} (Ctrl-C stops)");
     if args.open {
         open_browser(&url);
     }
