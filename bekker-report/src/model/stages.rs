@@ -6,8 +6,10 @@
 //! - [`SoilContext`]: the soil and the operating point's peak rule (the shear curve with its
 //!   r, S_m and y_max, tan φ, the cone index of eq. 25).
 //! - [`Geometry`]: kc, kφ and the footprint's width, length and count (contact area, the
-//!   logarithms of the plate modulus kc/b + kφ, of kc + b·kφ and of the length, which the
-//!   sinkage of eq. 22 and the compaction of eq. 23 raise to 1/n).
+//!   logarithms of the plate modulus kc/b + kφ and of kc + b·kφ, which the sinkage of eq. 22
+//!   and the compaction of eq. 23 raise to 1/n).
+//! - [`VehicleTerms`]: the vehicle and the slope alone, whatever the soil (the WES rows, the
+//!   grouser geometry, the logarithms of the weight, the pressure and the length).
 //! - [`Kinematics`]: the soil, the slip, x and the contact length (τ/τmax at i·x, eq. 10, its
 //!   mean over the contact, eq. 18, Janosi's factor).
 //! - [`Load`]: the soil, the weight, the slope, the footprint and the grousers (pressure,
@@ -187,8 +189,6 @@ pub(crate) struct Geometry {
     ln_modulus: f64,
     /// ln(kc + b·kφ).
     ln_stiffness: f64,
-    /// ln l.
-    ln_length: f64,
 }
 
 impl Geometry {
@@ -205,7 +205,6 @@ impl Geometry {
             area,
             ln_modulus: modulus.ln(),
             ln_stiffness: (bevameter.kc() + b * bevameter.kphi()).ln(),
-            ln_length: l.ln(),
         })
     }
 }
@@ -287,6 +286,8 @@ pub(crate) struct Load {
     sinkage: f64,
     resistance: f64,
     drawbar_pull: f64,
+    /// DP/W, kept because a sweep reads it for every configuration that shares this load.
+    dp_per_weight: f64,
     grouser_pull: f64,
     wes: Option<Wes>,
 }
@@ -306,6 +307,8 @@ pub(crate) struct VehicleTerms {
     ln_soil_weight: f64,
     /// ln(W·cos θ / A), for the sinkage of eq. 22 (not used at a zero pressure).
     ln_pressure: f64,
+    /// ln l, for the compaction of eq. 23.
+    ln_length: f64,
 }
 
 impl VehicleTerms {
@@ -322,6 +325,7 @@ impl VehicleTerms {
             grouser_angle: b.atan2(h),
             ln_soil_weight: soil_weight.ln(),
             ln_pressure: (soil_weight / area).ln(),
+            ln_length: l.ln(),
         }
     }
 
@@ -403,7 +407,7 @@ impl Load {
             if load == 0.0 {
                 0.0
             } else {
-                bevameter.compaction_from_logs(ln_load, geometry.ln_length, geometry.ln_stiffness)
+                bevameter.compaction_from_logs(ln_load, terms.ln_length, geometry.ln_stiffness)
             }
         };
         let resistance = match operating.compaction() {
@@ -445,6 +449,7 @@ impl Load {
         } else {
             None
         };
+        let drawbar_pull = thrust.total - resistance - losses;
         let load = Load {
             weight,
             soil_weight,
@@ -461,7 +466,8 @@ impl Load {
             strength,
             sinkage,
             resistance,
-            drawbar_pull: thrust.total - resistance - losses,
+            drawbar_pull,
+            dp_per_weight: drawbar_pull / weight,
             grouser_pull: grousers - resistance - losses,
             wes,
         };
@@ -494,7 +500,7 @@ impl Load {
             self.sinkage,
             self.resistance,
             self.drawbar_pull,
-            self.drawbar_pull / w,
+            self.dp_per_weight,
             self.grouser_pull,
             self.grouser_pull / w,
             self.cone_index,
@@ -558,7 +564,7 @@ impl Load {
             (Row::Sinkage, self.sinkage),
             (Row::CompactionResistance, self.resistance),
             (Row::DrawbarPull, self.drawbar_pull),
-            (Row::DpPerWeight, self.drawbar_pull / w),
+            (Row::DpPerWeight, self.dp_per_weight),
             (Row::DrawbarPullGrouser, self.grouser_pull),
             (Row::DpGrouserPerWeight, self.grouser_pull / w),
             (Row::ConeIndex, self.cone_index),
@@ -579,7 +585,7 @@ impl Load {
     /// DP/W.
     #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
     pub(crate) fn dp_per_weight(&self) -> f64 {
-        self.drawbar_pull / self.weight
+        self.dp_per_weight
     }
 
     /// The sinkage z of eq. 22, in.
@@ -646,6 +652,13 @@ impl Pulls {
         finite.then_some(pulls)
     }
 
+    /// Whether every row the pulls give is finite, without keeping them (a sweep's tally).
+    #[inline]
+    #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
+    pub(crate) fn all_finite(load: &Load, kinematics: &Kinematics) -> bool {
+        Pulls::combine(load, kinematics).1
+    }
+
     /// The pulls, and whether every row they give is finite.
     #[inline]
     fn combine(load: &Load, kinematics: &Kinematics) -> (Pulls, bool) {
@@ -662,13 +675,21 @@ impl Pulls {
             tractive_pull,
             janosi,
         };
-        // The values of `rows`, checked without building them: this runs once per
-        // configuration of a sweep, where the iterator costs about a tenth of its instructions.
-        let finite = force.is_finite()
-            && effort.is_finite()
-            && tractive_pull.is_finite()
-            && (tractive_pull / load.weight).is_finite()
-            && janosi.is_none_or(|(t, p)| t.is_finite() && p.is_finite());
+        // The values of `rows`, checked without building them and without branches (this runs
+        // once per configuration of a sweep): Σ v·0 is 0 exactly when every v is finite.
+        let (thrust, pull) = janosi.unwrap_or((0.0, 0.0));
+        let finite = [
+            force,
+            effort,
+            tractive_pull,
+            tractive_pull / load.weight,
+            thrust,
+            pull,
+        ]
+        .iter()
+        .map(|v| v * 0.0)
+        .sum::<f64>()
+            == 0.0;
         debug_assert_eq!(finite, pulls.rows(load).all(|(_, v)| v.is_finite()));
         (pulls, finite)
     }

@@ -11,19 +11,39 @@
 pub(super) struct Stage<T> {
     generation: u64,
     slots: Vec<(u64, Option<T>)>,
+    /// How many slots hold a value of the current generation.
+    filled: usize,
 }
 
-impl<T: Copy> Stage<T> {
+impl<T: Clone> Stage<T> {
     pub(super) fn new(slots: usize) -> Stage<T> {
         Stage {
             generation: 1,
             slots: vec![(0, None); slots],
+            filled: 0,
         }
     }
 
     /// Forgets every slot.
     pub(super) fn invalidate(&mut self) {
         self.generation += 1;
+        self.filled = 0;
+    }
+
+    /// Whether every slot holds a value of the current generation.
+    #[inline]
+    pub(super) fn complete(&self) -> bool {
+        self.filled == self.slots.len()
+    }
+
+    /// The values of the slots `range`, which must all be filled (see [`Stage::complete`]).
+    #[inline]
+    pub(super) fn values(
+        &self,
+        range: std::ops::Range<usize>,
+    ) -> impl Iterator<Item = Option<&T>> + '_ {
+        debug_assert!(range.clone().all(|slot| self.filled(slot)));
+        self.slots[range].iter().map(|(_, value)| value.as_ref())
     }
 
     /// Whether `slot` holds a value of the current generation.
@@ -39,12 +59,22 @@ impl<T: Copy> Stage<T> {
         self.slots[slot].1.as_ref()
     }
 
+    /// The value in `slot` when it holds one of the current generation.
+    #[inline]
+    pub(super) fn value(&self, slot: usize) -> Option<&T> {
+        match &self.slots[slot] {
+            (generation, value) if *generation == self.generation => value.as_ref(),
+            _ => None,
+        }
+    }
+
     /// The value in `slot`, computed when the slot is empty.
     #[inline]
     pub(super) fn get(&mut self, slot: usize, compute: impl FnOnce() -> Option<T>) -> Option<&T> {
         let entry = &mut self.slots[slot];
         if entry.0 != self.generation {
             *entry = (self.generation, compute());
+            self.filled += 1;
         }
         entry.1.as_ref()
     }
@@ -131,7 +161,13 @@ mod tests {
         assert_eq!(stage.get(1, || Some(8)), Some(&7));
         assert!(stage.filled(1) && !stage.filled(0));
         assert_eq!(stage.peek(1), Some(&7));
+        assert_eq!((stage.value(1), stage.value(0)), (Some(&7), None));
+        assert!(!stage.complete());
+        assert_eq!(stage.get(0, || None), None);
+        assert!(stage.complete());
+        assert_eq!(stage.values(0..2).collect::<Vec<_>>(), [None, Some(&7)]);
         stage.invalidate();
+        assert!(!stage.complete() && stage.value(1).is_none());
         assert_eq!(stage.get(1, || None), None);
         assert_eq!(stage.get(1, || Some(9)), None);
     }

@@ -20,7 +20,8 @@ use thiserror::Error;
 
 use crate::inputs::{self, OperatingField, SoilField, SweepPath, VehicleField};
 use crate::model::stages::{
-    Geometry, Kinematics, Load, Pulls, RowSet, SoilContext, closed_form_rows, vehicle_rows,
+    Geometry, Kinematics, Load, Pulls, RowSet, SoilContext, VehicleTerms, closed_form_rows,
+    vehicle_rows,
 };
 use crate::model::{Compaction, Operating, Row, Rows, Scenario, UnitSystem};
 use crate::render::csv_field;
@@ -307,9 +308,7 @@ impl Tally {
     #[inline]
     fn count(&mut self, dp: f64, dpw: f64, combo: u64) {
         self.evaluated += 1;
-        if dp > 0.0 {
-            self.go += 1;
-        }
+        self.go += u64::from(dp > 0.0);
         if self.best.is_none_or(|(best, _)| dpw > best) {
             self.best = Some((dpw, combo));
         }
@@ -394,6 +393,8 @@ fn feeds(path: &SweepPath, stage: StageKind) -> bool {
         // the shear curve's K1 and K2, the load every value but those and Wong and Reece's
         // coefficients (which only the rigid wheel's rows read, off the staged path).
         SweepPath::Soil(field) => match stage {
+            // The vehicle's terms read no soil value.
+            StageKind::Terms => false,
             StageKind::Geometry => matches!(field, SoilField::Kc | SoilField::Kphi),
             StageKind::Kinematics => matches!(field, SoilField::K1 | SoilField::K2),
             StageKind::Load => !matches!(
@@ -408,11 +409,13 @@ fn feeds(path: &SweepPath, stage: StageKind) -> bool {
         SweepPath::Operating(OperatingField::Slip | OperatingField::X) => {
             stage == StageKind::Kinematics
         }
-        SweepPath::Operating(OperatingField::SlopeDeg) => stage == StageKind::Load,
-        SweepPath::Vehicle(
-            _,
-            VehicleField::Weight | VehicleField::GrouserHeight | VehicleField::InternalResistance,
-        ) => stage == StageKind::Load,
+        SweepPath::Operating(OperatingField::SlopeDeg) => {
+            matches!(stage, StageKind::Load | StageKind::Terms)
+        }
+        SweepPath::Vehicle(_, VehicleField::Weight | VehicleField::GrouserHeight) => {
+            matches!(stage, StageKind::Load | StageKind::Terms)
+        }
+        SweepPath::Vehicle(_, VehicleField::InternalResistance) => stage == StageKind::Load,
         // The kinematics see the contact length and x, not the width.
         SweepPath::Vehicle(_, VehicleField::Width) => stage != StageKind::Kinematics,
         SweepPath::Vehicle(_, VehicleField::Length) => true,
@@ -424,6 +427,8 @@ fn feeds(path: &SweepPath, stage: StageKind) -> bool {
 /// A vehicle's stages (see [`stages`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum StageKind {
+    /// The [`VehicleTerms`] that its load takes from the vehicle and the slope.
+    Terms,
     Geometry,
     Kinematics,
     Load,
@@ -437,6 +442,7 @@ struct VehiclePlan {
     staged: bool,
     /// The innermost position of the axes that change the vehicle.
     last: Option<usize>,
+    terms: StagePlan,
     geometry: StagePlan,
     kinematics: StagePlan,
     load: StagePlan,
@@ -464,6 +470,7 @@ struct Plan {
 /// One vehicle's stage values in one part of a sweep.
 #[derive(Debug, Clone)]
 struct Kernel {
+    terms: Stage<VehicleTerms>,
     geometry: Stage<Geometry>,
     kinematics: Stage<Kinematics>,
     load: Stage<Load>,
@@ -480,6 +487,7 @@ impl Kernel {
             }
         };
         Kernel {
+            terms: Stage::new(slots(&plan.terms)),
             geometry: Stage::new(slots(&plan.geometry)),
             kinematics: Stage::new(slots(&plan.kinematics)),
             load: Stage::new(slots(&plan.load)),
@@ -489,6 +497,9 @@ impl Kernel {
     /// Forgets the stages that a step changing the axes from position `from` inwards makes
     /// stale.
     fn step(&mut self, plan: &VehiclePlan, from: usize) {
+        if plan.terms.stale(from) {
+            self.terms.invalidate();
+        }
         if plan.geometry.stale(from) {
             self.geometry.invalidate();
         }
@@ -784,7 +795,8 @@ impl Sweep {
                         MAX_SLOTS,
                     )
                 };
-                let (geometry, kinematics, load) = (
+                let (terms, geometry, kinematics, load) = (
+                    stage(StageKind::Terms),
                     stage(StageKind::Geometry),
                     stage(StageKind::Kinematics),
                     stage(StageKind::Load),
@@ -794,9 +806,10 @@ impl Sweep {
                     staged,
                     last: last(&|path| matches!(path, SweepPath::Vehicle(..)) && touches(path)),
                     steady: staged
-                        && [geometry, kinematics, load]
+                        && [terms, geometry, kinematics, load]
                             .iter()
                             .all(|s| !s.stale(inner_step)),
+                    terms,
                     geometry,
                     kinematics,
                     load,
@@ -846,7 +859,10 @@ impl Sweep {
             .collect();
         let base_soil = scenario.soil.params();
         let base_wheel = scenario.soil.wong_reece();
-        let mut cached: Option<(SoilKey, Option<SoilContext>)> = None;
+        // The soil values last seen and their context (`None` where the model refuses them),
+        // updated in place.
+        let mut soil_key: Option<SoilKey> = None;
+        let mut soil: Option<SoilContext> = None;
         let mut operating = Some(scenario.operating);
         let mut rows = Rows::default();
         // The innermost axis runs through segments of configurations in which no other value
@@ -864,23 +880,29 @@ impl Sweep {
         let mut combo = range.start;
         while combo < range.end {
             // The soil: rebuilt only when a soil value changes.
-            if cached.is_none() || plan.soil_last.is_some_and(|last| last >= from) {
+            if soil_key.is_none() || plan.soil_last.is_some_and(|last| last >= from) {
                 let params = inputs::soil_params(units, base_soil, &self.paths, &values);
                 let wheel = inputs::wong_reece(base_wheel, &self.paths, &values);
-                if cached.as_ref().is_none_or(|(p, _)| *p != (params, wheel)) {
-                    // From the last soil, computing only the parts whose inputs moved.
-                    let context = match cached.take() {
-                        Some((_, Some(mut context))) => context
-                            .update(params, wheel, &scenario.operating)
-                            .then_some(context),
-                        _ => inputs::soil(params, wheel)
-                            .ok()
-                            .and_then(|soil| SoilContext::new(&soil, &scenario.operating).ok()),
-                    };
-                    cached = Some(((params, wheel), context));
+                let key = (params, wheel);
+                if soil_key.is_none_or(|k| k != key) {
+                    soil_key = Some(key);
+                    // From the last soil, computing only the parts whose inputs moved; a
+                    // context that the update refuses is not used again.
+                    match soil.as_mut() {
+                        Some(context) => {
+                            if !context.update(params, wheel, &scenario.operating) {
+                                soil = None;
+                            }
+                        }
+                        None => {
+                            soil = inputs::soil(params, wheel)
+                                .ok()
+                                .and_then(|soil| SoilContext::new(&soil, &scenario.operating).ok())
+                        }
+                    }
                 }
             }
-            let context = cached.as_ref().and_then(|(_, c)| c.as_ref());
+            let context = soil.as_ref();
             // (Along a segment of an operating axis, the operating points are computed below.)
             if !inner_operating && plan.operating_last.is_some_and(|last| last >= from) {
                 operating = inputs::operating(units, scenario.operating, &self.paths, &values);
@@ -990,9 +1012,17 @@ impl Sweep {
                 if steady && let (Some(a), Some(context)) = (inner, context) {
                     // The vehicle's values move with the innermost axis when it is one of them.
                     let moves = vehicle_plan.last == Some(inner_position);
+                    let (load_plan, kinematics_plan) = (vehicle_plan.load, vehicle_plan.kinematics);
+                    // The kinematics are the same along the segment when an outer axis moves
+                    // them, and the loads' slots are the segment's when the innermost does.
+                    let fixed = !(kinematics_plan.inner || inner_operating);
+                    let complete = fixed
+                        && load_plan.inner
+                        && kernel.load.complete()
+                        && kernel.kinematics.filled(0);
                     // First pass: fill the slots the segment reads (most are filled already:
                     // a slot per inner value survives the outer axes the stage ignores).
-                    for j in 1..length {
+                    for j in (1..length).filter(|_| !complete) {
                         let k = first + j;
                         let Some(operating) = operating_at(j) else {
                             continue;
@@ -1020,19 +1050,46 @@ impl Sweep {
                         );
                     }
                     // Second pass: combine and tally.
-                    for j in 1..length {
-                        let k = first + j;
-                        let pulls = operating_at(j).and_then(|_| {
-                            let load = kernel.load.peek(vehicle_plan.load.slot(k))?;
-                            let kinematics =
-                                kernel.kinematics.peek(vehicle_plan.kinematics.slot(k))?;
-                            Pulls::finite(load, kinematics).map(|_| load)
-                        });
-                        let Some(load) = pulls else {
-                            tally.skipped += 1;
-                            continue;
-                        };
-                        tally.count(load.drawbar_pull(), load.dp_per_weight(), combo + j as u64);
+                    if fixed && load_plan.inner {
+                        let kinematics = kernel.kinematics.value(0);
+                        let loads = kernel.load.values(first + 1..first + length);
+                        for (j, load) in (1..).zip(loads) {
+                            match (load, kinematics) {
+                                (Some(load), Some(kinematics))
+                                    if Pulls::all_finite(load, kinematics) =>
+                                {
+                                    tally.count(
+                                        load.drawbar_pull(),
+                                        load.dp_per_weight(),
+                                        combo + j as u64,
+                                    );
+                                }
+                                _ => tally.skipped += 1,
+                            }
+                        }
+                    } else {
+                        for j in 1..length {
+                            let k = first + j;
+                            let kinematics = if fixed {
+                                kernel.kinematics.value(0)
+                            } else if operating_at(j).is_some() {
+                                kernel.kinematics.value(kinematics_plan.slot(k))
+                            } else {
+                                None
+                            };
+                            match (kernel.load.value(load_plan.slot(k)), kinematics) {
+                                (Some(load), Some(kinematics))
+                                    if Pulls::all_finite(load, kinematics) =>
+                                {
+                                    tally.count(
+                                        load.drawbar_pull(),
+                                        load.dp_per_weight(),
+                                        combo + j as u64,
+                                    );
+                                }
+                                _ => tally.skipped += 1,
+                            }
+                        }
                     }
                 } else if steady {
                     // No soil: every configuration of the segment is skipped.
@@ -1082,6 +1139,7 @@ impl Sweep {
         // The load first: it depends on every vehicle value, so a vehicle that one of them
         // makes invalid has no load, and the other stages are then never asked for.
         let Kernel {
+            terms,
             geometry,
             kinematics,
             load,
@@ -1093,7 +1151,10 @@ impl Sweep {
             let geometry = geometry.get(plan.geometry.slot(inner), || {
                 Geometry::new(context, &now.vehicle).ok()
             })?;
-            Load::new(context, operating, &now.vehicle, geometry).ok()
+            let terms = terms.get(plan.terms.slot(inner), || {
+                Some(VehicleTerms::new(operating, &now.vehicle))
+            })?;
+            Load::with_terms(context, operating, &now.vehicle, geometry, terms).ok()
         })?;
         let kinematics = kinematics.get(plan.kinematics.slot(inner), || {
             if !self.apply(now, values, sweep) {
