@@ -364,74 +364,105 @@ impl VehicleField {
     }
 }
 
-/// The soil's parameters with the soil PATHs' `values` (in `units`), converted to the
-/// internal system; n first, since kc and kφ convert from SI with the sample's n.
+/// Which of a list of PATHs set soil values, resolved once so that setting them for each
+/// configuration or sample is a match on the field, not on the PATH.
 #[cfg_attr(
     not(feature = "sweep"),
     allow(dead_code, reason = "read by sweeps and risk")
 )]
-pub(crate) fn soil_params(
+#[derive(Debug, Clone)]
+pub(crate) struct SoilFields {
     units: UnitSystem,
-    base: SoilParams,
-    paths: &[SweepPath],
-    values: &[f64],
-) -> SoilParams {
-    let mut p = base;
-    for (path, &v) in paths.iter().zip(values) {
-        if *path == SweepPath::Soil(SoilField::N) {
-            p.n = v;
-        }
+    /// The soil fields and the index of the value that sets each, in the PATHs' order.
+    fields: Vec<(SoilField, usize)>,
+    /// The index of the value that sets n, if one does.
+    n: Option<usize>,
+}
+
+#[cfg_attr(
+    not(feature = "sweep"),
+    allow(dead_code, reason = "read by sweeps and risk")
+)]
+impl SoilFields {
+    /// The soil fields among `paths`, whose values are given in `units`.
+    pub(crate) fn new(units: UnitSystem, paths: &[SweepPath]) -> SoilFields {
+        let fields: Vec<(SoilField, usize)> = paths
+            .iter()
+            .enumerate()
+            .filter_map(|(i, path)| match path {
+                SweepPath::Soil(field) => Some((*field, i)),
+                _ => None,
+            })
+            .collect();
+        let n = fields
+            .iter()
+            .rev()
+            .find(|(f, _)| *f == SoilField::N)
+            .map(|&(_, i)| i);
+        SoilFields { units, fields, n }
     }
-    if units == UnitSystem::Imperial {
-        // The internal system: no conversion (and none of the SI moduli's powers of n, which
-        // the compiler would otherwise compute ahead of the loop for every sample).
-        for (path, &v) in paths.iter().zip(values) {
-            match path {
-                SweepPath::Soil(SoilField::Cohesion) => p.cohesion = v,
-                SweepPath::Soil(SoilField::FrictionAngleDeg) => p.friction_angle_deg = v,
-                SweepPath::Soil(SoilField::Kc) => p.kc = v,
-                SweepPath::Soil(SoilField::Kphi) => p.kphi = v,
-                SweepPath::Soil(SoilField::K1) => p.k1 = v,
-                SweepPath::Soil(SoilField::K2) => p.k2 = v,
+
+    /// Whether any PATH sets a soil value.
+    pub(crate) fn any(&self) -> bool {
+        !self.fields.is_empty()
+    }
+
+    /// The soil's parameters `base` with the PATHs' `values`, converted to the internal
+    /// system; n first, since kc and kφ convert from SI with the configuration's n.
+    #[inline]
+    pub(crate) fn params(&self, base: SoilParams, values: &[f64]) -> SoilParams {
+        let mut p = base;
+        if let Some(i) = self.n {
+            p.n = values[i];
+        }
+        let units = self.units;
+        if units == UnitSystem::Imperial {
+            // The internal system: no conversion (and none of the SI moduli's powers of n,
+            // which the compiler would otherwise compute ahead of the loop for every sample).
+            for &(field, i) in &self.fields {
+                let v = values[i];
+                match field {
+                    SoilField::Cohesion => p.cohesion = v,
+                    SoilField::FrictionAngleDeg => p.friction_angle_deg = v,
+                    SoilField::Kc => p.kc = v,
+                    SoilField::Kphi => p.kphi = v,
+                    SoilField::K1 => p.k1 = v,
+                    SoilField::K2 => p.k2 = v,
+                    _ => {}
+                }
+            }
+            return p;
+        }
+        for &(field, i) in &self.fields {
+            let v = values[i];
+            match field {
+                SoilField::Cohesion => p.cohesion = Dimension::Pressure.to_internal(v, units),
+                SoilField::FrictionAngleDeg => p.friction_angle_deg = v,
+                SoilField::Kc => p.kc = ModulusUnit::Kc.to_internal(v, p.n, units),
+                SoilField::Kphi => p.kphi = ModulusUnit::Kphi.to_internal(v, p.n, units),
+                SoilField::K1 => p.k1 = Dimension::InverseLength.to_internal(v, units),
+                SoilField::K2 => p.k2 = v,
                 _ => {}
             }
         }
-        return p;
+        p
     }
-    let pressure = |v: f64| Dimension::Pressure.to_internal(v, units);
-    for (path, &v) in paths.iter().zip(values) {
-        match path {
-            SweepPath::Soil(SoilField::Cohesion) => p.cohesion = pressure(v),
-            SweepPath::Soil(SoilField::FrictionAngleDeg) => p.friction_angle_deg = v,
-            SweepPath::Soil(SoilField::Kc) => p.kc = ModulusUnit::Kc.to_internal(v, p.n, units),
-            SweepPath::Soil(SoilField::Kphi) => {
-                p.kphi = ModulusUnit::Kphi.to_internal(v, p.n, units)
-            }
-            SweepPath::Soil(SoilField::K1) => p.k1 = Dimension::InverseLength.to_internal(v, units),
-            SweepPath::Soil(SoilField::K2) => p.k2 = v,
-            _ => {}
-        }
-    }
-    p
-}
 
-/// Wong and Reece's coefficients [a0, a1, n1] with the soil PATHs' `values` (validated when
-/// the soil is built).
-#[cfg_attr(
-    not(feature = "sweep"),
-    allow(dead_code, reason = "read by sweeps and risk")
-)]
-pub(crate) fn wong_reece(base: WongReece, paths: &[SweepPath], values: &[f64]) -> [f64; 3] {
-    let mut w = [base.theta_m_a0(), base.theta_m_a1(), base.slip_sinkage_n1()];
-    for (path, &v) in paths.iter().zip(values) {
-        match path {
-            SweepPath::Soil(SoilField::ThetaMA0) => w[0] = v,
-            SweepPath::Soil(SoilField::ThetaMA1) => w[1] = v,
-            SweepPath::Soil(SoilField::SlipSinkageN1) => w[2] = v,
-            _ => {}
+    /// Wong and Reece's coefficients [a0, a1, n1] of `base` with the PATHs' `values`
+    /// (validated when the soil is built, by [`soil`]).
+    #[inline]
+    pub(crate) fn wong_reece(&self, base: WongReece, values: &[f64]) -> [f64; 3] {
+        let mut w = [base.theta_m_a0(), base.theta_m_a1(), base.slip_sinkage_n1()];
+        for &(field, i) in &self.fields {
+            match field {
+                SoilField::ThetaMA0 => w[0] = values[i],
+                SoilField::ThetaMA1 => w[1] = values[i],
+                SoilField::SlipSinkageN1 => w[2] = values[i],
+                _ => {}
+            }
         }
+        w
     }
-    w
 }
 
 /// Why `path` cannot apply to `scenario`: it names a vehicle the scenario does not have.

@@ -220,6 +220,12 @@ impl Soil {
         Soil { shear, ..self }
     }
 
+    /// Replaces the shear-displacement curve in place: [`Soil::with_shear`] for a soil that
+    /// is updated sample by sample.
+    pub fn set_shear(&mut self, shear: ShearCurve) {
+        self.shear = shear;
+    }
+
     /// Janosi's K in inches, when given.
     pub fn shear_modulus_k(&self) -> Option<f64> {
         self.shear_modulus_k
@@ -239,6 +245,11 @@ impl Soil {
     /// The same soil with other coefficients for Wong and Reece's driven rigid wheel.
     pub fn with_wong_reece(self, wong_reece: WongReece) -> Soil {
         Soil { wong_reece, ..self }
+    }
+
+    /// Replaces Wong and Reece's coefficients in place (see [`Soil::with_wong_reece`]).
+    pub fn set_wong_reece(&mut self, wong_reece: WongReece) {
+        self.wong_reece = wong_reece;
     }
 
     /// The cone-index depth z, in inches.

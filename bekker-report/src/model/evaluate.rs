@@ -120,7 +120,7 @@ pub fn evaluate(scenario: &Scenario) -> Result<Report, ReportError> {
         n_gamma: operating.n_gamma(),
         bearing_capacity: operating.bearing_capacity(),
         wong_reece: context.soil.wong_reece(),
-        peak_displacement: context.shear.reference_displacement(),
+        peak_displacement: context.shear().reference_displacement(),
         vehicles,
         units: scenario.units,
         notes: scenario.notes.clone(),

@@ -41,8 +41,8 @@ use super::units::{Dimension, UnitSystem};
 /// live in these) and its cone index.
 #[derive(Debug, Clone)]
 pub(crate) struct SoilContext {
+    /// The soil, its shear curve with the operating point's peak rule.
     pub(crate) soil: Soil,
-    pub(crate) shear: ShearCurve,
     /// The part of the cone index that depends on n and the depth only.
     #[cfg_attr(
         not(feature = "sweep"),
@@ -60,16 +60,22 @@ impl SoilContext {
         Ok(SoilContext {
             cone_index: SoilContext::cone_index_of(&soil, &cone_terms),
             soil,
-            shear,
             cone_terms,
         })
     }
 
+    /// The soil's shear curve, with the operating point's peak rule.
+    #[inline]
+    pub(crate) fn shear(&self) -> &ShearCurve {
+        self.soil.shear()
+    }
+
     fn cone_index_of(soil: &Soil, terms: &Result<ConeTerms, WesError>) -> Result<f64, WesError> {
         let bevameter = soil.bevameter();
-        terms
-            .clone()
-            .and_then(|t| t.cone_index(bevameter.kc(), bevameter.kphi()))
+        match terms {
+            Ok(terms) => terms.cone_index(bevameter.kc(), bevameter.kphi()),
+            Err(e) => Err(e.clone()),
+        }
     }
 
     /// Sets the soil to the one of `params` with Wong and Reece's coefficients `[a0, a1, n1]`
@@ -90,7 +96,7 @@ impl SoilContext {
         operating: &Operating,
     ) -> bool {
         let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
-        let before = self.shear;
+        let before = *self.soil.shear();
         if self.soil.set_params(params).is_err() {
             return false;
         }
@@ -100,15 +106,19 @@ impl SoilContext {
             && same(wheel.slip_sinkage_n1(), n1))
         {
             match WongReece::new(a0, a1, n1) {
-                Ok(wheel) => self.soil = self.soil.with_wong_reece(wheel),
+                Ok(wheel) => self.soil.set_wong_reece(wheel),
                 Err(_) => return false,
             }
         }
         let rule = operating.peak_rule();
         // `Soil::set_params` keeps the curve, with its peak rule, when K1 and K2 did not move,
-        // and otherwise rescales or builds it with the analytic peak.
-        let curve = *self.soil.shear();
-        if !(curve == before && before.peak_rule() == rule) {
+        // and otherwise rescales or builds it with the analytic peak: the curve is the one
+        // before exactly when its K1, K2 and rule are (a curve is a function of them).
+        let curve = self.soil.shear();
+        let kept = same(curve.k1(), before.k1())
+            && same(curve.k2(), before.k2())
+            && curve.peak_rule() == before.peak_rule();
+        if !(kept && before.peak_rule() == rule) {
             let shear = if rule == PeakRule::Analytic && curve.peak_rule() == PeakRule::Analytic {
                 // The rule only checks the curve.
                 curve.with_peak_rule(rule)
@@ -116,10 +126,7 @@ impl SoilContext {
                 ShearCurve::new(params.k1, params.k2).and_then(|curve| curve.with_peak_rule(rule))
             };
             match shear {
-                Ok(shear) => {
-                    self.shear = shear;
-                    self.soil = self.soil.with_shear(shear);
-                }
+                Ok(shear) => self.soil.set_shear(shear),
                 Err(_) => return false,
             }
         }
@@ -144,7 +151,7 @@ impl SoilContext {
     /// peak its rule found) and Janosi's K.
     #[cfg_attr(not(feature = "risk"), allow(dead_code, reason = "read by risk"))]
     pub(crate) fn kinematics_key(&self) -> [u64; 4] {
-        let shear = &self.shear;
+        let shear = self.shear();
         [
             shear.k1().to_bits(),
             shear.k2().to_bits(),
@@ -219,6 +226,8 @@ pub(crate) struct Kinematics {
     mean: f64,
     /// Janosi's factor 1 − (1 − e^(−t))/t at t = i·l/K, when the soil has a K.
     janosi: Option<f64>,
+    /// The largest of 1 and the magnitudes of the factors above (see [`Load::pull_bound`]).
+    largest: f64,
 }
 
 impl Kinematics {
@@ -241,14 +250,23 @@ impl Kinematics {
     /// caller has checked (a chart's curve along the contact).
     #[cfg_attr(not(feature = "charts"), allow(dead_code, reason = "read by charts"))]
     pub(crate) fn at(context: &SoilContext, slip: f64, x: f64, l: f64) -> Kinematics {
-        let shear = &context.shear;
+        let shear = context.shear();
+        let force = shear.normalized_at(shear.k1() * slip * x);
+        let mean = shear.mean_normalized_at(shear.k1() * slip * l);
+        let janosi = context
+            .soil
+            .shear_modulus_k()
+            .map(|k| janosi_factor(slip * l / k));
         Kinematics {
-            force: shear.normalized_at(shear.k1() * slip * x),
-            mean: shear.mean_normalized_at(shear.k1() * slip * l),
-            janosi: context
-                .soil
-                .shear_modulus_k()
-                .map(|k| janosi_factor(slip * l / k)),
+            force,
+            mean,
+            janosi,
+            // NaN (a factor that is not finite) makes it NaN, which no bound passes.
+            largest: 1.0_f64
+                .max(force.abs())
+                .max(mean.abs())
+                .max(janosi.unwrap_or(0.0).abs())
+                + (force + mean + janosi.unwrap_or(0.0)) * 0.0,
         }
     }
 }
@@ -288,6 +306,9 @@ pub(crate) struct Load {
     drawbar_pull: f64,
     /// DP/W, kept because a sweep reads it for every configuration that shares this load.
     dp_per_weight: f64,
+    /// A bound B such that every row of [`Pulls`] is finite with kinematics whose factors
+    /// are at most K ≥ 1 in magnitude whenever K·B < 1e300 (see [`Pulls::all_finite`]).
+    pull_bound: f64,
     grouser_pull: f64,
     wes: Option<Wes>,
 }
@@ -450,6 +471,15 @@ impl Load {
             None
         };
         let drawbar_pull = thrust.total - resistance - losses;
+        // With factors f, m, j at most K ≥ 1: |τmax·f|, |τmax·m| ≤ K·|τmax|·max(|A|, 1);
+        // |τmax·f·A − Rc − losses| ≤ K·(|τmax|·max(|A|, 1) + |Rc| + |losses|), and over W
+        // at most that over min(W, 1); |H·j| and |H·j − Rc − losses| ≤ K·(|H| + |Rc| +
+        // |losses|). So every pull is at most K·B in magnitude, and rounding cannot carry a
+        // value below 1e300 past f64::MAX.
+        let pull_bound = ((strength.abs() * area.abs().max(1.0)).max(thrust.total.abs())
+            + resistance.abs()
+            + losses.abs())
+            / weight.min(1.0);
         let load = Load {
             weight,
             soil_weight,
@@ -468,6 +498,7 @@ impl Load {
             resistance,
             drawbar_pull,
             dp_per_weight: drawbar_pull / weight,
+            pull_bound,
             grouser_pull: grousers - resistance - losses,
             wes,
         };
@@ -656,7 +687,10 @@ impl Pulls {
     #[inline]
     #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
     pub(crate) fn all_finite(load: &Load, kinematics: &Kinematics) -> bool {
-        Pulls::combine(load, kinematics).1
+        // The bound settles nearly every configuration with one product (NaN fails it).
+        let bounded = kinematics.largest * load.pull_bound < 1e300;
+        debug_assert!(!bounded || Pulls::combine(load, kinematics).1);
+        bounded || Pulls::combine(load, kinematics).1
     }
 
     /// The pulls, and whether every row they give is finite.
@@ -801,7 +835,7 @@ impl Optimum {
         vehicle: &Vehicle,
         load: &Load,
     ) -> Result<Optimum, VehicleProblem> {
-        let (slip, mean) = context.shear.optimum_slip(vehicle.footprint().length)?;
+        let (slip, mean) = context.shear().optimum_slip(vehicle.footprint().length)?;
         Ok(Optimum {
             slip: slip.get(),
             drawbar_pull: load.strength * mean * load.area - load.resistance - load.losses,

@@ -19,6 +19,7 @@
 
 use std::time::Instant;
 
+use bekker_soil::{SoilParams, WongReece};
 use bekker_vehicle::Vehicle;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -544,9 +545,10 @@ impl Risk {
     fn at(&self, paths: &[SweepPath], values: &[f64]) -> Result<Risk, String> {
         let s = &self.scenario;
         let units = s.units;
+        let fields = inputs::SoilFields::new(units, paths);
         let soil = inputs::soil(
-            inputs::soil_params(units, s.soil.params(), paths, values),
-            inputs::wong_reece(s.soil.wong_reece(), paths, values),
+            fields.params(s.soil.params(), values),
+            fields.wong_reece(s.soil.wong_reece(), values),
         )
         .map_err(|e| format!("soil: {e}"))?;
         let operating = inputs::operating(units, s.operating, paths, values)
@@ -946,6 +948,10 @@ struct Evaluator<'r> {
     /// one of its inputs).
     pinned_soil: Option<SoilContext>,
     soil_uncertain: bool,
+    /// The uncertain soil inputs, and the scenario's soil values they change.
+    soil_fields: inputs::SoilFields,
+    base_soil: SoilParams,
+    base_wheel: WongReece,
     operating_uncertain: bool,
     vehicle_uncertain: bool,
     vehicles: Vec<Vehicle>,
@@ -961,7 +967,8 @@ struct Evaluator<'r> {
 impl<'r> Evaluator<'r> {
     fn new(risk: &'r Risk) -> Evaluator<'r> {
         let paths = &risk.joint.paths;
-        let soil_uncertain = paths.iter().any(|p| matches!(p, SweepPath::Soil(_)));
+        let soil_fields = inputs::SoilFields::new(risk.scenario.units, paths);
+        let soil_uncertain = soil_fields.any();
         let operating_uncertain = paths.iter().any(|p| matches!(p, SweepPath::Operating(_)));
         let vehicle_uncertain = paths.iter().any(|p| matches!(p, SweepPath::Vehicle(..)));
         // The WES rows and grouser geometry, once per vehicle, unless a sample changes them.
@@ -972,6 +979,9 @@ impl<'r> Evaluator<'r> {
             last_soil: SoilContext::new(&s.soil, &s.operating).ok(),
             pinned_soil: None,
             soil_uncertain,
+            soil_fields,
+            base_soil: s.soil.params(),
+            base_wheel: s.soil.wong_reece(),
             operating_uncertain,
             vehicle_uncertain,
             vehicles: s.vehicles.clone(),
@@ -1002,8 +1012,8 @@ impl<'r> Evaluator<'r> {
         let paths = &risk.joint.paths;
         let units = s.units;
         if self.soil_uncertain {
-            let params = inputs::soil_params(units, s.soil.params(), paths, values);
-            let wheel = inputs::wong_reece(s.soil.wong_reece(), paths, values);
+            let params = self.soil_fields.params(self.base_soil, values);
+            let wheel = self.soil_fields.wong_reece(self.base_wheel, values);
             // A row A_B^i starts from its A sample's soil, which it differs from in input i.
             if !pin
                 && self.memoise

@@ -857,6 +857,7 @@ impl Sweep {
                 moved: Some(0),
             })
             .collect();
+        let soil_fields = inputs::SoilFields::new(units, &self.paths);
         let base_soil = scenario.soil.params();
         let base_wheel = scenario.soil.wong_reece();
         // The soil values last seen and their context (`None` where the model refuses them),
@@ -881,8 +882,8 @@ impl Sweep {
         while combo < range.end {
             // The soil: rebuilt only when a soil value changes.
             if soil_key.is_none() || plan.soil_last.is_some_and(|last| last >= from) {
-                let params = inputs::soil_params(units, base_soil, &self.paths, &values);
-                let wheel = inputs::wong_reece(base_wheel, &self.paths, &values);
+                let params = soil_fields.params(base_soil, &values);
+                let wheel = soil_fields.wong_reece(base_wheel, &values);
                 let key = (params, wheel);
                 if soil_key.is_none_or(|k| k != key) {
                     soil_key = Some(key);
@@ -1050,7 +1051,11 @@ impl Sweep {
                         );
                     }
                     // Second pass: combine and tally.
-                    if fixed && load_plan.inner {
+                    if fixed && load_plan.inner && operating_at(1).is_none() {
+                        // No operating point (an invalid one along an outer axis): the first
+                        // pass filled nothing, and every configuration is skipped.
+                        tally.skipped += (length - 1) as u64;
+                    } else if fixed && load_plan.inner {
                         let kinematics = kernel.kinematics.value(0);
                         let loads = kernel.load.values(first + 1..first + length);
                         for (j, load) in (1..).zip(loads) {
@@ -1373,6 +1378,31 @@ diameter = 20
                 prop_assert_eq!(merged, whole);
                 prop_assert_eq!(head_text + &tail_text, whole_text);
             }
+        }
+    }
+
+    #[test]
+    fn extreme_weights_are_skipped_as_the_report_skips_them() {
+        // Subnormal weights, which the pulls' bound (`Pulls::all_finite`) cannot settle, so
+        // that they take the full finiteness test; and weights up to where the compaction
+        // resistance overflows. Rows that overflow must be skipped exactly as the report's
+        // own path skips them.
+        for weights in [
+            "vehicle.weight=1e-320..1e-300:7",
+            "vehicle.weight=1e120..1e150:40",
+        ] {
+            let axes = vec![
+                Axis::parse(weights).unwrap(),
+                Axis::parse("operating.slip=0..1:3").unwrap(),
+                Axis::parse("soil.kc=0..40:3").unwrap(),
+            ];
+            let sweep = Sweep::new(scenario(true), axes, false).unwrap();
+            let reference = Sweep {
+                staged: false,
+                ..sweep.clone()
+            };
+            assert_eq!(summary(&sweep), summary(&reference), "{weights}");
+            assert_eq!(csv(&sweep), csv(&reference), "{weights}");
         }
     }
 
