@@ -169,10 +169,26 @@ function uncertaintyOf(key) {
   return table[`soil.${key}`];
 }
 
+// The kind of spread the page edits for an [uncertainty] entry: "sd" (normal), "cv"
+// (lognormal), "kept" for another distribution from a file (shown, kept as it is), "" none.
+function spreadKind(entry) {
+  if (!entry) return "";
+  if (entry.dist === "lognormal" && entry.cv !== undefined) return "cv";
+  if (entry.dist === "normal" && entry.sd !== undefined) return "sd";
+  return "kept";
+}
+
+// An [uncertainty] entry in words: "lognormal, cv 0.25", "uniform 28 to 32".
+function describeSpread(entry) {
+  const spread = ["sd", "cv"].filter((k) => entry[k] !== undefined).map((k) => `${k} ${numberText(entry[k])}`);
+  const range = ["low", "mode", "high"].filter((k) => entry[k] !== undefined).map((k) => `${k} ${numberText(entry[k])}`);
+  return [entry.dist, ...spread, ...range].join(" ");
+}
+
 function spreadControls(key) {
   const path = `uncertainty."soil.${key}"`;
   const entry = uncertaintyOf(key);
-  const kind = entry ? (entry.dist === "lognormal" ? "cv" : entry.dist === "normal" ? "sd" : "") : "";
+  const kind = spreadKind(entry);
   const wrap = element("div", { class: "spread" });
   const select = element("select", {
     id: idOf(path) + "-dist", "data-spread": key, "aria-label": `Uncertainty of soil ${key}: kind`,
@@ -182,13 +198,19 @@ function spreadControls(key) {
     element("option", { value: "sd", text: "± sd" }),
     element("option", { value: "cv", text: "cv" }),
   );
+  // A distribution the page has no control for (uniform, triangular, a normal given by cv)
+  // stays as the file gives it and is named here, until another kind is chosen.
+  if (kind === "kept") {
+    select.append(element("option", { value: "kept", text: describeSpread(entry) }));
+    select.title = describeSpread(entry);
+  }
   select.value = kind;
   const amount = element("input", {
     id: idOf(path), type: "text", inputmode: "decimal", size: 6, "data-spread-value": key,
     "data-path": path, "aria-label": `Uncertainty of soil ${key}: amount`,
   });
-  amount.value = entry ? numberText(kind === "cv" ? entry.cv : entry.sd) : "";
-  amount.disabled = kind === "";
+  amount.value = kind === "cv" ? numberText(entry.cv) : kind === "sd" ? numberText(entry.sd) : "";
+  amount.disabled = kind === "" || kind === "kept";
   wrap.append(select, amount,
     element("span", { class: "error", "data-error-for": path, role: "alert" }));
   return wrap;
@@ -311,7 +333,8 @@ function onInput(event) {
 function setSpread(key) {
   const select = document.querySelector(`[data-spread="${key}"]`);
   const amount = document.querySelector(`[data-spread-value="${key}"]`);
-  amount.disabled = select.value === "";
+  amount.disabled = select.value === "" || select.value === "kept";
+  if (select.value === "kept") return;
   const table = state.tree.uncertainty || {};
   const name = `soil.${key}`;
   const text = amount.value.trim();
@@ -632,8 +655,26 @@ async function runRisk(sequence) {
   table.append(body);
   panel.replaceChildren(
     element("p", { text: `${risk.samples} samples, seed ${risk.seed}, ${risk.redrawn} redrawn (bdtm risk gives the same numbers for this scenario and seed).` }),
+    uncertainInputs(),
     table,
   );
+}
+
+// Every input the analysis draws, with its distribution, and the correlations: the ones
+// without a control on this page (a vehicle's or the operating point's, from a file) too.
+function uncertainInputs() {
+  const table = state.tree.uncertainty || {};
+  const list = element("ul", { class: "uncertain", "aria-label": "Uncertain inputs" });
+  for (const [name, entry] of Object.entries(table)) {
+    if (name === "correlation" || typeof entry !== "object") continue;
+    const controlled = name.startsWith("soil.") && UNCERTAIN.includes(name.slice(5));
+    const text = `${name}: ${describeSpread(entry)}${controlled ? "" : " (from the file: edit it there)"}`;
+    list.append(element("li", { "data-uncertain": name, text }));
+  }
+  for (const [a, b, rho] of Array.isArray(table.correlation) ? table.correlation : []) {
+    list.append(element("li", { "data-correlation": `${a},${b}`, text: `correlation of ${a} and ${b}: ${rho}` }));
+  }
+  return list;
 }
 
 // --- The scenario in the URL ----------------------------------------------------------------

@@ -292,6 +292,46 @@ test("the P(GO) panel gives bdtm risk's probability", async () => {
   await page.close();
 });
 
+test("an uploaded file's uncertainty is shown and used, with or without a control", async () => {
+  // A triangular φ (no control of its kind on the page), a lognormal kφ, a vehicle's weight
+  // (no control at all) and a correlation.
+  const file = scratch("uploaded-uncertainty.toml");
+  fs.writeFileSync(file, golden() + `
+[uncertainty]
+"soil.friction_angle_deg" = { dist = "triangular", low = 26, mode = 30, high = 32 }
+"soil.kphi" = { dist = "lognormal", cv = 0.3 }
+"vehicle.weight" = { dist = "normal", sd = 80 }
+correlation = [["soil.friction_angle_deg", "soil.kphi", 0.4]]
+`);
+  const page = await open();
+  await page.locator("#risk-samples").fill("500");
+  await page.locator("#upload").setInputFiles(file);
+  // The page was settled before the upload: wait for the upload's own result (the fourth
+  // listed input appears only with it), then for the page to settle.
+  await page.locator("#risk ul.uncertain li").nth(3).waitFor({ timeout: 30000 });
+  await settled(page);
+  const phi = page.locator("[data-spread='friction_angle_deg']");
+  assert.equal(await phi.inputValue(), "kept");
+  assert.match(await phi.locator("option:checked").innerText(), /triangular low 26 mode 30 high 32/);
+  assert.equal(await page.locator("[data-spread='kphi']").inputValue(), "cv");
+  const listed = await page.locator("#risk ul.uncertain li").allInnerTexts();
+  assert.deepEqual(listed, [
+    "soil.friction_angle_deg: triangular low 26 mode 30 high 32",
+    "soil.kphi: lognormal cv 0.3",
+    "vehicle.weight: normal sd 80 (from the file: edit it there)",
+    "correlation of soil.friction_angle_deg and soil.kphi: 0.4",
+  ]);
+  const shown = await page.locator("#risk td[data-p-go]").evaluateAll((cells) =>
+    cells.map((c) => Number(c.dataset.pGo)));
+  const risk = JSON.parse(bdtm(["risk", file, "--samples", "500", "--seed", "1", "--threads", "1", "--format", "json"]));
+  assert.deepEqual(shown, risk.vehicles.map((v) => v.p_go));
+  // Editing another value keeps the entries the page has no control for.
+  await type(page, "soil.cohesion", "0.25");
+  assert.equal(await page.locator("#risk ul.uncertain li").count(), 4);
+  assert.equal(await phi.inputValue(), "kept");
+  await page.close();
+});
+
 test("the page is usable from the keyboard and on a narrow screen", async () => {
   const page = await open();
   await page.locator("[data-path='soil.kphi']").focus();
