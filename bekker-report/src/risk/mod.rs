@@ -1131,8 +1131,7 @@ fn memoised(
 /// finite.
 #[inline]
 fn summary(load: &Load, kinematics: &Kinematics) -> Option<Outcome> {
-    Pulls::finite(load, kinematics)?;
-    Some(Outcome {
+    Pulls::all_finite(load, kinematics).then_some(Outcome {
         drawbar_pull: load.drawbar_pull(),
         dp_per_weight: load.dp_per_weight(),
         sinkage: load.sinkage_in(),

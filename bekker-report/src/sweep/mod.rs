@@ -314,6 +314,18 @@ impl Tally {
         }
     }
 
+    /// Counts configuration `combo` from its stages, or skips it when one is missing (the
+    /// report refuses it) or a pull is not finite.
+    #[inline]
+    fn combine(&mut self, load: Option<&Load>, kinematics: Option<&Kinematics>, combo: u64) {
+        match (load, kinematics) {
+            (Some(load), Some(kinematics)) if Pulls::all_finite(load, kinematics) => {
+                self.count(load.drawbar_pull(), load.dp_per_weight(), combo);
+            }
+            _ => self.skipped += 1,
+        }
+    }
+
     fn merge(self, other: Tally) -> Tally {
         let best = match (self.best, other.best) {
             (Some(a), Some(b)) => Some(if b.0 > a.0 || (b.0 == a.0 && b.1 < a.1) {
@@ -1059,41 +1071,18 @@ impl Sweep {
                         let kinematics = kernel.kinematics.value(0);
                         let loads = kernel.load.values(first + 1..first + length);
                         for (j, load) in (1..).zip(loads) {
-                            match (load, kinematics) {
-                                (Some(load), Some(kinematics))
-                                    if Pulls::all_finite(load, kinematics) =>
-                                {
-                                    tally.count(
-                                        load.drawbar_pull(),
-                                        load.dp_per_weight(),
-                                        combo + j as u64,
-                                    );
-                                }
-                                _ => tally.skipped += 1,
-                            }
+                            tally.combine(load, kinematics, combo + j as u64);
                         }
                     } else {
                         for j in 1..length {
                             let k = first + j;
-                            let kinematics = if fixed {
-                                kernel.kinematics.value(0)
-                            } else if operating_at(j).is_some() {
-                                kernel.kinematics.value(kinematics_plan.slot(k))
-                            } else {
-                                None
+                            let kinematics = match operating_at(j) {
+                                None => None,
+                                Some(_) if fixed => kernel.kinematics.value(0),
+                                Some(_) => kernel.kinematics.value(kinematics_plan.slot(k)),
                             };
-                            match (kernel.load.value(load_plan.slot(k)), kinematics) {
-                                (Some(load), Some(kinematics))
-                                    if Pulls::all_finite(load, kinematics) =>
-                                {
-                                    tally.count(
-                                        load.drawbar_pull(),
-                                        load.dp_per_weight(),
-                                        combo + j as u64,
-                                    );
-                                }
-                                _ => tally.skipped += 1,
-                            }
+                            let load = kernel.load.value(load_plan.slot(k));
+                            tally.combine(load, kinematics, combo + j as u64);
                         }
                     }
                 } else if steady {
