@@ -52,13 +52,6 @@ impl<T: Clone> Stage<T> {
         self.slots[slot].0 == self.generation
     }
 
-    /// The value in `slot`, which must be filled (see [`Stage::filled`]).
-    #[inline]
-    pub(super) fn peek(&self, slot: usize) -> Option<&T> {
-        debug_assert!(self.filled(slot));
-        self.slots[slot].1.as_ref()
-    }
-
     /// The value in `slot` when it holds one of the current generation.
     #[inline]
     pub(super) fn value(&self, slot: usize) -> Option<&T> {
@@ -160,7 +153,6 @@ mod tests {
         assert_eq!(stage.get(1, || Some(7)), Some(&7));
         assert_eq!(stage.get(1, || Some(8)), Some(&7));
         assert!(stage.filled(1) && !stage.filled(0));
-        assert_eq!(stage.peek(1), Some(&7));
         assert_eq!((stage.value(1), stage.value(0)), (Some(&7), None));
         assert!(!stage.complete());
         assert_eq!(stage.get(0, || None), None);

@@ -1042,7 +1042,7 @@ impl Sweep {
                         };
                         let (l, q) = (vehicle_plan.load.slot(k), vehicle_plan.kinematics.slot(k));
                         if kernel.load.filled(l)
-                            && (kernel.load.peek(l).is_none() || kernel.kinematics.filled(q))
+                            && (kernel.load.value(l).is_none() || kernel.kinematics.filled(q))
                         {
                             continue;
                         }
