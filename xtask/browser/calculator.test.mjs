@@ -235,6 +235,10 @@ test("the downloaded TOML gives the same report through the command line", async
   // The file opens again in the page (upload).
   const other = await open();
   await other.locator("#upload").setInputFiles(file);
+  // The page was settled before the upload: wait for the upload's own result (its form shows
+  // the file's slip), then for the page to settle.
+  await other.waitForFunction(
+    () => document.querySelector("[data-path='operating.slip']")?.value === "0.35", null, { timeout: 30000 });
   await settled(other);
   assert.equal(await other.locator("#report").innerHTML(), html);
   await other.close();
