@@ -120,6 +120,19 @@ fn floor(c: &mut Criterion) {
             (l * 1.11).exp() + (l * 2.11).exp()
         })
     });
+    // What a configuration of the soil-axis sweep (kc and kφ the inner axes) cannot share with
+    // its neighbours: the logarithms of kc/b + kφ and of kc + b·kφ, and the exponentials of the
+    // sinkage and of the compaction resistance. NumPy evaluates each of these four vectorised.
+    group.bench_function("soil-axis configuration: 2 ln + 2 exp", |b| {
+        b.iter(|| {
+            let kc = black_box(20.0f64);
+            let kphi = black_box(3.0f64);
+            let (width, inverse_n) = (black_box(3.0f64), black_box(1.0 / 0.9));
+            let modulus = (kc / width + kphi).ln();
+            let stiffness = (kc + width * kphi).ln();
+            ((1.79 - modulus) * inverse_n).exp() + ((11.5 - stiffness) * inverse_n).exp()
+        })
+    });
     group.finish();
 }
 
