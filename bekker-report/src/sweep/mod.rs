@@ -1063,11 +1063,10 @@ impl Sweep {
                         );
                     }
                     // Second pass: combine and tally.
-                    if fixed && load_plan.inner && operating_at(1).is_none() {
-                        // No operating point (an invalid one along an outer axis): the first
-                        // pass filled nothing, and every configuration is skipped.
-                        tally.skipped += (length - 1) as u64;
-                    } else if fixed && load_plan.inner {
+                    // The segment's loads are read as a run of slots, which the first pass
+                    // filled unless the operating point (the same along the segment when the
+                    // kinematics are fixed) is invalid; the loop below then skips them all.
+                    if fixed && load_plan.inner && operating_at(1).is_some() {
                         let kinematics = kernel.kinematics.value(0);
                         let loads = kernel.load.values(first + 1..first + length);
                         for (j, load) in (1..).zip(loads) {
