@@ -4,6 +4,30 @@
 
 use crate::SoilError;
 
+/// An allowed range of a [`SoilInput`]: finite values above `lower` (or equal to it where
+/// `lower_included`) and below `upper` (never equal: every upper bound of BDTM's soil inputs is
+/// open).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bounds {
+    /// The lower bound, finite.
+    pub lower: f64,
+    /// Whether the lower bound itself is allowed.
+    pub lower_included: bool,
+    /// The upper bound (excluded; infinity for none).
+    pub upper: f64,
+}
+
+impl Bounds {
+    /// Whether `value` lies in the range (NaN and infinities never do). Without branches, so
+    /// that a loop over many values vectorises: NaN fails every comparison, −inf the lower
+    /// bound (which is finite) and +inf the upper one (which is excluded).
+    #[inline]
+    pub fn contains(&self, value: f64) -> bool {
+        let above = (value > self.lower) | (self.lower_included & (value == self.lower));
+        above & (value < self.upper)
+    }
+}
+
 /// A soil input of BDTM (the shear curve's K1 and K2 are `bekker_shear::ShearInput`s).
 ///
 /// ```
@@ -75,20 +99,39 @@ impl SoilInput {
     }
 
     /// Whether `value` lies in the allowed range (NaN and infinities never do).
+    #[inline]
     pub fn contains(self, value: f64) -> bool {
-        value.is_finite()
-            && match self {
-                SoilInput::FrictionAngleDeg => (0.0..90.0).contains(&value),
-                SoilInput::ThetaMA0 => value > 0.0 && value < 1.0,
-                SoilInput::ThetaMA1 => (0.0..1.0).contains(&value),
-                SoilInput::N | SoilInput::ShearModulusK => value > 0.0,
-                SoilInput::Cohesion
-                | SoilInput::Kc
-                | SoilInput::Kphi
-                | SoilInput::UnitWeight
-                | SoilInput::ConeDepth
-                | SoilInput::SlipSinkageN1 => value >= 0.0,
-            }
+        self.bounds().contains(value)
+    }
+
+    /// The allowed range as numbers, which [`SoilInput::contains`] checks and
+    /// [`SoilInput::allowed`] writes out: for a caller that checks many values of one input
+    /// (a batch's lanes) without a `match` per value.
+    ///
+    /// ```
+    /// use bekker_soil::SoilInput;
+    /// let phi = SoilInput::FrictionAngleDeg.bounds();
+    /// assert!(phi.contains(0.0) && phi.contains(89.9) && !phi.contains(90.0));
+    /// ```
+    #[inline]
+    pub fn bounds(self) -> Bounds {
+        let (lower, lower_included, upper) = match self {
+            SoilInput::FrictionAngleDeg => (0.0, true, 90.0),
+            SoilInput::ThetaMA0 => (0.0, false, 1.0),
+            SoilInput::ThetaMA1 => (0.0, true, 1.0),
+            SoilInput::N | SoilInput::ShearModulusK => (0.0, false, f64::INFINITY),
+            SoilInput::Cohesion
+            | SoilInput::Kc
+            | SoilInput::Kphi
+            | SoilInput::UnitWeight
+            | SoilInput::ConeDepth
+            | SoilInput::SlipSinkageN1 => (0.0, true, f64::INFINITY),
+        };
+        Bounds {
+            lower,
+            lower_included,
+            upper,
+        }
     }
 
     /// The unit of this crate's system (`psi`, `degrees`, `lb/in^(n+1)`, …).

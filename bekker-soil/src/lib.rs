@@ -60,7 +60,7 @@ pub use fit::{
     BevameterFit, Estimate, FitError, FitQuality, MohrCoulombFit, PlatePoint, ShearFit,
     fit_bevameter, fit_mohr_coulomb, fit_shear,
 };
-pub use input::SoilInput;
+pub use input::{Bounds, SoilInput};
 pub use mohr::{FrictionAngle, MohrCoulomb};
 pub use soil::{Soil, SoilParams, Thrust};
 pub use wheel::{NGamma, RigidWheel, WheelContact, bearing_capacity_factors, janosi_factor};

@@ -52,6 +52,7 @@ impl Thrust {
     /// Eq. 24 from this thrust, the grousers' h/b and arccot(h/b) in radians:
     /// A·c·(1 + 2h/b) + W·tan φ·(1 + 0.64·(h/b)·arccot(h/b)), lb. The kernel of
     /// [`Soil::grouser_thrust`], for batch evaluations that reuse arccot(h/b).
+    #[inline]
     pub fn with_grousers(&self, h_over_b: f64, arccot: f64) -> f64 {
         self.cohesion * (1.0 + 2.0 * h_over_b) + self.friction * (1.0 + 0.64 * h_over_b * arccot)
     }

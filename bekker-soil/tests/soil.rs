@@ -398,3 +398,44 @@ fn a_bevameter_fit_of_many_plates_is_near_linear() {
     assert!((fit.kc.value - 20.0).abs() < 1e-6 && (fit.kphi.value - 3.0).abs() < 1e-6);
     assert_eq!(fit.plate_moduli.len(), 20_000);
 }
+
+#[test]
+fn every_inputs_bounds_are_the_range_it_states() {
+    // `allowed` is what error messages print and `bounds` what the checks use: each must say
+    // the other, for every input.
+    use bekker_soil::SoilInput;
+    for input in [
+        SoilInput::Cohesion,
+        SoilInput::FrictionAngleDeg,
+        SoilInput::Kc,
+        SoilInput::Kphi,
+        SoilInput::N,
+        SoilInput::ShearModulusK,
+        SoilInput::UnitWeight,
+        SoilInput::ConeDepth,
+        SoilInput::ThetaMA0,
+        SoilInput::ThetaMA1,
+        SoilInput::SlipSinkageN1,
+    ] {
+        let b = input.bounds();
+        let upper = if b.upper.is_infinite() {
+            "inf".to_string()
+        } else {
+            format!("{}", b.upper)
+        };
+        let stated = format!(
+            "{}{}, {})",
+            if b.lower_included { "[" } else { "(" },
+            b.lower,
+            upper
+        );
+        assert_eq!(stated, input.allowed(), "{}", input.name());
+        assert_eq!(
+            input.contains(b.lower),
+            b.lower_included,
+            "{}",
+            input.name()
+        );
+        assert!(!input.contains(b.upper) && !input.contains(f64::NAN));
+    }
+}

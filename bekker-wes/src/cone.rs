@@ -96,10 +96,14 @@ impl ConeTerms {
     /// (lb/in^(n+1)) and `kphi` (lb/in^(n+2)), both ≥ 0: 1.625·(kc·∫ζ^n + 0.517·kφ·∫∫t^n).
     /// The error names the cone index when it overflows.
     pub fn cone_index(&self, kc: f64, kphi: f64) -> Result<f64, WesError> {
-        finite(
-            "cone_index",
-            1.625 * (kc * self.single + 0.517 * kphi * self.double),
-        )
+        finite("cone_index", self.cone_index_unchecked(kc, kphi))
+    }
+
+    /// [`ConeTerms::cone_index`] without its check: the kernel of batch evaluations, which
+    /// check their lanes' finiteness together (the result may be infinite).
+    #[inline]
+    pub fn cone_index_unchecked(&self, kc: f64, kphi: f64) -> f64 {
+        1.625 * (kc * self.single + 0.517 * kphi * self.double)
     }
 }
 

@@ -4,11 +4,12 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 /// The library crates, each publishable on its own.
-const LIBRARIES: [&str; 5] = [
+const LIBRARIES: [&str; 6] = [
     "bekker-shear",
     "bekker-soil",
     "bekker-vehicle",
     "bekker-wes",
+    "bekker-batch",
     "bekker-report",
 ];
 

@@ -1,0 +1,94 @@
+//! # bekker-batch
+//!
+//! One job: the closed-form rows of Bekker's Derived Terramechanics Model (BDTM, Laughery,
+//! Gerhart and Goetz, TACOM 1999) for one vehicle at one operating point over a batch of
+//! soils, as structure-of-arrays lanes: contiguous `f64` slices of soil inputs in, one
+//! contiguous vector per row out ([`evaluate`]). Soil thrust (eq. 19), strength (eq. 8),
+//! sinkage (eq. 22), compaction resistance (eq. 23 with its exponent restored, in the
+//! spreadsheet's or Bekker's per-track form), the drawbar pulls with grade and internal
+//! resistance, grouser thrust (eq. 24), tractive force and effort (eq. 16, 18), Janosi's
+//! thrust and the cone index (eq. 25).
+//!
+//! The transcendental functions are this crate's own vectorised [`exp`] and [`ln`] (at most
+//! 1 ulp from the exact value, measured at 10^7 arguments against a double-double oracle in
+//! `tests/math.rs`). Every kernel is written once as loops over lanes of four and compiled
+//! twice: for the target's baseline and for AVX2 + FMA, chosen at run time ([`Isa`]), so a
+//! binary built for any x86-64 runs everywhere and uses 256-bit lanes where it can.
+//!
+//! ## Units
+//! The rest of `bekker`'s internal system: inches, pounds-force, psi and degrees. kc is in
+//! lb/in^(n+1), kφ in lb/in^(n+2).
+//!
+//! ## Invariants
+//! - Inputs are validated in one pass before anything is computed; the error names the first
+//!   bad lane by index and field ([`BatchError`]), with the range of `bekker_soil::SoilInput`.
+//! - No allocation per lane and no validated object built per lane; [`RowLanes`] is reused
+//!   across batches.
+//! - A lane's rows are those of the scalar model to 1e-12 relative (a property test in
+//!   `bekker-report` compares them with the report's own rows); the portable and the AVX2
+//!   builds agree to the same bound (`tests/rows.rs`).
+//! - A lane whose rows are not all finite is flagged (`RowLanes::finite`), never passed off
+//!   as a number.
+//!
+//! ```
+//! use bekker_batch::{Compaction, Isa, Loading, LoadingSpec, RowLanes, SoilLanes, evaluate};
+//! // The spreadsheet's track on its soil and on a softer one (kφ = 1).
+//! let loading = Loading::new(LoadingSpec {
+//!     width: 3.0, length: 25.0, count: 2, grouser_height: 2.0, weight: 900.0,
+//!     slope_deg: 0.0, internal_resistance: None, compaction: Compaction::Spreadsheet,
+//!     force_factor: 0.95, mean_factor: 0.85, janosi_factor: None, cone_depth: 1.0,
+//! })?;
+//! let soils = SoilLanes {
+//!     cohesion: &[0.2, 0.2], friction_angle_deg: &[30.0, 30.0], kc: &[20.0, 20.0],
+//!     kphi: &[3.0, 1.0], n: &[0.9, 0.9],
+//! };
+//! let mut rows = RowLanes::default();
+//! evaluate(Isa::best(), &loading, &soils, &mut rows)?;
+//! // Eq. 22: z = (6 psi / (20/3 + 3))^(1/0.9) = 0.58865 in.
+//! assert!((rows.sinkage[0] - 0.5886546290452669).abs() < 1e-12);
+//! // The softer soil sinks deeper and resists more.
+//! assert!(rows.sinkage[1] > rows.sinkage[0]);
+//! assert!(rows.compaction_resistance[1] > rows.compaction_resistance[0]);
+//! # Ok::<(), bekker_batch::BatchError>(())
+//! ```
+
+mod error;
+mod isa;
+mod loading;
+mod math;
+mod rows;
+
+pub use error::BatchError;
+pub use isa::Isa;
+pub use loading::{Compaction, Loading, LoadingSpec};
+pub use rows::{RowLanes, SoilLanes, evaluate, validate};
+
+/// e^x of every value, in place, on `isa` (where the CPU has it): at most 1 ulp from the
+/// exact value for |x| ≤ 708, std's `exp` outside that range (overflow to infinity,
+/// underflow to subnormals and zero, NaN).
+///
+/// ```
+/// let mut v = [0.0, 1.0, -745.0, 710.0, f64::NAN];
+/// bekker_batch::exp(bekker_batch::Isa::best(), &mut v);
+/// assert_eq!(v[0], 1.0);
+/// assert!((v[1] - std::f64::consts::E).abs() <= f64::EPSILON * 3.0);
+/// assert!(v[2] > 0.0 && v[2] < f64::MIN_POSITIVE && v[3] == f64::INFINITY && v[4].is_nan());
+/// ```
+pub fn exp(isa: Isa, values: &mut [f64]) {
+    isa::dispatch(isa, math::Exp(values));
+}
+
+/// ln x of every value, in place, on `isa` (where the CPU has it): at most 1 ulp from the
+/// exact value for positive normal x, std's `ln` elsewhere (subnormals, 0 → −inf, negative
+/// numbers and NaN → NaN, inf → inf).
+///
+/// ```
+/// let mut v = [1.0, std::f64::consts::E, 0.0, -1.0, 1e-310];
+/// bekker_batch::ln(bekker_batch::Isa::best(), &mut v);
+/// assert_eq!(v[0], 0.0);
+/// assert!((v[1] - 1.0).abs() <= f64::EPSILON);
+/// assert!(v[2] == f64::NEG_INFINITY && v[3].is_nan() && (v[4] - 1e-310f64.ln()).abs() < 1e-12);
+/// ```
+pub fn ln(isa: Isa, values: &mut [f64]) {
+    isa::dispatch(isa, math::Ln(values));
+}

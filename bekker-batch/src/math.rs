@@ -1,0 +1,213 @@
+//! exp and ln over slices of `f64`, branch-free where the argument is in the fast range (a
+//! loop LLVM vectorises to four lanes under AVX2), std's functions for the values outside it.
+//!
+//! Both reduce the argument with the integer and bit operations AVX2 has (no conversion
+//! between `f64` and `i64`, which needs AVX-512) and evaluate a Taylor series whose
+//! truncation error is far below half an ulp, so that the error is that of the rounding
+//! steps: at most 1 ulp by the accuracy test (`tests/math.rs`, 10^7 arguments against a
+//! double-double oracle).
+//!
+//! - exp: x = k·ln 2 + r with |r| ≤ ln 2 / 2 (Cody and Waite's two-part ln 2, whose high
+//!   part has 32 significant bits so that k·ln2_hi is exact), e^r = 1 + r + r²·Σ r^j/(j+2)!
+//!   to j = 11 (the first term left out, r^14/14!, is below 5·10^-18 at |r| = 0.35), 2^k
+//!   built in the exponent bits. Fast range |x| ≤ 708, where 2^k and the result are normal.
+//! - ln: x = 2^k·z with z in [√½, √2) (k from the exponent bits of x·√2, computed on the bit
+//!   pattern), f = z − 1, s = f/(2 + f), ln z = 2·atanh s = f − (f²/2 − s·(f²/2 + R)) with
+//!   R = Σ 2·s^(2j)/(2j + 1) to j = 10 (|s| ≤ 0.172, the first term left out is below
+//!   10^-18 of the result). Fast range: the positive normal numbers.
+
+use crate::isa::mul_add;
+
+/// ln 2's high part (32 significant bits, so that k·LN2_HI is exact for |k| < 2^21).
+const LN2_HI: f64 = f64::from_bits(0x3FE6_2E42_FEE0_0000);
+/// ln 2 − LN2_HI.
+const LN2_LO: f64 = f64::from_bits(0x3DEA_39EF_3579_3C76);
+/// 1.5·2^52: adding it to a number of magnitude below 2^51 rounds it to an integer held in
+/// the low bits of the sum's bit pattern.
+const SHIFT: f64 = 6_755_399_441_055_744.0;
+/// The widest |x| whose exp is computed by the polynomial.
+const EXP_FAST: f64 = 708.0;
+
+/// 1/(j + 2)! for j = 0..=11, lowest first.
+const EXP_COEFFICIENTS: [f64; 12] = {
+    let mut c = [0.0; 12];
+    let mut factorial = 1.0;
+    let mut j = 1;
+    while j <= 13 {
+        factorial *= j as f64;
+        if j >= 2 {
+            c[j - 2] = 1.0 / factorial;
+        }
+        j += 1;
+    }
+    c
+};
+
+/// 2/(2j + 1) for j = 1..=10, lowest first.
+const LN_COEFFICIENTS: [f64; 10] = {
+    let mut c = [0.0; 10];
+    let mut j = 1;
+    while j <= 10 {
+        c[j - 1] = 2.0 / (2 * j + 1) as f64;
+        j += 1;
+    }
+    c
+};
+
+/// Σ c[i]·x^i by Estrin's scheme: pairs c[2i] + c[2i+1]·x, then pairs of those in x², and so
+/// on, so that the longest chain of dependent operations is log2(N) fused multiply-adds
+/// instead of Horner's N (the loops over lanes are bound by that latency).
+#[inline(always)]
+fn polynomial<const FMA: bool, const N: usize>(x: f64, c: &[f64; N]) -> f64 {
+    let mut terms = *c;
+    let mut len = N;
+    let mut power = x;
+    while len > 1 {
+        let half = len.div_ceil(2);
+        for i in 0..half {
+            terms[i] = if 2 * i + 1 < len {
+                mul_add::<FMA>(terms[2 * i + 1], power, terms[2 * i])
+            } else {
+                terms[2 * i]
+            };
+        }
+        len = half;
+        power *= power;
+    }
+    terms[0]
+}
+
+/// The bits of √½ rounded down: x·2^-k lies in [√½, √2) for the k that the exponent bits of
+/// x + (1.0 − √½) in bit-pattern arithmetic give.
+const SQRT_HALF_BITS: u64 = 0x3FE6_A09E_667F_3BCD;
+/// 2^52 as a bit pattern's exponent field: `from_bits(EXP52 | m) − 2^52` is m as `f64`.
+const EXP52: u64 = 0x4330_0000_0000_0000;
+
+/// e^x of one value in the fast range (|x| ≤ 708); any other value gives a wrong result,
+/// which [`exp_into`] replaces.
+#[inline(always)]
+fn exp_fast<const FMA: bool>(x: f64) -> f64 {
+    let t = mul_add::<FMA>(x, std::f64::consts::LOG2_E, SHIFT);
+    let k = t - SHIFT;
+    // k·LN2_HI is exact and close to x, so hi is exact.
+    let hi = mul_add::<FMA>(-k, LN2_HI, x);
+    let lo = k * LN2_LO;
+    let r = hi - lo;
+    let q = polynomial::<FMA, 12>(r, &EXP_COEFFICIENTS);
+    // 1 + hi − lo + r²·q, with the exact hi added last but one.
+    let er = 1.0 + (hi + mul_add::<FMA>(r * r, q, -lo));
+    // k lies in [-1022, 1022]: the low bits of t hold it, offset by SHIFT's own bits.
+    let biased = t.to_bits().wrapping_sub(SHIFT.to_bits()).wrapping_add(1023);
+    er * f64::from_bits(biased << 52)
+}
+
+/// ln x of one value in the fast range (positive, normal, finite); any other value gives a
+/// wrong result, which [`ln_into`] replaces.
+#[inline(always)]
+fn ln_fast<const FMA: bool>(x: f64) -> f64 {
+    let bits = x.to_bits();
+    // The biased exponent of x/√½: k + 1023 with x = 2^k·z, z in [√½, √2).
+    let biased = bits.wrapping_add(1.0f64.to_bits() - SQRT_HALF_BITS) >> 52;
+    let z = f64::from_bits(bits.wrapping_sub(biased.wrapping_sub(1023) << 52));
+    let k = f64::from_bits(EXP52 | biased) - (f64::from_bits(EXP52) + 1023.0);
+    let f = z - 1.0;
+    let s = f / (2.0 + f);
+    let w = s * s;
+    let r = polynomial::<FMA, 10>(w, &LN_COEFFICIENTS) * w;
+    let half_square = 0.5 * f * f;
+    mul_add::<FMA>(
+        k,
+        LN2_HI,
+        f - (half_square - mul_add::<FMA>(s, half_square + r, k * LN2_LO)),
+    )
+}
+
+/// e^x of every value of `x` into `out` (of the same length): the polynomial in one loop
+/// (which LLVM vectorises), then std's exp where a value is outside the fast range (large
+/// magnitudes, infinities, NaN).
+#[inline(always)]
+pub(crate) fn exp_into<const FMA: bool>(x: &[f64], out: &mut [f64]) {
+    let out = &mut out[..x.len()];
+    for (o, &v) in out.iter_mut().zip(x) {
+        *o = exp_fast::<FMA>(v);
+    }
+    let mut inside = true;
+    for &v in x {
+        inside &= v.abs() <= EXP_FAST;
+    }
+    if !inside {
+        outside(x, out, |v| v.is_nan() || v.abs() > EXP_FAST, f64::exp);
+    }
+}
+
+/// ln x of every value of `x` into `out` (of the same length): the polynomial in one loop,
+/// then std's ln where a value is not a positive normal number (zero, subnormals, negative
+/// numbers, infinities, NaN).
+#[inline(always)]
+pub(crate) fn ln_into<const FMA: bool>(x: &[f64], out: &mut [f64]) {
+    let out = &mut out[..x.len()];
+    for (o, &v) in out.iter_mut().zip(x) {
+        *o = ln_fast::<FMA>(v);
+    }
+    let mut inside = true;
+    for &v in x {
+        inside &= (f64::MIN_POSITIVE..=f64::MAX).contains(&v);
+    }
+    if !inside {
+        outside(
+            x,
+            out,
+            |v| !(f64::MIN_POSITIVE..=f64::MAX).contains(&v),
+            f64::ln,
+        );
+    }
+}
+
+/// Replaces the values outside a function's fast range by std's.
+#[cold]
+#[inline(never)]
+fn outside(x: &[f64], out: &mut [f64], is_outside: fn(f64) -> bool, f: fn(f64) -> f64) {
+    for (o, &v) in out.iter_mut().zip(x) {
+        if is_outside(v) {
+            *o = f(v);
+        }
+    }
+}
+
+/// How many values a kernel keeps on the stack at once: large enough that a loop over them
+/// runs at full vector speed, small enough for the first-level cache.
+pub(crate) const BLOCK: usize = 256;
+
+/// The kernel of [`crate::exp`].
+pub(crate) struct Exp<'a>(pub(crate) &'a mut [f64]);
+
+impl crate::isa::Kernel for Exp<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn run<const FMA: bool>(self) {
+        let mut copy = [0.0; BLOCK];
+        for block in self.0.chunks_mut(BLOCK) {
+            let copy = &mut copy[..block.len()];
+            copy.copy_from_slice(block);
+            exp_into::<FMA>(copy, block);
+        }
+    }
+}
+
+/// The kernel of [`crate::ln`].
+pub(crate) struct Ln<'a>(pub(crate) &'a mut [f64]);
+
+impl crate::isa::Kernel for Ln<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn run<const FMA: bool>(self) {
+        let mut copy = [0.0; BLOCK];
+        for block in self.0.chunks_mut(BLOCK) {
+            let copy = &mut copy[..block.len()];
+            copy.copy_from_slice(block);
+            ln_into::<FMA>(copy, block);
+        }
+    }
+}

@@ -1,0 +1,338 @@
+//! The accuracy of the vector exp and ln: at most 1 ulp from the exact value at 10^7
+//! arguments each, on every instruction set this CPU has, measured against a double-double
+//! oracle (about 100 bits) that is itself checked against mpmath at 2,000 arguments
+//! (`tests/reference/make_reference.py` writes `mpmath.txt`). Outside the fast range every
+//! lane is std's own value, bit for bit.
+
+use bekker_batch::Isa;
+
+/// A double-double number hi + lo with |lo| ≤ ulp(hi)/2.
+#[derive(Debug, Clone, Copy)]
+struct Dd(f64, f64);
+
+fn two_sum(a: f64, b: f64) -> Dd {
+    let s = a + b;
+    let v = s - a;
+    Dd(s, (a - (s - v)) + (b - v))
+}
+
+fn two_prod(a: f64, b: f64) -> Dd {
+    let p = a * b;
+    Dd(p, a.mul_add(b, -p))
+}
+
+impl Dd {
+    fn add(self, o: Dd) -> Dd {
+        let s = two_sum(self.0, o.0);
+        let t = two_sum(self.1, o.1);
+        let s = two_sum(s.0, s.1 + t.0);
+        two_sum(s.0, s.1 + t.1)
+    }
+
+    fn mul(self, o: Dd) -> Dd {
+        let p = two_prod(self.0, o.0);
+        two_sum(p.0, p.1 + (self.0 * o.1 + self.1 * o.0))
+    }
+
+    /// Times a power of two (exact).
+    fn scale(self, k: f64) -> Dd {
+        Dd(self.0 * k, self.1 * k)
+    }
+
+    /// Over a double d, to double-double precision (1/d itself is not exact).
+    fn div(self, d: f64) -> Dd {
+        let q = self.0 / d;
+        let p = two_prod(q, d);
+        two_sum(q, (((self.0 - p.0) - p.1) + self.1) / d)
+    }
+}
+
+/// ln 2 to about 160 bits, in three parts.
+const LN2: [f64; 3] = [
+    std::f64::consts::LN_2,
+    2.319_046_813_846_299_6e-17,
+    5.707_708_438_416_212e-34,
+];
+
+/// e^x = (1 + y)·2^k with y a double-double of relative precision about 2^-100 (so that
+/// e^x − 1 keeps it near x = 0): x − k·ln 2 in double-double, the series of e^r − 1 at
+/// r/2^10, squared back ten times as (1 + y)² − 1 = 2y + y².
+fn exp_parts(x: f64) -> (i32, Dd) {
+    let k = (x / LN2[0]).round();
+    let r = Dd(x, 0.0)
+        .add(two_prod(-k, LN2[0]))
+        .add(two_prod(-k, LN2[1]))
+        .add(Dd(-k * LN2[2], 0.0));
+    let t = r.scale(1.0 / 1024.0);
+    // e^t − 1 = t + t²/2 + … : |t| < 3.4e-4, so 12 terms leave < 1e-45.
+    let mut term = t;
+    let mut sum = t;
+    for n in 2..=12 {
+        term = term.mul(t).div(f64::from(n));
+        sum = sum.add(term);
+    }
+    for _ in 0..10 {
+        sum = sum.scale(2.0).add(sum.mul(sum));
+    }
+    (k as i32, sum)
+}
+
+/// e^x = m·2^k, m a double-double near [0.7, 1.42].
+fn exp_oracle(x: f64) -> (i32, Dd) {
+    let (k, y) = exp_parts(x);
+    (k, Dd(1.0, 0.0).add(y))
+}
+
+/// ln x by one Newton step from std's ln: y = y0 + (x·e^(−y0) − 1), whose error is the
+/// square of y0's (below 1e-32). With e^(−y0) = (1 + s)·2^k and x' = x·2^k near 1,
+/// x·e^(−y0) − 1 = (x' − 1) + x'·s: x' − 1 is exact, so nothing cancels near x = 1.
+fn ln_oracle(x: f64) -> Dd {
+    let y0 = x.ln();
+    let (k, s) = exp_parts(-y0);
+    // x·2^k in two exact steps (neither overflows nor underflows for a normal x).
+    let half = f64::from(k / 2);
+    let scaled = x * 2f64.powf(half) * 2f64.powf(f64::from(k) - half);
+    let t = Dd(scaled - 1.0, 0.0).add(s.mul(Dd(scaled, 0.0)));
+    Dd(y0, 0.0).add(t)
+}
+
+fn pow2(e: i32) -> f64 {
+    // 2^e for e in [-1022, 1023], exactly.
+    f64::from_bits(((e + 1023) as u64) << 52)
+}
+
+/// The error of `got` in ulps of the exact value `exact · 2^e`, measured at the scale of
+/// `exact` (so that no subnormal part loses the oracle's precision).
+fn ulps(got: f64, e: i32, exact: Dd) -> f64 {
+    // got·2^-e in two exact steps.
+    let half = e / 2;
+    let scaled = got * pow2(-half) * pow2(-(e - half));
+    let ulp = {
+        let a = exact.0.abs();
+        f64::from_bits(a.to_bits() + 1) - a
+    };
+    ((scaled - exact.0) - exact.1) / ulp
+}
+
+fn splitmix(state: &mut u64) -> u64 {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+fn uniform(state: &mut u64, lo: f64, hi: f64) -> f64 {
+    lo + (hi - lo) * ((splitmix(state) >> 11) as f64 / (1u64 << 53) as f64)
+}
+
+#[test]
+fn the_oracle_agrees_with_mpmath() {
+    let text = include_str!("reference/mpmath.txt");
+    let bits = |s: &str| f64::from_bits(u64::from_str_radix(s, 16).expect("hex bits"));
+    let mut count = 0;
+    for line in text.lines() {
+        let parts: Vec<&str> = line.split(' ').collect();
+        let (x, e, hi, lo) = (
+            bits(parts[1]),
+            parts[2].parse::<i32>().expect("e"),
+            bits(parts[3]),
+            bits(parts[4]),
+        );
+        let (oracle_e, oracle) = match parts[0] {
+            "exp" => exp_oracle(x),
+            _ => (0, ln_oracle(x)),
+        };
+        // The oracle's value scaled to the file's power: m·2^(k−e), exact.
+        let shift = pow2(oracle_e - e);
+        let (a, b) = (oracle.0 * shift, oracle.1 * shift);
+        // hi lies in [1, 2): the error is relative, and 1e-28 is 10^-12 of an ulp (the ten
+        // squarings multiply the series' double-double rounding, 2^-104, by about 2^10).
+        let error = ((a - hi) + (b - lo)).abs();
+        assert!(error <= 1e-28, "{line}: oracle off by {error:e}");
+        count += 1;
+    }
+    assert_eq!(count, 1_999);
+}
+
+/// Runs `f` on batches of `count` arguments drawn by `draw` and returns the largest error in
+/// ulps on each instruction set, with the argument where it occurs.
+fn worst(
+    count: usize,
+    mut draw: impl FnMut(&mut u64) -> f64,
+    f: fn(Isa, &mut [f64]),
+    oracle: fn(f64) -> (i32, Dd),
+) -> Vec<(Isa, f64, f64)> {
+    let isas = Isa::all_available();
+    let mut worst: Vec<(Isa, f64, f64)> = isas.iter().map(|&i| (i, 0.0, 0.0)).collect();
+    let mut state = 0x5EED;
+    let mut done = 0;
+    let mut args = vec![0.0; 4093];
+    let mut out = args.clone();
+    while done < count {
+        let len = args.len().min(count - done);
+        for a in &mut args[..len] {
+            *a = draw(&mut state);
+        }
+        let exact: Vec<(i32, Dd)> = args[..len].iter().map(|&x| oracle(x)).collect();
+        for (slot, &isa) in worst.iter_mut().zip(&isas) {
+            out[..len].copy_from_slice(&args[..len]);
+            f(isa, &mut out[..len]);
+            for ((&x, &got), &(e, m)) in args[..len].iter().zip(&out[..len]).zip(&exact) {
+                let u = ulps(got, e, m).abs();
+                if u.is_nan() || u > slot.1 {
+                    *slot = (isa, if u.is_nan() { f64::INFINITY } else { u }, x);
+                }
+            }
+        }
+        done += len;
+    }
+    worst
+}
+
+#[test]
+fn exp_is_within_one_ulp_at_ten_million_arguments() {
+    // 6·10^6 over the whole fast range, 3·10^6 over |x| ≤ 1 (the sinkage's and compaction's
+    // usual exponents), 10^6 at |x| ≤ 1e-8, where e^x − 1 is about x.
+    let mut n = 0u64;
+    let results = worst(
+        10_000_000,
+        |s| {
+            n += 1;
+            match n % 10 {
+                0 => uniform(s, -1e-8, 1e-8),
+                1..=3 => uniform(s, -1.0, 1.0),
+                _ => uniform(s, -708.0, 708.0),
+            }
+        },
+        bekker_batch::exp,
+        exp_oracle,
+    );
+    for (isa, ulp, x) in results {
+        println!("exp on {isa:?}: at most {ulp:.3} ulp (at x = {x:e})");
+        assert!(ulp <= 1.0, "exp on {isa:?}: {ulp} ulp at x = {x:e}");
+    }
+}
+
+#[test]
+fn ln_is_within_one_ulp_at_ten_million_arguments() {
+    // 5·10^6 over every binade of the normal numbers, 3·10^6 over [0.5, 2] and 2·10^6 within
+    // 1e-6 of 1 (where ln x is small and the reduction's cancellation would show).
+    let mut n = 0u64;
+    let results = worst(
+        10_000_000,
+        |s| {
+            n += 1;
+            match n % 10 {
+                0 | 1 => 1.0 + uniform(s, -1e-6, 1e-6),
+                2..=4 => uniform(s, 0.5, 2.0),
+                _ => uniform(s, 1.0, 2.0) * 2f64.powi((splitmix(s) % 2046) as i32 - 1022),
+            }
+        },
+        bekker_batch::ln,
+        |x| (0, ln_oracle(x)),
+    );
+    for (isa, ulp, x) in results {
+        println!("ln on {isa:?}: at most {ulp:.3} ulp (at x = {x:e})");
+        assert!(ulp <= 1.0, "ln on {isa:?}: {ulp} ulp at x = {x:e}");
+    }
+}
+
+#[test]
+fn outside_the_fast_range_every_lane_is_std_s() {
+    let exp_args = [
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        708.000_000_000_1,
+        709.78,
+        710.0,
+        -708.1,
+        -745.0,
+        -745.2,
+        -1e300,
+        1e300,
+    ];
+    let ln_args = [
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        0.0,
+        -0.0,
+        -1.0,
+        -f64::MIN_POSITIVE,
+        5e-324,
+        1e-310,
+        f64::MIN_POSITIVE * 0.999,
+    ];
+    for isa in Isa::all_available() {
+        // Each special value in each lane position, beside ordinary lanes.
+        for (args, f, reference) in [
+            (
+                &exp_args[..],
+                bekker_batch::exp as fn(Isa, &mut [f64]),
+                f64::exp as fn(f64) -> f64,
+            ),
+            (&ln_args[..], bekker_batch::ln, f64::ln),
+        ] {
+            for &special in args {
+                for position in 0..5 {
+                    let mut lanes = [0.5, 1.5, 2.5, 3.5, 4.5];
+                    lanes[position] = special;
+                    let expected: Vec<f64> = lanes.iter().map(|&x| reference(x)).collect();
+                    f(isa, &mut lanes);
+                    let got = lanes[position];
+                    let want = expected[position];
+                    assert!(
+                        got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
+                        "{isa:?} at {special:e}: {got:e} where std gives {want:e}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn exact_points_are_exact() {
+    // e^0 = 1 and ln 1 = 0 exactly (the reductions give r = 0 and f = 0), and ln 2^k = k·ln 2
+    // to within an ulp.
+    for isa in Isa::all_available() {
+        let mut v = [0.0, -0.0];
+        bekker_batch::exp(isa, &mut v);
+        assert_eq!(v, [1.0, 1.0]);
+        let mut v = [1.0];
+        bekker_batch::ln(isa, &mut v);
+        assert_eq!(v[0], 0.0);
+        let mut powers: Vec<f64> = (-1022..=1023).map(pow2).collect();
+        bekker_batch::ln(isa, &mut powers);
+        for (k, got) in (-1022..=1023).zip(powers) {
+            let exact = f64::from(k) * std::f64::consts::LN_2;
+            assert!(
+                (got - exact).abs() <= exact.abs() * f64::EPSILON,
+                "ln 2^{k} = {got}"
+            );
+        }
+    }
+}
+
+#[test]
+fn every_length_is_covered_including_the_tail() {
+    // Lengths 0 to 9 cover an empty slice, partial chunks and chunks plus a tail.
+    for isa in Isa::all_available() {
+        for len in 0..10 {
+            let args: Vec<f64> = (0..len).map(|i| 0.3 * f64::from(i as u32) - 1.0).collect();
+            let mut e = args.clone();
+            bekker_batch::exp(isa, &mut e);
+            let mut l: Vec<f64> = args.iter().map(|x| x.abs() + 0.1).collect();
+            let l_args = l.clone();
+            bekker_batch::ln(isa, &mut l);
+            for i in 0..len {
+                assert!((e[i] - args[i].exp()).abs() <= 2.0 * f64::EPSILON * e[i]);
+                assert!(
+                    (l[i] - l_args[i].ln()).abs() <= 2.0 * f64::EPSILON * l[i].abs().max(1e-300)
+                );
+            }
+        }
+    }
+}

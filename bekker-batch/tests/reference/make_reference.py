@@ -1,0 +1,58 @@
+#!/usr/bin/env python3
+"""Writes mpmath.txt: exp and ln at 2,000 arguments, to 200 bits, as double-double pairs.
+
+The accuracy test of the vector math (tests/math.rs) measures its error at 10^7 arguments
+against a double-double oracle written in the test; this file checks that oracle against
+mpmath, an independent arbitrary-precision library, so that the oracle itself is proven.
+Each line: the function, the bit pattern (16 hex digits) of the argument x, a power e, and
+the bit patterns of hi and lo, where f(x) = (hi + lo)·2^e with hi in [1, 2) the nearest double
+to f(x)·2^-e and lo the nearest double to the rest (scaled so that lo is never subnormal:
+e^x reaches 1e-307).
+
+Run from this folder: python3 make_reference.py > mpmath.txt (mpmath 1.3 from PyPI).
+"""
+import random
+import struct
+
+import mpmath
+
+mpmath.mp.prec = 200
+
+
+def bits(x: float) -> str:
+    return struct.pack(">d", x).hex()
+
+
+def arguments(rng: random.Random):
+    """Arguments spanning the domains the rows use, for each function."""
+    exp_args = [rng.uniform(-708.0, 708.0) for _ in range(600)]
+    exp_args += [rng.uniform(-1.0, 1.0) for _ in range(200)]
+    exp_args += [rng.uniform(-1e-8, 1e-8) for _ in range(100)]
+    exp_args += [(k + 0.5) * 0.6931471805599453 for k in range(-50, 50)]
+    ln_args = [rng.uniform(0.0, 1.0) * 2.0 ** rng.randint(-1021, 1023) for _ in range(600)]
+    ln_args += [rng.uniform(0.5, 2.0) for _ in range(200)]
+    ln_args += [1.0 + rng.uniform(-1e-6, 1e-6) for _ in range(100)]
+    ln_args += [rng.uniform(0.7, 1.42) for _ in range(100)]
+    return exp_args, [x for x in ln_args if x >= 2.0 ** -1022]
+
+
+def main() -> None:
+    exp_args, ln_args = arguments(random.Random(20261216))
+    for name, f, args in (("exp", mpmath.exp, exp_args), ("ln", mpmath.log, ln_args)):
+        for x in args:
+            exact = f(mpmath.mpf(x))
+            if exact == 0:
+                continue
+            e = int(mpmath.floor(mpmath.log(abs(exact), 2)))
+            scaled = exact / mpmath.mpf(2) ** e
+            if abs(scaled) >= 2:
+                e, scaled = e + 1, scaled / 2
+            elif abs(scaled) < 1:
+                e, scaled = e - 1, scaled * 2
+            hi = float(scaled)
+            lo = float(scaled - mpmath.mpf(hi))
+            print(name, bits(x), e, bits(hi), bits(lo))
+
+
+if __name__ == "__main__":
+    main()
