@@ -1,7 +1,7 @@
 //! The batch kernel's cost per lane beside std's scalar functions, on every instruction set
 //! this CPU has: `cargo bench -p bekker-batch`.
 
-use bekker_batch::{Compaction, Isa, Loading, LoadingSpec, RowLanes, SoilLanes, evaluate};
+use bekker_batch::{Compaction, Factors, Isa, Loading, LoadingSpec, RowLanes, SoilLanes, evaluate};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 
@@ -66,10 +66,11 @@ fn rows(c: &mut Criterion) {
         slope_deg: 0.0,
         internal_resistance: None,
         compaction: Compaction::Spreadsheet,
-        force_factor: 0.95,
-        mean_factor: 0.85,
-        janosi_factor: Some(0.7),
-        cone_depth: 1.0,
+        kinematics: Some(Factors {
+            force: 0.95,
+            mean: 0.85,
+            janosi: Some(0.7),
+        }),
     })
     .expect("valid loading");
     let kphi: Vec<f64> = (0..LANES)
@@ -87,6 +88,8 @@ fn rows(c: &mut Criterion) {
         kc: &kc,
         kphi: &kphi,
         n: &n,
+        cone_depth: 1.0,
+        cone_terms: None,
     };
     let mut out = RowLanes::default();
     let mut group = c.benchmark_group("rows");

@@ -36,11 +36,11 @@
 //! let loading = Loading::new(LoadingSpec {
 //!     width: 3.0, length: 25.0, count: 2, grouser_height: 2.0, weight: 900.0,
 //!     slope_deg: 0.0, internal_resistance: None, compaction: Compaction::Spreadsheet,
-//!     force_factor: 0.95, mean_factor: 0.85, janosi_factor: None, cone_depth: 1.0,
+//!     kinematics: None,
 //! })?;
 //! let soils = SoilLanes {
 //!     cohesion: &[0.2, 0.2], friction_angle_deg: &[30.0, 30.0], kc: &[20.0, 20.0],
-//!     kphi: &[3.0, 1.0], n: &[0.9, 0.9],
+//!     kphi: &[3.0, 1.0], n: &[0.9, 0.9], cone_depth: 1.0, cone_terms: None,
 //! };
 //! let mut rows = RowLanes::default();
 //! evaluate(Isa::best(), &loading, &soils, &mut rows)?;
@@ -54,14 +54,15 @@
 
 mod error;
 mod isa;
+mod lane;
 mod loading;
 mod math;
 mod rows;
 
 pub use error::BatchError;
 pub use isa::Isa;
-pub use loading::{Compaction, Loading, LoadingSpec};
-pub use rows::{RowLanes, SoilLanes, evaluate, validate};
+pub use loading::{Compaction, Factors, Loading, LoadingSpec};
+pub use rows::{LaneRows, RowLanes, SoilLanes, evaluate, evaluate_one, validate};
 
 /// e^x of every value, in place, on `isa` (where the CPU has it): at most 1 ulp from the
 /// exact value for |x| ≤ 708, std's `exp` outside that range (overflow to infinity,

@@ -32,17 +32,23 @@ pub struct LoadingSpec {
     pub internal_resistance: Option<f64>,
     /// The form of the compaction resistance.
     pub compaction: Compaction,
-    /// τ/τmax at S = i·x (eq. 10), dimensionless, in [0, 1]: the shear curve's factor at the
-    /// operating slip and x (`bekker_shear::ShearCurve::normalized_at`).
-    pub force_factor: f64,
-    /// The mean of τ/τmax over the contact (eq. 18 over τmax·A), dimensionless, in [0, 1]
+    /// The shear curve's factors at the operating slip and x, for the tractive and Janosi
+    /// rows (None leaves those rows out: a caller that combines them with many slips itself).
+    pub kinematics: Option<Factors>,
+}
+
+/// The dimensionless factors of the shear curve at one slip and x that the tractive and
+/// Janosi rows multiply.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Factors {
+    /// τ/τmax at S = i·x (eq. 10), in [0, 1] (`bekker_shear::ShearCurve::normalized_at`).
+    pub force: f64,
+    /// The mean of τ/τmax over the contact (eq. 18 over τmax·A), in [0, 1]
     /// (`bekker_shear::ShearCurve::mean_normalized_at`).
-    pub mean_factor: f64,
-    /// Janosi's factor 1 − (1 − e^(−t))/t at t = i·l/K, dimensionless, in [0, 1], when the
-    /// soil has a K (`bekker_soil::janosi_factor`).
-    pub janosi_factor: Option<f64>,
-    /// Depth of the cone index (eq. 25), in, ≥ 0.
-    pub cone_depth: f64,
+    pub mean: f64,
+    /// Janosi's factor 1 − (1 − e^(−t))/t at t = i·l/K, in [0, 1], when the soil has a K
+    /// (`bekker_soil::janosi_factor`).
+    pub janosi: Option<f64>,
 }
 
 /// A validated [`LoadingSpec`] with what every lane reads of it computed once: the contact
@@ -92,6 +98,19 @@ fn check(
     }
 }
 
+fn check_kinematics(kinematics: Option<Factors>) -> Result<(), BatchError> {
+    if let Some(k) = kinematics {
+        for (field, value) in [
+            ("kinematics.force", k.force),
+            ("kinematics.mean", k.mean),
+            ("kinematics.janosi", k.janosi.unwrap_or(0.0)),
+        ] {
+            check(field, value, (0.0..=1.0).contains(&value), "[0, 1]")?;
+        }
+    }
+    Ok(())
+}
+
 impl Loading {
     /// Validates `spec`; the error names the first value out of range.
     ///
@@ -100,7 +119,7 @@ impl Loading {
     /// let spec = LoadingSpec {
     ///     width: 3.0, length: 25.0, count: 2, grouser_height: 2.0, weight: 900.0,
     ///     slope_deg: 0.0, internal_resistance: None, compaction: Compaction::Spreadsheet,
-    ///     force_factor: 0.9, mean_factor: 0.8, janosi_factor: None, cone_depth: 1.0,
+    ///     kinematics: None,
     /// };
     /// let loading = Loading::new(spec)?;
     /// assert_eq!(loading.contact_area(), 150.0);
@@ -130,19 +149,7 @@ impl Loading {
             internal >= 0.0,
             "[0, inf)",
         )?;
-        for (field, value) in [
-            ("kinematics.force_factor", s.force_factor),
-            ("kinematics.mean_factor", s.mean_factor),
-            ("kinematics.janosi_factor", s.janosi_factor.unwrap_or(0.0)),
-        ] {
-            check(field, value, (0.0..=1.0).contains(&value), "[0, 1]")?;
-        }
-        check(
-            "soil.cone_depth",
-            s.cone_depth,
-            s.cone_depth >= 0.0,
-            "[0, inf) in",
-        )?;
+        check_kinematics(s.kinematics)?;
         Ok(Loading::prepared(spec))
     }
 
@@ -179,6 +186,16 @@ impl Loading {
         }
     }
 
+    /// The same loading with other kinematic factors (validated as [`Loading::new`] does),
+    /// without computing its logarithms again: a caller that evaluates one vehicle at many
+    /// slips.
+    pub fn with_kinematics(&self, kinematics: Option<Factors>) -> Result<Loading, BatchError> {
+        check_kinematics(kinematics)?;
+        let mut loading = *self;
+        loading.spec.kinematics = kinematics;
+        Ok(loading)
+    }
+
     /// The inputs.
     pub fn spec(&self) -> &LoadingSpec {
         &self.spec
@@ -187,6 +204,11 @@ impl Loading {
     /// The contact area A = N·b·l, in².
     pub fn contact_area(&self) -> f64 {
         self.area
+    }
+
+    /// The weight the soil carries, W·cos θ, lb.
+    pub fn soil_weight(&self) -> f64 {
+        self.soil_weight
     }
 
     /// The ground pressure W·cos θ / A, psi.

@@ -163,6 +163,28 @@ pub(crate) fn ln_into<const FMA: bool>(x: &[f64], out: &mut [f64]) {
     }
 }
 
+/// e^x of one value: the polynomial of [`exp_into`] in its fast range, std's exp outside it
+/// (the same bits as a lane of [`exp_into`]).
+#[inline(always)]
+pub(crate) fn exp_one<const FMA: bool>(x: f64) -> f64 {
+    if x.abs() <= EXP_FAST {
+        exp_fast::<FMA>(x)
+    } else {
+        x.exp()
+    }
+}
+
+/// ln x of one value: the polynomial of [`ln_into`] in its fast range, std's ln outside it
+/// (the same bits as a lane of [`ln_into`]).
+#[inline(always)]
+pub(crate) fn ln_one<const FMA: bool>(x: f64) -> f64 {
+    if (f64::MIN_POSITIVE..=f64::MAX).contains(&x) {
+        ln_fast::<FMA>(x)
+    } else {
+        x.ln()
+    }
+}
+
 /// Replaces the values outside a function's fast range by std's.
 #[cold]
 #[inline(never)]

@@ -1,11 +1,12 @@
 //! The closed-form soil rows of one [`Loading`] over lanes of soils.
 
-use bekker_soil::{SoilInput, Thrust};
+use bekker_soil::{Soil, SoilInput};
 use bekker_wes::ConeTerms;
 
 use crate::isa::{Isa, Kernel, dispatch};
-use crate::math::{BLOCK, exp_into, ln_into};
-use crate::{BatchError, Compaction, Loading};
+use crate::lane;
+use crate::math::{BLOCK, exp_into, exp_one, ln_into, ln_one};
+use crate::{BatchError, Loading};
 
 /// A batch of soils, one lane an index: structure of arrays, every slice as long as the
 /// first, in the crate's units.
@@ -21,14 +22,21 @@ pub struct SoilLanes<'a> {
     pub kphi: &'a [f64],
     /// Exponent of deformation n, > 0.
     pub n: &'a [f64],
+    /// Depth of the cone index (eq. 25), in, ≥ 0: the same for every lane.
+    pub cone_depth: f64,
+    /// The cone index's integrals for one n at `cone_depth`, when the caller has them (a
+    /// sweep over kc and kφ, a report): a lane of that n uses them, any other computes its
+    /// own (once a change of n).
+    pub cone_terms: Option<&'a ConeTerms>,
 }
 
 /// The closed-form rows of every lane, one vector a row (structure of arrays). Reused
 /// across batches, it allocates only when a batch is longer than every one before.
 ///
 /// A lane whose rows are not all finite (an overflow the scalar report refuses with
-/// `SoilError::Overflow` or `NotFinite`) has `finite[lane] == false`; its values are then
-/// whatever the arithmetic gave and are not to be used.
+/// `SoilError::Overflow` or `NotFinite`), or whose plate modulus kc/b + kφ overflows, has
+/// `finite[lane] == false`; its values are then whatever the arithmetic gave and are not to
+/// be used.
 #[derive(Debug, Clone, Default)]
 pub struct RowLanes {
     /// Soil thrust from cohesion, A·c (eq. 19), lb.
@@ -54,6 +62,9 @@ pub struct RowLanes {
     pub dp_grouser_per_weight: Vec<f64>,
     /// Janosi's cone index of the soil (eq. 25), psi.
     pub cone_index: Vec<f64>,
+    /// The rows below are empty where the loading has no kinematic factors, and the Janosi
+    /// rows where those have no Janosi factor.
+    ///
     /// Tractive force τmax·τ/τmax at i·x (eq. 16), psi.
     pub tractive_force: Vec<f64>,
     /// Tractive effort, the mean of τ over the contact (eq. 18), psi.
@@ -62,9 +73,9 @@ pub struct RowLanes {
     pub drawbar_pull_tractive: Vec<f64>,
     /// That over the weight, dimensionless.
     pub dp_tractive_per_weight: Vec<f64>,
-    /// Janosi's thrust H·j, lb (empty without a Janosi factor).
+    /// Janosi's thrust H·j, lb.
     pub thrust_janosi: Vec<f64>,
-    /// Drawbar pull from Janosi's thrust, lb (empty without a Janosi factor).
+    /// Drawbar pull from Janosi's thrust, lb.
     pub drawbar_pull_janosi: Vec<f64>,
     /// Whether every row of the lane is finite.
     pub finite: Vec<bool>,
@@ -72,8 +83,21 @@ pub struct RowLanes {
     scratch: Vec<f64>,
 }
 
-/// The number of rows a lane gives with a Janosi factor.
+/// The number of rows a lane gives with kinematic factors and a Janosi factor.
 const ROWS: usize = 17;
+
+/// Which of the [`ROWS`] rows `loading` gives: the first 11 always, the tractive ones with
+/// kinematic factors, Janosi's with a Janosi factor.
+fn present_rows(loading: &Loading) -> [bool; ROWS] {
+    let kinematics = loading.spec.kinematics;
+    let tractive = kinematics.is_some();
+    let janosi = kinematics.is_some_and(|k| k.janosi.is_some());
+    std::array::from_fn(|i| match i {
+        0..=10 => true,
+        11..=14 => tractive,
+        _ => janosi,
+    })
+}
 
 impl RowLanes {
     /// The rows' vectors in declaration order, and the lanes' finiteness.
@@ -102,13 +126,47 @@ impl RowLanes {
         )
     }
 
-    /// Sizes every row for `lanes` (the Janosi rows for none when `janosi` is false).
-    fn size(&mut self, lanes: usize, janosi: bool) {
+    /// Sizes every row for `lanes` (the rows `loading` does not give for none).
+    fn size(&mut self, lanes: usize, loading: &Loading) {
+        let present = present_rows(loading);
         let (rows, finite) = self.vectors();
-        for (i, row) in rows.into_iter().enumerate() {
-            row.resize(if i >= ROWS - 2 && !janosi { 0 } else { lanes }, 0.0);
+        for (row, present) in rows.into_iter().zip(present) {
+            row.resize(if present { lanes } else { 0 }, 0.0);
         }
         finite.resize(lanes, false);
+    }
+
+    /// The rows of lane `i` of the last batch, as [`evaluate_one`] gives them; None past the
+    /// batch's end.
+    pub fn lane(&self, i: usize) -> Option<LaneRows> {
+        let finite = *self.finite.get(i)?;
+        let at = |row: &[f64]| row.get(i).copied();
+        let tractive = match (
+            at(&self.tractive_force),
+            at(&self.tractive_effort),
+            at(&self.drawbar_pull_tractive),
+            at(&self.dp_tractive_per_weight),
+        ) {
+            (Some(a), Some(b), Some(c), Some(d)) => Some([a, b, c, d]),
+            _ => None,
+        };
+        let janosi = at(&self.thrust_janosi).zip(at(&self.drawbar_pull_janosi));
+        Some(LaneRows {
+            thrust_cohesion: self.thrust_cohesion[i],
+            thrust_friction: self.thrust_friction[i],
+            thrust_total: self.thrust_total[i],
+            soil_strength: self.soil_strength[i],
+            sinkage: self.sinkage[i],
+            compaction_resistance: self.compaction_resistance[i],
+            drawbar_pull: self.drawbar_pull[i],
+            dp_per_weight: self.dp_per_weight[i],
+            drawbar_pull_grouser: self.drawbar_pull_grouser[i],
+            dp_grouser_per_weight: self.dp_grouser_per_weight[i],
+            cone_index: self.cone_index[i],
+            tractive,
+            janosi: janosi.map(|(a, b)| [a, b]),
+            finite,
+        })
     }
 
     /// The number of lanes of the last batch.
@@ -137,6 +195,20 @@ fn fields<'a>(soils: &SoilLanes<'a>) -> [(&'static str, SoilInput, &'a [f64]); 5
     ]
 }
 
+/// Checks the batch's one cone depth.
+fn check_depth(depth: f64) -> Result<(), BatchError> {
+    let input = SoilInput::ConeDepth;
+    if input.contains(depth) {
+        Ok(())
+    } else {
+        Err(BatchError::Vehicle {
+            field: "soil.cone_depth",
+            value: depth,
+            allowed: "[0, inf) in",
+        })
+    }
+}
+
 /// Checks every lane of `soils` (lengths first, then each field over all lanes, then the
 /// moduli together) and returns the number of lanes; the error names the first bad lane.
 ///
@@ -144,7 +216,7 @@ fn fields<'a>(soils: &SoilLanes<'a>) -> [(&'static str, SoilInput, &'a [f64]); 5
 /// use bekker_batch::{SoilLanes, validate};
 /// let soils = SoilLanes {
 ///     cohesion: &[0.2, 0.2], friction_angle_deg: &[30.0, 95.0], kc: &[20.0, 20.0],
-///     kphi: &[3.0, 3.0], n: &[0.9, 0.9],
+///     kphi: &[3.0, 3.0], n: &[0.9, 0.9], cone_depth: 1.0, cone_terms: None,
 /// };
 /// let error = validate(&soils).unwrap_err();
 /// assert_eq!(error.to_string(), "soil.friction_angle_deg[1] = 95 is out of range: allowed [0, 90) degrees");
@@ -154,6 +226,7 @@ pub fn validate(soils: &SoilLanes<'_>) -> Result<usize, BatchError> {
 }
 
 fn validate_on(isa: Isa, soils: &SoilLanes<'_>) -> Result<usize, BatchError> {
+    check_depth(soils.cone_depth)?;
     let lanes = soils.cohesion.len();
     for (field, _, values) in fields(soils) {
         if values.len() != lanes {
@@ -214,11 +287,11 @@ impl Kernel for Validate<'_, '_> {
 /// let loading = Loading::new(LoadingSpec {
 ///     width: 3.0, length: 25.0, count: 2, grouser_height: 2.0, weight: 900.0,
 ///     slope_deg: 0.0, internal_resistance: None, compaction: Compaction::Spreadsheet,
-///     force_factor: 0.9, mean_factor: 0.8, janosi_factor: None, cone_depth: 1.0,
+///     kinematics: None,
 /// })?;
 /// let soils = SoilLanes {
 ///     cohesion: &[0.2, 0.0], friction_angle_deg: &[30.0, 30.0], kc: &[20.0, 20.0],
-///     kphi: &[3.0, 3.0], n: &[0.9, 0.9],
+///     kphi: &[3.0, 3.0], n: &[0.9, 0.9], cone_depth: 1.0, cone_terms: None,
 /// };
 /// let mut rows = RowLanes::default();
 /// evaluate(Isa::best(), &loading, &soils, &mut rows)?;
@@ -234,8 +307,7 @@ pub fn evaluate(
     out: &mut RowLanes,
 ) -> Result<(), BatchError> {
     let lanes = validate_on(isa, soils)?;
-    let janosi = loading.spec.janosi_factor.is_some();
-    out.size(lanes, janosi);
+    out.size(lanes, loading);
     dispatch(
         isa,
         RowsKernel {
@@ -245,6 +317,170 @@ pub fn evaluate(
         },
     );
     Ok(())
+}
+
+/// The closed-form rows of one soil: those of [`RowLanes`] for a batch of one lane.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LaneRows {
+    /// Soil thrust from cohesion, lb.
+    pub thrust_cohesion: f64,
+    /// Soil thrust from friction, lb.
+    pub thrust_friction: f64,
+    /// Soil thrust H, lb.
+    pub thrust_total: f64,
+    /// Soil strength τmax, psi.
+    pub soil_strength: f64,
+    /// Sinkage z, in.
+    pub sinkage: f64,
+    /// Compaction resistance Rc, lb.
+    pub compaction_resistance: f64,
+    /// Drawbar pull, lb.
+    pub drawbar_pull: f64,
+    /// Drawbar pull over the weight.
+    pub dp_per_weight: f64,
+    /// Drawbar pull from the grouser thrust, lb.
+    pub drawbar_pull_grouser: f64,
+    /// That over the weight.
+    pub dp_grouser_per_weight: f64,
+    /// The cone index, psi (NaN where its integrals overflow).
+    pub cone_index: f64,
+    /// With kinematic factors: the tractive force and effort (psi), the drawbar pull from
+    /// the tractive force (lb) and that over the weight.
+    pub tractive: Option<[f64; 4]>,
+    /// With a Janosi factor: Janosi's thrust and the drawbar pull from it, lb.
+    pub janosi: Option<[f64; 2]>,
+    /// Whether every row is finite.
+    pub finite: bool,
+}
+
+/// The closed-form rows of `loading` on one validated `soil` (its cone depth is the
+/// batch's), on `isa` where the CPU has it: the code of [`evaluate`] on a batch of one,
+/// without the validation a [`Soil`] has had and without allocating. `cone_terms`, when
+/// given for the soil's n and cone depth, saves computing its cone index's integrals.
+///
+/// ```
+/// use bekker_batch::{Compaction, Isa, Loading, LoadingSpec, evaluate_one};
+/// use bekker_soil::{Soil, SoilParams};
+/// let loading = Loading::new(LoadingSpec {
+///     width: 3.0, length: 25.0, count: 2, grouser_height: 2.0, weight: 900.0,
+///     slope_deg: 0.0, internal_resistance: None, compaction: Compaction::Spreadsheet,
+///     kinematics: None,
+/// })?;
+/// let soil = Soil::new(SoilParams {
+///     cohesion: 0.2, friction_angle_deg: 30.0, kc: 20.0, kphi: 3.0, n: 0.9, k1: 0.3,
+///     k2: 2.0, shear_modulus_k: None, unit_weight: None, cone_depth: 1.0,
+/// })?;
+/// let rows = evaluate_one(Isa::best(), &loading, &soil, None);
+/// assert!((rows.sinkage - 0.5886546290452669).abs() < 1e-12 && rows.tractive.is_none());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn evaluate_one(
+    isa: Isa,
+    loading: &Loading,
+    soil: &Soil,
+    cone_terms: Option<&ConeTerms>,
+) -> LaneRows {
+    dispatch(
+        isa,
+        OneKernel {
+            loading,
+            soil,
+            cone_terms,
+        },
+    )
+}
+
+struct OneKernel<'a> {
+    loading: &'a Loading,
+    soil: &'a Soil,
+    cone_terms: Option<&'a ConeTerms>,
+}
+
+impl Kernel for OneKernel<'_> {
+    type Output = LaneRows;
+
+    #[inline(always)]
+    fn run<const FMA: bool>(self) -> LaneRows {
+        let OneKernel {
+            loading,
+            soil,
+            cone_terms,
+        } = self;
+        let bevameter = soil.bevameter();
+        let (kc, kphi, n) = (bevameter.kc(), bevameter.kphi(), bevameter.n());
+        let (c, tan) = (
+            soil.mohr_coulomb().cohesion(),
+            soil.mohr_coulomb().friction().tan(),
+        );
+        let depth = soil.cone_depth();
+        let terms = match cone_terms {
+            Some(t) if t.n().to_bits() == n.to_bits() && t.depth().to_bits() == depth.to_bits() => {
+                Some(*t)
+            }
+            _ => ConeTerms::new(n, depth).ok(),
+        };
+        let cone_index = terms.map_or(f64::NAN, |t| t.cone_index_unchecked(kc, kphi));
+        let modulus = lane::modulus(loading, kc, kphi);
+        let ln_modulus = ln_one::<FMA>(modulus);
+        let [z, rc] = lane::exponents(loading, n, ln_modulus, bevameter.ln_n_plus_1());
+        let (z, rc) = (exp_one::<FMA>(z), exp_one::<FMA>(rc));
+        let [cohesion, friction, total, strength] = lane::thrust(loading, c, tan);
+        let (sinkage, resistance) = (lane::sinkage(loading, z), lane::resistance(loading, rc));
+        let w = loading.spec.weight;
+        let dp = lane::pull(loading, total, resistance);
+        let grouser = lane::grouser_pull(loading, [cohesion, friction, total], resistance);
+        let kinematics = loading.spec.kinematics;
+        let tractive = kinematics.map(|k| {
+            let force = strength * k.force;
+            let pull = lane::tractive_pull(loading, force, resistance);
+            [force, strength * k.mean, pull, pull / w]
+        });
+        let janosi = kinematics.and_then(|k| k.janosi).map(|j| {
+            let thrust = total * j;
+            [thrust, lane::pull(loading, thrust, resistance)]
+        });
+        let rows = [
+            cohesion,
+            friction,
+            total,
+            strength,
+            sinkage,
+            resistance,
+            dp,
+            dp / w,
+            grouser,
+            grouser / w,
+            cone_index,
+        ];
+        let extra = tractive
+            .into_iter()
+            .flatten()
+            .chain(janosi.into_iter().flatten());
+        // Σ v·0 is 0 exactly when every v is finite, as in the batch.
+        let finite = rows
+            .iter()
+            .copied()
+            .chain(extra)
+            .map(|v| v * 0.0)
+            .sum::<f64>()
+            == 0.0;
+        LaneRows {
+            thrust_cohesion: cohesion,
+            thrust_friction: friction,
+            thrust_total: total,
+            soil_strength: strength,
+            sinkage,
+            compaction_resistance: resistance,
+            drawbar_pull: dp,
+            dp_per_weight: dp / w,
+            drawbar_pull_grouser: grouser,
+            dp_grouser_per_weight: grouser / w,
+            cone_index,
+            tractive,
+            janosi,
+            finite,
+        }
+    }
 }
 
 /// tan φ and the cone index's integrals of the last lane, kept because a batch's lanes
@@ -260,15 +496,22 @@ struct Memo {
 }
 
 impl Memo {
-    fn new(depth: f64) -> Memo {
-        Memo {
+    /// An empty memo at a batch's cone depth, holding `terms` where they are for that depth.
+    fn new(depth: f64, terms: Option<&ConeTerms>) -> Memo {
+        let mut memo = Memo {
             phi_bits: u64::MAX,
             tan: f64::NAN,
             n_bits: u64::MAX,
             cone: None,
             ln_n1: f64::NAN,
             depth,
+        };
+        if let Some(terms) = terms.filter(|t| t.depth().to_bits() == depth.to_bits()) {
+            memo.n_bits = terms.n().to_bits();
+            memo.cone = Some(*terms);
+            memo.ln_n1 = (terms.n() + 1.0).ln();
         }
+        memo
     }
 
     #[inline(always)]
@@ -309,26 +552,45 @@ impl Kernel for RowsKernel<'_, '_> {
             out,
         } = self;
         let lanes = soils.cohesion.len();
-        let mut memo = Memo::new(loading.spec.cone_depth);
-        // The scratch space lives in `out` between batches, so that a small batch (a report
-        // is a batch of one) neither allocates nor clears a block's worth of stack.
+        let mut memo = Memo::new(soils.cone_depth, soils.cone_terms);
+        // The scratch space lives in `out` between batches, so that a small batch neither
+        // allocates nor clears a block's worth of stack.
         let mut buffer = std::mem::take(&mut out.scratch);
         let block = lanes.min(BLOCK);
         buffer.resize(SCRATCH * block, 0.0);
         let mut scratch = Scratch::new(&mut buffer, block);
         let mut start = 0;
         while start < lanes {
-            let end = (start + block).min(lanes);
-            scratch.block::<FMA>(loading, soils, start..end, &mut memo);
-            scratch.rows(loading, soils, out, start..end);
-            start = end;
+            let range = start..(start + block).min(lanes);
+            let (c, phi) = (
+                &soils.cohesion[range.clone()],
+                &soils.friction_angle_deg[range.clone()],
+            );
+            let (kc, kphi, n) = (
+                &soils.kc[range.clone()],
+                &soils.kphi[range.clone()],
+                &soils.n[range.clone()],
+            );
+            scratch.per_phi(phi, &mut memo);
+            scratch.per_n(n, kc, kphi, &mut memo);
+            scratch.exponentials::<FMA>(loading, kc, kphi, n);
+            let (vectors, finite) = out.vectors();
+            let rows = vectors.map(|v| {
+                if v.is_empty() {
+                    &mut v[..]
+                } else {
+                    &mut v[range.clone()]
+                }
+            });
+            scratch.rows(loading, c, rows, &mut finite[range.clone()]);
+            start = range.end;
         }
         out.scratch = buffer;
     }
 }
 
 /// The number of a block's intermediate vectors.
-const SCRATCH: usize = 8;
+const SCRATCH: usize = 9;
 
 /// A block's intermediate values, each a slice of the block's length.
 struct Scratch<'a> {
@@ -343,6 +605,8 @@ struct Scratch<'a> {
     /// The compaction's exponent, then the compaction resistance of the formula.
     compaction: &'a mut [f64],
     ln_modulus: &'a mut [f64],
+    /// kc/b + kφ, kept for the finiteness of the lane.
+    moduli: &'a mut [f64],
     /// The sums that tell whether a lane's rows are finite.
     sums: &'a mut [f64],
 }
@@ -356,7 +620,8 @@ impl<'a> Scratch<'a> {
         let (ln_n1, rest) = rest.split_at_mut(block);
         let (sinkage, rest) = rest.split_at_mut(block);
         let (compaction, rest) = rest.split_at_mut(block);
-        let (ln_modulus, sums) = rest.split_at_mut(block);
+        let (ln_modulus, rest) = rest.split_at_mut(block);
+        let (moduli, sums) = rest.split_at_mut(block);
         Scratch {
             tan,
             cone_index,
@@ -365,6 +630,7 @@ impl<'a> Scratch<'a> {
             sinkage,
             compaction,
             ln_modulus,
+            moduli,
             sums,
         }
     }
@@ -424,41 +690,28 @@ impl<'a> Scratch<'a> {
         }
     }
 
-    /// The block's tan φ, cone index, sinkage and compaction, each pass one loop over the
-    /// block's lanes.
+    /// The sinkage's and the compaction's exponentials of the block's lanes, each pass one
+    /// loop over them.
     #[inline(always)]
-    fn block<const FMA: bool>(
+    fn exponentials<const FMA: bool>(
         &mut self,
         loading: &Loading,
-        soils: &SoilLanes<'_>,
-        lanes: std::ops::Range<usize>,
-        memo: &mut Memo,
+        kc: &[f64],
+        kphi: &[f64],
+        n: &[f64],
     ) {
-        let len = lanes.len();
-        let (phi, kc) = (
-            &soils.friction_angle_deg[lanes.clone()],
-            &soils.kc[lanes.clone()],
-        );
-        let (kphi, n) = (&soils.kphi[lanes.clone()], &soils.n[lanes]);
-        self.per_phi(phi, memo);
-        self.per_n(n, kc, kphi, memo);
-        let b = loading.spec.width;
+        let len = n.len();
+        let (kc, kphi) = (&kc[..len], &kphi[..len]);
         let modulus = &mut self.modulus[..len];
         for i in 0..len {
-            modulus[i] = kc[i] / b + kphi[i];
+            modulus[i] = lane::modulus(loading, kc[i], kphi[i]);
         }
         ln_into::<FMA>(modulus, self.ln_modulus);
+        self.moduli[..len].copy_from_slice(modulus);
         let (sinkage, compaction) = (&mut self.sinkage[..len], &mut self.compaction[..len]);
         let (ln_modulus, ln_n1) = (&self.ln_modulus[..len], &self.ln_n1[..len]);
-        let ln_per_length = loading.ln_load - loading.ln_length;
         for i in 0..len {
-            let n = n[i];
-            // Eq. 22: z = exp((ln p − ln(kc/b + kφ))/n).
-            sinkage[i] = (loading.ln_pressure - ln_modulus[i]) / n;
-            // Eq. 23: (load/l)^((n+1)/n) / ((n+1)·(kc + b·kφ)^(1/n)), in logarithms, with
-            // ln(kc + b·kφ) = ln b + ln(kc/b + kφ).
-            let ln_stiffness = loading.ln_width + ln_modulus[i];
-            compaction[i] = (n + 1.0) / n * ln_per_length - ln_stiffness / n - ln_n1[i];
+            [sinkage[i], compaction[i]] = lane::exponents(loading, n[i], ln_modulus[i], ln_n1[i]);
         }
         self.modulus[..len].copy_from_slice(sinkage);
         exp_into::<FMA>(&self.modulus[..len], self.sinkage);
@@ -466,27 +719,24 @@ impl<'a> Scratch<'a> {
         exp_into::<FMA>(&self.modulus[..len], self.compaction);
     }
 
-    /// Writes the rows of the block's lanes: a few plain loops over contiguous values, which
-    /// LLVM vectorises.
+    /// Writes the rows of the block's lanes into `rows` (each as long as the block, or
+    /// empty where the loading does not give that row) and `finite`: a few plain loops over
+    /// contiguous values, which LLVM vectorises.
     #[inline(always)]
     fn rows(
         &mut self,
         loading: &Loading,
-        soils: &SoilLanes<'_>,
-        out: &mut RowLanes,
-        lanes: std::ops::Range<usize>,
+        c: &[f64],
+        rows: [&mut [f64]; ROWS],
+        finite: &mut [bool],
     ) {
-        let len = lanes.len();
-        let (spec, area, losses) = (&loading.spec, loading.area, loading.losses);
-        let (soil_weight, pressure, w) = (loading.soil_weight, loading.pressure, spec.weight);
-        let c = &soils.cohesion[lanes.clone()][..len];
+        let len = c.len();
+        let (spec, w) = (&loading.spec, loading.spec.weight);
         let (tan, z, rc) = (
             &self.tan[..len],
             &self.sinkage[..len],
             &self.compaction[..len],
         );
-        let (vectors, finite) = out.vectors();
-        // The Janosi rows are empty without a Janosi factor, and stay so.
         let [
             cohesion,
             friction,
@@ -505,56 +755,59 @@ impl<'a> Scratch<'a> {
             tractive_w,
             janosi_thrust,
             janosi_pull,
-        ] = vectors.map(|v| {
-            if v.is_empty() {
-                &mut v[..]
-            } else {
-                &mut v[lanes.clone()][..len]
-            }
-        });
+        ] = rows;
+        let [
+            cohesion,
+            friction,
+            total,
+            strength,
+            sinkage,
+            resistance,
+            dp,
+            dp_w,
+            grouser,
+            grouser_w,
+            cone,
+        ] = [
+            cohesion, friction, total, strength, sinkage, resistance, dp, dp_w, grouser, grouser_w,
+            cone,
+        ]
+        .map(|row| &mut row[..len]);
         for i in 0..len {
-            // Eq. 19: H = A·c + W·cos θ·tan φ; eq. 8: τmax = c + p·tan φ.
-            cohesion[i] = area * c[i];
-            friction[i] = soil_weight * tan[i];
-            total[i] = cohesion[i] + friction[i];
-            strength[i] = c[i] + pressure * tan[i];
+            [cohesion[i], friction[i], total[i], strength[i]] = lane::thrust(loading, c[i], tan[i]);
         }
-        // Eq. 23's load is 0 only for a vehicle the soil does not carry (no sinkage either).
-        let (loaded, count) = (soil_weight != 0.0, f64::from(spec.count));
         for i in 0..len {
-            sinkage[i] = if pressure == 0.0 { 0.0 } else { z[i] };
-            resistance[i] = match (loaded, spec.compaction) {
-                (false, _) => 0.0,
-                (true, Compaction::Spreadsheet) => rc[i],
-                (true, Compaction::PerTrack) => count * rc[i],
-            };
+            sinkage[i] = lane::sinkage(loading, z[i]);
+            resistance[i] = lane::resistance(loading, rc[i]);
         }
-        let (ratio, angle) = (loading.grouser_ratio, loading.grouser_angle);
         for i in 0..len {
-            dp[i] = total[i] - resistance[i] - losses;
+            dp[i] = lane::pull(loading, total[i], resistance[i]);
             dp_w[i] = dp[i] / w;
-            let thrust = Thrust {
-                cohesion: cohesion[i],
-                friction: friction[i],
-                total: total[i],
-            };
-            // Eq. 24.
-            grouser[i] = thrust.with_grousers(ratio, angle) - resistance[i] - losses;
+            let thrusts = [cohesion[i], friction[i], total[i]];
+            grouser[i] = lane::grouser_pull(loading, thrusts, resistance[i]);
             grouser_w[i] = grouser[i] / w;
-            force[i] = strength[i] * spec.force_factor;
-            effort[i] = strength[i] * spec.mean_factor;
-            tractive[i] = force[i] * area - resistance[i] - losses;
-            tractive_w[i] = tractive[i] / w;
         }
         cone.copy_from_slice(&self.cone_index[..len]);
-        if let Some(j) = spec.janosi_factor {
-            let (janosi_thrust, janosi_pull) = (&mut janosi_thrust[..len], &mut janosi_pull[..len]);
+        if let Some(k) = spec.kinematics {
+            let [force, effort, tractive, tractive_w] =
+                [&mut *force, &mut *effort, &mut *tractive, &mut *tractive_w]
+                    .map(|row| &mut row[..len]);
             for i in 0..len {
-                janosi_thrust[i] = total[i] * j;
-                janosi_pull[i] = janosi_thrust[i] - resistance[i] - losses;
+                force[i] = strength[i] * k.force;
+                effort[i] = strength[i] * k.mean;
+                tractive[i] = lane::tractive_pull(loading, force[i], resistance[i]);
+                tractive_w[i] = tractive[i] / w;
+            }
+            if let Some(j) = k.janosi {
+                let [janosi_thrust, janosi_pull] =
+                    [&mut *janosi_thrust, &mut *janosi_pull].map(|row| &mut row[..len]);
+                for i in 0..len {
+                    janosi_thrust[i] = total[i] * j;
+                    janosi_pull[i] = lane::pull(loading, janosi_thrust[i], resistance[i]);
+                }
             }
         }
-        let finite = &mut finite[lanes][..len];
+        let finite = &mut finite[..len];
         let rows = [
             &*cohesion,
             &*friction,
@@ -575,6 +828,11 @@ impl<'a> Scratch<'a> {
             &*janosi_pull,
         ];
         lanes_finite(finite, &rows, self.sums);
+        // A lane whose plate modulus kc/b + kφ is infinite has finite rows (its sinkage and
+        // compaction come out 0), which the model refuses all the same.
+        for (f, &m) in finite.iter_mut().zip(&self.moduli[..len]) {
+            *f &= m.is_finite();
+        }
     }
 }
 

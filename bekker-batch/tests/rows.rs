@@ -4,7 +4,8 @@
 //! the lane and the field.
 
 use bekker_batch::{
-    BatchError, Compaction, Isa, Loading, LoadingSpec, RowLanes, SoilLanes, evaluate,
+    BatchError, Compaction, Factors, Isa, Loading, LoadingSpec, RowLanes, SoilLanes, evaluate,
+    evaluate_one,
 };
 use bekker_soil::{Bevameter, Contact, Soil, SoilParams};
 use proptest::prelude::*;
@@ -31,10 +32,11 @@ fn spreadsheet_track() -> LoadingSpec {
         slope_deg: 0.0,
         internal_resistance: None,
         compaction: Compaction::Spreadsheet,
-        force_factor: 0.95,
-        mean_factor: 0.85,
-        janosi_factor: Some(0.6),
-        cone_depth: 1.0,
+        kinematics: Some(Factors {
+            force: 0.95,
+            mean: 0.85,
+            janosi: Some(0.6),
+        }),
     }
 }
 
@@ -46,6 +48,7 @@ struct Columns {
     kc: Vec<f64>,
     kphi: Vec<f64>,
     n: Vec<f64>,
+    depth: f64,
 }
 
 impl Columns {
@@ -57,6 +60,7 @@ impl Columns {
             kc: column(2),
             kphi: column(3),
             n: column(4),
+            depth: DEPTH,
         }
     }
 
@@ -67,13 +71,25 @@ impl Columns {
             kc: &self.kc,
             kphi: &self.kphi,
             n: &self.n,
+            cone_depth: self.depth,
+            cone_terms: None,
         }
     }
 }
 
+/// The cone depth of every batch here but the random ones, in.
+const DEPTH: f64 = 1.0;
+
 fn run(isa: Isa, spec: LoadingSpec, soils: &[[f64; 5]]) -> RowLanes {
+    run_at(isa, spec, soils, DEPTH)
+}
+
+fn run_at(isa: Isa, spec: LoadingSpec, soils: &[[f64; 5]], depth: f64) -> RowLanes {
     let loading = Loading::new(spec).expect("valid loading");
-    let columns = Columns::of(soils);
+    let columns = Columns {
+        depth,
+        ..Columns::of(soils)
+    };
     let mut out = RowLanes::default();
     evaluate(isa, &loading, &columns.lanes(), &mut out).expect("valid soils");
     out
@@ -93,11 +109,15 @@ fn lane(rows: &RowLanes, i: usize) -> Vec<f64> {
         rows.drawbar_pull_grouser[i],
         rows.dp_grouser_per_weight[i],
         rows.cone_index[i],
-        rows.tractive_force[i],
-        rows.tractive_effort[i],
-        rows.drawbar_pull_tractive[i],
-        rows.dp_tractive_per_weight[i],
     ];
+    if !rows.tractive_force.is_empty() {
+        v.extend([
+            rows.tractive_force[i],
+            rows.tractive_effort[i],
+            rows.drawbar_pull_tractive[i],
+            rows.dp_tractive_per_weight[i],
+        ]);
+    }
     if !rows.thrust_janosi.is_empty() {
         v.extend([rows.thrust_janosi[i], rows.drawbar_pull_janosi[i]]);
     }
@@ -214,20 +234,20 @@ prop_compose! {
         h in 0.0f64..5.0, slope in prop_oneof![Just(0.0), 0.0f64..89.9],
         internal in proptest::option::of(0.0f64..0.2), per_track in any::<bool>(),
         force in 0.0f64..=1.0, mean in 0.0f64..=1.0, janosi in proptest::option::of(0.0f64..=1.0),
-        depth in 0.0f64..10.0,
+        kinematic in any::<bool>(),
     ) -> LoadingSpec {
         LoadingSpec {
             width, length, count, grouser_height: h, weight, slope_deg: slope,
             internal_resistance: internal,
             compaction: if per_track { Compaction::PerTrack } else { Compaction::Spreadsheet },
-            force_factor: force, mean_factor: mean, janosi_factor: janosi, cone_depth: depth,
+            kinematics: kinematic.then_some(Factors { force, mean, janosi }),
         }
     }
 }
 
 /// The rows of one soil by the scalar functions of bekker-soil and bekker-wes (std's exp and
 /// ln), or None where one of them refuses it (an overflow).
-fn scalar(spec: &LoadingSpec, s: [f64; 5]) -> Option<Vec<f64>> {
+fn scalar(spec: &LoadingSpec, s: [f64; 5], depth: f64) -> Option<Vec<f64>> {
     let soil = Soil::new(SoilParams {
         cohesion: s[0],
         friction_angle_deg: s[1],
@@ -238,7 +258,7 @@ fn scalar(spec: &LoadingSpec, s: [f64; 5]) -> Option<Vec<f64>> {
         k2: 1.0,
         shear_modulus_k: None,
         unit_weight: None,
-        cone_depth: spec.cone_depth,
+        cone_depth: depth,
     })
     .ok()?;
     let theta = spec.slope_deg.to_radians();
@@ -270,8 +290,7 @@ fn scalar(spec: &LoadingSpec, s: [f64; 5]) -> Option<Vec<f64>> {
     let losses = spec.weight * sin + spec.internal_resistance.map_or(0.0, |f| f * spec.weight);
     let w = spec.weight;
     let grousers = soil.grouser_thrust(&contact, spec.grouser_height).ok()?;
-    let cone = bekker_wes::cone_index(bevameter, spec.cone_depth).ok()?;
-    let force = strength * spec.force_factor;
+    let cone = bekker_wes::cone_index(bevameter, depth).ok()?;
     let mut rows = vec![
         thrust.cohesion,
         thrust.friction,
@@ -284,13 +303,18 @@ fn scalar(spec: &LoadingSpec, s: [f64; 5]) -> Option<Vec<f64>> {
         grousers - rc - losses,
         (grousers - rc - losses) / w,
         cone,
-        force,
-        strength * spec.mean_factor,
-        force * area - rc - losses,
-        (force * area - rc - losses) / w,
     ];
-    if let Some(j) = spec.janosi_factor {
-        rows.extend([thrust.total * j, thrust.total * j - rc - losses]);
+    if let Some(k) = spec.kinematics {
+        let force = strength * k.force;
+        rows.extend([
+            force,
+            strength * k.mean,
+            force * area - rc - losses,
+            (force * area - rc - losses) / w,
+        ]);
+        if let Some(j) = k.janosi {
+            rows.extend([thrust.total * j, thrust.total * j - rc - losses]);
+        }
     }
     rows.iter().all(|v| v.is_finite()).then_some(rows)
 }
@@ -334,14 +358,14 @@ proptest! {
 
     #[test]
     fn every_lane_is_the_scalar_models_within_its_condition(
-        spec in loading(), soils in proptest::collection::vec(soil(), 1..40),
+        spec in loading(), soils in proptest::collection::vec(soil(), 1..40), depth in 0.0f64..10.0,
     ) {
         let soils: Vec<[f64; 5]> = soils.into_iter().filter(|s| s[2] != 0.0 || s[3] != 0.0).collect();
         prop_assume!(!soils.is_empty());
         for isa in Isa::all_available() {
-            let rows = run(isa, spec, &soils);
+            let rows = run_at(isa, spec, &soils, depth);
             for (i, &soil) in soils.iter().enumerate() {
-                match scalar(&spec, soil) {
+                match scalar(&spec, soil, depth) {
                     Some(expected) => {
                         prop_assert!(rows.finite[i], "{isa:?} lane {i} {soil:?}: flagged, scalar {expected:?}");
                         prop_assert!(agree(&spec, soil, &lane(&rows, i), &expected),
@@ -367,12 +391,31 @@ proptest! {
         for (isa, rows) in isas.iter().zip(&batches) {
             // Each lane alone (a batch of one: no memo carried over, no block shared) gives
             // the same bits as the lane inside the whole batch.
+            let same = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()));
             for i in (0..soils.len()).step_by(7) {
                 let alone = run(*isa, spec, &soils[i..=i]);
                 prop_assert_eq!(alone.finite[0], rows.finite[i]);
                 let (a, b) = (lane(&alone, 0), lane(rows, i));
-                prop_assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan())),
-                    "{:?} lane {}: {:?} alone, {:?} in the batch", isa, i, a, b);
+                prop_assert!(same(&a, &b), "{:?} lane {}: {:?} alone, {:?} in the batch", isa, i, a, b);
+                // evaluate_one on the validated soil gives the same bits, with and without
+                // the cone index's integrals given.
+                let soil = Soil::new(SoilParams {
+                    cohesion: soils[i][0], friction_angle_deg: soils[i][1], kc: soils[i][2],
+                    kphi: soils[i][3], n: soils[i][4], k1: 1.0, k2: 1.0, shear_modulus_k: None,
+                    unit_weight: None, cone_depth: DEPTH,
+                }).expect("valid");
+                let loading = Loading::new(spec).expect("valid");
+                let terms = bekker_wes::ConeTerms::new(soils[i][4], DEPTH).ok();
+                for given in [None, terms.as_ref()] {
+                    let one = evaluate_one(*isa, &loading, &soil, given);
+                    let mut v = vec![one.thrust_cohesion, one.thrust_friction, one.thrust_total,
+                        one.soil_strength, one.sinkage, one.compaction_resistance, one.drawbar_pull,
+                        one.dp_per_weight, one.drawbar_pull_grouser, one.dp_grouser_per_weight, one.cone_index];
+                    v.extend(one.tractive.into_iter().flatten());
+                    v.extend(one.janosi.into_iter().flatten());
+                    prop_assert_eq!(one.finite, rows.finite[i]);
+                    prop_assert!(same(&v, &b) && v.len() == b.len(), "{:?} lane {}: {:?} by evaluate_one, {:?} in the batch", isa, i, v, b);
+                }
             }
         }
         // The portable and the AVX2 builds agree to the accuracy bound on every finite lane.
@@ -420,6 +463,18 @@ fn a_bad_lane_is_named_by_index_and_field() {
     let error =
         evaluate(Isa::best(), &loading, &columns.lanes(), &mut out).expect_err("no strength");
     assert_eq!(error, BatchError::NoBearingStrength { lane: 1 });
+    let columns = Columns {
+        depth: -0.5,
+        ..Columns::of(&[good; 3])
+    };
+    let error = evaluate(Isa::best(), &loading, &columns.lanes(), &mut out).expect_err("depth");
+    assert!(matches!(
+        error,
+        BatchError::Vehicle {
+            field: "soil.cone_depth",
+            ..
+        }
+    ));
     let mut columns = Columns::of(&[good; 3]);
     columns.n.pop();
     let error = evaluate(Isa::best(), &loading, &columns.lanes(), &mut out).expect_err("length");
@@ -462,24 +517,25 @@ fn a_bad_vehicle_value_is_named() {
         ),
         (
             LoadingSpec {
-                force_factor: 1.5,
+                kinematics: Some(Factors {
+                    force: 1.5,
+                    mean: 0.5,
+                    janosi: None,
+                }),
                 ..spreadsheet_track()
             },
-            "kinematics.force_factor",
+            "kinematics.force",
         ),
         (
             LoadingSpec {
-                janosi_factor: Some(f64::NAN),
+                kinematics: Some(Factors {
+                    force: 0.5,
+                    mean: 0.5,
+                    janosi: Some(f64::NAN),
+                }),
                 ..spreadsheet_track()
             },
-            "kinematics.janosi_factor",
-        ),
-        (
-            LoadingSpec {
-                cone_depth: -0.5,
-                ..spreadsheet_track()
-            },
-            "soil.cone_depth",
+            "kinematics.janosi",
         ),
     ] {
         match Loading::new(spec) {

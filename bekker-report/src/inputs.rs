@@ -407,6 +407,11 @@ impl SoilFields {
         !self.fields.is_empty()
     }
 
+    /// The unit system of the values.
+    pub(crate) fn units(&self) -> UnitSystem {
+        self.units
+    }
+
     /// The soil's parameters `base` with the PATHs' `values`, converted to the internal
     /// system; n first, since kc and kφ convert from SI with the configuration's n.
     #[inline]

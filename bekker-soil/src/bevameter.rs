@@ -98,6 +98,12 @@ impl Bevameter {
         )
     }
 
+    /// ln(n + 1), which every compaction resistance divides by (as its exponential).
+    #[inline]
+    pub fn ln_n_plus_1(&self) -> f64 {
+        self.ln_n1
+    }
+
     /// Bekker's compaction resistance of one track or side of width `width` > 0 (in) and
     /// contact length `length` > 0 (in) carrying `load` ≥ 0 (lb):
     /// (load/l)^((n+1)/n) / ((n+1)·(kc + b·kφ)^(1/n)), in lb.

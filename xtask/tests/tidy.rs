@@ -214,6 +214,8 @@ fn only_the_model_composes_rows() {
         "cone_index(",
         "mobility_index(",
         "vehicle_cone_index(",
+        "bekker_batch::evaluate",
+        "evaluate_one(",
     ];
     let model = model_dir();
     let mut files = Vec::new();

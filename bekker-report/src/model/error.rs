@@ -1,5 +1,6 @@
 //! The model's errors: why a report could not be made, and what went wrong with one vehicle.
 
+use bekker_batch::BatchError;
 use bekker_shear::ShearError;
 use bekker_soil::SoilError;
 use bekker_vehicle::VehicleError;
@@ -60,6 +61,9 @@ pub enum VehicleProblem {
     /// A WES conversion refused its inputs.
     #[error(transparent)]
     Wes(#[from] WesError),
+    /// The batch kernel refused the vehicle's loading.
+    #[error(transparent)]
+    Batch(#[from] BatchError),
     /// An input that this vehicle's rows need is not given.
     #[error("{field} is missing: {reason}")]
     Missing {

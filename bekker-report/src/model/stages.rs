@@ -26,6 +26,10 @@
 //! report's own error, so a sweep skips exactly the configurations whose rows (of the row set
 //! it computes) the report refuses.
 
+use bekker_batch::{
+    BatchError, Compaction as BatchCompaction, Factors, Isa, LaneRows, Loading, LoadingSpec,
+    RowLanes, SoilLanes,
+};
 use bekker_shear::{PeakRule, ShearCurve, Slip};
 use bekker_soil::{Contact, RigidWheel, Soil, SoilError, SoilParams, WongReece, janosi_factor};
 use bekker_vehicle::{Kind, Vehicle, WesData};
@@ -62,6 +66,12 @@ impl SoilContext {
             soil,
             cone_terms,
         })
+    }
+
+    /// The cone index's integrals of the soil's n and cone depth, unless they overflow.
+    #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
+    pub(crate) fn cone_terms(&self) -> Option<&ConeTerms> {
+        self.cone_terms.as_ref().ok()
     }
 
     /// The soil's shear curve, with the operating point's peak rule.
@@ -187,15 +197,13 @@ fn finite(quantity: &'static str, value: f64) -> Result<f64, VehicleProblem> {
     }
 }
 
-/// What depends on kc, kφ and the footprint's width, length and count only.
+/// What depends on kc, kφ and the footprint's width, length and count only: the contact
+/// area, and the check that the plate modulus kc/b + kφ is finite (the batch kernel takes its
+/// logarithm).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Geometry {
     /// A = N·b·l, in².
     area: f64,
-    /// ln(kc/b + kφ).
-    ln_modulus: f64,
-    /// ln(kc + b·kφ).
-    ln_stiffness: f64,
 }
 
 impl Geometry {
@@ -204,15 +212,16 @@ impl Geometry {
         vehicle: &Vehicle,
     ) -> Result<Geometry, VehicleProblem> {
         let bevameter = context.soil.bevameter();
+        Geometry::of(bevameter.kc(), bevameter.kphi(), vehicle)
+    }
+
+    /// The geometry of moduli `kc` and `kphi` (a lane of a batch of soils).
+    pub(crate) fn of(kc: f64, kphi: f64, vehicle: &Vehicle) -> Result<Geometry, VehicleProblem> {
         let footprint = vehicle.footprint();
         let (b, l) = (footprint.width, footprint.length);
         let area = finite("contact_area", f64::from(footprint.count) * b * l)?;
-        let modulus = finite("modulus", bevameter.kc() / b + bevameter.kphi())?;
-        Ok(Geometry {
-            area,
-            ln_modulus: modulus.ln(),
-            ln_stiffness: (bevameter.kc() + b * bevameter.kphi()).ln(),
-        })
+        finite("modulus", kc / b + kphi)?;
+        Ok(Geometry { area })
     }
 }
 
@@ -271,6 +280,19 @@ impl Kinematics {
     }
 }
 
+impl Kinematics {
+    /// The factors the batch kernel multiplies for the tractive and Janosi rows: those that
+    /// [`Pulls`] multiplies, so that the kernel's pulls are the stages' to the bit.
+    #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
+    pub(crate) fn factors(&self) -> Factors {
+        Factors {
+            force: self.force,
+            mean: self.mean,
+            janosi: self.janosi,
+        }
+    }
+}
+
 /// The WES rows.
 #[derive(Debug, Clone, Copy)]
 struct Wes {
@@ -314,39 +336,65 @@ pub(crate) struct Load {
 }
 
 /// What the load takes from the vehicle and the operating point alone, whatever the soil:
-/// the WES rows, the grouser geometry of eq. 24 and the logarithms of the weight the soil
-/// carries and of the ground pressure. Computed once per vehicle by a caller that evaluates
-/// one vehicle on many soils.
+/// the WES rows and the batch kernel's [`Loading`] (the footprint, the weight on the slope, the
+/// logarithms and the grouser geometry its rows share). Computed once per vehicle by a caller
+/// that evaluates one vehicle on many soils.
 #[derive(Debug, Clone)]
 pub(crate) struct VehicleTerms {
     wes: Result<Option<Wes>, WesError>,
-    /// h/b.
-    grouser_ratio: f64,
-    /// arccot(h/b) = atan2(b, h), π/2 at h = 0.
-    grouser_angle: f64,
-    /// ln(W·cos θ), for the compaction of eq. 23 (−inf at W·cos θ = 0, where it is not used).
-    ln_soil_weight: f64,
-    /// ln(W·cos θ / A), for the sinkage of eq. 22 (not used at a zero pressure).
-    ln_pressure: f64,
-    /// ln l, for the compaction of eq. 23.
-    ln_length: f64,
+    loading: Result<Loading, BatchError>,
 }
 
 impl VehicleTerms {
+    /// The batch kernel's loading of the vehicle (which its validation accepts: every value
+    /// comes from a validated vehicle and operating point).
+    pub(crate) fn loading(&self) -> Result<&Loading, VehicleProblem> {
+        self.loading
+            .as_ref()
+            .map_err(|e| VehicleProblem::Batch(e.clone()))
+    }
+
+    /// What the report asks of a load of these terms beside its batch-kernel lane's
+    /// finiteness: None when it refuses every such load (a WES error, or a row of the
+    /// loading itself — contact area, ground pressure, grade or internal resistance — or of
+    /// the WES that is not finite); else the VCIs whose margins CI − VCI must be finite (a
+    /// sweep that tallies lanes without building their loads).
+    #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
+    pub(crate) fn acceptance(&self) -> Option<Option<[f64; 2]>> {
+        let loading = self.loading.as_ref().ok()?;
+        let own = [
+            loading.contact_area(),
+            loading.ground_pressure(),
+            loading.grade_resistance(),
+            loading.internal_resistance().unwrap_or(0.0),
+        ];
+        let wes = self.wes.as_ref().ok()?;
+        let w = wes.map_or([0.0; 3], |w| [w.mobility_index, w.vci1, w.vci50]);
+        own.iter()
+            .chain(&w)
+            .all(|v| v.is_finite())
+            .then_some(wes.map(|w| [w.vci1, w.vci50]))
+    }
+
     pub(crate) fn new(operating: &Operating, vehicle: &Vehicle) -> VehicleTerms {
         let footprint = vehicle.footprint();
-        let (b, l) = (footprint.width, footprint.length);
-        let h = vehicle.grouser_height();
-        // The same products as the load's, so that their logarithms are of the same values.
-        let soil_weight = vehicle.weight() * operating.slope_cos_sin().0;
-        let area = f64::from(footprint.count) * b * l;
+        let loading = Loading::new(LoadingSpec {
+            width: footprint.width,
+            length: footprint.length,
+            count: footprint.count,
+            grouser_height: vehicle.grouser_height(),
+            weight: vehicle.weight(),
+            slope_deg: operating.slope_deg(),
+            internal_resistance: vehicle.internal_resistance(),
+            compaction: match operating.compaction() {
+                Compaction::Spreadsheet => BatchCompaction::Spreadsheet,
+                Compaction::PerTrack => BatchCompaction::PerTrack,
+            },
+            kinematics: None,
+        });
         VehicleTerms {
             wes: VehicleTerms::wes(operating, vehicle),
-            grouser_ratio: h / b,
-            grouser_angle: b.atan2(h),
-            ln_soil_weight: soil_weight.ln(),
-            ln_pressure: (soil_weight / area).ln(),
-            ln_length: l.ln(),
+            loading,
         }
     }
 
@@ -377,6 +425,54 @@ impl VehicleTerms {
     }
 }
 
+/// Whether a load's rows on `operating` come from the batch kernel's lane alone: every row
+/// but Terzaghi's bearing capacity, which needs the soil as a whole.
+#[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
+pub(crate) fn lanes_suffice(operating: &Operating) -> bool {
+    !operating.bearing_capacity()
+}
+
+/// The batch kernel's rows of `terms`' loading over the lanes of `soils` into `rows`, with
+/// the tractive and Janosi rows of `kinematics` when given; false when the kernel refuses
+/// the batch (a lane out of range: a caller lays out valid soils only).
+#[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
+pub(crate) fn load_lanes(
+    terms: &VehicleTerms,
+    kinematics: Option<&Kinematics>,
+    soils: &SoilLanes<'_>,
+    rows: &mut RowLanes,
+) -> bool {
+    let loading = terms
+        .loading
+        .as_ref()
+        .ok()
+        .and_then(|l| l.with_kinematics(kinematics.map(Kinematics::factors)).ok());
+    loading
+        .is_some_and(|loading| bekker_batch::evaluate(Isa::best(), &loading, soils, rows).is_ok())
+}
+
+/// The overflow error of the first of a lane's load rows that is not finite, in the order
+/// the report checks them (the thrust, the strength, the compaction, the grousers, the cone
+/// index, the sinkage); None when those are finite (a later check names any other row).
+fn first_overflow(lane: &LaneRows, cone_index: &Result<f64, WesError>) -> Option<VehicleProblem> {
+    let overflow = |quantity| Some(VehicleProblem::Soil(SoilError::Overflow { quantity }));
+    let ordered = [
+        ("thrust_total", lane.thrust_total),
+        ("soil_strength", lane.soil_strength),
+        ("compaction_resistance", lane.compaction_resistance),
+        ("grouser_thrust", lane.drawbar_pull_grouser),
+    ];
+    if let Some((quantity, _)) = ordered.iter().find(|(_, v)| !v.is_finite()) {
+        return overflow(quantity);
+    }
+    if let Err(e) = cone_index {
+        return Some(VehicleProblem::Wes(e.clone()));
+    }
+    (!lane.sinkage.is_finite())
+        .then(|| overflow("sinkage"))
+        .flatten()
+}
+
 impl Load {
     /// Fails, as the report does, when a row would not be finite or the WES formulas refuse
     /// the vehicle.
@@ -400,106 +496,94 @@ impl Load {
         terms: &VehicleTerms,
     ) -> Result<Load, VehicleProblem> {
         let soil = &context.soil;
-        let bevameter = soil.bevameter();
-        let footprint = vehicle.footprint();
-        let b = footprint.width;
-        let weight = vehicle.weight();
-        let (cos, sin) = operating.slope_cos_sin();
-        // On a slope the soil carries W·cos θ and the vehicle must also lift W·sin θ.
-        let soil_weight = weight * cos;
-        let grade = weight * sin;
-        let area = geometry.area;
-        let c = soil.mohr_coulomb().cohesion();
-        let tan = soil.mohr_coulomb().friction().tan();
-        let pressure = finite("ground_pressure", soil_weight / area)?;
-        // Eq. 19: H = A·c + W·tan φ.
-        let friction = soil_weight * tan;
-        let cohesion = area * c;
-        let thrust = bekker_soil::Thrust {
-            cohesion,
-            friction,
-            total: finite("thrust_total", cohesion + friction)?,
-        };
-        // Eq. 8: τmax = c + p·tan φ.
-        let strength = finite("soil_strength", c + pressure * tan)?;
-        // Eq. 23 with its exponent restored, in logarithms so that it overflows only when the
-        // resistance itself does.
-        let compaction = |load: f64, ln_load: f64| {
-            if load == 0.0 {
-                0.0
-            } else {
-                bevameter.compaction_from_logs(ln_load, terms.ln_length, geometry.ln_stiffness)
+        // Eq. 19, 8, 22, 23 (exponent restored) and 24: the batch kernel's rows, a batch of
+        // one lane.
+        let lane =
+            bekker_batch::evaluate_one(Isa::best(), terms.loading()?, soil, context.cone_terms());
+        let bearing = |sinkage| {
+            if !operating.bearing_capacity() {
+                return Ok(None);
             }
-        };
-        let resistance = match operating.compaction() {
-            Compaction::Spreadsheet => finite(
-                "compaction_resistance",
-                compaction(soil_weight, terms.ln_soil_weight),
-            )?,
-            Compaction::PerTrack => {
-                let count = f64::from(footprint.count);
-                let one_load = soil_weight / count;
-                let one = finite("compaction_resistance", compaction(one_load, one_load.ln()))?;
-                finite("compaction_resistance", count * one)?
-            }
-        };
-        // Eq. 24, with arccot(h/b) = atan2(b, h), π/2 at h = 0.
-        let grousers = finite(
-            "grouser_thrust",
-            thrust.with_grousers(terms.grouser_ratio, terms.grouser_angle),
-        )?;
-        let cone_index = context.cone_index.clone()?;
-        // Eq. 22: z = (p/(kc/b + kφ))^(1/n).
-        let sinkage = if pressure == 0.0 {
-            0.0
-        } else {
-            finite(
-                "sinkage",
-                bevameter.sinkage_from_logs(terms.ln_pressure, geometry.ln_modulus),
-            )?
-        };
-        let wes = terms.wes.clone()?;
-        let internal = vehicle.internal_resistance().map(|f| f * weight);
-        let losses = grade + internal.unwrap_or(0.0);
-        let bearing = if operating.bearing_capacity() {
             let gamma = soil.unit_weight().ok_or(VehicleProblem::Missing {
                 field: "soil.unit_weight",
                 reason: "the bearing capacity needs the soil's unit weight (lb/in^3 or N/m^3)",
             })?;
-            Some(soil.bearing_capacity(b, sinkage, gamma, operating.n_gamma())?)
-        } else {
-            None
+            let b = vehicle.footprint().width;
+            Ok(Some(soil.bearing_capacity(
+                b,
+                sinkage,
+                gamma,
+                operating.n_gamma(),
+            )?))
         };
-        let drawbar_pull = thrust.total - resistance - losses;
+        Load::from_lane(
+            &context.cone_index,
+            vehicle,
+            geometry,
+            terms,
+            &lane,
+            &bearing,
+        )
+    }
+
+    /// The load of one lane of the batch kernel (`lane`: the rows of `terms`' loading on one
+    /// soil) with that soil's cone index and Terzaghi's `bearing` capacity at a sinkage
+    /// (None where it is not asked for); fails, as the report does, naming the first row that
+    /// is not finite.
+    pub(crate) fn from_lane(
+        cone_index: &Result<f64, WesError>,
+        vehicle: &Vehicle,
+        geometry: &Geometry,
+        terms: &VehicleTerms,
+        lane: &LaneRows,
+        bearing: &dyn Fn(f64) -> Result<Option<f64>, VehicleProblem>,
+    ) -> Result<Load, VehicleProblem> {
+        let loading = terms.loading()?;
+        let weight = vehicle.weight();
+        let grade = loading.grade_resistance();
+        let area = geometry.area;
+        let pressure = finite("ground_pressure", loading.ground_pressure())?;
+        if !lane.finite
+            && let Some(problem) = first_overflow(lane, cone_index)
+        {
+            return Err(problem);
+        }
+        let cone_index = cone_index.clone()?;
+        let (sinkage, resistance) = (lane.sinkage, lane.compaction_resistance);
+        let wes = terms.wes.clone()?;
+        let internal = loading.internal_resistance();
+        let losses = grade + internal.unwrap_or(0.0);
+        let bearing = bearing(sinkage)?;
         // With factors f, m, j at most K ≥ 1: |τmax·f|, |τmax·m| ≤ K·|τmax|·max(|A|, 1);
         // |τmax·f·A − Rc − losses| ≤ K·(|τmax|·max(|A|, 1) + |Rc| + |losses|), and over W
         // at most that over min(W, 1); |H·j| and |H·j − Rc − losses| ≤ K·(|H| + |Rc| +
         // |losses|). So every pull is at most K·B in magnitude, and rounding cannot carry a
         // value below 1e300 past f64::MAX.
-        let pull_bound = ((strength.abs() * area.abs().max(1.0)).max(thrust.total.abs())
+        let strength = lane.soil_strength;
+        let pull_bound = ((strength.abs() * area.abs().max(1.0)).max(lane.thrust_total.abs())
             + resistance.abs()
             + losses.abs())
             / weight.min(1.0);
         let load = Load {
             weight,
-            soil_weight,
+            soil_weight: loading.soil_weight(),
             area,
             cone_index,
             grade,
             internal,
             losses,
             bearing,
-            cohesion: thrust.cohesion,
-            friction: thrust.friction,
-            total: thrust.total,
+            cohesion: lane.thrust_cohesion,
+            friction: lane.thrust_friction,
+            total: lane.thrust_total,
             pressure,
             strength,
             sinkage,
             resistance,
-            drawbar_pull,
-            dp_per_weight: drawbar_pull / weight,
+            drawbar_pull: lane.drawbar_pull,
+            dp_per_weight: lane.dp_per_weight,
             pull_bound,
-            grouser_pull: grousers - resistance - losses,
+            grouser_pull: lane.drawbar_pull_grouser,
             wes,
         };
         if load.finite() {

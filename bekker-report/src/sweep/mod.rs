@@ -26,6 +26,7 @@ use crate::model::stages::{
 use crate::model::{Compaction, Operating, Row, Rows, Scenario, UnitSystem};
 use crate::render::csv_field;
 
+mod lanes;
 mod memo;
 
 use memo::{Stage, StagePlan};
@@ -427,7 +428,10 @@ fn feeds(path: &SweepPath, stage: StageKind) -> bool {
         SweepPath::Vehicle(_, VehicleField::Weight | VehicleField::GrouserHeight) => {
             matches!(stage, StageKind::Load | StageKind::Terms)
         }
-        SweepPath::Vehicle(_, VehicleField::InternalResistance) => stage == StageKind::Load,
+        // The batch kernel's loading, one of the terms, holds the internal resistance.
+        SweepPath::Vehicle(_, VehicleField::InternalResistance) => {
+            matches!(stage, StageKind::Load | StageKind::Terms)
+        }
         // The kinematics see the contact length and x, not the width.
         SweepPath::Vehicle(_, VehicleField::Width) => stage != StageKind::Kinematics,
         SweepPath::Vehicle(_, VehicleField::Length) => true,
@@ -878,6 +882,8 @@ impl Sweep {
         let mut soil: Option<SoilContext> = None;
         let mut operating = Some(scenario.operating);
         let mut rows = Rows::default();
+        // A vehicle's loads along an innermost soil axis the batch kernel reads, as one batch.
+        let mut batched = lanes::Batched::new(self, plan);
         // The innermost axis runs through segments of configurations in which no other value
         // changes. Without CSV lines (which go out configuration by configuration), and unless
         // the soil changes with it, each vehicle runs through a whole segment at a time.
@@ -885,6 +891,9 @@ impl Sweep {
         let inner_position = order.len().saturating_sub(1);
         let inner_path = inner.map(|a| &self.axes[a].path);
         let segments = !lines && inner_path.is_some_and(|p| !matches!(p, SweepPath::Soil(_)));
+        // Along an innermost soil axis the batch kernel reads, every vehicle staged, a segment
+        // is tallied from one batch a vehicle (its loads' soils are lanes).
+        let soil_segments = !lines && batched.is_some() && plan.vehicles.iter().all(|v| v.staged);
         let inner_operating = segments && matches!(inner_path, Some(SweepPath::Operating(_)));
         // The operating points along a segment of an operating axis.
         let mut operatings: Vec<Option<Operating>> = Vec::new();
@@ -921,7 +930,7 @@ impl Sweep {
                 operating = inputs::operating(units, scenario.operating, &self.paths, &values);
             }
             let first = inner.map_or(0, |a| index[a] as usize);
-            let length = if segments {
+            let length = if segments || (soil_segments && soil.is_some()) {
                 ((plan.inner_count - first) as u64).min(range.end - combo) as usize
             } else {
                 1
@@ -952,6 +961,33 @@ impl Sweep {
                 let now = &mut current[v];
                 let kernel = &mut kernels[v];
                 let tally = &mut tallies[v];
+                if length > 1
+                    && soil_segments
+                    && let (Some(batched), Some(context), Some(operating)) =
+                        (batched.as_mut(), context, operating.as_ref())
+                {
+                    if vehicle_plan.last.is_some_and(|last| last >= from) {
+                        now.mark_moved(from);
+                    }
+                    kernel.step(vehicle_plan, from);
+                    let span = (first, length);
+                    let segment = (&mut *tally, combo);
+                    batched.tally_segment(
+                        self,
+                        context,
+                        operating,
+                        vehicle_plan,
+                        kernel,
+                        now,
+                        &values,
+                        plan,
+                        span,
+                        segment,
+                    );
+                    // What the segment's steps of the innermost axis make stale.
+                    kernel.step(vehicle_plan, inner_position);
+                    continue;
+                }
                 // A steady vehicle takes the segment's first configuration here (where the
                 // outer axes moved) and the rest in two passes below.
                 let steady = vehicle_plan.steady && length > 1;
@@ -973,6 +1009,19 @@ impl Sweep {
                         continue;
                     };
                     let (dp, dpw) = if vehicle_plan.staged {
+                        if let Some(batched) = batched.as_mut() {
+                            batched.fill(
+                                self,
+                                context,
+                                operating,
+                                vehicle_plan,
+                                kernel,
+                                now,
+                                &values,
+                                plan,
+                                k,
+                            );
+                        }
                         let Some((load, pulls)) = self
                             .fill_stages(
                                 context,
@@ -1347,8 +1396,16 @@ diameter = 20
         /// The staged path gives the report's own rows, to the bit, and the same skips, GO
         /// counts and best configurations, in the CSV order and in the reordered one.
         #[test]
-        fn the_staged_path_is_the_reports_own(axes in axes(), janosi in any::<bool>(), split in 0.0f64..1.0) {
-            let sweep = Sweep::new(scenario(janosi), axes, false).unwrap();
+        fn the_staged_path_is_the_reports_own(
+            axes in axes(), janosi in any::<bool>(), split in 0.0f64..1.0, staged_only in any::<bool>(),
+        ) {
+            // Without the rover (the report's own path) every vehicle is staged, and an
+            // innermost soil axis the batch kernel reads is tallied a segment at a time.
+            let mut scenario = scenario(janosi);
+            if staged_only {
+                scenario.vehicles.retain(|v| v.name() != "rover");
+            }
+            let sweep = Sweep::new(scenario, axes, false).unwrap();
             let reference = Sweep { staged: false, ..sweep.clone() };
             let (staged_summary, staged_text) = csv(&sweep);
             let (reference_summary, reference_text) = csv(&reference);

@@ -1,0 +1,280 @@
+//! A vehicle's loads along the innermost axis as one batch of the batch kernel, when that
+//! axis is a soil value the kernel reads (c, φ, kc, kφ, n): the memo's slots for the axis's
+//! values are filled from one call instead of one evaluation each. A layer over the stages,
+//! never a computation of its own: each slot holds what `Load::with_terms` gives for its
+//! soil, to the bit (the batch kernel's lanes are its single lanes, `bekker-batch`'s tests),
+//! which the sweep's differential proptest checks end to end.
+
+use bekker_batch::{RowLanes, SoilLanes};
+use bekker_soil::{SoilInput, SoilParams};
+
+use super::{Current, Kernel, Plan, Sweep, Tally, VehiclePlan};
+use crate::inputs::{SoilField, SoilFields, SweepPath};
+use crate::model::stages::{
+    Geometry, Kinematics, Load, SoilContext, VehicleTerms, lanes_suffice, load_lanes,
+};
+use crate::model::{Operating, UnitSystem};
+
+/// The batch's inputs and rows, kept across segments so that nothing is allocated per
+/// segment once the first has run.
+pub(super) struct Batched {
+    /// The innermost axis and the soil field it sets.
+    axis: usize,
+    field: SoilField,
+    fields: SoilFields,
+    base: SoilParams,
+    values: Vec<f64>,
+    /// The lanes' soil values, and the slot (the innermost axis's index) of each lane.
+    cohesion: Vec<f64>,
+    phi: Vec<f64>,
+    kc: Vec<f64>,
+    kphi: Vec<f64>,
+    n: Vec<f64>,
+    slots: Vec<usize>,
+    /// The configuration and the innermost values `from..to` the lanes were laid out for:
+    /// every vehicle of a segment reads the same soils.
+    laid: Option<(u64, usize, usize)>,
+    rows: RowLanes,
+}
+
+impl Batched {
+    /// The batch of `sweep`, when its innermost axis (in `plan`'s order) is a soil value the
+    /// kernel reads and no row of the load needs the soil beyond it (Terzaghi's bearing
+    /// capacity does).
+    pub(super) fn new(sweep: &Sweep, plan: &Plan) -> Option<Batched> {
+        let axis = *plan.order.last()?;
+        let field = match sweep.axes[axis].path {
+            SweepPath::Soil(
+                field @ (SoilField::Cohesion
+                | SoilField::FrictionAngleDeg
+                | SoilField::Kc
+                | SoilField::Kphi
+                | SoilField::N),
+            ) => field,
+            _ => return None,
+        };
+        let scenario = &sweep.scenario;
+        lanes_suffice(&scenario.operating).then(|| Batched {
+            axis,
+            field,
+            fields: SoilFields::new(scenario.units, &sweep.paths),
+            base: scenario.soil.params(),
+            values: Vec::new(),
+            cohesion: Vec::new(),
+            phi: Vec::new(),
+            kc: Vec::new(),
+            kphi: Vec::new(),
+            n: Vec::new(),
+            slots: Vec::new(),
+            laid: None,
+            rows: RowLanes::default(),
+        })
+    }
+
+    /// Fills the load slots of the innermost axis's values from `first` to its last, for one
+    /// staged vehicle whose load keeps a slot per value, when the slot of `first` is empty
+    /// (the stage has just been invalidated). A value whose soil is invalid is left empty:
+    /// the sweep skips its configuration before it asks for the load.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn fill(
+        &mut self,
+        sweep: &Sweep,
+        context: &SoilContext,
+        operating: &Operating,
+        vehicle_plan: &VehiclePlan,
+        kernel: &mut Kernel,
+        now: &mut Current,
+        values: &[f64],
+        plan: &Plan,
+        first: usize,
+    ) {
+        let slot = vehicle_plan.load.slot(first);
+        if !(vehicle_plan.staged && vehicle_plan.load.inner) || kernel.load.filled(slot) {
+            return;
+        }
+        if !sweep.apply(now, values, plan) {
+            return;
+        }
+        let Kernel { terms, load, .. } = kernel;
+        let terms = terms.get(vehicle_plan.terms.slot(first), || {
+            Some(VehicleTerms::new(operating, &now.vehicle))
+        });
+        let Some(terms) = terms else {
+            return;
+        };
+        self.lay_out(sweep, values, (first, sweep.tables[self.axis].len()), None);
+        let soils = SoilLanes {
+            cohesion: &self.cohesion,
+            friction_angle_deg: &self.phi,
+            kc: &self.kc,
+            kphi: &self.kphi,
+            n: &self.n,
+            cone_depth: context.soil.cone_depth(),
+            cone_terms: context.cone_terms(),
+        };
+        if !load_lanes(terms, None, &soils, &mut self.rows) {
+            return;
+        }
+        let no_bearing = |_| Ok(None);
+        for (i, &slot) in self.slots.iter().enumerate() {
+            let value = self
+                .rows
+                .lane(i)
+                .filter(|lane| lane.finite)
+                .and_then(|lane| {
+                    let geometry = Geometry::of(self.kc[i], self.kphi[i], &now.vehicle).ok()?;
+                    let cone = Ok(lane.cone_index);
+                    Load::from_lane(&cone, &now.vehicle, &geometry, terms, &lane, &no_bearing).ok()
+                });
+            load.get(slot, || value);
+        }
+    }
+
+    /// Tallies one staged vehicle over a segment of the innermost axis, its values
+    /// `first..first + length` (configurations `combo..`), straight from one batch with the
+    /// kinematics' factors: no load is built and no soil but `context` (the segment's first,
+    /// whose shear curve, K and cone depth every value shares). A configuration counts
+    /// exactly when the report accepts it: its soil valid, its lane finite (every row the
+    /// lane gives, the pulls included, and the plate modulus) and the rows of the vehicle's
+    /// terms finite with its cone index.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn tally_segment(
+        &mut self,
+        sweep: &Sweep,
+        context: &SoilContext,
+        operating: &Operating,
+        vehicle_plan: &VehiclePlan,
+        kernel: &mut Kernel,
+        now: &mut Current,
+        values: &[f64],
+        plan: &Plan,
+        (first, length): (usize, usize),
+        (tally, combo): (&mut Tally, u64),
+    ) {
+        let skip_all = |tally: &mut Tally| tally.skipped += length as u64;
+        if !sweep.apply(now, values, plan) {
+            return skip_all(tally);
+        }
+        let Kernel {
+            terms, kinematics, ..
+        } = kernel;
+        let vehicle = &now.vehicle;
+        let Some(terms) = terms.get(vehicle_plan.terms.slot(first), || {
+            Some(VehicleTerms::new(operating, vehicle))
+        }) else {
+            return skip_all(tally);
+        };
+        let kinematics = kinematics.get(vehicle_plan.kinematics.slot(first), || {
+            Kinematics::new(context, operating, vehicle).ok()
+        });
+        let Some(kinematics) = kinematics else {
+            return skip_all(tally);
+        };
+        self.lay_out(sweep, values, (first, first + length), Some(combo));
+        let soils = SoilLanes {
+            cohesion: &self.cohesion,
+            friction_angle_deg: &self.phi,
+            kc: &self.kc,
+            kphi: &self.kphi,
+            n: &self.n,
+            cone_depth: context.soil.cone_depth(),
+            cone_terms: context.cone_terms(),
+        };
+        if !load_lanes(terms, Some(kinematics), &soils, &mut self.rows) {
+            return skip_all(tally);
+        }
+        let Some(vci) = terms.acceptance() else {
+            return skip_all(tally);
+        };
+        // The cone index is finite in a finite lane, and so are its margins unless they
+        // overflow.
+        let margins =
+            |cone: f64| vci.is_none_or(|[a, b]| (cone - a).is_finite() && (cone - b).is_finite());
+        let rows = &self.rows;
+        let mut lanes = self.slots.iter().enumerate().peekable();
+        for k in first..first + length {
+            let j = (k - first) as u64;
+            match lanes.next_if(|(_, slot)| **slot == k) {
+                Some((i, _)) if rows.finite[i] && margins(rows.cone_index[i]) => {
+                    tally.count(rows.drawbar_pull[i], rows.dp_per_weight[i], combo + j);
+                }
+                _ => tally.skipped += 1,
+            }
+        }
+    }
+
+    /// The lanes of the innermost axis's values `from..to` whose soil is valid, unless they
+    /// are laid out already for configuration `combo` (the segment's other vehicles).
+    fn lay_out(
+        &mut self,
+        sweep: &Sweep,
+        values: &[f64],
+        (from, to): (usize, usize),
+        combo: Option<u64>,
+    ) {
+        let key = combo.map(|c| (c, from, to));
+        if key.is_some() && key == self.laid {
+            return;
+        }
+        self.laid = key;
+        let lanes = [
+            &mut self.cohesion,
+            &mut self.phi,
+            &mut self.kc,
+            &mut self.kphi,
+            &mut self.n,
+        ];
+        for lane in lanes {
+            lane.clear();
+        }
+        self.slots.clear();
+        self.values.clear();
+        self.values.extend_from_slice(values);
+        let table = &sweep.tables[self.axis][from..to];
+        // In the internal system a value is the input itself: every lane is the segment's
+        // soil with the innermost axis's field set (in SI, kc and kφ convert with n, so each
+        // lane's soil is converted afresh).
+        let field = self.field;
+        let internal = self.fields.units() == UnitSystem::Imperial;
+        let segment = self.fields.params(self.base, &self.values);
+        for (slot, &value) in (from..).zip(table) {
+            let p = if internal {
+                let mut p = segment;
+                match field {
+                    SoilField::Cohesion => p.cohesion = value,
+                    SoilField::FrictionAngleDeg => p.friction_angle_deg = value,
+                    SoilField::Kc => p.kc = value,
+                    SoilField::Kphi => p.kphi = value,
+                    _ => p.n = value,
+                }
+                p
+            } else {
+                self.values[self.axis] = value;
+                self.fields.params(self.base, &self.values)
+            };
+            let lane = [p.cohesion, p.friction_angle_deg, p.kc, p.kphi, p.n];
+            let inputs = [
+                SoilInput::Cohesion,
+                SoilInput::FrictionAngleDeg,
+                SoilInput::Kc,
+                SoilInput::Kphi,
+                SoilInput::N,
+            ];
+            let valid = inputs.iter().zip(lane).all(|(input, v)| input.contains(v))
+                && !(p.kc == 0.0 && p.kphi == 0.0);
+            if valid {
+                let columns = [
+                    &mut self.cohesion,
+                    &mut self.phi,
+                    &mut self.kc,
+                    &mut self.kphi,
+                    &mut self.n,
+                ];
+                for (column, v) in columns.into_iter().zip(lane) {
+                    column.push(v);
+                }
+                self.slots.push(slot);
+            }
+        }
+    }
+}
