@@ -29,6 +29,25 @@ fn math(c: &mut Criterion) {
             }
         })
     });
+    // ln then exp on the same values, which return to themselves (to within an ulp or two,
+    // in the fast range of both): the functions' cost without a copy per iteration.
+    let mut round_trip = positive.clone();
+    group.bench_function("std ln then exp", |b| {
+        b.iter(|| {
+            for v in round_trip.iter_mut() {
+                *v = black_box(*v).ln().exp();
+            }
+        })
+    });
+    for isa in Isa::all_available() {
+        let id = BenchmarkId::new("ln then exp", format!("{isa:?}"));
+        group.bench_with_input(id, &isa, |b, &isa| {
+            b.iter(|| {
+                bekker_batch::ln(isa, black_box(&mut round_trip));
+                bekker_batch::exp(isa, black_box(&mut round_trip));
+            })
+        });
+    }
     for isa in Isa::all_available() {
         group.bench_with_input(
             BenchmarkId::new("exp", format!("{isa:?}")),

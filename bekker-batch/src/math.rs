@@ -200,6 +200,29 @@ fn outside(x: &[f64], out: &mut [f64], is_outside: fn(f64) -> bool, f: fn(f64) -
 /// runs at full vector speed, small enough for the first-level cache.
 pub(crate) const BLOCK: usize = 256;
 
+/// Applies a fast function in place where every value of a block is in its fast range (one
+/// pass to tell, one to compute, no copy), else value by value with the fallback.
+#[inline(always)]
+fn in_place(
+    values: &mut [f64],
+    inside: impl Fn(f64) -> bool,
+    fast: impl Fn(f64) -> f64,
+    one: impl Fn(f64) -> f64,
+) {
+    for block in values.chunks_mut(BLOCK) {
+        let all = block.iter().fold(true, |all, &v| all & inside(v));
+        if all {
+            for v in block.iter_mut() {
+                *v = fast(*v);
+            }
+        } else {
+            for v in block.iter_mut() {
+                *v = one(*v);
+            }
+        }
+    }
+}
+
 /// The kernel of [`crate::exp`].
 pub(crate) struct Exp<'a>(pub(crate) &'a mut [f64]);
 
@@ -208,12 +231,12 @@ impl crate::isa::Kernel for Exp<'_> {
 
     #[inline(always)]
     fn run<const FMA: bool>(self) {
-        let mut copy = [0.0; BLOCK];
-        for block in self.0.chunks_mut(BLOCK) {
-            let copy = &mut copy[..block.len()];
-            copy.copy_from_slice(block);
-            exp_into::<FMA>(copy, block);
-        }
+        in_place(
+            self.0,
+            |v| v.abs() <= EXP_FAST,
+            exp_fast::<FMA>,
+            exp_one::<FMA>,
+        );
     }
 }
 
@@ -225,11 +248,11 @@ impl crate::isa::Kernel for Ln<'_> {
 
     #[inline(always)]
     fn run<const FMA: bool>(self) {
-        let mut copy = [0.0; BLOCK];
-        for block in self.0.chunks_mut(BLOCK) {
-            let copy = &mut copy[..block.len()];
-            copy.copy_from_slice(block);
-            ln_into::<FMA>(copy, block);
-        }
+        in_place(
+            self.0,
+            |v| (f64::MIN_POSITIVE..=f64::MAX).contains(&v),
+            ln_fast::<FMA>,
+            ln_one::<FMA>,
+        );
     }
 }

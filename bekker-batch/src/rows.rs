@@ -590,23 +590,23 @@ impl Kernel for RowsKernel<'_, '_> {
 }
 
 /// The number of a block's intermediate vectors.
-const SCRATCH: usize = 9;
+const SCRATCH: usize = 10;
 
 /// A block's intermediate values, each a slice of the block's length.
 struct Scratch<'a> {
     tan: &'a mut [f64],
     cone_index: &'a mut [f64],
-    /// kc/b + kφ, then the exponents of the sinkage and the compaction in turn.
+    /// kc/b + kφ.
     modulus: &'a mut [f64],
     /// ln(n + 1).
     ln_n1: &'a mut [f64],
-    /// The sinkage's exponent, then the sinkage.
+    /// The exponents of the sinkage and of the compaction.
+    sink_arg: &'a mut [f64],
+    comp_arg: &'a mut [f64],
+    /// The sinkage, and the compaction resistance of the formula.
     sinkage: &'a mut [f64],
-    /// The compaction's exponent, then the compaction resistance of the formula.
     compaction: &'a mut [f64],
     ln_modulus: &'a mut [f64],
-    /// kc/b + kφ, kept for the finiteness of the lane.
-    moduli: &'a mut [f64],
     /// The sums that tell whether a lane's rows are finite.
     sums: &'a mut [f64],
 }
@@ -621,7 +621,8 @@ impl<'a> Scratch<'a> {
         let (sinkage, rest) = rest.split_at_mut(block);
         let (compaction, rest) = rest.split_at_mut(block);
         let (ln_modulus, rest) = rest.split_at_mut(block);
-        let (moduli, sums) = rest.split_at_mut(block);
+        let (sink_arg, rest) = rest.split_at_mut(block);
+        let (comp_arg, sums) = rest.split_at_mut(block);
         Scratch {
             tan,
             cone_index,
@@ -630,7 +631,8 @@ impl<'a> Scratch<'a> {
             sinkage,
             compaction,
             ln_modulus,
-            moduli,
+            sink_arg,
+            comp_arg,
             sums,
         }
     }
@@ -707,16 +709,13 @@ impl<'a> Scratch<'a> {
             modulus[i] = lane::modulus(loading, kc[i], kphi[i]);
         }
         ln_into::<FMA>(modulus, self.ln_modulus);
-        self.moduli[..len].copy_from_slice(modulus);
-        let (sinkage, compaction) = (&mut self.sinkage[..len], &mut self.compaction[..len]);
+        let (sink_arg, comp_arg) = (&mut self.sink_arg[..len], &mut self.comp_arg[..len]);
         let (ln_modulus, ln_n1) = (&self.ln_modulus[..len], &self.ln_n1[..len]);
         for i in 0..len {
-            [sinkage[i], compaction[i]] = lane::exponents(loading, n[i], ln_modulus[i], ln_n1[i]);
+            [sink_arg[i], comp_arg[i]] = lane::exponents(loading, n[i], ln_modulus[i], ln_n1[i]);
         }
-        self.modulus[..len].copy_from_slice(sinkage);
-        exp_into::<FMA>(&self.modulus[..len], self.sinkage);
-        self.modulus[..len].copy_from_slice(compaction);
-        exp_into::<FMA>(&self.modulus[..len], self.compaction);
+        exp_into::<FMA>(sink_arg, self.sinkage);
+        exp_into::<FMA>(comp_arg, self.compaction);
     }
 
     /// Writes the rows of the block's lanes into `rows` (each as long as the block, or
@@ -830,7 +829,7 @@ impl<'a> Scratch<'a> {
         lanes_finite(finite, &rows, self.sums);
         // A lane whose plate modulus kc/b + kφ is infinite has finite rows (its sinkage and
         // compaction come out 0), which the model refuses all the same.
-        for (f, &m) in finite.iter_mut().zip(&self.moduli[..len]) {
+        for (f, &m) in finite.iter_mut().zip(&self.modulus[..len]) {
             *f &= m.is_finite();
         }
     }

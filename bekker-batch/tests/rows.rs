@@ -406,8 +406,10 @@ proptest! {
                 }).expect("valid");
                 let loading = Loading::new(spec).expect("valid");
                 let terms = bekker_wes::ConeTerms::new(soils[i][4], DEPTH).ok();
-                for given in [None, terms.as_ref()] {
-                    let one = evaluate_one(*isa, &loading, &soil, given);
+                // RowLanes::lane reads the batch's lane back as evaluate_one gives it.
+                let from_batch = rows.lane(i).expect("a lane of the batch");
+                prop_assert!(rows.lane(soils.len()).is_none());
+                for one in [None, terms.as_ref()].map(|given| evaluate_one(*isa, &loading, &soil, given)).into_iter().chain([from_batch]) {
                     let mut v = vec![one.thrust_cohesion, one.thrust_friction, one.thrust_total,
                         one.soil_strength, one.sinkage, one.compaction_resistance, one.drawbar_pull,
                         one.dp_per_weight, one.drawbar_pull_grouser, one.dp_grouser_per_weight, one.cone_index];

@@ -186,16 +186,34 @@ impl Batched {
         let Some(vci) = terms.acceptance() else {
             return skip_all(tally);
         };
-        // The cone index is finite in a finite lane, and so are its margins unless they
-        // overflow.
-        let margins =
-            |cone: f64| vci.is_none_or(|[a, b]| (cone - a).is_finite() && (cone - b).is_finite());
+        // The cone index is finite in a finite lane, and so are its margins CI − VCI unless
+        // they overflow: (CI − a)·0 + (CI − b)·0 is 0 exactly when both are finite.
+        let [a, b] = vci.unwrap_or([0.0; 2]);
         let rows = &self.rows;
+        let accepted = |i: usize| {
+            let cone = rows.cone_index[i];
+            rows.finite[i] & ((cone - a) * 0.0 + (cone - b) * 0.0 == 0.0)
+        };
+        if self.slots.len() == length {
+            // Every value's soil is valid: lane i is the segment's configuration i.
+            for i in 0..length {
+                if accepted(i) {
+                    tally.count(
+                        rows.drawbar_pull[i],
+                        rows.dp_per_weight[i],
+                        combo + i as u64,
+                    );
+                } else {
+                    tally.skipped += 1;
+                }
+            }
+            return;
+        }
         let mut lanes = self.slots.iter().enumerate().peekable();
         for k in first..first + length {
             let j = (k - first) as u64;
             match lanes.next_if(|(_, slot)| **slot == k) {
-                Some((i, _)) if rows.finite[i] && margins(rows.cone_index[i]) => {
+                Some((i, _)) if accepted(i) => {
                     tally.count(rows.drawbar_pull[i], rows.dp_per_weight[i], combo + j);
                 }
                 _ => tally.skipped += 1,
@@ -237,6 +255,9 @@ impl Batched {
         let field = self.field;
         let internal = self.fields.units() == UnitSystem::Imperial;
         let segment = self.fields.params(self.base, &self.values);
+        if internal && self.lay_out_whole(segment, table, from) {
+            return;
+        }
         for (slot, &value) in (from..).zip(table) {
             let p = if internal {
                 let mut p = segment;
@@ -276,5 +297,62 @@ impl Batched {
                 self.slots.push(slot);
             }
         }
+    }
+    /// The lanes in the internal system when every value of `table` gives a valid soil (the
+    /// common case): whole columns at once, the segment's values and the table's; false
+    /// (nothing laid out) otherwise.
+    fn lay_out_whole(&mut self, segment: SoilParams, table: &[f64], from: usize) -> bool {
+        let p = segment;
+        let mut columns = [p.cohesion, p.friction_angle_deg, p.kc, p.kphi, p.n];
+        let inner = match self.field {
+            SoilField::Cohesion => 0,
+            SoilField::FrictionAngleDeg => 1,
+            SoilField::Kc => 2,
+            SoilField::Kphi => 3,
+            _ => 4,
+        };
+        let inputs = [
+            SoilInput::Cohesion,
+            SoilInput::FrictionAngleDeg,
+            SoilInput::Kc,
+            SoilInput::Kphi,
+            SoilInput::N,
+        ];
+        // The fields the axis does not set, then the axis's values (and the moduli, not
+        // both 0, where the axis sets one of them).
+        columns[inner] = 1.0;
+        let fixed = inputs
+            .iter()
+            .zip(columns)
+            .all(|(input, v)| input.contains(v));
+        let bounds = inputs[inner].bounds();
+        let moving = table.iter().fold(true, |ok, &v| ok & bounds.contains(v));
+        let other_modulus = match inner {
+            2 => p.kphi,
+            3 => p.kc,
+            _ => 1.0,
+        };
+        let strength = other_modulus != 0.0 || table.iter().all(|&v| v != 0.0);
+        let constant_moduli = matches!(inner, 2 | 3) || !(p.kc == 0.0 && p.kphi == 0.0);
+        if !(fixed && moving && strength && constant_moduli) {
+            return false;
+        }
+        let lanes = [
+            &mut self.cohesion,
+            &mut self.phi,
+            &mut self.kc,
+            &mut self.kphi,
+            &mut self.n,
+        ];
+        let values = [p.cohesion, p.friction_angle_deg, p.kc, p.kphi, p.n];
+        for (i, (column, value)) in lanes.into_iter().zip(values).enumerate() {
+            if i == inner {
+                column.extend_from_slice(table);
+            } else {
+                column.resize(table.len(), value);
+            }
+        }
+        self.slots.extend(from..from + table.len());
+        true
     }
 }

@@ -1427,6 +1427,41 @@ diameter = 20
     }
 
     #[test]
+    fn si_soil_axes_are_the_reports_own() {
+        // In SI a lane's kc and kφ convert with its n: the batch's lanes are converted one by
+        // one, and must give the report's tallies with every innermost soil axis (with
+        // invalid values: kc and kφ from 0, n from 0, c below 0).
+        let text = std::fs::read_to_string(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../examples/spreadsheet-si.toml"),
+        )
+        .unwrap();
+        let scenario = parse_scenario(&text, FileFormat::Toml).unwrap();
+        for inner in [
+            "soil.kphi=0..600000:7",
+            "soil.kc=0..100000:6",
+            "soil.n=0..1.5:5",
+            "soil.cohesion=-100..3000:5",
+            "soil.friction_angle_deg=0..95:6",
+        ] {
+            let path = |a: &str| a.split('=').next().map(str::to_owned);
+            let axes: Vec<Axis> = ["soil.n=0.5..1.2:3", "soil.kc=0..100000:3"]
+                .into_iter()
+                .filter(|a| path(a) != path(inner))
+                .chain([inner])
+                .map(|a| Axis::parse(a).unwrap())
+                .collect();
+            let sweep = Sweep::new(scenario.clone(), axes, false).unwrap();
+            let reference = Sweep {
+                staged: false,
+                ..sweep.clone()
+            };
+            assert_eq!(summary(&sweep), summary(&reference), "{inner}");
+            assert_eq!(csv(&sweep), csv(&reference), "{inner}");
+        }
+    }
+
+    #[test]
     fn extreme_weights_are_skipped_as_the_report_skips_them() {
         // Subnormal weights, which the pulls' bound (`Pulls::all_finite`) cannot settle, so
         // that they take the full finiteness test; and weights up to where the compaction
