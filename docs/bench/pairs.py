@@ -55,9 +55,9 @@ def run(command, env=None):
 
 def bdtm_rate(binary, args, key):
     document = json.loads(run([binary, *args]))
-    # A risk run reports samples; each sample is 9 evaluations (Saltelli's rows), the unit of
-    # the baselines' rates.
-    return document[key] * (9 if key == "samples_per_second" else 1)
+    # A risk run's "samples_per_second" is its evaluations (9 a sample, Saltelli's rows) per
+    # second, the unit of the baselines' rates.
+    return document[key]
 
 
 def script_rate(python, script, extra):
