@@ -15,6 +15,18 @@ use crate::model::stages::{
 };
 use crate::model::{Operating, UnitSystem};
 
+/// Where one vehicle's iteration stands: what `Sweep::run_range` holds for it at a
+/// configuration (its soil, operating point, plan, stages and current values).
+pub(super) struct Step<'a> {
+    pub(super) context: &'a SoilContext,
+    pub(super) operating: &'a Operating,
+    pub(super) vehicle_plan: &'a VehiclePlan,
+    pub(super) kernel: &'a mut Kernel,
+    pub(super) now: &'a mut Current,
+    pub(super) values: &'a [f64],
+    pub(super) plan: &'a Plan,
+}
+
 /// The batch's inputs and rows, kept across segments so that nothing is allocated per
 /// segment once the first has run.
 pub(super) struct Batched {
@@ -75,19 +87,16 @@ impl Batched {
     /// staged vehicle whose load keeps a slot per value, when the slot of `first` is empty
     /// (the stage has just been invalidated). A value whose soil is invalid is left empty:
     /// the sweep skips its configuration before it asks for the load.
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn fill(
-        &mut self,
-        sweep: &Sweep,
-        context: &SoilContext,
-        operating: &Operating,
-        vehicle_plan: &VehiclePlan,
-        kernel: &mut Kernel,
-        now: &mut Current,
-        values: &[f64],
-        plan: &Plan,
-        first: usize,
-    ) {
+    pub(super) fn fill(&mut self, sweep: &Sweep, step: Step<'_>, first: usize) {
+        let Step {
+            context,
+            operating,
+            vehicle_plan,
+            kernel,
+            now,
+            values,
+            plan,
+        } = step;
         let slot = vehicle_plan.load.slot(first);
         if !(vehicle_plan.staged && vehicle_plan.load.inner) || kernel.load.filled(slot) {
             return;
@@ -103,16 +112,7 @@ impl Batched {
             return;
         };
         self.lay_out(sweep, values, (first, sweep.tables[self.axis].len()), None);
-        let soils = SoilLanes {
-            cohesion: &self.cohesion,
-            friction_angle_deg: &self.phi,
-            kc: &self.kc,
-            kphi: &self.kphi,
-            n: &self.n,
-            cone_depth: context.soil.cone_depth(),
-            cone_terms: context.cone_terms(),
-        };
-        if !load_lanes(terms, None, &soils, &mut self.rows) {
+        if !self.evaluate(context, terms, None) {
             return;
         }
         let no_bearing = |_| Ok(None);
@@ -137,20 +137,22 @@ impl Batched {
     /// exactly when the report accepts it: its soil valid, its lane finite (every row the
     /// lane gives, the pulls included, and the plate modulus) and the rows of the vehicle's
     /// terms finite with its cone index.
-    #[allow(clippy::too_many_arguments)]
     pub(super) fn tally_segment(
         &mut self,
         sweep: &Sweep,
-        context: &SoilContext,
-        operating: &Operating,
-        vehicle_plan: &VehiclePlan,
-        kernel: &mut Kernel,
-        now: &mut Current,
-        values: &[f64],
-        plan: &Plan,
+        step: Step<'_>,
         (first, length): (usize, usize),
         (tally, combo): (&mut Tally, u64),
     ) {
+        let Step {
+            context,
+            operating,
+            vehicle_plan,
+            kernel,
+            now,
+            values,
+            plan,
+        } = step;
         let skip_all = |tally: &mut Tally| tally.skipped += length as u64;
         if !sweep.apply(now, values, plan) {
             return skip_all(tally);
@@ -171,16 +173,7 @@ impl Batched {
             return skip_all(tally);
         };
         self.lay_out(sweep, values, (first, first + length), Some(combo));
-        let soils = SoilLanes {
-            cohesion: &self.cohesion,
-            friction_angle_deg: &self.phi,
-            kc: &self.kc,
-            kphi: &self.kphi,
-            n: &self.n,
-            cone_depth: context.soil.cone_depth(),
-            cone_terms: context.cone_terms(),
-        };
-        if !load_lanes(terms, Some(kinematics), &soils, &mut self.rows) {
+        if !self.evaluate(context, terms, Some(kinematics)) {
             return skip_all(tally);
         }
         let Some(vci) = terms.acceptance() else {
@@ -219,6 +212,26 @@ impl Batched {
                 _ => tally.skipped += 1,
             }
         }
+    }
+
+    /// The kernel's rows of the laid-out lanes (at `context`'s cone depth, with its cone
+    /// index's integrals) for `terms`, with `kinematics`' tractive and Janosi rows when given.
+    fn evaluate(
+        &mut self,
+        context: &SoilContext,
+        terms: &VehicleTerms,
+        kinematics: Option<&Kinematics>,
+    ) -> bool {
+        let soils = SoilLanes {
+            cohesion: &self.cohesion,
+            friction_angle_deg: &self.phi,
+            kc: &self.kc,
+            kphi: &self.kphi,
+            n: &self.n,
+            cone_depth: context.soil.cone_depth(),
+            cone_terms: context.cone_terms(),
+        };
+        load_lanes(terms, kinematics, &soils, &mut self.rows)
     }
 
     /// The lanes of the innermost axis's values `from..to` whose soil is valid, unless they

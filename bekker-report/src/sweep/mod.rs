@@ -970,20 +970,16 @@ impl Sweep {
                         now.mark_moved(from);
                     }
                     kernel.step(vehicle_plan, from);
-                    let span = (first, length);
-                    let segment = (&mut *tally, combo);
-                    batched.tally_segment(
-                        self,
+                    let step = lanes::Step {
                         context,
                         operating,
                         vehicle_plan,
-                        kernel,
-                        now,
-                        &values,
+                        kernel: &mut *kernel,
+                        now: &mut *now,
+                        values: &values,
                         plan,
-                        span,
-                        segment,
-                    );
+                    };
+                    batched.tally_segment(self, step, (first, length), (&mut *tally, combo));
                     // What the segment's steps of the innermost axis make stale.
                     kernel.step(vehicle_plan, inner_position);
                     continue;
@@ -1010,17 +1006,16 @@ impl Sweep {
                     };
                     let (dp, dpw) = if vehicle_plan.staged {
                         if let Some(batched) = batched.as_mut() {
-                            batched.fill(
-                                self,
+                            let step = lanes::Step {
                                 context,
                                 operating,
                                 vehicle_plan,
-                                kernel,
-                                now,
-                                &values,
+                                kernel: &mut *kernel,
+                                now: &mut *now,
+                                values: &values,
                                 plan,
-                                k,
-                            );
+                            };
+                            batched.fill(self, step, k);
                         }
                         let Some((load, pulls)) = self
                             .fill_stages(
