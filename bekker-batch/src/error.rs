@@ -39,9 +39,10 @@ pub enum BatchError {
         /// The batch's length (that of its first input).
         lanes: usize,
     },
-    /// A vehicle value, the same for every lane, lies outside its allowed range.
+    /// A value the same for every lane (the vehicle's, the operating point's, the soil's
+    /// cone depth) lies outside its allowed range.
     #[error("{field} = {value} is out of range: allowed {allowed}")]
-    Vehicle {
+    Shared {
         /// The value's name (`vehicle.width`).
         field: &'static str,
         /// The value given.

@@ -1,8 +1,6 @@
 //! The formulas of one lane, each written once: the batch's loops call them for every lane
 //! of a block (inlined, so that the loops vectorise) and [`crate::evaluate_one`] for its one.
 
-use bekker_soil::Thrust;
-
 use crate::{Compaction, Loading};
 
 /// Eq. 19 and 8 for cohesion `c` (psi) and `tan` φ: the soil thrust from cohesion A·c, from
@@ -71,21 +69,8 @@ pub(crate) fn pull(loading: &Loading, thrust: f64, resistance: f64) -> f64 {
 
 /// The drawbar pull from eq. 24's grouser thrust (lb).
 #[inline(always)]
-pub(crate) fn grouser_pull(
-    loading: &Loading,
-    [cohesion, friction, total]: [f64; 3],
-    resistance: f64,
-) -> f64 {
-    let thrust = Thrust {
-        cohesion,
-        friction,
-        total,
-    };
-    pull(
-        loading,
-        thrust.with_grousers(loading.grouser_ratio, loading.grouser_angle),
-        resistance,
-    )
+pub(crate) fn grouser_pull(loading: &Loading, thrust: [f64; 3], resistance: f64) -> f64 {
+    pull(loading, loading.grouser_thrust(thrust), resistance)
 }
 
 /// The drawbar pull from the tractive force τmax·f (psi) over the contact area (lb).

@@ -41,13 +41,15 @@ pub struct LoadingSpec {
 /// Janosi rows multiply.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Factors {
-    /// τ/τmax at S = i·x (eq. 10), in [0, 1] (`bekker_shear::ShearCurve::normalized_at`).
+    /// τ/τmax at S = i·x (eq. 10), finite, ≥ 0: about [0, 1], and above 1 by rounding near
+    /// the peak or by parts in 10^5 under the tabulated peak rule
+    /// (`bekker_shear::ShearCurve::normalized_at`).
     pub force: f64,
-    /// The mean of τ/τmax over the contact (eq. 18 over τmax·A), in [0, 1]
+    /// The mean of τ/τmax over the contact (eq. 18 over τmax·A), finite, ≥ 0
     /// (`bekker_shear::ShearCurve::mean_normalized_at`).
     pub mean: f64,
-    /// Janosi's factor 1 − (1 − e^(−t))/t at t = i·l/K, in [0, 1], when the soil has a K
-    /// (`bekker_soil::janosi_factor`).
+    /// Janosi's factor 1 − (1 − e^(−t))/t at t = i·l/K, finite, in [0, 1], when the soil has
+    /// a K (`bekker_soil::janosi_factor`).
     pub janosi: Option<f64>,
 }
 
@@ -90,7 +92,7 @@ fn check(
     if ok && value.is_finite() {
         Ok(())
     } else {
-        Err(BatchError::Vehicle {
+        Err(BatchError::Shared {
             field,
             value,
             allowed,
@@ -98,6 +100,9 @@ fn check(
     }
 }
 
+/// The factors are ratios of stresses: finite and ≥ 0, not bounded by 1, since τ/τmax near
+/// the curve's peak rounds to 1 + 2^-52 and, under the spreadsheet's tabulated peak, exceeds
+/// 1 by parts in 10^5 (`bekker_shear::PeakRule::Tabulated`).
 fn check_kinematics(kinematics: Option<Factors>) -> Result<(), BatchError> {
     if let Some(k) = kinematics {
         for (field, value) in [
@@ -105,7 +110,7 @@ fn check_kinematics(kinematics: Option<Factors>) -> Result<(), BatchError> {
             ("kinematics.mean", k.mean),
             ("kinematics.janosi", k.janosi.unwrap_or(0.0)),
         ] {
-            check(field, value, (0.0..=1.0).contains(&value), "[0, 1]")?;
+            check(field, value, value >= 0.0, "[0, inf)")?;
         }
     }
     Ok(())
@@ -209,6 +214,17 @@ impl Loading {
     /// The weight the soil carries, W·cos θ, lb.
     pub fn soil_weight(&self) -> f64 {
         self.soil_weight
+    }
+
+    /// Eq. 24's grouser thrust (lb) from the soil thrust's parts [A·c, W·cos θ·tan φ, H].
+    #[inline]
+    pub fn grouser_thrust(&self, [cohesion, friction, total]: [f64; 3]) -> f64 {
+        let thrust = bekker_soil::Thrust {
+            cohesion,
+            friction,
+            total,
+        };
+        thrust.with_grousers(self.grouser_ratio, self.grouser_angle)
     }
 
     /// The ground pressure W·cos θ / A, psi.

@@ -201,7 +201,7 @@ fn check_depth(depth: f64) -> Result<(), BatchError> {
     if input.contains(depth) {
         Ok(())
     } else {
-        Err(BatchError::Vehicle {
+        Err(BatchError::Shared {
             field: "soil.cone_depth",
             value: depth,
             allowed: "[0, inf) in",
@@ -456,14 +456,16 @@ impl Kernel for OneKernel<'_> {
             .into_iter()
             .flatten()
             .chain(janosi.into_iter().flatten());
-        // Σ v·0 is 0 exactly when every v is finite, as in the batch.
+        // Σ v·0 is 0 exactly when every v is finite, as in the batch, which also refuses an
+        // infinite plate modulus.
         let finite = rows
             .iter()
             .copied()
             .chain(extra)
             .map(|v| v * 0.0)
             .sum::<f64>()
-            == 0.0;
+            == 0.0
+            && modulus.is_finite();
         LaneRows {
             thrust_cohesion: cohesion,
             thrust_friction: friction,

@@ -472,7 +472,7 @@ fn a_bad_lane_is_named_by_index_and_field() {
     let error = evaluate(Isa::best(), &loading, &columns.lanes(), &mut out).expect_err("depth");
     assert!(matches!(
         error,
-        BatchError::Vehicle {
+        BatchError::Shared {
             field: "soil.cone_depth",
             ..
         }
@@ -520,7 +520,7 @@ fn a_bad_vehicle_value_is_named() {
         (
             LoadingSpec {
                 kinematics: Some(Factors {
-                    force: 1.5,
+                    force: -0.5,
                     mean: 0.5,
                     janosi: None,
                 }),
@@ -541,9 +541,57 @@ fn a_bad_vehicle_value_is_named() {
         ),
     ] {
         match Loading::new(spec) {
-            Err(BatchError::Vehicle { field: got, .. }) => assert_eq!(got, field),
+            Err(BatchError::Shared { field: got, .. }) => assert_eq!(got, field),
             other => panic!("{field}: {other:?}"),
         }
+    }
+}
+
+#[test]
+fn kinematic_factors_above_1_are_accepted() {
+    // τ/τmax rounds to 1 + 2^-52 near the peak and exceeds 1 by parts in 10^5 under the
+    // spreadsheet's tabulated peak: the tractive force then exceeds the soil strength, as the
+    // report's does.
+    let spec = LoadingSpec {
+        kinematics: Some(Factors {
+            force: 1.00001,
+            mean: 1.0 + f64::EPSILON,
+            janosi: None,
+        }),
+        ..spreadsheet_track()
+    };
+    for isa in Isa::all_available() {
+        let rows = run(isa, spec, &[[0.2, 30.0, 20.0, 3.0, 0.9]]);
+        assert!(rows.finite[0] && rows.tractive_force[0] > rows.soil_strength[0]);
+    }
+}
+
+#[test]
+fn an_infinite_plate_modulus_is_refused_in_a_batch_and_alone() {
+    // kc/b + kφ overflows at kc = 1e308 under a 0.5 in print: the sinkage and compaction come
+    // out 0 and finite, which the model refuses (its Geometry names the modulus).
+    let spec = LoadingSpec {
+        width: 0.5,
+        ..spreadsheet_track()
+    };
+    let soil = [0.2, 30.0, 1e308, 1e308, 0.9];
+    let loading = Loading::new(spec).expect("valid");
+    let one = Soil::new(SoilParams {
+        cohesion: 0.2,
+        friction_angle_deg: 30.0,
+        kc: 1e308,
+        kphi: 1e308,
+        n: 0.9,
+        k1: 1.0,
+        k2: 1.0,
+        shear_modulus_k: None,
+        unit_weight: None,
+        cone_depth: DEPTH,
+    })
+    .expect("valid");
+    for isa in Isa::all_available() {
+        assert!(!run(isa, spec, &[soil]).finite[0]);
+        assert!(!evaluate_one(isa, &loading, &one, None).finite);
     }
 }
 

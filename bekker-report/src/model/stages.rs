@@ -454,13 +454,22 @@ pub(crate) fn load_lanes(
 /// The overflow error of the first of a lane's load rows that is not finite, in the order
 /// the report checks them (the thrust, the strength, the compaction, the grousers, the cone
 /// index, the sinkage); None when those are finite (a later check names any other row).
-fn first_overflow(lane: &LaneRows, cone_index: &Result<f64, WesError>) -> Option<VehicleProblem> {
+fn first_overflow(
+    loading: &Loading,
+    lane: &LaneRows,
+    cone_index: &Result<f64, WesError>,
+) -> Option<VehicleProblem> {
     let overflow = |quantity| Some(VehicleProblem::Soil(SoilError::Overflow { quantity }));
+    let thrust = [
+        lane.thrust_cohesion,
+        lane.thrust_friction,
+        lane.thrust_total,
+    ];
     let ordered = [
         ("thrust_total", lane.thrust_total),
         ("soil_strength", lane.soil_strength),
         ("compaction_resistance", lane.compaction_resistance),
-        ("grouser_thrust", lane.drawbar_pull_grouser),
+        ("grouser_thrust", loading.grouser_thrust(thrust)),
     ];
     if let Some((quantity, _)) = ordered.iter().find(|(_, v)| !v.is_finite()) {
         return overflow(quantity);
@@ -544,7 +553,7 @@ impl Load {
         let area = geometry.area;
         let pressure = finite("ground_pressure", loading.ground_pressure())?;
         if !lane.finite
-            && let Some(problem) = first_overflow(lane, cone_index)
+            && let Some(problem) = first_overflow(loading, lane, cone_index)
         {
             return Err(problem);
         }

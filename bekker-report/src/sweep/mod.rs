@@ -1393,12 +1393,19 @@ diameter = 20
         #[test]
         fn the_staged_path_is_the_reports_own(
             axes in axes(), janosi in any::<bool>(), split in 0.0f64..1.0, staged_only in any::<bool>(),
+            tabulated in any::<bool>(),
         ) {
             // Without the rover (the report's own path) every vehicle is staged, and an
-            // innermost soil axis the batch kernel reads is tallied a segment at a time.
+            // innermost soil axis the batch kernel reads is tallied a segment at a time. The
+            // spreadsheet's tabulated peak gives τ/τmax above 1 near S_m.
             let mut scenario = scenario(janosi);
             if staged_only {
                 scenario.vehicles.retain(|v| v.name() != "rover");
+            }
+            if tabulated {
+                scenario.operating = scenario
+                    .operating
+                    .with_peak_rule(bekker_shear::PeakRule::Tabulated { step: 0.1 });
             }
             let sweep = Sweep::new(scenario, axes, false).unwrap();
             let reference = Sweep { staged: false, ..sweep.clone() };
@@ -1419,6 +1426,29 @@ diameter = 20
                 prop_assert_eq!(head_text + &tail_text, whole_text);
             }
         }
+    }
+
+    #[test]
+    fn a_tractive_force_above_the_soil_strength_is_counted_as_the_report_counts_it() {
+        // Under the tabulated peak, x = 12.6724 in puts S = i·x where τ/τmax exceeds 1 (a
+        // review found the batch's factors refused above 1, and a segment skipped that the
+        // report evaluates).
+        let mut scenario = scenario(false);
+        scenario.vehicles.retain(|v| v.name() != "rover");
+        scenario.operating = scenario
+            .operating
+            .with_peak_rule(bekker_shear::PeakRule::Tabulated { step: 0.1 })
+            .with_x(12.6724)
+            .unwrap();
+        let axes = vec![Axis::parse("soil.kc=10..30:5").unwrap()];
+        let sweep = Sweep::new(scenario, axes, false).unwrap();
+        let reference = Sweep {
+            staged: false,
+            ..sweep.clone()
+        };
+        let staged = summary(&sweep);
+        assert_eq!(staged, summary(&reference));
+        assert_eq!(staged.vehicles[0].evaluated, 5);
     }
 
     #[test]
