@@ -237,6 +237,12 @@ impl Loading {
         self.grade
     }
 
+    /// What every drawbar pull subtracts beside the compaction resistance: the grade and the
+    /// internal resistance, lb.
+    pub fn losses(&self) -> f64 {
+        self.losses
+    }
+
     /// The internal resistance, lb, when the vehicle has one.
     pub fn internal_resistance(&self) -> Option<f64> {
         self.spec.internal_resistance.map(|f| f * self.spec.weight)

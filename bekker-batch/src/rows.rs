@@ -6,7 +6,7 @@ use bekker_wes::ConeTerms;
 use crate::isa::{Isa, Kernel, dispatch};
 use crate::lane;
 use crate::math::{BLOCK, exp_into, exp_one, ln_into, ln_one};
-use crate::{BatchError, Loading};
+use crate::{BatchError, Factors, Loading};
 
 /// A batch of soils, one lane an index: structure of arrays, every slice as long as the
 /// first, in the crate's units.
@@ -408,24 +408,45 @@ impl Kernel for OneKernel<'_> {
         } = self;
         let bevameter = soil.bevameter();
         let (kc, kphi, n) = (bevameter.kc(), bevameter.kphi(), bevameter.n());
-        let (c, tan) = (
-            soil.mohr_coulomb().cohesion(),
-            soil.mohr_coulomb().friction().tan(),
-        );
         let depth = soil.cone_depth();
-        let terms = match cone_terms {
-            Some(t) if t.n().to_bits() == n.to_bits() && t.depth().to_bits() == depth.to_bits() => {
-                Some(*t)
-            }
-            _ => ConeTerms::new(n, depth).ok(),
-        };
-        let cone_index = terms.map_or(f64::NAN, |t| t.cone_index_unchecked(kc, kphi));
+        let fitting = cone_terms
+            .filter(|t| t.n().to_bits() == n.to_bits() && t.depth().to_bits() == depth.to_bits());
+        let terms = fitting.copied().or_else(|| ConeTerms::new(n, depth).ok());
         let modulus = lane::modulus(loading, kc, kphi);
         let ln_modulus = ln_one::<FMA>(modulus);
         let [z, rc] = lane::exponents(loading, n, ln_modulus, bevameter.ln_n_plus_1());
-        let (z, rc) = (exp_one::<FMA>(z), exp_one::<FMA>(rc));
-        let [cohesion, friction, total, strength] = lane::thrust(loading, c, tan);
-        let (sinkage, resistance) = (lane::sinkage(loading, z), lane::resistance(loading, rc));
+        let mohr_coulomb = soil.mohr_coulomb();
+        let one = OneLane {
+            c: mohr_coulomb.cohesion(),
+            tan: mohr_coulomb.friction().tan(),
+            sinkage: exp_one::<FMA>(z),
+            compaction: exp_one::<FMA>(rc),
+            cone_index: terms.map_or(f64::NAN, |t| t.cone_index_unchecked(kc, kphi)),
+            modulus,
+        };
+        one.rows(loading)
+    }
+}
+
+/// One lane's inputs of the rows: those of [`BlockLanes`] for a single soil, with its plate
+/// modulus.
+struct OneLane {
+    c: f64,
+    tan: f64,
+    /// The exponentials of the sinkage and of the compaction resistance.
+    sinkage: f64,
+    compaction: f64,
+    cone_index: f64,
+    modulus: f64,
+}
+
+impl OneLane {
+    /// The lane's rows, by the formulas the batch's loops call.
+    #[inline(always)]
+    fn rows(&self, loading: &Loading) -> LaneRows {
+        let [cohesion, friction, total, strength] = lane::thrust(loading, self.c, self.tan);
+        let sinkage = lane::sinkage(loading, self.sinkage);
+        let resistance = lane::resistance(loading, self.compaction);
         let w = loading.spec.weight;
         let dp = lane::pull(loading, total, resistance);
         let grouser = lane::grouser_pull(loading, [cohesion, friction, total], resistance);
@@ -439,34 +460,7 @@ impl Kernel for OneKernel<'_> {
             let thrust = total * j;
             [thrust, lane::pull(loading, thrust, resistance)]
         });
-        let rows = [
-            cohesion,
-            friction,
-            total,
-            strength,
-            sinkage,
-            resistance,
-            dp,
-            dp / w,
-            grouser,
-            grouser / w,
-            cone_index,
-        ];
-        let extra = tractive
-            .into_iter()
-            .flatten()
-            .chain(janosi.into_iter().flatten());
-        // Σ v·0 is 0 exactly when every v is finite, as in the batch, which also refuses an
-        // infinite plate modulus.
-        let finite = rows
-            .iter()
-            .copied()
-            .chain(extra)
-            .map(|v| v * 0.0)
-            .sum::<f64>()
-            == 0.0
-            && modulus.is_finite();
-        LaneRows {
+        let rows = LaneRows {
             thrust_cohesion: cohesion,
             thrust_friction: friction,
             thrust_total: total,
@@ -477,11 +471,37 @@ impl Kernel for OneKernel<'_> {
             dp_per_weight: dp / w,
             drawbar_pull_grouser: grouser,
             dp_grouser_per_weight: grouser / w,
-            cone_index,
+            cone_index: self.cone_index,
             tractive,
             janosi,
-            finite,
-        }
+            finite: false,
+        };
+        // Σ v·0 is 0 exactly when every v is finite, as in the batch, which also refuses an
+        // infinite plate modulus.
+        let finite = rows.values().map(|v| v * 0.0).sum::<f64>() == 0.0 && self.modulus.is_finite();
+        LaneRows { finite, ..rows }
+    }
+}
+
+impl LaneRows {
+    /// Every row's value, in [`RowLanes`]' order (the tractive and Janosi rows where given).
+    fn values(&self) -> impl Iterator<Item = f64> + '_ {
+        [
+            self.thrust_cohesion,
+            self.thrust_friction,
+            self.thrust_total,
+            self.soil_strength,
+            self.sinkage,
+            self.compaction_resistance,
+            self.drawbar_pull,
+            self.dp_per_weight,
+            self.drawbar_pull_grouser,
+            self.dp_grouser_per_weight,
+            self.cone_index,
+        ]
+        .into_iter()
+        .chain(self.tractive.into_iter().flatten())
+        .chain(self.janosi.into_iter().flatten())
     }
 }
 
@@ -732,107 +752,107 @@ impl<'a> Scratch<'a> {
         finite: &mut [bool],
     ) {
         let len = c.len();
-        let (spec, w) = (&loading.spec, loading.spec.weight);
-        let (tan, z, rc) = (
-            &self.tan[..len],
-            &self.sinkage[..len],
-            &self.compaction[..len],
-        );
-        let [
-            cohesion,
-            friction,
-            total,
-            strength,
-            sinkage,
-            resistance,
-            dp,
-            dp_w,
-            grouser,
-            grouser_w,
-            cone,
-            force,
-            effort,
-            tractive,
-            tractive_w,
-            janosi_thrust,
-            janosi_pull,
-        ] = rows;
-        let [
-            cohesion,
-            friction,
-            total,
-            strength,
-            sinkage,
-            resistance,
-            dp,
-            dp_w,
-            grouser,
-            grouser_w,
-            cone,
-        ] = [
-            cohesion, friction, total, strength, sinkage, resistance, dp, dp_w, grouser, grouser_w,
-            cone,
-        ]
-        .map(|row| &mut row[..len]);
-        for i in 0..len {
-            [cohesion[i], friction[i], total[i], strength[i]] = lane::thrust(loading, c[i], tan[i]);
-        }
-        for i in 0..len {
-            sinkage[i] = lane::sinkage(loading, z[i]);
-            resistance[i] = lane::resistance(loading, rc[i]);
-        }
-        for i in 0..len {
-            dp[i] = lane::pull(loading, total[i], resistance[i]);
-            dp_w[i] = dp[i] / w;
-            let thrusts = [cohesion[i], friction[i], total[i]];
-            grouser[i] = lane::grouser_pull(loading, thrusts, resistance[i]);
-            grouser_w[i] = grouser[i] / w;
-        }
-        cone.copy_from_slice(&self.cone_index[..len]);
-        if let Some(k) = spec.kinematics {
-            let [force, effort, tractive, tractive_w] =
-                [&mut *force, &mut *effort, &mut *tractive, &mut *tractive_w]
-                    .map(|row| &mut row[..len]);
-            for i in 0..len {
-                force[i] = strength[i] * k.force;
-                effort[i] = strength[i] * k.mean;
-                tractive[i] = lane::tractive_pull(loading, force[i], resistance[i]);
-                tractive_w[i] = tractive[i] / w;
-            }
-            if let Some(j) = k.janosi {
-                let [janosi_thrust, janosi_pull] =
-                    [&mut *janosi_thrust, &mut *janosi_pull].map(|row| &mut row[..len]);
-                for i in 0..len {
-                    janosi_thrust[i] = total[i] * j;
-                    janosi_pull[i] = lane::pull(loading, janosi_thrust[i], resistance[i]);
-                }
-            }
+        let mut rows = rows.map(|row| if row.is_empty() { row } else { &mut row[..len] });
+        let lanes = BlockLanes {
+            c,
+            tan: &self.tan[..len],
+            sinkage: &self.sinkage[..len],
+            compaction: &self.compaction[..len],
+            cone_index: &self.cone_index[..len],
+        };
+        soil_rows(loading, &lanes, &mut rows);
+        if let Some(k) = loading.spec.kinematics {
+            kinematic_rows(loading, k, &mut rows);
         }
         let finite = &mut finite[..len];
-        let rows = [
-            &*cohesion,
-            &*friction,
-            &*total,
-            &*strength,
-            &*sinkage,
-            &*resistance,
-            &*dp,
-            &*dp_w,
-            &*grouser,
-            &*grouser_w,
-            &*cone,
-            &*force,
-            &*effort,
-            &*tractive,
-            &*tractive_w,
-            &*janosi_thrust,
-            &*janosi_pull,
-        ];
-        lanes_finite(finite, &rows, self.sums);
+        lanes_finite(finite, &rows.each_ref().map(|row| &**row), self.sums);
         // A lane whose plate modulus kc/b + kφ is infinite has finite rows (its sinkage and
         // compaction come out 0), which the model refuses all the same.
         for (f, &m) in finite.iter_mut().zip(&self.modulus[..len]) {
             *f &= m.is_finite();
+        }
+    }
+}
+
+/// A block's per-lane inputs of the rows, each as long as the block.
+struct BlockLanes<'a> {
+    c: &'a [f64],
+    tan: &'a [f64],
+    /// The exponentials of the sinkage and of the compaction resistance.
+    sinkage: &'a [f64],
+    compaction: &'a [f64],
+    cone_index: &'a [f64],
+}
+
+/// The rows every loading gives (the first 11 of [`RowLanes`]' order).
+#[inline(always)]
+fn soil_rows(loading: &Loading, lanes: &BlockLanes<'_>, rows: &mut [&mut [f64]; ROWS]) {
+    let w = loading.spec.weight;
+    let [
+        cohesion,
+        friction,
+        total,
+        strength,
+        sinkage,
+        resistance,
+        dp,
+        dp_w,
+        grouser,
+        grouser_w,
+        cone,
+        ..,
+    ] = rows;
+    for i in 0..lanes.c.len() {
+        [cohesion[i], friction[i], total[i], strength[i]] =
+            lane::thrust(loading, lanes.c[i], lanes.tan[i]);
+    }
+    for i in 0..lanes.c.len() {
+        sinkage[i] = lane::sinkage(loading, lanes.sinkage[i]);
+        resistance[i] = lane::resistance(loading, lanes.compaction[i]);
+    }
+    for i in 0..lanes.c.len() {
+        dp[i] = lane::pull(loading, total[i], resistance[i]);
+        dp_w[i] = dp[i] / w;
+        let thrusts = [cohesion[i], friction[i], total[i]];
+        grouser[i] = lane::grouser_pull(loading, thrusts, resistance[i]);
+        grouser_w[i] = grouser[i] / w;
+    }
+    cone.copy_from_slice(lanes.cone_index);
+}
+
+/// The tractive rows, and Janosi's where the factors have one, from the soil rows.
+#[inline(always)]
+fn kinematic_rows(loading: &Loading, k: Factors, rows: &mut [&mut [f64]; ROWS]) {
+    let w = loading.spec.weight;
+    let [
+        _,
+        _,
+        total,
+        strength,
+        _,
+        resistance,
+        _,
+        _,
+        _,
+        _,
+        _,
+        force,
+        effort,
+        tractive,
+        tractive_w,
+        janosi_thrust,
+        janosi_pull,
+    ] = rows;
+    for i in 0..strength.len() {
+        force[i] = strength[i] * k.force;
+        effort[i] = strength[i] * k.mean;
+        tractive[i] = lane::tractive_pull(loading, force[i], resistance[i]);
+        tractive_w[i] = tractive[i] / w;
+    }
+    if let Some(j) = k.janosi {
+        for i in 0..total.len() {
+            janosi_thrust[i] = total[i] * j;
+            janosi_pull[i] = lane::pull(loading, janosi_thrust[i], resistance[i]);
         }
     }
 }

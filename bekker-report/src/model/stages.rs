@@ -278,9 +278,7 @@ impl Kinematics {
                 + (force + mean + janosi.unwrap_or(0.0)) * 0.0,
         }
     }
-}
 
-impl Kinematics {
     /// The factors the batch kernel multiplies for the tractive and Janosi rows: those that
     /// [`Pulls`] multiplies, so that the kernel's pulls are the stages' to the bit.
     #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
@@ -549,7 +547,6 @@ impl Load {
     ) -> Result<Load, VehicleProblem> {
         let loading = terms.loading()?;
         let weight = vehicle.weight();
-        let grade = loading.grade_resistance();
         let area = geometry.area;
         let pressure = finite("ground_pressure", loading.ground_pressure())?;
         if !lane.finite
@@ -560,8 +557,8 @@ impl Load {
         let cone_index = cone_index.clone()?;
         let (sinkage, resistance) = (lane.sinkage, lane.compaction_resistance);
         let wes = terms.wes.clone()?;
-        let internal = loading.internal_resistance();
-        let losses = grade + internal.unwrap_or(0.0);
+        let (grade, internal) = (loading.grade_resistance(), loading.internal_resistance());
+        let losses = loading.losses();
         let bearing = bearing(sinkage)?;
         // With factors f, m, j at most K ≥ 1: |τmax·f|, |τmax·m| ≤ K·|τmax|·max(|A|, 1);
         // |τmax·f·A − Rc − losses| ≤ K·(|τmax|·max(|A|, 1) + |Rc| + |losses|), and over W

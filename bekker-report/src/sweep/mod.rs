@@ -510,6 +510,15 @@ impl Kernel {
         }
     }
 
+    /// A step of the iteration that changes the axes from position `from` inwards: the
+    /// vehicle's values that moved are marked, the stages they make stale forgotten.
+    fn advance(&mut self, plan: &VehiclePlan, now: &mut Current, from: usize) {
+        if plan.last.is_some_and(|last| last >= from) {
+            now.mark_moved(from);
+        }
+        self.step(plan, from);
+    }
+
     /// Forgets the stages that a step changing the axes from position `from` inwards makes
     /// stale.
     fn step(&mut self, plan: &VehiclePlan, from: usize) {
@@ -966,10 +975,7 @@ impl Sweep {
                     && let (Some(batched), Some(context), Some(operating)) =
                         (batched.as_mut(), context, operating.as_ref())
                 {
-                    if vehicle_plan.last.is_some_and(|last| last >= from) {
-                        now.mark_moved(from);
-                    }
-                    kernel.step(vehicle_plan, from);
+                    kernel.advance(vehicle_plan, now, from);
                     let step = lanes::Step {
                         context,
                         operating,
@@ -996,10 +1002,7 @@ impl Sweep {
                     {
                         values[a] = self.tables[a][k];
                     }
-                    if vehicle_plan.last.is_some_and(|last| last >= step) {
-                        now.mark_moved(step);
-                    }
-                    kernel.step(vehicle_plan, step);
+                    kernel.advance(vehicle_plan, now, step);
                     let (Some(context), Some(operating)) = (context, operating_at(j)) else {
                         tally.skipped += 1;
                         continue;
