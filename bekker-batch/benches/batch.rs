@@ -109,6 +109,7 @@ fn rows(c: &mut Criterion) {
         n: &n,
         cone_depth: 1.0,
         cone_terms: None,
+        factors: None,
     };
     let mut out = RowLanes::default();
     let mut group = c.benchmark_group("rows");

@@ -41,6 +41,7 @@
 //! let soils = SoilLanes {
 //!     cohesion: &[0.2, 0.2], friction_angle_deg: &[30.0, 30.0], kc: &[20.0, 20.0],
 //!     kphi: &[3.0, 1.0], n: &[0.9, 0.9], cone_depth: 1.0, cone_terms: None,
+//!     factors: None,
 //! };
 //! let mut rows = RowLanes::default();
 //! evaluate(Isa::best(), &loading, &soils, &mut rows)?;
@@ -62,7 +63,7 @@ mod rows;
 pub use error::BatchError;
 pub use isa::Isa;
 pub use loading::{Compaction, Factors, Loading, LoadingSpec};
-pub use rows::{LaneRows, RowLanes, SoilLanes, evaluate, evaluate_one, validate};
+pub use rows::{FactorLanes, LaneRows, RowLanes, SoilLanes, evaluate, evaluate_one, validate};
 
 /// e^x of every value, in place, on `isa` (where the CPU has it): at most 1 ulp from the
 /// exact value for |x| ≤ 708, std's `exp` outside that range (overflow to infinity,

@@ -6,7 +6,7 @@ use bekker_wes::ConeTerms;
 use crate::isa::{Isa, Kernel, dispatch};
 use crate::lane;
 use crate::math::{BLOCK, exp_into, exp_one, ln_into, ln_one};
-use crate::{BatchError, Factors, Loading};
+use crate::{BatchError, Loading};
 
 /// A batch of soils, one lane an index: structure of arrays, every slice as long as the
 /// first, in the crate's units.
@@ -28,6 +28,86 @@ pub struct SoilLanes<'a> {
     /// sweep over kc and kφ, a report): a lane of that n uses them, any other computes its
     /// own (once a change of n).
     pub cone_terms: Option<&'a ConeTerms>,
+    /// Each lane's kinematic factors, when each lane has its own shear curve (a risk
+    /// analysis's samples of K1 and K2): they take the place of the loading's factors, which
+    /// are the same for every lane. None: the loading's, where it has them.
+    pub factors: Option<FactorLanes<'a>>,
+}
+
+/// The kinematic factors of each lane ([`crate::Factors`] as structure of arrays), every
+/// slice as long as the batch, each value finite and ≥ 0.
+#[derive(Debug, Clone, Copy)]
+pub struct FactorLanes<'a> {
+    /// τ/τmax at S = i·x (eq. 10).
+    pub force: &'a [f64],
+    /// The mean of τ/τmax over the contact (eq. 18 over τmax·A).
+    pub mean: &'a [f64],
+    /// Janosi's factor 1 − (1 − e^(−t))/t at t = i·l/K, when the soils have a K.
+    pub janosi: Option<&'a [f64]>,
+}
+
+impl<'a> FactorLanes<'a> {
+    /// The slices given, with their names.
+    fn fields(&self) -> impl Iterator<Item = (&'static str, &'a [f64])> + use<'a> {
+        [
+            ("kinematics.force", self.force),
+            ("kinematics.mean", self.mean),
+        ]
+        .into_iter()
+        .chain(self.janosi.map(|j| ("kinematics.janosi", j)))
+    }
+}
+
+/// Where a batch's kinematic factors come from: the loading's, the same for every lane, or
+/// the lanes' own.
+#[derive(Debug, Clone, Copy)]
+enum FactorSource<'a> {
+    None,
+    Shared(crate::Factors),
+    Lanes(FactorLanes<'a>),
+}
+
+impl<'a> FactorSource<'a> {
+    fn of(loading: &Loading, soils: &SoilLanes<'a>) -> FactorSource<'a> {
+        match (soils.factors, loading.spec.kinematics) {
+            (Some(lanes), _) => FactorSource::Lanes(lanes),
+            (None, Some(shared)) => FactorSource::Shared(shared),
+            (None, None) => FactorSource::None,
+        }
+    }
+
+    /// Whether the batch gives the tractive rows, and Janosi's.
+    fn present(&self) -> (bool, bool) {
+        match self {
+            FactorSource::None => (false, false),
+            FactorSource::Shared(k) => (true, k.janosi.is_some()),
+            FactorSource::Lanes(k) => (true, k.janosi.is_some()),
+        }
+    }
+
+    /// Writes the factors of lanes `range` into the block's `force`, `mean` and `janosi`
+    /// (left as they are where the source has none of that factor).
+    #[inline(always)]
+    fn fill(&self, range: std::ops::Range<usize>, [force, mean, janosi]: [&mut [f64]; 3]) {
+        let len = range.len();
+        match self {
+            FactorSource::None => {}
+            FactorSource::Shared(k) => {
+                force[..len].fill(k.force);
+                mean[..len].fill(k.mean);
+                if let Some(j) = k.janosi {
+                    janosi[..len].fill(j);
+                }
+            }
+            FactorSource::Lanes(k) => {
+                force[..len].copy_from_slice(&k.force[range.clone()]);
+                mean[..len].copy_from_slice(&k.mean[range.clone()]);
+                if let Some(j) = k.janosi {
+                    janosi[..len].copy_from_slice(&j[range]);
+                }
+            }
+        }
+    }
 }
 
 /// The closed-form rows of every lane, one vector a row (structure of arrays). Reused
@@ -86,12 +166,10 @@ pub struct RowLanes {
 /// The number of rows a lane gives with kinematic factors and a Janosi factor.
 const ROWS: usize = 17;
 
-/// Which of the [`ROWS`] rows `loading` gives: the first 11 always, the tractive ones with
+/// Which of the [`ROWS`] rows a batch gives: the first 11 always, the tractive ones with
 /// kinematic factors, Janosi's with a Janosi factor.
-fn present_rows(loading: &Loading) -> [bool; ROWS] {
-    let kinematics = loading.spec.kinematics;
-    let tractive = kinematics.is_some();
-    let janosi = kinematics.is_some_and(|k| k.janosi.is_some());
+fn present_rows(factors: &FactorSource<'_>) -> [bool; ROWS] {
+    let (tractive, janosi) = factors.present();
     std::array::from_fn(|i| match i {
         0..=10 => true,
         11..=14 => tractive,
@@ -126,9 +204,9 @@ impl RowLanes {
         )
     }
 
-    /// Sizes every row for `lanes` (the rows `loading` does not give for none).
-    fn size(&mut self, lanes: usize, loading: &Loading) {
-        let present = present_rows(loading);
+    /// Sizes every row for `lanes` (the rows the batch's `factors` do not give for none).
+    fn size(&mut self, lanes: usize, factors: &FactorSource<'_>) {
+        let present = present_rows(factors);
         let (rows, finite) = self.vectors();
         for (row, present) in rows.into_iter().zip(present) {
             row.resize(if present { lanes } else { 0 }, 0.0);
@@ -217,6 +295,7 @@ fn check_depth(depth: f64) -> Result<(), BatchError> {
 /// let soils = SoilLanes {
 ///     cohesion: &[0.2, 0.2], friction_angle_deg: &[30.0, 95.0], kc: &[20.0, 20.0],
 ///     kphi: &[3.0, 3.0], n: &[0.9, 0.9], cone_depth: 1.0, cone_terms: None,
+///     factors: None,
 /// };
 /// let error = validate(&soils).unwrap_err();
 /// assert_eq!(error.to_string(), "soil.friction_angle_deg[1] = 95 is out of range: allowed [0, 90) degrees");
@@ -228,7 +307,11 @@ pub fn validate(soils: &SoilLanes<'_>) -> Result<usize, BatchError> {
 fn validate_on(isa: Isa, soils: &SoilLanes<'_>) -> Result<usize, BatchError> {
     check_depth(soils.cone_depth)?;
     let lanes = soils.cohesion.len();
-    for (field, _, values) in fields(soils) {
+    let lengths = fields(soils)
+        .map(|(field, _, values)| (field, values))
+        .into_iter()
+        .chain(soils.factors.into_iter().flat_map(|f| f.fields()));
+    for (field, values) in lengths {
         if values.len() != lanes {
             return Err(BatchError::Length {
                 field,
@@ -273,6 +356,22 @@ impl Kernel for Validate<'_, '_> {
         {
             return Err(BatchError::NoBearingStrength { lane });
         }
+        for (field, values) in soils.factors.into_iter().flat_map(|f| f.fields()) {
+            // Finite and ≥ 0, as `Loading::new` checks a shared factor.
+            let ok = |v: f64| v >= 0.0 && v.is_finite();
+            if values.iter().fold(true, |all, &v| all & ok(v)) {
+                continue;
+            }
+            if let Some(lane) = values.iter().position(|&v| !ok(v)) {
+                return Err(BatchError::OutOfRange {
+                    field,
+                    lane,
+                    value: values[lane],
+                    allowed: "[0, inf)",
+                    unit: "",
+                });
+            }
+        }
         Ok(())
     }
 }
@@ -292,6 +391,7 @@ impl Kernel for Validate<'_, '_> {
 /// let soils = SoilLanes {
 ///     cohesion: &[0.2, 0.0], friction_angle_deg: &[30.0, 30.0], kc: &[20.0, 20.0],
 ///     kphi: &[3.0, 3.0], n: &[0.9, 0.9], cone_depth: 1.0, cone_terms: None,
+///     factors: None,
 /// };
 /// let mut rows = RowLanes::default();
 /// evaluate(Isa::best(), &loading, &soils, &mut rows)?;
@@ -307,7 +407,7 @@ pub fn evaluate(
     out: &mut RowLanes,
 ) -> Result<(), BatchError> {
     let lanes = validate_on(isa, soils)?;
-    out.size(lanes, loading);
+    out.size(lanes, &FactorSource::of(loading, soils));
     dispatch(
         isa,
         RowsKernel {
@@ -575,6 +675,7 @@ impl Kernel for RowsKernel<'_, '_> {
         } = self;
         let lanes = soils.cohesion.len();
         let mut memo = Memo::new(soils.cone_depth, soils.cone_terms);
+        let factors = FactorSource::of(loading, soils);
         // The scratch space lives in `out` between batches, so that a small batch neither
         // allocates nor clears a block's worth of stack.
         let mut buffer = std::mem::take(&mut out.scratch);
@@ -604,7 +705,8 @@ impl Kernel for RowsKernel<'_, '_> {
                     &mut v[range.clone()]
                 }
             });
-            scratch.rows(loading, c, rows, &mut finite[range.clone()]);
+            scratch.factors(&factors, range.clone());
+            scratch.rows(loading, &factors, c, rows, &mut finite[range.clone()]);
             start = range.end;
         }
         out.scratch = buffer;
@@ -612,7 +714,7 @@ impl Kernel for RowsKernel<'_, '_> {
 }
 
 /// The number of a block's intermediate vectors.
-const SCRATCH: usize = 10;
+const SCRATCH: usize = 13;
 
 /// A block's intermediate values, each a slice of the block's length.
 struct Scratch<'a> {
@@ -631,6 +733,8 @@ struct Scratch<'a> {
     ln_modulus: &'a mut [f64],
     /// The sums that tell whether a lane's rows are finite.
     sums: &'a mut [f64],
+    /// The kinematic factors of the block's lanes: τ/τmax at i·x, its mean, Janosi's.
+    factors: [&'a mut [f64]; 3],
 }
 
 impl<'a> Scratch<'a> {
@@ -644,8 +748,12 @@ impl<'a> Scratch<'a> {
         let (compaction, rest) = rest.split_at_mut(block);
         let (ln_modulus, rest) = rest.split_at_mut(block);
         let (sink_arg, rest) = rest.split_at_mut(block);
-        let (comp_arg, sums) = rest.split_at_mut(block);
+        let (comp_arg, rest) = rest.split_at_mut(block);
+        let (sums, rest) = rest.split_at_mut(block);
+        let (force, rest) = rest.split_at_mut(block);
+        let (mean, janosi) = rest.split_at_mut(block);
         Scratch {
+            factors: [force, mean, janosi],
             tan,
             cone_index,
             modulus,
@@ -740,13 +848,21 @@ impl<'a> Scratch<'a> {
         exp_into::<FMA>(comp_arg, self.compaction);
     }
 
+    /// The kinematic factors of the lanes `range` (the block's), from `source`.
+    #[inline(always)]
+    fn factors(&mut self, source: &FactorSource<'_>, range: std::ops::Range<usize>) {
+        let [force, mean, janosi] = &mut self.factors;
+        source.fill(range, [force, mean, janosi]);
+    }
+
     /// Writes the rows of the block's lanes into `rows` (each as long as the block, or
-    /// empty where the loading does not give that row) and `finite`: a few plain loops over
+    /// empty where the batch does not give that row) and `finite`: a few plain loops over
     /// contiguous values, which LLVM vectorises.
     #[inline(always)]
     fn rows(
         &mut self,
         loading: &Loading,
+        factors: &FactorSource<'_>,
         c: &[f64],
         rows: [&mut [f64]; ROWS],
         finite: &mut [bool],
@@ -761,8 +877,10 @@ impl<'a> Scratch<'a> {
             cone_index: &self.cone_index[..len],
         };
         soil_rows(loading, &lanes, &mut rows);
-        if let Some(k) = loading.spec.kinematics {
-            kinematic_rows(loading, k, &mut rows);
+        if let (true, janosi) = factors.present() {
+            let [force, mean, j] = &self.factors;
+            let j = janosi.then(|| &j[..len]);
+            kinematic_rows(loading, [&force[..len], &mean[..len]], j, &mut rows);
         }
         let finite = &mut finite[..len];
         lanes_finite(finite, &rows.each_ref().map(|row| &**row), self.sums);
@@ -820,9 +938,15 @@ fn soil_rows(loading: &Loading, lanes: &BlockLanes<'_>, rows: &mut [&mut [f64]; 
     cone.copy_from_slice(lanes.cone_index);
 }
 
-/// The tractive rows, and Janosi's where the factors have one, from the soil rows.
+/// The tractive rows from each lane's factors τ/τmax at i·x and its mean, and Janosi's
+/// from its factor where there is one, from the soil rows.
 #[inline(always)]
-fn kinematic_rows(loading: &Loading, k: Factors, rows: &mut [&mut [f64]; ROWS]) {
+fn kinematic_rows(
+    loading: &Loading,
+    [k_force, k_mean]: [&[f64]; 2],
+    k_janosi: Option<&[f64]>,
+    rows: &mut [&mut [f64]; ROWS],
+) {
     let w = loading.spec.weight;
     let [
         _,
@@ -843,15 +967,17 @@ fn kinematic_rows(loading: &Loading, k: Factors, rows: &mut [&mut [f64]; ROWS]) 
         janosi_thrust,
         janosi_pull,
     ] = rows;
+    let (k_force, k_mean) = (&k_force[..strength.len()], &k_mean[..strength.len()]);
     for i in 0..strength.len() {
-        force[i] = strength[i] * k.force;
-        effort[i] = strength[i] * k.mean;
+        force[i] = strength[i] * k_force[i];
+        effort[i] = strength[i] * k_mean[i];
         tractive[i] = lane::tractive_pull(loading, force[i], resistance[i]);
         tractive_w[i] = tractive[i] / w;
     }
-    if let Some(j) = k.janosi {
+    if let Some(j) = k_janosi {
+        let j = &j[..total.len()];
         for i in 0..total.len() {
-            janosi_thrust[i] = total[i] * j;
+            janosi_thrust[i] = total[i] * j[i];
             janosi_pull[i] = lane::pull(loading, janosi_thrust[i], resistance[i]);
         }
     }

@@ -4,8 +4,8 @@
 //! the lane and the field.
 
 use bekker_batch::{
-    BatchError, Compaction, Factors, Isa, Loading, LoadingSpec, RowLanes, SoilLanes, evaluate,
-    evaluate_one,
+    BatchError, Compaction, FactorLanes, Factors, Isa, Loading, LoadingSpec, RowLanes, SoilLanes,
+    evaluate, evaluate_one,
 };
 use bekker_soil::{Bevameter, Contact, Soil, SoilParams};
 use proptest::prelude::*;
@@ -73,6 +73,7 @@ impl Columns {
             n: &self.n,
             cone_depth: self.depth,
             cone_terms: None,
+            factors: None,
         }
     }
 }
@@ -606,4 +607,128 @@ fn an_empty_batch_is_empty() {
     let columns = Columns::default();
     evaluate(Isa::best(), &loading, &columns.lanes(), &mut out).expect("empty is valid");
     assert!(out.is_empty() && out.sinkage.is_empty() && out.thrust_janosi.is_empty());
+}
+
+/// One soil's factors: τ/τmax at i·x, its mean, and Janosi's factor, each in [0, 1.2] (the
+/// ratio exceeds 1 by rounding and under the tabulated peak).
+fn factors() -> impl Strategy<Value = Factors> {
+    (0.0f64..1.2, 0.0f64..1.2, 0.0f64..=1.0).prop_map(|(force, mean, janosi)| Factors {
+        force,
+        mean,
+        janosi: Some(janosi),
+    })
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    /// A batch with each lane's own factors gives, lane by lane, the bits of a batch of that
+    /// lane with its factors as the loading's (the kernel's shared case, which the tests
+    /// above hold to the scalar model): per-lane factors only say where a factor comes from.
+    #[test]
+    fn factors_per_lane_are_the_loadings_factors_lane_by_lane(
+        spec in loading(), lanes in proptest::collection::vec((soil(), factors()), 1..300),
+        janosi in any::<bool>(),
+    ) {
+        let lanes: Vec<([f64; 5], Factors)> = lanes
+            .into_iter()
+            .filter(|(s, _)| s[2] != 0.0 || s[3] != 0.0)
+            .map(|(s, f)| (s, Factors { janosi: f.janosi.filter(|_| janosi), ..f }))
+            .collect();
+        prop_assume!(!lanes.is_empty());
+        let soils: Vec<[f64; 5]> = lanes.iter().map(|(s, _)| *s).collect();
+        let force: Vec<f64> = lanes.iter().map(|(_, f)| f.force).collect();
+        let mean: Vec<f64> = lanes.iter().map(|(_, f)| f.mean).collect();
+        let j: Vec<f64> = lanes.iter().filter_map(|(_, f)| f.janosi).collect();
+        let columns = Columns::of(&soils);
+        let per_lane = SoilLanes {
+            factors: Some(FactorLanes { force: &force, mean: &mean, janosi: janosi.then_some(&j[..]) }),
+            ..columns.lanes()
+        };
+        // The loading's own factors, if any, give way to the lanes'.
+        let loading = Loading::new(spec).expect("valid");
+        for isa in Isa::all_available() {
+            let mut rows = RowLanes::default();
+            evaluate(isa, &loading, &per_lane, &mut rows).expect("valid lanes");
+            prop_assert_eq!(rows.thrust_janosi.is_empty(), !janosi);
+            for (i, (soil, f)) in lanes.iter().enumerate() {
+                let alone = run(isa, LoadingSpec { kinematics: Some(*f), ..spec }, &[*soil]);
+                let (a, b) = (lane(&alone, 0), lane(&rows, i));
+                let same = a.len() == b.len() && a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()));
+                prop_assert!(same, "{:?} lane {}: {:?} alone, {:?} with lane factors", isa, i, a, b);
+                prop_assert_eq!(alone.finite[0], rows.finite[i]);
+            }
+        }
+    }
+}
+
+#[test]
+fn bad_lane_factors_are_named_by_index_and_field() {
+    let loading = Loading::new(spreadsheet_track()).expect("valid");
+    let columns = Columns::of(&[[0.2, 30.0, 20.0, 3.0, 0.9]; 4]);
+    let mut out = RowLanes::default();
+    const FORCE: [f64; 4] = [0.9, 0.9, f64::NAN, 0.9];
+    const MEAN: [f64; 4] = [0.8, -0.1, 0.8, 0.8];
+    let lanes =
+        |force: &'static [f64], mean: &'static [f64], janosi: Option<&'static [f64]>| SoilLanes {
+            factors: Some(FactorLanes {
+                force,
+                mean,
+                janosi,
+            }),
+            ..columns.lanes()
+        };
+    let error = evaluate(
+        Isa::best(),
+        &loading,
+        &lanes(&FORCE, &[0.8; 4], None),
+        &mut out,
+    )
+    .expect_err("a NaN factor");
+    assert_eq!(
+        error.to_string(),
+        "kinematics.force[2] = NaN is out of range: allowed [0, inf)"
+    );
+    let error = evaluate(
+        Isa::best(),
+        &loading,
+        &lanes(&[0.9; 4], &MEAN, None),
+        &mut out,
+    )
+    .expect_err("a negative factor");
+    assert!(matches!(
+        error,
+        BatchError::OutOfRange {
+            field: "kinematics.mean",
+            lane: 1,
+            ..
+        }
+    ));
+    let error = evaluate(
+        Isa::best(),
+        &loading,
+        &lanes(&[0.9; 4], &[0.8; 4], Some(&[0.5; 3])),
+        &mut out,
+    )
+    .expect_err("a short Janosi slice");
+    assert_eq!(
+        error.to_string(),
+        "kinematics.janosi has 3 values where the batch has 4 lanes"
+    );
+    let error = evaluate(
+        Isa::best(),
+        &loading,
+        &lanes(&[0.9; 4], &[0.8; 4], Some(&[0.5, 0.5, 0.5, f64::INFINITY])),
+        &mut out,
+    )
+    .expect_err("an infinite Janosi factor");
+    assert!(matches!(
+        error,
+        BatchError::OutOfRange {
+            field: "kinematics.janosi",
+            lane: 3,
+            ..
+        }
+    ));
+    assert!(out.is_empty(), "nothing is written for a refused batch");
 }

@@ -259,13 +259,28 @@ impl Kinematics {
     /// caller has checked (a chart's curve along the contact).
     #[cfg_attr(not(feature = "charts"), allow(dead_code, reason = "read by charts"))]
     pub(crate) fn at(context: &SoilContext, slip: f64, x: f64, l: f64) -> Kinematics {
-        let shear = context.shear();
+        let janosi = Kinematics::janosi(context.soil.shear_modulus_k(), slip, l);
+        Kinematics::of(context.shear(), janosi, slip, x, l)
+    }
+
+    /// Janosi's factor 1 − (1 − e^(−t))/t at t = i·l/K for Janosi's K (in), when the soil
+    /// has one.
+    pub(crate) fn janosi(k: Option<f64>, slip: f64, l: f64) -> Option<f64> {
+        k.map(|k| janosi_factor(slip * l / k))
+    }
+
+    /// [`Kinematics::at`] on the shear curve `shear` with [`Kinematics::janosi`]'s factor
+    /// `janosi`: a risk analysis's samples, which build their curves without a soil and share
+    /// one K.
+    pub(crate) fn of(
+        shear: &ShearCurve,
+        janosi: Option<f64>,
+        slip: f64,
+        x: f64,
+        l: f64,
+    ) -> Kinematics {
         let force = shear.normalized_at(shear.k1() * slip * x);
         let mean = shear.mean_normalized_at(shear.k1() * slip * l);
-        let janosi = context
-            .soil
-            .shear_modulus_k()
-            .map(|k| janosi_factor(slip * l / k));
         Kinematics {
             force,
             mean,
@@ -358,7 +373,7 @@ impl VehicleTerms {
     /// the WES that is not finite); else the VCIs whose margins CI − VCI must be finite (a
     /// sweep that tallies lanes without building their loads).
     #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
-    pub(crate) fn acceptance(&self) -> Option<Option<[f64; 2]>> {
+    pub(crate) fn acceptance(&self) -> Option<Acceptance> {
         let loading = self.loading.as_ref().ok()?;
         let own = [
             loading.contact_area(),
@@ -371,7 +386,9 @@ impl VehicleTerms {
         own.iter()
             .chain(&w)
             .all(|v| v.is_finite())
-            .then_some(wes.map(|w| [w.vci1, w.vci50]))
+            .then_some(Acceptance {
+                vci: wes.map(|w| [w.vci1, w.vci50]),
+            })
     }
 
     pub(crate) fn new(operating: &Operating, vehicle: &Vehicle) -> VehicleTerms {
@@ -420,6 +437,37 @@ impl VehicleTerms {
                 })
             }
         })
+    }
+}
+
+/// What the report asks of a batch-kernel lane of a vehicle's terms that accepts some loads
+/// ([`VehicleTerms::acceptance`]): the lane finite, and its cone index's margins CI − VCI
+/// finite where the vehicle has WES rows. A sweep and a risk analysis that tally lanes
+/// without building their loads accept exactly the loads the report accepts.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Acceptance {
+    /// VCI1 and VCI50, psi, when the vehicle has WES data.
+    vci: Option<[f64; 2]>,
+}
+
+#[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
+impl Acceptance {
+    /// Whether the report accepts lane `i` of `rows`.
+    #[inline]
+    pub(crate) fn accepts(&self, rows: &RowLanes, i: usize) -> bool {
+        // The cone index is finite in a finite lane, and so are its margins unless they
+        // overflow: (CI − a)·0 + (CI − b)·0 is 0 exactly when both are finite.
+        let [a, b] = self.vci.unwrap_or([0.0; 2]);
+        let cone = rows.cone_index[i];
+        rows.finite[i] & ((cone - a) * 0.0 + (cone - b) * 0.0 == 0.0)
+    }
+
+    /// CI − VCI1 and CI − VCI50 at a cone index CI (psi), as [`Load::cone_index_margins`]
+    /// gives them, when the vehicle has WES rows.
+    #[inline]
+    pub(crate) fn margins(&self, cone_index: f64) -> Option<(f64, f64)> {
+        self.vci
+            .map(|[one, fifty]| (cone_index - one, cone_index - fifty))
     }
 }
 

@@ -34,6 +34,7 @@ use crate::model::{Dimension, Operating, Scenario, UnitSystem};
 use crate::sweep::Axis;
 use crate::uncertainty::{Distribution, Uncertainty};
 
+mod lanes;
 mod render;
 mod sample;
 mod stats;
@@ -293,9 +294,24 @@ pub struct Risk {
     uncertainty: Uncertainty,
     joint: Joint,
     names: Vec<String>,
-    /// Whether samples reuse the stages whose soil inputs they share (always, but in the
-    /// test that proves it transparent).
-    memoise: bool,
+    /// How samples are evaluated: by lanes of the batch kernel where they can be, else one
+    /// by one through the memo (the other engines serve the test that proves them
+    /// transparent).
+    engine: Engine,
+}
+
+/// How a risk analysis evaluates its samples; every engine gives the same numbers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Engine {
+    /// A chunk of samples a batch of the kernel ([`lanes::Lanes`]) where the uncertain inputs
+    /// allow it, else [`Engine::Memo`].
+    Lanes,
+    /// One sample at a time, each stage reused while the soil values it reads stay.
+    #[cfg_attr(not(test), allow(dead_code, reason = "the tests' reference"))]
+    Memo,
+    /// One sample at a time, every stage computed afresh.
+    #[cfg_attr(not(test), allow(dead_code, reason = "the tests' reference"))]
+    Fresh,
 }
 
 impl Risk {
@@ -445,7 +461,7 @@ impl Risk {
                 cholesky,
             },
             names,
-            memoise: true,
+            engine: Engine::Lanes,
         })
     }
 
@@ -570,7 +586,7 @@ impl Risk {
             notes: s.notes.clone(),
         };
         let mut risk = Risk::new(scenario, &self.uncertainty).map_err(|e| e.to_string())?;
-        risk.memoise = self.memoise;
+        risk.engine = self.engine;
         Ok(risk)
     }
 
@@ -707,21 +723,19 @@ impl Risk {
         })
     }
 
-    /// The samples `range` of block `b`.
+    /// The samples `range` of block `b`: by lanes of the batch kernel where the uncertain
+    /// inputs allow it, else one sample at a time.
     fn run_block(
         &self,
         b: u64,
         range: std::ops::Range<u64>,
         options: &RiskOptions,
     ) -> Result<BlockResult, RiskError> {
-        let joint = &self.joint;
-        let d = joint.dimension();
+        let d = self.joint.dimension();
         let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
         rng.set_stream(b);
-        let mut evaluator = Evaluator::new(self);
-        let vehicles = self.scenario.vehicles.len();
         let size = (range.end - range.start) as usize;
-        let mut tallies: Vec<Tally> = (0..vehicles)
+        let mut tallies: Vec<Tally> = (0..self.scenario.vehicles.len())
             .map(|_| {
                 let mut t = Tally::new(d);
                 for k in &mut t.kept {
@@ -730,6 +744,30 @@ impl Risk {
                 t
             })
             .collect();
+        let redrawn = match lanes::Lanes::new(self, options.sobol) {
+            Some(mut lanes) => lanes.run(&self.joint, &mut rng, size, &mut tallies),
+            None => self.run_samples(&mut rng, size, options.sobol, &mut tallies),
+        };
+        let redrawn = redrawn.ok_or_else(|| RiskError::Support {
+            tries: sample::MAX_REDRAWS,
+            inputs: self.names.join(", "),
+        })?;
+        Ok(BlockResult { tallies, redrawn })
+    }
+
+    /// `size` samples from `rng`, one at a time through the stages, into `tallies`; the
+    /// draws redrawn, or None when a sample found no draw inside the allowed ranges.
+    fn run_samples(
+        &self,
+        rng: &mut ChaCha8Rng,
+        size: usize,
+        sobol: bool,
+        tallies: &mut [Tally],
+    ) -> Option<u64> {
+        let joint = &self.joint;
+        let d = joint.dimension();
+        let mut evaluator = Evaluator::new(self);
+        let vehicles = tallies.len();
         let (mut la, mut lb, mut lab) = (vec![0.0; d], vec![0.0; d], vec![0.0; d]);
         let (mut xa, mut xb, mut xab) = (vec![0.0; d], vec![0.0; d], vec![0.0; d]);
         let mut fa = vec![None; vehicles];
@@ -738,22 +776,18 @@ impl Risk {
         let mut fab: Vec<Vec<f64>> = vec![vec![0.0; d]; vehicles];
         let mut fab_ok = vec![true; vehicles];
         let mut redrawn = 0;
-        let support = || RiskError::Support {
-            tries: sample::MAX_REDRAWS,
-            inputs: self.names.join(", "),
-        };
-        for _ in range {
-            redrawn += joint.draw(&mut rng, &mut la, &mut xa).ok_or_else(support)?;
-            if options.sobol {
-                redrawn += joint.draw(&mut rng, &mut lb, &mut xb).ok_or_else(support)?;
+        for _ in 0..size {
+            redrawn += joint.draw(rng, &mut la, &mut xa)?;
+            if sobol {
+                redrawn += joint.draw(rng, &mut lb, &mut xb)?;
                 // B before A, so that A's stages are the ones at hand for its rows A_B^i.
                 evaluator.evaluate(&xb, &mut fb, false);
             }
             evaluator.evaluate(&xa, &mut fa, true);
-            for (tally, outcome) in tallies.iter_mut().zip(&fa) {
-                tally.count(outcome.as_ref());
-            }
-            if !options.sobol {
+            if !sobol {
+                for (tally, outcome) in tallies.iter_mut().zip(&fa) {
+                    tally.sample(outcome.as_ref(), None);
+                }
                 continue;
             }
             fab_ok.iter_mut().for_each(|ok| *ok = true);
@@ -781,16 +815,11 @@ impl Risk {
                 }
             }
             for v in 0..vehicles {
-                let tally = &mut tallies[v];
-                match (&fa[v], &fb[v], fab_ok[v]) {
-                    (Some(a), Some(b), true) => {
-                        tally.sobol.add(a.dp_per_weight, b.dp_per_weight, &fab[v])
-                    }
-                    _ => tally.sobol_dropped += 1,
-                }
+                let rows = fab_ok[v].then_some(&fab[v][..]);
+                tallies[v].sample(fa[v].as_ref(), Some((fb[v].as_ref(), rows)));
             }
         }
-        Ok(BlockResult { tallies, redrawn })
+        Some(redrawn)
     }
 }
 
@@ -866,6 +895,21 @@ impl Tally {
         self.kept[0].push(o.dp_per_weight as f32);
         self.kept[1].push(o.sinkage as f32);
         self.kept[2].push(o.drawbar_pull as f32);
+    }
+
+    /// Counts one sample: A's outcome (None where the model refuses it) and, with Sobol
+    /// indices, B's and the DP/W of every row A_B^i (None where one row's draw left the
+    /// allowed range or the model refused one).
+    #[inline]
+    fn sample(&mut self, a: Option<&Outcome>, sobol: Option<(Option<&Outcome>, Option<&[f64]>)>) {
+        self.count(a);
+        match (a, sobol) {
+            (_, None) => {}
+            (Some(a), Some((Some(b), Some(fab)))) => {
+                self.sobol.add(a.dp_per_weight, b.dp_per_weight, fab)
+            }
+            _ => self.sobol_dropped += 1,
+        }
     }
 
     /// Adds another tally's counts and Sobol sums (not its kept values, which the caller
@@ -998,7 +1042,7 @@ impl<'r> Evaluator<'r> {
                 };
                 s.vehicles.len()
             ],
-            memoise: fixed_terms && risk.memoise,
+            memoise: fixed_terms && risk.engine != Engine::Fresh,
         }
     }
 
@@ -1285,15 +1329,16 @@ mod tests {
         serde_json::to_string(&report).unwrap()
     }
 
-    /// The memo (stages and soils carried from sample to sample by the values they read)
-    /// changes no number: the same analysis with every stage computed afresh for every
-    /// sample gives the same report to the last bit. The cases: the golden case in SI with
-    /// every soil input uncertain and two correlated pairs (so that Saltelli's rows move
-    /// several values at once), and Example 1's clay (three vehicles; normal, triangular,
-    /// lognormal and uniform inputs). Breaking a stage's key (the geometry's without kφ)
-    /// makes this test fail.
+    /// The lanes (a chunk of samples one batch of the kernel) and the memo (stages and soils
+    /// carried from sample to sample by the values they read) change no number: the same
+    /// analysis with every stage computed afresh for every sample gives the same report to
+    /// the last bit. The cases: the golden case in SI with every soil input uncertain and two
+    /// correlated pairs (so that Saltelli's rows move several values at once), Example 1's
+    /// clay (three vehicles; normal, triangular, lognormal and uniform inputs), and a soil
+    /// whose n reaches values at which the compaction resistance overflows (refused
+    /// samples). Breaking a stage's key (the geometry's without kφ) makes this test fail.
     #[test]
-    fn the_memo_is_transparent() {
+    fn the_lanes_and_the_memo_are_transparent() {
         let golden = format!(
             "{}\n{}",
             include_str!("../../../examples/spreadsheet-si.toml"),
@@ -1310,13 +1355,43 @@ correlation = [["soil.kc", "soil.kphi", -0.7], ["soil.n", "soil.k2", 0.4]]
 "#
         );
         let clay = include_str!("../../../examples/uncertain-clay.toml").to_owned();
-        for (text, samples) in [(golden, 3000), (clay, 3000)] {
+        // The golden case on a soil of tiny moduli and n about 0.01: the sinkage
+        // (6 psi / 0.0133)^(1/n) = exp(6.1/n) overflows for n below 6.1/709.8 = 0.0086, which
+        // about a third of the samples draw (refused samples, and Saltelli rows dropped).
+        let overflowing = format!(
+            "{}\n{}",
+            include_str!("../../../examples/spreadsheet.toml")
+                .replace("n = 0.9", "n = 0.01")
+                .replace("kc = 20 ", "kc = 0.01 ")
+                .replace("kphi = 3 ", "kphi = 0.01 "),
+            r#"
+[uncertainty]
+"soil.n" = { dist = "normal", sd = 0.003 }
+"soil.kc" = { dist = "lognormal", cv = 0.3 }
+"soil.k2" = { dist = "uniform", low = 1, high = 3 }
+"#
+        );
+        for (text, samples) in [(golden, 3000), (clay, 3000), (overflowing, 3000)] {
             let (scenario, uncertainty) =
                 parse_scenario_and_uncertainty(&text, FileFormat::Toml).unwrap();
-            let memoised = Risk::new(scenario, &uncertainty).unwrap();
-            let mut fresh = memoised.clone();
-            fresh.memoise = false;
-            assert_eq!(report(&memoised, samples), report(&fresh, samples));
+            let lanes = Risk::new(scenario, &uncertainty).unwrap();
+            assert!(
+                lanes::Lanes::new(&lanes, true).is_some(),
+                "the case runs by lanes"
+            );
+            let by_lanes = report(&lanes, samples);
+            if text.contains("n = 0.01") {
+                let json: serde_json::Value = serde_json::from_str(&by_lanes).unwrap();
+                let refused = json["vehicles"][0]["refused"].as_u64().unwrap();
+                assert!(refused > 300, "{refused} refused samples");
+            }
+            for engine in [Engine::Memo, Engine::Fresh] {
+                let other = Risk {
+                    engine,
+                    ..lanes.clone()
+                };
+                assert_eq!(by_lanes, report(&other, samples), "{engine:?}");
+            }
         }
     }
 }

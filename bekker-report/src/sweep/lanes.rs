@@ -176,17 +176,11 @@ impl Batched {
         if !self.evaluate(context, terms, Some(kinematics)) {
             return skip_all(tally);
         }
-        let Some(vci) = terms.acceptance() else {
+        let Some(acceptance) = terms.acceptance() else {
             return skip_all(tally);
         };
-        // The cone index is finite in a finite lane, and so are its margins CI − VCI unless
-        // they overflow: (CI − a)·0 + (CI − b)·0 is 0 exactly when both are finite.
-        let [a, b] = vci.unwrap_or([0.0; 2]);
         let rows = &self.rows;
-        let accepted = |i: usize| {
-            let cone = rows.cone_index[i];
-            rows.finite[i] & ((cone - a) * 0.0 + (cone - b) * 0.0 == 0.0)
-        };
+        let accepted = |i: usize| acceptance.accepts(rows, i);
         if self.slots.len() == length {
             // Every value's soil is valid: lane i is the segment's configuration i.
             for i in 0..length {
@@ -230,6 +224,7 @@ impl Batched {
             n: &self.n,
             cone_depth: context.soil.cone_depth(),
             cone_terms: context.cone_terms(),
+            factors: None,
         };
         load_lanes(terms, kinematics, &soils, &mut self.rows)
     }

@@ -1,0 +1,364 @@
+//! A block's samples as lanes of the batch kernel, when only soil values the kernel and the
+//! shear curve read are uncertain (c, φ, kc, kφ, n, K1, K2) and no row needs the soil beyond
+//! its lane (Terzaghi's bearing capacity does): a chunk's draws are laid out as one batch of
+//! soils, each with its shear curve's factors, and every vehicle's outcomes are read from
+//! one call of the kernel instead of one evaluation a sample.
+//!
+//! A layer over the stages, never a computation of its own: a lane's rows are the bits
+//! `Load::with_terms` gives for its soil (`bekker-batch`'s tests), its factors those of
+//! `Kinematics::new` (the same function, on the same curve), and a lane counts exactly when
+//! the report accepts its load ([`Acceptance`], which the sweep shares); the test in
+//! `risk/mod.rs` compares whole reports with the per-sample evaluation, to the bit.
+
+use bekker_batch::{FactorLanes, RowLanes, SoilLanes};
+use bekker_shear::{PeakRule, ShearCurve};
+use bekker_soil::{SoilInput, SoilParams};
+use bekker_wes::ConeTerms;
+use rand_chacha::ChaCha8Rng;
+
+use super::sample::Joint;
+use super::{Outcome, Risk, Tally};
+use crate::inputs::{SoilField, SoilFields, SweepPath};
+use crate::model::stages::{Acceptance, Kinematics, VehicleTerms, lanes_suffice, load_lanes};
+
+/// The samples of one batch: (d + 2)·128 lanes with Sobol indices, few enough that their rows
+/// stay in the cache.
+const CHUNK: usize = 128;
+
+/// The soil inputs a lane carries, in `SoilLanes`' order.
+const LOAD_INPUTS: [SoilInput; 5] = [
+    SoilInput::Cohesion,
+    SoilInput::FrictionAngleDeg,
+    SoilInput::Kc,
+    SoilInput::Kphi,
+    SoilInput::N,
+];
+
+/// What a vehicle reads of the scenario, the same for every sample; None where the report
+/// refuses the vehicle whatever the soil (its x off the contact, a row of its own that is not
+/// finite).
+struct LaneVehicle {
+    terms: VehicleTerms,
+    acceptance: Acceptance,
+    /// The x at which the tractive force is taken and the contact length, in.
+    x: f64,
+    length: f64,
+    /// Janosi's factor at the scenario's K, when the soil has one (no sample moves K).
+    janosi: Option<f64>,
+}
+
+/// A point of Saltelli's design: where it was evaluated, or why it was not.
+#[derive(Debug, Clone, Copy)]
+enum Point {
+    /// Its draw left an input's allowed range (a row A_B^i of correlated inputs).
+    Outside,
+    /// The model refuses its soil.
+    Refused,
+    /// Evaluated on this lane.
+    Lane(usize),
+}
+
+/// A chunk's soils as lanes, with what each vehicle's batch needs, kept across chunks so
+/// that nothing is allocated once the first has run.
+pub(super) struct Lanes {
+    fields: SoilFields,
+    base: SoilParams,
+    cone_terms: Option<ConeTerms>,
+    rule: PeakRule,
+    slip: f64,
+    vehicles: Vec<Option<LaneVehicle>>,
+    sobol: bool,
+    /// The chunk's latent scores and values of A and B, d a sample, and one row's.
+    drawn: [Vec<f64>; 4],
+    moved: [Vec<f64>; 2],
+    /// Each sample's points: A, then with Sobol B and A_B^1 … A_B^d.
+    points: Vec<Point>,
+    /// The lanes' soil values c, φ, kc, kφ, n.
+    soils: [Vec<f64>; 5],
+    /// Each lane's shear curve, and the lane whose curve (K1 and K2) it shares: itself, or
+    /// its sample's A.
+    curves: Vec<ShearCurve>,
+    shares: Vec<usize>,
+    /// The lanes' factors for the vehicle at hand (τ/τmax at i·x, its mean, Janosi's), and
+    /// whether they are finite.
+    factors: [Vec<f64>; 3],
+    usable: Vec<bool>,
+    rows: RowLanes,
+    /// The DP/W of one sample's rows A_B^i.
+    fab: Vec<f64>,
+}
+
+impl Lanes {
+    /// The lanes of `risk`, when its uncertain inputs and its operating point allow them and
+    /// it evaluates by lanes.
+    pub(super) fn new(risk: &Risk, sobol: bool) -> Option<Lanes> {
+        let s = &risk.scenario;
+        let soil_only = risk.joint.paths.iter().all(|p| {
+            matches!(
+                p,
+                SweepPath::Soil(
+                    SoilField::Cohesion
+                        | SoilField::FrictionAngleDeg
+                        | SoilField::Kc
+                        | SoilField::Kphi
+                        | SoilField::N
+                        | SoilField::K1
+                        | SoilField::K2
+                )
+            )
+        });
+        if !(risk.engine == super::Engine::Lanes && soil_only && lanes_suffice(&s.operating)) {
+            return None;
+        }
+        let base = s.soil.params();
+        let operating = &s.operating;
+        let vehicles = s
+            .vehicles
+            .iter()
+            .map(|vehicle| {
+                let terms = VehicleTerms::new(operating, vehicle);
+                terms.loading().ok()?;
+                Some(LaneVehicle {
+                    acceptance: terms.acceptance()?,
+                    terms,
+                    x: vehicle.evaluation_x(operating.x()).ok()?,
+                    length: vehicle.footprint().length,
+                    janosi: Kinematics::janosi(
+                        base.shear_modulus_k,
+                        operating.slip().get(),
+                        vehicle.footprint().length,
+                    ),
+                })
+            })
+            .collect();
+        let d = risk.joint.dimension();
+        Some(Lanes {
+            fields: SoilFields::new(s.units, &risk.joint.paths),
+            base,
+            cone_terms: ConeTerms::new(base.n, base.cone_depth).ok(),
+            rule: operating.peak_rule(),
+            slip: operating.slip().get(),
+            vehicles,
+            sobol,
+            drawn: std::array::from_fn(|_| Vec::new()),
+            moved: std::array::from_fn(|_| vec![0.0; d]),
+            points: Vec::new(),
+            soils: std::array::from_fn(|_| Vec::new()),
+            curves: Vec::new(),
+            shares: Vec::new(),
+            factors: std::array::from_fn(|_| Vec::new()),
+            usable: Vec::new(),
+            rows: RowLanes::default(),
+            fab: vec![0.0; d],
+        })
+    }
+
+    /// Draws, evaluates and tallies `size` samples from `rng` into `tallies` (one a
+    /// vehicle), in chunks; the draws come in the order of the per-sample evaluation (A, then
+    /// B, sample by sample), so the two give the same numbers. Returns the draws redrawn, or
+    /// None when one sample found no draw inside the allowed ranges.
+    pub(super) fn run(
+        &mut self,
+        joint: &Joint,
+        rng: &mut ChaCha8Rng,
+        size: usize,
+        tallies: &mut [Tally],
+    ) -> Option<u64> {
+        let mut redrawn = 0;
+        let mut done = 0;
+        while done < size {
+            let samples = CHUNK.min(size - done);
+            redrawn += self.draw(joint, rng, samples)?;
+            self.lay_out(joint, samples);
+            for (v, tally) in tallies.iter_mut().enumerate() {
+                self.tally(v, samples, tally);
+            }
+            done += samples;
+        }
+        Some(redrawn)
+    }
+
+    /// The chunk's draws of A (and B), inside every allowed range.
+    fn draw(&mut self, joint: &Joint, rng: &mut ChaCha8Rng, samples: usize) -> Option<u64> {
+        let d = joint.dimension();
+        let [la, xa, lb, xb] = &mut self.drawn;
+        for column in [&mut *la, &mut *xa, &mut *lb, &mut *xb] {
+            column.resize(samples * d, 0.0);
+        }
+        let mut redrawn = 0;
+        for s in 0..samples {
+            let at = s * d..(s + 1) * d;
+            redrawn += joint.draw(rng, &mut la[at.clone()], &mut xa[at.clone()])?;
+            if self.sobol {
+                redrawn += joint.draw(rng, &mut lb[at.clone()], &mut xb[at])?;
+            }
+        }
+        Some(redrawn)
+    }
+
+    /// The chunk's points, each a lane where its soil is valid.
+    fn lay_out(&mut self, joint: &Joint, samples: usize) {
+        let d = joint.dimension();
+        self.points.clear();
+        self.soils.iter_mut().for_each(Vec::clear);
+        self.curves.clear();
+        self.shares.clear();
+        let drawn = std::mem::take(&mut self.drawn);
+        let [la, xa, lb, xb] = &drawn;
+        let [mut lab, mut xab] = std::mem::take(&mut self.moved);
+        for s in 0..samples {
+            let at = s * d..(s + 1) * d;
+            let (la, xa, lb, xb) = (&la[at.clone()], &xa[at.clone()], &lb[at.clone()], &xb[at]);
+            let a = self.lane(xa, None);
+            self.points.push(a);
+            if !self.sobol {
+                continue;
+            }
+            let b = self.lane(xb, None);
+            self.points.push(b);
+            let share = match a {
+                Point::Lane(lane) => Some(lane),
+                _ => None,
+            };
+            for i in 0..d {
+                lab.copy_from_slice(la);
+                lab[i] = lb[i];
+                let valid = if joint.cholesky.is_none() {
+                    // Independent inputs: only the i-th value changes, to B's, which is valid.
+                    xab.copy_from_slice(xa);
+                    xab[i] = xb[i];
+                    true
+                } else {
+                    joint.values_moved(xa, &lab, i, &mut xab)
+                };
+                let point = if valid {
+                    self.lane(&xab, share)
+                } else {
+                    Point::Outside
+                };
+                self.points.push(point);
+            }
+        }
+        self.drawn = drawn;
+        self.moved = [lab, xab];
+    }
+
+    /// The lane of the soil of `values`, or why there is none; `share` is the lane of its
+    /// sample's A, whose curve it takes where its K1 and K2 are A's.
+    fn lane(&mut self, values: &[f64], share: Option<usize>) -> Point {
+        let p = self.fields.params(self.base, values);
+        let load = [p.cohesion, p.friction_angle_deg, p.kc, p.kphi, p.n];
+        // The soil the report would build: every input in range (those not uncertain are
+        // the scenario's, which are) and a bearing strength.
+        let valid = LOAD_INPUTS.iter().zip(load).all(|(i, v)| i.contains(v))
+            && !(p.kc == 0.0 && p.kphi == 0.0);
+        if !valid {
+            return Point::Refused;
+        }
+        let lane = self.curves.len();
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
+        let (curve, source) = match share.map(|j| (j, self.curves[j])) {
+            Some((j, curve)) if same(curve.k1(), p.k1) && same(curve.k2(), p.k2) => {
+                (curve, self.shares[j])
+            }
+            // Equal to the curve built afresh with the same rule (`ShearCurve::with_k1`).
+            Some((_, curve)) if same(curve.k2(), p.k2) => match curve.with_k1(p.k1) {
+                Ok(curve) => (curve, lane),
+                Err(_) => return Point::Refused,
+            },
+            _ => match ShearCurve::new(p.k1, p.k2).and_then(|c| c.with_peak_rule(self.rule)) {
+                Ok(curve) => (curve, lane),
+                Err(_) => return Point::Refused,
+            },
+        };
+        for (column, v) in self.soils.iter_mut().zip(load) {
+            column.push(v);
+        }
+        self.curves.push(curve);
+        self.shares.push(source);
+        Point::Lane(lane)
+    }
+
+    /// Vehicle `v`'s rows of every lane: its factors on each lane's curve, then one batch.
+    /// False when there are none (the vehicle refused whatever the soil).
+    fn evaluate(&mut self, v: usize) -> bool {
+        let Some(vehicle) = &self.vehicles[v] else {
+            return false;
+        };
+        let columns = &mut self.factors;
+        columns.iter_mut().for_each(Vec::clear);
+        self.usable.clear();
+        for (lane, &source) in self.shares.iter().enumerate() {
+            if source != lane {
+                // The curve of its sample's A, whose factors are at hand.
+                for column in columns.iter_mut() {
+                    column.push(column[source]);
+                }
+                self.usable.push(self.usable[source]);
+                continue;
+            }
+            let curve = &self.curves[lane];
+            let kinematics =
+                Kinematics::of(curve, vehicle.janosi, self.slip, vehicle.x, vehicle.length);
+            let f = kinematics.factors();
+            let f = [f.force, f.mean, f.janosi.unwrap_or(0.0)];
+            // The kernel takes factors that are finite and ≥ 0, as the curve's are; a lane
+            // whose factor is not finite has a pull that is not, which the report refuses.
+            let usable = f.iter().all(|v| v.is_finite() && *v >= 0.0);
+            let f = if usable { f } else { [0.0; 3] };
+            columns.iter_mut().zip(f).for_each(|(c, v)| c.push(v));
+            self.usable.push(usable);
+        }
+        let [c, phi, kc, kphi, n] = &self.soils;
+        let [force, mean, janosi] = &self.factors;
+        let soils = SoilLanes {
+            cohesion: c,
+            friction_angle_deg: phi,
+            kc,
+            kphi,
+            n,
+            cone_depth: self.base.cone_depth,
+            cone_terms: self.cone_terms.as_ref(),
+            factors: Some(FactorLanes {
+                force,
+                mean,
+                janosi: vehicle.janosi.map(|_| &janosi[..]),
+            }),
+        };
+        load_lanes(&vehicle.terms, None, &soils, &mut self.rows)
+    }
+
+    /// Tallies vehicle `v` over the chunk's samples.
+    fn tally(&mut self, v: usize, samples: usize, tally: &mut Tally) {
+        let evaluated = self.evaluate(v);
+        let per = if self.sobol { self.fab.len() + 2 } else { 1 };
+        let (rows, usable) = (&self.rows, &self.usable);
+        let acceptance = self.vehicles[v].as_ref().map(|v| v.acceptance);
+        let outcome = |point: Point| match (point, acceptance) {
+            (Point::Lane(l), Some(acceptance))
+                if evaluated && usable[l] && acceptance.accepts(rows, l) =>
+            {
+                Some(Outcome {
+                    drawbar_pull: rows.drawbar_pull[l],
+                    dp_per_weight: rows.dp_per_weight[l],
+                    sinkage: rows.sinkage[l],
+                    margins: acceptance.margins(rows.cone_index[l]),
+                })
+            }
+            _ => None,
+        };
+        for points in self.points.chunks_exact(per).take(samples) {
+            let a = outcome(points[0]);
+            if !self.sobol {
+                tally.sample(a.as_ref(), None);
+                continue;
+            }
+            let b = outcome(points[1]);
+            let all = points[2..]
+                .iter()
+                .zip(&mut self.fab)
+                .all(|(&p, f)| outcome(p).map(|o| *f = o.dp_per_weight).is_some());
+            tally.sample(a.as_ref(), Some((b.as_ref(), all.then_some(&self.fab[..]))));
+        }
+    }
+}
