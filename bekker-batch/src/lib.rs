@@ -94,3 +94,35 @@ pub fn exp(isa: Isa, values: &mut [f64]) {
 pub fn ln(isa: Isa, values: &mut [f64]) {
     isa::dispatch(isa, math::Ln(values));
 }
+
+/// e^x − 1 of every value, in place, on `isa` (where the CPU has it): within 2 ulp of the
+/// exact value for |x| ≤ 708 (1 ulp measured, `tests/math.rs`), digits kept near x = 0; std's
+/// `exp_m1` outside that range.
+///
+/// ```
+/// let mut v = [0.0, 1e-10, -1.0, 800.0];
+/// bekker_batch::expm1(bekker_batch::Isa::best(), &mut v);
+/// assert_eq!(v[0], 0.0);
+/// assert!((v[1] - 1.00000000005e-10).abs() <= 1e-25);
+/// assert!((v[2] - (-1f64).exp_m1()).abs() <= f64::EPSILON);
+/// assert_eq!(v[3], f64::INFINITY);
+/// ```
+pub fn expm1(isa: Isa, values: &mut [f64]) {
+    isa::dispatch(isa, math::Expm1(values));
+}
+
+/// ln(1 + x) of every value, in place, on `isa` (where the CPU has it): within 2 ulp of the
+/// exact value for x > −1 (measured, `tests/math.rs`), digits kept near x = 0; std's `ln_1p`
+/// elsewhere (−1 → −inf, below −1 and NaN → NaN, inf → inf).
+///
+/// ```
+/// let mut v = [0.0, 1e-10, 1.0, -1.0];
+/// bekker_batch::log1p(bekker_batch::Isa::best(), &mut v);
+/// assert_eq!(v[0], 0.0);
+/// assert!((v[1] - 9.9999999995e-11).abs() <= 1e-25);
+/// assert!((v[2] - std::f64::consts::LN_2).abs() <= f64::EPSILON);
+/// assert_eq!(v[3], f64::NEG_INFINITY);
+/// ```
+pub fn log1p(isa: Isa, values: &mut [f64]) {
+    isa::dispatch(isa, math::Log1p(values));
+}

@@ -1,4 +1,4 @@
-//! exp and ln over slices of `f64`, branch-free where the argument is in the fast range (a
+//! exp, ln, e^x − 1 and ln(1 + x) over slices of `f64`, branch-free where the argument is in the fast range (a
 //! loop LLVM vectorises to four lanes under AVX2), std's functions for the values outside it.
 //!
 //! Both reduce the argument with the integer and bit operations AVX2 has (no conversion
@@ -15,6 +15,8 @@
 //!   pattern), f = z − 1, s = f/(2 + f), ln z = 2·atanh s = f − (f²/2 − s·(f²/2 + R)) with
 //!   R = Σ 2·s^(2j)/(2j + 1) to j = 10 (|s| ≤ 0.172, the first term left out is below
 //!   10^-18 of the result). Fast range: the positive normal numbers.
+//! - e^x − 1 and ln(1 + x): the same reductions, written so that no digit is lost near
+//!   x = 0 (see [`expm1_fast`] and [`log1p_fast`]); fast ranges |x| ≤ 708 and x > −1.
 
 use crate::isa::mul_add;
 
@@ -101,6 +103,52 @@ fn exp_fast<const FMA: bool>(x: f64) -> f64 {
     er * f64::from_bits(biased << 52)
 }
 
+/// e^x − 1 of one value in the fast range (|x| ≤ 708); any other value gives a wrong result,
+/// which [`expm1_into`] replaces. With x = k·ln 2 + r as in [`exp_fast`], p = e^r − 1 =
+/// hi + (r²·q − lo) keeps its digits near r = 0, and e^x − 1 = 2^k·p + (2^k − 1) in fused
+/// steps: 2^k − 1 is exact for −53 ≤ k ≤ 53 and below half an ulp of the result otherwise,
+/// and at k = 0 the steps give p itself.
+#[inline(always)]
+fn expm1_fast<const FMA: bool>(x: f64) -> f64 {
+    let t = mul_add::<FMA>(x, std::f64::consts::LOG2_E, SHIFT);
+    let k = t - SHIFT;
+    let hi = mul_add::<FMA>(-k, LN2_HI, x);
+    let lo = k * LN2_LO;
+    let r = hi - lo;
+    let q = polynomial::<FMA, 12>(r, &EXP_COEFFICIENTS);
+    let tail = mul_add::<FMA>(r * r, q, -lo);
+    let p = hi + tail;
+    // The rounding error of p (exact: |hi| ≥ |tail| for |r| ≤ ln 2 / 2), added back after
+    // the scaling, so that 2^k·p + (2^k − 1), which cancels near |x| = ln 2 / 2, does not
+    // double p's rounding.
+    let p_lo = tail - (p - hi);
+    let biased = t.to_bits().wrapping_sub(SHIFT.to_bits()).wrapping_add(1023);
+    let scale = f64::from_bits(biased << 52);
+    mul_add::<FMA>(scale, p_lo, mul_add::<FMA>(scale, p, scale - 1.0))
+}
+
+/// Whether ln(1 + x) is computed by [`log1p_fast`]: x > −1 and finite.
+#[inline(always)]
+fn log1p_inside(x: f64) -> bool {
+    x > -1.0 && x <= f64::MAX
+}
+
+/// ln(1 + x) of one value in the fast range (x > −1, finite); any other value gives a wrong
+/// result, which [`log1p_into`] replaces. u = 1 + x rounded, c the rounding error of that sum
+/// (exact: the two-sum of 1 and x, in the order of their magnitudes), and
+/// ln(1 + x) = ln u + ln(1 + c/u) = ln u + c/u to far below an ulp (|c/u| ≤ 2^-53). u is a
+/// positive normal number for every x > −1.
+#[inline(always)]
+fn log1p_fast<const FMA: bool>(x: f64) -> f64 {
+    let u = 1.0 + x;
+    let c = if x.abs() <= 1.0 {
+        x - (u - 1.0)
+    } else {
+        1.0 - (u - x)
+    };
+    ln_fast::<FMA>(u) + c / u
+}
+
 /// ln x of one value in the fast range (positive, normal, finite); any other value gives a
 /// wrong result, which [`ln_into`] replaces.
 #[inline(always)]
@@ -160,6 +208,63 @@ pub(crate) fn ln_into<const FMA: bool>(x: &[f64], out: &mut [f64]) {
             |v| !(f64::MIN_POSITIVE..=f64::MAX).contains(&v),
             f64::ln,
         );
+    }
+}
+
+/// e^x − 1 of every value of `x` into `out` (of the same length): the polynomial in one
+/// loop, then std's `exp_m1` where a value is outside the fast range.
+#[inline(always)]
+pub(crate) fn expm1_into<const FMA: bool>(x: &[f64], out: &mut [f64]) {
+    let out = &mut out[..x.len()];
+    for (o, &v) in out.iter_mut().zip(x) {
+        *o = expm1_fast::<FMA>(v);
+    }
+    let mut inside = true;
+    for &v in x {
+        inside &= v.abs() <= EXP_FAST;
+    }
+    if !inside {
+        outside(x, out, |v| v.is_nan() || v.abs() > EXP_FAST, f64::exp_m1);
+    }
+}
+
+/// ln(1 + x) of every value of `x` into `out` (of the same length): the polynomial in one
+/// loop, then std's `ln_1p` where a value is outside the fast range (x ≤ −1, infinities,
+/// NaN).
+#[inline(always)]
+pub(crate) fn log1p_into<const FMA: bool>(x: &[f64], out: &mut [f64]) {
+    let out = &mut out[..x.len()];
+    for (o, &v) in out.iter_mut().zip(x) {
+        *o = log1p_fast::<FMA>(v);
+    }
+    let mut inside = true;
+    for &v in x {
+        inside &= log1p_inside(v);
+    }
+    if !inside {
+        outside(x, out, |v| !log1p_inside(v), f64::ln_1p);
+    }
+}
+
+/// e^x − 1 of one value: the polynomial of [`expm1_into`] in its fast range, std's
+/// `exp_m1` outside it.
+#[inline(always)]
+pub(crate) fn expm1_one<const FMA: bool>(x: f64) -> f64 {
+    if x.abs() <= EXP_FAST {
+        expm1_fast::<FMA>(x)
+    } else {
+        x.exp_m1()
+    }
+}
+
+/// ln(1 + x) of one value: the polynomial of [`log1p_into`] in its fast range, std's
+/// `ln_1p` outside it.
+#[inline(always)]
+pub(crate) fn log1p_one<const FMA: bool>(x: f64) -> f64 {
+    if log1p_inside(x) {
+        log1p_fast::<FMA>(x)
+    } else {
+        x.ln_1p()
     }
 }
 
@@ -254,5 +359,34 @@ impl crate::isa::Kernel for Ln<'_> {
             ln_fast::<FMA>,
             ln_one::<FMA>,
         );
+    }
+}
+
+/// The kernel of [`crate::expm1`].
+pub(crate) struct Expm1<'a>(pub(crate) &'a mut [f64]);
+
+impl crate::isa::Kernel for Expm1<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn run<const FMA: bool>(self) {
+        in_place(
+            self.0,
+            |v| v.abs() <= EXP_FAST,
+            expm1_fast::<FMA>,
+            expm1_one::<FMA>,
+        );
+    }
+}
+
+/// The kernel of [`crate::log1p`].
+pub(crate) struct Log1p<'a>(pub(crate) &'a mut [f64]);
+
+impl crate::isa::Kernel for Log1p<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn run<const FMA: bool>(self) {
+        in_place(self.0, log1p_inside, log1p_fast::<FMA>, log1p_one::<FMA>);
     }
 }

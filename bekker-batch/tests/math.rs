@@ -1,6 +1,6 @@
-//! The accuracy of the vector exp and ln: at most 1 ulp from the exact value at 10^7
-//! arguments each, on every instruction set this CPU has, measured against a double-double
-//! oracle (about 100 bits) that is itself checked against mpmath at 2,000 arguments
+//! The accuracy of the vector exp, ln, e^x − 1 and ln(1 + x): at most 1 ulp (exp, ln) and
+//! 2 ulp (the other two) from the exact value at 10^7 arguments each, on every instruction set this CPU has, measured against a double-double
+//! oracle (about 100 bits) that is itself checked against mpmath at 4,000 arguments
 //! (`tests/reference/make_reference.py` writes `mpmath.txt`). Outside the fast range every
 //! lane is std's own value, bit for bit.
 
@@ -96,6 +96,28 @@ fn ln_oracle(x: f64) -> Dd {
     Dd(y0, 0.0).add(t)
 }
 
+/// e^x − 1 = m·2^0: the series' y itself where the reduction's k is 0 (|x| < ln 2 / 2), else
+/// (1 + y)·2^k − 1 in double-double, which cancels at most a bit there (|e^x − 1| > 0.29).
+fn expm1_oracle(x: f64) -> (i32, Dd) {
+    let (k, y) = exp_parts(x);
+    if k == 0 {
+        return (0, y);
+    }
+    (0, Dd(1.0, 0.0).add(y).scale(pow2(k)).add(Dd(-1.0, 0.0)))
+}
+
+/// ln(1 + x) by one Newton step from std's ln_1p, as [`ln_oracle`] does for ln: with
+/// e^(−y0) = (1 + s)·2^k and u = 1 + x exactly (a two-sum), (1 + x)·e^(−y0) − 1 =
+/// (u·2^k − 1) + u·2^k·s, in which u·2^k − 1 is exact in double-double, so nothing cancels
+/// near x = 0. For x up to 1e300.
+fn log1p_oracle(x: f64) -> (i32, Dd) {
+    let y0 = x.ln_1p();
+    let (k, s) = exp_parts(-y0);
+    let scaled = two_sum(1.0, x).scale(pow2(k));
+    let t = scaled.add(Dd(-1.0, 0.0)).add(scaled.mul(s));
+    (0, Dd(y0, 0.0).add(t))
+}
+
 fn pow2(e: i32) -> f64 {
     // 2^e for e in [-1022, 1023], exactly.
     f64::from_bits(((e + 1023) as u64) << 52)
@@ -141,6 +163,8 @@ fn the_oracle_agrees_with_mpmath() {
         );
         let (oracle_e, oracle) = match parts[0] {
             "exp" => exp_oracle(x),
+            "expm1" => expm1_oracle(x),
+            "log1p" => log1p_oracle(x),
             _ => (0, ln_oracle(x)),
         };
         // The oracle's value scaled to the file's power: m·2^(k−e), exact.
@@ -152,7 +176,7 @@ fn the_oracle_agrees_with_mpmath() {
         assert!(error <= 1e-28, "{line}: oracle off by {error:e}");
         count += 1;
     }
-    assert_eq!(count, 1_999);
+    assert_eq!(count, 3_999);
 }
 
 /// Runs `f` on batches of `count` arguments drawn by `draw` and returns the largest error in
@@ -239,6 +263,56 @@ fn ln_is_within_one_ulp_at_ten_million_arguments() {
 }
 
 #[test]
+fn expm1_is_within_two_ulp_at_ten_million_arguments() {
+    // 5·10^6 over the whole fast range, 2·10^6 over |x| ≤ 1 and 10^6 over the reduction's
+    // k = 0 interval |x| ≤ 0.35 (the shear curve's arguments), 2·10^6 at |x| ≤ 1e-8.
+    let mut n = 0u64;
+    let results = worst(
+        10_000_000,
+        |s| {
+            n += 1;
+            match n % 10 {
+                0 | 1 => uniform(s, -1e-8, 1e-8),
+                2 | 3 => uniform(s, -1.0, 1.0),
+                4 => uniform(s, -0.35, 0.35),
+                _ => uniform(s, -708.0, 708.0),
+            }
+        },
+        bekker_batch::expm1,
+        expm1_oracle,
+    );
+    for (isa, ulp, x) in results {
+        println!("expm1 on {isa:?}: at most {ulp:.3} ulp (at x = {x:e})");
+        assert!(ulp <= 2.0, "expm1 on {isa:?}: {ulp} ulp at x = {x:e}");
+    }
+}
+
+#[test]
+fn log1p_is_within_two_ulp_at_ten_million_arguments() {
+    // 2·10^6 at |x| ≤ 1e-8, 3·10^6 over [−0.5, 1], 2·10^6 over (−1, −0.5) (1 + x near 0),
+    // 3·10^6 log-uniform over [1, 1e300].
+    let mut n = 0u64;
+    let results = worst(
+        10_000_000,
+        |s| {
+            n += 1;
+            match n % 10 {
+                0 | 1 => uniform(s, -1e-8, 1e-8),
+                2..=4 => uniform(s, -0.5, 1.0),
+                5 | 6 => uniform(s, -1.0, -0.5).max(-1.0 + f64::EPSILON),
+                _ => 10f64.powf(uniform(s, 0.0, 300.0)),
+            }
+        },
+        bekker_batch::log1p,
+        log1p_oracle,
+    );
+    for (isa, ulp, x) in results {
+        println!("log1p on {isa:?}: at most {ulp:.3} ulp (at x = {x:e})");
+        assert!(ulp <= 2.0, "log1p on {isa:?}: {ulp} ulp at x = {x:e}");
+    }
+}
+
+#[test]
 fn outside_the_fast_range_every_lane_is_std_s() {
     let exp_args = [
         f64::NAN,
@@ -265,6 +339,15 @@ fn outside_the_fast_range_every_lane_is_std_s() {
         1e-310,
         f64::MIN_POSITIVE * 0.999,
     ];
+    let log1p_args = [
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        -1.0,
+        -1.000_000_000_1,
+        -2.0,
+        -1e300,
+    ];
     for isa in Isa::all_available() {
         // Each special value in each lane position, beside ordinary lanes.
         for (args, f, reference) in [
@@ -274,6 +357,8 @@ fn outside_the_fast_range_every_lane_is_std_s() {
                 f64::exp as fn(f64) -> f64,
             ),
             (&ln_args[..], bekker_batch::ln, f64::ln),
+            (&exp_args[..], bekker_batch::expm1, f64::exp_m1),
+            (&log1p_args[..], bekker_batch::log1p, f64::ln_1p),
         ] {
             for &special in args {
                 for position in 0..5 {

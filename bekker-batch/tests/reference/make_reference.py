@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Writes mpmath.txt: exp and ln at 2,000 arguments, to 200 bits, as double-double pairs.
+"""Writes mpmath.txt: exp and ln at 2,000 arguments, e^x − 1 and ln(1 + x) at 2,000 more, to
+200 bits, as double-double pairs.
 
 The accuracy test of the vector math (tests/math.rs) measures its error at 10^7 arguments
 against a double-double oracle written in the test; this file checks that oracle against
@@ -36,22 +37,42 @@ def arguments(rng: random.Random):
     return exp_args, [x for x in ln_args if x >= 2.0 ** -1022]
 
 
+def arguments_1p(rng: random.Random):
+    """Arguments of e^x − 1 and ln(1 + x), near 0 above all (where they keep their digits)."""
+    expm1_args = [rng.uniform(-708.0, 708.0) for _ in range(300)]
+    expm1_args += [rng.uniform(-1.0, 1.0) for _ in range(300)]
+    expm1_args += [rng.uniform(-1e-8, 1e-8) for _ in range(200)]
+    expm1_args += [rng.uniform(-0.35, 0.35) for _ in range(200)]
+    log1p_args = [rng.uniform(-1e-8, 1e-8) for _ in range(200)]
+    log1p_args += [rng.uniform(-0.5, 1.0) for _ in range(300)]
+    log1p_args += [rng.uniform(-1.0, -0.5) for _ in range(200)]
+    log1p_args += [10.0 ** rng.uniform(0.0, 300.0) for _ in range(300)]
+    return expm1_args, [x for x in log1p_args if x > -1.0]
+
+
+def write(name, f, args):
+    for x in args:
+        exact = f(mpmath.mpf(x))
+        if exact == 0:
+            continue
+        e = int(mpmath.floor(mpmath.log(abs(exact), 2)))
+        scaled = exact / mpmath.mpf(2) ** e
+        if abs(scaled) >= 2:
+            e, scaled = e + 1, scaled / 2
+        elif abs(scaled) < 1:
+            e, scaled = e - 1, scaled * 2
+        hi = float(scaled)
+        lo = float(scaled - mpmath.mpf(hi))
+        print(name, bits(x), e, bits(hi), bits(lo))
+
+
 def main() -> None:
     exp_args, ln_args = arguments(random.Random(20261216))
-    for name, f, args in (("exp", mpmath.exp, exp_args), ("ln", mpmath.log, ln_args)):
-        for x in args:
-            exact = f(mpmath.mpf(x))
-            if exact == 0:
-                continue
-            e = int(mpmath.floor(mpmath.log(abs(exact), 2)))
-            scaled = exact / mpmath.mpf(2) ** e
-            if abs(scaled) >= 2:
-                e, scaled = e + 1, scaled / 2
-            elif abs(scaled) < 1:
-                e, scaled = e - 1, scaled * 2
-            hi = float(scaled)
-            lo = float(scaled - mpmath.mpf(hi))
-            print(name, bits(x), e, bits(hi), bits(lo))
+    write("exp", mpmath.exp, exp_args)
+    write("ln", mpmath.log, ln_args)
+    expm1_args, log1p_args = arguments_1p(random.Random(20261217))
+    write("expm1", mpmath.expm1, expm1_args)
+    write("log1p", mpmath.log1p, log1p_args)
 
 
 if __name__ == "__main__":
