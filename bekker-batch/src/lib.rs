@@ -59,11 +59,13 @@ mod lane;
 mod loading;
 mod math;
 mod rows;
+mod shear;
 
 pub use error::BatchError;
 pub use isa::Isa;
 pub use loading::{Compaction, Factors, Loading, LoadingSpec};
 pub use rows::{FactorLanes, LaneRows, RowLanes, SoilLanes, evaluate, evaluate_one, validate};
+pub use shear::{shear_curves, shear_factors};
 
 /// e^x of every value, in place, on `isa` (where the CPU has it): at most 1 ulp from the
 /// exact value for |x| ≤ 708, std's `exp` outside that range (overflow to infinity,

@@ -104,7 +104,7 @@ fn exp_fast<const FMA: bool>(x: f64) -> f64 {
 }
 
 /// e^x − 1 of one value in the fast range (|x| ≤ 708); any other value gives a wrong result,
-/// which [`expm1_into`] replaces. With x = k·ln 2 + r as in [`exp_fast`], p = e^r − 1 =
+/// which [`expm1_one`] replaces. With x = k·ln 2 + r as in [`exp_fast`], p = e^r − 1 =
 /// hi + (r²·q − lo) keeps its digits near r = 0, and e^x − 1 = 2^k·p + (2^k − 1) in fused
 /// steps: 2^k − 1 is exact for −53 ≤ k ≤ 53 and below half an ulp of the result otherwise,
 /// and at k = 0 the steps give p itself.
@@ -134,7 +134,7 @@ fn log1p_inside(x: f64) -> bool {
 }
 
 /// ln(1 + x) of one value in the fast range (x > −1, finite); any other value gives a wrong
-/// result, which [`log1p_into`] replaces. u = 1 + x rounded, c the rounding error of that sum
+/// result, which [`log1p_one`] replaces. u = 1 + x rounded, c the rounding error of that sum
 /// (exact: the two-sum of 1 and x, in the order of their magnitudes), and
 /// ln(1 + x) = ln u + ln(1 + c/u) = ln u + c/u to far below an ulp (|c/u| ≤ 2^-53). u is a
 /// positive normal number for every x > −1.
@@ -211,43 +211,7 @@ pub(crate) fn ln_into<const FMA: bool>(x: &[f64], out: &mut [f64]) {
     }
 }
 
-/// e^x − 1 of every value of `x` into `out` (of the same length): the polynomial in one
-/// loop, then std's `exp_m1` where a value is outside the fast range.
-#[inline(always)]
-pub(crate) fn expm1_into<const FMA: bool>(x: &[f64], out: &mut [f64]) {
-    let out = &mut out[..x.len()];
-    for (o, &v) in out.iter_mut().zip(x) {
-        *o = expm1_fast::<FMA>(v);
-    }
-    let mut inside = true;
-    for &v in x {
-        inside &= v.abs() <= EXP_FAST;
-    }
-    if !inside {
-        outside(x, out, |v| v.is_nan() || v.abs() > EXP_FAST, f64::exp_m1);
-    }
-}
-
-/// ln(1 + x) of every value of `x` into `out` (of the same length): the polynomial in one
-/// loop, then std's `ln_1p` where a value is outside the fast range (x ≤ −1, infinities,
-/// NaN).
-#[inline(always)]
-pub(crate) fn log1p_into<const FMA: bool>(x: &[f64], out: &mut [f64]) {
-    let out = &mut out[..x.len()];
-    for (o, &v) in out.iter_mut().zip(x) {
-        *o = log1p_fast::<FMA>(v);
-    }
-    let mut inside = true;
-    for &v in x {
-        inside &= log1p_inside(v);
-    }
-    if !inside {
-        outside(x, out, |v| !log1p_inside(v), f64::ln_1p);
-    }
-}
-
-/// e^x − 1 of one value: the polynomial of [`expm1_into`] in its fast range, std's
-/// `exp_m1` outside it.
+/// e^x − 1 of one value: the polynomial in its fast range, std's `exp_m1` outside it.
 #[inline(always)]
 pub(crate) fn expm1_one<const FMA: bool>(x: f64) -> f64 {
     if x.abs() <= EXP_FAST {
@@ -257,8 +221,7 @@ pub(crate) fn expm1_one<const FMA: bool>(x: f64) -> f64 {
     }
 }
 
-/// ln(1 + x) of one value: the polynomial of [`log1p_into`] in its fast range, std's
-/// `ln_1p` outside it.
+/// ln(1 + x) of one value: the polynomial in its fast range, std's `ln_1p` outside it.
 #[inline(always)]
 pub(crate) fn log1p_one<const FMA: bool>(x: f64) -> f64 {
     if log1p_inside(x) {

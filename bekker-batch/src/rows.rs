@@ -605,55 +605,68 @@ impl LaneRows {
     }
 }
 
-/// tan φ and the cone index's integrals of the last lane, kept because a batch's lanes
-/// often share φ and n (a sweep's outer axes): recomputed only when the lane's value moves.
+/// tan φ and the cone index's integrals of the last two values of φ and n, kept because a
+/// batch's lanes often share them: a sweep's outer axes (one value), a risk analysis's
+/// samples A and B with Saltelli's rows between them (two values, alternating).
 struct Memo {
-    phi_bits: u64,
-    tan: f64,
-    n_bits: u64,
-    cone: Option<ConeTerms>,
-    /// ln(n + 1) of the last n.
-    ln_n1: f64,
+    /// The last φ's bits and tangent, then the one before.
+    phi: [(u64, f64); 2],
+    /// The last n's bits, the cone index's integrals (None where they overflow: the lane is
+    /// then not finite, as the report refuses its cone index) and ln(n + 1), then the one
+    /// before.
+    n: [(u64, Option<ConeTerms>, f64); 2],
     depth: f64,
 }
 
 impl Memo {
     /// An empty memo at a batch's cone depth, holding `terms` where they are for that depth.
     fn new(depth: f64, terms: Option<&ConeTerms>) -> Memo {
+        let empty = (u64::MAX, None, f64::NAN);
         let mut memo = Memo {
-            phi_bits: u64::MAX,
-            tan: f64::NAN,
-            n_bits: u64::MAX,
-            cone: None,
-            ln_n1: f64::NAN,
+            phi: [(u64::MAX, f64::NAN); 2],
+            n: [empty; 2],
             depth,
         };
         if let Some(terms) = terms.filter(|t| t.depth().to_bits() == depth.to_bits()) {
-            memo.n_bits = terms.n().to_bits();
-            memo.cone = Some(*terms);
-            memo.ln_n1 = (terms.n() + 1.0).ln();
+            memo.n[0] = (terms.n().to_bits(), Some(*terms), (terms.n() + 1.0).ln());
         }
         memo
     }
 
     #[inline(always)]
     fn tan(&mut self, phi_deg: f64) -> f64 {
-        if phi_deg.to_bits() != self.phi_bits {
-            self.phi_bits = phi_deg.to_bits();
-            self.tan = phi_deg.to_radians().tan();
+        let bits = phi_deg.to_bits();
+        if bits != self.phi[0].0 {
+            self.phi.swap(0, 1);
+            if bits != self.phi[0].0 {
+                self.phi[0] = (bits, phi_deg.to_radians().tan());
+            }
         }
-        self.tan
+        self.phi[0].1
     }
 
-    /// Sets the memo to the lane's n: the cone index's integrals (None where they overflow:
-    /// the lane is then not finite, as the report refuses its cone index) and ln(n + 1).
+    /// Sets the memo to the lane's n.
     #[inline(always)]
     fn set_n(&mut self, n: f64) {
-        if n.to_bits() != self.n_bits {
-            self.n_bits = n.to_bits();
-            self.cone = ConeTerms::new(n, self.depth).ok();
-            self.ln_n1 = (n + 1.0).ln();
+        let bits = n.to_bits();
+        if bits != self.n[0].0 {
+            self.n.swap(0, 1);
+            if bits != self.n[0].0 {
+                self.n[0] = (bits, ConeTerms::new(n, self.depth).ok(), (n + 1.0).ln());
+            }
         }
+    }
+
+    /// The cone index's integrals of the last n.
+    #[inline(always)]
+    fn cone(&self) -> Option<ConeTerms> {
+        self.n[0].1
+    }
+
+    /// ln(n + 1) of the last n.
+    #[inline(always)]
+    fn ln_n1(&self) -> f64 {
+        self.n[0].2
     }
 }
 
@@ -800,8 +813,8 @@ impl<'a> Scratch<'a> {
                     .fold(true, |same, v| same & (v.to_bits() == first.to_bits())) =>
             {
                 memo.set_n(first);
-                ln_n1.fill(memo.ln_n1);
-                match memo.cone {
+                ln_n1.fill(memo.ln_n1());
+                match memo.cone() {
                     Some(terms) => {
                         for i in 0..len {
                             cone[i] = terms.cone_index_unchecked(kc[i], kphi[i]);
@@ -814,9 +827,9 @@ impl<'a> Scratch<'a> {
                 for i in 0..len {
                     memo.set_n(n[i]);
                     cone[i] = memo
-                        .cone
+                        .cone()
                         .map_or(f64::NAN, |terms| terms.cone_index_unchecked(kc[i], kphi[i]));
-                    ln_n1[i] = memo.ln_n1;
+                    ln_n1[i] = memo.ln_n1();
                 }
             }
         }

@@ -8,6 +8,40 @@ use crate::slip::Slip;
 /// decay; published soils stay below a few hundred.
 pub const K2_MAX: f64 = 1e12;
 
+/// The elementary functions a curve's values are computed with. Every method without
+/// `_with` uses [`StdMath`], std's; a caller that evaluates many curves may bring others of
+/// the same accuracy (the batch kernel's, within 2 ulp) and gets the same formulas.
+pub trait Elementary {
+    /// e^x.
+    fn exp(x: f64) -> f64;
+    /// e^x − 1, with its digits near x = 0.
+    fn exp_m1(x: f64) -> f64;
+    /// ln(1 + x), with its digits near x = 0.
+    fn ln_1p(x: f64) -> f64;
+}
+
+/// std's elementary functions (correctly rounded or within an ulp on every platform Rust
+/// supports).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct StdMath;
+
+impl Elementary for StdMath {
+    #[inline]
+    fn exp(x: f64) -> f64 {
+        x.exp()
+    }
+
+    #[inline]
+    fn exp_m1(x: f64) -> f64 {
+        x.exp_m1()
+    }
+
+    #[inline]
+    fn ln_1p(x: f64) -> f64 {
+        x.ln_1p()
+    }
+}
+
 /// How the peak y_max that normalises the curve is found.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum PeakRule {
@@ -74,6 +108,12 @@ impl ShearCurve {
     /// `k1` is K1 in 1/length (finite, > 0); `k2` is K2, dimensionless, in [1, 1e12]. K2 < 1
     /// makes the curve oscillate and go negative, so it is refused.
     pub fn new(k1: f64, k2: f64) -> Result<ShearCurve, ShearError> {
+        ShearCurve::new_with::<StdMath>(k1, k2)
+    }
+
+    /// [`ShearCurve::new`] computed with the elementary functions `M`.
+    #[inline(always)]
+    pub fn new_with<M: Elementary>(k1: f64, k2: f64) -> Result<ShearCurve, ShearError> {
         let k1 = ShearInput::K1.check(k1)?;
         let k2 = ShearInput::K2.check(k2)?;
         let r = (k2 - 1.0).sqrt() * (k2 + 1.0).sqrt();
@@ -82,7 +122,7 @@ impl ShearCurve {
         // S_m = ln((K2 + r)/(K2 − r)) / (2·K1·r) = ln(K2 + r)/(K1·r), since (K2 + r)(K2 − r) = 1.
         // ln(K2 + r) = ln_1p((K2 − 1) + r) keeps the digits near K2 = 1; the limit there is 1.
         let u_peak = if r > 0.0 {
-            ((k2 - 1.0) + r).ln_1p() / r
+            M::ln_1p((k2 - 1.0) + r) / r
         } else {
             1.0
         };
@@ -98,7 +138,7 @@ impl ShearCurve {
             h_ref: 0.0,
             growth_ref: 0.0,
         };
-        (curve.h_ref, curve.growth_ref) = curve.h_and_growth(u_peak);
+        (curve.h_ref, curve.growth_ref) = curve.h_and_growth::<M>(u_peak);
         // A K1 so small that the peak's displacement S_m = u/K1 overflows has no curve to
         // speak of (every report would print S_m = inf).
         if !curve.peak_displacement().is_finite() {
@@ -133,14 +173,14 @@ impl ShearCurve {
                 let below = (s_peak / step).floor() * step;
                 let above = below + step;
                 let (u_below, u_above) = (self.k1 * below, self.k1 * above);
-                if below > 0.0 && self.h(u_below) >= self.h(u_above) {
+                if below > 0.0 && self.h::<StdMath>(u_below) >= self.h::<StdMath>(u_above) {
                     u_below
                 } else {
                     u_above
                 }
             }
         };
-        let (h_ref, growth_ref) = self.h_and_growth(u_ref);
+        let (h_ref, growth_ref) = self.h_and_growth::<StdMath>(u_ref);
         if !(h_ref > 0.0 && h_ref.is_finite()) {
             return Err(ShearError::OutOfRange {
                 field: "peak_step",
@@ -234,7 +274,7 @@ impl ShearCurve {
 
     /// τ(S) / τmax = y(S) / y_max for a displacement S ≥ 0 (length): 0 at S = 0, 1 at the peak.
     pub fn normalized(&self, s: f64) -> Result<f64, ShearError> {
-        Ok(self.ratio(self.u(s)?))
+        Ok(self.ratio::<StdMath>(self.u(s)?))
     }
 
     /// The tractive force per unit area τ(i·x) at distance `x` ≥ 0 (length) behind the front
@@ -257,19 +297,49 @@ impl ShearCurve {
     /// kernel of [`ShearCurve::tractive_force`], for batch evaluations that have checked
     /// their inputs once.
     pub fn normalized_at(&self, u: f64) -> f64 {
-        self.ratio(u)
+        self.normalized_at_with::<StdMath>(u)
+    }
+
+    /// τ/τmax at S = i·x and its mean over the contact, at a slip i in [0, 1], x in [0, l]
+    /// and a contact length l > 0 (length), which the caller has checked: the factors that
+    /// τmax multiplies in the tractive force (eq. 10 at S = i·x) and effort (eq. 18 over the
+    /// area), [`ShearCurve::normalized_at`] at K1·i·x and [`ShearCurve::mean_normalized_at`]
+    /// at K1·i·l.
+    pub fn factors(&self, slip: f64, x: f64, length: f64) -> [f64; 2] {
+        self.factors_with::<StdMath>(slip, x, length)
+    }
+
+    /// [`ShearCurve::factors`] computed with the elementary functions `M`.
+    #[inline(always)]
+    pub fn factors_with<M: Elementary>(&self, slip: f64, x: f64, length: f64) -> [f64; 2] {
+        [
+            self.normalized_at_with::<M>(self.k1 * slip * x),
+            self.mean_normalized_at_with::<M>(self.k1 * slip * length),
+        ]
+    }
+
+    /// [`ShearCurve::normalized_at`] computed with the elementary functions `M`.
+    #[inline(always)]
+    pub fn normalized_at_with<M: Elementary>(&self, u: f64) -> f64 {
+        self.ratio::<M>(u)
     }
 
     /// The mean of τ/τmax over [0, U] for U = K1·i·l ≥ 0 (0 at U = 0 and U = ∞): the kernel
     /// of [`ShearCurve::mean_normalized`], for batch evaluations that have checked their
     /// inputs once.
     pub fn mean_normalized_at(&self, big_u: f64) -> f64 {
+        self.mean_normalized_at_with::<StdMath>(big_u)
+    }
+
+    /// [`ShearCurve::mean_normalized_at`] computed with the elementary functions `M`.
+    #[inline(always)]
+    pub fn mean_normalized_at_with<M: Elementary>(&self, big_u: f64) -> f64 {
         if big_u == 0.0 || big_u.is_infinite() {
             // Zero slip: no displacement, no force. An infinite K1·i·l: the mean of a curve
             // that decays to zero over an infinitely long contact.
             return 0.0;
         }
-        self.mean_shape(big_u) / self.h_ref
+        self.mean_shape::<M>(big_u) / self.h_ref
     }
 
     /// The tractive effort per unit area (eq. 18 divided by the contact area): the mean of
@@ -319,7 +389,8 @@ impl ShearCurve {
     pub fn optimum_slip(&self, length: f64) -> Result<(Slip, f64), ShearError> {
         let length = check_length(length)?;
         let top = self.k1 * length;
-        let rising = |u: f64| self.ratio(u) * self.h_ref - self.mean_shape(u) > 0.0;
+        let rising =
+            |u: f64| self.ratio::<StdMath>(u) * self.h_ref - self.mean_shape::<StdMath>(u) > 0.0;
         if !top.is_finite() || rising(top) {
             return Ok((Slip::FULL, self.mean_normalized(Slip::FULL, length)?));
         }
@@ -354,43 +425,47 @@ impl ShearCurve {
     }
 
     /// q(u) = (1 − e^(−2r·u)) / (2r), with its limit u at r = 0.
-    fn q(&self, u: f64) -> f64 {
+    #[inline(always)]
+    fn q<M: Elementary>(&self, u: f64) -> f64 {
         if self.r > 0.0 {
-            -(-2.0 * self.r * u).exp_m1() / (2.0 * self.r)
+            -M::exp_m1(-2.0 * self.r * u) / (2.0 * self.r)
         } else {
             u
         }
     }
 
     /// The scaled bracket h(u) = y/(2r) = e^(α·u)·q(u).
-    fn h(&self, u: f64) -> f64 {
-        (self.alpha * u).exp() * self.q(u)
+    #[inline(always)]
+    fn h<M: Elementary>(&self, u: f64) -> f64 {
+        M::exp(self.alpha * u) * self.q::<M>(u)
     }
 
     /// h(u) and e^(−2r·u) − 1 (0 at r = 0): h computed exactly as [`ShearCurve::h`] does,
     /// with the exponential it shares with [`ShearCurve::ratio`]'s denominator.
-    fn h_and_growth(&self, u: f64) -> (f64, f64) {
+    #[inline(always)]
+    fn h_and_growth<M: Elementary>(&self, u: f64) -> (f64, f64) {
         if self.r > 0.0 {
-            let growth = (-2.0 * self.r * u).exp_m1();
-            ((self.alpha * u).exp() * (-growth / (2.0 * self.r)), growth)
+            let growth = M::exp_m1(-2.0 * self.r * u);
+            (M::exp(self.alpha * u) * (-growth / (2.0 * self.r)), growth)
         } else {
-            (self.h(u), 0.0)
+            (self.h::<M>(u), 0.0)
         }
     }
 
     /// h(u) / h(u_ref), written as a product of two ratios that neither underflows nor
     /// overflows.
-    fn ratio(&self, u: f64) -> f64 {
+    #[inline(always)]
+    fn ratio<M: Elementary>(&self, u: f64) -> f64 {
         if u == 0.0 {
             return 0.0;
         }
-        let decay = (self.alpha * (u - self.u_ref)).exp();
+        let decay = M::exp(self.alpha * (u - self.u_ref));
         if decay == 0.0 {
             // The exact value is below the smallest f64; this also covers u = inf.
             return 0.0;
         }
         let growth = if self.r > 0.0 {
-            (-2.0 * self.r * u).exp_m1() / self.growth_ref
+            M::exp_m1(-2.0 * self.r * u) / self.growth_ref
         } else {
             u / self.u_ref
         };
@@ -406,15 +481,16 @@ impl ShearCurve {
     ///   K2² − r² = 1 and is exact at r = 0.
     ///
     /// Between the last two the one with the smaller condition number is taken.
-    fn mean_shape(&self, big_u: f64) -> f64 {
+    #[inline(always)]
+    fn mean_shape<M: Elementary>(&self, big_u: f64) -> f64 {
         let (alpha, beta, r, k2) = (self.alpha, self.beta, self.r, self.k2);
         if -beta * big_u <= 1.0 {
             return series_mean_shape(alpha, beta, big_u);
         }
         // The difference form first: it is well conditioned unless r·U is small, and costs
         // two expm1. Its condition number is E(α)/(E(α) − E(β)).
-        let ma = (alpha * big_u).exp_m1();
-        let mb = (beta * big_u).exp_m1();
+        let ma = M::exp_m1(alpha * big_u);
+        let mb = M::exp_m1(beta * big_u);
         if r > 0.0 {
             let (ea, eb) = (ma / alpha, mb / beta);
             let condition = ea / (ea - eb);
@@ -425,7 +501,7 @@ impl ShearCurve {
         // The complement 1 − w, exact at r = 0, where the difference cancels:
         // w = e^(−K2·U)·(cosh(r·U) + K2·sinh(r·U)/r), every term positive.
         let (e_alpha, e_beta) = (1.0 + ma, 1.0 + mb);
-        let w = 0.5 * (e_alpha + e_beta) + k2 * e_alpha * self.q(big_u);
+        let w = 0.5 * (e_alpha + e_beta) + k2 * e_alpha * self.q::<M>(big_u);
         let by_complement = (1.0 - w, w / (1.0 - w));
         if r == 0.0 {
             return by_complement.0 / big_u;

@@ -39,7 +39,7 @@ mod input;
 mod quad;
 mod slip;
 
-pub use curve::{K2_MAX, PeakRule, ShearCurve};
+pub use curve::{Elementary, K2_MAX, PeakRule, ShearCurve, StdMath};
 pub use error::{QuadratureError, ShearError};
 pub use input::ShearInput;
 pub use quad::{Integral, integrate, integrate_pieces};

@@ -279,8 +279,7 @@ impl Kinematics {
         x: f64,
         l: f64,
     ) -> Kinematics {
-        let force = shear.normalized_at(shear.k1() * slip * x);
-        let mean = shear.mean_normalized_at(shear.k1() * slip * l);
+        let [force, mean] = shear.factors(slip, x, l);
         Kinematics {
             force,
             mean,

@@ -10,7 +10,7 @@
 //! the report accepts its load ([`Acceptance`], which the sweep shares); the test in
 //! `risk/mod.rs` compares whole reports with the per-sample evaluation, to the bit.
 
-use bekker_batch::{FactorLanes, RowLanes, SoilLanes};
+use bekker_batch::{FactorLanes, Isa, RowLanes, SoilLanes};
 use bekker_shear::{PeakRule, ShearCurve};
 use bekker_soil::{SoilInput, SoilParams};
 use bekker_wes::ConeTerms;
@@ -61,6 +61,7 @@ enum Point {
 /// A chunk's soils as lanes, with what each vehicle's batch needs, kept across chunks so
 /// that nothing is allocated once the first has run.
 pub(super) struct Lanes {
+    isa: Isa,
     fields: SoilFields,
     base: SoilParams,
     cone_terms: Option<ConeTerms>,
@@ -75,12 +76,18 @@ pub(super) struct Lanes {
     points: Vec<Point>,
     /// The lanes' soil values c, φ, kc, kφ, n.
     soils: [Vec<f64>; 5],
-    /// Each lane's shear curve, and the lane whose curve (K1 and K2) it shares: itself, or
-    /// its sample's A.
-    curves: Vec<ShearCurve>,
-    shares: Vec<usize>,
+    /// The chunk's distinct shear curves (a sample's rows A_B^i share A's where they keep
+    /// its K1 and K2): their K1 and K2, each lane's curve, each curve's index among the
+    /// valid ones (None where the model refuses it), and the valid curves.
+    shear_inputs: [Vec<f64>; 2],
+    curve_of: Vec<usize>,
+    valid_of: Vec<Option<usize>>,
+    curves: Vec<Option<ShearCurve>>,
+    valid: Vec<ShearCurve>,
+    /// The valid curves' factors for the vehicle at hand (τ/τmax at i·x, its mean).
+    curve_factors: [Vec<f64>; 2],
     /// The lanes' factors for the vehicle at hand (τ/τmax at i·x, its mean, Janosi's), and
-    /// whether they are finite.
+    /// whether they are finite (and the lane's curve valid).
     factors: [Vec<f64>; 3],
     usable: Vec<bool>,
     rows: RowLanes,
@@ -133,6 +140,7 @@ impl Lanes {
             .collect();
         let d = risk.joint.dimension();
         Some(Lanes {
+            isa: Isa::best(),
             fields: SoilFields::new(s.units, &risk.joint.paths),
             base,
             cone_terms: ConeTerms::new(base.n, base.cone_depth).ok(),
@@ -144,8 +152,12 @@ impl Lanes {
             moved: std::array::from_fn(|_| vec![0.0; d]),
             points: Vec::new(),
             soils: std::array::from_fn(|_| Vec::new()),
+            shear_inputs: [Vec::new(), Vec::new()],
+            curve_of: Vec::new(),
+            valid_of: Vec::new(),
             curves: Vec::new(),
-            shares: Vec::new(),
+            valid: Vec::new(),
+            curve_factors: [Vec::new(), Vec::new()],
             factors: std::array::from_fn(|_| Vec::new()),
             usable: Vec::new(),
             rows: RowLanes::default(),
@@ -201,8 +213,8 @@ impl Lanes {
         let d = joint.dimension();
         self.points.clear();
         self.soils.iter_mut().for_each(Vec::clear);
-        self.curves.clear();
-        self.shares.clear();
+        self.shear_inputs.iter_mut().for_each(Vec::clear);
+        self.curve_of.clear();
         let drawn = std::mem::take(&mut self.drawn);
         let [la, xa, lb, xb] = &drawn;
         let [mut lab, mut xab] = std::mem::take(&mut self.moved);
@@ -241,6 +253,27 @@ impl Lanes {
         }
         self.drawn = drawn;
         self.moved = [lab, xab];
+        self.build_curves();
+    }
+
+    /// The chunk's shear curves, with the operating point's peak rule; the valid ones in
+    /// `valid`.
+    fn build_curves(&mut self) {
+        let [k1, k2] = &self.shear_inputs;
+        if bekker_batch::shear_curves(self.isa, k1, k2, &mut self.curves).is_err() {
+            // The two columns are laid out together: they have the same length.
+            self.curves.clear();
+            self.curves.resize(k1.len(), None);
+        }
+        self.valid.clear();
+        self.valid_of.clear();
+        for curve in &self.curves {
+            let ruled = curve.and_then(|c| c.with_peak_rule(self.rule).ok());
+            self.valid_of.push(ruled.map(|c| {
+                self.valid.push(c);
+                self.valid.len() - 1
+            }));
+        }
     }
 
     /// The lane of the soil of `values`, or why there is none; `share` is the lane of its
@@ -255,27 +288,21 @@ impl Lanes {
         if !valid {
             return Point::Refused;
         }
-        let lane = self.curves.len();
+        let lane = self.curve_of.len();
         let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
-        let (curve, source) = match share.map(|j| (j, self.curves[j])) {
-            Some((j, curve)) if same(curve.k1(), p.k1) && same(curve.k2(), p.k2) => {
-                (curve, self.shares[j])
+        let [k1, k2] = &mut self.shear_inputs;
+        let curve = match share.map(|j| self.curve_of[j]) {
+            Some(c) if same(k1[c], p.k1) && same(k2[c], p.k2) => c,
+            _ => {
+                k1.push(p.k1);
+                k2.push(p.k2);
+                k1.len() - 1
             }
-            // Equal to the curve built afresh with the same rule (`ShearCurve::with_k1`).
-            Some((_, curve)) if same(curve.k2(), p.k2) => match curve.with_k1(p.k1) {
-                Ok(curve) => (curve, lane),
-                Err(_) => return Point::Refused,
-            },
-            _ => match ShearCurve::new(p.k1, p.k2).and_then(|c| c.with_peak_rule(self.rule)) {
-                Ok(curve) => (curve, lane),
-                Err(_) => return Point::Refused,
-            },
         };
         for (column, v) in self.soils.iter_mut().zip(load) {
             column.push(v);
         }
-        self.curves.push(curve);
-        self.shares.push(source);
+        self.curve_of.push(curve);
         Point::Lane(lane)
     }
 
@@ -285,25 +312,24 @@ impl Lanes {
         let Some(vehicle) = &self.vehicles[v] else {
             return false;
         };
+        let [force, mean] = &mut self.curve_factors;
+        let at = [self.slip, vehicle.x, vehicle.length];
+        if bekker_batch::shear_factors(self.isa, &self.valid, at, force, mean).is_err() {
+            // The vehicle's x lies on its contact (`evaluation_x`) and the slip in [0, 1].
+            return false;
+        }
+        let janosi = vehicle.janosi.unwrap_or(0.0);
         let columns = &mut self.factors;
         columns.iter_mut().for_each(Vec::clear);
         self.usable.clear();
-        for (lane, &source) in self.shares.iter().enumerate() {
-            if source != lane {
-                // The curve of its sample's A, whose factors are at hand.
-                for column in columns.iter_mut() {
-                    column.push(column[source]);
-                }
-                self.usable.push(self.usable[source]);
-                continue;
-            }
-            let curve = &self.curves[lane];
-            let kinematics =
-                Kinematics::of(curve, vehicle.janosi, self.slip, vehicle.x, vehicle.length);
-            let f = kinematics.factors();
-            let f = [f.force, f.mean, f.janosi.unwrap_or(0.0)];
-            // The kernel takes factors that are finite and ≥ 0, as the curve's are; a lane
-            // whose factor is not finite has a pull that is not, which the report refuses.
+        for &curve in &self.curve_of {
+            let f = match self.valid_of[curve] {
+                Some(i) => [force[i], mean[i], janosi],
+                None => [f64::NAN; 3],
+            };
+            // The kernel takes factors that are finite and ≥ 0, as a curve's are; a lane
+            // whose factor is not finite has a pull that is not, which the report refuses,
+            // and so does one whose curve the model refuses.
             let usable = f.iter().all(|v| v.is_finite() && *v >= 0.0);
             let f = if usable { f } else { [0.0; 3] };
             columns.iter_mut().zip(f).for_each(|(c, v)| c.push(v));
