@@ -12,13 +12,14 @@
 
 use bekker_batch::{FactorLanes, Isa, RowLanes, SoilLanes};
 use bekker_shear::{PeakRule, ShearCurve};
-use bekker_soil::{SoilInput, SoilParams};
+use bekker_soil::{Bounds, SoilInput, SoilParams};
 use bekker_wes::ConeTerms;
 use rand_chacha::ChaCha8Rng;
 
 use super::sample::Joint;
 use super::{Outcome, Risk, Tally};
 use crate::inputs::{SoilField, SoilFields, SweepPath};
+use crate::model::UnitSystem;
 use crate::model::stages::{Acceptance, Kinematics, VehicleTerms, lanes_suffice, load_lanes};
 
 /// The samples of one batch: (d + 2)·128 lanes with Sobol indices, few enough that their rows
@@ -64,6 +65,13 @@ pub(super) struct Lanes {
     isa: Isa,
     fields: SoilFields,
     base: SoilParams,
+    /// The scenario's c, φ, kc, kφ, n, K1 and K2, and where the units are the internal
+    /// system, which of them each uncertain value sets (its index among the values, then
+    /// among these seven).
+    base_values: [f64; 7],
+    in_place: Option<Vec<(usize, usize)>>,
+    /// The allowed ranges of c, φ, kc, kφ and n.
+    bounds: [Bounds; 5],
     cone_terms: Option<ConeTerms>,
     rule: PeakRule,
     slip: f64,
@@ -139,8 +147,38 @@ impl Lanes {
             })
             .collect();
         let d = risk.joint.dimension();
+        let in_place = (s.units == UnitSystem::Imperial).then(|| {
+            let paths = risk.joint.paths.iter().enumerate();
+            let target = |field: &SoilField| match field {
+                SoilField::Cohesion => 0,
+                SoilField::FrictionAngleDeg => 1,
+                SoilField::Kc => 2,
+                SoilField::Kphi => 3,
+                SoilField::N => 4,
+                SoilField::K1 => 5,
+                _ => 6,
+            };
+            paths
+                .filter_map(|(i, p)| match p {
+                    SweepPath::Soil(field) => Some((i, target(field))),
+                    _ => None,
+                })
+                .collect()
+        });
+        let b = base;
         Some(Lanes {
             isa: Isa::best(),
+            base_values: [
+                b.cohesion,
+                b.friction_angle_deg,
+                b.kc,
+                b.kphi,
+                b.n,
+                b.k1,
+                b.k2,
+            ],
+            in_place,
+            bounds: LOAD_INPUTS.map(SoilInput::bounds),
             fields: SoilFields::new(s.units, &risk.joint.paths),
             base,
             cone_terms: ConeTerms::new(base.n, base.cone_depth).ok(),
@@ -276,26 +314,57 @@ impl Lanes {
         }
     }
 
+    /// The soil values c, φ, kc, kφ, n, K1 and K2 of a sample's `values`, in the internal
+    /// system: the scenario's with the sample's set in place where they are that system's
+    /// already, else by the soil fields' conversion.
+    #[inline]
+    fn soil_values(&self, values: &[f64]) -> [f64; 7] {
+        match &self.in_place {
+            Some(targets) => {
+                let mut soil = self.base_values;
+                for &(value, target) in targets {
+                    soil[target] = values[value];
+                }
+                soil
+            }
+            None => {
+                let p = self.fields.params(self.base, values);
+                [
+                    p.cohesion,
+                    p.friction_angle_deg,
+                    p.kc,
+                    p.kphi,
+                    p.n,
+                    p.k1,
+                    p.k2,
+                ]
+            }
+        }
+    }
+
     /// The lane of the soil of `values`, or why there is none; `share` is the lane of its
     /// sample's A, whose curve it takes where its K1 and K2 are A's.
     fn lane(&mut self, values: &[f64], share: Option<usize>) -> Point {
-        let p = self.fields.params(self.base, values);
-        let load = [p.cohesion, p.friction_angle_deg, p.kc, p.kphi, p.n];
+        let [c, phi, kc, kphi, n, p_k1, p_k2] = self.soil_values(values);
+        let load = [c, phi, kc, kphi, n];
         // The soil the report would build: every input in range (those not uncertain are
         // the scenario's, which are) and a bearing strength.
-        let valid = LOAD_INPUTS.iter().zip(load).all(|(i, v)| i.contains(v))
-            && !(p.kc == 0.0 && p.kphi == 0.0);
-        if !valid {
+        let in_range = self
+            .bounds
+            .iter()
+            .zip(load)
+            .fold(true, |ok, (b, v)| ok & b.contains(v));
+        if !(in_range && !(kc == 0.0 && kphi == 0.0)) {
             return Point::Refused;
         }
         let lane = self.curve_of.len();
         let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
         let [k1, k2] = &mut self.shear_inputs;
         let curve = match share.map(|j| self.curve_of[j]) {
-            Some(c) if same(k1[c], p.k1) && same(k2[c], p.k2) => c,
+            Some(c) if same(k1[c], p_k1) && same(k2[c], p_k2) => c,
             _ => {
-                k1.push(p.k1);
-                k2.push(p.k2);
+                k1.push(p_k1);
+                k2.push(p_k2);
                 k1.len() - 1
             }
         };
