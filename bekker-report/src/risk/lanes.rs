@@ -16,7 +16,7 @@ use bekker_soil::{Bounds, SoilInput, SoilParams};
 use bekker_wes::ConeTerms;
 use rand_chacha::ChaCha8Rng;
 
-use super::sample::Joint;
+use super::sample::{Chunk, Joint};
 use super::{Outcome, Risk, Tally};
 use crate::inputs::{SoilField, SoilFields, SweepPath};
 use crate::model::UnitSystem;
@@ -24,7 +24,7 @@ use crate::model::stages::{Acceptance, Kinematics, VehicleTerms, lanes_suffice, 
 
 /// The samples of one batch: (d + 2)·128 lanes with Sobol indices, few enough that their rows
 /// stay in the cache.
-const CHUNK: usize = 128;
+pub(super) const CHUNK: usize = 128;
 
 /// The soil inputs a lane carries, in `SoilLanes`' order.
 const LOAD_INPUTS: [SoilInput; 5] = [
@@ -77,8 +77,8 @@ pub(super) struct Lanes {
     slip: f64,
     vehicles: Vec<Option<LaneVehicle>>,
     sobol: bool,
-    /// The chunk's latent scores and values of A and B, d a sample, and one row's.
-    drawn: [Vec<f64>; 4],
+    /// The chunk's draws of A and B, and one row A_B^i's latent scores and values.
+    drawn: Chunk,
     moved: [Vec<f64>; 2],
     /// Each sample's points: A, then with Sobol B and A_B^1 … A_B^d.
     points: Vec<Point>,
@@ -186,7 +186,7 @@ impl Lanes {
             slip: operating.slip().get(),
             vehicles,
             sobol,
-            drawn: std::array::from_fn(|_| Vec::new()),
+            drawn: Chunk::default(),
             moved: std::array::from_fn(|_| vec![0.0; d]),
             points: Vec::new(),
             soils: std::array::from_fn(|_| Vec::new()),
@@ -204,8 +204,8 @@ impl Lanes {
     }
 
     /// Draws, evaluates and tallies `size` samples from `rng` into `tallies` (one a
-    /// vehicle), in chunks; the draws come in the order of the per-sample evaluation (A, then
-    /// B, sample by sample), so the two give the same numbers. Returns the draws redrawn, or
+    /// vehicle), in chunks of [`CHUNK`] drawn as the per-sample evaluation draws them
+    /// (`Joint::draw_chunk`), so the two give the same numbers. Returns the draws redrawn, or
     /// None when one sample found no draw inside the allowed ranges.
     pub(super) fn run(
         &mut self,
@@ -218,30 +218,12 @@ impl Lanes {
         let mut done = 0;
         while done < size {
             let samples = CHUNK.min(size - done);
-            redrawn += self.draw(joint, rng, samples)?;
+            redrawn += joint.draw_chunk(rng, samples, self.sobol, &mut self.drawn)?;
             self.lay_out(joint, samples);
             for (v, tally) in tallies.iter_mut().enumerate() {
                 self.tally(v, samples, tally);
             }
             done += samples;
-        }
-        Some(redrawn)
-    }
-
-    /// The chunk's draws of A (and B), inside every allowed range.
-    fn draw(&mut self, joint: &Joint, rng: &mut ChaCha8Rng, samples: usize) -> Option<u64> {
-        let d = joint.dimension();
-        let [la, xa, lb, xb] = &mut self.drawn;
-        for column in [&mut *la, &mut *xa, &mut *lb, &mut *xb] {
-            column.resize(samples * d, 0.0);
-        }
-        let mut redrawn = 0;
-        for s in 0..samples {
-            let at = s * d..(s + 1) * d;
-            redrawn += joint.draw(rng, &mut la[at.clone()], &mut xa[at.clone()])?;
-            if self.sobol {
-                redrawn += joint.draw(rng, &mut lb[at.clone()], &mut xb[at])?;
-            }
         }
         Some(redrawn)
     }
@@ -254,7 +236,7 @@ impl Lanes {
         self.shear_inputs.iter_mut().for_each(Vec::clear);
         self.curve_of.clear();
         let drawn = std::mem::take(&mut self.drawn);
-        let [la, xa, lb, xb] = &drawn;
+        let ([la, lb], [xa, xb]) = (&drawn.latent, &drawn.values);
         let [mut lab, mut xab] = std::mem::take(&mut self.moved);
         for s in 0..samples {
             let at = s * d..(s + 1) * d;

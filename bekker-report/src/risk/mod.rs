@@ -755,8 +755,9 @@ impl Risk {
         Ok(BlockResult { tallies, redrawn })
     }
 
-    /// `size` samples from `rng`, one at a time through the stages, into `tallies`; the
-    /// draws redrawn, or None when a sample found no draw inside the allowed ranges.
+    /// `size` samples from `rng`, one at a time through the stages, into `tallies`, drawn
+    /// in chunks as the lanes draw them; the draws redrawn, or None when a sample found no
+    /// draw inside the allowed ranges.
     fn run_samples(
         &self,
         rng: &mut ChaCha8Rng,
@@ -764,62 +765,111 @@ impl Risk {
         sobol: bool,
         tallies: &mut [Tally],
     ) -> Option<u64> {
-        let joint = &self.joint;
-        let d = joint.dimension();
+        let d = self.joint.dimension();
         let mut evaluator = Evaluator::new(self);
-        let vehicles = tallies.len();
-        let (mut la, mut lb, mut lab) = (vec![0.0; d], vec![0.0; d], vec![0.0; d]);
-        let (mut xa, mut xb, mut xab) = (vec![0.0; d], vec![0.0; d], vec![0.0; d]);
-        let mut fa = vec![None; vehicles];
-        let mut fb = vec![None; vehicles];
-        let mut fs = vec![None; vehicles];
-        let mut fab: Vec<Vec<f64>> = vec![vec![0.0; d]; vehicles];
-        let mut fab_ok = vec![true; vehicles];
+        let mut chunk = sample::Chunk::default();
+        let mut scratch = SampleScratch::new(d, tallies.len());
         let mut redrawn = 0;
-        for _ in 0..size {
-            redrawn += joint.draw(rng, &mut la, &mut xa)?;
-            if sobol {
-                redrawn += joint.draw(rng, &mut lb, &mut xb)?;
-                // B before A, so that A's stages are the ones at hand for its rows A_B^i.
-                evaluator.evaluate(&xb, &mut fb, false);
+        let mut done = 0;
+        while done < size {
+            let samples = lanes::CHUNK.min(size - done);
+            redrawn += self.joint.draw_chunk(rng, samples, sobol, &mut chunk)?;
+            for s in 0..samples {
+                let at = s * d..(s + 1) * d;
+                let a = [&chunk.latent[0][at.clone()], &chunk.values[0][at.clone()]];
+                let b = sobol.then(|| [&chunk.latent[1][at.clone()], &chunk.values[1][at]]);
+                self.evaluate_sample(&mut evaluator, a, b, &mut scratch, tallies);
             }
-            evaluator.evaluate(&xa, &mut fa, true);
-            if !sobol {
-                for (tally, outcome) in tallies.iter_mut().zip(&fa) {
-                    tally.sample(outcome.as_ref(), None);
-                }
-                continue;
-            }
-            fab_ok.iter_mut().for_each(|ok| *ok = true);
-            for i in 0..d {
-                lab.copy_from_slice(&la);
-                lab[i] = lb[i];
-                let valid = if joint.cholesky.is_none() {
-                    // Independent inputs: only the i-th value changes, to B's, which is valid.
-                    xab.copy_from_slice(&xa);
-                    xab[i] = xb[i];
-                    true
-                } else {
-                    joint.values_moved(&xa, &lab, i, &mut xab)
-                };
-                if !valid {
-                    fab_ok.iter_mut().for_each(|ok| *ok = false);
-                    continue;
-                }
-                evaluator.evaluate(&xab, &mut fs, false);
-                for v in 0..vehicles {
-                    match fs[v] {
-                        Some(o) => fab[v][i] = o.dp_per_weight,
-                        None => fab_ok[v] = false,
-                    }
-                }
-            }
-            for v in 0..vehicles {
-                let rows = fab_ok[v].then_some(&fab[v][..]);
-                tallies[v].sample(fa[v].as_ref(), Some((fb[v].as_ref(), rows)));
-            }
+            done += samples;
         }
         Some(redrawn)
+    }
+
+    /// Evaluates and tallies one sample: A's latent scores and values, and with Sobol
+    /// indices B's.
+    fn evaluate_sample(
+        &self,
+        evaluator: &mut Evaluator<'_>,
+        [la, xa]: [&[f64]; 2],
+        b: Option<[&[f64]; 2]>,
+        scratch: &mut SampleScratch,
+        tallies: &mut [Tally],
+    ) {
+        let joint = &self.joint;
+        let SampleScratch {
+            fa,
+            fb,
+            fs,
+            fab,
+            rows_ok,
+            lab,
+            xab,
+        } = scratch;
+        let Some([lb, xb]) = b else {
+            evaluator.evaluate(xa, fa, true);
+            for (tally, outcome) in tallies.iter_mut().zip(fa.iter()) {
+                tally.sample(outcome.as_ref(), None);
+            }
+            return;
+        };
+        // B before A, so that A's stages are the ones at hand for its rows A_B^i.
+        evaluator.evaluate(xb, fb, false);
+        evaluator.evaluate(xa, fa, true);
+        rows_ok.iter_mut().for_each(|ok| *ok = true);
+        for i in 0..joint.dimension() {
+            lab.copy_from_slice(la);
+            lab[i] = lb[i];
+            let valid = if joint.cholesky.is_none() {
+                // Independent inputs: only the i-th value changes, to B's, which is valid.
+                xab.copy_from_slice(xa);
+                xab[i] = xb[i];
+                true
+            } else {
+                joint.values_moved(xa, lab, i, xab)
+            };
+            if !valid {
+                rows_ok.iter_mut().for_each(|ok| *ok = false);
+                continue;
+            }
+            evaluator.evaluate(xab, fs, false);
+            for v in 0..fs.len() {
+                match fs[v] {
+                    Some(o) => fab[v][i] = o.dp_per_weight,
+                    None => rows_ok[v] = false,
+                }
+            }
+        }
+        for (v, tally) in tallies.iter_mut().enumerate() {
+            let rows = rows_ok[v].then_some(&fab[v][..]);
+            tally.sample(fa[v].as_ref(), Some((fb[v].as_ref(), rows)));
+        }
+    }
+}
+
+/// What one sample's per-sample evaluation holds, kept across samples: each vehicle's
+/// outcomes of A, B and a row A_B^i, its DP/W of every row and whether all rows were
+/// evaluated; one row's latent scores and values.
+struct SampleScratch {
+    fa: Vec<Option<Outcome>>,
+    fb: Vec<Option<Outcome>>,
+    fs: Vec<Option<Outcome>>,
+    fab: Vec<Vec<f64>>,
+    rows_ok: Vec<bool>,
+    lab: Vec<f64>,
+    xab: Vec<f64>,
+}
+
+impl SampleScratch {
+    fn new(d: usize, vehicles: usize) -> SampleScratch {
+        SampleScratch {
+            fa: vec![None; vehicles],
+            fb: vec![None; vehicles],
+            fs: vec![None; vehicles],
+            fab: vec![vec![0.0; d]; vehicles],
+            rows_ok: vec![true; vehicles],
+            lab: vec![0.0; d],
+            xab: vec![0.0; d],
+        }
     }
 }
 

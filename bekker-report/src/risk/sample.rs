@@ -2,6 +2,7 @@
 //! scores correlated through the Cholesky factor of the copula's correlation matrix, and a
 //! draw outside an input's allowed range redrawn whole.
 
+use bekker_batch::Isa;
 use rand::Rng;
 use rand_distr::StandardNormal;
 
@@ -82,9 +83,24 @@ impl Marginal {
     /// The value at normal score `z`.
     #[inline]
     pub(crate) fn at(&self, z: f64) -> f64 {
+        let value = self.before_exp(z);
+        if matches!(self, Marginal::Lognormal { .. }) {
+            let mut one = [value];
+            bekker_batch::exp(Isa::best(), &mut one);
+            one[0]
+        } else {
+            value
+        }
+    }
+
+    /// The value at normal score `z`, but for a lognormal input its logarithm μ + σ·z,
+    /// whose exponential (the batch kernel's, in [`Marginal::at`] and over a chunk of draws
+    /// alike) is the value.
+    #[inline]
+    fn before_exp(&self, z: f64) -> f64 {
         match *self {
             Marginal::Normal { mean, sd } => mean + sd * z,
-            Marginal::Lognormal { mu, sigma } => (mu + sigma * z).exp(),
+            Marginal::Lognormal { mu, sigma } => mu + sigma * z,
             Marginal::Uniform { low, high } => low + (high - low) * normal_cdf(z),
             Marginal::Triangular { low, mode, high } => triangular(low, mode, high, normal_cdf(z)),
         }
@@ -174,12 +190,81 @@ impl Joint {
     /// Σ_k L[j][k]·latent[k] (the latent score itself for independent inputs).
     #[inline]
     fn value(&self, latent: &[f64], j: usize) -> f64 {
+        self.marginals[j].at(self.score(latent, j))
+    }
+
+    /// Input `j`'s correlated score Σ_k L[j][k]·latent[k].
+    #[inline]
+    fn score(&self, latent: &[f64], j: usize) -> f64 {
         let d = self.marginals.len();
-        let z = match &self.cholesky {
+        match &self.cholesky {
             None => latent[j],
             Some(l) => (0..=j).map(|k| l[j * d + k] * latent[k]).sum(),
-        };
-        self.marginals[j].at(z)
+        }
+    }
+
+    /// `samples` draws inside every allowed range into `drawn`: the latent scores and values
+    /// of A, then with `sobol` those of B, d a sample. Every sample's first draws come first,
+    /// in the order of the samples (A before B), their values in passes over the whole chunk
+    /// (the lognormal inputs' exponentials one batch); then each draw outside an allowed
+    /// range is drawn again, in the same order. The draws refused, or `None` when a sample
+    /// finds none inside after [`MAX_REDRAWS`].
+    pub(crate) fn draw_chunk<R: Rng>(
+        &self,
+        rng: &mut R,
+        samples: usize,
+        sobol: bool,
+        drawn: &mut Chunk,
+    ) -> Option<u64> {
+        let d = self.dimension();
+        let sets = if sobol { 2 } else { 1 };
+        let Chunk {
+            latent,
+            values,
+            exps,
+        } = drawn;
+        for column in latent.iter_mut().chain(values.iter_mut()) {
+            column.resize(samples * d, 0.0);
+        }
+        for s in 0..samples {
+            for latent in &mut latent[..sets] {
+                self.latent(rng, &mut latent[s * d..(s + 1) * d]);
+            }
+        }
+        for (latent, values) in latent.iter().zip(values.iter_mut()).take(sets) {
+            exps.clear();
+            for (latent, values) in latent.chunks_exact(d).zip(values.chunks_exact_mut(d)) {
+                for (j, value) in values.iter_mut().enumerate() {
+                    *value = self.marginals[j].before_exp(self.score(latent, j));
+                    if matches!(self.marginals[j], Marginal::Lognormal { .. }) {
+                        exps.push(*value);
+                    }
+                }
+            }
+            bekker_batch::exp(Isa::best(), exps);
+            let mut next = exps.iter();
+            for values in values.chunks_exact_mut(d) {
+                for (j, value) in values.iter_mut().enumerate() {
+                    if matches!(self.marginals[j], Marginal::Lognormal { .. }) {
+                        *value = next.next().copied().unwrap_or(f64::NAN);
+                    }
+                }
+            }
+        }
+        let mut redrawn = 0;
+        for s in 0..samples {
+            for (latent, values) in latent.iter_mut().zip(values.iter_mut()).take(sets) {
+                let at = s * d..(s + 1) * d;
+                let inside = values[at.clone()]
+                    .iter()
+                    .zip(&self.paths)
+                    .all(|(v, path)| path.contains(*v));
+                if !inside {
+                    redrawn += 1 + self.draw(rng, &mut latent[at.clone()], &mut values[at])?;
+                }
+            }
+        }
+        Some(redrawn)
     }
 
     /// [`Joint::values`] of the latent scores `latent`, which differ from those of the values
@@ -224,6 +309,15 @@ impl Joint {
         }
         None
     }
+}
+
+/// A chunk's draws: the latent scores and the values of A and B (d a sample), and the
+/// scratch of the lognormal inputs' exponentials.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Chunk {
+    pub(crate) latent: [Vec<f64>; 2],
+    pub(crate) values: [Vec<f64>; 2],
+    exps: Vec<f64>,
 }
 
 /// The lower Cholesky factor of a correlation matrix (row-major, d × d), or the index of the
