@@ -214,6 +214,14 @@ fn worst(
     worst
 }
 
+/// Prints the worst error of each instruction set and asserts it is within `bound` ulps.
+fn assert_within(name: &str, bound: f64, results: Vec<(Isa, f64, f64)>) {
+    for (isa, ulp, x) in results {
+        println!("{name} on {isa:?}: at most {ulp:.3} ulp (at x = {x:e})");
+        assert!(ulp <= bound, "{name} on {isa:?}: {ulp} ulp at x = {x:e}");
+    }
+}
+
 #[test]
 fn exp_is_within_one_ulp_at_ten_million_arguments() {
     // 6·10^6 over the whole fast range, 3·10^6 over |x| ≤ 1 (the sinkage's and compaction's
@@ -232,10 +240,7 @@ fn exp_is_within_one_ulp_at_ten_million_arguments() {
         bekker_batch::exp,
         exp_oracle,
     );
-    for (isa, ulp, x) in results {
-        println!("exp on {isa:?}: at most {ulp:.3} ulp (at x = {x:e})");
-        assert!(ulp <= 1.0, "exp on {isa:?}: {ulp} ulp at x = {x:e}");
-    }
+    assert_within("exp", 1.0, results);
 }
 
 #[test]
@@ -256,10 +261,7 @@ fn ln_is_within_one_ulp_at_ten_million_arguments() {
         bekker_batch::ln,
         |x| (0, ln_oracle(x)),
     );
-    for (isa, ulp, x) in results {
-        println!("ln on {isa:?}: at most {ulp:.3} ulp (at x = {x:e})");
-        assert!(ulp <= 1.0, "ln on {isa:?}: {ulp} ulp at x = {x:e}");
-    }
+    assert_within("ln", 1.0, results);
 }
 
 #[test]
@@ -281,10 +283,7 @@ fn expm1_is_within_two_ulp_at_ten_million_arguments() {
         bekker_batch::expm1,
         expm1_oracle,
     );
-    for (isa, ulp, x) in results {
-        println!("expm1 on {isa:?}: at most {ulp:.3} ulp (at x = {x:e})");
-        assert!(ulp <= 2.0, "expm1 on {isa:?}: {ulp} ulp at x = {x:e}");
-    }
+    assert_within("expm1", 2.0, results);
 }
 
 #[test]
@@ -306,10 +305,7 @@ fn log1p_is_within_two_ulp_at_ten_million_arguments() {
         bekker_batch::log1p,
         log1p_oracle,
     );
-    for (isa, ulp, x) in results {
-        println!("log1p on {isa:?}: at most {ulp:.3} ulp (at x = {x:e})");
-        assert!(ulp <= 2.0, "log1p on {isa:?}: {ulp} ulp at x = {x:e}");
-    }
+    assert_within("log1p", 2.0, results);
 }
 
 #[test]

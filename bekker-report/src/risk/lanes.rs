@@ -253,16 +253,7 @@ impl Lanes {
                 _ => None,
             };
             for i in 0..d {
-                lab.copy_from_slice(la);
-                lab[i] = lb[i];
-                let valid = if joint.cholesky.is_none() {
-                    // Independent inputs: only the i-th value changes, to B's, which is valid.
-                    xab.copy_from_slice(xa);
-                    xab[i] = xb[i];
-                    true
-                } else {
-                    joint.values_moved(xa, &lab, i, &mut xab)
-                };
+                let valid = joint.row([la, xa], [lb, xb], i, [&mut lab, &mut xab]);
                 let point = if valid {
                     self.lane(&xab, share)
                 } else {

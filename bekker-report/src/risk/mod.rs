@@ -817,25 +817,15 @@ impl Risk {
         evaluator.evaluate(xa, fa, true);
         rows_ok.iter_mut().for_each(|ok| *ok = true);
         for i in 0..joint.dimension() {
-            lab.copy_from_slice(la);
-            lab[i] = lb[i];
-            let valid = if joint.cholesky.is_none() {
-                // Independent inputs: only the i-th value changes, to B's, which is valid.
-                xab.copy_from_slice(xa);
-                xab[i] = xb[i];
-                true
-            } else {
-                joint.values_moved(xa, lab, i, xab)
-            };
-            if !valid {
+            if !joint.row([la, xa], [lb, xb], i, [lab, xab]) {
                 rows_ok.iter_mut().for_each(|ok| *ok = false);
                 continue;
             }
             evaluator.evaluate(xab, fs, false);
-            for v in 0..fs.len() {
-                match fs[v] {
-                    Some(o) => fab[v][i] = o.dp_per_weight,
-                    None => rows_ok[v] = false,
+            for ((outcome, fab), ok) in fs.iter().zip(fab.iter_mut()).zip(rows_ok.iter_mut()) {
+                match outcome {
+                    Some(o) => fab[i] = o.dp_per_weight,
+                    None => *ok = false,
                 }
             }
         }

@@ -292,6 +292,28 @@ impl Joint {
         valid
     }
 
+    /// Saltelli's row A_B^i of A (latent scores `la`, values `xa`) and B (`lb`, `xb`): A's
+    /// latent scores with the i-th taken from B's, into `lab`, and their values into `xab`;
+    /// false when a value the move reaches leaves its allowed range.
+    pub(crate) fn row(
+        &self,
+        [la, xa]: [&[f64]; 2],
+        [lb, xb]: [&[f64]; 2],
+        i: usize,
+        [lab, xab]: [&mut [f64]; 2],
+    ) -> bool {
+        lab.copy_from_slice(la);
+        lab[i] = lb[i];
+        if self.cholesky.is_none() {
+            // Independent inputs: only the i-th value changes, to B's, which is valid.
+            xab.copy_from_slice(xa);
+            xab[i] = xb[i];
+            true
+        } else {
+            self.values_moved(xa, lab, i, xab)
+        }
+    }
+
     /// A draw inside every allowed range, its latent scores in `latent` and values in
     /// `values`; the number of draws refused before it, or `None` after
     /// [`MAX_REDRAWS`].
