@@ -1,7 +1,7 @@
 //! The closed-form soil rows of one [`Loading`] over lanes of soils.
 
 use bekker_soil::{Soil, SoilInput};
-use bekker_wes::ConeTerms;
+use bekker_wes::{ConeDepth, ConeTerms};
 
 use crate::isa::{Isa, Kernel, dispatch};
 use crate::lane;
@@ -615,7 +615,9 @@ struct Memo {
     /// then not finite, as the report refuses its cone index) and ln(n + 1), then the one
     /// before.
     n: [(u64, Option<ConeTerms>, f64); 2],
-    depth: f64,
+    /// The batch's cone depth with its logarithms (None where out of range, which the
+    /// validation refuses first).
+    depth: Option<ConeDepth>,
 }
 
 impl Memo {
@@ -625,7 +627,7 @@ impl Memo {
         let mut memo = Memo {
             phi: [(u64::MAX, f64::NAN); 2],
             n: [empty; 2],
-            depth,
+            depth: ConeDepth::new(depth).ok(),
         };
         if let Some(terms) = terms.filter(|t| t.depth().to_bits() == depth.to_bits()) {
             memo.n[0] = (terms.n().to_bits(), Some(*terms), (terms.n() + 1.0).ln());
@@ -652,7 +654,8 @@ impl Memo {
         if bits != self.n[0].0 {
             self.n.swap(0, 1);
             if bits != self.n[0].0 {
-                self.n[0] = (bits, ConeTerms::new(n, self.depth).ok(), (n + 1.0).ln());
+                let terms = self.depth.and_then(|depth| depth.terms(n).ok());
+                self.n[0] = (bits, terms, (n + 1.0).ln());
             }
         }
     }

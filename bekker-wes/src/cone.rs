@@ -57,32 +57,10 @@ impl ConeTerms {
     /// depth `depth` ≥ 0 (in); the error names the depth when it is out of range, and the
     /// cone index when an integral overflows.
     pub fn new(n: f64, depth: f64) -> Result<ConeTerms, WesError> {
-        let z = check_min("cone_depth", depth, 0.0, false, "[0, inf) in")?;
-        let (single, double) = if z == 0.0 {
-            // ∫₀^1.5 ζ^n dζ and ∫₀^1.5 ζ^(n+1)/(n+1) dζ.
-            (
-                SPAN.powf(n + 1.0) / (n + 1.0),
-                SPAN.powf(n + 2.0) / ((n + 1.0) * (n + 2.0)),
-            )
-        } else {
-            // With t = 1.5/z: ∫ ζ^n = z^(n+1)·((1+t)^(n+1) − 1)/(n+1) and
-            // ∫∫ t^n = z^(n+2)·((1+t)^(n+2) − 1 − (n+2)·t)/((n+1)(n+2)).
-            let t = SPAN / z;
-            let log_z = z.ln();
-            let single = ((n + 1.0) * log_z).exp() * ((n + 1.0) * t.ln_1p()).exp_m1() / (n + 1.0);
-            let double =
-                ((n + 2.0) * log_z).exp() * binomial_tail(n + 2.0, t) / ((n + 1.0) * (n + 2.0));
-            (single, double)
-        };
-        Ok(ConeTerms {
-            n,
-            depth: z,
-            single: finite("cone_index", single)?,
-            double: finite("cone_index", double)?,
-        })
+        ConeDepth::new(depth)?.terms(n)
     }
 
-    /// The n these terms were computed for.
+    /// The n these terms were computed for.    /// The n these terms were computed for.
     pub fn n(&self) -> f64 {
         self.n
     }
@@ -107,11 +85,78 @@ impl ConeTerms {
     }
 }
 
+/// What Janosi's conversion takes from the depth z alone (its logarithms), for a caller that
+/// computes the cone index's integrals for many n at one depth: `ConeDepth::new(z)?.terms(n)`
+/// is `ConeTerms::new(n, z)`, to the bit.
+///
+/// ```
+/// use bekker_wes::{ConeDepth, ConeTerms};
+/// let depth = ConeDepth::new(1.0)?;
+/// assert_eq!(depth.terms(0.9)?, ConeTerms::new(0.9, 1.0)?);
+/// assert!(ConeDepth::new(-1.0).is_err());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConeDepth {
+    /// z, in.
+    z: f64,
+    /// ln z and ln(1 + t) with t = 1.5/z (unused at z = 0).
+    log_z: f64,
+    log_1p_t: f64,
+}
+
+impl ConeDepth {
+    /// The depth `depth` ≥ 0 (in); the error names it when it is out of range.
+    pub fn new(depth: f64) -> Result<ConeDepth, WesError> {
+        let z = check_min("cone_depth", depth, 0.0, false, "[0, inf) in")?;
+        let (log_z, log_1p_t) = if z == 0.0 {
+            (f64::NAN, f64::NAN)
+        } else {
+            (z.ln(), (SPAN / z).ln_1p())
+        };
+        Ok(ConeDepth { z, log_z, log_1p_t })
+    }
+
+    /// The depth z, in.
+    pub fn depth(&self) -> f64 {
+        self.z
+    }
+
+    /// The cone index's integrals at this depth for an exponent `n` > 0 (finite); the error
+    /// names the cone index when an integral overflows.
+    pub fn terms(&self, n: f64) -> Result<ConeTerms, WesError> {
+        let z = self.z;
+        let (single, double) = if z == 0.0 {
+            // ∫₀^1.5 ζ^n dζ and ∫₀^1.5 ζ^(n+1)/(n+1) dζ.
+            (
+                SPAN.powf(n + 1.0) / (n + 1.0),
+                SPAN.powf(n + 2.0) / ((n + 1.0) * (n + 2.0)),
+            )
+        } else {
+            // With t = 1.5/z: ∫ ζ^n = z^(n+1)·((1+t)^(n+1) − 1)/(n+1) and
+            // ∫∫ t^n = z^(n+2)·((1+t)^(n+2) − 1 − (n+2)·t)/((n+1)(n+2)).
+            let t = SPAN / z;
+            let (log_z, log_1p_t) = (self.log_z, self.log_1p_t);
+            let single = ((n + 1.0) * log_z).exp() * ((n + 1.0) * log_1p_t).exp_m1() / (n + 1.0);
+            let double = ((n + 2.0) * log_z).exp() * binomial_tail(n + 2.0, t, log_1p_t)
+                / ((n + 1.0) * (n + 2.0));
+            (single, double)
+        };
+        Ok(ConeTerms {
+            n,
+            depth: z,
+            single: finite("cone_index", single)?,
+            double: finite("cone_index", double)?,
+        })
+    }
+}
+
 /// (1 + t)^m − 1 − m·t for t > 0, by its binomial series when t is small (where the direct
 /// form cancels) and directly otherwise.
-fn binomial_tail(m: f64, t: f64) -> f64 {
+/// `log_1p_t` = ln(1 + t).
+fn binomial_tail(m: f64, t: f64, log_1p_t: f64) -> f64 {
     if t >= 0.25 {
-        return (m * t.ln_1p()).exp_m1() - m * t;
+        return (m * log_1p_t).exp_m1() - m * t;
     }
     // Σ_{k≥2} C(m, k)·t^k with C(m, k) = C(m, k−1)·(m − k + 1)/k.
     let mut coefficient = m * (m - 1.0) / 2.0;

@@ -40,7 +40,7 @@ mod vci;
 
 /// The WES data types live with the vehicle they describe; they are re-exported here.
 pub use bekker_vehicle::{TrackWes, Transmission, WheelWes};
-pub use cone::{ConeTerms, cone_index};
+pub use cone::{ConeDepth, ConeTerms, cone_index};
 pub use error::WesError;
 pub use mobility::{
     MobilityIndex, TrackedInput, WesVehicle, WheeledInput, bogie_factor, clearance_factor,

@@ -89,6 +89,11 @@ pub(super) struct Lanes {
     /// valid ones (None where the model refuses it), and the valid curves.
     shear_inputs: [Vec<f64>; 2],
     curve_of: Vec<usize>,
+    /// The curve each curve rescales to its own K1 (its sample's A's, where only K1 moved),
+    /// and the K1 and K2 of the others, built afresh, and their curves.
+    base_of: Vec<Option<usize>>,
+    fresh_inputs: [Vec<f64>; 2],
+    fresh: Vec<Option<ShearCurve>>,
     valid_of: Vec<Option<usize>>,
     curves: Vec<Option<ShearCurve>>,
     valid: Vec<ShearCurve>,
@@ -192,6 +197,9 @@ impl Lanes {
             soils: std::array::from_fn(|_| Vec::new()),
             shear_inputs: [Vec::new(), Vec::new()],
             curve_of: Vec::new(),
+            base_of: Vec::new(),
+            fresh_inputs: [Vec::new(), Vec::new()],
+            fresh: Vec::new(),
             valid_of: Vec::new(),
             curves: Vec::new(),
             valid: Vec::new(),
@@ -235,6 +243,7 @@ impl Lanes {
         self.soils.iter_mut().for_each(Vec::clear);
         self.shear_inputs.iter_mut().for_each(Vec::clear);
         self.curve_of.clear();
+        self.base_of.clear();
         let drawn = std::mem::take(&mut self.drawn);
         let ([la, lb], [xa, xb]) = (&drawn.latent, &drawn.values);
         let [mut lab, mut xab] = std::mem::take(&mut self.moved);
@@ -271,10 +280,27 @@ impl Lanes {
     /// `valid`.
     fn build_curves(&mut self) {
         let [k1, k2] = &self.shear_inputs;
-        if bekker_batch::shear_curves(self.isa, k1, k2, &mut self.curves).is_err() {
+        let [fresh_k1, fresh_k2] = &mut self.fresh_inputs;
+        fresh_k1.clear();
+        fresh_k2.clear();
+        for c in (0..k1.len()).filter(|&c| self.base_of[c].is_none()) {
+            fresh_k1.push(k1[c]);
+            fresh_k2.push(k2[c]);
+        }
+        let fresh = &mut self.fresh;
+        if bekker_batch::shear_curves(self.isa, fresh_k1, fresh_k2, fresh).is_err() {
             // The two columns are laid out together: they have the same length.
-            self.curves.clear();
-            self.curves.resize(k1.len(), None);
+            fresh.clear();
+            fresh.resize(fresh_k1.len(), None);
+        }
+        self.curves.clear();
+        let mut next = fresh.iter();
+        for (c, base) in self.base_of.iter().enumerate() {
+            let curve = match *base {
+                None => next.next().copied().flatten(),
+                Some(b) => self.curves[b].and_then(|curve| curve.with_k1(k1[c]).ok()),
+            };
+            self.curves.push(curve);
         }
         self.valid.clear();
         self.valid_of.clear();
@@ -335,9 +361,13 @@ impl Lanes {
         let [k1, k2] = &mut self.shear_inputs;
         let curve = match share.map(|j| self.curve_of[j]) {
             Some(c) if same(k1[c], p_k1) && same(k2[c], p_k2) => c,
-            _ => {
+            share => {
+                // A row that moves K1 alone rescales its A's curve (`ShearCurve::with_k1`,
+                // equal to the curve built afresh, without its transcendental functions).
+                let base = share.filter(|&c| same(k2[c], p_k2) && self.base_of[c].is_none());
                 k1.push(p_k1);
                 k2.push(p_k2);
+                self.base_of.push(base);
                 k1.len() - 1
             }
         };

@@ -617,10 +617,14 @@ impl Risk {
             let last = (first + window).min(blocks);
             let parts: Vec<Result<BlockResult, RiskError>> = (first..last)
                 .into_par_iter()
-                .map(|b| {
-                    let range = b * block..((b + 1) * block).min(n);
-                    self.run_block(b, range, options)
-                })
+                // A thread's lanes (and their buffers) serve every block it runs.
+                .map_init(
+                    || lanes::Lanes::new(self, options.sobol),
+                    |lanes, b| {
+                        let range = b * block..((b + 1) * block).min(n);
+                        self.run_block(b, range, options, lanes.as_mut())
+                    },
+                )
                 .collect();
             for part in parts {
                 let part = part?;
@@ -723,13 +727,14 @@ impl Risk {
         })
     }
 
-    /// The samples `range` of block `b`: by lanes of the batch kernel where the uncertain
-    /// inputs allow it, else one sample at a time.
+    /// The samples `range` of block `b`: by `lanes` of the batch kernel where the uncertain
+    /// inputs allow them ([`lanes::Lanes::new`]), else one sample at a time.
     fn run_block(
         &self,
         b: u64,
         range: std::ops::Range<u64>,
         options: &RiskOptions,
+        lanes: Option<&mut lanes::Lanes>,
     ) -> Result<BlockResult, RiskError> {
         let d = self.joint.dimension();
         let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
@@ -744,8 +749,8 @@ impl Risk {
                 t
             })
             .collect();
-        let redrawn = match lanes::Lanes::new(self, options.sobol) {
-            Some(mut lanes) => lanes.run(&self.joint, &mut rng, size, &mut tallies),
+        let redrawn = match lanes {
+            Some(lanes) => lanes.run(&self.joint, &mut rng, size, &mut tallies),
             None => self.run_samples(&mut rng, size, options.sobol, &mut tallies),
         };
         let redrawn = redrawn.ok_or_else(|| RiskError::Support {

@@ -80,22 +80,20 @@ impl Marginal {
         Ok(marginal)
     }
 
-    /// The value at normal score `z`.
+    /// The value at normal score `z` (one value: std's exponential for a lognormal input;
+    /// a chunk of draws takes the batch kernel's, within an ulp of it).
     #[inline]
     pub(crate) fn at(&self, z: f64) -> f64 {
         let value = self.before_exp(z);
         if matches!(self, Marginal::Lognormal { .. }) {
-            let mut one = [value];
-            bekker_batch::exp(Isa::best(), &mut one);
-            one[0]
+            value.exp()
         } else {
             value
         }
     }
 
     /// The value at normal score `z`, but for a lognormal input its logarithm μ + σ·z,
-    /// whose exponential (the batch kernel's, in [`Marginal::at`] and over a chunk of draws
-    /// alike) is the value.
+    /// whose exponential is the value.
     #[inline]
     fn before_exp(&self, z: f64) -> f64 {
         match *self {
