@@ -1,0 +1,528 @@
+//! One part of a sweep, walked configuration by configuration: the odometer over the axes in
+//! the plan's order, the soil and operating point rebuilt only when a value of theirs moves,
+//! and each vehicle's stages filled and tallied. The innermost axis runs through segments in
+//! which no other value changes; a vehicle runs a whole segment at a time where it can (a
+//! batch of the kernel along a soil axis, or a fill pass and a combine pass over the memo's
+//! slots), else one configuration at a time.
+
+use bekker_soil::{SoilParams, WongReece};
+
+use super::lanes::{Batched, Step};
+use super::{Current, Kernel, Plan, SoilKey, Sweep, Tally};
+use crate::inputs::{self, SoilFields, SweepPath};
+use crate::model::stages::{Pulls, SoilContext, closed_form_rows, vehicle_rows};
+use crate::model::{Operating, Row, Rows};
+
+/// The soil of the configuration at hand, rebuilt only when a soil value moves.
+struct SoilState {
+    fields: SoilFields,
+    base: SoilParams,
+    wheel: WongReece,
+    /// The soil values last seen and their context (`None` where the model refuses them),
+    /// updated in place.
+    key: Option<SoilKey>,
+    context: Option<SoilContext>,
+}
+
+impl SoilState {
+    /// Brings the soil up to date with `values` when a soil axis moved (`from` is the
+    /// outermost position the last step changed).
+    fn update(&mut self, sweep: &Sweep, plan: &Plan, values: &[f64], from: usize) {
+        if self.key.is_some() && plan.soil_last.is_none_or(|last| last < from) {
+            return;
+        }
+        let operating = &sweep.scenario.operating;
+        let params = self.fields.params(self.base, values);
+        let wheel = self.fields.wong_reece(self.wheel, values);
+        let key = (params, wheel);
+        if self.key.is_some_and(|k| k == key) {
+            return;
+        }
+        self.key = Some(key);
+        // From the last soil, computing only the parts whose inputs moved; a context that the
+        // update refuses is not used again.
+        match self.context.as_mut() {
+            Some(context) => {
+                if !context.update(params, wheel, operating) {
+                    self.context = None;
+                }
+            }
+            None => {
+                self.context = inputs::soil(params, wheel)
+                    .ok()
+                    .and_then(|soil| SoilContext::new(&soil, operating).ok())
+            }
+        }
+    }
+}
+
+/// How the innermost axis is walked in this part.
+#[derive(Debug, Clone, Copy)]
+struct Inner {
+    /// The innermost axis and its position in the iteration order.
+    axis: Option<usize>,
+    position: usize,
+    /// Whether each vehicle runs whole segments: without CSV lines (which go out
+    /// configuration by configuration), and unless the soil changes with the axis.
+    segments: bool,
+    /// Whether a segment of an innermost soil axis the batch kernel reads is tallied from
+    /// one batch a vehicle (every vehicle staged).
+    soil_segments: bool,
+    /// Whether the innermost axis is an operating value (its points computed a segment at a
+    /// time).
+    operating: bool,
+}
+
+/// A part of a sweep in progress.
+pub(super) struct Walk<'s> {
+    sweep: &'s Sweep,
+    plan: &'s Plan,
+    lines: bool,
+    inner: Inner,
+    /// The odometer (each axis's index) and the axes' values.
+    index: Vec<u32>,
+    values: Vec<f64>,
+    soil: SoilState,
+    operating: Option<Operating>,
+    /// The operating points along a segment of an innermost operating axis.
+    operatings: Vec<Option<Operating>>,
+    kernels: Vec<Kernel>,
+    current: Vec<Current>,
+    tallies: Vec<Tally>,
+    rows: Rows,
+    text: String,
+    batched: Option<Batched>,
+}
+
+/// Where a segment stands: its first configuration's number, and the innermost axis's values
+/// `first..first + length` it runs through.
+#[derive(Debug, Clone, Copy)]
+struct Segment {
+    combo: u64,
+    first: usize,
+    length: usize,
+    /// The outermost position the step to it changed.
+    from: usize,
+}
+
+impl<'s> Walk<'s> {
+    /// The walk from configuration `start`.
+    pub(super) fn new(sweep: &'s Sweep, plan: &'s Plan, lines: bool, start: u64) -> Walk<'s> {
+        let scenario = &sweep.scenario;
+        let index = sweep.decode(start, &plan.order);
+        let values = (0..sweep.axes.len())
+            .map(|a| sweep.tables[a][index[a] as usize])
+            .collect();
+        let batched = Batched::new(sweep, plan);
+        let axis = plan.order.last().copied();
+        let path = axis.map(|a| &sweep.axes[a].path);
+        let segments = !lines && path.is_some_and(|p| !matches!(p, SweepPath::Soil(_)));
+        Walk {
+            inner: Inner {
+                axis,
+                position: plan.order.len().saturating_sub(1),
+                segments,
+                soil_segments: !lines
+                    && batched.is_some()
+                    && plan.vehicles.iter().all(|v| v.staged),
+                operating: segments && matches!(path, Some(SweepPath::Operating(_))),
+            },
+            sweep,
+            plan,
+            lines,
+            index,
+            values,
+            soil: SoilState {
+                fields: SoilFields::new(scenario.units, &sweep.paths),
+                base: scenario.soil.params(),
+                wheel: scenario.soil.wong_reece(),
+                key: None,
+                context: None,
+            },
+            operating: Some(scenario.operating),
+            operatings: Vec::new(),
+            kernels: plan
+                .vehicles
+                .iter()
+                .map(|p| Kernel::new(p, plan.inner_count))
+                .collect(),
+            current: scenario
+                .vehicles
+                .iter()
+                .map(|v| Current {
+                    vehicle: v.clone(),
+                    whole: false,
+                    moved: Some(0),
+                })
+                .collect(),
+            tallies: vec![Tally::EMPTY; scenario.vehicles.len()],
+            rows: Rows::default(),
+            text: String::new(),
+            batched,
+        }
+    }
+
+    /// Evaluates the configurations of `range` (which starts where the walk does), tallying
+    /// per vehicle and, with lines, writing their CSV lines.
+    pub(super) fn run(mut self, range: std::ops::Range<u64>) -> (Vec<Tally>, String) {
+        // The outermost position the last step changed: every axis, at first.
+        let mut from = 0;
+        let mut combo = range.start;
+        while combo < range.end {
+            let segment = self.segment(combo, range.end, from);
+            for v in 0..self.tallies.len() {
+                self.run_vehicle(v, segment);
+            }
+            from = self.advance(segment);
+            combo += segment.length as u64;
+        }
+        (self.tallies, self.text)
+    }
+
+    /// The segment from configuration `combo`: the soil and operating point brought up to
+    /// date, and how far the innermost axis runs without another value moving.
+    fn segment(&mut self, combo: u64, end: u64, from: usize) -> Segment {
+        let (sweep, plan) = (self.sweep, self.plan);
+        self.soil.update(sweep, plan, &self.values, from);
+        // (Along a segment of an operating axis, the operating points are computed below.)
+        if !self.inner.operating && plan.operating_last.is_some_and(|last| last >= from) {
+            let scenario = &sweep.scenario;
+            self.operating = inputs::operating(
+                scenario.units,
+                scenario.operating,
+                &sweep.paths,
+                &self.values,
+            );
+        }
+        let inner = self.inner;
+        let first = inner.axis.map_or(0, |a| self.index[a] as usize);
+        let whole = inner.segments || (inner.soil_segments && self.soil.context.is_some());
+        let length = if whole {
+            ((plan.inner_count - first) as u64).min(end - combo) as usize
+        } else {
+            1
+        };
+        if inner.operating {
+            self.segment_operatings(first, length);
+        }
+        Segment {
+            combo,
+            first,
+            length,
+            from,
+        }
+    }
+
+    /// The operating points along a segment of an innermost operating axis.
+    fn segment_operatings(&mut self, first: usize, length: usize) {
+        let Some(a) = self.inner.axis else {
+            return;
+        };
+        let scenario = &self.sweep.scenario;
+        self.operatings.clear();
+        for k in first..first + length {
+            self.values[a] = self.sweep.tables[a][k];
+            self.operatings.push(inputs::operating(
+                scenario.units,
+                scenario.operating,
+                &self.sweep.paths,
+                &self.values,
+            ));
+        }
+        self.values[a] = self.sweep.tables[a][first];
+    }
+
+    /// The operating point of a segment's j-th configuration.
+    fn operating_at(&self, j: usize) -> Option<&Operating> {
+        operating_of(self.inner.operating, &self.operatings, &self.operating, j)
+    }
+
+    /// Vehicle `v` over the segment: one batch along a soil axis, else its configurations
+    /// one at a time (all of them, or the first where the rest take the two passes).
+    fn run_vehicle(&mut self, v: usize, segment: Segment) {
+        if segment.length > 1 && self.inner.soil_segments && self.tally_soil_segment(v, segment) {
+            return;
+        }
+        let steady = self.plan.vehicles[v].steady && segment.length > 1;
+        for j in 0..if steady { 1 } else { segment.length } {
+            self.run_config(v, segment, j);
+        }
+        if steady {
+            self.run_steady(v, segment);
+        }
+        if let Some(a) = self.inner.axis {
+            self.values[a] = self.sweep.tables[a][segment.first];
+        }
+    }
+
+    /// Tallies vehicle `v` over a segment of an innermost soil axis from one batch; false
+    /// when the segment has no soil or operating point to batch (it is then walked one
+    /// configuration at a time).
+    fn tally_soil_segment(&mut self, v: usize, segment: Segment) -> bool {
+        let Walk {
+            sweep,
+            plan,
+            batched,
+            soil,
+            operating,
+            kernels,
+            current,
+            tallies,
+            values,
+            inner,
+            ..
+        } = self;
+        let (Some(batched), Some(context), Some(operating)) =
+            (batched.as_mut(), soil.context.as_ref(), operating.as_ref())
+        else {
+            return false;
+        };
+        let (vehicle_plan, kernel, now) = (&plan.vehicles[v], &mut kernels[v], &mut current[v]);
+        kernel.advance(vehicle_plan, now, segment.from);
+        let step = Step {
+            context,
+            operating,
+            vehicle_plan,
+            kernel: &mut *kernel,
+            now,
+            values,
+            plan,
+        };
+        let at = (segment.first, segment.length);
+        batched.tally_segment(sweep, step, at, (&mut tallies[v], segment.combo));
+        // What the segment's steps of the innermost axis make stale.
+        kernel.step(vehicle_plan, inner.position);
+        true
+    }
+
+    /// Vehicle `v` at the segment's j-th configuration: its stages brought up to date, its
+    /// tally and, with lines, its CSV line.
+    fn run_config(&mut self, v: usize, segment: Segment, j: usize) {
+        let k = segment.first + j;
+        // Within a segment only the innermost axis moves.
+        let step = if j == 0 {
+            segment.from
+        } else {
+            self.inner.position
+        };
+        if j > 0
+            && let Some(a) = self.inner.axis
+        {
+            self.values[a] = self.sweep.tables[a][k];
+        }
+        self.kernels[v].advance(&self.plan.vehicles[v], &mut self.current[v], step);
+        match self.evaluate(v, j, k) {
+            Some((dp, dpw)) => {
+                self.tallies[v].count(dp, dpw, segment.combo + j as u64);
+                if self.lines {
+                    let name = self.sweep.scenario.vehicles[v].name();
+                    let units = self.sweep.scenario.units;
+                    self.sweep
+                        .write_line(&mut self.text, name, &self.values, &self.rows, units);
+                }
+            }
+            None => self.tallies[v].skipped += 1,
+        }
+    }
+
+    /// Vehicle `v`'s DP and DP/W at the segment's j-th configuration (the innermost axis's
+    /// value k), by its stages or the report's own code, with its rows in `rows` where lines
+    /// are written; None where the report refuses it.
+    fn evaluate(&mut self, v: usize, j: usize, k: usize) -> Option<(f64, f64)> {
+        let operating = *self.operating_at(j)?;
+        let Walk {
+            sweep,
+            plan,
+            soil,
+            kernels,
+            current,
+            values,
+            rows,
+            batched,
+            lines,
+            ..
+        } = self;
+        let context = soil.context.as_ref()?;
+        let (vehicle_plan, kernel, now) = (&plan.vehicles[v], &mut kernels[v], &mut current[v]);
+        if !vehicle_plan.staged {
+            let evaluated = sweep.apply(now, values, plan)
+                && vehicle_rows(context, &operating, &now.vehicle, sweep.set, None, rows).is_ok();
+            // Every row set holds DP and DP/W.
+            return evaluated
+                .then(|| rows.get(Row::DrawbarPull).zip(rows.get(Row::DpPerWeight)))
+                .flatten();
+        }
+        if let Some(batched) = batched.as_mut() {
+            let step = Step {
+                context,
+                operating: &operating,
+                vehicle_plan,
+                kernel: &mut *kernel,
+                now: &mut *now,
+                values,
+                plan,
+            };
+            batched.fill(sweep, step, k);
+        }
+        let (load, kinematics) = sweep.fill_stages(
+            context,
+            &operating,
+            vehicle_plan,
+            kernel,
+            now,
+            values,
+            plan,
+            k,
+        )?;
+        let pulls = Pulls::finite(load, kinematics)?;
+        if *lines {
+            closed_form_rows(load, &pulls, rows);
+        }
+        Some((load.drawbar_pull(), load.dp_per_weight()))
+    }
+
+    /// A steady vehicle's configurations of the segment after its first, in two passes: one
+    /// that fills the slots the segment reads, one that combines and tallies them.
+    fn run_steady(&mut self, v: usize, segment: Segment) {
+        let (Some(_), Some(_)) = (self.inner.axis, self.soil.context.as_ref()) else {
+            // No soil: every configuration of the segment is skipped.
+            self.tallies[v].skipped += (segment.length - 1) as u64;
+            return;
+        };
+        let vehicle_plan = &self.plan.vehicles[v];
+        // The kinematics are the same along the segment when an outer axis moves them, and
+        // the loads' slots are the segment's when the innermost does.
+        let fixed = !(vehicle_plan.kinematics.inner || self.inner.operating);
+        let kernel = &self.kernels[v];
+        let complete = fixed
+            && vehicle_plan.load.inner
+            && kernel.load.complete()
+            && kernel.kinematics.filled(0);
+        if !complete {
+            self.fill_steady(v, segment);
+        }
+        self.combine_steady(v, segment, fixed);
+    }
+
+    /// The first of [`Walk::run_steady`]'s passes: the slots the segment reads (most are
+    /// filled already: a slot per inner value survives the outer axes the stage ignores).
+    fn fill_steady(&mut self, v: usize, segment: Segment) {
+        let (Some(a), Some(context)) = (self.inner.axis, self.soil.context.as_ref()) else {
+            return;
+        };
+        let vehicle_plan = &self.plan.vehicles[v];
+        // The vehicle's values move with the innermost axis when it is one of them.
+        let moves = vehicle_plan.last == Some(self.inner.position);
+        for j in 1..segment.length {
+            let k = segment.first + j;
+            let Some(&operating) = self.operating_at(j) else {
+                continue;
+            };
+            let kernel = &mut self.kernels[v];
+            let (l, q) = (vehicle_plan.load.slot(k), vehicle_plan.kinematics.slot(k));
+            if kernel.load.filled(l)
+                && (kernel.load.value(l).is_none() || kernel.kinematics.filled(q))
+            {
+                continue;
+            }
+            self.values[a] = self.sweep.tables[a][k];
+            let now = &mut self.current[v];
+            if moves {
+                now.mark_moved(self.inner.position);
+            }
+            // Only the slots count here: the second pass reads them.
+            self.sweep.fill_stages(
+                context,
+                &operating,
+                vehicle_plan,
+                kernel,
+                now,
+                &self.values,
+                self.plan,
+                k,
+            );
+        }
+    }
+
+    /// The second of [`Walk::run_steady`]'s passes: each configuration combined from its
+    /// slots and tallied. With `fixed` kinematics the segment's loads are read as a run of
+    /// slots, which the first pass filled unless the operating point (the same along the
+    /// segment) is invalid; the loop then skips them all.
+    fn combine_steady(&mut self, v: usize, segment: Segment, fixed: bool) {
+        let Segment {
+            combo,
+            first,
+            length,
+            ..
+        } = segment;
+        let Walk {
+            plan,
+            kernels,
+            tallies,
+            operatings,
+            operating,
+            inner,
+            ..
+        } = self;
+        let valid = |j: usize| operating_of(inner.operating, operatings, operating, j).is_some();
+        let vehicle_plan = &plan.vehicles[v];
+        let (load_plan, kinematics_plan) = (vehicle_plan.load, vehicle_plan.kinematics);
+        let kernel = &kernels[v];
+        let tally = &mut tallies[v];
+        if fixed && load_plan.inner && valid(1) {
+            let kinematics = kernel.kinematics.value(0);
+            let loads = kernel.load.values(first + 1..first + length);
+            for (j, load) in (1..).zip(loads) {
+                tally.combine(load, kinematics, combo + j as u64);
+            }
+            return;
+        }
+        for j in 1..length {
+            let k = first + j;
+            let kinematics = match valid(j) {
+                false => None,
+                true if fixed => kernel.kinematics.value(0),
+                true => kernel.kinematics.value(kinematics_plan.slot(k)),
+            };
+            let load = kernel.load.value(load_plan.slot(k));
+            tally.combine(load, kinematics, combo + j as u64);
+        }
+    }
+
+    /// Advances the odometer past the segment, the iteration order's last axis fastest, and
+    /// returns the outermost position it changed.
+    fn advance(&mut self, segment: Segment) -> usize {
+        if let Some(a) = self.inner.axis {
+            self.index[a] = (segment.first + segment.length - 1) as u32;
+        }
+        let mut from = 0;
+        for (p, &a) in self.plan.order.iter().enumerate().rev() {
+            from = p;
+            self.index[a] += 1;
+            let wrapped = self.index[a] == self.sweep.axes[a].count;
+            if wrapped {
+                self.index[a] = 0;
+            }
+            self.values[a] = self.sweep.tables[a][self.index[a] as usize];
+            if !wrapped {
+                break;
+            }
+        }
+        from
+    }
+}
+
+/// The operating point of a segment's j-th configuration: the segment's own along an
+/// innermost operating axis, else the one point.
+fn operating_of<'a>(
+    inner_operating: bool,
+    operatings: &'a [Option<Operating>],
+    operating: &'a Option<Operating>,
+    j: usize,
+) -> Option<&'a Operating> {
+    if inner_operating {
+        operatings[j].as_ref()
+    } else {
+        operating.as_ref()
+    }
+}
