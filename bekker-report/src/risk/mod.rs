@@ -594,24 +594,61 @@ impl Risk {
     fn run_once(&self, options: &RiskOptions) -> Result<RiskReport, RiskError> {
         let n = options.samples;
         let vehicles = self.scenario.vehicles.len();
-        let block = n.div_ceil(256).max(8);
-        let blocks = n.div_ceil(block);
-        let window = (rayon::current_num_threads() as u64 * 4).max(1);
         let per_sample = if options.sobol {
             self.joint.dimension() as u64 + 2
         } else {
             1
         };
+        let Totals {
+            tallies,
+            kept,
+            sobol_blocks,
+            redrawn,
+        } = self.run_blocks(options)?;
+        let results = self
+            .scenario
+            .vehicles
+            .par_iter()
+            .zip(tallies)
+            .zip(kept)
+            .zip(sobol_blocks)
+            .enumerate()
+            .map(|(v, (((vehicle, tally), kept), blocks))| {
+                self.vehicle_risk(options, (v, vehicle), &tally, kept, &blocks)
+            })
+            .collect();
+        Ok(RiskReport {
+            samples: n,
+            seed: options.seed,
+            redrawn,
+            evaluations: n * per_sample * vehicles as u64,
+            seconds: 0.0,
+            inputs: self.names.clone(),
+            units: self.scenario.units,
+            vehicles: results,
+        })
+    }
+
+    /// Every block of `options.samples`, a window of them in parallel at a time, merged in
+    /// order.
+    fn run_blocks(&self, options: &RiskOptions) -> Result<Totals, RiskError> {
+        let n = options.samples;
+        let vehicles = self.scenario.vehicles.len();
+        let block = n.div_ceil(256).max(8);
+        let blocks = n.div_ceil(block);
+        let window = (rayon::current_num_threads() as u64 * 4).max(1);
         // The quantile samples, reserved at their final size: blocks are appended in order.
         let capacity = usize::try_from(n).unwrap_or(usize::MAX);
-        let mut kept: Vec<[Vec<f32>; 3]> = (0..vehicles)
-            .map(|_| std::array::from_fn(|_| Vec::with_capacity(capacity)))
-            .collect();
-        let mut totals: Vec<Tally> = (0..vehicles)
-            .map(|_| Tally::new(self.joint.dimension()))
-            .collect();
-        let mut sobol_blocks: Vec<Vec<SobolSums>> = vec![Vec::new(); vehicles];
-        let mut redrawn = 0;
+        let mut totals = Totals {
+            tallies: (0..vehicles)
+                .map(|_| Tally::new(self.joint.dimension()))
+                .collect(),
+            kept: (0..vehicles)
+                .map(|_| std::array::from_fn(|_| Vec::with_capacity(capacity)))
+                .collect(),
+            sobol_blocks: vec![Vec::new(); vehicles],
+            redrawn: 0,
+        };
         let mut first = 0;
         while first < blocks {
             let last = (first + window).min(blocks);
@@ -627,104 +664,87 @@ impl Risk {
                 )
                 .collect();
             for part in parts {
-                let part = part?;
-                redrawn += part.redrawn;
-                for (v, tally) in part.tallies.into_iter().enumerate() {
-                    let [dpw, sinkage, dp] = &tally.kept;
-                    kept[v][0].extend_from_slice(dpw);
-                    kept[v][1].extend_from_slice(sinkage);
-                    kept[v][2].extend_from_slice(dp);
-                    totals[v].merge(&tally);
-                    sobol_blocks[v].push(tally.sobol);
-                }
+                totals.add(part?);
             }
             first = last;
         }
+        Ok(totals)
+    }
+
+    /// Vehicle `v`'s results from its tally, its kept values and its blocks' Sobol sums.
+    fn vehicle_risk(
+        &self,
+        options: &RiskOptions,
+        (v, vehicle): (usize, &Vehicle),
+        tally: &Tally,
+        [mut dpw, mut sinkage, mut dp]: [Vec<f32>; 3],
+        blocks: &[SobolSums],
+    ) -> VehicleRisk {
         let units = self.scenario.units;
+        // The three sorts (a selection each) side by side, the histogram after the DP/W one.
+        let ps = [0.05, 0.25, 0.5, 0.75, 0.95];
+        let ((histogram, dpw_q), (sinkage_q, dp_q)) = rayon::join(
+            || {
+                let histogram = histogram(&mut dpw);
+                (histogram, stats::quantiles(&mut dpw, ps))
+            },
+            || {
+                rayon::join(
+                    || stats::quantiles(&mut sinkage, ps),
+                    || stats::quantiles(&mut dp, ps),
+                )
+            },
+        );
+        let convert = |q: Option<[f64; 5]>, dimension: Dimension| {
+            q.map(|q| Quantiles(q.map(|x| dimension.from_internal(x, units))))
+        };
+        let share = |count: u64, of: u64| (of > 0).then(|| count as f64 / of as f64);
+        VehicleRisk {
+            name: vehicle.name().to_owned(),
+            evaluated: tally.evaluated,
+            refused: tally.refused,
+            p_go: share(tally.go, tally.evaluated).unwrap_or(0.0),
+            p_go_interval: stats::wilson(tally.go, tally.evaluated),
+            p_vci1: share(tally.vci[0], tally.wes),
+            p_vci50: share(tally.vci[1], tally.wes),
+            dp_per_weight: convert(dpw_q, Dimension::Ratio),
+            sinkage: convert(sinkage_q, Dimension::Length),
+            drawbar_pull: convert(dp_q, Dimension::Force),
+            sobol: self.sobol_indices(options, v, tally, blocks),
+            sobol_dropped: tally.sobol_dropped,
+            histogram,
+        }
+    }
+
+    /// Vehicle `v`'s Sobol indices with their bootstrap intervals over its blocks, when asked
+    /// for and defined.
+    fn sobol_indices(
+        &self,
+        options: &RiskOptions,
+        v: usize,
+        tally: &Tally,
+        blocks: &[SobolSums],
+    ) -> Vec<(String, SobolIndex)> {
+        let indices = match (options.sobol, tally.sobol.indices()) {
+            (true, Some(indices)) => indices,
+            _ => return Vec::new(),
+        };
         let d = self.joint.dimension();
-        let results = self
-            .scenario
-            .vehicles
-            .par_iter()
-            .zip(totals)
-            .zip(kept)
-            .zip(sobol_blocks)
-            .enumerate()
-            .map(|(v, (((vehicle, tally), kept), blocks))| {
-                let [mut dpw, mut sinkage, mut dp] = kept;
-                // The three sorts (a selection each) side by side, the histogram after the
-                // DP/W one.
-                let ps = [0.05, 0.25, 0.5, 0.75, 0.95];
-                let ((histogram, dpw_q), (sinkage_q, dp_q)) = rayon::join(
-                    || {
-                        let histogram = histogram(&mut dpw);
-                        (histogram, stats::quantiles(&mut dpw, ps))
-                    },
-                    || {
-                        rayon::join(
-                            || stats::quantiles(&mut sinkage, ps),
-                            || stats::quantiles(&mut dp, ps),
-                        )
-                    },
-                );
-                let convert = |q: Option<[f64; 5]>, dimension: Dimension| {
-                    q.map(|q| Quantiles(q.map(|x| dimension.from_internal(x, units))))
+        let intervals = stats::bootstrap(blocks, d, options.seed ^ (v as u64) << 32);
+        self.names
+            .iter()
+            .cloned()
+            .zip(indices.into_iter().zip(intervals))
+            .map(|(name, ((first, total), (fi, ti)))| {
+                let index = SobolIndex {
+                    first,
+                    total,
+                    first_interval: fi,
+                    total_interval: ti,
                 };
-                let sobol = if options.sobol {
-                    match tally.sobol.indices() {
-                        Some(indices) => {
-                            let intervals =
-                                stats::bootstrap(&blocks, d, options.seed ^ (v as u64) << 32);
-                            self.names
-                                .iter()
-                                .cloned()
-                                .zip(indices.into_iter().zip(intervals))
-                                .map(|(name, ((first, total), (fi, ti)))| {
-                                    (
-                                        name,
-                                        SobolIndex {
-                                            first,
-                                            total,
-                                            first_interval: fi,
-                                            total_interval: ti,
-                                        },
-                                    )
-                                })
-                                .collect()
-                        }
-                        None => Vec::new(),
-                    }
-                } else {
-                    Vec::new()
-                };
-                let share = |count: u64, of: u64| (of > 0).then(|| count as f64 / of as f64);
-                VehicleRisk {
-                    name: vehicle.name().to_owned(),
-                    evaluated: tally.evaluated,
-                    refused: tally.refused,
-                    p_go: share(tally.go, tally.evaluated).unwrap_or(0.0),
-                    p_go_interval: stats::wilson(tally.go, tally.evaluated),
-                    p_vci1: share(tally.vci[0], tally.wes),
-                    p_vci50: share(tally.vci[1], tally.wes),
-                    dp_per_weight: convert(dpw_q, Dimension::Ratio),
-                    sinkage: convert(sinkage_q, Dimension::Length),
-                    drawbar_pull: convert(dp_q, Dimension::Force),
-                    sobol,
-                    sobol_dropped: tally.sobol_dropped,
-                    histogram,
-                }
+                (name, index)
             })
-            .collect();
-        Ok(RiskReport {
-            samples: n,
-            seed: options.seed,
-            redrawn,
-            evaluations: n * per_sample * vehicles as u64,
-            seconds: 0.0,
-            inputs: self.names.clone(),
-            units,
-            vehicles: results,
-        })
+            .collect()
     }
 
     /// The samples `range` of block `b`: by `lanes` of the batch kernel where the uncertain
@@ -974,6 +994,29 @@ impl Tally {
 struct BlockResult {
     tallies: Vec<Tally>,
     redrawn: u64,
+}
+
+/// The blocks merged in order: each vehicle's tally, its kept DP/W, sinkage and drawbar pull
+/// and each block's Sobol sums (for the bootstrap), and the draws redrawn.
+struct Totals {
+    tallies: Vec<Tally>,
+    kept: Vec<[Vec<f32>; 3]>,
+    sobol_blocks: Vec<Vec<SobolSums>>,
+    redrawn: u64,
+}
+
+impl Totals {
+    /// Appends a block's results (the blocks come in order).
+    fn add(&mut self, part: BlockResult) {
+        self.redrawn += part.redrawn;
+        for (v, tally) in part.tallies.into_iter().enumerate() {
+            for (kept, block) in self.kept[v].iter_mut().zip(&tally.kept) {
+                kept.extend_from_slice(block);
+            }
+            self.tallies[v].merge(&tally);
+            self.sobol_blocks[v].push(tally.sobol);
+        }
+    }
 }
 
 /// A stage's value for the inputs it reads, remembered for two sets of them: the A sample's
