@@ -1,19 +1,22 @@
 //! # bekker-batch
 //!
 //! One job: the closed-form rows of Bekker's Derived Terramechanics Model (BDTM, Laughery,
-//! Gerhart and Goetz, TACOM 1999) for one vehicle at one operating point over a batch of
-//! soils, as structure-of-arrays lanes: contiguous `f64` slices of soil inputs in, one
-//! contiguous vector per row out ([`evaluate`]). Soil thrust (eq. 19), strength (eq. 8),
+//! Gerhart and Goetz, TACOM 1999) over batches, as structure-of-arrays lanes. For one vehicle
+//! at one operating point over a batch of soils: contiguous `f64` slices of soil inputs in,
+//! one contiguous vector per row out ([`evaluate`]). Soil thrust (eq. 19), strength (eq. 8),
 //! sinkage (eq. 22), compaction resistance (eq. 23 with its exponent restored, in the
 //! spreadsheet's or Bekker's per-track form), the drawbar pulls with grade and internal
 //! resistance, grouser thrust (eq. 24), tractive force and effort (eq. 16, 18), Janosi's
-//! thrust and the cone index (eq. 25).
+//! thrust and the cone index (eq. 25). And the shear curves those rows' factors come from
+//! (eq. 2 to 10) over lanes of K1 and K2 ([`shear_curves`], [`shear_factors`]), by
+//! `bekker-shear`'s own formulas.
 //!
 //! The transcendental functions are this crate's own vectorised [`exp`] and [`ln`] (at most
-//! 1 ulp from the exact value, measured at 10^7 arguments against a double-double oracle in
-//! `tests/math.rs`). Every kernel is written once as loops over lanes of four and compiled
-//! twice: for the target's baseline and for AVX2 + FMA, chosen at run time ([`Isa`]), so a
-//! binary built for any x86-64 runs everywhere and uses 256-bit lanes where it can.
+//! 1 ulp from the exact value) and [`expm1`] and [`log1p`] (at most 2 ulp), measured at 10^7
+//! arguments each against a double-double oracle in `tests/math.rs`. Every kernel is written
+//! once as loops over lanes of four and compiled twice: for the target's baseline and for
+//! AVX2 + FMA, chosen at run time ([`Isa`]), so a binary built for any x86-64 runs everywhere
+//! and uses 256-bit lanes where it can.
 //!
 //! ## Units
 //! The rest of `bekker`'s internal system: inches, pounds-force, psi and degrees. kc is in
@@ -22,7 +25,8 @@
 //! ## Invariants
 //! - Inputs are validated in one pass before anything is computed; the error names the first
 //!   bad lane by index and field ([`BatchError`]), with the range of `bekker_soil::SoilInput`.
-//! - No allocation per lane and no validated object built per lane; [`RowLanes`] is reused
+//! - No allocation per lane and no validated object built per lane of soils (a shear curve
+//!   is built per lane of [`shear_curves`], which is its output); [`RowLanes`] is reused
 //!   across batches.
 //! - A lane's rows are those of the scalar model to 1e-12 relative (a property test in
 //!   `bekker-report` compares them with the report's own rows); the portable and the AVX2
@@ -98,8 +102,8 @@ pub fn ln(isa: Isa, values: &mut [f64]) {
 }
 
 /// e^x − 1 of every value, in place, on `isa` (where the CPU has it): within 2 ulp of the
-/// exact value for |x| ≤ 708 (1 ulp measured, `tests/math.rs`), digits kept near x = 0; std's
-/// `exp_m1` outside that range.
+/// exact value for |x| ≤ 708 (at most 1.39 ulp measured, `tests/math.rs`), digits kept near
+/// x = 0; std's `exp_m1` outside that range.
 ///
 /// ```
 /// let mut v = [0.0, 1e-10, -1.0, 800.0];
@@ -114,7 +118,8 @@ pub fn expm1(isa: Isa, values: &mut [f64]) {
 }
 
 /// ln(1 + x) of every value, in place, on `isa` (where the CPU has it): within 2 ulp of the
-/// exact value for x > −1 (measured, `tests/math.rs`), digits kept near x = 0; std's `ln_1p`
+/// exact value for x > −1 (at most 1.44 ulp measured from −1 to 1e300, `tests/math.rs`;
+/// beyond, 1 + x rounds to x and the value is ln's), digits kept near x = 0; std's `ln_1p`
 /// elsewhere (−1 → −inf, below −1 and NaN → NaN, inf → inf).
 ///
 /// ```

@@ -1,11 +1,11 @@
 //! exp, ln, e^x − 1 and ln(1 + x) over slices of `f64`, branch-free where the argument is in the fast range (a
 //! loop LLVM vectorises to four lanes under AVX2), std's functions for the values outside it.
 //!
-//! Both reduce the argument with the integer and bit operations AVX2 has (no conversion
-//! between `f64` and `i64`, which needs AVX-512) and evaluate a Taylor series whose
+//! Each reduces the argument with the integer and bit operations AVX2 has (no conversion
+//! between `f64` and `i64`, which needs AVX-512) and evaluates a Taylor series whose
 //! truncation error is far below half an ulp, so that the error is that of the rounding
-//! steps: at most 1 ulp by the accuracy test (`tests/math.rs`, 10^7 arguments against a
-//! double-double oracle).
+//! steps: at most 1 ulp for exp and ln and 2 ulp for e^x − 1 and ln(1 + x) by the accuracy
+//! tests (`tests/math.rs`, 10^7 arguments each against a double-double oracle).
 //!
 //! - exp: x = k·ln 2 + r with |r| ≤ ln 2 / 2 (Cody and Waite's two-part ln 2, whose high
 //!   part has 32 significant bits so that k·ln2_hi is exact), e^r = 1 + r + r²·Σ r^j/(j+2)!
@@ -118,13 +118,16 @@ fn expm1_fast<const FMA: bool>(x: f64) -> f64 {
     let q = polynomial::<FMA, 12>(r, &EXP_COEFFICIENTS);
     let tail = mul_add::<FMA>(r * r, q, -lo);
     let p = hi + tail;
-    // The rounding error of p (exact: |hi| ≥ |tail| for |r| ≤ ln 2 / 2), added back after
-    // the scaling, so that 2^k·p + (2^k − 1), which cancels near |x| = ln 2 / 2, does not
-    // double p's rounding.
+    // The rounding error of p, added back after the scaling, so that 2^k·p + (2^k − 1),
+    // which cancels near |x| = ln 2 / 2, does not double p's rounding. It is exact where
+    // |hi| ≥ |tail|, always at k = 0; at k ≠ 0 and r near 0 it may not be, but there
+    // |2^k − 1| ≥ 1/2 and the error it leaves is far below an ulp of the result.
     let p_lo = tail - (p - hi);
     let biased = t.to_bits().wrapping_sub(SHIFT.to_bits()).wrapping_add(1023);
     let scale = f64::from_bits(biased << 52);
-    mul_add::<FMA>(scale, p_lo, mul_add::<FMA>(scale, p, scale - 1.0))
+    let value = mul_add::<FMA>(scale, p_lo, mul_add::<FMA>(scale, p, scale - 1.0));
+    // e^(−0) − 1 is −0, as std gives it (the steps above give +0).
+    if x == 0.0 { x } else { value }
 }
 
 /// Whether ln(1 + x) is computed by [`log1p_fast`]: x > −1 and finite.
@@ -146,7 +149,9 @@ fn log1p_fast<const FMA: bool>(x: f64) -> f64 {
     } else {
         1.0 - (u - x)
     };
-    ln_fast::<FMA>(u) + c / u
+    let value = ln_fast::<FMA>(u) + c / u;
+    // ln(1 − 0) is −0, as std gives it (the sum above gives +0).
+    if x == 0.0 { x } else { value }
 }
 
 /// ln x of one value in the fast range (positive, normal, finite); any other value gives a

@@ -287,8 +287,9 @@ fn check_depth(depth: f64) -> Result<(), BatchError> {
     }
 }
 
-/// Checks every lane of `soils` (lengths first, then each field over all lanes, then the
-/// moduli together) and returns the number of lanes; the error names the first bad lane.
+/// Checks every lane of `soils` (lengths first, the per-lane factors' included, then each
+/// field over all lanes, then the moduli together, then the factors: finite and ≥ 0) and
+/// returns the number of lanes; the error names the first bad lane.
 ///
 /// ```
 /// use bekker_batch::{SoilLanes, validate};
@@ -1004,8 +1005,14 @@ fn kinematic_rows(
 #[inline(always)]
 fn lanes_finite(finite: &mut [bool], rows: &[&[f64]; ROWS], sum: &mut [f64]) {
     let sum = &mut sum[..finite.len()];
-    sum.fill(0.0);
-    for row in rows.iter().filter(|row| !row.is_empty()) {
+    let mut present = rows.iter().filter(|row| !row.is_empty());
+    // The first row (the thrust from cohesion, which every loading gives) starts the sums.
+    if let Some(first) = present.next() {
+        for (s, &v) in sum.iter_mut().zip(&first[..]) {
+            *s = v * 0.0;
+        }
+    }
+    for row in present {
         let row = &row[..sum.len()];
         for (s, &v) in sum.iter_mut().zip(row) {
             *s += v * 0.0;

@@ -1,8 +1,8 @@
-//! The accuracy of the vector exp, ln, e^x − 1 and ln(1 + x): at most 1 ulp (exp, ln) and
-//! 2 ulp (the other two) from the exact value at 10^7 arguments each, on every instruction set this CPU has, measured against a double-double
-//! oracle (about 100 bits) that is itself checked against mpmath at 4,000 arguments
-//! (`tests/reference/make_reference.py` writes `mpmath.txt`). Outside the fast range every
-//! lane is std's own value, bit for bit.
+//! The accuracy of the vector exp, ln, e^x − 1 and ln(1 + x): at most 1 ulp (exp, ln) and 2 ulp
+//! (the other two) from the exact value at 10^7 arguments each, on every instruction set this
+//! CPU has, measured against a double-double oracle (about 100 bits) that is itself checked
+//! against mpmath at 4,000 arguments (`tests/reference/make_reference.py` writes `mpmath.txt`).
+//! Outside the fast range every lane is std's own value, bit for bit.
 
 use bekker_batch::Isa;
 
@@ -148,6 +148,16 @@ fn uniform(state: &mut u64, lo: f64, hi: f64) -> f64 {
     lo + (hi - lo) * ((splitmix(state) >> 11) as f64 / (1u64 << 53) as f64)
 }
 
+/// ±10^e with e uniform in [lo, hi], the sign drawn too.
+fn signed_log_uniform(state: &mut u64, lo: f64, hi: f64) -> f64 {
+    let magnitude = 10f64.powf(uniform(state, lo, hi));
+    if splitmix(state) & 1 == 0 {
+        magnitude
+    } else {
+        -magnitude
+    }
+}
+
 #[test]
 fn the_oracle_agrees_with_mpmath() {
     let text = include_str!("reference/mpmath.txt");
@@ -266,8 +276,9 @@ fn ln_is_within_one_ulp_at_ten_million_arguments() {
 
 #[test]
 fn expm1_is_within_two_ulp_at_ten_million_arguments() {
-    // 5·10^6 over the whole fast range, 2·10^6 over |x| ≤ 1 and 10^6 over the reduction's
-    // k = 0 interval |x| ≤ 0.35 (the shear curve's arguments), 2·10^6 at |x| ≤ 1e-8.
+    // 4·10^6 over the whole fast range, 2·10^6 over |x| ≤ 1 and 10^6 over the reduction's
+    // k = 0 interval |x| ≤ 0.35 (the shear curve's arguments), 2·10^6 at |x| ≤ 1e-8 and 10^6
+    // of magnitudes log-uniform from 1e-300 to 1, of either sign.
     let mut n = 0u64;
     let results = worst(
         10_000_000,
@@ -277,6 +288,7 @@ fn expm1_is_within_two_ulp_at_ten_million_arguments() {
                 0 | 1 => uniform(s, -1e-8, 1e-8),
                 2 | 3 => uniform(s, -1.0, 1.0),
                 4 => uniform(s, -0.35, 0.35),
+                5 => signed_log_uniform(s, -300.0, 0.0),
                 _ => uniform(s, -708.0, 708.0),
             }
         },
@@ -288,15 +300,17 @@ fn expm1_is_within_two_ulp_at_ten_million_arguments() {
 
 #[test]
 fn log1p_is_within_two_ulp_at_ten_million_arguments() {
-    // 2·10^6 at |x| ≤ 1e-8, 3·10^6 over [−0.5, 1], 2·10^6 over (−1, −0.5) (1 + x near 0),
-    // 3·10^6 log-uniform over [1, 1e300].
+    // 10^6 at |x| ≤ 1e-8 and 10^6 of magnitudes log-uniform from 1e-300 to 1 (of either
+    // sign, above −1), 3·10^6 over [−0.5, 1], 2·10^6 over (−1, −0.5) (1 + x near 0), 3·10^6
+    // log-uniform over [1, 1e300].
     let mut n = 0u64;
     let results = worst(
         10_000_000,
         |s| {
             n += 1;
             match n % 10 {
-                0 | 1 => uniform(s, -1e-8, 1e-8),
+                0 => uniform(s, -1e-8, 1e-8),
+                1 => signed_log_uniform(s, -300.0, 0.0).max(-1.0 + f64::EPSILON),
                 2..=4 => uniform(s, -0.5, 1.0),
                 5 | 6 => uniform(s, -1.0, -0.5).max(-1.0 + f64::EPSILON),
                 _ => 10f64.powf(uniform(s, 0.0, 300.0)),

@@ -9,8 +9,8 @@ use crate::slip::Slip;
 pub const K2_MAX: f64 = 1e12;
 
 /// The elementary functions a curve's values are computed with. Every method without
-/// `_with` uses [`StdMath`], std's; a caller that evaluates many curves may bring others of
-/// the same accuracy (the batch kernel's, within 2 ulp) and gets the same formulas.
+/// `_with` uses [`StdMath`], std's; a caller that evaluates many curves may bring faster ones
+/// (the batch kernel's, within 2 ulp of the exact values) and gets the same formulas.
 pub trait Elementary {
     /// e^x.
     fn exp(x: f64) -> f64;
@@ -20,8 +20,9 @@ pub trait Elementary {
     fn ln_1p(x: f64) -> f64;
 }
 
-/// std's elementary functions (correctly rounded or within an ulp on every platform Rust
-/// supports).
+/// std's elementary functions (the platform's libm: within an ulp or so of the exact values
+/// on the platforms this project is tested on, though Rust does not specify their
+/// precision).
 #[derive(Debug, Clone, Copy, Default)]
 pub struct StdMath;
 

@@ -60,7 +60,7 @@ impl ConeTerms {
         ConeDepth::new(depth)?.terms(n)
     }
 
-    /// The n these terms were computed for.    /// The n these terms were computed for.
+    /// The n these terms were computed for.
     pub fn n(&self) -> f64 {
         self.n
     }
@@ -152,8 +152,8 @@ impl ConeDepth {
 }
 
 /// (1 + t)^m − 1 − m·t for t > 0, by its binomial series when t is small (where the direct
-/// form cancels) and directly otherwise.
-/// `log_1p_t` = ln(1 + t).
+/// form cancels) and directly otherwise, from ln(1 + t) = `log_1p_t` (which the depth
+/// holds).
 fn binomial_tail(m: f64, t: f64, log_1p_t: f64) -> f64 {
     if t >= 0.25 {
         return (m * log_1p_t).exp_m1() - m * t;

@@ -260,26 +260,7 @@ impl Kinematics {
     #[cfg_attr(not(feature = "charts"), allow(dead_code, reason = "read by charts"))]
     pub(crate) fn at(context: &SoilContext, slip: f64, x: f64, l: f64) -> Kinematics {
         let janosi = Kinematics::janosi(context.soil.shear_modulus_k(), slip, l);
-        Kinematics::of(context.shear(), janosi, slip, x, l)
-    }
-
-    /// Janosi's factor 1 − (1 − e^(−t))/t at t = i·l/K for Janosi's K (in), when the soil
-    /// has one.
-    pub(crate) fn janosi(k: Option<f64>, slip: f64, l: f64) -> Option<f64> {
-        k.map(|k| janosi_factor(slip * l / k))
-    }
-
-    /// [`Kinematics::at`] on the shear curve `shear` with [`Kinematics::janosi`]'s factor
-    /// `janosi`: a risk analysis's samples, which build their curves without a soil and share
-    /// one K.
-    pub(crate) fn of(
-        shear: &ShearCurve,
-        janosi: Option<f64>,
-        slip: f64,
-        x: f64,
-        l: f64,
-    ) -> Kinematics {
-        let [force, mean] = shear.factors(slip, x, l);
+        let [force, mean] = context.shear().factors(slip, x, l);
         Kinematics {
             force,
             mean,
@@ -291,6 +272,12 @@ impl Kinematics {
                 .max(janosi.unwrap_or(0.0).abs())
                 + (force + mean + janosi.unwrap_or(0.0)) * 0.0,
         }
+    }
+
+    /// Janosi's factor 1 − (1 − e^(−t))/t at t = i·l/K for Janosi's K (in), when the soil
+    /// has one (a risk analysis's lanes take it once per vehicle: no sample moves K).
+    pub(crate) fn janosi(k: Option<f64>, slip: f64, l: f64) -> Option<f64> {
+        k.map(|k| janosi_factor(slip * l / k))
     }
 
     /// The factors the batch kernel multiplies for the tractive and Janosi rows: those that

@@ -5,22 +5,26 @@
 //! one call of the kernel instead of one evaluation a sample.
 //!
 //! A layer over the stages, never a computation of its own: a lane's rows are the bits
-//! `Load::with_terms` gives for its soil (`bekker-batch`'s tests), its factors those of
-//! `Kinematics::new` (the same function, on the same curve), and a lane counts exactly when
-//! the report accepts its load ([`Acceptance`], which the sweep shares); the test in
-//! `risk/mod.rs` compares whole reports with the per-sample evaluation, to the bit.
+//! `Load::with_terms` gives for its soil (`bekker-batch`'s tests), its shear curve's factors
+//! `bekker-shear`'s formulas with the batch's elementary functions (std's curves to 1e-12,
+//! `bekker-batch/tests/shear.rs`; under a tabulated peak rule the curves are std's own, since
+//! the rule's grid point could flip with the last bit of S_m), and a lane counts exactly when
+//! the report accepts its load ([`Acceptance`], which the sweep shares). The factors enter an
+//! outcome only through the finiteness of the tractive rows; the test in `risk/mod.rs`
+//! compares whole reports with the per-sample evaluation, to the bit.
 
 use bekker_batch::{FactorLanes, Isa, RowLanes, SoilLanes};
 use bekker_shear::{PeakRule, ShearCurve};
 use bekker_soil::{Bounds, SoilInput, SoilParams};
+use bekker_vehicle::Vehicle;
 use bekker_wes::ConeTerms;
 use rand_chacha::ChaCha8Rng;
 
 use super::sample::{Chunk, Joint};
 use super::{Outcome, Risk, Tally};
 use crate::inputs::{SoilField, SoilFields, SweepPath};
-use crate::model::UnitSystem;
 use crate::model::stages::{Acceptance, Kinematics, VehicleTerms, lanes_suffice, load_lanes};
+use crate::model::{Operating, UnitSystem};
 
 /// The samples of one batch: (d + 2)·128 lanes with Sobol indices, few enough that their rows
 /// stay in the cache.
@@ -48,6 +52,45 @@ struct LaneVehicle {
     janosi: Option<f64>,
 }
 
+impl LaneVehicle {
+    /// What `vehicle` reads of the scenario at `operating` with Janosi's K `k` (in, where the
+    /// soil has one); None where the report refuses the vehicle whatever the soil.
+    fn new(operating: &Operating, vehicle: &Vehicle, k: Option<f64>) -> Option<LaneVehicle> {
+        let terms = VehicleTerms::new(operating, vehicle);
+        terms.loading().ok()?;
+        let length = vehicle.footprint().length;
+        Some(LaneVehicle {
+            acceptance: terms.acceptance()?,
+            terms,
+            x: vehicle.evaluation_x(operating.x()).ok()?,
+            length,
+            janosi: Kinematics::janosi(k, operating.slip().get(), length),
+        })
+    }
+}
+
+/// Which of c, φ, kc, kφ, n, K1 and K2 (in that order) each uncertain value sets: its index
+/// among the values, then among the seven (every path is one of those soil values).
+fn targets(paths: &[SweepPath]) -> Vec<(usize, usize)> {
+    let target = |field: &SoilField| match field {
+        SoilField::Cohesion => 0,
+        SoilField::FrictionAngleDeg => 1,
+        SoilField::Kc => 2,
+        SoilField::Kphi => 3,
+        SoilField::N => 4,
+        SoilField::K1 => 5,
+        _ => 6,
+    };
+    paths
+        .iter()
+        .enumerate()
+        .filter_map(|(i, p)| match p {
+            SweepPath::Soil(field) => Some((i, target(field))),
+            _ => None,
+        })
+        .collect()
+}
+
 /// A point of Saltelli's design: where it was evaluated, or why it was not.
 #[derive(Debug, Clone, Copy)]
 enum Point {
@@ -59,8 +102,8 @@ enum Point {
     Lane(usize),
 }
 
-/// A chunk's soils as lanes, with what each vehicle's batch needs, kept across chunks so
-/// that nothing is allocated once the first has run.
+/// A chunk's soils as lanes, with what each vehicle's batch needs, kept across chunks (and
+/// a thread's blocks) so that nothing is allocated once the largest chunk has run.
 pub(super) struct Lanes {
     isa: Isa,
     fields: SoilFields,
@@ -135,41 +178,10 @@ impl Lanes {
         let vehicles = s
             .vehicles
             .iter()
-            .map(|vehicle| {
-                let terms = VehicleTerms::new(operating, vehicle);
-                terms.loading().ok()?;
-                Some(LaneVehicle {
-                    acceptance: terms.acceptance()?,
-                    terms,
-                    x: vehicle.evaluation_x(operating.x()).ok()?,
-                    length: vehicle.footprint().length,
-                    janosi: Kinematics::janosi(
-                        base.shear_modulus_k,
-                        operating.slip().get(),
-                        vehicle.footprint().length,
-                    ),
-                })
-            })
+            .map(|vehicle| LaneVehicle::new(operating, vehicle, base.shear_modulus_k))
             .collect();
         let d = risk.joint.dimension();
-        let in_place = (s.units == UnitSystem::Imperial).then(|| {
-            let paths = risk.joint.paths.iter().enumerate();
-            let target = |field: &SoilField| match field {
-                SoilField::Cohesion => 0,
-                SoilField::FrictionAngleDeg => 1,
-                SoilField::Kc => 2,
-                SoilField::Kphi => 3,
-                SoilField::N => 4,
-                SoilField::K1 => 5,
-                _ => 6,
-            };
-            paths
-                .filter_map(|(i, p)| match p {
-                    SweepPath::Soil(field) => Some((i, target(field))),
-                    _ => None,
-                })
-                .collect()
-        });
+        let in_place = (s.units == UnitSystem::Imperial).then(|| targets(&risk.joint.paths));
         let b = base;
         Some(Lanes {
             isa: Isa::best(),
@@ -288,7 +300,13 @@ impl Lanes {
             fresh_k2.push(k2[c]);
         }
         let fresh = &mut self.fresh;
-        if bekker_batch::shear_curves(self.isa, fresh_k1, fresh_k2, fresh).is_err() {
+        if self.rule != PeakRule::Analytic {
+            // The tabulated rule takes the grid point below or above S_m, which the last bit
+            // of S_m can move: std's curves, as the per-sample evaluation builds them.
+            fresh.clear();
+            let curves = fresh_k1.iter().zip(fresh_k2.iter());
+            fresh.extend(curves.map(|(&k1, &k2)| ShearCurve::new(k1, k2).ok()));
+        } else if bekker_batch::shear_curves(self.isa, fresh_k1, fresh_k2, fresh).is_err() {
             // The two columns are laid out together: they have the same length.
             fresh.clear();
             fresh.resize(fresh_k1.len(), None);
@@ -296,9 +314,11 @@ impl Lanes {
         self.curves.clear();
         let mut next = fresh.iter();
         for (c, base) in self.base_of.iter().enumerate() {
-            let curve = match *base {
+            let curve = match base.map(|b| self.curves[b]) {
                 None => next.next().copied().flatten(),
-                Some(b) => self.curves[b].and_then(|curve| curve.with_k1(k1[c]).ok()),
+                Some(Some(curve)) => curve.with_k1(k1[c]).ok(),
+                // A's curve refused (its K1 alone can be): this one is built afresh.
+                Some(None) => ShearCurve::new(k1[c], k2[c]).ok(),
             };
             self.curves.push(curve);
         }

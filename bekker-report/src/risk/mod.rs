@@ -3,11 +3,14 @@
 //! pull, and the first-order and total Sobol indices of DP/W, which say which input to
 //! measure better.
 //!
-//! Every sample is evaluated by the model's own stages ([`crate::model::stages`]: the soil
-//! context, geometry, load, kinematics and pulls, the closed-form rows of a vehicle), so a
-//! sample's rows are `bdtm run`'s for the scenario with the sample's values. The samples come
-//! in blocks; block k draws from ChaCha8 seeded with the seed on stream k, so one seed gives
-//! the same numbers on any number of threads.
+//! Every sample is evaluated by the model's own closed-form rows, so a sample's rows are
+//! `bdtm run`'s for the scenario with the sample's values: where only soil values the batch
+//! kernel and the shear curve read are uncertain, 128 samples at a time as one batch of the
+//! kernel per vehicle ([`lanes`]), else one sample at a time through the stages
+//! ([`crate::model::stages`]: the soil context, geometry, load, kinematics and pulls). The
+//! samples come in blocks; block k draws from ChaCha8 seeded with the seed on stream k, in
+//! chunks of 128 samples ([`sample::Joint::draw_chunk`]), so one seed gives the same numbers
+//! on any number of threads and by either way.
 //!
 //! With Sobol indices, each of the `samples` rows of Saltelli's design (2002) draws two
 //! independent samples A and B and evaluates f(A), f(B) and f(A_B^i) for every input i (A
@@ -1424,7 +1427,8 @@ mod tests {
     /// correlated pairs (so that Saltelli's rows move several values at once), Example 1's
     /// clay (three vehicles; normal, triangular, lognormal and uniform inputs), and a soil
     /// whose n reaches values at which the compaction resistance overflows (refused
-    /// samples). Breaking a stage's key (the geometry's without kφ) makes this test fail.
+    /// samples), and the golden case under the spreadsheet's tabulated peak. Breaking a
+    /// stage's key (the geometry's without kφ) makes this test fail.
     #[test]
     fn the_lanes_and_the_memo_are_transparent() {
         let golden = format!(
@@ -1459,9 +1463,23 @@ correlation = [["soil.kc", "soil.kphi", -0.7], ["soil.n", "soil.k2", 0.4]]
 "soil.k2" = { dist = "uniform", low = 1, high = 3 }
 "#
         );
-        for (text, samples) in [(golden, 3000), (clay, 3000), (overflowing, 3000)] {
-            let (scenario, uncertainty) =
+        // The golden case again under the spreadsheet's tabulated peak (a rule whose grid
+        // point the last bit of S_m could move, so the lanes build std's curves for it).
+        let tabulated = golden.clone();
+        let cases = [
+            (golden, false),
+            (clay, false),
+            (overflowing, false),
+            (tabulated, true),
+        ];
+        for (text, tabulated) in cases {
+            let samples = 3000;
+            let (mut scenario, uncertainty) =
                 parse_scenario_and_uncertainty(&text, FileFormat::Toml).unwrap();
+            if tabulated {
+                let rule = bekker_shear::PeakRule::Tabulated { step: 0.1 };
+                scenario.operating = scenario.operating.with_peak_rule(rule);
+            }
             let lanes = Risk::new(scenario, &uncertainty).unwrap();
             assert!(
                 lanes::Lanes::new(&lanes, true).is_some(),

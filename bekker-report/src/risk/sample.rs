@@ -258,7 +258,9 @@ impl Joint {
                     .zip(&self.paths)
                     .all(|(v, path)| path.contains(*v));
                 if !inside {
-                    redrawn += 1 + self.draw(rng, &mut latent[at.clone()], &mut values[at])?;
+                    // The first draw was one of the sample's tries.
+                    let (latent, values) = (&mut latent[at.clone()], &mut values[at]);
+                    redrawn += 1 + self.draw(rng, latent, values, MAX_REDRAWS - 1)?;
                 }
             }
         }
@@ -267,8 +269,9 @@ impl Joint {
 
     /// [`Joint::values`] of the latent scores `latent`, which differ from those of the values
     /// `base` in score `i` only: the values that score `i` does not reach (the independent
-    /// inputs and the ones ahead of it in the Cholesky factor) are copied from `base`, which
-    /// is what computing them would give, and only the others are computed and checked.
+    /// inputs and the ones ahead of it in the Cholesky factor) are copied from `base` (what
+    /// computing them would give, to the ulp by which a chunk's vector exponential may differ
+    /// from std's), and only the others are computed and checked.
     pub(crate) fn values_moved(
         &self,
         base: &[f64],
@@ -312,16 +315,16 @@ impl Joint {
         }
     }
 
-    /// A draw inside every allowed range, its latent scores in `latent` and values in
-    /// `values`; the number of draws refused before it, or `None` after
-    /// [`MAX_REDRAWS`].
-    pub(crate) fn draw<R: Rng>(
+    /// A draw inside every allowed range in at most `tries` draws, its latent scores in
+    /// `latent` and values in `values`; the number of draws refused before it, or `None`.
+    fn draw<R: Rng>(
         &self,
         rng: &mut R,
         latent: &mut [f64],
         values: &mut [f64],
+        tries: u32,
     ) -> Option<u64> {
-        for redrawn in 0..MAX_REDRAWS {
+        for redrawn in 0..tries {
             self.latent(rng, latent);
             if self.values(latent, values) {
                 return Some(u64::from(redrawn));
