@@ -18,9 +18,8 @@ use bekker_shear::{PeakRule, ShearCurve};
 use bekker_soil::{Bounds, SoilInput, SoilParams};
 use bekker_vehicle::Vehicle;
 use bekker_wes::ConeTerms;
-use rand_chacha::ChaCha8Rng;
 
-use super::sample::{Chunk, Joint};
+use super::sample::{Chunk, Joint, Streams};
 use super::{Outcome, Risk, Tally};
 use crate::inputs::{SoilField, SoilFields, SweepPath};
 use crate::model::stages::{Acceptance, Kinematics, VehicleTerms, lanes_suffice, load_lanes};
@@ -223,14 +222,15 @@ impl Lanes {
         })
     }
 
-    /// Draws, evaluates and tallies `size` samples from `rng` into `tallies` (one a
-    /// vehicle), in chunks of [`CHUNK`] drawn as the per-sample evaluation draws them
-    /// (`Joint::draw_chunk`), so the two give the same numbers. Returns the draws redrawn, or
+    /// Draws, evaluates and tallies `size` samples from the run's sample `first` on into
+    /// `tallies` (one a vehicle), in chunks of [`CHUNK`], drawn from `streams` as the
+    /// per-sample evaluation draws them (`Joint::draw_chunk`), so the two give the same
+    /// numbers. Returns the draws redrawn, or
     /// None when one sample found no draw inside the allowed ranges.
     pub(super) fn run(
         &mut self,
         joint: &Joint,
-        rng: &mut ChaCha8Rng,
+        (streams, first): (&Streams, u64),
         size: usize,
         tallies: &mut [Tally],
     ) -> Option<u64> {
@@ -238,7 +238,8 @@ impl Lanes {
         let mut done = 0;
         while done < size {
             let samples = CHUNK.min(size - done);
-            redrawn += joint.draw_chunk(rng, samples, self.sobol, &mut self.drawn)?;
+            let at = first + done as u64;
+            redrawn += joint.draw_chunk(streams, at, samples, self.sobol, &mut self.drawn)?;
             self.lay_out(joint, samples);
             for (v, tally) in tallies.iter_mut().enumerate() {
                 self.tally(v, samples, tally);

@@ -7,10 +7,10 @@
 //! `bdtm run`'s for the scenario with the sample's values: where only soil values the batch
 //! kernel and the shear curve read are uncertain, 128 samples at a time as one batch of the
 //! kernel per vehicle ([`lanes`]), else one sample at a time through the stages
-//! ([`crate::model::stages`]: the soil context, geometry, load, kinematics and pulls). The
-//! samples come in blocks; block k draws from ChaCha8 seeded with the seed on stream k, in
-//! chunks of 128 samples ([`sample::Joint::draw_chunk`]), so one seed gives the same numbers
-//! on any number of threads and by either way.
+//! ([`crate::model::stages`]: the soil context, geometry, load, kinematics and pulls). Sample
+//! i draws from ChaCha8 seeded with the seed on stream i ([`sample::Streams`]), in chunks of
+//! 128 samples ([`sample::Joint::draw_chunk`]), so one seed gives the same numbers on any
+//! number of threads, in blocks and chunks of any size, and by either way.
 //!
 //! With Sobol indices, each of the `samples` rows of Saltelli's design (2002) draws two
 //! independent samples A and B and evaluates f(A), f(B) and f(A_B^i) for every input i (A
@@ -24,8 +24,6 @@ use std::time::Instant;
 
 use bekker_soil::{SoilParams, WongReece};
 use bekker_vehicle::Vehicle;
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::Serialize;
 use serde::ser::{SerializeMap, SerializeStruct};
@@ -662,7 +660,7 @@ impl Risk {
                     || lanes::Lanes::new(self, options.sobol),
                     |lanes, b| {
                         let range = b * block..((b + 1) * block).min(n);
-                        self.run_block(b, range, options, lanes.as_mut())
+                        self.run_block(range, options, lanes.as_mut())
                     },
                 )
                 .collect();
@@ -750,18 +748,16 @@ impl Risk {
             .collect()
     }
 
-    /// The samples `range` of block `b`: by `lanes` of the batch kernel where the uncertain
+    /// The samples `range` (a block): by `lanes` of the batch kernel where the uncertain
     /// inputs allow them ([`lanes::Lanes::new`]), else one sample at a time.
     fn run_block(
         &self,
-        b: u64,
         range: std::ops::Range<u64>,
         options: &RiskOptions,
         lanes: Option<&mut lanes::Lanes>,
     ) -> Result<BlockResult, RiskError> {
         let d = self.joint.dimension();
-        let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
-        rng.set_stream(b);
+        let streams = sample::Streams::new(options.seed);
         let size = (range.end - range.start) as usize;
         let mut tallies: Vec<Tally> = (0..self.scenario.vehicles.len())
             .map(|_| {
@@ -773,8 +769,8 @@ impl Risk {
             })
             .collect();
         let redrawn = match lanes {
-            Some(lanes) => lanes.run(&self.joint, &mut rng, size, &mut tallies),
-            None => self.run_samples(&mut rng, size, options.sobol, &mut tallies),
+            Some(lanes) => lanes.run(&self.joint, (&streams, range.start), size, &mut tallies),
+            None => self.run_samples((&streams, range.start), size, options.sobol, &mut tallies),
         };
         let redrawn = redrawn.ok_or_else(|| RiskError::Support {
             tries: sample::MAX_REDRAWS,
@@ -783,12 +779,12 @@ impl Risk {
         Ok(BlockResult { tallies, redrawn })
     }
 
-    /// `size` samples from `rng`, one at a time through the stages, into `tallies`, drawn
-    /// in chunks as the lanes draw them; the draws redrawn, or None when a sample found no
-    /// draw inside the allowed ranges.
+    /// `size` samples from the run's sample `first` on, one at a time through the stages,
+    /// into `tallies`, drawn from `streams` in chunks as the lanes draw them; the draws
+    /// redrawn, or None when a sample found no draw inside the allowed ranges.
     fn run_samples(
         &self,
-        rng: &mut ChaCha8Rng,
+        (streams, first): (&sample::Streams, u64),
         size: usize,
         sobol: bool,
         tallies: &mut [Tally],
@@ -801,7 +797,10 @@ impl Risk {
         let mut done = 0;
         while done < size {
             let samples = lanes::CHUNK.min(size - done);
-            redrawn += self.joint.draw_chunk(rng, samples, sobol, &mut chunk)?;
+            let at = first + done as u64;
+            redrawn += self
+                .joint
+                .draw_chunk(streams, at, samples, sobol, &mut chunk)?;
             for s in 0..samples {
                 let at = s * d..(s + 1) * d;
                 let a = [&chunk.latent[0][at.clone()], &chunk.values[0][at.clone()]];

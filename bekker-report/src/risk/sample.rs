@@ -3,7 +3,8 @@
 //! draw outside an input's allowed range redrawn whole.
 
 use bekker_batch::Isa;
-use rand::Rng;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 
 use crate::inputs::SweepPath;
@@ -201,15 +202,18 @@ impl Joint {
         }
     }
 
-    /// `samples` draws inside every allowed range into `drawn`: the latent scores and values
-    /// of A, then with `sobol` those of B, d a sample. Every sample's first draws come first,
-    /// in the order of the samples (A before B), their values in passes over the whole chunk
-    /// (the lognormal inputs' exponentials one batch); then each draw outside an allowed
-    /// range is drawn again, in the same order. The draws refused, or `None` when a sample
-    /// finds none inside after [`MAX_REDRAWS`].
-    pub(crate) fn draw_chunk<R: Rng>(
+    /// The draws of samples `first..first + samples` (their indices in the run) inside every
+    /// allowed range into `drawn`: the latent scores and values of A, then with `sobol` those
+    /// of B, d a sample. Sample i draws from its own stream ([`Streams`]): its first draws
+    /// (A's, then B's), their values in passes over the whole chunk (the lognormal inputs'
+    /// exponentials one batch), then, where one lies outside an allowed range, its stream
+    /// replayed past those first draws and drawn again. So a sample's draws do not depend on
+    /// how the run is cut into blocks, chunks or threads. The draws refused, or `None` when a
+    /// sample finds none inside in [`MAX_REDRAWS`] tries.
+    pub(crate) fn draw_chunk(
         &self,
-        rng: &mut R,
+        streams: &Streams,
+        first: u64,
         samples: usize,
         sobol: bool,
         drawn: &mut Chunk,
@@ -225,46 +229,66 @@ impl Joint {
             column.resize(samples * d, 0.0);
         }
         for s in 0..samples {
+            let mut rng = streams.of(first + s as u64);
             for latent in &mut latent[..sets] {
-                self.latent(rng, &mut latent[s * d..(s + 1) * d]);
+                self.latent(&mut rng, &mut latent[s * d..(s + 1) * d]);
             }
         }
         for (latent, values) in latent.iter().zip(values.iter_mut()).take(sets) {
-            exps.clear();
-            for (latent, values) in latent.chunks_exact(d).zip(values.chunks_exact_mut(d)) {
-                for (j, value) in values.iter_mut().enumerate() {
-                    *value = self.marginals[j].before_exp(self.score(latent, j));
-                    if matches!(self.marginals[j], Marginal::Lognormal { .. }) {
-                        exps.push(*value);
-                    }
-                }
-            }
-            bekker_batch::exp(Isa::best(), exps);
-            let mut next = exps.iter();
-            for values in values.chunks_exact_mut(d) {
-                for (j, value) in values.iter_mut().enumerate() {
-                    if matches!(self.marginals[j], Marginal::Lognormal { .. }) {
-                        *value = next.next().copied().unwrap_or(f64::NAN);
-                    }
-                }
-            }
+            self.values_of_chunk(latent, values, exps);
         }
         let mut redrawn = 0;
         for s in 0..samples {
-            for (latent, values) in latent.iter_mut().zip(values.iter_mut()).take(sets) {
-                let at = s * d..(s + 1) * d;
-                let inside = values[at.clone()]
+            let at = s * d..(s + 1) * d;
+            let inside = |values: &[f64]| {
+                let values = &values[at.clone()];
+                values
                     .iter()
                     .zip(&self.paths)
-                    .all(|(v, path)| path.contains(*v));
-                if !inside {
-                    // The first draw was one of the sample's tries.
-                    let (latent, values) = (&mut latent[at.clone()], &mut values[at]);
-                    redrawn += 1 + self.draw(rng, latent, values, MAX_REDRAWS - 1)?;
+                    .all(|(v, path)| path.contains(*v))
+            };
+            if values[..sets].iter().all(|v| inside(v)) {
+                continue;
+            }
+            // The sample's stream past its first draws, which were one try each (this path
+            // is rare: a distribution that leaves its range often is refused at set-up).
+            let mut rng = streams.of(first + s as u64);
+            let mut skipped = vec![0.0; d];
+            for _ in 0..sets {
+                self.latent(&mut rng, &mut skipped);
+            }
+            for (latent, values) in latent.iter_mut().zip(values.iter_mut()).take(sets) {
+                if !inside(values) {
+                    let (latent, values) = (&mut latent[at.clone()], &mut values[at.clone()]);
+                    redrawn += 1 + self.draw(&mut rng, latent, values, MAX_REDRAWS - 1)?;
                 }
             }
         }
         Some(redrawn)
+    }
+
+    /// The values of a chunk's latent scores (d a sample) into `values`, the lognormal
+    /// inputs' exponentials one batch of the kernel's exp (`exps` its scratch).
+    fn values_of_chunk(&self, latent: &[f64], values: &mut [f64], exps: &mut Vec<f64>) {
+        let d = self.dimension();
+        exps.clear();
+        for (latent, values) in latent.chunks_exact(d).zip(values.chunks_exact_mut(d)) {
+            for (j, value) in values.iter_mut().enumerate() {
+                *value = self.marginals[j].before_exp(self.score(latent, j));
+                if matches!(self.marginals[j], Marginal::Lognormal { .. }) {
+                    exps.push(*value);
+                }
+            }
+        }
+        bekker_batch::exp(Isa::best(), exps);
+        let mut next = exps.iter();
+        for values in values.chunks_exact_mut(d) {
+            for (j, value) in values.iter_mut().enumerate() {
+                if matches!(self.marginals[j], Marginal::Lognormal { .. }) {
+                    *value = next.next().copied().unwrap_or(f64::NAN);
+                }
+            }
+        }
     }
 
     /// [`Joint::values`] of the latent scores `latent`, which differ from those of the values
@@ -331,6 +355,29 @@ impl Joint {
             }
         }
         None
+    }
+}
+
+/// The random streams of a run's samples: sample i draws from ChaCha8 seeded with the run's
+/// seed on stream i, so that its draws depend on the seed and its index alone.
+#[derive(Debug, Clone)]
+pub(crate) struct Streams {
+    seeded: ChaCha8Rng,
+}
+
+impl Streams {
+    /// The streams of `seed`.
+    pub(crate) fn new(seed: u64) -> Streams {
+        Streams {
+            seeded: ChaCha8Rng::seed_from_u64(seed),
+        }
+    }
+
+    /// Sample `index`'s stream, at its start.
+    fn of(&self, index: u64) -> ChaCha8Rng {
+        let mut rng = self.seeded.clone();
+        rng.set_stream(index);
+        rng
     }
 }
 
@@ -420,6 +467,66 @@ mod tests {
                 joint.values_moved(&xa, &ab, i, &mut moved)
             );
             assert_eq!(all, moved, "score {i}");
+        }
+    }
+
+    /// A sample's draws depend on the seed and its index alone: 300 samples drawn as one
+    /// chunk, as chunks of 7 and as chunks of 128 (the lanes'), give the same latent scores,
+    /// values and redraw counts, and another first index gives other draws. The marginal of
+    /// K2 (normal around 1.2, sd 0.3, allowed from 1) puts about a quarter of the draws
+    /// outside its range, so the redraw path runs too.
+    #[test]
+    fn a_samples_draws_do_not_depend_on_the_chunks() {
+        let paths: Vec<SweepPath> = ["soil.kc", "soil.kphi", "soil.k2"]
+            .iter()
+            .map(|p| SweepPath::parse(p).unwrap())
+            .collect();
+        let mut rho = vec![0.0; 9];
+        for i in 0..3 {
+            rho[i * 3 + i] = 1.0;
+        }
+        rho[1] = -0.7;
+        rho[3] = -0.7;
+        let joint = Joint {
+            marginals: vec![
+                Marginal::Lognormal {
+                    mu: 3.0,
+                    sigma: 0.25,
+                },
+                Marginal::Lognormal {
+                    mu: 1.1,
+                    sigma: 0.3,
+                },
+                Marginal::Normal { mean: 1.2, sd: 0.3 },
+            ],
+            paths,
+            cholesky: Some(cholesky(&rho, 3).unwrap()),
+        };
+        let streams = Streams::new(42);
+        let draw = |start: u64, chunk: usize, sobol: bool| {
+            let (mut all, mut redrawn) = (Chunk::default(), 0);
+            let mut part = Chunk::default();
+            for first in (0..300).step_by(chunk) {
+                let samples = chunk.min(300 - first);
+                redrawn += joint
+                    .draw_chunk(&streams, start + first as u64, samples, sobol, &mut part)
+                    .unwrap();
+                for (a, p) in all.latent.iter_mut().zip(&part.latent) {
+                    a.extend_from_slice(p);
+                }
+                for (a, p) in all.values.iter_mut().zip(&part.values) {
+                    a.extend_from_slice(p);
+                }
+            }
+            (all.latent, all.values, redrawn)
+        };
+        for sobol in [false, true] {
+            let whole = draw(1000, 300, sobol);
+            assert!(whole.2 > 30, "{} redraws", whole.2);
+            assert!(whole.1[0].chunks(3).all(|v| v[2] >= 1.0));
+            assert_eq!(draw(1000, 7, sobol), whole);
+            assert_eq!(draw(1000, 128, sobol), whole);
+            assert_ne!(draw(1001, 300, sobol).0, whole.0);
         }
     }
 
