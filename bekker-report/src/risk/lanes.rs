@@ -68,9 +68,9 @@ impl LaneVehicle {
     }
 }
 
-/// Which of c, φ, kc, kφ, n, K1 and K2 (in that order) each uncertain value sets: its index
-/// among the values, then among the seven (every path is one of those soil values).
-fn targets(paths: &[SweepPath]) -> Vec<(usize, usize)> {
+/// For each of c, φ, kc, kφ, n, K1 and K2 (in that order), the index of the uncertain value
+/// that sets it, if one does (every path is one of those soil values).
+fn sources(paths: &[SweepPath]) -> [Option<usize>; 7] {
     let target = |field: &SoilField| match field {
         SoilField::Cohesion => 0,
         SoilField::FrictionAngleDeg => 1,
@@ -80,14 +80,13 @@ fn targets(paths: &[SweepPath]) -> Vec<(usize, usize)> {
         SoilField::K1 => 5,
         _ => 6,
     };
-    paths
-        .iter()
-        .enumerate()
-        .filter_map(|(i, p)| match p {
-            SweepPath::Soil(field) => Some((i, target(field))),
-            _ => None,
-        })
-        .collect()
+    let mut sources = [None; 7];
+    for (i, path) in paths.iter().enumerate() {
+        if let SweepPath::Soil(field) = path {
+            sources[target(field)] = Some(i);
+        }
+    }
+    sources
 }
 
 /// A point of Saltelli's design: where it was evaluated, or why it was not.
@@ -108,10 +107,9 @@ pub(super) struct Lanes {
     fields: SoilFields,
     base: SoilParams,
     /// The scenario's c, φ, kc, kφ, n, K1 and K2, and where the units are the internal
-    /// system, which of them each uncertain value sets (its index among the values, then
-    /// among these seven).
+    /// system, the index of the uncertain value that sets each (if one does).
     base_values: [f64; 7],
-    in_place: Option<Vec<(usize, usize)>>,
+    in_place: Option<[Option<usize>; 7]>,
     /// The allowed ranges of c, φ, kc, kφ and n.
     bounds: [Bounds; 5],
     cone_terms: Option<ConeTerms>,
@@ -180,7 +178,7 @@ impl Lanes {
             .map(|vehicle| LaneVehicle::new(operating, vehicle, base.shear_modulus_k))
             .collect();
         let d = risk.joint.dimension();
-        let in_place = (s.units == UnitSystem::Imperial).then(|| targets(&risk.joint.paths));
+        let in_place = (s.units == UnitSystem::Imperial).then(|| sources(&risk.joint.paths));
         let b = base;
         Some(Lanes {
             isa: Isa::best(),
@@ -263,21 +261,22 @@ impl Lanes {
         for s in 0..samples {
             let at = s * d..(s + 1) * d;
             let (la, xa, lb, xb) = (&la[at.clone()], &xa[at.clone()], &lb[at.clone()], &xb[at]);
-            let a = self.lane(xa, None);
+            let a = self.lane(xa, [None; 2]);
             self.points.push(a);
             if !self.sobol {
                 continue;
             }
-            let b = self.lane(xb, None);
-            self.points.push(b);
-            let share = match a {
+            let lane_of = |point: Point| match point {
                 Point::Lane(lane) => Some(lane),
                 _ => None,
             };
+            let b = self.lane(xb, [lane_of(a), None]);
+            self.points.push(b);
+            let shares = [lane_of(a), lane_of(b)];
             for i in 0..d {
                 let valid = joint.row([la, xa], [lb, xb], i, [&mut lab, &mut xab]);
                 let point = if valid {
-                    self.lane(&xab, share)
+                    self.lane(&xab, shares)
                 } else {
                     Point::Outside
                 };
@@ -340,12 +339,11 @@ impl Lanes {
     #[inline]
     fn soil_values(&self, values: &[f64]) -> [f64; 7] {
         match &self.in_place {
-            Some(targets) => {
-                let mut soil = self.base_values;
-                for &(value, target) in targets {
-                    soil[target] = values[value];
-                }
-                soil
+            Some(sources) => {
+                // Each value picked from its source, without stores at a variable index
+                // (which a load of the whole array would wait for).
+                let pick = |t: usize| sources[t].map_or(self.base_values[t], |j| values[j]);
+                std::array::from_fn(pick)
             }
             None => {
                 let p = self.fields.params(self.base, values);
@@ -362,9 +360,10 @@ impl Lanes {
         }
     }
 
-    /// The lane of the soil of `values`, or why there is none; `share` is the lane of its
-    /// sample's A, whose curve it takes where its K1 and K2 are A's.
-    fn lane(&mut self, values: &[f64], share: Option<usize>) -> Point {
+    /// The lane of the soil of `values`, or why there is none; `shares` are the lanes of its
+    /// sample's A and B (where laid out already), whose curve it takes where its K1 and K2
+    /// are theirs, or rescales where its K2 is.
+    fn lane(&mut self, values: &[f64], shares: [Option<usize>; 2]) -> Point {
         let [c, phi, kc, kphi, n, p_k1, p_k2] = self.soil_values(values);
         let load = [c, phi, kc, kphi, n];
         // The soil the report would build: every input in range (those not uncertain are
@@ -380,12 +379,16 @@ impl Lanes {
         let lane = self.curve_of.len();
         let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
         let [k1, k2] = &mut self.shear_inputs;
-        let curve = match share.map(|j| self.curve_of[j]) {
-            Some(c) if same(k1[c], p_k1) && same(k2[c], p_k2) => c,
-            share => {
-                // A row that moves K1 alone rescales its A's curve (`ShearCurve::with_k1`,
+        let curves = shares.map(|lane| lane.map(|j| self.curve_of[j]));
+        let equal = |c: &usize| same(k1[*c], p_k1) && same(k2[*c], p_k2);
+        let curve = match curves.iter().flatten().find(|c| equal(c)) {
+            Some(&c) => c,
+            None => {
+                // A point that keeps A's or B's K2 rescales that curve (`ShearCurve::with_k1`,
                 // equal to the curve built afresh, without its transcendental functions).
-                let base = share.filter(|&c| same(k2[c], p_k2) && self.base_of[c].is_none());
+                let base_of = &self.base_of;
+                let rescales = |c: &usize| same(k2[*c], p_k2) && base_of[*c].is_none();
+                let base = curves.iter().flatten().copied().find(rescales);
                 k1.push(p_k1);
                 k2.push(p_k2);
                 self.base_of.push(base);
