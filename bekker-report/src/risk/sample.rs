@@ -416,6 +416,17 @@ pub(crate) fn cholesky(matrix: &[f64], d: usize) -> Result<Vec<f64>, usize> {
 mod tests {
     use super::*;
 
+    /// A kc and a kφ about the golden case's (20 and 3), each with its spread, for joints
+    /// that correlate them.
+    const KC: Marginal = Marginal::Lognormal {
+        mu: 3.0,
+        sigma: 0.25,
+    };
+    const KPHI: Marginal = Marginal::Lognormal {
+        mu: 1.1,
+        sigma: 0.3,
+    };
+
     /// Recomputing only the values that a moved latent score reaches gives what computing
     /// every value does, for each score of a correlated joint (kc–kφ correlated, the others
     /// independent).
@@ -438,14 +449,8 @@ mod tests {
                     mean: 0.2,
                     sd: 0.05,
                 },
-                Marginal::Lognormal {
-                    mu: 3.0,
-                    sigma: 0.25,
-                },
-                Marginal::Lognormal {
-                    mu: 1.1,
-                    sigma: 0.3,
-                },
+                KC,
+                KPHI,
                 Marginal::Normal {
                     mean: 0.9,
                     sd: 0.05,
@@ -488,17 +493,7 @@ mod tests {
         rho[1] = -0.7;
         rho[3] = -0.7;
         let joint = Joint {
-            marginals: vec![
-                Marginal::Lognormal {
-                    mu: 3.0,
-                    sigma: 0.25,
-                },
-                Marginal::Lognormal {
-                    mu: 1.1,
-                    sigma: 0.3,
-                },
-                Marginal::Normal { mean: 1.2, sd: 0.3 },
-            ],
+            marginals: vec![KC, KPHI, Marginal::Normal { mean: 1.2, sd: 0.3 }],
             paths,
             cholesky: Some(cholesky(&rho, 3).unwrap()),
         };
