@@ -220,6 +220,17 @@ impl SweepPath {
         }
     }
 
+    /// The numeric bounds of a soil input the model checks as `bekker_soil::SoilInput`s (all
+    /// but K1 and K2, which are the shear curve's): what [`SweepPath::contains`] checks for
+    /// them, for a caller that checks many values of one path.
+    #[cfg_attr(not(feature = "risk"), allow(dead_code, reason = "read by risk"))]
+    pub(crate) fn soil_bounds(&self) -> Option<bekker_soil::Bounds> {
+        match self {
+            SweepPath::Soil(field) => field.input().ok().map(SoilInput::bounds),
+            _ => None,
+        }
+    }
+
     /// The ends of [`SweepPath::allowed`] as numbers (`inf` for an open top).
     #[cfg_attr(not(feature = "risk"), allow(dead_code, reason = "read by risk"))]
     pub(crate) fn bounds(&self) -> (f64, f64) {

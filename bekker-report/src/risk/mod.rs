@@ -456,11 +456,7 @@ impl Risk {
         Ok(Risk {
             scenario,
             uncertainty: uncertainty.clone(),
-            joint: Joint {
-                marginals,
-                paths,
-                cholesky,
-            },
+            joint: Joint::new(marginals, paths, cholesky),
             names,
             engine: Engine::Lanes,
         })

@@ -3,6 +3,7 @@
 //! draw outside an input's allowed range redrawn whole.
 
 use bekker_batch::Isa;
+use bekker_soil::Bounds;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
@@ -157,9 +158,51 @@ pub(crate) struct Joint {
     /// The lower Cholesky factor of the scores' correlation matrix, row-major, when there
     /// are correlations.
     pub(crate) cholesky: Option<Vec<f64>>,
+    /// Each input's allowed range, resolved once (every draw is checked against it).
+    ranges: Vec<Range>,
+}
+
+/// How a draw of one input is checked against its allowed range: the bounds of a soil input
+/// (what `SweepPath::contains` checks for it, without its `match` a value), else the path.
+#[derive(Debug, Clone)]
+enum Range {
+    Bounds(Bounds),
+    Path(SweepPath),
+}
+
+impl Range {
+    fn of(path: &SweepPath) -> Range {
+        match path.soil_bounds() {
+            Some(bounds) => Range::Bounds(bounds),
+            None => Range::Path(path.clone()),
+        }
+    }
+
+    #[inline]
+    fn contains(&self, value: f64) -> bool {
+        match self {
+            Range::Bounds(bounds) => bounds.contains(value),
+            Range::Path(path) => path.contains(value),
+        }
+    }
 }
 
 impl Joint {
+    /// The joint of `marginals` of the inputs `paths` (one each), correlated through the
+    /// lower Cholesky factor `cholesky` where given.
+    pub(crate) fn new(
+        marginals: Vec<Marginal>,
+        paths: Vec<SweepPath>,
+        cholesky: Option<Vec<f64>>,
+    ) -> Joint {
+        Joint {
+            ranges: paths.iter().map(Range::of).collect(),
+            marginals,
+            paths,
+            cholesky,
+        }
+    }
+
     pub(crate) fn dimension(&self) -> usize {
         self.marginals.len()
     }
@@ -180,7 +223,7 @@ impl Joint {
         for (j, value) in values.iter_mut().enumerate() {
             let v = self.value(latent, j);
             *value = v;
-            valid &= self.paths[j].contains(v);
+            valid &= self.ranges[j].contains(v);
         }
         valid
     }
@@ -244,8 +287,8 @@ impl Joint {
                 let values = &values[at.clone()];
                 values
                     .iter()
-                    .zip(&self.paths)
-                    .all(|(v, path)| path.contains(*v))
+                    .zip(&self.ranges)
+                    .all(|(v, range)| range.contains(*v))
             };
             if values[..sets].iter().all(|v| inside(v)) {
                 continue;
@@ -311,7 +354,7 @@ impl Joint {
             if reached {
                 let v = self.value(latent, j);
                 values[j] = v;
-                valid &= self.paths[j].contains(v);
+                valid &= self.ranges[j].contains(v);
             }
         }
         valid
@@ -443,8 +486,8 @@ mod tests {
         }
         rho[4 + 2] = -0.7;
         rho[2 * 4 + 1] = -0.7;
-        let joint = Joint {
-            marginals: vec![
+        let joint = Joint::new(
+            vec![
                 Marginal::Normal {
                     mean: 0.2,
                     sd: 0.05,
@@ -457,8 +500,8 @@ mod tests {
                 },
             ],
             paths,
-            cholesky: Some(cholesky(&rho, 4).unwrap()),
-        };
+            Some(cholesky(&rho, 4).unwrap()),
+        );
         let a = [0.3, -1.2, 0.8, 0.1];
         let b = [-0.4, 0.5, -0.9, 1.3];
         let mut xa = [0.0; 4];
@@ -492,11 +535,11 @@ mod tests {
         }
         rho[1] = -0.7;
         rho[3] = -0.7;
-        let joint = Joint {
-            marginals: vec![KC, KPHI, Marginal::Normal { mean: 1.2, sd: 0.3 }],
+        let joint = Joint::new(
+            vec![KC, KPHI, Marginal::Normal { mean: 1.2, sd: 0.3 }],
             paths,
-            cholesky: Some(cholesky(&rho, 3).unwrap()),
-        };
+            Some(cholesky(&rho, 3).unwrap()),
+        );
         let streams = Streams::new(42);
         let draw = |start: u64, chunk: usize, sobol: bool| {
             let (mut all, mut redrawn) = (Chunk::default(), 0);
