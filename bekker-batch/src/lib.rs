@@ -83,7 +83,7 @@ pub use shear::{shear_curves, shear_factors};
 /// assert!(v[2] > 0.0 && v[2] < f64::MIN_POSITIVE && v[3] == f64::INFINITY && v[4].is_nan());
 /// ```
 pub fn exp(isa: Isa, values: &mut [f64]) {
-    isa::dispatch(isa, math::Exp(values));
+    isa::dispatch(isa, math::InPlace(math::Function::Exp, values));
 }
 
 /// ln x of every value, in place, on `isa` (where the CPU has it): at most 1 ulp from the
@@ -98,7 +98,7 @@ pub fn exp(isa: Isa, values: &mut [f64]) {
 /// assert!(v[2] == f64::NEG_INFINITY && v[3].is_nan() && (v[4] - 1e-310f64.ln()).abs() < 1e-12);
 /// ```
 pub fn ln(isa: Isa, values: &mut [f64]) {
-    isa::dispatch(isa, math::Ln(values));
+    isa::dispatch(isa, math::InPlace(math::Function::Ln, values));
 }
 
 /// e^x − 1 of every value, in place, on `isa` (where the CPU has it): within 2 ulp of the
@@ -114,7 +114,7 @@ pub fn ln(isa: Isa, values: &mut [f64]) {
 /// assert_eq!(v[3], f64::INFINITY);
 /// ```
 pub fn expm1(isa: Isa, values: &mut [f64]) {
-    isa::dispatch(isa, math::Expm1(values));
+    isa::dispatch(isa, math::InPlace(math::Function::Expm1, values));
 }
 
 /// ln(1 + x) of every value, in place, on `isa` (where the CPU has it): within 2 ulp of the
@@ -131,5 +131,5 @@ pub fn expm1(isa: Isa, values: &mut [f64]) {
 /// assert_eq!(v[3], f64::NEG_INFINITY);
 /// ```
 pub fn log1p(isa: Isa, values: &mut [f64]) {
-    isa::dispatch(isa, math::Log1p(values));
+    isa::dispatch(isa, math::InPlace(math::Function::Log1p, values));
 }

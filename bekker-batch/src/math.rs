@@ -130,6 +130,18 @@ fn expm1_fast<const FMA: bool>(x: f64) -> f64 {
     if x == 0.0 { x } else { value }
 }
 
+/// Whether e^x and e^x − 1 are computed by the polynomial: |x| ≤ 708 (not NaN).
+#[inline(always)]
+fn exp_inside(x: f64) -> bool {
+    x.abs() <= EXP_FAST
+}
+
+/// Whether ln x is computed by [`ln_fast`]: x positive, normal and finite.
+#[inline(always)]
+fn ln_inside(x: f64) -> bool {
+    (f64::MIN_POSITIVE..=f64::MAX).contains(&x)
+}
+
 /// Whether ln(1 + x) is computed by [`log1p_fast`]: x > −1 and finite.
 #[inline(always)]
 fn log1p_inside(x: f64) -> bool {
@@ -186,10 +198,10 @@ pub(crate) fn exp_into<const FMA: bool>(x: &[f64], out: &mut [f64]) {
     }
     let mut inside = true;
     for &v in x {
-        inside &= v.abs() <= EXP_FAST;
+        inside &= exp_inside(v);
     }
     if !inside {
-        outside(x, out, |v| v.is_nan() || v.abs() > EXP_FAST, f64::exp);
+        outside(x, out, |v| !exp_inside(v), f64::exp);
     }
 }
 
@@ -204,22 +216,17 @@ pub(crate) fn ln_into<const FMA: bool>(x: &[f64], out: &mut [f64]) {
     }
     let mut inside = true;
     for &v in x {
-        inside &= (f64::MIN_POSITIVE..=f64::MAX).contains(&v);
+        inside &= ln_inside(v);
     }
     if !inside {
-        outside(
-            x,
-            out,
-            |v| !(f64::MIN_POSITIVE..=f64::MAX).contains(&v),
-            f64::ln,
-        );
+        outside(x, out, |v| !ln_inside(v), f64::ln);
     }
 }
 
 /// e^x − 1 of one value: the polynomial in its fast range, std's `exp_m1` outside it.
 #[inline(always)]
 pub(crate) fn expm1_one<const FMA: bool>(x: f64) -> f64 {
-    if x.abs() <= EXP_FAST {
+    if exp_inside(x) {
         expm1_fast::<FMA>(x)
     } else {
         x.exp_m1()
@@ -240,7 +247,7 @@ pub(crate) fn log1p_one<const FMA: bool>(x: f64) -> f64 {
 /// (the same bits as a lane of [`exp_into`]).
 #[inline(always)]
 pub(crate) fn exp_one<const FMA: bool>(x: f64) -> f64 {
-    if x.abs() <= EXP_FAST {
+    if exp_inside(x) {
         exp_fast::<FMA>(x)
     } else {
         x.exp()
@@ -251,7 +258,7 @@ pub(crate) fn exp_one<const FMA: bool>(x: f64) -> f64 {
 /// (the same bits as a lane of [`ln_into`]).
 #[inline(always)]
 pub(crate) fn ln_one<const FMA: bool>(x: f64) -> f64 {
-    if (f64::MIN_POSITIVE..=f64::MAX).contains(&x) {
+    if ln_inside(x) {
         ln_fast::<FMA>(x)
     } else {
         x.ln()
@@ -296,65 +303,30 @@ fn in_place(
     }
 }
 
-/// The kernel of [`crate::exp`].
-pub(crate) struct Exp<'a>(pub(crate) &'a mut [f64]);
-
-impl crate::isa::Kernel for Exp<'_> {
-    type Output = ();
-
-    #[inline(always)]
-    fn run<const FMA: bool>(self) {
-        in_place(
-            self.0,
-            |v| v.abs() <= EXP_FAST,
-            exp_fast::<FMA>,
-            exp_one::<FMA>,
-        );
-    }
+/// A function of [`in_place`]'s kernel.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Function {
+    Exp,
+    Ln,
+    Expm1,
+    Log1p,
 }
 
-/// The kernel of [`crate::ln`].
-pub(crate) struct Ln<'a>(pub(crate) &'a mut [f64]);
+/// The kernel of [`crate::exp`], [`crate::ln`], [`crate::expm1`] and [`crate::log1p`]: the
+/// function applied in place to every value.
+pub(crate) struct InPlace<'a>(pub(crate) Function, pub(crate) &'a mut [f64]);
 
-impl crate::isa::Kernel for Ln<'_> {
+impl crate::isa::Kernel for InPlace<'_> {
     type Output = ();
 
     #[inline(always)]
     fn run<const FMA: bool>(self) {
-        in_place(
-            self.0,
-            |v| (f64::MIN_POSITIVE..=f64::MAX).contains(&v),
-            ln_fast::<FMA>,
-            ln_one::<FMA>,
-        );
-    }
-}
-
-/// The kernel of [`crate::expm1`].
-pub(crate) struct Expm1<'a>(pub(crate) &'a mut [f64]);
-
-impl crate::isa::Kernel for Expm1<'_> {
-    type Output = ();
-
-    #[inline(always)]
-    fn run<const FMA: bool>(self) {
-        in_place(
-            self.0,
-            |v| v.abs() <= EXP_FAST,
-            expm1_fast::<FMA>,
-            expm1_one::<FMA>,
-        );
-    }
-}
-
-/// The kernel of [`crate::log1p`].
-pub(crate) struct Log1p<'a>(pub(crate) &'a mut [f64]);
-
-impl crate::isa::Kernel for Log1p<'_> {
-    type Output = ();
-
-    #[inline(always)]
-    fn run<const FMA: bool>(self) {
-        in_place(self.0, log1p_inside, log1p_fast::<FMA>, log1p_one::<FMA>);
+        let InPlace(function, values) = self;
+        match function {
+            Function::Exp => in_place(values, exp_inside, exp_fast::<FMA>, exp_one::<FMA>),
+            Function::Ln => in_place(values, ln_inside, ln_fast::<FMA>, ln_one::<FMA>),
+            Function::Expm1 => in_place(values, exp_inside, expm1_fast::<FMA>, expm1_one::<FMA>),
+            Function::Log1p => in_place(values, log1p_inside, log1p_fast::<FMA>, log1p_one::<FMA>),
+        }
     }
 }

@@ -85,7 +85,7 @@ impl Kernel for Curves<'_> {
 
 /// τ/τmax at S = i·x and its mean over the contact (`ShearCurve::factors`, to a few ulps) for
 /// each of `curves`, at slip `slip` in [0, 1], x in [0, `length`] and a contact length
-/// `length` > 0 (in), into `force` and `mean` (cleared first).
+/// `length` > 0 (in), into `force` and `mean` (resized to the curves).
 ///
 /// ```
 /// use bekker_batch::{Isa, shear_curves, shear_factors};
@@ -132,8 +132,6 @@ pub fn shear_factors(
             allowed,
         });
     }
-    force.clear();
-    mean.clear();
     dispatch(
         isa,
         Factors {
@@ -159,6 +157,7 @@ impl Kernel for Factors<'_> {
     #[inline(always)]
     fn run<const FMA: bool>(self) {
         let [slip, x, length] = self.at;
+        // Every value is written below: sized, not cleared and filled first.
         let curves = self.curves;
         self.force.resize(curves.len(), 0.0);
         self.mean.resize(curves.len(), 0.0);
