@@ -33,7 +33,7 @@ use crate::inputs::{self, SweepPath};
 use crate::model::stages::{Geometry, Kinematics, Load, Pulls, SoilContext, VehicleTerms};
 use crate::model::{Dimension, Operating, Scenario, UnitSystem};
 use crate::sweep::Axis;
-use crate::uncertainty::{Distribution, Uncertainty};
+use crate::uncertainty::{Distribution, Uncertain, Uncertainty};
 
 mod lanes;
 mod render;
@@ -343,116 +343,13 @@ impl Risk {
             return Err(RiskError::Empty);
         }
         let mut marginals = Vec::new();
-        let mut paths: Vec<SweepPath> = Vec::new();
-        let mut names: Vec<String> = Vec::new();
-        for entry in &uncertainty.inputs {
-            let fail = |message: String| RiskError::Entry {
-                entry: entry.name.clone(),
-                message,
-            };
-            if let Some(message) = inputs::unknown_vehicle(&entry.path, &scenario) {
-                return Err(fail(message));
-            }
-            if let Some(other) = uncertainty.inputs[..marginals.len()]
-                .iter()
-                .find(|o| crate::sweep::overlap(&o.path, &entry.path))
-            {
-                return Err(fail(format!(
-                    "it sets a value that \"{}\" already sets: give each value one distribution",
-                    other.name
-                )));
-            }
-            let nominal = entry.path.nominal(&scenario);
-            let value = match nominal.as_slice() {
-                [] => {
-                    return Err(fail(
-                        "the scenario gives no value for it to vary around (an operating x the vehicles take from themselves, or a diameter no vehicle has)".to_owned(),
-                    ));
-                }
-                [first, rest @ ..] => {
-                    if rest.iter().any(|v| v != first) {
-                        return Err(fail(format!(
-                            "the vehicles it names have different values ({}): name one vehicle, vehicle[NAME].FIELD",
-                            nominal
-                                .iter()
-                                .map(|v| v.to_string())
-                                .collect::<Vec<_>>()
-                                .join(", ")
-                        )));
-                    }
-                    *first
-                }
-            };
-            let marginal = Marginal::new(entry.distribution, value).map_err(fail)?;
-            let (low, high) = entry.path.bounds();
-            let mass = marginal.mass(low, high);
-            if mass.is_nan() || mass < 1e-3 {
-                return Err(fail(format!(
-                    "less than 0.1 % of the {} distribution around {value} lies in the allowed range {}",
-                    entry.distribution.name(),
-                    entry.path.allowed()
-                )));
-            }
-            marginals.push(marginal);
-            paths.push(entry.path.clone());
-            names.push(entry.name.clone());
+        for (i, entry) in uncertainty.inputs.iter().enumerate() {
+            let earlier = &uncertainty.inputs[..i];
+            marginals.push(Risk::marginal(&scenario, entry, earlier)?);
         }
-        let d = marginals.len();
-        let cholesky = if uncertainty.correlations.is_empty() {
-            None
-        } else {
-            let mut matrix = vec![0.0; d * d];
-            for i in 0..d {
-                matrix[i * d + i] = 1.0;
-            }
-            let index = |name: &str| {
-                names.iter().position(|n| n == name).ok_or_else(|| RiskError::Correlation {
-                    message: format!(
-                        "{name:?} is not an entry of the [uncertainty] table: the entries are {}",
-                        names.join(", ")
-                    ),
-                })
-            };
-            for c in &uncertainty.correlations {
-                let (i, j) = (index(&c.a)?, index(&c.b)?);
-                let pair = format!("[{:?}, {:?}, {}]", c.a, c.b, c.rho);
-                if i == j {
-                    return Err(RiskError::Correlation {
-                        message: format!("{pair} pairs an input with itself"),
-                    });
-                }
-                if c.rho.is_nan() || c.rho.abs() > 1.0 {
-                    return Err(RiskError::Correlation {
-                        message: format!("{pair}: ρ must lie in [-1, 1]"),
-                    });
-                }
-                if matrix[i * d + j] != 0.0 {
-                    return Err(RiskError::Correlation {
-                        message: format!("{pair}: the pair is given twice"),
-                    });
-                }
-                matrix[i * d + j] = c.rho;
-                matrix[j * d + i] = c.rho;
-            }
-            Some(sample::cholesky(&matrix, d).map_err(|row| {
-                // The pair of that row with the strongest correlation is the likeliest culprit.
-                let partner = (0..row)
-                    .max_by(|&a, &b| {
-                        matrix[row * d + a]
-                            .abs()
-                            .total_cmp(&matrix[row * d + b].abs())
-                    })
-                    .unwrap_or(0);
-                RiskError::Correlation {
-                    message: format!(
-                        "the correlations are not positive definite (a Cholesky factor does not exist) once \"{}\" is added: check its pair with \"{}\" (ρ = {}) and the correlations around them",
-                        names[row],
-                        names[partner],
-                        matrix[row * d + partner]
-                    ),
-                }
-            })?)
-        };
+        let paths = uncertainty.inputs.iter().map(|e| e.path.clone()).collect();
+        let names: Vec<String> = uncertainty.inputs.iter().map(|e| e.name.clone()).collect();
+        let cholesky = Risk::cholesky(uncertainty, &names)?;
         Ok(Risk {
             scenario,
             uncertainty: uncertainty.clone(),
@@ -460,6 +357,129 @@ impl Risk {
             names,
             engine: Engine::Lanes,
         })
+    }
+
+    /// The marginal of `entry` around the scenario's value, after checking that it names an
+    /// input the scenario has and that no `earlier` entry sets the same value.
+    fn marginal(
+        scenario: &Scenario,
+        entry: &Uncertain,
+        earlier: &[Uncertain],
+    ) -> Result<Marginal, RiskError> {
+        let fail = |message: String| RiskError::Entry {
+            entry: entry.name.clone(),
+            message,
+        };
+        if let Some(message) = inputs::unknown_vehicle(&entry.path, scenario) {
+            return Err(fail(message));
+        }
+        if let Some(other) = earlier
+            .iter()
+            .find(|o| crate::sweep::overlap(&o.path, &entry.path))
+        {
+            return Err(fail(format!(
+                "it sets a value that \"{}\" already sets: give each value one distribution",
+                other.name
+            )));
+        }
+        let nominal = entry.path.nominal(scenario);
+        let value = match nominal.as_slice() {
+            [] => {
+                return Err(fail(
+                    "the scenario gives no value for it to vary around (an operating x the vehicles take from themselves, or a diameter no vehicle has)".to_owned(),
+                ));
+            }
+            [first, rest @ ..] => {
+                if rest.iter().any(|v| v != first) {
+                    return Err(fail(format!(
+                        "the vehicles it names have different values ({}): name one vehicle, vehicle[NAME].FIELD",
+                        nominal
+                            .iter()
+                            .map(|v| v.to_string())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )));
+                }
+                *first
+            }
+        };
+        let marginal = Marginal::new(entry.distribution, value).map_err(fail)?;
+        let (low, high) = entry.path.bounds();
+        let mass = marginal.mass(low, high);
+        if mass.is_nan() || mass < 1e-3 {
+            return Err(fail(format!(
+                "less than 0.1 % of the {} distribution around {value} lies in the allowed range {}",
+                entry.distribution.name(),
+                entry.path.allowed()
+            )));
+        }
+        Ok(marginal)
+    }
+
+    /// The lower Cholesky factor of the correlations among the inputs `names` (None without
+    /// correlations), after checking that each pairs two entries, once, with |ρ| ≤ 1, and that
+    /// together they are positive definite.
+    fn cholesky(
+        uncertainty: &Uncertainty,
+        names: &[String],
+    ) -> Result<Option<Vec<f64>>, RiskError> {
+        let d = names.len();
+        if uncertainty.correlations.is_empty() {
+            return Ok(None);
+        }
+        let mut matrix = vec![0.0; d * d];
+        for i in 0..d {
+            matrix[i * d + i] = 1.0;
+        }
+        let index =
+            |name: &str| {
+                names.iter().position(|n| n == name).ok_or_else(|| RiskError::Correlation {
+                message: format!(
+                    "{name:?} is not an entry of the [uncertainty] table: the entries are {}",
+                    names.join(", ")
+                ),
+            })
+            };
+        for c in &uncertainty.correlations {
+            let (i, j) = (index(&c.a)?, index(&c.b)?);
+            let pair = format!("[{:?}, {:?}, {}]", c.a, c.b, c.rho);
+            if i == j {
+                return Err(RiskError::Correlation {
+                    message: format!("{pair} pairs an input with itself"),
+                });
+            }
+            if c.rho.is_nan() || c.rho.abs() > 1.0 {
+                return Err(RiskError::Correlation {
+                    message: format!("{pair}: ρ must lie in [-1, 1]"),
+                });
+            }
+            if matrix[i * d + j] != 0.0 {
+                return Err(RiskError::Correlation {
+                    message: format!("{pair}: the pair is given twice"),
+                });
+            }
+            matrix[i * d + j] = c.rho;
+            matrix[j * d + i] = c.rho;
+        }
+        let factor = sample::cholesky(&matrix, d).map_err(|row| {
+            // The pair of that row with the strongest correlation is the likeliest culprit.
+            let partner = (0..row)
+                .max_by(|&a, &b| {
+                    matrix[row * d + a]
+                        .abs()
+                        .total_cmp(&matrix[row * d + b].abs())
+                })
+                .unwrap_or(0);
+            RiskError::Correlation {
+                message: format!(
+                    "the correlations are not positive definite (a Cholesky factor does not exist) once \"{}\" is added: check its pair with \"{}\" (ρ = {}) and the correlations around them",
+                    names[row],
+                    names[partner],
+                    matrix[row * d + partner]
+                ),
+            }
+        })?;
+        Ok(Some(factor))
     }
 
     /// The scenario.
