@@ -68,7 +68,10 @@ mod shear;
 pub use error::BatchError;
 pub use isa::Isa;
 pub use loading::{Compaction, Factors, Loading, LoadingSpec};
-pub use rows::{FactorLanes, LaneRows, RowLanes, SoilLanes, evaluate, evaluate_one, validate};
+pub use rows::{
+    FactorLanes, LaneRows, RowLanes, SOIL_INPUTS, SoilLanes, evaluate, evaluate_one, soil_valid,
+    validate,
+};
 pub use shear::{shear_curves, shear_factors};
 
 /// e^x of every value, in place, on `isa` (where the CPU has it): at most 1 ulp from the

@@ -260,17 +260,42 @@ impl RowLanes {
 
 /// The soil fields of a batch, with the input whose range each must lie in.
 fn fields<'a>(soils: &SoilLanes<'a>) -> [(&'static str, SoilInput, &'a [f64]); 5] {
+    let [c, phi, kc, kphi, n] = SOIL_INPUTS;
     [
-        ("soil.cohesion", SoilInput::Cohesion, soils.cohesion),
-        (
-            "soil.friction_angle_deg",
-            SoilInput::FrictionAngleDeg,
-            soils.friction_angle_deg,
-        ),
-        ("soil.kc", SoilInput::Kc, soils.kc),
-        ("soil.kphi", SoilInput::Kphi, soils.kphi),
-        ("soil.n", SoilInput::N, soils.n),
+        ("soil.cohesion", c, soils.cohesion),
+        ("soil.friction_angle_deg", phi, soils.friction_angle_deg),
+        ("soil.kc", kc, soils.kc),
+        ("soil.kphi", kphi, soils.kphi),
+        ("soil.n", n, soils.n),
     ]
+}
+
+/// The inputs of a lane of [`SoilLanes`], in its order: c, φ, kc, kφ, n.
+pub const SOIL_INPUTS: [SoilInput; 5] = [
+    SoilInput::Cohesion,
+    SoilInput::FrictionAngleDeg,
+    SoilInput::Kc,
+    SoilInput::Kphi,
+    SoilInput::N,
+];
+
+/// Whether one lane's soil values (c, φ, kc, kφ, n, in [`SOIL_INPUTS`]' order) pass
+/// [`validate`]'s checks of a lane: every value in its range and kc, kφ not both 0. For a
+/// caller that lays out lanes from values that may be out of range and keeps those that pass.
+///
+/// ```
+/// assert!(bekker_batch::soil_valid([0.2, 30.0, 20.0, 3.0, 0.9]));
+/// assert!(!bekker_batch::soil_valid([0.2, 30.0, 0.0, 0.0, 0.9]));
+/// assert!(!bekker_batch::soil_valid([0.2, 95.0, 20.0, 3.0, 0.9]));
+/// ```
+#[inline]
+pub fn soil_valid(soil: [f64; 5]) -> bool {
+    let in_range = SOIL_INPUTS
+        .iter()
+        .zip(soil)
+        .fold(true, |ok, (input, v)| ok & input.contains(v));
+    let [_, _, kc, kphi, _] = soil;
+    in_range & !(kc == 0.0 && kphi == 0.0)
 }
 
 /// Checks the batch's one cone depth.

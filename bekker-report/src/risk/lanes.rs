@@ -15,7 +15,7 @@
 
 use bekker_batch::{FactorLanes, Isa, RowLanes, SoilLanes};
 use bekker_shear::{PeakRule, ShearCurve};
-use bekker_soil::{Bounds, SoilInput, SoilParams};
+use bekker_soil::SoilParams;
 use bekker_vehicle::Vehicle;
 use bekker_wes::ConeTerms;
 
@@ -28,15 +28,6 @@ use crate::model::{Operating, UnitSystem};
 /// The samples of one batch: (d + 2)·128 lanes with Sobol indices, few enough that their rows
 /// stay in the cache.
 pub(super) const CHUNK: usize = 128;
-
-/// The soil inputs a lane carries, in `SoilLanes`' order.
-const LOAD_INPUTS: [SoilInput; 5] = [
-    SoilInput::Cohesion,
-    SoilInput::FrictionAngleDeg,
-    SoilInput::Kc,
-    SoilInput::Kphi,
-    SoilInput::N,
-];
 
 /// What a vehicle reads of the scenario, the same for every sample; None where the report
 /// refuses the vehicle whatever the soil (its x off the contact, a row of its own that is not
@@ -110,8 +101,6 @@ pub(super) struct Lanes {
     /// system, the index of the uncertain value that sets each (if one does).
     base_values: [f64; 7],
     in_place: Option<[Option<usize>; 7]>,
-    /// The allowed ranges of c, φ, kc, kφ and n.
-    bounds: [Bounds; 5],
     cone_terms: Option<ConeTerms>,
     rule: PeakRule,
     slip: f64,
@@ -192,7 +181,6 @@ impl Lanes {
                 b.k2,
             ],
             in_place,
-            bounds: LOAD_INPUTS.map(SoilInput::bounds),
             fields: SoilFields::new(s.units, &risk.joint.paths),
             base,
             cone_terms: ConeTerms::new(base.n, base.cone_depth).ok(),
@@ -368,12 +356,7 @@ impl Lanes {
         let load = [c, phi, kc, kphi, n];
         // The soil the report would build: every input in range (those not uncertain are
         // the scenario's, which are) and a bearing strength.
-        let in_range = self
-            .bounds
-            .iter()
-            .zip(load)
-            .fold(true, |ok, (b, v)| ok & b.contains(v));
-        if !(in_range && !(kc == 0.0 && kphi == 0.0)) {
+        if !bekker_batch::soil_valid(load) {
             return Point::Refused;
         }
         let lane = self.curve_of.len();

@@ -6,7 +6,7 @@
 //! which the sweep's differential proptest checks end to end.
 
 use bekker_batch::{RowLanes, SoilLanes};
-use bekker_soil::{SoilInput, SoilParams};
+use bekker_soil::SoilParams;
 
 use super::{Current, Kernel, Plan, Sweep, Tally, VehiclePlan};
 use crate::inputs::{SoilField, SoilFields, SweepPath};
@@ -282,16 +282,7 @@ impl Batched {
                 self.fields.params(self.base, &self.values)
             };
             let lane = [p.cohesion, p.friction_angle_deg, p.kc, p.kphi, p.n];
-            let inputs = [
-                SoilInput::Cohesion,
-                SoilInput::FrictionAngleDeg,
-                SoilInput::Kc,
-                SoilInput::Kphi,
-                SoilInput::N,
-            ];
-            let valid = inputs.iter().zip(lane).all(|(input, v)| input.contains(v))
-                && !(p.kc == 0.0 && p.kphi == 0.0);
-            if valid {
+            if bekker_batch::soil_valid(lane) {
                 let columns = [
                     &mut self.cohesion,
                     &mut self.phi,
@@ -319,13 +310,7 @@ impl Batched {
             SoilField::Kphi => 3,
             _ => 4,
         };
-        let inputs = [
-            SoilInput::Cohesion,
-            SoilInput::FrictionAngleDeg,
-            SoilInput::Kc,
-            SoilInput::Kphi,
-            SoilInput::N,
-        ];
+        let inputs = bekker_batch::SOIL_INPUTS;
         // The fields the axis does not set, then the axis's values (and the moduli, not
         // both 0, where the axis sets one of them).
         columns[inner] = 1.0;
