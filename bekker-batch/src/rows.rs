@@ -85,27 +85,31 @@ impl<'a> FactorSource<'a> {
         }
     }
 
-    /// Writes the factors of lanes `range` into the block's `force`, `mean` and `janosi`
-    /// (left as they are where the source has none of that factor).
+    /// The factors of lanes `range` (a block of at most `shared`'s length): the lanes' own
+    /// slices, or `shared`, the block's scratch that [`Scratch::share`] filled with the
+    /// loading's; None without factors.
     #[inline(always)]
-    fn fill(&self, range: std::ops::Range<usize>, [force, mean, janosi]: [&mut [f64]; 3]) {
+    fn block<'s>(
+        &'s self,
+        range: std::ops::Range<usize>,
+        shared: &'s [&mut [f64]; 3],
+    ) -> Option<FactorLanes<'s>> {
         let len = range.len();
         match self {
-            FactorSource::None => {}
+            FactorSource::None => None,
             FactorSource::Shared(k) => {
-                force[..len].fill(k.force);
-                mean[..len].fill(k.mean);
-                if let Some(j) = k.janosi {
-                    janosi[..len].fill(j);
-                }
+                let [force, mean, janosi] = shared;
+                Some(FactorLanes {
+                    force: &force[..len],
+                    mean: &mean[..len],
+                    janosi: k.janosi.map(|_| &janosi[..len]),
+                })
             }
-            FactorSource::Lanes(k) => {
-                force[..len].copy_from_slice(&k.force[range.clone()]);
-                mean[..len].copy_from_slice(&k.mean[range.clone()]);
-                if let Some(j) = k.janosi {
-                    janosi[..len].copy_from_slice(&j[range]);
-                }
-            }
+            FactorSource::Lanes(k) => Some(FactorLanes {
+                force: &k.force[range.clone()],
+                mean: &k.mean[range.clone()],
+                janosi: k.janosi.map(|j| &j[range]),
+            }),
         }
     }
 }
@@ -724,6 +728,7 @@ impl Kernel for RowsKernel<'_, '_> {
         let block = lanes.min(BLOCK);
         buffer.resize(SCRATCH * block, 0.0);
         let mut scratch = Scratch::new(&mut buffer, block);
+        scratch.share(&factors);
         let mut start = 0;
         while start < lanes {
             let range = start..(start + block).min(lanes);
@@ -747,8 +752,8 @@ impl Kernel for RowsKernel<'_, '_> {
                     &mut v[range.clone()]
                 }
             });
-            scratch.factors(&factors, range.clone());
-            scratch.rows(loading, &factors, c, rows, &mut finite[range.clone()]);
+            let block_factors = (&factors, range.clone());
+            scratch.rows(loading, block_factors, c, rows, &mut finite[range.clone()]);
             start = range.end;
         }
         out.scratch = buffer;
@@ -890,11 +895,16 @@ impl<'a> Scratch<'a> {
         exp_into::<FMA>(comp_arg, self.compaction);
     }
 
-    /// The kinematic factors of the lanes `range` (the block's), from `source`.
+    /// Fills the block's factor scratch with the loading's factors where they are the same
+    /// for every lane (once a batch: every block reads the same values).
     #[inline(always)]
-    fn factors(&mut self, source: &FactorSource<'_>, range: std::ops::Range<usize>) {
-        let [force, mean, janosi] = &mut self.factors;
-        source.fill(range, [force, mean, janosi]);
+    fn share(&mut self, source: &FactorSource<'_>) {
+        if let FactorSource::Shared(k) = source {
+            let [force, mean, janosi] = &mut self.factors;
+            force.fill(k.force);
+            mean.fill(k.mean);
+            janosi.fill(k.janosi.unwrap_or(0.0));
+        }
     }
 
     /// Writes the rows of the block's lanes into `rows` (each as long as the block, or
@@ -904,7 +914,7 @@ impl<'a> Scratch<'a> {
     fn rows(
         &mut self,
         loading: &Loading,
-        factors: &FactorSource<'_>,
+        (factors, range): (&FactorSource<'_>, std::ops::Range<usize>),
         c: &[f64],
         rows: [&mut [f64]; ROWS],
         finite: &mut [bool],
@@ -919,10 +929,8 @@ impl<'a> Scratch<'a> {
             cone_index: &self.cone_index[..len],
         };
         soil_rows(loading, &lanes, &mut rows);
-        if let (true, janosi) = factors.present() {
-            let [force, mean, j] = &self.factors;
-            let j = janosi.then(|| &j[..len]);
-            kinematic_rows(loading, [&force[..len], &mean[..len]], j, &mut rows);
+        if let Some(block) = factors.block(range, &self.factors) {
+            kinematic_rows(loading, block, &mut rows);
         }
         let finite = &mut finite[..len];
         lanes_finite(finite, &rows.each_ref().map(|row| &**row), self.sums);
@@ -983,12 +991,12 @@ fn soil_rows(loading: &Loading, lanes: &BlockLanes<'_>, rows: &mut [&mut [f64]; 
 /// The tractive rows from each lane's factors τ/τmax at i·x and its mean, and Janosi's
 /// from its factor where there is one, from the soil rows.
 #[inline(always)]
-fn kinematic_rows(
-    loading: &Loading,
-    [k_force, k_mean]: [&[f64]; 2],
-    k_janosi: Option<&[f64]>,
-    rows: &mut [&mut [f64]; ROWS],
-) {
+fn kinematic_rows(loading: &Loading, factors: FactorLanes<'_>, rows: &mut [&mut [f64]; ROWS]) {
+    let FactorLanes {
+        force: k_force,
+        mean: k_mean,
+        janosi: k_janosi,
+    } = factors;
     let w = loading.spec.weight;
     let [
         _,
