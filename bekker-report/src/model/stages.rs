@@ -280,6 +280,13 @@ impl Kinematics {
         k.map(|k| janosi_factor(slip * l / k))
     }
 
+    /// The largest of 1 and the factors' magnitudes (NaN where a factor is not finite): the
+    /// K of [`Pulls::bounded`].
+    #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
+    pub(crate) fn largest(&self) -> f64 {
+        self.largest
+    }
+
     /// The factors the batch kernel multiplies for the tractive and Janosi rows: those that
     /// [`Pulls`] multiplies, so that the kernel's pulls are the stages' to the bit.
     #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
@@ -807,12 +814,21 @@ impl Pulls {
         finite.then_some(pulls)
     }
 
+    /// Whether the pulls' bound alone settles that every row they give is finite, for `load`
+    /// with any kinematics whose [`Kinematics::largest`] is at most `largest` (a sweep's run of
+    /// configurations that share a load): false says nothing.
+    #[inline]
+    #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
+    pub(crate) fn bounded(load: &Load, largest: f64) -> bool {
+        largest * load.pull_bound < 1e300
+    }
+
     /// Whether every row the pulls give is finite, without keeping them (a sweep's tally).
     #[inline]
     #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
     pub(crate) fn all_finite(load: &Load, kinematics: &Kinematics) -> bool {
         // The bound settles nearly every configuration with one product (NaN fails it).
-        let bounded = kinematics.largest * load.pull_bound < 1e300;
+        let bounded = Pulls::bounded(load, kinematics.largest);
         debug_assert!(!bounded || Pulls::combine(load, kinematics).1);
         bounded || Pulls::combine(load, kinematics).1
     }

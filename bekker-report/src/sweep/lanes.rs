@@ -55,18 +55,9 @@ impl Batched {
     /// capacity does).
     pub(super) fn new(sweep: &Sweep, plan: &Plan) -> Option<Batched> {
         let axis = *plan.order.last()?;
-        let field = match sweep.axes[axis].path {
-            SweepPath::Soil(
-                field @ (SoilField::Cohesion
-                | SoilField::FrictionAngleDeg
-                | SoilField::Kc
-                | SoilField::Kphi
-                | SoilField::N),
-            ) => field,
-            _ => return None,
-        };
+        let field = Batched::field(sweep, axis)?;
         let scenario = &sweep.scenario;
-        lanes_suffice(&scenario.operating).then(|| Batched {
+        Some(Batched {
             axis,
             field,
             fields: SoilFields::new(scenario.units, &sweep.paths),
@@ -81,6 +72,22 @@ impl Batched {
             laid: None,
             rows: RowLanes::default(),
         })
+    }
+
+    /// The soil field that `axis` sets, when it is one the kernel reads and no row of the
+    /// load needs the soil beyond it: the axis can be batched as the innermost one.
+    pub(super) fn field(sweep: &Sweep, axis: usize) -> Option<SoilField> {
+        let field = match sweep.axes[axis].path {
+            SweepPath::Soil(
+                field @ (SoilField::Cohesion
+                | SoilField::FrictionAngleDeg
+                | SoilField::Kc
+                | SoilField::Kphi
+                | SoilField::N),
+            ) => field,
+            _ => return None,
+        };
+        lanes_suffice(&sweep.scenario.operating).then_some(field)
     }
 
     /// Fills the load slots of the innermost axis's values from `first` to its last, for one
@@ -185,11 +192,8 @@ impl Batched {
             // Every value's soil is valid: lane i is the segment's configuration i.
             for i in 0..length {
                 if accepted(i) {
-                    tally.count(
-                        rows.drawbar_pull[i],
-                        rows.dp_per_weight[i],
-                        combo + i as u64,
-                    );
+                    let (dp, dpw) = (rows.drawbar_pull[i], rows.dp_per_weight[i]);
+                    tally.count(dp, dpw, combo + i as u64, &plan.ranks);
                 } else {
                     tally.skipped += 1;
                 }
@@ -201,7 +205,8 @@ impl Batched {
             let j = (k - first) as u64;
             match lanes.next_if(|(_, slot)| **slot == k) {
                 Some((i, _)) if accepted(i) => {
-                    tally.count(rows.drawbar_pull[i], rows.dp_per_weight[i], combo + j);
+                    let (dp, dpw) = (rows.drawbar_pull[i], rows.dp_per_weight[i]);
+                    tally.count(dp, dpw, combo + j, &plan.ranks);
                 }
                 _ => tally.skipped += 1,
             }

@@ -30,6 +30,12 @@ impl<T: Clone> Stage<T> {
         self.filled = 0;
     }
 
+    /// The current generation: it moves exactly when every slot is forgotten.
+    #[inline]
+    pub(super) fn generation(&self) -> u64 {
+        self.generation
+    }
+
     /// Whether every slot holds a value of the current generation.
     #[inline]
     pub(super) fn complete(&self) -> bool {

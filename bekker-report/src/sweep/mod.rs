@@ -23,6 +23,7 @@ use crate::model::stages::{Geometry, Kinematics, Load, Pulls, RowSet, SoilContex
 use crate::model::{Compaction, Operating, Row, Rows, Scenario, UnitSystem};
 use crate::render::csv_field;
 
+mod cost;
 mod lanes;
 mod memo;
 mod walk;
@@ -303,12 +304,23 @@ impl Tally {
     };
 
     /// Counts an evaluated configuration, number `combo`, of drawbar pull `dp` and DP/W
-    /// `dpw` (combinations are counted in increasing order: the first of equal DP/W stays).
+    /// `dpw`.
     #[inline]
-    fn count(&mut self, dp: f64, dpw: f64, combo: u64) {
-        self.evaluated += 1;
-        self.go += u64::from(dp > 0.0);
-        if self.best.is_none_or(|(best, _)| dpw > best) {
+    fn count(&mut self, dp: f64, dpw: f64, combo: u64, ranks: &Ranks) {
+        self.count_run(dp, dpw, combo, 1, ranks);
+    }
+
+    /// Counts `length` evaluated configurations from number `combo` on, along the innermost
+    /// axis, all of drawbar pull `dp` and DP/W `dpw` (the first of them comes first in the
+    /// axes' order too: along any axis the order's rank grows).
+    #[inline]
+    fn count_run(&mut self, dp: f64, dpw: f64, combo: u64, length: u64, ranks: &Ranks) {
+        self.evaluated += length;
+        self.go += length * u64::from(dp > 0.0);
+        if self
+            .best
+            .is_none_or(|best| ranks.before((dpw, combo), best))
+        {
             self.best = Some((dpw, combo));
         }
     }
@@ -316,22 +328,24 @@ impl Tally {
     /// Counts configuration `combo` from its stages, or skips it when one is missing (the
     /// report refuses it) or a pull is not finite.
     #[inline]
-    fn combine(&mut self, load: Option<&Load>, kinematics: Option<&Kinematics>, combo: u64) {
+    fn combine(
+        &mut self,
+        load: Option<&Load>,
+        kinematics: Option<&Kinematics>,
+        combo: u64,
+        ranks: &Ranks,
+    ) {
         match (load, kinematics) {
             (Some(load), Some(kinematics)) if Pulls::all_finite(load, kinematics) => {
-                self.count(load.drawbar_pull(), load.dp_per_weight(), combo);
+                self.count(load.drawbar_pull(), load.dp_per_weight(), combo, ranks);
             }
             _ => self.skipped += 1,
         }
     }
 
-    fn merge(self, other: Tally) -> Tally {
+    fn merge(self, other: Tally, ranks: &Ranks) -> Tally {
         let best = match (self.best, other.best) {
-            (Some(a), Some(b)) => Some(if b.0 > a.0 || (b.0 == a.0 && b.1 < a.1) {
-                b
-            } else {
-                a
-            }),
+            (Some(a), Some(b)) => Some(if ranks.before(b, a) { b } else { a }),
             (a, b) => a.or(b),
         };
         Tally {
@@ -340,6 +354,49 @@ impl Tally {
             go: self.go + other.go,
             best,
         }
+    }
+}
+
+/// Where a combination, numbered in the iteration's order, stands in the axes' own order (the
+/// CSV's, the last axis fastest): of equal DP/W the best is the first in the axes' order,
+/// whatever order the iteration takes.
+#[derive(Debug, Clone, PartialEq)]
+struct Ranks {
+    /// Each iteration position's number of values, and the stride in the axes' order of the
+    /// axis at that position.
+    counts: Vec<u64>,
+    strides: Vec<u64>,
+}
+
+impl Ranks {
+    fn new(axes: &[Axis], order: &[usize]) -> Ranks {
+        // The axes' own strides: the last axis 1, each one before it the product of the
+        // counts after it (the product of all is below 2^63, `check_axes`).
+        let mut own = vec![1u64; axes.len()];
+        for a in (0..axes.len().saturating_sub(1)).rev() {
+            own[a] = own[a + 1] * u64::from(axes[a + 1].count);
+        }
+        Ranks {
+            counts: order.iter().map(|&a| u64::from(axes[a].count)).collect(),
+            strides: order.iter().map(|&a| own[a]).collect(),
+        }
+    }
+
+    /// The number of combination `combo` (in the iteration's order) in the axes' order.
+    fn rank(&self, mut combo: u64) -> u64 {
+        let mut rank = 0;
+        for (&count, &stride) in self.counts.iter().zip(&self.strides).rev() {
+            rank += combo % count * stride;
+            combo /= count;
+        }
+        rank
+    }
+
+    /// Whether `a` = (DP/W, combination) is better than `b`: a higher DP/W, or an equal one
+    /// first in the axes' order (the ranks are computed only for ties, which are rare).
+    #[inline]
+    fn before(&self, a: (f64, u64), b: (f64, u64)) -> bool {
+        a.0 > b.0 || (a.0 == b.0 && self.rank(a.1) < self.rank(b.1))
     }
 }
 
@@ -478,7 +535,10 @@ struct Plan {
     /// The innermost positions of the soil and of the operating axes.
     soil_last: Option<usize>,
     operating_last: Option<usize>,
+    /// The innermost position of the operating axes but the innermost axis.
+    operating_outer_last: Option<usize>,
     vehicles: Vec<VehiclePlan>,
+    ranks: Ranks,
 }
 
 /// One vehicle's stage values in one part of a sweep.
@@ -488,7 +548,15 @@ struct Kernel {
     geometry: Stage<Geometry>,
     kinematics: Stage<Kinematics>,
     load: Stage<Load>,
+    /// The largest pull factor of the kinematics along the last segment tallied as a run,
+    /// kept only where each of its configurations has kinematics (see `Walk::tally_run`), for
+    /// the kinematics' generation, the segment's operating points' and the segment's first
+    /// innermost value and length.
+    span: Option<(SpanKey, f64)>,
 }
+
+/// What a segment's largest pull factor depends on (see [`Kernel::span`]).
+type SpanKey = (u64, u64, usize, usize);
 
 impl Kernel {
     /// No slots for a vehicle that takes the report's own path.
@@ -505,6 +573,7 @@ impl Kernel {
             geometry: Stage::new(slots(&plan.geometry)),
             kinematics: Stage::new(slots(&plan.kinematics)),
             load: Stage::new(slots(&plan.load)),
+            span: None,
         }
     }
 
@@ -684,7 +753,10 @@ impl Sweep {
             part
         };
         let merge = |a: Vec<Tally>, b: Vec<Tally>| -> Vec<Tally> {
-            a.into_iter().zip(b).map(|(a, b)| a.merge(b)).collect()
+            a.into_iter()
+                .zip(b)
+                .map(|(a, b)| a.merge(b, &plan.ranks))
+                .collect()
         };
         let Some(csv) = csv.as_mut() else {
             // Without lines nothing needs to go out in order: every chunk in one parallel
@@ -760,16 +832,6 @@ impl Sweep {
         index
     }
 
-    /// The iteration order: the axes' own when their lines are written (the CSV follows the
-    /// user's order, the last axis fastest), else the cheapest to change innermost.
-    fn order(&self, lines: bool) -> Vec<usize> {
-        let mut order: Vec<usize> = (0..self.axes.len()).collect();
-        if !lines {
-            order.sort_by_key(|&a| std::cmp::Reverse(change_cost(&self.axes[a].path)));
-        }
-        order
-    }
-
     /// The plan of an iteration in `order`.
     fn plan(&self, order: Vec<usize>) -> Plan {
         let axes = order.len();
@@ -839,9 +901,15 @@ impl Sweep {
                 }
             })
             .collect();
+        let operating = |path: &SweepPath| matches!(path, SweepPath::Operating(_));
         Plan {
             soil_last: last(&|path| matches!(path, SweepPath::Soil(_))),
-            operating_last: last(&|path| matches!(path, SweepPath::Operating(_))),
+            operating_last: last(&operating),
+            operating_outer_last: (0..axes)
+                .filter(|&a| operating(&self.axes[a].path) && position[a] + 1 < axes)
+                .map(|a| position[a])
+                .max(),
+            ranks: Ranks::new(&self.axes, &order),
             order,
             position,
             inner_count,
@@ -882,6 +950,7 @@ impl Sweep {
             geometry,
             kinematics,
             load,
+            ..
         } = kernel;
         let load = load.get(plan.load.slot(inner), || {
             if !self.apply(now, values, sweep) {
@@ -1081,6 +1150,19 @@ diameter = 20
             .unwrap()
     }
 
+    /// The order of `axes` axes numbered `pick` (modulo their number of orders): each axis in
+    /// turn taken from those left by the digits of `pick` in the factorial base.
+    fn shuffled(axes: usize, mut pick: u64) -> Vec<usize> {
+        let mut left: Vec<usize> = (0..axes).collect();
+        let mut order = Vec::new();
+        while !left.is_empty() {
+            let i = (pick % left.len() as u64) as usize;
+            pick /= left.len() as u64;
+            order.push(left.remove(i));
+        }
+        order
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig {
             cases: 200,
@@ -1095,7 +1177,7 @@ diameter = 20
         #[test]
         fn the_staged_path_is_the_reports_own(
             axes in axes(), janosi in any::<bool>(), split in 0.0f64..1.0, staged_only in any::<bool>(),
-            tabulated in any::<bool>(),
+            tabulated in any::<bool>(), shuffle in any::<u64>(),
         ) {
             // Without the rover (the report's own path) every vehicle is staged, and an
             // innermost soil axis the batch kernel reads is tallied a segment at a time. The
@@ -1123,10 +1205,18 @@ diameter = 20
                 let (whole, whole_text) = sweep.run_range(0..sweep.combinations, lines, &plan);
                 let (head, head_text) = sweep.run_range(0..cut, lines, &plan);
                 let (tail, tail_text) = sweep.run_range(cut..sweep.combinations, lines, &plan);
-                let merged: Vec<Tally> = head.into_iter().zip(tail).map(|(h, t)| h.merge(t)).collect();
+                let merged: Vec<Tally> = head.into_iter().zip(tail).map(|(h, t)| h.merge(t, &plan.ranks)).collect();
                 prop_assert_eq!(merged, whole);
                 prop_assert_eq!(head_text + &tail_text, whole_text);
             }
+            // Any order of the iteration (the planner's choice is one of them) gives the
+            // reference's tallies.
+            let plan = sweep.plan(shuffled(sweep.axes.len(), shuffle));
+            let all = 0..sweep.combinations;
+            prop_assert_eq!(
+                sweep.run_range(all.clone(), false, &plan),
+                reference.run_range(all, false, &plan)
+            );
         }
     }
 
@@ -1210,7 +1300,54 @@ diameter = 20
             };
             assert_eq!(summary(&sweep), summary(&reference), "{weights}");
             assert_eq!(csv(&sweep), csv(&reference), "{weights}");
+            // Every order: with the slip innermost a segment shares one load, and its
+            // configurations count as one run only where the pulls' bound settles them.
+            for pick in 0..6 {
+                let plan = sweep.plan(shuffled(3, pick));
+                let all = 0..sweep.combinations;
+                let tallies = sweep.run_range(all.clone(), false, &plan);
+                assert_eq!(tallies, reference.run_range(all, false, &plan), "{weights}");
+            }
         }
+    }
+
+    #[test]
+    fn a_run_of_one_load_counts_only_where_its_pulls_are_finite() {
+        // Weights near the largest double on a stiff soil: the load's rows are finite, but
+        // under the tabulated peak τ/τmax exceeds 1 near S_m, so that some slips' tractive
+        // force overflows. With the slip innermost a segment shares one load and is counted
+        // as one run only where the pulls' bound settles it; the others must be skipped
+        // exactly as the report skips them.
+        let mut scenario = scenario(false);
+        scenario.vehicles.retain(|v| v.name() == "bare");
+        scenario.operating = scenario
+            .operating
+            .with_peak_rule(bekker_shear::PeakRule::Tabulated { step: 0.1 })
+            .with_x(12.6724)
+            .unwrap();
+        let axes: Vec<Axis> = [
+            "vehicle.weight=1.03784e308..1.03789e308:30",
+            "soil.kphi=1e306..1e307:3",
+            "soil.friction_angle_deg=60..60:1",
+            "operating.slip=0..1:41",
+        ]
+        .into_iter()
+        .map(|a| Axis::parse(a).unwrap())
+        .collect();
+        let sweep = Sweep::new(scenario, axes, false).unwrap();
+        let reference = Sweep {
+            staged: false,
+            ..sweep.clone()
+        };
+        let plan = sweep.plan(vec![0, 1, 2, 3]);
+        let all = 0..sweep.combinations;
+        let (tallies, _) = sweep.run_range(all.clone(), false, &plan);
+        assert_eq!(tallies, reference.run_range(all, false, &plan).0);
+        // Both kinds are there: runs that count and configurations that overflow.
+        assert!(
+            tallies[0].evaluated > 0 && tallies[0].skipped > 0,
+            "{tallies:?}"
+        );
     }
 
     #[test]
@@ -1220,14 +1357,51 @@ diameter = 20
             Axis::parse("operating.slip=0.1..0.3:2").unwrap(),
         ];
         let sweep = Sweep::new(scenario(true), axes, false).unwrap();
-        let plan = sweep.plan(sweep.order(false));
-        assert_eq!(plan.order, [1, 0]);
+        // The weight innermost (the planner puts the slip there: see the next test).
+        let plan = sweep.plan(vec![1, 0]);
         assert!(!plan.vehicles[0].load.inner);
         let reference = Sweep {
             staged: false,
             ..sweep.clone()
         };
+        let all = 0..sweep.combinations;
+        let tallies = sweep.run_range(all.clone(), false, &plan);
+        assert_eq!(tallies, reference.run_range(all, false, &plan));
         assert_eq!(summary(&sweep), summary(&reference));
+    }
+
+    #[test]
+    fn the_order_puts_innermost_what_saves_most_work() {
+        // Workload W (`docs/bench/pairs.py`): the slip moves only the kinematics, so with it
+        // innermost a segment is one run of equal DP/W, and the weight and length outside
+        // kφ keep the vehicle's terms for every kφ (in the order by the cost of a change,
+        // kφ outermost and the weight innermost, the terms were computed for every load).
+        let axes: Vec<Axis> = [
+            "vehicle.weight=200..2000:100",
+            "operating.slip=0.01..1:100",
+            "soil.kphi=0.5..10:100",
+            "vehicle.length=10..30:10",
+        ]
+        .into_iter()
+        .map(|a| Axis::parse(a).unwrap())
+        .collect();
+        let mut scenario = scenario(false);
+        scenario.vehicles.retain(|v| v.name() != "rover");
+        let sweep = Sweep::new(scenario.clone(), axes, false).unwrap();
+        assert_eq!(sweep.order(false), [3, 0, 2, 1]);
+        assert_eq!(sweep.order(true), [0, 1, 2, 3]);
+        // The soil-axis sweep: one batch of the kernel along kφ or kc (not along n, whose
+        // lanes each need their cone terms).
+        let axes: Vec<Axis> = [
+            "soil.kphi=0.5..10:100",
+            "soil.kc=1..40:100",
+            "soil.n=0.5..1.5:50",
+        ]
+        .into_iter()
+        .map(|a| Axis::parse(a).unwrap())
+        .collect();
+        let sweep = Sweep::new(scenario, axes, false).unwrap();
+        assert!(matches!(sweep.order(false).last(), Some(0 | 1)));
     }
 
     #[test]

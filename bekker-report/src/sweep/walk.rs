@@ -10,6 +10,8 @@ use bekker_soil::{SoilParams, WongReece};
 use super::lanes::{Batched, Step};
 use super::{Current, Kernel, Plan, SoilKey, Sweep, Tally};
 use crate::inputs::{self, SoilFields, SweepPath};
+#[cfg(doc)]
+use crate::model::stages::Kinematics;
 use crate::model::stages::{Pulls, SoilContext, closed_form_rows, vehicle_rows};
 use crate::model::{Operating, Row, Rows};
 
@@ -84,8 +86,12 @@ pub(super) struct Walk<'s> {
     values: Vec<f64>,
     soil: SoilState,
     operating: Option<Operating>,
-    /// The operating points along a segment of an innermost operating axis.
+    /// The operating points along a segment of an innermost operating axis, and the first
+    /// innermost value and length of the segment they were computed for.
     operatings: Vec<Option<Operating>>,
+    operatings_key: Option<(usize, usize)>,
+    /// Moves whenever the operating points (`operating` or `operatings`) are computed afresh.
+    operatings_generation: u64,
     kernels: Vec<Kernel>,
     current: Vec<Current>,
     tallies: Vec<Tally>,
@@ -141,6 +147,8 @@ impl<'s> Walk<'s> {
             },
             operating: Some(scenario.operating),
             operatings: Vec::new(),
+            operatings_key: None,
+            operatings_generation: 0,
             kernels: plan
                 .vehicles
                 .iter()
@@ -193,6 +201,7 @@ impl<'s> Walk<'s> {
                 &sweep.paths,
                 &self.values,
             );
+            self.operatings_generation += 1;
         }
         let inner = self.inner;
         let first = inner.axis.map_or(0, |a| self.index[a] as usize);
@@ -203,7 +212,7 @@ impl<'s> Walk<'s> {
             1
         };
         if inner.operating {
-            self.segment_operatings(first, length);
+            self.segment_operatings(first, length, from);
         }
         Segment {
             combo,
@@ -213,11 +222,21 @@ impl<'s> Walk<'s> {
         }
     }
 
-    /// The operating points along a segment of an innermost operating axis.
-    fn segment_operatings(&mut self, first: usize, length: usize) {
+    /// The operating points along a segment of an innermost operating axis (those of the last
+    /// segment, unless it ran through other values or an outer operating axis moved).
+    fn segment_operatings(&mut self, first: usize, length: usize, from: usize) {
         let Some(a) = self.inner.axis else {
             return;
         };
+        let moved = self
+            .plan
+            .operating_outer_last
+            .is_some_and(|last| last >= from);
+        if !moved && self.operatings_key == Some((first, length)) {
+            return;
+        }
+        self.operatings_key = Some((first, length));
+        self.operatings_generation += 1;
         let scenario = &self.sweep.scenario;
         self.operatings.clear();
         for k in first..first + length {
@@ -313,7 +332,8 @@ impl<'s> Walk<'s> {
         self.kernels[v].advance(&self.plan.vehicles[v], &mut self.current[v], step);
         match self.evaluate(v, j, k) {
             Some((dp, dpw)) => {
-                self.tallies[v].count(dp, dpw, segment.combo + j as u64);
+                let ranks = &self.plan.ranks;
+                self.tallies[v].count(dp, dpw, segment.combo + j as u64, ranks);
                 if self.lines {
                     let name = self.sweep.scenario.vehicles[v].name();
                     let units = self.sweep.scenario.units;
@@ -394,10 +414,8 @@ impl<'s> Walk<'s> {
         // the loads' slots are the segment's when the innermost does.
         let fixed = !(vehicle_plan.kinematics.inner || self.inner.operating);
         let kernel = &self.kernels[v];
-        let complete = fixed
-            && vehicle_plan.load.inner
-            && kernel.load.complete()
-            && kernel.kinematics.filled(0);
+        // With every slot of both stages filled, the first pass has nothing to do.
+        let complete = kernel.load.complete() && kernel.kinematics.complete();
         if !complete {
             self.fill_steady(v, segment);
         }
@@ -449,6 +467,9 @@ impl<'s> Walk<'s> {
     /// slots, which the first pass filled unless the operating point (the same along the
     /// segment) is invalid; the loop then skips them all.
     fn combine_steady(&mut self, v: usize, segment: Segment, fixed: bool) {
+        if !self.plan.vehicles[v].load.inner && self.tally_run(v, segment) {
+            return;
+        }
         let Segment {
             combo,
             first,
@@ -473,7 +494,7 @@ impl<'s> Walk<'s> {
             let kinematics = kernel.kinematics.value(0);
             let loads = kernel.load.values(first + 1..first + length);
             for (j, load) in (1..).zip(loads) {
-                tally.combine(load, kinematics, combo + j as u64);
+                tally.combine(load, kinematics, combo + j as u64, &plan.ranks);
             }
             return;
         }
@@ -485,8 +506,75 @@ impl<'s> Walk<'s> {
                 true => kernel.kinematics.value(kinematics_plan.slot(k)),
             };
             let load = kernel.load.value(load_plan.slot(k));
-            tally.combine(load, kinematics, combo + j as u64);
+            tally.combine(load, kinematics, combo + j as u64, &plan.ranks);
         }
+    }
+
+    /// Tallies the segment's configurations after its first as one run, where the innermost
+    /// axis moves the kinematics alone: they share the load, so one DP/W, and count exactly
+    /// when each has kinematics and the pulls' bound settles them all (false, nothing
+    /// tallied, otherwise: the loop then takes them one by one).
+    fn tally_run(&mut self, v: usize, segment: Segment) -> bool {
+        let rest = (segment.length - 1) as u64;
+        // An empty slot: no configuration of the segment needed the load (every operating
+        // point is invalid); a refused load refuses them all.
+        if self.kernels[v].load.value(0).is_none() {
+            self.tallies[v].skipped += rest;
+            return true;
+        }
+        let Some(largest) = self.span_largest(v, segment) else {
+            return false;
+        };
+        let Some(load) = self.kernels[v].load.value(0) else {
+            return false;
+        };
+        if !Pulls::bounded(load, largest) {
+            return false;
+        }
+        let (dp, dpw) = (load.drawbar_pull(), load.dp_per_weight());
+        let (combo, ranks) = (segment.combo + 1, &self.plan.ranks);
+        self.tallies[v].count_run(dp, dpw, combo, rest, ranks);
+        true
+    }
+
+    /// The largest [`Kinematics::largest`] over the segment's configurations after its first,
+    /// `None` where one of them has no kinematics (an invalid operating point, kinematics
+    /// refused or not computed). Kept while the kinematics and the operating points stay:
+    /// only a `Some` (slots are filled, never emptied, within a generation).
+    fn span_largest(&mut self, v: usize, segment: Segment) -> Option<f64> {
+        let Segment { first, length, .. } = segment;
+        let slots = self.plan.vehicles[v].kinematics;
+        let Walk {
+            kernels,
+            inner,
+            operatings,
+            operating,
+            operatings_generation,
+            ..
+        } = self;
+        let kernel = &mut kernels[v];
+        let key = (
+            kernel.kinematics.generation(),
+            *operatings_generation,
+            first,
+            length,
+        );
+        if let Some((k, largest)) = kernel.span
+            && k == key
+        {
+            return Some(largest);
+        }
+        let mut largest = 1.0_f64;
+        for j in 1..length {
+            operating_of(inner.operating, operatings, operating, j)?;
+            let factor = kernel.kinematics.value(slots.slot(first + j))?.largest();
+            // A NaN (a factor that is not finite) stays, to fail the bound (`max` drops it).
+            if factor > largest || factor.is_nan() {
+                largest = factor;
+            }
+        }
+        kernel.span = Some((key, largest));
+        Some(largest)
     }
 
     /// Advances the odometer past the segment, the iteration order's last axis fastest, and
