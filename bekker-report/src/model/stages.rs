@@ -381,6 +381,9 @@ impl VehicleTerms {
             .all(|v| v.is_finite())
             .then_some(Acceptance {
                 vci: wes.map(|w| [w.vci1, w.vci50]),
+                area: loading.contact_area(),
+                losses: loading.losses(),
+                weight: loading.spec().weight,
             })
     }
 
@@ -441,6 +444,10 @@ impl VehicleTerms {
 pub(crate) struct Acceptance {
     /// VCI1 and VCI50, psi, when the vehicle has WES data.
     vci: Option<[f64; 2]>,
+    /// The contact area (in²), the losses (lb) and the weight (lb) of a lane's pulls' bound.
+    area: f64,
+    losses: f64,
+    weight: f64,
 }
 
 #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
@@ -453,6 +460,19 @@ impl Acceptance {
         let [a, b] = self.vci.unwrap_or([0.0; 2]);
         let cone = rows.cone_index[i];
         rows.finite[i] & ((cone - a) * 0.0 + (cone - b) * 0.0 == 0.0)
+    }
+
+    /// The pulls' bound of lane `i`'s load: the one [`Load::from_lane`] gives it, for
+    /// [`Pulls::within`].
+    #[inline]
+    pub(crate) fn pull_bound(&self, rows: &RowLanes, i: usize) -> f64 {
+        pull_bound(
+            (rows.soil_strength[i], self.area),
+            rows.thrust_total[i],
+            rows.compaction_resistance[i],
+            self.losses,
+            self.weight,
+        )
     }
 
     /// CI − VCI1 and CI − VCI50 at a cone index CI (psi), as [`Load::cone_index_margins`]
@@ -488,6 +508,26 @@ pub(crate) fn load_lanes(
         .and_then(|l| l.with_kinematics(kinematics.map(Kinematics::factors)).ok());
     loading
         .is_some_and(|loading| bekker_batch::evaluate(Isa::best(), &loading, soils, rows).is_ok())
+}
+
+/// The bound B of a load's pulls (see [`Load::pull_bound`]) from its soil strength τmax
+/// (psi) and contact area A (in²), its thrust H, compaction resistance Rc, losses and
+/// weight W (lb).
+#[inline]
+fn pull_bound(
+    (strength, area): (f64, f64),
+    thrust: f64,
+    resistance: f64,
+    losses: f64,
+    weight: f64,
+) -> f64 {
+    // With factors f, m, j at most K ≥ 1: |τmax·f|, |τmax·m| ≤ K·|τmax|·max(|A|, 1);
+    // |τmax·f·A − Rc − losses| ≤ K·(|τmax|·max(|A|, 1) + |Rc| + |losses|), and over W at
+    // most that over min(W, 1); |H·j| and |H·j − Rc − losses| ≤ K·(|H| + |Rc| + |losses|).
+    // So every pull is at most K·B in magnitude, and rounding cannot carry a value below
+    // 1e300 past f64::MAX.
+    ((strength.abs() * area.abs().max(1.0)).max(thrust.abs()) + resistance.abs() + losses.abs())
+        / weight.min(1.0)
 }
 
 /// The overflow error of the first of a lane's load rows that is not finite, in the order
@@ -601,16 +641,14 @@ impl Load {
         let (grade, internal) = (loading.grade_resistance(), loading.internal_resistance());
         let losses = loading.losses();
         let bearing = bearing(sinkage)?;
-        // With factors f, m, j at most K ≥ 1: |τmax·f|, |τmax·m| ≤ K·|τmax|·max(|A|, 1);
-        // |τmax·f·A − Rc − losses| ≤ K·(|τmax|·max(|A|, 1) + |Rc| + |losses|), and over W
-        // at most that over min(W, 1); |H·j| and |H·j − Rc − losses| ≤ K·(|H| + |Rc| +
-        // |losses|). So every pull is at most K·B in magnitude, and rounding cannot carry a
-        // value below 1e300 past f64::MAX.
         let strength = lane.soil_strength;
-        let pull_bound = ((strength.abs() * area.abs().max(1.0)).max(lane.thrust_total.abs())
-            + resistance.abs()
-            + losses.abs())
-            / weight.min(1.0);
+        let pull_bound = pull_bound(
+            (strength, area),
+            lane.thrust_total,
+            resistance,
+            losses,
+            weight,
+        );
         let load = Load {
             weight,
             soil_weight: loading.soil_weight(),
@@ -820,7 +858,14 @@ impl Pulls {
     #[inline]
     #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
     pub(crate) fn bounded(load: &Load, largest: f64) -> bool {
-        largest * load.pull_bound < 1e300
+        Pulls::within(load.pull_bound, largest)
+    }
+
+    /// [`Pulls::bounded`] for a load of pulls' bound `bound` (a lane's, [`Acceptance::pull_bound`]).
+    #[inline]
+    #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
+    pub(crate) fn within(bound: f64, largest: f64) -> bool {
+        largest * bound < 1e300
     }
 
     /// Whether every row the pulls give is finite, without keeping them (a sweep's tally).

@@ -104,6 +104,9 @@ impl Sweep {
             let generations = stage.last.map_or(1.0, |last| steps[last]);
             generations * stage.slots(plan.inner_count) as f64
         };
+        if let Some(axis) = Batched::block_axis(self, plan) {
+            return self.block_work(plan, &evaluations, axis);
+        }
         let vehicle = |v: &VehiclePlan| {
             if !v.staged {
                 // The report's own code, whatever the order.
@@ -112,12 +115,7 @@ impl Sweep {
             let stages =
                 evaluations(&v.terms) * work::TERMS + evaluations(&v.kinematics) * work::KINEMATICS;
             if let Some(field) = batched {
-                let n = if field == SoilField::N {
-                    work::LANE_N
-                } else {
-                    0.0
-                };
-                return stages + combinations * (work::LANE + n);
+                return stages + combinations * lane_work(field);
             }
             let stages = stages
                 + evaluations(&v.geometry) * work::GEOMETRY
@@ -139,6 +137,32 @@ impl Sweep {
             + segments * work::SEGMENT
             + soil * work::SOIL
     }
+}
+
+impl Sweep {
+    /// [`Sweep::work`] of a plan that runs blocks along `axis` (see
+    /// `Batched::tally_block`): a lane and a run per soil value of a block.
+    fn block_work(&self, plan: &Plan, evaluations: &dyn Fn(&StagePlan) -> f64, axis: usize) -> f64 {
+        let lanes = self.combinations as f64 / plan.inner_count as f64;
+        let blocks = lanes / f64::from(self.axes[axis].count);
+        let lane = Batched::field(self, axis).map_or(work::LANE, lane_work);
+        let vehicle = |v: &VehiclePlan| {
+            evaluations(&v.terms) * work::TERMS
+                + evaluations(&v.kinematics) * work::KINEMATICS
+                + lanes * (lane + work::RUN)
+        };
+        plan.vehicles.iter().map(vehicle).sum::<f64>() + blocks * (work::SEGMENT + work::SOIL)
+    }
+}
+
+/// The work of a lane of the kernel along a soil `field`.
+fn lane_work(field: SoilField) -> f64 {
+    work::LANE
+        + if field == SoilField::N {
+            work::LANE_N
+        } else {
+            0.0
+        }
 }
 
 /// Every order of `order[from..]` after `order[..from]`, appended to `all`.

@@ -9,9 +9,11 @@ use bekker_batch::{RowLanes, SoilLanes};
 use bekker_soil::SoilParams;
 
 use super::{Current, Kernel, Plan, Sweep, Tally, VehiclePlan};
-use crate::inputs::{SoilField, SoilFields, SweepPath};
+use bekker_vehicle::Vehicle;
+
+use crate::inputs::{OperatingField, SoilField, SoilFields, SweepPath};
 use crate::model::stages::{
-    Geometry, Kinematics, Load, SoilContext, VehicleTerms, lanes_suffice, load_lanes,
+    Geometry, Kinematics, Load, Pulls, SoilContext, VehicleTerms, lanes_suffice, load_lanes,
 };
 use crate::model::{Operating, UnitSystem};
 
@@ -54,7 +56,12 @@ impl Batched {
     /// kernel reads and no row of the load needs the soil beyond it (Terzaghi's bearing
     /// capacity does).
     pub(super) fn new(sweep: &Sweep, plan: &Plan) -> Option<Batched> {
-        let axis = *plan.order.last()?;
+        Batched::along(sweep, *plan.order.last()?)
+    }
+
+    /// The batch along `axis`, when it is a soil value the kernel reads (see
+    /// [`Batched::field`]).
+    pub(super) fn along(sweep: &Sweep, axis: usize) -> Option<Batched> {
         let field = Batched::field(sweep, axis)?;
         let scenario = &sweep.scenario;
         Some(Batched {
@@ -90,6 +97,22 @@ impl Batched {
         lanes_suffice(&sweep.scenario.operating).then_some(field)
     }
 
+    /// The axis of a block (see [`Batched::tally_block`]) in `plan`'s order: the next to
+    /// innermost, when it is a soil value the kernel reads, the innermost moves only the
+    /// kinematics (the slip or x) and every vehicle is staged with a kinematics slot for
+    /// each innermost value.
+    pub(super) fn block_axis(sweep: &Sweep, plan: &Plan) -> Option<usize> {
+        let [.., axis, inner] = plan.order[..] else {
+            return None;
+        };
+        let kinematic = matches!(
+            sweep.axes[inner].path,
+            SweepPath::Operating(OperatingField::Slip | OperatingField::X)
+        );
+        let staged = plan.vehicles.iter().all(|v| v.staged && v.kinematics.inner);
+        (kinematic && staged && Batched::field(sweep, axis).is_some()).then_some(axis)
+    }
+
     /// Fills the load slots of the innermost axis's values from `first` to its last, for one
     /// staged vehicle whose load keeps a slot per value, when the slot of `first` is empty
     /// (the stage has just been invalidated). A value whose soil is invalid is left empty:
@@ -122,18 +145,102 @@ impl Batched {
         if !self.evaluate(context, terms, None) {
             return;
         }
-        let no_bearing = |_| Ok(None);
         for (i, &slot) in self.slots.iter().enumerate() {
-            let value = self
-                .rows
-                .lane(i)
-                .filter(|lane| lane.finite)
-                .and_then(|lane| {
-                    let geometry = Geometry::of(self.kc[i], self.kphi[i], &now.vehicle).ok()?;
-                    let cone = Ok(lane.cone_index);
-                    Load::from_lane(&cone, &now.vehicle, &geometry, terms, &lane, &no_bearing).ok()
-                });
+            let value = self.load(i, &now.vehicle, terms);
             load.get(slot, || value);
+        }
+    }
+
+    /// The load of lane `i` of the last batch, as the report builds it (None where it is
+    /// refused).
+    fn load(&self, i: usize, vehicle: &Vehicle, terms: &VehicleTerms) -> Option<Load> {
+        let no_bearing = |_| Ok(None);
+        let lane = self.rows.lane(i).filter(|lane| lane.finite)?;
+        let geometry = Geometry::of(self.kc[i], self.kphi[i], vehicle).ok()?;
+        let cone = Ok(lane.cone_index);
+        Load::from_lane(&cone, vehicle, &geometry, terms, &lane, &no_bearing).ok()
+    }
+
+    /// Tallies one staged vehicle over a block of configurations (from `combo`): every value
+    /// of this batch's axis, the next to innermost, times every value of the innermost axis,
+    /// which moves only the kinematics (`operatings`: its operating points). One batch gives
+    /// every soil's load rows (the block's soil is `context`, the first value's); a soil's
+    /// configurations share its load, so one DP/W, and count as one run where each has
+    /// kinematics and the pulls' bound settles them all, else one by one from its load as
+    /// the report builds it.
+    pub(super) fn tally_block(
+        &mut self,
+        sweep: &Sweep,
+        step: Step<'_>,
+        operatings: &[Option<Operating>],
+        (tally, combo): (&mut Tally, u64),
+    ) {
+        let Step {
+            context,
+            vehicle_plan,
+            kernel,
+            now,
+            values,
+            plan,
+            ..
+        } = step;
+        let (count, inner) = (sweep.tables[self.axis].len(), operatings.len());
+        let skip_all = |tally: &mut Tally| tally.skipped += (count * inner) as u64;
+        // The vehicle's terms read the slope, not the slip or x: any valid point will do.
+        let Some(operating) = operatings.iter().flatten().next() else {
+            return skip_all(tally);
+        };
+        if !sweep.apply(now, values, plan) {
+            return skip_all(tally);
+        }
+        let vehicle = &now.vehicle;
+        let Kernel {
+            terms, kinematics, ..
+        } = kernel;
+        let Some(terms) = terms.get(vehicle_plan.terms.slot(0), || {
+            Some(VehicleTerms::new(operating, vehicle))
+        }) else {
+            return skip_all(tally);
+        };
+        let kinematics_plan = vehicle_plan.kinematics;
+        // The largest factor over the innermost values, None where one has no kinematics.
+        let mut largest = Some(1.0_f64);
+        for (k, operating) in operatings.iter().enumerate() {
+            let factor = operating.and_then(|operating| {
+                let slot = kinematics_plan.slot(k);
+                let value =
+                    kinematics.get(slot, || Kinematics::new(context, &operating, vehicle).ok());
+                value.map(Kinematics::largest)
+            });
+            largest = largest
+                .zip(factor)
+                .map(|(m, f)| if f > m || f.is_nan() { f } else { m });
+        }
+        self.lay_out(sweep, values, (0, count), Some(combo));
+        let acceptance = terms.acceptance();
+        let (Some(acceptance), true) = (acceptance, self.evaluate(context, terms, None)) else {
+            return skip_all(tally);
+        };
+        let mut lanes = self.slots.iter().enumerate().peekable();
+        for s in 0..count {
+            let first = combo + (s * inner) as u64;
+            let lane = lanes.next_if(|(_, slot)| **slot == s).map(|(i, _)| i);
+            let Some(i) = lane.filter(|&i| acceptance.accepts(&self.rows, i)) else {
+                tally.skipped += inner as u64;
+                continue;
+            };
+            let bound = acceptance.pull_bound(&self.rows, i);
+            if largest.is_some_and(|largest| Pulls::within(bound, largest)) {
+                let (dp, dpw) = (self.rows.drawbar_pull[i], self.rows.dp_per_weight[i]);
+                tally.count_run(dp, dpw, first, inner as u64, &plan.ranks);
+                continue;
+            }
+            let load = self.load(i, vehicle, terms);
+            for (k, operating) in operatings.iter().enumerate() {
+                let slot = kinematics_plan.slot(k);
+                let kinematics = operating.and_then(|_| kinematics.value(slot));
+                tally.combine(load.as_ref(), kinematics, first + k as u64, &plan.ranks);
+            }
         }
     }
 

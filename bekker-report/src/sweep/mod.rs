@@ -1339,15 +1339,66 @@ diameter = 20
             staged: false,
             ..sweep.clone()
         };
-        let plan = sweep.plan(vec![0, 1, 2, 3]);
-        let all = 0..sweep.combinations;
-        let (tallies, _) = sweep.run_range(all.clone(), false, &plan);
-        assert_eq!(tallies, reference.run_range(all, false, &plan).0);
-        // Both kinds are there: runs that count and configurations that overflow.
-        assert!(
-            tallies[0].evaluated > 0 && tallies[0].skipped > 0,
-            "{tallies:?}"
-        );
+        // Every order: with the slip innermost and the weight or φ next a run of a segment,
+        // with kφ next a block of the kernel's lanes (`lanes::Batched::tally_block`).
+        let mut blocks = 0;
+        for pick in 0..24 {
+            let plan = sweep.plan(shuffled(4, pick));
+            blocks += usize::from(lanes::Batched::block_axis(&sweep, &plan).is_some());
+            let all = 0..sweep.combinations;
+            let (tallies, _) = sweep.run_range(all.clone(), false, &plan);
+            assert_eq!(tallies, reference.run_range(all, false, &plan).0);
+            // Both kinds are there: runs that count and configurations that overflow.
+            let tally = tallies[0];
+            assert!(tally.evaluated > 0 && tally.skipped > 0, "{tally:?}");
+        }
+        assert!(blocks > 0);
+    }
+
+    #[test]
+    fn blocks_of_a_soil_axis_and_the_slip_are_the_reports_own() {
+        // Invalid values on every axis (a negative weight, kφ below 0 after a valid first
+        // value, slips outside [0, 1] or not), with and without Janosi's K: in every order the
+        // tallies are the report's, and some orders run blocks along a soil axis, where the
+        // best DP/W lies in a block's run.
+        for (janosi, slips) in [(false, "-0.1..1.1:7"), (true, "0..1:7"), (false, "0..1:7")] {
+            let mut scenario = scenario(janosi);
+            scenario.vehicles.retain(|v| v.name() != "rover");
+            let slip = format!("operating.slip={slips}");
+            let axes: Vec<Axis> = [
+                "vehicle.weight=-100..2000:4",
+                "soil.kphi=10..-1:5",
+                &slip,
+                "soil.kc=0..40:3",
+            ]
+            .into_iter()
+            .map(|a| Axis::parse(a).unwrap())
+            .collect();
+            let sweep = Sweep::new(scenario, axes, false).unwrap();
+            let reference = Sweep {
+                staged: false,
+                ..sweep.clone()
+            };
+            let mut blocks = 0;
+            for pick in 0..24 {
+                let plan = sweep.plan(shuffled(4, pick));
+                blocks += usize::from(lanes::Batched::block_axis(&sweep, &plan).is_some());
+                let all = 0..sweep.combinations;
+                let (tallies, _) = sweep.run_range(all.clone(), false, &plan);
+                assert_eq!(tallies, reference.run_range(all, false, &plan).0, "{pick}");
+                // A part that starts inside a block walks it segment by segment.
+                let (head, _) = sweep.run_range(0..50, false, &plan);
+                let (tail, _) = sweep.run_range(50..sweep.combinations, false, &plan);
+                let merged: Vec<Tally> = head
+                    .into_iter()
+                    .zip(tail)
+                    .map(|(h, t)| h.merge(t, &plan.ranks))
+                    .collect();
+                assert_eq!(merged, tallies, "{pick}");
+            }
+            assert_eq!(blocks, 4);
+            assert_eq!(summary(&sweep), summary(&reference));
+        }
     }
 
     #[test]

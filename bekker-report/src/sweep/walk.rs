@@ -98,6 +98,9 @@ pub(super) struct Walk<'s> {
     rows: Rows,
     text: String,
     batched: Option<Batched>,
+    /// The batch along the next to innermost axis, where the walk runs blocks of the two
+    /// innermost axes (see [`Batched::tally_block`]).
+    block: Option<Batched>,
 }
 
 /// Where a segment stands: its first configuration's number, and the innermost axis's values
@@ -167,6 +170,9 @@ impl<'s> Walk<'s> {
             rows: Rows::default(),
             text: String::new(),
             batched,
+            block: Batched::block_axis(sweep, plan)
+                .filter(|_| !lines)
+                .and_then(|axis| Batched::along(sweep, axis)),
         }
     }
 
@@ -177,6 +183,11 @@ impl<'s> Walk<'s> {
         let mut from = 0;
         let mut combo = range.start;
         while combo < range.end {
+            if let Some(length) = self.run_block(combo, range.end, from) {
+                from = self.advance_block(combo);
+                combo += length as u64;
+                continue;
+            }
             let segment = self.segment(combo, range.end, from);
             for v in 0..self.tallies.len() {
                 self.run_vehicle(v, segment);
@@ -185,6 +196,68 @@ impl<'s> Walk<'s> {
             combo += segment.length as u64;
         }
         (self.tallies, self.text)
+    }
+
+    /// Every vehicle over the block of the two innermost axes from configuration `combo`
+    /// (changed from position `from` on), where the walk runs blocks, one starts there and
+    /// ends by `end`, and its first soil is valid; returns its number of configurations.
+    fn run_block(&mut self, combo: u64, end: u64, from: usize) -> Option<usize> {
+        let (sweep, plan) = (self.sweep, self.plan);
+        let [.., axis, inner] = plan.order[..] else {
+            return None;
+        };
+        self.block.as_ref()?;
+        let (count, inner_count) = (sweep.tables[axis].len(), plan.inner_count);
+        let length = count * inner_count;
+        if self.index[axis] != 0 || self.index[inner] != 0 || combo + length as u64 > end {
+            return None;
+        }
+        self.soil.update(sweep, plan, &self.values, from);
+        self.segment_operatings(0, inner_count, from);
+        let Walk {
+            block,
+            soil,
+            kernels,
+            current,
+            tallies,
+            values,
+            operatings,
+            ..
+        } = self;
+        let (block, context) = (block.as_mut()?, soil.context.as_ref()?);
+        for (v, vehicle_plan) in plan.vehicles.iter().enumerate() {
+            let (kernel, now) = (&mut kernels[v], &mut current[v]);
+            kernel.advance(vehicle_plan, now, from);
+            let step = Step {
+                context,
+                operating: &sweep.scenario.operating,
+                vehicle_plan,
+                kernel: &mut *kernel,
+                now,
+                values,
+                plan,
+            };
+            block.tally_block(sweep, step, operatings, (&mut tallies[v], combo));
+            // What the block's steps of its two axes make stale.
+            kernel.step(vehicle_plan, plan.position[axis]);
+        }
+        Some(length)
+    }
+
+    /// Advances the odometer past the block from configuration `combo` and returns the
+    /// outermost position it changed.
+    fn advance_block(&mut self, combo: u64) -> usize {
+        let [.., axis, _] = self.plan.order[..] else {
+            return 0;
+        };
+        self.index[axis] = self.sweep.axes[axis].count - 1;
+        let segment = Segment {
+            combo,
+            first: 0,
+            length: self.plan.inner_count,
+            from: 0,
+        };
+        self.advance(segment)
     }
 
     /// The segment from configuration `combo`: the soil and operating point brought up to
