@@ -69,8 +69,8 @@ pub use error::BatchError;
 pub use isa::Isa;
 pub use loading::{Compaction, Factors, Loading, LoadingSpec};
 pub use rows::{
-    FactorLanes, LaneRows, RowLanes, SOIL_INPUTS, SoilLanes, evaluate, evaluate_one, soil_valid,
-    validate,
+    FactorLanes, LaneRows, RowLanes, SOIL_INPUTS, SoilLanes, ValidLanes, evaluate, evaluate_one,
+    evaluate_valid, soil_valid, validate,
 };
 pub use shear::{shear_curves, shear_factors};
 

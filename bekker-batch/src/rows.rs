@@ -436,7 +436,62 @@ pub fn evaluate(
     soils: &SoilLanes<'_>,
     out: &mut RowLanes,
 ) -> Result<(), BatchError> {
-    let lanes = validate_on(isa, soils)?;
+    let valid = ValidLanes::on(isa, soils)?;
+    evaluate_valid(isa, loading, &valid, out);
+    Ok(())
+}
+
+/// A batch of soils that [`validate`] has accepted ([`SoilLanes::valid`]):
+/// [`evaluate_valid`] evaluates it for one loading after another (a sweep's vehicles on a
+/// segment's soils) without checking it again. It borrows the batch, which cannot change
+/// while it lives.
+#[derive(Debug, Clone, Copy)]
+pub struct ValidLanes<'s, 'a> {
+    soils: &'s SoilLanes<'a>,
+    lanes: usize,
+}
+
+impl<'a> SoilLanes<'a> {
+    /// The batch, checked as [`validate`] checks it.
+    ///
+    /// ```
+    /// use bekker_batch::SoilLanes;
+    /// let soils = SoilLanes {
+    ///     cohesion: &[0.2], friction_angle_deg: &[30.0], kc: &[0.0], kphi: &[0.0],
+    ///     n: &[0.9], cone_depth: 1.0, cone_terms: None, factors: None,
+    /// };
+    /// let error = soils.valid().unwrap_err();
+    /// assert!(error.to_string().starts_with("soil.kc[0] and soil.kphi[0] are both 0"));
+    /// ```
+    pub fn valid(&self) -> Result<ValidLanes<'_, 'a>, BatchError> {
+        ValidLanes::on(Isa::best(), self)
+    }
+}
+
+impl<'s, 'a> ValidLanes<'s, 'a> {
+    fn on(isa: Isa, soils: &'s SoilLanes<'a>) -> Result<ValidLanes<'s, 'a>, BatchError> {
+        validate_on(isa, soils).map(|lanes| ValidLanes { soils, lanes })
+    }
+
+    /// The batch.
+    pub fn soils(&self) -> &'s SoilLanes<'a> {
+        self.soils
+    }
+
+    /// The number of lanes.
+    pub fn len(&self) -> usize {
+        self.lanes
+    }
+
+    /// Whether the batch has no lane.
+    pub fn is_empty(&self) -> bool {
+        self.lanes == 0
+    }
+}
+
+/// [`evaluate`] on a batch validated beforehand: the same rows, to the bit.
+pub fn evaluate_valid(isa: Isa, loading: &Loading, soils: &ValidLanes<'_, '_>, out: &mut RowLanes) {
+    let (lanes, soils) = (soils.lanes, soils.soils);
     out.size(lanes, &FactorSource::of(loading, soils));
     dispatch(
         isa,
@@ -446,7 +501,6 @@ pub fn evaluate(
             out,
         },
     );
-    Ok(())
 }
 
 /// The closed-form rows of one soil: those of [`RowLanes`] for a batch of one lane.

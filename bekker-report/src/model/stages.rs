@@ -28,7 +28,7 @@
 
 use bekker_batch::{
     BatchError, Compaction as BatchCompaction, Factors, Isa, LaneRows, Loading, LoadingSpec,
-    RowLanes, SoilLanes,
+    RowLanes, ValidLanes,
 };
 use bekker_shear::{PeakRule, ShearCurve, Slip};
 use bekker_soil::{Contact, RigidWheel, Soil, SoilError, SoilParams, WongReece, janosi_factor};
@@ -491,14 +491,14 @@ pub(crate) fn lanes_suffice(operating: &Operating) -> bool {
     !operating.bearing_capacity()
 }
 
-/// The batch kernel's rows of `terms`' loading over the lanes of `soils` into `rows`, with
-/// the tractive and Janosi rows of `kinematics` when given; false when the kernel refuses
-/// the batch (a lane out of range: a caller lays out valid soils only).
+/// The batch kernel's rows of `terms`' loading over the validated lanes of `soils` into
+/// `rows`, with the tractive and Janosi rows of `kinematics` when given; false when the
+/// terms have no loading, or the kinematics' factors are refused.
 #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
 pub(crate) fn load_lanes(
     terms: &VehicleTerms,
     kinematics: Option<&Kinematics>,
-    soils: &SoilLanes<'_>,
+    soils: &ValidLanes<'_, '_>,
     rows: &mut RowLanes,
 ) -> bool {
     let loading = terms
@@ -507,7 +507,8 @@ pub(crate) fn load_lanes(
         .ok()
         .and_then(|l| l.with_kinematics(kinematics.map(Kinematics::factors)).ok());
     loading
-        .is_some_and(|loading| bekker_batch::evaluate(Isa::best(), &loading, soils, rows).is_ok())
+        .map(|loading| bekker_batch::evaluate_valid(Isa::best(), &loading, soils, rows))
+        .is_some()
 }
 
 /// The bound B of a load's pulls (see [`Load::pull_bound`]) from its soil strength τmax

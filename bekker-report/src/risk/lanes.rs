@@ -430,7 +430,8 @@ impl Lanes {
                 janosi: vehicle.janosi.map(|_| &janosi[..]),
             }),
         };
-        load_lanes(&vehicle.terms, None, &soils, &mut self.rows)
+        let rows = &mut self.rows;
+        (soils.valid()).is_ok_and(|valid| load_lanes(&vehicle.terms, None, &valid, rows))
     }
 
     /// Tallies vehicle `v` over the chunk's samples.

@@ -5,11 +5,10 @@
 //! soil, to the bit (the batch kernel's lanes are its single lanes, `bekker-batch`'s tests),
 //! which the sweep's differential proptest checks end to end.
 
-use bekker_batch::{RowLanes, SoilLanes};
+use bekker_batch::{RowLanes, SoilLanes, ValidLanes};
 use bekker_soil::SoilParams;
 
 use super::{Current, Kernel, Plan, Sweep, Tally, VehiclePlan};
-use bekker_vehicle::Vehicle;
 
 use crate::inputs::{OperatingField, SoilField, SoilFields, SweepPath};
 use crate::model::stages::{
@@ -153,7 +152,12 @@ impl Batched {
 
     /// The load of lane `i` of the last batch, as the report builds it (None where it is
     /// refused).
-    fn load(&self, i: usize, vehicle: &Vehicle, terms: &VehicleTerms) -> Option<Load> {
+    fn load(
+        &self,
+        i: usize,
+        vehicle: &bekker_vehicle::Vehicle,
+        terms: &VehicleTerms,
+    ) -> Option<Load> {
         let no_bearing = |_| Ok(None);
         let lane = self.rows.lane(i).filter(|lane| lane.finite)?;
         let geometry = Geometry::of(self.kc[i], self.kphi[i], vehicle).ok()?;
@@ -244,79 +248,52 @@ impl Batched {
         }
     }
 
-    /// Tallies one staged vehicle over a segment of the innermost axis, its values
-    /// `first..first + length` (configurations `combo..`), straight from one batch with the
-    /// kinematics' factors: no load is built and no soil but `context` (the segment's first,
-    /// whose shear curve, K and cone depth every value shares). A configuration counts
-    /// exactly when the report accepts it: its soil valid, its lane finite (every row the
-    /// lane gives, the pulls included, and the plate modulus) and the rows of the vehicle's
-    /// terms finite with its cone index.
-    pub(super) fn tally_segment(
+    /// Tallies every staged vehicle (`vehicles`, each with its plan, stages, current values
+    /// and tally) over a segment of the innermost axis, its values `first..first + length`
+    /// (configurations `combo..`, reached by a step from position `from`), straight from
+    /// one batch a vehicle with the kinematics' factors: the segment's soils laid out and
+    /// validated once, no load built and no soil but `context` (the segment's first, whose
+    /// shear curve, K and cone depth every value shares). A configuration counts exactly
+    /// when the report accepts it: its soil valid, its lane finite (every row the lane
+    /// gives, the pulls included, and the plate modulus) and the rows of the vehicle's terms
+    /// finite with its cone index.
+    pub(super) fn tally_segments<'v>(
         &mut self,
         sweep: &Sweep,
-        step: Step<'_>,
-        (first, length): (usize, usize),
-        (tally, combo): (&mut Tally, u64),
+        (context, operating, values): (&SoilContext, &Operating, &[f64]),
+        plan: &Plan,
+        vehicles: impl Iterator<Item = Vehicle<'v>>,
+        (first, length, combo, from): (usize, usize, u64, usize),
     ) {
-        let Step {
-            context,
-            operating,
-            vehicle_plan,
-            kernel,
-            now,
-            values,
-            plan,
-        } = step;
-        let skip_all = |tally: &mut Tally| tally.skipped += length as u64;
-        if !sweep.apply(now, values, plan) {
-            return skip_all(tally);
-        }
-        let Kernel {
-            terms, kinematics, ..
-        } = kernel;
-        let vehicle = &now.vehicle;
-        let Some(terms) = terms.get(vehicle_plan.terms.slot(first), || {
-            Some(VehicleTerms::new(operating, vehicle))
-        }) else {
-            return skip_all(tally);
-        };
-        let kinematics = kinematics.get(vehicle_plan.kinematics.slot(first), || {
-            Kinematics::new(context, operating, vehicle).ok()
-        });
-        let Some(kinematics) = kinematics else {
-            return skip_all(tally);
-        };
         self.lay_out(sweep, values, (first, first + length), Some(combo));
-        if !self.evaluate(context, terms, Some(kinematics)) {
-            return skip_all(tally);
-        }
-        let Some(acceptance) = terms.acceptance() else {
-            return skip_all(tally);
-        };
-        let rows = &self.rows;
-        let accepted = |i: usize| acceptance.accepts(rows, i);
-        if self.slots.len() == length {
-            // Every value's soil is valid: lane i is the segment's configuration i.
-            for i in 0..length {
-                if accepted(i) {
-                    let (dp, dpw) = (rows.drawbar_pull[i], rows.dp_per_weight[i]);
-                    tally.count(dp, dpw, combo + i as u64, &plan.ranks);
-                } else {
-                    tally.skipped += 1;
-                }
-            }
-            return;
-        }
-        let mut lanes = self.slots.iter().enumerate().peekable();
-        for k in first..first + length {
-            let j = (k - first) as u64;
-            match lanes.next_if(|(_, slot)| **slot == k) {
-                Some((i, _)) if accepted(i) => {
-                    let (dp, dpw) = (rows.drawbar_pull[i], rows.dp_per_weight[i]);
-                    tally.count(dp, dpw, combo + j, &plan.ranks);
-                }
-                _ => tally.skipped += 1,
-            }
+        let Batched {
+            cohesion,
+            phi,
+            kc,
+            kphi,
+            n,
+            slots,
+            rows,
+            ..
+        } = self;
+        let soils = soil_lanes([cohesion, phi, kc, kphi, n], context);
+        let valid = soils.valid().ok();
+        let inner = plan.order.len().saturating_sub(1);
+        for (vehicle_plan, kernel, now, tally) in vehicles {
+            kernel.advance(vehicle_plan, now, from);
+            let step = Step {
+                context,
+                operating,
+                vehicle_plan,
+                kernel: &mut *kernel,
+                now,
+                values,
+                plan,
+            };
+            let lanes = (valid.as_ref(), &mut *rows, &slots[..]);
+            tally_lanes(sweep, step, lanes, (first, length), (tally, combo));
+            // What the segment's steps of the innermost axis make stale.
+            kernel.step(vehicle_plan, inner);
         }
     }
 
@@ -328,17 +305,19 @@ impl Batched {
         terms: &VehicleTerms,
         kinematics: Option<&Kinematics>,
     ) -> bool {
-        let soils = SoilLanes {
-            cohesion: &self.cohesion,
-            friction_angle_deg: &self.phi,
-            kc: &self.kc,
-            kphi: &self.kphi,
-            n: &self.n,
-            cone_depth: context.soil.cone_depth(),
-            cone_terms: context.cone_terms(),
-            factors: None,
-        };
-        load_lanes(terms, kinematics, &soils, &mut self.rows)
+        let Batched {
+            cohesion,
+            phi,
+            kc,
+            kphi,
+            n,
+            rows,
+            ..
+        } = self;
+        let soils = soil_lanes([cohesion, phi, kc, kphi, n], context);
+        soils
+            .valid()
+            .is_ok_and(|valid| load_lanes(terms, kinematics, &valid, rows))
     }
 
     /// The lanes of the innermost axis's values `from..to` whose soil is valid, unless they
@@ -459,5 +438,92 @@ impl Batched {
         }
         self.slots.extend(from..from + table.len());
         true
+    }
+}
+
+/// A staged vehicle of a segment: its plan, stages, current values and tally.
+pub(super) type Vehicle<'v> = (
+    &'v VehiclePlan,
+    &'v mut Kernel,
+    &'v mut Current,
+    &'v mut Tally,
+);
+
+/// The laid-out lanes `columns` (c, φ, kc, kφ, n) at `context`'s cone depth, with its cone
+/// index's integrals.
+fn soil_lanes<'s>(columns: [&'s [f64]; 5], context: &'s SoilContext) -> SoilLanes<'s> {
+    let [cohesion, friction_angle_deg, kc, kphi, n] = columns;
+    SoilLanes {
+        cohesion,
+        friction_angle_deg,
+        kc,
+        kphi,
+        n,
+        cone_depth: context.soil.cone_depth(),
+        cone_terms: context.cone_terms(),
+        factors: None,
+    }
+}
+
+/// One staged vehicle's tally over a segment (see [`Batched::tally_segments`]) from the
+/// segment's validated lanes (`None`: refused), the batch's rows and each lane's slot.
+fn tally_lanes(
+    sweep: &Sweep,
+    step: Step<'_>,
+    (valid, rows, slots): (Option<&ValidLanes<'_, '_>>, &mut RowLanes, &[usize]),
+    (first, length): (usize, usize),
+    (tally, combo): (&mut Tally, u64),
+) {
+    let Step {
+        context,
+        operating,
+        vehicle_plan,
+        kernel,
+        now,
+        values,
+        plan,
+    } = step;
+    let skip_all = |tally: &mut Tally| tally.skipped += length as u64;
+    if !sweep.apply(now, values, plan) {
+        return skip_all(tally);
+    }
+    let Kernel {
+        terms, kinematics, ..
+    } = kernel;
+    let vehicle = &now.vehicle;
+    let Some(terms) = terms.get(vehicle_plan.terms.slot(first), || {
+        Some(VehicleTerms::new(operating, vehicle))
+    }) else {
+        return skip_all(tally);
+    };
+    let kinematics = kinematics.get(vehicle_plan.kinematics.slot(first), || {
+        Kinematics::new(context, operating, vehicle).ok()
+    });
+    let (Some(kinematics), Some(valid)) = (kinematics, valid) else {
+        return skip_all(tally);
+    };
+    let acceptance = terms.acceptance();
+    let (Some(acceptance), true) = (acceptance, load_lanes(terms, Some(kinematics), valid, rows))
+    else {
+        return skip_all(tally);
+    };
+    let rows = &*rows;
+    let accepted = |i: usize| acceptance.accepts(rows, i);
+    if slots.len() == length {
+        // Every value's soil is valid: lane i is the segment's configuration i.
+        let pulls = (&rows.drawbar_pull[..length], &rows.dp_per_weight[..length]);
+        tally.count_lanes(pulls, accepted, combo, &plan.ranks);
+        return;
+    }
+    let mut lanes = slots.iter().enumerate().peekable();
+    for k in first..first + length {
+        let j = (k - first) as u64;
+        match lanes.next_if(|(_, slot)| **slot == k) {
+            Some((i, _)) if accepted(i) => {
+                let (dp, dpw) = (rows.drawbar_pull[i], rows.dp_per_weight[i]);
+                tally.count(dp, dpw, combo + j, &plan.ranks);
+            }
+            _ => tally.skipped += 1,
+        }
     }
 }

@@ -325,6 +325,41 @@ impl Tally {
         }
     }
 
+    /// Counts the lanes `i` of a segment from configuration `combo` on, configuration
+    /// `combo + i` of drawbar pull `dp[i]` and DP/W `dpw[i]`, that `accepted` accepts, and
+    /// skips the others: one pass without a call per lane, then one update of the best (the
+    /// first of the segment's highest DP/W, the first in the axes' order too).
+    #[inline]
+    fn count_lanes(
+        &mut self,
+        (dp, dpw): (&[f64], &[f64]),
+        accepted: impl Fn(usize) -> bool,
+        combo: u64,
+        ranks: &Ranks,
+    ) {
+        let lanes = dp.len().min(dpw.len());
+        let (mut evaluated, mut go) = (0, 0);
+        let (mut best, mut at) = (f64::NEG_INFINITY, None);
+        for i in 0..lanes {
+            let ok = accepted(i);
+            evaluated += u64::from(ok);
+            go += u64::from(ok & (dp[i] > 0.0));
+            // An accepted lane's rows are finite: its DP/W is above -inf.
+            if ok && dpw[i] > best {
+                (best, at) = (dpw[i], Some(i));
+            }
+        }
+        self.skipped += lanes as u64 - evaluated;
+        self.evaluated += evaluated;
+        self.go += go;
+        if let Some(i) = at {
+            let candidate = (best, combo + i as u64);
+            if self.best.is_none_or(|b| ranks.before(candidate, b)) {
+                self.best = Some(candidate);
+            }
+        }
+    }
+
     /// Counts configuration `combo` from its stages, or skips it when one is missing (the
     /// report refuses it) or a pull is not finite.
     #[inline]

@@ -189,8 +189,11 @@ impl<'s> Walk<'s> {
                 continue;
             }
             let segment = self.segment(combo, range.end, from);
-            for v in 0..self.tallies.len() {
-                self.run_vehicle(v, segment);
+            let batch = segment.length > 1 && self.inner.soil_segments;
+            if !(batch && self.tally_soil_segments(segment)) {
+                for v in 0..self.tallies.len() {
+                    self.run_vehicle(v, segment);
+                }
             }
             from = self.advance(segment);
             combo += segment.length as u64;
@@ -329,12 +332,9 @@ impl<'s> Walk<'s> {
         operating_of(self.inner.operating, &self.operatings, &self.operating, j)
     }
 
-    /// Vehicle `v` over the segment: one batch along a soil axis, else its configurations
-    /// one at a time (all of them, or the first where the rest take the two passes).
+    /// Vehicle `v` over the segment: its configurations one at a time (all of them, or the
+    /// first where the rest take the two passes).
     fn run_vehicle(&mut self, v: usize, segment: Segment) {
-        if segment.length > 1 && self.inner.soil_segments && self.tally_soil_segment(v, segment) {
-            return;
-        }
         let steady = self.plan.vehicles[v].steady && segment.length > 1;
         for j in 0..if steady { 1 } else { segment.length } {
             self.run_config(v, segment, j);
@@ -347,10 +347,10 @@ impl<'s> Walk<'s> {
         }
     }
 
-    /// Tallies vehicle `v` over a segment of an innermost soil axis from one batch; false
-    /// when the segment has no soil or operating point to batch (it is then walked one
-    /// configuration at a time).
-    fn tally_soil_segment(&mut self, v: usize, segment: Segment) -> bool {
+    /// Tallies every vehicle over a segment of an innermost soil axis, one batch a vehicle
+    /// on lanes laid out and validated once; false when the segment has no soil or
+    /// operating point to batch (it is then walked one configuration at a time).
+    fn tally_soil_segments(&mut self, segment: Segment) -> bool {
         let Walk {
             sweep,
             plan,
@@ -361,7 +361,6 @@ impl<'s> Walk<'s> {
             current,
             tallies,
             values,
-            inner,
             ..
         } = self;
         let (Some(batched), Some(context), Some(operating)) =
@@ -369,21 +368,10 @@ impl<'s> Walk<'s> {
         else {
             return false;
         };
-        let (vehicle_plan, kernel, now) = (&plan.vehicles[v], &mut kernels[v], &mut current[v]);
-        kernel.advance(vehicle_plan, now, segment.from);
-        let step = Step {
-            context,
-            operating,
-            vehicle_plan,
-            kernel: &mut *kernel,
-            now,
-            values,
-            plan,
-        };
-        let at = (segment.first, segment.length);
-        batched.tally_segment(sweep, step, at, (&mut tallies[v], segment.combo));
-        // What the segment's steps of the innermost axis make stale.
-        kernel.step(vehicle_plan, inner.position);
+        let vehicles = plan.vehicles.iter().zip(kernels).zip(current).zip(tallies);
+        let vehicles = vehicles.map(|(((p, k), c), t)| (p, k, c, t));
+        let at = (segment.first, segment.length, segment.combo, segment.from);
+        batched.tally_segments(sweep, (context, operating, values), plan, vehicles, at);
         true
     }
 
