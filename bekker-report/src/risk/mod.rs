@@ -20,6 +20,7 @@
 //! `[uncertainty]` table: the first input of a correlated group carries what it shares with
 //! the later ones (Mara and Tarantola's "full" index), the later ones their own part only.
 
+use std::sync::Mutex;
 use std::time::Instant;
 
 use bekker_soil::{SoilParams, WongReece};
@@ -651,7 +652,10 @@ impl Risk {
     fn run_blocks(&self, options: &RiskOptions) -> Result<Totals, RiskError> {
         let n = options.samples;
         let vehicles = self.scenario.vehicles.len();
-        let block = n.div_ceil(256).max(8);
+        // Whole chunks of lanes in every block but the last: a chunk as long as the one
+        // before keeps the kernel's buffers as they are (a shorter one, then a longer one,
+        // would fill them afresh).
+        let block = n.div_ceil(256).max(8).next_multiple_of(lanes::CHUNK as u64);
         let blocks = n.div_ceil(block);
         let window = (rayon::current_num_threads() as u64 * 4).max(1);
         // The quantile samples, reserved at their final size: blocks are appended in order.
@@ -666,17 +670,19 @@ impl Risk {
             sobol_blocks: vec![Vec::new(); vehicles],
             redrawn: 0,
         };
+        // Lanes (and their buffers) serve every block a thread runs, and go back to the pool
+        // for the next window's: they are built once per thread, not once per window.
+        let pool = Pool::default();
         let mut first = 0;
         while first < blocks {
             let last = (first + window).min(blocks);
             let parts: Vec<Result<BlockResult, RiskError>> = (first..last)
                 .into_par_iter()
-                // A thread's lanes (and their buffers) serve every block it runs.
                 .map_init(
-                    || lanes::Lanes::new(self, options.sobol),
+                    || pool.take(|| lanes::Lanes::new(self, options.sobol)),
                     |lanes, b| {
                         let range = b * block..((b + 1) * block).min(n);
-                        self.run_block(range, options, lanes.as_mut())
+                        self.run_block(range, options, lanes.item.as_mut())
                     },
                 )
                 .collect();
@@ -1416,6 +1422,42 @@ impl Serialize for Grid {
         let points: Vec<Point> = self.points.iter().map(Point).collect();
         map.serialize_entry("grid", &points)?;
         map.end()
+    }
+}
+
+/// Values kept between the parallel loops of a run, each lent to one thread at a time.
+struct Pool<T>(Mutex<Vec<T>>);
+
+impl<T> Default for Pool<T> {
+    fn default() -> Pool<T> {
+        Pool(Mutex::new(Vec::new()))
+    }
+}
+
+impl<T: Default> Pool<T> {
+    /// A value from the pool, else a new one; it goes back when the loan drops.
+    fn take(&self, new: impl FnOnce() -> T) -> Loan<'_, T> {
+        let kept = self.0.lock().ok().and_then(|mut kept| kept.pop());
+        Loan {
+            item: kept.unwrap_or_else(new),
+            pool: self,
+        }
+    }
+}
+
+/// A value lent by a [`Pool`], returned to it on drop.
+struct Loan<'p, T: Default> {
+    item: T,
+    pool: &'p Pool<T>,
+}
+
+impl<T: Default> Drop for Loan<'_, T> {
+    fn drop(&mut self) {
+        // The values are interchangeable: one not returned (a lock poisoned by a panic
+        // elsewhere) is only built again.
+        if let Ok(mut kept) = self.pool.0.lock() {
+            kept.push(std::mem::take(&mut self.item));
+        }
     }
 }
 
