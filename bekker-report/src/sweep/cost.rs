@@ -8,6 +8,7 @@
 //! differential test compares orders chosen for different plans.
 
 use super::lanes::Batched;
+use super::walk::SOIL_BLOCK;
 use super::{Plan, StagePlan, Sweep, VehiclePlan, change_cost};
 use crate::inputs::{SoilField, SweepPath};
 
@@ -34,6 +35,8 @@ mod work {
     /// terms).
     pub(super) const LANE: f64 = 150.0;
     pub(super) const LANE_N: f64 = 150.0;
+    /// A batch's own work a vehicle: the lanes laid out and validated, the kernel set up.
+    pub(super) const BATCH: f64 = 3000.0;
     /// The soil brought up to date.
     pub(super) const SOIL: f64 = 300.0;
 }
@@ -107,6 +110,9 @@ impl Sweep {
         if let Some(axis) = Batched::block_axis(self, plan) {
             return self.block_work(plan, &evaluations, axis);
         }
+        if let Some(outer) = Batched::soil_block_axis(self, plan) {
+            return self.soil_block_work(plan, &evaluations, outer);
+        }
         let vehicle = |v: &VehiclePlan| {
             if !v.staged {
                 // The report's own code, whatever the order.
@@ -115,7 +121,7 @@ impl Sweep {
             let stages =
                 evaluations(&v.terms) * work::TERMS + evaluations(&v.kinematics) * work::KINEMATICS;
             if let Some(field) = batched {
-                return stages + combinations * lane_work(field);
+                return stages + combinations * lane_work(field) + segments * work::BATCH;
             }
             let stages = stages
                 + evaluations(&v.geometry) * work::GEOMETRY
@@ -150,6 +156,34 @@ impl Sweep {
             evaluations(&v.terms) * work::TERMS
                 + evaluations(&v.kinematics) * work::KINEMATICS
                 + lanes * (lane + work::RUN)
+        };
+        plan.vehicles.iter().map(vehicle).sum::<f64>() + blocks * (work::SEGMENT + work::SOIL)
+    }
+}
+
+impl Sweep {
+    /// [`Sweep::work`] of a plan that runs blocks of two soil axes, `outer` and the
+    /// innermost (see `Batched::tally_soil_block`): a lane per configuration, a batch per
+    /// part of a block.
+    fn soil_block_work(
+        &self,
+        plan: &Plan,
+        evaluations: &dyn Fn(&StagePlan) -> f64,
+        outer: usize,
+    ) -> f64 {
+        let count = self.axes[outer].count as usize;
+        let blocks = self.combinations as f64 / (count * plan.inner_count) as f64;
+        let runs = (SOIL_BLOCK / plan.inner_count).max(1);
+        let parts = blocks * count.div_ceil(runs) as f64;
+        let inner = plan.order.last().copied();
+        let lane = inner
+            .and_then(|a| Batched::field(self, a))
+            .map_or(work::LANE, lane_work);
+        let vehicle = |v: &VehiclePlan| {
+            evaluations(&v.terms) * work::TERMS
+                + evaluations(&v.kinematics) * work::KINEMATICS
+                + self.combinations as f64 * lane
+                + parts * work::BATCH
         };
         plan.vehicles.iter().map(vehicle).sum::<f64>() + blocks * (work::SEGMENT + work::SOIL)
     }

@@ -112,6 +112,18 @@ impl Batched {
         (kinematic && staged && Batched::field(sweep, axis).is_some()).then_some(axis)
     }
 
+    /// The outer axis of a soil block (see [`Batched::tally_soil_block`]) in `plan`'s order:
+    /// the next to innermost, when it and the innermost are soil values the kernel reads and
+    /// every vehicle is staged.
+    pub(super) fn soil_block_axis(sweep: &Sweep, plan: &Plan) -> Option<usize> {
+        let [.., outer, inner] = plan.order[..] else {
+            return None;
+        };
+        let staged = plan.vehicles.iter().all(|v| v.staged);
+        let soil = |axis| Batched::field(sweep, axis).is_some();
+        (staged && soil(outer) && soil(inner)).then_some(outer)
+    }
+
     /// Fills the load slots of the innermost axis's values from `first` to its last, for one
     /// staged vehicle whose load keeps a slot per value, when the slot of `first` is empty
     /// (the stage has just been invalidated). A value whose soil is invalid is left empty:
@@ -297,6 +309,59 @@ impl Batched {
         }
     }
 
+    /// Tallies every staged vehicle over a part of a block of the two innermost axes, both
+    /// soil values the kernel reads: the values `part` of `outer`, the next to innermost
+    /// axis, times every value of this batch's (configurations from `combo` on, reached by a
+    /// step from position `from`). One batch a vehicle of every configuration of the part
+    /// (the block's soil is `context`, its first configuration's), laid out and validated
+    /// once, tallied as a segment is.
+    pub(super) fn tally_soil_block<'v>(
+        &mut self,
+        sweep: &Sweep,
+        (context, operating, values): (&SoilContext, &Operating, &[f64]),
+        (plan, outer, part): (&Plan, usize, std::ops::Range<usize>),
+        vehicles: impl Iterator<Item = Vehicle<'v>>,
+        (combo, from): (u64, usize),
+    ) {
+        let inner = sweep.tables[self.axis].len();
+        let count = part.len();
+        self.clear(values);
+        self.laid = None;
+        for (j, k) in part.enumerate() {
+            self.values[outer] = sweep.tables[outer][k];
+            self.append_run(sweep, (0, inner), j * inner);
+        }
+        let Batched {
+            cohesion,
+            phi,
+            kc,
+            kphi,
+            n,
+            slots,
+            rows,
+            ..
+        } = self;
+        let soils = soil_lanes([cohesion, phi, kc, kphi, n], context);
+        let valid = soils.valid().ok();
+        for (vehicle_plan, kernel, now, tally) in vehicles {
+            kernel.advance(vehicle_plan, now, from);
+            let step = Step {
+                context,
+                operating,
+                vehicle_plan,
+                kernel: &mut *kernel,
+                now,
+                values,
+                plan,
+            };
+            // Slot j is the block's configuration j: the terms and the kinematics read no
+            // soil value the block moves, so that their slot is the first's.
+            let lanes = (valid.as_ref(), &mut *rows, &slots[..]);
+            tally_lanes(sweep, step, lanes, (0, count * inner), (tally, combo));
+            kernel.step(vehicle_plan, plan.position[outer]);
+        }
+    }
+
     /// The kernel's rows of the laid-out lanes (at `context`'s cone depth, with its cone
     /// index's integrals) for `terms`, with `kinematics`' tractive and Janosi rows when given.
     fn evaluate(
@@ -334,6 +399,12 @@ impl Batched {
             return;
         }
         self.laid = key;
+        self.clear(values);
+        self.append_run(sweep, (from, to), from);
+    }
+
+    /// Empties the lanes, and takes `values` as the axes' values they are laid out for.
+    fn clear(&mut self, values: &[f64]) {
         let lanes = [
             &mut self.cohesion,
             &mut self.phi,
@@ -347,6 +418,11 @@ impl Batched {
         self.slots.clear();
         self.values.clear();
         self.values.extend_from_slice(values);
+    }
+
+    /// Appends the lanes of the innermost axis's values `from..to` whose soil is valid (the
+    /// other axes' values `self.values`'), value k in slot `slot + k - from`.
+    fn append_run(&mut self, sweep: &Sweep, (from, to): (usize, usize), slot: usize) {
         let table = &sweep.tables[self.axis][from..to];
         // In the internal system a value is the input itself: every lane is the segment's
         // soil with the innermost axis's field set (in SI, kc and kφ convert with n, so each
@@ -354,10 +430,10 @@ impl Batched {
         let field = self.field;
         let internal = self.fields.units() == UnitSystem::Imperial;
         let segment = self.fields.params(self.base, &self.values);
-        if internal && self.lay_out_whole(segment, table, from) {
+        if internal && self.lay_out_whole(segment, table, slot) {
             return;
         }
-        for (slot, &value) in (from..).zip(table) {
+        for (slot, &value) in (slot..).zip(table) {
             let p = if internal {
                 let mut p = segment;
                 match field {
@@ -391,7 +467,7 @@ impl Batched {
     /// The lanes in the internal system when every value of `table` gives a valid soil (the
     /// common case): whole columns at once, the segment's values and the table's; false
     /// (nothing laid out) otherwise.
-    fn lay_out_whole(&mut self, segment: SoilParams, table: &[f64], from: usize) -> bool {
+    fn lay_out_whole(&mut self, segment: SoilParams, table: &[f64], slot: usize) -> bool {
         let p = segment;
         let mut columns = [p.cohesion, p.friction_angle_deg, p.kc, p.kphi, p.n];
         let inner = match self.field {
@@ -433,10 +509,10 @@ impl Batched {
             if i == inner {
                 column.extend_from_slice(table);
             } else {
-                column.resize(table.len(), value);
+                column.resize(column.len() + table.len(), value);
             }
         }
-        self.slots.extend(from..from + table.len());
+        self.slots.extend(slot..slot + table.len());
         true
     }
 }

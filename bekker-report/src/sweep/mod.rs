@@ -1391,6 +1391,73 @@ diameter = 20
     }
 
     #[test]
+    fn blocks_of_two_soil_axes_are_the_reports_own() {
+        // Invalid soils inside blocks (kφ below 0, n = 0, kc and kφ both 0), blocks longer
+        // than one batch (300 kc values: parts of three runs), in the internal system and in
+        // SI (where each lane converts with its n): in every order the tallies are the
+        // report's, and parts of the sweep that start inside a block agree.
+        let si = std::fs::read_to_string(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../examples/spreadsheet-si.toml"),
+        )
+        .unwrap();
+        let cases = [
+            (
+                scenario(true),
+                ["soil.kphi=10..-1:5", "soil.kc=0..40:300", "soil.n=0..1.5:4"],
+            ),
+            (
+                scenario(false),
+                [
+                    "soil.kphi=0..10:5",
+                    "soil.kc=0..40:3",
+                    "soil.friction_angle_deg=0..95:4",
+                ],
+            ),
+            (
+                parse_scenario(&si, FileFormat::Toml).unwrap(),
+                [
+                    "soil.kphi=0..600000:4",
+                    "soil.n=0..1.5:5",
+                    "soil.cohesion=-100..3000:3",
+                ],
+            ),
+        ];
+        for (mut scenario, paths) in cases {
+            scenario.vehicles.retain(|v| v.name() != "rover");
+            let axes: Vec<Axis> = paths.iter().map(|a| Axis::parse(a).unwrap()).collect();
+            let sweep = Sweep::new(scenario, axes, false).unwrap();
+            let reference = Sweep {
+                staged: false,
+                ..sweep.clone()
+            };
+            let mut blocks = 0;
+            for pick in 0..6 {
+                let plan = sweep.plan(shuffled(3, pick));
+                blocks += usize::from(lanes::Batched::soil_block_axis(&sweep, &plan).is_some());
+                let all = 0..sweep.combinations;
+                let (tallies, _) = sweep.run_range(all.clone(), false, &plan);
+                assert_eq!(
+                    tallies,
+                    reference.run_range(all, false, &plan).0,
+                    "{paths:?} {pick}"
+                );
+                let cut = sweep.combinations / 3 + 7;
+                let (head, _) = sweep.run_range(0..cut, false, &plan);
+                let (tail, _) = sweep.run_range(cut..sweep.combinations, false, &plan);
+                let merged: Vec<Tally> = head
+                    .into_iter()
+                    .zip(tail)
+                    .map(|(h, t)| h.merge(t, &plan.ranks))
+                    .collect();
+                assert_eq!(merged, tallies, "{paths:?} {pick}");
+            }
+            assert_eq!(blocks, 6);
+            assert_eq!(summary(&sweep), summary(&reference));
+        }
+    }
+
+    #[test]
     fn blocks_of_a_soil_axis_and_the_slip_are_the_reports_own() {
         // Invalid values on every axis (a negative weight, kφ below 0 after a valid first
         // value, slips outside [0, 1] or not), with and without Janosi's K: in every order the

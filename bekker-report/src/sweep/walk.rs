@@ -58,6 +58,10 @@ impl SoilState {
     }
 }
 
+/// About how many lanes a part of a block of two soil axes lays out (see
+/// `Walk::run_soil_block`).
+pub(super) const SOIL_BLOCK: usize = 1024;
+
 /// How the innermost axis is walked in this part.
 #[derive(Debug, Clone, Copy)]
 struct Inner {
@@ -101,6 +105,9 @@ pub(super) struct Walk<'s> {
     /// The batch along the next to innermost axis, where the walk runs blocks of the two
     /// innermost axes (see [`Batched::tally_block`]).
     block: Option<Batched>,
+    /// The next to innermost axis, where the walk runs blocks of two soil axes (see
+    /// [`Batched::tally_soil_block`]).
+    soil_block: Option<usize>,
 }
 
 /// Where a segment stands: its first configuration's number, and the innermost axis's values
@@ -173,6 +180,7 @@ impl<'s> Walk<'s> {
             block: Batched::block_axis(sweep, plan)
                 .filter(|_| !lines)
                 .and_then(|axis| Batched::along(sweep, axis)),
+            soil_block: Batched::soil_block_axis(sweep, plan).filter(|_| !lines),
         }
     }
 
@@ -183,7 +191,8 @@ impl<'s> Walk<'s> {
         let mut from = 0;
         let mut combo = range.start;
         while combo < range.end {
-            if let Some(length) = self.run_block(combo, range.end, from) {
+            let block = self.run_block(combo, range.end, from);
+            if let Some(length) = block.or_else(|| self.run_soil_block(combo, range.end, from)) {
                 from = self.advance_block(combo);
                 combo += length as u64;
                 continue;
@@ -247,12 +256,77 @@ impl<'s> Walk<'s> {
         Some(length)
     }
 
+    /// Every vehicle over the block of the two innermost axes, both soil values the kernel
+    /// reads, from configuration `combo` (changed from position `from` on), where the walk
+    /// runs such blocks, one starts there and ends by `end`, and its first soil and its
+    /// operating point are valid; returns its number of configurations.
+    fn run_soil_block(&mut self, combo: u64, end: u64, from: usize) -> Option<usize> {
+        let (sweep, plan) = (self.sweep, self.plan);
+        let (outer, inner) = (self.soil_block?, self.inner.axis?);
+        let length = sweep.tables[outer].len() * plan.inner_count;
+        if self.index[outer] != 0 || self.index[inner] != 0 || combo + length as u64 > end {
+            return None;
+        }
+        self.soil.update(sweep, plan, &self.values, from);
+        self.update_operating(from);
+        let Walk {
+            batched,
+            soil,
+            operating,
+            kernels,
+            current,
+            tallies,
+            values,
+            ..
+        } = self;
+        let (batched, context) = (batched.as_mut()?, soil.context.as_ref()?);
+        let operating = operating.as_ref()?;
+        let at = (context, operating, &values[..]);
+        // Parts of about SOIL_BLOCK lanes: long enough that a batch's own work is spread
+        // over many lanes, short enough that its rows stay in the cache.
+        let (count, inner_count) = (sweep.tables[outer].len(), plan.inner_count);
+        let runs = (SOIL_BLOCK / inner_count).max(1);
+        for first in (0..count).step_by(runs) {
+            let part = first..(first + runs).min(count);
+            let vehicles = plan.vehicles.iter().zip(kernels.iter_mut());
+            let vehicles = vehicles.zip(current.iter_mut()).zip(tallies.iter_mut());
+            let vehicles = vehicles.map(|(((p, k), c), t)| (p, k, c, t));
+            // Within the block only its two axes move.
+            let step = if first == 0 {
+                from
+            } else {
+                plan.position[outer]
+            };
+            let start = combo + (first * inner_count) as u64;
+            let where_ = (plan, outer, part);
+            batched.tally_soil_block(sweep, at, where_, vehicles, (start, step));
+        }
+        Some(length)
+    }
+
+    /// The operating point brought up to date when a step from position `from` moved an
+    /// operating axis.
+    fn update_operating(&mut self, from: usize) {
+        let (sweep, plan) = (self.sweep, self.plan);
+        if plan.operating_last.is_some_and(|last| last >= from) {
+            let scenario = &sweep.scenario;
+            self.operating = inputs::operating(
+                scenario.units,
+                scenario.operating,
+                &sweep.paths,
+                &self.values,
+            );
+            self.operatings_generation += 1;
+        }
+    }
+
     /// Advances the odometer past the block from configuration `combo` and returns the
     /// outermost position it changed.
     fn advance_block(&mut self, combo: u64) -> usize {
         let [.., axis, _] = self.plan.order[..] else {
             return 0;
         };
+        // (Either kind of block: the next to innermost axis and the innermost run through.)
         self.index[axis] = self.sweep.axes[axis].count - 1;
         let segment = Segment {
             combo,
@@ -269,15 +343,8 @@ impl<'s> Walk<'s> {
         let (sweep, plan) = (self.sweep, self.plan);
         self.soil.update(sweep, plan, &self.values, from);
         // (Along a segment of an operating axis, the operating points are computed below.)
-        if !self.inner.operating && plan.operating_last.is_some_and(|last| last >= from) {
-            let scenario = &sweep.scenario;
-            self.operating = inputs::operating(
-                scenario.units,
-                scenario.operating,
-                &sweep.paths,
-                &self.values,
-            );
-            self.operatings_generation += 1;
+        if !self.inner.operating {
+            self.update_operating(from);
         }
         let inner = self.inner;
         let first = inner.axis.map_or(0, |a| self.index[a] as usize);
