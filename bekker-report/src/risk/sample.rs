@@ -4,9 +4,9 @@
 
 use bekker_batch::Isa;
 use bekker_soil::Bounds;
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+use rand::{Rng, RngCore, SeedableRng};
 use rand_distr::StandardNormal;
+use rand_xoshiro::{SplitMix64, Xoshiro256PlusPlus};
 
 use crate::inputs::SweepPath;
 use crate::uncertainty::{Distribution, Spread};
@@ -401,26 +401,29 @@ impl Joint {
     }
 }
 
-/// The random streams of a run's samples: sample i draws from ChaCha8 seeded with the run's
-/// seed on stream i, so that its draws depend on the seed and its index alone.
+/// The random streams of a run's samples: sample i draws from Xoshiro256++ seeded (by
+/// SplitMix64, `seed_from_u64`) with the run's key plus i, the key being the seed mixed by
+/// SplitMix64, so that its draws depend on the seed and its index alone. Seeding costs four
+/// SplitMix64 steps, against ChaCha8's 256-byte block a stream (the draws of a sample are
+/// some 15 numbers). Streams do not overlap: sample i's seeding states are key + i + m·γ for
+/// m = 1..4 (γ SplitMix64's increment), which no other sample of a run reaches for fewer
+/// than 2^60 samples, and Xoshiro256++'s period is 2^256 − 1.
 #[derive(Debug, Clone)]
 pub(crate) struct Streams {
-    seeded: ChaCha8Rng,
+    key: u64,
 }
 
 impl Streams {
     /// The streams of `seed`.
     pub(crate) fn new(seed: u64) -> Streams {
         Streams {
-            seeded: ChaCha8Rng::seed_from_u64(seed),
+            key: SplitMix64::seed_from_u64(seed).next_u64(),
         }
     }
 
     /// Sample `index`'s stream, at its start.
-    fn of(&self, index: u64) -> ChaCha8Rng {
-        let mut rng = self.seeded.clone();
-        rng.set_stream(index);
-        rng
+    fn of(&self, index: u64) -> Xoshiro256PlusPlus {
+        Xoshiro256PlusPlus::seed_from_u64(self.key.wrapping_add(index))
     }
 }
 
