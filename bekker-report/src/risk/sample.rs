@@ -160,6 +160,9 @@ pub(crate) struct Joint {
     pub(crate) cholesky: Option<Vec<f64>>,
     /// Each input's allowed range, resolved once (every draw is checked against it).
     ranges: Vec<Range>,
+    /// Whether each input is correlated with none: its score is its latent score alone, so
+    /// that a row A_B^i of such an input takes B's value.
+    alone: Vec<bool>,
 }
 
 /// How a draw of one input is checked against its allowed range: the bounds of a soil input
@@ -195,11 +198,22 @@ impl Joint {
         paths: Vec<SweepPath>,
         cholesky: Option<Vec<f64>>,
     ) -> Joint {
+        let d = marginals.len();
+        // Input i is alone where row i and column i of the factor are zero but the diagonal
+        // (which is then exactly 1: the square root of 1 less nothing).
+        let alone = (0..d)
+            .map(|i| {
+                cholesky.as_ref().is_none_or(|l| {
+                    (0..d).all(|k| k == i || (l[i * d + k] == 0.0 && l[k * d + i] == 0.0))
+                })
+            })
+            .collect();
         Joint {
             ranges: paths.iter().map(Range::of).collect(),
             marginals,
             paths,
             cholesky,
+            alone,
         }
     }
 
@@ -372,8 +386,9 @@ impl Joint {
     ) -> bool {
         lab.copy_from_slice(la);
         lab[i] = lb[i];
-        if self.cholesky.is_none() {
-            // Independent inputs: only the i-th value changes, to B's, which is valid.
+        if self.alone[i] {
+            // An input correlated with none: only the i-th value changes, to B's (the value of
+            // B's score, as B's draw computed it), which is valid.
             xab.copy_from_slice(xa);
             xab[i] = xb[i];
             true
@@ -475,7 +490,8 @@ mod tests {
 
     /// Recomputing only the values that a moved latent score reaches gives what computing
     /// every value does, for each score of a correlated joint (kc–kφ correlated, the others
-    /// independent).
+    /// independent), and so does Saltelli's row, which takes B's value for an input
+    /// correlated with none.
     #[test]
     fn a_moved_score_changes_the_values_it_reaches_only() {
         use crate::inputs::SweepPath;
@@ -507,8 +523,9 @@ mod tests {
         );
         let a = [0.3, -1.2, 0.8, 0.1];
         let b = [-0.4, 0.5, -0.9, 1.3];
-        let mut xa = [0.0; 4];
-        assert!(joint.values(&a, &mut xa));
+        let (mut xa, mut xb) = ([0.0; 4], [0.0; 4]);
+        assert!(joint.values(&a, &mut xa) && joint.values(&b, &mut xb));
+        assert_eq!(joint.alone, [true, false, false, true]);
         for i in 0..4 {
             let mut ab = a;
             ab[i] = b[i];
@@ -518,6 +535,10 @@ mod tests {
                 joint.values_moved(&xa, &ab, i, &mut moved)
             );
             assert_eq!(all, moved, "score {i}");
+            let (mut lab, mut xab) = ([0.0; 4], [0.0; 4]);
+            let valid = joint.row([&a, &xa], [&b, &xb], i, [&mut lab, &mut xab]);
+            assert!(valid);
+            assert_eq!((lab, xab), (ab, all), "row {i}");
         }
     }
 
