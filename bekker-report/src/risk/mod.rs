@@ -8,7 +8,7 @@
 //! kernel and the shear curve read are uncertain, 128 samples at a time as one batch of the
 //! kernel per vehicle ([`lanes`]), else one sample at a time through the stages
 //! ([`crate::model::stages`]: the soil context, geometry, load, kinematics and pulls). Sample
-//! i draws from ChaCha8 seeded with the seed on stream i ([`sample::Streams`]), in chunks of
+//! i draws from Xoshiro256++ seeded from the seed and i ([`sample::Streams`]), in chunks of
 //! 128 samples ([`sample::Joint::draw_chunk`]), so one seed gives the same numbers on any
 //! number of threads, in blocks and chunks of any size, and by either way.
 //!

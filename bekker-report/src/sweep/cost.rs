@@ -175,10 +175,14 @@ impl Sweep {
         let blocks = self.combinations as f64 / (count * plan.inner_count) as f64;
         let runs = (SOIL_BLOCK / plan.inner_count).max(1);
         let parts = blocks * count.div_ceil(runs) as f64;
+        // A batch's lanes take n from either axis: its cone terms move within the batch.
         let inner = plan.order.last().copied();
-        let lane = inner
-            .and_then(|a| Batched::field(self, a))
-            .map_or(work::LANE, lane_work);
+        let lane = [inner, Some(outer)]
+            .into_iter()
+            .flatten()
+            .filter_map(|a| Batched::field(self, a))
+            .map(lane_work)
+            .fold(work::LANE, f64::max);
         let vehicle = |v: &VehiclePlan| {
             evaluations(&v.terms) * work::TERMS
                 + evaluations(&v.kinematics) * work::KINEMATICS
