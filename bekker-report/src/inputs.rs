@@ -414,6 +414,7 @@ impl SoilFields {
     }
 
     /// Whether any PATH sets a soil value.
+    #[cfg_attr(not(feature = "risk"), allow(dead_code, reason = "read by risk"))]
     pub(crate) fn any(&self) -> bool {
         !self.fields.is_empty()
     }

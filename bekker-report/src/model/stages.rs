@@ -478,6 +478,7 @@ impl Acceptance {
     /// CI − VCI1 and CI − VCI50 at a cone index CI (psi), as [`Load::cone_index_margins`]
     /// gives them, when the vehicle has WES rows.
     #[inline]
+    #[cfg_attr(not(feature = "risk"), allow(dead_code, reason = "read by risk"))]
     pub(crate) fn margins(&self, cone_index: f64) -> Option<(f64, f64)> {
         self.vci
             .map(|[one, fifty]| (cone_index - one, cone_index - fifty))
