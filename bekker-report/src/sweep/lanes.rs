@@ -278,6 +278,33 @@ impl Batched {
         (first, length, combo, from): (usize, usize, u64, usize),
     ) {
         self.lay_out(sweep, values, (first, first + length), Some(combo));
+        // What the segment's steps of the innermost axis make stale.
+        let inner = plan.order.len().saturating_sub(1);
+        let at = (context, operating, values);
+        self.tally_laid(
+            sweep,
+            at,
+            plan,
+            vehicles,
+            (first, length, combo, from),
+            inner,
+        );
+    }
+
+    /// Tallies every staged vehicle (`vehicles`) over the configurations `combo..combo +
+    /// length` from the laid-out lanes (lane slot `first + j`: configuration `combo + j`),
+    /// validated once and one batch a vehicle; each vehicle's stages are brought up to date
+    /// for a step from position `from`, then forgotten where the steps within the lanes,
+    /// from position `stale` on, make them stale.
+    fn tally_laid<'v>(
+        &mut self,
+        sweep: &Sweep,
+        (context, operating, values): (&SoilContext, &Operating, &[f64]),
+        plan: &Plan,
+        vehicles: impl Iterator<Item = Vehicle<'v>>,
+        (first, length, combo, from): (usize, usize, u64, usize),
+        stale: usize,
+    ) {
         let Batched {
             cohesion,
             phi,
@@ -290,7 +317,6 @@ impl Batched {
         } = self;
         let soils = soil_lanes([cohesion, phi, kc, kphi, n], context);
         let valid = soils.valid().ok();
-        let inner = plan.order.len().saturating_sub(1);
         for (vehicle_plan, kernel, now, tally) in vehicles {
             kernel.advance(vehicle_plan, now, from);
             let step = Step {
@@ -304,8 +330,7 @@ impl Batched {
             };
             let lanes = (valid.as_ref(), &mut *rows, &slots[..]);
             tally_lanes(sweep, step, lanes, (first, length), (tally, combo));
-            // What the segment's steps of the innermost axis make stale.
-            kernel.step(vehicle_plan, inner);
+            kernel.step(vehicle_plan, stale);
         }
     }
 
@@ -331,35 +356,18 @@ impl Batched {
             self.values[outer] = sweep.tables[outer][k];
             self.append_run(sweep, (0, inner), j * inner);
         }
-        let Batched {
-            cohesion,
-            phi,
-            kc,
-            kphi,
-            n,
-            slots,
-            rows,
-            ..
-        } = self;
-        let soils = soil_lanes([cohesion, phi, kc, kphi, n], context);
-        let valid = soils.valid().ok();
-        for (vehicle_plan, kernel, now, tally) in vehicles {
-            kernel.advance(vehicle_plan, now, from);
-            let step = Step {
-                context,
-                operating,
-                vehicle_plan,
-                kernel: &mut *kernel,
-                now,
-                values,
-                plan,
-            };
-            // Slot j is the block's configuration j: the terms and the kinematics read no
-            // soil value the block moves, so that their slot is the first's.
-            let lanes = (valid.as_ref(), &mut *rows, &slots[..]);
-            tally_lanes(sweep, step, lanes, (0, count * inner), (tally, combo));
-            kernel.step(vehicle_plan, plan.position[outer]);
-        }
+        // Slot j is the part's configuration j: the terms and the kinematics read no soil
+        // value the block moves, so that their slot is the first's.
+        let at = (context, operating, values);
+        let stale = plan.position[outer];
+        self.tally_laid(
+            sweep,
+            at,
+            plan,
+            vehicles,
+            (0, count * inner, combo, from),
+            stale,
+        );
     }
 
     /// The kernel's rows of the laid-out lanes (at `context`'s cone depth, with its cone

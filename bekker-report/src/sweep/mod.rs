@@ -1198,6 +1198,37 @@ diameter = 20
         order
     }
 
+    /// Runs `sweep` in every order of its axes against its reference (every vehicle through
+    /// the report's own code): the tallies of each order equal, and so do those of two parts
+    /// cut at `cut` (a chunk that starts inside a block walks it segment by segment), merged.
+    /// Returns each order's tallies and plan, for the caller's own checks.
+    fn every_order(sweep: &Sweep, cut: u64) -> Vec<(Vec<Tally>, Plan)> {
+        let reference = Sweep {
+            staged: false,
+            ..sweep.clone()
+        };
+        let axes = sweep.axes.len();
+        let orders: u64 = (1..=axes as u64).product();
+        let all = 0..sweep.combinations;
+        (0..orders)
+            .map(|pick| {
+                let plan = sweep.plan(shuffled(axes, pick));
+                let (tallies, _) = sweep.run_range(all.clone(), false, &plan);
+                let (expected, _) = reference.run_range(all.clone(), false, &plan);
+                assert_eq!(tallies, expected, "order {:?}", plan.order);
+                let (head, _) = sweep.run_range(0..cut, false, &plan);
+                let (tail, _) = sweep.run_range(cut..sweep.combinations, false, &plan);
+                let merged: Vec<Tally> = head
+                    .into_iter()
+                    .zip(tail)
+                    .map(|(h, t)| h.merge(t, &plan.ranks))
+                    .collect();
+                assert_eq!(merged, tallies, "order {:?}", plan.order);
+                (tallies, plan)
+            })
+            .collect()
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig {
             cases: 200,
@@ -1370,19 +1401,11 @@ diameter = 20
         .map(|a| Axis::parse(a).unwrap())
         .collect();
         let sweep = Sweep::new(scenario, axes, false).unwrap();
-        let reference = Sweep {
-            staged: false,
-            ..sweep.clone()
-        };
         // Every order: with the slip innermost and the weight or φ next a run of a segment,
         // with kφ next a block of the kernel's lanes (`lanes::Batched::tally_block`).
         let mut blocks = 0;
-        for pick in 0..24 {
-            let plan = sweep.plan(shuffled(4, pick));
+        for (tallies, plan) in every_order(&sweep, 100) {
             blocks += usize::from(lanes::Batched::block_axis(&sweep, &plan).is_some());
-            let all = 0..sweep.combinations;
-            let (tallies, _) = sweep.run_range(all.clone(), false, &plan);
-            assert_eq!(tallies, reference.run_range(all, false, &plan).0);
             // Both kinds are there: runs that count and configurations that overflow.
             let tally = tallies[0];
             assert!(tally.evaluated > 0 && tally.skipped > 0, "{tally:?}");
@@ -1431,28 +1454,9 @@ diameter = 20
                 staged: false,
                 ..sweep.clone()
             };
-            let mut blocks = 0;
-            for pick in 0..6 {
-                let plan = sweep.plan(shuffled(3, pick));
-                blocks += usize::from(lanes::Batched::soil_block_axis(&sweep, &plan).is_some());
-                let all = 0..sweep.combinations;
-                let (tallies, _) = sweep.run_range(all.clone(), false, &plan);
-                assert_eq!(
-                    tallies,
-                    reference.run_range(all, false, &plan).0,
-                    "{paths:?} {pick}"
-                );
-                let cut = sweep.combinations / 3 + 7;
-                let (head, _) = sweep.run_range(0..cut, false, &plan);
-                let (tail, _) = sweep.run_range(cut..sweep.combinations, false, &plan);
-                let merged: Vec<Tally> = head
-                    .into_iter()
-                    .zip(tail)
-                    .map(|(h, t)| h.merge(t, &plan.ranks))
-                    .collect();
-                assert_eq!(merged, tallies, "{paths:?} {pick}");
-            }
-            assert_eq!(blocks, 6);
+            let orders = every_order(&sweep, sweep.combinations / 3 + 7);
+            let soil_block = |(_, plan): &(_, Plan)| lanes::Batched::soil_block_axis(&sweep, plan);
+            assert_eq!(orders.iter().filter_map(soil_block).count(), 6, "{paths:?}");
             assert_eq!(summary(&sweep), summary(&reference));
         }
     }
@@ -1481,24 +1485,9 @@ diameter = 20
                 staged: false,
                 ..sweep.clone()
             };
-            let mut blocks = 0;
-            for pick in 0..24 {
-                let plan = sweep.plan(shuffled(4, pick));
-                blocks += usize::from(lanes::Batched::block_axis(&sweep, &plan).is_some());
-                let all = 0..sweep.combinations;
-                let (tallies, _) = sweep.run_range(all.clone(), false, &plan);
-                assert_eq!(tallies, reference.run_range(all, false, &plan).0, "{pick}");
-                // A part that starts inside a block walks it segment by segment.
-                let (head, _) = sweep.run_range(0..50, false, &plan);
-                let (tail, _) = sweep.run_range(50..sweep.combinations, false, &plan);
-                let merged: Vec<Tally> = head
-                    .into_iter()
-                    .zip(tail)
-                    .map(|(h, t)| h.merge(t, &plan.ranks))
-                    .collect();
-                assert_eq!(merged, tallies, "{pick}");
-            }
-            assert_eq!(blocks, 4);
+            let orders = every_order(&sweep, 50);
+            let block = |(_, plan): &(_, Plan)| lanes::Batched::block_axis(&sweep, plan);
+            assert_eq!(orders.iter().filter_map(block).count(), 4);
             assert_eq!(summary(&sweep), summary(&reference));
         }
     }
