@@ -327,8 +327,9 @@ impl Tally {
 
     /// Counts the lanes `i` of a segment from configuration `combo` on, configuration
     /// `combo + i` of drawbar pull `dp[i]` and DP/W `dpw[i]`, that `accepted` accepts, and
-    /// skips the others: one pass without a call per lane, then one update of the best (the
-    /// first of the segment's highest DP/W, the first in the axes' order too).
+    /// skips the others: one pass without a call per lane, then one update of the best (of
+    /// the lanes' highest DP/W the first in the axes' order: lanes that span runs of two
+    /// axes are not in that order, so that ties compare ranks).
     #[inline]
     fn count_lanes(
         &mut self,
@@ -345,7 +346,10 @@ impl Tally {
             evaluated += u64::from(ok);
             go += u64::from(ok & (dp[i] > 0.0));
             // An accepted lane's rows are finite: its DP/W is above -inf.
-            if ok && dpw[i] > best {
+            let tie = |a: usize| {
+                dpw[i] == best && ranks.rank(combo + i as u64) < ranks.rank(combo + a as u64)
+            };
+            if ok && (dpw[i] > best || at.is_some_and(tie)) {
                 (best, at) = (dpw[i], Some(i));
             }
         }
@@ -661,6 +665,13 @@ impl Current {
 /// the product can be counted) and returns their number of combinations.
 pub(crate) fn check_axes(scenario: &Scenario, axes: &[Axis]) -> Result<u64, SweepError> {
     for axis in axes {
+        // `Axis::parse` refuses it too; an axis built field by field may not have.
+        if axis.count == 0 {
+            return Err(SweepError::Spec {
+                spec: axis.name.clone(),
+                message: "COUNT 0 is not a whole number >= 1".to_owned(),
+            });
+        }
         if let Some(message) = inputs::unknown_vehicle(&axis.path, scenario) {
             return Err(SweepError::Spec {
                 spec: axis.name.clone(),
@@ -1459,6 +1470,42 @@ diameter = 20
             assert_eq!(orders.iter().filter_map(soil_block).count(), 6, "{paths:?}");
             assert_eq!(summary(&sweep), summary(&reference));
         }
+    }
+
+    #[test]
+    fn of_equal_dp_per_weight_a_soil_block_reports_the_first_in_the_axes_order() {
+        // A review's case: the compaction resistance of the bare track falls below half an
+        // ulp of its thrust at kc = 1e25 or n = 0.005, so that three of the four
+        // configurations have the same DP/W to the bit. The planner iterates n outside kc
+        // (one soil block, two runs of kc); the first in the axes' order (kc first, the last
+        // axis fastest) is kc = 10, n = 0.005, not the block's first lane of that DP/W.
+        let mut scenario = scenario(false);
+        scenario.vehicles.retain(|v| v.name() == "bare");
+        let axes = vec![
+            Axis::parse("soil.kc=10..1e25:2").unwrap(),
+            Axis::parse("soil.n=0.9..0.005:2").unwrap(),
+        ];
+        let sweep = Sweep::new(scenario, axes, false).unwrap();
+        let plan = sweep.plan(sweep.order(false));
+        assert_eq!(plan.order, [1, 0]);
+        assert!(lanes::Batched::soil_block_axis(&sweep, &plan).is_some());
+        let reference = Sweep {
+            staged: false,
+            ..sweep.clone()
+        };
+        let best = summary(&sweep).vehicles[0].best.clone();
+        assert_eq!(best, summary(&reference).vehicles[0].best);
+        let n_last = sweep.axes[1].value(1);
+        assert_eq!(best.map(|(_, at)| at), Some(vec![10.0, n_last]));
+    }
+
+    #[test]
+    fn an_axis_of_no_values_is_refused() {
+        let mut axis = Axis::parse("soil.kc=1..2:2").unwrap();
+        axis.count = 0;
+        let axes = vec![axis, Axis::parse("soil.kphi=1..2:2").unwrap()];
+        let error = Sweep::new(scenario(false), axes, false).unwrap_err();
+        assert!(error.to_string().contains("COUNT 0"), "{error}");
     }
 
     #[test]
