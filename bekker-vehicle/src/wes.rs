@@ -15,9 +15,11 @@ pub enum Transmission {
     Manual,
 }
 
-/// The WES inputs of a tracked vehicle that its footprint does not give.
+/// The WES inputs of a tracked vehicle that its footprint does not give. `Deserialize` (with
+/// the `serde` feature) checks them as [`TrackWes::new`] does.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "TrackWesFields"))]
 pub struct TrackWes {
     bogies: u32,
     shoe_area: f64,
@@ -72,9 +74,11 @@ impl TrackWes {
     }
 }
 
-/// The WES inputs of a wheeled vehicle that its footprint does not give.
+/// The WES inputs of a wheeled vehicle that its footprint does not give. `Deserialize` (with
+/// the `serde` feature) checks them as [`WheelWes::new`] and [`WheelWes::with_deflection`] do.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "WheelWesFields"))]
 pub struct WheelWes {
     radius: f64,
     clearance: f64,
@@ -142,5 +146,63 @@ impl WheelWes {
     /// Whether the tyres carry chains.
     pub fn chains(&self) -> bool {
         self.chains
+    }
+}
+
+/// [`TrackWes`]'s fields as a file gives them, before [`TrackWes::new`] checks them: what its
+/// `Deserialize` reads, so that no value skips the checks.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct TrackWesFields {
+    bogies: u32,
+    shoe_area: f64,
+    clearance: f64,
+    horsepower: f64,
+    transmission: Transmission,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<TrackWesFields> for TrackWes {
+    type Error = VehicleError;
+
+    fn try_from(f: TrackWesFields) -> Result<TrackWes, VehicleError> {
+        TrackWes::new(
+            f.bogies,
+            f.shoe_area,
+            f.clearance,
+            f.horsepower,
+            f.transmission,
+        )
+    }
+}
+
+/// [`WheelWes`]'s fields as a file gives them, before [`WheelWes::new`] checks them.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct WheelWesFields {
+    radius: f64,
+    clearance: f64,
+    horsepower: f64,
+    transmission: Transmission,
+    chains: bool,
+    deflection: Option<f64>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<WheelWesFields> for WheelWes {
+    type Error = VehicleError;
+
+    fn try_from(f: WheelWesFields) -> Result<WheelWes, VehicleError> {
+        let tyres = WheelWes::new(
+            f.radius,
+            f.clearance,
+            f.horsepower,
+            f.transmission,
+            f.chains,
+        )?;
+        match f.deflection {
+            Some(deflection) => tyres.with_deflection(deflection),
+            None => Ok(tyres),
+        }
     }
 }
