@@ -8,6 +8,7 @@
 use bekker_batch::{RowLanes, SoilLanes, ValidLanes};
 use bekker_soil::SoilParams;
 
+use super::memo::Stage;
 use super::{Current, Kernel, Plan, Sweep, Tally, VehiclePlan};
 
 use crate::inputs::{OperatingField, SoilField, SoilFields, SweepPath};
@@ -142,23 +143,17 @@ impl Batched {
         if !(vehicle_plan.staged && vehicle_plan.load.inner) || kernel.load.filled(slot) {
             return;
         }
-        if !sweep.apply(now, values, plan) {
-            return;
-        }
-        let Kernel { terms, load, .. } = kernel;
-        let terms = terms.get(vehicle_plan.terms.slot(first), || {
-            Some(VehicleTerms::new(operating, &now.vehicle))
-        });
-        let Some(terms) = terms else {
+        let at = (values, plan, vehicle_plan);
+        let Some(staged) = StagedVehicle::of(sweep, (kernel, now), at, operating, first) else {
             return;
         };
         self.lay_out(sweep, values, (first, sweep.tables[self.axis].len()), None);
-        if !self.evaluate(context, terms, None) {
+        if !self.evaluate(context, staged.terms, None) {
             return;
         }
         for (i, &slot) in self.slots.iter().enumerate() {
-            let value = self.load(i, &now.vehicle, terms);
-            load.get(slot, || value);
+            let value = self.load(i, staged.vehicle, staged.terms);
+            staged.load.get(slot, || value);
         }
     }
 
@@ -206,18 +201,16 @@ impl Batched {
         let Some(operating) = operatings.iter().flatten().next() else {
             return skip_all(tally);
         };
-        if !sweep.apply(now, values, plan) {
-            return skip_all(tally);
-        }
-        let vehicle = &now.vehicle;
-        let Kernel {
-            terms, kinematics, ..
-        } = kernel;
-        let Some(terms) = terms.get(vehicle_plan.terms.slot(0), || {
-            Some(VehicleTerms::new(operating, vehicle))
-        }) else {
+        let at = (values, plan, vehicle_plan);
+        let Some(staged) = StagedVehicle::of(sweep, (kernel, now), at, operating, 0) else {
             return skip_all(tally);
         };
+        let StagedVehicle {
+            vehicle,
+            terms,
+            kinematics,
+            ..
+        } = staged;
         let kinematics_plan = vehicle_plan.kinematics;
         // The largest factor over the innermost values, None where one has no kinematics.
         let mut largest = Some(1.0_f64);
@@ -525,6 +518,48 @@ impl Batched {
     }
 }
 
+/// A staged vehicle of a batch brought up to date with the axes' values: the vehicle, its
+/// terms and the stages a batch fills or reads.
+struct StagedVehicle<'k> {
+    vehicle: &'k bekker_vehicle::Vehicle,
+    terms: &'k VehicleTerms,
+    kinematics: &'k mut Stage<Kinematics>,
+    load: &'k mut Stage<Load>,
+}
+
+impl<'k> StagedVehicle<'k> {
+    /// The vehicle of `now` brought up to date with the axes' `values`, and its terms (on
+    /// `operating`'s slope) from their slot for the innermost value `k`, computed where it
+    /// is empty; None where the report refuses the vehicle (a value out of range).
+    fn of(
+        sweep: &Sweep,
+        (kernel, now): (&'k mut Kernel, &'k mut Current),
+        (values, plan, vehicle_plan): (&[f64], &Plan, &VehiclePlan),
+        operating: &Operating,
+        k: usize,
+    ) -> Option<StagedVehicle<'k>> {
+        if !sweep.apply(now, values, plan) {
+            return None;
+        }
+        let vehicle = &now.vehicle;
+        let Kernel {
+            terms,
+            kinematics,
+            load,
+            ..
+        } = kernel;
+        let terms = terms.get(vehicle_plan.terms.slot(k), || {
+            Some(VehicleTerms::new(operating, vehicle))
+        })?;
+        Some(StagedVehicle {
+            vehicle,
+            terms,
+            kinematics,
+            load,
+        })
+    }
+}
+
 /// A staged vehicle of a segment: its plan, stages, current values and tally.
 pub(super) type Vehicle<'v> = (
     &'v VehiclePlan,
@@ -568,18 +603,16 @@ fn tally_lanes(
         plan,
     } = step;
     let skip_all = |tally: &mut Tally| tally.skipped += length as u64;
-    if !sweep.apply(now, values, plan) {
-        return skip_all(tally);
-    }
-    let Kernel {
-        terms, kinematics, ..
-    } = kernel;
-    let vehicle = &now.vehicle;
-    let Some(terms) = terms.get(vehicle_plan.terms.slot(first), || {
-        Some(VehicleTerms::new(operating, vehicle))
-    }) else {
+    let at = (values, plan, vehicle_plan);
+    let Some(staged) = StagedVehicle::of(sweep, (kernel, now), at, operating, first) else {
         return skip_all(tally);
     };
+    let StagedVehicle {
+        vehicle,
+        terms,
+        kinematics,
+        ..
+    } = staged;
     let kinematics = kinematics.get(vehicle_plan.kinematics.slot(first), || {
         Kinematics::new(context, operating, vehicle).ok()
     });

@@ -708,6 +708,14 @@ pub(crate) fn overlap(a: &SweepPath, b: &SweepPath) -> bool {
     }
 }
 
+/// The innermost iteration position (`position[a]`) of the axes a that `pick` picks.
+fn last_position(position: &[usize], pick: impl Fn(usize) -> bool) -> Option<usize> {
+    (0..position.len())
+        .filter(|&a| pick(a))
+        .map(|a| position[a])
+        .max()
+}
+
 /// How expensive it is to change an axis's value: the iteration puts the cheapest innermost,
 /// so that the memoised pieces that the outer axes feed are reused most.
 fn change_cost(path: &SweepPath) -> u8 {
@@ -886,80 +894,84 @@ impl Sweep {
             position[a] = p;
         }
         let inner_count = order.last().map_or(1, |&a| self.axes[a].count as usize);
-        let last = |pick: &dyn Fn(&SweepPath) -> bool| {
-            (0..axes)
-                .filter(|&a| pick(&self.axes[a].path))
-                .map(|a| position[a])
-                .max()
-        };
-        let staged_set = self.staged
-            && self.set == RowSet::ClosedForm
-            && self.scenario.operating.compaction() == Compaction::Spreadsheet;
         let vehicles = self
             .scenario
             .vehicles
             .iter()
-            .map(|vehicle| {
-                let touches = |path: &SweepPath| match path {
-                    SweepPath::Vehicle(name, _) => {
-                        name.as_deref().is_none_or(|n| n == vehicle.name())
-                    }
-                    _ => true,
-                };
-                let diameter_axis = self.axes.iter().any(|a| {
-                    matches!(a.path, SweepPath::Vehicle(_, VehicleField::Diameter))
-                        && touches(&a.path)
-                });
-                let staged = staged_set
-                    && vehicle.diameter().is_none()
-                    && !(diameter_axis && vehicle.kind() == bekker_vehicle::Kind::Wheeled);
-                let stage = |kind: StageKind| {
-                    StagePlan::new(
-                        (0..axes)
-                            .filter(|&a| {
-                                let path = &self.axes[a].path;
-                                touches(path) && feeds(path, kind)
-                            })
-                            .map(|a| position[a]),
-                        axes,
-                        inner_count,
-                        MAX_SLOTS,
-                    )
-                };
-                let (terms, geometry, kinematics, load) = (
-                    stage(StageKind::Terms),
-                    stage(StageKind::Geometry),
-                    stage(StageKind::Kinematics),
-                    stage(StageKind::Load),
-                );
-                let inner_step = axes.saturating_sub(1);
-                VehiclePlan {
-                    staged,
-                    last: last(&|path| matches!(path, SweepPath::Vehicle(..)) && touches(path)),
-                    steady: staged
-                        && [terms, geometry, kinematics, load]
-                            .iter()
-                            .all(|s| !s.stale(inner_step)),
-                    terms,
-                    geometry,
-                    kinematics,
-                    load,
-                }
-            })
+            .map(|vehicle| self.vehicle_plan(vehicle, &position, inner_count))
             .collect();
-        let operating = |path: &SweepPath| matches!(path, SweepPath::Operating(_));
+        let soil = |a: usize| matches!(self.axes[a].path, SweepPath::Soil(_));
+        let operating = |a: usize| matches!(self.axes[a].path, SweepPath::Operating(_));
         Plan {
-            soil_last: last(&|path| matches!(path, SweepPath::Soil(_))),
-            operating_last: last(&operating),
-            operating_outer_last: (0..axes)
-                .filter(|&a| operating(&self.axes[a].path) && position[a] + 1 < axes)
-                .map(|a| position[a])
-                .max(),
+            soil_last: last_position(&position, soil),
+            operating_last: last_position(&position, operating),
+            operating_outer_last: last_position(&position, |a| {
+                operating(a) && position[a] + 1 < axes
+            }),
             ranks: Ranks::new(&self.axes, &order),
             order,
             position,
             inner_count,
             vehicles,
+        }
+    }
+
+    /// How `vehicle`'s evaluation depends on an iteration that puts axis a at `position[a]`
+    /// and whose innermost axis has `inner_count` values.
+    fn vehicle_plan(
+        &self,
+        vehicle: &Vehicle,
+        position: &[usize],
+        inner_count: usize,
+    ) -> VehiclePlan {
+        let axes = position.len();
+        let touches = |path: &SweepPath| match path {
+            SweepPath::Vehicle(name, _) => name.as_deref().is_none_or(|n| n == vehicle.name()),
+            _ => true,
+        };
+        let diameter_axis = self.axes.iter().any(|a| {
+            matches!(a.path, SweepPath::Vehicle(_, VehicleField::Diameter)) && touches(&a.path)
+        });
+        let staged = self.staged
+            && self.set == RowSet::ClosedForm
+            && self.scenario.operating.compaction() == Compaction::Spreadsheet
+            && vehicle.diameter().is_none()
+            && !(diameter_axis && vehicle.kind() == bekker_vehicle::Kind::Wheeled);
+        let stage = |kind: StageKind| {
+            StagePlan::new(
+                (0..axes)
+                    .filter(|&a| {
+                        let path = &self.axes[a].path;
+                        touches(path) && feeds(path, kind)
+                    })
+                    .map(|a| position[a]),
+                axes,
+                inner_count,
+                MAX_SLOTS,
+            )
+        };
+        let (terms, geometry, kinematics, load) = (
+            stage(StageKind::Terms),
+            stage(StageKind::Geometry),
+            stage(StageKind::Kinematics),
+            stage(StageKind::Load),
+        );
+        let inner_step = axes.saturating_sub(1);
+        let moves_vehicle = |a: usize| {
+            let path = &self.axes[a].path;
+            matches!(path, SweepPath::Vehicle(..)) && touches(path)
+        };
+        VehiclePlan {
+            staged,
+            last: last_position(position, moves_vehicle),
+            steady: staged
+                && [terms, geometry, kinematics, load]
+                    .iter()
+                    .all(|s| !s.stale(inner_step)),
+            terms,
+            geometry,
+            kinematics,
+            load,
         }
     }
 
