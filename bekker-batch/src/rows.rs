@@ -302,6 +302,65 @@ pub fn soil_valid(soil: [f64; 5]) -> bool {
     in_range & !(kc == 0.0 && kphi == 0.0)
 }
 
+/// Clears `takes[i]` where lane i of the soil columns `soils` (c, φ, kc, kφ, n, in
+/// [`SOIL_INPUTS`]' order) fails [`soil_valid`], on the instruction set `isa`: the same
+/// checks as one pass a column, which vectorises where a call a lane does not (ten
+/// comparisons a lane on their own cost some sixty instructions). For a caller that lays
+/// out whole columns and keeps the lanes that pass. Lanes beyond the shortest column are
+/// cleared.
+///
+/// ```
+/// use bekker_batch::{Isa, mark_valid};
+/// let mut takes = [true; 3];
+/// let soils = [&[0.2, 0.2, 0.2][..], &[30.0, 95.0, 30.0], &[20.0, 20.0, 0.0], &[3.0, 3.0, 0.0], &[0.9; 3]];
+/// mark_valid(Isa::best(), soils, &mut takes);
+/// assert_eq!(takes, [true, false, false]);
+/// ```
+pub fn mark_valid(isa: Isa, soils: [&[f64]; 5], takes: &mut [bool]) {
+    let lanes = soils.iter().map(|c| c.len()).min().unwrap_or(0);
+    if takes.len() > lanes {
+        takes[lanes..].fill(false);
+    }
+    let marked = lanes.min(takes.len());
+    let takes = &mut takes[..marked];
+    dispatch(isa, Mark { soils, takes });
+}
+
+/// The column passes of [`mark_valid`], compiled into each build like the rows.
+struct Mark<'a, 'b> {
+    soils: [&'a [f64]; 5],
+    takes: &'b mut [bool],
+}
+
+impl Kernel for Mark<'_, '_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn run<const FMA: bool>(self) {
+        let Mark { soils, takes } = self;
+        let bounds = SOIL_INPUTS.map(SoilInput::bounds);
+        let [c, phi, kc, kphi, n] = soils;
+        let lanes = takes.len();
+        let (c, phi, kc, kphi, n) = (
+            &c[..lanes],
+            &phi[..lanes],
+            &kc[..lanes],
+            &kphi[..lanes],
+            &n[..lanes],
+        );
+        // One pass over the lanes, each lane's five values at once: the loop vectorises (a
+        // pass a column, each reading and writing the flags again, did not).
+        for (i, t) in takes.iter_mut().enumerate() {
+            let values = [c[i], phi[i], kc[i], kphi[i], n[i]];
+            let in_range = bounds
+                .iter()
+                .zip(values)
+                .fold(true, |ok, (b, v)| ok & b.contains(v));
+            *t &= in_range & !((kc[i] == 0.0) & (kphi[i] == 0.0));
+        }
+    }
+}
+
 /// Checks the batch's one cone depth.
 fn check_depth(depth: f64) -> Result<(), BatchError> {
     let input = SoilInput::ConeDepth;

@@ -732,3 +732,41 @@ fn bad_lane_factors_are_named_by_index_and_field() {
     ));
     assert!(out.is_empty(), "nothing is written for a refused batch");
 }
+
+/// `mark_valid` clears exactly the lanes `soil_valid` refuses, on either instruction set:
+/// every value at and around each bound (0, 90°), the special values, and kc and kφ both 0
+/// (the one pair check), in every combination over 5 fields of 9 values (59,049 lanes).
+/// A lane beyond the shortest column is cleared.
+#[test]
+fn marking_a_batch_keeps_the_lanes_one_check_a_lane_keeps() {
+    let values = [
+        0.0,
+        -0.0,
+        1e-310,
+        0.5,
+        89.999,
+        90.0,
+        -1.0,
+        f64::INFINITY,
+        f64::NAN,
+    ];
+    let lanes: Vec<[f64; 5]> = (0..values.len().pow(5))
+        .map(|mut k| {
+            std::array::from_fn(|_| {
+                let v = values[k % values.len()];
+                k /= values.len();
+                v
+            })
+        })
+        .collect();
+    let columns: [Vec<f64>; 5] = std::array::from_fn(|f| lanes.iter().map(|l| l[f]).collect());
+    let expected: Vec<bool> = lanes.iter().map(|&l| bekker_batch::soil_valid(l)).collect();
+    assert!(expected.iter().any(|&v| v) && expected.iter().any(|&v| !v));
+    for isa in [Isa::Portable, Isa::best()] {
+        let mut takes = vec![true; lanes.len() + 1];
+        let soils = std::array::from_fn(|f| &columns[f][..]);
+        bekker_batch::mark_valid(isa, soils, &mut takes);
+        assert_eq!(takes[..lanes.len()], expected[..], "{isa:?}");
+        assert!(!takes[lanes.len()], "{isa:?}: the lane beyond the columns");
+    }
+}

@@ -345,7 +345,7 @@ impl SweepPath {
 
 impl SoilField {
     /// The crate input that validates this field's values.
-    fn input(self) -> Result<SoilInput, ShearInput> {
+    pub(crate) fn input(self) -> Result<SoilInput, ShearInput> {
         Ok(match self {
             SoilField::Cohesion => SoilInput::Cohesion,
             SoilField::FrictionAngleDeg => SoilInput::FrictionAngleDeg,

@@ -114,7 +114,7 @@ impl SoilInput {
     /// assert!(phi.contains(0.0) && phi.contains(89.9) && !phi.contains(90.0));
     /// ```
     #[inline]
-    pub fn bounds(self) -> Bounds {
+    pub const fn bounds(self) -> Bounds {
         let (lower, lower_included, upper) = match self {
             SoilInput::FrictionAngleDeg => (0.0, true, 90.0),
             SoilInput::ThetaMA0 => (0.0, false, 1.0),

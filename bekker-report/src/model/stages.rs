@@ -455,11 +455,14 @@ impl Acceptance {
     /// Whether the report accepts lane `i` of `rows`.
     #[inline]
     pub(crate) fn accepts(&self, rows: &RowLanes, i: usize) -> bool {
-        // The cone index is finite in a finite lane, and so are its margins unless they
-        // overflow: (CI − a)·0 + (CI − b)·0 is 0 exactly when both are finite.
-        let [a, b] = self.vci.unwrap_or([0.0; 2]);
-        let cone = rows.cone_index[i];
-        rows.finite[i] & ((cone - a) * 0.0 + (cone - b) * 0.0 == 0.0)
+        bekker_batch::accepted(rows, i, self.vci)
+    }
+
+    /// How many of the first `lanes` lanes of `rows` the report accepts, how many of those
+    /// pull, and their highest DP/W (one pass of the batch's build).
+    #[inline]
+    pub(crate) fn tally(&self, rows: &RowLanes, lanes: usize) -> bekker_batch::LaneTally {
+        bekker_batch::tally(Isa::best(), rows, lanes, self.vci)
     }
 
     /// The pulls' bound of lane `i`'s load: the one [`Load::from_lane`] gives it, for

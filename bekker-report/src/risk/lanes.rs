@@ -80,19 +80,11 @@ fn sources(paths: &[SweepPath]) -> [Option<usize>; 7] {
     sources
 }
 
-/// A point of Saltelli's design: where it was evaluated, or why it was not.
-#[derive(Debug, Clone, Copy)]
-enum Point {
-    /// Its draw left an input's allowed range (a row A_B^i of correlated inputs).
-    Outside,
-    /// The model refuses its soil.
-    Refused,
-    /// Evaluated on this lane.
-    Lane(usize),
-}
-
-/// A chunk's soils as lanes, with what each vehicle's batch needs, kept across chunks (and
-/// a thread's blocks) so that nothing is allocated once the largest chunk has run.
+/// Every lane's soil has its sample's place: sample s's points are the lanes s·per..(s+1)·per
+/// (A, then with Sobol B and A_B^1 … A_B^d), whether the model takes them or not. A lane
+/// the model refuses (a draw outside an allowed range, a soil without bearing strength) is
+/// evaluated on the scenario's own soil, which it takes, and never counted: so each pass over
+/// the lanes is one pass over whole columns, with no lane moved or looked up.
 pub(super) struct Lanes {
     isa: Isa,
     fields: SoilFields,
@@ -106,13 +98,14 @@ pub(super) struct Lanes {
     slip: f64,
     vehicles: Vec<Option<LaneVehicle>>,
     sobol: bool,
-    /// The chunk's draws of A and B, and one row A_B^i's latent scores and values.
+    /// The chunk's draws of A and B, and one row A_B^i's latent scores.
     drawn: Chunk,
-    moved: [Vec<f64>; 2],
-    /// Each sample's points: A, then with Sobol B and A_B^1 … A_B^d.
-    points: Vec<Point>,
-    /// The lanes' soil values c, φ, kc, kφ, n.
-    soils: [Vec<f64>; 5],
+    moved: Vec<f64>,
+    /// Every point's values (d a point), and whether the model takes its soil.
+    values: Vec<f64>,
+    takes: Vec<bool>,
+    /// The lanes' soil values c, φ, kc, kφ, n, K1, K2.
+    soils: [Vec<f64>; 7],
     /// The chunk's distinct shear curves (a sample's rows A_B^i share A's where they keep
     /// its K1 and K2): their K1 and K2, each lane's curve, each curve's index among the
     /// valid ones (None where the model refuses it), and the valid curves.
@@ -126,15 +119,21 @@ pub(super) struct Lanes {
     valid_of: Vec<Option<usize>>,
     curves: Vec<Option<ShearCurve>>,
     valid: Vec<ShearCurve>,
-    /// The valid curves' factors for the vehicle at hand (τ/τmax at i·x, its mean).
+    /// The valid curves' factors for the vehicle at hand (τ/τmax at i·x, its mean), then
+    /// each curve's (0 where the curve or its factors are not usable) and whether usable.
     curve_factors: [Vec<f64>; 2],
+    factors_of: [Vec<f64>; 2],
+    usable_of: Vec<bool>,
     /// The lanes' factors for the vehicle at hand (τ/τmax at i·x, its mean, Janosi's), and
-    /// whether they are finite (and the lane's curve valid).
+    /// whether the lane counts (the model takes its soil, its curve and its factors).
     factors: [Vec<f64>; 3],
     usable: Vec<bool>,
     rows: RowLanes,
     /// The DP/W of one sample's rows A_B^i.
     fab: Vec<f64>,
+    /// For each row A_B^i, whether it keeps A's K1 and K2 (the values are set in place and
+    /// its move reaches neither), so that it takes A's shear curve without a comparison.
+    keeps_curve: Vec<bool>,
 }
 
 impl Lanes {
@@ -159,38 +158,55 @@ impl Lanes {
         if !(risk.engine == super::Engine::Lanes && soil_only && lanes_suffice(&s.operating)) {
             return None;
         }
-        let base = s.soil.params();
+        let b = s.soil.params();
+        let base_values = [
+            b.cohesion,
+            b.friction_angle_deg,
+            b.kc,
+            b.kphi,
+            b.n,
+            b.k1,
+            b.k2,
+        ];
+        // The scenario's soil stands in for the lanes the model refuses: it must be one the
+        // kernel takes (a scenario's soil is, by the same checks).
+        let [c, phi, kc, kphi, n, ..] = base_values;
+        if !bekker_batch::soil_valid([c, phi, kc, kphi, n]) {
+            return None;
+        }
         let operating = &s.operating;
         let vehicles = s
             .vehicles
             .iter()
-            .map(|vehicle| LaneVehicle::new(operating, vehicle, base.shear_modulus_k))
+            .map(|vehicle| LaneVehicle::new(operating, vehicle, b.shear_modulus_k))
             .collect();
         let d = risk.joint.dimension();
         let in_place = (s.units == UnitSystem::Imperial).then(|| sources(&risk.joint.paths));
-        let b = base;
+        let keeps_curve = (0..d)
+            .map(|i| {
+                let [.., k1, k2] = in_place.unwrap_or([Some(i); 7]);
+                [k1, k2]
+                    .iter()
+                    .flatten()
+                    .all(|&j| !risk.joint.reaches(i, j))
+            })
+            .collect();
         Some(Lanes {
+            keeps_curve,
             isa: Isa::best(),
-            base_values: [
-                b.cohesion,
-                b.friction_angle_deg,
-                b.kc,
-                b.kphi,
-                b.n,
-                b.k1,
-                b.k2,
-            ],
+            base_values,
             in_place,
             fields: SoilFields::new(s.units, &risk.joint.paths),
-            base,
-            cone_terms: ConeTerms::new(base.n, base.cone_depth).ok(),
+            base: b,
+            cone_terms: ConeTerms::new(b.n, b.cone_depth).ok(),
             rule: operating.peak_rule(),
             slip: operating.slip().get(),
             vehicles,
             sobol,
             drawn: Chunk::default(),
-            moved: std::array::from_fn(|_| vec![0.0; d]),
-            points: Vec::new(),
+            moved: vec![0.0; d],
+            values: Vec::new(),
+            takes: Vec::new(),
             soils: std::array::from_fn(|_| Vec::new()),
             shear_inputs: [Vec::new(), Vec::new()],
             curve_of: Vec::new(),
@@ -201,11 +217,18 @@ impl Lanes {
             curves: Vec::new(),
             valid: Vec::new(),
             curve_factors: [Vec::new(), Vec::new()],
+            factors_of: [Vec::new(), Vec::new()],
+            usable_of: Vec::new(),
             factors: std::array::from_fn(|_| Vec::new()),
             usable: Vec::new(),
             rows: RowLanes::default(),
             fab: vec![0.0; d],
         })
+    }
+
+    /// The points of a sample: A, then with Sobol B and every A_B^i.
+    fn per(&self) -> usize {
+        if self.sobol { self.fab.len() + 2 } else { 1 }
     }
 
     /// Draws, evaluates and tallies `size` samples from the run's sample `first` on into
@@ -235,45 +258,137 @@ impl Lanes {
         Some(redrawn)
     }
 
-    /// The chunk's points, each a lane where its soil is valid.
+    /// The chunk's points as lanes: their values, their soils, which the model takes, and
+    /// their shear curves.
     fn lay_out(&mut self, joint: &Joint, samples: usize) {
         let d = joint.dimension();
-        self.points.clear();
+        let per = self.per();
+        let lanes = samples * per;
+        self.values.resize(lanes * d, 0.0);
+        self.takes.clear();
+        // A and B are inside every allowed range (`draw_chunk` draws them again until they
+        // are); a row A_B^i may not be.
+        self.takes.resize(lanes, true);
+        let ([la, lb], [xa, xb]) = (&self.drawn.latent, &self.drawn.values);
+        let points = self.values.chunks_exact_mut(per * d);
+        for (s, point) in points.take(samples).enumerate() {
+            let at = s * d..(s + 1) * d;
+            let (la, xa, lb, xb) = (&la[at.clone()], &xa[at.clone()], &lb[at.clone()], &xb[at]);
+            let (a, rest) = point.split_at_mut(d);
+            a.copy_from_slice(xa);
+            if per == 1 {
+                continue;
+            }
+            let (b, rows) = rest.split_at_mut(d);
+            b.copy_from_slice(xb);
+            for (i, row) in rows.chunks_exact_mut(d).enumerate() {
+                let inside = joint.row([la, xa], [lb, xb], i, [&mut self.moved, row]);
+                self.takes[s * per + 2 + i] = inside;
+            }
+        }
+        self.soil_columns(d);
+        self.check_soils();
+        self.assign_curves(samples, per);
+        self.build_curves();
+    }
+
+    /// Each lane's soil values c, φ, kc, kφ, n, K1 and K2 in the internal system, from its
+    /// point's values: the scenario's with the point's set in place where they are that
+    /// system's already (a column copied or filled), else by the soil fields' conversion.
+    fn soil_columns(&mut self, d: usize) {
+        let points = self.values.chunks_exact(d);
+        let lanes = points.len();
         self.soils.iter_mut().for_each(Vec::clear);
+        match &self.in_place {
+            Some(sources) => {
+                for ((column, source), base) in
+                    self.soils.iter_mut().zip(sources).zip(self.base_values)
+                {
+                    match *source {
+                        Some(j) => column.extend(points.clone().map(|v| v[j])),
+                        None => column.resize(lanes, base),
+                    }
+                }
+            }
+            None => {
+                for values in points {
+                    let p = self.fields.params(self.base, values);
+                    let soil = [
+                        p.cohesion,
+                        p.friction_angle_deg,
+                        p.kc,
+                        p.kphi,
+                        p.n,
+                        p.k1,
+                        p.k2,
+                    ];
+                    self.soils.iter_mut().zip(soil).for_each(|(c, v)| c.push(v));
+                }
+            }
+        }
+    }
+
+    /// Which lanes the model takes: inside every allowed range (those not uncertain are the
+    /// scenario's, which are) with a soil of bearing strength, as the report would build it;
+    /// the others take the scenario's soil, on which the kernel's rows are defined.
+    fn check_soils(&mut self) {
+        let [c, phi, kc, kphi, n, ..] = &mut self.soils;
+        bekker_batch::mark_valid(self.isa, [c, phi, kc, kphi, n], &mut self.takes);
+        let refused = self.takes.iter().enumerate().filter(|(_, t)| !**t);
+        for (lane, _) in refused {
+            for (column, base) in self.soils.iter_mut().zip(self.base_values).take(5) {
+                column[lane] = base;
+            }
+        }
+    }
+
+    /// Each lane's shear curve: a sample's B and rows A_B^i share its A's or B's where their
+    /// K1 and K2 are the same bits; a row the model refuses takes A's, which it never reads.
+    fn assign_curves(&mut self, samples: usize, per: usize) {
         self.shear_inputs.iter_mut().for_each(Vec::clear);
         self.curve_of.clear();
         self.base_of.clear();
-        let drawn = std::mem::take(&mut self.drawn);
-        let ([la, lb], [xa, xb]) = (&drawn.latent, &drawn.values);
-        let [mut lab, mut xab] = std::mem::take(&mut self.moved);
         for s in 0..samples {
-            let at = s * d..(s + 1) * d;
-            let (la, xa, lb, xb) = (&la[at.clone()], &xa[at.clone()], &lb[at.clone()], &xb[at]);
-            let a = self.lane(xa, [None; 2]);
-            self.points.push(a);
-            if !self.sobol {
+            let first = s * per;
+            let a = self.curve(first, [None; 2]);
+            if per == 1 {
                 continue;
             }
-            let lane_of = |point: Point| match point {
-                Point::Lane(lane) => Some(lane),
-                _ => None,
-            };
-            let b = self.lane(xb, [lane_of(a), None]);
-            self.points.push(b);
-            let shares = [lane_of(a), lane_of(b)];
-            for i in 0..d {
-                let valid = joint.row([la, xa], [lb, xb], i, [&mut lab, &mut xab]);
-                let point = if valid {
-                    self.lane(&xab, shares)
+            let b = self.curve(first + 1, [Some(a), None]);
+            for (i, lane) in (first + 2..first + per).enumerate() {
+                if self.takes[lane] && !self.keeps_curve[i] {
+                    self.curve(lane, [Some(a), Some(b)]);
                 } else {
-                    Point::Outside
-                };
-                self.points.push(point);
+                    self.curve_of.push(a);
+                }
             }
         }
-        self.drawn = drawn;
-        self.moved = [lab, xab];
-        self.build_curves();
+    }
+
+    /// The curve of `lane`'s K1 and K2, which is one of the curves `shares` (its sample's
+    /// A's and B's, where laid out already) where its K1 and K2 are theirs, else a new one
+    /// that rescales one of them where its K2 is.
+    fn curve(&mut self, lane: usize, shares: [Option<usize>; 2]) -> usize {
+        let (p_k1, p_k2) = (self.soils[5][lane], self.soils[6][lane]);
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
+        let [k1, k2] = &mut self.shear_inputs;
+        let equal = |c: &usize| same(k1[*c], p_k1) && same(k2[*c], p_k2);
+        let curve = match shares.iter().flatten().find(|c| equal(c)) {
+            Some(&c) => c,
+            None => {
+                // A point that keeps A's or B's K2 rescales that curve (`ShearCurve::with_k1`,
+                // equal to the curve built afresh, without its transcendental functions).
+                let base_of = &self.base_of;
+                let rescales = |c: &usize| same(k2[*c], p_k2) && base_of[*c].is_none();
+                let base = shares.iter().flatten().copied().find(rescales);
+                k1.push(p_k1);
+                k2.push(p_k2);
+                self.base_of.push(base);
+                k1.len() - 1
+            }
+        };
+        self.curve_of.push(curve);
+        curve
     }
 
     /// The chunk's shear curves, with the operating point's peak rule; the valid ones in
@@ -321,73 +436,10 @@ impl Lanes {
         }
     }
 
-    /// The soil values c, φ, kc, kφ, n, K1 and K2 of a sample's `values`, in the internal
-    /// system: the scenario's with the sample's set in place where they are that system's
-    /// already, else by the soil fields' conversion.
-    #[inline]
-    fn soil_values(&self, values: &[f64]) -> [f64; 7] {
-        match &self.in_place {
-            Some(sources) => {
-                // Each value picked from its source, without stores at a variable index
-                // (which a load of the whole array would wait for).
-                let pick = |t: usize| sources[t].map_or(self.base_values[t], |j| values[j]);
-                std::array::from_fn(pick)
-            }
-            None => {
-                let p = self.fields.params(self.base, values);
-                [
-                    p.cohesion,
-                    p.friction_angle_deg,
-                    p.kc,
-                    p.kphi,
-                    p.n,
-                    p.k1,
-                    p.k2,
-                ]
-            }
-        }
-    }
-
-    /// The lane of the soil of `values`, or why there is none; `shares` are the lanes of its
-    /// sample's A and B (where laid out already), whose curve it takes where its K1 and K2
-    /// are theirs, or rescales where its K2 is.
-    fn lane(&mut self, values: &[f64], shares: [Option<usize>; 2]) -> Point {
-        let [c, phi, kc, kphi, n, p_k1, p_k2] = self.soil_values(values);
-        let load = [c, phi, kc, kphi, n];
-        // The soil the report would build: every input in range (those not uncertain are
-        // the scenario's, which are) and a bearing strength.
-        if !bekker_batch::soil_valid(load) {
-            return Point::Refused;
-        }
-        let lane = self.curve_of.len();
-        let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
-        let [k1, k2] = &mut self.shear_inputs;
-        let curves = shares.map(|lane| lane.map(|j| self.curve_of[j]));
-        let equal = |c: &usize| same(k1[*c], p_k1) && same(k2[*c], p_k2);
-        let curve = match curves.iter().flatten().find(|c| equal(c)) {
-            Some(&c) => c,
-            None => {
-                // A point that keeps A's or B's K2 rescales that curve (`ShearCurve::with_k1`,
-                // equal to the curve built afresh, without its transcendental functions).
-                let base_of = &self.base_of;
-                let rescales = |c: &usize| same(k2[*c], p_k2) && base_of[*c].is_none();
-                let base = curves.iter().flatten().copied().find(rescales);
-                k1.push(p_k1);
-                k2.push(p_k2);
-                self.base_of.push(base);
-                k1.len() - 1
-            }
-        };
-        for (column, v) in self.soils.iter_mut().zip(load) {
-            column.push(v);
-        }
-        self.curve_of.push(curve);
-        Point::Lane(lane)
-    }
-
-    /// Vehicle `v`'s rows of every lane: its factors on each lane's curve, then one batch.
-    /// False when there are none (the vehicle refused whatever the soil).
-    fn evaluate(&mut self, v: usize) -> bool {
+    /// Each curve's factors for vehicle `v` (τ/τmax at i·x and its mean; zero, and not
+    /// usable, where the curve is refused or a factor is not finite and ≥ 0, as the kernel
+    /// takes them); false when the vehicle has none.
+    fn curve_factors(&mut self, v: usize) -> bool {
         let Some(vehicle) = &self.vehicles[v] else {
             return false;
         };
@@ -397,24 +449,53 @@ impl Lanes {
             // The vehicle's x lies on its contact (`evaluation_x`) and the slip in [0, 1].
             return false;
         }
-        let janosi = vehicle.janosi.unwrap_or(0.0);
-        let columns = &mut self.factors;
-        columns.iter_mut().for_each(Vec::clear);
-        self.usable.clear();
-        for &curve in &self.curve_of {
-            let f = match self.valid_of[curve] {
-                Some(i) => [force[i], mean[i], janosi],
-                None => [f64::NAN; 3],
+        let [force_of, mean_of] = &mut self.factors_of;
+        force_of.clear();
+        mean_of.clear();
+        self.usable_of.clear();
+        let usable = |v: f64| v.is_finite() && v >= 0.0;
+        for valid in &self.valid_of {
+            let f = match *valid {
+                Some(i) if usable(force[i]) && usable(mean[i]) => Some((force[i], mean[i])),
+                _ => None,
             };
-            // The kernel takes factors that are finite and ≥ 0, as a curve's are; a lane
-            // whose factor is not finite has a pull that is not, which the report refuses,
-            // and so does one whose curve the model refuses.
-            let usable = f.iter().all(|v| v.is_finite() && *v >= 0.0);
-            let f = if usable { f } else { [0.0; 3] };
-            columns.iter_mut().zip(f).for_each(|(c, v)| c.push(v));
-            self.usable.push(usable);
+            let (force, mean) = f.unwrap_or((0.0, 0.0));
+            force_of.push(force);
+            mean_of.push(mean);
+            self.usable_of.push(f.is_some());
         }
-        let [c, phi, kc, kphi, n] = &self.soils;
+        true
+    }
+
+    /// Vehicle `v`'s rows of every lane: its factors on each lane's curve, then one batch.
+    /// False when there are none (the vehicle refused whatever the soil).
+    fn evaluate(&mut self, v: usize) -> bool {
+        if !self.curve_factors(v) {
+            return false;
+        }
+        let Some(vehicle) = &self.vehicles[v] else {
+            return false;
+        };
+        // The kernel takes factors that are finite and ≥ 0, as a curve's are; a lane whose
+        // factor is not finite has a pull that is not, which the report refuses, and so
+        // does one whose curve or soil the model refuses.
+        let janosi = vehicle.janosi.unwrap_or(0.0);
+        let janosi_usable = janosi.is_finite() && janosi >= 0.0;
+        let janosi = if janosi_usable { janosi } else { 0.0 };
+        let [force, mean, janosi_column] = &mut self.factors;
+        let [force_of, mean_of] = &self.factors_of;
+        force.clear();
+        force.extend(self.curve_of.iter().map(|&c| force_of[c]));
+        mean.clear();
+        mean.extend(self.curve_of.iter().map(|&c| mean_of[c]));
+        janosi_column.clear();
+        janosi_column.resize(self.curve_of.len(), janosi);
+        self.usable.clear();
+        let lanes = self.curve_of.iter().zip(&self.takes);
+        let usable_of = &self.usable_of;
+        self.usable
+            .extend(lanes.map(|(&c, &takes)| takes & usable_of[c] & janosi_usable));
+        let [c, phi, kc, kphi, n, ..] = &self.soils;
         let [force, mean, janosi] = &self.factors;
         let soils = SoilLanes {
             cohesion: c,
@@ -437,33 +518,31 @@ impl Lanes {
     /// Tallies vehicle `v` over the chunk's samples.
     fn tally(&mut self, v: usize, samples: usize, tally: &mut Tally) {
         let evaluated = self.evaluate(v);
-        let per = if self.sobol { self.fab.len() + 2 } else { 1 };
+        let per = self.per();
         let (rows, usable) = (&self.rows, &self.usable);
         let acceptance = self.vehicles[v].as_ref().map(|v| v.acceptance);
-        let outcome = |point: Point| match (point, acceptance) {
-            (Point::Lane(l), Some(acceptance))
-                if evaluated && usable[l] && acceptance.accepts(rows, l) =>
-            {
+        let outcome = |lane: usize| match acceptance {
+            Some(acceptance) if evaluated && usable[lane] && acceptance.accepts(rows, lane) => {
                 Some(Outcome {
-                    drawbar_pull: rows.drawbar_pull[l],
-                    dp_per_weight: rows.dp_per_weight[l],
-                    sinkage: rows.sinkage[l],
-                    margins: acceptance.margins(rows.cone_index[l]),
+                    drawbar_pull: rows.drawbar_pull[lane],
+                    dp_per_weight: rows.dp_per_weight[lane],
+                    sinkage: rows.sinkage[lane],
+                    margins: acceptance.margins(rows.cone_index[lane]),
                 })
             }
             _ => None,
         };
-        for points in self.points.chunks_exact(per).take(samples) {
-            let a = outcome(points[0]);
-            if !self.sobol {
+        for s in 0..samples {
+            let first = s * per;
+            let a = outcome(first);
+            if per == 1 {
                 tally.sample(a.as_ref(), None);
                 continue;
             }
-            let b = outcome(points[1]);
-            let all = points[2..]
-                .iter()
+            let b = outcome(first + 1);
+            let all = (first + 2..first + per)
                 .zip(&mut self.fab)
-                .all(|(&p, f)| outcome(p).map(|o| *f = o.dp_per_weight).is_some());
+                .all(|(lane, f)| outcome(lane).map(|o| *f = o.dp_per_weight).is_some());
             tally.sample(a.as_ref(), Some((b.as_ref(), all.then_some(&self.fab[..]))));
         }
     }

@@ -3,6 +3,7 @@
 //! draw outside an input's allowed range redrawn whole.
 
 use bekker_batch::Isa;
+use bekker_shear::ShearInput;
 use bekker_soil::Bounds;
 use rand::{Rng, RngCore, SeedableRng};
 use rand_distr::StandardNormal;
@@ -170,14 +171,19 @@ pub(crate) struct Joint {
 #[derive(Debug, Clone)]
 enum Range {
     Bounds(Bounds),
+    Shear(ShearInput),
     Path(SweepPath),
 }
 
 impl Range {
     fn of(path: &SweepPath) -> Range {
-        match path.soil_bounds() {
-            Some(bounds) => Range::Bounds(bounds),
-            None => Range::Path(path.clone()),
+        match (path.soil_bounds(), path) {
+            (Some(bounds), _) => Range::Bounds(bounds),
+            (None, SweepPath::Soil(field)) => match field.input() {
+                Err(shear) => Range::Shear(shear),
+                Ok(_) => Range::Path(path.clone()),
+            },
+            _ => Range::Path(path.clone()),
         }
     }
 
@@ -185,7 +191,19 @@ impl Range {
     fn contains(&self, value: f64) -> bool {
         match self {
             Range::Bounds(bounds) => bounds.contains(value),
+            Range::Shear(input) => input.contains(value),
             Range::Path(path) => path.contains(value),
+        }
+    }
+
+    /// Clears `inside[s]` where `values` (one a sample) lies outside the range: one `match`
+    /// for the column, not one a value.
+    fn mark<'v>(&self, values: impl Iterator<Item = &'v f64>, inside: &mut [bool]) {
+        let pairs = inside.iter_mut().zip(values);
+        match self {
+            Range::Bounds(bounds) => pairs.for_each(|(t, &v)| *t &= bounds.contains(v)),
+            Range::Shear(input) => pairs.for_each(|(t, &v)| *t &= input.contains(v)),
+            Range::Path(path) => pairs.for_each(|(t, &v)| *t &= path.contains(v)),
         }
     }
 }
@@ -281,6 +299,7 @@ impl Joint {
             latent,
             values,
             exps,
+            inside,
         } = drawn;
         for column in latent.iter_mut().chain(values.iter_mut()) {
             column.resize(samples * d, 0.0);
@@ -291,11 +310,16 @@ impl Joint {
                 self.latent(&mut rng, &mut latent[s * d..(s + 1) * d]);
             }
         }
+        inside.clear();
+        inside.resize(samples, true);
         for (latent, values) in latent.iter().zip(values.iter_mut()).take(sets) {
             self.values_of_chunk(latent, values, exps);
+            for (j, range) in self.ranges.iter().enumerate() {
+                range.mark(values.iter().skip(j).step_by(d), inside);
+            }
         }
         let mut redrawn = 0;
-        for s in 0..samples {
+        for s in (0..samples).filter(|&s| !inside[s]) {
             let at = s * d..(s + 1) * d;
             let inside = |values: &[f64]| {
                 let values = &values[at.clone()];
@@ -304,9 +328,6 @@ impl Joint {
                     .zip(&self.ranges)
                     .all(|(v, range)| range.contains(*v))
             };
-            if values[..sets].iter().all(|v| inside(v)) {
-                continue;
-            }
             // The sample's stream past its first draws, which were one try each (this path
             // is rare: a distribution that leaves its range often is refused at set-up).
             let mut rng = streams.of(first + s as u64);
@@ -324,26 +345,33 @@ impl Joint {
         Some(redrawn)
     }
 
-    /// The values of a chunk's latent scores (d a sample) into `values`, the lognormal
-    /// inputs' exponentials one batch of the kernel's exp (`exps` its scratch).
+    /// The values of a chunk's latent scores (d a sample) into `values`: the correlated
+    /// scores, then each input's marginal over its column (one `match` a column), a
+    /// lognormal input's exponentials one batch of the kernel's exp (`exps` its scratch).
     fn values_of_chunk(&self, latent: &[f64], values: &mut [f64], exps: &mut Vec<f64>) {
         let d = self.dimension();
-        exps.clear();
-        for (latent, values) in latent.chunks_exact(d).zip(values.chunks_exact_mut(d)) {
-            for (j, value) in values.iter_mut().enumerate() {
-                *value = self.marginals[j].before_exp(self.score(latent, j));
-                if matches!(self.marginals[j], Marginal::Lognormal { .. }) {
-                    exps.push(*value);
+        if self.cholesky.is_some() {
+            let samples = latent.chunks_exact(d).zip(values.chunks_exact_mut(d));
+            for (latent, values) in samples {
+                for (j, value) in values.iter_mut().enumerate() {
+                    *value = self.score(latent, j);
                 }
             }
+        } else {
+            values.copy_from_slice(latent);
         }
-        bekker_batch::exp(Isa::best(), exps);
-        let mut next = exps.iter();
-        for values in values.chunks_exact_mut(d) {
-            for (j, value) in values.iter_mut().enumerate() {
-                if matches!(self.marginals[j], Marginal::Lognormal { .. }) {
-                    *value = next.next().copied().unwrap_or(f64::NAN);
+        for (j, marginal) in self.marginals.iter().enumerate() {
+            let column = values.iter_mut().skip(j).step_by(d);
+            match *marginal {
+                Marginal::Normal { mean, sd } => column.for_each(|v| *v = mean + sd * *v),
+                Marginal::Lognormal { mu, sigma } => {
+                    exps.clear();
+                    exps.extend(column.map(|v| mu + sigma * *v));
+                    bekker_batch::exp(Isa::best(), exps);
+                    let column = values.iter_mut().skip(j).step_by(d);
+                    column.zip(exps.iter()).for_each(|(v, e)| *v = *e);
                 }
+                _ => column.for_each(|v| *v = marginal.before_exp(*v)),
             }
         }
     }
@@ -360,23 +388,29 @@ impl Joint {
         i: usize,
         values: &mut [f64],
     ) -> bool {
-        let d = self.marginals.len();
         values.copy_from_slice(base);
         let mut valid = true;
-        for j in i..d {
-            let reached = j == i || self.cholesky.as_ref().is_some_and(|l| l[j * d + i] != 0.0);
-            if reached {
-                let v = self.value(latent, j);
-                values[j] = v;
-                valid &= self.ranges[j].contains(v);
+        for (j, value) in values.iter_mut().enumerate().skip(i) {
+            if self.reaches(i, j) {
+                *value = self.value(latent, j);
+                valid &= self.ranges[j].contains(*value);
             }
         }
         valid
     }
 
+    /// Whether moving latent score `i` moves input `j`'s value: `j` is `i`, or one after
+    /// it in the Cholesky factor with a coefficient on score `i`.
+    #[inline]
+    pub(crate) fn reaches(&self, i: usize, j: usize) -> bool {
+        let d = self.marginals.len();
+        j == i || (j > i && self.cholesky.as_ref().is_some_and(|l| l[j * d + i] != 0.0))
+    }
+
     /// Saltelli's row A_B^i of A (latent scores `la`, values `xa`) and B (`lb`, `xb`): A's
-    /// latent scores with the i-th taken from B's, into `lab`, and their values into `xab`;
-    /// false when a value the move reaches leaves its allowed range.
+    /// latent scores with the i-th taken from B's, into `lab` (scratch: written only where
+    /// input i is correlated with another), and their values into `xab`; false when a value
+    /// the move reaches leaves its allowed range.
     pub(crate) fn row(
         &self,
         [la, xa]: [&[f64]; 2],
@@ -384,15 +418,16 @@ impl Joint {
         i: usize,
         [lab, xab]: [&mut [f64]; 2],
     ) -> bool {
-        lab.copy_from_slice(la);
-        lab[i] = lb[i];
         if self.alone[i] {
             // An input correlated with none: only the i-th value changes, to B's (the value of
-            // B's score, as B's draw computed it), which is valid.
+            // B's score, as B's draw computed it), which is valid; the latent scores are not
+            // read.
             xab.copy_from_slice(xa);
             xab[i] = xb[i];
             true
         } else {
+            lab.copy_from_slice(la);
+            lab[i] = lb[i];
             self.values_moved(xa, lab, i, xab)
         }
     }
@@ -449,6 +484,8 @@ pub(crate) struct Chunk {
     pub(crate) latent: [Vec<f64>; 2],
     pub(crate) values: [Vec<f64>; 2],
     exps: Vec<f64>,
+    /// Whether each sample's first draws are inside every allowed range.
+    inside: Vec<bool>,
 }
 
 /// The lower Cholesky factor of a correlation matrix (row-major, d × d), or the index of the
@@ -491,7 +528,7 @@ mod tests {
     /// Recomputing only the values that a moved latent score reaches gives what computing
     /// every value does, for each score of a correlated joint (kc–kφ correlated, the others
     /// independent), and so does Saltelli's row, which takes B's value for an input
-    /// correlated with none.
+    /// correlated with none (without the latent scores, which it does not read).
     #[test]
     fn a_moved_score_changes_the_values_it_reaches_only() {
         use crate::inputs::SweepPath;
@@ -538,7 +575,11 @@ mod tests {
             let (mut lab, mut xab) = ([0.0; 4], [0.0; 4]);
             let valid = joint.row([&a, &xa], [&b, &xb], i, [&mut lab, &mut xab]);
             assert!(valid);
-            assert_eq!((lab, xab), (ab, all), "row {i}");
+            assert_eq!(xab, all, "row {i}");
+            // The latent scores are written where the row computes values from them.
+            if !joint.alone[i] {
+                assert_eq!(lab, ab, "row {i}");
+            }
         }
     }
 

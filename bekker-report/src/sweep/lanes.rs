@@ -628,8 +628,7 @@ fn tally_lanes(
     let accepted = |i: usize| acceptance.accepts(rows, i);
     if slots.len() == length {
         // Every value's soil is valid: lane i is the segment's configuration i.
-        let pulls = (&rows.drawbar_pull[..length], &rows.dp_per_weight[..length]);
-        tally.count_lanes(pulls, accepted, combo, &plan.ranks);
+        tally.count_lanes((rows, length), &acceptance, combo, &plan.ranks);
         return;
     }
     let mut lanes = slots.iter().enumerate().peekable();

@@ -13,13 +13,16 @@
 use std::fmt::Write as _;
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use bekker_batch::RowLanes;
 use bekker_soil::SoilParams;
 use bekker_vehicle::Vehicle;
 use rayon::prelude::*;
 use thiserror::Error;
 
 use crate::inputs::{self, OperatingField, SoilField, SweepPath, VehicleField};
-use crate::model::stages::{Geometry, Kinematics, Load, Pulls, RowSet, SoilContext, VehicleTerms};
+use crate::model::stages::{
+    Acceptance, Geometry, Kinematics, Load, Pulls, RowSet, SoilContext, VehicleTerms,
+};
 use crate::model::{Compaction, Operating, Row, Rows, Scenario, UnitSystem};
 use crate::render::csv_field;
 
@@ -325,39 +328,41 @@ impl Tally {
         }
     }
 
-    /// Counts the lanes `i` of a segment from configuration `combo` on, configuration
-    /// `combo + i` of drawbar pull `dp[i]` and DP/W `dpw[i]`, that `accepted` accepts, and
-    /// skips the others: one pass without a call per lane, then one update of the best (of
-    /// the lanes' highest DP/W the first in the axes' order: lanes that span runs of two
-    /// axes are not in that order, so that ties compare ranks).
+    /// Counts the first `lanes` lanes `i` of `rows`, configuration `combo + i`, that
+    /// `acceptance` accepts, and skips the others: one pass of the batch's build for the
+    /// counts and the highest DP/W, then one for the lane that has it (of equal ones the
+    /// first in the axes' order: lanes that span runs of two axes are not in that order, so
+    /// that ties compare ranks), then one update of the best.
     #[inline]
     fn count_lanes(
         &mut self,
-        (dp, dpw): (&[f64], &[f64]),
-        accepted: impl Fn(usize) -> bool,
+        (rows, lanes): (&RowLanes, usize),
+        acceptance: &Acceptance,
         combo: u64,
         ranks: &Ranks,
     ) {
-        let lanes = dp.len().min(dpw.len());
-        let (mut evaluated, mut go) = (0, 0);
-        let (mut best, mut at) = (f64::NEG_INFINITY, None);
-        for i in 0..lanes {
-            let ok = accepted(i);
-            evaluated += u64::from(ok);
-            go += u64::from(ok & (dp[i] > 0.0));
-            // An accepted lane's rows are finite: its DP/W is above -inf.
-            let tie = |a: usize| {
-                dpw[i] == best && ranks.rank(combo + i as u64) < ranks.rank(combo + a as u64)
-            };
-            if ok && (dpw[i] > best || at.is_some_and(tie)) {
-                (best, at) = (dpw[i], Some(i));
+        let summary = acceptance.tally(rows, lanes);
+        self.skipped += lanes as u64 - summary.accepted;
+        self.evaluated += summary.accepted;
+        self.go += summary.pulling;
+        // An accepted lane's rows are finite: with one, the highest is above -inf and some
+        // accepted lane has it (of zeros, either sign).
+        let mut at: Option<usize> = None;
+        if summary.accepted > 0 {
+            let rank = |i: usize| ranks.rank(combo + i as u64);
+            let dpw = &rows.dp_per_weight[..lanes];
+            let highest = |i: &usize| dpw[*i] == summary.highest;
+            for i in (0..lanes)
+                .filter(highest)
+                .filter(|&i| acceptance.accepts(rows, i))
+            {
+                if at.is_none_or(|a| rank(i) < rank(a)) {
+                    at = Some(i);
+                }
             }
         }
-        self.skipped += lanes as u64 - evaluated;
-        self.evaluated += evaluated;
-        self.go += go;
         if let Some(i) = at {
-            let candidate = (best, combo + i as u64);
+            let candidate = (rows.dp_per_weight[i], combo + i as u64);
             if self.best.is_none_or(|b| ranks.before(candidate, b)) {
                 self.best = Some(candidate);
             }
