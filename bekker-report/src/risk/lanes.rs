@@ -304,9 +304,10 @@ impl Lanes {
                 for ((column, source), base) in
                     self.soils.iter_mut().zip(sources).zip(self.base_values)
                 {
-                    match *source {
-                        Some(j) => column.extend(points.clone().map(|v| v[j])),
-                        None => column.resize(lanes, base),
+                    column.resize(lanes, base);
+                    if let Some(j) = *source {
+                        let values = points.clone().map(|v| v[j]);
+                        column.iter_mut().zip(values).for_each(|(c, v)| *c = v);
                     }
                 }
             }

@@ -164,6 +164,12 @@ pub(crate) struct Joint {
     /// Whether each input is correlated with none: its score is its latent score alone, so
     /// that a row A_B^i of such an input takes B's value.
     alone: Vec<bool>,
+    /// The factor's non-zero coefficients, row by row (input j's are `terms[starts[j]..
+    /// starts[j + 1]]`, each a latent score's index and its coefficient, in the row's order):
+    /// a score sums only those (the zeros add nothing, but for the sign of a zero score,
+    /// which no marginal tells apart).
+    terms: Vec<(usize, f64)>,
+    starts: Vec<usize>,
 }
 
 /// How a draw of one input is checked against its allowed range: the bounds of a soil input
@@ -226,12 +232,22 @@ impl Joint {
                 })
             })
             .collect();
+        let (mut terms, mut starts) = (Vec::new(), vec![0]);
+        if let Some(l) = &cholesky {
+            for j in 0..d {
+                let row = (0..=j).map(|k| (k, l[j * d + k]));
+                terms.extend(row.filter(|&(_, c)| c != 0.0));
+                starts.push(terms.len());
+            }
+        }
         Joint {
             ranges: paths.iter().map(Range::of).collect(),
             marginals,
             paths,
             cholesky,
             alone,
+            terms,
+            starts,
         }
     }
 
@@ -267,13 +283,15 @@ impl Joint {
         self.marginals[j].at(self.score(latent, j))
     }
 
-    /// Input `j`'s correlated score Σ_k L[j][k]·latent[k].
+    /// Input `j`'s correlated score Σ_k L[j][k]·latent[k], over the non-zero L[j][k].
     #[inline]
     fn score(&self, latent: &[f64], j: usize) -> f64 {
-        let d = self.marginals.len();
         match &self.cholesky {
             None => latent[j],
-            Some(l) => (0..=j).map(|k| l[j * d + k] * latent[k]).sum(),
+            Some(_) => {
+                let terms = &self.terms[self.starts[j]..self.starts[j + 1]];
+                terms.iter().map(|&(k, c)| c * latent[k]).sum()
+            }
         }
     }
 
