@@ -62,6 +62,8 @@ mod inputs;
 mod measure;
 #[cfg(feature = "risk")]
 mod risk;
+#[cfg(feature = "sweep")]
+mod study;
 #[cfg(any(feature = "files", feature = "sweep"))]
 mod suggest;
 #[cfg(feature = "sweep")]

@@ -338,3 +338,68 @@ fn the_root_holds_only_the_projects_own_entries() {
         );
     }
 }
+
+/// The functions of `text` longer than `limit` lines, as (first line, length, signature): a
+/// function runs from its `fn` line to the first line that closes it at the same indent.
+fn long_functions(text: &str, limit: usize) -> Vec<(usize, usize, String)> {
+    let lines: Vec<&str> = text.lines().collect();
+    let mut long = Vec::new();
+    for (i, line) in lines.iter().enumerate() {
+        let code = line.trim_start();
+        let indent = &line[..line.len() - code.len()];
+        let signature = code
+            .trim_start_matches("pub(crate) ")
+            .trim_start_matches("pub(super) ")
+            .trim_start_matches("pub ")
+            .trim_start_matches("const ");
+        if !signature.starts_with("fn ") {
+            continue;
+        }
+        let close = format!("{indent}}}");
+        let end = lines[i..]
+            .iter()
+            .position(|l| *l == close || (l.trim_end().ends_with(';') && l.contains("fn ")));
+        if let Some(length) = end.map(|e| e + 1).filter(|&n| n > limit) {
+            long.push((i + 1, length, code.to_owned()));
+        }
+    }
+    long
+}
+
+/// The study engine and the batch kernel it calls read at once: no function of the
+/// sweeps, the risk analysis, the engine they share or the kernel is over 80 lines.
+#[test]
+fn the_study_engine_has_no_long_functions() {
+    let dirs = [
+        "bekker-report/src/sweep",
+        "bekker-report/src/risk",
+        "bekker-report/src/study",
+        "bekker-batch/src",
+    ];
+    let mut files = Vec::new();
+    for dir in dirs {
+        rust_files(&root().join(dir), &mut files);
+    }
+    assert!(files.len() >= 10, "{} files", files.len());
+    let mut long = Vec::new();
+    for file in &files {
+        for (line, length, signature) in long_functions(&read(file), 80) {
+            long.push(format!(
+                "{}:{line}: {length} lines: {signature}",
+                file.display()
+            ));
+        }
+    }
+    assert!(
+        long.is_empty(),
+        "functions over 80 lines:\n{}",
+        long.join("\n")
+    );
+    // The check finds a long function where there is one.
+    let body = "    let x = 1;\n".repeat(81);
+    assert_eq!(
+        long_functions(&format!("fn f() {{\n{body}}}\n"), 80).len(),
+        1
+    );
+    assert!(long_functions(&format!("fn f() {{\n{body}}}\n"), 90).is_empty());
+}

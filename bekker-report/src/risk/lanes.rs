@@ -59,6 +59,23 @@ impl LaneVehicle {
     }
 }
 
+/// Whether `path` is a soil value that the kernel's lanes and the shear curve read (and no
+/// row needs beyond its lane).
+fn read_by_lanes(path: &SweepPath) -> bool {
+    matches!(
+        path,
+        SweepPath::Soil(
+            SoilField::Cohesion
+                | SoilField::FrictionAngleDeg
+                | SoilField::Kc
+                | SoilField::Kphi
+                | SoilField::N
+                | SoilField::K1
+                | SoilField::K2
+        )
+    )
+}
+
 /// For each of c, φ, kc, kφ, n, K1 and K2 (in that order), the index of the uncertain value
 /// that sets it, if one does (every path is one of those soil values).
 fn sources(paths: &[SweepPath]) -> [Option<usize>; 7] {
@@ -141,20 +158,7 @@ impl Lanes {
     /// it evaluates by lanes.
     pub(super) fn new(risk: &Risk, sobol: bool) -> Option<Lanes> {
         let s = &risk.scenario;
-        let soil_only = risk.joint.paths.iter().all(|p| {
-            matches!(
-                p,
-                SweepPath::Soil(
-                    SoilField::Cohesion
-                        | SoilField::FrictionAngleDeg
-                        | SoilField::Kc
-                        | SoilField::Kphi
-                        | SoilField::N
-                        | SoilField::K1
-                        | SoilField::K2
-                )
-            )
-        });
+        let soil_only = risk.joint.paths.iter().all(read_by_lanes);
         if !(risk.engine == super::Engine::Lanes && soil_only && lanes_suffice(&s.operating)) {
             return None;
         }

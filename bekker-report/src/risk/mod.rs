@@ -20,7 +20,6 @@
 //! `[uncertainty]` table: the first input of a correlated group carries what it shares with
 //! the later ones (Mara and Tarantola's "full" index), the later ones their own part only.
 
-use std::sync::Mutex;
 use std::time::Instant;
 
 use bekker_soil::{SoilParams, WongReece};
@@ -33,6 +32,8 @@ use thiserror::Error;
 use crate::inputs::{self, SweepPath};
 use crate::model::stages::{Geometry, Kinematics, Load, Pulls, SoilContext, VehicleTerms};
 use crate::model::{Dimension, Operating, Scenario, UnitSystem};
+use crate::study::memo::Recent;
+use crate::study::{self, Pool};
 use crate::sweep::Axis;
 use crate::uncertainty::{Distribution, Uncertain, Uncertainty};
 
@@ -552,14 +553,11 @@ impl Risk {
         let start = Instant::now();
         let paths: Vec<SweepPath> = axes.iter().map(|a| a.path.clone()).collect();
         let mut points = Vec::new();
+        let counts: Vec<u32> = axes.iter().map(|a| a.count).collect();
+        let order: Vec<usize> = (0..axes.len()).collect();
         for combo in 0..count {
-            let mut rest = combo;
-            let mut values = vec![0.0; axes.len()];
-            for (a, axis) in axes.iter().enumerate().rev() {
-                let n = u64::from(axis.count);
-                values[a] = axis.value((rest % n) as u32);
-                rest /= n;
-            }
+            let index = study::odometer(&counts, &order, combo);
+            let values: Vec<f64> = axes.iter().zip(index).map(|(a, k)| a.value(k)).collect();
             let result = match self.at(&paths, &values) {
                 Ok(risk) => risk.run(options, threads).map_err(|e| e.to_string()),
                 Err(message) => Err(message),
@@ -673,24 +671,19 @@ impl Risk {
         // Lanes (and their buffers) serve every block a thread runs, and go back to the pool
         // for the next window's: they are built once per thread, not once per window.
         let pool = Pool::default();
-        let mut first = 0;
-        while first < blocks {
-            let last = (first + window).min(blocks);
-            let parts: Vec<Result<BlockResult, RiskError>> = (first..last)
-                .into_par_iter()
-                .map_init(
-                    || pool.take(|| lanes::Lanes::new(self, options.sobol)),
-                    |lanes, b| {
-                        let range = b * block..((b + 1) * block).min(n);
-                        self.run_block(range, options, lanes.item.as_mut())
-                    },
-                )
-                .collect();
-            for part in parts {
+        let new = || lanes::Lanes::new(self, options.sobol);
+        study::in_order(
+            (blocks, window, None),
+            (&pool, &new),
+            |lanes, b| {
+                let range = b * block..((b + 1) * block).min(n);
+                self.run_block(range, options, lanes.as_mut())
+            },
+            |part| {
                 totals.add(part?);
-            }
-            first = last;
-        }
+                Ok::<(), RiskError>(())
+            },
+        )?;
         Ok(totals)
     }
 
@@ -1043,51 +1036,13 @@ impl Totals {
     }
 }
 
-/// A stage's value for the inputs it reads, remembered for two sets of them: the A sample's
-/// (pinned while its Saltelli rows A_B^i are evaluated, each of which moves one input of A's)
-/// and the last one computed. A cached value is the value the stage gives for those inputs
-/// (the stages are pure functions of them), so the memo changes no result, only how often a
-/// stage runs (`tests/risk.rs` compares it with stages computed afresh).
-#[derive(Debug, Clone)]
-struct Memo<K, V> {
-    pinned: Option<(K, V)>,
-    last: Option<(K, V)>,
-}
-
-impl<K: PartialEq + Copy, V> Memo<K, V> {
-    const EMPTY: Memo<K, V> = Memo {
-        pinned: None,
-        last: None,
-    };
-
-    #[inline]
-    fn get(&mut self, key: K, compute: impl FnOnce() -> V) -> &V {
-        if let Some((k, v)) = &self.pinned
-            && *k == key
-        {
-            return v;
-        }
-        if !self.last.as_ref().is_some_and(|(k, _)| *k == key) {
-            self.last = None;
-        }
-        &self.last.get_or_insert_with(|| (key, compute())).1
-    }
-
-    /// Keeps the value for `key`, the last one computed or looked up, as the pinned one.
-    fn pin(&mut self, key: K) {
-        if self.last.as_ref().is_some_and(|(k, _)| *k == key) {
-            self.pinned = self.last.take();
-        }
-    }
-}
-
 /// One vehicle's stages remembered by the soil values they read, for a vehicle and an
 /// operating point that no sample changes.
 #[derive(Debug, Clone)]
 struct VehicleMemo {
-    geometry: Memo<[u64; 2], Option<Geometry>>,
-    kinematics: Memo<[u64; 4], Option<Kinematics>>,
-    load: Memo<[u64; 7], Option<Load>>,
+    geometry: Recent<[u64; 2], Option<Geometry>>,
+    kinematics: Recent<[u64; 4], Option<Kinematics>>,
+    load: Recent<[u64; 7], Option<Load>>,
 }
 
 /// Evaluates samples: the scenario's soil, operating point and vehicles with a sample's
@@ -1148,9 +1103,9 @@ impl<'r> Evaluator<'r> {
                 .collect(),
             memos: vec![
                 VehicleMemo {
-                    geometry: Memo::EMPTY,
-                    kinematics: Memo::EMPTY,
-                    load: Memo::EMPTY,
+                    geometry: Recent::EMPTY,
+                    kinematics: Recent::EMPTY,
+                    load: Recent::EMPTY,
                 };
                 s.vehicles.len()
             ],
@@ -1422,42 +1377,6 @@ impl Serialize for Grid {
         let points: Vec<Point> = self.points.iter().map(Point).collect();
         map.serialize_entry("grid", &points)?;
         map.end()
-    }
-}
-
-/// Values kept between the parallel loops of a run, each lent to one thread at a time.
-struct Pool<T>(Mutex<Vec<T>>);
-
-impl<T> Default for Pool<T> {
-    fn default() -> Pool<T> {
-        Pool(Mutex::new(Vec::new()))
-    }
-}
-
-impl<T: Default> Pool<T> {
-    /// A value from the pool, else a new one; it goes back when the loan drops.
-    fn take(&self, new: impl FnOnce() -> T) -> Loan<'_, T> {
-        let kept = self.0.lock().ok().and_then(|mut kept| kept.pop());
-        Loan {
-            item: kept.unwrap_or_else(new),
-            pool: self,
-        }
-    }
-}
-
-/// A value lent by a [`Pool`], returned to it on drop.
-struct Loan<'p, T: Default> {
-    item: T,
-    pool: &'p Pool<T>,
-}
-
-impl<T: Default> Drop for Loan<'_, T> {
-    fn drop(&mut self) {
-        // The values are interchangeable: one not returned (a lock poisoned by a panic
-        // elsewhere) is only built again.
-        if let Ok(mut kept) = self.pool.0.lock() {
-            kept.push(std::mem::take(&mut self.item));
-        }
     }
 }
 

@@ -8,8 +8,8 @@
 use bekker_batch::{RowLanes, SoilLanes, ValidLanes};
 use bekker_soil::SoilParams;
 
-use super::memo::Stage;
 use super::{Current, Kernel, Plan, Sweep, Tally, VehiclePlan};
+use crate::study::memo::Stage;
 
 use crate::inputs::{OperatingField, SoilField, SoilFields, SweepPath};
 use crate::model::stages::{

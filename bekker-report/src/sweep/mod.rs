@@ -16,7 +16,6 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use bekker_batch::RowLanes;
 use bekker_soil::SoilParams;
 use bekker_vehicle::Vehicle;
-use rayon::prelude::*;
 use thiserror::Error;
 
 use crate::inputs::{self, OperatingField, SoilField, SweepPath, VehicleField};
@@ -25,13 +24,13 @@ use crate::model::stages::{
 };
 use crate::model::{Compaction, Operating, Row, Rows, Scenario, UnitSystem};
 use crate::render::csv_field;
+use crate::study;
 
 mod cost;
 mod lanes;
-mod memo;
 mod walk;
 
-use memo::{Stage, StagePlan};
+use crate::study::memo::{Stage, StagePlan};
 
 /// Why a sweep could not be set up.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -820,29 +819,25 @@ impl Sweep {
         let Some(csv) = csv.as_mut() else {
             // Without lines nothing needs to go out in order: every chunk in one parallel
             // pass, the tallies merged as they finish.
-            let total = pool.install(|| {
-                (0..chunks)
-                    .into_par_iter()
-                    .map(|c| part(c).0)
-                    .reduce(|| vec![Tally::EMPTY; vehicles], merge)
-            });
+            let empty = || vec![Tally::EMPTY; vehicles];
+            let total = pool.install(|| study::merged(chunks, |c| part(c).0, empty, merge));
             return Ok(Ok(self.summary(&total, &plan.order)));
         };
         let mut total = vec![Tally::EMPTY; vehicles];
-        let mut first = 0;
-        while first < chunks {
-            let last = (first + window).min(chunks);
-            // The window's chunks in parallel; their lines then go out in order, so at most a
-            // window of chunks is ever held.
-            let parts: Vec<(Vec<Tally>, String)> =
-                pool.install(|| (first..last).into_par_iter().map(part).collect());
-            for (tallies, text) in parts {
-                total = merge(total, tallies);
-                if let Err(e) = csv(&text) {
-                    return Ok(Err(e));
-                }
-            }
-            first = last;
+        // The window's chunks in parallel; their lines then go out in order, so at most a
+        // window of chunks is ever held.
+        let none = study::Pool::default();
+        let written = study::in_order(
+            (chunks, window, Some(&pool)),
+            (&none, &|| ()),
+            |_, c| part(c),
+            |(tallies, text)| {
+                total = merge(std::mem::take(&mut total), tallies);
+                csv(&text)
+            },
+        );
+        if let Err(e) = written {
+            return Ok(Err(e));
         }
         Ok(Ok(self.summary(&total, &plan.order)))
     }
@@ -881,14 +876,9 @@ impl Sweep {
     /// The axis indices of a combination: the last axis varies fastest.
     /// The axis indices (in the axes' own order) of a combination numbered in the iteration
     /// `order` (a permutation of the axes, its last axis varying fastest).
-    fn decode(&self, mut combo: u64, order: &[usize]) -> Vec<u32> {
-        let mut index = vec![0; self.axes.len()];
-        for &a in order.iter().rev() {
-            let count = u64::from(self.axes[a].count);
-            index[a] = (combo % count) as u32;
-            combo /= count;
-        }
-        index
+    fn decode(&self, combo: u64, order: &[usize]) -> Vec<u32> {
+        let counts: Vec<u32> = self.axes.iter().map(|a| a.count).collect();
+        study::odometer(&counts, order, combo)
     }
 
     /// The plan of an iteration in `order`.
