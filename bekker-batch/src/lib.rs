@@ -9,7 +9,9 @@
 //! resistance, grouser thrust (eq. 24), tractive force and effort (eq. 16, 18), Janosi's
 //! thrust and the cone index (eq. 25). And the shear curves those rows' factors come from
 //! (eq. 2 to 10) over lanes of K1 and K2 ([`shear_curves`], [`shear_factors`]), by
-//! `bekker-shear`'s own formulas.
+//! `bekker-shear`'s own formulas; and what a study reads of a batch's rows in the same
+//! build, the lanes a vehicle accepts (finite rows and cone-index margins) with their GO
+//! count and highest DP/W ([`tally`]).
 //!
 //! The transcendental functions are this crate's own vectorised [`exp`] and [`ln`] (at most
 //! 1 ulp from the exact value) and [`expm1`] and [`log1p`] (at most 2 ulp), measured at 10^7

@@ -304,10 +304,10 @@ pub fn soil_valid(soil: [f64; 5]) -> bool {
 
 /// Clears `takes[i]` where lane i of the soil columns `soils` (c, φ, kc, kφ, n, in
 /// [`SOIL_INPUTS`]' order) fails [`soil_valid`], on the instruction set `isa`: the same
-/// checks as one pass a column, which vectorises where a call a lane does not (ten
-/// comparisons a lane on their own cost some sixty instructions). For a caller that lays
-/// out whole columns and keeps the lanes that pass. Lanes beyond the shortest column are
-/// cleared.
+/// checks in one pass over the lanes compiled into the kernel's build, which vectorises
+/// where a call a lane does not (its comparisons cost some sixty instructions a lane). For
+/// a caller that lays out whole columns and keeps the lanes that pass. Lanes beyond the
+/// shortest column are cleared.
 ///
 /// ```
 /// use bekker_batch::{Isa, mark_valid};

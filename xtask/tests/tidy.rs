@@ -339,27 +339,57 @@ fn the_root_holds_only_the_projects_own_entries() {
     }
 }
 
+/// Whether `code` (a line without its indent) opens a function item: `fn`, after any of
+/// the qualifiers and visibilities Rust allows before it.
+fn opens_function(code: &str) -> bool {
+    let mut rest = code;
+    loop {
+        let before = rest;
+        for prefix in [
+            "pub ",
+            "const ",
+            "unsafe ",
+            "async ",
+            "extern \"C\" ",
+            "default ",
+        ] {
+            rest = rest.strip_prefix(prefix).unwrap_or(rest);
+        }
+        if let Some(visibility) = rest.strip_prefix("pub(") {
+            rest = visibility.split_once(") ").map_or(rest, |(_, after)| after);
+        }
+        if rest == before {
+            return rest.starts_with("fn ");
+        }
+    }
+}
+
 /// The functions of `text` longer than `limit` lines, as (first line, length, signature): a
-/// function runs from its `fn` line to the first line that closes it at the same indent.
+/// function runs from its `fn` line to the line that closes its body at the same indent. A
+/// declaration without a body (its signature ends in `;`) and a body on its signature's
+/// last line (`{}`) are not long.
 fn long_functions(text: &str, limit: usize) -> Vec<(usize, usize, String)> {
     let lines: Vec<&str> = text.lines().collect();
     let mut long = Vec::new();
     for (i, line) in lines.iter().enumerate() {
         let code = line.trim_start();
+        if !opens_function(code) {
+            continue;
+        }
         let indent = &line[..line.len() - code.len()];
-        let signature = code
-            .trim_start_matches("pub(crate) ")
-            .trim_start_matches("pub(super) ")
-            .trim_start_matches("pub ")
-            .trim_start_matches("const ");
-        if !signature.starts_with("fn ") {
+        // The signature's last line: the first that ends in `{`, `{}` or `;`.
+        let Some(open) = lines[i..].iter().position(|l| {
+            let l = l.trim_end();
+            l.ends_with('{') || l.ends_with(';') || l.ends_with("{}")
+        }) else {
+            continue;
+        };
+        if !lines[i + open].trim_end().ends_with('{') {
             continue;
         }
         let close = format!("{indent}}}");
-        let end = lines[i..]
-            .iter()
-            .position(|l| *l == close || (l.trim_end().ends_with(';') && l.contains("fn ")));
-        if let Some(length) = end.map(|e| e + 1).filter(|&n| n > limit) {
+        let end = lines[i + open..].iter().position(|l| l.trim_end() == close);
+        if let Some(length) = end.map(|e| open + e + 1).filter(|&n| n > limit) {
             long.push((i + 1, length, code.to_owned()));
         }
     }
@@ -395,11 +425,25 @@ fn the_study_engine_has_no_long_functions() {
         "functions over 80 lines:\n{}",
         long.join("\n")
     );
-    // The check finds a long function where there is one.
+    // The check finds a long function where there is one, whatever its qualifiers, and
+    // neither a declaration nor an empty body runs on into the next function.
     let body = "    let x = 1;\n".repeat(81);
-    assert_eq!(
-        long_functions(&format!("fn f() {{\n{body}}}\n"), 80).len(),
-        1
+    for signature in [
+        "fn f()",
+        "pub(crate) unsafe fn f()",
+        "pub(in crate::a) const fn f()",
+    ] {
+        let text = format!("{signature} {{\n{body}}}\n");
+        assert_eq!(long_functions(&text, 80).len(), 1, "{signature}");
+        assert!(long_functions(&text, 90).is_empty(), "{signature}");
+    }
+    // A declaration and an empty body before a function of exactly 80 lines, in a trait.
+    let eighty = format!(
+        "    fn c() {{\n{}    }}\n",
+        "        let x = 1;\n".repeat(78)
     );
-    assert!(long_functions(&format!("fn f() {{\n{body}}}\n"), 90).is_empty());
+    let in_trait =
+        format!("trait T {{\n    fn a(\n        x: u8,\n    );\n    fn b() {{}}\n{eighty}}}\n");
+    assert!(long_functions(&in_trait, 80).is_empty());
+    assert_eq!(long_functions(&in_trait, 79).len(), 1);
 }

@@ -188,6 +188,8 @@ impl Lanes {
         let in_place = (s.units == UnitSystem::Imperial).then(|| sources(&risk.joint.paths));
         let keeps_curve = (0..d)
             .map(|i| {
+                // Where the values are converted (SI), every row compares its K1 and K2 with
+                // A's: the sources stand in as `i` itself, which its row always reaches.
                 let [.., k1, k2] = in_place.unwrap_or([Some(i); 7]);
                 [k1, k2]
                     .iter()

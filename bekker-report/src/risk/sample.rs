@@ -166,14 +166,15 @@ pub(crate) struct Joint {
     alone: Vec<bool>,
     /// The factor's non-zero coefficients, row by row (input j's are `terms[starts[j]..
     /// starts[j + 1]]`, each a latent score's index and its coefficient, in the row's order):
-    /// a score sums only those (the zeros add nothing, but for the sign of a zero score,
-    /// which no marginal tells apart).
+    /// a score sums only those (the zeros add nothing but for the sign of a score that is
+    /// exactly zero, which reaches a value only as the sign of a zero value).
     terms: Vec<(usize, f64)>,
     starts: Vec<usize>,
 }
 
 /// How a draw of one input is checked against its allowed range: the bounds of a soil input
-/// (what `SweepPath::contains` checks for it, without its `match` a value), else the path.
+/// or the shear curve's input (K1, K2), what `SweepPath::contains` checks for them without
+/// its `match` a value, else the path itself.
 #[derive(Debug, Clone)]
 enum Range {
     Bounds(Bounds),
@@ -298,8 +299,9 @@ impl Joint {
     /// The draws of samples `first..first + samples` (their indices in the run) inside every
     /// allowed range into `drawn`: the latent scores and values of A, then with `sobol` those
     /// of B, d a sample. Sample i draws from its own stream ([`Streams`]): its first draws
-    /// (A's, then B's), their values in passes over the whole chunk (the lognormal inputs'
-    /// exponentials one batch), then, where one lies outside an allowed range, its stream
+    /// (A's, then B's), their values and range checks one pass a column over the whole chunk
+    /// (a lognormal input's exponentials one batch), then, where one lies outside an allowed
+    /// range, its stream
     /// replayed past those first draws and drawn again. So a sample's draws do not depend on
     /// how the run is cut into blocks, chunks or threads. The draws refused, or `None` when a
     /// sample finds none inside in [`MAX_REDRAWS`] tries.
