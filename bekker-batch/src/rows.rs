@@ -1041,12 +1041,17 @@ impl<'a> Scratch<'a> {
             compaction: &self.compaction[..len],
             cone_index: &self.cone_index[..len],
         };
-        soil_rows(loading, &lanes, &mut rows);
+        let sums = &mut self.sums[..len];
+        soil_rows(loading, &lanes, &mut rows, sums);
         if let Some(block) = factors.block(range, &self.factors) {
-            kinematic_rows(loading, block, &mut rows);
+            kinematic_rows(loading, block, &mut rows, sums);
         }
         let finite = &mut finite[..len];
-        lanes_finite(finite, &rows.each_ref().map(|row| &**row), self.sums);
+        // Σ v·0 over a lane's rows, summed as each row is written, is 0 exactly when every
+        // v is finite (an infinity or a NaN makes it NaN).
+        for (f, &s) in finite.iter_mut().zip(&*sums) {
+            *f = s == 0.0;
+        }
         // A lane whose plate modulus kc/b + kφ is infinite has finite rows (its sinkage and
         // compaction come out 0), which the model refuses all the same.
         for (f, &m) in finite.iter_mut().zip(&self.modulus[..len]) {
@@ -1067,7 +1072,12 @@ struct BlockLanes<'a> {
 
 /// The rows every loading gives (the first 11 of [`RowLanes`]' order).
 #[inline(always)]
-fn soil_rows(loading: &Loading, lanes: &BlockLanes<'_>, rows: &mut [&mut [f64]; ROWS]) {
+fn soil_rows(
+    loading: &Loading,
+    lanes: &BlockLanes<'_>,
+    rows: &mut [&mut [f64]; ROWS],
+    sums: &mut [f64],
+) {
     let w = loading.spec.weight;
     let [
         cohesion,
@@ -1083,13 +1093,16 @@ fn soil_rows(loading: &Loading, lanes: &BlockLanes<'_>, rows: &mut [&mut [f64]; 
         cone,
         ..,
     ] = rows;
+    let sums = &mut sums[..lanes.c.len()];
     for i in 0..lanes.c.len() {
-        [cohesion[i], friction[i], total[i], strength[i]] =
-            lane::thrust(loading, lanes.c[i], lanes.tan[i]);
+        let thrust = lane::thrust(loading, lanes.c[i], lanes.tan[i]);
+        [cohesion[i], friction[i], total[i], strength[i]] = thrust;
+        sums[i] = zeros(thrust) + lanes.cone_index[i] * 0.0;
     }
     for i in 0..lanes.c.len() {
         sinkage[i] = lane::sinkage(loading, lanes.sinkage[i]);
         resistance[i] = lane::resistance(loading, lanes.compaction[i]);
+        sums[i] += zeros([sinkage[i], resistance[i]]);
     }
     for i in 0..lanes.c.len() {
         dp[i] = lane::pull(loading, total[i], resistance[i]);
@@ -1097,14 +1110,26 @@ fn soil_rows(loading: &Loading, lanes: &BlockLanes<'_>, rows: &mut [&mut [f64]; 
         let thrusts = [cohesion[i], friction[i], total[i]];
         grouser[i] = lane::grouser_pull(loading, thrusts, resistance[i]);
         grouser_w[i] = grouser[i] / w;
+        sums[i] += zeros([dp[i], dp_w[i], grouser[i], grouser_w[i]]);
     }
     cone.copy_from_slice(lanes.cone_index);
+}
+
+/// Σ v·0 of `values`: 0 exactly when every value is finite, NaN otherwise.
+#[inline(always)]
+fn zeros<const N: usize>(values: [f64; N]) -> f64 {
+    values.iter().fold(0.0, |sum, v| sum + v * 0.0)
 }
 
 /// The tractive rows from each lane's factors τ/τmax at i·x and its mean, and Janosi's
 /// from its factor where there is one, from the soil rows.
 #[inline(always)]
-fn kinematic_rows(loading: &Loading, factors: FactorLanes<'_>, rows: &mut [&mut [f64]; ROWS]) {
+fn kinematic_rows(
+    loading: &Loading,
+    factors: FactorLanes<'_>,
+    rows: &mut [&mut [f64]; ROWS],
+    sums: &mut [f64],
+) {
     let FactorLanes {
         force: k_force,
         mean: k_mean,
@@ -1131,40 +1156,20 @@ fn kinematic_rows(loading: &Loading, factors: FactorLanes<'_>, rows: &mut [&mut 
         janosi_pull,
     ] = rows;
     let (k_force, k_mean) = (&k_force[..strength.len()], &k_mean[..strength.len()]);
+    let sums = &mut sums[..strength.len()];
     for i in 0..strength.len() {
         force[i] = strength[i] * k_force[i];
         effort[i] = strength[i] * k_mean[i];
         tractive[i] = lane::tractive_pull(loading, force[i], resistance[i]);
         tractive_w[i] = tractive[i] / w;
+        sums[i] += zeros([force[i], effort[i], tractive[i], tractive_w[i]]);
     }
     if let Some(j) = k_janosi {
         let j = &j[..total.len()];
         for i in 0..total.len() {
             janosi_thrust[i] = total[i] * j[i];
             janosi_pull[i] = lane::pull(loading, janosi_thrust[i], resistance[i]);
+            sums[i] += zeros([janosi_thrust[i], janosi_pull[i]]);
         }
-    }
-}
-
-/// Whether every row of each lane is finite: Σ v·0 is 0 exactly when every v is finite (an
-/// infinity or a NaN makes it NaN). Empty rows (Janosi's, without a factor) are left out.
-#[inline(always)]
-fn lanes_finite(finite: &mut [bool], rows: &[&[f64]; ROWS], sum: &mut [f64]) {
-    let sum = &mut sum[..finite.len()];
-    let mut present = rows.iter().filter(|row| !row.is_empty());
-    // The first row (the thrust from cohesion, which every loading gives) starts the sums.
-    if let Some(first) = present.next() {
-        for (s, &v) in sum.iter_mut().zip(&first[..]) {
-            *s = v * 0.0;
-        }
-    }
-    for row in present {
-        let row = &row[..sum.len()];
-        for (s, &v) in sum.iter_mut().zip(row) {
-            *s += v * 0.0;
-        }
-    }
-    for (f, &s) in finite.iter_mut().zip(&*sum) {
-        *f = s == 0.0;
     }
 }
