@@ -59,6 +59,19 @@ impl LaneVehicle {
     }
 }
 
+/// The values of `p` a lane reads, in the lanes' order: c, φ, kc, kφ, n, K1 and K2.
+fn lane_values(p: &SoilParams) -> [f64; 7] {
+    [
+        p.cohesion,
+        p.friction_angle_deg,
+        p.kc,
+        p.kphi,
+        p.n,
+        p.k1,
+        p.k2,
+    ]
+}
+
 /// Whether `path` is a soil value that the kernel's lanes and the shear curve read (and no
 /// row needs beyond its lane).
 fn read_by_lanes(path: &SweepPath) -> bool {
@@ -163,15 +176,7 @@ impl Lanes {
             return None;
         }
         let b = s.soil.params();
-        let base_values = [
-            b.cohesion,
-            b.friction_angle_deg,
-            b.kc,
-            b.kphi,
-            b.n,
-            b.k1,
-            b.k2,
-        ];
+        let base_values = lane_values(&b);
         // The scenario's soil stands in for the lanes the model refuses: it must be one the
         // kernel takes (a scenario's soil is, by the same checks).
         let [c, phi, kc, kphi, n, ..] = base_values;
@@ -319,16 +324,7 @@ impl Lanes {
             }
             None => {
                 for values in points {
-                    let p = self.fields.params(self.base, values);
-                    let soil = [
-                        p.cohesion,
-                        p.friction_angle_deg,
-                        p.kc,
-                        p.kphi,
-                        p.n,
-                        p.k1,
-                        p.k2,
-                    ];
+                    let soil = lane_values(&self.fields.params(self.base, values));
                     self.soils.iter_mut().zip(soil).for_each(|(c, v)| c.push(v));
                 }
             }
