@@ -57,11 +57,16 @@ fn batch(c: &mut Criterion) {
     .map(|s| Axis::parse(s).unwrap())
     .collect();
     let sweep = Sweep::new(scenario, axes, false).unwrap();
+    // One thread, its pool built once (not part of what is measured).
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
     let mut group = c.benchmark_group("batch");
     group.throughput(Throughput::Elements(sweep.configs()));
     group.sample_size(20);
     group.bench_function("sweep, 1 thread, no output", |b| {
-        b.iter(|| sweep.run::<()>(1, None, &AtomicU64::new(0)))
+        b.iter(|| sweep.run::<()>(Some(&one), None, &AtomicU64::new(0)))
     });
     group.finish();
     // A slice of W at its own resolution: 100 weights × 100 slips × 10 lengths at one kφ
@@ -79,7 +84,7 @@ fn batch(c: &mut Criterion) {
     group.throughput(Throughput::Elements(sweep.configs()));
     group.sample_size(20);
     group.bench_function("W slice, 1 thread, no output", |b| {
-        b.iter(|| sweep.run::<()>(1, None, &AtomicU64::new(0)))
+        b.iter(|| sweep.run::<()>(Some(&one), None, &AtomicU64::new(0)))
     });
     group.finish();
 }

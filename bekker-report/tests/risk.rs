@@ -22,7 +22,7 @@ fn run(c: f64, phi: f64, uncertainty: &str, options: RiskOptions) -> RiskReport 
     let (scenario, uncertainty) = scenario(c, phi, uncertainty);
     Risk::new(scenario, &uncertainty)
         .unwrap()
-        .run(&options, 1)
+        .run(&options, None)
         .unwrap()
 }
 
@@ -195,7 +195,7 @@ fn the_wilson_interval_covers_the_true_probability() {
                 sobol: false,
                 target_width: None,
             };
-            let [lo, hi] = risk.run(&options, 1).unwrap().vehicles[0].p_go_interval;
+            let [lo, hi] = risk.run(&options, None).unwrap().vehicles[0].p_go_interval;
             lo <= exact && exact <= hi
         })
         .count();
@@ -221,8 +221,15 @@ fn one_seed_gives_the_same_numbers_on_any_number_of_threads() {
         sobol: true,
         target_width: None,
     };
-    let mut one = risk.run(&options, 1).unwrap();
-    let mut two = risk.run(&options, 2).unwrap();
+    let pool = |threads| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+    };
+    let (one_thread, two_threads) = (pool(1), pool(2));
+    let mut one = risk.run(&options, Some(&one_thread)).unwrap();
+    let mut two = risk.run(&options, Some(&two_threads)).unwrap();
     one.seconds = 0.0;
     two.seconds = 0.0;
     assert_eq!(one, two);
@@ -233,7 +240,7 @@ fn one_seed_gives_the_same_numbers_on_any_number_of_threads() {
                 seed: 12,
                 ..options
             },
-            2,
+            Some(&two_threads),
         )
         .unwrap();
     other.seconds = 0.0;
@@ -438,7 +445,7 @@ fn the_fits_uncertainty_fragment_is_read_back_unchanged() {
                     samples: 1000,
                     ..RiskOptions::new()
                 },
-                1,
+                None,
             )
             .unwrap();
         assert_eq!(report.vehicles[0].evaluated, 1000);

@@ -47,8 +47,7 @@ fn sweep_csv_equals_bdtm_run_of_each_configuration() {
         Ok(())
     };
     let summary = sweep
-        .run(1, Some(&mut sink), &AtomicU64::new(0))
-        .unwrap()
+        .run(None, Some(&mut sink), &AtomicU64::new(0))
         .unwrap();
     assert_eq!(summary.configs, 3 * 3 * 2 * 2 * 2);
     assert_eq!(summary.skipped, 0);
@@ -100,8 +99,7 @@ fn invalid_configurations_are_skipped_and_counted() {
     ];
     let summary = Sweep::new(scenario, axes, false)
         .unwrap()
-        .run::<()>(2, None, &AtomicU64::new(0))
-        .unwrap()
+        .run::<()>(None, None, &AtomicU64::new(0))
         .unwrap();
     // 5 × 2 combinations × 2 vehicles = 20; K2 = 0.5 is invalid for both (10), x beyond the
     // track for the track at K2 = 2 (2).
@@ -117,8 +115,7 @@ fn summary_names_the_best_configuration() {
     let axes = vec![Axis::parse("vehicle.weight=200..2000:10").unwrap()];
     let summary = Sweep::new(scenario, axes, false)
         .unwrap()
-        .run::<()>(1, None, &AtomicU64::new(0))
-        .unwrap()
+        .run::<()>(None, None, &AtomicU64::new(0))
         .unwrap();
     // On a cohesive-frictional soil the lightest vehicle has the highest DP/W (A·c is shared
     // by fewer pounds).
@@ -232,13 +229,18 @@ fn invalid_vehicle_values_recover_and_every_order_counts_the_same() {
         csv.push_str(text);
         Ok(())
     };
+    // One thread writing lines, two counting without them: the same summary.
+    let pool = |threads| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+    };
     let with_csv = sweep
-        .run(1, Some(&mut sink), &AtomicU64::new(0))
-        .unwrap()
+        .run(Some(&pool(1)), Some(&mut sink), &AtomicU64::new(0))
         .unwrap();
     let without = sweep
-        .run::<()>(2, None, &AtomicU64::new(0))
-        .unwrap()
+        .run::<()>(Some(&pool(2)), None, &AtomicU64::new(0))
         .unwrap();
     assert_eq!(with_csv, without);
     // Width −1 is invalid for the track at each of 3 weights; the wheels ignore the axis.

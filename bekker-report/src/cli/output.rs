@@ -19,6 +19,23 @@ pub(crate) enum Failure {
     ClosedOutput,
 }
 
+/// The most worker threads a run starts.
+const MAX_THREADS: usize = 256;
+
+/// The one thread pool of a run of `--threads threads` (0: every core of the machine), which
+/// the run's sweeps or analyses all use.
+pub(crate) fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, Failure> {
+    if threads > MAX_THREADS {
+        return Err(Failure::Input(format!(
+            "--threads {threads}: at most {MAX_THREADS} (0 takes every core of the machine)"
+        )));
+    }
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| Failure::Io(format!("cannot start {threads} threads: {e}")))
+}
+
 /// The failure of a write to standard output: quiet when the reader has gone, else an IO
 /// failure about `what`.
 pub(crate) fn stdout_failure(what: &str, e: std::io::Error) -> Failure {

@@ -6,21 +6,13 @@ use std::path::PathBuf;
 use bekker_report::{Axis, Risk, RiskOptions, risk_charts, risk_grid_chart};
 
 use super::args::{RiskArgs, RiskFormat};
-use super::output::{Failure, emit, json_text, load_uncertain, not_an_input};
-
-/// The most worker threads a run starts.
-const MAX_THREADS: usize = 256;
+use super::output::{Failure, emit, json_text, load_uncertain, not_an_input, thread_pool};
 
 /// Runs the analysis `args` describes; the text is the report (and the charts written).
 pub(crate) fn risk(args: &RiskArgs) -> Result<(String, Option<PathBuf>), Failure> {
     let format = args.resolved_format()?;
     let input = |e: &dyn std::fmt::Display| Failure::Input(e.to_string());
-    if args.threads > MAX_THREADS {
-        return Err(Failure::Input(format!(
-            "--threads {}: at most {MAX_THREADS} (0 takes every core of the machine)",
-            args.threads
-        )));
-    }
+    let pool = thread_pool(args.threads)?;
     if let Some(output) = &args.output {
         not_an_input(output, &[&args.scenario])?;
     }
@@ -42,7 +34,7 @@ pub(crate) fn risk(args: &RiskArgs) -> Result<(String, Option<PathBuf>), Failure
         .map_err(|e| input(&e))?;
     let units = risk.scenario().units;
     let (text, charts) = if axes.is_empty() {
-        let report = risk.run(&options, args.threads).map_err(|e| input(&e))?;
+        let report = risk.run(&options, Some(&pool)).map_err(|e| input(&e))?;
         let text = match format {
             RiskFormat::Table => report.render_text(),
             RiskFormat::Json => json_text(&report)?,
@@ -55,7 +47,7 @@ pub(crate) fn risk(args: &RiskArgs) -> Result<(String, Option<PathBuf>), Failure
         (text, charts)
     } else {
         let grid = risk
-            .run_grid(&axes, &options, args.threads)
+            .run_grid(&axes, &options, Some(&pool))
             .map_err(|e| input(&e))?;
         let axis_units: Vec<&str> = axes.iter().map(|a| a.path.unit(units)).collect();
         let text = match format {

@@ -9,10 +9,7 @@ use std::time::Instant;
 use bekker_report::{Axis, Sweep, SweepRun, SweepSummary};
 
 use super::args::{SummaryFormat, SweepArgs};
-use super::output::{Failure, load, not_an_input, stdout_failure, write_whole};
-
-/// The most worker threads a sweep starts: more only cost their start-up.
-const MAX_THREADS: usize = 256;
+use super::output::{Failure, load, not_an_input, stdout_failure, thread_pool, write_whole};
 
 /// Runs the sweep `args` describes: the CSV goes where `--output` says, the summary to
 /// standard output (to standard error when the CSV goes to standard output).
@@ -34,31 +31,21 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(String, Option<PathBuf>), Failu
     let progress = AtomicU64::new(0);
     let done = AtomicBool::new(false);
     let started = Instant::now();
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    if threads > MAX_THREADS {
-        return Err(Failure::Input(format!(
-            "--threads {threads}: at most {MAX_THREADS} (0 takes every core of the machine)"
-        )));
-    }
-    let threads_used = if threads == 0 { cores } else { threads };
+    let pool = thread_pool(threads)?;
+    let threads_used = pool.current_num_threads();
     let outcome = std::thread::scope(|scope| {
         if std::io::stderr().is_terminal() {
             scope.spawn(|| show_progress(&progress, &done, plan.configs(), started));
         }
-        let pool = |e: rayon::ThreadPoolBuildError| {
-            std::io::Error::other(format!("cannot start {threads_used} threads: {e}"))
-        };
+        let pool = Some(&pool);
         let result: Result<SweepSummary, Failure> = match output {
             Some("none") => plan
-                .run::<std::io::Error>(threads_used, None, &progress)
-                .map_err(pool)
-                .and_then(|inner| inner)
+                .run::<std::io::Error>(pool, None, &progress)
                 .map_err(|e| Failure::Io(e.to_string())),
             Some(file) => write_whole(Path::new(file), |writer| {
                 writer.write_all(plan.csv_header().as_bytes())?;
                 let mut sink = |text: &str| writer.write_all(text.as_bytes());
-                plan.run(threads_used, Some(&mut sink), &progress)
-                    .map_err(pool)?
+                plan.run(pool, Some(&mut sink), &progress)
             }),
             None => {
                 let mut stdout = std::io::BufWriter::new(std::io::stdout().lock());
@@ -66,8 +53,7 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(String, Option<PathBuf>), Failu
                     .write_all(plan.csv_header().as_bytes())
                     .and_then(|()| {
                         let mut sink = |text: &str| stdout.write_all(text.as_bytes());
-                        plan.run(threads_used, Some(&mut sink), &progress)
-                            .map_err(pool)?
+                        plan.run(pool, Some(&mut sink), &progress)
                     });
                 run.and_then(|summary| stdout.flush().map(|()| summary))
                     .map_err(|e| stdout_failure("the sweep's CSV", e))

@@ -103,9 +103,6 @@ pub enum RiskError {
     /// names the axis).
     #[error(transparent)]
     Axes(#[from] crate::sweep::SweepError),
-    /// The thread pool could not be built.
-    #[error("could not start the threads: {0}")]
-    Threads(String),
 }
 
 /// How to run a risk analysis.
@@ -335,7 +332,7 @@ impl Risk {
     /// };
     /// let risk = Risk::new(Scenario::spreadsheet()?, &uncertainty)?;
     /// let options = RiskOptions { samples: 2000, ..RiskOptions::new() };
-    /// let report = risk.run(&options, 1)?;
+    /// let report = risk.run(&options, None)?;
     /// // The golden case's vehicles cross its soil whatever kφ within 30 %.
     /// assert!(report.vehicles.iter().all(|v| v.p_go > 0.99));
     /// # Ok::<(), Box<dyn std::error::Error>>(())
@@ -489,16 +486,22 @@ impl Risk {
         &self.scenario
     }
 
-    /// Runs the analysis on `threads` threads (0: all cores).
-    pub fn run(&self, options: &RiskOptions, threads: usize) -> Result<RiskReport, RiskError> {
+    /// Runs the analysis on `pool`'s threads (where None, on the current rayon pool: the
+    /// global one, or the one whose `install` runs the call). The numbers are the same on
+    /// any number of threads.
+    pub fn run(
+        &self,
+        options: &RiskOptions,
+        pool: Option<&rayon::ThreadPool>,
+    ) -> Result<RiskReport, RiskError> {
         options.check()?;
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .map_err(|e| RiskError::Threads(e.to_string()))?;
         let start = Instant::now();
         let mut options = *options;
-        let mut report = pool.install(|| self.run_once(&options))?;
+        let run = |options: &RiskOptions| match pool {
+            Some(pool) => pool.install(|| self.run_once(options)),
+            None => self.run_once(options),
+        };
+        let mut report = run(&options)?;
         // With a target width, as many samples again as the widest interval asks for, from
         // the same seed: the report is then the one `--samples` of that count gives.
         if let Some(target) = options.target_width {
@@ -510,7 +513,7 @@ impl Risk {
                 let grow = (widest / target).powi(2) * 1.1;
                 options.samples = ((options.samples as f64 * grow).ceil() as u64)
                     .clamp(options.samples + 1, RiskOptions::MAX_SAMPLES);
-                report = pool.install(|| self.run_once(&options))?;
+                report = run(&options)?;
             }
         }
         report.seconds = start.elapsed().as_secs_f64();
@@ -524,7 +527,7 @@ impl Risk {
         &self,
         axes: &[Axis],
         options: &RiskOptions,
-        threads: usize,
+        pool: Option<&rayon::ThreadPool>,
     ) -> Result<Grid, RiskError> {
         options.check()?;
         for axis in axes {
@@ -559,7 +562,7 @@ impl Risk {
             let index = study::odometer(&counts, &order, combo);
             let values: Vec<f64> = axes.iter().zip(index).map(|(a, k)| a.value(k)).collect();
             let result = match self.at(&paths, &values) {
-                Ok(risk) => risk.run(options, threads).map_err(|e| e.to_string()),
+                Ok(risk) => risk.run(options, pool).map_err(|e| e.to_string()),
                 Err(message) => Err(message),
             };
             points.push(GridPoint {
@@ -1391,7 +1394,7 @@ mod tests {
             samples,
             ..RiskOptions::new()
         };
-        let mut report = risk.run(&options, 1).unwrap();
+        let mut report = risk.run(&options, None).unwrap();
         report.seconds = 0.0;
         serde_json::to_string(&report).unwrap()
     }

@@ -784,23 +784,23 @@ impl Sweep {
         header
     }
 
-    /// Runs the sweep on `threads` threads (0: all cores). With `csv`, every configuration's
-    /// line is passed to it in order, in chunks (the header is not: see
-    /// [`Sweep::csv_header`]); memory stays bounded whatever the sweep's size. `progress`
-    /// counts the configurations done.
+    /// Runs the sweep on `pool`'s threads (where None, on the current rayon pool: the
+    /// global one, or the one whose `install` runs the call). With `csv`, every
+    /// configuration's line is passed to it in order, in chunks, on the calling thread (the
+    /// header is not: see [`Sweep::csv_header`]); memory stays bounded whatever the sweep's
+    /// size, and the first error `csv` returns stops the sweep. `progress` counts the
+    /// configurations done.
     pub fn run<E>(
         &self,
-        threads: usize,
+        pool: Option<&rayon::ThreadPool>,
         mut csv: Option<CsvSink<'_, E>>,
         progress: &AtomicU64,
-    ) -> Result<Result<SweepSummary, E>, rayon::ThreadPoolBuildError> {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()?;
+    ) -> Result<SweepSummary, E> {
         let vehicles = self.scenario.vehicles.len();
         let chunk: u64 = if csv.is_some() { 1024 } else { 1 << 17 };
         let chunks = self.combinations.div_ceil(chunk);
-        let window = (pool.current_num_threads() as u64 * 4).max(1);
+        let threads = pool.map_or_else(rayon::current_num_threads, |p| p.current_num_threads());
+        let window = (threads as u64 * 4).max(1);
         let lines = csv.is_some();
         let plan = self.plan(self.order(lines));
         let part = |c: u64| {
@@ -820,26 +820,24 @@ impl Sweep {
             // Without lines nothing needs to go out in order: every chunk in one parallel
             // pass, the tallies merged as they finish.
             let empty = || vec![Tally::EMPTY; vehicles];
-            let total = pool.install(|| study::merged(chunks, |c| part(c).0, empty, merge));
-            return Ok(Ok(self.summary(&total, &plan.order)));
+            let all = || study::merged(chunks, |c| part(c).0, empty, merge);
+            let total = pool.map_or_else(all, |pool| pool.install(all));
+            return Ok(self.summary(&total, &plan.order));
         };
         let mut total = vec![Tally::EMPTY; vehicles];
         // The window's chunks in parallel; their lines then go out in order, so at most a
         // window of chunks is ever held.
         let none = study::Pool::default();
-        let written = study::in_order(
-            (chunks, window, Some(&pool)),
+        study::in_order(
+            (chunks, window, pool),
             (&none, &|| ()),
             |_, c| part(c),
             |(tallies, text)| {
                 total = merge(std::mem::take(&mut total), tallies);
                 csv(&text)
             },
-        );
-        if let Err(e) = written {
-            return Ok(Err(e));
-        }
-        Ok(Ok(self.summary(&total, &plan.order)))
+        )?;
+        Ok(self.summary(&total, &plan.order))
     }
 
     fn summary(&self, tallies: &[Tally], order: &[usize]) -> SweepSummary {
@@ -1190,17 +1188,13 @@ diameter = 20
             Ok(())
         };
         let summary = sweep
-            .run(1, Some(&mut sink), &AtomicU64::new(0))
-            .unwrap()
+            .run(None, Some(&mut sink), &AtomicU64::new(0))
             .unwrap();
         (summary, text)
     }
 
     fn summary(sweep: &Sweep) -> SweepSummary {
-        sweep
-            .run::<()>(1, None, &AtomicU64::new(0))
-            .unwrap()
-            .unwrap()
+        sweep.run::<()>(None, None, &AtomicU64::new(0)).unwrap()
     }
 
     /// The order of `axes` axes numbered `pick` (modulo their number of orders): each axis in

@@ -348,7 +348,8 @@ fn risk_route(text: &str, format: FileFormat, query: &Query) -> Result<Reply, Re
         sobol,
         target_width: None,
     };
-    let report = risk.run(&options, 1).map_err(|e| risk_error(&e))?;
+    // On the global pool, which every request shares (no pool is built per request).
+    let report = risk.run(&options, None).map_err(|e| risk_error(&e))?;
     Ok(json_reply(&report))
 }
 
