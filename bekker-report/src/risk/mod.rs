@@ -619,22 +619,16 @@ impl Risk {
             1
         };
         let Totals {
-            tallies,
-            kept,
-            sobol_blocks,
+            vehicles: totals,
             redrawn,
         } = self.run_blocks(options)?;
         let results = self
             .scenario
             .vehicles
             .par_iter()
-            .zip(tallies)
-            .zip(kept)
-            .zip(sobol_blocks)
+            .zip(totals)
             .enumerate()
-            .map(|(v, (((vehicle, tally), kept), blocks))| {
-                self.vehicle_risk(options, (v, vehicle), &tally, kept, &blocks)
-            })
+            .map(|(v, (vehicle, totals))| self.vehicle_risk(options, (v, vehicle), totals))
             .collect();
         Ok(RiskReport {
             samples: n,
@@ -662,13 +656,13 @@ impl Risk {
         // The quantile samples, reserved at their final size: blocks are appended in order.
         let capacity = usize::try_from(n).unwrap_or(usize::MAX);
         let mut totals = Totals {
-            tallies: (0..vehicles)
-                .map(|_| Tally::new(self.joint.dimension()))
+            vehicles: (0..vehicles)
+                .map(|_| VehicleTotals {
+                    tally: Tally::new(self.joint.dimension()),
+                    kept: Kept::with_capacity(capacity),
+                    blocks: Vec::new(),
+                })
                 .collect(),
-            kept: (0..vehicles)
-                .map(|_| std::array::from_fn(|_| Vec::with_capacity(capacity)))
-                .collect(),
-            sobol_blocks: vec![Vec::new(); vehicles],
             redrawn: 0,
         };
         // Lanes (and their buffers) serve every block a thread runs, and go back to the pool
@@ -695,10 +689,18 @@ impl Risk {
         &self,
         options: &RiskOptions,
         (v, vehicle): (usize, &Vehicle),
-        tally: &Tally,
-        [mut dpw, mut sinkage, mut dp]: [Vec<f32>; 3],
-        blocks: &[SobolSums],
+        totals: VehicleTotals,
     ) -> VehicleRisk {
+        let VehicleTotals {
+            tally,
+            kept,
+            blocks,
+        } = totals;
+        let Kept {
+            dp_per_weight: mut dpw,
+            mut sinkage,
+            drawbar_pull: mut dp,
+        } = kept;
         let units = self.scenario.units;
         // The three sorts (a selection each) side by side, the histogram after the DP/W one.
         let ps = [0.05, 0.25, 0.5, 0.75, 0.95];
@@ -729,7 +731,7 @@ impl Risk {
             dp_per_weight: convert(dpw_q, Dimension::Ratio),
             sinkage: convert(sinkage_q, Dimension::Length),
             drawbar_pull: convert(dp_q, Dimension::Force),
-            sobol: self.sobol_indices(options, v, tally, blocks),
+            sobol: self.sobol_indices(options, v, &tally, &blocks),
             sobol_dropped: tally.sobol_dropped,
             histogram,
         }
@@ -778,12 +780,9 @@ impl Risk {
         let streams = sample::Streams::new(options.seed);
         let size = (range.end - range.start) as usize;
         let mut tallies: Vec<Tally> = (0..self.scenario.vehicles.len())
-            .map(|_| {
-                let mut t = Tally::new(d);
-                for k in &mut t.kept {
-                    k.reserve_exact(size);
-                }
-                t
+            .map(|_| Tally {
+                kept: Kept::with_capacity(size),
+                ..Tally::new(d)
             })
             .collect();
         let redrawn = match lanes {
@@ -945,7 +944,7 @@ struct Tally {
     wes: u64,
     vci: [u64; 2],
     /// DP/W, sinkage and drawbar pull of each evaluated A sample, in the internal system.
-    kept: [Vec<f32>; 3],
+    kept: Kept,
     sobol: SobolSums,
     sobol_dropped: u64,
 }
@@ -958,7 +957,7 @@ impl Tally {
             go: 0,
             wes: 0,
             vci: [0; 2],
-            kept: [Vec::new(), Vec::new(), Vec::new()],
+            kept: Kept::with_capacity(0),
             sobol: SobolSums::new(d),
             sobol_dropped: 0,
         }
@@ -977,9 +976,7 @@ impl Tally {
             self.vci[0] += u64::from(one > 0.0);
             self.vci[1] += u64::from(fifty > 0.0);
         }
-        self.kept[0].push(o.dp_per_weight as f32);
-        self.kept[1].push(o.sinkage as f32);
-        self.kept[2].push(o.drawbar_pull as f32);
+        self.kept.push(o);
     }
 
     /// Counts one sample: A's outcome (None where the model refuses it) and, with Sobol
@@ -1016,12 +1013,51 @@ struct BlockResult {
     redrawn: u64,
 }
 
-/// The blocks merged in order: each vehicle's tally, its kept DP/W, sinkage and drawbar pull
-/// and each block's Sobol sums (for the bootstrap), and the draws redrawn.
+/// The values the quantiles are taken of: the DP/W, sinkage and drawbar pull of each
+/// evaluated A sample, in the internal system, in the samples' order.
+#[derive(Debug, Clone)]
+struct Kept {
+    dp_per_weight: Vec<f32>,
+    sinkage: Vec<f32>,
+    drawbar_pull: Vec<f32>,
+}
+
+impl Kept {
+    /// No values, with room for `samples` of them.
+    fn with_capacity(samples: usize) -> Kept {
+        Kept {
+            dp_per_weight: Vec::with_capacity(samples),
+            sinkage: Vec::with_capacity(samples),
+            drawbar_pull: Vec::with_capacity(samples),
+        }
+    }
+
+    #[inline]
+    fn push(&mut self, o: &Outcome) {
+        self.dp_per_weight.push(o.dp_per_weight as f32);
+        self.sinkage.push(o.sinkage as f32);
+        self.drawbar_pull.push(o.drawbar_pull as f32);
+    }
+
+    /// Appends `other`'s values after these.
+    fn append(&mut self, other: &Kept) {
+        self.dp_per_weight.extend_from_slice(&other.dp_per_weight);
+        self.sinkage.extend_from_slice(&other.sinkage);
+        self.drawbar_pull.extend_from_slice(&other.drawbar_pull);
+    }
+}
+
+/// One vehicle's blocks merged in order: its tally, its kept values and each block's Sobol
+/// sums (for the bootstrap).
+struct VehicleTotals {
+    tally: Tally,
+    kept: Kept,
+    blocks: Vec<SobolSums>,
+}
+
+/// The blocks merged in order: each vehicle's, and the draws redrawn.
 struct Totals {
-    tallies: Vec<Tally>,
-    kept: Vec<[Vec<f32>; 3]>,
-    sobol_blocks: Vec<Vec<SobolSums>>,
+    vehicles: Vec<VehicleTotals>,
     redrawn: u64,
 }
 
@@ -1029,12 +1065,10 @@ impl Totals {
     /// Appends a block's results (the blocks come in order).
     fn add(&mut self, part: BlockResult) {
         self.redrawn += part.redrawn;
-        for (v, tally) in part.tallies.into_iter().enumerate() {
-            for (kept, block) in self.kept[v].iter_mut().zip(&tally.kept) {
-                kept.extend_from_slice(block);
-            }
-            self.tallies[v].merge(&tally);
-            self.sobol_blocks[v].push(tally.sobol);
+        for (totals, tally) in self.vehicles.iter_mut().zip(part.tallies) {
+            totals.kept.append(&tally.kept);
+            totals.tally.merge(&tally);
+            totals.blocks.push(tally.sobol);
         }
     }
 }
