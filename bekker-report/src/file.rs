@@ -879,11 +879,11 @@ impl Reader {
             });
         }
         let mut vehicles: Vec<Vehicle> = Vec::with_capacity(list.len());
-        let mut names = std::collections::HashSet::with_capacity(list.len());
+        let mut names = Unique::with_capacity(list.len());
         for (i, value) in list.iter().enumerate() {
             let table = Table::new(&format!("vehicle[{i}]"), value)?;
             let vehicle = self.vehicle(&table, operating_x)?;
-            if !names.insert(vehicle.name().to_owned()) {
+            if !names.fresh(vehicle.name().to_owned()) {
                 return Err(ScenarioError::Invalid {
                     path: table.path_of("name"),
                     message: format!(
@@ -1367,9 +1367,65 @@ fn toml_to_json(value: toml::Value, path: &str) -> Result<Value> {
     })
 }
 
+/// The items seen so far, to tell whether the next one is new: one hash an item, so that a
+/// scenario's vehicle names are checked in time linear in their number (a check against each
+/// earlier name, as the reader once made, is quadratic: 6,000 vehicles cost 18 million
+/// comparisons).
+struct Unique<T>(std::collections::HashSet<T>);
+
+impl<T: std::hash::Hash + Eq> Unique<T> {
+    fn with_capacity(capacity: usize) -> Unique<T> {
+        Unique(std::collections::HashSet::with_capacity(capacity))
+    }
+
+    /// Whether `item` is none of the earlier ones; it is one of them from now on.
+    fn fresh(&mut self, item: T) -> bool {
+        self.0.insert(item)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Checking n distinct names hashes each once and compares few: counted on a key that
+    /// counts its hashes and comparisons, 6,000 names take 6,000 hashes and under 6,000
+    /// comparisons (a check against every earlier name would take 18 million), and a repeat
+    /// is found.
+    #[test]
+    fn checking_names_is_linear_in_their_number() {
+        use std::cell::Cell;
+        use std::hash::{Hash, Hasher};
+        thread_local! {
+            static HASHES: Cell<usize> = const { Cell::new(0) };
+            static COMPARISONS: Cell<usize> = const { Cell::new(0) };
+        }
+        #[derive(Debug)]
+        struct Counted(String);
+        impl Hash for Counted {
+            fn hash<H: Hasher>(&self, state: &mut H) {
+                HASHES.with(|h| h.set(h.get() + 1));
+                self.0.hash(state);
+            }
+        }
+        impl PartialEq for Counted {
+            fn eq(&self, other: &Counted) -> bool {
+                COMPARISONS.with(|c| c.set(c.get() + 1));
+                self.0 == other.0
+            }
+        }
+        impl Eq for Counted {}
+        let n = 6000;
+        let mut seen = Unique::with_capacity(n);
+        assert!((0..n).all(|i| seen.fresh(Counted(format!("v{i}")))));
+        assert_eq!(HASHES.with(Cell::get), n);
+        assert!(
+            COMPARISONS.with(Cell::get) < n,
+            "{}",
+            COMPARISONS.with(Cell::get)
+        );
+        assert!(!seen.fresh(Counted("v17".to_owned())));
+    }
 
     /// examples/every-key.toml uses every key of every table, so that a key added to the
     /// parser without a place in it fails here; and it is a valid scenario.

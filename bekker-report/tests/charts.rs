@@ -81,16 +81,24 @@ fn all_charts_of_the_golden_case_parse_and_draw_their_curves() {
     }
 }
 
-#[test]
-fn charts_are_byte_identical_across_runs() {
-    assert_eq!(all(&golden()), all(&golden()));
+/// τ/τmax at shear displacement `j` (in) by Bekker's closed form (eq. 2 to 4), written out
+/// here with std's exp and ln: y(j) = exp(α·K1·j) − exp(β·K1·j), α, β = −K2 ± √(K2² − 1),
+/// over its peak y(S_m), S_m = ln(β/α) / ((α − β)·K1) (where dy/dj = 0).
+fn bekker_normalized(k1: f64, k2: f64, j: f64) -> f64 {
+    let r = (k2 * k2 - 1.0).sqrt();
+    let (alpha, beta) = (-k2 + r, -k2 - r);
+    let y = |j: f64| (alpha * k1 * j).exp() - (beta * k1 * j).exp();
+    let s_m = (beta / alpha).ln() / ((alpha - beta) * k1);
+    y(j) / y(s_m)
 }
 
 #[test]
-fn tractive_force_points_are_the_kernel_and_zero_at_the_front() {
+fn tractive_force_points_are_bekkers_closed_form_and_zero_at_the_front() {
     let scenario = golden();
     let report = evaluate(&scenario).unwrap();
+    // The golden soil's K1 = 0.3 /in and K2 = 2: S_m = ln(7 + 4√3)/(2√3·0.3) = 2.5345 in.
     let curve = ShearCurve::new(0.3, 2.0).unwrap();
+    assert!((curve.peak_displacement() - 2.534_486_654).abs() < 1e-8);
     for (file, vehicle) in chart(&scenario, ChartKind::TractiveForce)
         .unwrap()
         .iter()
@@ -103,12 +111,10 @@ fn tractive_force_points_are_the_kernel_and_zero_at_the_front() {
         assert!(data.len() >= FORCE_SLIPS.len() * 101, "{}", data.len());
         for row in data.iter().step_by(7) {
             let (slip, x, force) = (num(&row[0]), num(&row[1]), num(&row[2]));
-            let expected = curve
-                .tractive_force(tau_max, Slip::new(slip).unwrap(), x)
-                .unwrap();
+            let expected = tau_max * bekker_normalized(0.3, 2.0, slip * x);
             assert!(
-                (force - expected).abs() <= 1e-12 * tau_max,
-                "{}: slip {slip} x {x}",
+                (force - expected).abs() <= 1e-10 * tau_max,
+                "{}: slip {slip} x {x}: {force} against {expected}",
                 file.stem
             );
         }

@@ -822,25 +822,53 @@ fn many_vehicles(count: usize) -> PathBuf {
     path
 }
 
+/// Charts are the same bytes from one process to the next and on any number of threads
+/// (their curves are solved in parallel and read in order): every file of `bdtm chart all`
+/// of the golden case and of Example 1's vehicles, on one thread and on three.
 #[test]
-fn many_vehicles_cost_linear_time_and_charts_refuse_what_they_cannot_show() {
-    // `bdtm run` once checked names pairwise: 4x the vehicles must cost about 4x, not 16x
-    // (the ratio of the medians of three runs, with room for noise; no wall-clock limit).
-    let time = |path: &Path| {
-        let mut runs: Vec<f64> = (0..3)
-            .map(|_| {
-                let started = std::time::Instant::now();
-                let out = bdtm(&["run", path.to_str().unwrap(), "--format", "csv"]);
-                assert_eq!(out.status.code(), Some(0));
-                started.elapsed().as_secs_f64()
-            })
-            .collect();
-        runs.sort_by(f64::total_cmp);
-        runs[1]
-    };
-    let (small, large) = (many_vehicles(1500), many_vehicles(6000));
-    let ratio = time(&large) / time(&small);
-    assert!(ratio < 9.0, "4x the vehicles took {ratio:.1}x the time");
+fn charts_are_byte_identical_across_processes_and_threads() {
+    for scenario in ["spreadsheet.toml", "example1-clay-vehicles.toml"] {
+        let scenario = example(scenario);
+        let draw = |threads: &str| {
+            let dir = scratch(&format!("charts-{threads}"));
+            let out = Command::new(env!("CARGO_BIN_EXE_bdtm"))
+                .args(["chart", "all", scenario.to_str().unwrap(), "--out"])
+                .arg(&dir)
+                .env("RAYON_NUM_THREADS", threads)
+                .output()
+                .unwrap();
+            assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+            let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(&dir)
+                .unwrap()
+                .map(|e| e.unwrap().path())
+                .map(|p| {
+                    (
+                        p.file_name().unwrap().to_string_lossy().into_owned(),
+                        std::fs::read(&p).unwrap(),
+                    )
+                })
+                .collect();
+            files.sort();
+            files
+        };
+        let (one, three) = (draw("1"), draw("3"));
+        assert!(one.len() >= 10, "{} files", one.len());
+        assert_eq!(one, three, "{}", scenario.display());
+    }
+}
+
+#[test]
+fn many_vehicles_run_and_charts_refuse_what_they_cannot_show() {
+    // 6,000 vehicles run, one row of CSV each (the reader checks their names with one hash
+    // a name: `file.rs`'s `checking_names_is_linear_in_their_number` counts the work).
+    let out = bdtm(&[
+        "run",
+        many_vehicles(6000).to_str().unwrap(),
+        "--format",
+        "csv",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(text(&out.stdout).lines().count() > 6000);
     // 10,000 vehicles: the charts with a curve per vehicle refuse with the limit, the others
     // are drawn, and `chart all` reports each refusal and exits 2.
     let dir = scratch("many-charts");
