@@ -148,7 +148,7 @@ pub fn risk_grid_chart(
 ) -> Result<ChartFile, ChartError> {
     let first = axes.first().ok_or_else(|| ChartError::Draw {
         title: "P(GO)".to_owned(),
-        reason: "no --vary axis".to_owned(),
+        reason: "no design axis".to_owned(),
     })?;
     let unit = first.path.unit(units);
     // The lines: one per vehicle and combination of the other axes' values.

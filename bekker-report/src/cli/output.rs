@@ -5,7 +5,8 @@ use std::io::Write as _;
 use std::path::Path;
 
 use bekker_report::{
-    FileFormat, Scenario, Uncertainty, parse_scenario, parse_scenario_and_uncertainty,
+    FileFormat, RiskError, Scenario, SweepError, Uncertainty, parse_scenario,
+    parse_scenario_and_uncertainty,
 };
 
 /// A failure and its exit code.
@@ -34,6 +35,36 @@ pub(crate) fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, Failure> 
         .num_threads(threads)
         .build()
         .map_err(|e| Failure::Io(format!("cannot start {threads} threads: {e}")))
+}
+
+/// A sweep's error in the CLI's words: an axis is the `--vary` that gave it.
+pub(crate) fn sweep_message(error: &SweepError) -> String {
+    match error {
+        SweepError::Spec { spec, message } => format!("--vary {spec:?}: {message}"),
+        other => other.to_string(),
+    }
+}
+
+/// A risk analysis's error in the CLI's words: an axis is the `--vary` that gave it, an
+/// option of the analysis the command-line option that sets it.
+pub(crate) fn risk_message(error: &RiskError) -> String {
+    match error {
+        RiskError::Axes(error) => sweep_message(error),
+        RiskError::Axis { axis, message } => format!("--vary {axis}: {message}"),
+        RiskError::Option {
+            option,
+            value,
+            allowed,
+        } => {
+            let option = match *option {
+                "target_width" => "--target-ci",
+                "samples" => "--samples",
+                other => other,
+            };
+            format!("{option} = {value} is out of range: allowed {allowed}")
+        }
+        other => other.to_string(),
+    }
 }
 
 /// The failure of a write to standard output: quiet when the reader has gone, else an IO

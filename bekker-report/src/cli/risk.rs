@@ -6,7 +6,10 @@ use std::path::PathBuf;
 use bekker_report::{Axis, Risk, RiskOptions, risk_charts, risk_grid_chart};
 
 use super::args::{RiskArgs, RiskFormat};
-use super::output::{Failure, emit, json_text, load_uncertain, not_an_input, thread_pool};
+use super::output::{
+    Failure, emit, json_text, load_uncertain, not_an_input, risk_message, sweep_message,
+    thread_pool,
+};
 
 /// Runs the analysis `args` describes; the text is the report (and the charts written).
 pub(crate) fn risk(args: &RiskArgs) -> Result<(String, Option<PathBuf>), Failure> {
@@ -31,10 +34,12 @@ pub(crate) fn risk(args: &RiskArgs) -> Result<(String, Option<PathBuf>), Failure
         .iter()
         .map(|spec| Axis::parse(spec))
         .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| input(&e))?;
+        .map_err(|e| Failure::Input(sweep_message(&e)))?;
     let units = risk.scenario().units;
     let (text, charts) = if axes.is_empty() {
-        let report = risk.run(&options, Some(&pool)).map_err(|e| input(&e))?;
+        let report = risk
+            .run(&options, Some(&pool))
+            .map_err(|e| Failure::Input(risk_message(&e)))?;
         let text = match format {
             RiskFormat::Table => report.render_text(),
             RiskFormat::Json => json_text(&report)?,
@@ -48,7 +53,7 @@ pub(crate) fn risk(args: &RiskArgs) -> Result<(String, Option<PathBuf>), Failure
     } else {
         let grid = risk
             .run_grid(&axes, &options, Some(&pool))
-            .map_err(|e| input(&e))?;
+            .map_err(|e| Failure::Input(risk_message(&e)))?;
         let axis_units: Vec<&str> = axes.iter().map(|a| a.path.unit(units)).collect();
         let text = match format {
             RiskFormat::Table => grid.render_text(),

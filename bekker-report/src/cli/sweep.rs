@@ -9,7 +9,9 @@ use std::time::Instant;
 use bekker_report::{Axis, Sweep, SweepRun, SweepSummary};
 
 use super::args::{SummaryFormat, SweepArgs};
-use super::output::{Failure, load, not_an_input, stdout_failure, thread_pool, write_whole};
+use super::output::{
+    Failure, load, not_an_input, stdout_failure, sweep_message, thread_pool, write_whole,
+};
 
 /// Runs the sweep `args` describes: the CSV goes where `--output` says, the summary to
 /// standard output (to standard error when the CSV goes to standard output).
@@ -25,9 +27,9 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(String, Option<PathBuf>), Failu
         .iter()
         .map(|spec| Axis::parse(spec))
         .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| Failure::Input(e.to_string()))?;
-    let plan =
-        Sweep::new(scenario, axes.clone(), all_rows).map_err(|e| Failure::Input(e.to_string()))?;
+        .map_err(|e| Failure::Input(sweep_message(&e)))?;
+    let plan = Sweep::new(scenario, axes.clone(), all_rows)
+        .map_err(|e| Failure::Input(sweep_message(&e)))?;
     let progress = AtomicU64::new(0);
     let done = AtomicBool::new(false);
     let started = Instant::now();

@@ -72,7 +72,7 @@ pub enum RiskError {
     /// An option is out of range.
     #[error("{option} = {value} is out of range: allowed {allowed}")]
     Option {
-        /// The option (`--samples`).
+        /// The option, as `RiskOptions` names it (`samples`, `target_width`).
         option: &'static str,
         /// The value given.
         value: String,
@@ -90,9 +90,9 @@ pub enum RiskError {
         /// The inputs, named.
         inputs: String,
     },
-    /// A `--vary` axis also names an uncertain input whose distribution is given by its
-    /// ends, which would not move with it.
-    #[error("--vary {axis}: {message}")]
+    /// A design axis also names an uncertain input whose distribution is given by its ends,
+    /// which would not move with it (the CLI names the axis by its `--vary`).
+    #[error("axis {axis}: {message}")]
     Axis {
         /// The axis as written.
         axis: String,
@@ -141,7 +141,7 @@ impl RiskOptions {
     fn check(&self) -> Result<(), RiskError> {
         if !(RiskOptions::MIN_SAMPLES..=RiskOptions::MAX_SAMPLES).contains(&self.samples) {
             return Err(RiskError::Option {
-                option: "--samples",
+                option: "samples",
                 value: self.samples.to_string(),
                 allowed: format!(
                     "[{}, {}]",
@@ -154,7 +154,7 @@ impl RiskOptions {
             && !(w > 0.0 && w < 1.0)
         {
             return Err(RiskError::Option {
-                option: "--target-ci",
+                option: "target_width",
                 value: w.to_string(),
                 allowed: "(0, 1), the width of the 95 % interval of P(GO)".to_owned(),
             });

@@ -36,8 +36,9 @@ use crate::study::memo::{Stage, StagePlan};
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum SweepError {
-    /// A `--vary` specification is malformed.
-    #[error("--vary {spec:?}: {message}")]
+    /// An axis's specification is malformed or cannot be used with the scenario (the CLI
+    /// names it by its `--vary`).
+    #[error("axis {spec:?}: {message}")]
     Spec {
         /// The specification as given.
         spec: String,
@@ -688,7 +689,7 @@ pub(crate) fn check_axes(scenario: &Scenario, axes: &[Axis]) -> Result<u64, Swee
             return Err(SweepError::Spec {
                 spec: a.name.clone(),
                 message: format!(
-                    "it sets a value that --vary {} already sets: vary each value once",
+                    "it sets a value that the axis {} already sets: vary each value once",
                     b.name
                 ),
             });
