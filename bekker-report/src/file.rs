@@ -290,11 +290,11 @@ fn read_uncertainty(table: &Table) -> Result<Uncertainty> {
             continue;
         }
         let entry_path = format!("uncertainty.\"{key}\"");
-        let path = SweepPath::parse(key).map_err(|message| ScenarioError::UnknownKey {
+        let path = SweepPath::parse(key).map_err(|error| ScenarioError::UnknownKey {
             path: entry_path.clone(),
             hint: format!(
                 "; an entry is a PATH of bdtm sweep or \"correlation\": {}",
-                message.trim_start_matches("unknown PATH ")
+                error.allowed()
             ),
         })?;
         let entry = Table::new(&entry_path, value)?;

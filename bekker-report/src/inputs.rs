@@ -116,7 +116,76 @@ pub(crate) const PATH_NAMES: [&str; 19] = [
     "vehicle.internal_resistance",
 ];
 
-pub(crate) fn parse_path(name: &str) -> Result<SweepPath, String> {
+/// Why a PATH could not be read; each says what is allowed, with a suggestion when a known
+/// name is close.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PathError {
+    /// `vehicle[` not followed by `NAME].FIELD`.
+    #[error("expected vehicle[NAME].FIELD, got {path:?}")]
+    Malformed {
+        /// The PATH as given.
+        path: String,
+    },
+    /// `vehicle[NAME].FIELD` of a field no sweep varies.
+    #[error("{field:?} is not a vehicle field a sweep can vary{}: {}", hint(.suggestion), vehicle_fields())]
+    VehicleField {
+        /// The field as given.
+        field: String,
+        /// The field it is close to, if one is.
+        suggestion: Option<String>,
+    },
+    /// No PATH at all.
+    #[error("unknown PATH {}", unknown(.path, .suggestion))]
+    Unknown {
+        /// The PATH as given.
+        path: String,
+        /// The PATH it is close to, if one is.
+        suggestion: Option<String>,
+    },
+}
+
+impl PathError {
+    /// For an unknown PATH, the PATH and what is allowed (the message without its
+    /// "unknown PATH"), for a caller that words the start itself (a scenario file's reader:
+    /// "an entry is a PATH of bdtm sweep or …"); for the others, the message.
+    ///
+    /// ```
+    /// use bekker_report::SweepPath;
+    /// let error = SweepPath::parse("speed").unwrap_err();
+    /// assert!(error.allowed().starts_with("\"speed\": allowed soil.cohesion, "));
+    /// ```
+    pub fn allowed(&self) -> String {
+        match self {
+            PathError::Unknown { path, suggestion } => unknown(path, suggestion),
+            other => other.to_string(),
+        }
+    }
+}
+
+/// " (did you mean …?)" where there is a suggestion.
+fn hint(suggestion: &Option<String>) -> String {
+    suggestion
+        .as_ref()
+        .map_or_else(String::new, |s| format!(" (did you mean {s:?}?)"))
+}
+
+/// The vehicle fields a sweep varies, in words.
+fn vehicle_fields() -> String {
+    let (last, rest) = VEHICLE_FIELDS.split_last().unwrap_or((&"", &[]));
+    format!("{} or {last}", rest.join(", "))
+}
+
+/// An unknown PATH with its suggestion and the PATHs allowed.
+fn unknown(path: &str, suggestion: &Option<String>) -> String {
+    format!(
+        "{path:?}{}: allowed {} or vehicle[NAME].FIELD",
+        hint(suggestion),
+        PATH_NAMES.join(", ")
+    )
+}
+
+pub(crate) fn parse_path(name: &str) -> Result<SweepPath, PathError> {
     let vehicle_field = |field: &str| match field {
         "weight" => Some(VehicleField::Weight),
         "width" => Some(VehicleField::Width),
@@ -144,26 +213,21 @@ pub(crate) fn parse_path(name: &str) -> Result<SweepPath, String> {
             if let Some(field) = name.strip_prefix("vehicle.").and_then(vehicle_field) {
                 SweepPath::Vehicle(None, field)
             } else if let Some(rest) = name.strip_prefix("vehicle[") {
-                let (vehicle, field) = rest
-                    .split_once("].")
-                    .ok_or_else(|| format!("expected vehicle[NAME].FIELD, got {name:?}"))?;
-                let field = vehicle_field(field).ok_or_else(|| {
-                    let hint = crate::suggest::suggestion(field, &VEHICLE_FIELDS)
-                        .map_or_else(String::new, |s| format!(" (did you mean {s:?}?)"));
-                    let (last, rest) = VEHICLE_FIELDS.split_last().unwrap_or((&"", &[]));
-                    format!(
-                        "{field:?} is not a vehicle field a sweep can vary{hint}: {} or {last}",
-                        rest.join(", ")
-                    )
+                let (vehicle, field) =
+                    rest.split_once("].").ok_or_else(|| PathError::Malformed {
+                        path: name.to_owned(),
+                    })?;
+                let field = vehicle_field(field).ok_or_else(|| PathError::VehicleField {
+                    field: field.to_owned(),
+                    suggestion: crate::suggest::suggestion(field, &VEHICLE_FIELDS)
+                        .map(str::to_owned),
                 })?;
                 SweepPath::Vehicle(Some(vehicle.to_owned()), field)
             } else {
-                let hint = crate::suggest::suggestion(name, &PATH_NAMES)
-                    .map_or_else(String::new, |s| format!(" (did you mean {s:?}?)"));
-                return Err(format!(
-                    "unknown PATH {name:?}{hint}: allowed {} or vehicle[NAME].FIELD",
-                    PATH_NAMES.join(", ")
-                ));
+                return Err(PathError::Unknown {
+                    path: name.to_owned(),
+                    suggestion: crate::suggest::suggestion(name, &PATH_NAMES).map(str::to_owned),
+                });
             }
         }
     };
@@ -177,10 +241,13 @@ impl SweepPath {
     ///
     /// ```
     /// use bekker_report::{SoilField, SweepPath};
+    /// use bekker_report::PathError;
     /// assert_eq!(SweepPath::parse("soil.kphi"), Ok(SweepPath::Soil(SoilField::Kphi)));
-    /// assert!(SweepPath::parse("soil.kpi").unwrap_err().contains("soil.kphi"));
+    /// let error = SweepPath::parse("soil.kpi").unwrap_err();
+    /// assert!(matches!(&error, PathError::Unknown { suggestion: Some(s), .. } if s == "soil.kphi"));
+    /// assert!(error.to_string().starts_with("unknown PATH \"soil.kpi\" (did you mean \"soil.kphi\"?)"));
     /// ```
-    pub fn parse(name: &str) -> Result<SweepPath, String> {
+    pub fn parse(name: &str) -> Result<SweepPath, PathError> {
         parse_path(name)
     }
 

@@ -91,7 +91,7 @@ pub use file::{
     parse_scenario_and_uncertainty, scenario_toml, scenario_tree,
 };
 #[cfg(any(feature = "files", feature = "sweep"))]
-pub use inputs::{OperatingField, SoilField, SweepPath, VehicleField};
+pub use inputs::{OperatingField, PathError, SoilField, SweepPath, VehicleField};
 #[cfg(feature = "files")]
 pub use measure::{FitKind, FitReport, FittedParameter, MeasurementError, fit_measurements};
 #[cfg(feature = "risk")]

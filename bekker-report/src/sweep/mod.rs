@@ -108,7 +108,7 @@ impl Axis {
             ))
         })?;
         Ok(Axis {
-            path: SweepPath::parse(name.trim()).map_err(fail)?,
+            path: SweepPath::parse(name.trim()).map_err(|e| fail(e.to_string()))?,
             name: name.trim().to_owned(),
             start: number(start, "START")?,
             end: number(end, "END")?,
