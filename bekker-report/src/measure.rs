@@ -72,9 +72,14 @@ pub enum MeasurementError {
     /// The file has no header or no data.
     #[error("{0}")]
     Empty(String),
-    /// The fit refused the data.
-    #[error("{0}")]
-    Fit(String),
+    /// The fit refused the data (the fit's own error, kept as the source).
+    #[error(transparent)]
+    Fit(#[from] FitError),
+    /// The fit's numbers came out infinite or NaN (data at the ends of f64's range).
+    #[error(
+        "the fit's numbers are not finite for these readings: rescale them (another unit) and fit again"
+    )]
+    NotFinite,
 }
 
 /// One fitted parameter, named as in a scenario file.
@@ -137,7 +142,7 @@ pub fn fit_measurements(
             line: lines.get(index.saturating_sub(1)).copied().unwrap_or(0),
             message: format!("{field} = {value} is out of range: allowed {allowed}"),
         },
-        other => MeasurementError::Fit(other.to_string()),
+        other => MeasurementError::Fit(other),
     };
     let length = Dimension::Length.unit(units);
     let stress = Dimension::Pressure.unit(units);
@@ -227,10 +232,7 @@ pub fn fit_measurements(
         .chain(quality.residuals.iter().copied())
         .chain(comparison.iter().flat_map(|c| [c.r_squared, c.rms]));
     if numbers.clone().any(|v| !v.is_finite()) {
-        return Err(MeasurementError::Fit(
-            "the fit's numbers are not finite for these readings: rescale them (another unit) and fit again"
-                .to_owned(),
-        ));
+        return Err(MeasurementError::NotFinite);
     }
     Ok(FitReport {
         kind,
