@@ -562,7 +562,7 @@ impl Risk {
             let index = study::odometer(&counts, &order, combo);
             let values: Vec<f64> = axes.iter().zip(index).map(|(a, k)| a.value(k)).collect();
             let result = match self.at(&paths, &values) {
-                Ok(risk) => risk.run(options, pool).map_err(|e| e.to_string()),
+                Ok(risk) => risk.run(options, pool).map_err(PointError::Analysis),
                 Err(message) => Err(message),
             };
             points.push(GridPoint {
@@ -577,7 +577,7 @@ impl Risk {
     }
 
     /// This analysis on the scenario with `values` of `paths` (in the scenario's units).
-    fn at(&self, paths: &[SweepPath], values: &[f64]) -> Result<Risk, String> {
+    fn at(&self, paths: &[SweepPath], values: &[f64]) -> Result<Risk, PointError> {
         let s = &self.scenario;
         let units = s.units;
         let fields = inputs::SoilFields::new(units, paths);
@@ -585,16 +585,15 @@ impl Risk {
             fields.params(s.soil.params(), values),
             fields.wong_reece(s.soil.wong_reece(), values),
         )
-        .map_err(|e| format!("soil: {e}"))?;
-        let operating = inputs::operating(units, s.operating, paths, values)
-            .ok_or_else(|| "an operating value is out of range".to_owned())?;
+        .map_err(PointError::Soil)?;
+        let operating =
+            inputs::operating(units, s.operating, paths, values).ok_or(PointError::Operating)?;
         let mut vehicles = s.vehicles.clone();
         for v in &mut vehicles {
             if !inputs::apply_vehicle(units, v, paths, values, |_| false) {
-                return Err(format!(
-                    "a value is out of range for vehicle '{}'",
-                    v.name()
-                ));
+                return Err(PointError::Vehicle {
+                    vehicle: v.name().to_owned(),
+                });
             }
         }
         let scenario = Scenario {
@@ -604,7 +603,7 @@ impl Risk {
             units,
             notes: s.notes.clone(),
         };
-        let mut risk = Risk::new(scenario, &self.uncertainty).map_err(|e| e.to_string())?;
+        let mut risk = Risk::new(scenario, &self.uncertainty).map_err(PointError::Analysis)?;
         risk.engine = self.engine;
         Ok(risk)
     }
@@ -921,8 +920,29 @@ pub struct Grid {
 pub struct GridPoint {
     /// The axes' values here, in the scenario's units.
     pub at: Vec<(String, f64)>,
-    /// The analysis, or why the scenario is invalid here.
-    pub result: Result<RiskReport, String>,
+    /// The analysis, or why there is none here.
+    pub result: Result<RiskReport, PointError>,
+}
+
+/// Why a point of a design grid has no analysis.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum PointError {
+    /// The soil with the point's values is invalid.
+    #[error("soil: {0}")]
+    Soil(#[source] bekker_soil::SoilError),
+    /// An operating value of the point is out of range.
+    #[error("an operating value is out of range")]
+    Operating,
+    /// A value of the point is out of range for a vehicle.
+    #[error("a value is out of range for vehicle '{vehicle}'")]
+    Vehicle {
+        /// The vehicle's name.
+        vehicle: String,
+    },
+    /// The analysis of the point's scenario was refused.
+    #[error(transparent)]
+    Analysis(RiskError),
 }
 
 /// What one evaluation of one vehicle gives.
@@ -1389,7 +1409,7 @@ impl Serialize for Grid {
                         map.serialize_entry("redrawn", &report.redrawn)?;
                         map.serialize_entry("vehicles", &report.vehicles)?;
                     }
-                    Err(message) => map.serialize_entry("error", message)?,
+                    Err(error) => map.serialize_entry("error", &error.to_string())?,
                 }
                 map.end()
             }
