@@ -16,19 +16,39 @@ use crate::chart::{LineChart, Series, SeriesStyle};
 use crate::model::{Dimension, ModulusUnit, UnitSystem};
 use crate::render::format_significant;
 
-/// Which measurements are fitted.
+/// Which measurements are fitted (what each file holds is [`FitKind::summary`]'s).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum FitKind {
-    /// Bevameter plate tests: `plate_width,sinkage,pressure`, two or more plate widths.
+    /// Bevameter plate tests.
     Bevameter,
-    /// Shear strength at several normal pressures: `normal_pressure,shear_strength`.
+    /// Shear strength at several normal pressures.
     MohrCoulomb,
-    /// One shear-displacement curve: `displacement,shear_stress`.
+    /// One shear-displacement curve.
     Shear,
 }
 
 impl FitKind {
+    /// Every kind, in the order the CLI lists them.
+    pub const ALL: [FitKind; 3] = [FitKind::Bevameter, FitKind::MohrCoulomb, FitKind::Shear];
+
+    /// What a file of this kind holds, in a sentence.
+    ///
+    /// ```
+    /// use bekker_report::FitKind;
+    /// assert!(FitKind::Shear.summary().contains("displacement,shear_stress"));
+    /// ```
+    pub fn summary(self) -> &'static str {
+        match self {
+            FitKind::Bevameter => {
+                "Bevameter plate tests: `plate_width,sinkage,pressure`, two or more plate widths"
+            }
+            FitKind::MohrCoulomb => {
+                "Shear strength at several normal pressures: `normal_pressure,shear_strength`"
+            }
+            FitKind::Shear => "One shear-displacement curve: `displacement,shear_stress`",
+        }
+    }
+
     /// The CSV columns the fit reads.
     pub fn columns(self) -> &'static [&'static str] {
         match self {

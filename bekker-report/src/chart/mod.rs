@@ -53,23 +53,18 @@ pub enum ChartError {
 }
 
 /// The charts `bdtm chart` draws.
+/// What each draws is [`ChartKind::summary`]'s, the one description the CLI's help shows too.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum ChartKind {
-    /// DP/W and DP_tractive/W against the soil modulus kφ (kc scaled with it), one curve per
-    /// vehicle (paper Figure 5).
+    /// DP/W against kφ (paper Figure 5).
     DpwVsK,
-    /// Tractive force along the contact at 10, 20, 30, 40 and 100 % slip, one chart per
-    /// vehicle (paper Figure 6).
+    /// Tractive force along the contact (paper Figure 6).
     TractiveForce,
-    /// Tractive effort against slip for three soils of different shear character (paper
-    /// Figure 7).
+    /// Tractive effort against slip (paper Figure 7).
     TractiveEffortVsSlip,
-    /// Drawbar pull from tractive force against slip, one curve per vehicle.
+    /// Drawbar pull against slip.
     DpVsSlip,
-    /// Wong and Reece's driven rigid wheel against slip: DP/W, the torque coefficient
-    /// T/(W_w·r) and the sinkage ratio z/D, one chart per wheeled vehicle with a diameter on a
-    /// soil with Janosi's K (none otherwise).
+    /// Wong and Reece's rigid wheel against slip.
     WheelVsSlip,
 }
 
@@ -91,6 +86,32 @@ impl ChartKind {
             ChartKind::TractiveEffortVsSlip => "tractive-effort-vs-slip",
             ChartKind::DpVsSlip => "dp-vs-slip",
             ChartKind::WheelVsSlip => "wheel-vs-slip",
+        }
+    }
+
+    /// What the chart draws, in a sentence.
+    ///
+    /// ```
+    /// use bekker_report::ChartKind;
+    /// assert!(ChartKind::DpwVsK.summary().ends_with("(paper Figure 5)"));
+    /// ```
+    pub fn summary(self) -> &'static str {
+        match self {
+            ChartKind::DpwVsK => {
+                "DP/W and DP_tractive/W against the soil modulus kφ (kc scaled with it), one curve per vehicle (paper Figure 5)"
+            }
+            ChartKind::TractiveForce => {
+                "Tractive force along the contact at 10, 20, 30, 40 and 100 % slip, one chart per vehicle (paper Figure 6)"
+            }
+            ChartKind::TractiveEffortVsSlip => {
+                "Tractive effort against slip for three soils of different shear character (paper Figure 7)"
+            }
+            ChartKind::DpVsSlip => {
+                "Drawbar pull from tractive force against slip, one curve per vehicle"
+            }
+            ChartKind::WheelVsSlip => {
+                "Wong and Reece's driven rigid wheel against slip: DP/W, the torque coefficient T/(W_w·r) and the sinkage ratio z/D, one chart per wheeled vehicle with a diameter on a soil with Janosi's K (none otherwise)"
+            }
         }
     }
 

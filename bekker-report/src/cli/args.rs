@@ -201,7 +201,7 @@ pub(crate) struct FitArgs {
     /// What the file holds: bevameter (plate_width,sinkage,pressure), mohr-coulomb
     /// (normal_pressure,shear_strength) or shear (displacement,shear_stress).
     #[arg(value_enum)]
-    pub(crate) kind: FitKind,
+    pub(crate) kind: Fits,
     /// The CSV file of measurements.
     pub(crate) file: PathBuf,
     /// The unit system of the file's values (and of the fitted parameters).
@@ -314,7 +314,8 @@ pub(crate) enum RiskFormat {
 /// The options of `bdtm chart`.
 #[derive(Debug, Args)]
 pub(crate) struct ChartArgs {
-    /// Which chart: dpw-vs-k, tractive-force, tractive-effort-vs-slip, dp-vs-slip or all.
+    /// Which chart: dpw-vs-k, tractive-force, tractive-effort-vs-slip, dp-vs-slip,
+    /// wheel-vs-slip or all.
     #[arg(value_enum)]
     pub(crate) kind: Charts,
     /// The scenario file (the paper's spreadsheet case when omitted).
@@ -383,8 +384,30 @@ impl ValueEnum for Charts {
             Charts::All => {
                 Some(PossibleValue::new("all").help("Every chart, in the paper's order"))
             }
-            Charts::One(kind) => kind.to_possible_value(),
+            Charts::One(kind) => Some(PossibleValue::new(kind.name()).help(kind.summary())),
         }
+    }
+}
+
+/// The measurements `bdtm fit` reads: the library's kinds, named and described by it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Fits(pub(crate) FitKind);
+
+impl Fits {
+    const CHOICES: [Fits; 3] = [
+        Fits(FitKind::ALL[0]),
+        Fits(FitKind::ALL[1]),
+        Fits(FitKind::ALL[2]),
+    ];
+}
+
+impl ValueEnum for Fits {
+    fn value_variants<'a>() -> &'a [Self] {
+        &Fits::CHOICES
+    }
+
+    fn to_possible_value(&self) -> Option<PossibleValue> {
+        Some(PossibleValue::new(self.0.name()).help(self.0.summary()))
     }
 }
 

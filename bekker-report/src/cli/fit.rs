@@ -32,7 +32,7 @@ pub(crate) fn fit(args: &FitArgs) -> Result<(String, Option<PathBuf>), Failure> 
         }
     }
     let text = read_text(&args.file, "a CSV file")?;
-    let report = fit_measurements(args.kind, &text, args.units.system())
+    let report = fit_measurements(args.kind.0, &text, args.units.system())
         .map_err(|e| Failure::Input(format!("{shown}: {e}")))?;
     if let Some(target) = &args.chart {
         let svg = report
