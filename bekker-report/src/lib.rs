@@ -20,7 +20,9 @@
 //!   CSV (`fit_measurements`); toml, serde_json.
 //! - `charts`: BDTM's charts as SVG (`chart`); plotters.
 //! - `sweep`: parallel design-space sweeps (`Sweep`); rayon.
-//! - `cli`: the `bdtm` binary; clap (and the three above).
+//! - `risk`: Monte Carlo over soil uncertainty (`Risk`); nalgebra, rand (and `sweep`).
+//!
+//! The `bdtm` command is a crate of its own (`bdtm`), over this one.
 //!
 //! ## Units
 //! Computed in inches, pounds-force, psi and degrees, the paper's system; each [`Row`] states

@@ -36,7 +36,7 @@ pub fn run(root: &Path, options: &Options) -> Result<bool, String> {
     }
     let profile = if options.release { "release" } else { "debug" };
     let mut build = Command::new(env!("CARGO"));
-    build.args(["build", "--quiet", "-p", "bekker-report", "--bin", "bdtm"]);
+    build.args(["build", "--quiet", "-p", "bdtm", "--bin", "bdtm"]);
     if options.release {
         build.arg("--release");
     }

@@ -220,6 +220,7 @@ fn only_the_model_composes_rows() {
     let model = model_dir();
     let mut files = Vec::new();
     rust_files(&root().join("bekker-report/src"), &mut files);
+    rust_files(&root().join("bdtm/src"), &mut files);
     let outside: Vec<&PathBuf> = files.iter().filter(|p| !p.starts_with(&model)).collect();
     assert!(outside.len() > 5, "the front ends were not found");
     for path in outside {
@@ -324,6 +325,7 @@ fn the_root_holds_only_the_projects_own_entries() {
         "LICENSE-APACHE",
         "LICENSE-MIT",
         "README.md",
+        "bdtm",
         "docs",
         "examples",
         "fuzz",
