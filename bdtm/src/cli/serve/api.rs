@@ -524,3 +524,134 @@ impl<'a> Query<'a> {
             .find(|n| !read.contains(n))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    //! The routes as functions, with no socket: `tests/serve.rs` runs the same answers
+    //! through a server a browser would talk to.
+
+    use super::*;
+
+    fn post(url: &str, content_type: &str, body: &str) -> Reply {
+        handle(&Request {
+            method: "POST",
+            url,
+            content_type: Some(content_type),
+            body: body.as_bytes(),
+        })
+    }
+
+    fn get(url: &str) -> Reply {
+        handle(&Request {
+            method: "GET",
+            url,
+            content_type: None,
+            body: b"",
+        })
+    }
+
+    /// The body's `{"error", "field"}`.
+    fn error(reply: &Reply) -> (String, String) {
+        let json: serde_json::Value = serde_json::from_str(&reply.body).unwrap();
+        (
+            json["error"].as_str().unwrap().to_owned(),
+            json["field"].as_str().unwrap().to_owned(),
+        )
+    }
+
+    /// The page's default scenario evaluates, and its JSON is the library's report of the
+    /// same file: the route adds nothing and drops nothing.
+    #[test]
+    fn evaluating_the_default_scenario_answers_the_librarys_report() {
+        let reply = post(
+            "/api/evaluate",
+            "application/toml",
+            assets::DEFAULT_SCENARIO,
+        );
+        assert_eq!((reply.status, reply.content_type), (200, JSON));
+        let scenario =
+            bekker_report::parse_scenario(assets::DEFAULT_SCENARIO, FileFormat::Toml).unwrap();
+        let report = evaluate(&scenario).unwrap();
+        assert_eq!(reply.body, json_reply(&report).body);
+        let table = post(
+            "/api/evaluate?format=table",
+            "text/toml",
+            assets::DEFAULT_SCENARIO,
+        );
+        assert_eq!(table.body, report.render_text());
+    }
+
+    /// A path that is no route is 404 naming the URL, a chart that does not exist lists the
+    /// charts, a method a route does not take is 405 with its Allow header, and a query
+    /// parameter a route does not read is refused by name.
+    #[test]
+    fn bad_routes_methods_and_parameters_name_what_is_wrong() {
+        let missing = get("/api/nothing");
+        assert_eq!(
+            (missing.status, error(&missing).1),
+            (404, "(url)".to_owned())
+        );
+        let chart = post("/api/chart/pie", JSON, "{}");
+        assert_eq!(chart.status, 404);
+        assert!(
+            error(&chart).0.contains("dpw-vs-k, tractive-force"),
+            "{}",
+            chart.body
+        );
+        let method = get("/api/evaluate");
+        assert_eq!(method.status, 405);
+        assert_eq!(method.headers, [("Allow", "POST".to_owned())]);
+        let extra = get("/api/soils?colour=red");
+        assert_eq!(
+            (extra.status, error(&extra).1),
+            (400, "(query).colour".to_owned())
+        );
+    }
+
+    /// The bounds of a request's work: more vehicles than a request may evaluate are refused
+    /// naming their count, a risk request beyond the evaluations a request may ask names its
+    /// samples, and a body that is not UTF-8 names the body.
+    #[test]
+    fn requests_beyond_their_bounds_are_refused_by_field() {
+        let head = assets::DEFAULT_SCENARIO
+            .split("[[vehicle]]")
+            .next()
+            .unwrap()
+            .to_owned();
+        let mut many = head.clone();
+        for i in 0..=MAX_VEHICLES {
+            many.push_str(&format!(
+                "[[vehicle]]\nname = \"v{i}\"\nkind = \"track\"\nweight = 900\nwidth = 3\nlength = 25\n"
+            ));
+        }
+        let reply = post("/api/evaluate", "application/toml", &many);
+        assert_eq!(reply.status, 400);
+        assert!(
+            error(&reply).0.contains(&MAX_VEHICLES.to_string()),
+            "{}",
+            reply.body
+        );
+        let uncertain = format!(
+            "{}[[vehicle]]\nname = \"t\"\nkind = \"track\"\nweight = 900\nwidth = 3\nlength = 25\n[uncertainty]\n\"soil.kphi\" = {{ dist = \"normal\", cv = 0.2 }}\n",
+            head
+        );
+        // One vehicle, one input: 3 evaluations a sample, so at most 3,333 samples.
+        let risk = post("/api/risk?samples=5000", "application/toml", &uncertain);
+        assert_eq!(
+            (risk.status, error(&risk).1),
+            (400, "(query).samples".to_owned())
+        );
+        let ok = post("/api/risk?samples=100", "application/toml", &uncertain);
+        assert_eq!(ok.status, 200, "{}", ok.body);
+        let binary = handle(&Request {
+            method: "POST",
+            url: "/api/evaluate",
+            content_type: None,
+            body: &[0xff, 0xfe],
+        });
+        assert_eq!(
+            (binary.status, error(&binary).1),
+            (400, "(body)".to_owned())
+        );
+    }
+}
