@@ -653,5 +653,18 @@ mod tests {
             (binary.status, error(&binary).1),
             (400, "(body)".to_owned())
         );
+        // A JSON object that gives a key twice is refused, as TOML refuses it (serde_json's
+        // tree would keep the last value).
+        let twice = post(
+            "/api/evaluate",
+            JSON,
+            r#"{"units": "imperial", "units": "si"}"#,
+        );
+        assert_eq!((twice.status, error(&twice).1), (400, "(file)".to_owned()));
+        assert!(
+            error(&twice).0.contains("\"units\" is given twice"),
+            "{}",
+            twice.body
+        );
     }
 }
