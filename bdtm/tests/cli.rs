@@ -823,11 +823,16 @@ fn many_vehicles(count: usize) -> PathBuf {
 }
 
 /// Charts are the same bytes from one process to the next and on any number of threads
-/// (their curves are solved in parallel and read in order): every file of `bdtm chart all`
-/// of the golden case and of Example 1's vehicles, on one thread and on three.
+/// (the rigid wheel's slips are solved in parallel and read in order): every file of `bdtm
+/// chart all` of the golden case, of Example 1's vehicles and of the LRV (whose wheel has a
+/// diameter on a soil with Janosi's K, so wheel-vs-slip is drawn), on one thread and on three.
 #[test]
 fn charts_are_byte_identical_across_processes_and_threads() {
-    for scenario in ["spreadsheet.toml", "example1-clay-vehicles.toml"] {
+    for scenario in [
+        "spreadsheet.toml",
+        "example1-clay-vehicles.toml",
+        "lrv-lunar.toml",
+    ] {
         let scenario = example(scenario);
         let draw = |threads: &str| {
             let dir = scratch(&format!("charts-{threads}"));

@@ -98,8 +98,8 @@ pub use inputs::{OperatingField, PathError, SoilField, SweepPath, VehicleField};
 pub use measure::{FitKind, FitReport, FittedParameter, MeasurementError, fit_measurements};
 #[cfg(feature = "risk")]
 pub use risk::{
-    Grid, GridPoint, Histogram, PointError, Quantiles, Risk, RiskError, RiskOptions, RiskReport,
-    SobolIndex, VehicleRisk,
+    Grid, GridPoint, Histogram, PointError, Quantiles, Risk, RiskError, RiskOption, RiskOptions,
+    RiskReport, SobolIndex, VehicleRisk,
 };
 #[cfg(feature = "sweep")]
 pub use sweep::{Axis, CsvSink, Sweep, SweepError, SweepRun, SweepSummary, VehicleSummary};

@@ -92,9 +92,9 @@ pub enum MeasurementError {
     /// The file has no header or no data.
     #[error("{0}")]
     Empty(String),
-    /// The fit refused the data (the fit's own error, kept as the source).
+    /// The fit refused the data: the fit's own error, its message and source passed through.
     #[error(transparent)]
-    Fit(#[from] FitError),
+    Fit(FitError),
     /// The fit's numbers came out infinite or NaN (data at the ends of f64's range).
     #[error(
         "the fit's numbers are not finite for these readings: rescale them (another unit) and fit again"

@@ -124,7 +124,8 @@ fn library_code_has_no_panicking_calls() {
         "todo!(",
         "unimplemented!(",
     ];
-    for krate in LIBRARIES {
+    // The command's own code too: bad input is an exit code 2 there, never a panic.
+    for krate in LIBRARIES.iter().chain(&["bdtm"]) {
         let mut files = Vec::new();
         rust_files(&root().join(krate).join("src"), &mut files);
         for path in files {

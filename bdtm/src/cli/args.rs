@@ -394,11 +394,16 @@ impl ValueEnum for Charts {
 pub(crate) struct Fits(pub(crate) FitKind);
 
 impl Fits {
-    const CHOICES: [Fits; 3] = [
-        Fits(FitKind::ALL[0]),
-        Fits(FitKind::ALL[1]),
-        Fits(FitKind::ALL[2]),
-    ];
+    /// Every kind of [`FitKind::ALL`].
+    const CHOICES: [Fits; FitKind::ALL.len()] = {
+        let mut choices = [Fits(FitKind::ALL[0]); FitKind::ALL.len()];
+        let mut i = 0;
+        while i < FitKind::ALL.len() {
+            choices[i] = Fits(FitKind::ALL[i]);
+            i += 1;
+        }
+        choices
+    };
 }
 
 impl ValueEnum for Fits {

@@ -5,7 +5,7 @@ use std::io::Write as _;
 use std::path::Path;
 
 use bekker_report::{
-    FileFormat, RiskError, Scenario, SweepError, Uncertainty, parse_scenario,
+    FileFormat, RiskError, RiskOption, Scenario, SweepError, Uncertainty, parse_scenario,
     parse_scenario_and_uncertainty,
 };
 
@@ -31,6 +31,14 @@ pub(crate) fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, Failure> 
             "--threads {threads}: at most {MAX_THREADS} (0 takes every core of the machine)"
         )));
     }
+    // 0 is every core of the machine, as the help says (rayon's own 0 would read
+    // RAYON_NUM_THREADS, which the help does not mention).
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let threads = if threads == 0 {
+        cores.min(MAX_THREADS)
+    } else {
+        threads
+    };
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -56,10 +64,10 @@ pub(crate) fn risk_message(error: &RiskError) -> String {
             value,
             allowed,
         } => {
-            let option = match *option {
-                "target_width" => "--target-ci",
-                "samples" => "--samples",
-                other => other,
+            let option = match option {
+                RiskOption::TargetWidth => "--target-ci".to_owned(),
+                RiskOption::Samples => "--samples".to_owned(),
+                other => other.to_string(),
             };
             format!("{option} = {value} is out of range: allowed {allowed}")
         }

@@ -72,8 +72,8 @@ pub enum RiskError {
     /// An option is out of range.
     #[error("{option} = {value} is out of range: allowed {allowed}")]
     Option {
-        /// The option, as `RiskOptions` names it (`samples`, `target_width`).
-        option: &'static str,
+        /// The option.
+        option: RiskOption,
         /// The value given.
         value: String,
         /// The allowed range.
@@ -99,10 +99,29 @@ pub enum RiskError {
         /// What is wrong.
         message: String,
     },
-    /// The `--vary` axes cannot be used with the scenario (the sweep's own check, which
-    /// names the axis).
+    /// The design axes cannot be used with the scenario (the sweep's own check, which names
+    /// the axis).
     #[error(transparent)]
     Axes(#[from] crate::sweep::SweepError),
+}
+
+/// An option of [`RiskOptions`] that a check refuses, named as the struct names it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum RiskOption {
+    /// [`RiskOptions::samples`].
+    Samples,
+    /// [`RiskOptions::target_width`].
+    TargetWidth,
+}
+
+impl std::fmt::Display for RiskOption {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            RiskOption::Samples => "samples",
+            RiskOption::TargetWidth => "target_width",
+        })
+    }
 }
 
 /// How to run a risk analysis.
@@ -141,7 +160,7 @@ impl RiskOptions {
     fn check(&self) -> Result<(), RiskError> {
         if !(RiskOptions::MIN_SAMPLES..=RiskOptions::MAX_SAMPLES).contains(&self.samples) {
             return Err(RiskError::Option {
-                option: "samples",
+                option: RiskOption::Samples,
                 value: self.samples.to_string(),
                 allowed: format!(
                     "[{}, {}]",
@@ -154,7 +173,7 @@ impl RiskOptions {
             && !(w > 0.0 && w < 1.0)
         {
             return Err(RiskError::Option {
-                option: "target_width",
+                option: RiskOption::TargetWidth,
                 value: w.to_string(),
                 allowed: "(0, 1), the width of the 95 % interval of P(GO)".to_owned(),
             });
@@ -522,7 +541,7 @@ impl Risk {
 
     /// The analysis at every point of a design grid: the scenario with the axes' values
     /// (in the scenario's units, the last axis fastest), the uncertain inputs around them.
-    /// A point whose scenario is invalid carries the error in words.
+    /// A point whose scenario is invalid carries its [`PointError`].
     pub fn run_grid(
         &self,
         axes: &[Axis],
@@ -930,7 +949,7 @@ pub struct GridPoint {
 pub enum PointError {
     /// The soil with the point's values is invalid.
     #[error("soil: {0}")]
-    Soil(#[source] bekker_soil::SoilError),
+    Soil(bekker_soil::SoilError),
     /// An operating value of the point is out of range.
     #[error("an operating value is out of range")]
     Operating,

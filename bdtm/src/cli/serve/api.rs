@@ -323,8 +323,8 @@ fn scenario_route(text: &str, format: FileFormat, query: &Query) -> Result<Reply
     })
 }
 
-/// `POST /api/risk`: `bdtm risk`'s JSON for the scenario's `[uncertainty]` table, on one
-/// thread, with `samples` (default 2,000) bounded so that the work stays under
+/// `POST /api/risk`: `bdtm risk`'s JSON for the scenario's `[uncertainty]` table, on the
+/// global thread pool that every request shares, with `samples` (default 2,000) bounded so that the work stays under
 /// [`MAX_RISK_EVALUATIONS`], `seed` (default 1) and `sobol` (default true).
 fn risk_route(text: &str, format: FileFormat, query: &Query) -> Result<Reply, Reply> {
     let (scenario, uncertainty) = read(text, format, MAX_CHART_VEHICLES)?;
