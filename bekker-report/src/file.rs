@@ -528,22 +528,32 @@ fn read_uncertainty(table: &Table) -> Result<Uncertainty> {
                 other => {
                     return Err(ScenarioError::Type {
                         path,
-                        expected: "rho, a number in [-1, 1]".to_owned(),
+                        expected: "rho, a number in (-1, 1)".to_owned(),
                         found: type_name(other),
                     });
                 }
             };
-            if rho.is_nan() || rho.abs() > 1.0 {
+            // At ±1 two inputs are one, whose scores no positive definite matrix correlates.
+            if rho.is_nan() || rho.abs() >= 1.0 {
                 return Err(ScenarioError::OutOfRange {
                     path,
                     value: number_text(rho),
-                    allowed: "[-1, 1]".to_owned(),
+                    allowed: "(-1, 1): at ±1 the two inputs are one; keep one of them".to_owned(),
                 });
             }
             if a == b {
                 return Err(ScenarioError::Invalid {
                     path,
                     message: format!("{a:?} is paired with itself"),
+                });
+            }
+            let same = |c: &Correlation| (c.a == a && c.b == b) || (c.a == b && c.b == a);
+            if uncertainty.correlations.iter().any(same) {
+                return Err(ScenarioError::Invalid {
+                    path,
+                    message: format!(
+                        "the pair {a:?}, {b:?} is correlated twice: give each pair one rho"
+                    ),
                 });
             }
             uncertainty.correlations.push(Correlation { a, b, rho });

@@ -72,7 +72,7 @@ pub struct Correlation {
     pub a: String,
     /// The second input's PATH as written.
     pub b: String,
-    /// ρ, in [-1, 1].
+    /// ρ, in (-1, 1) (at ±1 two inputs are one).
     pub rho: f64,
 }
 

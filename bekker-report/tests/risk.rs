@@ -451,3 +451,35 @@ fn the_fits_uncertainty_fragment_is_read_back_unchanged() {
         assert_eq!(report.vehicles[0].evaluated, 1000);
     }
 }
+
+/// A pair correlated twice is refused even where its first ρ is 0 (or −0), which leaves the
+/// matrix as it was, and so is ρ = ±1 (two inputs that are one): for an `Uncertainty` built
+/// in code, which no file reader has checked.
+#[test]
+fn a_pair_correlated_twice_or_at_one_is_refused() {
+    let (scenario, uncertainty) = scenario(
+        0.2,
+        30.0,
+        "\"soil.kc\" = { dist = \"lognormal\", cv = 0.25 }\n\"soil.kphi\" = { dist = \"lognormal\", cv = 0.3 }",
+    );
+    let pair = |a: &str, b: &str, rho: f64| bekker_report::Correlation {
+        a: a.to_owned(),
+        b: b.to_owned(),
+        rho,
+    };
+    for first in [0.0, -0.0] {
+        let mut twice = uncertainty.clone();
+        twice.correlations = vec![
+            pair("soil.kc", "soil.kphi", first),
+            pair("soil.kphi", "soil.kc", -0.7),
+        ];
+        let error = Risk::new(scenario.clone(), &twice).unwrap_err();
+        assert!(error.to_string().contains("given twice"), "{error}");
+    }
+    for rho in [1.0, -1.0] {
+        let mut one = uncertainty.clone();
+        one.correlations = vec![pair("soil.kc", "soil.kphi", rho)];
+        let error = Risk::new(scenario.clone(), &one).unwrap_err();
+        assert!(error.to_string().contains("(-1, 1)"), "{error}");
+    }
+}

@@ -446,6 +446,8 @@ impl Risk {
             return Ok(None);
         }
         let mut matrix = vec![0.0; d * d];
+        // Which pairs are given: a ρ of 0 (or -0) leaves the matrix as it was.
+        let mut given = vec![false; d * d];
         for i in 0..d {
             matrix[i * d + i] = 1.0;
         }
@@ -466,16 +468,18 @@ impl Risk {
                     message: format!("{pair} pairs an input with itself"),
                 });
             }
-            if c.rho.is_nan() || c.rho.abs() > 1.0 {
+            if c.rho.is_nan() || c.rho.abs() >= 1.0 {
                 return Err(RiskError::Correlation {
-                    message: format!("{pair}: ρ must lie in [-1, 1]"),
+                    message: format!("{pair}: ρ must lie in (-1, 1)"),
                 });
             }
-            if matrix[i * d + j] != 0.0 {
+            if given[i * d + j] {
                 return Err(RiskError::Correlation {
                     message: format!("{pair}: the pair is given twice"),
                 });
             }
+            given[i * d + j] = true;
+            given[j * d + i] = true;
             matrix[i * d + j] = c.rho;
             matrix[j * d + i] = c.rho;
         }
