@@ -1133,3 +1133,27 @@ fn a_huge_unknown_key_is_refused_at_once_and_the_message_stays_short() {
     assert_eq!(out.status.code(), Some(2));
     assert!(text(&out.stderr).contains("larger than 16 MiB, the most an input file may hold"));
 }
+
+/// `bdtm risk --chart DIR` checks its folder before the analysis: a DIR that is a file, or
+/// /dev/null, ends the command at once with exit 1 and the reason. Shown without a clock: under
+/// a 300 MB address-space limit, an analysis of 10^8 samples (which reserves 1.2 GB for its
+/// quantiles) would abort, so only a check made first can answer with the message.
+#[test]
+fn risk_checks_its_chart_folder_before_the_analysis() {
+    let file = scratch("not-a-folder");
+    std::fs::write(&file, "").unwrap();
+    for dir in [file.to_str().unwrap(), "/dev/null"] {
+        let command = format!(
+            "ulimit -v 300000; exec {} risk {} --samples 100000000 --chart {dir}",
+            env!("CARGO_BIN_EXE_bdtm"),
+            example("uncertain-clay.toml").display()
+        );
+        let out = Command::new("sh").args(["-c", &command]).output().unwrap();
+        assert_eq!(out.status.code(), Some(1), "{dir}: {}", text(&out.stderr));
+        assert!(
+            text(&out.stderr).contains(&format!("cannot create {dir}")),
+            "{}",
+            text(&out.stderr)
+        );
+    }
+}

@@ -19,6 +19,12 @@ pub(crate) fn risk(args: &RiskArgs) -> Result<(String, Option<PathBuf>), Failure
     if let Some(output) = &args.output {
         not_an_input(output, &[&args.scenario])?;
     }
+    // The charts' folder before the analysis, which a folder that cannot be made (a file,
+    // /dev/null, a dangling link) would otherwise throw away after it ran.
+    if let Some(dir) = &args.chart {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| Failure::Io(format!("cannot create {}: {e}", dir.display())))?;
+    }
     let (scenario, uncertainty) = load_uncertain(&args.scenario)?;
     let shown = args.scenario.display();
     let risk =
@@ -68,8 +74,6 @@ pub(crate) fn risk(args: &RiskArgs) -> Result<(String, Option<PathBuf>), Failure
     };
     let mut written = String::new();
     if let Some(dir) = &args.chart {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| Failure::Io(format!("cannot create {}: {e}", dir.display())))?;
         for file in charts {
             for (extension, body) in [("svg", &file.svg), ("csv", &file.csv)] {
                 let target = dir.join(format!("{}.{extension}", file.stem));
