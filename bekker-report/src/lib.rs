@@ -99,7 +99,7 @@ pub use measure::{FitKind, FitReport, FittedParameter, MeasurementError, fit_mea
 #[cfg(feature = "risk")]
 pub use risk::{
     Grid, GridPoint, Histogram, PointError, Quantiles, Risk, RiskError, RiskOption, RiskOptions,
-    RiskReport, SobolIndex, VehicleRisk,
+    RiskReport, SobolIndex, Target, VehicleRisk,
 };
 #[cfg(feature = "sweep")]
 pub use sweep::{Axis, CsvSink, Sweep, SweepError, SweepRun, SweepSummary, VehicleSummary};

@@ -276,6 +276,39 @@ fn a_target_width_grows_the_samples_to_a_reproducible_run() {
         },
     );
     assert_eq!(again.vehicles, grown.vehicles);
+    // The report says the target was reached, with the widest interval, in JSON and not in
+    // the table (which says so only when it was not).
+    let target = grown.target.unwrap();
+    assert!(target.reached && target.width == 0.01 && target.widest == grown.widest_interval());
+    let json: serde_json::Value = serde_json::to_value(&grown).unwrap();
+    assert_eq!(json["target"]["reached"], true);
+    assert!(!grown.render_text().contains("Target not reached"));
+    assert!(
+        again.target.is_none()
+            && serde_json::to_value(&again)
+                .unwrap()
+                .get("target")
+                .is_none()
+    );
+    // A run that stops short of its target says so in both (its numbers made up: reaching
+    // 10^8 samples would take a minute).
+    let short = bekker_report::RiskReport {
+        target: Some(bekker_report::Target {
+            width: 1e-300,
+            widest: 0.0123,
+            reached: false,
+        }),
+        ..grown
+    };
+    let table = short.render_text();
+    assert!(
+        table.contains("Target not reached: the widest P(GO) interval is 0.0123 wide after"),
+        "{table}"
+    );
+    assert_eq!(
+        serde_json::to_value(&short).unwrap()["target"]["reached"],
+        false
+    );
 }
 
 /// Every bad entry is refused with its name.

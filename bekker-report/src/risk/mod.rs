@@ -285,6 +285,21 @@ pub struct RiskReport {
     pub units: UnitSystem,
     /// Per vehicle, in the scenario's order.
     pub vehicles: Vec<VehicleRisk>,
+    /// With a target width of the P(GO) intervals ([`RiskOptions::target_width`]), whether
+    /// the run reached it.
+    pub target: Option<Target>,
+}
+
+/// How a run with a target width of the P(GO) intervals ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Target {
+    /// The width asked for.
+    pub width: f64,
+    /// The widest interval of the last run.
+    pub widest: f64,
+    /// Whether the widest interval is narrower than the width asked for; where it is not, the
+    /// run stopped at [`RiskOptions::MAX_SAMPLES`] or after its rounds of growth.
+    pub reached: bool,
 }
 
 impl RiskReport {
@@ -539,6 +554,14 @@ impl Risk {
                 report = run(&options)?;
             }
         }
+        report.target = options.target_width.map(|width| {
+            let widest = report.widest_interval();
+            Target {
+                width,
+                widest,
+                reached: widest < width,
+            }
+        });
         report.seconds = start.elapsed().as_secs_f64();
         Ok(report)
     }
@@ -661,6 +684,7 @@ impl Risk {
             inputs: self.names.clone(),
             units: self.scenario.units,
             vehicles: results,
+            target: None,
         })
     }
 
@@ -1376,7 +1400,8 @@ impl<V: Serialize> Serialize for Pairs<'_, V> {
 
 impl Serialize for RiskReport {
     fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let mut s = serializer.serialize_struct("RiskReport", 9)?;
+        let fields = 9 + usize::from(self.target.is_some());
+        let mut s = serializer.serialize_struct("RiskReport", fields)?;
         s.serialize_field("samples", &self.samples)?;
         s.serialize_field("seed", &self.seed)?;
         s.serialize_field("redrawn", &self.redrawn)?;
@@ -1386,6 +1411,19 @@ impl Serialize for RiskReport {
         s.serialize_field("units", self.units.as_str())?;
         s.serialize_field("inputs", &self.inputs)?;
         s.serialize_field("vehicles", &self.vehicles)?;
+        if let Some(target) = &self.target {
+            s.serialize_field("target", target)?;
+        }
+        s.end()
+    }
+}
+
+impl Serialize for Target {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut s = serializer.serialize_struct("Target", 3)?;
+        s.serialize_field("width", &self.width)?;
+        s.serialize_field("widest", &self.widest)?;
+        s.serialize_field("reached", &self.reached)?;
         s.end()
     }
 }

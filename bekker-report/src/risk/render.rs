@@ -37,6 +37,15 @@ impl RiskReport {
             self.seconds,
             format_significant(self.samples_per_second(), 3)
         );
+        if let Some(t) = self.target.filter(|t| !t.reached) {
+            let _ = writeln!(
+                out,
+                "Target not reached: the widest P(GO) interval is {} wide after {} samples, not under the {} asked for",
+                format_significant(t.widest, 3),
+                self.samples,
+                format_significant(t.width, 3),
+            );
+        }
         for vehicle in &self.vehicles {
             out.push('\n');
             self.vehicle_text(&mut out, vehicle);
