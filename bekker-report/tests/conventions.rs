@@ -216,9 +216,27 @@ fn wong_reece_rows_and_their_units() {
     let dp = row(&report, 0, Row::WrDrawbarPull);
     let per_wheel = (dp + row(&report, 0, Row::GradeResistance)) / 4.0;
     let t = row(&report, 0, Row::WrTorque);
+    // This wheel on this soil pulls nothing (each wheel's DP below 0): no efficiency, and a
+    // warning that says why (an efficiency, a share of the power put in, lies in [0, 1]).
+    assert!(per_wheel < 0.0 && t > 0.0, "{per_wheel} {t}");
+    assert_eq!(rows.get(Row::WrTractiveEfficiency), None);
+    let warnings = &report.vehicles[0].warnings;
     assert!(
-        (rows.get(Row::WrTractiveEfficiency).unwrap() - per_wheel * 0.8 * 10.0 / t).abs() < 1e-12
+        warnings
+            .iter()
+            .any(|w| w.starts_with("no Wong-Reece tractive efficiency")),
+        "{warnings:?}"
     );
+    // A firmer soil (c = 3 psi) pulls: DP_w·(1 − i)·r/T, in (0, 1].
+    let firm = self::report(
+        &scenario(soil, "slope_deg = 5", WHEELED).replace("cohesion = 0.2", "cohesion = 3"),
+    );
+    let firm_wheel =
+        (row(&firm, 0, Row::WrDrawbarPull) + row(&firm, 0, Row::GradeResistance)) / 4.0;
+    let efficiency = row(&firm, 0, Row::WrTractiveEfficiency);
+    let firm_torque = row(&firm, 0, Row::WrTorque);
+    assert!((efficiency - firm_wheel * 0.8 * 10.0 / firm_torque).abs() < 1e-12);
+    assert!(efficiency > 0.0 && efficiency <= 1.0, "{efficiency}");
     assert!((row(&report, 0, Row::WrDpPerWeight) - dp / 900.0).abs() < 1e-15);
     assert!(
         report
@@ -247,11 +265,12 @@ fn wong_reece_rows_and_their_units() {
         Row::WrSinkage,
         Row::WrDrawbarPull,
         Row::WrTorque,
-        Row::WrTractiveEfficiency,
     ] {
         let (a, b) = (row(&report, 0, r), row(&si, 0, r));
         assert!((a - b).abs() <= 1e-8 * a.abs(), "{r:?}: {a} vs {b}");
     }
+    // In SI too, no efficiency where the wheels pull nothing.
+    assert_eq!(si.vehicles[0].rows.get(Row::WrTractiveEfficiency), None);
 }
 
 /// A wheel that sinks past its axle is an error naming the vehicle, not a number: 2000 lb on

@@ -143,11 +143,13 @@ pub struct DrivenWheel {
 
 impl DrivenWheel {
     /// The tractive efficiency DP_w·(1 − i)·r/T at slip `slip` on a wheel of radius r (in),
-    /// or `None` when the wheel transmits no torque (a soil without cohesion and friction).
+    /// or `None` when the wheel transmits no torque (a soil without cohesion and friction) or
+    /// pulls nothing (DP_w ≤ 0: the torque goes into the soil, and an efficiency, a share of
+    /// the power put in, lies in [0, 1]).
     pub fn tractive_efficiency(&self, slip: Slip, radius: f64) -> Option<f64> {
-        let t = self.forces.torque;
-        (t > 0.0)
-            .then(|| self.forces.drawbar_pull * (1.0 - slip.get()) * radius / t)
+        let (t, pull) = (self.forces.torque, self.forces.drawbar_pull);
+        (t > 0.0 && pull > 0.0)
+            .then(|| pull * (1.0 - slip.get()) * radius / t)
             .filter(|e| e.is_finite())
     }
 }

@@ -1203,6 +1203,9 @@ pub(crate) enum Warning {
     BearingFailure { pressure: f64, capacity: f64 },
     /// A wheeled MI beyond the fitted range of the spreadsheet's VCI formulas.
     MobilityIndexBeyondFit { mobility_index: f64 },
+    /// Wong and Reece's wheels turn under torque but pull nothing (all wheels' DP, lb): no
+    /// tractive efficiency.
+    NoTractiveEfficiency { drawbar_pull: f64 },
 }
 
 impl Warning {
@@ -1238,6 +1241,14 @@ impl Warning {
                 "the ground pressure {} exceeds Terzaghi's bearing capacity {} of the print: the soil fails in bearing",
                 pressure(p),
                 pressure(capacity)
+            ),
+            Warning::NoTractiveEfficiency { drawbar_pull } => format!(
+                "no Wong-Reece tractive efficiency: the wheels' drawbar pull is {} {}, not above 0 (an efficiency is the share of the wheels' power that pulls, in [0, 1])",
+                super::number::format_significant(
+                    Dimension::Force.from_internal(drawbar_pull, system),
+                    5
+                ),
+                Dimension::Force.unit(system)
             ),
             Warning::MobilityIndexBeyondFit { mobility_index } => format!(
                 "MI = {mobility_index:.2} lies beyond 115, where the spreadsheet's wheeled VCI formulas were fitted: [operating] vci = \"nrmm\" uses NRMM's 4.1 MI^0.446 there"
@@ -1315,14 +1326,21 @@ pub(crate) fn vehicle_rows(
             put(Row::DrawbarPullRigidWheelJanosi, pull)?;
         }
     }
+    let mut no_efficiency = None;
     if set == RowSet::All
         && let Some(driven) = WongReeceRows::new(context, operating.slip(), vehicle, &load)?
     {
         for (row, value) in driven.rows() {
             put(row, value)?;
         }
+        if driven.efficiency.is_none() && driven.torque > 0.0 {
+            no_efficiency = Some(driven.drawbar_pull);
+        }
     }
     if let Some(warnings) = warnings {
+        if let Some(drawbar_pull) = no_efficiency {
+            warnings.push(Warning::NoTractiveEfficiency { drawbar_pull });
+        }
         if let Some(q) = load.bearing
             && load.pressure > q
         {
