@@ -1157,3 +1157,31 @@ fn risk_checks_its_chart_folder_before_the_analysis() {
         );
     }
 }
+
+/// A computed quantity out of range is named as what it is: the LRV at a weight of 1e-100
+/// sinks by nothing, so its wheels' contact arc is 0, which the message calls
+/// `wheel_contact_length` (the row's key), not the `length` of the vehicle the file gives.
+#[test]
+fn a_computed_contact_arc_is_named_as_computed() {
+    let lrv = std::fs::read_to_string(example("lrv-lunar.toml")).unwrap();
+    let light = lrv
+        .lines()
+        .map(|l| {
+            if l.starts_with("weight = ") {
+                "weight = 1e-100"
+            } else {
+                l
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let path = scratch("light-lrv.toml");
+    std::fs::write(&path, light).unwrap();
+    let out = bdtm(&["run", path.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let message = text(&out.stderr);
+    assert!(
+        message.contains("vehicle 'lrv': wheel_contact_length = 0 m is out of range"),
+        "{message}"
+    );
+}

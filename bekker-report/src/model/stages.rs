@@ -1087,8 +1087,26 @@ impl RigidWheelRows {
         } else {
             None
         };
-        // Eq. 19 on the arcs' contact area.
-        let arcs = Contact::new(width, contact.contact_length, count, load.soil_weight)?;
+        // Eq. 19 on the arcs' contact area. An arc the inputs make empty (a load or diameter
+        // so extreme that the sinkage rounds to 0) is named as the computed quantity it is,
+        // not as the vehicle's own length.
+        let arcs =
+            Contact::new(width, contact.contact_length, count, load.soil_weight).map_err(|e| {
+                match e {
+                    SoilError::OutOfRange {
+                        field: "length",
+                        value,
+                        unit,
+                        ..
+                    } => SoilError::OutOfRange {
+                        field: "wheel_contact_length",
+                        value,
+                        allowed: "(0, inf)",
+                        unit,
+                    },
+                    other => other,
+                }
+            })?;
         let thrust = soil.thrust(&arcs)?.total;
         // Subtracted one by one, in the spreadsheet's order, so that the rows keep their last
         // digit.
