@@ -292,7 +292,7 @@ pub const SOIL_INPUTS: [SoilInput; 5] = [
 /// assert!(!bekker_batch::soil_valid([0.2, 30.0, 0.0, 0.0, 0.9]));
 /// assert!(!bekker_batch::soil_valid([0.2, 95.0, 20.0, 3.0, 0.9]));
 /// ```
-#[inline]
+#[inline(always)]
 pub fn soil_valid(soil: [f64; 5]) -> bool {
     let in_range = SOIL_INPUTS
         .iter()
@@ -338,7 +338,6 @@ impl Kernel for Mark<'_, '_> {
     #[inline(always)]
     fn run<const FMA: bool>(self) {
         let Mark { soils, takes } = self;
-        let bounds = SOIL_INPUTS.map(SoilInput::bounds);
         let [c, phi, kc, kphi, n] = soils;
         let lanes = takes.len();
         let (c, phi, kc, kphi, n) = (
@@ -351,12 +350,7 @@ impl Kernel for Mark<'_, '_> {
         // One pass over the lanes, each lane's five values at once: the loop vectorises (a
         // pass a column, each reading and writing the flags again, did not).
         for (i, t) in takes.iter_mut().enumerate() {
-            let values = [c[i], phi[i], kc[i], kphi[i], n[i]];
-            let in_range = bounds
-                .iter()
-                .zip(values)
-                .fold(true, |ok, (b, v)| ok & b.contains(v));
-            *t &= in_range & !((kc[i] == 0.0) & (kphi[i] == 0.0));
+            *t &= soil_valid([c[i], phi[i], kc[i], kphi[i], n[i]]);
         }
     }
 }

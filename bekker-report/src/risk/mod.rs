@@ -698,7 +698,7 @@ impl Risk {
         // would fill them afresh).
         let block = n.div_ceil(256).max(8).next_multiple_of(lanes::CHUNK as u64);
         let blocks = n.div_ceil(block);
-        let window = (rayon::current_num_threads() as u64 * 4).max(1);
+        let window = study::window(None);
         // The quantile samples, reserved at their final size: blocks are appended in order.
         let capacity = usize::try_from(n).unwrap_or(usize::MAX);
         let mut totals = Totals {

@@ -12,6 +12,14 @@ use std::sync::Mutex;
 
 use rayon::prelude::*;
 
+/// The window a run on `pool` (the current rayon pool where None) takes in parallel: four
+/// parts a thread, so that a part that runs long leaves the others work to steal, while a
+/// window's results stay few.
+pub(crate) fn window(pool: Option<&rayon::ThreadPool>) -> u64 {
+    let threads = pool.map_or_else(rayon::current_num_threads, |p| p.current_num_threads());
+    (threads as u64 * 4).max(1)
+}
+
 /// Runs parts `0..parts` on `pool` (the current rayon pool where None), `window` at a time
 /// in parallel, each with scratch lent by `scratch` (built by `new` where the pool has none),
 /// and passes their results to `take` in the parts' order, on the calling thread, so that

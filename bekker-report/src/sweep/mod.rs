@@ -800,8 +800,7 @@ impl Sweep {
         let vehicles = self.scenario.vehicles.len();
         let chunk: u64 = if csv.is_some() { 1024 } else { 1 << 17 };
         let chunks = self.combinations.div_ceil(chunk);
-        let threads = pool.map_or_else(rayon::current_num_threads, |p| p.current_num_threads());
-        let window = (threads as u64 * 4).max(1);
+        let window = study::window(pool);
         let lines = csv.is_some();
         let plan = self.plan(self.order(lines));
         let part = |c: u64| {
