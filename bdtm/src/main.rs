@@ -1,7 +1,8 @@
 //! `bdtm`: the Bekker Derived Terramechanics Model on the command line.
 //!
 //! The binary parses and checks its arguments, reads files and writes output; everything
-//! else is the `bekker-report` library. One module per subcommand (`cli/`), the arguments in
+//! else is the libraries' (`bekker-report`, `bekker-files`, `bekker-study`, `bekker-charts`).
+//! One module per subcommand (`cli/`), the arguments in
 //! `cli/args.rs`, file reading and writing in `cli/output.rs`. Exit codes: 0 on success, 1 on
 //! an IO error (a file that cannot be read or written), 2 on bad input (arguments, scenario
 //! files, values); a standard output closed by its reader (`bdtm … | head`) ends the command

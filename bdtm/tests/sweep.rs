@@ -1,6 +1,6 @@
 //! `bdtm sweep` as a user runs it: the CSV streamed to a file and standard output, the JSON
 //! summary, a bad axis refused with exit code 2 (the library's sweeps are
-//! `bekker-report/tests/sweep.rs`).
+//! `bekker-study/tests/sweep.rs`).
 
 use std::path::Path;
 use std::process::Command;

@@ -12,7 +12,7 @@ use crate::model::{Dimension, ModulusUnit, Operating, OperatingInput, Scenario, 
 /// What a PATH's values measure: a dimension, or one of the Bevameter moduli, whose unit
 /// depends on n.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Quantity {
+pub enum Quantity {
     /// A dimension with a fixed conversion.
     Of(Dimension),
     /// kc or kφ.
@@ -84,7 +84,7 @@ pub enum SweepPath {
 }
 
 /// The vehicle fields of `vehicle.FIELD` and `vehicle[NAME].FIELD`.
-pub(crate) const VEHICLE_FIELDS: [&str; 6] = [
+pub const VEHICLE_FIELDS: [&str; 6] = [
     "weight",
     "width",
     "length",
@@ -94,7 +94,7 @@ pub(crate) const VEHICLE_FIELDS: [&str; 6] = [
 ];
 
 /// Every PATH of every vehicle and the soil and operating ones, for suggestions.
-pub(crate) const PATH_NAMES: [&str; 19] = [
+pub const PATH_NAMES: [&str; 19] = [
     "soil.cohesion",
     "soil.friction_angle_deg",
     "soil.kc",
@@ -185,7 +185,9 @@ fn unknown(path: &str, suggestion: &Option<String>) -> String {
     )
 }
 
-pub(crate) fn parse_path(name: &str) -> Result<SweepPath, PathError> {
+/// The PATH that `name` spells (`soil.kphi`, `vehicle[rover].weight`), or an error with the
+/// paths allowed and the closest one.
+pub fn parse_path(name: &str) -> Result<SweepPath, PathError> {
     let vehicle_field = |field: &str| match field {
         "weight" => Some(VehicleField::Weight),
         "width" => Some(VehicleField::Width),
@@ -290,8 +292,7 @@ impl SweepPath {
     /// The numeric bounds of a soil input the model checks as `bekker_soil::SoilInput`s (all
     /// but K1 and K2, which are the shear curve's): what [`SweepPath::contains`] checks for
     /// them, for a caller that checks many values of one path.
-    #[cfg_attr(not(feature = "risk"), allow(dead_code, reason = "read by risk"))]
-    pub(crate) fn soil_bounds(&self) -> Option<bekker_soil::Bounds> {
+    pub fn soil_bounds(&self) -> Option<bekker_soil::Bounds> {
         match self {
             SweepPath::Soil(field) => field.input().ok().map(SoilInput::bounds),
             _ => None,
@@ -299,8 +300,7 @@ impl SweepPath {
     }
 
     /// The ends of [`SweepPath::allowed`] as numbers (`inf` for an open top).
-    #[cfg_attr(not(feature = "risk"), allow(dead_code, reason = "read by risk"))]
-    pub(crate) fn bounds(&self) -> (f64, f64) {
+    pub fn bounds(&self) -> (f64, f64) {
         let allowed = self.allowed();
         let inner = allowed.trim_matches(|c| "[]()".contains(c));
         let mut ends = inner.split(',').map(|t| t.trim().parse::<f64>());
@@ -319,7 +319,7 @@ impl SweepPath {
     }
 
     /// What the input's values measure, which sets their unit and conversion.
-    pub(crate) fn quantity(&self) -> Quantity {
+    pub fn quantity(&self) -> Quantity {
         match self {
             SweepPath::Soil(SoilField::Cohesion) => Quantity::Of(Dimension::Pressure),
             SweepPath::Soil(SoilField::FrictionAngleDeg)
@@ -346,7 +346,7 @@ impl SweepPath {
 
     /// Whether this input is a value of the vehicle named `name` (a vehicle PATH without a
     /// name is a value of every vehicle).
-    pub(crate) fn touches(&self, name: &str) -> bool {
+    pub fn touches(&self, name: &str) -> bool {
         match self {
             SweepPath::Vehicle(vehicle, _) => vehicle.as_deref().is_none_or(|n| n == name),
             _ => true,
@@ -412,7 +412,7 @@ impl SweepPath {
 
 impl SoilField {
     /// The crate input that validates this field's values.
-    pub(crate) fn input(self) -> Result<SoilInput, ShearInput> {
+    pub fn input(self) -> Result<SoilInput, ShearInput> {
         Ok(match self {
             SoilField::Cohesion => SoilInput::Cohesion,
             SoilField::FrictionAngleDeg => SoilInput::FrictionAngleDeg,
@@ -444,12 +444,8 @@ impl VehicleField {
 
 /// Which of a list of PATHs set soil values, resolved once so that setting them for each
 /// configuration or sample is a match on the field, not on the PATH.
-#[cfg_attr(
-    not(feature = "sweep"),
-    allow(dead_code, reason = "read by sweeps and risk")
-)]
 #[derive(Debug, Clone)]
-pub(crate) struct SoilFields {
+pub struct SoilFields {
     units: UnitSystem,
     /// The soil fields and the index of the value that sets each, in the PATHs' order.
     fields: Vec<(SoilField, usize)>,
@@ -457,13 +453,9 @@ pub(crate) struct SoilFields {
     n: Option<usize>,
 }
 
-#[cfg_attr(
-    not(feature = "sweep"),
-    allow(dead_code, reason = "read by sweeps and risk")
-)]
 impl SoilFields {
     /// The soil fields among `paths`, whose values are given in `units`.
-    pub(crate) fn new(units: UnitSystem, paths: &[SweepPath]) -> SoilFields {
+    pub fn new(units: UnitSystem, paths: &[SweepPath]) -> SoilFields {
         let fields: Vec<(SoilField, usize)> = paths
             .iter()
             .enumerate()
@@ -481,20 +473,19 @@ impl SoilFields {
     }
 
     /// Whether any PATH sets a soil value.
-    #[cfg_attr(not(feature = "risk"), allow(dead_code, reason = "read by risk"))]
-    pub(crate) fn any(&self) -> bool {
+    pub fn any(&self) -> bool {
         !self.fields.is_empty()
     }
 
     /// The unit system of the values.
-    pub(crate) fn units(&self) -> UnitSystem {
+    pub fn units(&self) -> UnitSystem {
         self.units
     }
 
     /// The soil's parameters `base` with the PATHs' `values`, converted to the internal
     /// system; n first, since kc and kφ convert from SI with the configuration's n.
     #[inline]
-    pub(crate) fn params(&self, base: SoilParams, values: &[f64]) -> SoilParams {
+    pub fn params(&self, base: SoilParams, values: &[f64]) -> SoilParams {
         let mut p = base;
         if let Some(i) = self.n {
             p.n = values[i];
@@ -535,7 +526,7 @@ impl SoilFields {
     /// Wong and Reece's coefficients [a0, a1, n1] of `base` with the PATHs' `values`
     /// (validated when the soil is built, by [`soil`]).
     #[inline]
-    pub(crate) fn wong_reece(&self, base: WongReece, values: &[f64]) -> [f64; 3] {
+    pub fn wong_reece(&self, base: WongReece, values: &[f64]) -> [f64; 3] {
         let mut w = [base.theta_m_a0(), base.theta_m_a1(), base.slip_sinkage_n1()];
         for &(field, i) in &self.fields {
             match field {
@@ -550,11 +541,7 @@ impl SoilFields {
 }
 
 /// Why `path` cannot apply to `scenario`: it names a vehicle the scenario does not have.
-#[cfg_attr(
-    not(feature = "sweep"),
-    allow(dead_code, reason = "read by sweeps and risk")
-)]
-pub(crate) fn unknown_vehicle(path: &SweepPath, scenario: &Scenario) -> Option<String> {
+pub fn unknown_vehicle(path: &SweepPath, scenario: &Scenario) -> Option<String> {
     let SweepPath::Vehicle(Some(name), _) = path else {
         return None;
     };
@@ -569,22 +556,14 @@ pub(crate) fn unknown_vehicle(path: &SweepPath, scenario: &Scenario) -> Option<S
 }
 
 /// The soil of `params` with Wong and Reece's coefficients [a0, a1, n1] (the results of
-/// [`soil_params`] and [`wong_reece`]), validated.
-#[cfg_attr(
-    not(feature = "sweep"),
-    allow(dead_code, reason = "read by sweeps and risk")
-)]
-pub(crate) fn soil(params: SoilParams, [a0, a1, n1]: [f64; 3]) -> Result<Soil, SoilError> {
+/// [`SoilFields::params`] and [`SoilFields::wong_reece`]), validated.
+pub fn soil(params: SoilParams, [a0, a1, n1]: [f64; 3]) -> Result<Soil, SoilError> {
     Ok(Soil::new(params)?.with_wong_reece(WongReece::new(a0, a1, n1)?))
 }
 
 /// The operating point with the operating PATHs' `values` (in `units`); `None` when one is
 /// invalid.
-#[cfg_attr(
-    not(feature = "sweep"),
-    allow(dead_code, reason = "read by sweeps and risk")
-)]
-pub(crate) fn operating(
+pub fn operating(
     units: UnitSystem,
     base: Operating,
     paths: &[SweepPath],
@@ -607,11 +586,7 @@ pub(crate) fn operating(
 /// Sets, in place, the values of the vehicle PATHs that apply to `vehicle`, skipping the
 /// PATHs whose index `skip` picks; false when one is invalid for it (the configuration is
 /// then refused, and the vehicle may be left partly changed).
-#[cfg_attr(
-    not(feature = "sweep"),
-    allow(dead_code, reason = "read by sweeps and risk")
-)]
-pub(crate) fn apply_vehicle(
+pub fn apply_vehicle(
     units: UnitSystem,
     vehicle: &mut Vehicle,
     paths: &[SweepPath],

@@ -13,16 +13,11 @@
 //! gradeability, the optimum slip and the rigid wheel) that the report fills once per vehicle
 //! and a sweep memoises.
 //!
-//! ## Features
-//! All on by default; with `default-features = false` the crate is the model and its
-//! renderings, with none of the dependencies below.
-//! - `files`: scenario files in TOML or JSON (`parse_scenario`) and field measurements in
-//!   CSV (`fit_measurements`); toml, serde_json.
-//! - `charts`: BDTM's charts as SVG (`chart`); plotters.
-//! - `sweep`: parallel design-space sweeps (`Sweep`); rayon.
-//! - `risk`: Monte Carlo over soil uncertainty (`Risk`); nalgebra, rand (and `sweep`).
-//!
-//! The `bdtm` command is a crate of its own (`bdtm`), over this one.
+//! ## Crates over this one
+//! This crate is the model and its renderings, with no IO and no front-end dependency. Over it:
+//! `bekker-files` reads scenario files and measurement CSVs, `bekker-study` runs sweeps and
+//! Monte Carlo on the staged kernel ([`stages`]), `bekker-charts` draws BDTM's charts, and the
+//! `bdtm` crate is the command and the browser calculator.
 //!
 //! ## Units
 //! Computed in inches, pounds-force, psi and degrees, the paper's system; each [`Row`] states
@@ -54,54 +49,18 @@
 mod model;
 mod render;
 
-#[cfg(feature = "charts")]
-mod chart;
-#[cfg(feature = "files")]
-mod file;
-#[cfg(any(feature = "files", feature = "sweep"))]
-mod inputs;
-#[cfg(feature = "files")]
-mod measure;
-#[cfg(feature = "risk")]
-mod risk;
-#[cfg(feature = "sweep")]
-mod study;
-#[cfg(any(feature = "files", feature = "sweep"))]
+pub mod inputs;
 mod suggest;
-#[cfg(feature = "sweep")]
-mod sweep;
-#[cfg(any(feature = "files", feature = "sweep"))]
 mod uncertainty;
 
+pub use model::stages;
 pub use model::{
     Compaction, Dimension, Go, ModulusUnit, Operating, OperatingInput, Report, ReportError, Row,
     Rows, SPREADSHEET_PEAK_STEP, Scenario, Section, UnitSystem, VciConvention, VehicleProblem,
     VehicleReport, Verdict, evaluate,
 };
-pub use render::{Catalogue, SIGNIFICANT_DIGITS, format_significant, render_catalogue};
+pub use render::{Catalogue, SIGNIFICANT_DIGITS, csv_field, format_significant, render_catalogue};
 
-#[cfg(feature = "charts")]
-pub use chart::{
-    ChartError, ChartFile, ChartKind, FORCE_SLIPS, LineChart, SHEAR_CHARACTERS, Series,
-    SeriesStyle, chart,
-};
-#[cfg(all(feature = "charts", feature = "risk"))]
-pub use chart::{risk_charts, risk_grid_chart};
-#[cfg(feature = "files")]
-pub use file::{
-    CONVERSION_TOLERANCE, FileFormat, ScenarioError, convert_scenario, field_units, parse_scenario,
-    parse_scenario_and_uncertainty, scenario_toml, scenario_tree,
-};
-#[cfg(any(feature = "files", feature = "sweep"))]
 pub use inputs::{OperatingField, PathError, SoilField, SweepPath, VehicleField};
-#[cfg(feature = "files")]
-pub use measure::{FitKind, FitReport, FittedParameter, MeasurementError, fit_measurements};
-#[cfg(feature = "risk")]
-pub use risk::{
-    Grid, GridPoint, Histogram, PointError, Quantiles, Risk, RiskError, RiskOption, RiskOptions,
-    RiskReport, SobolIndex, Target, VehicleRisk,
-};
-#[cfg(feature = "sweep")]
-pub use sweep::{Axis, CsvSink, Sweep, SweepError, SweepRun, SweepSummary, VehicleSummary};
-#[cfg(any(feature = "files", feature = "sweep"))]
+pub use suggest::suggestion;
 pub use uncertainty::{Correlation, Distribution, Spread, Uncertain, Uncertainty};

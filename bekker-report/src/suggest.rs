@@ -3,9 +3,9 @@
 
 /// The known word closest to `word`, when it is close enough to be a likely typo: an edit
 /// distance of at most a third of its length (and at least 1), or a prefix of three or more
-/// letters. A word longer than [`LONGEST`] gets none: no key is that long, and the distance
+/// letters. A word longer than 256 bytes gets none: no key is that long, and the distance
 /// costs the product of the lengths.
-pub(crate) fn suggestion<'k>(word: &str, known: &[&'k str]) -> Option<&'k str> {
+pub fn suggestion<'k>(word: &str, known: &[&'k str]) -> Option<&'k str> {
     if word.len() > LONGEST {
         return None;
     }

@@ -1,7 +1,8 @@
 //! The rows beyond the spreadsheet: slopes, gradeability, Janosi, optimum slip, rigid wheels
 //! and the per-track compaction option, through scenarios and the report.
 
-use bekker_report::{Compaction, FileFormat, Operating, Row, Scenario, evaluate, parse_scenario};
+use bekker_files::{FileFormat, parse_scenario};
+use bekker_report::{Compaction, Operating, Row, Scenario, evaluate};
 use bekker_soil::{Soil, SoilParams};
 use bekker_vehicle::{TrackSpec, Vehicle, WheeledSpec};
 use proptest::prelude::*;

@@ -3,7 +3,8 @@
 //! resistance and Terzaghi's bearing capacity; and Wong and Reece's driven rigid wheel in the
 //! report. Every expected number is derived by hand in the test from the published formula.
 
-use bekker_report::{FileFormat, Report, Row, evaluate, parse_scenario};
+use bekker_files::{FileFormat, parse_scenario};
+use bekker_report::{Report, Row, evaluate};
 
 /// The paper's golden soil (c = 0.2 psi, φ = 30°, kc = 20, kφ = 3, n = 0.9, K = 2 in,
 /// γ = 0.06 lb/in³) with `operating` and `vehicles` appended to the file.

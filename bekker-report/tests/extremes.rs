@@ -185,7 +185,8 @@ fn extreme_inputs_give_finite_rows_equal_to_their_closed_forms() {
 
 /// A library user may name a vehicle anything: every output format takes a name of 70,000
 /// characters (a format width once overflowed its 16 bits), and a name with control
-/// characters still gives well-formed SVG and a Markdown table on one line a row.
+/// characters still gives a Markdown table on one line a row (the charts' SVG is checked in
+/// bekker-charts' tests).
 #[test]
 fn any_name_renders_in_every_format() {
     for name in ["n".repeat(70_000), "esc\u{1b}[31m and cr\r".to_owned()] {
@@ -210,10 +211,5 @@ fn any_name_renders_in_every_format() {
         assert!(!markdown.contains('\r') && !markdown.contains('\u{1b}'));
         assert!(!report.render_csv().is_empty());
         serde_json::to_string(&report).unwrap();
-        for file in
-            bekker_report::chart(&scenario, bekker_report::ChartKind::TractiveForce).unwrap()
-        {
-            roxmltree::Document::parse(&file.svg).unwrap();
-        }
     }
 }

@@ -1,7 +1,8 @@
 //! Invariants across the crates, over random valid scenarios: unit round trips, the physics'
 //! monotonicities, the per-side reading of wheels, and rendering that never fails.
 
-use bekker_report::{FileFormat, Operating, Row, Scenario, evaluate, parse_scenario};
+use bekker_files::{FileFormat, parse_scenario};
+use bekker_report::{Operating, Row, Scenario, evaluate};
 use bekker_soil::units::{
     METRES_PER_INCH, NEWTONS_PER_POUND, PASCALS_PER_PSI, kc_to_si, kphi_to_si,
 };

@@ -4,7 +4,8 @@
 
 #![no_main]
 
-use bekker_report::{FitKind, UnitSystem, fit_measurements};
+use bekker_files::{FitKind, fit_measurements};
+use bekker_report::UnitSystem;
 use libfuzzer_sys::fuzz_target;
 
 fn assert_finite_text(text: &str) {
@@ -30,7 +31,7 @@ fuzz_target!(|data: &[u8]| {
             let json = serde_json::to_string(&report).expect("a fit serialises");
             // JSON's null stands for a missing standard error, which is not a number.
             assert_finite_text(&json.replace("null", "-"));
-            let svg = report.chart().to_svg().expect("a fit's chart draws");
+            let svg = bekker_charts::fit_chart(&report).to_svg().expect("a fit's chart draws");
             assert!(svg.starts_with("<svg"));
         }
     }

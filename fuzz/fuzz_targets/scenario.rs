@@ -3,7 +3,8 @@
 
 #![no_main]
 
-use bekker_report::{FileFormat, evaluate, parse_scenario};
+use bekker_files::{FileFormat, parse_scenario};
+use bekker_report::evaluate;
 use libfuzzer_sys::fuzz_target;
 
 fn assert_finite_text(text: &str) {

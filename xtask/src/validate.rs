@@ -7,10 +7,8 @@
 
 use std::fmt::Write as _;
 
-use bekker_report::{
-    FileFormat, Report, ReportError, Row, Scenario, VehicleReport, format_significant,
-    parse_scenario,
-};
+use bekker_files::{FileFormat, parse_scenario};
+use bekker_report::{Report, ReportError, Row, Scenario, VehicleReport, format_significant};
 
 /// Relative tolerance of an `ok` golden row.
 pub const TOLERANCE: f64 = 1e-4;

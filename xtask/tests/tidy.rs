@@ -4,13 +4,16 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 /// The library crates, each publishable on its own.
-const LIBRARIES: [&str; 6] = [
+const LIBRARIES: [&str; 9] = [
     "bekker-shear",
     "bekker-soil",
     "bekker-vehicle",
     "bekker-wes",
     "bekker-batch",
     "bekker-report",
+    "bekker-files",
+    "bekker-study",
+    "bekker-charts",
 ];
 
 fn root() -> PathBuf {
@@ -220,8 +223,15 @@ fn only_the_model_composes_rows() {
     ];
     let model = model_dir();
     let mut files = Vec::new();
-    rust_files(&root().join("bekker-report/src"), &mut files);
-    rust_files(&root().join("bdtm/src"), &mut files);
+    for krate in [
+        "bekker-report",
+        "bekker-files",
+        "bekker-study",
+        "bekker-charts",
+        "bdtm",
+    ] {
+        rust_files(&root().join(krate).join("src"), &mut files);
+    }
     let outside: Vec<&PathBuf> = files.iter().filter(|p| !p.starts_with(&model)).collect();
     assert!(outside.len() > 5, "the front ends were not found");
     for path in outside {
@@ -238,36 +248,134 @@ fn only_the_model_composes_rows() {
     }
 }
 
-#[test]
-fn the_model_imports_no_front_end() {
-    // The front ends of the report crate and the heavy dependencies they bring.
-    let front_ends = [
-        "crate::render",
-        "crate::chart",
-        "crate::file",
-        "crate::measure",
-        "crate::sweep",
-        "crate::cli",
-        "plotters",
-        "rayon",
-        "toml",
-        "clap",
-        "serde_json",
-    ];
-    let mut files = Vec::new();
-    rust_files(&model_dir(), &mut files);
-    assert!(files.len() >= 5, "the model module was not found");
-    for path in &files {
-        let text = read(path);
-        for (number, line) in code_lines(&text) {
-            for front in front_ends {
-                assert!(
-                    !line.contains(front),
-                    "{}:{number} names {front}: the model imports no front end",
-                    path.display()
-                );
-            }
+/// The names of a manifest's `[dependencies]` table (not its dev-dependencies: a test may
+/// read through a crate above the one it tests).
+fn normal_dependencies(manifest: &str) -> Vec<String> {
+    let mut names = Vec::new();
+    let mut inside = false;
+    for line in manifest.lines() {
+        if line.starts_with('[') {
+            inside = line == "[dependencies]";
+        } else if inside && !line.is_empty() && !line.starts_with('#') {
+            let end = line.find(['.', ' ', '=']).unwrap_or(line.len());
+            names.push(line[..end].to_owned());
         }
+    }
+    names.sort();
+    names
+}
+
+#[test]
+fn the_crate_graph_is_the_layering() {
+    // Cargo enforces the layering: a crate can name only what it depends on. This table is
+    // the graph ARCHITECTURE.md draws, so that a new dependency is a decision made here and
+    // there, not a line slipped into a manifest. The model (bekker-report) and everything
+    // below it depend on none of the front ends' crates: no plotters, rayon, rand, toml,
+    // serde_json, and none of the command's (clap, ctrlc, tempfile, httparse).
+    let graph: [(&str, &[&str]); 10] = [
+        ("bekker-shear", &["quadrature", "thiserror"]),
+        (
+            "bekker-soil",
+            &["bekker-shear", "nalgebra", "serde", "thiserror"],
+        ),
+        ("bekker-vehicle", &["serde", "thiserror"]),
+        (
+            "bekker-wes",
+            &["bekker-soil", "bekker-vehicle", "serde", "thiserror"],
+        ),
+        (
+            "bekker-batch",
+            &["bekker-shear", "bekker-soil", "bekker-wes", "thiserror"],
+        ),
+        (
+            "bekker-report",
+            &[
+                "bekker-batch",
+                "bekker-shear",
+                "bekker-soil",
+                "bekker-vehicle",
+                "bekker-wes",
+                "serde",
+                "thiserror",
+            ],
+        ),
+        (
+            "bekker-files",
+            &[
+                "bekker-report",
+                "bekker-shear",
+                "bekker-soil",
+                "bekker-vehicle",
+                "serde",
+                "serde_json",
+                "thiserror",
+                "toml",
+            ],
+        ),
+        (
+            "bekker-study",
+            &[
+                "bekker-batch",
+                "bekker-report",
+                "bekker-shear",
+                "bekker-soil",
+                "bekker-vehicle",
+                "bekker-wes",
+                "libm",
+                "nalgebra",
+                "rand",
+                "rand_chacha",
+                "rand_distr",
+                "rand_xoshiro",
+                "rayon",
+                "serde",
+                "thiserror",
+            ],
+        ),
+        (
+            "bekker-charts",
+            &[
+                "bekker-files",
+                "bekker-report",
+                "bekker-shear",
+                "bekker-soil",
+                "bekker-study",
+                "bekker-vehicle",
+                "plotters",
+                "rayon",
+                "thiserror",
+            ],
+        ),
+        (
+            "bdtm",
+            &[
+                "bekker-charts",
+                "bekker-files",
+                "bekker-report",
+                "bekker-shear",
+                "bekker-soil",
+                "bekker-study",
+                "bekker-vehicle",
+                "clap",
+                "ctrlc",
+                "httparse",
+                "rayon",
+                "serde",
+                "serde_json",
+                "tempfile",
+            ],
+        ),
+    ];
+    for (krate, expected) in graph {
+        let found = normal_dependencies(&read(&root().join(krate).join("Cargo.toml")));
+        assert_eq!(
+            found, expected,
+            "{krate}'s dependencies are not the layering's"
+        );
+    }
+    let listed: Vec<&str> = graph.iter().map(|(k, _)| *k).collect();
+    for krate in LIBRARIES {
+        assert!(listed.contains(&krate), "{krate} is not in the crate graph");
     }
 }
 
@@ -276,12 +384,12 @@ fn scenario_files_take_their_ranges_from_the_model_crates() {
     // Each input's allowed range is stated once, unit-free, by the crate that validates it
     // (`SoilInput`, `ShearInput`, `VehicleInput`, `OperatingInput`); the scenario-file boundary
     // only formats it in the file's units.
-    let text = read(&root().join("bekker-report/src/file.rs"));
+    let text = read(&root().join("bekker-files/src/file.rs"));
     for range in ["(0, inf)", "[0, inf)", "[0, 1]", "[0, 90)", "[1, 1e12]"] {
         for (number, line) in code_lines(&text) {
             assert!(
                 !line.contains(range),
-                "bekker-report/src/file.rs:{number} states the range {range}"
+                "bekker-files/src/file.rs:{number} states the range {range}"
             );
         }
     }
@@ -296,7 +404,6 @@ fn readme_shows_the_two_set_up_commands_and_ci_runs_the_tests() {
     assert!(ci.contains("cargo test --workspace"));
     assert!(ci.contains("cargo clippy --workspace --all-targets -- -D warnings"));
     assert!(ci.contains("cargo xtask validate --check"));
-    assert!(ci.contains("cargo build -p bekker-report --no-default-features"));
     assert!(ci.contains("RUSTDOCFLAGS=\"-D warnings\" cargo doc --workspace --no-deps"));
 }
 
@@ -403,12 +510,7 @@ fn long_functions(text: &str, limit: usize) -> Vec<(usize, usize, String)> {
 /// sweeps, the risk analysis, the engine they share or the kernel is over 80 lines.
 #[test]
 fn the_study_engine_has_no_long_functions() {
-    let dirs = [
-        "bekker-report/src/sweep",
-        "bekker-report/src/risk",
-        "bekker-report/src/study",
-        "bekker-batch/src",
-    ];
+    let dirs = ["bekker-study/src", "bekker-batch/src"];
     let mut files = Vec::new();
     for dir in dirs {
         rust_files(&root().join(dir), &mut files);

@@ -3,7 +3,9 @@
 
 use std::path::PathBuf;
 
-use bekker_report::{ChartKind, FitKind, UnitSystem};
+use bekker_charts::ChartKind;
+use bekker_files::FitKind;
+use bekker_report::UnitSystem;
 use clap::builder::PossibleValue;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 

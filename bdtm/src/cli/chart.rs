@@ -2,7 +2,8 @@
 
 use std::path::PathBuf;
 
-use bekker_report::{ChartError, ChartKind, Scenario, UnitSystem, chart};
+use bekker_charts::{ChartError, ChartKind, chart};
+use bekker_report::{Scenario, UnitSystem};
 
 use super::args::ChartArgs;
 use super::output::{Failure, emit, in_file, load, not_an_input};

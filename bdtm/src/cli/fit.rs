@@ -2,7 +2,8 @@
 
 use std::path::PathBuf;
 
-use bekker_report::fit_measurements;
+use bekker_charts::fit_chart;
+use bekker_files::fit_measurements;
 
 use super::args::{FitArgs, FitFormat};
 use super::output::{Failure, emit, json_text, not_an_input, read_text};
@@ -35,8 +36,7 @@ pub(crate) fn fit(args: &FitArgs) -> Result<(String, Option<PathBuf>), Failure> 
     let report = fit_measurements(args.kind.0, &text, args.units.system())
         .map_err(|e| Failure::Input(format!("{shown}: {e}")))?;
     if let Some(target) = &args.chart {
-        let svg = report
-            .chart()
+        let svg = fit_chart(&report)
             .to_svg()
             .map_err(|e| Failure::Input(e.to_string()))?;
         emit(&svg, Some(target))?;

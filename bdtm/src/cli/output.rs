@@ -4,10 +4,9 @@
 use std::io::Write as _;
 use std::path::Path;
 
-use bekker_report::{
-    FileFormat, RiskError, RiskOption, Scenario, SweepError, Uncertainty, parse_scenario,
-    parse_scenario_and_uncertainty,
-};
+use bekker_files::{FileFormat, parse_scenario, parse_scenario_and_uncertainty};
+use bekker_report::{Scenario, Uncertainty};
+use bekker_study::{RiskError, RiskOption, SweepError};
 
 /// A failure and its exit code.
 pub(crate) enum Failure {

@@ -3,7 +3,8 @@
 
 use std::path::PathBuf;
 
-use bekker_report::{Axis, Risk, RiskOptions, risk_charts, risk_grid_chart};
+use bekker_charts::{risk_charts, risk_grid_chart};
+use bekker_study::{Axis, Risk, RiskOptions};
 
 use super::args::{RiskArgs, RiskFormat};
 use super::output::{

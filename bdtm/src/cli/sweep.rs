@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Instant;
 
-use bekker_report::{Axis, Sweep, SweepRun, SweepSummary};
+use bekker_study::{Axis, Sweep, SweepRun, SweepSummary};
 
 use super::args::{SummaryFormat, SweepArgs};
 use super::output::{

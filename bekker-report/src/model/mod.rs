@@ -11,7 +11,7 @@ mod evaluate;
 mod number;
 mod rows;
 mod scenario;
-pub(crate) mod stages;
+pub mod stages;
 mod units;
 mod verdict;
 

@@ -18,8 +18,8 @@
 //! - [`Pulls`]: what combines the kinematics with the load (tractive force and effort, the
 //!   tractive and Janosi drawbar pulls): a few multiplications.
 //! - On demand, the rows found by iteration or by another contact model: the gradeability
-//!   ([`max_slope_deg`], the slope at which [`Load`]'s drawbar pull reaches 0), the optimum
-//!   slip ([`Optimum`]) and Bekker's rigid wheel ([`RigidWheelRows`]).
+//!   (`max_slope_deg`, the slope at which [`Load`]'s drawbar pull reaches 0), the optimum
+//!   slip (`Optimum`) and Bekker's rigid wheel (`RigidWheelRows`).
 //!
 //! [`vehicle_rows`] composes them into a vehicle's [`Rows`]; the report calls it once per
 //! vehicle and a sweep fills the same stages with its memoisation. A stage fails with the
@@ -44,20 +44,19 @@ use super::units::{Dimension, UnitSystem};
 /// the soil with the operating point's peak rule, its shear curve (tan φ, r, S_m and y_max
 /// live in these) and its cone index.
 #[derive(Debug, Clone)]
-pub(crate) struct SoilContext {
+pub struct SoilContext {
     /// The soil, its shear curve with the operating point's peak rule.
-    pub(crate) soil: Soil,
+    pub soil: Soil,
     /// The part of the cone index that depends on n and the depth only.
-    #[cfg_attr(
-        not(feature = "sweep"),
-        allow(dead_code, reason = "read by sweeps and risk")
-    )]
     cone_terms: Result<ConeTerms, WesError>,
-    pub(crate) cone_index: Result<f64, WesError>,
+    /// The soil's cone index (eq. 25, psi), or why the WES rows cannot be computed.
+    pub cone_index: Result<f64, WesError>,
 }
 
 impl SoilContext {
-    pub(crate) fn new(soil: &Soil, operating: &Operating) -> Result<SoilContext, ReportError> {
+    /// The soil with `operating`'s peak rule, its shear curve and its cone index; an error
+    /// where the peak rule cannot be applied to the soil's shear curve.
+    pub fn new(soil: &Soil, operating: &Operating) -> Result<SoilContext, ReportError> {
         let shear = soil.shear().with_peak_rule(operating.peak_rule())?;
         let soil = soil.with_shear(shear);
         let cone_terms = ConeTerms::new(soil.bevameter().n(), soil.cone_depth());
@@ -69,14 +68,13 @@ impl SoilContext {
     }
 
     /// The cone index's integrals of the soil's n and cone depth, unless they overflow.
-    #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
-    pub(crate) fn cone_terms(&self) -> Option<&ConeTerms> {
+    pub fn cone_terms(&self) -> Option<&ConeTerms> {
         self.cone_terms.as_ref().ok()
     }
 
     /// The soil's shear curve, with the operating point's peak rule.
     #[inline]
-    pub(crate) fn shear(&self) -> &ShearCurve {
+    pub fn shear(&self) -> &ShearCurve {
         self.soil.shear()
     }
 
@@ -95,11 +93,7 @@ impl SoilContext {
     /// whose inputs moved are computed again (the shear curve when K1 or K2 moved, the cone
     /// index's integrals when n did). False where building it afresh fails; the context is
     /// then not to be used.
-    #[cfg_attr(
-        not(feature = "sweep"),
-        allow(dead_code, reason = "read by sweeps and risk")
-    )]
-    pub(crate) fn update(
+    pub fn update(
         &mut self,
         params: SoilParams,
         [a0, a1, n1]: [f64; 3],
@@ -151,16 +145,14 @@ impl SoilContext {
     }
 
     /// The bits of the soil values [`Geometry::new`] reads: kc and kφ.
-    #[cfg_attr(not(feature = "risk"), allow(dead_code, reason = "read by risk"))]
-    pub(crate) fn geometry_key(&self) -> [u64; 2] {
+    pub fn geometry_key(&self) -> [u64; 2] {
         let bevameter = self.soil.bevameter();
         [bevameter.kc().to_bits(), bevameter.kphi().to_bits()]
     }
 
     /// The bits of the soil values [`Kinematics::new`] reads: the shear curve (K1, K2 and the
     /// peak its rule found) and Janosi's K.
-    #[cfg_attr(not(feature = "risk"), allow(dead_code, reason = "read by risk"))]
-    pub(crate) fn kinematics_key(&self) -> [u64; 4] {
+    pub fn kinematics_key(&self) -> [u64; 4] {
         let shear = self.shear();
         [
             shear.k1().to_bits(),
@@ -172,8 +164,7 @@ impl SoilContext {
 
     /// The bits of the soil values [`Load::with_terms`] reads: c, φ, kc, kφ, n (with them
     /// the cone index), the cone depth and the unit weight.
-    #[cfg_attr(not(feature = "risk"), allow(dead_code, reason = "read by risk"))]
-    pub(crate) fn load_key(&self) -> [u64; 7] {
+    pub fn load_key(&self) -> [u64; 7] {
         let p = self.soil.params();
         [
             p.cohesion.to_bits(),
@@ -201,22 +192,20 @@ fn finite(quantity: &'static str, value: f64) -> Result<f64, VehicleProblem> {
 /// area, and the check that the plate modulus kc/b + kφ is finite (the batch kernel takes its
 /// logarithm).
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Geometry {
+pub struct Geometry {
     /// A = N·b·l, in².
     area: f64,
 }
 
 impl Geometry {
-    pub(crate) fn new(
-        context: &SoilContext,
-        vehicle: &Vehicle,
-    ) -> Result<Geometry, VehicleProblem> {
+    /// The geometry of `vehicle` on the context's soil.
+    pub fn new(context: &SoilContext, vehicle: &Vehicle) -> Result<Geometry, VehicleProblem> {
         let bevameter = context.soil.bevameter();
         Geometry::of(bevameter.kc(), bevameter.kphi(), vehicle)
     }
 
     /// The geometry of moduli `kc` and `kphi` (a lane of a batch of soils).
-    pub(crate) fn of(kc: f64, kphi: f64, vehicle: &Vehicle) -> Result<Geometry, VehicleProblem> {
+    pub fn of(kc: f64, kphi: f64, vehicle: &Vehicle) -> Result<Geometry, VehicleProblem> {
         let footprint = vehicle.footprint();
         let (b, l) = (footprint.width, footprint.length);
         let area = finite("contact_area", f64::from(footprint.count) * b * l)?;
@@ -228,7 +217,7 @@ impl Geometry {
 /// What depends on the soil, the slip, x and the contact length only: the dimensionless
 /// kernels that the soil strength and the thrust multiply.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Kinematics {
+pub struct Kinematics {
     /// τ/τmax at i·x (eq. 10).
     force: f64,
     /// The mean of τ/τmax over the contact length (eq. 18 over τmax·A).
@@ -241,7 +230,7 @@ pub(crate) struct Kinematics {
 
 impl Kinematics {
     /// Fails when the x that applies lies outside the contact.
-    pub(crate) fn new(
+    pub fn new(
         context: &SoilContext,
         operating: &Operating,
         vehicle: &Vehicle,
@@ -257,8 +246,7 @@ impl Kinematics {
 
     /// At a slip in [0, 1] and an x in [0, l] on a contact of length l > 0 (in), which the
     /// caller has checked (a chart's curve along the contact).
-    #[cfg_attr(not(feature = "charts"), allow(dead_code, reason = "read by charts"))]
-    pub(crate) fn at(context: &SoilContext, slip: f64, x: f64, l: f64) -> Kinematics {
+    pub fn at(context: &SoilContext, slip: f64, x: f64, l: f64) -> Kinematics {
         let janosi = Kinematics::janosi(context.soil.shear_modulus_k(), slip, l);
         let [force, mean] = context.shear().factors(slip, x, l);
         Kinematics {
@@ -276,21 +264,19 @@ impl Kinematics {
 
     /// Janosi's factor 1 − (1 − e^(−t))/t at t = i·l/K for Janosi's K (in), when the soil
     /// has one (a risk analysis's lanes take it once per vehicle: no sample moves K).
-    pub(crate) fn janosi(k: Option<f64>, slip: f64, l: f64) -> Option<f64> {
+    pub fn janosi(k: Option<f64>, slip: f64, l: f64) -> Option<f64> {
         k.map(|k| janosi_factor(slip * l / k))
     }
 
     /// The largest of 1 and the factors' magnitudes (NaN where a factor is not finite): the
     /// K of [`Pulls::bounded`].
-    #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
-    pub(crate) fn largest(&self) -> f64 {
+    pub fn largest(&self) -> f64 {
         self.largest
     }
 
     /// The factors the batch kernel multiplies for the tractive and Janosi rows: those that
     /// [`Pulls`] multiplies, so that the kernel's pulls are the stages' to the bit.
-    #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
-    pub(crate) fn factors(&self) -> Factors {
+    pub fn factors(&self) -> Factors {
         Factors {
             force: self.force,
             mean: self.mean,
@@ -310,7 +296,7 @@ struct Wes {
 /// What depends on the soil, the weight, the slope, the footprint and the grousers, and not
 /// on the slip or x.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Load {
+pub struct Load {
     weight: f64,
     /// W·cos θ, the weight the soil carries, lb.
     soil_weight: f64,
@@ -346,7 +332,7 @@ pub(crate) struct Load {
 /// logarithms and the grouser geometry its rows share). Computed once per vehicle by a caller
 /// that evaluates one vehicle on many soils.
 #[derive(Debug, Clone)]
-pub(crate) struct VehicleTerms {
+pub struct VehicleTerms {
     wes: Result<Option<Wes>, WesError>,
     loading: Result<Loading, BatchError>,
 }
@@ -354,7 +340,7 @@ pub(crate) struct VehicleTerms {
 impl VehicleTerms {
     /// The batch kernel's loading of the vehicle (which its validation accepts: every value
     /// comes from a validated vehicle and operating point).
-    pub(crate) fn loading(&self) -> Result<&Loading, VehicleProblem> {
+    pub fn loading(&self) -> Result<&Loading, VehicleProblem> {
         self.loading
             .as_ref()
             .map_err(|e| VehicleProblem::Batch(e.clone()))
@@ -365,8 +351,7 @@ impl VehicleTerms {
     /// loading itself — contact area, ground pressure, grade or internal resistance — or of
     /// the WES that is not finite); else the VCIs whose margins CI − VCI must be finite (a
     /// sweep that tallies lanes without building their loads).
-    #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
-    pub(crate) fn acceptance(&self) -> Option<Acceptance> {
+    pub fn acceptance(&self) -> Option<Acceptance> {
         let loading = self.loading.as_ref().ok()?;
         let own = [
             loading.contact_area(),
@@ -387,7 +372,9 @@ impl VehicleTerms {
             })
     }
 
-    pub(crate) fn new(operating: &Operating, vehicle: &Vehicle) -> VehicleTerms {
+    /// The terms of `vehicle` at `operating`'s slope; an error in either part is kept for the
+    /// rows that need it.
+    pub fn new(operating: &Operating, vehicle: &Vehicle) -> VehicleTerms {
         let footprint = vehicle.footprint();
         let loading = Loading::new(LoadingSpec {
             width: footprint.width,
@@ -441,7 +428,7 @@ impl VehicleTerms {
 /// finite where the vehicle has WES rows. A sweep and a risk analysis that tally lanes
 /// without building their loads accept exactly the loads the report accepts.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Acceptance {
+pub struct Acceptance {
     /// VCI1 and VCI50, psi, when the vehicle has WES data.
     vci: Option<[f64; 2]>,
     /// The contact area (in²), the losses (lb) and the weight (lb) of a lane's pulls' bound.
@@ -450,25 +437,24 @@ pub(crate) struct Acceptance {
     weight: f64,
 }
 
-#[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
 impl Acceptance {
     /// Whether the report accepts lane `i` of `rows`.
     #[inline]
-    pub(crate) fn accepts(&self, rows: &RowLanes, i: usize) -> bool {
+    pub fn accepts(&self, rows: &RowLanes, i: usize) -> bool {
         bekker_batch::accepted(rows, i, self.vci)
     }
 
     /// How many of the first `lanes` lanes of `rows` the report accepts, how many of those
     /// pull, and their highest DP/W (one pass of the batch's build).
     #[inline]
-    pub(crate) fn tally(&self, rows: &RowLanes, lanes: usize) -> bekker_batch::LaneTally {
+    pub fn tally(&self, rows: &RowLanes, lanes: usize) -> bekker_batch::LaneTally {
         bekker_batch::tally(Isa::best(), rows, lanes, self.vci)
     }
 
     /// The pulls' bound of lane `i`'s load: the one [`Load::from_lane`] gives it, for
     /// [`Pulls::within`].
     #[inline]
-    pub(crate) fn pull_bound(&self, rows: &RowLanes, i: usize) -> f64 {
+    pub fn pull_bound(&self, rows: &RowLanes, i: usize) -> f64 {
         pull_bound(
             (rows.soil_strength[i], self.area),
             rows.thrust_total[i],
@@ -481,8 +467,7 @@ impl Acceptance {
     /// CI − VCI1 and CI − VCI50 at a cone index CI (psi), as [`Load::cone_index_margins`]
     /// gives them, when the vehicle has WES rows.
     #[inline]
-    #[cfg_attr(not(feature = "risk"), allow(dead_code, reason = "read by risk"))]
-    pub(crate) fn margins(&self, cone_index: f64) -> Option<(f64, f64)> {
+    pub fn margins(&self, cone_index: f64) -> Option<(f64, f64)> {
         self.vci
             .map(|[one, fifty]| (cone_index - one, cone_index - fifty))
     }
@@ -490,16 +475,14 @@ impl Acceptance {
 
 /// Whether a load's rows on `operating` come from the batch kernel's lane alone: every row
 /// but Terzaghi's bearing capacity, which needs the soil as a whole.
-#[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
-pub(crate) fn lanes_suffice(operating: &Operating) -> bool {
+pub fn lanes_suffice(operating: &Operating) -> bool {
     !operating.bearing_capacity()
 }
 
 /// The batch kernel's rows of `terms`' loading over the validated lanes of `soils` into
 /// `rows`, with the tractive and Janosi rows of `kinematics` when given; false when the
 /// terms have no loading, or the kinematics' factors are refused.
-#[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
-pub(crate) fn load_lanes(
+pub fn load_lanes(
     terms: &VehicleTerms,
     kinematics: Option<&Kinematics>,
     soils: &ValidLanes<'_, '_>,
@@ -569,7 +552,7 @@ fn first_overflow(
 impl Load {
     /// Fails, as the report does, when a row would not be finite or the WES formulas refuse
     /// the vehicle.
-    pub(crate) fn new(
+    pub fn new(
         context: &SoilContext,
         operating: &Operating,
         vehicle: &Vehicle,
@@ -581,7 +564,7 @@ impl Load {
 
     /// [`Load::new`] with the vehicle's `terms` computed beforehand (for this vehicle and
     /// operating point).
-    pub(crate) fn with_terms(
+    pub fn with_terms(
         context: &SoilContext,
         operating: &Operating,
         vehicle: &Vehicle,
@@ -623,7 +606,7 @@ impl Load {
     /// soil) with that soil's cone index and Terzaghi's `bearing` capacity at a sinkage
     /// (None where it is not asked for); fails, as the report does, naming the first row that
     /// is not finite.
-    pub(crate) fn from_lane(
+    pub fn from_lane(
         cone_index: &Result<f64, WesError>,
         vehicle: &Vehicle,
         geometry: &Geometry,
@@ -782,39 +765,33 @@ impl Load {
     }
 
     /// The drawbar pull DP from the soil thrust, lb.
-    #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
-    pub(crate) fn drawbar_pull(&self) -> f64 {
+    pub fn drawbar_pull(&self) -> f64 {
         self.drawbar_pull
     }
 
     /// DP/W.
-    #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
-    pub(crate) fn dp_per_weight(&self) -> f64 {
+    pub fn dp_per_weight(&self) -> f64 {
         self.dp_per_weight
     }
 
     /// The sinkage z of eq. 22, in.
-    #[cfg_attr(not(feature = "risk"), allow(dead_code, reason = "read by risk"))]
-    pub(crate) fn sinkage_in(&self) -> f64 {
+    pub fn sinkage_in(&self) -> f64 {
         self.sinkage
     }
 
     /// CI − VCI1 and CI − VCI50, psi, when the vehicle has WES data.
-    #[cfg_attr(not(feature = "risk"), allow(dead_code, reason = "read by risk"))]
-    pub(crate) fn cone_index_margins(&self) -> Option<(f64, f64)> {
+    pub fn cone_index_margins(&self) -> Option<(f64, f64)> {
         self.wes
             .map(|wes| (self.cone_index - wes.vci1, self.cone_index - wes.vci50))
     }
 
     /// W·cos θ, the weight the soil carries, lb.
-    #[cfg_attr(not(feature = "charts"), allow(dead_code, reason = "read by charts"))]
-    pub(crate) fn soil_weight(&self) -> f64 {
+    pub fn soil_weight(&self) -> f64 {
         self.soil_weight
     }
 
     /// The soil strength τmax = c + p·tan φ, psi.
-    #[cfg_attr(not(feature = "charts"), allow(dead_code, reason = "read by charts"))]
-    pub(crate) fn soil_strength(&self) -> f64 {
+    pub fn soil_strength(&self) -> f64 {
         self.strength
     }
 }
@@ -822,7 +799,7 @@ impl Load {
 /// A row of [`Pulls`] that came out NaN or infinite: the cheap error of the per-configuration
 /// stage, which converts to the report's [`VehicleProblem::NotFinite`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) struct NotFinite(&'static str);
+pub struct NotFinite(&'static str);
 
 impl From<NotFinite> for VehicleProblem {
     fn from(NotFinite(row): NotFinite) -> VehicleProblem {
@@ -832,7 +809,7 @@ impl From<NotFinite> for VehicleProblem {
 
 /// What combines the kinematics with the load.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Pulls {
+pub struct Pulls {
     force: f64,
     effort: f64,
     tractive_pull: f64,
@@ -841,7 +818,7 @@ pub(crate) struct Pulls {
 
 impl Pulls {
     /// Fails when a row would not be finite, naming the first such row.
-    pub(crate) fn new(load: &Load, kinematics: &Kinematics) -> Result<Pulls, NotFinite> {
+    pub fn new(load: &Load, kinematics: &Kinematics) -> Result<Pulls, NotFinite> {
         match Pulls::combine(load, kinematics) {
             (pulls, true) => Ok(pulls),
             (pulls, false) => Err(pulls.first_not_finite(load)),
@@ -851,8 +828,7 @@ impl Pulls {
     /// The pulls when every row is finite: the per-configuration stage of a sweep, which only
     /// needs to know whether to skip.
     #[inline]
-    #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
-    pub(crate) fn finite(load: &Load, kinematics: &Kinematics) -> Option<Pulls> {
+    pub fn finite(load: &Load, kinematics: &Kinematics) -> Option<Pulls> {
         let (pulls, finite) = Pulls::combine(load, kinematics);
         finite.then_some(pulls)
     }
@@ -861,22 +837,19 @@ impl Pulls {
     /// with any kinematics whose [`Kinematics::largest`] is at most `largest` (a sweep's run of
     /// configurations that share a load): false says nothing.
     #[inline]
-    #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
-    pub(crate) fn bounded(load: &Load, largest: f64) -> bool {
+    pub fn bounded(load: &Load, largest: f64) -> bool {
         Pulls::within(load.pull_bound, largest)
     }
 
     /// [`Pulls::bounded`] for a load of pulls' bound `bound` (a lane's, [`Acceptance::pull_bound`]).
     #[inline]
-    #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
-    pub(crate) fn within(bound: f64, largest: f64) -> bool {
+    pub fn within(bound: f64, largest: f64) -> bool {
         largest * bound < 1e300
     }
 
     /// Whether every row the pulls give is finite, without keeping them (a sweep's tally).
     #[inline]
-    #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "read by sweeps"))]
-    pub(crate) fn all_finite(load: &Load, kinematics: &Kinematics) -> bool {
+    pub fn all_finite(load: &Load, kinematics: &Kinematics) -> bool {
         // The bound settles nearly every configuration with one product (NaN fails it).
         let bounded = Pulls::bounded(load, kinematics.largest);
         debug_assert!(!bounded || Pulls::combine(load, kinematics).1);
@@ -928,21 +901,18 @@ impl Pulls {
     }
 
     /// The tractive force τ(i·x), psi.
-    #[cfg_attr(not(feature = "charts"), allow(dead_code, reason = "read by charts"))]
-    pub(crate) fn force(&self) -> f64 {
+    pub fn force(&self) -> f64 {
         self.force
     }
 
     /// The tractive effort per unit area (1/l)·∫τ(i·x)dx, psi.
-    #[cfg_attr(not(feature = "charts"), allow(dead_code, reason = "read by charts"))]
-    pub(crate) fn effort(&self) -> f64 {
+    pub fn effort(&self) -> f64 {
         self.effort
     }
 
     /// The drawbar pull from the tractive force, τ(i·x)·A − Rc (less the grade and internal
     /// resistance), lb.
-    #[cfg_attr(not(feature = "charts"), allow(dead_code, reason = "read by charts"))]
-    pub(crate) fn tractive_pull(&self) -> f64 {
+    pub fn tractive_pull(&self) -> f64 {
         self.tractive_pull
     }
 
@@ -964,7 +934,7 @@ impl Pulls {
 
 /// Writes the closed-form rows of a configuration into `rows` (every row but the iterative
 /// ones and the rigid wheel's).
-pub(crate) fn closed_form_rows(load: &Load, pulls: &Pulls, rows: &mut Rows) {
+pub fn closed_form_rows(load: &Load, pulls: &Pulls, rows: &mut Rows) {
     *rows = Rows::default();
     for (row, value) in load.rows().chain(pulls.rows(load)) {
         rows.set(row, value);
@@ -1135,7 +1105,7 @@ impl RigidWheelRows {
 /// Wong and Reece's driven rigid wheel: each of a wheeled vehicle's 2·axles wheels carrying
 /// W·cos θ/(2·axles), on a soil with Janosi's K.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct WongReeceRows {
+pub struct WongReeceRows {
     entry_angle_deg: f64,
     sinkage: f64,
     /// All wheels' drawbar pull, less the grade and internal resistance, lb.
@@ -1148,7 +1118,7 @@ pub(crate) struct WongReeceRows {
 
 impl WongReeceRows {
     /// `None` for a vehicle without a wheel diameter or a soil without K.
-    pub(crate) fn new(
+    pub fn new(
         context: &SoilContext,
         slip: Slip,
         vehicle: &Vehicle,
@@ -1193,20 +1163,17 @@ impl WongReeceRows {
     }
 
     /// All wheels' drawbar pull over the weight.
-    #[cfg_attr(not(feature = "charts"), allow(dead_code, reason = "read by charts"))]
-    pub(crate) fn dp_per_weight(&self) -> f64 {
+    pub fn dp_per_weight(&self) -> f64 {
         self.dp_per_weight
     }
 
     /// One wheel's torque, lb·in.
-    #[cfg_attr(not(feature = "charts"), allow(dead_code, reason = "read by charts"))]
-    pub(crate) fn torque(&self) -> f64 {
+    pub fn torque(&self) -> f64 {
         self.torque
     }
 
     /// The wheel's sinkage, in.
-    #[cfg_attr(not(feature = "charts"), allow(dead_code, reason = "read by charts"))]
-    pub(crate) fn rut_depth(&self) -> f64 {
+    pub fn rut_depth(&self) -> f64 {
         self.sinkage
     }
 }
@@ -1214,21 +1181,37 @@ impl WongReeceRows {
 /// A warning about a model's validity for one vehicle, with its numbers in the internal
 /// system: [`Warning::render`] words it in a report's unit system.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum Warning {
+pub enum Warning {
     /// Bekker's rigid wheel sinks more than D/4 (in).
-    DeepRigidWheel { sinkage: f64, quarter_diameter: f64 },
+    DeepRigidWheel {
+        /// The rigid wheel's sinkage, in.
+        sinkage: f64,
+        /// A quarter of its diameter, in.
+        quarter_diameter: f64,
+    },
     /// The print's ground pressure exceeds Terzaghi's bearing capacity (psi).
-    BearingFailure { pressure: f64, capacity: f64 },
+    BearingFailure {
+        /// The print's ground pressure, psi.
+        pressure: f64,
+        /// Terzaghi's bearing capacity, psi.
+        capacity: f64,
+    },
     /// A wheeled MI beyond the fitted range of the spreadsheet's VCI formulas.
-    MobilityIndexBeyondFit { mobility_index: f64 },
+    MobilityIndexBeyondFit {
+        /// The vehicle's mobility index.
+        mobility_index: f64,
+    },
     /// Wong and Reece's wheels turn under torque but pull nothing (all wheels' DP, lb): no
     /// tractive efficiency.
-    NoTractiveEfficiency { drawbar_pull: f64 },
+    NoTractiveEfficiency {
+        /// The drawbar pull of all the wheels, lb.
+        drawbar_pull: f64,
+    },
 }
 
 impl Warning {
     /// The warning's text, its numbers in `system` with their units.
-    pub(crate) fn render(self, system: UnitSystem) -> String {
+    pub fn render(self, system: UnitSystem) -> String {
         let length = |v: f64| {
             format!(
                 "{} {}",
@@ -1277,17 +1260,16 @@ impl Warning {
 
 /// Which rows to compute.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum RowSet {
+pub enum RowSet {
     /// Every row, the iterative ones (gradeability, optimum slip) included.
     All,
     /// Every row with a closed form; the iterative rows are left out.
-    #[cfg_attr(not(feature = "sweep"), allow(dead_code, reason = "chosen by sweeps"))]
     ClosedForm,
 }
 
 /// A vehicle's closed-form stages at an operating point, filled once: its geometry, load and
 /// pulls (what [`vehicle_rows`] starts from, and a chart's point).
-pub(crate) fn closed_stages(
+pub fn closed_stages(
     context: &SoilContext,
     operating: &Operating,
     vehicle: &Vehicle,
@@ -1301,7 +1283,7 @@ pub(crate) fn closed_stages(
 
 /// Every row of one vehicle: the stages filled once and composed. It allocates nothing
 /// unless `warnings` is given and there is something to warn about.
-pub(crate) fn vehicle_rows(
+pub fn vehicle_rows(
     context: &SoilContext,
     operating: &Operating,
     vehicle: &Vehicle,

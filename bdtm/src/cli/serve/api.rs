@@ -7,12 +7,16 @@
 //! Errors are `{"error": MESSAGE, "field": PATH}` with the command line's message (without
 //! the file name a file would have) and the path of the field it is about.
 
+use bekker_charts::{ChartError, ChartKind, chart};
+use bekker_files::{
+    FileFormat, ScenarioError, convert_scenario, parse_scenario_and_uncertainty, scenario_toml,
+    scenario_tree,
+};
 use bekker_report::{
-    Catalogue, ChartError, ChartKind, FileFormat, ReportError, Risk, RiskError, RiskOptions,
-    Scenario, ScenarioError, Uncertainty, UnitSystem, VehicleProblem, chart, convert_scenario,
-    evaluate, parse_scenario_and_uncertainty, scenario_toml, scenario_tree,
+    Catalogue, ReportError, Scenario, Uncertainty, UnitSystem, VehicleProblem, evaluate,
 };
 use bekker_soil::SoilError;
+use bekker_study::{Risk, RiskError, RiskOptions};
 use bekker_vehicle::VehicleError;
 use serde_json::json;
 
@@ -179,7 +183,7 @@ fn get_route(get: Get, query: &Query) -> Reply {
         },
         Get::Soils => json_reply(&Catalogue),
         Get::Units => match query.units("system") {
-            Ok(system) => json_reply(&bekker_report::field_units(
+            Ok(system) => json_reply(&bekker_files::field_units(
                 system.unwrap_or(UnitSystem::Imperial),
             )),
             Err(reply) => reply,
@@ -570,7 +574,7 @@ mod tests {
         );
         assert_eq!((reply.status, reply.content_type), (200, JSON));
         let scenario =
-            bekker_report::parse_scenario(assets::DEFAULT_SCENARIO, FileFormat::Toml).unwrap();
+            bekker_files::parse_scenario(assets::DEFAULT_SCENARIO, FileFormat::Toml).unwrap();
         let report = evaluate(&scenario).unwrap();
         assert_eq!(reply.body, json_reply(&report).body);
         let table = post(

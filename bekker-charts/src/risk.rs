@@ -1,0 +1,221 @@
+//! The charts of a risk analysis: per vehicle a histogram of DP/W with the GO line and a bar
+//! chart of the Sobol indices; for a design grid, P(GO) against the first axis.
+
+use std::fmt::Write as _;
+
+use bekker_report::csv_field;
+use bekker_report::{UnitSystem, format_significant};
+use bekker_study::Axis;
+use bekker_study::{Grid, RiskReport};
+
+use super::{ChartError, ChartFile, LineChart, MAX_CHART_FILES, PALETTE_SIZE, Series};
+use super::{SeriesStyle, file_name, unique_stems};
+
+fn short(value: f64) -> String {
+    format_significant(value, 4)
+}
+
+/// Per vehicle: `risk-dpw-NAME` (the histogram of DP/W, the GO line at 0 and P(GO) in the
+/// legend) and, with Sobol indices, `risk-sobol-NAME` (first-order and total index of each
+/// input).
+pub fn risk_charts(report: &RiskReport) -> Result<Vec<ChartFile>, ChartError> {
+    if report.vehicles.len() * 2 > MAX_CHART_FILES {
+        return Err(ChartError::TooMany {
+            chart: "risk",
+            vehicles: report.vehicles.len(),
+            most: MAX_CHART_FILES / 2,
+            why: "two charts per vehicle",
+        });
+    }
+    let mut plain = Vec::new();
+    for v in &report.vehicles {
+        let Some(h) = &v.histogram else {
+            continue;
+        };
+        let total = v.evaluated.max(1) as f64;
+        let mut csv = String::from("vehicle,dp_per_weight_low,dp_per_weight_high,share\n");
+        let mut points = Vec::new();
+        for (k, &count) in h.counts.iter().enumerate() {
+            let low = h.low + h.width * k as f64;
+            let share = count as f64 / total;
+            let _ = writeln!(
+                csv,
+                "{},{low},{},{share}",
+                csv_field(&v.name),
+                low + h.width
+            );
+            points.push((low + h.width / 2.0, share));
+        }
+        let chart = LineChart {
+            title: format!(
+                "DP/W of '{}' over {} samples of the uncertain soil",
+                v.name, v.evaluated
+            ),
+            x_label: "DP/W (-)".to_owned(),
+            y_label: "share of the samples per bin (-)".to_owned(),
+            series: vec![Series {
+                name: format!(
+                    "P(GO) = {} (95 %: {} to {})",
+                    short(v.p_go),
+                    short(v.p_go_interval[0]),
+                    short(v.p_go_interval[1])
+                ),
+                points,
+                style: SeriesStyle::Bars(100),
+                colour: 0,
+            }],
+            vertical_marks: vec![(0.0, "GO line, DP = 0".to_owned())],
+            shade_below_zero: None,
+            y_floor: None,
+            x_names: Vec::new(),
+        };
+        let note = if h.outside.iter().sum::<u64>() > 0 {
+            format!(
+                "# {} samples below and {} above the bins (the 0.5 % tails) are not drawn\n",
+                h.outside[0], h.outside[1]
+            )
+        } else {
+            String::new()
+        };
+        plain.push((
+            format!("risk-dpw-{}", file_name(&v.name)),
+            chart,
+            note + &csv,
+        ));
+        if v.sobol.is_empty() {
+            continue;
+        }
+        let mut csv =
+            String::from("vehicle,input,first,first_low,first_high,total,total_low,total_high\n");
+        for (name, i) in &v.sobol {
+            let _ = writeln!(
+                csv,
+                "{},{},{},{},{},{},{},{}",
+                csv_field(&v.name),
+                csv_field(name),
+                i.first,
+                i.first_interval[0],
+                i.first_interval[1],
+                i.total,
+                i.total_interval[0],
+                i.total_interval[1]
+            );
+        }
+        let bars = |offset: f64, pick: fn(&bekker_study::SobolIndex) -> f64| {
+            v.sobol
+                .iter()
+                .enumerate()
+                .map(|(k, (_, i))| (k as f64 + 1.0 + offset, pick(i)))
+                .collect::<Vec<_>>()
+        };
+        let chart = LineChart {
+            title: format!("Sobol indices of DP/W for '{}': what drives P(GO)", v.name),
+            x_label: "uncertain input".to_owned(),
+            y_label: "share of the variance of DP/W (-)".to_owned(),
+            series: vec![
+                Series {
+                    name: "first order (the input alone)".to_owned(),
+                    points: bars(-0.2, |i| i.first),
+                    style: SeriesStyle::Bars(38),
+                    colour: 0,
+                },
+                Series {
+                    name: "total (with its interactions)".to_owned(),
+                    points: bars(0.2, |i| i.total),
+                    style: SeriesStyle::Bars(38),
+                    colour: 1,
+                },
+            ],
+            vertical_marks: Vec::new(),
+            shade_below_zero: None,
+            y_floor: None,
+            x_names: v.sobol.iter().map(|(name, _)| name.clone()).collect(),
+        };
+        plain.push((format!("risk-sobol-{}", file_name(&v.name)), chart, csv));
+    }
+    unique_stems(plain)
+        .into_iter()
+        .map(ChartFile::drawn)
+        .collect()
+}
+
+/// `risk-p-go`: P(GO) against the grid's first axis, one line per vehicle (and per value of
+/// the other axes, up to seven lines), with each point's 95 % interval in the CSV.
+pub fn risk_grid_chart(
+    grid: &Grid,
+    axes: &[Axis],
+    units: UnitSystem,
+) -> Result<ChartFile, ChartError> {
+    let first = axes.first().ok_or_else(|| ChartError::Draw {
+        title: "P(GO)".to_owned(),
+        reason: "no design axis".to_owned(),
+    })?;
+    let unit = first.path.unit(units);
+    // The lines: one per vehicle and combination of the other axes' values.
+    let mut lines: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+    let mut csv = String::new();
+    for (name, _) in grid.points.first().map_or(&[][..], |p| &p.at[..]) {
+        let _ = write!(csv, "{},", csv_field(name));
+    }
+    csv.push_str("vehicle,p_go,p_go_low,p_go_high\n");
+    for point in &grid.points {
+        let Ok(report) = &point.result else {
+            continue;
+        };
+        let x = point.at[0].1;
+        let rest: Vec<String> = point.at[1..]
+            .iter()
+            .map(|(name, v)| format!("{name} = {}", short(*v)))
+            .collect();
+        for v in &report.vehicles {
+            for (_, value) in &point.at {
+                let _ = write!(csv, "{value},");
+            }
+            let _ = writeln!(
+                csv,
+                "{},{},{},{}",
+                csv_field(&v.name),
+                v.p_go,
+                v.p_go_interval[0],
+                v.p_go_interval[1]
+            );
+            let label = if rest.is_empty() {
+                v.name.clone()
+            } else {
+                format!("{}, {}", v.name, rest.join(", "))
+            };
+            match lines.iter_mut().find(|(l, _)| *l == label) {
+                Some((_, points)) => points.push((x, v.p_go)),
+                None => lines.push((label, vec![(x, v.p_go)])),
+            }
+        }
+    }
+    if lines.len() > PALETTE_SIZE {
+        return Err(ChartError::TooMany {
+            chart: "risk-p-go",
+            vehicles: lines.len(),
+            most: PALETTE_SIZE,
+            why: "one line per vehicle and value of the other axes, each in its own colour",
+        });
+    }
+    let chart = LineChart {
+        title: format!("P(GO) against {}", first.name),
+        x_label: format!("{} ({unit})", first.name),
+        y_label: "P(GO), DP > 0 (-)".to_owned(),
+        series: lines
+            .into_iter()
+            .enumerate()
+            .map(|(k, (name, points))| Series {
+                name,
+                points,
+                style: SeriesStyle::Line,
+                colour: k,
+            })
+            .collect(),
+        vertical_marks: Vec::new(),
+        shade_below_zero: None,
+        y_floor: None,
+        x_names: Vec::new(),
+    };
+    ChartFile::drawn(("risk-p-go".to_owned(), chart, csv))
+}

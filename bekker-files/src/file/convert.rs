@@ -1,0 +1,402 @@
+//! A scenario file's tree between unit systems and syntaxes, for a front end that edits
+//! scenarios (the calculator page): its numbers converted from one unit system to the other,
+//! a catalogue soil's values written out, and the tree as TOML text.
+//!
+//! The conversions are those of [`Dimension`] and [`ModulusUnit`], the same that read a file;
+//! which key has which unit is stated once per table below, and a test reads every example
+//! in both systems to prove the table right (`tests/scenario_files.rs`).
+
+use bekker_soil::{CatalogueEntry, PAPER_K1, PAPER_K2};
+use serde_json::{Map, Value};
+
+use super::{FileFormat, ScenarioError, Table, Unit, unit_system};
+use bekker_report::inputs::{Quantity, SweepPath};
+use bekker_report::{Dimension, ModulusUnit, UnitSystem};
+
+type Result<T> = std::result::Result<T, ScenarioError>;
+
+/// How far a converted number may lie from the exact conversion, relative: a converted number
+/// is the shortest decimal that close, so that converting it back returns the number as it
+/// was written (2 psi is 13789.5145863 Pa, which is 2 psi again), while no measured input
+/// comes near this precision.
+pub const CONVERSION_TOLERANCE: f64 = 5e-12;
+
+const RATIO: Unit = Unit::Of(Dimension::Ratio);
+const LENGTH: Unit = Unit::Of(Dimension::Length);
+
+/// The unit of each number key of `[soil]`.
+const SOIL_UNITS: [(&str, Unit); 13] = [
+    ("cohesion", Unit::Of(Dimension::Pressure)),
+    ("friction_angle_deg", Unit::Of(Dimension::Angle)),
+    ("kc", Unit::Modulus(ModulusUnit::Kc)),
+    ("kphi", Unit::Modulus(ModulusUnit::Kphi)),
+    ("n", RATIO),
+    ("k1", Unit::Of(Dimension::InverseLength)),
+    ("k2", RATIO),
+    ("shear_modulus_k", LENGTH),
+    ("unit_weight", Unit::Of(Dimension::UnitWeight)),
+    ("cone_depth", LENGTH),
+    ("theta_m_a0", RATIO),
+    ("theta_m_a1", RATIO),
+    ("slip_sinkage_n1", RATIO),
+];
+
+/// The unit of each number key of `[operating]`.
+const OPERATING_UNITS: [(&str, Unit); 3] = [
+    ("slip", RATIO),
+    ("x", LENGTH),
+    ("slope_deg", Unit::Of(Dimension::Angle)),
+];
+
+/// The unit of each number key of a `[[vehicle]]` (a track's and a wheeled vehicle's).
+const VEHICLE_UNITS: [(&str, Unit); 9] = [
+    ("weight", Unit::Of(Dimension::Force)),
+    ("width", LENGTH),
+    ("length", LENGTH),
+    ("count", RATIO),
+    ("axles", RATIO),
+    ("grouser_height", LENGTH),
+    ("x", LENGTH),
+    ("diameter", LENGTH),
+    ("internal_resistance", RATIO),
+];
+
+/// The unit of each number key of a vehicle's `wes` table.
+const WES_UNITS: [(&str, Unit); 6] = [
+    ("bogies", RATIO),
+    ("shoe_area", Unit::Of(Dimension::Area)),
+    ("clearance", LENGTH),
+    ("horsepower", Unit::Of(Dimension::Power)),
+    ("radius", LENGTH),
+    ("deflection", RATIO),
+];
+
+/// The unit of every number key of a scenario file in `system`, by table: `{"soil":
+/// {"cohesion": "psi", "kc": "lb/in^(n+1)", …}, "operating": {…}, "vehicle": {…}, "wes":
+/// {…}}`, `-` for a pure number, for a front end to label its fields.
+///
+/// ```
+/// use bekker_files::field_units;
+/// use bekker_report::UnitSystem;
+/// let units = field_units(UnitSystem::Si);
+/// assert_eq!(units["vehicle"]["weight"], "N");
+/// assert_eq!(units["soil"]["kphi"], "N/m^(n+2)");
+/// ```
+pub fn field_units(system: UnitSystem) -> Value {
+    let table = |units: &[(&str, Unit)]| {
+        Value::Object(
+            units
+                .iter()
+                .map(|(key, unit)| {
+                    let label = match unit {
+                        Unit::Of(Dimension::Ratio) => "-",
+                        unit => unit.label(system),
+                    };
+                    ((*key).to_owned(), Value::from(label))
+                })
+                .collect(),
+        )
+    };
+    let mut out = Map::new();
+    out.insert("soil".to_owned(), table(&SOIL_UNITS));
+    out.insert("operating".to_owned(), table(&OPERATING_UNITS));
+    out.insert("vehicle".to_owned(), table(&VEHICLE_UNITS));
+    out.insert("wes".to_owned(), table(&WES_UNITS));
+    Value::Object(out)
+}
+
+/// The unit of an `[uncertainty]` entry's sd, low, mode and high: its input's.
+fn path_unit(path: &SweepPath) -> Unit {
+    match path.quantity() {
+        Quantity::Of(dimension) => Unit::Of(dimension),
+        Quantity::Modulus(modulus) => Unit::Modulus(modulus),
+    }
+}
+
+/// Reads the tree of a scenario file (TOML or JSON) without checking its keys or values: a
+/// front end that edits scenarios reads an uploaded file with it. Only the syntax is checked
+/// and that the file is a table.
+///
+/// ```
+/// use bekker_files::{FileFormat, scenario_tree};
+/// let tree = scenario_tree("units = \"si\"\n[soil]\nn = 0.9\n", FileFormat::Toml)?;
+/// assert_eq!(tree["soil"]["n"], 0.9);
+/// # Ok::<(), bekker_files::ScenarioError>(())
+/// ```
+pub fn scenario_tree(text: &str, format: FileFormat) -> Result<Value> {
+    let tree = super::read_tree(text, format)?;
+    Table::new("", &tree)?;
+    Ok(tree)
+}
+
+/// The scenario `tree` (a scenario file's tree, as [`scenario_tree`] reads it) in the unit
+/// system `to`: every number with a unit converted, each to the shortest decimal within
+/// [`CONVERSION_TOLERANCE`] of the exact value, and `units` set to `to`. With `expand_catalogue`, a `[soil]` that names a
+/// catalogue entry also gets the entry's values (and the paper's K1 and K2) for the keys it
+/// does not give, so that every field can be shown; the report is the same.
+///
+/// Keys the tree should not have and values of the wrong type are left as they are: reading
+/// the result reports them. kc and kφ need the soil's n (given, or the catalogue entry's); an
+/// uncertain kc or kφ is converted at the scenario's n.
+///
+/// ```
+/// use bekker_files::{FileFormat, convert_scenario, scenario_tree};
+/// use bekker_report::UnitSystem;
+/// let text = "units = \"imperial\"\n[soil]\nn = 1\nkphi = 3\n[operating]\nslip = 0.2\nx = 10\n";
+/// let tree = scenario_tree(text, FileFormat::Toml)?;
+/// let si = convert_scenario(&tree, UnitSystem::Si, false)?;
+/// assert_eq!(si["operating"]["x"], 0.254);
+/// // 3 lb/in^3 = 3 x 4.4482216152605 N / (0.0254 m)^3 = 814341.4125789 N/m^3, the shortest
+/// // decimal within 5e-12 of it: 814341.41258.
+/// assert_eq!(si["soil"]["kphi"], 814341.41258);
+/// let back = convert_scenario(&si, UnitSystem::Imperial, false)?;
+/// assert_eq!(back, tree);
+/// # Ok::<(), bekker_files::ScenarioError>(())
+/// ```
+pub fn convert_scenario(tree: &Value, to: UnitSystem, expand_catalogue: bool) -> Result<Value> {
+    let root = Table::new("", tree)?;
+    let from = unit_system(&root)?;
+    let mut out = root.map.clone();
+    out.insert("units".to_owned(), Value::from(to.as_str()));
+    let soil = root.optional_table("soil")?;
+    let entry = match &soil {
+        Some(soil) => match soil.string("catalogue")? {
+            Some(name) => {
+                Some(
+                    CatalogueEntry::find(name).ok_or_else(|| ScenarioError::OutOfRange {
+                        path: soil.path_of("catalogue"),
+                        value: format!("{name:?}"),
+                        allowed: "a soil of the catalogue (bdtm soils lists them)".to_owned(),
+                    })?,
+                )
+            }
+            None => None,
+        },
+        None => None,
+    };
+    // The soil's n, which kc and kφ are converted with.
+    let n = match &soil {
+        Some(soil) => soil.number("n")?.or(entry.map(|e| e.n)),
+        None => None,
+    };
+    let convert = |value: f64, unit: Unit, path: &str| -> Result<f64> {
+        let converted = match unit {
+            Unit::Of(d) => d.from_internal(d.to_internal(value, from), to),
+            Unit::Modulus(m) => {
+                let n = n.ok_or_else(|| ScenarioError::Missing {
+                    path: "soil.n".to_owned(),
+                    expected: format!(
+                        "a number: {path} is converted between unit systems with the soil's n"
+                    ),
+                })?;
+                m.from_internal(m.to_internal(value, n, from), n, to)
+            }
+        };
+        Ok(rounded(converted))
+    };
+    let table = |map: &Map<String, Value>, path: &str, units: &[(&str, Unit)]| {
+        let mut map = map.clone();
+        for (key, unit) in units {
+            if let Some(Value::Number(number)) = map.get(*key)
+                && let Some(value) = number.as_f64()
+                && !matches!(unit, Unit::Of(Dimension::Ratio))
+            {
+                let converted = convert(value, *unit, &format!("{path}.{key}"))?;
+                map.insert((*key).to_owned(), number_value(converted));
+            }
+        }
+        Ok::<_, ScenarioError>(map)
+    };
+    if let Some(soil) = &soil {
+        let mut map = table(soil.map, "soil", &SOIL_UNITS)?;
+        if expand_catalogue && let Some(entry) = entry {
+            let base = entry.params();
+            let internal = [
+                ("cohesion", Some(base.cohesion)),
+                ("friction_angle_deg", Some(base.friction_angle_deg)),
+                ("n", Some(base.n)),
+                ("kc", Some(base.kc)),
+                ("kphi", Some(base.kphi)),
+                ("k1", Some(PAPER_K1)),
+                ("k2", Some(PAPER_K2)),
+                ("shear_modulus_k", base.shear_modulus_k),
+            ];
+            for (key, value) in internal {
+                let Some(value) = value else { continue };
+                if map.contains_key(key) {
+                    continue;
+                }
+                let unit = SOIL_UNITS
+                    .iter()
+                    .find(|(k, _)| *k == key)
+                    .map_or(RATIO, |(_, unit)| *unit);
+                let shown = match unit {
+                    Unit::Of(d) => d.from_internal(value, to),
+                    Unit::Modulus(m) => m.from_internal(value, n.unwrap_or(base.n), to),
+                };
+                map.insert(key.to_owned(), number_value(rounded(shown)));
+            }
+        }
+        out.insert("soil".to_owned(), Value::Object(map));
+    }
+    if let Some(operating) = root.optional_table("operating")? {
+        let map = table(operating.map, "operating", &OPERATING_UNITS)?;
+        out.insert("operating".to_owned(), Value::Object(map));
+    }
+    if let Some(Value::Array(vehicles)) = root.map.get("vehicle") {
+        let mut list = Vec::with_capacity(vehicles.len());
+        for (i, vehicle) in vehicles.iter().enumerate() {
+            let Value::Object(map) = vehicle else {
+                list.push(vehicle.clone());
+                continue;
+            };
+            let path = format!("vehicle[{i}]");
+            let mut converted = table(map, &path, &VEHICLE_UNITS)?;
+            if let Some(Value::Object(wes)) = map.get("wes") {
+                let wes = table(wes, &format!("{path}.wes"), &WES_UNITS)?;
+                converted.insert("wes".to_owned(), Value::Object(wes));
+            }
+            list.push(Value::Object(converted));
+        }
+        out.insert("vehicle".to_owned(), Value::Array(list));
+    }
+    if let Some(Value::Object(uncertainty)) = root.map.get("uncertainty") {
+        let mut converted = uncertainty.clone();
+        for (key, entry) in uncertainty {
+            let (Ok(path), Value::Object(entry)) = (SweepPath::parse(key), entry) else {
+                continue;
+            };
+            let unit = path_unit(&path);
+            let mut entry = entry.clone();
+            for name in ["sd", "low", "mode", "high"] {
+                if let Some(Value::Number(number)) = entry.get(name)
+                    && let Some(value) = number.as_f64()
+                {
+                    let path = format!("uncertainty.\"{key}\".{name}");
+                    // A spread converts as a difference: without an offset, which no unit
+                    // here has.
+                    let converted = convert(value, unit, &path)?;
+                    entry.insert(name.to_owned(), number_value(converted));
+                }
+            }
+            converted.insert(key.clone(), Value::Object(entry));
+        }
+        out.insert("uncertainty".to_owned(), Value::Object(converted));
+    }
+    Ok(Value::Object(out))
+}
+
+/// The scenario `tree` as the text of a TOML scenario file: `units` first, then `[soil]`,
+/// `[operating]`, each `[[vehicle]]` and `[uncertainty]`; whole numbers are written without a
+/// fraction (`count = 2`), so that reading the text back gives the same tree.
+///
+/// ```
+/// use bekker_files::{FileFormat, scenario_toml, scenario_tree};
+/// let text = "units = \"si\"\n\n[soil]\nn = 1.1\n\n[[vehicle]]\nname = \"a\"\ncount = 2\n";
+/// let tree = scenario_tree(text, FileFormat::Toml)?;
+/// assert_eq!(scenario_toml(&tree)?, text);
+/// # Ok::<(), bekker_files::ScenarioError>(())
+/// ```
+pub fn scenario_toml(tree: &Value) -> Result<String> {
+    let root = Table::new("", tree)?;
+    let value = json_to_toml(&Value::Object(root.map.clone()), "")?;
+    toml::to_string(&value).map_err(|e| ScenarioError::Invalid {
+        path: "(file)".to_owned(),
+        message: format!("cannot be written as TOML: {e}"),
+    })
+}
+
+/// A JSON value as TOML: integers stay integers, `null` (which TOML lacks) is an error.
+fn json_to_toml(value: &Value, path: &str) -> Result<toml::Value> {
+    Ok(match value {
+        Value::Null => {
+            return Err(ScenarioError::Type {
+                path: if path.is_empty() {
+                    "(file)".to_owned()
+                } else {
+                    path.to_owned()
+                },
+                expected: "a number, string, boolean, array or table".to_owned(),
+                found: "null",
+            });
+        }
+        Value::Bool(b) => toml::Value::Boolean(*b),
+        Value::Number(n) => match (n.as_i64(), n.as_f64()) {
+            (Some(i), _) => toml::Value::Integer(i),
+            (None, Some(f)) => toml::Value::Float(f),
+            (None, None) => toml::Value::Float(f64::NAN),
+        },
+        Value::String(s) => toml::Value::String(s.clone()),
+        Value::Array(items) => toml::Value::Array(
+            items
+                .iter()
+                .enumerate()
+                .map(|(i, item)| json_to_toml(item, &format!("{path}[{i}]")))
+                .collect::<Result<_>>()?,
+        ),
+        Value::Object(map) => {
+            let mut table = toml::Table::new();
+            for (key, item) in map {
+                let child = if path.is_empty() {
+                    key.clone()
+                } else {
+                    format!("{path}.{key}")
+                };
+                table.insert(key.clone(), json_to_toml(item, &child)?);
+            }
+            toml::Value::Table(table)
+        }
+    })
+}
+
+/// The shortest decimal within [`CONVERSION_TOLERANCE`] of `value`, relative.
+fn rounded(value: f64) -> f64 {
+    if !value.is_finite() || value == 0.0 {
+        return value;
+    }
+    for digits in 1..17 {
+        let candidate: f64 = format!("{value:.prec$e}", prec = digits - 1)
+            .parse()
+            .unwrap_or(value);
+        if (candidate - value).abs() <= CONVERSION_TOLERANCE * value.abs() {
+            return candidate;
+        }
+    }
+    value
+}
+
+/// A number as the tree holds it: a whole number as an integer (as a file writes `x = 9`).
+fn number_value(value: f64) -> Value {
+    if value.fract() == 0.0 && value.abs() < 9.0e15 {
+        Value::from(value as i64)
+    } else {
+        serde_json::Number::from_f64(value).map_or(Value::Null, Value::Number)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// TOML's round trip keeps a tree's integers and floats apart.
+    #[test]
+    fn toml_text_reads_back_as_the_same_tree() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/every-key.toml");
+        let text = std::fs::read_to_string(path).unwrap();
+        let tree = scenario_tree(&text, FileFormat::Toml).unwrap();
+        let written = scenario_toml(&tree).unwrap();
+        assert_eq!(scenario_tree(&written, FileFormat::Toml).unwrap(), tree);
+    }
+
+    /// Rounding removes the last bits of a product and keeps a short number.
+    #[test]
+    fn rounding_keeps_what_was_written() {
+        assert_eq!(rounded(0.1 + 0.2), 0.3);
+        // 2 psi = 2 x 6894.757293168 Pa = 13789.514586336 Pa, shortest within 5e-12:
+        // 13789.5145863 (3.6e-8 away, the tolerance is 6.9e-8).
+        assert_eq!(rounded(2.0 * 6894.757293168), 13789.5145863);
+        assert_eq!(rounded(3.0), 3.0);
+        assert_eq!(rounded(-2.5e-7), -2.5e-7);
+        assert_eq!(number_value(2.0), Value::from(2));
+    }
+}
