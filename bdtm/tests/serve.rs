@@ -112,6 +112,7 @@ impl Drop for Server {
 fn terminate(child: &Child) {
     let _ = Command::new("kill")
         .args(["-TERM", &child.id().to_string()])
+        .stderr(Stdio::null())
         .status();
 }
 
@@ -727,4 +728,228 @@ fn the_transport_refuses_what_is_not_http_and_idle_connections_block_nothing() {
         assert_eq!(server.post_json("/api/evaluate", &golden()).status, 200);
     }
     drop(idle);
+}
+
+/// Connections that hold the server: `idle` that send nothing, and `slow` that each send a
+/// request's first byte and then one more a second from a thread of their own, until
+/// dropped. (Before whole-request deadlines, 64 such clients left every other request
+/// unanswered for as long as they dripped, and 194 idle ones delayed one by ~29 s.)
+struct Holders {
+    idle: Vec<std::net::TcpStream>,
+    stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
+    dripper: Option<std::thread::JoinHandle<Vec<String>>>,
+}
+
+impl Holders {
+    fn open(address: &str, idle: usize, slow: usize) -> Holders {
+        use std::io::Write as _;
+        let idle = (0..idle)
+            .map(|_| std::net::TcpStream::connect(address).unwrap())
+            .collect();
+        let mut slow: Vec<std::net::TcpStream> = (0..slow)
+            .map(|_| std::net::TcpStream::connect(address).unwrap())
+            .collect();
+        let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let flag = std::sync::Arc::clone(&stop);
+        let dripper = std::thread::spawn(move || {
+            let head =
+                b"GET /api/soils HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Slow: aaaaaaaaaaaaaaaaaaaa";
+            let mut at = 0;
+            while !flag.load(std::sync::atomic::Ordering::SeqCst) && at < head.len() {
+                for stream in &mut slow {
+                    let _ = stream.write_all(&head[at..at + 1]);
+                }
+                at += 1;
+                std::thread::sleep(std::time::Duration::from_millis(500));
+            }
+            // What each slow client was answered, if anything, once the dripping stopped.
+            slow.iter_mut()
+                .map(|stream| {
+                    use std::io::Read as _;
+                    let _ = stream.set_read_timeout(Some(std::time::Duration::from_secs(15)));
+                    let mut answer = String::new();
+                    let _ = stream.read_to_string(&mut answer);
+                    answer
+                })
+                .collect()
+        });
+        Holders {
+            idle,
+            stop,
+            dripper: Some(dripper),
+        }
+    }
+
+    /// Stops the dripping; the slow clients' answers.
+    fn finish(mut self) -> Vec<String> {
+        self.stop.store(true, std::sync::atomic::Ordering::SeqCst);
+        self.idle.clear();
+        self.dripper
+            .take()
+            .map(|d| d.join().unwrap())
+            .unwrap_or_default()
+    }
+}
+
+/// The server's rows of docs/errors.md: (status, field, message).
+fn documented() -> Vec<(u16, String, String)> {
+    let doc =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/errors.md"))
+            .unwrap();
+    let (_, server) = doc.split_once("## The calculator's server").unwrap();
+    server
+        .lines()
+        .filter_map(|line| {
+            let cells: Vec<&str> = line.split(" | ").collect();
+            let status = cells.first()?.trim_start_matches("| ").parse().ok()?;
+            let unquote = |cell: &str| cell.trim_matches('`').to_owned();
+            Some((status, unquote(cells[1]), unquote(cells[2])))
+        })
+        .collect()
+}
+
+/// A raw answer's status and its `{"error", "field"}` are one of docs/errors.md's rows.
+fn assert_documented(answer: &str) {
+    let (head, body) = answer.split_once("\r\n\r\n").unwrap_or((answer, ""));
+    let status: u16 = head
+        .split(' ')
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0);
+    let json: serde_json::Value =
+        serde_json::from_str(body).unwrap_or_else(|e| panic!("{e}: {answer}"));
+    let row = (
+        status,
+        json["field"].as_str().unwrap().to_owned(),
+        json["error"].as_str().unwrap().to_owned(),
+    );
+    assert!(
+        documented().contains(&row),
+        "{row:?} is not in docs/errors.md"
+    );
+}
+
+/// 64 slow clients and 300 idle connections at once: a normal request is still answered
+/// (an agent that gives up after 5 s would fail here before), a connection beyond 512 is
+/// answered 503 at once, and a slow client gets 408 once its request has taken 10 s,
+/// however it drips.
+#[test]
+fn slow_clients_and_idle_connections_stall_no_one() {
+    let server = Server::start(&[]);
+    let address = server.url.trim_start_matches("http://").to_owned();
+    let holders = Holders::open(&address, 300, 64);
+    std::thread::sleep(std::time::Duration::from_secs(1));
+    let patient = ureq::Agent::config_builder()
+        .http_status_as_error(false)
+        .timeout_global(Some(std::time::Duration::from_secs(5)))
+        .build();
+    let agent: ureq::Agent = patient.into();
+    for _ in 0..5 {
+        let response = agent
+            .get(format!("{}/api/soils", server.url))
+            .call()
+            .unwrap();
+        assert_eq!(response.status().as_u16(), 200);
+    }
+    // Keep dripping past the deadline: the dripper sends its 70-odd bytes over ~35 s, so the
+    // server's 10 s cut each slow client off first.
+    std::thread::sleep(std::time::Duration::from_secs(10));
+    let answers = holders.finish();
+    assert_eq!(answers.len(), 64);
+    for answer in &answers {
+        assert!(
+            answer.starts_with("HTTP/1.1 408 "),
+            "{}",
+            &answer[..answer.len().min(300)]
+        );
+        assert_documented(answer);
+    }
+}
+
+/// SIGTERM stops the server and it exits 0 while 300 idle and 64 slow clients hold
+/// connections (it once waited for a free thread and went on serving for 40 s and more).
+#[test]
+fn sigterm_stops_the_server_whatever_the_clients_do() {
+    let mut server = Server::start(&[]);
+    let address = server.url.trim_start_matches("http://").to_owned();
+    let holders = Holders::open(&address, 300, 64);
+    std::thread::sleep(std::time::Duration::from_secs(1));
+    terminate(&server.child);
+    // A liveness bound, not a timing: the server's own grace is half a second.
+    let mut status = None;
+    for _ in 0..50 {
+        status = server.child.try_wait().unwrap();
+        if status.is_some() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    let status = status.expect("the server still runs 5 s after SIGTERM");
+    assert!(status.success(), "{status:?}");
+    holders.finish();
+}
+
+/// The request head, strictly: two Content-Lengths that differ, or one with a sign, are 400
+/// (RFC 9112, section 6.3; the first value was used); `Expect: 100-continue` is answered
+/// `100 Continue` before the body is read (curl waited a second for it); another
+/// expectation is 417.
+#[test]
+fn content_lengths_are_strict_and_100_continue_is_answered() {
+    use std::io::{Read as _, Write as _};
+    let server = Server::start(&[]);
+    let address = server.url.trim_start_matches("http://").to_owned();
+    let host = format!("Host: {address}\r\n");
+    let raw = |bytes: &[u8]| {
+        let mut stream = std::net::TcpStream::connect(&address).unwrap();
+        stream
+            .set_read_timeout(Some(std::time::Duration::from_secs(5)))
+            .unwrap();
+        stream.write_all(bytes).unwrap();
+        let mut answer = String::new();
+        let _ = stream.read_to_string(&mut answer);
+        answer
+    };
+    for lengths in [
+        "Content-Length: 2\r\nContent-Length: 100\r\n",
+        "Content-Length: +2\r\n",
+        "Content-Length: 2, 2\r\n",
+    ] {
+        let request = format!(
+            "POST /api/evaluate HTTP/1.1\r\n{host}Content-Type: application/json\r\n{lengths}\r\n{{}}"
+        );
+        let answer = raw(request.as_bytes());
+        assert!(answer.starts_with("HTTP/1.1 400 "), "{lengths:?}: {answer}");
+        assert!(answer.contains("Content-Length"), "{answer}");
+        if !lengths.contains(", ") {
+            assert_documented(&answer);
+        }
+    }
+    let expect = format!(
+        "POST /api/evaluate HTTP/1.1\r\n{host}Content-Type: application/json\r\nExpect: teapot\r\nContent-Length: 2\r\n\r\n{{}}"
+    );
+    let teapot = raw(expect.as_bytes());
+    assert!(teapot.starts_with("HTTP/1.1 417 "), "{teapot}");
+    assert_documented(&teapot);
+    // The head alone; the body only once the server says to go on.
+    let body = golden().to_string();
+    let mut stream = std::net::TcpStream::connect(&address).unwrap();
+    stream
+        .set_read_timeout(Some(std::time::Duration::from_secs(5)))
+        .unwrap();
+    let head = format!(
+        "POST /api/evaluate HTTP/1.1\r\n{host}Content-Type: application/json\r\nExpect: 100-continue\r\nContent-Length: {}\r\n\r\n",
+        body.len()
+    );
+    stream.write_all(head.as_bytes()).unwrap();
+    let mut interim = [0_u8; 25];
+    stream.read_exact(&mut interim).unwrap();
+    assert_eq!(&interim, b"HTTP/1.1 100 Continue\r\n\r\n");
+    stream.write_all(body.as_bytes()).unwrap();
+    let mut answer = String::new();
+    stream.read_to_string(&mut answer).unwrap();
+    assert!(
+        answer.starts_with("HTTP/1.1 200 "),
+        "{}",
+        &answer[..answer.len().min(300)]
+    );
 }

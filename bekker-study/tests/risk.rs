@@ -79,6 +79,7 @@ fn with_only_phi_uncertain_p_go_is_the_closed_form() {
         seed: 7,
         sobol: false,
         target_width: None,
+        max_redraws: None,
     };
     let cases: [(&str, f64); 3] = [
         // Normal(20°, 3°) truncated to [0°, 90°) by redrawing: P = (Φ(90) − Φ(φ*)) /
@@ -142,6 +143,7 @@ fn an_additive_dpw_has_equal_first_and_total_indices_at_the_variance_shares() {
             seed: 3,
             sobol: true,
             target_width: None,
+            max_redraws: None,
         },
     );
     let v = &report.vehicles[0];
@@ -193,6 +195,7 @@ fn the_wilson_interval_covers_the_true_probability() {
                 seed,
                 sobol: false,
                 target_width: None,
+                max_redraws: None,
             };
             let [lo, hi] = risk.run(&options, None).unwrap().vehicles[0].p_go_interval;
             lo <= exact && exact <= hi
@@ -219,6 +222,7 @@ fn one_seed_gives_the_same_numbers_on_any_number_of_threads() {
         seed: 11,
         sobol: true,
         target_width: None,
+        max_redraws: None,
     };
     let pool = |threads| {
         rayon::ThreadPoolBuilder::new()
@@ -256,6 +260,7 @@ fn a_target_width_grows_the_samples_to_a_reproducible_run() {
         seed: 5,
         sobol: false,
         target_width: Some(0.01),
+        max_redraws: None,
     };
     let grown = run(0.0, 20.0, table, options);
     assert!(
@@ -514,5 +519,60 @@ fn a_pair_correlated_twice_or_at_one_is_refused() {
         one.correlations = vec![pair("soil.kc", "soil.kphi", rho)];
         let error = Risk::new(scenario.clone(), &one).unwrap_err();
         assert!(error.to_string().contains("(-1, 1)"), "{error}");
+    }
+}
+
+/// A bound on the redraws bounds a run's work and is decided by the seed alone. Cohesion
+/// normal around 0.2 psi with sd 0.4 psi lies below 0 (outside its range) with probability
+/// Φ(−0.5) = 0.3085, so a sample needs 0.3085 / 0.6915 = 0.446 redraws on average (the
+/// geometric distribution's mean), about 8,900 for 20,000 samples without Sobol indices.
+#[test]
+fn a_bound_on_the_redraws_stops_a_run_that_would_exceed_it() {
+    let (scenario, uncertainty) = scenario(
+        0.2,
+        30.0,
+        "\"soil.cohesion\" = { dist = \"normal\", sd = 0.4 }",
+    );
+    let risk = Risk::new(scenario, &uncertainty).unwrap();
+    let options = RiskOptions {
+        samples: 20_000,
+        seed: 5,
+        sobol: false,
+        target_width: None,
+        max_redraws: None,
+    };
+    let mut free = risk.run(&options, None).unwrap();
+    let mean = free.redrawn as f64 / 20_000.0;
+    assert!((mean - 0.446).abs() < 0.03, "{mean} redraws a sample");
+    // Twice the expected redraws: no chunk of 128 samples exceeds its share (the share's
+    // sd is ~0.07 a sample), and the report is the unbounded run's.
+    let pool = |threads| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+    };
+    let roomy = RiskOptions {
+        max_redraws: Some(free.redrawn * 2),
+        ..options
+    };
+    let mut bounded = risk.run(&roomy, Some(&pool(2))).unwrap();
+    (free.seconds, bounded.seconds) = (0.0, 0.0);
+    assert_eq!(bounded, free);
+    // A tenth of them: refused, on one thread and on two, naming the input and the bound.
+    let tight = RiskOptions {
+        max_redraws: Some(free.redrawn / 10),
+        ..options
+    };
+    for threads in [1, 2] {
+        let error = risk
+            .run(&tight, Some(&pool(threads)))
+            .unwrap_err()
+            .to_string();
+        assert!(error.contains("soil.cohesion"), "{error}");
+        assert!(
+            error.contains(&format!("exceed {}", free.redrawn / 10)),
+            "{error}"
+        );
     }
 }

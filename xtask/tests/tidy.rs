@@ -359,6 +359,7 @@ fn the_crate_graph_is_the_layering() {
                 "clap",
                 "ctrlc",
                 "httparse",
+                "percent-encoding",
                 "rayon",
                 "serde",
                 "serde_json",

@@ -35,6 +35,7 @@ pub(crate) fn risk(args: &RiskArgs) -> Result<(String, Option<PathBuf>), Failure
         seed: args.seed,
         sobol: !args.no_sobol,
         target_width: args.target_ci,
+        max_redraws: None,
     };
     let axes = args
         .vary

@@ -3,6 +3,11 @@
 //! API of `serve/api.rs`, one thread a connection and one request a connection, until Ctrl-C
 //! or SIGTERM.
 //!
+//! A slow or idle client holds its own thread only: the accept loop never waits, a request
+//! has [`DEADLINE`] from its connection to its last byte (head and body, however slowly it
+//! drips), up to [`MAX_CONNECTIONS`] are read at once and a connection beyond them is
+//! answered 503 at once, and a stop ends the server within a second whatever the clients do.
+//!
 //! The transport is the standard library's `TcpListener` with `httparse` reading the request
 //! head. It replaced tiny_http, whose thread pool can queue a new connection's task behind a
 //! lost wake-up while its threads wait on idle connections (Chromium opens spare ones): a
@@ -13,7 +18,7 @@ use std::net::{Shutdown, TcpListener, TcpStream};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use super::args::ServeArgs;
 use super::output::Failure;
@@ -21,12 +26,17 @@ use super::output::Failure;
 pub(crate) mod api;
 mod assets;
 
-/// The most connections answered at once; a further one waits for a free thread.
-const MAX_CONNECTIONS: usize = 64;
+/// The most connections read and answered at once, a thread each (its stack is reserved,
+/// not used: a thread reading a slow client costs ~20 KiB); a further one is answered 503.
+const MAX_CONNECTIONS: usize = 512;
 
-/// How long a connection may take to send its request (an idle spare connection of a
-/// browser is closed after this) and to take its answer.
-const TIMEOUT: Duration = Duration::from_secs(10);
+/// How long a connection may take to send its whole request, from the moment it is
+/// accepted (an idle spare connection of a browser is closed after this), and to take its
+/// answer.
+const DEADLINE: Duration = Duration::from_secs(10);
+
+/// How long a stop waits for the answers under way.
+const STOP_GRACE: Duration = Duration::from_millis(500);
 
 /// The largest request head (request line and headers), in bytes.
 const MAX_HEAD: usize = 64 << 10;
@@ -76,62 +86,77 @@ pub(crate) fn serve(args: &ServeArgs) -> Result<(String, Option<PathBuf>), Failu
     if args.open {
         open_browser(&url);
     }
+    let site = Arc::new(api::Site::new(&args.host, local.port()));
     let active = Arc::new((Mutex::new(0_usize), Condvar::new()));
     for stream in listener.incoming() {
         if stopping.load(Ordering::SeqCst) {
             break;
         }
         let Ok(stream) = stream else { continue };
-        // Wait for a free thread when MAX_CONNECTIONS are being answered.
-        {
-            let (count, freed) = &*active;
-            let Ok(mut count) = count.lock() else { break };
-            while *count >= MAX_CONNECTIONS {
-                count = match freed.wait(count) {
-                    Ok(count) => count,
-                    Err(_) => return Err(Failure::Io("a connection thread failed".to_owned())),
-                };
-            }
-            *count += 1;
+        let admitted = active.0.lock().is_ok_and(|mut count| {
+            let free = *count < MAX_CONNECTIONS;
+            *count += usize::from(free);
+            free
+        });
+        if !admitted {
+            busy(stream);
+            continue;
         }
-        let shared = Arc::clone(&active);
+        let (shared, site) = (Arc::clone(&active), Arc::clone(&site));
         let spawned = std::thread::Builder::new().spawn(move || {
-            connection(stream);
+            connection(stream, &site);
             let (count, freed) = &*shared;
             if let Ok(mut count) = count.lock() {
                 *count -= 1;
                 freed.notify_all();
             }
         });
-        if spawned.is_err() {
-            let (count, _) = &*active;
-            if let Ok(mut count) = count.lock() {
-                *count -= 1;
-            }
+        if spawned.is_err()
+            && let Ok(mut count) = active.0.lock()
+        {
+            *count -= 1;
         }
     }
-    // Let the answers under way finish (each is bounded by the timeouts).
+    // Let the answers under way finish, for a moment: a stop is prompt whatever the clients
+    // do, and the threads still reading end with the process.
     let (count, freed) = &*active;
     if let Ok(count) = count.lock() {
-        let _ = freed.wait_timeout_while(count, 2 * TIMEOUT, |n| *n > 0);
+        let _ = freed.wait_timeout_while(count, STOP_GRACE, |n| *n > 0);
     }
     Ok(("bdtm serve: stopped\n".to_owned(), None))
 }
 
+/// Answers a connection beyond [`MAX_CONNECTIONS`] with 503 and closes it, without reading
+/// it (the accept loop must not wait on a client).
+fn busy(mut stream: TcpStream) {
+    let _ = stream.set_nonblocking(true);
+    let reply = api::Reply::error(
+        503,
+        &format!("the calculator is answering {MAX_CONNECTIONS} connections: try again"),
+        "(request)",
+    );
+    let _ = write_reply(&mut stream, &reply, false);
+}
+
 /// Reads one request from `stream`, answers it and closes the connection.
-fn connection(mut stream: TcpStream) {
-    let _ = stream.set_read_timeout(Some(TIMEOUT));
-    let _ = stream.set_write_timeout(Some(TIMEOUT));
+fn connection(mut stream: TcpStream, site: &api::Site) {
+    let deadline = Instant::now() + DEADLINE;
+    let _ = stream.set_write_timeout(Some(DEADLINE));
     let _ = stream.set_nodelay(true);
-    let (reply, head) = match read_request(&mut stream) {
+    let (reply, head) = match read_request(&mut stream, deadline) {
         Ok(Some((request, body))) => {
             let reply = std::panic::catch_unwind(|| {
-                api::handle(&api::Request {
-                    method: &request.method,
-                    url: &request.url,
-                    content_type: request.content_type.as_deref(),
-                    body: &body,
-                })
+                api::handle(
+                    site,
+                    &api::Request {
+                        method: &request.method,
+                        url: &request.url,
+                        host: request.host.as_deref(),
+                        origin: request.origin.as_deref(),
+                        content_type: request.content_type.as_deref(),
+                        body: &body,
+                    },
+                )
             })
             // A route that panicked would be a bug; the server answers 500 and goes on.
             .unwrap_or_else(|_| {
@@ -157,17 +182,59 @@ fn connection(mut stream: TcpStream) {
 struct Head {
     method: String,
     url: String,
+    host: Option<String>,
+    origin: Option<String>,
     content_type: Option<String>,
+    /// The body's length (Content-Length).
+    length: usize,
+    /// Whether the client waits for `100 Continue` before it sends the body.
+    expects_continue: bool,
 }
 
-/// The request on `stream`: `Ok(None)` when the client sent nothing (a spare connection), an
-/// error answer when the request is malformed or too large.
-fn read_request(stream: &mut TcpStream) -> Result<Option<(Head, Vec<u8>)>, api::Reply> {
+/// Reads into `chunk` before `deadline`: the read's timeout is what is left of it, so a
+/// client dripping a byte at a time cannot take longer than the deadline in all.
+fn read_before(
+    stream: &mut TcpStream,
+    chunk: &mut [u8],
+    deadline: Instant,
+) -> std::io::Result<usize> {
+    let left = deadline.saturating_duration_since(Instant::now());
+    if left.is_zero() {
+        return Err(std::io::ErrorKind::TimedOut.into());
+    }
+    stream.set_read_timeout(Some(left))?;
+    stream.read(chunk)
+}
+
+fn late() -> api::Reply {
+    api::Reply::error(
+        408,
+        &format!(
+            "the request did not arrive within {} s of the connection",
+            DEADLINE.as_secs()
+        ),
+        "(request)",
+    )
+}
+
+/// The request on `stream`, whole before `deadline`: `Ok(None)` when the client sent
+/// nothing (a spare connection), an error answer when the request is malformed, too large
+/// or late.
+fn read_request(
+    stream: &mut TcpStream,
+    deadline: Instant,
+) -> Result<Option<(Head, Vec<u8>)>, api::Reply> {
     let mut buffer = Vec::with_capacity(8 << 10);
     let mut chunk = [0_u8; 8 << 10];
-    let (head, length, start) = loop {
-        let read = match stream.read(&mut chunk) {
+    let (head, start) = loop {
+        let read = match read_before(stream, &mut chunk, deadline) {
             Ok(0) | Err(_) if buffer.is_empty() => return Ok(None),
+            Err(e)
+                if e.kind() == std::io::ErrorKind::TimedOut
+                    || e.kind() == std::io::ErrorKind::WouldBlock =>
+            {
+                return Err(late());
+            }
             Ok(0) | Err(_) => {
                 return Err(api::Reply::error(
                     400,
@@ -178,75 +245,135 @@ fn read_request(stream: &mut TcpStream) -> Result<Option<(Head, Vec<u8>)>, api::
             Ok(n) => n,
         };
         buffer.extend_from_slice(&chunk[..read]);
-        let mut headers = [httparse::EMPTY_HEADER; 64];
-        let mut request = httparse::Request::new(&mut headers);
-        match request.parse(&buffer) {
-            Ok(httparse::Status::Complete(start)) if start <= MAX_HEAD => {
-                let header = |name: &str| {
-                    request
-                        .headers
-                        .iter()
-                        .find(|h| h.name.eq_ignore_ascii_case(name))
-                        .map(|h| String::from_utf8_lossy(h.value).into_owned())
-                };
-                if header("Transfer-Encoding").is_some() {
-                    return Err(api::Reply::error(
-                        411,
-                        "send the body with a Content-Length, not chunked",
-                        "(request)",
-                    ));
-                }
-                let length = match header("Content-Length") {
-                    None => 0,
-                    Some(text) => text.trim().parse::<usize>().map_err(|_| {
-                        api::Reply::error(
-                            400,
-                            &format!("Content-Length = {text:?} is not a number of bytes"),
-                            "(request)",
-                        )
-                    })?,
-                };
-                let head = Head {
-                    method: request.method.unwrap_or("GET").to_owned(),
-                    url: request.path.unwrap_or("/").to_owned(),
-                    content_type: header("Content-Type"),
-                };
-                break (head, length, start);
-            }
-            Ok(httparse::Status::Partial) if buffer.len() <= MAX_HEAD => {}
-            Ok(_) => {
+        if let Some(parsed) = parse_head(&buffer)? {
+            break parsed;
+        }
+    };
+    if head.length > api::MAX_BODY {
+        return Err(too_large());
+    }
+    let mut body = buffer.split_off(start);
+    body.truncate(head.length);
+    if body.len() < head.length && head.expects_continue {
+        // The client waits for this before it sends the body (curl does, for a second).
+        let _ = stream.write_all(b"HTTP/1.1 100 Continue\r\n\r\n");
+    }
+    while body.len() < head.length {
+        let want = (head.length - body.len()).min(chunk.len());
+        match read_before(stream, &mut chunk[..want], deadline) {
+            Ok(0) => {
                 return Err(api::Reply::error(
-                    431,
-                    &format!(
-                        "the request's headers are larger than {} KiB",
-                        MAX_HEAD >> 10
-                    ),
-                    "(request)",
+                    400,
+                    "the body ended before its Content-Length",
+                    "(body)",
                 ));
+            }
+            Ok(n) => body.extend_from_slice(&chunk[..n]),
+            Err(e)
+                if e.kind() == std::io::ErrorKind::TimedOut
+                    || e.kind() == std::io::ErrorKind::WouldBlock =>
+            {
+                return Err(late());
             }
             Err(e) => {
                 return Err(api::Reply::error(
                     400,
-                    &format!("not an HTTP request: {e}"),
-                    "(request)",
+                    &format!("cannot read the body: {e}"),
+                    "(body)",
                 ));
             }
         }
-    };
-    if length > api::MAX_BODY {
-        return Err(too_large());
-    }
-    let mut body = buffer.split_off(start);
-    body.truncate(length);
-    if body.len() < length {
-        let missing = length - body.len();
-        let before = body.len();
-        body.resize(length, 0);
-        stream
-            .read_exact(&mut body[before..before + missing])
-            .map_err(|e| api::Reply::error(400, &format!("cannot read the body: {e}"), "(body)"))?;
     }
     Ok(Some((head, body)))
+}
+
+/// The head of the request in `buffer` and where its body starts, `None` while it is
+/// incomplete, or the answer to a malformed or too large one.
+fn parse_head(buffer: &[u8]) -> Result<Option<(Head, usize)>, api::Reply> {
+    let mut headers = [httparse::EMPTY_HEADER; 64];
+    let mut request = httparse::Request::new(&mut headers);
+    let start = match request.parse(buffer) {
+        Ok(httparse::Status::Complete(start)) if start <= MAX_HEAD => start,
+        Ok(httparse::Status::Partial) if buffer.len() <= MAX_HEAD => return Ok(None),
+        Ok(_) => {
+            return Err(api::Reply::error(
+                431,
+                &format!(
+                    "the request's headers are larger than {} KiB",
+                    MAX_HEAD >> 10
+                ),
+                "(request)",
+            ));
+        }
+        Err(e) => {
+            return Err(api::Reply::error(
+                400,
+                &format!("not an HTTP request: {e}"),
+                "(request)",
+            ));
+        }
+    };
+    let values = |name: &str| -> Vec<String> {
+        request
+            .headers
+            .iter()
+            .filter(|h| h.name.eq_ignore_ascii_case(name))
+            .map(|h| String::from_utf8_lossy(h.value).trim().to_owned())
+            .collect()
+    };
+    let one = |name: &str| values(name).into_iter().next();
+    if one("Transfer-Encoding").is_some() {
+        return Err(api::Reply::error(
+            411,
+            "send the body with a Content-Length, not chunked",
+            "(request)",
+        ));
+    }
+    let expects_continue = match one("Expect") {
+        None => false,
+        Some(value) if value.eq_ignore_ascii_case("100-continue") => true,
+        Some(value) => {
+            return Err(api::Reply::error(
+                417,
+                &format!("Expect: {value:?} is not supported: only 100-continue"),
+                "(request)",
+            ));
+        }
+    };
+    let head = Head {
+        method: request.method.unwrap_or("GET").to_owned(),
+        url: request.path.unwrap_or("/").to_owned(),
+        host: one("Host"),
+        origin: one("Origin"),
+        content_type: one("Content-Type"),
+        length: content_length(&values("Content-Length"))?,
+        expects_continue,
+    };
+    Ok(Some((head, start)))
+}
+
+/// The body's length from the request's Content-Length headers: digits only (RFC 9112,
+/// section 6.3: no sign, no list), and every one the same where several are sent.
+fn content_length(values: &[String]) -> Result<usize, api::Reply> {
+    let Some(first) = values.first() else {
+        return Ok(0);
+    };
+    if let Some(other) = values.iter().find(|v| *v != first) {
+        return Err(api::Reply::error(
+            400,
+            &format!("the request gives two Content-Lengths, {first:?} and {other:?}"),
+            "(request)",
+        ));
+    }
+    if first.is_empty() || !first.bytes().all(|b| b.is_ascii_digit()) {
+        return Err(api::Reply::error(
+            400,
+            &format!("Content-Length = {first:?} is not a number of bytes"),
+            "(request)",
+        ));
+    }
+    // More digits than a usize holds is far more than MAX_BODY.
+    Ok(first.parse::<usize>().unwrap_or(usize::MAX))
 }
 
 fn too_large() -> api::Reply {
@@ -266,10 +393,15 @@ fn write_reply(stream: &mut TcpStream, reply: &api::Reply, head: bool) -> std::i
         200 => "OK",
         400 => "Bad Request",
         404 => "Not Found",
+        403 => "Forbidden",
         405 => "Method Not Allowed",
+        408 => "Request Timeout",
         411 => "Length Required",
         413 => "Content Too Large",
+        415 => "Unsupported Media Type",
+        417 => "Expectation Failed",
         431 => "Request Header Fields Too Large",
+        503 => "Service Unavailable",
         _ => "Internal Server Error",
     };
     let mut text = format!(

@@ -19,7 +19,7 @@ use bekker_soil::SoilParams;
 use bekker_vehicle::Vehicle;
 use bekker_wes::ConeTerms;
 
-use super::sample::{Chunk, Joint, Streams};
+use super::sample::{Chunk, Joint, Refusal, Streams};
 use super::{Outcome, Risk, Tally};
 use bekker_report::inputs::{SoilField, SoilFields, SweepPath};
 use bekker_report::stages::{Acceptance, Kinematics, VehicleTerms, lanes_suffice, load_lanes};
@@ -245,28 +245,29 @@ impl Lanes {
     /// Draws, evaluates and tallies `size` samples from the run's sample `first` on into
     /// `tallies` (one a vehicle), in chunks of [`CHUNK`], drawn from `streams` as the
     /// per-sample evaluation draws them (`Joint::draw_chunk`), so the two give the same
-    /// numbers. Returns the draws redrawn, or
-    /// None when one sample found no draw inside the allowed ranges.
+    /// numbers. Returns the draws redrawn, or why the draws stopped (`share`: the redraws
+    /// allowed a sample, as `Joint::draw_chunk` takes it).
     pub(super) fn run(
         &mut self,
         joint: &Joint,
         (streams, first): (&Streams, u64),
-        size: usize,
+        (size, share): (usize, Option<f64>),
         tallies: &mut [Tally],
-    ) -> Option<u64> {
+    ) -> Result<u64, Refusal> {
         let mut redrawn = 0;
         let mut done = 0;
         while done < size {
             let samples = CHUNK.min(size - done);
             let at = first + done as u64;
-            redrawn += joint.draw_chunk(streams, at, samples, self.sobol, &mut self.drawn)?;
+            let sobol = (self.sobol, share);
+            redrawn += joint.draw_chunk(streams, (at, samples), sobol, &mut self.drawn)?;
             self.lay_out(joint, samples);
             for (v, tally) in tallies.iter_mut().enumerate() {
                 self.tally(v, samples, tally);
             }
             done += samples;
         }
-        Some(redrawn)
+        Ok(redrawn)
     }
 
     /// The chunk's points as lanes: their values, their soils, which the model takes, and

@@ -42,7 +42,7 @@ mod render;
 mod sample;
 mod stats;
 
-use sample::{Joint, Marginal};
+use sample::{Joint, Marginal, Refusal};
 use stats::SobolSums;
 
 /// Why a risk analysis could not be set up or run. Each names the `[uncertainty]` entry or
@@ -87,6 +87,17 @@ pub enum RiskError {
     Support {
         /// How many draws were tried.
         tries: u32,
+        /// The inputs, named.
+        inputs: String,
+    },
+    /// The run would redraw more than [`RiskOptions::max_redraws`] draws (a bound on its
+    /// work, checked per chunk of 128 samples against the chunk's share).
+    #[error(
+        "the distributions of {inputs} leave their allowed ranges so often together that the draws redrawn would exceed {most}, the most this run allows; narrow them, or ask for fewer samples"
+    )]
+    Redraws {
+        /// The bound on the run's redraws.
+        most: u64,
         /// The inputs, named.
         inputs: String,
     },
@@ -136,6 +147,11 @@ pub struct RiskOptions {
     /// When given, the samples grow until every P(GO) interval is narrower than this (in
     /// (0, 1)), up to [`RiskOptions::MAX_SAMPLES`].
     pub target_width: Option<f64>,
+    /// When given, the most draws the run may redraw (outside an allowed range), so that its
+    /// work is bounded whatever the distributions: each chunk of 128 samples may redraw its
+    /// share (this × its samples / the run's samples), and a run that would redraw more
+    /// stops with [`RiskError::Redraws`]. None: only a sample's own bound of 10,000 tries.
+    pub max_redraws: Option<u64>,
 }
 
 impl RiskOptions {
@@ -154,6 +170,7 @@ impl RiskOptions {
             seed: 1,
             sobol: true,
             target_width: None,
+            max_redraws: None,
         }
     }
 
@@ -832,27 +849,37 @@ impl Risk {
                 ..Tally::new(d)
             })
             .collect();
+        let share = options
+            .max_redraws
+            .map(|most| most as f64 / options.samples as f64);
+        let at = (&streams, range.start);
         let redrawn = match lanes {
-            Some(lanes) => lanes.run(&self.joint, (&streams, range.start), size, &mut tallies),
-            None => self.run_samples((&streams, range.start), size, options.sobol, &mut tallies),
+            Some(lanes) => lanes.run(&self.joint, at, (size, share), &mut tallies),
+            None => self.run_samples(at, (size, share), options.sobol, &mut tallies),
         };
-        let redrawn = redrawn.ok_or_else(|| RiskError::Support {
-            tries: sample::MAX_REDRAWS,
-            inputs: self.names.join(", "),
+        let redrawn = redrawn.map_err(|refusal| match refusal {
+            Refusal::Support => RiskError::Support {
+                tries: sample::MAX_REDRAWS,
+                inputs: self.names.join(", "),
+            },
+            Refusal::Budget => RiskError::Redraws {
+                most: options.max_redraws.unwrap_or(0),
+                inputs: self.names.join(", "),
+            },
         })?;
         Ok(BlockResult { tallies, redrawn })
     }
 
     /// `size` samples from the run's sample `first` on, one at a time through the stages,
     /// into `tallies`, drawn from `streams` in chunks as the lanes draw them; the draws
-    /// redrawn, or None when a sample found no draw inside the allowed ranges.
+    /// redrawn, or why the draws stopped.
     fn run_samples(
         &self,
         (streams, first): (&sample::Streams, u64),
-        size: usize,
+        (size, share): (usize, Option<f64>),
         sobol: bool,
         tallies: &mut [Tally],
-    ) -> Option<u64> {
+    ) -> Result<u64, Refusal> {
         let d = self.joint.dimension();
         let mut evaluator = Evaluator::new(self);
         let mut chunk = sample::Chunk::default();
@@ -864,7 +891,7 @@ impl Risk {
             let at = first + done as u64;
             redrawn += self
                 .joint
-                .draw_chunk(streams, at, samples, sobol, &mut chunk)?;
+                .draw_chunk(streams, (at, samples), (sobol, share), &mut chunk)?;
             for s in 0..samples {
                 let at = s * d..(s + 1) * d;
                 let a = [&chunk.latent[0][at.clone()], &chunk.values[0][at.clone()]];
@@ -873,7 +900,7 @@ impl Risk {
             }
             done += samples;
         }
-        Some(redrawn)
+        Ok(redrawn)
     }
 
     /// Evaluates and tallies one sample: A's latent scores and values, and with Sobol

@@ -151,6 +151,15 @@ fn triangular(low: f64, mode: f64, high: f64, u: f64) -> f64 {
 /// inputs could still do it).
 pub(crate) const MAX_REDRAWS: u32 = 10_000;
 
+/// Why a chunk's draws stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Refusal {
+    /// A sample found no draw inside the allowed ranges in [`MAX_REDRAWS`] tries.
+    Support,
+    /// The chunk's redraws would exceed its share of the run's bound.
+    Budget,
+}
+
 /// The uncertain inputs' joint distribution.
 #[derive(Debug, Clone)]
 pub(crate) struct Joint {
@@ -303,16 +312,18 @@ impl Joint {
     /// (a lognormal input's exponentials one batch), then, where one lies outside an allowed
     /// range, its stream
     /// replayed past those first draws and drawn again. So a sample's draws do not depend on
-    /// how the run is cut into blocks, chunks or threads. The draws refused, or `None` when a
-    /// sample finds none inside in [`MAX_REDRAWS`] tries.
+    /// how the run is cut into blocks, chunks or threads. The draws refused, or why the
+    /// chunk stopped: a sample found none inside in [`MAX_REDRAWS`] tries, or the chunk's
+    /// redraws would exceed `share` per sample (a run's bound on its work; chunks start at
+    /// multiples of 128 samples whatever the threads, so whether a run stops does not depend
+    /// on them).
     pub(crate) fn draw_chunk(
         &self,
         streams: &Streams,
-        first: u64,
-        samples: usize,
-        sobol: bool,
+        (first, samples): (u64, usize),
+        (sobol, share): (bool, Option<f64>),
         drawn: &mut Chunk,
-    ) -> Option<u64> {
+    ) -> Result<u64, Refusal> {
         let d = self.dimension();
         let sets = if sobol { 2 } else { 1 };
         let Chunk {
@@ -338,6 +349,8 @@ impl Joint {
                 range.mark(values.iter().skip(j).step_by(d), inside);
             }
         }
+        // The redraws this chunk may make: its share of the run's bound, and a sample's own.
+        let allowed = share.map_or(u64::MAX, |share| (share * samples as f64).ceil() as u64);
         let mut redrawn = 0;
         for s in (0..samples).filter(|&s| !inside[s]) {
             let at = s * d..(s + 1) * d;
@@ -357,12 +370,19 @@ impl Joint {
             }
             for (latent, values) in latent.iter_mut().zip(values.iter_mut()).take(sets) {
                 if !inside(values) {
+                    let left = allowed.saturating_sub(redrawn + 1);
+                    let tries = u32::try_from(left)
+                        .map_or(MAX_REDRAWS - 1, |left| left.min(MAX_REDRAWS - 1));
                     let (latent, values) = (&mut latent[at.clone()], &mut values[at.clone()]);
-                    redrawn += 1 + self.draw(&mut rng, latent, values, MAX_REDRAWS - 1)?;
+                    match self.draw(&mut rng, latent, values, tries) {
+                        Some(refused) => redrawn += 1 + refused,
+                        None if tries < MAX_REDRAWS - 1 => return Err(Refusal::Budget),
+                        None => return Err(Refusal::Support),
+                    }
                 }
             }
         }
-        Some(redrawn)
+        Ok(redrawn)
     }
 
     /// The values of a chunk's latent scores (d a sample) into `values`: the correlated
@@ -632,7 +652,12 @@ mod tests {
             for first in (0..300).step_by(chunk) {
                 let samples = chunk.min(300 - first);
                 redrawn += joint
-                    .draw_chunk(&streams, start + first as u64, samples, sobol, &mut part)
+                    .draw_chunk(
+                        &streams,
+                        (start + first as u64, samples),
+                        (sobol, None),
+                        &mut part,
+                    )
                     .unwrap();
                 for (a, p) in all.latent.iter_mut().zip(&part.latent) {
                     a.extend_from_slice(p);

@@ -7,6 +7,8 @@
 //! Errors are `{"error": MESSAGE, "field": PATH}` with the command line's message (without
 //! the file name a file would have) and the path of the field it is about.
 
+use std::borrow::Cow;
+
 use bekker_charts::{ChartError, ChartKind, chart};
 use bekker_files::{
     FileFormat, ScenarioError, convert_scenario, parse_scenario_and_uncertainty, scenario_toml,
@@ -18,6 +20,7 @@ use bekker_report::{
 use bekker_soil::SoilError;
 use bekker_study::{Risk, RiskError, RiskOptions};
 use bekker_vehicle::VehicleError;
+
 use serde_json::json;
 
 use super::super::args::Peak;
@@ -38,6 +41,10 @@ pub(crate) const MAX_CHART_VEHICLES: usize = 16;
 /// The most evaluations (samples × vehicles × evaluations per sample) one `/api/risk`
 /// request may ask for: 20 ms or less of work on one core.
 pub(crate) const MAX_RISK_EVALUATIONS: u64 = 10_000;
+
+/// The most draws one `/api/risk` request may redraw (outside an allowed range): a redraw
+/// costs ~0.4 µs, so this bounds the draws' work at ~10 ms, whatever the distributions.
+pub(crate) const MAX_RISK_REDRAWS: u64 = 25_000;
 
 /// The samples `/api/risk` draws when the request does not say.
 pub(crate) const DEFAULT_RISK_SAMPLES: u64 = 2_000;
@@ -87,21 +94,104 @@ impl Reply {
 pub(crate) struct Request<'a> {
     /// `GET`, `POST`, …
     pub(crate) method: &'a str,
-    /// The path and query (`/api/chart/dpw-vs-k?index=1`).
+    /// The path and query (`/api/chart/dpw-vs-k?index=1`), as sent (percent-encoded).
     pub(crate) url: &'a str,
+    /// The Host header, if any.
+    pub(crate) host: Option<&'a str>,
+    /// The Origin header, if any (a browser sends it with every POST and every cross-origin
+    /// request).
+    pub(crate) origin: Option<&'a str>,
     /// The Content-Type header, if any.
     pub(crate) content_type: Option<&'a str>,
     /// The body.
     pub(crate) body: &'a [u8],
 }
 
-/// The answer to `request`.
-pub(crate) fn handle(request: &Request) -> Reply {
+/// The names the server answers to: `Host` values (`name:port`, lower case). A page of
+/// another site can make a browser send requests to the calculator (a form's blind POST),
+/// and a name of that site that resolves to this machine (DNS rebinding) can even read the
+/// answers: only a loopback name or the address the server was started on is answered, and
+/// a request whose Origin is not one of these is refused.
+#[derive(Debug, Clone)]
+pub(crate) struct Site {
+    hosts: Vec<String>,
+}
+
+impl Site {
+    /// The names of a server started on `host` (as given to `--host`) at `port`.
+    pub(crate) fn new(host: &str, port: u16) -> Site {
+        let bare = host.trim_start_matches('[').trim_end_matches(']');
+        let given = if bare.contains(':') {
+            format!("[{bare}]")
+        } else {
+            bare.to_owned()
+        };
+        let mut hosts: Vec<String> = ["localhost", "127.0.0.1", "[::1]", given.as_str()]
+            .iter()
+            .map(|name| format!("{}:{port}", name.to_ascii_lowercase()))
+            .collect();
+        if port == 80 {
+            let bare: Vec<String> = hosts
+                .iter()
+                .map(|h| h.trim_end_matches(":80").to_owned())
+                .collect();
+            hosts.extend(bare);
+        }
+        // The address started on is often one of the loopback names already.
+        let mut seen = Vec::new();
+        hosts.retain(|h| {
+            let new = !seen.contains(h);
+            seen.push(h.clone());
+            new
+        });
+        Site { hosts }
+    }
+
+    /// Refuses a request without a Host, for another name, or from another origin.
+    fn admits(&self, request: &Request) -> Result<(), Reply> {
+        let Some(host) = request.host else {
+            return Err(Reply::bad("the request has no Host header", "(request)"));
+        };
+        if !self.hosts.contains(&host.trim().to_ascii_lowercase()) {
+            return Err(Reply::error(
+                403,
+                &format!(
+                    "Host {host:?} is not this calculator's: it answers {} only",
+                    self.hosts.join(", ")
+                ),
+                "(request)",
+            ));
+        }
+        match request.origin {
+            Some(origin) if !self.is_own(origin) => Err(Reply::error(
+                403,
+                &format!(
+                    "requests from {origin:?} are refused: the calculator answers its own page only"
+                ),
+                "(request)",
+            )),
+            _ => Ok(()),
+        }
+    }
+
+    fn is_own(&self, origin: &str) -> bool {
+        origin
+            .strip_prefix("http://")
+            .is_some_and(|host| self.hosts.contains(&host.to_ascii_lowercase()))
+    }
+}
+
+/// The answer to `request`, made to `site`.
+pub(crate) fn handle(site: &Site, request: &Request) -> Reply {
+    if let Err(reply) = site.admits(request) {
+        return reply;
+    }
     let (path, query) = request.url.split_once('?').unwrap_or((request.url, ""));
-    let query = match Query::parse(query) {
-        Ok(query) => query,
-        Err(reply) => return reply,
+    let (path, query) = match (decoded(path, "path"), Query::parse(query)) {
+        (Ok(path), Ok(query)) => (path, query),
+        (Err(reply), _) | (_, Err(reply)) => return reply,
     };
+    let path = path.as_ref();
     let route = match path {
         "/" | "/index.html" => Route::Get(Get::Asset("index.html")),
         "/app.js" => Route::Get(Get::Asset("app.js")),
@@ -196,13 +286,31 @@ fn get_route(get: Get, query: &Query) -> Reply {
 }
 
 fn post_route(post: Post, query: &Query, request: &Request) -> Reply {
+    // A scenario is JSON or TOML and says which: a cross-site form can send text/plain or
+    // form data without the browser asking first, never these.
+    let media = request.content_type.map(|t| {
+        t.split(';')
+            .next()
+            .unwrap_or("")
+            .trim()
+            .to_ascii_lowercase()
+    });
+    let format = match media.as_deref() {
+        Some("application/json") => FileFormat::Json,
+        Some("application/toml") => FileFormat::Toml,
+        _ => {
+            return Reply::error(
+                415,
+                &format!(
+                    "Content-Type {:?} is not a scenario's: send application/json or application/toml",
+                    request.content_type.unwrap_or("")
+                ),
+                "(request)",
+            );
+        }
+    };
     let Ok(text) = std::str::from_utf8(request.body) else {
         return Reply::bad("the body is not UTF-8 text", "(body)");
-    };
-    // A TOML scenario says so in its Content-Type; anything else is read as JSON.
-    let format = match request.content_type {
-        Some(t) if t.to_ascii_lowercase().contains("toml") => FileFormat::Toml,
-        _ => FileFormat::Json,
     };
     let answer = match post {
         Post::Scenario => scenario_route(text, format, query),
@@ -336,10 +444,20 @@ fn risk_route(text: &str, format: FileFormat, query: &Query) -> Result<Reply, Re
     let inputs = uncertainty.inputs.len() as u64;
     let sobol = query.flag("sobol", true)?;
     let per_sample = vehicles * if sobol { inputs + 2 } else { 1 };
-    let most = (MAX_RISK_EVALUATIONS / per_sample.max(1)).max(10);
+    let most = MAX_RISK_EVALUATIONS / per_sample.max(1);
+    let per = if sobol { "(inputs + 2)" } else { "1" };
+    if most < RiskOptions::MIN_SAMPLES {
+        // Even the fewest samples a run takes would exceed the budget.
+        return Err(Reply::bad(
+            format!(
+                "{vehicles} vehicles x {per} = {per_sample} evaluations a sample: even {} samples exceed the {MAX_RISK_EVALUATIONS} evaluations the server makes a request; send fewer vehicles or uncertain inputs, or sobol=false (bdtm risk takes any number)",
+                RiskOptions::MIN_SAMPLES
+            ),
+            "(body)",
+        ));
+    }
     let why = format!(
-        " (the server evaluates at most {MAX_RISK_EVALUATIONS} rows a request: samples x vehicles x {} with these inputs; bdtm risk takes any number)",
-        if sobol { "(inputs + 2)" } else { "1" }
+        " (the server evaluates at most {MAX_RISK_EVALUATIONS} rows a request: samples x vehicles x {per} with these inputs; bdtm risk takes any number)"
     );
     let samples = query
         .number("samples", 10, most, &why)?
@@ -351,6 +469,7 @@ fn risk_route(text: &str, format: FileFormat, query: &Query) -> Result<Reply, Re
         seed,
         sobol,
         target_width: None,
+        max_redraws: Some(MAX_RISK_REDRAWS),
     };
     // On the global pool, which every request shares (no pool is built per request).
     let report = risk.run(&options, None).map_err(|e| risk_error(&e))?;
@@ -447,17 +566,31 @@ fn risk_error(error: &RiskError) -> Reply {
     Reply::bad(error, &field)
 }
 
-/// A URL's query: `name=value` pairs, each read at most once, the rest refused.
+/// The percent-decoded text of a URL's part (RFC 3986: `%2D` is `-`; a `+` stays a `+`).
+fn decoded<'a>(part: &'a str, what: &str) -> Result<Cow<'a, str>, Reply> {
+    percent_encoding::percent_decode_str(part)
+        .decode_utf8()
+        .map_err(|_| {
+            Reply::bad(
+                format!("the {what} {part:?} is not UTF-8 once decoded"),
+                "(url)",
+            )
+        })
+}
+
+/// A URL's query: `name=value` pairs, percent-decoded, each read at most once, the rest
+/// refused.
 struct Query<'a> {
-    pairs: Vec<(&'a str, &'a str)>,
+    pairs: Vec<(Cow<'a, str>, Cow<'a, str>)>,
     read: std::cell::RefCell<Vec<&'a str>>,
 }
 
 impl<'a> Query<'a> {
     fn parse(query: &'a str) -> Result<Query<'a>, Reply> {
-        let mut pairs = Vec::new();
+        let mut pairs: Vec<(Cow<'a, str>, Cow<'a, str>)> = Vec::new();
         for pair in query.split('&').filter(|p| !p.is_empty()) {
             let (name, value) = pair.split_once('=').unwrap_or((pair, ""));
+            let (name, value) = (decoded(name, "query")?, decoded(value, "query")?);
             if pairs.iter().any(|(n, _)| *n == name) {
                 return Err(Reply::bad(
                     format!("the query gives {name:?} twice"),
@@ -472,9 +605,12 @@ impl<'a> Query<'a> {
         })
     }
 
-    fn text(&self, name: &'a str) -> Option<&'a str> {
+    fn text(&self, name: &'a str) -> Option<&str> {
         self.read.borrow_mut().push(name);
-        self.pairs.iter().find(|(n, _)| *n == name).map(|(_, v)| *v)
+        self.pairs
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, v)| v.as_ref())
     }
 
     /// The whole number `name` in [low, high], if given; `why` follows the range in the
@@ -520,12 +656,13 @@ impl<'a> Query<'a> {
     }
 
     /// The first parameter the route did not read.
-    fn unused(&self) -> Option<&'a str> {
+    fn unused(&self) -> Option<String> {
         let read = self.read.borrow();
         self.pairs
             .iter()
-            .map(|(n, _)| *n)
-            .find(|n| !read.contains(n))
+            .map(|(n, _)| n)
+            .find(|n| !read.contains(&n.as_ref()))
+            .map(|n| n.to_string())
     }
 }
 
@@ -536,22 +673,42 @@ mod tests {
 
     use super::*;
 
+    /// A server started on 127.0.0.1:8080.
+    fn site() -> Site {
+        Site::new("127.0.0.1", 8080)
+    }
+
     fn post(url: &str, content_type: &str, body: &str) -> Reply {
-        handle(&Request {
-            method: "POST",
-            url,
-            content_type: Some(content_type),
-            body: body.as_bytes(),
-        })
+        post_bytes(url, content_type, body.as_bytes())
+    }
+
+    /// A POST from the calculator's own page.
+    fn post_bytes(url: &str, content_type: &str, body: &[u8]) -> Reply {
+        handle(
+            &site(),
+            &Request {
+                method: "POST",
+                url,
+                host: Some("127.0.0.1:8080"),
+                origin: Some("http://127.0.0.1:8080"),
+                content_type: Some(content_type),
+                body,
+            },
+        )
     }
 
     fn get(url: &str) -> Reply {
-        handle(&Request {
-            method: "GET",
-            url,
-            content_type: None,
-            body: b"",
-        })
+        handle(
+            &site(),
+            &Request {
+                method: "GET",
+                url,
+                host: Some("localhost:8080"),
+                origin: None,
+                content_type: None,
+                body: b"",
+            },
+        )
     }
 
     /// The body's `{"error", "field"}`.
@@ -579,7 +736,7 @@ mod tests {
         assert_eq!(reply.body, json_reply(&report).body);
         let table = post(
             "/api/evaluate?format=table",
-            "text/toml",
+            "application/toml; charset=utf-8",
             assets::DEFAULT_SCENARIO,
         );
         assert_eq!(table.body, report.render_text());
@@ -647,12 +804,7 @@ mod tests {
         );
         let ok = post("/api/risk?samples=100", "application/toml", &uncertain);
         assert_eq!(ok.status, 200, "{}", ok.body);
-        let binary = handle(&Request {
-            method: "POST",
-            url: "/api/evaluate",
-            content_type: None,
-            body: &[0xff, 0xfe],
-        });
+        let binary = post_bytes("/api/evaluate", JSON, &[0xff, 0xfe]);
         assert_eq!(
             (binary.status, error(&binary).1),
             (400, "(body)".to_owned())
@@ -670,5 +822,251 @@ mod tests {
             "{}",
             twice.body
         );
+    }
+
+    /// A page of another site can make a browser send requests here (a form's blind POST,
+    /// or a name of that site resolved to this machine): only this calculator's names and
+    /// origin are answered, and a POST must say it sends a scenario (a form can send
+    /// text/plain without the browser asking first, never application/json).
+    #[test]
+    fn other_sites_and_other_content_types_are_refused() {
+        let request = |host: Option<&'static str>, origin, content_type| {
+            handle(
+                &site(),
+                &Request {
+                    method: "POST",
+                    url: "/api/evaluate",
+                    host,
+                    origin,
+                    content_type,
+                    body: assets::DEFAULT_SCENARIO.as_bytes(),
+                },
+            )
+        };
+        let toml = Some("application/toml");
+        for host in [
+            "127.0.0.1:8080",
+            "localhost:8080",
+            "LOCALHOST:8080",
+            "[::1]:8080",
+        ] {
+            assert_eq!(request(Some(host), None, toml).status, 200, "{host}");
+        }
+        // Another name (DNS rebinding), another port, no Host at all.
+        for (host, status) in [
+            (Some("evil.example:8080"), 403),
+            (Some("127.0.0.1:9"), 403),
+            (None, 400),
+        ] {
+            let reply = request(host, None, toml);
+            assert_eq!(
+                (reply.status, error(&reply).1),
+                (status, "(request)".to_owned())
+            );
+        }
+        // Another origin, even with the right Host; "null" (a sandboxed frame) too.
+        for origin in [
+            "http://evil.example",
+            "null",
+            "https://127.0.0.1:8080",
+            "http://127.0.0.1:9",
+        ] {
+            let reply = request(Some("127.0.0.1:8080"), Some(origin), toml);
+            assert_eq!(reply.status, 403, "{origin}");
+            assert!(error(&reply).0.contains(origin), "{}", reply.body);
+        }
+        assert_eq!(
+            request(Some("127.0.0.1:8080"), Some("http://localhost:8080"), toml).status,
+            200
+        );
+        // A scenario's media types only (parameters allowed), whatever the body.
+        for content_type in [
+            None,
+            Some("text/plain"),
+            Some("application/x-www-form-urlencoded"),
+            Some("text/toml"),
+        ] {
+            let reply = request(Some("127.0.0.1:8080"), None, content_type);
+            assert_eq!(reply.status, 415, "{content_type:?}");
+        }
+        let json = post("/api/evaluate", "Application/JSON; charset=utf-8", "{}");
+        assert_ne!(json.status, 415);
+        // A server started on another address answers that name too.
+        let lan = Site::new("192.168.1.7", 80);
+        let get = |host| {
+            handle(
+                &lan,
+                &Request {
+                    method: "GET",
+                    url: "/api/soils",
+                    host: Some(host),
+                    origin: None,
+                    content_type: None,
+                    body: b"",
+                },
+            )
+            .status
+        };
+        assert_eq!(
+            (get("192.168.1.7"), get("192.168.1.7:80"), get("10.0.0.1")),
+            (200, 200, 403)
+        );
+    }
+
+    /// A query and a path are percent-decoded before they are read.
+    #[test]
+    fn queries_and_paths_are_percent_decoded() {
+        let plain = post(
+            "/api/evaluate?format=table",
+            "application/toml",
+            assets::DEFAULT_SCENARIO,
+        );
+        let encoded = post(
+            "/api/evaluate?%66ormat=t%61ble",
+            "application/toml",
+            assets::DEFAULT_SCENARIO,
+        );
+        assert_eq!((plain.status, &plain.body), (encoded.status, &encoded.body));
+        let chart = post(
+            "/api/chart/dpw%2Dvs%2Dk",
+            "application/toml",
+            assets::DEFAULT_SCENARIO,
+        );
+        assert_eq!(chart.status, 200, "{}", chart.body);
+        let bad = post(
+            "/api/evaluate?format=%FF",
+            "application/toml",
+            assets::DEFAULT_SCENARIO,
+        );
+        assert_eq!((bad.status, error(&bad).1), (400, "(url)".to_owned()));
+    }
+
+    /// The risk budget counts every evaluation and every redraw: a request whose fewest
+    /// samples exceed it is refused, and one whose distributions would redraw more than
+    /// [`MAX_RISK_REDRAWS`] stops there.
+    #[test]
+    fn risk_requests_stay_within_the_budget() {
+        // 16 vehicles and 61 uncertain inputs: 16 x 63 = 1,008 evaluations a sample, so
+        // even the 10-sample floor is 10,080 > 10,000.
+        let mut file = String::from(
+            "units = \"imperial\"\n[soil]\ncohesion = 1\nfriction_angle_deg = 20\nkc = 5\nkphi = 3\nn = 0.8\nk1 = 1\nk2 = 2\n[operating]\nslip = 0.2\nx = 9\n",
+        );
+        let mut entries = String::new();
+        for v in 0..16 {
+            file.push_str(&format!("[[vehicle]]\nname = \"v{v}\"\nkind = \"track\"\nweight = 900\nwidth = 3\nlength = 25\ngrouser_height = 1\n"));
+            for field in ["weight", "width", "length"] {
+                entries.push_str(&format!(
+                    "\"vehicle[v{v}].{field}\" = {{ dist = \"normal\", cv = 0.01 }}\n"
+                ));
+            }
+            if v < 13 {
+                entries.push_str(&format!(
+                    "\"vehicle[v{v}].grouser_height\" = {{ dist = \"normal\", cv = 0.01 }}\n"
+                ));
+            }
+        }
+        let floor = post(
+            "/api/risk?sobol=true",
+            "application/toml",
+            &format!("{file}[uncertainty]\n{entries}"),
+        );
+        assert_eq!(
+            (floor.status, error(&floor).1),
+            (400, "(body)".to_owned()),
+            "{}",
+            floor.body
+        );
+        let (message, field) = error(&floor);
+        assert!(
+            documented().contains(&(400, field, message)),
+            "{}",
+            floor.body
+        );
+        // Eight inputs each inside its range half the time (normal around 0.1 with sd 10,
+        // the range starting at 0; K2 from 1): a sample is drawn 2^8 = 256 times on average,
+        // ~250,000 redraws for the 1,000 samples allowed, far over the bound.
+        let wide = "units = \"imperial\"\n[soil]\ncohesion = 0.1\nfriction_angle_deg = 0.1\nkc = 0.1\nkphi = 0.1\nn = 0.5\nk1 = 0.1\nk2 = 1.1\n[operating]\nslip = 0.1\nx = 9\n[[vehicle]]\nname = \"t\"\nkind = \"track\"\nweight = 900\nwidth = 3\nlength = 25\n[uncertainty]\n\"soil.cohesion\" = { dist = \"normal\", sd = 10 }\n\"soil.friction_angle_deg\" = { dist = \"normal\", sd = 10 }\n\"soil.kc\" = { dist = \"normal\", sd = 10 }\n\"soil.kphi\" = { dist = \"normal\", sd = 10 }\n\"soil.k1\" = { dist = \"normal\", sd = 10 }\n\"soil.k2\" = { dist = \"normal\", sd = 10 }\n\"operating.slip\" = { dist = \"normal\", sd = 0.1 }\n\"soil.n\" = { dist = \"normal\", sd = 0.5 }\n";
+        let redraws = post(
+            "/api/risk?sobol=false&samples=1000",
+            "application/toml",
+            wide,
+        );
+        assert_eq!(
+            (redraws.status, error(&redraws).1),
+            (400, "uncertainty".to_owned()),
+            "{}",
+            redraws.body
+        );
+        let (message, field) = error(&redraws);
+        assert!(
+            documented().contains(&(400, field, message)),
+            "{}",
+            redraws.body
+        );
+    }
+
+    /// The server's rows of docs/errors.md: (status, field, message).
+    fn documented() -> Vec<(u16, String, String)> {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/errors.md");
+        let doc = std::fs::read_to_string(path).unwrap();
+        let (_, server) = doc.split_once("## The calculator's server").unwrap();
+        server
+            .lines()
+            .filter_map(|line| {
+                let cells: Vec<&str> = line.split(" | ").collect();
+                let status = cells.first()?.trim_start_matches("| ").parse().ok()?;
+                let unquote = |cell: &str| cell.trim_matches('`').to_owned();
+                Some((status, unquote(cells[1]), unquote(cells[2])))
+            })
+            .collect()
+    }
+
+    /// The refusals of this module's tests are docs/errors.md's rows, word for word.
+    #[test]
+    fn the_servers_refusals_are_the_documented_ones() {
+        let rows = documented();
+        assert_eq!(rows.len(), 11, "{rows:?}");
+        let no_host = handle(
+            &site(),
+            &Request {
+                method: "GET",
+                url: "/",
+                host: None,
+                origin: None,
+                content_type: None,
+                body: b"",
+            },
+        );
+        let evil_host = handle(
+            &site(),
+            &Request {
+                method: "GET",
+                url: "/",
+                host: Some("evil.example:8080"),
+                origin: None,
+                content_type: None,
+                body: b"",
+            },
+        );
+        let evil_origin = handle(
+            &site(),
+            &Request {
+                method: "GET",
+                url: "/",
+                host: Some("127.0.0.1:8080"),
+                origin: Some("http://evil.example"),
+                content_type: None,
+                body: b"",
+            },
+        );
+        let plain = post("/api/evaluate", "text/plain", "{}");
+        for reply in [no_host, evil_host, evil_origin, plain] {
+            let (message, field) = error(&reply);
+            assert!(
+                rows.contains(&(reply.status, field, message)),
+                "{}",
+                reply.body
+            );
+        }
     }
 }
