@@ -30,6 +30,27 @@ pub use convert::{
     CONVERSION_TOLERANCE, convert_scenario, field_units, scenario_toml, scenario_tree,
 };
 
+/// Refuses a tyre deflection outside the range NRMM's deflection factor was fitted on
+/// ([`bekker_wes::NRMM_DEFLECTION`]), which the file's `(0, 1)` admits.
+fn nrmm_deflections(vehicles: &[Vehicle]) -> std::result::Result<(), ScenarioError> {
+    let [low, high] = bekker_wes::NRMM_DEFLECTION;
+    for (i, vehicle) in vehicles.iter().enumerate() {
+        if let Some(WesData::Wheeled(tyres)) = vehicle.wes()
+            && let Some(d) = tyres.deflection()
+            && !(low..=high).contains(&d)
+        {
+            return Err(ScenarioError::OutOfRange {
+                path: format!("vehicle[{i}].wes.deflection"),
+                value: format!("{d:?}"),
+                allowed: format!(
+                    "[{low}, {high}] with vci = \"nrmm\" (a fraction of the section height: the range NRMM's deflection factor was fitted on)"
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// The syntax of a scenario file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FileFormat {
@@ -223,6 +244,9 @@ pub fn parse_scenario_and_uncertainty(
             path: format!("vehicle[{i}].wes.deflection"),
             message: "the tyre deflection is read only by NRMM's VCI: set [operating] vci = \"nrmm\", or leave the deflection out".to_owned(),
         });
+    }
+    if extras.vci == VciConvention::Nrmm {
+        nrmm_deflections(&vehicles)?;
     }
     let uncertainty = match root.optional_table("uncertainty")? {
         Some(table) => read_uncertainty(&table)?,

@@ -48,4 +48,7 @@ pub use mobility::{
     tracked_weight_factor, transmission_factor, wheeled_grouser_factor, wheeled_mobility_index,
     wheeled_weight_factor,
 };
-pub use vci::{Vci, VciKind, WHEELED_MI_FITTED_MAX, vehicle_cone_index, vehicle_cone_index_nrmm};
+pub use vci::{
+    NRMM_DEFLECTION, Vci, VciKind, WHEELED_MI_FITTED_MAX, vehicle_cone_index,
+    vehicle_cone_index_nrmm,
+};

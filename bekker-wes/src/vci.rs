@@ -109,12 +109,22 @@ pub fn vehicle_cone_index(kind: VciKind, mobility_index: f64) -> Result<Vci, Wes
 /// NRMM switches to a power law beyond it.
 pub const WHEELED_MI_FITTED_MAX: f64 = 115.0;
 
+/// The tyre deflections δ/h on which NRMM's deflection correction factor is taken as fitted:
+/// Priddy and Willoughby (2006) say that MI was fitted on vehicles whose tyres deflected
+/// about 15 % of their section height, and that the factor was developed from later VCI
+/// measurements of radial tyres at much higher deflections (their Fig. 2: 37 %). Outside
+/// [0.05, 0.5] the factor, (0.15/(δ/h))^0.25 = 1.32 to 0.74 inside, is an extrapolation that
+/// grows without bound as δ/h → 0 (VCI1 = 1,196 psi at 10^-9): refused.
+pub const NRMM_DEFLECTION: [f64; 2] = [0.05, 0.5];
+
 /// NRMM's vehicle cone indexes (A. Priddy and W. E. Willoughby, "Clarification of vehicle
 /// cone index with reference to mean maximum pressure", J. Terramechanics 43, 2006): the
 /// spreadsheet's formulas, except that a wheeled vehicle's VCI1 beyond MI = 115 is
 /// 4.1·MI^0.446, and that a wheeled VCI1 is multiplied by the tyre deflection factor
-/// (0.15/(δ/h))^0.25 when the deflection `deflection` = δ/h (in (0, 1)) is given. VCI50 is the
-/// spreadsheet's.
+/// (0.15/(δ/h))^0.25 when the deflection `deflection` = δ/h (in [`NRMM_DEFLECTION`]) is
+/// given. VCI50 is the spreadsheet's. Inside that range of deflections VCI1 stays below
+/// VCI50 at every MI (the spreadsheet's VCI50 is at least 2.2 times its VCI1, and the factor
+/// at most 1.32), as fifty passes need more strength than one: a property test checks it.
 ///
 /// ```
 /// use bekker_wes::{VciKind, vehicle_cone_index, vehicle_cone_index_nrmm};
@@ -144,11 +154,12 @@ pub fn vehicle_cone_index_nrmm(
         spreadsheet.one_pass
     };
     if let Some(d) = deflection {
-        if !(d > 0.0 && d < 1.0) {
+        let [low, high] = NRMM_DEFLECTION;
+        if !(low..=high).contains(&d) {
             return Err(WesError::OutOfRange {
                 field: "deflection",
                 value: d,
-                allowed: "(0, 1) (a fraction of the section height)",
+                allowed: "[0.05, 0.5] (a fraction of the section height: the range NRMM's deflection factor was fitted on)",
             });
         }
         one_pass = finite("vci_1", one_pass * (0.15 / d).powf(0.25))?;

@@ -310,3 +310,37 @@ fn a_wheeled_vehicle_is_read_per_tyre_and_axle() {
         other => panic!("expected wheeled WES input, got {other:?}"),
     }
 }
+
+/// NRMM's deflection factor is refused outside the deflections it was fitted on, where it
+/// once gave VCI1 = 1,196 psi against VCI50 = 26 psi (δ/h = 10^-9) and "one pass NO-GO,
+/// fifty passes GO".
+#[test]
+fn nrmm_refuses_a_deflection_outside_its_fit() {
+    for d in [1e-9, 0.01, 0.049, 0.51, 0.9] {
+        match vehicle_cone_index_nrmm(VciKind::Wheeled, 40.0, Some(d)) {
+            Err(WesError::OutOfRange { field, value, .. }) => {
+                assert_eq!((field, value), ("deflection", d));
+            }
+            other => panic!("{d}: {other:?}"),
+        }
+    }
+    // The ends are inside: (0.15/0.05)^0.25 = 3^0.25 = 1.31607 and (0.15/0.5)^0.25 = 0.74008.
+    let base = vehicle_cone_index(VciKind::Wheeled, 40.0).unwrap().one_pass;
+    let stiff = vehicle_cone_index_nrmm(VciKind::Wheeled, 40.0, Some(0.05)).unwrap();
+    assert!(close(stiff.one_pass / base, 3f64.powf(0.25)));
+    let soft = vehicle_cone_index_nrmm(VciKind::Wheeled, 40.0, Some(0.5)).unwrap();
+    assert!(close(soft.one_pass / base, 0.3f64.powf(0.25)));
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    /// Fifty passes never need less strength than one: NRMM's VCI1 (with its deflection
+    /// factor, and its power law beyond MI = 115) stays below VCI50 at every accepted MI and
+    /// deflection.
+    #[test]
+    fn nrmm_vci1_never_exceeds_vci50(mi in 0.0f64..2000.0, d in 0.05f64..=0.5) {
+        let vci = vehicle_cone_index_nrmm(VciKind::Wheeled, mi, Some(d)).unwrap();
+        prop_assert!(vci.one_pass < vci.fifty_passes, "{vci:?}");
+    }
+}

@@ -306,6 +306,7 @@ fn the_crate_graph_is_the_layering() {
                 "bekker-shear",
                 "bekker-soil",
                 "bekker-vehicle",
+                "bekker-wes",
                 "serde",
                 "serde_json",
                 "thiserror",

@@ -1,8 +1,10 @@
 //! What the subcommands share: reading files, writing output whole or not at all, and the
 //! failures with their exit codes.
 
-use std::io::Write as _;
+use std::io::{IsTerminal as _, Write as _};
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::time::Instant;
 
 use bekker_files::{FileFormat, parse_scenario, parse_scenario_and_uncertainty};
 use bekker_report::{Scenario, Uncertainty};
@@ -288,4 +290,56 @@ pub(crate) fn emit(text: &str, path: Option<&Path>) -> Result<(), Failure> {
             .map_err(|e| stdout_failure("the output", e));
     };
     write_whole(path, |writer| writer.write_all(text.as_bytes()))
+}
+
+/// A progress bar on standard error, once a run has gone on for a second: `progress` of
+/// `total` (in `unit`s) done, until `done`.
+fn show_progress(
+    (progress, done): (&AtomicU64, &AtomicBool),
+    total: u64,
+    started: Instant,
+    unit: &str,
+) {
+    let mut shown = false;
+    while !done.load(Ordering::Relaxed) {
+        std::thread::sleep(std::time::Duration::from_millis(200));
+        let elapsed = started.elapsed().as_secs_f64();
+        if elapsed < 1.0 {
+            continue;
+        }
+        let count = progress.load(Ordering::Relaxed);
+        let fraction = if total > 0 {
+            (count as f64 / total as f64).min(1.0)
+        } else {
+            1.0
+        };
+        let filled = (fraction * 40.0) as usize;
+        eprint!(
+            "\r[{}{}] {:5.1} % {:.2e} {unit}/s",
+            "#".repeat(filled),
+            " ".repeat(40 - filled),
+            100.0 * fraction,
+            count as f64 / elapsed
+        );
+        shown = true;
+    }
+    if shown {
+        eprintln!();
+    }
+}
+
+/// Runs `work` with a progress bar of `total` `unit`s on standard error when it is a
+/// terminal (`work` adds to the counter it is given).
+pub(crate) fn with_progress<T>(total: u64, unit: &str, work: impl FnOnce(&AtomicU64) -> T) -> T {
+    let progress = AtomicU64::new(0);
+    let done = AtomicBool::new(false);
+    let started = Instant::now();
+    std::thread::scope(|scope| {
+        if std::io::stderr().is_terminal() {
+            scope.spawn(|| show_progress((&progress, &done), total, started, unit));
+        }
+        let result = work(&progress);
+        done.store(true, Ordering::Relaxed);
+        result
+    })
 }

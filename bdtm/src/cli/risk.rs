@@ -9,7 +9,7 @@ use bekker_study::{Axis, Risk, RiskOptions};
 use super::args::{RiskArgs, RiskFormat};
 use super::output::{
     Failure, emit, json_text, load_uncertain, not_an_input, risk_message, sweep_message,
-    thread_pool,
+    thread_pool, with_progress,
 };
 
 /// Runs the analysis `args` describes; the text is the report (and the charts written).
@@ -45,9 +45,10 @@ pub(crate) fn risk(args: &RiskArgs) -> Result<(String, Option<PathBuf>), Failure
         .map_err(|e| Failure::Input(sweep_message(&e)))?;
     let units = risk.scenario().units;
     let (text, charts) = if axes.is_empty() {
-        let report = risk
-            .run(&options, Some(&pool))
-            .map_err(|e| Failure::Input(risk_message(&e)))?;
+        let report = with_progress(options.samples, "samples", |progress| {
+            risk.run_counted(&options, Some(&pool), progress)
+        })
+        .map_err(|e| Failure::Input(risk_message(&e)))?;
         let text = match format {
             RiskFormat::Table => report.render_text(),
             RiskFormat::Json => json_text(&report)?,
@@ -59,9 +60,11 @@ pub(crate) fn risk(args: &RiskArgs) -> Result<(String, Option<PathBuf>), Failure
         };
         (text, charts)
     } else {
-        let grid = risk
-            .run_grid(&axes, &options, Some(&pool))
-            .map_err(|e| Failure::Input(risk_message(&e)))?;
+        let points = axes.iter().map(|a| u64::from(a.count)).product();
+        let grid = with_progress(points, "points", |progress| {
+            risk.run_grid(&axes, &options, Some(&pool), progress)
+        })
+        .map_err(|e| Failure::Input(risk_message(&e)))?;
         let axis_units: Vec<&str> = axes.iter().map(|a| a.path.unit(units)).collect();
         let text = match format {
             RiskFormat::Table => grid.render_text(),

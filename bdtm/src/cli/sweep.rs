@@ -1,16 +1,16 @@
 //! `bdtm sweep`: a design-space sweep, its CSV streamed to a file or standard output and its
 //! summary printed.
 
-use std::io::{IsTerminal as _, Write as _};
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Instant;
 
-use bekker_study::{Axis, Sweep, SweepRun, SweepSummary};
+use bekker_study::{Axis, Sweep, SweepRun};
 
 use super::args::{SummaryFormat, SweepArgs};
 use super::output::{
-    Failure, load, not_an_input, stdout_failure, sweep_message, thread_pool, write_whole,
+    Failure, load, not_an_input, stdout_failure, sweep_message, thread_pool, with_progress,
+    write_whole,
 };
 
 /// Runs the sweep `args` describes: the CSV goes where `--output` says, the summary to
@@ -30,24 +30,19 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(String, Option<PathBuf>), Failu
         .map_err(|e| Failure::Input(sweep_message(&e)))?;
     let plan = Sweep::new(scenario, axes.clone(), all_rows)
         .map_err(|e| Failure::Input(sweep_message(&e)))?;
-    let progress = AtomicU64::new(0);
-    let done = AtomicBool::new(false);
     let started = Instant::now();
     let pool = thread_pool(threads)?;
     let threads_used = pool.current_num_threads();
-    let outcome = std::thread::scope(|scope| {
-        if std::io::stderr().is_terminal() {
-            scope.spawn(|| show_progress(&progress, &done, plan.configs(), started));
-        }
+    let outcome = with_progress(plan.configs(), "configs", |progress| {
         let pool = Some(&pool);
-        let result: Result<SweepSummary, Failure> = match output {
+        match output {
             Some("none") => plan
-                .run::<std::io::Error>(pool, None, &progress)
+                .run::<std::io::Error>(pool, None, progress)
                 .map_err(|e| Failure::Io(e.to_string())),
             Some(file) => write_whole(Path::new(file), |writer| {
                 writer.write_all(plan.csv_header().as_bytes())?;
                 let mut sink = |text: &str| writer.write_all(text.as_bytes());
-                plan.run(pool, Some(&mut sink), &progress)
+                plan.run(pool, Some(&mut sink), progress)
             }),
             None => {
                 let mut stdout = std::io::BufWriter::new(std::io::stdout().lock());
@@ -55,14 +50,12 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(String, Option<PathBuf>), Failu
                     .write_all(plan.csv_header().as_bytes())
                     .and_then(|()| {
                         let mut sink = |text: &str| stdout.write_all(text.as_bytes());
-                        plan.run(pool, Some(&mut sink), &progress)
+                        plan.run(pool, Some(&mut sink), progress)
                     });
                 run.and_then(|summary| stdout.flush().map(|()| summary))
                     .map_err(|e| stdout_failure("the sweep's CSV", e))
             }
-        };
-        done.store(true, Ordering::Relaxed);
-        result
+        }
     });
     let seconds = started.elapsed().as_secs_f64();
     let summary = outcome?;
@@ -87,35 +80,5 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(String, Option<PathBuf>), Failu
         Ok((String::new(), None))
     } else {
         Ok((text, None))
-    }
-}
-
-/// A progress bar on standard error, once the sweep has run for a second.
-fn show_progress(progress: &AtomicU64, done: &AtomicBool, total: u64, started: Instant) {
-    let mut shown = false;
-    while !done.load(Ordering::Relaxed) {
-        std::thread::sleep(std::time::Duration::from_millis(200));
-        let elapsed = started.elapsed().as_secs_f64();
-        if elapsed < 1.0 {
-            continue;
-        }
-        let count = progress.load(Ordering::Relaxed);
-        let fraction = if total > 0 {
-            count as f64 / total as f64
-        } else {
-            1.0
-        };
-        let filled = (fraction * 40.0) as usize;
-        eprint!(
-            "\r[{}{}] {:5.1} % {:.2e} configs/s",
-            "#".repeat(filled.min(40)),
-            " ".repeat(40 - filled.min(40)),
-            100.0 * fraction,
-            count as f64 / elapsed
-        );
-        shown = true;
-    }
-    if shown {
-        eprintln!();
     }
 }

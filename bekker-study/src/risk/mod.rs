@@ -20,6 +20,7 @@
 //! `[uncertainty]` table: the first input of a correlated group carries what it shares with
 //! the later ones (Mara and Tarantola's "full" index), the later ones their own part only.
 
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 use bekker_soil::{SoilParams, WongReece};
@@ -89,6 +90,16 @@ pub enum RiskError {
         tries: u32,
         /// The inputs, named.
         inputs: String,
+    },
+    /// A design grid of more points than [`Grid::MAX_POINTS`].
+    #[error(
+        "the design grid has {points} points: at most {most}, each a whole analysis; vary fewer values"
+    )]
+    GridTooLarge {
+        /// The grid's points (the product of the axes' counts).
+        points: u64,
+        /// The most allowed.
+        most: u64,
     },
     /// The run would redraw more than [`RiskOptions::max_redraws`] draws (a bound on its
     /// work, checked per chunk of 128 samples against the chunk's share).
@@ -305,6 +316,32 @@ pub struct RiskReport {
     /// With a target width of the P(GO) intervals ([`RiskOptions::target_width`]), whether
     /// the run reached it.
     pub target: Option<Target>,
+    /// The quantiles and histograms are taken of every `quantile_stride`-th sample (by its
+    /// index in the run): 1 up to [`RiskReport::MOST_KEPT`] samples × vehicles, so that a
+    /// run's memory is bounded whatever its samples. An every-k-th subsample of independent
+    /// samples is itself one of independent samples, of at least half that many: its
+    /// quantiles' rank error is about sqrt(p (1 − p) / m) for m kept samples a vehicle,
+    /// below 2·10^-4 at m = 2^23 / 16.
+    pub quantile_stride: u64,
+}
+
+impl RiskReport {
+    /// The most values kept for the quantiles over a run's vehicles (three single-precision
+    /// values each: 100 MB).
+    pub const MOST_KEPT: u64 = 1 << 23;
+
+    /// The stride of the quantiles' subsample of `samples` samples of `vehicles` vehicles.
+    pub fn quantile_stride(samples: u64, vehicles: usize) -> u64 {
+        stride(samples, vehicles, RiskReport::MOST_KEPT)
+    }
+}
+
+/// The stride that keeps at most `most` values of `samples` samples of `vehicles` vehicles.
+fn stride(samples: u64, vehicles: usize, most: u64) -> u64 {
+    samples
+        .saturating_mul(vehicles as u64)
+        .div_ceil(most.max(1))
+        .max(1)
 }
 
 /// How a run with a target width of the P(GO) intervals ended.
@@ -344,6 +381,8 @@ pub struct Risk {
     scenario: Scenario,
     uncertainty: Uncertainty,
     joint: Joint,
+    /// The most values kept for the quantiles ([`RiskReport::MOST_KEPT`]; smaller in tests).
+    most_kept: u64,
     names: Vec<String>,
     /// How samples are evaluated: by lanes of the batch kernel where they can be, else one
     /// by one through the memo (the other engines serve the test that proves them
@@ -405,6 +444,7 @@ impl Risk {
             scenario,
             uncertainty: uncertainty.clone(),
             joint: Joint::new(marginals, paths, cholesky),
+            most_kept: RiskReport::MOST_KEPT,
             names,
             engine: Engine::Lanes,
         })
@@ -550,12 +590,23 @@ impl Risk {
         options: &RiskOptions,
         pool: Option<&rayon::ThreadPool>,
     ) -> Result<RiskReport, RiskError> {
+        self.run_counted(options, pool, &AtomicU64::new(0))
+    }
+
+    /// [`Risk::run`], adding to `progress` the samples evaluated as they are (a run with a
+    /// target width counts each of its runs' samples).
+    pub fn run_counted(
+        &self,
+        options: &RiskOptions,
+        pool: Option<&rayon::ThreadPool>,
+        progress: &AtomicU64,
+    ) -> Result<RiskReport, RiskError> {
         options.check()?;
         let start = Instant::now();
         let mut options = *options;
         let run = |options: &RiskOptions| match pool {
-            Some(pool) => pool.install(|| self.run_once(options)),
-            None => self.run_once(options),
+            Some(pool) => pool.install(|| self.run_once(options, progress)),
+            None => self.run_once(options, progress),
         };
         let mut report = run(&options)?;
         // With a target width, as many samples again as the widest interval asks for, from
@@ -586,12 +637,14 @@ impl Risk {
 
     /// The analysis at every point of a design grid: the scenario with the axes' values
     /// (in the scenario's units, the last axis fastest), the uncertain inputs around them.
-    /// A point whose scenario is invalid carries its [`PointError`].
+    /// A point whose scenario is invalid carries its [`PointError`]. `progress` counts the
+    /// points done; a grid has at most [`Grid::MAX_POINTS`].
     pub fn run_grid(
         &self,
         axes: &[Axis],
         options: &RiskOptions,
         pool: Option<&rayon::ThreadPool>,
+        progress: &AtomicU64,
     ) -> Result<Grid, RiskError> {
         options.check()?;
         for axis in axes {
@@ -617,6 +670,12 @@ impl Risk {
         }
         // The sweep's checks of the axes (vehicle names, overlaps, size).
         let count = crate::sweep::check_axes(&self.scenario, axes)?;
+        if count > Grid::MAX_POINTS {
+            return Err(RiskError::GridTooLarge {
+                points: count,
+                most: Grid::MAX_POINTS,
+            });
+        }
         let start = Instant::now();
         let paths: Vec<SweepPath> = axes.iter().map(|a| a.path.clone()).collect();
         let mut points = Vec::new();
@@ -633,6 +692,7 @@ impl Risk {
                 at: axes.iter().map(|a| a.name.clone()).zip(values).collect(),
                 result,
             });
+            progress.fetch_add(1, Ordering::Relaxed);
         }
         Ok(Grid {
             points,
@@ -673,7 +733,11 @@ impl Risk {
     }
 
     /// One run of `options.samples`, on the current thread pool.
-    fn run_once(&self, options: &RiskOptions) -> Result<RiskReport, RiskError> {
+    fn run_once(
+        &self,
+        options: &RiskOptions,
+        progress: &AtomicU64,
+    ) -> Result<RiskReport, RiskError> {
         let n = options.samples;
         let vehicles = self.scenario.vehicles.len();
         let per_sample = if options.sobol {
@@ -684,7 +748,7 @@ impl Risk {
         let Totals {
             vehicles: totals,
             redrawn,
-        } = self.run_blocks(options)?;
+        } = self.run_blocks(options, progress)?;
         let results = self
             .scenario
             .vehicles
@@ -703,12 +767,13 @@ impl Risk {
             units: self.scenario.units,
             vehicles: results,
             target: None,
+            quantile_stride: stride(n, vehicles, self.most_kept),
         })
     }
 
     /// Every block of `options.samples`, a window of them in parallel at a time, merged in
     /// order.
-    fn run_blocks(&self, options: &RiskOptions) -> Result<Totals, RiskError> {
+    fn run_blocks(&self, options: &RiskOptions, progress: &AtomicU64) -> Result<Totals, RiskError> {
         let n = options.samples;
         let vehicles = self.scenario.vehicles.len();
         // Whole chunks of lanes in every block but the last: a chunk as long as the one
@@ -717,8 +782,10 @@ impl Risk {
         let block = n.div_ceil(256).max(8).next_multiple_of(lanes::CHUNK as u64);
         let blocks = n.div_ceil(block);
         let window = study::window(None);
-        // The quantile samples, reserved at their final size: blocks are appended in order.
-        let capacity = usize::try_from(n).unwrap_or(usize::MAX);
+        // The quantile samples, reserved at their final size (at most MOST_KEPT over the
+        // vehicles): blocks are appended in order.
+        let stride = stride(n, vehicles, self.most_kept);
+        let capacity = usize::try_from(n.div_ceil(stride)).unwrap_or(usize::MAX);
         let mut totals = Totals {
             vehicles: (0..vehicles)
                 .map(|_| VehicleTotals {
@@ -741,7 +808,9 @@ impl Risk {
                 self.run_block(range, options, lanes.as_mut())
             },
             |part| {
-                totals.add(part?);
+                let part = part?;
+                progress.fetch_add(part.samples, Ordering::Relaxed);
+                totals.add(part);
                 Ok::<(), RiskError>(())
             },
         )?;
@@ -843,9 +912,16 @@ impl Risk {
         let d = self.joint.dimension();
         let streams = sample::Streams::new(options.seed);
         let size = (range.end - range.start) as usize;
+        let stride = stride(
+            options.samples,
+            self.scenario.vehicles.len(),
+            self.most_kept,
+        );
         let mut tallies: Vec<Tally> = (0..self.scenario.vehicles.len())
             .map(|_| Tally {
-                kept: Kept::with_capacity(size),
+                kept: Kept::with_capacity(size.div_ceil(stride as usize)),
+                next: range.start,
+                stride,
                 ..Tally::new(d)
             })
             .collect();
@@ -867,7 +943,11 @@ impl Risk {
                 inputs: self.names.join(", "),
             },
         })?;
-        Ok(BlockResult { tallies, redrawn })
+        Ok(BlockResult {
+            tallies,
+            redrawn,
+            samples: size as u64,
+        })
     }
 
     /// `size` samples from the run's sample `first` on, one at a time through the stages,
@@ -990,6 +1070,12 @@ pub struct Grid {
     pub seconds: f64,
 }
 
+impl Grid {
+    /// The most points a design grid has: each is a whole analysis whose report (~5 KB)
+    /// the grid keeps, so that a grid's memory stays under ~50 MB.
+    pub const MAX_POINTS: u64 = 10_000;
+}
+
 /// One point of a design grid.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GridPoint {
@@ -1038,8 +1124,12 @@ struct Tally {
     /// Samples with WES rows, and how many of them have CI > VCI1 and CI > VCI50.
     wes: u64,
     vci: [u64; 2],
-    /// DP/W, sinkage and drawbar pull of each evaluated A sample, in the internal system.
+    /// DP/W, sinkage and drawbar pull of each evaluated A sample whose index in the run is
+    /// a multiple of `stride`, in the internal system.
     kept: Kept,
+    /// The index in the run of the next sample counted.
+    next: u64,
+    stride: u64,
     sobol: SobolSums,
     sobol_dropped: u64,
 }
@@ -1053,13 +1143,18 @@ impl Tally {
             wes: 0,
             vci: [0; 2],
             kept: Kept::with_capacity(0),
+            next: 0,
+            stride: 1,
             sobol: SobolSums::new(d),
             sobol_dropped: 0,
         }
     }
 
+    /// Counts the next sample of the run (A's outcome, None where the model refuses it).
     #[inline]
     fn count(&mut self, outcome: Option<&Outcome>) {
+        let index = self.next;
+        self.next += 1;
         let Some(o) = outcome else {
             self.refused += 1;
             return;
@@ -1071,7 +1166,9 @@ impl Tally {
             self.vci[0] += u64::from(one > 0.0);
             self.vci[1] += u64::from(fifty > 0.0);
         }
-        self.kept.push(o);
+        if index % self.stride == 0 {
+            self.kept.push(o);
+        }
     }
 
     /// Counts one sample: A's outcome (None where the model refuses it) and, with Sobol
@@ -1106,6 +1203,8 @@ impl Tally {
 struct BlockResult {
     tallies: Vec<Tally>,
     redrawn: u64,
+    /// The block's samples.
+    samples: u64,
 }
 
 /// The values the quantiles are taken of: the DP/W, sinkage and drawbar pull of each
@@ -1428,7 +1527,8 @@ impl<V: Serialize> Serialize for Pairs<'_, V> {
 
 impl Serialize for RiskReport {
     fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let fields = 9 + usize::from(self.target.is_some());
+        let thinned = self.quantile_stride > 1;
+        let fields = 9 + usize::from(self.target.is_some()) + usize::from(thinned);
         let mut s = serializer.serialize_struct("RiskReport", fields)?;
         s.serialize_field("samples", &self.samples)?;
         s.serialize_field("seed", &self.seed)?;
@@ -1441,6 +1541,10 @@ impl Serialize for RiskReport {
         s.serialize_field("vehicles", &self.vehicles)?;
         if let Some(target) = &self.target {
             s.serialize_field("target", target)?;
+        }
+        // Only where the quantiles are a subsample's, so that every other report is as it was.
+        if thinned {
+            s.serialize_field("quantile_stride", &self.quantile_stride)?;
         }
         s.end()
     }
@@ -1540,6 +1644,72 @@ mod tests {
         let mut report = risk.run(&options, None).unwrap();
         report.seconds = 0.0;
         serde_json::to_string(&report).unwrap()
+    }
+
+    /// A run keeps at most `most_kept` values for its quantiles: beyond, every k-th sample
+    /// (by its index in the run, so the subsample is the same on any number of threads).
+    /// Counted: P(GO) and the Sobol indices are the whole run's, unchanged; the kept values
+    /// are exactly the samples 0, k, 2k, … of the whole run's, so their quantiles are an
+    /// independent subsample's (the rank error the report's doc states).
+    #[test]
+    fn the_quantiles_of_a_large_run_are_a_bounded_subsamples() {
+        let text = include_str!("../../../examples/uncertain-clay.toml");
+        let (scenario, uncertainty) =
+            parse_scenario_and_uncertainty(text, FileFormat::Toml).unwrap();
+        let vehicles = scenario.vehicles.len();
+        let mut risk = Risk::new(scenario, &uncertainty).unwrap();
+        let options = RiskOptions {
+            samples: 20_000,
+            sobol: true,
+            ..RiskOptions::new()
+        };
+        let mut whole = risk.run(&options, None).unwrap();
+        assert_eq!(whole.quantile_stride, 1);
+        // 20,000 samples of 3 vehicles into 6,000 values: every 10th sample.
+        risk.most_kept = 6_000;
+        let pool = |threads| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+        };
+        let mut thinned = risk.run(&options, Some(&pool(2))).unwrap();
+        let mut again = risk.run(&options, Some(&pool(1))).unwrap();
+        (whole.seconds, thinned.seconds, again.seconds) = (0.0, 0.0, 0.0);
+        assert_eq!(thinned, again);
+        assert_eq!(thinned.quantile_stride, 10);
+        assert!(
+            serde_json::to_string(&thinned)
+                .unwrap()
+                .contains("\"quantile_stride\":10")
+        );
+        assert!(
+            !serde_json::to_string(&whole)
+                .unwrap()
+                .contains("quantile_stride")
+        );
+        for (w, t) in whole.vehicles.iter().zip(&thinned.vehicles) {
+            assert_eq!(
+                (w.p_go, w.p_go_interval, &w.sobol),
+                (t.p_go, t.p_go_interval, &t.sobol)
+            );
+            assert_eq!(
+                w.evaluated, 20_000,
+                "no sample refused, so kept values are samples'"
+            );
+        }
+        // The values kept are exactly every 10th of the whole run's, in order.
+        let (counted, no) = (AtomicU64::new(0), AtomicU64::new(0));
+        let thinned = risk.run_blocks(&options, &counted).unwrap();
+        assert_eq!(counted.into_inner(), 20_000);
+        risk.most_kept = RiskReport::MOST_KEPT;
+        let whole = risk.run_blocks(&options, &no).unwrap();
+        for (w, t) in whole.vehicles.iter().zip(&thinned.vehicles) {
+            let every_tenth: Vec<f32> = w.kept.dp_per_weight.iter().step_by(10).copied().collect();
+            assert_eq!(t.kept.dp_per_weight, every_tenth);
+            assert_eq!(t.kept.sinkage.len(), 2_000);
+        }
+        assert_eq!(vehicles, 3);
     }
 
     /// The lanes (a chunk of samples one batch of the kernel) and the memo (stages and soils

@@ -46,6 +46,18 @@ impl RiskReport {
                 format_significant(t.width, 3),
             );
         }
+        if self.quantile_stride > 1 {
+            let _ = writeln!(
+                out,
+                "Quantiles and histograms of one sample in {} ({} a vehicle), to bound the memory: a rank error of about {} at the median",
+                self.quantile_stride,
+                self.samples.div_ceil(self.quantile_stride),
+                format_significant(
+                    0.5 / (self.samples.div_ceil(self.quantile_stride) as f64).sqrt(),
+                    2
+                ),
+            );
+        }
         for vehicle in &self.vehicles {
             out.push('\n');
             self.vehicle_text(&mut out, vehicle);
