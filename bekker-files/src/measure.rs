@@ -443,6 +443,15 @@ impl FitReport {
     fn ill_determined(&self, parameter: &FittedParameter) -> Option<String> {
         if parameter.key == "shear_modulus_k"
             && let Some(janosi) = &self.comparison
+            && !janosi.converged
+        {
+            return Some(
+                "Janosi's curve did not converge in 500 iterations (its cost still fell)"
+                    .to_owned(),
+            );
+        }
+        if parameter.key == "shear_modulus_k"
+            && let Some(janosi) = &self.comparison
             && janosi.r_squared < 0.9
         {
             return Some(format!(

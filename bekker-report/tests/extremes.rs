@@ -213,3 +213,89 @@ fn any_name_renders_in_every_format() {
         serde_json::to_string(&report).unwrap();
     }
 }
+
+/// A valid φ near 90° leaves out only the rows whose models cannot be computed there, with
+/// a warning that says why, and keeps every other row: Terzaghi's factors (N_q grows as
+/// e^(π tan φ)) exceed f64 beyond about 89.74°, so the bearing capacity and the bulldozing
+/// that Bekker's rigid wheel subtracts are left out; Wong and Reece's stress integral stops
+/// converging near 89.85° on the LRV's wheels. (Both reports were refused whole before, one
+/// with "check their units".)
+#[test]
+fn a_friction_angle_near_90_leaves_out_only_the_rows_that_need_it() {
+    use bekker_files::{FileFormat, parse_scenario};
+    let read = |name: &str, phi: f64| {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../examples")
+            .join(name);
+        let text = std::fs::read_to_string(path).unwrap();
+        let text: String = text
+            .lines()
+            .map(|line| {
+                if line.starts_with("friction_angle_deg") {
+                    format!("friction_angle_deg = {phi}")
+                } else {
+                    line.to_owned()
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("\n");
+        evaluate(&parse_scenario(&text, FileFormat::Toml).unwrap()).unwrap()
+    };
+    let every = read("every-key.toml", 89.9);
+    let (tracked, wheeled) = (&every.vehicles[0], &every.vehicles[1]);
+    assert_eq!(tracked.rows.get(Row::BearingCapacity), None);
+    assert_eq!(wheeled.rows.get(Row::WheelBulldozingResistance), None);
+    assert_eq!(wheeled.rows.get(Row::DrawbarPullRigidWheel), None);
+    assert!(
+        tracked
+            .warnings
+            .iter()
+            .any(|w| w.contains("bearing capacity is left out")),
+        "{:?}",
+        tracked.warnings
+    );
+    assert!(
+        wheeled
+            .warnings
+            .iter()
+            .any(|w| w.contains("rigid-wheel rows are left out")),
+        "{:?}",
+        wheeled.warnings
+    );
+    for v in &every.vehicles {
+        assert!(v.warnings.iter().all(|w| !w.contains("units")));
+        for row in [
+            Row::DrawbarPull,
+            Row::Sinkage,
+            Row::TractiveEffort,
+            Row::CompactionResistance,
+        ] {
+            assert!(v.rows.get(row).is_some_and(f64::is_finite), "{row:?}");
+        }
+    }
+    // Below the factors' limit the rows are there.
+    let below = read("every-key.toml", 89.7);
+    assert!(
+        below.vehicles[0]
+            .rows
+            .get(Row::BearingCapacity)
+            .is_some_and(f64::is_finite)
+    );
+    let lunar = read("lrv-lunar.toml", 89.9);
+    let lrv = &lunar.vehicles[0];
+    assert_eq!(lrv.rows.get(Row::WrDrawbarPull), None);
+    assert!(
+        lrv.warnings
+            .iter()
+            .any(|w| w.contains("Wong and Reece's rows are left out")),
+        "{:?}",
+        lrv.warnings
+    );
+    assert!(lrv.rows.get(Row::DrawbarPull).is_some_and(f64::is_finite));
+    assert!(
+        read("lrv-lunar.toml", 89.5).vehicles[0]
+            .rows
+            .get(Row::WrDrawbarPull)
+            .is_some()
+    );
+}

@@ -30,6 +30,15 @@ pub enum SoilError {
         /// The quantity that overflowed.
         quantity: &'static str,
     },
+    /// Terzaghi's bearing-capacity factors exceed f64 at this angle of internal friction
+    /// (N_q grows as e^(π tan φ)): a property of φ alone, whatever the units.
+    #[error(
+        "Terzaghi's bearing-capacity factors exceed f64 at friction_angle_deg = {phi_deg} (N_q grows as e^(pi tan phi); they are finite up to about 89.74 degrees)"
+    )]
+    BearingFactorsUndefined {
+        /// The angle of internal friction, degrees.
+        phi_deg: f64,
+    },
     /// A driven rigid wheel would sink past its axle: no entry angle up to 90° carries its
     /// load.
     #[error(

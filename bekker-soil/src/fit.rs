@@ -69,6 +69,10 @@ pub struct FitQuality {
     /// pair once by the parameters' names (`kc`, `kphi`): what a Monte Carlo over the fitted
     /// soil must keep (kc and kφ from one plate series are strongly correlated).
     pub correlations: Vec<(&'static str, &'static str, f64)>,
+    /// Whether the iterations converged. Always for a main fit, which is an error otherwise;
+    /// a comparison fit (Janosi's curve beside Bekker's) that ran out of iterations with its
+    /// cost still falling is kept, its parameters ill-determined.
+    pub converged: bool,
 }
 
 /// One Bevameter reading: plate width b, sinkage z and pressure p (all > 0).
@@ -506,23 +510,23 @@ pub fn fit_shear(points: &[(f64, f64)]) -> Result<ShearFit, FitError> {
         Some(DVector::from_vec(r?))
     };
     let transformed = |q: &DVector<f64>| bekker(q[0].exp(), q[1].exp(), 1.0 + q[2].exp());
-    let mut best: Option<(f64, DVector<f64>)> = None;
+    let mut best: Option<(f64, DVector<f64>, bool)> = None;
     for k2 in [1.01, 1.2, 1.5, 2.0, 3.0, 5.0, 10.0, 30.0, 100.0] {
         let curve_k1 =
             ShearCurve::new(1.0, k2).map_err(|_| FitError::NoConvergence("bad start"))?;
         // Place the start's peak at the largest measured stress: S_m scales as 1/K1.
         let k1 = curve_k1.peak_displacement() / s_peak;
         let start = DVector::from_vec(vec![tau_peak.ln(), k1.ln(), (k2 - 1.0f64).ln()]);
-        let fitted = levenberg_marquardt(&transformed, start)
-            .ok()
-            .and_then(|q| transformed(&q).map(|r| (r.norm_squared(), q)));
-        if let Some((cost, q)) = fitted
-            && best.as_ref().is_none_or(|(c, _)| cost < *c)
+        let fitted = bekker_from(&transformed, start)
+            .and_then(|(q, limit)| transformed(&q).map(|r| (r.norm_squared(), q, limit)));
+        if let Some((cost, q, limit)) = fitted
+            && best.as_ref().is_none_or(|(c, _, _)| cost < *c)
         {
-            best = Some((cost, q));
+            best = Some((cost, q, limit));
         }
     }
-    let (_, q) = best.ok_or(FitError::NoConvergence("no starting shape converged"))?;
+    let (_, q, toward_janosi) =
+        best.ok_or(FitError::NoConvergence("no starting shape converged"))?;
     let x = DVector::from_vec(vec![q[0].exp(), q[1].exp(), 1.0 + q[2].exp()]);
     let (errors, correlations) = errors_and_correlations(
         &|y: &DVector<f64>| bekker(y[0], y[1], y[2].max(1.0)),
@@ -537,6 +541,12 @@ pub fn fit_shear(points: &[(f64, f64)]) -> Result<ShearFit, FitError> {
     let mut notes = Vec::new();
     if x[2] < 1.0 + 1e-9 {
         notes.push("K2 at its bound 1 (a critically damped curve)".to_owned());
+    }
+    if toward_janosi {
+        notes.push(format!(
+            "K2 runs off toward infinity (Bekker's curve tends to Janosi's exponential, which these data follow): any larger K2, with K1·K2 held, fits as well; the fit stopped at K2 = {:.3e}",
+            x[2]
+        ));
     }
 
     // Janosi: q = (ln τmax, ln K).
@@ -553,12 +563,22 @@ pub fn fit_shear(points: &[(f64, f64)]) -> Result<ShearFit, FitError> {
         .map(|p| p.0)
         .fold(f64::INFINITY, f64::min)
         .max(s_peak * 1e-3);
-    let jq = levenberg_marquardt(
+    // Janosi's monotone curve beside a curve with a peak may run K off toward infinity
+    // without converging: it is kept as the comparison, flagged, not the fit's failure.
+    let (jq, converged) = match minimise(
         &|q: &DVector<f64>| janosi(q[0].exp(), q[1].exp()),
         DVector::from_vec(vec![tau_peak.ln(), rise.ln()]),
-    )?;
+        MAX_ITERATIONS,
+    )? {
+        Minimum::Converged(q) => (q, true),
+        Minimum::Exhausted(q) => (q, false),
+    };
     let jx = DVector::from_vec(vec![jq[0].exp(), jq[1].exp()]);
-    let jerrors = standard_errors(&|y: &DVector<f64>| janosi(y[0], y[1]), &jx, &[0, 1]);
+    let jerrors = if converged {
+        standard_errors(&|y: &DVector<f64>| janosi(y[0], y[1]), &jx, &[0, 1])
+    } else {
+        vec![None, None]
+    };
     let jresiduals: Vec<f64> = janosi(jx[0], jx[1])
         .ok_or(FitError::NoConvergence(
             "the fitted Janosi curve is invalid",
@@ -591,7 +611,18 @@ pub fn fit_shear(points: &[(f64, f64)]) -> Result<ShearFit, FitError> {
             value: jx[1],
             std_error: jerrors[1],
         },
-        janosi_quality: quality(&measured, jresiduals, Vec::new()),
+        janosi_quality: FitQuality {
+            converged,
+            ..quality(
+                &measured,
+                jresiduals,
+                if converged {
+                    Vec::new()
+                } else {
+                    vec!["Janosi's curve did not converge in 500 iterations (its cost still fell): its K is ill-determined".to_owned()]
+                },
+            )
+        },
     })
 }
 
@@ -612,6 +643,7 @@ fn quality(measured: &[f64], residuals: Vec<f64>, notes: Vec<String>) -> FitQual
         residuals,
         notes,
         correlations: Vec::new(),
+        converged: true,
     }
 }
 
@@ -679,31 +711,97 @@ fn jacobian(
     Some(jac)
 }
 
-/// Minimises ‖r(x)‖² by Levenberg-Marquardt with Marquardt's diagonal scaling.
+/// Bekker's curve fitted from `start` in q = (ln τ_peak, ln K1, ln(K2 − 1)), and whether
+/// the fit ran off toward Janosi's limit; `None` where this start does not converge. On data
+/// without a peak the best Bekker curve is a limit, not a point: K2 → 1 (the critically
+/// damped curve), which is finished with K2 held at 1 (q₂ = −∞), or K2 → ∞ with K1·K2 fixed
+/// (Janosi's exponential), where the fit is kept where its iterations stopped and said to
+/// be ill-determined.
+fn bekker_from(
+    transformed: &dyn Fn(&DVector<f64>) -> Option<DVector<f64>>,
+    start: DVector<f64>,
+) -> Option<(DVector<f64>, bool)> {
+    match minimise(transformed, start, MAX_ITERATIONS).ok()? {
+        Minimum::Converged(q) => Some((q, false)),
+        Minimum::Exhausted(q) if q[2].exp() < 1e-9 => {
+            let at_bound = |p: &DVector<f64>| {
+                transformed(&DVector::from_vec(vec![p[0], p[1], f64::NEG_INFINITY]))
+            };
+            let p = levenberg_marquardt(&at_bound, DVector::from_vec(vec![q[0], q[1]])).ok()?;
+            Some((
+                DVector::from_vec(vec![p[0], p[1], f64::NEG_INFINITY]),
+                false,
+            ))
+        }
+        Minimum::Exhausted(q) if q[2].exp() > JANOSI_LIMIT => Some((q, true)),
+        Minimum::Exhausted(_) => None,
+    }
+}
+
+/// A K2 beyond which an unfinished Bekker fit is taken to run toward Janosi's limit.
+const JANOSI_LIMIT: f64 = 1e3;
+
+/// The most iterations of a fit; one that still improves then has not converged.
+const MAX_ITERATIONS: usize = 500;
+
+/// A fit has converged when its cost fell by less than a relative 1e-12 over this many
+/// iterations: along a valley toward a limit, its minimum to that precision.
+const FLAT: usize = 50;
+
+/// The error of a fit whose iterations ran out with its cost still falling.
+const EXHAUSTED: FitError =
+    FitError::NoConvergence("the cost still fell after the fit's 500 iterations");
+
+/// Minimises ‖r(x)‖² by Levenberg-Marquardt with Marquardt's diagonal scaling: the minimum,
+/// or [`EXHAUSTED`] when [`MAX_ITERATIONS`] did not reach it.
 fn levenberg_marquardt(
     residuals: &dyn Fn(&DVector<f64>) -> Option<DVector<f64>>,
     start: DVector<f64>,
 ) -> Result<DVector<f64>, FitError> {
+    match minimise(residuals, start, MAX_ITERATIONS)? {
+        Minimum::Converged(x) => Ok(x),
+        Minimum::Exhausted(_) => Err(EXHAUSTED),
+    }
+}
+
+/// Where Levenberg-Marquardt stopped.
+#[derive(Debug, Clone, PartialEq)]
+enum Minimum {
+    /// A step no longer lowers the cost by more than rounding.
+    Converged(DVector<f64>),
+    /// The iterations ran out with the cost still falling: the last iterate.
+    Exhausted(DVector<f64>),
+}
+
+/// Levenberg-Marquardt in at most `iterations` iterations.
+fn minimise(
+    residuals: &dyn Fn(&DVector<f64>) -> Option<DVector<f64>>,
+    start: DVector<f64>,
+    iterations: usize,
+) -> Result<Minimum, FitError> {
     let mut x = start;
     let mut r = residuals(&x).ok_or(FitError::NoConvergence("the starting point is invalid"))?;
     let mut cost = r.norm_squared();
     let mut lambda = 1e-3;
-    for _ in 0..500 {
+    // The cost FLAT iterations ago: a valley that runs off toward a limit (Bekker's K2 → ∞
+    // on data that follow Janosi's curve) lowers the cost by ever less without a minimum.
+    let mut before = cost;
+    for iteration in 0..iterations {
         if cost == 0.0 {
-            break;
+            return Ok(Minimum::Converged(x));
+        }
+        if iteration.is_multiple_of(FLAT) && iteration > 0 {
+            if before - cost <= 1e-12 * before {
+                return Ok(Minimum::Converged(x));
+            }
+            before = cost;
         }
         let Some(jac) = jacobian(residuals, &x, &r) else {
             return Err(FitError::NoConvergence("the Jacobian is not finite"));
         };
-        let jtj = jac.transpose() * &jac;
-        let gradient = jac.transpose() * &r;
         let mut improved = false;
         for _ in 0..30 {
-            let mut a = jtj.clone();
-            for i in 0..x.len() {
-                a[(i, i)] += lambda * jtj[(i, i)].max(1e-300);
-            }
-            let Some(step) = a.lu().solve(&(-&gradient)) else {
+            let Some(step) = damped_step(&jac, &r, lambda) else {
                 lambda *= 10.0;
                 continue;
             };
@@ -718,7 +816,7 @@ fn levenberg_marquardt(
                     lambda = (lambda / 10.0).max(1e-15);
                     improved = true;
                     if small || previous - cost <= 1e-30 + 1e-16 * previous {
-                        return Ok(x);
+                        return Ok(Minimum::Converged(x));
                     }
                     break;
                 }
@@ -727,10 +825,30 @@ fn levenberg_marquardt(
         }
         if !improved {
             // No step lowers the cost: a minimum to working precision.
-            return Ok(x);
+            return Ok(Minimum::Converged(x));
         }
     }
-    Ok(x)
+    Ok(Minimum::Exhausted(x))
+}
+
+/// The step δ minimising ‖J δ + r‖² + λ ‖D δ‖², D² = diag(JᵀJ) (Marquardt's scaling), as the
+/// least-squares solution of [J; √λ D] δ = [−r; 0] by the QR factors of that matrix
+/// (Householder's, backward stable): the normal
+/// equations (JᵀJ + λ D²) δ = −Jᵀr would square J's condition number, which the fits' moduli
+/// (kc beside n, K1 beside K2) make large. `None` where R is singular or the step not finite.
+fn damped_step(jac: &DMatrix<f64>, r: &DVector<f64>, lambda: f64) -> Option<DVector<f64>> {
+    let (m, p) = jac.shape();
+    let mut stacked = DMatrix::zeros(m + p, p);
+    stacked.view_mut((0, 0), (m, p)).copy_from(jac);
+    for j in 0..p {
+        let scale = jac.column(j).norm().max(1e-150);
+        stacked[(m + j, j)] = lambda.sqrt() * scale;
+    }
+    let mut rhs = DVector::zeros(m + p);
+    rhs.rows_mut(0, m).copy_from(&(-r));
+    let qr = stacked.qr();
+    let step = qr.r().solve_upper_triangular(&(qr.q().transpose() * rhs))?;
+    step.iter().all(|v| v.is_finite()).then_some(step)
 }
 
 /// Standard errors of the parameters `free` of a fit at `x`: √diag(σ²·(JᵀJ)⁻¹) with
@@ -792,4 +910,61 @@ fn named(
         .into_iter()
         .map(|(i, j, rho)| (names[i], names[j], rho))
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Rosenbrock's valley as residuals (10·(x1 − x0²), 1 − x0): its minimum is (1, 1) with
+    /// a zero cost, reached from Rosenbrock's start (−1.2, 1) along a curved valley.
+    fn rosenbrock(x: &DVector<f64>) -> Option<DVector<f64>> {
+        Some(DVector::from_vec(vec![
+            10.0 * (x[1] - x[0] * x[0]),
+            1.0 - x[0],
+        ]))
+    }
+
+    /// A fit that has not converged when its iterations run out says so (a main fit's error),
+    /// not the last iterate as the minimum (which the fit once returned).
+    #[test]
+    fn running_out_of_iterations_is_not_a_minimum() {
+        let start = DVector::from_vec(vec![-1.2, 1.0]);
+        assert!(matches!(
+            minimise(&rosenbrock, start.clone(), 3),
+            Ok(Minimum::Exhausted(_))
+        ));
+        let Ok(Minimum::Converged(x)) = minimise(&rosenbrock, start, MAX_ITERATIONS) else {
+            panic!("Rosenbrock's valley is not reached");
+        };
+        assert!(
+            (x[0] - 1.0).abs() < 1e-9 && (x[1] - 1.0).abs() < 1e-9,
+            "{x}"
+        );
+    }
+
+    /// The damped step is the least-squares solution of the stacked system: with λ → 0 and
+    /// a J of condition number 10^8 it is the Gauss-Newton step −J⁺r to ~1e-8 relative,
+    /// where the normal equations (condition 10^16) lose every digit. Here J = [[1, 1],
+    /// [1, 1 + 1e-8]] and r = −J·(2, 3), so the step is (2, 3) exactly.
+    #[test]
+    fn the_damped_step_keeps_the_jacobians_conditioning() {
+        let jac = DMatrix::from_row_slice(2, 2, &[1.0, 1.0, 1.0, 1.0 + 1e-8]);
+        let r = -(&jac * DVector::from_vec(vec![2.0, 3.0]));
+        let step = damped_step(&jac, &r, 1e-30).unwrap();
+        assert!(
+            (step[0] - 2.0).abs() < 1e-6 && (step[1] - 3.0).abs() < 1e-6,
+            "{step}"
+        );
+        let normal = (jac.transpose() * &jac)
+            .lu()
+            .solve(&(-(jac.transpose() * &r)));
+        let off = normal.map_or(f64::INFINITY, |s| {
+            (s[0] - 2.0).abs().max((s[1] - 3.0).abs())
+        });
+        assert!(
+            off > 1e-3,
+            "the normal equations gave {off}: the case is not ill-conditioned enough"
+        );
+    }
 }

@@ -201,6 +201,11 @@ impl RigidWheel {
         let phi = soil.mohr_coulomb().friction().radians();
         let (nc, _, _) = bearing_capacity_factors(phi);
         let two_ngamma_over_tan = n_gamma.two_over_tan(phi);
+        if !(nc.is_finite() && two_ngamma_over_tan.is_finite()) {
+            return Err(SoilError::BearingFactorsUndefined {
+                phi_deg: soil.mohr_coulomb().friction().degrees(),
+            });
+        }
         let cos2 = phi.cos().powi(2);
         let kc = (nc - phi.tan()) * cos2;
         let kgamma = (two_ngamma_over_tan + 1.0) * cos2;
@@ -282,7 +287,7 @@ impl NGamma {
     /// ```
     pub fn two_over_tan(self, phi: f64) -> f64 {
         let (_, nq, vesic) = bearing_capacity_factors(phi);
-        debug_assert!((vesic - 4.0 * (nq + 1.0)).abs() <= 1e-12 * vesic);
+        debug_assert!(!vesic.is_finite() || (vesic - 4.0 * (nq + 1.0)).abs() <= 1e-12 * vesic);
         match self {
             NGamma::Vesic => vesic,
             NGamma::Ltv => vesic / (1.0 + 0.4 * (4.0 * phi).sin()),
@@ -323,10 +328,16 @@ impl Soil {
         let gamma = SoilInput::UnitWeight.check(unit_weight)?;
         let phi = self.mohr_coulomb().friction().radians();
         let (nc, nq, _) = bearing_capacity_factors(phi);
+        let n_g = n_gamma.value(phi);
+        if !(nc.is_finite() && nq.is_finite() && n_g.is_finite()) {
+            return Err(SoilError::BearingFactorsUndefined {
+                phi_deg: self.mohr_coulomb().friction().degrees(),
+            });
+        }
         let c = self.mohr_coulomb().cohesion();
         finite(
             "bearing_capacity",
-            c * nc + gamma * z * nq + 0.5 * gamma * b * n_gamma.value(phi),
+            c * nc + gamma * z * nq + 0.5 * gamma * b * n_g,
         )
     }
 }

@@ -30,7 +30,7 @@ use bekker_batch::{
     BatchError, Compaction as BatchCompaction, Factors, Isa, LaneRows, Loading, LoadingSpec,
     RowLanes, ValidLanes,
 };
-use bekker_shear::{PeakRule, ShearCurve, Slip};
+use bekker_shear::{PeakRule, ShearCurve, ShearError, Slip};
 use bekker_soil::{Contact, RigidWheel, Soil, SoilError, SoilParams, WongReece, janosi_factor};
 use bekker_vehicle::{Kind, Vehicle, WesData};
 use bekker_wes::{ConeTerms, WesError, WesVehicle};
@@ -585,12 +585,12 @@ impl Load {
                 reason: "the bearing capacity needs the soil's unit weight (lb/in^3 or N/m^3)",
             })?;
             let b = vehicle.footprint().width;
-            Ok(Some(soil.bearing_capacity(
-                b,
-                sinkage,
-                gamma,
-                operating.n_gamma(),
-            )?))
+            // Near φ = 90° the factors themselves exceed f64, whatever the units: the row is
+            // left out (vehicle_rows says why), not the report.
+            match soil.bearing_capacity(b, sinkage, gamma, operating.n_gamma()) {
+                Err(SoilError::BearingFactorsUndefined { .. }) => Ok(None),
+                capacity => Ok(Some(capacity?)),
+            }
         };
         Load::from_lane(
             &context.cone_index,
@@ -1201,6 +1201,24 @@ pub enum Warning {
         /// The vehicle's mobility index.
         mobility_index: f64,
     },
+    /// Terzaghi's bearing capacity was asked for, but its factors exceed f64 at this φ: the
+    /// row is left out.
+    BearingCapacityLeftOut {
+        /// The angle of internal friction, degrees.
+        phi_deg: f64,
+    },
+    /// Bekker's bulldozing, which the rigid wheel's pulls subtract, needs Terzaghi's factors,
+    /// which exceed f64 at this φ: the rigid wheel's rows are left out.
+    RigidWheelLeftOut {
+        /// The angle of internal friction, degrees.
+        phi_deg: f64,
+    },
+    /// Wong and Reece's stress integral did not converge for these inputs (as φ nears 90°):
+    /// their rows are left out.
+    WongReeceLeftOut {
+        /// The angle of internal friction, degrees.
+        phi_deg: f64,
+    },
     /// Wong and Reece's wheels turn under torque but pull nothing (all wheels' DP, lb): no
     /// tractive efficiency.
     NoTractiveEfficiency {
@@ -1250,6 +1268,15 @@ impl Warning {
                     5
                 ),
                 Dimension::Force.unit(system)
+            ),
+            Warning::BearingCapacityLeftOut { phi_deg } => format!(
+                "Terzaghi's bearing capacity is left out: its factors exceed f64 at phi = {phi_deg} degrees (N_q grows as e^(pi tan phi); they are finite up to about 89.74 degrees)"
+            ),
+            Warning::RigidWheelLeftOut { phi_deg } => format!(
+                "Bekker's rigid-wheel rows are left out: the bulldozing resistance their pulls subtract needs Terzaghi's factors, which exceed f64 at phi = {phi_deg} degrees (they are finite up to about 89.74 degrees)"
+            ),
+            Warning::WongReeceLeftOut { phi_deg } => format!(
+                "Wong and Reece's rows are left out: their stress integral does not converge at phi = {phi_deg} degrees (the stresses steepen without bound as phi nears 90 degrees)"
             ),
             Warning::MobilityIndexBeyondFit { mobility_index } => format!(
                 "MI = {mobility_index:.2} lies beyond 115, where the spreadsheet's wheeled VCI formulas were fitted: [operating] vci = \"nrmm\" uses NRMM's 4.1 MI^0.446 there"
@@ -1310,7 +1337,14 @@ pub fn vehicle_rows(
         put(Row::OptimumSlip, optimum.slip)?;
         put(Row::DrawbarPullEffortMax, optimum.drawbar_pull)?;
     }
-    if let Some(wheel) = RigidWheelRows::new(context, operating, vehicle, &load)? {
+    // Near φ = 90° the bulldozing resistance, which the rigid wheel's pulls subtract, needs
+    // factors that exceed f64: the rigid wheel's rows are left out with a warning.
+    let rigid = match RigidWheelRows::new(context, operating, vehicle, &load) {
+        Err(VehicleProblem::Soil(SoilError::BearingFactorsUndefined { .. })) => Err(()),
+        rigid => Ok(rigid?),
+    };
+    let rigid_left_out = rigid.is_err();
+    if let Ok(Some(wheel)) = rigid {
         if let (Some(warnings), Some(warning)) = (warnings.as_deref_mut(), wheel.warning) {
             warnings.push(warning);
         }
@@ -1327,17 +1361,37 @@ pub fn vehicle_rows(
         }
     }
     let mut no_efficiency = None;
-    if set == RowSet::All
-        && let Some(driven) = WongReeceRows::new(context, operating.slip(), vehicle, &load)?
-    {
-        for (row, value) in driven.rows() {
-            put(row, value)?;
-        }
-        if driven.efficiency.is_none() && driven.torque > 0.0 {
-            no_efficiency = Some(driven.drawbar_pull);
+    let mut unsolved = false;
+    if set == RowSet::All {
+        match WongReeceRows::new(context, operating.slip(), vehicle, &load) {
+            Ok(Some(driven)) => {
+                for (row, value) in driven.rows() {
+                    put(row, value)?;
+                }
+                if driven.efficiency.is_none() && driven.torque > 0.0 {
+                    no_efficiency = Some(driven.drawbar_pull);
+                }
+            }
+            Ok(None) => {}
+            // The quadrature of the stresses stops converging as φ nears 90°: these rows are
+            // left out with a warning, not the report.
+            Err(VehicleProblem::Soil(SoilError::Shear(ShearError::Quadrature(_)))) => {
+                unsolved = true;
+            }
+            Err(e) => return Err(e),
         }
     }
     if let Some(warnings) = warnings {
+        let phi_deg = context.soil.mohr_coulomb().friction().degrees();
+        if rigid_left_out {
+            warnings.push(Warning::RigidWheelLeftOut { phi_deg });
+        }
+        if unsolved {
+            warnings.push(Warning::WongReeceLeftOut { phi_deg });
+        }
+        if operating.bearing_capacity() && load.bearing.is_none() {
+            warnings.push(Warning::BearingCapacityLeftOut { phi_deg });
+        }
         if let Some(drawbar_pull) = no_efficiency {
             warnings.push(Warning::NoTractiveEfficiency { drawbar_pull });
         }

@@ -1166,7 +1166,7 @@ impl Tally {
             self.vci[0] += u64::from(one > 0.0);
             self.vci[1] += u64::from(fifty > 0.0);
         }
-        if index % self.stride == 0 {
+        if index.is_multiple_of(self.stride) {
             self.kept.push(o);
         }
     }
