@@ -462,8 +462,8 @@ fn every_error_has_its_status_and_names_its_field() {
     let format = server.post_json("/api/evaluate?format=pdf", &golden());
     assert_eq!(format.json()["field"], "(query).format");
 
-    // A body over 1 MiB is 413, and the server goes on.
-    let large = " ".repeat((1 << 20) + 1);
+    // A body over 256 KiB is 413, and the server goes on.
+    let large = " ".repeat((256 << 10) + 1);
     let answer = server.post("/api/evaluate", "application/json", &large);
     assert_eq!(answer.status, 413);
     assert_eq!(answer.json()["field"], "(body)");
@@ -952,4 +952,51 @@ fn content_lengths_are_strict_and_100_continue_is_answered() {
         "{}",
         &answer[..answer.len().min(300)]
     );
+}
+
+/// After its answer a connection is closed within a second or so whatever the client goes
+/// on sending (it once held its thread while it dripped a byte under a second apart, so 512
+/// such clients kept everyone else at 503); a header the server reads once, given twice, is
+/// refused rather than its first value taken; and a request its head refuses is answered
+/// before a client waiting for `100 Continue` sends its body.
+#[test]
+fn the_transport_reads_heads_strictly_and_lets_no_client_linger() {
+    use std::io::{Read as _, Write as _};
+    let server = Server::start(&[]);
+    let address = server.url.trim_start_matches("http://").to_owned();
+    let mut lingering = std::net::TcpStream::connect(&address).unwrap();
+    lingering.write_all(b"x\r\n\r\n").unwrap();
+    let mut closed = false;
+    for _ in 0..20 {
+        std::thread::sleep(std::time::Duration::from_millis(300));
+        if lingering.write_all(b"x").is_err() {
+            closed = true;
+            break;
+        }
+    }
+    assert!(closed, "the connection was still open 6 s after its answer");
+    let raw = |bytes: String| {
+        let mut stream = std::net::TcpStream::connect(&address).unwrap();
+        stream
+            .set_read_timeout(Some(std::time::Duration::from_secs(3)))
+            .unwrap();
+        stream.write_all(bytes.as_bytes()).unwrap();
+        let mut answer = String::new();
+        let _ = stream.read_to_string(&mut answer);
+        answer
+    };
+    let twice = raw(format!(
+        "GET /api/soils HTTP/1.1\r\nHost: {address}\r\nHost: evil.example\r\n\r\n"
+    ));
+    assert!(twice.starts_with("HTTP/1.1 400 "), "{twice}");
+    assert_documented(&twice);
+    let origins = raw(format!(
+        "GET /api/soils HTTP/1.1\r\nHost: {address}\r\nOrigin: http://{address}\r\nOrigin: http://evil.example\r\n\r\n"
+    ));
+    assert!(origins.starts_with("HTTP/1.1 400 "), "{origins}");
+    // The head says the body is text/plain: 415 at once, not 100 Continue and a wait.
+    let waiting = raw(format!(
+        "POST /api/evaluate HTTP/1.1\r\nHost: {address}\r\nContent-Type: text/plain\r\nExpect: 100-continue\r\nContent-Length: 100\r\n\r\n"
+    ));
+    assert!(waiting.starts_with("HTTP/1.1 415 "), "{waiting}");
 }

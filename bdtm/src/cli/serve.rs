@@ -35,6 +35,44 @@ const MAX_CONNECTIONS: usize = 512;
 /// answer.
 const DEADLINE: Duration = Duration::from_secs(10);
 
+/// The routes that compute (every POST) run at most this many at once, one a core, so that
+/// a crowd of large requests queues instead of holding a body's parse each in memory.
+struct Gate {
+    running: Mutex<usize>,
+    freed: Condvar,
+    most: usize,
+}
+
+impl Gate {
+    fn new() -> Gate {
+        let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
+        Gate {
+            running: Mutex::new(0),
+            freed: Condvar::new(),
+            most: cores.max(2),
+        }
+    }
+
+    /// Runs `work` once fewer than `most` others run.
+    fn through<T>(&self, work: impl FnOnce() -> T) -> T {
+        if let Ok(mut running) = self.running.lock() {
+            while *running >= self.most {
+                running = match self.freed.wait(running) {
+                    Ok(running) => running,
+                    Err(poisoned) => poisoned.into_inner(),
+                };
+            }
+            *running += 1;
+        }
+        let result = work();
+        if let Ok(mut running) = self.running.lock() {
+            *running -= 1;
+            self.freed.notify_one();
+        }
+        result
+    }
+}
+
 /// How long a stop waits for the answers under way.
 const STOP_GRACE: Duration = Duration::from_millis(500);
 
@@ -86,13 +124,18 @@ pub(crate) fn serve(args: &ServeArgs) -> Result<(String, Option<PathBuf>), Failu
     if args.open {
         open_browser(&url);
     }
-    let site = Arc::new(api::Site::new(&args.host, local.port()));
+    let site = Arc::new((api::Site::new(&args.host, local.port()), Gate::new()));
     let active = Arc::new((Mutex::new(0_usize), Condvar::new()));
     for stream in listener.incoming() {
         if stopping.load(Ordering::SeqCst) {
             break;
         }
-        let Ok(stream) = stream else { continue };
+        let Ok(stream) = stream else {
+            // Out of file descriptors (EMFILE) or another passing failure: wait a moment
+            // rather than spin on the same error.
+            std::thread::sleep(Duration::from_millis(20));
+            continue;
+        };
         let admitted = active.0.lock().is_ok_and(|mut count| {
             let free = *count < MAX_CONNECTIONS;
             *count += usize::from(free);
@@ -104,7 +147,7 @@ pub(crate) fn serve(args: &ServeArgs) -> Result<(String, Option<PathBuf>), Failu
         }
         let (shared, site) = (Arc::clone(&active), Arc::clone(&site));
         let spawned = std::thread::Builder::new().spawn(move || {
-            connection(stream, &site);
+            connection(stream, &site.0, &site.1);
             let (count, freed) = &*shared;
             if let Ok(mut count) = count.lock() {
                 *count -= 1;
@@ -139,13 +182,13 @@ fn busy(mut stream: TcpStream) {
 }
 
 /// Reads one request from `stream`, answers it and closes the connection.
-fn connection(mut stream: TcpStream, site: &api::Site) {
+fn connection(mut stream: TcpStream, site: &api::Site, gate: &Gate) {
     let deadline = Instant::now() + DEADLINE;
     let _ = stream.set_write_timeout(Some(DEADLINE));
     let _ = stream.set_nodelay(true);
-    let (reply, head) = match read_request(&mut stream, deadline) {
+    let (reply, head) = match read_request(&mut stream, (site, deadline)) {
         Ok(Some((request, body))) => {
-            let reply = std::panic::catch_unwind(|| {
+            let answer = || {
                 api::handle(
                     site,
                     &api::Request {
@@ -157,6 +200,10 @@ fn connection(mut stream: TcpStream, site: &api::Site) {
                         body: &body,
                     },
                 )
+            };
+            let reply = std::panic::catch_unwind(|| match request.method.as_str() {
+                "POST" => gate.through(answer),
+                _ => answer(),
             })
             // A route that panicked would be a bug; the server answers 500 and goes on.
             .unwrap_or_else(|_| {
@@ -168,14 +215,17 @@ fn connection(mut stream: TcpStream, site: &api::Site) {
         Err(reply) => (reply, false),
     };
     let _ = write_reply(&mut stream, &reply, head);
-    // Whatever the client still sends (a body refused unread) is read and dropped, so that
-    // closing the connection does not reset it before the answer is read.
+    // Whatever the client still sends (a body refused unread) is read and dropped for a
+    // second at most in all, so that closing the connection does not reset it before the
+    // answer is read, and no client keeps its thread by sending on.
     let _ = stream.shutdown(Shutdown::Write);
-    let _ = stream.set_read_timeout(Some(Duration::from_secs(1)));
-    let _ = std::io::copy(
-        &mut (&mut stream).take(2 * api::MAX_BODY as u64),
-        &mut std::io::sink(),
-    );
+    let drained = Instant::now() + Duration::from_secs(1);
+    let mut sink = [0_u8; 8 << 10];
+    while let Ok(read) = read_before(&mut stream, &mut sink, drained) {
+        if read == 0 {
+            break;
+        }
+    }
 }
 
 /// A request's head, as the routes need it.
@@ -222,7 +272,7 @@ fn late() -> api::Reply {
 /// or late.
 fn read_request(
     stream: &mut TcpStream,
-    deadline: Instant,
+    (site, deadline): (&api::Site, Instant),
 ) -> Result<Option<(Head, Vec<u8>)>, api::Reply> {
     let mut buffer = Vec::with_capacity(8 << 10);
     let mut chunk = [0_u8; 8 << 10];
@@ -244,13 +294,30 @@ fn read_request(
             }
             Ok(n) => n,
         };
+        // The head is parsed once its end (a blank line) has arrived, searched for in the new
+        // bytes only: a client dripping a byte at a time costs linear time, not quadratic.
+        let from = buffer.len().saturating_sub(3);
         buffer.extend_from_slice(&chunk[..read]);
-        if let Some(parsed) = parse_head(&buffer)? {
+        let ended = buffer[from..].windows(2).any(|w| w == b"\n\n")
+            || buffer[from..].windows(3).any(|w| w == b"\n\r\n");
+        if (ended || buffer.len() > MAX_HEAD)
+            && let Some(parsed) = parse_head(&buffer)?
+        {
             break parsed;
         }
     };
     if head.length > api::MAX_BODY {
         return Err(too_large());
+    }
+    // A request the routes would refuse for its head alone is answered before its body is
+    // read (and before a client waiting for 100 Continue is told to send it).
+    if let Some(refusal) = site.refuses(
+        &head.method,
+        head.host.as_deref(),
+        head.origin.as_deref(),
+        head.content_type.as_deref(),
+    ) {
+        return Err(refusal);
     }
     let mut body = buffer.split_off(start);
     body.truncate(head.length);
@@ -321,6 +388,20 @@ fn parse_head(buffer: &[u8]) -> Result<Option<(Head, usize)>, api::Reply> {
             .map(|h| String::from_utf8_lossy(h.value).trim().to_owned())
             .collect()
     };
+    // Host, Origin, Content-Type and Expect are read once: a repeated one is refused, not its
+    // first value taken (RFC 9112, section 3.2, for Host).
+    let once = |name: &str| -> Result<Option<String>, api::Reply> {
+        let mut all = values(name).into_iter();
+        let first = all.next();
+        match all.next() {
+            Some(_) => Err(api::Reply::error(
+                400,
+                &format!("the request gives the {name} header twice"),
+                "(request)",
+            )),
+            None => Ok(first),
+        }
+    };
     let one = |name: &str| values(name).into_iter().next();
     if one("Transfer-Encoding").is_some() {
         return Err(api::Reply::error(
@@ -329,7 +410,7 @@ fn parse_head(buffer: &[u8]) -> Result<Option<(Head, usize)>, api::Reply> {
             "(request)",
         ));
     }
-    let expects_continue = match one("Expect") {
+    let expects_continue = match once("Expect")? {
         None => false,
         Some(value) if value.eq_ignore_ascii_case("100-continue") => true,
         Some(value) => {
@@ -343,9 +424,9 @@ fn parse_head(buffer: &[u8]) -> Result<Option<(Head, usize)>, api::Reply> {
     let head = Head {
         method: request.method.unwrap_or("GET").to_owned(),
         url: request.path.unwrap_or("/").to_owned(),
-        host: one("Host"),
-        origin: one("Origin"),
-        content_type: one("Content-Type"),
+        host: once("Host")?,
+        origin: once("Origin")?,
+        content_type: once("Content-Type")?,
         length: content_length(&values("Content-Length"))?,
         expects_continue,
     };
@@ -380,8 +461,8 @@ fn too_large() -> api::Reply {
     api::Reply::error(
         413,
         &format!(
-            "the body is larger than {} MiB, the most a request may send",
-            api::MAX_BODY >> 20
+            "the body is larger than {} KiB, the most a request may send",
+            api::MAX_BODY >> 10
         ),
         "(body)",
     )

@@ -28,8 +28,10 @@ use super::super::chart::chart_failure;
 use super::super::run;
 use super::assets;
 
-/// The largest request body, in bytes: 1 MiB (a larger one is answered 413).
-pub(crate) const MAX_BODY: usize = 1 << 20;
+/// The largest request body, in bytes: 256 KiB (a larger one is answered 413), some twice
+/// the largest scenario a request may evaluate (64 vehicles with every key: ~100 KB), so that
+/// parsing a body stays near 50 ms and ~40 MB.
+pub(crate) const MAX_BODY: usize = 256 << 10;
 
 /// The most vehicles one request may evaluate: enough for any comparison a page shows, and
 /// few enough that every answer comes in well under 50 ms.
@@ -45,6 +47,9 @@ pub(crate) const MAX_RISK_EVALUATIONS: u64 = 10_000;
 /// The most draws one `/api/risk` request may redraw (outside an allowed range): a redraw
 /// costs ~0.4 µs, so this bounds the draws' work at ~10 ms, whatever the distributions.
 pub(crate) const MAX_RISK_REDRAWS: u64 = 25_000;
+
+/// The most parameters a query may give.
+pub(crate) const MAX_QUERY_PARAMETERS: usize = 16;
 
 /// The samples `/api/risk` draws when the request does not say.
 pub(crate) const DEFAULT_RISK_SAMPLES: u64 = 2_000;
@@ -115,6 +120,10 @@ pub(crate) struct Request<'a> {
 #[derive(Debug, Clone)]
 pub(crate) struct Site {
     hosts: Vec<String>,
+    /// The port, for a server on every address (`--host 0.0.0.0`), which answers any
+    /// address of this machine by number too: a name of another site can resolve to this
+    /// machine (DNS rebinding), an address literal is no other site's.
+    any_address: Option<u16>,
 }
 
 impl Site {
@@ -144,7 +153,48 @@ impl Site {
             seen.push(h.clone());
             new
         });
-        Site { hosts }
+        let any_address = bare
+            .parse::<std::net::IpAddr>()
+            .is_ok_and(|ip| ip.is_unspecified())
+            .then_some(port);
+        Site { hosts, any_address }
+    }
+
+    /// Whether `host` (a Host header's value, or an origin's) names this server.
+    fn names(&self, host: &str) -> bool {
+        let host = host.trim().to_ascii_lowercase();
+        self.hosts.contains(&host)
+            || self.any_address.is_some_and(|port| {
+                host.parse::<std::net::SocketAddr>()
+                    .is_ok_and(|a| a.port() == port)
+                    || (port == 80 && host.parse::<std::net::IpAddr>().is_ok())
+            })
+    }
+
+    /// The answer to a request that its head alone refuses (a foreign Host or Origin, a
+    /// POST that does not send a scenario), if it is refused: what the server answers
+    /// before it reads the body.
+    pub(crate) fn refuses(
+        &self,
+        method: &str,
+        host: Option<&str>,
+        origin: Option<&str>,
+        content_type: Option<&str>,
+    ) -> Option<Reply> {
+        let head = Request {
+            method,
+            url: "",
+            host,
+            origin,
+            content_type,
+            body: b"",
+        };
+        if let Err(reply) = self.admits(&head) {
+            return Some(reply);
+        }
+        (method == "POST")
+            .then(|| scenario_format(content_type).err())
+            .flatten()
     }
 
     /// Refuses a request without a Host, for another name, or from another origin.
@@ -152,7 +202,7 @@ impl Site {
         let Some(host) = request.host else {
             return Err(Reply::bad("the request has no Host header", "(request)"));
         };
-        if !self.hosts.contains(&host.trim().to_ascii_lowercase()) {
+        if !self.names(host) {
             return Err(Reply::error(
                 403,
                 &format!(
@@ -177,7 +227,7 @@ impl Site {
     fn is_own(&self, origin: &str) -> bool {
         origin
             .strip_prefix("http://")
-            .is_some_and(|host| self.hosts.contains(&host.to_ascii_lowercase()))
+            .is_some_and(|host| self.names(host))
     }
 }
 
@@ -285,29 +335,35 @@ fn get_route(get: Get, query: &Query) -> Reply {
     }
 }
 
-fn post_route(post: Post, query: &Query, request: &Request) -> Reply {
-    // A scenario is JSON or TOML and says which: a cross-site form can send text/plain or
-    // form data without the browser asking first, never these.
-    let media = request.content_type.map(|t| {
+/// The format of a POST's scenario by its Content-Type. A scenario is JSON or TOML and says
+/// which: a cross-site form can send text/plain or form data without the browser asking
+/// first, never these.
+fn scenario_format(content_type: Option<&str>) -> Result<FileFormat, Reply> {
+    let media = content_type.map(|t| {
         t.split(';')
             .next()
             .unwrap_or("")
             .trim()
             .to_ascii_lowercase()
     });
-    let format = match media.as_deref() {
-        Some("application/json") => FileFormat::Json,
-        Some("application/toml") => FileFormat::Toml,
-        _ => {
-            return Reply::error(
-                415,
-                &format!(
-                    "Content-Type {:?} is not a scenario's: send application/json or application/toml",
-                    request.content_type.unwrap_or("")
-                ),
-                "(request)",
-            );
-        }
+    match media.as_deref() {
+        Some("application/json") => Ok(FileFormat::Json),
+        Some("application/toml") => Ok(FileFormat::Toml),
+        _ => Err(Reply::error(
+            415,
+            &format!(
+                "Content-Type {:?} is not a scenario's: send application/json or application/toml",
+                content_type.unwrap_or("")
+            ),
+            "(request)",
+        )),
+    }
+}
+
+fn post_route(post: Post, query: &Query, request: &Request) -> Reply {
+    let format = match scenario_format(request.content_type) {
+        Ok(format) => format,
+        Err(reply) => return reply,
     };
     let Ok(text) = std::str::from_utf8(request.body) else {
         return Reply::bad("the body is not UTF-8 text", "(body)");
@@ -413,6 +469,12 @@ fn chart_route(
 /// as the text of a TOML scenario file.
 fn scenario_route(text: &str, format: FileFormat, query: &Query) -> Result<Reply, Reply> {
     let tree = scenario_tree(text, format).map_err(|e| scenario_error(&e))?;
+    // A conversion evaluates nothing, but is bounded as the evaluation is.
+    let vehicles = tree
+        .get("vehicle")
+        .and_then(|v| v.as_array())
+        .map_or(0, Vec::len);
+    at_most(vehicles, MAX_VEHICLES)?;
     let units = match query.units("units")? {
         Some(units) => units,
         None => match tree.get("units").and_then(|u| u.as_str()) {
@@ -480,16 +542,21 @@ fn risk_route(text: &str, format: FileFormat, query: &Query) -> Result<Reply, Re
 fn read(text: &str, format: FileFormat, most: usize) -> Result<(Scenario, Uncertainty), Reply> {
     let (scenario, uncertainty) =
         parse_scenario_and_uncertainty(text, format).map_err(|e| scenario_error(&e))?;
-    if scenario.vehicles.len() > most {
+    at_most(scenario.vehicles.len(), most)?;
+    Ok((scenario, uncertainty))
+}
+
+/// Refuses more than `most` vehicles a request.
+fn at_most(vehicles: usize, most: usize) -> Result<(), Reply> {
+    if vehicles > most {
         return Err(Reply::bad(
             format!(
-                "vehicle: {} vehicles, the server takes at most {most} a request (bdtm run takes any number)",
-                scenario.vehicles.len()
+                "vehicle: {vehicles} vehicles, the server takes at most {most} a request (bdtm run takes any number)"
             ),
             "vehicle",
         ));
     }
-    Ok((scenario, uncertainty))
+    Ok(())
 }
 
 /// The scenario with the peak rule the query's `peak` names, as `bdtm run --peak` sets it.
@@ -589,6 +656,13 @@ impl<'a> Query<'a> {
     fn parse(query: &'a str) -> Result<Query<'a>, Reply> {
         let mut pairs: Vec<(Cow<'a, str>, Cow<'a, str>)> = Vec::new();
         for pair in query.split('&').filter(|p| !p.is_empty()) {
+            // No route reads more than a few: a bound keeps the duplicate check short.
+            if pairs.len() == MAX_QUERY_PARAMETERS {
+                return Err(Reply::bad(
+                    format!("the query has more than {MAX_QUERY_PARAMETERS} parameters"),
+                    "(url)",
+                ));
+            }
             let (name, value) = pair.split_once('=').unwrap_or((pair, ""));
             let (name, value) = (decoded(name, "query")?, decoded(value, "query")?);
             if pairs.iter().any(|(n, _)| *n == name) {
@@ -619,8 +693,9 @@ impl<'a> Query<'a> {
         let Some(text) = self.text(name) else {
             return Ok(None);
         };
+        let digits = !text.is_empty() && text.bytes().all(|b| b.is_ascii_digit());
         match text.parse::<u64>() {
-            Ok(n) if (low..=high).contains(&n) => Ok(Some(n)),
+            Ok(n) if digits && (low..=high).contains(&n) => Ok(Some(n)),
             _ => Err(Reply::bad(
                 format!(
                     "{name} = {text:?} is out of range: allowed a whole number in [{low}, {high}]{why}"
@@ -1025,7 +1100,7 @@ mod tests {
     #[test]
     fn the_servers_refusals_are_the_documented_ones() {
         let rows = documented();
-        assert_eq!(rows.len(), 11, "{rows:?}");
+        assert_eq!(rows.len(), 13, "{rows:?}");
         let no_host = handle(
             &site(),
             &Request {
@@ -1060,7 +1135,14 @@ mod tests {
             },
         );
         let plain = post("/api/evaluate", "text/plain", "{}");
-        for reply in [no_host, evil_host, evil_origin, plain] {
+        let many = get(&format!(
+            "/api/soils?{}",
+            (0..17)
+                .map(|i| format!("p{i}"))
+                .collect::<Vec<_>>()
+                .join("&")
+        ));
+        for reply in [no_host, evil_host, evil_origin, plain, many] {
             let (message, field) = error(&reply);
             assert!(
                 rows.contains(&(reply.status, field, message)),
@@ -1068,5 +1150,88 @@ mod tests {
                 reply.body
             );
         }
+    }
+
+    /// A server started on every address (`--host 0.0.0.0`) answers any address of the
+    /// machine by number, with its port, and still no other name (DNS rebinding needs one).
+    #[test]
+    fn a_server_on_every_address_answers_its_addresses_by_number() {
+        let any = Site::new("0.0.0.0", 8080);
+        for (host, admitted) in [
+            ("192.168.1.7:8080", true),
+            ("[fe80::1]:8080", true),
+            ("localhost:8080", true),
+            ("192.168.1.7:9", false),
+            ("evil.example:8080", false),
+            ("192.168.1.7", false),
+        ] {
+            let request = Request {
+                method: "GET",
+                url: "/api/soils",
+                host: Some(host),
+                origin: None,
+                content_type: None,
+                body: b"",
+            };
+            assert_eq!(handle(&any, &request).status == 200, admitted, "{host}");
+        }
+        // On loopback only, an address by number is refused.
+        let request = Request {
+            method: "GET",
+            url: "/api/soils",
+            host: Some("192.168.1.7:8080"),
+            origin: None,
+            content_type: None,
+            body: b"",
+        };
+        assert_eq!(handle(&site(), &request).status, 403);
+    }
+
+    /// Numbers in a query are digits (a sign is refused), queries are short, and a
+    /// conversion is bounded in vehicles as an evaluation is.
+    #[test]
+    fn queries_and_conversions_are_bounded() {
+        let signed = post(
+            "/api/risk?samples=%2B100",
+            "application/toml",
+            include_str!("../../../../examples/uncertain-clay.toml"),
+        );
+        assert_eq!(
+            (signed.status, error(&signed).1),
+            (400, "(query).samples".to_owned())
+        );
+        let many = get(&format!(
+            "/api/soils?{}",
+            (0..17)
+                .map(|i| format!("p{i}=1"))
+                .collect::<Vec<_>>()
+                .join("&")
+        ));
+        assert_eq!((many.status, error(&many).1), (400, "(url)".to_owned()));
+        let vehicle = "[[vehicle]]\nname = \"v{i}\"\nkind = \"track\"\nweight = 900\nwidth = 3\nlength = 25\n";
+        let file = |count: usize| {
+            let mut text = String::from(
+                "units = \"imperial\"\n[soil]\ncatalogue = \"lete-sand\"\n[operating]\nslip = 0.2\nx = 9\n",
+            );
+            for i in 0..count {
+                text.push_str(&vehicle.replace("{i}", &i.to_string()));
+            }
+            text
+        };
+        assert_eq!(
+            post(
+                "/api/scenario?units=si",
+                "application/toml",
+                &file(MAX_VEHICLES)
+            )
+            .status,
+            200
+        );
+        let over = post(
+            "/api/scenario?units=si",
+            "application/toml",
+            &file(MAX_VEHICLES + 1),
+        );
+        assert_eq!((over.status, error(&over).1), (400, "vehicle".to_owned()));
     }
 }
