@@ -6,6 +6,9 @@ use std::io::{BufRead as _, BufReader};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 
+#[path = "support/server_errors.rs"]
+mod server_errors;
+
 /// A running `bdtm serve`, stopped (SIGTERM) when dropped.
 struct Server {
     child: Child,
@@ -791,23 +794,6 @@ impl Holders {
     }
 }
 
-/// The server's rows of docs/errors.md: (status, field, message).
-fn documented() -> Vec<(u16, String, String)> {
-    let doc =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/errors.md"))
-            .unwrap();
-    let (_, server) = doc.split_once("## The calculator's server").unwrap();
-    server
-        .lines()
-        .filter_map(|line| {
-            let cells: Vec<&str> = line.split(" | ").collect();
-            let status = cells.first()?.trim_start_matches("| ").parse().ok()?;
-            let unquote = |cell: &str| cell.trim_matches('`').to_owned();
-            Some((status, unquote(cells[1]), unquote(cells[2])))
-        })
-        .collect()
-}
-
 /// A raw answer's status and its `{"error", "field"}` are one of docs/errors.md's rows.
 fn assert_documented(answer: &str) {
     let (head, body) = answer.split_once("\r\n\r\n").unwrap_or((answer, ""));
@@ -816,17 +802,7 @@ fn assert_documented(answer: &str) {
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(0);
-    let json: serde_json::Value =
-        serde_json::from_str(body).unwrap_or_else(|e| panic!("{e}: {answer}"));
-    let row = (
-        status,
-        json["field"].as_str().unwrap().to_owned(),
-        json["error"].as_str().unwrap().to_owned(),
-    );
-    assert!(
-        documented().contains(&row),
-        "{row:?} is not in docs/errors.md"
-    );
+    server_errors::assert_documented(status, body);
 }
 
 /// 64 slow clients and 300 idle connections at once: a normal request is still answered

@@ -742,11 +742,16 @@ impl<'a> Query<'a> {
 }
 
 #[cfg(test)]
+#[path = "../../../tests/support/server_errors.rs"]
+mod server_errors;
+
+#[cfg(test)]
 mod tests {
     //! The routes as functions, with no socket: `tests/serve.rs` runs the same answers
     //! through a server a browser would talk to.
 
     use super::*;
+    use server_errors::{assert_documented, documented};
 
     /// A server started on 127.0.0.1:8080.
     fn site() -> Site {
@@ -1051,12 +1056,7 @@ mod tests {
             "{}",
             floor.body
         );
-        let (message, field) = error(&floor);
-        assert!(
-            documented().contains(&(400, field, message)),
-            "{}",
-            floor.body
-        );
+        assert_documented(floor.status, &floor.body);
         // Eight inputs each inside its range half the time (normal around 0.1 with sd 10,
         // the range starting at 0; K2 from 1): a sample is drawn 2^8 = 256 times on average,
         // ~250,000 redraws for the 1,000 samples allowed, far over the bound.
@@ -1072,28 +1072,7 @@ mod tests {
             "{}",
             redraws.body
         );
-        let (message, field) = error(&redraws);
-        assert!(
-            documented().contains(&(400, field, message)),
-            "{}",
-            redraws.body
-        );
-    }
-
-    /// The server's rows of docs/errors.md: (status, field, message).
-    fn documented() -> Vec<(u16, String, String)> {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/errors.md");
-        let doc = std::fs::read_to_string(path).unwrap();
-        let (_, server) = doc.split_once("## The calculator's server").unwrap();
-        server
-            .lines()
-            .filter_map(|line| {
-                let cells: Vec<&str> = line.split(" | ").collect();
-                let status = cells.first()?.trim_start_matches("| ").parse().ok()?;
-                let unquote = |cell: &str| cell.trim_matches('`').to_owned();
-                Some((status, unquote(cells[1]), unquote(cells[2])))
-            })
-            .collect()
+        assert_documented(redraws.status, &redraws.body);
     }
 
     /// The refusals of this module's tests are docs/errors.md's rows, word for word.
