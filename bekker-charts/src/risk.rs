@@ -109,7 +109,10 @@ pub fn risk_charts(report: &RiskReport) -> Result<Vec<ChartFile>, ChartError> {
                 .collect::<Vec<_>>()
         };
         let chart = LineChart {
-            title: format!("Sobol indices of DP/W for '{}': what drives P(GO)", v.name),
+            title: format!(
+                "Sobol indices of DP/W for '{}': which input's spread drives DP/W's",
+                v.name
+            ),
             x_label: "uncertain input".to_owned(),
             y_label: "share of the variance of DP/W (-)".to_owned(),
             series: vec![

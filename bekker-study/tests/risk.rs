@@ -576,3 +576,50 @@ fn a_bound_on_the_redraws_stops_a_run_that_would_exceed_it() {
         );
     }
 }
+
+/// The risk table read by someone who is not a statistician: Sobol estimates beyond [0, 1]
+/// (sampling noise) shown at the bound with a note, never negative; its columns aligned;
+/// an interval of no successes starting at exactly 0; and a plain "measure next" line that
+/// names the input of the largest total index. Example 1's clay at seed 1: the track's
+/// DP/W hangs on the cohesion alone (its kφ and n estimates come out just below 0).
+#[test]
+fn the_risk_table_reads_plainly() {
+    let text = include_str!("../../examples/uncertain-clay.toml");
+    let (scenario, uncertainty) = parse_scenario_and_uncertainty(text, FileFormat::Toml).unwrap();
+    let risk = Risk::new(scenario, &uncertainty).unwrap();
+    let options = RiskOptions {
+        samples: 20_000,
+        ..RiskOptions::new()
+    };
+    let report = risk.run(&options, None).unwrap();
+    let table = report.render_text();
+    let track = &report.vehicles[2];
+    assert!(
+        track.sobol.iter().any(|(_, i)| i.first < 0.0),
+        "the case has a negative estimate"
+    );
+    let part = &table[table.find("Vehicle 'track'").unwrap()..];
+    assert!(part.contains("shown at the bound"), "{part}");
+    let sobol: Vec<&str> = part
+        .lines()
+        .skip_while(|l| !l.contains("Sobol index of DP/W"))
+        .take(6)
+        .collect();
+    for line in &sobol {
+        assert!(!line.contains('-'), "a negative index is shown: {line}");
+    }
+    // Each row's first interval opens at the same column.
+    let opens: Vec<usize> = sobol[1..].iter().map(|l| l.find('[').unwrap()).collect();
+    assert!(opens.windows(2).all(|w| w[0] == w[1]), "{sobol:#?}");
+    let most = track
+        .sobol
+        .iter()
+        .max_by(|a, b| a.1.total.total_cmp(&b.1.total))
+        .unwrap();
+    assert_eq!(most.0, "soil.cohesion");
+    assert!(part.contains("Measure next: soil.cohesion ("), "{part}");
+    // The light wheeled vehicle never pulls: its interval starts at exactly 0.
+    let light = &report.vehicles[0];
+    assert_eq!((light.p_go, light.p_go_interval[0]), (0.0, 0.0));
+    assert!(table.contains("95 % interval [0, "), "{table}");
+}

@@ -11,8 +11,34 @@ fn number(value: f64) -> String {
     format_significant(value, 4)
 }
 
+/// A probability: four significant digits, but never rounded to 0 or 1 when it is not one
+/// (0.99996 stays 0.99996, not 1), and exact zeros and ones as 0 and 1.
+fn probability(p: f64) -> String {
+    if p <= 0.0 || p >= 1.0 {
+        return number(p.clamp(0.0, 1.0));
+    }
+    let shown = number(p);
+    if shown != "1" {
+        return shown;
+    }
+    // The first digit of 1 − p, and one more.
+    let decimals = ((-(1.0 - p).log10()).ceil() as usize + 1).min(15);
+    let text = format!("{p:.decimals$}");
+    text.trim_end_matches('0').to_owned()
+}
+
 fn interval([lo, hi]: [f64; 2]) -> String {
-    format!("[{}, {}]", number(lo), number(hi))
+    format!("[{}, {}]", probability(lo), probability(hi))
+}
+
+/// A Sobol index as shown: an estimate below 0 (sampling noise around an index of 0) or
+/// above 1 is shown at its bound, which the table's note says; the JSON keeps the estimate.
+fn index(value: f64) -> String {
+    number(value.clamp(0.0, 1.0))
+}
+
+fn index_interval([lo, hi]: [f64; 2]) -> String {
+    format!("[{}, {}]", index(lo), index(hi))
 }
 
 impl RiskReport {
@@ -80,12 +106,12 @@ impl RiskReport {
         let _ = writeln!(
             out,
             "  P(GO), DP > 0      {:<8} 95 % interval {}",
-            number(v.p_go),
+            probability(v.p_go),
             interval(v.p_go_interval)
         );
         if let (Some(one), Some(fifty)) = (v.p_vci1, v.p_vci50) {
-            let _ = writeln!(out, "  P(CI > VCI1)       {}", number(one));
-            let _ = writeln!(out, "  P(CI > VCI50)      {}", number(fifty));
+            let _ = writeln!(out, "  P(CI > VCI1)       {}", probability(one));
+            let _ = writeln!(out, "  P(CI > VCI50)      {}", probability(fifty));
         }
         let _ = writeln!(
             out,
@@ -113,22 +139,7 @@ impl RiskReport {
             }
         }
         if !v.sobol.is_empty() {
-            let _ = writeln!(
-                out,
-                "  {:<26}{:>8} {:<22}{:>8} {:<22}",
-                "Sobol index of DP/W", "first", "(95 %)", "total", "(95 %)"
-            );
-            for (name, index) in &v.sobol {
-                let _ = writeln!(
-                    out,
-                    "  {:<26}{:>8} {:<22}{:>8} {:<22}",
-                    name,
-                    number(index.first),
-                    interval(index.first_interval),
-                    number(index.total),
-                    interval(index.total_interval)
-                );
-            }
+            sobol_text(out, v);
             if v.sobol_dropped > 0 {
                 let _ = writeln!(
                     out,
@@ -287,5 +298,106 @@ impl Grid {
             }
         }
         out
+    }
+}
+
+/// Vehicle `v`'s Sobol indices as an aligned table, then the input to measure next.
+fn sobol_text(out: &mut String, v: &VehicleRisk) {
+    let rows: Vec<[String; 5]> = v
+        .sobol
+        .iter()
+        .map(|(name, i)| {
+            [
+                name.clone(),
+                index(i.first),
+                index_interval(i.first_interval),
+                index(i.total),
+                index_interval(i.total_interval),
+            ]
+        })
+        .collect();
+    let head = [
+        "Sobol index of DP/W",
+        "first",
+        "95 % interval",
+        "total",
+        "95 % interval",
+    ];
+    let width = |k: usize| {
+        rows.iter()
+            .map(|r| r[k].chars().count())
+            .chain([head[k].chars().count()])
+            .max()
+            .unwrap_or(0)
+    };
+    let w: Vec<usize> = (0..5).map(width).collect();
+    for row in std::iter::once(head.map(str::to_owned)).chain(rows) {
+        let line = format!(
+            "  {:<a$}  {:>b$} {:<c$}  {:>d$} {}",
+            row[0],
+            row[1],
+            row[2],
+            row[3],
+            row[4],
+            a = w[0],
+            b = w[1],
+            c = w[2],
+            d = w[3],
+        );
+        let _ = writeln!(out, "{}", line.trim_end());
+    }
+    let clamped = v.sobol.iter().any(|(_, i)| {
+        [
+            i.first,
+            i.total,
+            i.first_interval[0],
+            i.first_interval[1],
+            i.total_interval[0],
+            i.total_interval[1],
+        ]
+        .iter()
+        .any(|x| !(0.0..=1.0).contains(x))
+    });
+    if clamped {
+        let _ = writeln!(
+            out,
+            "  (an index is a share in [0, 1]: estimates beyond it, sampling noise around 0 or 1, are shown at the bound; the JSON keeps them)"
+        );
+    }
+    if let Some((name, i)) = v
+        .sobol
+        .iter()
+        .max_by(|a, b| a.1.total.total_cmp(&b.1.total))
+        && i.total > 0.0
+    {
+        let certain = v.p_go_interval[1] < 0.01 || v.p_go_interval[0] > 0.99;
+        let _ = writeln!(
+            out,
+            "  Measure next: {name} ({} % of the variance of DP/W comes from it, its interactions included){}",
+            format_significant(100.0 * i.total.min(1.0), 2),
+            if certain {
+                "; at these spreads the verdict is already certain, so measuring narrows DP/W, not the verdict"
+            } else {
+                ""
+            }
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A probability is never rounded to 0 or 1 unless it is one: 0.99996 once printed as
+    /// "1 [1, 1]".
+    #[test]
+    fn probabilities_keep_the_digits_that_tell_them_from_1() {
+        assert_eq!(probability(0.99996), "0.99996");
+        assert_eq!(probability(0.999962), "0.999962");
+        assert_eq!(probability(0.73062), "0.7306");
+        assert_eq!(probability(0.00004), "0.00004");
+        assert_eq!((probability(1.0), probability(0.0)), ("1".to_owned(), "0".to_owned()));
+        assert_eq!(index(-0.002181), "0");
+        assert_eq!(index(1.02), "1");
     }
 }

@@ -19,7 +19,19 @@ pub(crate) fn wilson(successes: u64, n: u64) -> [f64; 2] {
     let denominator = 1.0 + z2 / n;
     let centre = (p + z2 / (2.0 * n)) / denominator;
     let half = Z95 / denominator * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt();
-    [(centre - half).max(0.0), (centre + half).min(1.0)]
+    // With no successes (or all) the end is exactly 0 (or 1), which rounding would miss by
+    // ~1e-20.
+    let low = if successes == 0 {
+        0.0
+    } else {
+        (centre - half).max(0.0)
+    };
+    let high = if successes as f64 == n {
+        1.0
+    } else {
+        (centre + half).min(1.0)
+    };
+    [low, high]
 }
 
 /// The p-quantiles of `values` (the inverse of their empirical distribution function: the
@@ -190,6 +202,10 @@ mod tests {
         let [lo, hi] = wilson(100, 100);
         assert_eq!(hi, 1.0);
         assert!((lo - 100.0 / (100.0 + Z95 * Z95)).abs() < 1e-12);
+        // None: the lower end is exactly 0 (it came out 5.4e-20) and the upper z²/(n + z²).
+        let [lo, hi] = wilson(0, 5000);
+        assert_eq!(lo, 0.0);
+        assert!((hi - Z95 * Z95 / (5000.0 + Z95 * Z95)).abs() < 1e-15);
     }
 
     #[test]
