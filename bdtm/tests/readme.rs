@@ -144,3 +144,25 @@ fn the_help_examples_name_files_that_exist() {
     }
     assert!(named >= 5, "{named}");
 }
+
+/// A TOML block the README labels with an example's name is that example's table: the
+/// `[uncertainty]` block of the Risk section is examples/uncertain-clay.toml's (it once gave
+/// kφ another distribution and left soil.n out).
+#[test]
+fn the_readmes_uncertainty_block_is_the_examples() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let (_, after) = readme
+        .split_once("in the file's units (`examples/uncertain-clay.toml`):")
+        .expect("the Risk section names its example");
+    let block = after
+        .split_once("```toml\n")
+        .and_then(|(_, rest)| rest.split_once("```"))
+        .map(|(block, _)| block)
+        .unwrap();
+    let shown: toml::Table = block.parse().unwrap();
+    let file: toml::Table = std::fs::read_to_string(root().join("examples/uncertain-clay.toml"))
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert_eq!(shown["uncertainty"], file["uncertainty"]);
+}

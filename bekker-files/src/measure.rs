@@ -534,7 +534,9 @@ impl FitReport {
             return String::new();
         }
         let mut out = String::from(
-            "\n# The fit's standard errors as distributions around the values above (for bdtm risk).\n[uncertainty]\n",
+            // The comment follows the table's head, so that a fragment cut at `[uncertainty]`
+            // (the README's recipe) leaves no stray line under `[soil]`.
+            "\n[uncertainty]\n# The fit's standard errors as distributions around the values above (for bdtm risk).\n",
         );
         for p in &uncertain {
             let sd = p.estimate.std_error.unwrap_or(0.0);
@@ -627,5 +629,23 @@ impl Serialize for Keyed<'_> {
             }
         }
         map.end()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A fragment cut at its `[uncertainty]` head (the README's fit → risk recipe puts what
+    /// comes before it under `[soil]`) leaves only the values and the fit's header there:
+    /// the uncertainty table's comment once came before its head.
+    #[test]
+    fn a_fragments_soil_part_holds_no_comment_of_its_uncertainty() {
+        let csv = "normal_pressure,shear_strength\n1,0.777\n2,1.355\n4,2.509\n8,4.66\n";
+        let fit = fit_measurements(FitKind::MohrCoulomb, csv, UnitSystem::Imperial).unwrap();
+        let toml = fit.render_toml();
+        let (soil, uncertainty) = toml.split_once("[uncertainty]").unwrap();
+        assert!(!soil.contains("distributions"), "{soil}");
+        assert!(uncertainty.contains("distributions around the values above"));
     }
 }

@@ -364,6 +364,11 @@ fn sobol_text(out: &mut String, v: &VehicleRisk) {
             "  (an index is a share in [0, 1]: estimates beyond it, sampling noise around 0 or 1, are shown at the bound; the JSON keeps them)"
         );
     }
+    measure_next(out, v);
+}
+
+/// The input of vehicle `v`'s largest total Sobol index, in a line a person can act on.
+fn measure_next(out: &mut String, v: &VehicleRisk) {
     if let Some((name, i)) = v
         .sobol
         .iter()
@@ -396,7 +401,10 @@ mod tests {
         assert_eq!(probability(0.999962), "0.999962");
         assert_eq!(probability(0.73062), "0.7306");
         assert_eq!(probability(0.00004), "0.00004");
-        assert_eq!((probability(1.0), probability(0.0)), ("1".to_owned(), "0".to_owned()));
+        assert_eq!(
+            (probability(1.0), probability(0.0)),
+            ("1".to_owned(), "0".to_owned())
+        );
         assert_eq!(index(-0.002181), "0");
         assert_eq!(index(1.02), "1");
     }
