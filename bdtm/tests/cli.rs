@@ -1185,3 +1185,68 @@ fn a_computed_contact_arc_is_named_as_computed() {
         "{message}"
     );
 }
+
+/// Measurement CSVs as spreadsheets save them fit as the plain file does: Excel's "CSV
+/// UTF-8" (a byte-order mark, quoted fields), a locale's `;` with decimal commas (found from
+/// the header, or named by --delimiter), a tab-separated file; and a line that is not CSV
+/// (an unclosed quote running to the end) is named by its line. (The mark once made the
+/// header's first column unknown, and `;` was not read.)
+#[test]
+fn measurement_csvs_from_spreadsheets_fit_as_the_plain_file() {
+    let plain = std::fs::read_to_string(example("measurements/shear-box.csv")).unwrap();
+    let fit = |name: &str, contents: &str, extra: &[&str]| {
+        let path = scratch(name);
+        std::fs::write(&path, contents).unwrap();
+        let mut args = vec![
+            "fit",
+            "mohr-coulomb",
+            path.to_str().unwrap(),
+            "--format",
+            "json",
+        ];
+        args.extend_from_slice(extra);
+        let out = bdtm(&args);
+        (out.status.code(), text(&out.stdout), text(&out.stderr))
+    };
+    let (code, expected, _) = fit("plain.csv", &plain, &[]);
+    assert_eq!(code, Some(0));
+    let quoted: String = plain
+        .lines()
+        .map(|line| {
+            if line.starts_with('#') || line.is_empty() {
+                line.to_owned()
+            } else {
+                line.split(',')
+                    .map(|f| format!("\"{f}\""))
+                    .collect::<Vec<_>>()
+                    .join(",")
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\r\n");
+    let excel = format!("\u{feff}{quoted}\r\n");
+    assert_eq!(fit("excel.csv", &excel, &[]).1, expected);
+    // Decimal commas between semicolons: 0.777 written 0,777.
+    let semicolons: String = plain
+        .lines()
+        .map(|line| {
+            if line.starts_with('#') {
+                line.to_owned()
+            } else {
+                line.replace(',', ";").replace('.', ",")
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert_eq!(fit("semicolons.csv", &semicolons, &[]).1, expected);
+    assert_eq!(
+        fit("named.csv", &semicolons, &["--delimiter", "semicolon"]).1,
+        expected
+    );
+    let tabs = plain.replace(',', "\t");
+    assert_eq!(fit("tabs.csv", &tabs, &["--delimiter", "tab"]).1, expected);
+    let broken = "normal_pressure,shear_strength\n1,0.777\n2,\"1.355\n4,2.509\n";
+    let (code, _, err) = fit("broken.csv", broken, &[]);
+    assert_eq!(code, Some(2));
+    assert!(err.contains("line 3"), "{err}");
+}

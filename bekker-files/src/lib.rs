@@ -51,4 +51,7 @@ pub use file::{
     CONVERSION_TOLERANCE, FileFormat, ScenarioError, convert_scenario, field_units, parse_scenario,
     parse_scenario_and_uncertainty, scenario_toml, scenario_tree,
 };
-pub use measure::{FitKind, FitReport, FittedParameter, MeasurementError, fit_measurements};
+pub use measure::{
+    FitKind, FitReport, FittedParameter, MeasurementError, fit_measurements,
+    fit_measurements_delimited,
+};

@@ -132,7 +132,9 @@ pub struct FitReport {
 }
 
 /// Reads `text` as CSV with the columns of `kind` (any order; `#` comments and blank lines
-/// skipped) and fits it. Values are in the units of `units`; the parameters come out in them.
+/// skipped; quoted fields and a byte-order mark as spreadsheets write them; the separator
+/// `,`, or `;` (then with decimal commas) or a tab where the header has one) and fits it.
+/// Values are in the units of `units`; the parameters come out in them.
 ///
 /// ```
 /// use bekker_files::{FitKind, fit_measurements};
@@ -141,6 +143,10 @@ pub struct FitReport {
 /// let fit = fit_measurements(FitKind::MohrCoulomb, csv, UnitSystem::Imperial)?;
 /// assert_eq!(fit.parameters[0].key, "cohesion");
 /// assert!(fit.render_toml().contains("friction_angle_deg = "));
+/// // As Excel saves it in a locale with decimal commas: the same fit.
+/// let excel = "\u{feff}\"normal_pressure\";\"shear_strength\"\n1;0,777\n2;1,355\n4;2,509\n";
+/// let same = fit_measurements(FitKind::MohrCoulomb, excel, UnitSystem::Imperial)?;
+/// assert_eq!(same.parameters, fit.parameters);
 /// # Ok::<(), bekker_files::MeasurementError>(())
 /// ```
 pub fn fit_measurements(
@@ -148,7 +154,17 @@ pub fn fit_measurements(
     text: &str,
     units: UnitSystem,
 ) -> Result<FitReport, MeasurementError> {
-    let (lines, points) = read_csv(kind, text)?;
+    fit_measurements_delimited(kind, text, units, None)
+}
+
+/// [`fit_measurements`] with the field separator given (`None`: found from the header).
+pub fn fit_measurements_delimited(
+    kind: FitKind,
+    text: &str,
+    units: UnitSystem,
+    delimiter: Option<u8>,
+) -> Result<FitReport, MeasurementError> {
+    let (lines, points) = read_csv(kind, text, delimiter)?;
     let in_line = |error: FitError| match error {
         FitError::BadPoint {
             index,
@@ -265,20 +281,61 @@ pub fn fit_measurements(
 /// The data rows of a measurement CSV with their line numbers.
 type Rows = (Vec<usize>, Vec<Vec<f64>>);
 
-fn read_csv(kind: FitKind, text: &str) -> Result<Rows, MeasurementError> {
-    let expected = kind.columns();
-    let mut lines = text
+/// The field separator of a measurement CSV whose reader gives none: `;` where the header
+/// line has one (a spreadsheet in a locale whose decimal mark is the comma), a tab where it
+/// has one, else `,`.
+fn sniffed_delimiter(text: &str) -> u8 {
+    let header = text
         .lines()
-        .enumerate()
-        .map(|(i, line)| (i + 1, line.trim()))
-        .filter(|(_, line)| !line.is_empty() && !line.starts_with('#'));
-    let Some((header_line, header)) = lines.next() else {
+        .map(str::trim)
+        .find(|line| !line.is_empty() && !line.starts_with('#'))
+        .unwrap_or("");
+    if header.contains(';') {
+        b';'
+    } else if header.contains('\t') && !header.contains(',') {
+        b'\t'
+    } else {
+        b','
+    }
+}
+
+/// The records of `text` (the csv crate: quoted fields, a UTF-8 byte-order mark as Excel
+/// writes one, `#` comments and blank lines skipped), each with its line number.
+fn records(text: &str, delimiter: u8) -> Result<Vec<(usize, Vec<String>)>, MeasurementError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .trim(csv::Trim::All)
+        .delimiter(delimiter)
+        .from_reader(text.as_bytes());
+    let mut out = Vec::new();
+    for record in reader.records() {
+        let record = record.map_err(|e| MeasurementError::Line {
+            line: e.position().map_or(0, |p| p.line() as usize),
+            message: format!("not CSV: {e}"),
+        })?;
+        let line = record.position().map_or(0, |p| p.line() as usize);
+        let fields: Vec<String> = record.iter().map(str::to_owned).collect();
+        let blank = fields.iter().all(String::is_empty);
+        if !blank && !fields[0].starts_with('#') {
+            out.push((line, fields));
+        }
+    }
+    Ok(out)
+}
+
+fn read_csv(kind: FitKind, text: &str, delimiter: Option<u8>) -> Result<Rows, MeasurementError> {
+    let expected = kind.columns();
+    let delimiter = delimiter.unwrap_or_else(|| sniffed_delimiter(text));
+    let mut lines = records(text, delimiter)?.into_iter();
+    let Some((header_line, names)) = lines.next() else {
         return Err(MeasurementError::Empty(format!(
             "the file is empty: expected a header line `{}` and data lines",
             expected.join(",")
         )));
     };
-    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
     for (i, name) in names.iter().enumerate() {
         if names[..i].contains(name) {
             return Err(MeasurementError::Line {
@@ -312,8 +369,7 @@ fn read_csv(kind: FitKind, text: &str) -> Result<Rows, MeasurementError> {
     }
     let mut numbers = Vec::new();
     let mut line_numbers = Vec::new();
-    for (line, content) in lines {
-        let fields: Vec<&str> = content.split(',').map(str::trim).collect();
+    for (line, fields) in lines {
         if fields.len() != names.len() {
             return Err(MeasurementError::Line {
                 line,
@@ -326,8 +382,14 @@ fn read_csv(kind: FitKind, text: &str) -> Result<Rows, MeasurementError> {
         }
         let mut row = Vec::with_capacity(expected.len());
         for (&column, &index) in expected.iter().zip(&order) {
-            let field = fields[index];
-            let value: f64 = field.parse().map_err(|_| MeasurementError::Line {
+            let field = fields[index].as_str();
+            // With `;` between fields, a decimal comma is the locale's decimal mark.
+            let decimal = if delimiter == b';' && !field.contains('.') {
+                field.replace(',', ".")
+            } else {
+                field.to_owned()
+            };
+            let value: f64 = decimal.parse().map_err(|_| MeasurementError::Line {
                 line,
                 message: format!("{column} = {field:?} is not a number"),
             })?;

@@ -307,6 +307,7 @@ fn the_crate_graph_is_the_layering() {
                 "bekker-soil",
                 "bekker-vehicle",
                 "bekker-wes",
+                "csv",
                 "serde",
                 "serde_json",
                 "thiserror",

@@ -209,6 +209,11 @@ pub(crate) struct FitArgs {
     /// The unit system of the file's values (and of the fitted parameters).
     #[arg(long, value_enum, default_value_t = Units::Imperial)]
     pub(crate) units: Units,
+    /// The field separator: comma, semicolon (then with decimal commas, as spreadsheets in
+    /// many locales write CSV) or tab [default: `;` or a tab where the header has one, else
+    /// `,`].
+    #[arg(long, value_enum)]
+    pub(crate) delimiter: Option<Delimiter>,
     /// The output's form (`[soil]` in the help is the scenario file's table, not a link).
     #[arg(
         long,
@@ -222,6 +227,28 @@ pub(crate) struct FitArgs {
     /// Write the result to FILE instead of standard output.
     #[arg(long, value_name = "FILE")]
     pub(crate) output: Option<PathBuf>,
+}
+
+/// A measurement CSV's field separator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum Delimiter {
+    /// `,`
+    Comma,
+    /// `;` (a decimal comma then reads as a decimal point)
+    Semicolon,
+    /// A tab.
+    Tab,
+}
+
+impl Delimiter {
+    /// The separator's byte.
+    pub(crate) fn byte(self) -> u8 {
+        match self {
+            Delimiter::Comma => b',',
+            Delimiter::Semicolon => b';',
+            Delimiter::Tab => b'\t',
+        }
+    }
 }
 
 /// The options of `bdtm sweep`.

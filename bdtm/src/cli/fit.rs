@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use bekker_charts::fit_chart;
-use bekker_files::fit_measurements;
+use bekker_files::fit_measurements_delimited;
 
 use super::args::{FitArgs, FitFormat};
 use super::output::{Failure, emit, json_text, not_an_input, read_text};
@@ -33,7 +33,8 @@ pub(crate) fn fit(args: &FitArgs) -> Result<(String, Option<PathBuf>), Failure> 
         }
     }
     let text = read_text(&args.file, "a CSV file")?;
-    let report = fit_measurements(args.kind.0, &text, args.units.system())
+    let delimiter = args.delimiter.map(|d| d.byte());
+    let report = fit_measurements_delimited(args.kind.0, &text, args.units.system(), delimiter)
         .map_err(|e| Failure::Input(format!("{shown}: {e}")))?;
     if let Some(target) = &args.chart {
         let svg = fit_chart(&report)
