@@ -132,7 +132,7 @@ impl ChartKind {
                 "Tractive effort against slip for three soils of different shear character (paper Figure 7)"
             }
             ChartKind::DpVsSlip => {
-                "Drawbar pull from tractive force against slip, one curve per vehicle"
+                "Drawbar pull from the tractive force at x (BDTM's DP_tractive) against slip, one curve per vehicle; its peak is not the report's optimum slip, which maximises the tractive effort (the slip integral)"
             }
             ChartKind::WheelVsSlip => {
                 "Wong and Reece's driven rigid wheel against slip: DP/W, the torque coefficient T/(W_w·r) and the sinkage ratio z/D, one chart per wheeled vehicle with a diameter on a soil with Janosi's K (none otherwise)"
@@ -677,7 +677,7 @@ fn dp_vs_slip(scenario: &Scenario) -> Result<(String, LineChart, String), Report
     }
     let operating = 100.0 * scenario.operating.slip().get();
     let chart = LineChart {
-        title: "Drawbar pull from the tractive force, tau(i x) A - Rc, against slip".to_owned(),
+        title: "DP_tractive = tau(i x) A - Rc, from the tractive force at x, against slip".to_owned(),
         x_label: "slip i (%)".to_owned(),
         y_label: format!("drawbar pull ({force_unit})"),
         series,

@@ -363,10 +363,10 @@ impl Row {
                 Force,
                 S::Beyond,
             ),
-            Row::OptimumSlip => ("optimum_slip", "Optimum slip", Ratio, S::Beyond),
+            Row::OptimumSlip => ("optimum_slip", "Optimum slip (effort)", Ratio, S::Beyond),
             Row::DrawbarPullEffortMax => (
                 "drawbar_pull_effort_max",
-                "DP at optimum slip",
+                "DP at optimum (effort)",
                 Force,
                 S::Beyond,
             ),
