@@ -677,7 +677,8 @@ fn dp_vs_slip(scenario: &Scenario) -> Result<(String, LineChart, String), Report
     }
     let operating = 100.0 * scenario.operating.slip().get();
     let chart = LineChart {
-        title: "DP_tractive = tau(i x) A - Rc, from the tractive force at x, against slip".to_owned(),
+        title: "DP_tractive = tau(i x) A - Rc, from the tractive force at x, against slip"
+            .to_owned(),
         x_label: "slip i (%)".to_owned(),
         y_label: format!("drawbar pull ({force_unit})"),
         series,

@@ -19,21 +19,43 @@ fn sig(value: f64) -> String {
 }
 
 /// The verdict lines: label and one cell per vehicle.
-const VERDICTS: [&str; 3] = [
+const VERDICTS: [&str; 6] = [
     "Drawbar pull (DP > 0)",
     "One pass (CI > VCI1)",
     "Fifty passes (CI > VCI50)",
+    "Rigid wheel (DP > 0)",
+    "Rigid wheel, Janosi",
+    "Wong-Reece (DP > 0)",
 ];
 
 /// The verdict lines' keys, as the CSV rendering names them.
-const VERDICT_KEYS: [&str; 3] = [
+const VERDICT_KEYS: [&str; 6] = [
     "verdict.drawbar_pull",
     "verdict.one_pass",
     "verdict.fifty_passes",
+    "verdict.rigid_wheel",
+    "verdict.rigid_wheel_janosi",
+    "verdict.wong_reece",
 ];
+
+/// A vehicle's verdicts in the order of [`VERDICTS`].
+fn verdicts_of(v: &VehicleReport) -> [Option<Go>; 6] {
+    let verdict = &v.verdict;
+    [
+        Some(verdict.drawbar_pull),
+        verdict.one_pass,
+        verdict.fifty_passes,
+        verdict.rigid_wheel,
+        verdict.rigid_wheel_janosi,
+        verdict.wong_reece,
+    ]
+}
 
 /// What the verdicts mean, printed under the text and Markdown tables.
 const LEGEND: &str = "GO / NO-GO: DP > 0 means the vehicle moves itself and can pull; CI > VCI1 (VCI50) means the soil carries one (fifty) passes.";
+
+/// The remark of a report whose wheels get a verdict per wheel model.
+const WHEEL_MODELS: &str = "Wheels with a diameter get a verdict per wheel model: BDTM's flat print (the spreadsheet's, a tyre as a flat plate), Bekker's rigid wheel (with Janosi's thrust where K is given) and Wong and Reece's driven wheel, which follow the wheel's sinkage arc.";
 
 /// The fixed remarks of every report.
 const REMARKS: [&str; 3] = [
@@ -96,14 +118,7 @@ impl Report {
     fn verdict_cells(&self, index: usize) -> Vec<String> {
         self.vehicles
             .iter()
-            .map(|v| {
-                let go = [
-                    Some(v.verdict.drawbar_pull),
-                    v.verdict.one_pass,
-                    v.verdict.fifty_passes,
-                ][index];
-                go.map_or("-", Go::as_str).to_owned()
-            })
+            .map(|v| verdicts_of(v)[index].map_or("-", Go::as_str).to_owned())
             .collect()
     }
 
@@ -174,7 +189,9 @@ impl Report {
                 });
             }
         }
+        // The spreadsheet's three verdicts always; a wheel model's where a vehicle has it.
         let mut verdicts: Vec<Line> = (0..VERDICTS.len())
+            .filter(|&i| i < 3 || self.vehicles.iter().any(|v| verdicts_of(v)[i].is_some()))
             .map(|i| Line {
                 key: Some(VERDICT_KEYS[i]),
                 ..line(VERDICTS[i], "", self.verdict_cells(i))
@@ -321,6 +338,11 @@ impl Report {
                 "Compaction is Bekker's per-track sum (W/N on each of N prints): the spreadsheet's / N^(1/n)."
             }
         };
+        let wheel_models = self
+            .vehicles
+            .iter()
+            .any(|v| v.verdict.rigid_wheel.is_some() || v.verdict.wong_reece.is_some())
+            .then(|| WHEEL_MODELS.to_owned());
         let wr = &self.wong_reece;
         let wong_reece = self
             .vehicles
@@ -339,6 +361,7 @@ impl Report {
             .chain(std::iter::once(&compaction))
             .chain(&REMARKS[1..])
             .map(|r| (*r).to_owned())
+            .chain(wheel_models)
             .chain(wong_reece)
             .chain(self.notes.iter().cloned())
             .chain(warnings)
@@ -565,11 +588,10 @@ impl Report {
                     );
                 }
             }
-            let verdicts = [
-                ("drawbar_pull", Some(vehicle.verdict.drawbar_pull)),
-                ("one_pass", vehicle.verdict.one_pass),
-                ("fifty_passes", vehicle.verdict.fifty_passes),
-            ];
+            let verdicts = VERDICT_KEYS
+                .iter()
+                .map(|key| key.trim_start_matches("verdict."))
+                .zip(verdicts_of(vehicle));
             for (key, go) in verdicts {
                 if let Some(go) = go {
                     let _ = writeln!(out, "{name},{kind},verdict.{key},{},", go.as_str());

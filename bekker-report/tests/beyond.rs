@@ -134,12 +134,25 @@ fn rigid_wheels_bulldozing_and_scenario_keys() {
     let z = report.vehicles[0].rows.get(Row::WheelSinkage).unwrap();
     assert!((z - sinkage(6.0)).abs() < 1e-12 * z, "{z}");
     assert!((z - 2.740).abs() < 1e-3, "{z}");
+    // The deep rut's warning first; then, where a wheel model's verdict differs from the
+    // flat print's, the wheel models' disagreement.
+    let warnings = &report.vehicles[0].warnings;
     assert_eq!(
-        report.vehicles[0].warnings,
-        [format!(
+        warnings[0],
+        format!(
             "rigid-wheel sinkage {} in exceeds D/4 = 1.5 in: Bekker's rigid wheel assumes a small sinkage",
             bekker_report::format_significant(z, 5)
-        )]
+        )
+    );
+    let flat = report.vehicles[0].rows.get(Row::DrawbarPull).unwrap();
+    let rigid = report.vehicles[0]
+        .rows
+        .get(Row::DrawbarPullRigidWheel)
+        .unwrap();
+    assert_eq!(
+        warnings.len(),
+        1 + usize::from((flat > 0.0) != (rigid > 0.0)),
+        "{warnings:?}"
     );
     // D = 3 in: z = 3.510 in, past D/2 = 1.5 in, where the model has no meaning: an error.
     let small = text.replace("diameter = 20", "diameter = 3");

@@ -287,3 +287,62 @@ fn a_wheel_that_sinks_past_its_axle_is_refused() {
         "{err}"
     );
 }
+
+/// A wheeled vehicle with a diameter gets a verdict per wheel model, and a warning that
+/// names each model's drawbar pull where they disagree: the LETE-sand rover is GO on the
+/// flat print but NO-GO with Janosi's thrust and Wong and Reece's (its report once said GO
+/// alone). The spreadsheet's vehicles have no diameter: their verdicts are the three.
+#[test]
+fn wheel_models_get_verdicts_and_a_warning_where_they_disagree() {
+    use bekker_report::{Dimension, Go, UnitSystem, format_significant};
+    let read = |name: &str| {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../examples")
+            .join(name);
+        report(&std::fs::read_to_string(path).unwrap())
+    };
+    let report = read("rover-lete-sand.toml");
+    let rover = &report.vehicles[0];
+    let verdict = &rover.verdict;
+    assert_eq!(verdict.drawbar_pull, Go::Go);
+    assert_eq!(verdict.rigid_wheel_janosi, Some(Go::NoGo));
+    assert_eq!(verdict.wong_reece, Some(Go::NoGo));
+    let dp = |row: Row| rover.rows.get(row).unwrap();
+    assert!(dp(Row::DrawbarPull) > 0.0 && dp(Row::DrawbarPullRigidWheelJanosi) < 0.0);
+    let warning = rover
+        .warnings
+        .iter()
+        .find(|w| w.contains("the wheel models disagree"))
+        .unwrap();
+    // Each model's drawbar pull as its row gives it (the file is in SI: newtons).
+    let newtons = |row: Row| Dimension::Force.from_internal(dp(row), UnitSystem::Si);
+    let said = |model: &str, go: &str, row: Row| {
+        format!(
+            "{model} {go} (DP {} N)",
+            format_significant(newtons(row), 4)
+        )
+    };
+    for part in [
+        said("BDTM's flat print", "GO", Row::DrawbarPull),
+        said(
+            "the rigid wheel with Janosi's thrust",
+            "NO-GO",
+            Row::DrawbarPullRigidWheelJanosi,
+        ),
+        said("Wong and Reece's driven wheel", "NO-GO", Row::WrDrawbarPull),
+    ] {
+        assert!(warning.contains(&part), "{part:?} not in {warning}");
+    }
+    let text = report.render_text();
+    assert!(text.contains("Rigid wheel, Janosi") && text.contains("Wong-Reece (DP > 0)"));
+    let json = serde_json::to_value(&report).unwrap();
+    assert_eq!(json["vehicles"][0]["verdict"]["wong_reece"], "NO-GO");
+    let spreadsheet = read("spreadsheet.toml");
+    assert!(
+        spreadsheet
+            .vehicles
+            .iter()
+            .all(|v| v.verdict.rigid_wheel.is_none() && v.warnings.is_empty())
+    );
+    assert!(!spreadsheet.render_text().contains("Rigid wheel (DP > 0)"));
+}

@@ -9,7 +9,7 @@ use super::error::{ReportError, VehicleProblem};
 use super::rows::{Row, Rows};
 use super::scenario::{Compaction, Operating, Scenario, VciConvention};
 use super::stages::{RowSet, SoilContext, vehicle_rows};
-use super::units::UnitSystem;
+use super::units::{Dimension, UnitSystem};
 use super::verdict::Verdict;
 
 /// The rows of one vehicle.
@@ -156,8 +156,50 @@ fn evaluate_vehicle(
         weight: vehicle.weight(),
         grouser_height: vehicle.grouser_height(),
         x: vehicle.evaluation_x(operating.x())?,
+        warnings: warnings
+            .into_iter()
+            .map(|w| w.render(units))
+            .chain(disagreement(&rows, units))
+            .collect(),
         verdict: Verdict::of(&rows, gradeability),
         rows,
-        warnings: warnings.into_iter().map(|w| w.render(units)).collect(),
     })
+}
+
+/// The warning that the wheel models' verdicts disagree, with each model's drawbar pull, if
+/// they do: the flat print (BDTM's) takes a tyre as a flat plate, the rigid-wheel models
+/// follow its sinkage arc.
+fn disagreement(rows: &Rows, units: UnitSystem) -> Option<String> {
+    let verdict = Verdict::of(rows, String::new());
+    if verdict.disagreeing().is_empty() {
+        return None;
+    }
+    let force = |dp: f64| {
+        format!(
+            "{} {}",
+            super::number::format_significant(Dimension::Force.from_internal(dp, units), 4),
+            Dimension::Force.unit(units)
+        )
+    };
+    let models = [
+        ("BDTM's flat print", Row::DrawbarPull),
+        ("Bekker's rigid wheel", Row::DrawbarPullRigidWheel),
+        (
+            "the rigid wheel with Janosi's thrust",
+            Row::DrawbarPullRigidWheelJanosi,
+        ),
+        ("Wong and Reece's driven wheel", Row::WrDrawbarPull),
+    ];
+    let said: Vec<String> = models
+        .iter()
+        .filter_map(|&(name, row)| rows.get(row).map(|dp| (name, dp)))
+        .map(|(name, dp)| {
+            let go = if dp > 0.0 { "GO" } else { "NO-GO" };
+            format!("{name} {go} (DP {})", force(dp))
+        })
+        .collect();
+    Some(format!(
+        "the wheel models disagree: {}. The flat print takes each tyre as a flat plate; the rigid-wheel models follow the wheel's sinkage arc, and are the ones to trust for a stiff wheel that sinks (README: which model answers which question)",
+        said.join(", ")
+    ))
 }

@@ -40,6 +40,15 @@ pub struct Verdict {
     pub fifty_passes: Option<Go>,
     /// The gradeability in words, with the reason when it is 0.
     pub gradeability: String,
+    /// GO when Bekker's rigid wheel pulls (its DP > 0), for wheels with a diameter.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rigid_wheel: Option<Go>,
+    /// GO when the rigid wheel pulls with Janosi's thrust, where the soil gives K.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rigid_wheel_janosi: Option<Go>,
+    /// GO when Wong and Reece's driven wheel pulls, where their rows are computed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wong_reece: Option<Go>,
 }
 
 impl Verdict {
@@ -51,6 +60,28 @@ impl Verdict {
             one_pass: positive(Row::CiMinusVci1),
             fifty_passes: positive(Row::CiMinusVci50),
             gradeability,
+            rigid_wheel: positive(Row::DrawbarPullRigidWheel),
+            rigid_wheel_janosi: positive(Row::DrawbarPullRigidWheelJanosi),
+            wong_reece: positive(Row::WrDrawbarPull),
         }
+    }
+
+    /// The wheel models' verdicts that differ from the flat print's (BDTM's drawbar pull),
+    /// each with its name.
+    pub fn disagreeing(&self) -> Vec<(&'static str, Go)> {
+        [
+            ("Bekker's rigid wheel", self.rigid_wheel),
+            (
+                "the rigid wheel with Janosi's thrust",
+                self.rigid_wheel_janosi,
+            ),
+            ("Wong and Reece's driven wheel", self.wong_reece),
+        ]
+        .into_iter()
+        .filter_map(|(name, go)| {
+            go.filter(|&go| go != self.drawbar_pull)
+                .map(|go| (name, go))
+        })
+        .collect()
     }
 }
