@@ -286,6 +286,7 @@ type Rows = (Vec<usize>, Vec<Vec<f64>>);
 /// has one, else `,`.
 fn sniffed_delimiter(text: &str) -> u8 {
     let header = text
+        .trim_start_matches('\u{feff}')
         .lines()
         .map(str::trim)
         .find(|line| !line.is_empty() && !line.starts_with('#'))
@@ -307,6 +308,7 @@ fn records(text: &str, delimiter: u8) -> Result<Vec<(usize, Vec<String>)>, Measu
         .has_headers(false)
         .flexible(true)
         .trim(csv::Trim::All)
+        .comment(Some(b'#'))
         .delimiter(delimiter)
         .from_reader(text.as_bytes());
     let mut out = Vec::new();

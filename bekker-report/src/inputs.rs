@@ -484,6 +484,10 @@ impl SoilFields {
 
     /// The soil's parameters `base` with the PATHs' `values`, converted to the internal
     /// system; n first, since kc and kφ convert from SI with the configuration's n.
+    ///
+    /// # Panics
+    /// Where `values` holds fewer values than the PATHs this was made from: one a PATH, in
+    /// their order, is its contract (a study's inner loop, which checks it once).
     #[inline]
     pub fn params(&self, base: SoilParams, values: &[f64]) -> SoilParams {
         let mut p = base;

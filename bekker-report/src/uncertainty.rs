@@ -1,7 +1,7 @@
 //! The `[uncertainty]` table of a scenario: a distribution around the nominal value of each
 //! uncertain input, keyed by the inputs' PATHs, and the correlations between them. Plain data,
 //! in the scenario's units; the scenario file checks each entry's own numbers, and
-//! `bekker_report::Risk` checks the entries against the scenario and samples them.
+//! `bekker_study::Risk` checks the entries against the scenario and samples them.
 
 use crate::inputs::SweepPath;
 

@@ -1,7 +1,8 @@
 //! The field's conventions beside the spreadsheet's, each an option whose default is the
 //! spreadsheet's form: NRMM's VCI, Janosi's thrust per rigid wheel, N_γ, the internal
 //! resistance and Terzaghi's bearing capacity; and Wong and Reece's driven rigid wheel in the
-//! report. Every expected number is derived by hand in the test from the published formula.
+//! report. Every expected number is derived by hand in the test from the published formula;
+//! the wheel models' verdicts are checked against the signs of the rows they judge.
 
 use bekker_files::{FileFormat, parse_scenario};
 use bekker_report::{Report, Row, evaluate};

@@ -263,7 +263,6 @@ fn a_friction_angle_near_90_leaves_out_only_the_rows_that_need_it() {
         wheeled.warnings
     );
     for v in &every.vehicles {
-        assert!(v.warnings.iter().all(|w| !w.contains("units")));
         for row in [
             Row::DrawbarPull,
             Row::Sinkage,

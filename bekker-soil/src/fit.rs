@@ -542,7 +542,9 @@ pub fn fit_shear(points: &[(f64, f64)]) -> Result<ShearFit, FitError> {
     if x[2] < 1.0 + 1e-9 {
         notes.push("K2 at its bound 1 (a critically damped curve)".to_owned());
     }
-    if toward_janosi {
+    // However the run stopped (out of iterations, or on the valley's flat floor), a K2 that
+    // large is Janosi's limit.
+    if toward_janosi || x[2] > JANOSI_LIMIT {
         notes.push(format!(
             "K2 runs off toward infinity (Bekker's curve tends to Janosi's exponential, which these data follow): any larger K2, with K1·K2 held, fits as well; the fit stopped at K2 = {:.3e}",
             x[2]

@@ -571,7 +571,7 @@ fn a_bound_on_the_redraws_stops_a_run_that_would_exceed_it() {
             .to_string();
         assert!(error.contains("soil.cohesion"), "{error}");
         assert!(
-            error.contains(&format!("exceed {}", free.redrawn / 10)),
+            error.contains(&format!("bound ({} in all", free.redrawn / 10)),
             "{error}"
         );
     }

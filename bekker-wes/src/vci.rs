@@ -123,7 +123,7 @@ pub const NRMM_DEFLECTION: [f64; 2] = [0.05, 0.5];
 /// 4.1·MI^0.446, and that a wheeled VCI1 is multiplied by the tyre deflection factor
 /// (0.15/(δ/h))^0.25 when the deflection `deflection` = δ/h (in [`NRMM_DEFLECTION`]) is
 /// given. VCI50 is the spreadsheet's. Inside that range of deflections VCI1 stays below
-/// VCI50 at every MI (the spreadsheet's VCI50 is at least 2.2 times its VCI1, and the factor
+/// VCI50 at every MI ≥ 0 (the spreadsheet's VCI50 is at least 2.2 times its VCI1, and the factor
 /// at most 1.32), as fifty passes need more strength than one: a property test checks it.
 ///
 /// ```

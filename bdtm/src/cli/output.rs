@@ -334,12 +334,18 @@ pub(crate) fn with_progress<T>(total: u64, unit: &str, work: impl FnOnce(&Atomic
     let progress = AtomicU64::new(0);
     let done = AtomicBool::new(false);
     let started = Instant::now();
+    /// Ends the bar however `work` ends (a panic must not leave the scope waiting on it).
+    struct Done<'a>(&'a AtomicBool);
+    impl Drop for Done<'_> {
+        fn drop(&mut self) {
+            self.0.store(true, Ordering::Relaxed);
+        }
+    }
     std::thread::scope(|scope| {
         if std::io::stderr().is_terminal() {
             scope.spawn(|| show_progress((&progress, &done), total, started, unit));
         }
-        let result = work(&progress);
-        done.store(true, Ordering::Relaxed);
-        result
+        let _done = Done(&done);
+        work(&progress)
     })
 }

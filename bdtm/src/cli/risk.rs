@@ -60,7 +60,11 @@ pub(crate) fn risk(args: &RiskArgs) -> Result<(String, Option<PathBuf>), Failure
         };
         (text, charts)
     } else {
-        let points = axes.iter().map(|a| u64::from(a.count)).product();
+        // Saturating: the grid's own check refuses a product this large.
+        let points = axes
+            .iter()
+            .try_fold(1u64, |n, a| n.checked_mul(u64::from(a.count)))
+            .unwrap_or(u64::MAX);
         let grid = with_progress(points, "points", |progress| {
             risk.run_grid(&axes, &options, Some(&pool), progress)
         })

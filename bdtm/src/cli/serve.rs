@@ -53,7 +53,8 @@ impl Gate {
         }
     }
 
-    /// Runs `work` once fewer than `most` others run.
+    /// Runs `work` once fewer than `most` others run; its slot is given back however `work`
+    /// ends (a route that panics is answered 500, and must not keep its slot).
     fn through<T>(&self, work: impl FnOnce() -> T) -> T {
         if let Ok(mut running) = self.running.lock() {
             while *running >= self.most {
@@ -64,12 +65,22 @@ impl Gate {
             }
             *running += 1;
         }
-        let result = work();
-        if let Ok(mut running) = self.running.lock() {
-            *running -= 1;
-            self.freed.notify_one();
-        }
-        result
+        let _slot = Slot(self);
+        work()
+    }
+}
+
+/// A slot of a [`Gate`], given back when dropped, on unwinding too.
+struct Slot<'a>(&'a Gate);
+
+impl Drop for Slot<'_> {
+    fn drop(&mut self) {
+        let mut running = match self.0.running.lock() {
+            Ok(running) => running,
+            Err(poisoned) => poisoned.into_inner(),
+        };
+        *running = running.saturating_sub(1);
+        self.0.freed.notify_one();
     }
 }
 
@@ -498,12 +509,28 @@ fn write_reply(stream: &mut TcpStream, reply: &api::Reply, head: bool) -> std::i
         }
     }
     text.push_str("\r\n");
-    let mut out = std::io::BufWriter::with_capacity(16 << 10, stream);
-    out.write_all(text.as_bytes())?;
+    // The whole answer within DEADLINE: each write's timeout is what is left of it, so a
+    // client that reads a few bytes at a time cannot hold its thread longer.
+    let deadline = Instant::now() + DEADLINE;
+    let mut bytes = text.into_bytes();
     if !head {
-        out.write_all(reply.body.as_bytes())?;
+        bytes.extend_from_slice(reply.body.as_bytes());
     }
-    out.flush()
+    let mut part = &bytes[..];
+    while !part.is_empty() {
+        let left = deadline.saturating_duration_since(Instant::now());
+        if left.is_zero() {
+            return Err(std::io::ErrorKind::TimedOut.into());
+        }
+        stream.set_write_timeout(Some(left))?;
+        match stream.write(part) {
+            Ok(0) => return Err(std::io::ErrorKind::WriteZero.into()),
+            Ok(written) => part = &part[written..],
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+            Err(e) => return Err(e),
+        }
+    }
+    stream.flush()
 }
 
 /// Opens `url` in the desktop's browser, or says how to.
@@ -518,5 +545,27 @@ fn open_browser(url: &str) {
     });
     if !opened {
         eprintln!("bdtm: could not open a browser: open {url} yourself");
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A route that panics gives its slot back: with one slot, the next request still runs
+    /// (a panic once kept the slot, and `most` panics would have stalled every POST).
+    #[test]
+    fn a_panicking_route_gives_its_slot_back() {
+        let gate = Gate {
+            running: Mutex::new(0),
+            freed: Condvar::new(),
+            most: 1,
+        };
+        let panicked = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            gate.through(|| panic!("a route's bug"))
+        }));
+        assert!(panicked.is_err());
+        assert_eq!(gate.running.lock().map(|n| *n).ok(), Some(0));
+        assert_eq!(gate.through(|| 7), 7);
     }
 }

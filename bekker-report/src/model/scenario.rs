@@ -237,7 +237,7 @@ impl Operating {
 
     /// The same operating point on a slope of `slope_deg` degrees that the caller knows to lie
     /// in [0, 90) (the gradeability search).
-    pub fn on_slope(self, slope_deg: f64) -> Operating {
+    pub(crate) fn on_slope(self, slope_deg: f64) -> Operating {
         debug_assert!((0.0..90.0).contains(&slope_deg));
         let theta = slope_deg.to_radians();
         Operating {

@@ -30,7 +30,7 @@ use bekker_batch::{
     BatchError, Compaction as BatchCompaction, Factors, Isa, LaneRows, Loading, LoadingSpec,
     RowLanes, ValidLanes,
 };
-use bekker_shear::{PeakRule, ShearCurve, ShearError, Slip};
+use bekker_shear::{PeakRule, QuadratureError, ShearCurve, ShearError, Slip};
 use bekker_soil::{Contact, RigidWheel, Soil, SoilError, SoilParams, WongReece, janosi_factor};
 use bekker_vehicle::{Kind, Vehicle, WesData};
 use bekker_wes::{ConeTerms, WesError, WesVehicle};
@@ -1360,27 +1360,12 @@ pub fn vehicle_rows(
             put(Row::DrawbarPullRigidWheelJanosi, pull)?;
         }
     }
-    let mut no_efficiency = None;
-    let mut unsolved = false;
-    if set == RowSet::All {
-        match WongReeceRows::new(context, operating.slip(), vehicle, &load) {
-            Ok(Some(driven)) => {
-                for (row, value) in driven.rows() {
-                    put(row, value)?;
-                }
-                if driven.efficiency.is_none() && driven.torque > 0.0 {
-                    no_efficiency = Some(driven.drawbar_pull);
-                }
-            }
-            Ok(None) => {}
-            // The quadrature of the stresses stops converging as φ nears 90°: these rows are
-            // left out with a warning, not the report.
-            Err(VehicleProblem::Soil(SoilError::Shear(ShearError::Quadrature(_)))) => {
-                unsolved = true;
-            }
-            Err(e) => return Err(e),
-        }
-    }
+    let driven = if set == RowSet::All {
+        wong_reece_rows(context, operating, vehicle, &load, rows)?
+    } else {
+        Driven::default()
+    };
+    let (no_efficiency, unsolved) = (driven.no_efficiency, driven.unsolved);
     if let Some(warnings) = warnings {
         let phi_deg = context.soil.mohr_coulomb().friction().degrees();
         if rigid_left_out {
@@ -1413,4 +1398,48 @@ pub fn vehicle_rows(
         }
     }
     Ok(())
+}
+
+/// What Wong and Reece's rows leave for the warnings.
+#[derive(Debug, Default)]
+struct Driven {
+    /// All the wheels' drawbar pull where they turn under torque but pull nothing.
+    no_efficiency: Option<f64>,
+    /// Whether the stress integral did not converge (as φ nears 90°): the rows left out.
+    unsolved: bool,
+}
+
+/// Wong and Reece's rows of `vehicle` into `rows`, where it has them.
+fn wong_reece_rows(
+    context: &SoilContext,
+    operating: &Operating,
+    vehicle: &Vehicle,
+    load: &Load,
+    rows: &mut Rows,
+) -> Result<Driven, VehicleProblem> {
+    match WongReeceRows::new(context, operating.slip(), vehicle, load) {
+        Ok(Some(driven)) => {
+            for (row, value) in driven.rows() {
+                if !value.is_finite() {
+                    return Err(VehicleProblem::NotFinite { row: row.key() });
+                }
+                rows.set(row, value);
+            }
+            Ok(Driven {
+                no_efficiency: (driven.efficiency.is_none() && driven.torque > 0.0)
+                    .then_some(driven.drawbar_pull),
+                unsolved: false,
+            })
+        }
+        Ok(None) => Ok(Driven::default()),
+        // The quadrature of the stresses stops converging as φ nears 90°: these rows are
+        // left out with a warning, not the report.
+        Err(VehicleProblem::Soil(SoilError::Shear(ShearError::Quadrature(
+            QuadratureError::NotConverged { .. },
+        )))) => Ok(Driven {
+            no_efficiency: None,
+            unsolved: true,
+        }),
+        Err(e) => Err(e),
+    }
 }

@@ -104,7 +104,7 @@ pub enum RiskError {
     /// The run would redraw more than [`RiskOptions::max_redraws`] draws (a bound on its
     /// work, checked per chunk of 128 samples against the chunk's share).
     #[error(
-        "the distributions of {inputs} leave their allowed ranges so often together that the draws redrawn would exceed {most}, the most this run allows; narrow them, or ask for fewer samples"
+        "the distributions of {inputs} leave their allowed ranges so often together that the draws redrawn would exceed this run's bound ({most} in all, shared by its chunks of 128 samples); narrow them, or ask for fewer samples"
     )]
     Redraws {
         /// The bound on the run's redraws.
@@ -321,7 +321,7 @@ pub struct RiskReport {
     /// run's memory is bounded whatever its samples. An every-k-th subsample of independent
     /// samples is itself one of independent samples, of at least half that many: its
     /// quantiles' rank error is about sqrt(p (1 − p) / m) for m kept samples a vehicle,
-    /// below 2·10^-4 at m = 2^23 / 16.
+    /// 1.7·10^-4 at the median for one vehicle (m = 2^23) and 6.9·10^-4 for sixteen (m = 2^19).
     pub quantile_stride: u64,
 }
 

@@ -370,7 +370,9 @@ impl Joint {
             }
             for (latent, values) in latent.iter_mut().zip(values.iter_mut()).take(sets) {
                 if !inside(values) {
-                    let left = allowed.saturating_sub(redrawn + 1);
+                    // The draw refused above and the k refused before an accepted one count,
+                    // the accepted one not: k + 1 <= tries keeps the chunk within its share.
+                    let left = allowed.saturating_sub(redrawn);
                     let tries = u32::try_from(left)
                         .map_or(MAX_REDRAWS - 1, |left| left.min(MAX_REDRAWS - 1));
                     let (latent, values) = (&mut latent[at.clone()], &mut values[at.clone()]);

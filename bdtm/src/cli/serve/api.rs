@@ -418,7 +418,7 @@ fn chart_route(
                 format!(
                     "index = {index} is out of range: {} draws a chart per vehicle, index 0 to {} for this scenario",
                     kind.name(),
-                    count - 1
+                    count.saturating_sub(1)
                 ),
                 "(query).index",
             ));
