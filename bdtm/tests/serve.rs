@@ -301,7 +301,19 @@ fn every_route_answers() {
         assert_eq!(answer.header("X-Chart-Stem"), Some(stem));
         let file = std::fs::read_to_string(dir.join(format!("{stem}.svg"))).unwrap();
         assert_eq!(answer.body, file, "{kind}");
+        // The CSV of its points is the file `bdtm chart` writes beside the SVG.
+        let csv = server.post_json(
+            &format!("/api/chart/{kind}?index={index}&format=csv"),
+            &golden(),
+        );
+        assert_eq!(csv.status, 200, "{kind}: {}", csv.body);
+        assert_eq!(csv.content_type, "text/csv; charset=utf-8");
+        let file = std::fs::read_to_string(dir.join(format!("{stem}.csv"))).unwrap();
+        assert_eq!(csv.body, file, "{kind}");
     }
+    let bad = server.post_json("/api/chart/dpw-vs-k?format=png", &golden());
+    assert_eq!(bad.status, 400);
+    assert!(bad.body.contains("\"(query).format\""), "{}", bad.body);
     let _ = std::fs::remove_dir_all(&dir);
 
     // Risk: `bdtm risk --format json` for the same samples and seed (but its timing).

@@ -25,6 +25,10 @@ const SOIL_FIELDS = [
 ];
 // The soil inputs that may carry an uncertainty (the PATHs of bdtm risk).
 const UNCERTAIN = ["cohesion", "friction_angle_deg", "kc", "kphi", "n", "k1", "k2"];
+// The kind an amount typed beside "exact" takes: a cv (lognormal) for the moduli and slip
+// coefficients, which are positive and spread in proportion to their size; an sd (normal)
+// for the others.
+const LOGNORMAL = ["kc", "kphi", "k1", "k2"];
 const OPERATING_FIELDS = [
   ["slip", "Slip i", "number"],
   ["x", "Evaluation x (behind the front)", "number"],
@@ -73,10 +77,6 @@ const WES_FIELDS = {
     ["deflection", "Tyre deflection (fraction, NRMM VCI)", "number"],
   ],
 };
-const WES_DEFAULTS = {
-  track: { bogies: 0, shoe_area: 12, clearance: 5, horsepower: 15, transmission: "automatic" },
-  wheeled: { radius: 10, clearance: 5, horsepower: 15, transmission: "automatic", chains: false },
-};
 const CHARTS = [
   ["dpw-vs-k", "DP/W against kφ (paper Figure 5)"],
   ["tractive-force", "Tractive force along the contact (Figure 6)"],
@@ -90,6 +90,7 @@ const state = {
   sequence: 0,
   timer: null,
   chartUrls: {},
+  chartStems: {},
   forceVehicle: 0,
 };
 
@@ -132,8 +133,14 @@ function unitOf(table, key) {
 
 // --- The form -----------------------------------------------------------------------------
 
+// A number as a field shows it: at most 7 significant digits (a conversion to SI gives
+// 4826.3301052 Pa for 0.7 psi), trailing zeros dropped. The tree keeps the exact value, which
+// is what is sent until the field is edited, so that the page's numbers stay the command
+// line's.
 function numberText(value) {
-  return value === undefined || value === null ? "" : String(value);
+  if (value === undefined || value === null) return "";
+  if (typeof value !== "number" || !Number.isFinite(value)) return String(value);
+  return String(Number(value.toPrecision(7)));
 }
 
 function field(path, label, value, kind, unit) {
@@ -210,7 +217,8 @@ function spreadControls(key) {
     "data-path": path, "aria-label": `Uncertainty of soil ${key}: amount`,
   });
   amount.value = kind === "cv" ? numberText(entry.cv) : kind === "sd" ? numberText(entry.sd) : "";
-  amount.disabled = kind === "" || kind === "kept";
+  amount.disabled = kind === "kept";
+  amount.placeholder = kind === "" ? (LOGNORMAL.includes(key) ? "cv" : "sd") : "";
   wrap.append(select, amount,
     element("span", { class: "error", "data-error-for": path, role: "alert" }));
   return wrap;
@@ -333,7 +341,11 @@ function onInput(event) {
 function setSpread(key) {
   const select = document.querySelector(`[data-spread="${key}"]`);
   const amount = document.querySelector(`[data-spread-value="${key}"]`);
-  amount.disabled = select.value === "" || select.value === "kept";
+  if (select.value === "" && amount.value.trim() !== "") {
+    select.value = LOGNORMAL.includes(key) ? "cv" : "sd";
+  }
+  amount.disabled = select.value === "kept";
+  amount.placeholder = select.value === "" ? (LOGNORMAL.includes(key) ? "cv" : "sd") : "";
   if (select.value === "kept") return;
   const table = state.tree.uncertainty || {};
   const name = `soil.${key}`;
@@ -358,7 +370,7 @@ async function onChange(event) {
   } else if (input.dataset.wes !== undefined) {
     const i = Number(input.dataset.wes);
     const vehicle = state.tree.vehicle[i];
-    if (input.checked) vehicle.wes = { ...WES_DEFAULTS[vehicle.kind === "wheeled" ? "wheeled" : "track"] };
+    if (input.checked) vehicle.wes = structuredClone(kindModel(vehicle.kind === "wheeled" ? "wheeled" : "track").wes);
     else delete vehicle.wes;
     renderForm();
     schedule();
@@ -373,20 +385,28 @@ async function onChange(event) {
   }
 }
 
+// A vehicle switched to another kind takes that kind's running gear from the default
+// scenario (the spreadsheet's tracked or wheeled vehicle, in the page's units), keeping its
+// name, weight and internal resistance: a wheeled vehicle's own x or print length means
+// something else on a track and is often out of its range there.
 function changeKind(i, kind) {
   const vehicle = state.tree.vehicle[i];
-  if (kind === "wheeled") {
-    if (vehicle.axles === undefined) vehicle.axles = 2;
-    delete vehicle.count;
-  } else {
-    delete vehicle.axles;
-    delete vehicle.diameter;
-    if (vehicle.count === undefined) vehicle.count = 2;
-  }
+  const model = kindModel(kind);
+  const hadWes = vehicle.wes !== undefined;
+  const kept = { name: vehicle.name, weight: vehicle.weight, internal_resistance: vehicle.internal_resistance };
+  for (const key of Object.keys(vehicle)) delete vehicle[key];
+  Object.assign(vehicle, structuredClone(model), Object.fromEntries(
+    Object.entries(kept).filter(([, value]) => value !== undefined)));
   vehicle.kind = kind;
-  if (vehicle.wes) vehicle.wes = { ...WES_DEFAULTS[kind] };
+  if (!hadWes) delete vehicle.wes;
   renderForm();
   schedule();
+}
+
+// The default scenario's vehicle of `kind` in the page's unit system.
+function kindModel(kind) {
+  const models = state.tree.units === "si" ? state.models.si : state.models.imperial;
+  return models[kind];
 }
 
 async function chooseSoil(name) {
@@ -444,12 +464,7 @@ async function upload(file) {
 async function download() {
   const reply = await api("/api/scenario?format=toml", JSON.stringify(state.tree));
   if (!reply.ok) return showErrors(reply);
-  const blob = new Blob([reply.text], { type: "application/toml" });
-  const link = element("a", { href: URL.createObjectURL(blob), download: "scenario.toml" });
-  document.body.append(link);
-  link.click();
-  link.remove();
-  setTimeout(() => URL.revokeObjectURL(link.href), 10000);
+  save(reply.text, "application/toml", "scenario.toml");
 }
 
 function addVehicle() {
@@ -536,14 +551,16 @@ async function update() {
   if (sequence !== state.sequence) return;
   clearErrors();
   if (!reply.ok) {
-    showErrors(reply);
+    showProblem(showErrors(reply));
     $("#report").classList.add("stale");
+    $("#summary").classList.add("stale");
     $("#status").textContent = "Not evaluated: see the error beside the field. The report shown is the last good one.";
     document.body.dataset.state = "error";
     return;
   }
   $("#report").innerHTML = reply.text;
   $("#report").classList.remove("stale");
+  renderSummary();
   $("#status").textContent = "";
   saveInUrl();
   await Promise.all([
@@ -554,12 +571,96 @@ async function update() {
   if (state.changed !== undefined) {
     document.body.dataset.redrawMs = (performance.now() - state.changed).toFixed(1);
   }
-  document.body.dataset.state = document.querySelector("#risk.stale") ? "error" : "ok";
+  const failed = document.querySelector("#risk.stale") !== null;
+  if (!failed) showProblem(null);
+  document.body.dataset.state = failed ? "error" : "ok";
 }
 
-function fetchChart(kind, body) {
-  const index = kind === "tractive-force" ? `?index=${state.forceVehicle}` : "";
-  return api(`/api/chart/${kind}${index}`, body);
+// The message at the bottom of the window while the scenario has an error (`null`: none),
+// with a button that brings its field into view: the field may be far down the form.
+function showProblem(error) {
+  const bar = $("#problem");
+  if (!error) {
+    bar.hidden = true;
+    return;
+  }
+  // The server's messages name their field (and a vehicle by its name as well as its index).
+  $("#problem-text").textContent = `Not evaluated: ${error.error}`;
+  $("#problem-go").hidden = !problemTarget();
+  bar.hidden = false;
+}
+
+// The input an error names, or its message when it names no input.
+function problemTarget() {
+  const input = document.querySelector("[aria-invalid='true']");
+  if (input) return input;
+  return [...document.querySelectorAll(".error[data-error-for]")].find((n) => n.textContent) ||
+    (!$("#general-error").hidden ? $("#general-error") : null);
+}
+
+function goToProblem() {
+  const target = problemTarget();
+  if (!target) return;
+  target.scrollIntoView({ block: "center" });
+  if (typeof target.focus === "function") target.focus({ preventScroll: true });
+}
+
+// The verdict summary above the report: per vehicle its DP/W, every verdict the report gives
+// (each labelled by its row), and P(GO) when uncertainty is given (filled in by runRisk). The
+// values are read from the report the server rendered: nothing is computed here.
+function renderSummary() {
+  const report = $("#report");
+  const names = [...report.querySelectorAll("table.report thead th")].slice(2).map((th) => th.textContent);
+  const table = element("table", { class: "summary" });
+  const head = ["Vehicle", "DP/W", "Verdicts", ...(state.tree.uncertainty ? ["P(GO)"] : [])];
+  table.append(element("thead", {}, [element("tr", {}, head.map((t) => element("th", { scope: "col", text: t })))]));
+  const body = element("tbody");
+  names.forEach((name, i) => body.append(summaryRow(report, name, i)));
+  table.append(body);
+  const summary = $("#summary");
+  summary.replaceChildren(table);
+  summary.classList.remove("stale");
+  // The drawbar-pull verdicts of the flat print and the wheel models, GO for one and NO-GO
+  // for another: the report's warning says by how much and which model to trust.
+  const pulls = ["drawbar_pull", "rigid_wheel", "rigid_wheel_janosi", "wong_reece"];
+  const split = [...table.querySelectorAll("tbody tr")].filter((tr) => new Set(pulls
+    .map((v) => tr.querySelector(`[data-verdict="${v}"]`)?.textContent.endsWith("NO-GO"))
+    .filter((nogo) => nogo !== undefined)).size > 1);
+  for (const tr of split) {
+    const name = tr.querySelector("th").textContent;
+    summary.append(element("p", {
+      class: "disagree", "data-disagree": name,
+      text: `${name}: the wheel models disagree; the warning under the report says by how much and which to trust.`,
+    }));
+  }
+}
+
+function summaryRow(report, name, i) {
+  const row = element("tr", { "data-vehicle": i });
+  row.append(element("th", { scope: "row", text: name }));
+  const dpw = report.querySelector(`tr[data-row="dp_per_weight"] td[data-vehicle="${i}"]`);
+  row.append(element("td", { class: "number", "data-summary": "dp_per_weight", text: dpw ? dpw.textContent : "-" }));
+  const chips = element("div", { class: "chips" });
+  for (const tr of report.querySelectorAll('tr[data-row^="verdict."]')) {
+    const cell = tr.querySelector(`td[data-vehicle="${i}"]`);
+    if (!cell || !["GO", "NO-GO"].includes(cell.textContent.trim())) continue;
+    const label = tr.querySelector("th").textContent;
+    chips.append(element("span", {
+      class: `chip ${cell.className}`, "data-verdict": tr.dataset.row.slice(8),
+      text: `${label}: ${cell.textContent}`,
+    }));
+  }
+  row.append(element("td", {}, [chips]));
+  if (state.tree.uncertainty) row.append(element("td", { class: "number", "data-summary": "p_go", text: "…" }));
+  return row;
+}
+
+function fetchChart(kind, body, format = "svg") {
+  const query = [
+    ...(kind === "tractive-force" ? [`index=${state.forceVehicle}`] : []),
+    ...(format === "svg" ? [] : [`format=${format}`]),
+  ];
+  return api(`/api/chart/${kind}${query.length ? "?" + query.join("&") : ""}`, body);
 }
 
 async function drawChart(kind, sequence) {
@@ -580,6 +681,10 @@ async function showChart(kind, pending, sequence) {
   const blob = new Blob([reply.text], { type: "image/svg+xml" });
   if (state.chartUrls[kind]) URL.revokeObjectURL(state.chartUrls[kind]);
   state.chartUrls[kind] = URL.createObjectURL(blob);
+  state.chartStems[kind] = reply.headers.get("X-Chart-Stem") || kind;
+  const link = figure.querySelector("[data-svg]");
+  link.href = state.chartUrls[kind];
+  link.download = chartFileName(kind, "svg");
   const image = figure.querySelector("img");
   image.src = state.chartUrls[kind];
   // Decoded, so ready for the next paint (a page in the background is not painted, so this
@@ -597,8 +702,23 @@ async function showChart(kind, pending, sequence) {
   }
 }
 
+// A probability as a percentage with one decimal, and more where that would round a
+// probability that is not 1 up to 100 % (or one that is not 0 down to 0 %): 0.99996 is
+// 99.996 %, never 100 %.
 function percent(p) {
-  return p === null || p === undefined ? "-" : `${(100 * p).toFixed(1)} %`;
+  if (p === null || p === undefined) return "-";
+  if (p === 0 || p === 1) return `${100 * p} %`;
+  for (let decimals = 1; decimals < 6; decimals += 1) {
+    const text = (100 * p).toFixed(decimals);
+    if (Number(text) !== 100 && Number(text) !== 0) return `${text} %`;
+  }
+  return p > 0.5 ? "> 99.999 %" : "< 0.001 %";
+}
+
+// A Sobol index as the table shows it: an estimate is a share in [0, 1], and sampling noise
+// beyond it is shown at the bound (as bdtm risk does; the JSON keeps the estimate).
+function share(index) {
+  return Math.min(1, Math.max(0, index)).toFixed(2);
 }
 
 async function runRisk(sequence) {
@@ -635,7 +755,7 @@ async function runRisk(sequence) {
     const row = element("tr", { "data-vehicle": vehicle.name });
     const q = vehicle.quantiles.dp_per_weight;
     const sobol = Object.entries(vehicle.sobol || {}).sort((a, b) => b[1].total - a[1].total);
-    const drivers = sobol.slice(0, 3).map(([name, s]) => `${name} ${s.total.toFixed(2)}`).join(", ");
+    const drivers = sobol.slice(0, 3).map(([name, s]) => `${name} ${share(s.total)}`).join(", ");
     const go = vehicle.p_go;
     const cells = [
       vehicle.name, percent(go),
@@ -653,11 +773,46 @@ async function runRisk(sequence) {
     body.append(row);
   }
   table.append(body);
+  const wrap = element("div", { class: "table-wrap" }, [table]);
   panel.replaceChildren(
-    element("p", { text: `${risk.samples} samples, seed ${risk.seed}, ${risk.redrawn} redrawn (bdtm risk gives the same numbers for this scenario and seed).` }),
+    element("p", { text: riskLine(risk) }),
+    riskCommand(risk),
+    ...riskWarnings(risk),
     uncertainInputs(),
-    table,
+    wrap,
   );
+  for (const vehicle of risk.vehicles) {
+    const i = risk.vehicles.indexOf(vehicle);
+    const cell = document.querySelector(`#summary tr[data-vehicle="${i}"] [data-summary="p_go"]`);
+    if (!cell) continue;
+    cell.textContent = percent(vehicle.p_go);
+    cell.className = `number ${vehicle.p_go >= 0.9 ? "go" : vehicle.p_go >= 0.5 ? "marginal" : "nogo"}`;
+  }
+}
+
+// The run in words: its samples, seed and draws redrawn, and why they were redrawn.
+function riskLine(risk) {
+  const redrawn = Object.entries(risk.redrawn_by || {}).filter(([, count]) => count > 0);
+  const why = redrawn.length
+    ? `: ${redrawn.map(([input, count]) => `${input} outside its allowed range in ${count}`).join(", ")} (a draw outside is drawn again)`
+    : "";
+  return `${risk.samples} samples, seed ${risk.seed}; ${risk.redrawn} draw${risk.redrawn === 1 ? "" : "s"} redrawn${why}.`;
+}
+
+// The command that gives these numbers: the server takes as many samples as it answers
+// quickly (fewer than bdtm risk's default), so the count is named.
+function riskCommand(risk) {
+  return element("p", { class: "command" }, [
+    "The same numbers from the command line, with the downloaded TOML: ",
+    element("code", { text: `bdtm risk scenario.toml --samples ${risk.samples} --seed ${risk.seed}` }),
+    ". More samples narrow the intervals.",
+  ]);
+}
+
+function riskWarnings(risk) {
+  const warnings = risk.warnings || [];
+  if (!warnings.length) return [];
+  return [element("ul", { class: "warnings" }, warnings.map((w) => element("li", { text: `Warning: ${w}` })))];
 }
 
 // Every input the analysis draws, with its distribution, and the correlations: the ones
@@ -716,19 +871,91 @@ async function loadUnits() {
   state.units = reply.json;
 }
 
+// The default scenario's tracked and wheeled vehicles in both unit systems: what a vehicle
+// switched to another kind, or given WES data, starts from.
+async function loadModels(defaults) {
+  const byKind = (tree) => Object.fromEntries(
+    (tree.vehicle || []).map((v) => [v.kind === "wheeled" ? "wheeled" : "track", v]));
+  const models = {};
+  for (const system of ["imperial", "si"]) {
+    const reply = await api(`/api/scenario?units=${system}`, JSON.stringify(defaults));
+    models[system] = byKind(reply.json || defaults);
+  }
+  state.models = models;
+}
+
 function buildCharts() {
   const charts = $("#charts");
   for (const [kind, title] of CHARTS) {
     const figure = element("figure", { id: `chart-${kind}`, class: "chart" });
-    const caption = element("figcaption", { text: title });
+    const caption = element("figcaption", {}, [element("span", { text: title })]);
     if (kind === "tractive-force") {
       const id = "force-vehicle";
       const select = element("select", { id, "data-force-vehicle": "" });
-      caption.append(" ", element("label", { for: id, text: "for" }), " ", select);
+      caption.append(element("span", {}, [element("label", { for: id, text: "for " }), select]));
     }
-    figure.append(caption, element("img", { alt: title }), element("p", { class: "chart-error", role: "alert" }));
+    caption.append(element("span", { class: "downloads" }, [
+      element("a", { class: "button", "data-svg": kind, download: `${kind}.svg`, text: "SVG" }),
+      element("button", { type: "button", "data-csv": kind, text: "CSV" }),
+    ]));
+    const image = element("img", { alt: title, "data-open": kind, tabindex: 0, role: "button",
+      "aria-label": `${title}: open full size` });
+    figure.append(caption, image, element("p", { class: "chart-error", role: "alert" }));
     charts.append(figure);
   }
+  charts.addEventListener("click", (event) => {
+    const open = event.target.closest("[data-open]");
+    if (open) openChart(open.dataset.open);
+    const csv = event.target.closest("[data-csv]");
+    if (csv) downloadCsv(csv.dataset.csv);
+  });
+  charts.addEventListener("keydown", (event) => {
+    const open = event.target.closest("[data-open]");
+    if (open && (event.key === "Enter" || event.key === " ")) {
+      event.preventDefault();
+      openChart(open.dataset.open);
+    }
+  });
+  const dialog = $("#chart-dialog");
+  $("#chart-dialog-close").addEventListener("click", () => dialog.close());
+  dialog.addEventListener("click", (event) => { if (event.target === dialog) dialog.close(); });
+  $("#chart-dialog-csv").addEventListener("click", () => downloadCsv(dialog.dataset.kind));
+}
+
+// The chart `kind` full size, with its SVG and CSV.
+function openChart(kind) {
+  if (!state.chartUrls[kind]) return;
+  const dialog = $("#chart-dialog");
+  const title = CHARTS.find(([k]) => k === kind)[1];
+  dialog.dataset.kind = kind;
+  $("#chart-dialog-title").textContent = title;
+  $("#chart-dialog-image").src = state.chartUrls[kind];
+  $("#chart-dialog-image").alt = title;
+  const svg = $("#chart-dialog-svg");
+  svg.href = state.chartUrls[kind];
+  svg.download = chartFileName(kind, "svg");
+  dialog.showModal();
+}
+
+// The file name of a chart's download: the stem `bdtm chart` gives it.
+function chartFileName(kind, extension) {
+  return `${state.chartStems[kind] || kind}.${extension}`;
+}
+
+// The CSV of the chart's points, asked for when wanted (the page shows only the SVG).
+async function downloadCsv(kind) {
+  const reply = await fetchChart(kind, JSON.stringify(evaluationTree()), "csv");
+  if (!reply.ok) return showErrors(reply);
+  save(reply.text, "text/csv", chartFileName(kind, "csv"));
+}
+
+function save(text, type, name) {
+  const blob = new Blob([text], { type });
+  const link = element("a", { href: URL.createObjectURL(blob), download: name });
+  document.body.append(link);
+  link.click();
+  link.remove();
+  setTimeout(() => URL.revokeObjectURL(link.href), 10000);
 }
 
 async function start() {
@@ -737,7 +964,9 @@ async function start() {
   for (const soil of soils.json || []) {
     $("#catalogue").append(element("option", { value: soil.name, text: `${soil.name}: ${soil.description}` }));
   }
-  state.tree = fromUrl() || (await api("/api/default")).json;
+  const defaults = (await api("/api/default")).json;
+  await loadModels(defaults);
+  state.tree = fromUrl() || defaults;
   await loadUnits();
   renderForm();
   const form = $("#form");
@@ -752,6 +981,7 @@ async function start() {
   $("#upload").addEventListener("change", onChange);
   $("#charts").addEventListener("change", onChange);
   $("#add-vehicle").addEventListener("click", addVehicle);
+  $("#problem-go").addEventListener("click", goToProblem);
   $("#download").addEventListener("click", download);
   $("#share").addEventListener("click", async () => {
     saveInUrl();

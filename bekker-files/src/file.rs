@@ -40,7 +40,10 @@ fn nrmm_deflections(vehicles: &[Vehicle]) -> std::result::Result<(), ScenarioErr
             && !(low..=high).contains(&d)
         {
             return Err(ScenarioError::OutOfRange {
-                path: format!("vehicle[{i}].wes.deflection"),
+                path: format!(
+                    "{}.wes.deflection",
+                    named_path(&format!("vehicle[{i}]"), vehicle.name())
+                ),
                 value: format!("{d:?}"),
                 allowed: format!(
                     "[{low}, {high}] with vci = \"nrmm\" (a fraction of the section height: the range NRMM's deflection factor was fitted on)"
@@ -137,17 +140,56 @@ pub enum ScenarioError {
 }
 
 impl ScenarioError {
-    /// The path in the file that the error is about (`(file)` for a syntax error).
-    pub fn path(&self) -> &str {
-        match self {
+    /// The path in the file that the error is about (`(file)` for a syntax error), as a
+    /// key: `vehicle[1].width`. The message names the vehicle too (`vehicle[1]
+    /// ("wheeled").width`), since vehicles are numbered from zero and a reader knows them by
+    /// name; the key leaves the name out.
+    ///
+    /// ```
+    /// use bekker_files::{FileFormat, parse_scenario};
+    /// let text = "units = \"si\"\n[soil]\ncatalogue = \"lete-sand\"\n[operating]\nslip = 0.2\n[[vehicle]]\nname = \"a \\\"b\\\" (c)\"\nkind = \"wheeled\"\nweight = 1500\nwidth = -3\nlength = 0.08\naxles = 3\n";
+    /// let error = parse_scenario(text, FileFormat::Toml).unwrap_err();
+    /// assert_eq!(error.path(), "vehicle[0].width");
+    /// assert!(error.to_string().starts_with(r#"vehicle[0] ("a \"b\" (c)").width = -3 is out of range"#));
+    /// ```
+    pub fn path(&self) -> String {
+        let path = match self {
             ScenarioError::Syntax { .. } => "(file)",
             ScenarioError::Missing { path, .. }
             | ScenarioError::Type { path, .. }
             | ScenarioError::UnknownKey { path, .. }
             | ScenarioError::OutOfRange { path, .. }
             | ScenarioError::Invalid { path, .. } => path,
+        };
+        without_name(path)
+    }
+}
+
+/// A vehicle's path as a message shows it: `vehicle[1] ("wheeled")`, its name quoted as
+/// Rust's `{:?}` quotes a string (so that a quote or a bracket in the name cannot end it).
+fn named_path(path: &str, name: &str) -> String {
+    format!("{path} ({name:?})")
+}
+
+/// The key of a path that [`named_path`] named: the ` ("…")` after `vehicle[i]` removed.
+fn without_name(path: &str) -> String {
+    let Some(start) = path.find("] (\"") else {
+        return path.to_owned();
+    };
+    let quoted = &path[start + 3..];
+    // The quoted name ends at the first quote that no backslash escapes.
+    let mut escaped = false;
+    for (at, c) in quoted.char_indices().skip(1) {
+        match c {
+            _ if escaped => escaped = false,
+            '\\' => escaped = true,
+            '"' if quoted[at + 1..].starts_with(')') => {
+                return format!("{}{}", &path[..=start], &quoted[at + 2..]);
+            }
+            _ => {}
         }
     }
+    path.to_owned()
 }
 
 type Result<T> = std::result::Result<T, ScenarioError>;
@@ -241,7 +283,10 @@ pub fn parse_scenario_and_uncertainty(
         )
     {
         return Err(ScenarioError::Invalid {
-            path: format!("vehicle[{i}].wes.deflection"),
+            path: format!(
+                "{}.wes.deflection",
+                named_path(&format!("vehicle[{i}]"), vehicles[i].name())
+            ),
             message: "the tyre deflection is read only by NRMM's VCI: set [operating] vci = \"nrmm\", or leave the deflection out".to_owned(),
         });
     }
@@ -1040,6 +1085,12 @@ impl Reader {
                 ),
             });
         }
+        // From here on, messages name the vehicle as well as its index.
+        let named = Table {
+            path: named_path(&table.path, name),
+            map: table.map,
+        };
+        let table = &named;
         let kind = table
             .string("kind")?
             .ok_or_else(|| ScenarioError::Missing {

@@ -544,6 +544,17 @@ fn a_bound_on_the_redraws_stops_a_run_that_would_exceed_it() {
     let mut free = risk.run(&options, None).unwrap();
     let mean = free.redrawn as f64 / 20_000.0;
     assert!((mean - 0.446).abs() < 0.03, "{mean} redraws a sample");
+    // The one uncertain input is the reason for every redraw, and the text and JSON say so.
+    assert_eq!(
+        free.redrawn_by,
+        vec![("soil.cohesion".to_owned(), free.redrawn)]
+    );
+    assert!(free.render_text().contains(&format!(
+        "Redrawn because an input lay outside its allowed range: soil.cohesion in {}",
+        free.redrawn
+    )));
+    let json = serde_json::to_value(&free).unwrap();
+    assert_eq!(json["redrawn_by"]["soil.cohesion"], free.redrawn);
     // Twice the expected redraws: no chunk of 128 samples exceeds its share (the share's
     // sd is ~0.07 a sample), and the report is the unbounded run's.
     let pool = |threads| {
@@ -622,4 +633,54 @@ fn the_risk_table_reads_plainly() {
     let light = &report.vehicles[0];
     assert_eq!((light.p_go, light.p_go_interval[0]), (0.0, 0.0));
     assert!(table.contains("95 % interval [0, "), "{table}");
+}
+
+/// A lognormal cv of 5 (500 %) is warned of, with where its draws lie: for a lognormal of
+/// mean m and cv 5, σ² = ln(1 + 25) = 3.258, so the median is m·exp(−σ²/2) = m/√26 =
+/// 0.196 m and the 5 % and 95 % quantiles m·exp(−1.629 ∓ 1.645·1.805) = 0.0101 m and 3.82 m.
+/// A cv of 0.3 is not warned of, and no run without redraws names any.
+#[test]
+fn a_lognormal_cv_beyond_one_is_warned_of() {
+    let wide = run(
+        0.2,
+        30.0,
+        "\"soil.kphi\" = { dist = \"lognormal\", cv = 5 }",
+        RiskOptions {
+            samples: 200,
+            ..RiskOptions::new()
+        },
+    );
+    assert_eq!(wide.warnings.len(), 1, "{:?}", wide.warnings);
+    let warning = &wide.warnings[0];
+    for part in [
+        "soil.kphi",
+        "cv of 5 ",
+        "500 %",
+        "below 0.196 ",
+        "below 0.0101 ",
+        "above 3.82 ",
+    ] {
+        assert!(warning.contains(part), "{part:?} not in {warning}");
+    }
+    assert!(wide.render_text().contains(&format!("Warning: {warning}")));
+    assert_eq!(wide.redrawn, 0);
+    let json = serde_json::to_value(&wide).unwrap();
+    assert_eq!(json["warnings"][0], warning.as_str());
+    assert!(json.get("redrawn_by").is_none());
+    let usual = run(
+        0.2,
+        30.0,
+        "\"soil.kphi\" = { dist = \"lognormal\", cv = 0.3 }",
+        RiskOptions {
+            samples: 200,
+            ..RiskOptions::new()
+        },
+    );
+    assert!(usual.warnings.is_empty(), "{:?}", usual.warnings);
+    assert!(
+        serde_json::to_value(&usual)
+            .unwrap()
+            .get("warnings")
+            .is_none()
+    );
 }

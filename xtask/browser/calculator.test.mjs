@@ -160,7 +160,8 @@ test("a negative width shows its error beside the field and keeps the last good 
   assert.equal(await page.evaluate(() => document.body.dataset.state), "error");
   const error = page.locator('[data-error-for="vehicle[1].width"]');
   const message = await error.innerText();
-  assert.match(message, /vehicle\[1\]\.width = -4 is out of range/);
+  // The message names the vehicle by its index and its name.
+  assert.match(message, /vehicle\[1\] \("wheeled"\)\.width = -4 is out of range/);
   // The same message as the command line's.
   const file = scratch("negative.toml");
   fs.writeFileSync(file, golden().replace(/^width = 4 /m, "width = -4 "));
@@ -184,7 +185,9 @@ test("switching to SI and back changes no number", async () => {
   await page.getByLabel("SI (m, N, Pa)").check();
   await settled(page);
   assert.equal(await page.locator("[data-path='vehicle[0].width']").inputValue(), "0.0762");
-  assert.equal(await page.locator("[data-path='soil.cohesion']").inputValue(), "1378.95145863");
+  // 0.2 psi is 1378.95145863 Pa: shown to seven significant digits, kept exact (the numbers
+  // come back unchanged below).
+  assert.equal(await page.locator("[data-path='soil.cohesion']").inputValue(), "1378.951");
   assert.match(await page.locator("label[for='f-vehicle-0-weight']").innerText(), /\(N\)/);
   // The SI report is `bdtm run` of the SI example (the golden case in SI).
   assert.equal(await cell(page, "drawbar_pull", 0),
@@ -339,9 +342,11 @@ correlation = [["soil.friction_angle_deg", "soil.kphi", 0.4]]
 test("the page is usable from the keyboard and on a narrow screen", async () => {
   const page = await open();
   await page.locator("[data-path='soil.kphi']").focus();
-  // Tab moves to the kφ spread's kind, then (its amount being off while kφ is exact) to n.
+  // Tab moves to the kφ spread's kind, its amount, then n.
   await page.keyboard.press("Tab");
   assert.equal(await page.evaluate(() => document.activeElement.dataset.spread), "kphi");
+  await page.keyboard.press("Tab");
+  assert.equal(await page.evaluate(() => document.activeElement.dataset.spreadValue), "kphi");
   await page.keyboard.press("Tab");
   assert.equal(await page.evaluate(() => document.activeElement.dataset.path), "soil.n");
   await page.keyboard.press("Control+A");
@@ -353,6 +358,162 @@ test("the page is usable from the keyboard and on a narrow screen", async () => 
   const overflow = await narrow.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
   assert.ok(overflow <= 0, `the page is ${overflow} px wider than a 390 px screen`);
   await narrow.close();
+});
+
+// The page with a spread entered, at a window size, settled.
+async function withUncertainty(viewport) {
+  const page = await open(URL, viewport);
+  await page.locator("[data-spread='kphi']").selectOption("cv");
+  await type(page, 'uncertainty."soil.kphi"', "0.3");
+  await page.locator("#risk td[data-p-go]").first().waitFor();
+  return page;
+}
+
+// The smallest text of each chart as shown, in CSS pixels: each <text>'s font size (its own
+// or inherited) in the SVG's user units, times the width the image is shown at over the
+// viewBox's width.
+function chartTextPx(page) {
+  return page.evaluate(async () => {
+    const out = {};
+    for (const img of document.querySelectorAll("#charts img")) {
+      const svg = new DOMParser()
+        .parseFromString(await (await fetch(img.src)).text(), "image/svg+xml").documentElement;
+      const box = (svg.getAttribute("viewBox") || "").trim().split(/[\s,]+/).map(Number);
+      const units = box.length === 4 ? box[2] : parseFloat(svg.getAttribute("width"));
+      const size = (node) => {
+        for (let n = node; n && n.getAttribute; n = n.parentNode) {
+          const own = n.getAttribute("font-size");
+          if (own) return parseFloat(own);
+        }
+        return 16;
+      };
+      const sizes = [...svg.querySelectorAll("text")].map(size);
+      out[img.closest("figure").id] = Math.min(...sizes) * img.getBoundingClientRect().width / units;
+    }
+    return out;
+  });
+}
+
+for (const viewport of [{ width: 1280, height: 800 }, { width: 1920, height: 1080 }]) {
+  test(`at ${viewport.width}×${viewport.height} every chart's text is at least 11 px and the verdict is in view`, async () => {
+    const page = await withUncertainty(viewport);
+    const sizes = await chartTextPx(page);
+    assert.equal(Object.keys(sizes).length, 4);
+    for (const [chart, px] of Object.entries(sizes)) {
+      assert.ok(px >= 11, `${chart}: its smallest text is ${px.toFixed(1)} px on screen`);
+    }
+    // The summary, each vehicle's verdicts, DP/W and P(GO), without scrolling.
+    const summary = await page.locator("#summary table").boundingBox();
+    assert.ok(summary.y + summary.height <= viewport.height, `the summary ends at ${summary.y + summary.height} px`);
+    const rows = await page.locator("#summary tbody tr").evaluateAll((trs) => trs.map((tr) => [
+      tr.querySelector("th").textContent,
+      tr.querySelector("[data-summary='dp_per_weight']").textContent,
+      tr.querySelector("[data-verdict='drawbar_pull']").textContent,
+      tr.querySelector("[data-summary='p_go']").textContent,
+    ]));
+    assert.deepEqual(rows.map((r) => r.slice(0, 2)), [
+      ["tracked", await cell(page, "dp_per_weight", 0)],
+      ["wheeled", await cell(page, "dp_per_weight", 1)],
+    ]);
+    assert.ok(rows.every((r) => /: (GO|NO-GO)$/.test(r[2]) && / %$/.test(r[3])), JSON.stringify(rows));
+    const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
+    assert.ok(overflow <= 0, `the page is ${overflow} px wider than the window`);
+    await page.close();
+  });
+}
+
+test("on a phone the summary comes first and the page, uncertainty entered, fits the screen", async () => {
+  const page = await withUncertainty({ width: 390, height: 844 });
+  const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
+  assert.ok(overflow <= 0, `the page is ${overflow} px wider than a 390 px screen`);
+  const top = async (selector) => (await page.locator(selector).boundingBox()).y;
+  assert.ok(await top("#summary") < await top("#form"), "the summary is below the form");
+  const summary = await page.locator("#summary table").boundingBox();
+  assert.ok(summary.y + summary.height <= 844, `the summary ends at ${summary.y + summary.height} px`);
+  await page.close();
+});
+
+test("a chart opens full size and offers its SVG and CSV", async () => {
+  const page = await open();
+  const thumbnail = (await page.locator("#chart-dp-vs-slip img").boundingBox()).width;
+  await page.locator("#chart-dp-vs-slip img").click();
+  const dialog = page.locator("#chart-dialog");
+  await dialog.waitFor({ state: "visible" });
+  const full = (await page.locator("#chart-dialog-image").boundingBox()).width;
+  assert.ok(full > thumbnail, `full size ${full} px, in the page ${thumbnail} px`);
+  // The files are bdtm chart's for the same scenario.
+  const dir = scratch("charts");
+  bdtm(["chart", "dp-vs-slip", "--out", dir]);
+  const [csv] = await Promise.all([page.waitForEvent("download"), page.locator("#chart-dialog-csv").click()]);
+  assert.equal(csv.suggestedFilename(), "dp-vs-slip.csv");
+  const csvFile = scratch("page-dp-vs-slip.csv");
+  await csv.saveAs(csvFile);
+  assert.equal(fs.readFileSync(csvFile, "utf8"), fs.readFileSync(path.join(dir, "dp-vs-slip.csv"), "utf8"));
+  const [svg] = await Promise.all([page.waitForEvent("download"), page.locator("#chart-dialog-svg").click()]);
+  assert.equal(svg.suggestedFilename(), "dp-vs-slip.svg");
+  const svgFile = scratch("page-dp-vs-slip.svg");
+  await svg.saveAs(svgFile);
+  assert.equal(fs.readFileSync(svgFile, "utf8"), fs.readFileSync(path.join(dir, "dp-vs-slip.svg"), "utf8"));
+  await page.keyboard.press("Escape");
+  await dialog.waitFor({ state: "hidden" });
+  await page.close();
+});
+
+test("a vehicle added and switched to a track is valid, and an error stays in view", async () => {
+  const page = await open();
+  await page.getByRole("button", { name: "Add vehicle" }).click();
+  await settled(page);
+  // The copy of the wheeled vehicle becomes a track: its own x (12 in, the rear of a wheeled
+  // vehicle's side print) would be out of range on a track; it takes a track's running gear.
+  await page.locator("[data-path='vehicle[2].kind']").selectOption("track");
+  assert.equal(await settled(page), "ok");
+  assert.equal(await page.locator("#problem").isHidden(), true);
+  assert.equal(await page.locator("[data-path='vehicle[2].weight']").inputValue(), "900");
+  await page.locator("[data-path='vehicle[2].kind']").selectOption("wheeled");
+  assert.equal(await settled(page), "ok");
+  // A bad value far down the form: the message at the bottom of the window names it, and its
+  // button brings the field into view with the focus.
+  await type(page, "vehicle[2].width", "-3");
+  const problem = page.locator("#problem");
+  assert.match(await problem.innerText(), /vehicle\[2\] \("vehicle 3"\)\.width = -3 is out of range/);
+  const bar = await problem.boundingBox();
+  assert.ok(bar.y >= 0 && bar.y + bar.height <= 800, `the message is at ${bar.y} px`);
+  await page.evaluate(() => window.scrollTo(0, 0));
+  await page.getByRole("button", { name: "Show the field" }).click();
+  assert.equal(await page.evaluate(() => document.activeElement.dataset.path), "vehicle[2].width");
+  const field = await page.locator("[data-path='vehicle[2].width']").boundingBox();
+  assert.ok(field.y >= 0 && field.y + field.height <= 800, `the field is at ${field.y} px`);
+  await type(page, "vehicle[2].width", "4");
+  assert.equal(await problem.isHidden(), true);
+  await page.close();
+});
+
+test("the P(GO) panel names the command that reproduces it, its redraws and a suspect cv", async () => {
+  const page = await open();
+  await page.locator("[data-spread='cohesion']").selectOption("sd");
+  await type(page, 'uncertainty."soil.cohesion"', "0.3");
+  // An amount typed beside "exact" takes the input's usual kind: a cv for K1.
+  await type(page, 'uncertainty."soil.k1"', "5");
+  assert.equal(await page.locator("[data-spread='k1']").inputValue(), "cv");
+  await page.locator("#risk td[data-p-go]").first().waitFor();
+  const text = await page.locator("#risk").innerText();
+  const command = text.match(/bdtm risk scenario\.toml --samples (\d+) --seed 1/);
+  assert.ok(command, text);
+  assert.match(text, /draws redrawn: soil\.cohesion outside its allowed range in \d+/);
+  assert.match(text, /Warning: soil\.k1: a lognormal cv of 5 is a spread of 500 %/);
+  const [download] = await Promise.all([
+    page.waitForEvent("download"),
+    page.getByRole("button", { name: "Download TOML" }).click(),
+  ]);
+  const file = scratch("scenario.toml");
+  await download.saveAs(file);
+  // The downloaded file names each number's unit.
+  assert.match(fs.readFileSync(file, "utf8"), /^cohesion = 0\.2  # psi$/m);
+  const shown = await page.locator("#risk td[data-p-go]").evaluateAll((cells) => cells.map((c) => Number(c.dataset.pGo)));
+  const risk = JSON.parse(bdtm(["risk", file, "--samples", command[1], "--seed", "1", "--format", "json"]));
+  assert.deepEqual(shown, risk.vehicles.map((v) => v.p_go));
+  assert.ok(risk.redrawn_by["soil.cohesion"] > 0);
+  await page.close();
 });
 
 test("a screenshot of the page at 1280×800", async () => {

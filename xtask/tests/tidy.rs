@@ -312,6 +312,7 @@ fn the_crate_graph_is_the_layering() {
                 "serde_json",
                 "thiserror",
                 "toml",
+                "toml_edit",
             ],
         ),
         (

@@ -290,20 +290,82 @@ pub fn convert_scenario(tree: &Value, to: UnitSystem, expand_catalogue: bool) ->
 /// `[operating]`, each `[[vehicle]]` and `[uncertainty]`; whole numbers are written without a
 /// fraction (`count = 2`), so that reading the text back gives the same tree.
 ///
+/// Each number of a known key is followed by a comment naming its unit in the file's system
+/// (`width = 0.1  # m`), as a scenario written by hand would be.
+///
 /// ```
 /// use bekker_files::{FileFormat, scenario_toml, scenario_tree};
-/// let text = "units = \"si\"\n\n[soil]\nn = 1.1\n\n[[vehicle]]\nname = \"a\"\ncount = 2\n";
+/// let text = "units = \"si\"\n\n[soil]\nn = 1.1\ncohesion = 800\n\n[[vehicle]]\nname = \"a\"\ncount = 2\nwidth = 0.1\n";
 /// let tree = scenario_tree(text, FileFormat::Toml)?;
-/// assert_eq!(scenario_toml(&tree)?, text);
+/// let written = scenario_toml(&tree)?;
+/// assert!(written.starts_with("units = \"si\"  # m, N, Pa, deg\n"));
+/// assert!(written.contains("\ncohesion = 800  # Pa\n") && written.contains("\nwidth = 0.1  # m\n"));
+/// assert!(written.contains("\nn = 1.1\n") && written.contains("\ncount = 2\n"));
+/// assert_eq!(scenario_tree(&written, FileFormat::Toml)?, tree);
 /// # Ok::<(), bekker_files::ScenarioError>(())
 /// ```
 pub fn scenario_toml(tree: &Value) -> Result<String> {
     let root = Table::new("", tree)?;
     let value = json_to_toml(&Value::Object(root.map.clone()), "")?;
-    toml::to_string(&value).map_err(|e| ScenarioError::Invalid {
+    let text = toml::to_string(&value).map_err(|e| ScenarioError::Invalid {
         path: "(file)".to_owned(),
         message: format!("cannot be written as TOML: {e}"),
-    })
+    })?;
+    let system = match tree.get("units").and_then(Value::as_str) {
+        Some("si") => UnitSystem::Si,
+        _ => UnitSystem::Imperial,
+    };
+    Ok(with_unit_comments(&text, system))
+}
+
+/// The table an item holds, if it is one (a `[table]` or an inline one).
+fn table_like(item: Option<&mut toml_edit::Item>) -> Option<&mut dyn toml_edit::TableLike> {
+    item.and_then(toml_edit::Item::as_table_like_mut)
+}
+
+/// `text` (TOML that `toml` wrote) with a comment after each number of a known key naming
+/// its unit in `system`, and the unit system's units after `units`. Dimensionless keys get
+/// none. The comments are trailing decor of toml_edit's document, so the values, and the
+/// tree read back, are untouched.
+fn with_unit_comments(text: &str, system: UnitSystem) -> String {
+    let Ok(mut document) = text.parse::<toml_edit::DocumentMut>() else {
+        return text.to_owned();
+    };
+    if let Some(units) = document
+        .get_mut("units")
+        .and_then(toml_edit::Item::as_value_mut)
+    {
+        let all = match system {
+            UnitSystem::Imperial => "in, lb, psi, deg",
+            UnitSystem::Si => "m, N, Pa, deg",
+        };
+        units.decor_mut().set_suffix(format!("  # {all}"));
+    }
+    let annotate = |table: Option<&mut dyn toml_edit::TableLike>, units: &[(&str, Unit)]| {
+        let Some(table) = table else { return };
+        for (key, unit) in units {
+            let value = table.get_mut(key).and_then(toml_edit::Item::as_value_mut);
+            if let Some(value) = value.filter(|v| v.is_integer() || v.is_float())
+                && !matches!(unit, Unit::Of(Dimension::Ratio))
+            {
+                value
+                    .decor_mut()
+                    .set_suffix(format!("  # {}", unit.label(system)));
+            }
+        }
+    };
+    annotate(table_like(document.get_mut("soil")), &SOIL_UNITS);
+    annotate(table_like(document.get_mut("operating")), &OPERATING_UNITS);
+    if let Some(vehicles) = document
+        .get_mut("vehicle")
+        .and_then(toml_edit::Item::as_array_of_tables_mut)
+    {
+        for vehicle in vehicles.iter_mut() {
+            annotate(table_like(vehicle.get_mut("wes")), &WES_UNITS);
+            annotate(Some(vehicle), &VEHICLE_UNITS);
+        }
+    }
+    document.to_string()
 }
 
 /// A JSON value as TOML: integers stay integers, `null` (which TOML lacks) is an error.

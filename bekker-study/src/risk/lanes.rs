@@ -19,7 +19,7 @@ use bekker_soil::SoilParams;
 use bekker_vehicle::Vehicle;
 use bekker_wes::ConeTerms;
 
-use super::sample::{Chunk, Joint, Refusal, Streams};
+use super::sample::{Chunk, Joint, Redraws, Refusal, Streams};
 use super::{Outcome, Risk, Tally};
 use bekker_report::inputs::{SoilField, SoilFields, SweepPath};
 use bekker_report::stages::{Acceptance, Kinematics, VehicleTerms, lanes_suffice, load_lanes};
@@ -253,14 +253,15 @@ impl Lanes {
         (streams, first): (&Streams, u64),
         (size, share): (usize, Option<f64>),
         tallies: &mut [Tally],
-    ) -> Result<u64, Refusal> {
-        let mut redrawn = 0;
+    ) -> Result<Redraws, Refusal> {
+        let mut redrawn = Redraws::default();
         let mut done = 0;
         while done < size {
             let samples = CHUNK.min(size - done);
             let at = first + done as u64;
             let sobol = (self.sobol, share);
-            redrawn += joint.draw_chunk(streams, (at, samples), sobol, &mut self.drawn)?;
+            let total = joint.draw_chunk(streams, (at, samples), sobol, &mut self.drawn)?;
+            redrawn.add(total, &self.drawn.refused);
             self.lay_out(joint, samples);
             for (v, tally) in tallies.iter_mut().enumerate() {
                 self.tally(v, samples, tally);

@@ -43,7 +43,7 @@ mod render;
 mod sample;
 mod stats;
 
-use sample::{Joint, Marginal, Refusal};
+use sample::{Joint, Marginal, Redraws, Refusal};
 use stats::SobolSums;
 
 /// Why a risk analysis could not be set up or run. Each names the `[uncertainty]` entry or
@@ -303,6 +303,13 @@ pub struct RiskReport {
     pub seed: u64,
     /// Draws refused for lying outside an allowed range, and drawn again.
     pub redrawn: u64,
+    /// Per uncertain input (in the table's order), the refused draws that had it outside
+    /// its allowed range: why the draws were redrawn (a draw outside in two inputs counts
+    /// for both).
+    pub redrawn_by: Vec<(String, u64)>,
+    /// What the analysis's inputs suggest is a slip of the pen (a lognormal cv of 5, which
+    /// is 500 %), in words.
+    pub warnings: Vec<String>,
     /// Evaluations of one vehicle for one sample, the Sobol design's included.
     pub evaluations: u64,
     /// The wall time, seconds.
@@ -384,6 +391,8 @@ pub struct Risk {
     /// The most values kept for the quantiles ([`RiskReport::MOST_KEPT`]; smaller in tests).
     most_kept: u64,
     names: Vec<String>,
+    /// [`RiskReport::warnings`], decided once from the inputs.
+    warnings: Vec<String>,
     /// How samples are evaluated: by lanes of the batch kernel where they can be, else one
     /// by one through the memo (the other engines serve the test that proves them
     /// transparent).
@@ -440,7 +449,13 @@ impl Risk {
         let paths = uncertainty.inputs.iter().map(|e| e.path.clone()).collect();
         let names: Vec<String> = uncertainty.inputs.iter().map(|e| e.name.clone()).collect();
         let cholesky = Risk::cholesky(uncertainty, &names)?;
+        let warnings = names
+            .iter()
+            .zip(&marginals)
+            .filter_map(|(name, marginal)| wide_lognormal(name, marginal))
+            .collect();
         Ok(Risk {
+            warnings,
             scenario,
             uncertainty: uncertainty.clone(),
             joint: Joint::new(marginals, paths, cholesky),
@@ -757,10 +772,18 @@ impl Risk {
             .enumerate()
             .map(|(v, (vehicle, totals))| self.vehicle_risk(options, (v, vehicle), totals))
             .collect();
+        let redrawn_by = self
+            .names
+            .iter()
+            .zip(redrawn.by_input.iter().chain(std::iter::repeat(&0)))
+            .map(|(name, &count)| (name.clone(), count))
+            .collect();
         Ok(RiskReport {
             samples: n,
             seed: options.seed,
-            redrawn,
+            redrawn: redrawn.total,
+            redrawn_by,
+            warnings: self.warnings.clone(),
             evaluations: n * per_sample * vehicles as u64,
             seconds: 0.0,
             inputs: self.names.clone(),
@@ -794,7 +817,7 @@ impl Risk {
                     blocks: Vec::new(),
                 })
                 .collect(),
-            redrawn: 0,
+            redrawn: Redraws::default(),
         };
         // Lanes (and their buffers) serve every block a thread runs, and go back to the pool
         // for the next window's: they are built once per thread, not once per window.
@@ -959,19 +982,20 @@ impl Risk {
         (size, share): (usize, Option<f64>),
         sobol: bool,
         tallies: &mut [Tally],
-    ) -> Result<u64, Refusal> {
+    ) -> Result<Redraws, Refusal> {
         let d = self.joint.dimension();
         let mut evaluator = Evaluator::new(self);
         let mut chunk = sample::Chunk::default();
         let mut scratch = SampleScratch::new(d, tallies.len());
-        let mut redrawn = 0;
+        let mut redrawn = Redraws::default();
         let mut done = 0;
         while done < size {
             let samples = lanes::CHUNK.min(size - done);
             let at = first + done as u64;
-            redrawn += self
-                .joint
-                .draw_chunk(streams, (at, samples), (sobol, share), &mut chunk)?;
+            let total =
+                self.joint
+                    .draw_chunk(streams, (at, samples), (sobol, share), &mut chunk)?;
+            redrawn.add(total, &chunk.refused);
             for s in 0..samples {
                 let at = s * d..(s + 1) * d;
                 let a = [&chunk.latent[0][at.clone()], &chunk.values[0][at.clone()]];
@@ -1200,9 +1224,33 @@ impl Tally {
     }
 }
 
+/// A warning for a lognormal input whose cv exceeds 1 (100 %): so wide a spread is rare in
+/// soil data (plate-sinkage moduli are known to 20-30 %), and a cv of 5 is more likely 5 %
+/// written as a whole number. It says where the draws then lie relative to the value given:
+/// a lognormal of mean m and log-sd σ has its median at m·exp(−σ²/2) and its 5 % and 95 %
+/// quantiles at m·exp(−σ²/2 ∓ 1.645 σ).
+fn wide_lognormal(name: &str, marginal: &Marginal) -> Option<String> {
+    let Marginal::Lognormal { sigma, .. } = *marginal else {
+        return None;
+    };
+    let cv = (sigma * sigma).exp_m1().sqrt();
+    if cv.is_nan() || cv <= 1.0 {
+        return None;
+    }
+    let at = |z: f64| (-sigma * sigma / 2.0 + z * sigma).exp();
+    Some(format!(
+        "{name}: a lognormal cv of {} is a spread of {} %: half the draws lie below {} of the value given, one in twenty below {} and one in twenty above {} times it; a cv is a fraction (0.05 is 5 %)",
+        bekker_report::format_significant(cv, 4),
+        bekker_report::format_significant(100.0 * cv, 4),
+        bekker_report::format_significant(at(0.0), 3),
+        bekker_report::format_significant(at(-1.644_853_626_951_472_2), 3),
+        bekker_report::format_significant(at(1.644_853_626_951_472_2), 3),
+    ))
+}
+
 struct BlockResult {
     tallies: Vec<Tally>,
-    redrawn: u64,
+    redrawn: Redraws,
     /// The block's samples.
     samples: u64,
 }
@@ -1252,13 +1300,13 @@ struct VehicleTotals {
 /// The blocks merged in order: each vehicle's, and the draws redrawn.
 struct Totals {
     vehicles: Vec<VehicleTotals>,
-    redrawn: u64,
+    redrawn: Redraws,
 }
 
 impl Totals {
     /// Appends a block's results (the blocks come in order).
     fn add(&mut self, part: BlockResult) {
-        self.redrawn += part.redrawn;
+        self.redrawn.add(part.redrawn.total, &part.redrawn.by_input);
         for (totals, tally) in self.vehicles.iter_mut().zip(part.tallies) {
             totals.kept.append(&tally.kept);
             totals.tally.merge(&tally);
@@ -1528,11 +1576,22 @@ impl<V: Serialize> Serialize for Pairs<'_, V> {
 impl Serialize for RiskReport {
     fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         let thinned = self.quantile_stride > 1;
-        let fields = 9 + usize::from(self.target.is_some()) + usize::from(thinned);
+        let fields = 9
+            + usize::from(self.target.is_some())
+            + usize::from(thinned)
+            + usize::from(self.redrawn > 0)
+            + usize::from(!self.warnings.is_empty());
         let mut s = serializer.serialize_struct("RiskReport", fields)?;
         s.serialize_field("samples", &self.samples)?;
         s.serialize_field("seed", &self.seed)?;
         s.serialize_field("redrawn", &self.redrawn)?;
+        // Why, only where draws were redrawn, so that every other report is as it was.
+        if self.redrawn > 0 {
+            s.serialize_field("redrawn_by", &Pairs(&self.redrawn_by))?;
+        }
+        if !self.warnings.is_empty() {
+            s.serialize_field("warnings", &self.warnings)?;
+        }
         s.serialize_field("evaluations", &self.evaluations)?;
         s.serialize_field("seconds", &self.seconds)?;
         s.serialize_field("samples_per_second", &self.samples_per_second())?;

@@ -56,6 +56,22 @@ impl RiskReport {
             self.seed,
             self.redrawn
         );
+        let why: Vec<String> = self
+            .redrawn_by
+            .iter()
+            .filter(|(_, count)| *count > 0)
+            .map(|(input, count)| format!("{input} in {count}"))
+            .collect();
+        if !why.is_empty() {
+            let _ = writeln!(
+                out,
+                "Redrawn because an input lay outside its allowed range: {}",
+                why.join(", ")
+            );
+        }
+        for warning in &self.warnings {
+            let _ = writeln!(out, "Warning: {warning}");
+        }
         let _ = writeln!(
             out,
             "{} evaluations in {:.3} s ({} a second)",

@@ -331,7 +331,10 @@ impl Joint {
             values,
             exps,
             inside,
+            refused,
         } = drawn;
+        refused.clear();
+        refused.resize(d, 0);
         for column in latent.iter_mut().chain(values.iter_mut()) {
             column.resize(samples * d, 0.0);
         }
@@ -370,13 +373,14 @@ impl Joint {
             }
             for (latent, values) in latent.iter_mut().zip(values.iter_mut()).take(sets) {
                 if !inside(values) {
+                    self.count_refused(&values[at.clone()], refused);
                     // The draw refused above and the k refused before an accepted one count,
                     // the accepted one not: k + 1 <= tries keeps the chunk within its share.
                     let left = allowed.saturating_sub(redrawn);
                     let tries = u32::try_from(left)
                         .map_or(MAX_REDRAWS - 1, |left| left.min(MAX_REDRAWS - 1));
                     let (latent, values) = (&mut latent[at.clone()], &mut values[at.clone()]);
-                    match self.draw(&mut rng, latent, values, tries) {
+                    match self.draw(&mut rng, (latent, values), tries, refused) {
                         Some(refused) => redrawn += 1 + refused,
                         None if tries < MAX_REDRAWS - 1 => return Err(Refusal::Budget),
                         None => return Err(Refusal::Support),
@@ -476,20 +480,30 @@ impl Joint {
 
     /// A draw inside every allowed range in at most `tries` draws, its latent scores in
     /// `latent` and values in `values`; the number of draws refused before it, or `None`.
+    /// Each refused draw is counted in `refused` against the inputs it had outside.
     fn draw<R: Rng>(
         &self,
         rng: &mut R,
-        latent: &mut [f64],
-        values: &mut [f64],
+        (latent, values): (&mut [f64], &mut [f64]),
         tries: u32,
+        refused: &mut [u64],
     ) -> Option<u64> {
         for redrawn in 0..tries {
             self.latent(rng, latent);
             if self.values(latent, values) {
                 return Some(u64::from(redrawn));
             }
+            self.count_refused(values, refused);
         }
         None
+    }
+
+    /// Counts a refused draw (`values`, one sample's) against each input it has outside
+    /// its allowed range.
+    fn count_refused(&self, values: &[f64], refused: &mut [u64]) {
+        for ((value, range), count) in values.iter().zip(&self.ranges).zip(refused) {
+            *count += u64::from(!range.contains(*value));
+        }
     }
 }
 
@@ -528,6 +542,31 @@ pub(crate) struct Chunk {
     exps: Vec<f64>,
     /// Whether each sample's first draws are inside every allowed range.
     inside: Vec<bool>,
+    /// Per input, the draws of the last [`Joint::draw_chunk`] refused with that input
+    /// outside its allowed range (a draw outside in two inputs counts for both).
+    pub(crate) refused: Vec<u64>,
+}
+
+/// The draws a run redrew: in all, and per input those refused with it outside its range.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub(crate) struct Redraws {
+    /// The draws refused and drawn again.
+    pub(crate) total: u64,
+    /// Per input (in the joint's order), the refused draws that had it outside its range.
+    pub(crate) by_input: Vec<u64>,
+}
+
+impl Redraws {
+    /// Adds a chunk's redraws (`total`, and its [`Chunk::refused`]).
+    pub(crate) fn add(&mut self, total: u64, by_input: &[u64]) {
+        self.total += total;
+        if self.by_input.len() < by_input.len() {
+            self.by_input.resize(by_input.len(), 0);
+        }
+        for (sum, count) in self.by_input.iter_mut().zip(by_input) {
+            *sum += count;
+        }
+    }
 }
 
 /// The lower Cholesky factor of a correlation matrix (row-major, d × d), or the index of the

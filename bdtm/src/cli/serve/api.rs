@@ -397,8 +397,8 @@ fn evaluate_route(text: &str, format: FileFormat, query: &Query) -> Result<Reply
     })
 }
 
-/// `POST /api/chart/KIND`: the SVG of the chart, for the vehicle `index` of a chart drawn
-/// per vehicle.
+/// `POST /api/chart/KIND`: the SVG of the chart (or, with `format=csv`, the CSV of its
+/// points), for the vehicle `index` of a chart drawn per vehicle.
 fn chart_route(
     kind: ChartKind,
     text: &str,
@@ -455,7 +455,16 @@ fn chart_route(
             &format!("vehicle[{index}]"),
         ));
     };
-    let mut reply = Reply::ok("image/svg+xml", file.svg);
+    let mut reply = match query.text("format").unwrap_or("svg") {
+        "svg" => Reply::ok("image/svg+xml", file.svg),
+        "csv" => Reply::ok("text/csv; charset=utf-8", file.csv),
+        other => {
+            return Err(Reply::bad(
+                format!("format = {other:?} is out of range: allowed svg or csv"),
+                "(query).format",
+            ));
+        }
+    };
     reply.headers.push((
         "X-Chart-Count",
         if per_vehicle { count } else { 1 }.to_string(),
@@ -585,7 +594,7 @@ fn json_reply(value: &impl serde::Serialize) -> Reply {
 }
 
 fn scenario_error(error: &ScenarioError) -> Reply {
-    Reply::bad(error, error.path())
+    Reply::bad(error, &error.path())
 }
 
 /// A report's error as the command line words it (in the scenario's units), with the field
