@@ -253,6 +253,17 @@ fn every_route_answers() {
         "N"
     );
     assert_eq!(server.get("/api/units").json()["soil"]["cohesion"], "psi");
+    // The schema the page builds its form from: every key, its unit in the system asked for.
+    let schema = server.get("/api/schema?system=si").json();
+    let width = schema
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|k| k["name"] == "width" && k["kinds"] == serde_json::json!(["track"]))
+        .unwrap();
+    assert_eq!(width["unit"], "m");
+    assert_eq!(width["label"], "Track width b");
+    assert_eq!(server.get("/api/schema?system=cgs").status, 400);
     assert_eq!(server.get("/api/default").json(), golden());
 
     // Every report format is the command line's.

@@ -9,74 +9,10 @@
 // report and charts to follow the last keystroke within 200 ms.
 const DEBOUNCE_MS = 20;
 
-// Field lists: the scenario file's keys, their labels and kinds. The units come from
-// /api/units, the values from the scenario.
-const SOIL_FIELDS = [
-  ["cohesion", "Cohesion c"],
-  ["friction_angle_deg", "Friction angle φ"],
-  ["kc", "Cohesive modulus kc"],
-  ["kphi", "Frictional modulus kφ"],
-  ["n", "Sinkage exponent n"],
-  ["k1", "Slip coefficient K1"],
-  ["k2", "Slip coefficient K2"],
-  ["shear_modulus_k", "Janosi's shear modulus K"],
-  ["unit_weight", "Unit weight γ"],
-  ["cone_depth", "Cone index depth z"],
-];
-// The soil inputs that may carry an uncertainty (the PATHs of bdtm risk).
-const UNCERTAIN = ["cohesion", "friction_angle_deg", "kc", "kphi", "n", "k1", "k2"];
-// The kind an amount typed beside "exact" takes: a cv (lognormal) for the moduli and slip
-// coefficients, which are positive and spread in proportion to their size; an sd (normal)
-// for the others.
-const LOGNORMAL = ["kc", "kphi", "k1", "k2"];
-const OPERATING_FIELDS = [
-  ["slip", "Slip i", "number"],
-  ["x", "Evaluation x (behind the front)", "number"],
-  ["slope_deg", "Slope θ", "number"],
-  ["compaction", "Compaction resistance", ["spreadsheet", "per-track"]],
-  ["vci", "VCI formulas", ["spreadsheet", "nrmm"]],
-  ["n_gamma", "Bearing factor N_γ", ["vesic", "ltv"]],
-  ["bulldozing", "Count bulldozing resistance", "boolean"],
-  ["bearing_capacity", "Report bearing capacity", "boolean"],
-];
-const VEHICLE_FIELDS = {
-  track: [
-    ["weight", "Weight W"],
-    ["width", "Track width b"],
-    ["length", "Contact length l"],
-    ["count", "Tracks N"],
-    ["grouser_height", "Grouser height h"],
-    ["x", "Evaluation x (own)"],
-    ["internal_resistance", "Internal resistance (fraction of W)"],
-  ],
-  wheeled: [
-    ["weight", "Weight W"],
-    ["width", "Tyre print width b"],
-    ["length", "Print length of one tyre"],
-    ["axles", "Axles"],
-    ["grouser_height", "Tread height h"],
-    ["x", "Evaluation x (own)"],
-    ["diameter", "Rigid wheel diameter D"],
-    ["internal_resistance", "Internal resistance (fraction of W)"],
-  ],
-};
-const WES_FIELDS = {
-  track: [
-    ["bogies", "Bogies in contact", "number"],
-    ["shoe_area", "Shoe area", "number"],
-    ["clearance", "Clearance", "number"],
-    ["horsepower", "Engine power", "number"],
-    ["transmission", "Transmission", ["automatic", "manual"]],
-  ],
-  wheeled: [
-    ["radius", "Tyre outside radius", "number"],
-    ["clearance", "Clearance", "number"],
-    ["horsepower", "Engine power", "number"],
-    ["transmission", "Transmission", ["automatic", "manual"]],
-    ["chains", "Tyre chains", "boolean"],
-    ["deflection", "Tyre deflection (fraction, NRMM VCI)", "number"],
-  ],
-};
+// The form's fields are the scenario file's keys as GET /api/schema lists them (each key's
+// table, the vehicles it belongs to, what it holds, its unit in the page's system, its label),
+// and its values those of the scenario: nothing here repeats the file format.
+
 const CHARTS = [
   ["dpw-vs-k", "DP/W against kφ (paper Figure 5)"],
   ["tractive-force", "Tractive force along the contact (Figure 6)"],
@@ -126,9 +62,30 @@ async function api(path, body, contentType = "application/json") {
   return { ok: response.ok, status: response.status, text, json, headers: response.headers };
 }
 
-function unitOf(table, key) {
-  const unit = state.units && state.units[table] && state.units[table][key];
-  return unit && unit !== "-" ? unit : "";
+// The schema's keys of `table` (for a vehicle's and a WES table's, those of `kind`), the
+// ones the form shows as fields: numbers, whole numbers, choices and flags.
+function schemaFields(table, kind) {
+  return state.schema.filter((k) => k.table === table && (!kind || k.kinds.includes(kind)) &&
+    ["number", "whole", "choice", "flag"].includes(k.holds));
+}
+
+function schemaKey(table, name) {
+  return state.schema.find((k) => k.table === table && k.name === name);
+}
+
+// What field() draws for a schema key: a list of choices, a check box or a text box.
+function fieldKind(key) {
+  return key.holds === "choice" ? key.choices : key.holds === "flag" ? "boolean" : "number";
+}
+
+function unitOf(key) {
+  return key.unit && key.unit !== "-" ? key.unit : "";
+}
+
+// The spread an amount typed beside "exact" takes: the one usual for the input (a cv for the
+// positive moduli and slip coefficients), as the schema says.
+function usualSpread(name) {
+  return schemaKey("soil", name)?.uncertain || "sd";
 }
 
 // --- The form -----------------------------------------------------------------------------
@@ -218,7 +175,7 @@ function spreadControls(key) {
   });
   amount.value = kind === "cv" ? numberText(entry.cv) : kind === "sd" ? numberText(entry.sd) : "";
   amount.disabled = kind === "kept";
-  amount.placeholder = kind === "" ? (LOGNORMAL.includes(key) ? "cv" : "sd") : "";
+  amount.placeholder = kind === "" ? usualSpread(key) : "";
   wrap.append(select, amount,
     element("span", { class: "error", "data-error-for": path, role: "alert" }));
   return wrap;
@@ -231,19 +188,22 @@ function renderForm() {
   $("#catalogue").value = soil.catalogue || "";
   const soilFields = $("#soil-fields");
   soilFields.replaceChildren();
-  for (const [key, label] of SOIL_FIELDS) {
-    const row = field(`soil.${key}`, label, soil[key], "number", unitOf("soil", key));
-    if (UNCERTAIN.includes(key)) {
+  for (const key of schemaFields("soil")) {
+    const row = field(`soil.${key.name}`, key.label, soil[key.name], "number", unitOf(key));
+    row.title = key.doc;
+    if (key.uncertain) {
       row.classList.add("uncertain");
-      row.append(spreadControls(key));
+      row.append(spreadControls(key.name));
     }
     soilFields.append(row);
   }
   const operating = tree.operating || {};
   const operatingFields = $("#operating-fields");
   operatingFields.replaceChildren();
-  for (const [key, label, kind] of OPERATING_FIELDS) {
-    operatingFields.append(field(`operating.${key}`, label, operating[key], kind, unitOf("operating", key)));
+  for (const key of schemaFields("operating")) {
+    const row = field(`operating.${key.name}`, key.label, operating[key.name], fieldKind(key), unitOf(key));
+    row.title = key.doc;
+    operatingFields.append(row);
   }
   const vehicles = $("#vehicles");
   vehicles.replaceChildren();
@@ -257,21 +217,26 @@ function vehicleFieldset(vehicle, i) {
   const base = `vehicle[${i}]`;
   const set = element("fieldset", { class: "vehicle", "data-vehicle": i });
   set.append(element("legend", { text: `Vehicle ${i + 1}: ${vehicle.name ?? ""}` }));
-  set.append(field(`${base}.name`, "Name", vehicle.name, "text"));
-  set.append(field(`${base}.kind`, "Kind", vehicle.kind, ["track", "wheeled"]));
-  for (const [key, label] of VEHICLE_FIELDS[kind]) {
-    set.append(field(`${base}.${key}`, label, vehicle[key], "number", unitOf("vehicle", key)));
+  const [nameKey, kindKey, wesKey] = ["name", "kind", "wes"].map((k) => schemaKey("vehicle", k));
+  set.append(field(`${base}.name`, nameKey.label, vehicle.name, "text"));
+  set.append(field(`${base}.kind`, kindKey.label, vehicle.kind, kindKey.choices));
+  for (const key of schemaFields("vehicle", kind).filter((k) => k.name !== "kind")) {
+    const row = field(`${base}.${key.name}`, key.label, vehicle[key.name], fieldKind(key), unitOf(key));
+    row.title = key.doc;
+    set.append(row);
   }
   const wesId = idOf(`${base}.wes`) + "-on";
   const wesToggle = element("div", { class: "field" });
   const box = element("input", { id: wesId, type: "checkbox", "data-wes": i });
   box.checked = vehicle.wes !== undefined;
-  wesToggle.append(element("label", { for: wesId, text: "WES data (cone index, VCI)" }), box);
+  wesToggle.append(element("label", { for: wesId, text: wesKey.label }), box);
   wesToggle.append(element("span", { class: "error", "data-error-for": `${base}.wes`, role: "alert" }));
   set.append(wesToggle);
   if (vehicle.wes) {
-    for (const [key, label, fieldKind] of WES_FIELDS[kind]) {
-      set.append(field(`${base}.wes.${key}`, label, vehicle.wes[key], fieldKind, unitOf("wes", key)));
+    for (const key of schemaFields("wes", kind)) {
+      const row = field(`${base}.wes.${key.name}`, key.label, vehicle.wes[key.name], fieldKind(key), unitOf(key));
+      row.title = key.doc;
+      set.append(row);
     }
   }
   const remove = element("button", {
@@ -342,10 +307,10 @@ function setSpread(key) {
   const select = document.querySelector(`[data-spread="${key}"]`);
   const amount = document.querySelector(`[data-spread-value="${key}"]`);
   if (select.value === "" && amount.value.trim() !== "") {
-    select.value = LOGNORMAL.includes(key) ? "cv" : "sd";
+    select.value = usualSpread(key);
   }
   amount.disabled = select.value === "kept";
-  amount.placeholder = select.value === "" ? (LOGNORMAL.includes(key) ? "cv" : "sd") : "";
+  amount.placeholder = select.value === "" ? usualSpread(key) : "";
   if (select.value === "kept") return;
   const table = state.tree.uncertainty || {};
   const name = `soil.${key}`;
@@ -822,7 +787,7 @@ function uncertainInputs() {
   const list = element("ul", { class: "uncertain", "aria-label": "Uncertain inputs" });
   for (const [name, entry] of Object.entries(table)) {
     if (name === "correlation" || typeof entry !== "object") continue;
-    const controlled = name.startsWith("soil.") && UNCERTAIN.includes(name.slice(5));
+    const controlled = name.startsWith("soil.") && Boolean(schemaKey("soil", name.slice(5))?.uncertain);
     const text = `${name}: ${describeSpread(entry)}${controlled ? "" : " (from the file: edit it there)"}`;
     list.append(element("li", { "data-uncertain": name, text }));
   }
@@ -865,10 +830,11 @@ function fromUrl() {
 
 // --- Start ----------------------------------------------------------------------------------
 
+// The schema in the scenario's unit system: the form's fields and their units.
 async function loadUnits() {
   const system = state.tree.units === "si" ? "si" : "imperial";
-  const reply = await api(`/api/units?system=${system}`);
-  state.units = reply.json;
+  const reply = await api(`/api/schema?system=${system}`);
+  state.schema = reply.json;
 }
 
 // The default scenario's tracked and wheeled vehicles in both unit systems: what a vehicle

@@ -25,6 +25,10 @@ use bekker_report::{
 use bekker_report::{Correlation, Distribution, Spread, Uncertain, Uncertainty};
 
 mod convert;
+mod schema;
+
+pub use schema::scenario_schema;
+use schema::{Kinds, Section};
 
 pub use convert::{
     CONVERSION_TOLERANCE, convert_scenario, field_units, scenario_toml, scenario_tree,
@@ -258,7 +262,7 @@ pub fn parse_scenario_and_uncertainty(
 ) -> Result<(Scenario, Uncertainty)> {
     let root = read_tree(text, format)?;
     let root = Table::new("", &root)?;
-    root.check_keys(&ROOT_KEYS, &[])?;
+    root.check_keys(&schema::keys(Section::Root, Kinds::Both), &[])?;
     let units = unit_system(&root)?;
     let reader = Reader { units };
     let mut notes = Vec::new();
@@ -682,111 +686,17 @@ impl Unit {
     }
 }
 
-/// A number field: the input it gives (and so its range) and its unit in the file.
+/// A number field: its key, the input it gives (and so its range) and its unit in the file
+/// (declared in [`schema`]).
 #[derive(Debug, Clone, Copy)]
 struct Field {
+    key: &'static str,
     input: Input,
     unit: Unit,
 }
 
-const fn field(input: Input, dimension: Dimension) -> Field {
-    Field {
-        input,
-        unit: Unit::Of(dimension),
-    }
-}
-
-const fn soil(input: SoilInput, dimension: Dimension) -> Field {
-    field(Input::Soil(input), dimension)
-}
-
-const fn vehicle(input: VehicleInput, dimension: Dimension) -> Field {
-    field(Input::Vehicle(input), dimension)
-}
-
-const WEIGHT: Field = vehicle(VehicleInput::Weight, Dimension::Force);
-const WIDTH: Field = vehicle(VehicleInput::Width, Dimension::Length);
-const LENGTH: Field = vehicle(VehicleInput::Length, Dimension::Length);
-const GROUSER_HEIGHT: Field = vehicle(VehicleInput::GrouserHeight, Dimension::Length);
-const DIAMETER: Field = vehicle(VehicleInput::Diameter, Dimension::Length);
-const VEHICLE_X: Field = vehicle(VehicleInput::X, Dimension::Length);
-const CLEARANCE: Field = vehicle(VehicleInput::Clearance, Dimension::Length);
-const HORSEPOWER: Field = vehicle(VehicleInput::Horsepower, Dimension::Power);
-const RADIUS: Field = vehicle(VehicleInput::Radius, Dimension::Length);
-const INTERNAL_RESISTANCE: Field = vehicle(VehicleInput::InternalResistance, Dimension::Ratio);
-const DEFLECTION: Field = vehicle(VehicleInput::Deflection, Dimension::Ratio);
-
 /// The longest vehicle name a scenario may give, in characters.
 pub(crate) const MAX_NAME: usize = 200;
-
-/// The keys of each table, for unknown-key checks.
-const ROOT_KEYS: [&str; 5] = ["units", "soil", "operating", "vehicle", "uncertainty"];
-const SOIL_KEYS: [&str; 14] = [
-    "catalogue",
-    "cohesion",
-    "friction_angle_deg",
-    "kc",
-    "kphi",
-    "n",
-    "k1",
-    "k2",
-    "shear_modulus_k",
-    "unit_weight",
-    "cone_depth",
-    "theta_m_a0",
-    "theta_m_a1",
-    "slip_sinkage_n1",
-];
-const OPERATING_KEYS: [&str; 8] = [
-    "slip",
-    "x",
-    "slope_deg",
-    "bulldozing",
-    "compaction",
-    "vci",
-    "n_gamma",
-    "bearing_capacity",
-];
-const TRACK_KEYS: [&str; 10] = [
-    "name",
-    "kind",
-    "weight",
-    "width",
-    "length",
-    "count",
-    "grouser_height",
-    "x",
-    "internal_resistance",
-    "wes",
-];
-const WHEELED_KEYS: [&str; 11] = [
-    "name",
-    "kind",
-    "weight",
-    "width",
-    "length",
-    "axles",
-    "grouser_height",
-    "x",
-    "diameter",
-    "internal_resistance",
-    "wes",
-];
-const TRACK_WES_KEYS: [&str; 5] = [
-    "bogies",
-    "shoe_area",
-    "clearance",
-    "horsepower",
-    "transmission",
-];
-const WHEEL_WES_KEYS: [&str; 6] = [
-    "radius",
-    "clearance",
-    "horsepower",
-    "transmission",
-    "chains",
-    "deflection",
-];
 
 /// The operating point's options beyond the spreadsheet.
 struct Extras {
@@ -806,7 +716,8 @@ struct Reader {
 impl Reader {
     /// A number in the file's units, checked, then converted to the internal system (kc and
     /// kφ need the soil's n for that).
-    fn number(&self, table: &Table, key: &str, spec: Field, n: f64) -> Result<Option<f64>> {
+    fn number(&self, table: &Table, spec: Field, n: f64) -> Result<Option<f64>> {
+        let key = spec.key;
         let Some(value) = table.number(key)? else {
             return Ok(None);
         };
@@ -826,14 +737,14 @@ impl Reader {
         Ok(Some(internal))
     }
 
-    fn required(&self, table: &Table, key: &str, spec: Field, n: f64) -> Result<f64> {
-        self.number(table, key, spec, n)?
-            .ok_or_else(|| self.missing(table, key, spec))
+    fn required(&self, table: &Table, spec: Field, n: f64) -> Result<f64> {
+        self.number(table, spec, n)?
+            .ok_or_else(|| self.missing(table, spec))
     }
 
-    fn missing(&self, table: &Table, key: &str, spec: Field) -> ScenarioError {
+    fn missing(&self, table: &Table, spec: Field) -> ScenarioError {
         ScenarioError::Missing {
-            path: table.path_of(key),
+            path: table.path_of(spec.key),
             expected: format!(
                 "a number in {} {}",
                 spec.input.allowed(),
@@ -844,7 +755,7 @@ impl Reader {
 
     fn soil(&self, table: &Table, notes: &mut Vec<String>) -> Result<Soil> {
         table.check_keys(
-            &SOIL_KEYS,
+            &schema::keys(Section::Soil, Kinds::Both),
             &[("phi", "friction_angle_deg"), ("c", "cohesion")],
         )?;
         let entry = match table.string("catalogue")? {
@@ -864,48 +775,25 @@ impl Reader {
             })?),
         };
         let base = entry.map(CatalogueEntry::params);
-        let n_field = soil(SoilInput::N, Dimension::Ratio);
-        let n = match self.number(table, "n", n_field, 0.0)? {
+        let n = match self.number(table, schema::N, 0.0)? {
             Some(n) => n,
             None => base
                 .map(|b| b.n)
-                .ok_or_else(|| self.missing(table, "n", n_field))?,
+                .ok_or_else(|| self.missing(table, schema::N))?,
         };
-        let value = |key: &str, spec: Field, from_base: Option<f64>| -> Result<f64> {
-            match self.number(table, key, spec, n)? {
+        let value = |spec: Field, from_base: Option<f64>| -> Result<f64> {
+            match self.number(table, spec, n)? {
                 Some(v) => Ok(v),
-                None => from_base.ok_or_else(|| self.missing(table, key, spec)),
+                None => from_base.ok_or_else(|| self.missing(table, spec)),
             }
         };
-        let cohesion = value(
-            "cohesion",
-            soil(SoilInput::Cohesion, Dimension::Pressure),
-            base.map(|b| b.cohesion),
-        )?;
-        let friction_angle_deg = value(
-            "friction_angle_deg",
-            soil(SoilInput::FrictionAngleDeg, Dimension::Angle),
-            base.map(|b| b.friction_angle_deg),
-        )?;
-        let modulus = |input, unit| Field {
-            input: Input::Soil(input),
-            unit: Unit::Modulus(unit),
-        };
-        let kc = value(
-            "kc",
-            modulus(SoilInput::Kc, ModulusUnit::Kc),
-            base.map(|b| b.kc),
-        )?;
-        let kphi = value(
-            "kphi",
-            modulus(SoilInput::Kphi, ModulusUnit::Kphi),
-            base.map(|b| b.kphi),
-        )?;
-        let k1_field = field(Input::Shear(ShearInput::K1), Dimension::InverseLength);
-        let k2_field = field(Input::Shear(ShearInput::K2), Dimension::Ratio);
+        let cohesion = value(schema::COHESION, base.map(|b| b.cohesion))?;
+        let friction_angle_deg = value(schema::FRICTION_ANGLE, base.map(|b| b.friction_angle_deg))?;
+        let kc = value(schema::KC, base.map(|b| b.kc))?;
+        let kphi = value(schema::KPHI, base.map(|b| b.kphi))?;
         let (k1, k2) = (
-            self.number(table, "k1", k1_field, n)?,
-            self.number(table, "k2", k2_field, n)?,
+            self.number(table, schema::K1, n)?,
+            self.number(table, schema::K2, n)?,
         );
         let (k1, k2) = match (k1, k2, entry) {
             (Some(k1), Some(k2), _) => (k1, k2),
@@ -916,8 +804,8 @@ impl Reader {
                 ));
                 (k1.unwrap_or(PAPER_K1), k2.unwrap_or(PAPER_K2))
             }
-            (None, _, None) => return Err(self.missing(table, "k1", k1_field)),
-            (_, None, None) => return Err(self.missing(table, "k2", k2_field)),
+            (None, _, None) => return Err(self.missing(table, schema::K1)),
+            (_, None, None) => return Err(self.missing(table, schema::K2)),
         };
         if let Some(entry) = entry {
             notes.push(format!(
@@ -926,41 +814,20 @@ impl Reader {
             ));
         }
         let shear_modulus_k = self
-            .number(
-                table,
-                "shear_modulus_k",
-                soil(SoilInput::ShearModulusK, Dimension::Length),
-                n,
-            )?
+            .number(table, schema::SHEAR_MODULUS_K, n)?
             .or(base.and_then(|b| b.shear_modulus_k));
-        let unit_weight = self.number(
-            table,
-            "unit_weight",
-            soil(SoilInput::UnitWeight, Dimension::UnitWeight),
-            n,
-        )?;
+        let unit_weight = self.number(table, schema::UNIT_WEIGHT, n)?;
         let cone_depth = self
-            .number(
-                table,
-                "cone_depth",
-                soil(SoilInput::ConeDepth, Dimension::Length),
-                n,
-            )?
+            .number(table, schema::CONE_DEPTH, n)?
             .unwrap_or(PAPER_CONE_DEPTH);
         let sand = WongReece::default();
-        let ratio = |key: &str, input: SoilInput, default: f64| -> Result<f64> {
-            Ok(self
-                .number(table, key, soil(input, Dimension::Ratio), n)?
-                .unwrap_or(default))
+        let ratio = |spec: Field, default: f64| -> Result<f64> {
+            Ok(self.number(table, spec, n)?.unwrap_or(default))
         };
         let wong_reece = WongReece::new(
-            ratio("theta_m_a0", SoilInput::ThetaMA0, sand.theta_m_a0())?,
-            ratio("theta_m_a1", SoilInput::ThetaMA1, sand.theta_m_a1())?,
-            ratio(
-                "slip_sinkage_n1",
-                SoilInput::SlipSinkageN1,
-                sand.slip_sinkage_n1(),
-            )?,
+            ratio(schema::THETA_M_A0, sand.theta_m_a0())?,
+            ratio(schema::THETA_M_A1, sand.theta_m_a1())?,
+            ratio(schema::SLIP_SINKAGE_N1, sand.slip_sinkage_n1())?,
         )
         .map_err(|e| soil_error(table, e))?;
         Soil::new(SoilParams {
@@ -980,19 +847,10 @@ impl Reader {
     }
 
     fn operating(&self, table: &Table) -> Result<(f64, Option<f64>, Extras)> {
-        table.check_keys(&OPERATING_KEYS, &[])?;
-        let slip_field = field(Input::Shear(ShearInput::Slip), Dimension::Ratio);
-        let slip = self.required(table, "slip", slip_field, 0.0)?;
-        let x_field = field(Input::Operating(OperatingInput::X), Dimension::Length);
-        let x = self.number(table, "x", x_field, 0.0)?;
-        let slope_deg = self
-            .number(
-                table,
-                "slope_deg",
-                field(Input::Operating(OperatingInput::SlopeDeg), Dimension::Angle),
-                0.0,
-            )?
-            .unwrap_or(0.0);
+        table.check_keys(&schema::keys(Section::Operating, Kinds::Both), &[])?;
+        let slip = self.required(table, schema::SLIP, 0.0)?;
+        let x = self.number(table, schema::OPERATING_X, 0.0)?;
+        let slope_deg = self.number(table, schema::SLOPE, 0.0)?.unwrap_or(0.0);
         let bulldozing = table.boolean("bulldozing")?.unwrap_or(false);
         let compaction = table
             .choice(
@@ -1097,12 +955,12 @@ impl Reader {
                 path: table.path_of("kind"),
                 expected: "\"track\" or \"wheeled\"".to_owned(),
             })?;
-        let weight_of = |t: &Table| self.required(t, "weight", WEIGHT, 0.0);
+        let weight_of = |t: &Table| self.required(t, schema::WEIGHT, 0.0);
         let wrap = |e: VehicleError| vehicle_error(table, e);
         let vehicle = match kind {
             "track" => {
                 table.check_keys(
-                    &TRACK_KEYS,
+                    &schema::keys(Section::Vehicle, Kinds::Track),
                     &[
                         ("axles", "count (a track vehicle has tracks, not axles)"),
                         (
@@ -1115,12 +973,12 @@ impl Reader {
                 let vehicle = Vehicle::track(
                     name,
                     TrackSpec {
-                        width: self.required(table, "width", WIDTH, 0.0)?,
-                        length: self.required(table, "length", LENGTH, 0.0)?,
+                        width: self.required(table, schema::WIDTH, 0.0)?,
+                        length: self.required(table, schema::LENGTH, 0.0)?,
                         count,
                         weight: weight_of(table)?,
                         grouser_height: self
-                            .number(table, "grouser_height", GROUSER_HEIGHT, 0.0)?
+                            .number(table, schema::GROUSER_HEIGHT, 0.0)?
                             .unwrap_or(0.0),
                     },
                 )
@@ -1134,7 +992,7 @@ impl Reader {
             }
             "wheeled" => {
                 table.check_keys(
-                    &WHEELED_KEYS,
+                    &schema::keys(Section::Vehicle, Kinds::Wheeled),
                     &[("count", "axles (a wheeled vehicle has 2 tyres per axle)")],
                 )?;
                 let axles = table
@@ -1146,17 +1004,17 @@ impl Reader {
                 let vehicle = Vehicle::wheeled(
                     name,
                     WheeledSpec {
-                        tyre_width: self.required(table, "width", WIDTH, 0.0)?,
-                        print_length: self.required(table, "length", LENGTH, 0.0)?,
+                        tyre_width: self.required(table, schema::WIDTH, 0.0)?,
+                        print_length: self.required(table, schema::LENGTH, 0.0)?,
                         axles,
                         weight: weight_of(table)?,
                         tread_height: self
-                            .number(table, "grouser_height", GROUSER_HEIGHT, 0.0)?
+                            .number(table, schema::GROUSER_HEIGHT, 0.0)?
                             .unwrap_or(0.0),
                     },
                 )
                 .map_err(wrap)?;
-                let vehicle = match self.number(table, "diameter", DIAMETER, 0.0)? {
+                let vehicle = match self.number(table, schema::DIAMETER, 0.0)? {
                     Some(d) => vehicle.with_diameter(d).map_err(wrap)?,
                     None => vehicle,
                 };
@@ -1179,7 +1037,7 @@ impl Reader {
                 });
             }
         };
-        let vehicle = match self.number(table, "internal_resistance", INTERNAL_RESISTANCE, 0.0)? {
+        let vehicle = match self.number(table, schema::INTERNAL_RESISTANCE, 0.0)? {
             Some(f) => vehicle.with_internal_resistance(f).map_err(wrap)?,
             None => vehicle,
         };
@@ -1194,7 +1052,7 @@ impl Reader {
                 Dimension::Length.unit(self.units)
             ),
         };
-        let vehicle = match self.number(table, "x", VEHICLE_X, 0.0)? {
+        let vehicle = match self.number(table, schema::VEHICLE_X, 0.0)? {
             Some(x) if x > length => return Err(beyond(table.path_of("x"), x, "")),
             Some(x) => vehicle.with_x(x).map_err(wrap)?,
             None => vehicle,
@@ -1243,7 +1101,7 @@ impl Reader {
 
     fn track_wes(&self, table: &Table) -> Result<TrackWes> {
         table.check_keys(
-            &TRACK_WES_KEYS,
+            &schema::keys(Section::Wes, Kinds::Track),
             &[("radius", "shoe_area (radius is for wheels)")],
         )?;
         let bogies = table
@@ -1254,14 +1112,9 @@ impl Reader {
             })?;
         TrackWes::new(
             bogies,
-            self.required(
-                table,
-                "shoe_area",
-                vehicle(VehicleInput::ShoeArea, Dimension::Area),
-                0.0,
-            )?,
-            self.required(table, "clearance", CLEARANCE, 0.0)?,
-            self.required(table, "horsepower", HORSEPOWER, 0.0)?,
+            self.required(table, schema::SHOE_AREA, 0.0)?,
+            self.required(table, schema::CLEARANCE, 0.0)?,
+            self.required(table, schema::HORSEPOWER, 0.0)?,
             self.transmission(table)?,
         )
         .map_err(|e| vehicle_error(table, e))
@@ -1269,14 +1122,14 @@ impl Reader {
 
     fn wheel_wes(&self, table: &Table) -> Result<WheelWes> {
         table.check_keys(
-            &WHEEL_WES_KEYS,
+            &schema::keys(Section::Wes, Kinds::Wheeled),
             &[("bogies", "radius (bogies are for tracks)")],
         )?;
-        let deflection = self.number(table, "deflection", DEFLECTION, 0.0)?;
+        let deflection = self.number(table, schema::DEFLECTION, 0.0)?;
         WheelWes::new(
-            self.required(table, "radius", RADIUS, 0.0)?,
-            self.required(table, "clearance", CLEARANCE, 0.0)?,
-            self.required(table, "horsepower", HORSEPOWER, 0.0)?,
+            self.required(table, schema::RADIUS, 0.0)?,
+            self.required(table, schema::CLEARANCE, 0.0)?,
+            self.required(table, schema::HORSEPOWER, 0.0)?,
             self.transmission(table)?,
             table.boolean("chains")?.unwrap_or(false),
         )
@@ -1611,11 +1464,15 @@ mod tests {
                 assert!(table.contains_key(*key), "{what} lacks {key}");
             }
         };
-        keys(&root, &ROOT_KEYS, "the file");
-        keys(root["soil"].as_table().unwrap(), &SOIL_KEYS, "[soil]");
+        keys(&root, &schema::keys(Section::Root, Kinds::Both), "the file");
+        keys(
+            root["soil"].as_table().unwrap(),
+            &schema::keys(Section::Soil, Kinds::Both),
+            "[soil]",
+        );
         keys(
             root["operating"].as_table().unwrap(),
-            &OPERATING_KEYS,
+            &schema::keys(Section::Operating, Kinds::Both),
             "[operating]",
         );
         let vehicles = root["vehicle"].as_array().unwrap();
@@ -1627,16 +1484,24 @@ mod tests {
                 .unwrap()
         };
         let (track, wheeled) = (of_kind("track"), of_kind("wheeled"));
-        keys(track, &TRACK_KEYS, "the track");
-        keys(wheeled, &WHEELED_KEYS, "the wheeled vehicle");
+        keys(
+            track,
+            &schema::keys(Section::Vehicle, Kinds::Track),
+            "the track",
+        );
+        keys(
+            wheeled,
+            &schema::keys(Section::Vehicle, Kinds::Wheeled),
+            "the wheeled vehicle",
+        );
         keys(
             track["wes"].as_table().unwrap(),
-            &TRACK_WES_KEYS,
+            &schema::keys(Section::Wes, Kinds::Track),
             "the track's wes",
         );
         keys(
             wheeled["wes"].as_table().unwrap(),
-            &WHEEL_WES_KEYS,
+            &schema::keys(Section::Wes, Kinds::Wheeled),
             "the wheeled vehicle's wes",
         );
         let scenario = parse_scenario(&text, FileFormat::Toml).unwrap();

@@ -49,7 +49,7 @@ mod measure;
 
 pub use file::{
     CONVERSION_TOLERANCE, FileFormat, ScenarioError, convert_scenario, field_units, parse_scenario,
-    parse_scenario_and_uncertainty, scenario_toml, scenario_tree,
+    parse_scenario_and_uncertainty, scenario_schema, scenario_toml, scenario_tree,
 };
 pub use measure::{
     FitKind, FitReport, FittedParameter, MeasurementError, fit_measurements,

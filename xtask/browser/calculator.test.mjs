@@ -115,6 +115,14 @@ test("the page loads with the spreadsheet case, its report and four charts", asy
   const charts = await page.locator("#charts img").evaluateAll((images) =>
     images.map((img) => img.complete && img.naturalWidth > 0));
   assert.deepEqual(charts, [true, true, true, true]);
+  // The form's fields are the schema's keys: every number of [soil] and [operating] and of a
+  // track (the first vehicle) has its field.
+  const schema = await page.evaluate(async () => (await fetch("/api/schema")).json());
+  const wanted = schema.filter((k) => ["number", "whole", "choice", "flag"].includes(k.holds) &&
+    (["soil", "operating"].includes(k.table) || (k.table === "vehicle" && k.kinds.includes("track"))))
+    .map((k) => (k.table === "vehicle" ? `vehicle[0].${k.name}` : `${k.table}.${k.name}`));
+  const shown = await page.locator("#form [data-path]").evaluateAll((inputs) => inputs.map((i) => i.dataset.path));
+  assert.deepEqual(wanted.filter((path) => !shown.includes(path)), []);
   // Every input has a label.
   const unlabelled = await page.evaluate(() =>
     [...document.querySelectorAll("input, select")].filter((input) =>

@@ -9,9 +9,10 @@
 use bekker_soil::{CatalogueEntry, PAPER_K1, PAPER_K2};
 use serde_json::{Map, Value};
 
+use super::schema::{self, Section, unit_label};
 use super::{FileFormat, ScenarioError, Table, Unit, unit_system};
 use bekker_report::inputs::{Quantity, SweepPath};
-use bekker_report::{Dimension, ModulusUnit, UnitSystem};
+use bekker_report::{Dimension, UnitSystem};
 
 type Result<T> = std::result::Result<T, ScenarioError>;
 
@@ -20,56 +21,6 @@ type Result<T> = std::result::Result<T, ScenarioError>;
 /// was written (2 psi is 13789.5145863 Pa, which is 2 psi again), while no measured input
 /// comes near this precision.
 pub const CONVERSION_TOLERANCE: f64 = 5e-12;
-
-const RATIO: Unit = Unit::Of(Dimension::Ratio);
-const LENGTH: Unit = Unit::Of(Dimension::Length);
-
-/// The unit of each number key of `[soil]`.
-const SOIL_UNITS: [(&str, Unit); 13] = [
-    ("cohesion", Unit::Of(Dimension::Pressure)),
-    ("friction_angle_deg", Unit::Of(Dimension::Angle)),
-    ("kc", Unit::Modulus(ModulusUnit::Kc)),
-    ("kphi", Unit::Modulus(ModulusUnit::Kphi)),
-    ("n", RATIO),
-    ("k1", Unit::Of(Dimension::InverseLength)),
-    ("k2", RATIO),
-    ("shear_modulus_k", LENGTH),
-    ("unit_weight", Unit::Of(Dimension::UnitWeight)),
-    ("cone_depth", LENGTH),
-    ("theta_m_a0", RATIO),
-    ("theta_m_a1", RATIO),
-    ("slip_sinkage_n1", RATIO),
-];
-
-/// The unit of each number key of `[operating]`.
-const OPERATING_UNITS: [(&str, Unit); 3] = [
-    ("slip", RATIO),
-    ("x", LENGTH),
-    ("slope_deg", Unit::Of(Dimension::Angle)),
-];
-
-/// The unit of each number key of a `[[vehicle]]` (a track's and a wheeled vehicle's).
-const VEHICLE_UNITS: [(&str, Unit); 9] = [
-    ("weight", Unit::Of(Dimension::Force)),
-    ("width", LENGTH),
-    ("length", LENGTH),
-    ("count", RATIO),
-    ("axles", RATIO),
-    ("grouser_height", LENGTH),
-    ("x", LENGTH),
-    ("diameter", LENGTH),
-    ("internal_resistance", RATIO),
-];
-
-/// The unit of each number key of a vehicle's `wes` table.
-const WES_UNITS: [(&str, Unit); 6] = [
-    ("bogies", RATIO),
-    ("shoe_area", Unit::Of(Dimension::Area)),
-    ("clearance", LENGTH),
-    ("horsepower", Unit::Of(Dimension::Power)),
-    ("radius", LENGTH),
-    ("deflection", RATIO),
-];
 
 /// The unit of every number key of a scenario file in `system`, by table: `{"soil":
 /// {"cohesion": "psi", "kc": "lb/in^(n+1)", …}, "operating": {…}, "vehicle": {…}, "wes":
@@ -83,25 +34,19 @@ const WES_UNITS: [(&str, Unit); 6] = [
 /// assert_eq!(units["soil"]["kphi"], "N/m^(n+2)");
 /// ```
 pub fn field_units(system: UnitSystem) -> Value {
-    let table = |units: &[(&str, Unit)]| {
+    let table = |section: Section| {
         Value::Object(
-            units
-                .iter()
-                .map(|(key, unit)| {
-                    let label = match unit {
-                        Unit::Of(Dimension::Ratio) => "-",
-                        unit => unit.label(system),
-                    };
-                    ((*key).to_owned(), Value::from(label))
-                })
+            schema::units(section)
+                .into_iter()
+                .map(|(key, unit)| (key.to_owned(), Value::from(unit_label(unit, system))))
                 .collect(),
         )
     };
     let mut out = Map::new();
-    out.insert("soil".to_owned(), table(&SOIL_UNITS));
-    out.insert("operating".to_owned(), table(&OPERATING_UNITS));
-    out.insert("vehicle".to_owned(), table(&VEHICLE_UNITS));
-    out.insert("wes".to_owned(), table(&WES_UNITS));
+    out.insert("soil".to_owned(), table(Section::Soil));
+    out.insert("operating".to_owned(), table(Section::Operating));
+    out.insert("vehicle".to_owned(), table(Section::Vehicle));
+    out.insert("wes".to_owned(), table(Section::Wes));
     Value::Object(out)
 }
 
@@ -208,7 +153,7 @@ pub fn convert_scenario(tree: &Value, to: UnitSystem, expand_catalogue: bool) ->
         Ok::<_, ScenarioError>(map)
     };
     if let Some(soil) = &soil {
-        let mut map = table(soil.map, "soil", &SOIL_UNITS)?;
+        let mut map = table(soil.map, "soil", &schema::units(Section::Soil))?;
         if expand_catalogue && let Some(entry) = entry {
             let base = entry.params();
             let internal = [
@@ -221,15 +166,16 @@ pub fn convert_scenario(tree: &Value, to: UnitSystem, expand_catalogue: bool) ->
                 ("k2", Some(PAPER_K2)),
                 ("shear_modulus_k", base.shear_modulus_k),
             ];
+            let soil_units = schema::units(Section::Soil);
             for (key, value) in internal {
                 let Some(value) = value else { continue };
                 if map.contains_key(key) {
                     continue;
                 }
-                let unit = SOIL_UNITS
+                let unit = soil_units
                     .iter()
                     .find(|(k, _)| *k == key)
-                    .map_or(RATIO, |(_, unit)| *unit);
+                    .map_or(Unit::Of(Dimension::Ratio), |(_, unit)| *unit);
                 let shown = match unit {
                     Unit::Of(d) => d.from_internal(value, to),
                     Unit::Modulus(m) => m.from_internal(value, n.unwrap_or(base.n), to),
@@ -240,7 +186,11 @@ pub fn convert_scenario(tree: &Value, to: UnitSystem, expand_catalogue: bool) ->
         out.insert("soil".to_owned(), Value::Object(map));
     }
     if let Some(operating) = root.optional_table("operating")? {
-        let map = table(operating.map, "operating", &OPERATING_UNITS)?;
+        let map = table(
+            operating.map,
+            "operating",
+            &schema::units(Section::Operating),
+        )?;
         out.insert("operating".to_owned(), Value::Object(map));
     }
     if let Some(Value::Array(vehicles)) = root.map.get("vehicle") {
@@ -251,9 +201,9 @@ pub fn convert_scenario(tree: &Value, to: UnitSystem, expand_catalogue: bool) ->
                 continue;
             };
             let path = format!("vehicle[{i}]");
-            let mut converted = table(map, &path, &VEHICLE_UNITS)?;
+            let mut converted = table(map, &path, &schema::units(Section::Vehicle))?;
             if let Some(Value::Object(wes)) = map.get("wes") {
-                let wes = table(wes, &format!("{path}.wes"), &WES_UNITS)?;
+                let wes = table(wes, &format!("{path}.wes"), &schema::units(Section::Wes))?;
                 converted.insert("wes".to_owned(), Value::Object(wes));
             }
             list.push(Value::Object(converted));
@@ -354,15 +304,24 @@ fn with_unit_comments(text: &str, system: UnitSystem) -> String {
             }
         }
     };
-    annotate(table_like(document.get_mut("soil")), &SOIL_UNITS);
-    annotate(table_like(document.get_mut("operating")), &OPERATING_UNITS);
+    annotate(
+        table_like(document.get_mut("soil")),
+        &schema::units(Section::Soil),
+    );
+    annotate(
+        table_like(document.get_mut("operating")),
+        &schema::units(Section::Operating),
+    );
     if let Some(vehicles) = document
         .get_mut("vehicle")
         .and_then(toml_edit::Item::as_array_of_tables_mut)
     {
         for vehicle in vehicles.iter_mut() {
-            annotate(table_like(vehicle.get_mut("wes")), &WES_UNITS);
-            annotate(Some(vehicle), &VEHICLE_UNITS);
+            annotate(
+                table_like(vehicle.get_mut("wes")),
+                &schema::units(Section::Wes),
+            );
+            annotate(Some(vehicle), &schema::units(Section::Vehicle));
         }
     }
     document.to_string()

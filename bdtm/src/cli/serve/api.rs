@@ -249,6 +249,7 @@ pub(crate) fn handle(site: &Site, request: &Request) -> Reply {
         "/favicon.svg" => Route::Get(Get::Asset("favicon.svg")),
         "/api/soils" => Route::Get(Get::Soils),
         "/api/units" => Route::Get(Get::Units),
+        "/api/schema" => Route::Get(Get::Schema),
         "/api/default" => Route::Get(Get::Default),
         "/api/evaluate" => Route::Post(Post::Evaluate),
         "/api/risk" => Route::Post(Post::Risk),
@@ -305,6 +306,7 @@ enum Get {
     Asset(&'static str),
     Soils,
     Units,
+    Schema,
     Default,
 }
 
@@ -324,6 +326,12 @@ fn get_route(get: Get, query: &Query) -> Reply {
         Get::Soils => json_reply(&Catalogue),
         Get::Units => match query.units("system") {
             Ok(system) => json_reply(&bekker_files::field_units(
+                system.unwrap_or(UnitSystem::Imperial),
+            )),
+            Err(reply) => reply,
+        },
+        Get::Schema => match query.units("system") {
+            Ok(system) => json_reply(&bekker_files::scenario_schema(
                 system.unwrap_or(UnitSystem::Imperial),
             )),
             Err(reply) => reply,
