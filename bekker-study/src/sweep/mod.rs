@@ -982,18 +982,16 @@ impl Sweep {
 
     /// Fills the stages one vehicle's configuration reads, when they are not already, and
     /// returns its load and kinematics; `None` for a configuration the report would refuse.
-    #[allow(clippy::too_many_arguments)]
+    /// The configuration is the axes' `values` at the innermost axis's index `inner`, on the
+    /// soil `context` at the operating point `operating`.
     #[inline]
     fn fill_stages<'k>(
         &self,
-        context: &SoilContext,
-        operating: &Operating,
+        (context, operating): (&SoilContext, &Operating),
         plan: &VehiclePlan,
         kernel: &'k mut Kernel,
         now: &mut Current,
-        values: &[f64],
-        sweep: &Plan,
-        inner: usize,
+        (values, sweep, inner): (&[f64], &Plan, usize),
     ) -> Option<(&'k Load, &'k Kinematics)> {
         // The load first: it depends on every vehicle value, so a vehicle that one of them
         // makes invalid has no load, and the other stages are then never asked for.

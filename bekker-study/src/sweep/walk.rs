@@ -513,14 +513,11 @@ impl<'s> Walk<'s> {
             batched.fill(sweep, step, k);
         }
         let (load, kinematics) = sweep.fill_stages(
-            context,
-            &operating,
+            (context, &operating),
             vehicle_plan,
             kernel,
             now,
-            values,
-            plan,
-            k,
+            (values, plan, k),
         )?;
         let pulls = Pulls::finite(load, kinematics)?;
         if *lines {
@@ -578,14 +575,11 @@ impl<'s> Walk<'s> {
             }
             // Only the slots count here: the second pass reads them.
             self.sweep.fill_stages(
-                context,
-                &operating,
+                (context, &operating),
                 vehicle_plan,
                 kernel,
                 now,
-                &self.values,
-                self.plan,
-                k,
+                (&self.values, self.plan, k),
             );
         }
     }
