@@ -524,6 +524,23 @@ test("the P(GO) panel names the command that reproduces it, its redraws and a su
   await page.close();
 });
 
+test("the summary gives a verdict per wheel model and says where they disagree", async () => {
+  const page = await open();
+  await page.locator("#upload").setInputFiles(path.join(ROOT, "examples", "rover-lete-sand.toml"));
+  await page.locator("#summary [data-disagree]").waitFor({ timeout: 30000 });
+  await settled(page);
+  // bdtm run's verdicts for the rover: GO on the flat print and Bekker's rigid wheel, NO-GO
+  // with Janosi's thrust and by Wong and Reece's wheel.
+  const verdict = JSON.parse(bdtm(["run", path.join(ROOT, "examples", "rover-lete-sand.toml"), "--format", "json"]))
+    .vehicles[0].verdict;
+  for (const model of ["drawbar_pull", "rigid_wheel", "rigid_wheel_janosi", "wong_reece"]) {
+    const chip = await page.locator(`#summary [data-verdict="${model}"]`).innerText();
+    assert.ok(chip.endsWith(`: ${verdict[model]}`), `${model}: ${chip}, bdtm run ${verdict[model]}`);
+  }
+  assert.match(await page.locator("#summary [data-disagree]").innerText(), /^rover: the wheel models disagree/);
+  await page.close();
+});
+
 test("a screenshot of the page at 1280×800", async () => {
   const page = await open();
   await page.screenshot({ path: SCREENSHOT });
