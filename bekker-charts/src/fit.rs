@@ -4,7 +4,7 @@ use bekker_files::{FitKind, FitReport};
 use bekker_report::format_significant;
 use bekker_shear::ShearCurve;
 
-use crate::{LineChart, Series, SeriesStyle};
+use crate::{LineChart, Series, SeriesStyle, pretty_unit};
 
 fn value(fit: &FitReport, key: &str) -> f64 {
     fit.parameters
@@ -16,7 +16,7 @@ fn value(fit: &FitReport, key: &str) -> f64 {
 /// The measurements of `fit` and its fitted curves as a chart.
 pub fn fit_chart(fit: &FitReport) -> LineChart {
     let dims = fit.kind.dimensions();
-    let unit = |i: usize| dims[i].unit(fit.units);
+    let unit = |i: usize| pretty_unit(dims[i].unit(fit.units));
     let mut series = Vec::new();
     let span = |column: usize| fit.points.iter().map(|p| p[column]).fold(0.0, f64::max);
     let curve = |f: &dyn Fn(f64) -> f64, top: f64| -> Vec<(f64, f64)> {
@@ -69,7 +69,7 @@ pub fn fit_chart(fit: &FitReport) -> LineChart {
             });
             series.push(Series {
                 name: format!(
-                    "c = {} {}, phi = {} deg",
+                    "c = {} {}, φ = {}°",
                     format_significant(c, 4),
                     unit(1),
                     format_significant(phi, 4)
@@ -80,7 +80,7 @@ pub fn fit_chart(fit: &FitReport) -> LineChart {
             });
             (
                 format!("normal pressure p ({})", unit(0)),
-                format!("shear strength tau ({})", unit(1)),
+                format!("shear strength τ ({})", unit(1)),
             )
         }
         FitKind::Shear => {
@@ -95,7 +95,7 @@ pub fn fit_chart(fit: &FitReport) -> LineChart {
             if let Ok(shape) = ShearCurve::new(k1, k2) {
                 series.push(Series {
                     name: format!(
-                        "Bekker: K1 = {} 1/{}, K2 = {}",
+                        "Bekker: K₁ = {} 1/{}, K₂ = {}",
                         format_significant(k1, 4),
                         unit(0),
                         format_significant(k2, 4)
@@ -113,16 +113,23 @@ pub fn fit_chart(fit: &FitReport) -> LineChart {
             });
             (
                 format!("shear displacement S ({})", unit(0)),
-                format!("shear stress tau ({})", unit(1)),
+                format!("shear stress τ ({})", unit(1)),
             )
         }
     };
+    // The report's title in ASCII (a text table), the chart's with its symbols.
+    let title = match fit.kind {
+        FitKind::Bevameter => "Bevameter fit: p = (kc/b + kφ)·zⁿ",
+        FitKind::MohrCoulomb => "Mohr-Coulomb fit: τ = c + p·tan φ",
+        FitKind::Shear => "Shear fit: Bekker's curve (K₁, K₂) and Janosi's (K)",
+    };
     LineChart {
-        title: fit.title().to_owned(),
+        title: title.to_owned(),
         x_label,
         y_label,
         series,
         vertical_marks: Vec::new(),
+        horizontal_marks: Vec::new(),
         shade_below_zero: None,
         y_floor: None,
         x_names: Vec::new(),

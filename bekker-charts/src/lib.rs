@@ -26,6 +26,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod figure;
 mod fit;
 mod risk;
 mod svg;
@@ -36,6 +37,7 @@ use bekker_shear::{PeakRule, Slip};
 use bekker_soil::{Soil, SoilError, SoilParams};
 use bekker_vehicle::{Gear, Vehicle};
 
+pub use figure::FigureSize;
 pub use fit::fit_chart;
 pub use risk::{risk_charts, risk_grid_chart};
 pub use svg::{LineChart, Series, SeriesStyle};
@@ -66,6 +68,15 @@ pub enum ChartError {
         most: usize,
         /// Why.
         why: &'static str,
+    },
+    /// A figure size outside the allowed ranges ([`FigureSize::WIDTHS`],
+    /// [`FigureSize::HEIGHTS`]), or not written as `WIDTHxHEIGHT`.
+    #[error(
+        "{asked}: a chart's size is WIDTHxHEIGHT in shown pixels, the width 480 to 3840 and the height 300 to 2400 (the default is 960x600)"
+    )]
+    Size {
+        /// The size as asked for.
+        asked: String,
     },
     /// The drawing failed.
     #[error("cannot draw the chart '{title}': {reason}")]
@@ -135,7 +146,7 @@ impl ChartKind {
                 "Drawbar pull from the tractive force at x (BDTM's DP_tractive) against slip, one curve per vehicle; its peak is not the report's optimum slip, which maximises the tractive effort (the slip integral)"
             }
             ChartKind::WheelVsSlip => {
-                "Wong and Reece's driven rigid wheel against slip: DP/W, the torque coefficient T/(W_w·r) and the sinkage ratio z/D, one chart per wheeled vehicle with a diameter on a soil with Janosi's K (none otherwise)"
+                "Wong and Reece's driven rigid wheel against slip: DP/W, the torque coefficient T/(W₁·r) (W₁ the load on one wheel) and the sinkage ratio z/D, one chart per wheeled vehicle with a diameter on a soil with Janosi's K (none otherwise)"
             }
         }
     }
@@ -338,6 +349,21 @@ fn pulls_per_weight(context: &SoilContext, operating: &Operating, vehicle: &Vehi
     }
 }
 
+/// How far apart two curves sampled at the same points are: the largest difference of a
+/// pair, with the larger of the curves' magnitudes, or `None` where one has a value the
+/// other has not.
+fn apart(pairs: &[(f64, f64)]) -> Option<(f64, f64)> {
+    let mut far = (0.0f64, 0.0f64);
+    for &(a, b) in pairs {
+        match (a.is_finite(), b.is_finite()) {
+            (true, true) => far = (far.0.max((a - b).abs()), far.1.max(a.abs()).max(b.abs())),
+            (false, false) => {}
+            _ => return None,
+        }
+    }
+    Some(far)
+}
+
 /// The modulus scale at which a vehicle's DP crosses 0, if it does: DP grows with the
 /// moduli, since the compaction resistance falls as their power −1/n.
 fn break_even_scale(scenario: &Scenario, vehicle: &Vehicle) -> Result<Option<f64>, ReportError> {
@@ -377,13 +403,13 @@ fn gear(vehicle: &Vehicle, units: bekker_report::UnitSystem) -> String {
             width,
             length: l,
             count,
-        } => format!("{count} tracks, {} x {} {unit}", length(width), length(l)),
+        } => format!("{count} tracks, {} × {} {unit}", length(width), length(l)),
         Gear::Wheeled {
             tyre_width,
             print_length,
             axles,
         } => format!(
-            "{axles} axles, {} x {} {unit} prints",
+            "{axles} axles, {} × {} {unit} prints",
             length(tyre_width),
             length(print_length)
         ),
@@ -419,7 +445,12 @@ fn dpw_vs_k(scenario: &Scenario) -> Result<(String, LineChart, String), ReportEr
     };
     let modulus = shown.from_internal(internal, params.n, units);
     let unit = shown.unit(units);
-    let name = if on_kphi { "kphi" } else { "kc" };
+    // The CSV's header keeps the ASCII names (data for programs); the chart writes symbols.
+    let (name, symbol) = if on_kphi {
+        ("kphi", "kφ")
+    } else {
+        ("kc", "kc")
+    };
     // Log-spaced, so that the soft end where the vehicles turn NO-GO is resolved.
     let points = sample(0.0, 1.0, |t| -> Result<(f64, Vec<f64>), ReportError> {
         let s = s0 * (s1 / s0).powf(t);
@@ -433,10 +464,31 @@ fn dpw_vs_k(scenario: &Scenario) -> Result<(String, LineChart, String), ReportEr
     })?;
     let mut csv = format!("vehicle,{name} [{unit}],dp_per_weight [-],dp_tractive_per_weight [-]\n");
     let mut series: Vec<Series> = Vec::new();
+    // The height of the band the chart shows, from the floor of −1 to the highest point.
+    let shown = points
+        .iter()
+        .flat_map(|(_, _, ys)| ys.iter())
+        .filter(|y| y.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &y| {
+            (lo.min(y), hi.max(y))
+        });
+    let shown_span = shown.1 - shown.0.max(-1.0);
     // Every curve its own colour while the palette lasts (three vehicles); beyond, each
     // vehicle its own colour, its two curves told apart by the dash.
     let own_colours = 2 * scenario.vehicles.len() <= PALETTE_SIZE;
     for (i, v) in scenario.vehicles.iter().enumerate() {
+        // Where a vehicle's two curves are one (a wheeled vehicle evaluated at the rear of
+        // its print, where the tractive force's pull is the soil thrust's), one is drawn and
+        // the legend says so, so that no reader looks for a hidden second curve.
+        let pairs: Vec<(f64, f64)> = points
+            .iter()
+            .map(|(_, _, ys)| (ys[2 * i], ys[2 * i + 1]))
+            .collect();
+        let far = apart(&pairs);
+        let same = far.is_some_and(|(gap, size)| gap <= 1e-9 * size);
+        // Two curves closer than a fifth of a line's width (a thousandth of the plot's
+        // height) are drawn both, the second dashed over the first, and the legend says so.
+        let close = far.filter(|&(gap, _)| gap <= 1e-3 * shown_span);
         for (j, (suffix, style)) in [
             ("DP/W", SeriesStyle::Line),
             ("DP_tractive/W", SeriesStyle::Dashed),
@@ -444,6 +496,16 @@ fn dpw_vs_k(scenario: &Scenario) -> Result<(String, LineChart, String), ReportEr
         .into_iter()
         .enumerate()
         {
+            if same && j == 1 {
+                continue;
+            }
+            let suffix = match (same, close) {
+                (true, _) => "DP/W = DP_tractive/W (identical)".to_owned(),
+                (false, Some((gap, _))) if j == 1 => {
+                    format!("{suffix} (≈ DP/W, Δ ≤ {})", short(gap))
+                }
+                _ => suffix.to_owned(),
+            };
             series.push(Series {
                 name: format!("{} {suffix}", v.name()),
                 points: points
@@ -468,23 +530,21 @@ fn dpw_vs_k(scenario: &Scenario) -> Result<(String, LineChart, String), ReportEr
     let other = if on_kphi {
         let ratio = ModulusUnit::Kc.from_internal(params.kc, params.n, units)
             / ModulusUnit::Kphi.from_internal(params.kphi, params.n, units);
-        format!(
-            "kc/kphi = {} {}",
-            short(ratio),
-            Dimension::Length.unit(units)
-        )
+        format!("kc/kφ = {} {}", short(ratio), Dimension::Length.unit(units))
     } else {
-        "kphi = 0".to_owned()
+        "kφ = 0".to_owned()
     };
     let chart = LineChart {
         title: "Traction coefficient against soil modulus".to_owned(),
         x_label: format!(
-            "{name} ({unit}), kc scaled with it; n = {}, {other}",
+            "{symbol} ({}), kc scaled with it; n = {}, {other}",
+            pretty_unit(unit),
             short(params.n)
         ),
         y_label: "DP / W (-)".to_owned(),
         series,
-        vertical_marks: vec![(modulus, format!("scenario {name} = {}", short(modulus)))],
+        vertical_marks: vec![(modulus, format!("scenario {symbol} = {}", short(modulus)))],
+        horizontal_marks: Vec::new(),
         shade_below_zero: Some("NO-GO (DP/W < 0)".to_owned()),
         y_floor: Some(-1.0),
         x_names: Vec::new(),
@@ -535,9 +595,10 @@ fn tractive_force(scenario: &Scenario) -> Result<Vec<(String, LineChart, String)
                 gear(vehicle, units)
             ),
             x_label: format!("distance x behind the front of the contact ({length_unit})"),
-            y_label: format!("tractive force tau ({stress_unit})"),
+            y_label: format!("tractive force τ ({stress_unit})"),
             series,
             vertical_marks: Vec::new(),
+            horizontal_marks: Vec::new(),
             shade_below_zero: None,
             y_floor: None,
             x_names: Vec::new(),
@@ -617,7 +678,7 @@ fn tractive_effort_vs_slip(
         }
         series.push(Series {
             name: format!(
-                "{label}: K1 = {} {}, K2 = {k2}",
+                "{label}: K₁ = {} {}, K₂ = {k2}",
                 short(k1_shown),
                 Dimension::InverseLength.unit(units)
             ),
@@ -628,7 +689,7 @@ fn tractive_effort_vs_slip(
     }
     let chart = LineChart {
         title: format!(
-            "Tractive effort against slip ({}: tau_max = {} {stress_unit}, l = {} {})",
+            "Tractive effort against slip ({}: τₘₐₓ = {} {stress_unit}, l = {} {})",
             vehicle.name(),
             short(Dimension::Pressure.from_internal(tau_max, units)),
             short(Dimension::Length.from_internal(l, units)),
@@ -638,6 +699,7 @@ fn tractive_effort_vs_slip(
         y_label: format!("tractive effort per unit area ({stress_unit})"),
         series,
         vertical_marks: Vec::new(),
+        horizontal_marks: Vec::new(),
         shade_below_zero: None,
         y_floor: None,
         x_names: Vec::new(),
@@ -677,12 +739,12 @@ fn dp_vs_slip(scenario: &Scenario) -> Result<(String, LineChart, String), Report
     }
     let operating = 100.0 * scenario.operating.slip().get();
     let chart = LineChart {
-        title: "DP_tractive = tau(i x) A - Rc, from the tractive force at x, against slip"
-            .to_owned(),
+        title: "DP_tractive = τ(i·x)·A − Rc, from the tractive force at x, against slip".to_owned(),
         x_label: "slip i (%)".to_owned(),
         y_label: format!("drawbar pull ({force_unit})"),
         series,
         vertical_marks: vec![(operating, format!("operating slip {} %", short(operating)))],
+        horizontal_marks: Vec::new(),
         shade_below_zero: Some("NO-GO (DP < 0)".to_owned()),
         y_floor: None,
         x_names: Vec::new(),
@@ -720,7 +782,7 @@ fn wheel_vs_slip(scenario: &Scenario) -> Result<Vec<(String, LineChart, String)>
         let mut csv = format!(
             "slip,wr_dp_per_weight [-],wr_torque [{torque}],wr_sinkage [{length}],torque_coefficient [-],sinkage_ratio [-]\n"
         );
-        let names = ["DP/W (all wheels)", "torque T/(W_w r)", "sinkage z/D"];
+        let names = ["DP/W (all wheels)", "torque T/(W₁·r)", "sinkage z/D"];
         let styles = [SeriesStyle::Line, SeriesStyle::Dashed, SeriesStyle::Line];
         let mut series: Vec<Series> = (0..3)
             .map(|i| Series {
@@ -783,7 +845,7 @@ fn wheel_vs_slip(scenario: &Scenario) -> Result<Vec<(String, LineChart, String)>
         let wr = context.soil.wong_reece();
         let chart = LineChart {
             title: format!(
-                "Driven rigid wheel (Wong-Reece): {}, D = {} {length}, W_w = {} {force}{}",
+                "Driven rigid wheel (Wong-Reece): {}, D = {} {length}, load per wheel W₁ = {} {force}{}",
                 vehicle.name(),
                 short(Dimension::Length.from_internal(diameter, units)),
                 short(Dimension::Force.from_internal(wheel_load, units)),
@@ -794,13 +856,14 @@ fn wheel_vs_slip(scenario: &Scenario) -> Result<Vec<(String, LineChart, String)>
                 }
             ),
             x_label: format!(
-                "slip i (%); theta_m = ({} + {} i) theta1",
+                "slip i (%); θₘ = ({} + {}·i)·θ₁",
                 short(wr.theta_m_a0()),
                 short(wr.theta_m_a1())
             ),
-            y_label: "DP/W, T/(W_w r), z/D (-)".to_owned(),
+            y_label: "DP/W, T/(W₁·r), z/D (-)".to_owned(),
             series,
             vertical_marks: vec![(operating, format!("operating slip {} %", short(operating)))],
+            horizontal_marks: Vec::new(),
             shade_below_zero: Some("DP < 0".to_owned()),
             y_floor: None,
             x_names: Vec::new(),
@@ -836,8 +899,34 @@ fn pulls(vehicle: &Vehicle, load: &Load, kinematics: &Kinematics) -> Result<Pull
     })
 }
 
-/// A number for a legend: four significant digits.
-fn short(value: f64) -> String {
+/// A unit as a chart writes it: powers as superscripts (`lb/in^(n+2)` as `lb/inⁿ⁺²`, `m^2`
+/// as `m²`). The CSV headers keep the ASCII form, which programs read.
+pub(crate) fn pretty_unit(unit: &str) -> String {
+    unit.replace("^(n+1)", "ⁿ⁺¹")
+        .replace("^(n+2)", "ⁿ⁺²")
+        .replace("^2", "²")
+        .replace("^3", "³")
+}
+
+/// A number for a legend or title: four significant digits, and a power of ten written out
+/// (`5.301×10⁶`) where the number would otherwise run to many zeros (from 10⁵, below 10⁻³).
+pub(crate) fn short(value: f64) -> String {
+    let size = value.abs();
+    if size.is_finite() && size != 0.0 && !(1e-3..1e5).contains(&size) {
+        let power = size.log10().floor() as i32;
+        let mantissa = value / 10f64.powi(power);
+        // Rounding may carry the mantissa to 10 (9.99995 → "10"): then one power more.
+        let (mantissa, power) = if bekker_report::format_significant(mantissa, 4) == "10" {
+            (mantissa / 10.0, power + 1)
+        } else {
+            (mantissa, power)
+        };
+        return format!(
+            "{}×10{}",
+            bekker_report::format_significant(mantissa, 4),
+            svg::superscript(power)
+        );
+    }
     bekker_report::format_significant(value, 4)
 }
 

@@ -3,16 +3,45 @@
 
 use std::fmt::Write as _;
 
+use bekker_report::UnitSystem;
 use bekker_report::csv_field;
-use bekker_report::{UnitSystem, format_significant};
 use bekker_study::Axis;
 use bekker_study::{Grid, RiskReport};
 
 use super::{ChartError, ChartFile, LineChart, MAX_CHART_FILES, PALETTE_SIZE, Series};
-use super::{SeriesStyle, file_name, unique_stems};
+use super::{SeriesStyle, file_name, short, unique_stems};
 
-fn short(value: f64) -> String {
-    format_significant(value, 4)
+/// An uncertain input's symbol for the Sobol chart's axis (`soil.kphi` as `kφ`), so that the
+/// names fit under their bars; an input without one keeps its PATH. The CSV keeps the PATH.
+/// The Sobol chart's x axis title: the symbols that are not the scenario file's own key
+/// (`c`, `φ`) said in words.
+fn input_axis<'a>(paths: impl Iterator<Item = &'a str>) -> String {
+    let words: Vec<&str> = paths
+        .filter_map(|p| match p {
+            "soil.cohesion" => Some("c cohesion"),
+            "soil.friction_angle_deg" => Some("φ friction angle"),
+            _ => None,
+        })
+        .collect();
+    if words.is_empty() {
+        "uncertain input".to_owned()
+    } else {
+        format!("uncertain input ({})", words.join(", "))
+    }
+}
+
+fn symbol(path: &str) -> String {
+    match path {
+        "soil.cohesion" => "c",
+        "soil.friction_angle_deg" => "φ",
+        "soil.kc" => "kc",
+        "soil.kphi" => "kφ",
+        "soil.n" => "n",
+        "soil.k1" => "K₁",
+        "soil.k2" => "K₂",
+        other => other,
+    }
+    .to_owned()
 }
 
 /// Per vehicle: `risk-dpw-NAME` (the histogram of DP/W, the GO line at 0 and P(GO) in the
@@ -65,6 +94,7 @@ pub fn risk_charts(report: &RiskReport) -> Result<Vec<ChartFile>, ChartError> {
                 colour: 0,
             }],
             vertical_marks: vec![(0.0, "GO line, DP = 0".to_owned())],
+            horizontal_marks: Vec::new(),
             shade_below_zero: None,
             y_floor: None,
             x_names: Vec::new(),
@@ -113,7 +143,7 @@ pub fn risk_charts(report: &RiskReport) -> Result<Vec<ChartFile>, ChartError> {
                 "Sobol indices of DP/W for '{}': which input's spread drives DP/W's",
                 v.name
             ),
-            x_label: "uncertain input".to_owned(),
+            x_label: input_axis(v.sobol.iter().map(|(name, _)| name.as_str())),
             y_label: "share of the variance of DP/W (-)".to_owned(),
             series: vec![
                 Series {
@@ -130,9 +160,10 @@ pub fn risk_charts(report: &RiskReport) -> Result<Vec<ChartFile>, ChartError> {
                 },
             ],
             vertical_marks: Vec::new(),
+            horizontal_marks: Vec::new(),
             shade_below_zero: None,
             y_floor: None,
-            x_names: v.sobol.iter().map(|(name, _)| name.clone()).collect(),
+            x_names: v.sobol.iter().map(|(name, _)| symbol(name)).collect(),
         };
         plain.push((format!("risk-sobol-{}", file_name(&v.name)), chart, csv));
     }
@@ -216,6 +247,7 @@ pub fn risk_grid_chart(
             })
             .collect(),
         vertical_marks: Vec::new(),
+        horizontal_marks: vec![(0.9, "P(GO) = 0.9".to_owned())],
         shade_below_zero: None,
         y_floor: None,
         x_names: Vec::new(),

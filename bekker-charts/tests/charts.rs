@@ -182,8 +182,8 @@ fn tractive_effort_rises_from_zero_and_matches_the_kernel() {
             file.chart
                 .series
                 .iter()
-                .any(|s| s.name.contains(&format!("K1 = {k1}"))
-                    && s.name.contains(&format!("K2 = {k2}")))
+                .any(|s| s.name.contains(&format!("K₁ = {k1}"))
+                    && s.name.contains(&format!("K₂ = {k2}")))
         );
     }
 }
@@ -255,7 +255,9 @@ fn si_scenarios_chart_in_si_units() {
     .unwrap();
     let scenario = parse_scenario(&text, FileFormat::Toml).unwrap();
     let files = all(&scenario);
-    assert!(files[0].chart.x_label.contains("N/m^(n+2)"));
+    // The chart writes the power as superscripts; the CSV's header keeps the ASCII form.
+    assert!(files[0].chart.x_label.contains("N/mⁿ⁺²"));
+    assert!(files[0].csv.starts_with("vehicle,kphi [N/m^(n+2)],"));
     assert!(files[1].csv.starts_with("slip,x [m],tractive_force [Pa]"));
     assert!(files[4].chart.y_label.contains("(N)"));
 }
@@ -276,10 +278,33 @@ fn committed_charts_in_docs_are_current() {
     }
 }
 
-/// The legend's swatches: the 2-point horizontal polylines right of the plot (the plot is
-/// 900 shown pixels wide, drawn at 4x), keyed by their stroke colour.
-fn legend_swatches(svg: &str) -> std::collections::BTreeMap<String, usize> {
+/// The legend's swatches: the 2-point horizontal polylines in the legend (inside the
+/// frame drawn in the legend's own grey, rgb(150,150,150), or, without a frame, in the band
+/// below the plot's x axis title), keyed by their stroke colour.
+fn legend_swatches(svg: &str, x_label: &str) -> std::collections::BTreeMap<String, usize> {
     let document = roxmltree::Document::parse(svg).unwrap();
+    let number = |n: &roxmltree::Node, a: &str| n.attribute(a).unwrap().parse::<f64>().unwrap();
+    let frame = document
+        .descendants()
+        .find(|n| n.has_tag_name("rect") && n.attribute("stroke") == Some("#969696"))
+        .map(|n| {
+            let (x, y) = (number(&n, "x"), number(&n, "y"));
+            (x, y, x + number(&n, "width"), y + number(&n, "height"))
+        });
+    // Without a frame the legend is below everything else: below the x axis title.
+    let title_y = document
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .find(|n| n.text().is_some_and(|t| t.trim().starts_with(x_label)))
+        .map(|n| number(&n, "y"))
+        .unwrap();
+    let in_legend = |(x, y): (i64, i64)| {
+        let (x, y) = (x as f64, y as f64);
+        match frame {
+            Some((x0, y0, x1, y1)) => x >= x0 && x <= x1 && y >= y0 && y <= y1,
+            None => y > title_y,
+        }
+    };
     let mut swatches = std::collections::BTreeMap::new();
     for node in document
         .descendants()
@@ -294,7 +319,7 @@ fn legend_swatches(svg: &str) -> std::collections::BTreeMap<String, usize> {
                 (x.parse().unwrap(), y.parse().unwrap())
             })
             .collect();
-        if points.len() == 2 && points[0].1 == points[1].1 && points[0].0 >= 3600 {
+        if points.len() == 2 && points[0].1 == points[1].1 && in_legend(points[0]) {
             *swatches
                 .entry(node.attribute("stroke").unwrap().to_owned())
                 .or_insert(0) += 1;
@@ -357,7 +382,7 @@ fn every_chart_reads_well() {
                 "{stem}"
             );
             assert!(colours.iter().all(|&c| c < 7), "{stem}");
-            let swatches = legend_swatches(&file.svg);
+            let swatches = legend_swatches(&file.svg, &file.chart.x_label);
             let dashed = file
                 .chart
                 .series
@@ -384,12 +409,9 @@ fn every_chart_reads_well() {
                 .fold(f64::INFINITY, f64::min);
             match file.chart.y_floor {
                 Some(floor) if lowest < floor => {
-                    assert!(
-                        file.svg.contains("cut off (the CSV has every point)"),
-                        "{stem}"
-                    )
+                    assert!(file.svg.contains("not drawn (the CSV has them)"), "{stem}")
                 }
-                _ => assert!(!file.svg.contains("cut off"), "{stem}"),
+                _ => assert!(!file.svg.contains("not drawn"), "{stem}"),
             }
             // Drawn at 4x and shown at 1x, so that the curves are smooth zoomed in.
             assert!(file.svg.contains("viewBox=\"0 0 "), "{stem}");
@@ -406,7 +428,7 @@ fn the_charts_of_the_issue_reads() {
     let dpw = by_stem("dpw-vs-k");
     assert!(tick_labels(&dpw.svg).contains(&"0".to_owned()));
     assert!(
-        dpw.chart.x_label.contains("kc/kphi = 6.667 in"),
+        dpw.chart.x_label.contains("kc/kφ = 6.667 in"),
         "{}",
         dpw.chart.x_label
     );
@@ -419,13 +441,21 @@ fn the_charts_of_the_issue_reads() {
     )
     .unwrap();
     let si_dpw = chart(&si, ChartKind::DpwVsK).unwrap().remove(0);
-    // 6.667 in = 0.1693 m, and the ticks of kφ in N/m^2.9 in engineering notation.
-    assert!(si_dpw.chart.x_label.contains("kc/kphi = 0.1693 m"));
-    assert!(tick_labels(&si_dpw.svg).iter().any(|t| t.ends_with("e3")));
+    // 6.667 in = 0.1693 m, and the ticks of kφ in N/m^2.9 in millions (the golden kφ of
+    // 3 lb/in^2.9 is 3 · 4.448 N / 0.0254^2.9 m^2.9 = 566,400 N/m^2.9, and the axis runs to
+    // twice that, 1.13·10^6, whose power of ten in steps of 3 is 6): plain numbers, the factor
+    // in the axis title.
+    assert!(si_dpw.chart.x_label.contains("kc/kφ = 0.1693 m"));
+    assert!(
+        si_dpw.svg.contains("(values ×10⁶)"),
+        "{}",
+        si_dpw.chart.x_label
+    );
+    assert!(!tick_labels(&si_dpw.svg).iter().any(|t| t.contains('e')));
     // tractive-force: the title names the running gear, not the kind twice.
     let force = by_stem("tractive-force-tracked");
     assert!(
-        force.chart.title.ends_with("tracked (2 tracks, 3 x 25 in)"),
+        force.chart.title.ends_with("tracked (2 tracks, 3 × 25 in)"),
         "{}",
         force.chart.title
     );
@@ -434,7 +464,7 @@ fn the_charts_of_the_issue_reads() {
         wheeled
             .chart
             .title
-            .ends_with("wheeled (2 axles, 4 x 6 in prints)")
+            .ends_with("wheeled (2 axles, 4 × 6 in prints)")
     );
     // tractive-effort-vs-slip: curve A rises to its peak within the first few % of slip,
     // and is sampled there (ten points or more below 1 %).

@@ -345,6 +345,7 @@ fn the_crate_graph_is_the_layering() {
                 "bekker-vehicle",
                 "plotters",
                 "rayon",
+                "resvg",
                 "thiserror",
             ],
         ),
