@@ -942,3 +942,19 @@ fn file_name(name: &str) -> String {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::apart;
+
+    #[test]
+    fn curves_are_apart_by_their_largest_gap() {
+        // Equal pairs, a shared gap (NaN in both) and one pair 0.25 apart, the largest
+        // magnitude 2: the gap and the size.
+        let pairs = [(1.0, 1.0), (f64::NAN, f64::NAN), (-2.0, -1.75)];
+        assert_eq!(apart(&pairs), Some((0.25, 2.0)));
+        // A value one curve has and the other has not: not comparable.
+        assert_eq!(apart(&[(1.0, 1.0), (0.5, f64::NAN)]), None);
+        assert_eq!(apart(&[(0.5, 0.5)]), Some((0.0, 0.5)));
+    }
+}

@@ -93,6 +93,13 @@ const MARK: RGBColor = RGBColor(110, 110, 110);
 /// by it).
 pub(crate) const LEGEND_FRAME: RGBColor = RGBColor(150, 150, 150);
 
+/// A chart's plotting context: both axes plain f64 ranges.
+type Plot<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
 /// How many drawn pixels make one shown pixel.
 pub const SCALE: u32 = 4;
 
@@ -608,11 +615,12 @@ impl LineChart {
     fn draw(
         &self,
         frame: &Frame,
-        ((x0, x1), (y0, y1)): ((f64, f64), (f64, f64)),
+        ranges: ((f64, f64), (f64, f64)),
         legend: &[(String, Swatch)],
         svg: &mut String,
     ) -> Result<(), String> {
         let e = |e: &dyn std::fmt::Display| e.to_string();
+        let ((x0, x1), (y0, y1)) = ranges;
         let s = f64::from(SCALE);
         let (w, h) = (frame.size.width() * SCALE, frame.size.height() * SCALE);
         let root = SVGBackend::with_string(svg, (w, h)).into_drawing_area();
@@ -640,6 +648,29 @@ impl LineChart {
             .y_label_area_size(frame.drawn(frame.y_area))
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(|x| e(&x))?;
+        self.draw_mesh(&mut chart, frame, ranges)
+            .map_err(|x| e(&x))?;
+        self.draw_marks(&mut chart, frame, ranges)
+            .map_err(|x| e(&x))?;
+        for series in &self.series {
+            self.draw_series(&mut chart, series, frame, (y0, y1))
+                .map_err(|x| e(&x))?;
+        }
+        let plot = chart.plotting_area().get_pixel_range();
+        let (bx, by) = band.get_base_pixel();
+        draw_placed_legend(&root, plot, (bx, by), frame, legend).map_err(|x| e(&x))?;
+        root.present().map_err(|x| e(&x))?;
+        Ok(())
+    }
+
+    /// Draws the axes, the grid, the tick labels (divided by the axis's power of ten, which
+    /// its title then names) and the axes' titles.
+    fn draw_mesh<DB: DrawingBackend>(
+        &self,
+        chart: &mut Plot<'_, DB>,
+        frame: &Frame,
+        ((x0, x1), (y0, y1)): ((f64, f64), (f64, f64)),
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
         let (x_power, y_power) = if self.x_names.is_empty() {
             (axis_power(x0, x1), axis_power(y0, y1))
         } else {
@@ -647,6 +678,7 @@ impl LineChart {
         };
         let (x_unit, y_unit) = (10f64.powi(x_power), 10f64.powi(y_power));
         let (x_span, y_span) = ((x1 - x0) / x_unit, (y1 - y0) / y_unit);
+        // A minus sign, not a hyphen, before a negative tick.
         let minus = |t: String| t.replace('-', "−");
         let x_format = |v: &f64| {
             if self.x_names.is_empty() {
@@ -661,16 +693,15 @@ impl LineChart {
             }
         };
         let y_format = |v: &f64| minus(tick(*v / y_unit, y_span));
-        let line = |px: f64| frame.drawn(px).max(1);
+        let line = frame.drawn(1.0).max(1);
         let mut mesh = chart.configure_mesh();
         mesh.x_desc(with_power(&self.x_label, x_power))
             .y_desc(with_power(&self.y_label, y_power))
             .axis_desc_style(frame.font(AXIS_PX))
             .label_style(frame.font(TICK_PX))
-            .x_label_offset(0)
-            .axis_style(BLACK.stroke_width(line(1.0)))
-            .bold_line_style(RGBColor(215, 215, 215).stroke_width(line(1.0)))
-            .light_line_style(RGBColor(240, 240, 240).stroke_width(line(1.0)))
+            .axis_style(BLACK.stroke_width(line))
+            .bold_line_style(RGBColor(215, 215, 215).stroke_width(line))
+            .light_line_style(RGBColor(240, 240, 240).stroke_width(line))
             .x_label_formatter(&x_format)
             .y_label_formatter(&y_format)
             .x_labels(9)
@@ -679,22 +710,26 @@ impl LineChart {
             // One label place per name (plotters picks the places it labels).
             mesh.x_labels(self.x_names.len() + 1);
         }
-        mesh.draw().map_err(|x| e(&x))?;
+        mesh.draw()
+    }
+
+    /// Draws the shaded NO-GO region with its zero line, and the dashed marks.
+    fn draw_marks<DB: DrawingBackend>(
+        &self,
+        chart: &mut Plot<'_, DB>,
+        frame: &Frame,
+        ((x0, x1), (y0, y1)): ((f64, f64), (f64, f64)),
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
         if self.shade_below_zero.is_some() {
-            chart
-                .draw_series(std::iter::once(Rectangle::new(
-                    [(x0, y0), (x1, 0.0)],
-                    shade().filled(),
-                )))
-                .map_err(|x| e(&x))?;
-            chart
-                .draw_series(LineSeries::new(
-                    [(x0, 0.0), (x1, 0.0)],
-                    BLACK.stroke_width(line(1.0)),
-                ))
-                .map_err(|x| e(&x))?;
+            chart.draw_series(std::iter::once(Rectangle::new(
+                [(x0, y0), (x1, 0.0)],
+                shade().filled(),
+            )))?;
+            chart.draw_series(LineSeries::new(
+                [(x0, 0.0), (x1, 0.0)],
+                BLACK.stroke_width(frame.drawn(1.0).max(1)),
+            ))?;
         }
-        let dashes = (frame.drawn(8.0), frame.drawn(5.0));
         let marks = self
             .vertical_marks
             .iter()
@@ -705,61 +740,13 @@ impl LineChart {
                     .map(|(y, _)| [(x0, *y), (x1, *y)]),
             );
         for ends in marks {
-            chart
-                .draw_series(DashedLineSeries::new(
-                    ends,
-                    dashes.0,
-                    dashes.1,
-                    MARK.stroke_width(line(2.0)),
-                ))
-                .map_err(|x| e(&x))?;
+            chart.draw_series(DashedLineSeries::new(
+                ends,
+                frame.drawn(8.0),
+                frame.drawn(5.0),
+                MARK.stroke_width(frame.drawn(2.0)),
+            ))?;
         }
-        for series in &self.series {
-            self.draw_series(&mut chart, series, frame, (y0, y1))
-                .map_err(|x| e(&x))?;
-        }
-        let (xs, ys) = chart.plotting_area().get_pixel_range();
-        let area = match &frame.place {
-            &Place::Corner { right, top } => {
-                let (lw, lh) = (
-                    (frame.legend.0 * s).round() as i32,
-                    (frame.legend.1 * s).round() as i32,
-                );
-                let inset = frame.drawn(10.0) as i32;
-                let x = if right {
-                    xs.end - inset - lw
-                } else {
-                    xs.start + inset
-                };
-                let y = if top {
-                    ys.start + inset
-                } else {
-                    ys.end - inset - lh
-                };
-                draw_frame(&root, (x, y), (lw, lh), frame).map_err(|x| e(&x))?;
-                vec![(x, y, legend.len())]
-            }
-            Place::Below(edges) => {
-                let (bx, by) = band.get_base_pixel();
-                let rows = legend.len().div_ceil(edges.len());
-                edges
-                    .iter()
-                    .map(|edge| {
-                        (
-                            bx + (edge * s).round() as i32 - frame.drawn(PAD) as i32,
-                            by,
-                            rows,
-                        )
-                    })
-                    .collect()
-            }
-        };
-        let mut entries = legend.iter();
-        for (x, y, rows) in area {
-            let chunk: Vec<_> = entries.by_ref().take(rows).collect();
-            draw_legend(&root, (x, y), &chunk, frame).map_err(|x| e(&x))?;
-        }
-        root.present().map_err(|x| e(&x))?;
         Ok(())
     }
 
@@ -767,13 +754,7 @@ impl LineChart {
     /// y0 ≤ y ≤ y1.
     fn draw_series<DB: DrawingBackend>(
         &self,
-        chart: &mut ChartContext<
-            DB,
-            Cartesian2d<
-                plotters::coord::types::RangedCoordf64,
-                plotters::coord::types::RangedCoordf64,
-            >,
-        >,
+        chart: &mut Plot<'_, DB>,
         series: &Series,
         frame: &Frame,
         (y0, y1): (f64, f64),
@@ -861,6 +842,54 @@ fn clean(text: &str) -> String {
 /// The shade of the NO-GO region.
 fn shade() -> RGBAColor {
     RGBColor(214, 39, 40).mix(0.12)
+}
+
+/// Draws the legend where the frame put it: in a corner of the plot whose drawn pixel ranges
+/// are `(xs, ys)`, or in columns from the top left corner `band` of the band below it.
+fn draw_placed_legend<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    (xs, ys): (std::ops::Range<i32>, std::ops::Range<i32>),
+    band: (i32, i32),
+    frame: &Frame,
+    legend: &[(String, Swatch)],
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let s = f64::from(SCALE);
+    let columns = match &frame.place {
+        &Place::Corner { right, top } => {
+            let (lw, lh) = (
+                (frame.legend.0 * s).round() as i32,
+                (frame.legend.1 * s).round() as i32,
+            );
+            let inset = frame.drawn(10.0) as i32;
+            let x = if right {
+                xs.end - inset - lw
+            } else {
+                xs.start + inset
+            };
+            let y = if top {
+                ys.start + inset
+            } else {
+                ys.end - inset - lh
+            };
+            draw_frame(root, (x, y), (lw, lh), frame)?;
+            vec![(x, y, legend.len())]
+        }
+        Place::Below(edges) => {
+            let rows = legend.len().div_ceil(edges.len());
+            // Each column's entries start a padding in from their edge, as in a frame.
+            let pad = frame.drawn(PAD) as i32;
+            edges
+                .iter()
+                .map(|edge| (band.0 + (edge * s).round() as i32 - pad, band.1, rows))
+                .collect()
+        }
+    };
+    let mut entries = legend.iter();
+    for (x, y, rows) in columns {
+        let chunk: Vec<_> = entries.by_ref().take(rows).collect();
+        draw_legend(root, (x, y), &chunk, frame)?;
+    }
+    Ok(())
 }
 
 /// The legend's frame inside the plot: white, so that no grid line runs through its text,
