@@ -27,6 +27,12 @@ fn scratch(name: &str) -> PathBuf {
     dir.join(format!("{}-{name}", COUNT.fetch_add(1, Ordering::Relaxed)))
 }
 
+/// What `bdtm chart` starts the file names of a scenario file's charts with: the file's name
+/// without its extension, and a dot.
+fn prefix(scenario: &Path) -> String {
+    format!("{}.", scenario.file_stem().unwrap().to_str().unwrap())
+}
+
 fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
 }
@@ -279,6 +285,174 @@ fn chart_all_writes_every_svg_with_its_csv() {
     assert_eq!(bad.status.code(), Some(2));
 }
 
+#[test]
+fn charts_of_several_scenarios_share_a_folder_without_mixing() {
+    // Three scenarios charted into one folder (issue 29, item 11): each scenario file's
+    // charts are named after it, the spreadsheet case's (no file) are not, so nothing is
+    // overwritten and each file says whose it is.
+    let dir = scratch("three-scenarios");
+    let out_dir = dir.to_str().unwrap();
+    let rover = example("rover-lete-sand.toml");
+    let lrv = example("lrv-lunar.toml");
+    for scenario in [None, Some(&rover), Some(&lrv)] {
+        let mut args = vec!["chart", "all", "--out", out_dir];
+        args.extend(scenario.map(|p| p.to_str().unwrap()));
+        let out = bdtm(&args);
+        assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    }
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_str().unwrap().to_owned())
+        .filter(|n| n.ends_with(".svg"))
+        .collect();
+    names.sort();
+    // The golden case: dpw-vs-k, two tractive-force charts, tractive-effort, dp-vs-slip (its
+    // vehicles have no diameter, so no wheel chart); the rover and the LRV: those four kinds
+    // with one vehicle each, and a wheel chart each.
+    let expected: Vec<String> = [
+        "dp-vs-slip",
+        "dpw-vs-k",
+        "lrv-lunar.dp-vs-slip",
+        "lrv-lunar.dpw-vs-k",
+        "lrv-lunar.tractive-effort-vs-slip",
+        "lrv-lunar.tractive-force-lrv",
+        "lrv-lunar.wheel-vs-slip-lrv",
+        "rover-lete-sand.dp-vs-slip",
+        "rover-lete-sand.dpw-vs-k",
+        "rover-lete-sand.tractive-effort-vs-slip",
+        "rover-lete-sand.tractive-force-rover",
+        "rover-lete-sand.wheel-vs-slip-rover",
+        "tractive-effort-vs-slip",
+        "tractive-force-tracked",
+        "tractive-force-wheeled",
+    ]
+    .iter()
+    .map(|stem| format!("{stem}.svg"))
+    .collect();
+    assert_eq!(names, expected);
+    // The scenario-level charts are each scenario's own: the rover's DP/W chart is in SI
+    // (its file's units), the golden case's in lb/in^(n+2).
+    let golden = std::fs::read_to_string(dir.join("dpw-vs-k.csv")).unwrap();
+    let rover = std::fs::read_to_string(dir.join("rover-lete-sand.dpw-vs-k.csv")).unwrap();
+    assert!(
+        golden.starts_with("vehicle,kphi [lb/in^(n+2)]"),
+        "{golden:.40}"
+    );
+    assert!(rover.starts_with("vehicle,kphi [N/m^(n+2)]"), "{rover:.40}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The width and height of a PNG, from its IHDR chunk (bytes 16 to 23, big-endian), after
+/// checking its signature.
+fn png_size(bytes: &[u8]) -> (u32, u32) {
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    let be = |i: usize| u32::from_be_bytes(bytes[i..i + 4].try_into().unwrap());
+    (be(16), be(20))
+}
+
+#[test]
+fn charts_as_png_and_at_other_sizes() {
+    let dir = scratch("png-charts");
+    let out_dir = dir.to_str().unwrap();
+    // --format both: the SVG, the PNG at twice the shown size, and the CSV.
+    let out = bdtm(&["chart", "dp-vs-slip", "--out", out_dir, "--format", "both"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let svg = std::fs::read_to_string(dir.join("dp-vs-slip.svg")).unwrap();
+    assert!(svg.starts_with("<svg width=\"960\" height=\"600\" viewBox=\"0 0 3840 2400\""));
+    let png = std::fs::read(dir.join("dp-vs-slip.png")).unwrap();
+    assert_eq!(png_size(&png), (1920, 1200));
+    assert!(dir.join("dp-vs-slip.csv").is_file());
+    // --size 1200x750 --format png: a 2400 x 1500 PNG and no SVG.
+    let sized = scratch("png-sized");
+    let out = bdtm(&[
+        "chart",
+        "dpw-vs-k",
+        "--out",
+        sized.to_str().unwrap(),
+        "--format",
+        "png",
+        "--size",
+        "1200x750",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_eq!(
+        png_size(&std::fs::read(sized.join("dpw-vs-k.png")).unwrap()),
+        (2400, 1500)
+    );
+    assert!(!sized.join("dpw-vs-k.svg").exists());
+    // An SVG of another size: width and height as asked, the viewBox four times that.
+    let out = bdtm(&["chart", "dp-vs-slip", "--out", out_dir, "--size", "800x500"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let svg = std::fs::read_to_string(dir.join("dp-vs-slip.svg")).unwrap();
+    assert!(svg.starts_with("<svg width=\"800\" height=\"500\" viewBox=\"0 0 3200 2000\""));
+    // A fit's chart as PNG from its file name, at a size.
+    let fit_png = dir.join("shear.png");
+    let out = bdtm(&[
+        "fit",
+        "shear",
+        &measurements("shear-curve.csv"),
+        "--chart",
+        fit_png.to_str().unwrap(),
+        "--size",
+        "640x400",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_eq!(png_size(&std::fs::read(&fit_png).unwrap()), (1280, 800));
+    // A risk grid's P(GO) chart as PNG, with its CSV.
+    let risk_dir = dir.join("risk");
+    let out = bdtm(&[
+        "risk",
+        example("uncertain-clay.toml").to_str().unwrap(),
+        "--samples",
+        "200",
+        "--no-sobol",
+        "--vary",
+        "vehicle.weight=400..1600:3",
+        "--chart",
+        risk_dir.to_str().unwrap(),
+        "--chart-format",
+        "png",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_eq!(
+        png_size(&std::fs::read(risk_dir.join("risk-p-go.png")).unwrap()),
+        (1920, 1200)
+    );
+    assert!(risk_dir.join("risk-p-go.csv").is_file());
+    std::fs::remove_dir_all(&dir).unwrap();
+    std::fs::remove_dir_all(&sized).unwrap();
+}
+
+#[test]
+fn a_size_outside_its_range_is_refused_before_anything_is_drawn() {
+    let dir = scratch("bad-size");
+    let out_dir = dir.to_str().unwrap();
+    let ranges = "a chart's size is WIDTHxHEIGHT in shown pixels, the width 480 to 3840 and the height 300 to 2400 (the default is 960x600)";
+    for size in ["100x50", "4000x600", "960", "wide"] {
+        for args in [
+            vec!["chart", "all", "--out", out_dir, "--size", size],
+            vec![
+                "fit",
+                "shear",
+                &measurements("shear-curve.csv"),
+                "--size",
+                size,
+            ],
+        ] {
+            let out = bdtm(&args);
+            assert_eq!(out.status.code(), Some(2), "{args:?}");
+            assert_eq!(
+                text(&out.stderr),
+                format!("bdtm: error: --size {size}: {ranges}\n"),
+                "{args:?}"
+            );
+            assert!(out.stdout.is_empty());
+        }
+    }
+    // Nothing was written.
+    assert!(!dir.exists() || std::fs::read_dir(&dir).unwrap().next().is_none());
+}
+
 fn measurements(name: &str) -> String {
     example(&format!("measurements/{name}"))
         .to_str()
@@ -512,7 +686,8 @@ fn the_wheel_chart_needs_a_wong_reece_wheel() {
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
     let listing = text(&out.stdout);
     assert!(listing.contains("skipped wheel-vs-slip") && listing.contains("dpw-vs-k.svg"));
-    // The LRV example draws it: DP/W, T/(W_w r) and z/D against slip.
+    // The LRV example draws it: DP/W, T/(W₁·r) and z/D against slip, its files named after
+    // the scenario file.
     let lrv = example("lrv-lunar.toml");
     let out = bdtm(&[
         "chart",
@@ -522,11 +697,11 @@ fn the_wheel_chart_needs_a_wong_reece_wheel() {
         out_dir,
     ]);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
-    let csv = std::fs::read_to_string(dir.join("wheel-vs-slip-lrv.csv")).unwrap();
+    let csv = std::fs::read_to_string(dir.join("lrv-lunar.wheel-vs-slip-lrv.csv")).unwrap();
     assert!(csv.starts_with("slip,wr_dp_per_weight [-],wr_torque [N.m],wr_sinkage [m]"));
     assert_eq!(csv.lines().count(), 102);
-    let svg = std::fs::read_to_string(dir.join("wheel-vs-slip-lrv.svg")).unwrap();
-    assert!(svg.contains("torque T/(W_w r)") && svg.contains("sinkage z/D"));
+    let svg = std::fs::read_to_string(dir.join("lrv-lunar.wheel-vs-slip-lrv.svg")).unwrap();
+    assert!(svg.contains("torque T/(W₁·r)") && svg.contains("sinkage z/D"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -728,7 +903,8 @@ fn chart_all_draws_what_can_be_drawn() {
         "dp-vs-slip",
         "wheel-vs-slip-rover",
     ] {
-        assert!(dir.join(format!("{stem}.svg")).exists(), "{stem}");
+        let name = format!("rover-lete-sand.{stem}.svg");
+        assert!(dir.join(&name).exists(), "{name}");
     }
     // The LRV under 60 kN: its wheels sink past the axle beyond about 62 % slip. Those slips
     // are gaps: empty cells in the CSV, said in the title, and the axis still runs to 100 %.
@@ -743,14 +919,30 @@ fn chart_all_draws_what_can_be_drawn() {
         dir.to_str().unwrap(),
     ]);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
-    let csv = std::fs::read_to_string(dir.join("wheel-vs-slip-lrv.csv")).unwrap();
+    let heavy_prefix = prefix(&heavy);
+    let csv =
+        std::fs::read_to_string(dir.join(format!("{heavy_prefix}wheel-vs-slip-lrv.csv"))).unwrap();
     let gaps = csv.lines().filter(|l| l.ends_with(",,,,,")).count();
     assert!(
         gaps > 10 && csv.lines().any(|l| l.starts_with("1,,")),
         "{gaps}"
     );
-    let svg = std::fs::read_to_string(dir.join("wheel-vs-slip-lrv.svg")).unwrap();
-    assert!(svg.contains(&format!("{gaps} slips sink past the axle (gaps)")));
+    let svg =
+        std::fs::read_to_string(dir.join(format!("{heavy_prefix}wheel-vs-slip-lrv.svg"))).unwrap();
+    // The title may wrap onto two lines (two texts): its words read in order.
+    let document = roxmltree::Document::parse(&svg).unwrap();
+    let words: Vec<&str> = document
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text())
+        .flat_map(str::split_whitespace)
+        .collect();
+    assert!(
+        words
+            .join(" ")
+            .contains(&format!("{gaps} slips sink past the axle (gaps)")),
+        "{words:?}"
+    );
     assert!(
         svg.contains(">\n100\n<") || svg.contains(">100<"),
         "the x axis reaches 100 %"
@@ -877,10 +1069,11 @@ fn many_vehicles_run_and_charts_refuse_what_they_cannot_show() {
     // 10,000 vehicles: the charts with a curve per vehicle refuse with the limit, the others
     // are drawn, and `chart all` reports each refusal and exits 2.
     let dir = scratch("many-charts");
+    let many = many_vehicles(10_000);
     let out = bdtm(&[
         "chart",
         "all",
-        many_vehicles(10_000).to_str().unwrap(),
+        many.to_str().unwrap(),
         "--out",
         dir.to_str().unwrap(),
     ]);
@@ -898,7 +1091,10 @@ fn many_vehicles_run_and_charts_refuse_what_they_cannot_show() {
         message.contains("4 of 5 charts could not be drawn"),
         "{message}"
     );
-    assert!(dir.join("tractive-effort-vs-slip.svg").exists());
+    assert!(
+        dir.join(format!("{}tractive-effort-vs-slip.svg", prefix(&many)))
+            .exists()
+    );
 }
 
 #[test]
@@ -935,10 +1131,12 @@ fn vehicle_names_are_bounded_and_charts_never_overwrite_one_another() {
     }
     // a/b, a_b and a b all map to the file name a_b: the charts get a_b, a_b-2, a_b-3.
     let dir = scratch("collide");
+    let alike = with_names(&["a/b", "a_b", "a b"]);
+    let named = prefix(&alike);
     let out = bdtm(&[
         "chart",
         "tractive-force",
-        with_names(&["a/b", "a_b", "a b"]).to_str().unwrap(),
+        alike.to_str().unwrap(),
         "--out",
         dir.to_str().unwrap(),
     ]);
@@ -948,12 +1146,14 @@ fn vehicle_names_are_bounded_and_charts_never_overwrite_one_another() {
         "tractive-force-a_b-2",
         "tractive-force-a_b-3",
     ] {
-        let svg = std::fs::read_to_string(dir.join(format!("{stem}.svg"))).unwrap();
+        let svg = std::fs::read_to_string(dir.join(format!("{named}{stem}.svg"))).unwrap();
         assert!(svg.contains("Tractive force under the contact"), "{stem}");
     }
     let titles: std::collections::BTreeSet<String> = ["a_b", "a_b-2", "a_b-3"]
         .iter()
-        .map(|s| std::fs::read_to_string(dir.join(format!("tractive-force-{s}.csv"))).unwrap())
+        .map(|s| {
+            std::fs::read_to_string(dir.join(format!("{named}tractive-force-{s}.csv"))).unwrap()
+        })
         .collect();
     assert_eq!(
         titles.len(),

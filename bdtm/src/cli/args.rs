@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use bekker_charts::ChartKind;
+use bekker_charts::{ChartKind, FigureSize};
 use bekker_files::FitKind;
 use bekker_report::UnitSystem;
 use clap::builder::PossibleValue;
@@ -105,10 +105,16 @@ const CHART_EXAMPLES: &str = "\
 Examples:
   bdtm chart all --out charts                        every chart of the spreadsheet case
   bdtm chart dpw-vs-k examples/spreadsheet-si.toml   DP/W against kphi, in SI units
+  bdtm chart all --format both --size 1200x750       SVG and PNG, larger
 
 Charts: dpw-vs-k (paper Figure 5), tractive-force (Figure 6, one per vehicle),
 tractive-effort-vs-slip (Figure 7), dp-vs-slip (drawbar pull from tractive force against
-slip). Each is written as NAME.svg with NAME.csv, the plotted points.";
+slip), wheel-vs-slip (Wong and Reece's wheel, one per wheeled vehicle). Each is written as
+NAME.svg (or .png, --format) with NAME.csv, the plotted points, every one 960x600 shown
+pixels unless --size says otherwise. The charts of a scenario file are named after it:
+`bdtm chart all examples/lrv-lunar.toml` writes lrv-lunar.dpw-vs-k.svg and so on, so that
+several scenarios' charts can share a folder; those of the spreadsheet case (no file) are
+dpw-vs-k.svg and so on.";
 
 const SERVE_EXAMPLES: &str = "\
 Examples:
@@ -221,9 +227,14 @@ pub(crate) struct FitArgs {
         help = "Output: a table, a ready [soil] TOML fragment, or JSON keyed by scenario field [default: from the --output file's extension (.toml, .json), else table]"
     )]
     pub(crate) format: Option<FitFormat>,
-    /// Also draw the data and the fitted curve to this SVG file.
-    #[arg(long, value_name = "FILE.svg")]
+    /// Also draw the data and the fitted curve to this file: SVG, or PNG (twice --size in
+    /// pixels, the bundled font) when its name ends in .png.
+    #[arg(long, value_name = "FILE.svg|FILE.png")]
     pub(crate) chart: Option<PathBuf>,
+    /// The chart's shown size in pixels, WIDTHxHEIGHT: the width 480 to 3840, the height 300
+    /// to 2400.
+    #[arg(long, value_name = "WxH", default_value = "960x600")]
+    pub(crate) size: String,
     /// Write the result to FILE instead of standard output.
     #[arg(long, value_name = "FILE")]
     pub(crate) output: Option<PathBuf>,
@@ -307,9 +318,18 @@ pub(crate) struct RiskArgs {
     #[arg(long, value_name = "FILE")]
     pub(crate) output: Option<PathBuf>,
     /// Also draw the charts to this folder (created if missing): per vehicle a histogram of
-    /// DP/W and a bar chart of the Sobol indices; with --vary, P(GO) against the first axis.
+    /// DP/W and a bar chart of the Sobol indices; with --vary, P(GO) against the first axis
+    /// with the P(GO) = 0.9 line.
     #[arg(long, value_name = "DIR")]
     pub(crate) chart: Option<PathBuf>,
+    /// The charts' form, with --chart: SVG, PNG (twice --size in pixels) or both; the CSV of
+    /// their points is written beside them either way.
+    #[arg(long, value_enum, default_value_t = ChartFormat::Svg)]
+    pub(crate) chart_format: ChartFormat,
+    /// The charts' shown size in pixels, WIDTHxHEIGHT: the width 480 to 3840, the height 300
+    /// to 2400.
+    #[arg(long, value_name = "WxH", default_value = "960x600")]
+    pub(crate) size: String,
 }
 
 impl RiskArgs {
@@ -349,12 +369,49 @@ pub(crate) struct ChartArgs {
     pub(crate) kind: Charts,
     /// The scenario file (the paper's spreadsheet case when omitted).
     pub(crate) scenario: Option<PathBuf>,
-    /// The folder to write the files to (created if missing).
+    /// The folder to write the files to (created if missing). The files of a scenario file's
+    /// charts are named after it (SCENARIO.NAME.svg for SCENARIO.toml), so that the charts of
+    /// several scenarios can share a folder; the spreadsheet case's are NAME.svg.
     #[arg(long, value_name = "DIR", default_value = ".")]
     pub(crate) out: PathBuf,
+    /// The pictures' form: SVG, PNG (twice --size in pixels, drawn with the bundled DejaVu Sans)
+    /// or both; the CSV of the points is written beside them either way.
+    #[arg(long, value_enum, default_value_t = ChartFormat::Svg)]
+    pub(crate) format: ChartFormat,
+    /// The charts' shown size in pixels, WIDTHxHEIGHT: the width 480 to 3840, the height 300
+    /// to 2400.
+    #[arg(long, value_name = "WxH", default_value = "960x600")]
+    pub(crate) size: String,
     /// How y_max is found, as for `run`.
     #[arg(long, value_enum, default_value_t = Peak::Analytic)]
     pub(crate) peak: Peak,
+}
+
+/// The form of a chart's picture.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum ChartFormat {
+    /// SVG, shown at --size.
+    Svg,
+    /// PNG of twice --size in pixels (1920x1200 by default: 300 dpi at 16 cm).
+    Png,
+    /// Both, side by side.
+    Both,
+}
+
+impl ChartFormat {
+    /// The extensions of the pictures written.
+    pub(crate) fn extensions(self) -> &'static [&'static str] {
+        match self {
+            ChartFormat::Svg => &["svg"],
+            ChartFormat::Png => &["png"],
+            ChartFormat::Both => &["svg", "png"],
+        }
+    }
+}
+
+/// The figure size of a `--size` option, or the error that names it and its ranges.
+pub(crate) fn figure_size(size: &str) -> Result<FigureSize, Failure> {
+    FigureSize::parse(size).map_err(|e| Failure::Input(format!("--size {e}")))
 }
 
 /// The options of a report: `bdtm` alone and `bdtm run`.

@@ -1,12 +1,66 @@
 //! `bdtm chart`: BDTM's charts as SVG files, each with the CSV of its points.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-use bekker_charts::{ChartError, ChartKind, chart};
+use bekker_charts::{ChartError, ChartFile, ChartKind, FigureSize, chart};
 use bekker_report::{Scenario, UnitSystem};
 
-use super::args::ChartArgs;
-use super::output::{Failure, emit, in_file, load, not_an_input};
+use super::args::{ChartArgs, ChartFormat, figure_size};
+use super::output::{Failure, emit, emit_bytes, in_file, load, not_an_input};
+
+/// How a command writes its charts: into which folder, named how, in which forms and size.
+pub(crate) struct ChartOutput<'a> {
+    /// The folder.
+    pub(crate) dir: &'a Path,
+    /// What every file name starts with (`rover-lete-sand.` for a scenario file's charts).
+    pub(crate) prefix: String,
+    /// The pictures' forms.
+    pub(crate) format: ChartFormat,
+    /// The figures' shown size.
+    pub(crate) size: FigureSize,
+    /// The inputs, which no chart may overwrite.
+    pub(crate) inputs: Vec<&'a Path>,
+}
+
+impl ChartOutput<'_> {
+    /// Writes `file`'s pictures and its CSV, and adds a `wrote PATH` line for each to
+    /// `written`. The SVG at the default size is the one the library drew; another size or a
+    /// PNG is drawn here from the chart's description.
+    pub(crate) fn write(&self, file: &ChartFile, written: &mut String) -> Result<(), Failure> {
+        let drawing = |e: ChartError| Failure::Input(e.to_string());
+        let mut targets = Vec::new();
+        for &extension in self.format.extensions().iter().chain(&["csv"]) {
+            let target = self
+                .dir
+                .join(format!("{}{}.{extension}", self.prefix, file.stem));
+            not_an_input(&target, &self.inputs)?;
+            targets.push((extension, target));
+        }
+        for (extension, target) in targets {
+            match extension {
+                "csv" => emit(&file.csv, Some(&target))?,
+                "png" => emit_bytes(&file.chart.to_png(self.size).map_err(drawing)?, &target)?,
+                _ if self.size == FigureSize::DEFAULT => emit(&file.svg, Some(&target))?,
+                _ => emit(
+                    &file.chart.to_svg_sized(self.size).map_err(drawing)?,
+                    Some(&target),
+                )?,
+            }
+            written.push_str(&format!("wrote {}\n", target.display()));
+        }
+        Ok(())
+    }
+}
+
+/// What the file names of a scenario's charts start with: the scenario file's name without
+/// its extension and a dot (`rover-lete-sand.` for `examples/rover-lete-sand.toml`), nothing
+/// for the spreadsheet case, so that the charts of several scenarios written into one
+/// folder neither overwrite nor mix with each other's.
+pub(crate) fn scenario_prefix(path: Option<&Path>) -> String {
+    path.and_then(Path::file_stem)
+        .map(|stem| format!("{}.", stem.to_string_lossy()))
+        .unwrap_or_default()
+}
 use super::run::with_peak;
 
 /// Why the chart `kind` could not be drawn, as the command line and the calculator say it:
@@ -31,6 +85,13 @@ pub(crate) fn charts(args: &ChartArgs) -> Result<(String, Option<PathBuf>), Fail
         None => Scenario::spreadsheet().map_err(|e| Failure::Input(e.to_string()))?,
     };
     let scenario = with_peak(scenario, args.peak);
+    let output = ChartOutput {
+        dir: &args.out,
+        prefix: scenario_prefix(path),
+        format: args.format,
+        size: figure_size(&args.size)?,
+        inputs: path.into_iter().collect(),
+    };
     let out = &args.out;
     std::fs::create_dir_all(out)
         .map_err(|e| Failure::Io(format!("cannot create {}: {e}", out.display())))?;
@@ -66,14 +127,7 @@ pub(crate) fn charts(args: &ChartArgs) -> Result<(String, Option<PathBuf>), Fail
             written.push_str(&format!("skipped wheel-vs-slip: {why}\n"));
         }
         for file in files {
-            for (extension, text) in [("svg", &file.svg), ("csv", &file.csv)] {
-                let target = out.join(format!("{}.{extension}", file.stem));
-                if let Some(path) = path {
-                    not_an_input(&target, &[path])?;
-                }
-                emit(text, Some(&target))?;
-                written.push_str(&format!("wrote {}\n", target.display()));
-            }
+            output.write(&file, &mut written)?;
         }
     }
     if !failed.is_empty() {

@@ -292,6 +292,11 @@ pub(crate) fn emit(text: &str, path: Option<&Path>) -> Result<(), Failure> {
     write_whole(path, |writer| writer.write_all(text.as_bytes()))
 }
 
+/// Writes `bytes` (a PNG) to `path`, whole or not at all, as [`emit`] writes a text to a file.
+pub(crate) fn emit_bytes(bytes: &[u8], path: &Path) -> Result<(), Failure> {
+    write_whole(path, |writer| writer.write_all(bytes))
+}
+
 /// A progress bar on standard error, once a run has gone on for a second: `progress` of
 /// `total` (in `unit`s) done, until `done`.
 fn show_progress(

@@ -6,15 +6,17 @@ use std::path::PathBuf;
 use bekker_charts::{risk_charts, risk_grid_chart};
 use bekker_study::{Axis, Risk, RiskOptions};
 
-use super::args::{RiskArgs, RiskFormat};
+use super::args::{RiskArgs, RiskFormat, figure_size};
+use super::chart::ChartOutput;
 use super::output::{
-    Failure, emit, json_text, load_uncertain, not_an_input, risk_message, sweep_message,
-    thread_pool, with_progress,
+    Failure, json_text, load_uncertain, not_an_input, risk_message, sweep_message, thread_pool,
+    with_progress,
 };
 
 /// Runs the analysis `args` describes; the text is the report (and the charts written).
 pub(crate) fn risk(args: &RiskArgs) -> Result<(String, Option<PathBuf>), Failure> {
     let format = args.resolved_format()?;
+    let size = figure_size(&args.size)?;
     let input = |e: &dyn std::fmt::Display| Failure::Input(e.to_string());
     let pool = thread_pool(args.threads)?;
     if let Some(output) = &args.output {
@@ -83,13 +85,15 @@ pub(crate) fn risk(args: &RiskArgs) -> Result<(String, Option<PathBuf>), Failure
     };
     let mut written = String::new();
     if let Some(dir) = &args.chart {
+        let output = ChartOutput {
+            dir,
+            prefix: String::new(),
+            format: args.chart_format,
+            size,
+            inputs: vec![&args.scenario],
+        };
         for file in charts {
-            for (extension, body) in [("svg", &file.svg), ("csv", &file.csv)] {
-                let target = dir.join(format!("{}.{extension}", file.stem));
-                not_an_input(&target, &[&args.scenario])?;
-                emit(body, Some(&target))?;
-                written.push_str(&format!("wrote {}\n", target.display()));
-            }
+            output.write(&file, &mut written)?;
         }
     }
     if !written.is_empty() {
