@@ -488,7 +488,7 @@ impl LineChart {
     ) -> Frame {
         let k = size.type_scale();
         let width = f64::from(size.width());
-        let title = wrap(&clean(&self.title), width - 32.0 * k, TITLE_PX * k);
+        let title = wrap(&clean(&self.title), width - 72.0 * k, TITLE_PX * k);
         let title_height = (12.0 + TITLE_LINE * title.len() as f64) * k;
         // The y ticks' widest label, from the ends and the middle of the range (plotters'
         // ticks are rounder, so no wider).
