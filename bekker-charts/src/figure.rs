@@ -24,10 +24,8 @@ pub(crate) const FONT: &[u8] = include_bytes!("../fonts/DejaVuSans.ttf");
 /// installed draws what the PNG shows, then any sans-serif.
 pub(crate) const FONT_FAMILY: &str = "DejaVu Sans, sans-serif";
 
-/// A chart's shown size in pixels: the SVG's width and height (its viewBox is [`SCALE`] times
-/// larger), and half the PNG's pixels in each direction.
-///
-/// [`SCALE`]: crate::svg::SCALE
+/// A chart's shown size in pixels: the SVG's width and height (its viewBox is 4 times larger,
+/// the scale the chart is drawn at), and half the PNG's pixels in each direction.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct FigureSize {
     width: u32,
@@ -162,7 +160,7 @@ pub(crate) fn text_width(text: &str, size: f64) -> f64 {
     let em: f64 = text
         .chars()
         .map(|c| match c {
-            ' ' => 0.318,
+            ' ' => 0.32,
             'i' | 'j' | 'l' | '.' | ',' | ':' | ';' | '\'' | '|' | '!' | 'I' => 0.28,
             '(' | ')' | '[' | ']' | '{' | '}' | '/' | '\\' | 'f' | 't' | 'r' => 0.39,
             '0'..='9' | '+' | '=' | '<' | '>' | '×' | '%' | '-' | '−' => 0.64,

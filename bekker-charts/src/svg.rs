@@ -444,7 +444,8 @@ impl LineChart {
         self.to_svg_sized(FigureSize::DEFAULT)
     }
 
-    /// The chart as an SVG document shown at `size` (its viewBox [`SCALE`] times larger).
+    /// The chart as an SVG document shown at `size` (its viewBox 4 times larger: the scale it
+    /// is drawn at, so that the curves stay smooth when zoomed in).
     pub fn to_svg_sized(&self, size: FigureSize) -> Result<String, ChartError> {
         let fail = |reason: String| ChartError::Draw {
             title: self.title.clone(),

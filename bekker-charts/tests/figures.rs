@@ -214,9 +214,12 @@ fn a_size_outside_its_ranges_is_refused_with_them() {
     }
 }
 
+/// A polyline's points in drawn pixels.
+type Curve = Vec<(f64, f64)>;
+
 /// The polylines of an SVG with more than two points (the curves; the legend's swatches and
 /// the dashes have two) and the legend's frame, the rectangle drawn in its own grey.
-fn curves_and_frame(svg: &str) -> (Vec<Vec<(f64, f64)>>, Option<[f64; 4]>) {
+fn curves_and_frame(svg: &str) -> (Vec<Curve>, Option<[f64; 4]>) {
     let document = roxmltree::Document::parse(svg).unwrap();
     let curves = document
         .descendants()
@@ -229,7 +232,7 @@ fn curves_and_frame(svg: &str) -> (Vec<Vec<(f64, f64)>>, Option<[f64; 4]>) {
                     let (x, y) = p.split_once(',').unwrap();
                     (x.parse().unwrap(), y.parse().unwrap())
                 })
-                .collect::<Vec<(f64, f64)>>()
+                .collect::<Curve>()
         })
         .filter(|points| points.len() > 2)
         .collect();
