@@ -349,21 +349,6 @@ fn pulls_per_weight(context: &SoilContext, operating: &Operating, vehicle: &Vehi
     }
 }
 
-/// How far apart two curves sampled at the same points are: the largest difference of a
-/// pair, with the larger of the curves' magnitudes, or `None` where one has a value the
-/// other has not.
-fn apart(pairs: &[(f64, f64)]) -> Option<(f64, f64)> {
-    let mut far = (0.0f64, 0.0f64);
-    for &(a, b) in pairs {
-        match (a.is_finite(), b.is_finite()) {
-            (true, true) => far = (far.0.max((a - b).abs()), far.1.max(a.abs()).max(b.abs())),
-            (false, false) => {}
-            _ => return None,
-        }
-    }
-    Some(far)
-}
-
 /// The modulus scale at which a vehicle's DP crosses 0, if it does: DP grows with the
 /// moduli, since the compaction resistance falls as their power −1/n.
 fn break_even_scale(scenario: &Scenario, vehicle: &Vehicle) -> Result<Option<f64>, ReportError> {
@@ -464,31 +449,11 @@ fn dpw_vs_k(scenario: &Scenario) -> Result<(String, LineChart, String), ReportEr
     })?;
     let mut csv = format!("vehicle,{name} [{unit}],dp_per_weight [-],dp_tractive_per_weight [-]\n");
     let mut series: Vec<Series> = Vec::new();
-    // The height of the band the chart shows, from the floor of −1 to the highest point.
-    let shown = points
-        .iter()
-        .flat_map(|(_, _, ys)| ys.iter())
-        .filter(|y| y.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &y| {
-            (lo.min(y), hi.max(y))
-        });
-    let shown_span = shown.1 - shown.0.max(-1.0);
     // Every curve its own colour while the palette lasts (three vehicles); beyond, each
-    // vehicle its own colour, its two curves told apart by the dash.
+    // vehicle its own colour, its two curves told apart by the dash, which the y axis's title
+    // says once (the dashed curves are left out of the legend, which would not fit).
     let own_colours = 2 * scenario.vehicles.len() <= PALETTE_SIZE;
     for (i, v) in scenario.vehicles.iter().enumerate() {
-        // Where a vehicle's two curves are one (a wheeled vehicle evaluated at the rear of
-        // its print, where the tractive force's pull is the soil thrust's), one is drawn and
-        // the legend says so, so that no reader looks for a hidden second curve.
-        let pairs: Vec<(f64, f64)> = points
-            .iter()
-            .map(|(_, _, ys)| (ys[2 * i], ys[2 * i + 1]))
-            .collect();
-        let far = apart(&pairs);
-        let same = far.is_some_and(|(gap, size)| gap <= 1e-9 * size);
-        // Two curves closer than a fifth of a line's width (a thousandth of the plot's
-        // height) are drawn both, the second dashed over the first, and the legend says so.
-        let close = far.filter(|&(gap, _)| gap <= 1e-3 * shown_span);
         for (j, (suffix, style)) in [
             ("DP/W", SeriesStyle::Line),
             ("DP_tractive/W", SeriesStyle::Dashed),
@@ -496,18 +461,13 @@ fn dpw_vs_k(scenario: &Scenario) -> Result<(String, LineChart, String), ReportEr
         .into_iter()
         .enumerate()
         {
-            if same && j == 1 {
-                continue;
-            }
-            let suffix = match (same, close) {
-                (true, _) => "DP/W = DP_tractive/W (identical)".to_owned(),
-                (false, Some((gap, _))) if j == 1 => {
-                    format!("{suffix} (≈ DP/W, Δ ≤ {})", short(gap))
-                }
-                _ => suffix.to_owned(),
+            let name = match (own_colours, j) {
+                (true, _) => format!("{} {suffix}", v.name()),
+                (false, 0) => v.name().to_owned(),
+                (false, _) => String::new(),
             };
             series.push(Series {
-                name: format!("{} {suffix}", v.name()),
+                name,
                 points: points
                     .iter()
                     .map(|(_, x, ys)| (*x, ys[2 * i + j]))
@@ -541,7 +501,11 @@ fn dpw_vs_k(scenario: &Scenario) -> Result<(String, LineChart, String), ReportEr
             pretty_unit(unit),
             short(params.n)
         ),
-        y_label: "DP / W (-)".to_owned(),
+        y_label: if own_colours {
+            "DP / W (-)".to_owned()
+        } else {
+            "DP/W (solid), DP_tractive/W (dashed) (-)".to_owned()
+        },
         series,
         vertical_marks: vec![(modulus, format!("scenario {symbol} = {}", short(modulus)))],
         horizontal_marks: Vec::new(),
@@ -941,20 +905,4 @@ fn file_name(name: &str) -> String {
             }
         })
         .collect()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::apart;
-
-    #[test]
-    fn curves_are_apart_by_their_largest_gap() {
-        // Equal pairs, a shared gap (NaN in both) and one pair 0.25 apart, the largest
-        // magnitude 2: the gap and the size.
-        let pairs = [(1.0, 1.0), (f64::NAN, f64::NAN), (-2.0, -1.75)];
-        assert_eq!(apart(&pairs), Some((0.25, 2.0)));
-        // A value one curve has and the other has not: not comparable.
-        assert_eq!(apart(&[(1.0, 1.0), (0.5, f64::NAN)]), None);
-        assert_eq!(apart(&[(0.5, 0.5)]), Some((0.0, 0.5)));
-    }
 }

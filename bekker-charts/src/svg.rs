@@ -34,7 +34,8 @@ pub enum SeriesStyle {
 /// One named series of (x, y) points.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
-    /// The legend text.
+    /// The legend text; an empty name leaves the series out of the legend (a chart that says
+    /// what its dashed curves are once, in an axis title).
     pub name: String,
     /// The points, in drawing order; a point whose y is not finite is a gap in the line (a
     /// value the model refuses there).
@@ -170,6 +171,41 @@ fn trim(mut text: String) -> String {
     } else {
         text
     }
+}
+
+/// How far apart two curves are over their pairs of values: the largest difference, with the
+/// larger of the curves' magnitudes; `None` where one has a value the other has not, or
+/// where they share no value.
+pub(crate) fn apart(pairs: impl Iterator<Item = (f64, f64)>) -> Option<(f64, f64)> {
+    let mut far = (0.0f64, 0.0f64);
+    let mut shared = false;
+    for (a, b) in pairs {
+        match (a.is_finite(), b.is_finite()) {
+            (true, true) => {
+                shared = true;
+                far = (far.0.max((a - b).abs()), far.1.max(a.abs()).max(b.abs()));
+            }
+            (false, false) => {}
+            _ => return None,
+        }
+    }
+    shared.then_some(far)
+}
+
+/// The length of the words two names start with alike (`wheeled ` of `wheeled DP/W` and
+/// `wheeled DP_tractive/W`), up to and with the space after them; 0 when the first words
+/// differ, or when one name would be left empty.
+fn common_words(a: &str, b: &str) -> usize {
+    let mut shared = 0;
+    for ((i, x), y) in a.char_indices().zip(b.chars()) {
+        if x != y {
+            break;
+        }
+        if x == ' ' {
+            shared = i + 1;
+        }
+    }
+    if shared >= a.len() { 0 } else { shared }
 }
 
 /// The power of ten, a multiple of 3, that the tick labels of an axis from `lo` to `hi` are
@@ -417,7 +453,10 @@ impl LineChart {
         for (_, label) in self.vertical_marks.iter().chain(&self.horizontal_marks) {
             entries.push((clean(label), Swatch::Dashed(MARK)));
         }
-        for series in &self.series {
+        for (j, series) in self.series.iter().enumerate() {
+            if series.name.is_empty() {
+                continue;
+            }
             let colour = PALETTE[series.colour % PALETTE.len()];
             let swatch = match series.style {
                 SeriesStyle::Line => Swatch::Line(colour),
@@ -425,7 +464,11 @@ impl LineChart {
                 SeriesStyle::Markers => Swatch::Marker(colour),
                 SeriesStyle::Bars(_) => Swatch::Shade(colour.mix(0.75)),
             };
-            entries.push((clean(&series.name), swatch));
+            let name = match self.coincides(j) {
+                Some(note) => format!("{} ({note})", series.name),
+                None => series.name.clone(),
+            };
+            entries.push((clean(&name), swatch));
         }
         if let Some(floor) = self.cuts() {
             entries.push((
@@ -437,6 +480,47 @@ impl LineChart {
             ));
         }
         entries
+    }
+
+    /// Where series `j` lies on an earlier series of the same x (drawn over it, so that a
+    /// reader would miss the earlier one): `= NAME` where they are equal to 10⁻⁹ of their
+    /// largest magnitude, `≈ NAME, Δ ≤ GAP` where they are within a thousandth of the y range
+    /// shown (a fifth of a line's width), with NAME the earlier series's name less the words
+    /// the two names start with alike (`wheeled DP_tractive/W (≈ DP/W, …)`).
+    fn coincides(&self, j: usize) -> Option<String> {
+        let ((_, _), (y0, y1)) = self.ranges()?;
+        let later = &self.series[j];
+        let lines = |s: &Series| !matches!(s.style, SeriesStyle::Bars(_) | SeriesStyle::Markers);
+        if !lines(later) {
+            return None;
+        }
+        self.series[..j].iter().find_map(|earlier| {
+            let same_x = earlier.points.len() == later.points.len()
+                && earlier
+                    .points
+                    .iter()
+                    .zip(&later.points)
+                    .all(|(a, b)| a.0 == b.0);
+            if !(lines(earlier) && same_x && !earlier.name.is_empty()) {
+                return None;
+            }
+            let (gap, size) = apart(
+                earlier
+                    .points
+                    .iter()
+                    .zip(&later.points)
+                    .map(|(a, b)| (a.1, b.1)),
+            )?;
+            let shared = common_words(&earlier.name, &later.name);
+            let name = &earlier.name[shared..];
+            if gap <= 1e-9 * size {
+                Some(format!("= {name}"))
+            } else if gap <= 1e-3 * (y1 - y0) {
+                Some(format!("≈ {name}, Δ ≤ {}", crate::short(gap)))
+            } else {
+                None
+            }
+        })
     }
 
     /// The chart as an SVG document of the default size, [`FigureSize::DEFAULT`].
@@ -963,4 +1047,28 @@ fn draw_legend<DB: DrawingBackend>(
         ))?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{apart, common_words};
+
+    #[test]
+    fn curves_are_apart_by_their_largest_gap() {
+        // Equal pairs, a shared gap (NaN in both) and one pair 0.25 apart, the largest
+        // magnitude 2: the gap and the size.
+        let pairs = [(1.0, 1.0), (f64::NAN, f64::NAN), (-2.0, -1.75)];
+        assert_eq!(apart(pairs.into_iter()), Some((0.25, 2.0)));
+        // A value one curve has and the other has not: not comparable; nothing shared: none.
+        assert_eq!(apart([(1.0, 1.0), (0.5, f64::NAN)].into_iter()), None);
+        assert_eq!(apart([(f64::NAN, f64::NAN)].into_iter()), None);
+    }
+
+    #[test]
+    fn names_lose_only_whole_shared_words() {
+        assert_eq!(common_words("wheeled DP/W", "wheeled DP_tractive/W"), 8);
+        // "six-3x4" and "six-3x6" share "six-3x" but no whole word.
+        assert_eq!(common_words("six-3x4", "six-3x6"), 0);
+        assert_eq!(common_words("a b", "a b"), 2);
+    }
 }

@@ -383,18 +383,20 @@ fn every_chart_reads_well() {
             );
             assert!(colours.iter().all(|&c| c < 7), "{stem}");
             let swatches = legend_swatches(&file.svg, &file.chart.x_label);
+            // (A series without a name is not in the legend: dpw-vs-k of more than three
+            // vehicles names its dashed curves once, in the y axis's title.)
             let dashed = file
                 .chart
                 .series
                 .iter()
-                .filter(|s| s.style == bekker_charts::SeriesStyle::Dashed)
+                .filter(|s| s.style == bekker_charts::SeriesStyle::Dashed && !s.name.is_empty())
                 .count()
                 + file.chart.vertical_marks.len();
             let solid = file
                 .chart
                 .series
                 .iter()
-                .filter(|s| s.style == bekker_charts::SeriesStyle::Line)
+                .filter(|s| s.style == bekker_charts::SeriesStyle::Line && !s.name.is_empty())
                 .count();
             let pieces: usize = swatches.values().sum();
             assert_eq!(pieces, 2 * dashed + solid, "{stem}: {swatches:?}");

@@ -287,14 +287,66 @@ fn coinciding_curves_are_said_so() {
         })
         .fold(0.0, f64::max);
     assert!(gap > 1e-4 && gap < 1.6e-3, "{gap}");
-    let names: Vec<&str> = file.chart.series.iter().map(|s| s.name.as_str()).collect();
+    let names: Vec<String> = roxmltree::Document::parse(&file.svg)
+        .unwrap()
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text().map(|t| t.trim().to_owned()))
+        .collect();
     assert!(
-        names.contains(&"wheeled DP_tractive/W (≈ DP/W, Δ ≤ 5.145×10⁻⁴)"),
+        names.contains(&"wheeled DP_tractive/W (≈ DP/W, Δ ≤ 5.145×10⁻⁴)".to_owned()),
         "{names:?}"
     );
     // The tracked vehicle's curves are apart (DP_tractive/W is the lower by 0.02 and more):
     // plain names.
-    assert!(names.contains(&"tracked DP_tractive/W"), "{names:?}");
+    assert!(
+        names.contains(&"tracked DP_tractive/W".to_owned()),
+        "{names:?}"
+    );
+}
+
+#[test]
+fn curves_drawn_over_another_are_named_with_it() {
+    // Example 1's vehicles: 'four-3x6' and 'six-3x4' have the same drawbar pull at every slip
+    // (the CSV's columns, compared here, agree to 1e-9): the later one, drawn over the
+    // other, says so in the legend, and the others name no other.
+    let scenario =
+        parse_scenario(&example("example1-clay-vehicles.toml"), FileFormat::Toml).unwrap();
+    let file = chart(&scenario, ChartKind::DpVsSlip).unwrap().remove(0);
+    let column = |vehicle: &str| -> Vec<f64> {
+        file.csv
+            .lines()
+            .skip(1)
+            .filter(|l| l.starts_with(&format!("{vehicle},")))
+            .map(|l| l.rsplit(',').next().unwrap().parse().unwrap())
+            .collect()
+    };
+    let (a, b) = (column("four-3x6"), column("six-3x4"));
+    let largest = a.iter().map(|v| v.abs()).fold(0.0, f64::max);
+    assert!(a.len() >= 101 && a.len() == b.len());
+    assert!(
+        a.iter()
+            .zip(&b)
+            .all(|(x, y)| (x - y).abs() <= 1e-9 * largest)
+    );
+    let svg_texts: Vec<String> = roxmltree::Document::parse(&file.svg)
+        .unwrap()
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text().map(|t| t.trim().to_owned()))
+        .collect();
+    assert!(
+        svg_texts.contains(&"six-3x4 (= four-3x6)".to_owned()),
+        "{svg_texts:?}"
+    );
+    assert!(svg_texts.contains(&"four-3x6".to_owned()));
+    assert_eq!(
+        svg_texts
+            .iter()
+            .filter(|t| t.contains("(=") || t.contains("(≈"))
+            .count(),
+        1
+    );
 }
 
 #[test]
