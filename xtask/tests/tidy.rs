@@ -346,6 +346,7 @@ fn the_crate_graph_is_the_layering() {
                 "bekker-vehicle",
                 "plotters",
                 "rayon",
+                "resvg",
                 "thiserror",
             ],
         ),
