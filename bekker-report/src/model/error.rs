@@ -7,6 +7,7 @@ use bekker_vehicle::VehicleError;
 use bekker_wes::WesError;
 use thiserror::Error;
 
+use super::scenario::Scenario;
 use super::units::{Dimension, UnitSystem};
 
 /// Why a report could not be made.
@@ -129,6 +130,51 @@ impl ReportError {
             }) => out_of_range(field, *value, allowed, unit, system)
                 .map_or_else(|| self.to_string(), |m| format!("soil: {m}")),
             other => other.to_string(),
+        }
+    }
+
+    /// The path of the field the error is about, as a scenario file names it
+    /// (`vehicle[1].width`, `soil.kphi`, `operating.x`; `vehicle[i]` for a problem of the
+    /// whole vehicle): what a front end shows beside the message so that its reader finds the
+    /// input, as `ScenarioError::path` does for a file's own errors. A vehicle is found in
+    /// `scenario` by its name.
+    ///
+    /// ```
+    /// use bekker_report::{ReportError, Scenario, VehicleProblem};
+    /// use bekker_vehicle::VehicleError;
+    /// let scenario = Scenario::spreadsheet()?;
+    /// let name = scenario.vehicles[1].name().to_owned();
+    /// let error = ReportError::Vehicle {
+    ///     vehicle: name,
+    ///     problem: VehicleProblem::Vehicle(VehicleError::OutOfRange {
+    ///         field: "width", value: -1.0, allowed: "(0, inf)", unit: "in",
+    ///     }),
+    /// };
+    /// assert_eq!(error.field(&scenario), "vehicle[1].width");
+    /// assert_eq!(ReportError::NoVehicles.field(&scenario), "vehicle");
+    /// # Ok::<(), bekker_report::ReportError>(())
+    /// ```
+    pub fn field(&self, scenario: &Scenario) -> String {
+        match self {
+            ReportError::NoVehicles => "vehicle".to_owned(),
+            ReportError::OutOfRange { field, .. } => format!("operating.{field}"),
+            ReportError::Soil(SoilError::OutOfRange { field, .. }) => format!("soil.{field}"),
+            ReportError::Soil(_) => "soil".to_owned(),
+            ReportError::Shear(_) => "operating.slip".to_owned(),
+            ReportError::Vehicle { vehicle, problem } => {
+                let index = scenario
+                    .vehicles
+                    .iter()
+                    .position(|v| v.name() == vehicle)
+                    .unwrap_or(0);
+                match problem {
+                    VehicleProblem::Vehicle(VehicleError::OutOfRange { field, .. }) => {
+                        format!("vehicle[{index}].{field}")
+                    }
+                    VehicleProblem::Missing { field, .. } => format!("soil.{field}"),
+                    _ => format!("vehicle[{index}]"),
+                }
+            }
         }
     }
 }

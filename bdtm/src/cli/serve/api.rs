@@ -14,12 +14,8 @@ use bekker_files::{
     FileFormat, ScenarioError, convert_scenario, parse_scenario_and_uncertainty, scenario_toml,
     scenario_tree,
 };
-use bekker_report::{
-    Catalogue, ReportError, Scenario, Uncertainty, UnitSystem, VehicleProblem, evaluate,
-};
-use bekker_soil::SoilError;
+use bekker_report::{Catalogue, ReportError, Scenario, Uncertainty, UnitSystem, evaluate};
 use bekker_study::{Risk, RiskError, RiskOptions};
-use bekker_vehicle::VehicleError;
 
 use serde_json::json;
 
@@ -444,7 +440,7 @@ fn chart_route(
     }
     let files = chart(&scenario, kind).map_err(|e| {
         let field = match &e {
-            ChartError::Report(e) => report_field(e, &scenario),
+            ChartError::Report(e) => e.field(&scenario),
             _ => "vehicle".to_owned(),
         };
         // The one vehicle of a per-vehicle chart is the request's vehicle `index`.
@@ -608,36 +604,7 @@ fn scenario_error(error: &ScenarioError) -> Reply {
 /// A report's error as the command line words it (in the scenario's units), with the field
 /// it is about.
 fn report_error(error: &ReportError, scenario: &Scenario) -> Reply {
-    Reply::bad(
-        error.in_units(scenario.units),
-        &report_field(error, scenario),
-    )
-}
-
-/// The path of the field a report's error is about.
-fn report_field(error: &ReportError, scenario: &Scenario) -> String {
-    match error {
-        ReportError::NoVehicles => "vehicle".to_owned(),
-        ReportError::OutOfRange { field, .. } => format!("operating.{field}"),
-        ReportError::Soil(SoilError::OutOfRange { field, .. }) => format!("soil.{field}"),
-        ReportError::Soil(_) => "soil".to_owned(),
-        ReportError::Shear(_) => "operating.slip".to_owned(),
-        ReportError::Vehicle { vehicle, problem } => {
-            let index = scenario
-                .vehicles
-                .iter()
-                .position(|v| v.name() == vehicle)
-                .unwrap_or(0);
-            match problem {
-                VehicleProblem::Vehicle(VehicleError::OutOfRange { field, .. }) => {
-                    format!("vehicle[{index}].{field}")
-                }
-                VehicleProblem::Missing { field, .. } => format!("soil.{field}"),
-                _ => format!("vehicle[{index}]"),
-            }
-        }
-        _ => "(file)".to_owned(),
-    }
+    Reply::bad(error.in_units(scenario.units), &error.field(scenario))
 }
 
 fn risk_error(error: &RiskError) -> Reply {
