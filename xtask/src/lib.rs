@@ -4,4 +4,5 @@
 //! command line and does the file IO.
 
 pub mod browser;
+pub mod python;
 pub mod validate;

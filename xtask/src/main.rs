@@ -23,6 +23,9 @@ Tasks:
                        starts bdtm serve (the debug build, or the release one) and runs
                        xtask/browser/calculator.test.mjs; the screenshot goes to
                        target/browser/calculator.png or PATH
+  python-test          the Python package: makes target/python-venv when missing, installs
+                       the pinned bekker-py/requirements-test.txt, pip install ./bekker-py,
+                       builds bdtm and runs pytest on bekker-py/tests against it
   help                 print this message
 ";
 
@@ -104,6 +107,14 @@ fn main() -> ExitCode {
                 }
             }
         }
+        ["python-test"] => match xtask::python::run(&root()) {
+            Ok(true) => ExitCode::SUCCESS,
+            Ok(false) => ExitCode::from(1),
+            Err(message) => {
+                eprintln!("python-test: error: {message}");
+                ExitCode::from(2)
+            }
+        },
         _ => {
             eprintln!(
                 "xtask: unknown task or option: {}\n\n{HELP}",

@@ -127,8 +127,9 @@ fn library_code_has_no_panicking_calls() {
         "todo!(",
         "unimplemented!(",
     ];
-    // The command's own code too: bad input is an exit code 2 there, never a panic.
-    for krate in LIBRARIES.iter().chain(&["bdtm"]) {
+    // The command's own code too: bad input is an exit code 2 there, never a panic; and the
+    // Python package's, where a panic would cross into Python.
+    for krate in LIBRARIES.iter().chain(&["bdtm", "bekker-py"]) {
         let mut files = Vec::new();
         rust_files(&root().join(krate).join("src"), &mut files);
         for path in files {
@@ -228,6 +229,7 @@ fn only_the_model_composes_rows() {
         "bekker-files",
         "bekker-study",
         "bekker-charts",
+        "bekker-py",
         "bdtm",
     ] {
         rust_files(&root().join(krate).join("src"), &mut files);
@@ -272,7 +274,7 @@ fn the_crate_graph_is_the_layering() {
     // there, not a line slipped into a manifest. The model (bekker-report) and everything
     // below it depend on none of the front ends' crates: no plotters, rayon, rand, toml,
     // serde_json, and none of the command's (clap, ctrlc, tempfile, httparse).
-    let graph: [(&str, &[&str]); 10] = [
+    let graph: [(&str, &[&str]); 11] = [
         ("bekker-shear", &["quadrature", "thiserror"]),
         (
             "bekker-soil",
@@ -347,6 +349,21 @@ fn the_crate_graph_is_the_layering() {
                 "plotters",
                 "rayon",
                 "thiserror",
+            ],
+        ),
+        // The Python package: a layer over the libraries the command calls, and pyo3.
+        (
+            "bekker-py",
+            &[
+                "bekker-charts",
+                "bekker-files",
+                "bekker-report",
+                "bekker-shear",
+                "bekker-study",
+                "pyo3",
+                "rayon",
+                "serde",
+                "serde_json",
             ],
         ),
         (
@@ -438,6 +455,7 @@ fn the_root_holds_only_the_projects_own_entries() {
         "LICENSE-MIT",
         "README.md",
         "bdtm",
+        "bekker-py",
         "docs",
         "examples",
         "fuzz",

@@ -1,0 +1,102 @@
+//! `cargo xtask python-test`: the Python package `bekker` (bekker-py) built, installed as a
+//! user installs it, and tested with pytest against the `bdtm` command.
+//!
+//! Makes a virtual environment under `target/python-venv` when it is missing (`python3 -m
+//! venv`), installs the pinned test requirements of `bekker-py/requirements-test.txt`
+//! (maturin, pytest, hypothesis, numpy), then `pip install ./bekker-py`, builds `bdtm` and
+//! runs `python -m pytest bekker-py/tests` with `BDTM_BIN` naming it.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// Runs the Python tests; `Ok(false)` when a test failed.
+pub fn run(root: &Path) -> Result<bool, String> {
+    let target =
+        std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from);
+    let venv = target.join("python-venv");
+    let python = venv.join("bin/python");
+    if !python.is_file() {
+        step(
+            Command::new("python3").args(["-m", "venv"]).arg(&venv),
+            "python3 -m venv (Python 3.9 or later with its venv module is needed)",
+        )?;
+    }
+    let requirements = root.join("bekker-py/requirements-test.txt");
+    step(
+        Command::new(&python)
+            .args([
+                "-m",
+                "pip",
+                "install",
+                "--quiet",
+                "--disable-pip-version-check",
+                "-r",
+            ])
+            .arg(&requirements),
+        "pip install of bekker-py/requirements-test.txt",
+    )?;
+    install(root, &target, &venv)?;
+    step(
+        Command::new(env!("CARGO"))
+            .args(["build", "--quiet", "-p", "bdtm", "--bin", "bdtm"])
+            .current_dir(root),
+        "cargo build of bdtm",
+    )?;
+    // pytest runs in a scratch folder, so that its cache and hypothesis's examples are
+    // written there and not into the source tree.
+    let scratch = target.join("python-test");
+    std::fs::create_dir_all(&scratch)
+        .map_err(|e| format!("cannot create {}: {e}", scratch.display()))?;
+    let status = Command::new(&python)
+        .args(["-m", "pytest", "-q"])
+        .arg(root.join("bekker-py/tests"))
+        .current_dir(&scratch)
+        .env("BDTM_BIN", target.join("debug/bdtm"))
+        .status()
+        .map_err(|e| format!("cannot run pytest: {e}"))?;
+    Ok(status.success())
+}
+
+/// `pip install ./bekker-py`, as the README tells a user, with the pinned maturin of the
+/// environment as its build backend (no download per run: `--no-build-isolation`, with the
+/// environment's `bin` first on the PATH, where pip's backend looks for `maturin`). The
+/// crate is built with the dev profile into the workspace's target folder, next to the
+/// debug build `cargo test` has already made, so only the crate itself is compiled again;
+/// the release profile's single codegen unit would take minutes on two cores.
+fn install(root: &Path, target: &Path, venv: &Path) -> Result<(), String> {
+    let path = std::env::var_os("PATH").unwrap_or_default();
+    let mut paths = vec![venv.join("bin")];
+    paths.extend(std::env::split_paths(&path));
+    let path = std::env::join_paths(paths).map_err(|e| format!("cannot set PATH: {e}"))?;
+    step(
+        Command::new(venv.join("bin/python"))
+            .args([
+                "-m",
+                "pip",
+                "install",
+                "--quiet",
+                "--disable-pip-version-check",
+                "--no-build-isolation",
+                "--force-reinstall",
+                "--no-deps",
+                "./bekker-py",
+            ])
+            .current_dir(root)
+            .env("PATH", path)
+            .env("CARGO_TARGET_DIR", target)
+            .env("MATURIN_PEP517_ARGS", "--profile dev"),
+        "pip install ./bekker-py",
+    )
+}
+
+/// Runs `command`, failing with `what` when it cannot start or fails.
+fn step(command: &mut Command, what: &str) -> Result<(), String> {
+    let status = command
+        .status()
+        .map_err(|e| format!("{what}: cannot start: {e}"))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("{what} failed ({status})"))
+    }
+}
