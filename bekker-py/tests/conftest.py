@@ -26,7 +26,7 @@ def bdtm_bin() -> str:
     return path
 
 
-def bdtm(*args: str, check: bool = True) -> subprocess.CompletedProcess:
+def bdtm(*args: str, check: bool = True) -> "subprocess.CompletedProcess[str]":
     """Runs ``bdtm ARGS`` in the repository's root and returns its output."""
     result = subprocess.run(
         [bdtm_bin(), *args], cwd=ROOT, capture_output=True, text=True, timeout=600

@@ -38,8 +38,8 @@ def test_fit_bevameter_is_bdtm_fit_bevameter(name: str, units: str) -> None:
     got = bekker.fit_bevameter(c["plate_width"], c["pressure"], c["sinkage"], units=units)
     assert got == expected("bevameter", path, units)
     # numpy arrays are read as the lists are.
-    arrays = [numpy.array(c[k]) for k in ("plate_width", "pressure", "sinkage")]
-    assert bekker.fit_bevameter(*arrays, units=units) == got
+    width, pressure, sinkage = (numpy.array(c[k]) for k in ("plate_width", "pressure", "sinkage"))
+    assert bekker.fit_bevameter(width, pressure, sinkage, units=units) == got
 
 
 def test_fit_mohr_coulomb_is_bdtm_fit_mohr_coulomb() -> None:

@@ -3,8 +3,10 @@
 //!
 //! Makes a virtual environment under `target/python-venv` when it is missing (`python3 -m
 //! venv`), installs the pinned test requirements of `bekker-py/requirements-test.txt`
-//! (maturin, pytest, hypothesis, numpy), then `pip install ./bekker-py`, builds `bdtm` and
-//! runs `python -m pytest bekker-py/tests` with `BDTM_BIN` naming it.
+//! (maturin, pytest, hypothesis, numpy, mypy), then `pip install ./bekker-py`, checks the
+//! package's types and the tests' use of them (`mypy --strict`: its `.pyi` stubs and
+//! annotations), builds `bdtm` and runs `python -m pytest bekker-py/tests` with `BDTM_BIN`
+//! naming it.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -36,6 +38,10 @@ pub fn run(root: &Path) -> Result<bool, String> {
         "pip install of bekker-py/requirements-test.txt",
     )?;
     install(root, &target, &venv)?;
+    let scratch = target.join("python-test");
+    std::fs::create_dir_all(&scratch)
+        .map_err(|e| format!("cannot create {}: {e}", scratch.display()))?;
+    types(root, &scratch, &python)?;
     step(
         Command::new(env!("CARGO"))
             .args(["build", "--quiet", "-p", "bdtm", "--bin", "bdtm"])
@@ -44,9 +50,6 @@ pub fn run(root: &Path) -> Result<bool, String> {
     )?;
     // pytest runs in a scratch folder, so that its cache and hypothesis's examples are
     // written there and not into the source tree.
-    let scratch = target.join("python-test");
-    std::fs::create_dir_all(&scratch)
-        .map_err(|e| format!("cannot create {}: {e}", scratch.display()))?;
     let status = Command::new(&python)
         .args(["-m", "pytest", "-q"])
         .arg(root.join("bekker-py/tests"))
@@ -87,6 +90,27 @@ fn install(root: &Path, target: &Path, venv: &Path) -> Result<(), String> {
             .env("MATURIN_PEP517_ARGS", "--profile dev"),
         "pip install ./bekker-py",
     )
+}
+
+/// `mypy --strict` over the package's source and over the tests, which read the installed
+/// package (its `py.typed` and stubs) as a user's code would; run in `scratch`, where its
+/// cache goes.
+fn types(root: &Path, scratch: &Path, python: &Path) -> Result<(), String> {
+    let tests = root.join("bekker-py/tests");
+    for (what, path) in [
+        ("the package", root.join("bekker-py/python/bekker")),
+        ("the tests", tests.clone()),
+    ] {
+        step(
+            Command::new(python)
+                .args(["-m", "mypy", "--strict", "--no-error-summary"])
+                .arg(&path)
+                .current_dir(scratch)
+                .env("MYPYPATH", &tests),
+            &format!("mypy --strict of {what}"),
+        )?;
+    }
+    Ok(())
 }
 
 /// Runs `command`, failing with `what` when it cannot start or fails.

@@ -60,7 +60,8 @@ class Report:
         each call, so that changing it changes no later answer)."""
         if self._dict is None:
             self._dict = json.loads(self._inner.json())
-        return json.loads(json.dumps(self._dict))
+        copy: Dict[str, Any] = json.loads(json.dumps(self._dict))
+        return copy
 
     def _vehicles(self) -> List[Dict[str, Any]]:
         return list(self.to_dict()["vehicles"])
@@ -71,9 +72,11 @@ class Report:
         return [v["name"] for v in self._vehicles()]
 
     def rows(self, name: str) -> Dict[str, Any]:
-        """The rows of the vehicle ``name`` as the JSON holds them: row key (``"sinkage"``,
-        ``"dp_per_weight"``, …) to its value in the scenario's units (None where the row
-        does not apply, as ``-`` in the table). Raises ``InputError`` for an unknown name."""
+        """The rows of the vehicle ``name`` as the JSON's ``"rows"`` holds them: row key
+        (``"sinkage"``, ``"dp_per_weight"``, …) to its value in the scenario's units (each
+        unit in ``to_dict()["units"]``). The rows beyond the spreadsheet (gradeability,
+        Janosi's thrust, the rigid wheels, …) are the vehicle's ``"beyond"`` in
+        ``to_dict()``. Raises ``InputError`` for an unknown name."""
         for vehicle in self._vehicles():
             if vehicle["name"] == name:
                 return dict(vehicle["rows"])

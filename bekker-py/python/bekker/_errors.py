@@ -4,8 +4,6 @@ They are written here rather than in Rust so that they carry their docstrings an
 ``field`` attribute as ordinary Python classes do.
 """
 
-from typing import Optional
-
 __all__ = ["FileError", "InputError"]
 
 
