@@ -251,9 +251,10 @@ def soils() -> List[Dict[str, Any]]:
 
 def chart(kind: str, scenario: Scenario, index: int = 0, peak: Optional[str] = None) -> str:
     """The SVG of the chart ``kind`` of ``scenario``, the file ``bdtm chart KIND FILE --out
-    DIR`` writes: ``"dpw-vs-k"`` (the paper's Figure 5), ``"tractive-force"`` (Figure 6, one
-    chart per vehicle: ``index`` is the vehicle's), ``"tractive-effort-vs-slip"`` (Figure
-    7), ``"dp-vs-slip"`` or ``"wheel-vs-slip"`` (one chart per wheeled vehicle with a
-    diameter on a soil with Janosi's K: ``index`` counts those). ``peak`` as for ``run``."""
-    index = _whole("index", index, 0, 2**63 - 1, "[0, charts - 1]")
+    DIR`` writes: ``"dpw-vs-k"`` (the paper's Figure 5), ``"tractive-force"`` (Figure 6, a
+    chart per vehicle: that of the vehicle ``index``, from 0), ``"tractive-effort-vs-slip"``
+    (Figure 7), ``"dp-vs-slip"`` or ``"wheel-vs-slip"`` (Wong and Reece's wheel, a chart per
+    wheeled vehicle with a diameter on a soil with Janosi's K: that of the vehicle
+    ``index``). ``index`` is 0 for a chart of every vehicle; ``peak`` as for ``run``."""
+    index = _whole("index", index, 0, 2**63 - 1, "[0, vehicles - 1]")
     return _bekker.chart(kind, scenario, index, peak)
