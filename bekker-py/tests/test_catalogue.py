@@ -20,10 +20,15 @@ def test_soils_is_bdtm_soils() -> None:
 
 
 def written_svgs(kind: str, scenario: Path, out: Path) -> Dict[str, str]:
-    """The SVG files bdtm chart writes, by file name."""
+    """The SVG files bdtm chart writes, by file name without the scenario's name (bdtm
+    chart names a scenario file's charts SCENARIO.STEM.svg, so that one folder can hold the
+    charts of several)."""
     printed = bdtm("chart", kind, str(scenario), "--out", str(out), check=False)
     files = [line[len("wrote "):] for line in printed.stdout.splitlines() if line.startswith("wrote ")]
-    return {Path(f).name: Path(f).read_text() for f in files if f.endswith(".svg")}
+    prefix = f"{scenario.stem}."
+    return {
+        Path(f).name.removeprefix(prefix): Path(f).read_text() for f in files if f.endswith(".svg")
+    }
 
 
 @pytest.mark.parametrize("kind", KINDS)
