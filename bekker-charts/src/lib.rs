@@ -86,6 +86,100 @@ pub enum ChartError {
         /// What went wrong.
         reason: String,
     },
+    /// A vehicle index that the chart does not have ([`chart_of_vehicle`]).
+    #[error("index = {index} is out of range: {allowed}")]
+    Index {
+        /// The index asked for.
+        index: usize,
+        /// The indices there are, in words.
+        allowed: String,
+    },
+    /// Wheel-vs-slip has nothing to draw for the vehicle ([`chart_of_vehicle`]).
+    #[error(
+        "wheel-vs-slip: no chart to draw for vehicle {index} (wheel-vs-slip needs a wheeled vehicle with a diameter on a soil with shear_modulus_k)"
+    )]
+    NoWheel {
+        /// The vehicle's index.
+        index: usize,
+    },
+}
+
+impl ChartError {
+    /// The error as the command line and the calculator say it: a report's error in the
+    /// scenario's units `units`, led once by the chart's name.
+    pub fn message(&self, kind: ChartKind, units: bekker_report::UnitSystem) -> String {
+        let message = match self {
+            ChartError::Report(e) => e.in_units(units),
+            other => other.to_string(),
+        };
+        if message.starts_with(kind.name()) {
+            message
+        } else {
+            format!("{}: {message}", kind.name())
+        }
+    }
+
+    /// The field of `scenario` (the whole scenario a chart was asked of) the error is about:
+    /// a report's field (its vehicle found by name), `index` for an index out of range, the
+    /// vehicle for one with nothing to draw, else `vehicle`.
+    pub fn field(&self, scenario: &Scenario) -> String {
+        match self {
+            ChartError::Report(e) => e.field(scenario),
+            ChartError::Index { .. } => "index".to_owned(),
+            ChartError::NoWheel { index } => format!("vehicle[{index}]"),
+            _ => "vehicle".to_owned(),
+        }
+    }
+}
+
+/// The chart `kind` as the calculator and the Python package ask for it: for a chart with a
+/// file per vehicle (tractive-force, wheel-vs-slip), that of vehicle `index` alone (a call
+/// pays for the one chart it gets); for a chart of every vehicle, the chart, with `index` 0.
+///
+/// ```
+/// use bekker_charts::{ChartKind, chart_of_vehicle};
+/// use bekker_report::Scenario;
+/// let golden = Scenario::spreadsheet()?;
+/// let wheeled = chart_of_vehicle(&golden, ChartKind::TractiveForce, 1)?;
+/// assert_eq!(wheeled.stem, "tractive-force-wheeled");
+/// let error = chart_of_vehicle(&golden, ChartKind::DpwVsK, 1).unwrap_err();
+/// assert_eq!(error.to_string(), "index = 1 is out of range: dpw-vs-k is one chart of every vehicle, index 0");
+/// assert_eq!(error.field(&golden), "index");
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn chart_of_vehicle(
+    scenario: &Scenario,
+    kind: ChartKind,
+    index: usize,
+) -> Result<ChartFile, ChartError> {
+    let count = scenario.vehicles.len();
+    let files = if kind.per_vehicle() {
+        if index >= count {
+            return Err(ChartError::Index {
+                index,
+                allowed: format!(
+                    "{} draws a chart per vehicle, index 0 to {} for this scenario",
+                    kind.name(),
+                    count.saturating_sub(1)
+                ),
+            });
+        }
+        let mut one = scenario.clone();
+        let vehicle = one.vehicles.swap_remove(index);
+        one.vehicles = vec![vehicle];
+        chart(&one, kind)?
+    } else if index != 0 {
+        return Err(ChartError::Index {
+            index,
+            allowed: format!("{} is one chart of every vehicle, index 0", kind.name()),
+        });
+    } else {
+        chart(scenario, kind)?
+    };
+    files
+        .into_iter()
+        .next()
+        .ok_or(ChartError::NoWheel { index })
 }
 
 /// The charts `bdtm chart` draws.
@@ -105,6 +199,11 @@ pub enum ChartKind {
 }
 
 impl ChartKind {
+    /// Whether the chart is drawn one file per vehicle (tractive-force, wheel-vs-slip).
+    pub fn per_vehicle(self) -> bool {
+        matches!(self, ChartKind::TractiveForce | ChartKind::WheelVsSlip)
+    }
+
     /// Every chart, in the paper's order.
     pub const ALL: [ChartKind; 5] = [
         ChartKind::DpwVsK,

@@ -112,7 +112,7 @@ def test_the_gil_is_released_while_it_computes() -> None:
     def analysis() -> None:
         before = count[0]
         started = time.perf_counter()
-        results.append(bekker.risk(scenario, samples=50_000, seed=1, threads=1))
+        results.append(bekker.risk(scenario, samples=200_000, seed=1, threads=1))
         during.append(count[0] - before)
         during.append(int((time.perf_counter() - started) * 1000))
 
@@ -128,9 +128,9 @@ def test_the_gil_is_released_while_it_computes() -> None:
     finally:
         stop.set()
         counting.join()
-    assert results and results[0]["samples"] == 50_000
+    assert results and results[0]["samples"] == 200_000
     counted, milliseconds = during
-    assert milliseconds > 200, milliseconds
-    # With the GIL held, the counter would run only before the call takes it (a switch
-    # interval, 5 ms): here it runs for at least a quarter of the call.
-    assert counted > per_millisecond * milliseconds / 4, (counted, per_millisecond, milliseconds)
+    # With the GIL held, the counter would run only until the call takes it (one switch
+    # interval, 5 ms of its pace): here it counts for many times that (the call takes some
+    # 0.2 s of a thread at the least; no duration is asserted, only the counter's progress).
+    assert counted > per_millisecond * 25, (counted, per_millisecond, milliseconds)

@@ -6,6 +6,7 @@
 //! runner against it. The screenshot goes to `target/browser/calculator.png` unless
 //! `--screenshot PATH` says where (`docs/calculator.png` is the committed one).
 
+use crate::step;
 use std::io::{BufRead as _, BufReader};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -126,17 +127,6 @@ fn on_path(name: &str) -> Option<PathBuf> {
             .map(|dir| dir.join(name))
             .find(|path| path.is_file())
     })
-}
-
-fn step(command: &mut Command, what: &str) -> Result<(), String> {
-    let status = command
-        .status()
-        .map_err(|e| format!("{what}: cannot start: {e}"))?;
-    if status.success() {
-        Ok(())
-    } else {
-        Err(format!("{what} failed ({status})"))
-    }
 }
 
 /// A `bdtm serve` on a free port, stopped when dropped.

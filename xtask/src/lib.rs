@@ -6,3 +6,16 @@
 pub mod browser;
 pub mod python;
 pub mod validate;
+
+/// Runs `command`, failing with `what` when it cannot start or fails: the tasks' steps that
+/// run other programs (npm, pip, cargo, node, pytest).
+pub(crate) fn step(command: &mut std::process::Command, what: &str) -> Result<(), String> {
+    let status = command
+        .status()
+        .map_err(|e| format!("{what}: cannot start: {e}"))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("{what} failed ({status})"))
+    }
+}

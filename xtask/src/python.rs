@@ -8,6 +8,7 @@
 //! annotations), builds `bdtm` and runs `python -m pytest bekker-py/tests` with `BDTM_BIN`
 //! naming it.
 
+use crate::step;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -111,16 +112,4 @@ fn types(root: &Path, scratch: &Path, python: &Path) -> Result<(), String> {
         )?;
     }
     Ok(())
-}
-
-/// Runs `command`, failing with `what` when it cannot start or fails.
-fn step(command: &mut Command, what: &str) -> Result<(), String> {
-    let status = command
-        .status()
-        .map_err(|e| format!("{what}: cannot start: {e}"))?;
-    if status.success() {
-        Ok(())
-    } else {
-        Err(format!("{what} failed ({status})"))
-    }
 }

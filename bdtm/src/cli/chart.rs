@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use bekker_charts::{ChartError, ChartFile, ChartKind, FigureSize, chart};
-use bekker_report::{Scenario, UnitSystem};
+use bekker_report::Scenario;
 
 use super::args::{ChartArgs, ChartFormat, figure_size};
 use super::output::{Failure, emit, emit_bytes, in_file, load, not_an_input};
@@ -63,20 +63,6 @@ pub(crate) fn scenario_prefix(path: Option<&Path>) -> String {
 }
 use super::run::with_peak;
 
-/// Why the chart `kind` could not be drawn, as the command line and the calculator say it:
-/// a report's error in the scenario's units, led once by the chart's name.
-pub(crate) fn chart_failure(kind: ChartKind, error: &ChartError, units: UnitSystem) -> String {
-    let message = match error {
-        ChartError::Report(e) => e.in_units(units),
-        other => other.to_string(),
-    };
-    if message.starts_with(kind.name()) {
-        message
-    } else {
-        format!("{}: {message}", kind.name())
-    }
-}
-
 /// Draws the charts `args` asks for into `args.out`; the text is the list of files written.
 pub(crate) fn charts(args: &ChartArgs) -> Result<(String, Option<PathBuf>), Failure> {
     let path = args.scenario.as_deref();
@@ -102,7 +88,7 @@ pub(crate) fn charts(args: &ChartArgs) -> Result<(String, Option<PathBuf>), Fail
         let files = match chart(&scenario, kind) {
             Ok(files) => files,
             Err(e) => {
-                let message = chart_failure(kind, &e, scenario.units);
+                let message = e.message(kind, scenario.units);
                 let failure = in_file(path, Failure::Input(message));
                 if kinds.len() == 1 {
                     return Err(failure);

@@ -9,7 +9,7 @@
 
 use std::borrow::Cow;
 
-use bekker_charts::{ChartError, ChartKind, chart};
+use bekker_charts::{ChartKind, chart_of_vehicle};
 use bekker_files::{
     FileFormat, ScenarioError, convert_scenario, parse_scenario_and_uncertainty, scenario_toml,
     scenario_tree,
@@ -20,7 +20,6 @@ use bekker_study::{Risk, RiskError, RiskOptions};
 use serde_json::json;
 
 use super::super::args::Peak;
-use super::super::chart::chart_failure;
 use super::super::run;
 use super::assets;
 
@@ -410,55 +409,18 @@ fn chart_route(
     query: &Query,
 ) -> Result<Reply, Reply> {
     let (scenario, _) = read(text, format, MAX_CHART_VEHICLES)?;
-    let mut scenario = with_peak(scenario, query)?;
+    let scenario = with_peak(scenario, query)?;
     let index = query.number("index", 0, u64::MAX, "")?.unwrap_or(0);
     let count = scenario.vehicles.len();
-    // A chart per vehicle is drawn for the vehicle `index` alone: a request pays for the one
-    // chart it gets.
-    let per_vehicle = matches!(kind, ChartKind::TractiveForce | ChartKind::WheelVsSlip);
-    if per_vehicle {
-        let Some(i) = usize::try_from(index).ok().filter(|&i| i < count) else {
-            return Err(Reply::bad(
-                format!(
-                    "index = {index} is out of range: {} draws a chart per vehicle, index 0 to {} for this scenario",
-                    kind.name(),
-                    count.saturating_sub(1)
-                ),
-                "(query).index",
-            ));
+    let per_vehicle = kind.per_vehicle();
+    let at = usize::try_from(index).unwrap_or(usize::MAX);
+    let file = chart_of_vehicle(&scenario, kind, at).map_err(|e| {
+        let field = match e.field(&scenario) {
+            f if f == "index" => "(query).index".to_owned(),
+            f => f,
         };
-        let vehicle = scenario.vehicles.swap_remove(i);
-        scenario.vehicles = vec![vehicle];
-    } else if index != 0 {
-        return Err(Reply::bad(
-            format!(
-                "index = {index} is out of range: {} is one chart of every vehicle, index 0",
-                kind.name()
-            ),
-            "(query).index",
-        ));
-    }
-    let files = chart(&scenario, kind).map_err(|e| {
-        let field = match &e {
-            ChartError::Report(e) => e.field(&scenario),
-            _ => "vehicle".to_owned(),
-        };
-        // The one vehicle of a per-vehicle chart is the request's vehicle `index`.
-        let field = match field.strip_prefix("vehicle[0]") {
-            Some(rest) if per_vehicle => format!("vehicle[{index}]{rest}"),
-            _ => field,
-        };
-        Reply::bad(chart_failure(kind, &e, scenario.units), &field)
+        Reply::bad(e.message(kind, scenario.units), &field)
     })?;
-    let Some(file) = files.into_iter().next() else {
-        return Err(Reply::bad(
-            format!(
-                "{}: no chart to draw for vehicle {index} (wheel-vs-slip needs a wheeled vehicle with a diameter on a soil with shear_modulus_k)",
-                kind.name()
-            ),
-            &format!("vehicle[{index}]"),
-        ));
-    };
     let mut reply = match query.text("format").unwrap_or("svg") {
         "svg" => Reply::ok("image/svg+xml", file.svg),
         "csv" => Reply::ok("text/csv; charset=utf-8", file.csv),
