@@ -731,7 +731,7 @@ async function runRisk(sequence) {
     cells.forEach((text, k) => {
       const cell = element(k === 0 ? "th" : "td", { text });
       if (k === 0) cell.setAttribute("scope", "row");
-      if (k === 1) cell.className = go >= 0.9 ? "go" : go >= 0.5 ? "marginal" : "nogo";
+      if (k === 1) cell.className = pGoClass(go);
       if (k === 1) cell.dataset.pGo = String(go);
       row.append(cell);
     });
@@ -746,13 +746,18 @@ async function runRisk(sequence) {
     uncertainInputs(),
     wrap,
   );
-  for (const vehicle of risk.vehicles) {
-    const i = risk.vehicles.indexOf(vehicle);
+  risk.vehicles.forEach((vehicle, i) => {
     const cell = document.querySelector(`#summary tr[data-vehicle="${i}"] [data-summary="p_go"]`);
-    if (!cell) continue;
+    if (!cell) return;
     cell.textContent = percent(vehicle.p_go);
-    cell.className = `number ${vehicle.p_go >= 0.9 ? "go" : vehicle.p_go >= 0.5 ? "marginal" : "nogo"}`;
-  }
+    cell.className = `number ${pGoClass(vehicle.p_go)}`;
+  });
+}
+
+// How a P(GO) is coloured, in the risk table and the summary alike: GO from 0.9 (the
+// README's reading of risk-p-go), marginal from 0.5, NO-GO below.
+function pGoClass(p) {
+  return p >= 0.9 ? "go" : p >= 0.5 ? "marginal" : "nogo";
 }
 
 // The run in words: its samples, seed and draws redrawn, and why they were redrawn.

@@ -26,16 +26,7 @@ pub fn run(root: &Path) -> Result<bool, String> {
     }
     let requirements = root.join("bekker-py/requirements-test.txt");
     step(
-        Command::new(&python)
-            .args([
-                "-m",
-                "pip",
-                "install",
-                "--quiet",
-                "--disable-pip-version-check",
-                "-r",
-            ])
-            .arg(&requirements),
+        pip_install(&python).arg("-r").arg(&requirements),
         "pip install of bekker-py/requirements-test.txt",
     )?;
     install(root, &target, &venv)?;
@@ -73,13 +64,8 @@ fn install(root: &Path, target: &Path, venv: &Path) -> Result<(), String> {
     paths.extend(std::env::split_paths(&path));
     let path = std::env::join_paths(paths).map_err(|e| format!("cannot set PATH: {e}"))?;
     step(
-        Command::new(venv.join("bin/python"))
+        pip_install(&venv.join("bin/python"))
             .args([
-                "-m",
-                "pip",
-                "install",
-                "--quiet",
-                "--disable-pip-version-check",
                 "--no-build-isolation",
                 "--force-reinstall",
                 "--no-deps",
@@ -91,6 +77,20 @@ fn install(root: &Path, target: &Path, venv: &Path) -> Result<(), String> {
             .env("MATURIN_PEP517_ARGS", "--profile dev"),
         "pip install ./bekker-py",
     )
+}
+
+/// `python -m pip install`, quiet and without pip's version check, for the arguments to
+/// follow.
+fn pip_install(python: &Path) -> Command {
+    let mut command = Command::new(python);
+    command.args([
+        "-m",
+        "pip",
+        "install",
+        "--quiet",
+        "--disable-pip-version-check",
+    ]);
+    command
 }
 
 /// `mypy --strict` over the package's source and over the tests, which read the installed
