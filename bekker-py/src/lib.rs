@@ -10,6 +10,9 @@
 //! - [`scenario`]: `Scenario`, a scenario file read by `bekker-files` (TOML or JSON, imperial
 //!   or SI), written back as TOML or JSON.
 //! - [`report`]: `run`, the report of `bdtm run` (`bekker-report`), in its four renderings.
+//! - [`evaluate`]: `evaluate`, the closed-form rows of one vehicle over NumPy arrays
+//!   broadcast together (`bekker-study`'s columns on the batch kernel), with the GIL
+//!   released.
 //! - [`risk`]: `risk`, the Monte Carlo of `bdtm risk` (`bekker-study`), with its design grid,
 //!   computed with the GIL released.
 //! - [`fit`]: `fit`, the soil fits of `bdtm fit` over columns of numbers.
@@ -31,6 +34,7 @@ use pyo3::prelude::*;
 
 pub mod catalogue;
 pub mod error;
+pub mod evaluate;
 pub mod fit;
 pub mod report;
 pub mod risk;
@@ -43,6 +47,7 @@ fn _bekker(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<report::Report>()?;
     module.add_function(wrap_pyfunction!(report::run, module)?)?;
     module.add_function(wrap_pyfunction!(risk::risk, module)?)?;
+    module.add_function(wrap_pyfunction!(evaluate::evaluate, module)?)?;
     module.add_function(wrap_pyfunction!(fit::fit, module)?)?;
     module.add_function(wrap_pyfunction!(catalogue::soils, module)?)?;
     module.add_function(wrap_pyfunction!(catalogue::chart, module)?)?;

@@ -57,7 +57,7 @@ fn axes(vary: &[(String, f64, f64, i64)]) -> Result<Vec<Axis>> {
 
 /// The thread pool of `threads` workers (0: every core, as `bdtm risk --threads 0`), or
 /// None for rayon's global pool.
-fn pool(threads: Option<usize>) -> Result<Option<rayon::ThreadPool>> {
+pub(crate) fn pool(threads: Option<usize>) -> Result<Option<rayon::ThreadPool>> {
     let Some(threads) = threads else {
         return Ok(None);
     };

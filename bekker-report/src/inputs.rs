@@ -411,6 +411,31 @@ impl SweepPath {
 }
 
 impl SoilField {
+    /// A value of this field given in `units` in the internal system, for a soil of
+    /// exponent `n` (which converts kc and kφ from SI); n itself, the angle and the
+    /// dimensionless values are the same in every system.
+    ///
+    /// ```
+    /// use bekker_report::{SoilField, UnitSystem};
+    /// // 1 psi is 6894.757 Pa; kφ's SI unit depends on n.
+    /// let c = SoilField::Cohesion.to_internal(6894.757293168361, 0.9, UnitSystem::Si);
+    /// assert!((c - 1.0).abs() < 1e-12);
+    /// assert_eq!(SoilField::Kphi.to_internal(3.0, 0.9, UnitSystem::Imperial), 3.0);
+    /// ```
+    #[inline(always)]
+    pub fn to_internal(self, value: f64, n: f64, units: UnitSystem) -> f64 {
+        if units == UnitSystem::Imperial {
+            return value;
+        }
+        match self {
+            SoilField::Cohesion => Dimension::Pressure.to_internal(value, units),
+            SoilField::Kc => ModulusUnit::Kc.to_internal(value, n, units),
+            SoilField::Kphi => ModulusUnit::Kphi.to_internal(value, n, units),
+            SoilField::K1 => Dimension::InverseLength.to_internal(value, units),
+            _ => value,
+        }
+    }
+
     /// The crate input that validates this field's values.
     pub fn input(self) -> Result<SoilInput, ShearInput> {
         Ok(match self {
@@ -513,13 +538,13 @@ impl SoilFields {
             return p;
         }
         for &(field, i) in &self.fields {
-            let v = values[i];
+            let v = field.to_internal(values[i], p.n, units);
             match field {
-                SoilField::Cohesion => p.cohesion = Dimension::Pressure.to_internal(v, units),
+                SoilField::Cohesion => p.cohesion = v,
                 SoilField::FrictionAngleDeg => p.friction_angle_deg = v,
-                SoilField::Kc => p.kc = ModulusUnit::Kc.to_internal(v, p.n, units),
-                SoilField::Kphi => p.kphi = ModulusUnit::Kphi.to_internal(v, p.n, units),
-                SoilField::K1 => p.k1 = Dimension::InverseLength.to_internal(v, units),
+                SoilField::Kc => p.kc = v,
+                SoilField::Kphi => p.kphi = v,
+                SoilField::K1 => p.k1 = v,
                 SoilField::K2 => p.k2 = v,
                 _ => {}
             }

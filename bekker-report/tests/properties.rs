@@ -123,6 +123,52 @@ proptest! {
         }
     }
 
+    /// `stages::lane_columns` names the batch kernel's columns by their rows: on a batch of
+    /// one lane (the vehicle's loading, the soil's kinematic factors) every column equals the
+    /// report's closed-form row of that load to the bit, and it gives exactly the rows the
+    /// report gives (the WES rows with WES data, Janosi's with a K, the internal resistance
+    /// where the vehicle has one).
+    #[test]
+    fn lane_columns_are_the_closed_form_rows(
+        soil in soils(), vehicle in vehicles(), slip in 0.0f64..=1.0, x_fraction in 0.0f64..=1.0,
+        internal in prop_oneof![Just(None), (0.0f64..0.3).prop_map(Some)],
+        janosi in any::<bool>(), slope in 0.0f64..40.0,
+    ) {
+        use bekker_report::stages::{self, Kinematics, SoilContext, VehicleTerms};
+        let params = SoilParams { shear_modulus_k: janosi.then_some(1.5), ..soil };
+        let soil = Soil::new(params).unwrap();
+        let vehicle = match internal {
+            Some(fraction) => vehicle.with_internal_resistance(fraction).unwrap(),
+            None => vehicle,
+        };
+        let operating = Operating::new(slip, x_fraction * vehicle.footprint().length)
+            .unwrap()
+            .with_slope(slope)
+            .unwrap();
+        let context = SoilContext::new(&soil, &operating).unwrap();
+        let Ok((_, load, pulls)) = stages::closed_stages(&context, &operating, &vehicle) else {
+            return Ok(());
+        };
+        let mut expected = bekker_report::Rows::default();
+        stages::closed_form_rows(&load, &pulls, &mut expected);
+        let kinematics = Kinematics::new(&context, &operating, &vehicle).unwrap();
+        let terms = VehicleTerms::new(&operating, &vehicle);
+        let lanes = bekker_batch::SoilLanes {
+            cohesion: &[params.cohesion], friction_angle_deg: &[params.friction_angle_deg],
+            kc: &[params.kc], kphi: &[params.kphi], n: &[params.n],
+            cone_depth: params.cone_depth, cone_terms: context.cone_terms(), factors: None,
+        };
+        let valid = lanes.valid().unwrap();
+        let mut rows = bekker_batch::RowLanes::default();
+        prop_assert!(stages::load_lanes(&terms, Some(&kinematics), &valid, &mut rows));
+        prop_assert!(terms.acceptance().unwrap().accepts(&rows, 0));
+        let columns = stages::lane_columns(&terms, &rows).unwrap();
+        for row in Row::ALL {
+            let got = columns[row.index()].map(|c| c.at(0));
+            prop_assert_eq!(got.map(f64::to_bits), expected.get(row).map(f64::to_bits), "{}", row.key());
+        }
+    }
+
     #[test]
     fn arbitrary_operating_points_are_ok_or_err(slip in any::<f64>(), x in any::<f64>()) {
         let scenario = Scenario::spreadsheet().unwrap();

@@ -38,10 +38,12 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod columns;
 mod risk;
 mod study;
 mod sweep;
 
+pub use columns::{Column, Columns, ColumnsError, Evaluated, Part, evaluate_columns};
 pub use risk::{
     Grid, GridPoint, Histogram, PointError, Quantiles, Risk, RiskError, RiskOption, RiskOptions,
     RiskReport, SobolIndex, Target, VehicleRisk,

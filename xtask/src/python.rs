@@ -4,8 +4,8 @@
 //! Makes a virtual environment under `target/python-venv` when it is missing (`python3 -m
 //! venv`), installs the pinned test requirements of `bekker-py/requirements-test.txt`
 //! (maturin, pytest, hypothesis, numpy, mypy), then `pip install ./bekker-py`, checks the
-//! package's types and the tests' use of them (`mypy --strict`: its `.pyi` stubs and
-//! annotations), builds `bdtm` and runs `python -m pytest bekker-py/tests` with `BDTM_BIN`
+//! package's types and the tests' and examples' use of them (`mypy --strict`: its `.pyi`
+//! stubs and annotations), builds `bdtm` and runs `python -m pytest bekker-py/tests` with `BDTM_BIN`
 //! naming it.
 
 use crate::step;
@@ -93,14 +93,15 @@ fn pip_install(python: &Path) -> Command {
     command
 }
 
-/// `mypy --strict` over the package's source and over the tests, which read the installed
-/// package (its `py.typed` and stubs) as a user's code would; run in `scratch`, where its
-/// cache goes.
+/// `mypy --strict` over the package's source, the tests and the examples, which read the
+/// installed package (its `py.typed` and stubs) as a user's code would; run in `scratch`,
+/// where its cache goes.
 fn types(root: &Path, scratch: &Path, python: &Path) -> Result<(), String> {
     let tests = root.join("bekker-py/tests");
     for (what, path) in [
         ("the package", root.join("bekker-py/python/bekker")),
         ("the tests", tests.clone()),
+        ("the examples", root.join("examples/python")),
     ] {
         step(
             Command::new(python)

@@ -10,6 +10,9 @@ measurements: imperial (in, lb, psi, deg) or SI (m, N, Pa, deg).
 >>> report = bekker.run(scenario)  # doctest: +SKIP
 >>> {name: report.rows(name)["dp_per_weight"] for name in report.vehicles}  # doctest: +SKIP
 
+``bekker.evaluate`` computes the closed-form rows of one vehicle over NumPy arrays of inputs
+broadcast together (a study of a million soils is one call), on the batch kernel.
+
 Errors are ``bekker.InputError`` (a ``ValueError`` with the ``field`` it is about) for bad
 input and ``bekker.FileError`` (an ``OSError``) for a file that cannot be read.
 """
@@ -22,6 +25,7 @@ from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 from bekker._errors import FileError, InputError
 from bekker import _bekker
 from bekker._bekker import Scenario
+from bekker._evaluate import evaluate
 
 __all__ = [
     "FileError",
@@ -29,6 +33,7 @@ __all__ = [
     "Report",
     "Scenario",
     "chart",
+    "evaluate",
     "fit_bevameter",
     "fit_mohr_coulomb",
     "fit_shear_curve",

@@ -4,6 +4,9 @@
 import os
 from typing import List, Optional, Tuple, Union
 
+import numpy as np
+import numpy.typing as npt
+
 class Scenario:
     """A checked scenario (see ``bekker.Scenario``)."""
 
@@ -41,3 +44,15 @@ def risk(
 def fit(kind: str, columns: List[List[float]], names: List[str], units: str) -> str: ...
 def soils() -> str: ...
 def chart(kind: str, scenario: Scenario, index: int = 0, peak: Optional[str] = None) -> str: ...
+def evaluate(
+    template: str,
+    columns: List[Tuple[str, npt.NDArray[np.float64], List[int]]],
+    shape: List[int],
+    rows: Optional[List[str]],
+    threads: Optional[int],
+    nan: bool,
+) -> Tuple[
+    List[str],
+    Union[List[npt.NDArray[np.float64]], npt.NDArray[np.float64]],
+    npt.NDArray[np.bool_],
+]: ...

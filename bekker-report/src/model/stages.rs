@@ -498,6 +498,106 @@ pub fn load_lanes(
         .is_some()
 }
 
+/// A row of a batch of lanes of one vehicle's loading, as [`lane_columns`] names it: a
+/// column of the batch kernel's rows, a value of the vehicle's own (the same for every lane),
+/// or a lane's cone index less a vehicle cone index (CI − VCI).
+#[derive(Debug, Clone, Copy)]
+pub enum LaneColumn<'a> {
+    /// One value a lane.
+    Lanes(&'a [f64]),
+    /// The same value for every lane.
+    Value(f64),
+    /// A lane's cone index less this value, psi.
+    ConeLess(&'a [f64], f64),
+}
+
+impl LaneColumn<'_> {
+    /// The value of lane `i`, in the internal system; `i` must be a lane of the batch.
+    #[inline(always)]
+    pub fn at(&self, i: usize) -> f64 {
+        match *self {
+            LaneColumn::Lanes(values) => values[i],
+            LaneColumn::Value(v) => v,
+            LaneColumn::ConeLess(cone, v) => cone[i] - v,
+        }
+    }
+}
+
+/// The closed-form rows of a batch of lanes of `terms`' loading (`rows`, written by
+/// [`load_lanes`]), each named by its [`Row`] at its index in [`Row::ALL`] (None for a row
+/// the batch does not give): the report's closed-form rows of each lane's load, as
+/// [`closed_form_rows`] writes them, column by column (the test
+/// `lane_columns_are_the_closed_form_rows` holds the two together). A lane's values are
+/// meaningful where the report accepts it ([`Acceptance::accepts`]); None where the terms
+/// have no loading.
+pub fn lane_columns<'a>(
+    terms: &VehicleTerms,
+    rows: &'a RowLanes,
+) -> Option<[Option<LaneColumn<'a>>; Row::COUNT]> {
+    let loading = terms.loading.as_ref().ok()?;
+    let wes = terms.wes.as_ref().ok()?;
+    let mut columns = [None; Row::COUNT];
+    let lanes = |v: &'a Vec<f64>| (v.len() == rows.len()).then_some(LaneColumn::Lanes(v));
+    let own = [
+        (
+            Row::ContactArea,
+            Some(LaneColumn::Value(loading.contact_area())),
+        ),
+        (Row::ThrustCohesion, lanes(&rows.thrust_cohesion)),
+        (Row::ThrustFriction, lanes(&rows.thrust_friction)),
+        (Row::ThrustTotal, lanes(&rows.thrust_total)),
+        (
+            Row::GroundPressure,
+            Some(LaneColumn::Value(loading.ground_pressure())),
+        ),
+        (Row::SoilStrength, lanes(&rows.soil_strength)),
+        (Row::Sinkage, lanes(&rows.sinkage)),
+        (
+            Row::CompactionResistance,
+            lanes(&rows.compaction_resistance),
+        ),
+        (Row::DrawbarPull, lanes(&rows.drawbar_pull)),
+        (Row::DpPerWeight, lanes(&rows.dp_per_weight)),
+        (Row::DrawbarPullGrouser, lanes(&rows.drawbar_pull_grouser)),
+        (Row::DpGrouserPerWeight, lanes(&rows.dp_grouser_per_weight)),
+        (Row::ConeIndex, lanes(&rows.cone_index)),
+        (
+            Row::GradeResistance,
+            Some(LaneColumn::Value(loading.grade_resistance())),
+        ),
+        (
+            Row::InternalResistance,
+            loading.internal_resistance().map(LaneColumn::Value),
+        ),
+        (Row::TractiveForce, lanes(&rows.tractive_force)),
+        (Row::TractiveEffort, lanes(&rows.tractive_effort)),
+        (Row::DrawbarPullTractive, lanes(&rows.drawbar_pull_tractive)),
+        (
+            Row::DpTractivePerWeight,
+            lanes(&rows.dp_tractive_per_weight),
+        ),
+        (Row::ThrustJanosi, lanes(&rows.thrust_janosi)),
+        (Row::DrawbarPullJanosi, lanes(&rows.drawbar_pull_janosi)),
+    ];
+    let cone = &rows.cone_index[..];
+    let wes = wes.iter().flat_map(|w| {
+        [
+            (
+                Row::MobilityIndex,
+                Some(LaneColumn::Value(w.mobility_index)),
+            ),
+            (Row::Vci1, Some(LaneColumn::Value(w.vci1))),
+            (Row::Vci50, Some(LaneColumn::Value(w.vci50))),
+            (Row::CiMinusVci1, Some(LaneColumn::ConeLess(cone, w.vci1))),
+            (Row::CiMinusVci50, Some(LaneColumn::ConeLess(cone, w.vci50))),
+        ]
+    });
+    for (row, column) in own.into_iter().chain(wes) {
+        columns[row.index()] = column;
+    }
+    Some(columns)
+}
+
 /// The bound B of a load's pulls (see [`Load::pull_bound`]) from its soil strength τmax
 /// (psi) and contact area A (in²), its thrust H, compaction resistance Rc, losses and
 /// weight W (lb).

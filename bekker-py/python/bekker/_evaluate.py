@@ -1,0 +1,207 @@
+"""``bekker.evaluate``: the closed-form rows of one vehicle over NumPy arrays broadcast
+together, on the batch kernel (``bekker-study``'s columns, ``bekker-py/src/evaluate.rs``)."""
+
+from __future__ import annotations
+
+import json
+import numbers
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
+
+import numpy as np
+import numpy.typing as npt
+
+from bekker import _bekker
+from bekker._errors import InputError
+
+__all__ = ["evaluate"]
+
+_UNITS = ("si", "imperial")
+_ERRORS = ("raise", "nan")
+
+
+#: The types of a scenario file's values, checked first (an ``isinstance`` against the
+#: abstract ``numbers.Number`` costs a microsecond a value).
+_PLAIN = (float, int, str, bool)
+
+
+def _is_scalar(value: object) -> bool:
+    """Whether ``value`` is one value of a scenario file (a number, a string, a flag), not an
+    array: a 0-d array and a NumPy scalar count as numbers."""
+    if type(value) in _PLAIN:
+        return True
+    if isinstance(value, (str, bool, np.bool_)) or value is None:
+        return True
+    if isinstance(value, numbers.Number):
+        return True
+    return isinstance(value, np.ndarray) and value.ndim == 0
+
+
+def _plain(key: str, value: object) -> Any:
+    """A scalar as the JSON of a scenario file holds it."""
+    if type(value) is float and value - value == 0.0:
+        return value
+    if isinstance(value, np.ndarray):
+        value = value.item()
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, float) and not np.isfinite(value):
+        # JSON has no NaN or infinity: the reader's own message names the key.
+        raise InputError(f"{key} = {value} is out of range: allowed a finite number", key)
+    return value
+
+
+def _split(
+    table: str, values: Mapping[str, object], template: Dict[str, Any], arrays: Dict[str, Any]
+) -> None:
+    """Puts ``values``' scalars into ``template`` and its arrays into ``arrays`` under their
+    keys (``soil.kphi``, ``vehicle.wes.horsepower``)."""
+    if not isinstance(values, Mapping):
+        raise InputError(f"{table}: expected a dict of the scenario file's keys, found "
+                         f"{type(values).__name__}", table)
+    for key, value in values.items():
+        path = f"{table}.{key}"
+        if not isinstance(key, str):
+            raise InputError(f"{table}: a key must be a string, found {key!r}", table)
+        if isinstance(value, Mapping):
+            inner: Dict[str, Any] = {}
+            template[key] = inner
+            _split(path, value, inner, arrays)
+        elif _is_scalar(value):
+            template[key] = _plain(path, value)
+        else:
+            try:
+                array = np.asarray(value, dtype=np.float64)
+            except (TypeError, ValueError) as error:
+                raise InputError(f"{path}: expected a number or an array of numbers ({error})",
+                                 path) from None
+            arrays[path] = array
+
+
+def _shape(arrays: Mapping[str, npt.NDArray[np.float64]]) -> Tuple[int, ...]:
+    try:
+        return tuple(np.broadcast_shapes(*(a.shape for a in arrays.values())))
+    except ValueError:
+        shapes = ", ".join(f"{k} {a.shape}" for k, a in arrays.items())
+        raise InputError(f"the arrays cannot be broadcast together: {shapes}",
+                         next(iter(arrays), "(arrays)")) from None
+
+
+def _columns(
+    arrays: Mapping[str, npt.NDArray[np.float64]], shape: Tuple[int, ...]
+) -> List[Tuple[str, npt.NDArray[np.float64], List[int]]]:
+    """Each array as a C-contiguous float64 array (the same array where it is one already:
+    no copy) and its strides over ``shape`` in elements, 0 along the axes it is broadcast
+    along."""
+    columns = []
+    for key, array in arrays.items():
+        contiguous = np.ascontiguousarray(array, dtype=np.float64)
+        view = np.broadcast_to(contiguous, shape)
+        strides = [s // contiguous.itemsize for s in view.strides]
+        columns.append((key, contiguous, strides))
+    return columns
+
+
+def _threads(threads: Optional[int]) -> Optional[int]:
+    if threads is None:
+        return None
+    if isinstance(threads, bool) or not isinstance(threads, numbers.Integral) or threads < 0:
+        raise InputError(f"threads = {threads!r} is out of range: allowed a whole number "
+                         "in [0, 256] (0 takes every core, None the global pool)", "threads")
+    return int(threads)
+
+
+def _template(
+    vehicle: Mapping[str, object], soil: Mapping[str, object],
+    operating: Mapping[str, object], units: str,
+) -> Tuple[Dict[str, Any], Dict[str, npt.NDArray[np.float64]]]:
+    if units not in _UNITS:
+        raise InputError(f'units = {units!r} is out of range: allowed "imperial" (in, lb, psi, '
+                         'deg) or "si" (m, N, Pa, deg)', "units")
+    arrays: Dict[str, npt.NDArray[np.float64]] = {}
+    tables: Dict[str, Dict[str, Any]] = {"soil": {}, "operating": {}, "vehicle": {}}
+    for table, values in (("soil", soil), ("operating", operating), ("vehicle", vehicle)):
+        _split(table, values, tables[table], arrays)
+    tables["vehicle"].setdefault("name", "vehicle")
+    template = {"units": units, "soil": tables["soil"], "operating": tables["operating"],
+                "vehicle": [tables["vehicle"]]}
+    return template, arrays
+
+
+def evaluate(
+    vehicle: Mapping[str, object],
+    soil: Mapping[str, object],
+    operating: Mapping[str, object],
+    units: str = "si",
+    rows: Optional[Sequence[str]] = None,
+    threads: Optional[int] = None,
+    errors: str = "raise",
+) -> Dict[str, npt.NDArray[Any]]:
+    """The closed-form rows of one vehicle over arrays of inputs, broadcast as NumPy
+    broadcasts them.
+
+    ``vehicle``, ``soil`` and ``operating`` are dicts with the scenario file's keys (the
+    ``[[vehicle]]`` table with its ``wes`` dict, ``[soil]``, which may name a
+    ``catalogue`` soil, and ``[operating]``), in ``units``: ``"si"`` (m, N, Pa, deg; kc in
+    N/m^(n+1), kphi in N/m^(n+2), K1 in 1/m) or ``"imperial"`` (in, lb, psi, deg). **Every
+    number may be a scalar or an array**; all arrays are broadcast together, and each
+    element of the broadcast shape is one configuration, checked as ``bdtm run`` checks a
+    scenario. The keys studies vary most, with their units (SI / imperial) and ranges:
+
+    - soil: ``cohesion`` c (Pa / psi, >= 0), ``friction_angle_deg`` phi (deg, [0, 90)),
+      ``kc`` (N/m^(n+1) / lb/in^(n+1), >= 0), ``kphi`` (N/m^(n+2) / lb/in^(n+2), >= 0; kc
+      and kphi not both 0), ``n`` (> 0), ``k1`` K1 (1/m / 1/in, > 0), ``k2`` K2 ([1, 1e12]),
+      ``shear_modulus_k`` Janosi's K (m / in, > 0), ``cone_depth`` (m / in, >= 0);
+    - operating: ``slip`` ([0, 1]), ``x`` (m / in, on the contact), ``slope_deg`` (deg,
+      [0, 90));
+    - vehicle: ``weight`` (N / lb, > 0), ``width``, ``length`` (m / in, > 0),
+      ``grouser_height`` (m / in, >= 0), ``internal_resistance`` (a fraction of the
+      weight, >= 0), and any ``wes`` value.
+
+    Every other key of the scenario file is accepted too, with the ranges of
+    ``docs/errors.md``.
+
+    Returns a dict from row key to a float64 array of the broadcast shape, in ``units``:
+    the rows ``bekker.run`` gives in closed form (``contact_area``, ``thrust_total``,
+    ``soil_strength``, ``tractive_force``, ``sinkage``, ``compaction_resistance``,
+    ``drawbar_pull``, ``dp_per_weight``, ``cone_index``, the WES rows where the vehicle has
+    ``wes`` data, Janosi's where the soil has a ``shear_modulus_k``, ...); each element equals
+    ``bekker.run`` of that element's scenario (to 1e-12 relative). ``rows`` selects some of
+    them. Not given: the iterative rows (gradeability, optimum slip, Wong and Reece's wheel),
+    Bekker's rigid wheel and Terzaghi's bearing capacity (``bekker.run`` has them); an
+    element is refused where these closed-form rows are.
+
+    Float64 C-contiguous arrays are read without a copy. The GIL is released while it
+    computes, on ``threads`` cores (None: all of them; 0: every core in a pool of its own).
+
+    Errors: ``errors="raise"`` raises ``bekker.InputError`` for the first element (in C
+    order) the model refuses, naming the key and the element's index in that key's array
+    (``soil.kphi[17] = -1 is out of range: allowed [0, inf) N/m^(n+2)``); ``errors="nan"``
+    gives NaN in every row there instead, and the result's boolean array ``"valid"`` says
+    which elements were taken.
+
+    >>> import numpy as np, bekker
+    >>> rover = {"kind": "wheeled", "weight": 1500, "width": 0.1, "length": 0.08, "axles": 3}
+    >>> out = bekker.evaluate(rover, {"catalogue": "lete-sand", "kphi": np.linspace(1e5, 1e6, 4)},
+    ...                       {"slip": 0.2})
+    >>> out["dp_per_weight"].shape
+    (4,)
+    """
+    if errors not in _ERRORS:
+        raise InputError(f'errors = {errors!r} is out of range: allowed "raise" or "nan"',
+                         "errors")
+    template, arrays = _template(vehicle, soil, operating, units)
+    shape = _shape(arrays) if arrays else ()
+    columns = _columns(arrays, shape)
+    keys = None if rows is None else [str(r) for r in rows]
+    names, values, valid = _bekker.evaluate(json.dumps(template), columns, list(shape), keys,
+                                            _threads(threads), errors == "nan")
+    if isinstance(values, list):
+        result: Dict[str, npt.NDArray[Any]] = {
+            name: row.reshape(shape) for name, row in zip(names, values)}
+    else:
+        # A few elements: one block, a row after another, each row a view of it.
+        block = values.reshape((len(names), *shape))
+        result = {name: block[i, ...] for i, name in enumerate(names)}
+    if errors == "nan":
+        result["valid"] = valid.reshape(shape)
+    return result

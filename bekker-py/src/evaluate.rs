@@ -1,0 +1,358 @@
+//! `evaluate`: the closed-form rows of one vehicle over NumPy arrays broadcast together
+//! (`bekker_study::evaluate_columns` on the batch kernel), computed with the GIL released.
+//!
+//! The package's Python side flattens the three dicts into a scenario file's tree of the
+//! scalar values (`template`, JSON) and one column per array (its key, its values as a
+//! C-contiguous float64 array, read here without a copy, and its strides over the broadcast
+//! shape). An element's scenario is the template with the columns' values at that element
+//! written in, read by the scenario reader of `bdtm run`; so a refused element's message is
+//! the reader's (or the report's) for that element's scenario, with the element's index.
+
+use bekker_files::{FileFormat, ScenarioError, parse_scenario};
+use bekker_report::{Row, Scenario, SoilField, UnitSystem};
+use bekker_study::{Column, Columns, ColumnsError, Evaluated, Part, evaluate_columns};
+use numpy::{PyArray1, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use serde_json::{Map, Value};
+
+use crate::error::{Failure, Result, raise};
+
+/// What a lane's key holds in an element's scenario while the lanes set their own values:
+/// values every soil takes (kc and kφ not both 0, K2 ≥ 1), so that an element's own lane
+/// values out of range refuse that element alone.
+fn placeholder(field: &SoilField) -> f64 {
+    match field {
+        SoilField::Cohesion | SoilField::FrictionAngleDeg => 0.0,
+        _ => 1.0,
+    }
+}
+
+/// One input given as an array: its key (`soil.kphi`, `vehicle.wes.horsepower`), its
+/// values and its strides over the broadcast shape, in elements.
+struct Input<'a> {
+    key: String,
+    values: &'a [f64],
+    strides: Vec<usize>,
+    /// The array's own shape, for an element's index in it.
+    own_shape: Vec<usize>,
+}
+
+/// The scalar inputs as a scenario file's tree, the array inputs, and the broadcast shape.
+struct Inputs<'a> {
+    template: Value,
+    inputs: Vec<Input<'a>>,
+    shape: Vec<usize>,
+    units: UnitSystem,
+}
+
+impl Inputs<'_> {
+    /// The broadcast index of element `e` (C order).
+    fn index(&self, mut e: usize) -> Vec<usize> {
+        let mut index = vec![0; self.shape.len()];
+        for (i, &d) in index.iter_mut().zip(&self.shape).rev() {
+            *i = e % d.max(1);
+            e /= d.max(1);
+        }
+        index
+    }
+
+    /// Input `c`'s value at the broadcast index `index`.
+    fn value(&self, c: usize, index: &[usize]) -> f64 {
+        let input = &self.inputs[c];
+        let at: usize = index.iter().zip(&input.strides).map(|(i, s)| i * s).sum();
+        input.values[at]
+    }
+
+    /// The scenario file's tree of element `e`: the template with every array's value
+    /// there, the lanes' at a placeholder where `lanes` is false.
+    fn tree(&self, e: usize, lanes: bool) -> Value {
+        let index = self.index(e);
+        let mut tree = self.template.clone();
+        for (c, input) in self.inputs.iter().enumerate() {
+            let value = match Part::of(&input.key) {
+                Part::Lane(field) if !lanes => placeholder(&field),
+                _ => self.value(c, &index),
+            };
+            set(&mut tree, &input.key, value);
+        }
+        tree
+    }
+
+    /// The scenario of element `e` as the reader reads it.
+    fn scenario(&self, e: usize, lanes: bool) -> std::result::Result<Scenario, ScenarioError> {
+        parse_scenario(&self.tree(e, lanes).to_string(), FileFormat::Json)
+    }
+}
+
+/// Writes `value` at `key` (`soil.kphi`, `vehicle.wes.horsepower`: the vehicle is the tree's
+/// one vehicle) into `tree`, making the tables on the way.
+fn set(tree: &mut Value, key: &str, value: f64) {
+    let mut parts = key.split('.');
+    let Some(table) = parts.next() else {
+        return;
+    };
+    let mut at = match (table, tree.get_mut(table)) {
+        ("vehicle", Some(Value::Array(list))) => list.first_mut(),
+        (_, Some(node)) => Some(node),
+        _ => None,
+    };
+    let keys: Vec<&str> = parts.collect();
+    for (i, part) in keys.iter().enumerate() {
+        let Some(Value::Object(map)) = at else {
+            return;
+        };
+        if i + 1 == keys.len() {
+            map.insert((*part).to_owned(), Value::from(value));
+            return;
+        }
+        at = Some(
+            map.entry((*part).to_owned())
+                .or_insert_with(|| Value::Object(Map::new())),
+        );
+    }
+}
+
+/// The unit system of the template's `units`.
+fn units_of(template: &Value) -> UnitSystem {
+    match template.get("units").and_then(Value::as_str) {
+        Some("si") => UnitSystem::Si,
+        _ => UnitSystem::Imperial,
+    }
+}
+
+/// The rows asked for, by key.
+fn rows_of(keys: &[String]) -> Result<Vec<Row>> {
+    keys.iter()
+        .map(|key| {
+            Row::from_key(key).filter(|r| !r.is_iterative()).ok_or_else(|| {
+                let names: Vec<&str> = Row::ALL.iter().map(|r| r.key()).collect();
+                let hint = bekker_report::suggestion(key, &names)
+                    .map_or_else(String::new, |s| format!("; did you mean {s:?}?"));
+                Failure::input(
+                    format!(
+                        "rows: {key:?} is not a closed-form row{hint} (evaluate gives the batch kernel's rows; bekker.run gives every row)"
+                    ),
+                    "rows",
+                )
+            })
+        })
+        .collect()
+}
+
+/// The element's index in an input's own array (its axes aligned to the shape's last).
+fn own_index(inputs: &Inputs<'_>, c: usize, index: &[usize]) -> Vec<usize> {
+    let own = &inputs.inputs[c].own_shape;
+    let tail = &index[index.len().saturating_sub(own.len())..];
+    (tail.iter().zip(own))
+        .map(|(&i, &d)| if d == 1 { 0 } else { i })
+        .collect()
+}
+
+/// `index` as Python prints it: `[17]`, `[3, 4]`.
+fn shown(index: &[usize]) -> String {
+    let parts: Vec<String> = index.iter().map(usize::to_string).collect();
+    format!("[{}]", parts.join(", "))
+}
+
+/// Why element `e` is refused: its scenario's error from the reader, or the report's; the
+/// key named as the dicts name it (`vehicle.width`, not `vehicle[0]`) and the element's
+/// index in the input's own array where the key is an array, else in the broadcast shape.
+fn element_failure(inputs: &Inputs<'_>, e: usize) -> Failure {
+    let (message, field, name) = match inputs.scenario(e, true) {
+        Err(error) => {
+            let name = vehicle_name(&inputs.template);
+            (error.to_string(), error.path(), name)
+        }
+        Ok(scenario) => match bekker_report::evaluate(&scenario) {
+            Err(error) => {
+                let name = scenario.vehicles.first().map(|v| v.name().to_owned());
+                (error.to_string(), error.field(&scenario), name)
+            }
+            Ok(_) => (
+                "the batch kernel's rows refuse it where the report takes it".to_owned(),
+                "(element)".to_owned(),
+                None,
+            ),
+        },
+    };
+    let mut message = match name {
+        Some(name) => message.replace(&format!("vehicle[0] ({name:?})"), "vehicle"),
+        None => message,
+    };
+    let field = field.replacen("vehicle[0]", "vehicle", 1);
+    let index = inputs.index(e);
+    let column = inputs.inputs.iter().position(|i| i.key == field);
+    match column {
+        Some(c) if message.starts_with(&field) => {
+            let own = shown(&own_index(inputs, c, &index));
+            message.insert_str(field.len(), &own);
+        }
+        _ if !inputs.shape.is_empty() => {
+            message.push_str(&format!(
+                " (at {} of the inputs broadcast together)",
+                shown(&index)
+            ));
+        }
+        _ => {}
+    }
+    Failure::input(message, field)
+}
+
+/// The vehicle's name in the template, as the reader names it in messages.
+fn vehicle_name(template: &Value) -> Option<String> {
+    let vehicle = template.get("vehicle")?.get(0)?;
+    vehicle.get("name")?.as_str().map(str::to_owned)
+}
+
+/// Kc and kφ given as numbers, as columns of one value where n is a column in SI: their
+/// values convert with each element's n.
+fn modulus_columns(inputs: &Inputs<'_>) -> Vec<(String, [f64; 1])> {
+    let n_moves = inputs.inputs.iter().any(|i| i.key == "soil.n");
+    if inputs.units != UnitSystem::Si || !n_moves {
+        return Vec::new();
+    }
+    ["kc", "kphi"]
+        .iter()
+        .filter(|key| !inputs.inputs.iter().any(|i| i.key == format!("soil.{key}")))
+        .filter_map(|key| {
+            let v = inputs.template.get("soil")?.get(key)?.as_f64()?;
+            Some((format!("soil.{key}"), [v]))
+        })
+        .collect()
+}
+
+/// A layout or set-up error of the columns, as the package raises it.
+fn columns_failure(error: &ColumnsError) -> Failure {
+    match error {
+        ColumnsError::BearingCapacity => {
+            Failure::input(error.to_string(), "operating.bearing_capacity")
+        }
+        ColumnsError::NotGiven { .. } => Failure::input(error.to_string(), "rows"),
+        other => Failure::input(other.to_string(), "(arrays)"),
+    }
+}
+
+/// Evaluates the inputs: the rows of every element, or the first refused element's error
+/// where `nan` is false.
+fn compute(
+    inputs: &Inputs<'_>,
+    rows: Option<&[Row]>,
+    threads: Option<usize>,
+    nan: bool,
+) -> Result<Evaluated> {
+    let extra = modulus_columns(inputs);
+    let zeros = vec![0; inputs.shape.len()];
+    let mut columns: Vec<(Part, Column<'_>)> = (inputs.inputs.iter())
+        .map(|i| {
+            let column = Column {
+                values: i.values,
+                strides: &i.strides,
+            };
+            (Part::of(&i.key), column)
+        })
+        .collect();
+    for (key, value) in &extra {
+        let column = Column {
+            values: value,
+            strides: &zeros,
+        };
+        columns.push((Part::of(key), column));
+    }
+    let scenario_at = |e: usize| inputs.scenario(e, false).ok();
+    let columns = Columns {
+        shape: &inputs.shape,
+        columns,
+        units: inputs.units,
+        scenario_at: &scenario_at,
+    };
+    let n: usize = inputs.shape.iter().product();
+    // A pool only where there is more than one task's work (a scalar call stays cheap).
+    let pool = if n > 2048 {
+        crate::risk::pool(threads)?
+    } else {
+        None
+    };
+    let evaluated =
+        evaluate_columns(&columns, rows, pool.as_ref()).map_err(|e| columns_failure(&e))?;
+    if !nan && let Some(e) = evaluated.valid.iter().position(|v| !v) {
+        // The first refused element's own scenario says why (the reader's or the report's
+        // message), built with its lane values, which the columns' scenarios leave out.
+        return Err(element_failure(inputs, e));
+    }
+    Ok(evaluated)
+}
+
+/// What `evaluate` hands Python: the rows' keys, their values and whether each element was
+/// taken.
+type Rows<'py> = (Vec<&'static str>, Values<'py>, Bound<'py, PyArray1<bool>>);
+
+/// The closed-form rows of one vehicle over the broadcast inputs: `template` the JSON of a
+/// one-vehicle scenario file of the scalar inputs, `columns` each array input's key, values
+/// (C-contiguous float64) and strides (elements, 0 along broadcast axes) over `shape`;
+/// `rows` the row keys asked for (None: every row the vehicle gives). Returns the rows'
+/// keys, their values in C order, a row after another (NaN where refused), and whether each
+/// element was taken; where `nan` is
+/// false, the first refused element's error is raised instead. The GIL is released while it
+/// computes, on `threads` workers (None: rayon's global pool; 0: every core).
+#[pyfunction]
+#[pyo3(signature = (template, columns, shape, rows, threads, nan))]
+pub fn evaluate<'py>(
+    py: Python<'py>,
+    template: &str,
+    columns: Vec<(String, PyReadonlyArrayDyn<'py, f64>, Vec<usize>)>,
+    shape: Vec<usize>,
+    rows: Option<Vec<String>>,
+    threads: Option<usize>,
+    nan: bool,
+) -> PyResult<Rows<'py>> {
+    let template: Value = raise(
+        py,
+        serde_json::from_str(template).map_err(|e| Failure::input(e.to_string(), "(inputs)")),
+    )?;
+    let mut inputs = Vec::with_capacity(columns.len());
+    for (key, array, strides) in &columns {
+        let values = array
+            .as_slice()
+            .map_err(|e| Failure::input(format!("{key}: {e}"), key.clone()).into_py_err(py))?;
+        inputs.push(Input {
+            key: key.clone(),
+            values,
+            strides: strides.clone(),
+            own_shape: array.shape().to_vec(),
+        });
+    }
+    let rows = raise(py, rows.as_deref().map(rows_of).transpose())?;
+    let inputs = Inputs {
+        units: units_of(&template),
+        template,
+        inputs,
+        shape,
+    };
+    let evaluated = py.detach(|| compute(&inputs, rows.as_deref(), threads, nan));
+    let evaluated = raise(py, evaluated)?;
+    let keys: Vec<&'static str> = evaluated.rows.iter().map(|(r, _)| r.key()).collect();
+    let n = evaluated.valid.len();
+    let values = if n <= SMALL {
+        // A few elements (a scalar call): one array of every row, whose views Python hands
+        // out, costs one array instead of one a row.
+        let block = evaluated.rows.into_iter().flat_map(|(_, v)| v).collect();
+        Values::Block(PyArray1::from_vec(py, block))
+    } else {
+        let rows = evaluated.rows.into_iter();
+        Values::Rows(rows.map(|(_, v)| PyArray1::from_vec(py, v)).collect())
+    };
+    Ok((keys, values, PyArray1::from_vec(py, evaluated.valid)))
+}
+
+/// Up to this many elements, the rows are handed to Python as one block.
+const SMALL: usize = 64;
+
+/// The rows' values as Python receives them: one array a row, or (for a few elements) one
+/// block of them all, a row after another.
+#[derive(IntoPyObject)]
+pub enum Values<'py> {
+    /// One array a row.
+    Rows(Vec<Bound<'py, PyArray1<f64>>>),
+    /// Every row in one array.
+    Block(Bound<'py, PyArray1<f64>>),
+}

@@ -1,0 +1,206 @@
+//! `evaluate_columns` against the report: every element of broadcast columns is the report of
+//! its own scenario (the golden case with that element's values set), row for row, and a
+//! refused element is one the report refuses. The Python package's tests
+//! (`bekker-py/tests/test_evaluate.py`) check the same through `bekker.evaluate` over every
+//! example; these hold the library's own API, its layout checks and its errors.
+
+use bekker_report::{
+    OperatingField, Row, Scenario, SoilField, SweepPath, UnitSystem, VehicleField, evaluate,
+};
+use bekker_soil::{Soil, SoilParams};
+use bekker_study::{Column, Columns, ColumnsError, Evaluated, Part, evaluate_columns};
+
+/// The golden case with its tracked vehicle alone.
+fn tracked() -> Scenario {
+    let mut scenario = Scenario::spreadsheet().expect("the golden case");
+    scenario.vehicles.truncate(1);
+    scenario
+}
+
+/// The report's rows of the golden case's tracked vehicle with kφ, the weight and the slip
+/// set, or None where the report refuses it.
+fn report_rows(kphi: f64, weight: f64, slip: f64) -> Option<Vec<(Row, f64)>> {
+    let mut scenario = tracked();
+    let params = SoilParams {
+        kphi,
+        ..scenario.soil.params()
+    };
+    scenario.soil = Soil::new(params).ok()?;
+    scenario.vehicles[0].set_weight(weight).ok()?;
+    scenario.operating = scenario.operating.with_slip(slip).ok()?;
+    let report = evaluate(&scenario).ok()?;
+    Some(report.vehicles[0].rows.iter().collect())
+}
+
+/// kφ along axis 0 (3 values), the weight along axis 1 (2 values), the slip a scalar.
+fn grid(kphi: &[f64; 3], weight: &[f64; 2], slip: f64, rows: Option<&[Row]>) -> Evaluated {
+    let scenario_at = |_: usize| Some(tracked());
+    let slip = [slip];
+    let columns = Columns {
+        shape: &[3, 2],
+        columns: vec![
+            (
+                Part::Lane(SoilField::Kphi),
+                Column {
+                    values: kphi,
+                    strides: &[1, 0],
+                },
+            ),
+            (
+                Part::Path(SweepPath::Vehicle(None, VehicleField::Weight)),
+                Column {
+                    values: weight,
+                    strides: &[0, 1],
+                },
+            ),
+            (
+                Part::Path(SweepPath::Operating(OperatingField::Slip)),
+                Column {
+                    values: &slip,
+                    strides: &[0, 0],
+                },
+            ),
+        ],
+        units: UnitSystem::Imperial,
+        scenario_at: &scenario_at,
+    };
+    evaluate_columns(&columns, rows, None).expect("a valid layout")
+}
+
+#[test]
+fn every_element_is_the_report_of_its_scenario() {
+    let (kphi, weight) = ([1.0, 3.0, 9.0], [600.0, 900.0]);
+    let out = grid(&kphi, &weight, 0.2, None);
+    assert!(out.valid.iter().all(|&v| v));
+    for (e, (k, w)) in kphi
+        .iter()
+        .flat_map(|k| weight.iter().map(move |w| (k, w)))
+        .enumerate()
+    {
+        let expected = report_rows(*k, *w, 0.2).expect("the report takes it");
+        // Every closed-form row the report gives is a row of the columns, and the same.
+        let closed: Vec<(Row, f64)> = (expected.into_iter())
+            .filter(|(r, _)| out.rows.iter().any(|(o, _)| o == r))
+            .collect();
+        assert_eq!(closed.len(), out.rows.len());
+        for (row, value) in closed {
+            let got = out.rows.iter().find(|(r, _)| *r == row).map(|(_, v)| v[e]);
+            let got = got.expect("the row");
+            assert!(
+                (got - value).abs() <= 1e-12 * value.abs().max(1e-300),
+                "{row:?} {e}"
+            );
+        }
+    }
+    // The spreadsheet's own element: kφ = 3, 900 lb, slip 0.2 (eq. 22's sinkage, SPEC's
+    // golden value, as bekker-report/tests/golden.rs holds it).
+    let sinkage = out
+        .rows
+        .iter()
+        .find(|(r, _)| *r == Row::Sinkage)
+        .map(|(_, v)| v[3]);
+    assert_eq!(
+        sinkage.map(|s| (s - 0.5886546290452669).abs() < 1e-12),
+        Some(true)
+    );
+}
+
+#[test]
+fn a_refused_element_is_nan_and_not_valid() {
+    // kφ < 0 and a negative weight: the report refuses both, and the elements they reach.
+    let out = grid(
+        &[-1.0, 3.0, 9.0],
+        &[600.0, -5.0],
+        0.2,
+        Some(&[Row::DrawbarPull]),
+    );
+    let expected: Vec<bool> = [-1.0, 3.0, 9.0]
+        .iter()
+        .flat_map(|k| [600.0, -5.0].map(|w| report_rows(*k, w, 0.2).is_some()))
+        .collect();
+    assert_eq!(out.valid, expected);
+    assert_eq!(out.valid, [false, false, true, false, true, false]);
+    let (_, pulls) = &out.rows[0];
+    assert!(
+        pulls
+            .iter()
+            .zip(&out.valid)
+            .all(|(p, &ok)| ok == p.is_finite())
+    );
+}
+
+#[test]
+fn a_row_the_vehicle_does_not_give_is_an_error() {
+    // The golden case's track has no internal resistance.
+    let scenario_at = |_: usize| Some(tracked());
+    let columns = Columns {
+        shape: &[],
+        columns: Vec::new(),
+        units: UnitSystem::Imperial,
+        scenario_at: &scenario_at,
+    };
+    let error = evaluate_columns(&columns, Some(&[Row::InternalResistance]), None);
+    assert!(matches!(
+        error,
+        Err(ColumnsError::NotGiven {
+            row: "internal_resistance",
+            ..
+        })
+    ));
+    let one = evaluate_columns(&columns, None, None).expect("one element");
+    assert_eq!((one.valid.len(), one.rows[0].1.len()), (1, 1));
+}
+
+#[test]
+fn layouts_that_do_not_fit_are_errors() {
+    let scenario_at = |_: usize| Some(tracked());
+    let values = [1.0, 2.0];
+    let layout = |strides: &'static [usize], part: Part| -> Result<Evaluated, ColumnsError> {
+        let columns = Columns {
+            shape: &[3],
+            columns: vec![(
+                part,
+                Column {
+                    values: &values,
+                    strides,
+                },
+            )],
+            units: UnitSystem::Imperial,
+            scenario_at: &scenario_at,
+        };
+        evaluate_columns(&columns, None, None)
+    };
+    let kphi = || Part::Lane(SoilField::Kphi);
+    // Three elements along a stride of 1 reach a third value the column does not have.
+    assert!(matches!(
+        layout(&[1], kphi()),
+        Err(ColumnsError::Layout { column: 0, .. })
+    ));
+    assert!(matches!(
+        layout(&[1, 0], kphi()),
+        Err(ColumnsError::Layout { .. })
+    ));
+    let wong_reece = Part::Lane(SoilField::ThetaMA0);
+    assert!(matches!(
+        layout(&[0], wong_reece),
+        Err(ColumnsError::Layout { .. })
+    ));
+    assert!(layout(&[0], kphi()).is_ok());
+}
+
+#[test]
+fn the_bearing_capacity_needs_the_report() {
+    let scenario_at = |_: usize| {
+        let mut scenario = tracked();
+        scenario.operating = scenario.operating.with_bearing_capacity(true);
+        Some(scenario)
+    };
+    let columns = Columns {
+        shape: &[2],
+        columns: Vec::new(),
+        units: UnitSystem::Imperial,
+        scenario_at: &scenario_at,
+    };
+    let error = evaluate_columns(&columns, None, None);
+    assert_eq!(error, Err(ColumnsError::BearingCapacity));
+}
