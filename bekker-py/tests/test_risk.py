@@ -5,6 +5,7 @@ import threading
 import time
 from typing import Any, Dict, List
 
+import numpy as np
 import pytest
 
 import bekker
@@ -56,6 +57,20 @@ def test_a_design_grid_is_bdtm_risk_vary() -> None:
     assert untimed(got) == untimed(expected)
 
 
+def test_a_design_grid_takes_arrays_of_evenly_spaced_values() -> None:
+    """vary={PATH: np.linspace(START, END, COUNT)} is the grid of (START, END, COUNT); values
+    that are not evenly spaced are refused (the grid's axes are START..END:COUNT)."""
+    scenario = bekker.Scenario.from_file(UNCERTAIN)
+    tuples = {"vehicle.weight": (5000, 40000, 3), "operating.slip": (0.1, 0.3, 2)}
+    arrays = {"vehicle.weight": np.linspace(5000, 40000, 3), "operating.slip": [0.1, 0.3]}
+    by_tuple = bekker.risk(scenario, samples=100, seed=5, vary=tuples)
+    by_array = bekker.risk(scenario, samples=100, seed=5, vary=arrays)
+    assert untimed(by_array) == untimed(by_tuple)
+    with pytest.raises(bekker.InputError) as error:
+        bekker.risk(scenario, samples=100, seed=5, vary={"vehicle.weight": [5000, 6000, 9000]})
+    assert "not evenly spaced" in str(error.value) and error.value.field == "vary"
+
+
 def cli_error(*args: str) -> str:
     """What bdtm risk prints after ``bdtm: error: ``."""
     printed = bdtm("risk", *args, check=False)
@@ -93,7 +108,7 @@ def test_errors_say_what_bdtm_risk_says_of_the_same_input() -> None:
             bekker.risk(scenario, samples=100, threads=threads)  # type: ignore[arg-type]
         assert raised.value.field == "threads"
     with pytest.raises(bekker.InputError):
-        bekker.risk(scenario, samples=100, vary={"vehicle.weight": (1, 2)})  # type: ignore[dict-item]
+        bekker.risk(scenario, samples=100, vary={"vehicle.weight": (1, 2)})
 
 
 def test_the_gil_is_released_while_it_computes() -> None:

@@ -22,6 +22,8 @@ from __future__ import annotations
 import json
 from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 
+import numpy as np
+
 from bekker._errors import FileError, InputError
 from bekker import _bekker
 from bekker._bekker import Scenario
@@ -138,24 +140,41 @@ def _whole(name: str, value: object, low: int, high: int, allowed: str) -> int:
     return value
 
 
-def _axes(vary: Optional[Mapping[str, Axis]]) -> List[Tuple[str, float, float, int]]:
+def _axis(path: str, axis: object) -> Tuple[str, float, float, int]:
+    """One axis of ``vary``: the tuple ``(START, END, COUNT)``, or a list or an array of evenly
+    spaced values (``np.linspace(START, END, COUNT)``, read back as its ends and count: the
+    design grid's axes are ``START..END:COUNT``)."""
+    expected = (f"vary[{path!r}] = {axis!r}: expected (START, END, COUNT), as bdtm risk "
+                "--vary PATH=START..END:COUNT, or an array of evenly spaced values")
+    if isinstance(axis, tuple):
+        # A tuple is (START, END, COUNT) and nothing else; a list or an array holds values.
+        if len(axis) != 3:
+            raise InputError(expected, "vary")
+        try:
+            start, end, count = axis
+            return (path, float(start), float(end), int(count))
+        except (TypeError, ValueError):
+            raise InputError(expected, "vary") from None
+    try:
+        values = np.asarray(axis, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InputError(expected, "vary") from None
+    if values.ndim != 1 or values.size == 0:
+        raise InputError(expected, "vary")
+    even = np.linspace(values[0], values[-1], values.size)
+    if not np.allclose(values, even, rtol=1e-12, atol=0.0):
+        raise InputError(f"vary[{path!r}]: the values are not evenly spaced (the design "
+                         "grid's axes are START..END:COUNT); give (START, END, COUNT)", "vary")
+    return (path, float(values[0]), float(values[-1]), int(values.size))
+
+
+def _axes(vary: Optional[Mapping[str, object]]) -> List[Tuple[str, float, float, int]]:
     """The design axes of ``vary`` as the compiled module takes them."""
     if vary is None:
         return []
     if not isinstance(vary, Mapping):
-        raise InputError("vary: expected a dict PATH -> (START, END, COUNT)", "vary")
-    axes = []
-    for path, axis in vary.items():
-        try:
-            start, end, count = axis
-            axes.append((str(path), float(start), float(end), int(count)))
-        except (TypeError, ValueError):
-            raise InputError(
-                f"vary[{path!r}] = {axis!r}: expected (START, END, COUNT), as bdtm risk "
-                "--vary PATH=START..END:COUNT",
-                "vary",
-            ) from None
-    return axes
+        raise InputError("vary: expected a dict PATH -> (START, END, COUNT) or values", "vary")
+    return [_axis(str(path), axis) for path, axis in vary.items()]
 
 
 def risk(
@@ -163,7 +182,7 @@ def risk(
     samples: int = 100_000,
     seed: int = 0,
     threads: Optional[int] = None,
-    vary: Optional[Mapping[str, Axis]] = None,
+    vary: Optional[Mapping[str, object]] = None,
     sobol: bool = True,
 ) -> Dict[str, Any]:
     """The Monte Carlo analysis of the scenario's ``[uncertainty]`` table: ``json.loads`` of
@@ -174,9 +193,10 @@ def risk(
     pool, 0 for every core, else 1 to 256 workers; ``sobol=False`` leaves out the Sobol
     indices (``--no-sobol``: one evaluation a sample instead of inputs + 2). ``vary`` maps a
     PATH of ``bdtm sweep`` (``"vehicle.weight"``, ``"soil.kphi"``, …) to ``(START, END,
-    COUNT)``: the analysis at every point of that design grid (``--vary
-    PATH=START..END:COUNT``, in the scenario's units, the last axis fastest), whose JSON is
-    then the grid's. The GIL is released while it computes.
+    COUNT)`` or to an array of evenly spaced values (``np.linspace(START, END, COUNT)``):
+    the analysis at every point of that design grid (``--vary PATH=START..END:COUNT``, in
+    the scenario's units, the last axis fastest), whose JSON is then the grid's. The GIL is
+    released while it computes.
     """
     samples = _whole("samples", samples, 0, 2**64 - 1, "[10, 100000000]")
     seed = _whole("seed", seed, 0, 2**64 - 1, "[0, 2^64 - 1]")
