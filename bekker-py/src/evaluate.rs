@@ -13,6 +13,8 @@ use bekker_report::{Row, Scenario, SoilField, UnitSystem};
 use bekker_study::{Column, Columns, ColumnsError, Evaluated, Part, evaluate_columns};
 use numpy::{PyArray1, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
+use std::sync::Mutex;
+
 use serde_json::{Map, Value};
 
 use crate::error::{Failure, Result, raise};
@@ -31,6 +33,7 @@ fn placeholder(field: &SoilField) -> f64 {
 /// values and its strides over the broadcast shape, in elements.
 struct Input<'a> {
     key: String,
+    part: Part,
     values: &'a [f64],
     strides: Vec<usize>,
     /// The array's own shape, for an element's index in it.
@@ -41,6 +44,9 @@ struct Input<'a> {
 struct Inputs<'a> {
     template: Value,
     inputs: Vec<Input<'a>>,
+    /// The template's numbers that lanes or loadings set, taken out of it, with the part
+    /// each plays.
+    scalars: Vec<(String, Part, [f64; 1])>,
     shape: Vec<usize>,
     units: UnitSystem,
 }
@@ -69,11 +75,18 @@ impl Inputs<'_> {
         let index = self.index(e);
         let mut tree = self.template.clone();
         for (c, input) in self.inputs.iter().enumerate() {
-            let value = match Part::of(&input.key) {
-                Part::Lane(field) if !lanes => placeholder(&field),
+            let value = match &input.part {
+                Part::Lane(field) if !lanes => placeholder(field),
                 _ => self.value(c, &index),
             };
             set(&mut tree, &input.key, value);
+        }
+        for (key, part, [value]) in &self.scalars {
+            let value = match part {
+                Part::Lane(field) if !lanes => placeholder(field),
+                _ => *value,
+            };
+            set(&mut tree, key, value);
         }
         tree
     }
@@ -204,21 +217,64 @@ fn vehicle_name(template: &Value) -> Option<String> {
     vehicle.get("name")?.as_str().map(str::to_owned)
 }
 
-/// Kc and kφ given as numbers, as columns of one value where n is a column in SI: their
-/// values convert with each element's n.
-fn modulus_columns(inputs: &Inputs<'_>) -> Vec<(String, [f64; 1])> {
-    let n_moves = inputs.inputs.iter().any(|i| i.key == "soil.n");
-    if inputs.units != UnitSystem::Si || !n_moves {
-        return Vec::new();
+/// The numbers of the template that the lanes or a loading set (a soil value the kernel
+/// reads, an operating or vehicle PATH), taken out of it as columns of one value: an
+/// element's scenario is then the same whatever those values are, so that calls that
+/// change only them read it once (`PARSED`), and kc and kφ given in SI convert with each
+/// element's n where n is a column.
+fn scalar_columns(template: &mut Value) -> Vec<(String, Part, [f64; 1])> {
+    let mut taken = Vec::new();
+    for table in ["soil", "operating"] {
+        if let Some(Value::Object(map)) = template.get_mut(table) {
+            take_numbers(table, map, &mut taken);
+        }
     }
-    ["kc", "kphi"]
-        .iter()
-        .filter(|key| !inputs.inputs.iter().any(|i| i.key == format!("soil.{key}")))
-        .filter_map(|key| {
-            let v = inputs.template.get("soil")?.get(key)?.as_f64()?;
-            Some((format!("soil.{key}"), [v]))
-        })
-        .collect()
+    let vehicle = template.get_mut("vehicle").and_then(|v| v.get_mut(0));
+    if let Some(Value::Object(map)) = vehicle {
+        take_numbers("vehicle", map, &mut taken);
+    }
+    taken
+}
+
+/// The numbers of `map` (the table `table`) whose key a lane or a loading sets, removed.
+fn take_numbers(
+    table: &str,
+    map: &mut Map<String, Value>,
+    taken: &mut Vec<(String, Part, [f64; 1])>,
+) {
+    let keys: Vec<String> = map.keys().cloned().collect();
+    for key in keys {
+        let path = format!("{table}.{key}");
+        let number = map.get(&key).and_then(Value::as_f64);
+        let part = Part::of(&path);
+        if let (Some(v), Part::Lane(_) | Part::Path(_)) = (number, &part) {
+            map.remove(&key);
+            taken.push((path, part, [v]));
+        }
+    }
+}
+
+/// The scenarios read last, by the text of their tree: the reader is most of a call on a
+/// few elements, and a study calls again and again with the same scenario.
+static PARSED: Mutex<Vec<(String, Scenario)>> = Mutex::new(Vec::new());
+
+/// How many scenarios `PARSED` keeps.
+const PARSED_KEPT: usize = 8;
+
+/// The scenario of the text `text` (a scenario file's JSON), from `PARSED` where it was read
+/// lately; None where the reader refuses it.
+fn parsed(text: String) -> Option<Scenario> {
+    if let Ok(kept) = PARSED.lock()
+        && let Some((_, scenario)) = kept.iter().find(|(t, _)| *t == text)
+    {
+        return Some(scenario.clone());
+    }
+    let scenario = parse_scenario(&text, FileFormat::Json).ok()?;
+    if let Ok(mut kept) = PARSED.lock() {
+        kept.insert(0, (text, scenario.clone()));
+        kept.truncate(PARSED_KEPT);
+    }
+    Some(scenario)
 }
 
 /// A layout or set-up error of the columns, as the package raises it.
@@ -240,7 +296,6 @@ fn compute(
     threads: Option<usize>,
     nan: bool,
 ) -> Result<Evaluated> {
-    let extra = modulus_columns(inputs);
     let zeros = vec![0; inputs.shape.len()];
     let mut columns: Vec<(Part, Column<'_>)> = (inputs.inputs.iter())
         .map(|i| {
@@ -248,17 +303,17 @@ fn compute(
                 values: i.values,
                 strides: &i.strides,
             };
-            (Part::of(&i.key), column)
+            (i.part.clone(), column)
         })
         .collect();
-    for (key, value) in &extra {
+    for (_, part, value) in &inputs.scalars {
         let column = Column {
             values: value,
             strides: &zeros,
         };
-        columns.push((Part::of(key), column));
+        columns.push((part.clone(), column));
     }
-    let scenario_at = |e: usize| inputs.scenario(e, false).ok();
+    let scenario_at = |e: usize| parsed(inputs.tree(e, false).to_string());
     let columns = Columns {
         shape: &inputs.shape,
         columns,
@@ -315,6 +370,7 @@ pub fn evaluate<'py>(
             .as_slice()
             .map_err(|e| Failure::input(format!("{key}: {e}"), key.clone()).into_py_err(py))?;
         inputs.push(Input {
+            part: Part::of(key),
             key: key.clone(),
             values,
             strides: strides.clone(),
@@ -322,10 +378,13 @@ pub fn evaluate<'py>(
         });
     }
     let rows = raise(py, rows.as_deref().map(rows_of).transpose())?;
+    let mut template = template;
+    let scalars = scalar_columns(&mut template);
     let inputs = Inputs {
         units: units_of(&template),
         template,
         inputs,
+        scalars,
         shape,
     };
     let evaluated = py.detach(|| compute(&inputs, rows.as_deref(), threads, nan));

@@ -154,6 +154,19 @@ def test_wes_values_and_janosi_k_as_arrays_rebuild_the_scenario() -> None:
     assert assert_elements((vehicle, soil, operating), "imperial", out, every_index((2, 3))) == 6
 
 
+def test_calls_in_turn_are_each_their_own_scenario() -> None:
+    """The package keeps the scenarios it read last (by their text): calls in turn with
+    another WES value, another kphi or another weight are each their own scenario's report,
+    whatever was read before."""
+    vehicle, soil, operating = tables_of(EXAMPLES / "spreadsheet.toml")
+    for hp, kphi, weight in [(15.0, 3.0, 900.0), (40.0, 3.0, 900.0), (15.0, 5.0, 900.0),
+                             (15.0, 3.0, 700.0), (15.0, 3.0, 900.0)]:
+        tables = ({**vehicle, "weight": weight, "wes": {**vehicle["wes"], "horsepower": hp}},
+                  {**soil, "kphi": kphi}, operating)
+        out = bekker.evaluate(*tables, units="imperial")
+        assert assert_elements(tables, "imperial", out, [()]) == 1
+
+
 def test_si_and_imperial_give_the_same_configuration() -> None:
     """The SI example is the imperial spreadsheet converted: the same rows, converted."""
     imperial = bekker.evaluate(*tables_of(EXAMPLES / "spreadsheet.toml"), units="imperial")

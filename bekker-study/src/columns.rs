@@ -109,6 +109,10 @@ impl Part {
     /// The part `path` plays, for a PATH of the scenario file's keys (`soil.kphi`,
     /// `operating.slip`, `vehicle.weight`); [`Part::Scenario`] for every other key.
     pub fn of(path: &str) -> Part {
+        // Most keys are no PATH: they are told apart without the parser's suggestions.
+        if !inputs::PATH_NAMES.contains(&path) {
+            return Part::Scenario;
+        }
         match SweepPath::parse(path) {
             Ok(SweepPath::Soil(field)) if LANE_FIELDS.contains(&field) => Part::Lane(field),
             Ok(p @ (SweepPath::Operating(_) | SweepPath::Vehicle(None, _))) => Part::Path(p),

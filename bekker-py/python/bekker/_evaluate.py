@@ -59,6 +59,11 @@ def _split(
         raise InputError(f"{table}: expected a dict of the scenario file's keys, found "
                          f"{type(values).__name__}", table)
     for key, value in values.items():
+        if type(value) in _PLAIN and type(key) is str:
+            # The common case first: a plain number, string or flag.
+            if type(value) is not float or value - value == 0.0:
+                template[key] = value
+                continue
         path = f"{table}.{key}"
         if not isinstance(key, str):
             raise InputError(f"{table}: a key must be a string, found {key!r}", table)
