@@ -352,7 +352,8 @@ fn the_crate_graph_is_the_layering() {
                 "thiserror",
             ],
         ),
-        // The Python package: a layer over the libraries the command calls, and pyo3.
+        // The Python package: a layer over the libraries the command calls, pyo3 and the
+        // numpy crate (evaluate's arrays).
         (
             "bekker-py",
             &[
@@ -361,6 +362,7 @@ fn the_crate_graph_is_the_layering() {
                 "bekker-report",
                 "bekker-shear",
                 "bekker-study",
+                "numpy",
                 "pyo3",
                 "rayon",
                 "serde",
