@@ -5,7 +5,8 @@
 //! library the `bdtm` command calls for the same question, in the same way (the command's
 //! modules in `bdtm/src/cli/` are the reference), and hands Python the text the command
 //! prints (JSON, a table, SVG), which the pure-Python package (`python/bekker/__init__.py`)
-//! parses and wraps.
+//! parses and wraps; `evaluate`, which no command has, hands it NumPy arrays of the rows
+//! `bekker-study` computes over its arrays.
 //!
 //! - [`scenario`]: `Scenario`, a scenario file read by `bekker-files` (TOML or JSON, imperial
 //!   or SI), written back as TOML or JSON.
