@@ -259,6 +259,20 @@ def test_unknown_keys_rows_and_shapes_are_refused() -> None:
     assert error.value.field == "errors"
 
 
+def test_arrays_of_strings_or_complex_numbers_are_refused() -> None:
+    vehicle, soil, operating = tables_of(EXAMPLES / "spreadsheet.toml")
+    with pytest.raises(bekker.InputError) as error:
+        bekker.evaluate({**vehicle, "kind": ["track", "wheeled"]}, soil, operating,
+                        units="imperial")
+    assert "only numbers may be arrays" in str(error.value) and error.value.field == "vehicle.kind"
+    with pytest.raises(bekker.InputError) as error:
+        bekker.evaluate(vehicle, {**soil, "kphi": np.array([1 + 2j])}, operating,
+                        units="imperial")
+    assert "complex" in str(error.value) and error.value.field == "soil.kphi"
+    one = bekker.evaluate(vehicle, soil, operating, units="imperial", rows="sinkage")
+    assert list(one) == ["sinkage"]
+
+
 def test_rows_selects_and_empty_arrays_give_empty_rows() -> None:
     vehicle, soil, operating = tables_of(EXAMPLES / "spreadsheet.toml")
     out = bekker.evaluate(vehicle, {**soil, "kphi": np.linspace(1, 5, 5)}, operating,

@@ -74,12 +74,27 @@ def _split(
         elif _is_scalar(value):
             template[key] = _plain(path, value)
         else:
-            try:
-                array = np.asarray(value, dtype=np.float64)
-            except (TypeError, ValueError) as error:
-                raise InputError(f"{path}: expected a number or an array of numbers ({error})",
-                                 path) from None
-            arrays[path] = array
+            arrays[path] = _array(path, value)
+
+
+def _array(path: str, value: object) -> npt.NDArray[np.float64]:
+    """An array input as float64 (integers and flags converted as NumPy converts them);
+    strings, complex numbers and ragged lists are refused, naming the key."""
+    try:
+        raw = np.asarray(value)
+    except (TypeError, ValueError) as error:
+        raise InputError(f"{path}: expected a number or an array of numbers ({error})",
+                         path) from None
+    kind = raw.dtype.kind
+    if kind in "USO" and raw.size and all(isinstance(v, str) for v in raw.flat):
+        raise InputError(f"{path}: only numbers may be arrays; give one string", path)
+    if kind == "c" or (kind == "O" and any(isinstance(v, complex) for v in raw.flat)):
+        raise InputError(f"{path}: expected real numbers, found complex ones", path)
+    try:
+        return np.asarray(raw, dtype=np.float64)
+    except (TypeError, ValueError) as error:
+        raise InputError(f"{path}: expected a number or an array of numbers ({error})",
+                         path) from None
 
 
 def _shape(arrays: Mapping[str, npt.NDArray[np.float64]]) -> Tuple[int, ...]:
@@ -171,7 +186,9 @@ def evaluate(
     ``drawbar_pull``, ``dp_per_weight``, ``cone_index``, the WES rows where the vehicle has
     ``wes`` data, Janosi's where the soil has a ``shear_modulus_k``, ...); each element equals
     ``bekker.run`` of that element's scenario (to 1e-12 relative). ``rows`` selects some of
-    them. Not given: the iterative rows (gradeability, optimum slip, Wong and Reece's wheel),
+    them (a list of keys, or one key). Where no element is taken (or there is none: an
+    axis of length 0), the result holds the rows asked for, all NaN, and no others. Not
+    given: the iterative rows (gradeability, optimum slip, Wong and Reece's wheel),
     Bekker's rigid wheel and Terzaghi's bearing capacity (``bekker.run`` has them); an
     element is refused where these closed-form rows are.
 
@@ -197,7 +214,7 @@ def evaluate(
     template, arrays = _template(vehicle, soil, operating, units)
     shape = _shape(arrays) if arrays else ()
     columns = _columns(arrays, shape)
-    keys = None if rows is None else [str(r) for r in rows]
+    keys = None if rows is None else [rows] if isinstance(rows, str) else [str(r) for r in rows]
     names, values, valid = _bekker.evaluate(json.dumps(template), columns, list(shape), keys,
                                             _threads(threads), errors == "nan")
     if isinstance(values, list):
