@@ -10,8 +10,8 @@
 
 use bekker_files::{FileFormat, ScenarioError, parse_scenario};
 use bekker_report::{Row, Scenario, SoilField, UnitSystem};
-use bekker_study::{Column, Columns, ColumnsError, Evaluated, Part, evaluate_columns};
-use numpy::{PyArray1, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use bekker_study::{Column, Columns, ColumnsError, Part, evaluate_columns_into, given_rows};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use std::sync::Mutex;
 
@@ -288,58 +288,57 @@ fn columns_failure(error: &ColumnsError) -> Failure {
     }
 }
 
-/// Evaluates the inputs: the rows of every element, or the first refused element's error
-/// where `nan` is false.
-fn compute(
-    inputs: &Inputs<'_>,
-    rows: Option<&[Row]>,
-    threads: Option<usize>,
-    nan: bool,
-) -> Result<Evaluated> {
-    let zeros = vec![0; inputs.shape.len()];
-    let mut columns: Vec<(Part, Column<'_>)> = (inputs.inputs.iter())
-        .map(|i| {
-            let column = Column {
-                values: i.values,
-                strides: &i.strides,
-            };
-            (i.part.clone(), column)
-        })
-        .collect();
-    for (_, part, value) in &inputs.scalars {
+/// The columns of the inputs: each array's, and a one-value column of each number a lane
+/// or a loading sets.
+fn columns_of<'a>(inputs: &'a Inputs<'_>, zeros: &'a [usize]) -> Vec<(Part, Column<'a>)> {
+    let arrays = inputs.inputs.iter().map(|i| {
+        let column = Column {
+            values: i.values,
+            strides: &i.strides,
+        };
+        (i.part.clone(), column)
+    });
+    let scalars = inputs.scalars.iter().map(|(_, part, value)| {
         let column = Column {
             values: value,
-            strides: &zeros,
+            strides: zeros,
         };
-        columns.push((part.clone(), column));
-    }
-    let scenario_at = |e: usize| parsed(inputs.tree(e, false).to_string());
-    let columns = Columns {
-        shape: &inputs.shape,
-        columns,
-        units: inputs.units,
-        scenario_at: &scenario_at,
-    };
-    let n: usize = inputs.shape.iter().product();
+        (part.clone(), column)
+    });
+    arrays.chain(scalars).collect()
+}
+
+/// The rows of every element into `out` (a row a slice) and `valid`, or the first refused
+/// element's error where `nan` is false.
+fn compute(
+    (columns, inputs): (&Columns<'_>, &Inputs<'_>),
+    rows: &[Row],
+    (out, valid): (&mut [&mut [f64]], &mut [bool]),
+    (threads, nan): (Option<usize>, bool),
+) -> Result<()> {
     // A pool only where there is more than one task's work (a scalar call stays cheap).
-    let pool = if n > 2048 {
+    let pool = if valid.len() > 2048 {
         crate::risk::pool(threads)?
     } else {
         None
     };
-    let evaluated =
-        evaluate_columns(&columns, rows, pool.as_ref()).map_err(|e| columns_failure(&e))?;
-    if !nan && let Some(e) = evaluated.valid.iter().position(|v| !v) {
+    evaluate_columns_into(columns, rows, (out, valid), pool.as_ref())
+        .map_err(|e| columns_failure(&e))?;
+    if !nan && let Some(e) = valid.iter().position(|v| !v) {
         // The first refused element's own scenario says why (the reader's or the report's
         // message), built with its lane values, which the columns' scenarios leave out.
         return Err(element_failure(inputs, e));
     }
-    Ok(evaluated)
+    Ok(())
 }
 
-/// What `evaluate` hands Python: the rows' keys, their values and whether each element was
-/// taken.
-type Rows<'py> = (Vec<&'static str>, Values<'py>, Bound<'py, PyArray1<bool>>);
+/// What `evaluate` hands Python: the rows' keys, their values (one block: a row an index of
+/// its first axis) and whether each element was taken.
+type Rows<'py> = (
+    Vec<&'static str>,
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray1<bool>>,
+);
 
 /// The closed-form rows of one vehicle over the broadcast inputs: `template` the JSON of a
 /// one-vehicle scenario file of the scalar inputs, `columns` each array input's key, values
@@ -387,31 +386,35 @@ pub fn evaluate<'py>(
         scalars,
         shape,
     };
-    let evaluated = py.detach(|| compute(&inputs, rows.as_deref(), threads, nan));
-    let evaluated = raise(py, evaluated)?;
-    let keys: Vec<&'static str> = evaluated.rows.iter().map(|(r, _)| r.key()).collect();
-    let n = evaluated.valid.len();
-    let values = if n <= SMALL {
-        // A few elements (a scalar call): one array of every row, whose views Python hands
-        // out, costs one array instead of one a row.
-        let block = evaluated.rows.into_iter().flat_map(|(_, v)| v).collect();
-        Values::Block(PyArray1::from_vec(py, block))
-    } else {
-        let rows = evaluated.rows.into_iter();
-        Values::Rows(rows.map(|(_, v)| PyArray1::from_vec(py, v)).collect())
+    let zeros = vec![0; inputs.shape.len()];
+    let scenario_at = |e: usize| parsed(inputs.tree(e, false).to_string());
+    let columns = Columns {
+        shape: &inputs.shape,
+        columns: columns_of(&inputs, &zeros),
+        units: inputs.units,
+        scenario_at: &scenario_at,
     };
-    Ok((keys, values, PyArray1::from_vec(py, evaluated.valid)))
-}
-
-/// Up to this many elements, the rows are handed to Python as one block.
-const SMALL: usize = 64;
-
-/// The rows' values as Python receives them: one array a row, or (for a few elements) one
-/// block of them all, a row after another.
-#[derive(IntoPyObject)]
-pub enum Values<'py> {
-    /// One array a row.
-    Rows(Vec<Bound<'py, PyArray1<f64>>>),
-    /// Every row in one array.
-    Block(Bound<'py, PyArray1<f64>>),
+    let given = py.detach(|| given_rows(&columns, rows.as_deref()));
+    let given = raise(py, given.map_err(|e| columns_failure(&e)))?;
+    let n: usize = inputs.shape.iter().product();
+    // NumPy's own allocator (which maps large arrays in huge pages) holds the rows: one
+    // block, a row an index of its first axis.
+    let block = PyArray2::<f64>::zeros(py, [given.len(), n], false);
+    let flags = PyArray1::<bool>::zeros(py, n, false);
+    {
+        let mut values = block.readwrite();
+        let mut valid = flags.readwrite();
+        let (values, valid) = (values.as_slice_mut(), valid.as_slice_mut());
+        let (Ok(values), Ok(valid)) = (values, valid) else {
+            return Err(Failure::input("cannot write the rows' arrays", "(output)").into_py_err(py));
+        };
+        let mut out: Vec<&mut [f64]> = values.chunks_mut(n.max(1)).collect();
+        // With no element there are no chunks: each row is then empty.
+        out.resize_with(given.len(), Default::default);
+        let work = (&columns, &inputs);
+        let done = py.detach(|| compute(work, &given, (&mut out, valid), (threads, nan)));
+        raise(py, done)?;
+    }
+    let keys: Vec<&'static str> = given.iter().map(|r| r.key()).collect();
+    Ok((keys, block, flags))
 }

@@ -75,6 +75,15 @@ pub enum ColumnsError {
         /// The keys of the rows it gives.
         given: String,
     },
+    /// The output given to [`evaluate_columns_into`] is not one slice a row, each as long
+    /// as the shape has elements.
+    #[error("the output must be {rows} rows of {elements} values and {elements} flags")]
+    Output {
+        /// The rows asked for.
+        rows: usize,
+        /// The elements of the shape.
+        elements: usize,
+    },
     /// The operating point asks for Terzaghi's bearing capacity, which needs the soil as a
     /// whole, not its lane.
     #[error(
@@ -249,30 +258,66 @@ pub fn evaluate_columns(
     rows: Option<&[Row]>,
     pool: Option<&rayon::ThreadPool>,
 ) -> Result<Evaluated, ColumnsError> {
+    let selected = given_rows(columns, rows)?;
+    let n = columns.elements()?;
+    let mut out: Vec<Vec<f64>> = selected.iter().map(|_| vec![0.0; n]).collect();
+    let mut valid = vec![false; n];
+    let mut slices: Vec<&mut [f64]> = out.iter_mut().map(Vec::as_mut_slice).collect();
+    evaluate_columns_into(columns, &selected, (&mut slices, &mut valid), pool)?;
+    Ok(Evaluated {
+        rows: selected.into_iter().zip(out).collect(),
+        valid,
+    })
+}
+
+/// The rows [`evaluate_columns`] gives for `columns` with `rows` asked for: those among the
+/// rows the vehicle gives, read from the first element the report takes (which rows a
+/// vehicle has depends on the keys of its scenario, not on their values), or all of those;
+/// `rows` itself where no element is taken.
+pub fn given_rows(columns: &Columns<'_>, rows: Option<&[Row]>) -> Result<Vec<Row>, ColumnsError> {
     let n = columns.elements()?;
     let plan = Plan::new(columns);
-    let mut worker = Worker::default();
-    let given = match worker.first_given(columns, &plan, n)? {
+    let given = match Worker::default().first_given(columns, &plan, n)? {
         Some(given) => given,
         None => rows.map(<[Row]>::to_vec).unwrap_or_default(),
     };
-    let selected = select(&given, rows)?;
-    let mut out: Vec<Vec<f64>> = selected.iter().map(|_| vec![0.0; n]).collect();
-    let mut valid = vec![false; n];
+    select(&given, rows)
+}
+
+/// [`evaluate_columns`] into the caller's memory: `rows` (from [`given_rows`]) into `out`,
+/// one slice a row, each as long as the shape has elements, and each element's validity
+/// into `valid` (an error where the lengths are not those). For a caller whose memory is
+/// its own (a NumPy array, which NumPy's allocator maps in huge pages).
+pub fn evaluate_columns_into(
+    columns: &Columns<'_>,
+    rows: &[Row],
+    (out, valid): (&mut [&mut [f64]], &mut [bool]),
+    pool: Option<&rayon::ThreadPool>,
+) -> Result<(), ColumnsError> {
+    let n = columns.elements()?;
+    let lengths = out.len() == rows.len() && valid.len() == n && out.iter().all(|o| o.len() == n);
+    if !lengths {
+        return Err(ColumnsError::Output {
+            rows: rows.len(),
+            elements: n,
+        });
+    }
+    let plan = Plan::new(columns);
     let mut tasks: Vec<Task<'_>> = (valid.chunks_mut(CHUNK).enumerate())
         .map(|(t, valid)| Task {
             start: t * CHUNK,
-            rows: Vec::with_capacity(selected.len()),
+            rows: Vec::with_capacity(rows.len()),
             valid,
         })
         .collect();
-    for row in &mut out {
+    for row in out.iter_mut() {
         for (task, chunk) in tasks.iter_mut().zip(row.chunks_mut(CHUNK)) {
             task.rows.push(chunk);
         }
     }
-    let run = |worker: &mut Worker, task: Task<'_>| worker.run(columns, &plan, &selected, task);
+    let run = |worker: &mut Worker, task: Task<'_>| worker.run(columns, &plan, rows, task);
     if tasks.len() <= 1 {
+        let mut worker = Worker::default();
         tasks.into_iter().for_each(|task| run(&mut worker, task));
     } else {
         let parallel = || tasks.into_par_iter().for_each_init(Worker::default, run);
@@ -281,10 +326,7 @@ pub fn evaluate_columns(
             None => parallel(),
         }
     }
-    Ok(Evaluated {
-        rows: selected.into_iter().zip(out).collect(),
-        valid,
-    })
+    Ok(())
 }
 
 /// The rows asked for among those `given`, or all of them.

@@ -43,7 +43,10 @@ mod risk;
 mod study;
 mod sweep;
 
-pub use columns::{Column, Columns, ColumnsError, Evaluated, Part, evaluate_columns};
+pub use columns::{
+    Column, Columns, ColumnsError, Evaluated, Part, evaluate_columns, evaluate_columns_into,
+    given_rows,
+};
 pub use risk::{
     Grid, GridPoint, Histogram, PointError, Quantiles, Risk, RiskError, RiskOption, RiskOptions,
     RiskReport, SobolIndex, Target, VehicleRisk,

@@ -51,8 +51,4 @@ def evaluate(
     rows: Optional[List[str]],
     threads: Optional[int],
     nan: bool,
-) -> Tuple[
-    List[str],
-    Union[List[npt.NDArray[np.float64]], npt.NDArray[np.float64]],
-    npt.NDArray[np.bool_],
-]: ...
+) -> Tuple[List[str], npt.NDArray[np.float64], npt.NDArray[np.bool_]]: ...

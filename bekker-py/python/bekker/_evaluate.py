@@ -217,13 +217,9 @@ def evaluate(
     keys = None if rows is None else [rows] if isinstance(rows, str) else [str(r) for r in rows]
     names, values, valid = _bekker.evaluate(json.dumps(template), columns, list(shape), keys,
                                             _threads(threads), errors == "nan")
-    if isinstance(values, list):
-        result: Dict[str, npt.NDArray[Any]] = {
-            name: row.reshape(shape) for name, row in zip(names, values)}
-    else:
-        # A few elements: one block, a row after another, each row a view of it.
-        block = values.reshape((len(names), *shape))
-        result = {name: block[i, ...] for i, name in enumerate(names)}
+    # One block, a row an index of its first axis: each row a view of it.
+    block = values.reshape((len(names), *shape))
+    result: Dict[str, npt.NDArray[Any]] = {name: block[i, ...] for i, name in enumerate(names)}
     if errors == "nan":
         result["valid"] = valid.reshape(shape)
     return result
