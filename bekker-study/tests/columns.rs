@@ -204,3 +204,42 @@ fn the_bearing_capacity_needs_the_report() {
     let error = evaluate_columns(&columns, None, None);
     assert_eq!(error, Err(ColumnsError::BearingCapacity));
 }
+
+#[test]
+fn into_the_callers_memory_is_the_same_and_checks_its_lengths() {
+    use bekker_study::{evaluate_columns_into, given_rows};
+    let scenario_at = |_: usize| Some(tracked());
+    let kphi = [1.0, 3.0, 9.0];
+    let columns = Columns {
+        shape: &[3],
+        columns: vec![(
+            Part::Lane(SoilField::Kphi),
+            Column {
+                values: &kphi,
+                strides: &[1],
+            },
+        )],
+        units: UnitSystem::Imperial,
+        scenario_at: &scenario_at,
+    };
+    let rows = given_rows(&columns, None).expect("rows");
+    let owned = evaluate_columns(&columns, None, None).expect("rows");
+    let mut block = vec![0.0; rows.len() * 3];
+    let mut valid = [false; 3];
+    let mut out: Vec<&mut [f64]> = block.chunks_mut(3).collect();
+    evaluate_columns_into(&columns, &rows, (&mut out, &mut valid), None).expect("written");
+    for ((row, values), mine) in owned.rows.iter().zip(block.chunks(3)) {
+        assert_eq!(values.as_slice(), mine, "{row:?}");
+    }
+    assert_eq!(valid.as_slice(), owned.valid.as_slice());
+    let mut short = [0.0; 2];
+    let mut one: Vec<&mut [f64]> = vec![&mut short];
+    let error = evaluate_columns_into(&columns, &rows[..1], (&mut one, &mut valid), None);
+    assert_eq!(
+        error,
+        Err(ColumnsError::Output {
+            rows: 1,
+            elements: 3
+        })
+    );
+}
