@@ -204,6 +204,9 @@ struct Plan {
     /// whether a column sets each of c, φ, kc, kφ, n, K1 and K2.
     lane_index: Vec<Option<usize>>,
     moves: [bool; 7],
+    /// The lane columns of one value for every element (each stride 0): the lane and the
+    /// value, which the base's soil takes instead of a lane each.
+    constant: Vec<(usize, f64)>,
     /// Whether lanes move K1 or K2, and n.
     moves_shear: bool,
     moves_n: bool,
@@ -219,24 +222,36 @@ impl Plan {
         let mut plan = Plan {
             lane_index: vec![None; columns.columns.len()],
             moves: [false; 7],
+            constant: Vec::new(),
             moves_shear: false,
             moves_n: false,
             paths: Vec::new(),
             path_list: Vec::new(),
             scenario: Vec::new(),
         };
-        for (c, (part, _)) in columns.columns.iter().enumerate() {
+        for (c, (part, column)) in columns.columns.iter().enumerate() {
             match part {
                 Part::Lane(field) => {
                     let lane = LANE_FIELDS.iter().position(|f| f == field);
-                    if let Some(k) = lane {
-                        plan.moves[k] = true;
+                    let one = column.strides.iter().all(|&s| s == 0);
+                    match (lane, column.values.first()) {
+                        (Some(k), Some(&v)) if one => plan.constant.push((k, v)),
+                        (Some(k), _) => plan.moves[k] = true,
+                        _ => {}
                     }
                     plan.lane_index[c] = lane;
                 }
                 Part::Path(path) => plan.paths.push((c, path.clone())),
                 Part::Scenario => plan.scenario.push(c),
             }
+        }
+        if plan.moves[4] && columns.units != UnitSystem::Imperial {
+            // kc and kφ given in SI convert with each lane's n: with n moving, they move.
+            let modulus = |k: usize| matches!(LANE_FIELDS[k], SoilField::Kc | SoilField::Kphi);
+            for &(k, _) in plan.constant.iter().filter(|(k, _)| modulus(*k)) {
+                plan.moves[k] = true;
+            }
+            plan.constant.retain(|(k, _)| !modulus(*k));
         }
         let [.., n, k1, k2] = plan.moves;
         (plan.moves_shear, plan.moves_n) = (k1 || k2, n);
@@ -757,11 +772,13 @@ fn write_row(column: Option<LaneColumn<'_>>, scale: f64, out: &mut [f64]) {
 
 impl Base {
     /// The base of `scenario` (its first vehicle's), or None where it has no vehicle.
-    fn new(scenario: Scenario, plan: &Plan) -> Option<Base> {
+    fn new(mut scenario: Scenario, plan: &Plan) -> Option<Base> {
         if scenario.vehicles.is_empty() {
             return None;
         }
-        let params = scenario.soil.params();
+        let params = constant_params(scenario.soil.params(), plan, scenario.units);
+        // A refused constant refuses every element; set_params is Soil::new's to the bit.
+        scenario.soil.set_params(params).ok()?;
         let context = (!plan.moves_shear)
             .then(|| SoilContext::new(&scenario.soil, &scenario.operating).ok())
             .flatten();
@@ -812,6 +829,28 @@ impl Loaded {
             janosi,
             kinematics,
         })
+    }
+}
+
+/// `base` with the plan's constant lane values set, converted from `units` (n first, which
+/// kc's and kφ's SI units depend on).
+fn constant_params(base: SoilParams, plan: &Plan, units: UnitSystem) -> SoilParams {
+    let mut values = lane_values(&base);
+    let n = (plan.constant.iter()).find(|(k, _)| LANE_FIELDS[*k] == SoilField::N);
+    let n = n.map_or(base.n, |&(_, v)| v);
+    for &(k, v) in &plan.constant {
+        values[k] = LANE_FIELDS[k].to_internal(v, n, units);
+    }
+    let [cohesion, friction_angle_deg, kc, kphi, n, k1, k2] = values;
+    SoilParams {
+        cohesion,
+        friction_angle_deg,
+        kc,
+        kphi,
+        n,
+        k1,
+        k2,
+        ..base
     }
 }
 
