@@ -9,8 +9,9 @@
 use bekker_soil::{CatalogueEntry, PAPER_K1, PAPER_K2};
 use serde_json::{Map, Value};
 
+use super::de::type_name;
 use super::schema::{self, Section, unit_label};
-use super::{FileFormat, ScenarioError, Table, Unit, unit_system};
+use super::{FileFormat, ScenarioError, Unit};
 use bekker_report::inputs::{Quantity, SweepPath};
 use bekker_report::{Dimension, UnitSystem};
 
@@ -100,7 +101,7 @@ pub fn scenario_tree(text: &str, format: FileFormat) -> Result<Value> {
 /// ```
 pub fn convert_scenario(tree: &Value, to: UnitSystem, expand_catalogue: bool) -> Result<Value> {
     let root = Table::new("", tree)?;
-    let from = unit_system(&root)?;
+    let from = super::read::unit_system(root.string("units")?)?;
     let mut out = root.map.clone();
     out.insert("units".to_owned(), Value::from(to.as_str()));
     let soil = root.optional_table("soil")?;
@@ -392,6 +393,76 @@ fn number_value(value: f64) -> Value {
         Value::from(value as i64)
     } else {
         serde_json::Number::from_f64(value).map_or(Value::Null, Value::Number)
+    }
+}
+
+/// A table of the file's tree, with its path: the converter reads the tree as it is, keys and
+/// types unchecked but for the values it converts.
+struct Table<'a> {
+    path: String,
+    map: &'a Map<String, Value>,
+}
+
+impl<'a> Table<'a> {
+    fn new(path: &str, value: &'a Value) -> Result<Table<'a>> {
+        match value {
+            Value::Object(map) => Ok(Table {
+                path: path.to_owned(),
+                map,
+            }),
+            other => Err(ScenarioError::Type {
+                path: if path.is_empty() {
+                    "(file)".to_owned()
+                } else {
+                    path.to_owned()
+                },
+                expected: "a table".to_owned(),
+                found: type_name(other),
+            }),
+        }
+    }
+
+    fn path_of(&self, key: &str) -> String {
+        if self.path.is_empty() {
+            key.to_owned()
+        } else {
+            format!("{}.{key}", self.path)
+        }
+    }
+
+    fn get(&self, key: &str) -> Option<&'a Value> {
+        self.map.get(key)
+    }
+
+    fn type_error(&self, key: &str, expected: &str, found: &Value) -> ScenarioError {
+        ScenarioError::Type {
+            path: self.path_of(key),
+            expected: expected.to_owned(),
+            found: type_name(found),
+        }
+    }
+
+    fn number(&self, key: &str) -> Result<Option<f64>> {
+        match self.get(key) {
+            None => Ok(None),
+            Some(Value::Number(n)) => Ok(n.as_f64()),
+            // Non-finite TOML floats (nan, inf) arrive as strings tagged by `toml_to_json`.
+            Some(other) => Err(self.type_error(key, "a number", other)),
+        }
+    }
+
+    fn string(&self, key: &str) -> Result<Option<&'a str>> {
+        match self.get(key) {
+            None => Ok(None),
+            Some(Value::String(s)) => Ok(Some(s)),
+            Some(other) => Err(self.type_error(key, "a string", other)),
+        }
+    }
+
+    fn optional_table(&self, key: &str) -> Result<Option<Table<'a>>> {
+        self.get(key)
+            .map(|value| Table::new(&self.path_of(key), value))
+            .transpose()
     }
 }
 

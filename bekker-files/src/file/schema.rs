@@ -9,6 +9,7 @@
 
 use serde_json::{Map, Value};
 
+use super::uncertainty::UncertaintyTable;
 use super::{Field, Input, Unit};
 use bekker_report::inputs::SweepPath;
 use bekker_report::{Dimension, ModulusUnit, OperatingInput, UnitSystem};
@@ -201,341 +202,242 @@ pub(crate) const RADIUS: Field = vehicle(VehicleInput::Radius, "radius", Dimensi
 pub(crate) const DEFLECTION: Field =
     vehicle(VehicleInput::Deflection, "deflection", Dimension::Ratio);
 
-const fn key(
-    (section, kinds): (Section, Kinds),
-    name: &'static str,
-    holds: Holds,
-    label: &'static str,
-    doc: &'static str,
-) -> Key {
-    Key {
-        section,
-        kinds,
-        name,
-        holds,
-        label,
-        doc,
+/// Declares the scenario file's tables once: each table's typed struct, which serde reads
+/// (`deny_unknown_fields`, every field optional so that the reader words what is missing),
+/// and each of its keys in [`KEYS`], with the vehicles it belongs to, what it holds, its label
+/// and its doc line; a key whose label differs by vehicle kind has one entry per kind. A
+/// field's name is its key's, so the struct and the list cannot disagree.
+macro_rules! tables {
+    ($(
+        $(#[$meta:meta])*
+        struct $table:ident in $section:ident {
+            $($field:ident: $type:ty => $(($kinds:ident, $holds:expr, $label:expr, $doc:expr))+,)*
+        }
+    )*) => {
+        $(
+            $(#[$meta])*
+            #[derive(Debug, Default, serde::Deserialize)]
+            #[serde(deny_unknown_fields, default)]
+            pub(crate) struct $table {
+                $(#[doc = concat!("`", stringify!($field), "`.")] pub(crate) $field: Option<$type>,)*
+            }
+        )*
+
+        /// Every key of a scenario file, in the order a file lists them (a key with a label
+        /// per vehicle kind is listed once per kind).
+        pub(crate) const KEYS: &[Key] = &[$($($(Key {
+            section: Section::$section,
+            kinds: Kinds::$kinds,
+            name: stringify!($field),
+            holds: $holds,
+            label: $label,
+            doc: $doc,
+        },)+)*)*];
+
+        impl Section {
+            /// The section whose typed table is named `table` (`None` for a table of another
+            /// type).
+            pub(crate) fn of_table(table: &str) -> Option<Section> {
+                match table {
+                    $(stringify!($table) => Some(Section::$section),)*
+                    _ => None,
+                }
+            }
+        }
+    };
+}
+
+tables! {
+    /// The file itself.
+    struct FileTable in Root {
+        units: String => (Both, Holds::Choice(&["imperial", "si"]), "Units",
+            "the file's unit system: imperial (in, lb, psi, deg) or si (m, N, Pa, deg)"),
+        soil: SoilTable => (Both, Holds::Table, "Soil",
+            "the soil's Bekker and Mohr-Coulomb values"),
+        operating: OperatingTable => (Both, Holds::Table, "Operating point",
+            "the slip and where the tractive force is read"),
+        vehicle: Vehicles => (Both, Holds::Table, "Vehicles", "one table per vehicle"),
+        uncertainty: UncertaintyTable => (Both, Holds::Table, "Uncertainty",
+            "distributions of inputs for bdtm risk"),
+    }
+
+    /// `[soil]`.
+    struct SoilTable in Soil {
+        catalogue: String => (Both, Holds::Text, "Catalogue",
+            "a soil of bdtm soils, whose values stand where the file gives none"),
+        cohesion: f64 => (Both, Holds::Number(COHESION), "Cohesion c",
+            "the Mohr-Coulomb cohesion (paper eq. 1)"),
+        friction_angle_deg: f64 => (Both, Holds::Number(FRICTION_ANGLE), "Friction angle φ",
+            "the Mohr-Coulomb angle of internal friction (paper eq. 1)"),
+        kc: f64 => (Both, Holds::Number(KC), "Cohesive modulus kc",
+            "Bekker's cohesive modulus of deformation (paper eq. 2)"),
+        kphi: f64 => (Both, Holds::Number(KPHI), "Frictional modulus kφ",
+            "Bekker's frictional modulus of deformation (paper eq. 2)"),
+        n: f64 => (Both, Holds::Number(N), "Sinkage exponent n",
+            "the exponent of Bekker's pressure-sinkage law (paper eq. 2)"),
+        k1: f64 => (Both, Holds::Number(K1), "Slip coefficient K1",
+            "the shear curve's first coefficient (paper eq. 5)"),
+        k2: f64 => (Both, Holds::Number(K2), "Slip coefficient K2",
+            "the shear curve's second coefficient (paper eq. 5)"),
+        shear_modulus_k: f64 => (Both, Holds::Number(SHEAR_MODULUS_K), "Janosi's shear modulus K",
+            "Janosi and Hanamoto's shear deformation modulus, for the rigid wheel's thrust and Wong and Reece's wheel"),
+        unit_weight: f64 => (Both, Holds::Number(UNIT_WEIGHT), "Unit weight γ",
+            "the soil's weight per volume, for the bearing capacity and bulldozing"),
+        cone_depth: f64 => (Both, Holds::Number(CONE_DEPTH), "Cone index depth z",
+            "the depth at which the cone index is read (the spreadsheet's 1 in)"),
+        theta_m_a0: f64 => (Both, Holds::Number(THETA_M_A0), "Wong-Reece θm a0",
+            "θm/θ1 = a0 + a1 i, where the normal stress peaks under a driven wheel (Wong and Reece)"),
+        theta_m_a1: f64 => (Both, Holds::Number(THETA_M_A1), "Wong-Reece θm a1",
+            "θm/θ1 = a0 + a1 i (Wong and Reece)"),
+        slip_sinkage_n1: f64 => (Both, Holds::Number(SLIP_SINKAGE_N1), "Wong-Reece n1",
+            "the slip-sinkage exponent of Wong and Reece's driven wheel"),
+    }
+
+    /// `[operating]`.
+    struct OperatingTable in Operating {
+        slip: f64 => (Both, Holds::Number(SLIP), "Slip i",
+            "the slip at which every row is evaluated"),
+        x: f64 => (Both, Holds::Number(OPERATING_X), "Evaluation x (behind the front)",
+            "the distance behind the front of the contact at which the tractive force is read"),
+        slope_deg: f64 => (Both, Holds::Number(SLOPE), "Slope θ",
+            "the slope climbed: the soil carries W cos θ and every DP subtracts W sin θ"),
+        compaction: String => (Both, Holds::Choice(&["spreadsheet", "per-track"]),
+            "Compaction resistance",
+            "spreadsheet (eq. 23 as the spreadsheet has it) or per-track (Bekker's sum over the tracks)"),
+        vci: String => (Both, Holds::Choice(&["spreadsheet", "nrmm"]), "VCI formulas",
+            "spreadsheet (its VCI formulas at every MI) or nrmm (Priddy and Willoughby's, with the tyre deflection factor)"),
+        n_gamma: String => (Both, Holds::Choice(&["vesic", "ltv"]), "Bearing factor N_γ",
+            "vesic (2 (N_q + 1) tan φ) or ltv (the LTV white paper's)"),
+        bulldozing: bool => (Both, Holds::Flag, "Count bulldozing resistance",
+            "subtract the bulldozing resistance from every DP"),
+        bearing_capacity: bool => (Both, Holds::Flag, "Report bearing capacity",
+            "add Terzaghi's bearing capacity rows"),
+    }
+
+    /// Each `[[vehicle]]`: the keys of both kinds, those of the other kind refused as the
+    /// file is read (the tree's adapter knows the table's kind).
+    struct VehicleTable in Vehicle {
+        name: String => (Both, Holds::Text, "Name", "the vehicle's name, unique in the file"),
+        kind: String => (Both, Holds::Choice(&["track", "wheeled"]), "Kind", "track or wheeled"),
+        weight: f64 => (Both, Holds::Number(WEIGHT), "Weight W", "the vehicle's weight"),
+        width: f64 => (Track, Holds::Number(WIDTH), "Track width b", "the width of one track")
+            (Wheeled, Holds::Number(WIDTH), "Tyre print width b", "the width of one tyre's print"),
+        length: f64 => (Track, Holds::Number(LENGTH), "Contact length l",
+                "the contact length of one track")
+            (Wheeled, Holds::Number(LENGTH), "Print length of one tyre",
+                "the print length of one tyre"),
+        count: f64 => (Track, Holds::Whole { min: 1 }, "Tracks N",
+            "the number of tracks (2 by default)"),
+        axles: f64 => (Wheeled, Holds::Whole { min: 1 }, "Axles",
+            "the number of axles, two tyres each"),
+        grouser_height: f64 => (Track, Holds::Number(GROUSER_HEIGHT), "Grouser height h",
+                "the grousers' height, for the grouser thrust")
+            (Wheeled, Holds::Number(GROUSER_HEIGHT), "Tread height h",
+                "the tread's height, for the grouser thrust"),
+        x: f64 => (Both, Holds::Number(VEHICLE_X), "Evaluation x (own)",
+            "this vehicle's own x, instead of the operating point's"),
+        diameter: f64 => (Wheeled, Holds::Number(DIAMETER), "Rigid wheel diameter D",
+            "the wheel's diameter, for Bekker's rigid wheel and Wong and Reece's"),
+        internal_resistance: f64 => (Both, Holds::Number(INTERNAL_RESISTANCE),
+            "Internal resistance (fraction of W)",
+            "the running gear's own resistance, a fraction of the weight"),
+        wes: WesTable => (Both, Holds::Table, "WES data (cone index, VCI)",
+            "the WES data for the cone-index rows"),
+    }
+
+    /// A vehicle's `wes` table, read with its vehicle's kind.
+    struct WesTable in Wes {
+        bogies: f64 => (Track, Holds::Whole { min: 0 }, "Bogies in contact",
+            "the bogies in contact with the ground"),
+        shoe_area: f64 => (Track, Holds::Number(SHOE_AREA), "Shoe area",
+            "the area of one track shoe"),
+        radius: f64 => (Wheeled, Holds::Number(RADIUS), "Tyre outside radius",
+            "the tyre's outside radius"),
+        clearance: f64 => (Both, Holds::Number(CLEARANCE), "Clearance", "the ground clearance"),
+        horsepower: f64 => (Both, Holds::Number(HORSEPOWER), "Engine power", "the engine's power"),
+        transmission: String => (Both, Holds::Choice(&["automatic", "manual"]), "Transmission",
+            "automatic or manual"),
+        chains: bool => (Wheeled, Holds::Flag, "Tyre chains", "whether the tyres wear chains"),
+        deflection: f64 => (Wheeled, Holds::Number(DEFLECTION),
+            "Tyre deflection (fraction, NRMM VCI)",
+            "the tyre's deflection, a fraction of its section height (vci = nrmm only)"),
     }
 }
 
-/// A number key: its name is its field's.
-const fn num(at: (Section, Kinds), field: Field, label: &'static str, doc: &'static str) -> Key {
-    key(at, field.key, Holds::Number(field), label, doc)
+/// The `[[vehicle]]` tables of a file.
+#[derive(Debug)]
+pub(crate) struct Vehicles(pub(crate) Vec<VehicleTable>);
+
+impl<'de> serde::Deserialize<'de> for Vehicles {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Vehicles, D::Error> {
+        deserializer.deserialize_seq(VehiclesVisitor)
+    }
 }
 
-const ROOT: (Section, Kinds) = (Section::Root, Kinds::Both);
-const SOIL: (Section, Kinds) = (Section::Soil, Kinds::Both);
-const OPERATING: (Section, Kinds) = (Section::Operating, Kinds::Both);
-const VEHICLE: (Section, Kinds) = (Section::Vehicle, Kinds::Both);
-const TRACK: (Section, Kinds) = (Section::Vehicle, Kinds::Track);
-const WHEELED: (Section, Kinds) = (Section::Vehicle, Kinds::Wheeled);
-const WES: (Section, Kinds) = (Section::Wes, Kinds::Both);
-const TRACK_WES: (Section, Kinds) = (Section::Wes, Kinds::Track);
-const WHEEL_WES: (Section, Kinds) = (Section::Wes, Kinds::Wheeled);
+/// Reads the `[[vehicle]]` tables; its expectation is the message for another value.
+struct VehiclesVisitor;
 
-/// Every key of a scenario file, in the order a file lists them (a key with a label per
-/// vehicle kind is listed once per kind).
-pub(crate) const KEYS: &[Key] = &[
-    key(
-        ROOT,
-        "units",
-        Holds::Choice(&["imperial", "si"]),
-        "Units",
-        "the file's unit system: imperial (in, lb, psi, deg) or si (m, N, Pa, deg)",
-    ),
-    key(
-        ROOT,
-        "soil",
-        Holds::Table,
-        "Soil",
-        "the soil's Bekker and Mohr-Coulomb values",
-    ),
-    key(
-        ROOT,
-        "operating",
-        Holds::Table,
-        "Operating point",
-        "the slip and where the tractive force is read",
-    ),
-    key(
-        ROOT,
-        "vehicle",
-        Holds::Table,
-        "Vehicles",
-        "one table per vehicle",
-    ),
-    key(
-        ROOT,
-        "uncertainty",
-        Holds::Table,
-        "Uncertainty",
-        "distributions of inputs for bdtm risk",
-    ),
-    key(
-        SOIL,
-        "catalogue",
-        Holds::Text,
-        "Catalogue",
-        "a soil of bdtm soils, whose values stand where the file gives none",
-    ),
-    num(
-        SOIL,
-        COHESION,
-        "Cohesion c",
-        "the Mohr-Coulomb cohesion (paper eq. 1)",
-    ),
-    num(
-        SOIL,
-        FRICTION_ANGLE,
-        "Friction angle φ",
-        "the Mohr-Coulomb angle of internal friction (paper eq. 1)",
-    ),
-    num(
-        SOIL,
-        KC,
-        "Cohesive modulus kc",
-        "Bekker's cohesive modulus of deformation (paper eq. 2)",
-    ),
-    num(
-        SOIL,
-        KPHI,
-        "Frictional modulus kφ",
-        "Bekker's frictional modulus of deformation (paper eq. 2)",
-    ),
-    num(
-        SOIL,
-        N,
-        "Sinkage exponent n",
-        "the exponent of Bekker's pressure-sinkage law (paper eq. 2)",
-    ),
-    num(
-        SOIL,
-        K1,
-        "Slip coefficient K1",
-        "the shear curve's first coefficient (paper eq. 5)",
-    ),
-    num(
-        SOIL,
-        K2,
-        "Slip coefficient K2",
-        "the shear curve's second coefficient (paper eq. 5)",
-    ),
-    num(
-        SOIL,
-        SHEAR_MODULUS_K,
-        "Janosi's shear modulus K",
-        "Janosi and Hanamoto's shear deformation modulus, for the rigid wheel's thrust and Wong and Reece's wheel",
-    ),
-    num(
-        SOIL,
-        UNIT_WEIGHT,
-        "Unit weight γ",
-        "the soil's weight per volume, for the bearing capacity and bulldozing",
-    ),
-    num(
-        SOIL,
-        CONE_DEPTH,
-        "Cone index depth z",
-        "the depth at which the cone index is read (the spreadsheet's 1 in)",
-    ),
-    num(
-        SOIL,
-        THETA_M_A0,
-        "Wong-Reece θm a0",
-        "θm/θ1 = a0 + a1 i, where the normal stress peaks under a driven wheel (Wong and Reece)",
-    ),
-    num(
-        SOIL,
-        THETA_M_A1,
-        "Wong-Reece θm a1",
-        "θm/θ1 = a0 + a1 i (Wong and Reece)",
-    ),
-    num(
-        SOIL,
-        SLIP_SINKAGE_N1,
-        "Wong-Reece n1",
-        "the slip-sinkage exponent of Wong and Reece's driven wheel",
-    ),
-    num(
-        OPERATING,
-        SLIP,
-        "Slip i",
-        "the slip at which every row is evaluated",
-    ),
-    num(
-        OPERATING,
-        OPERATING_X,
-        "Evaluation x (behind the front)",
-        "the distance behind the front of the contact at which the tractive force is read",
-    ),
-    num(
-        OPERATING,
-        SLOPE,
-        "Slope θ",
-        "the slope climbed: the soil carries W cos θ and every DP subtracts W sin θ",
-    ),
-    key(
-        OPERATING,
-        "compaction",
-        Holds::Choice(&["spreadsheet", "per-track"]),
-        "Compaction resistance",
-        "spreadsheet (eq. 23 as the spreadsheet has it) or per-track (Bekker's sum over the tracks)",
-    ),
-    key(
-        OPERATING,
-        "vci",
-        Holds::Choice(&["spreadsheet", "nrmm"]),
-        "VCI formulas",
-        "spreadsheet (its VCI formulas at every MI) or nrmm (Priddy and Willoughby's, with the tyre deflection factor)",
-    ),
-    key(
-        OPERATING,
-        "n_gamma",
-        Holds::Choice(&["vesic", "ltv"]),
-        "Bearing factor N_γ",
-        "vesic (2 (N_q + 1) tan φ) or ltv (the LTV white paper's)",
-    ),
-    key(
-        OPERATING,
-        "bulldozing",
-        Holds::Flag,
-        "Count bulldozing resistance",
-        "subtract the bulldozing resistance from every DP",
-    ),
-    key(
-        OPERATING,
-        "bearing_capacity",
-        Holds::Flag,
-        "Report bearing capacity",
-        "add Terzaghi's bearing capacity rows",
-    ),
-    key(
-        VEHICLE,
-        "name",
-        Holds::Text,
-        "Name",
-        "the vehicle's name, unique in the file",
-    ),
-    key(
-        VEHICLE,
-        "kind",
-        Holds::Choice(&["track", "wheeled"]),
-        "Kind",
-        "track or wheeled",
-    ),
-    num(VEHICLE, WEIGHT, "Weight W", "the vehicle's weight"),
-    num(TRACK, WIDTH, "Track width b", "the width of one track"),
-    num(
-        WHEELED,
-        WIDTH,
-        "Tyre print width b",
-        "the width of one tyre's print",
-    ),
-    num(
-        TRACK,
-        LENGTH,
-        "Contact length l",
-        "the contact length of one track",
-    ),
-    num(
-        WHEELED,
-        LENGTH,
-        "Print length of one tyre",
-        "the print length of one tyre",
-    ),
-    key(
-        TRACK,
-        "count",
-        Holds::Whole { min: 1 },
-        "Tracks N",
-        "the number of tracks (2 by default)",
-    ),
-    key(
-        WHEELED,
+impl<'de> serde::de::Visitor<'de> for VehiclesVisitor {
+    type Value = Vehicles;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("an array of [[vehicle]] tables")
+    }
+
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Vehicles, A::Error> {
+        let mut vehicles = Vec::with_capacity(seq.size_hint().unwrap_or(0));
+        while let Some(vehicle) = seq.next_element()? {
+            vehicles.push(vehicle);
+        }
+        Ok(Vehicles(vehicles))
+    }
+}
+
+/// Keys that belong to another table or vehicle kind, with the advice a refusal of them gives
+/// (`phi` in `[soil]`: use `friction_angle_deg`).
+const ADVICE: &[(Section, Kinds, &str, &str)] = &[
+    (Section::Soil, Kinds::Both, "phi", "friction_angle_deg"),
+    (Section::Soil, Kinds::Both, "c", "cohesion"),
+    (
+        Section::Vehicle,
+        Kinds::Track,
         "axles",
-        Holds::Whole { min: 1 },
-        "Axles",
-        "the number of axles, two tyres each",
+        "count (a track vehicle has tracks, not axles)",
     ),
-    num(
-        TRACK,
-        GROUSER_HEIGHT,
-        "Grouser height h",
-        "the grousers' height, for the grouser thrust",
+    (
+        Section::Vehicle,
+        Kinds::Track,
+        "diameter",
+        "a wheeled vehicle for rigid wheels (a track has no diameter)",
     ),
-    num(
-        WHEELED,
-        GROUSER_HEIGHT,
-        "Tread height h",
-        "the tread's height, for the grouser thrust",
+    (
+        Section::Vehicle,
+        Kinds::Wheeled,
+        "count",
+        "axles (a wheeled vehicle has 2 tyres per axle)",
     ),
-    num(
-        VEHICLE,
-        VEHICLE_X,
-        "Evaluation x (own)",
-        "this vehicle's own x, instead of the operating point's",
+    (
+        Section::Wes,
+        Kinds::Track,
+        "radius",
+        "shoe_area (radius is for wheels)",
     ),
-    num(
-        WHEELED,
-        DIAMETER,
-        "Rigid wheel diameter D",
-        "the wheel's diameter, for Bekker's rigid wheel and Wong and Reece's",
-    ),
-    num(
-        VEHICLE,
-        INTERNAL_RESISTANCE,
-        "Internal resistance (fraction of W)",
-        "the running gear's own resistance, a fraction of the weight",
-    ),
-    key(
-        VEHICLE,
-        "wes",
-        Holds::Table,
-        "WES data (cone index, VCI)",
-        "the WES data for the cone-index rows",
-    ),
-    key(
-        TRACK_WES,
+    (
+        Section::Wes,
+        Kinds::Wheeled,
         "bogies",
-        Holds::Whole { min: 0 },
-        "Bogies in contact",
-        "the bogies in contact with the ground",
-    ),
-    num(
-        TRACK_WES,
-        SHOE_AREA,
-        "Shoe area",
-        "the area of one track shoe",
-    ),
-    num(
-        WHEEL_WES,
-        RADIUS,
-        "Tyre outside radius",
-        "the tyre's outside radius",
-    ),
-    num(WES, CLEARANCE, "Clearance", "the ground clearance"),
-    num(WES, HORSEPOWER, "Engine power", "the engine's power"),
-    key(
-        WES,
-        "transmission",
-        Holds::Choice(&["automatic", "manual"]),
-        "Transmission",
-        "automatic or manual",
-    ),
-    key(
-        WHEEL_WES,
-        "chains",
-        Holds::Flag,
-        "Tyre chains",
-        "whether the tyres wear chains",
-    ),
-    num(
-        WHEEL_WES,
-        DEFLECTION,
-        "Tyre deflection (fraction, NRMM VCI)",
-        "the tyre's deflection, a fraction of its section height (vci = nrmm only)",
+        "radius (bogies are for tracks)",
     ),
 ];
+
+/// The advice for the keys of other tables found in `section` of a vehicle of `kinds`.
+pub(crate) fn advice(section: Section, kinds: Kinds) -> Vec<(&'static str, &'static str)> {
+    ADVICE
+        .iter()
+        .filter(|(s, k, _, _)| *s == section && (*k == Kinds::Both || *k == kinds))
+        .map(|&(_, _, key, advice)| (key, advice))
+        .collect()
+}
 
 /// The keys of `section` for vehicles of `kinds`, each once, in the file's order.
 pub(crate) fn keys(section: Section, kinds: Kinds) -> Vec<&'static str> {
