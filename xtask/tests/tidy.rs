@@ -406,15 +406,47 @@ fn scenario_files_take_their_ranges_from_the_model_crates() {
     // Each input's allowed range is stated once, unit-free, by the crate that validates it
     // (`SoilInput`, `ShearInput`, `VehicleInput`, `OperatingInput`); the scenario-file boundary
     // only formats it in the file's units.
-    let text = read(&root().join("bekker-files/src/file.rs"));
-    for range in ["(0, inf)", "[0, inf)", "[0, 1]", "[0, 90)", "[1, 1e12]"] {
-        for (number, line) in code_lines(&text) {
-            assert!(
-                !line.contains(range),
-                "bekker-files/src/file.rs:{number} states the range {range}"
-            );
+    let mut files = vec![root().join("bekker-files/src/file.rs")];
+    rust_files(&root().join("bekker-files/src/file"), &mut files);
+    assert!(files.len() >= 5, "{} files", files.len());
+    for file in &files {
+        let text = read(file);
+        for range in ["(0, inf)", "[0, inf)", "[0, 1]", "[0, 90)", "[1, 1e12]"] {
+            for (number, line) in code_lines(&text) {
+                assert!(
+                    !line.contains(range),
+                    "{}:{number} states the range {range}",
+                    file.display()
+                );
+            }
         }
     }
+}
+
+/// The scenario reader reads at once too: no function of the reader, its typed tables or
+/// the adapter serde reads them through is over 80 lines (the converter, `convert.rs`, is
+/// not held to it yet).
+#[test]
+fn the_scenario_reader_has_no_long_functions() {
+    let files: Vec<PathBuf> = ["file.rs", "file/de.rs", "file/read.rs", "file/schema.rs"]
+        .iter()
+        .chain(&["file/uncertainty.rs"])
+        .map(|file| root().join("bekker-files/src").join(file))
+        .collect();
+    let mut long = Vec::new();
+    for file in &files {
+        for (line, length, signature) in long_functions(&read(file), 80) {
+            long.push(format!(
+                "{}:{line}: {length} lines: {signature}",
+                file.display()
+            ));
+        }
+    }
+    assert!(
+        long.is_empty(),
+        "functions over 80 lines:\n{}",
+        long.join("\n")
+    );
 }
 
 #[test]

@@ -765,7 +765,43 @@ mod tests {
         );
         assert_eq!(
             message(&text, FileFormat::Toml),
-            "vehicle[0] (\"tracked\").weight = -5 is out of range: allowed (0, inf) lb"
+            format!(
+                "vehicle[0] (\"tracked\").weight = -5 is out of range: allowed {} lb",
+                bekker_vehicle::VehicleInput::Weight.allowed()
+            )
+        );
+    }
+
+    /// Every number of a tree as a float, so that a file's `2` and a typed field's `2.0`
+    /// compare equal.
+    fn floats(value: Value) -> Value {
+        match value {
+            Value::Number(n) => n.as_f64().map_or(Value::Null, Value::from),
+            Value::Array(items) => Value::Array(items.into_iter().map(floats).collect()),
+            Value::Object(map) => {
+                Value::Object(map.into_iter().map(|(k, v)| (k, floats(v))).collect())
+            }
+            other => other,
+        }
+    }
+
+    /// The every-key example (every key of every table, for both vehicle kinds, and an
+    /// `[uncertainty]` table) read into the typed tables and written back is the file's tree:
+    /// no key is dropped or renamed on the way in.
+    #[test]
+    fn the_every_key_file_reads_into_the_typed_tables_and_back() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/every-key.toml");
+        let text = std::fs::read_to_string(path).unwrap();
+        let tree = super::super::read_tree(&text, FileFormat::Toml).unwrap();
+        let file: FileTable = from_tree(&tree).unwrap();
+        let back = serde_json::to_value(&file).unwrap();
+        assert_eq!(floats(back), floats(tree));
+        let vehicles = file.vehicle.unwrap().0;
+        assert!(vehicles.iter().any(|v| v.kind.as_deref() == Some("track")));
+        assert!(
+            vehicles
+                .iter()
+                .any(|v| v.kind.as_deref() == Some("wheeled"))
         );
     }
 }

@@ -217,9 +217,14 @@ macro_rules! tables {
         $(
             $(#[$meta])*
             #[derive(Debug, Default, serde::Deserialize)]
+            #[cfg_attr(test, derive(serde::Serialize))]
             #[serde(deny_unknown_fields, default)]
             pub(crate) struct $table {
-                $(#[doc = concat!("`", stringify!($field), "`.")] pub(crate) $field: Option<$type>,)*
+                $(
+                    #[doc = concat!("`", stringify!($field), "`.")]
+                    #[cfg_attr(test, serde(skip_serializing_if = "Option::is_none"))]
+                    pub(crate) $field: Option<$type>,
+                )*
             }
         )*
 
@@ -366,6 +371,7 @@ tables! {
 
 /// The `[[vehicle]]` tables of a file.
 #[derive(Debug)]
+#[cfg_attr(test, derive(serde::Serialize))]
 pub(crate) struct Vehicles(pub(crate) Vec<VehicleTable>);
 
 impl<'de> serde::Deserialize<'de> for Vehicles {

@@ -32,14 +32,45 @@ enum Entry {
 
 /// An input's distribution: the keys of every distribution, each checked against `dist`.
 #[derive(Debug, Default, serde::Deserialize)]
+#[cfg_attr(test, derive(serde::Serialize))]
 #[serde(deny_unknown_fields, default)]
 struct EntryTable {
+    #[cfg_attr(test, serde(skip_serializing_if = "Option::is_none"))]
     dist: Option<String>,
+    #[cfg_attr(test, serde(skip_serializing_if = "Option::is_none"))]
     sd: Option<f64>,
+    #[cfg_attr(test, serde(skip_serializing_if = "Option::is_none"))]
     cv: Option<f64>,
+    #[cfg_attr(test, serde(skip_serializing_if = "Option::is_none"))]
     low: Option<f64>,
+    #[cfg_attr(test, serde(skip_serializing_if = "Option::is_none"))]
     high: Option<f64>,
+    #[cfg_attr(test, serde(skip_serializing_if = "Option::is_none"))]
     mode: Option<f64>,
+}
+
+/// The table as it was read, for the tests' round trip (a key that names no input is left
+/// out, as it was left unread).
+#[cfg(test)]
+impl serde::Serialize for UncertaintyTable {
+    fn serialize<S: serde::Serializer>(
+        &self,
+        serializer: S,
+    ) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = serializer.serialize_map(Some(self.entries.len()))?;
+        for (key, entry) in &self.entries {
+            match entry {
+                Entry::Input(_, table) => map.serialize_entry(key, table)?,
+                Entry::Correlations(list) => {
+                    let list: Vec<&[Value; 3]> = list.iter().map(|t| &t.0).collect();
+                    map.serialize_entry(key, &list)?;
+                }
+                Entry::Unknown => {}
+            }
+        }
+        map.end()
+    }
 }
 
 /// A correlation `[PATH, PATH, rho]`, its items checked by the reader (whose messages name
@@ -221,20 +252,6 @@ fn distribution(path: &str, entry: &EntryTable) -> Result<Distribution> {
             None => Ok(()),
         }
     };
-    let finite = |name: &str, value: Option<f64>| -> Result<f64> {
-        match value {
-            Some(v) if v.is_finite() => Ok(v),
-            Some(v) => Err(ScenarioError::OutOfRange {
-                path: path_of(path, name),
-                value: number_text(v),
-                allowed: "a finite number".to_owned(),
-            }),
-            None => Err(ScenarioError::Missing {
-                path: path_of(path, name),
-                expected: "a number".to_owned(),
-            }),
-        }
-    };
     let Some(dist) = dist else {
         return Err(ScenarioError::Missing {
             path: path_of(path, "dist"),
@@ -250,35 +267,7 @@ fn distribution(path: &str, entry: &EntryTable) -> Result<Distribution> {
             only(&["sd", "cv"])?;
             spread(path, entry)?
         }),
-        "uniform" | "triangular" => {
-            let (low, high) = (finite("low", entry.low)?, finite("high", entry.high)?);
-            if low >= high {
-                return Err(ScenarioError::OutOfRange {
-                    path: path_of(path, "high"),
-                    value: number_text(high),
-                    allowed: format!("> low = {}", number_text(low)),
-                });
-            }
-            if dist == "uniform" {
-                only(&["low", "high"])?;
-                Distribution::Uniform { low, high }
-            } else {
-                only(&["low", "mode", "high"])?;
-                let mode = finite("mode", entry.mode)?;
-                if !(low..=high).contains(&mode) {
-                    return Err(ScenarioError::OutOfRange {
-                        path: path_of(path, "mode"),
-                        value: number_text(mode),
-                        allowed: format!(
-                            "[low, high] = [{}, {}]",
-                            number_text(low),
-                            number_text(high)
-                        ),
-                    });
-                }
-                Distribution::Triangular { low, mode, high }
-            }
-        }
+        "uniform" | "triangular" => bounded(path, dist, entry, &only)?,
         other => {
             return Err(ScenarioError::OutOfRange {
                 path: path_of(path, "dist"),
@@ -287,6 +276,56 @@ fn distribution(path: &str, entry: &EntryTable) -> Result<Distribution> {
             });
         }
     })
+}
+
+/// A uniform or triangular distribution (`dist`) of the entry at `path`: low < high, and the
+/// mode between them; `only` refuses the keys of other distributions.
+fn bounded(
+    path: &str,
+    dist: &str,
+    entry: &EntryTable,
+    only: &dyn Fn(&[&str]) -> Result<()>,
+) -> Result<Distribution> {
+    let finite = |name: &str, value: Option<f64>| -> Result<f64> {
+        match value {
+            Some(v) if v.is_finite() => Ok(v),
+            Some(v) => Err(ScenarioError::OutOfRange {
+                path: path_of(path, name),
+                value: number_text(v),
+                allowed: "a finite number".to_owned(),
+            }),
+            None => Err(ScenarioError::Missing {
+                path: path_of(path, name),
+                expected: "a number".to_owned(),
+            }),
+        }
+    };
+    let (low, high) = (finite("low", entry.low)?, finite("high", entry.high)?);
+    if low >= high {
+        return Err(ScenarioError::OutOfRange {
+            path: path_of(path, "high"),
+            value: number_text(high),
+            allowed: format!("> low = {}", number_text(low)),
+        });
+    }
+    if dist == "uniform" {
+        only(&["low", "high"])?;
+        return Ok(Distribution::Uniform { low, high });
+    }
+    only(&["low", "mode", "high"])?;
+    let mode = finite("mode", entry.mode)?;
+    if !(low..=high).contains(&mode) {
+        return Err(ScenarioError::OutOfRange {
+            path: path_of(path, "mode"),
+            value: number_text(mode),
+            allowed: format!(
+                "[low, high] = [{}, {}]",
+                number_text(low),
+                number_text(high)
+            ),
+        });
+    }
+    Ok(Distribution::Triangular { low, mode, high })
 }
 
 /// The spread of a normal or lognormal entry: one of sd and cv, positive.
