@@ -51,27 +51,22 @@ pub(crate) enum DeError {
 impl DeError {
     /// The error as the reader reports it, with `path` where it has none of its own.
     fn at(self, path: &str) -> DeError {
-        let path = shown(path);
-        DeError::Done(match self {
+        DeError::Done(self.finish_at(path))
+    }
+
+    /// The finished error, with `path` where it has none of its own.
+    fn finish_at(self, path: &str) -> ScenarioError {
+        match self {
             DeError::Done(error) => error,
-            DeError::UnknownField { field, expected } => unknown_key(&path, &field, expected, &[]),
+            DeError::UnknownField { field, expected } => unknown_key(path, &field, expected, &[]),
             DeError::Type { expected, found } => ScenarioError::Type {
-                path,
+                path: shown(path),
                 expected,
                 found,
             },
-            DeError::Other(message) => ScenarioError::Invalid { path, message },
-        })
-    }
-
-    /// The finished error (a path-less one at the file's root).
-    pub(crate) fn finish(self) -> ScenarioError {
-        match self.at("") {
-            DeError::Done(error) => error,
-            // `at` always finishes an error.
-            other => ScenarioError::Invalid {
-                path: "(file)".to_owned(),
-                message: other.to_string(),
+            DeError::Other(message) => ScenarioError::Invalid {
+                path: shown(path),
+                message,
             },
         }
     }
@@ -199,7 +194,7 @@ pub(crate) fn from_tree<'de, T: de::Deserialize<'de>>(
         path: String::new(),
         kinds: Kinds::Both,
     })
-    .map_err(DeError::finish)
+    .map_err(|e| e.finish_at(""))
 }
 
 /// A node of the tree with its path (as messages show it) and the vehicle kind whose keys
