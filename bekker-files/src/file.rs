@@ -5,6 +5,11 @@
 //! (`vehicle[1].width`), the value as written and the allowed range in the file's units, and
 //! is then converted to the internal system. Unknown keys are errors, with a suggestion when a
 //! known key is close.
+//!
+//! Reading is two steps: serde reads the file's tree into the typed tables that
+//! [`schema`]'s one declaration generates, through the tree's own `Deserializer`
+//! ([`de`]: keys and types checked, each error with its path); then [`read`] and
+//! [`uncertainty`] read the typed tables into the model's validated types.
 
 use bekker_shear::ShearInput;
 use bekker_soil::SoilInput;

@@ -1,5 +1,5 @@
 //! A serde `Deserializer` over a scenario file's tree (the `serde_json::Value` that both TOML
-//! and JSON are read into), so that the typed tables of [`schema`](super::schema) are read by
+//! and JSON are read into), so that the typed tables of `schema` are read by
 //! serde's derived code while every message keeps the reader's wording.
 //!
 //! The adapter's error type is the crate's own ([`DeError`]): serde's derived code reports an
