@@ -169,6 +169,22 @@ fn unknown_key(path: &str, key: &str, allowed: &[&str], advice: &[(&str, &str)])
     }
 }
 
+/// The refusal of `key` in the table at `path`: a table of `section` has the keys the schema
+/// gives its vehicle kind (and their advice), a table of another type its `fields`.
+fn refused(
+    path: &str,
+    key: &str,
+    section: Option<Section>,
+    kinds: Kinds,
+    fields: &[&str],
+) -> DeError {
+    let (allowed, advice) = match section {
+        Some(section) => (schema::keys(section, kinds), schema::advice(section, kinds)),
+        None => (fields.to_vec(), Vec::new()),
+    };
+    DeError::Done(unknown_key(path, key, &allowed, &advice))
+}
+
 /// The path of `key` in the table at `path`.
 fn child(path: &str, key: &str) -> String {
     if path.is_empty() {
@@ -232,10 +248,7 @@ impl<'de> Node<'de> {
             }
             if fields.contains(&key.as_str()) {
                 // A key of the type but of the other vehicle kind, which serde cannot tell.
-                let advice = section.map_or_else(Vec::new, |s| schema::advice(s, self.kinds));
-                return Err(DeError::Done(unknown_key(
-                    &self.path, key, &allowed, &advice,
-                )));
+                return Err(refused(&self.path, key, section, self.kinds, fields));
             }
             entries.push((key, value));
         }
@@ -345,7 +358,7 @@ impl<'de> de::Deserializer<'de> for Node<'de> {
             at: 0,
             path: &self.path,
             kinds: self.kinds,
-            allowed: None,
+            section: None,
             dynamic: true,
         };
         visitor
@@ -382,7 +395,7 @@ impl<'de> de::Deserializer<'de> for Node<'de> {
             at: 0,
             path: &self.path,
             kinds: self.kinds,
-            allowed: Some((section, fields)),
+            section,
             dynamic: false,
         };
         visitor
@@ -405,8 +418,9 @@ struct Entries<'de, 'p> {
     at: usize,
     path: &'p str,
     kinds: Kinds,
-    /// A typed table's section and fields, to word a refused key (`None`: a map of any keys).
-    allowed: Option<(Option<Section>, &'static [&'static str])>,
+    /// A typed table's section, whose keys word a refused one (`None`: a table of another
+    /// type, whose fields serde gives).
+    section: Option<Section>,
     /// A map of any keys (the `[uncertainty]` table), whose entries are quoted in a path
     /// (`uncertainty."soil.kc"`) but for the correlation lists.
     dynamic: bool,
@@ -434,17 +448,13 @@ impl<'de> de::MapAccess<'de> for Entries<'de, '_> {
         };
         match seed.deserialize(key.into_deserializer()) {
             Ok(key) => Ok(Some(key)),
-            Err(DeError::UnknownField { field, expected }) => {
-                let (section, fields) = self.allowed.unwrap_or((None, expected));
-                let allowed = match section {
-                    Some(section) => schema::keys(section, self.kinds),
-                    None => fields.to_vec(),
-                };
-                let advice = section.map_or_else(Vec::new, |s| schema::advice(s, self.kinds));
-                Err(DeError::Done(unknown_key(
-                    self.path, &field, &allowed, &advice,
-                )))
-            }
+            Err(DeError::UnknownField { field, expected }) => Err(refused(
+                self.path,
+                &field,
+                self.section,
+                self.kinds,
+                expected,
+            )),
             Err(other) => Err(other.at(&self.key_path(key))),
         }
     }
