@@ -5,29 +5,34 @@
 //! (`vehicle[1].width`), the value as written and the allowed range in the file's units, and
 //! is then converted to the internal system. Unknown keys are errors, with a suggestion when a
 //! known key is close.
+//!
+//! Reading is two steps: serde reads the file's tree into the typed tables that
+//! [`schema`]'s one declaration generates, through the tree's own `Deserializer`
+//! ([`de`]: keys and types checked, each error with its path); then [`read`] and
+//! [`uncertainty`] read the typed tables into the model's validated types.
 
 use bekker_shear::ShearInput;
-use bekker_soil::{
-    CATALOGUE, CatalogueEntry, NGamma, PAPER_CONE_DEPTH, PAPER_K1, PAPER_K2, Soil, SoilError,
-    SoilInput, SoilParams, WongReece,
-};
-use bekker_vehicle::{TrackSpec, Vehicle, VehicleError, VehicleInput, WesData, WheeledSpec};
-use bekker_vehicle::{TrackWes, Transmission, WheelWes};
+use bekker_soil::SoilInput;
+use bekker_vehicle::{Vehicle, VehicleInput, WesData};
 use serde_json::{Map, Value};
 use thiserror::Error;
 
-use bekker_report::inputs::SweepPath;
+use bekker_report::Uncertainty;
 use bekker_report::suggestion;
 use bekker_report::{
-    Compaction, Dimension, ModulusUnit, Operating, OperatingInput, Scenario, UnitSystem,
-    VciConvention,
+    Dimension, ModulusUnit, Operating, OperatingInput, Scenario, UnitSystem, VciConvention,
 };
-use bekker_report::{Correlation, Distribution, Spread, Uncertain, Uncertainty};
 
 mod convert;
+mod de;
+mod read;
 mod schema;
+mod uncertainty;
 
+use read::{Reader, valid_name};
+use schema::FileTable;
 pub use schema::scenario_schema;
+#[cfg(test)]
 use schema::{Kinds, Section};
 
 pub use convert::{
@@ -260,22 +265,31 @@ pub fn parse_scenario_and_uncertainty(
     text: &str,
     format: FileFormat,
 ) -> Result<(Scenario, Uncertainty)> {
-    let root = read_tree(text, format)?;
-    let root = Table::new("", &root)?;
-    root.check_keys(&schema::keys(Section::Root, Kinds::Both), &[])?;
-    let units = unit_system(&root)?;
+    let tree = read_tree(text, format)?;
+    let file: FileTable = de::from_tree(&tree)?;
+    let units = read::unit_system(file.units.as_deref())?;
     let reader = Reader { units };
     let mut notes = Vec::new();
-    let soil = reader.soil(&root.required_table("soil")?, &mut notes)?;
-    let operating_table = root.required_table("operating")?;
-    let (slip, operating_x, extras) = reader.operating(&operating_table)?;
-    let vehicles = reader.vehicles(&root, operating_x)?;
+    let missing = |key: &str| ScenarioError::Missing {
+        path: key.to_owned(),
+        expected: format!("a [{key}] table"),
+    };
+    let soil = reader.soil(
+        file.soil.as_ref().ok_or_else(|| missing("soil"))?,
+        &mut notes,
+    )?;
+    let operating_table = file
+        .operating
+        .as_ref()
+        .ok_or_else(|| missing("operating"))?;
+    let (slip, operating_x, extras) = reader.operating(operating_table)?;
+    let vehicles = reader.vehicles(file.vehicle.as_ref(), operating_x)?;
     let operating = match operating_x {
         Some(x) => Operating::new(slip, x),
         None => Operating::without_x(slip),
     }
     .and_then(|o| o.with_slope(extras.slope_deg))
-    .map_err(|e| invalid("operating", e))?
+    .map_err(|e| read::invalid("operating", e))?
     .with_bulldozing(extras.bulldozing)
     .with_compaction(extras.compaction)
     .with_vci(extras.vci)
@@ -297,8 +311,8 @@ pub fn parse_scenario_and_uncertainty(
     if extras.vci == VciConvention::Nrmm {
         nrmm_deflections(&vehicles)?;
     }
-    let uncertainty = match root.optional_table("uncertainty")? {
-        Some(table) => read_uncertainty(&table)?,
+    let uncertainty = match &file.uncertainty {
+        Some(table) => uncertainty::read_uncertainty(table)?,
         None => Uncertainty::default(),
     };
     Ok((
@@ -311,24 +325,6 @@ pub fn parse_scenario_and_uncertainty(
         },
         uncertainty,
     ))
-}
-
-/// The file's `units`: `imperial` or `si`, required.
-fn unit_system(root: &Table) -> Result<UnitSystem> {
-    let allowed = "\"imperial\" (in, lb, psi, deg) or \"si\" (m, N, Pa, deg)";
-    match root.string("units")? {
-        Some("imperial") => Ok(UnitSystem::Imperial),
-        Some("si") => Ok(UnitSystem::Si),
-        Some(other) => Err(ScenarioError::OutOfRange {
-            path: "units".to_owned(),
-            value: format!("{other:?}"),
-            allowed: allowed.to_owned(),
-        }),
-        None => Err(ScenarioError::Missing {
-            path: "units".to_owned(),
-            expected: allowed.to_owned(),
-        }),
-    }
 }
 
 /// The tree of a file's text: TOML converted to the JSON tree both formats are read from.
@@ -435,208 +431,6 @@ impl<'de> serde::de::Visitor<'de> for StrictVisitor {
     }
 }
 
-/// The distributions an `[uncertainty]` entry may name, with the keys each takes.
-const DISTRIBUTIONS: &str = "\"normal\" (sd or cv), \"lognormal\" (cv or sd), \"uniform\" (low, high) or \"triangular\" (low, mode, high)";
-
-/// Reads the `[uncertainty]` table: its numbers checked here, in the file's units, against
-/// the scenario by `Risk::new`.
-fn read_uncertainty(table: &Table) -> Result<Uncertainty> {
-    let mut uncertainty = Uncertainty::default();
-    // `correlation`, or `correlation-NAME` for a list that `bdtm fit` wrote (so that the
-    // lists of several fits can stand in one table).
-    let is_correlation = |key: &str| key == "correlation" || key.starts_with("correlation-");
-    for (key, value) in table.map {
-        if is_correlation(key) {
-            continue;
-        }
-        let entry_path = format!("uncertainty.\"{key}\"");
-        let path = SweepPath::parse(key).map_err(|error| ScenarioError::UnknownKey {
-            path: entry_path.clone(),
-            hint: format!(
-                "; an entry is a PATH of bdtm sweep or \"correlation\": {}",
-                error.allowed()
-            ),
-        })?;
-        let entry = Table::new(&entry_path, value)?;
-        entry.check_keys(&["dist", "sd", "cv", "low", "high", "mode"], &[])?;
-        let positive = |name: &str| -> Result<Option<f64>> {
-            match entry.number(name)? {
-                Some(v) if !(v > 0.0 && v.is_finite()) => Err(ScenarioError::OutOfRange {
-                    path: entry.path_of(name),
-                    value: number_text(v),
-                    allowed: "a number > 0".to_owned(),
-                }),
-                other => Ok(other),
-            }
-        };
-        let finite = |name: &str| -> Result<f64> {
-            match entry.number(name)? {
-                Some(v) if v.is_finite() => Ok(v),
-                Some(v) => Err(ScenarioError::OutOfRange {
-                    path: entry.path_of(name),
-                    value: number_text(v),
-                    allowed: "a finite number".to_owned(),
-                }),
-                None => Err(ScenarioError::Missing {
-                    path: entry.path_of(name),
-                    expected: "a number".to_owned(),
-                }),
-            }
-        };
-        // Only the keys of the named distribution.
-        let only = |keys: &[&str]| -> Result<()> {
-            match entry
-                .map
-                .keys()
-                .find(|k| k.as_str() != "dist" && !keys.contains(&k.as_str()))
-            {
-                Some(k) => Err(ScenarioError::Invalid {
-                    path: entry.path_of(k),
-                    message: format!(
-                        "a {} distribution takes {}",
-                        entry.string("dist").ok().flatten().unwrap_or("this"),
-                        keys.join(", ")
-                    ),
-                }),
-                None => Ok(()),
-            }
-        };
-        let spread = || -> Result<Spread> {
-            only(&["sd", "cv"])?;
-            match (positive("sd")?, positive("cv")?) {
-                (Some(sd), None) => Ok(Spread::Sd(sd)),
-                (None, Some(cv)) => Ok(Spread::Cv(cv)),
-                _ => Err(ScenarioError::Invalid {
-                    path: entry_path.clone(),
-                    message: "give one of sd (in the input's unit) and cv (a fraction of the scenario's value)".to_owned(),
-                }),
-            }
-        };
-        let dist = entry
-            .string("dist")?
-            .ok_or_else(|| ScenarioError::Missing {
-                path: entry.path_of("dist"),
-                expected: DISTRIBUTIONS.to_owned(),
-            })?;
-        let distribution = match dist {
-            "normal" => Distribution::Normal(spread()?),
-            "lognormal" => Distribution::Lognormal(spread()?),
-            "uniform" | "triangular" => {
-                let (low, high) = (finite("low")?, finite("high")?);
-                if low >= high {
-                    return Err(ScenarioError::OutOfRange {
-                        path: entry.path_of("high"),
-                        value: number_text(high),
-                        allowed: format!("> low = {}", number_text(low)),
-                    });
-                }
-                if dist == "uniform" {
-                    only(&["low", "high"])?;
-                    Distribution::Uniform { low, high }
-                } else {
-                    only(&["low", "mode", "high"])?;
-                    let mode = finite("mode")?;
-                    if !(low..=high).contains(&mode) {
-                        return Err(ScenarioError::OutOfRange {
-                            path: entry.path_of("mode"),
-                            value: number_text(mode),
-                            allowed: format!(
-                                "[low, high] = [{}, {}]",
-                                number_text(low),
-                                number_text(high)
-                            ),
-                        });
-                    }
-                    Distribution::Triangular { low, mode, high }
-                }
-            }
-            other => {
-                return Err(ScenarioError::OutOfRange {
-                    path: entry.path_of("dist"),
-                    value: format!("{other:?}"),
-                    allowed: DISTRIBUTIONS.to_owned(),
-                });
-            }
-        };
-        uncertainty.inputs.push(Uncertain {
-            path,
-            name: key.clone(),
-            distribution,
-        });
-    }
-    for (list, value) in table.map.iter().filter(|(k, _)| is_correlation(k)) {
-        let expected = "an array of [PATH, PATH, rho] triples";
-        let Value::Array(items) = value else {
-            return Err(table.type_error(list, expected, value));
-        };
-        for (k, item) in items.iter().enumerate() {
-            let path = format!("uncertainty.{list}[{k}]");
-            let triple = match item {
-                Value::Array(t) if t.len() == 3 => t,
-                other => {
-                    return Err(ScenarioError::Type {
-                        path,
-                        expected: "[PATH, PATH, rho]".to_owned(),
-                        found: type_name(other),
-                    });
-                }
-            };
-            let name = |v: &Value| match v {
-                Value::String(s) if table.map.contains_key(s) && !is_correlation(s) => {
-                    Ok(s.clone())
-                }
-                Value::String(s) => Err(ScenarioError::Invalid {
-                    path: path.clone(),
-                    message: format!(
-                        "{s:?} is not an entry of [uncertainty]: a correlation pairs two of its entries"
-                    ),
-                }),
-                other => Err(ScenarioError::Type {
-                    path: path.clone(),
-                    expected: "a PATH string".to_owned(),
-                    found: type_name(other),
-                }),
-            };
-            let (a, b) = (name(&triple[0])?, name(&triple[1])?);
-            let rho = match &triple[2] {
-                Value::Number(n) => n.as_f64().unwrap_or(f64::NAN),
-                other => {
-                    return Err(ScenarioError::Type {
-                        path,
-                        expected: "rho, a number in (-1, 1)".to_owned(),
-                        found: type_name(other),
-                    });
-                }
-            };
-            // At ±1 two inputs are one, whose scores no positive definite matrix correlates.
-            if rho.is_nan() || rho.abs() >= 1.0 {
-                return Err(ScenarioError::OutOfRange {
-                    path,
-                    value: number_text(rho),
-                    allowed: "(-1, 1): at ±1 the two inputs are one; keep one of them".to_owned(),
-                });
-            }
-            if a == b {
-                return Err(ScenarioError::Invalid {
-                    path,
-                    message: format!("{a:?} is paired with itself"),
-                });
-            }
-            let same = |c: &Correlation| (c.a == a && c.b == b) || (c.a == b && c.b == a);
-            if uncertainty.correlations.iter().any(same) {
-                return Err(ScenarioError::Invalid {
-                    path,
-                    message: format!(
-                        "the pair {a:?}, {b:?} is correlated twice: give each pair one rho"
-                    ),
-                });
-            }
-            uncertainty.correlations.push(Correlation { a, b, rho });
-        }
-    }
-    Ok(uncertainty)
-}
-
 /// The input of a model crate that a number of the file gives: the crate that validates it
 /// states its range, unit-free, and this boundary formats it in the file's units.
 #[derive(Debug, Clone, Copy)]
@@ -698,449 +492,6 @@ struct Field {
 /// The longest vehicle name a scenario may give, in characters.
 pub(crate) const MAX_NAME: usize = 200;
 
-/// The operating point's options beyond the spreadsheet.
-struct Extras {
-    slope_deg: f64,
-    bulldozing: bool,
-    compaction: Compaction,
-    vci: VciConvention,
-    n_gamma: NGamma,
-    bearing_capacity: bool,
-}
-
-/// Reads tables in the file's unit system.
-struct Reader {
-    units: UnitSystem,
-}
-
-impl Reader {
-    /// A number in the file's units, checked, then converted to the internal system (kc and
-    /// kφ need the soil's n for that).
-    fn number(&self, table: &Table, spec: Field, n: f64) -> Result<Option<f64>> {
-        let key = spec.key;
-        let Some(value) = table.number(key)? else {
-            return Ok(None);
-        };
-        // -0 is 0: it would print as -0 in CSV and JSON.
-        let value = value + 0.0;
-        if !spec.input.contains(value) {
-            return Err(ScenarioError::OutOfRange {
-                path: table.path_of(key),
-                value: number_text(value),
-                allowed: format!("{} {}", spec.input.allowed(), spec.unit.label(self.units)),
-            });
-        }
-        let internal = match spec.unit {
-            Unit::Of(d) => d.to_internal(value, self.units),
-            Unit::Modulus(m) => m.to_internal(value, n, self.units),
-        };
-        Ok(Some(internal))
-    }
-
-    fn required(&self, table: &Table, spec: Field, n: f64) -> Result<f64> {
-        self.number(table, spec, n)?
-            .ok_or_else(|| self.missing(table, spec))
-    }
-
-    fn missing(&self, table: &Table, spec: Field) -> ScenarioError {
-        ScenarioError::Missing {
-            path: table.path_of(spec.key),
-            expected: format!(
-                "a number in {} {}",
-                spec.input.allowed(),
-                spec.unit.label(self.units)
-            ),
-        }
-    }
-
-    fn soil(&self, table: &Table, notes: &mut Vec<String>) -> Result<Soil> {
-        table.check_keys(
-            &schema::keys(Section::Soil, Kinds::Both),
-            &[("phi", "friction_angle_deg"), ("c", "cohesion")],
-        )?;
-        let entry = match table.string("catalogue")? {
-            None => None,
-            Some(name) => Some(CatalogueEntry::find(name).ok_or_else(|| {
-                let names: Vec<&str> = CATALOGUE.iter().map(|e| e.name).collect();
-                ScenarioError::OutOfRange {
-                    path: table.path_of("catalogue"),
-                    value: format!("{name:?}"),
-                    allowed: format!(
-                        "one of {}{} (bdtm soils lists them)",
-                        names.join(", "),
-                        suggestion(name, &names)
-                            .map_or_else(String::new, |s| format!("; did you mean {s:?}?"))
-                    ),
-                }
-            })?),
-        };
-        let base = entry.map(CatalogueEntry::params);
-        let n = match self.number(table, schema::N, 0.0)? {
-            Some(n) => n,
-            None => base
-                .map(|b| b.n)
-                .ok_or_else(|| self.missing(table, schema::N))?,
-        };
-        let value = |spec: Field, from_base: Option<f64>| -> Result<f64> {
-            match self.number(table, spec, n)? {
-                Some(v) => Ok(v),
-                None => from_base.ok_or_else(|| self.missing(table, spec)),
-            }
-        };
-        let cohesion = value(schema::COHESION, base.map(|b| b.cohesion))?;
-        let friction_angle_deg = value(schema::FRICTION_ANGLE, base.map(|b| b.friction_angle_deg))?;
-        let kc = value(schema::KC, base.map(|b| b.kc))?;
-        let kphi = value(schema::KPHI, base.map(|b| b.kphi))?;
-        let (k1, k2) = (
-            self.number(table, schema::K1, n)?,
-            self.number(table, schema::K2, n)?,
-        );
-        let (k1, k2) = match (k1, k2, entry) {
-            (Some(k1), Some(k2), _) => (k1, k2),
-            (k1, k2, Some(entry)) => {
-                notes.push(format!(
-                    "K1 = 0.3 /in and K2 = 2 are the paper's values where not given: the catalogue soil {} has none.",
-                    entry.name
-                ));
-                (k1.unwrap_or(PAPER_K1), k2.unwrap_or(PAPER_K2))
-            }
-            (None, _, None) => return Err(self.missing(table, schema::K1)),
-            (_, None, None) => return Err(self.missing(table, schema::K2)),
-        };
-        if let Some(entry) = entry {
-            notes.push(format!(
-                "Soil from the catalogue: {} ({}); source: {}.",
-                entry.name, entry.description, entry.source
-            ));
-        }
-        let shear_modulus_k = self
-            .number(table, schema::SHEAR_MODULUS_K, n)?
-            .or(base.and_then(|b| b.shear_modulus_k));
-        let unit_weight = self.number(table, schema::UNIT_WEIGHT, n)?;
-        let cone_depth = self
-            .number(table, schema::CONE_DEPTH, n)?
-            .unwrap_or(PAPER_CONE_DEPTH);
-        let sand = WongReece::default();
-        let ratio = |spec: Field, default: f64| -> Result<f64> {
-            Ok(self.number(table, spec, n)?.unwrap_or(default))
-        };
-        let wong_reece = WongReece::new(
-            ratio(schema::THETA_M_A0, sand.theta_m_a0())?,
-            ratio(schema::THETA_M_A1, sand.theta_m_a1())?,
-            ratio(schema::SLIP_SINKAGE_N1, sand.slip_sinkage_n1())?,
-        )
-        .map_err(|e| soil_error(table, e))?;
-        Soil::new(SoilParams {
-            cohesion,
-            friction_angle_deg,
-            kc,
-            kphi,
-            n,
-            k1,
-            k2,
-            shear_modulus_k,
-            unit_weight,
-            cone_depth,
-        })
-        .map(|soil| soil.with_wong_reece(wong_reece))
-        .map_err(|e| soil_error(table, e))
-    }
-
-    fn operating(&self, table: &Table) -> Result<(f64, Option<f64>, Extras)> {
-        table.check_keys(&schema::keys(Section::Operating, Kinds::Both), &[])?;
-        let slip = self.required(table, schema::SLIP, 0.0)?;
-        let x = self.number(table, schema::OPERATING_X, 0.0)?;
-        let slope_deg = self.number(table, schema::SLOPE, 0.0)?.unwrap_or(0.0);
-        let bulldozing = table.boolean("bulldozing")?.unwrap_or(false);
-        let compaction = table
-            .choice(
-                "compaction",
-                &[
-                    ("spreadsheet", Compaction::Spreadsheet),
-                    ("per-track", Compaction::PerTrack),
-                ],
-                "\"spreadsheet\" (eq. 23 as the spreadsheet has it) or \"per-track\" (Bekker's sum over the tracks)",
-            )?
-            .unwrap_or_default();
-        let vci = table
-            .choice(
-                "vci",
-                &[
-                    ("spreadsheet", VciConvention::Spreadsheet),
-                    ("nrmm", VciConvention::Nrmm),
-                ],
-                "\"spreadsheet\" (the spreadsheet's VCI formulas at every MI) or \"nrmm\" (Priddy and Willoughby's 4.1 MI^0.446 beyond MI = 115 and the tyre deflection factor)",
-            )?
-            .unwrap_or_default();
-        let n_gamma = table
-            .choice(
-                "n_gamma",
-                &[("vesic", NGamma::Vesic), ("ltv", NGamma::Ltv)],
-                "\"vesic\" (Vesic's 2 (N_q + 1) tan phi) or \"ltv\" (the LTV white paper's 2 (N_q + 1) tan phi / (1 + 0.4 sin 4 phi))",
-            )?
-            .unwrap_or_default();
-        let bearing_capacity = table.boolean("bearing_capacity")?.unwrap_or(false);
-        Ok((
-            slip,
-            x,
-            Extras {
-                slope_deg,
-                bulldozing,
-                compaction,
-                vci,
-                n_gamma,
-                bearing_capacity,
-            },
-        ))
-    }
-
-    fn vehicles(&self, root: &Table, operating_x: Option<f64>) -> Result<Vec<Vehicle>> {
-        let list = root.required_array("vehicle")?;
-        if list.is_empty() {
-            return Err(ScenarioError::Invalid {
-                path: "vehicle".to_owned(),
-                message: "needs at least one [[vehicle]]".to_owned(),
-            });
-        }
-        let mut vehicles: Vec<Vehicle> = Vec::with_capacity(list.len());
-        let mut names = Unique::with_capacity(list.len());
-        for (i, value) in list.iter().enumerate() {
-            let table = Table::new(&format!("vehicle[{i}]"), value)?;
-            let vehicle = self.vehicle(&table, operating_x)?;
-            if !names.fresh(vehicle.name().to_owned()) {
-                return Err(ScenarioError::Invalid {
-                    path: table.path_of("name"),
-                    message: format!(
-                        "the name {:?} is used by an earlier vehicle: names must be unique",
-                        vehicle.name()
-                    ),
-                });
-            }
-            vehicles.push(vehicle);
-        }
-        Ok(vehicles)
-    }
-
-    fn vehicle(&self, table: &Table, operating_x: Option<f64>) -> Result<Vehicle> {
-        let name = table
-            .string("name")?
-            .ok_or_else(|| ScenarioError::Missing {
-                path: table.path_of("name"),
-                expected: "a string naming the vehicle".to_owned(),
-            })?;
-        let length = name.chars().count();
-        if length == 0 || length > MAX_NAME || name.chars().any(char::is_control) {
-            let shown: String = name.chars().take(40).collect();
-            return Err(ScenarioError::OutOfRange {
-                path: table.path_of("name"),
-                value: if length > 40 {
-                    format!("{shown:?}… ({length} characters)")
-                } else {
-                    format!("{name:?}")
-                },
-                allowed: format!(
-                    "1 to {MAX_NAME} characters, none of them a control character (tab, line break, escape, …)"
-                ),
-            });
-        }
-        // From here on, messages name the vehicle as well as its index.
-        let named = Table {
-            path: named_path(&table.path, name),
-            map: table.map,
-        };
-        let table = &named;
-        let kind = table
-            .string("kind")?
-            .ok_or_else(|| ScenarioError::Missing {
-                path: table.path_of("kind"),
-                expected: "\"track\" or \"wheeled\"".to_owned(),
-            })?;
-        let weight_of = |t: &Table| self.required(t, schema::WEIGHT, 0.0);
-        let wrap = |e: VehicleError| vehicle_error(table, e);
-        let vehicle = match kind {
-            "track" => {
-                table.check_keys(
-                    &schema::keys(Section::Vehicle, Kinds::Track),
-                    &[
-                        ("axles", "count (a track vehicle has tracks, not axles)"),
-                        (
-                            "diameter",
-                            "a wheeled vehicle for rigid wheels (a track has no diameter)",
-                        ),
-                    ],
-                )?;
-                let count = table.integer("count", 1)?.unwrap_or(2);
-                let vehicle = Vehicle::track(
-                    name,
-                    TrackSpec {
-                        width: self.required(table, schema::WIDTH, 0.0)?,
-                        length: self.required(table, schema::LENGTH, 0.0)?,
-                        count,
-                        weight: weight_of(table)?,
-                        grouser_height: self
-                            .number(table, schema::GROUSER_HEIGHT, 0.0)?
-                            .unwrap_or(0.0),
-                    },
-                )
-                .map_err(wrap)?;
-                match table.optional_table("wes")? {
-                    None => vehicle,
-                    Some(wes) => vehicle
-                        .with_wes(WesData::Track(self.track_wes(&wes)?))
-                        .map_err(wrap)?,
-                }
-            }
-            "wheeled" => {
-                table.check_keys(
-                    &schema::keys(Section::Vehicle, Kinds::Wheeled),
-                    &[("count", "axles (a wheeled vehicle has 2 tyres per axle)")],
-                )?;
-                let axles = table
-                    .integer("axles", 1)?
-                    .ok_or_else(|| ScenarioError::Missing {
-                        path: table.path_of("axles"),
-                        expected: "a whole number >= 1 (two tyres per axle)".to_owned(),
-                    })?;
-                let vehicle = Vehicle::wheeled(
-                    name,
-                    WheeledSpec {
-                        tyre_width: self.required(table, schema::WIDTH, 0.0)?,
-                        print_length: self.required(table, schema::LENGTH, 0.0)?,
-                        axles,
-                        weight: weight_of(table)?,
-                        tread_height: self
-                            .number(table, schema::GROUSER_HEIGHT, 0.0)?
-                            .unwrap_or(0.0),
-                    },
-                )
-                .map_err(wrap)?;
-                let vehicle = match self.number(table, schema::DIAMETER, 0.0)? {
-                    Some(d) => vehicle.with_diameter(d).map_err(wrap)?,
-                    None => vehicle,
-                };
-                match table.optional_table("wes")? {
-                    None => vehicle,
-                    Some(wes) => vehicle
-                        .with_wes(WesData::Wheeled(self.wheel_wes(&wes)?))
-                        .map_err(wrap)?,
-                }
-            }
-            other => {
-                return Err(ScenarioError::OutOfRange {
-                    path: table.path_of("kind"),
-                    value: format!("{other:?}"),
-                    allowed: format!(
-                        "\"track\" or \"wheeled\"{}",
-                        suggestion(other, &["track", "wheeled"])
-                            .map_or_else(String::new, |s| format!("; did you mean {s:?}?"))
-                    ),
-                });
-            }
-        };
-        let vehicle = match self.number(table, schema::INTERNAL_RESISTANCE, 0.0)? {
-            Some(f) => vehicle.with_internal_resistance(f).map_err(wrap)?,
-            None => vehicle,
-        };
-        let length = vehicle.footprint().length;
-        let shown = |v: f64| Dimension::Length.from_internal(v, self.units);
-        let beyond = |path: String, x: f64, whose: &str| ScenarioError::OutOfRange {
-            path,
-            value: number_text(shown(x)),
-            allowed: format!(
-                "[0, {}] {} (the contact length l{whose})",
-                shown(length),
-                Dimension::Length.unit(self.units)
-            ),
-        };
-        let vehicle = match self.number(table, schema::VEHICLE_X, 0.0)? {
-            Some(x) if x > length => return Err(beyond(table.path_of("x"), x, "")),
-            Some(x) => vehicle.with_x(x).map_err(wrap)?,
-            None => vehicle,
-        };
-        if vehicle.x().is_none() && vehicle.kind() == bekker_vehicle::Kind::Track {
-            match operating_x {
-                None => {
-                    return Err(ScenarioError::Missing {
-                        path: "operating.x".to_owned(),
-                        expected: format!(
-                            "a number in {} {}: the distance behind the front of the track at which the tractive force is read (track {} has no x of its own)",
-                            OperatingInput::X.allowed(),
-                            Dimension::Length.unit(self.units),
-                            table.path
-                        ),
-                    });
-                }
-                Some(x) if x > length => {
-                    return Err(beyond(
-                        "operating.x".to_owned(),
-                        x,
-                        &format!(" of {}", table.path),
-                    ));
-                }
-                Some(_) => {}
-            }
-        }
-        Ok(vehicle)
-    }
-
-    fn transmission(&self, table: &Table) -> Result<Transmission> {
-        match table.string("transmission")? {
-            Some("automatic") => Ok(Transmission::Automatic),
-            Some("manual") => Ok(Transmission::Manual),
-            Some(other) => Err(ScenarioError::OutOfRange {
-                path: table.path_of("transmission"),
-                value: format!("{other:?}"),
-                allowed: "\"automatic\" or \"manual\"".to_owned(),
-            }),
-            None => Err(ScenarioError::Missing {
-                path: table.path_of("transmission"),
-                expected: "\"automatic\" or \"manual\"".to_owned(),
-            }),
-        }
-    }
-
-    fn track_wes(&self, table: &Table) -> Result<TrackWes> {
-        table.check_keys(
-            &schema::keys(Section::Wes, Kinds::Track),
-            &[("radius", "shoe_area (radius is for wheels)")],
-        )?;
-        let bogies = table
-            .integer("bogies", 0)?
-            .ok_or_else(|| ScenarioError::Missing {
-                path: table.path_of("bogies"),
-                expected: "a whole number >= 0 (bogies in contact with the ground)".to_owned(),
-            })?;
-        TrackWes::new(
-            bogies,
-            self.required(table, schema::SHOE_AREA, 0.0)?,
-            self.required(table, schema::CLEARANCE, 0.0)?,
-            self.required(table, schema::HORSEPOWER, 0.0)?,
-            self.transmission(table)?,
-        )
-        .map_err(|e| vehicle_error(table, e))
-    }
-
-    fn wheel_wes(&self, table: &Table) -> Result<WheelWes> {
-        table.check_keys(
-            &schema::keys(Section::Wes, Kinds::Wheeled),
-            &[("bogies", "radius (bogies are for tracks)")],
-        )?;
-        let deflection = self.number(table, schema::DEFLECTION, 0.0)?;
-        WheelWes::new(
-            self.required(table, schema::RADIUS, 0.0)?,
-            self.required(table, schema::CLEARANCE, 0.0)?,
-            self.required(table, schema::HORSEPOWER, 0.0)?,
-            self.transmission(table)?,
-            table.boolean("chains")?.unwrap_or(false),
-        )
-        .and_then(|tyres| match deflection {
-            Some(d) => tyres.with_deflection(d),
-            None => Ok(tyres),
-        })
-        .map_err(|e| vehicle_error(table, e))
-    }
-}
-
 /// A number as an error message shows it: as written for the usual magnitudes, in
 /// scientific notation far from 1 (`1e-320`, not three hundred digits).
 fn number_text(value: f64) -> String {
@@ -1148,201 +499,6 @@ fn number_text(value: f64) -> String {
         format!("{value:e}")
     } else {
         value.to_string()
-    }
-}
-
-fn invalid(path: &str, error: impl std::fmt::Display) -> ScenarioError {
-    ScenarioError::Invalid {
-        path: path.to_owned(),
-        message: error.to_string(),
-    }
-}
-
-fn soil_error(table: &Table, error: SoilError) -> ScenarioError {
-    match error {
-        SoilError::OutOfRange { field, .. } => invalid(&table.path_of(field), error),
-        other => invalid(&table.path, other),
-    }
-}
-
-fn vehicle_error(table: &Table, error: VehicleError) -> ScenarioError {
-    match error {
-        VehicleError::OutOfRange { field, .. } => invalid(&table.path_of(field), error),
-        other => invalid(&table.path, other),
-    }
-}
-
-/// A table of the file, with its path.
-struct Table<'a> {
-    path: String,
-    map: &'a Map<String, Value>,
-}
-
-impl<'a> Table<'a> {
-    fn new(path: &str, value: &'a Value) -> Result<Table<'a>> {
-        match value {
-            Value::Object(map) => Ok(Table {
-                path: path.to_owned(),
-                map,
-            }),
-            other => Err(ScenarioError::Type {
-                path: if path.is_empty() {
-                    "(file)".to_owned()
-                } else {
-                    path.to_owned()
-                },
-                expected: "a table".to_owned(),
-                found: type_name(other),
-            }),
-        }
-    }
-
-    fn path_of(&self, key: &str) -> String {
-        if self.path.is_empty() {
-            key.to_owned()
-        } else {
-            format!("{}.{key}", self.path)
-        }
-    }
-
-    /// Fails on the first key not in `allowed`, suggesting a close one; `hints` map keys that
-    /// belong elsewhere to advice.
-    fn check_keys(&self, allowed: &[&str], hints: &[(&str, &str)]) -> Result<()> {
-        for key in self.map.keys() {
-            if allowed.contains(&key.as_str()) {
-                continue;
-            }
-            let hint = if let Some((_, advice)) = hints.iter().find(|(k, _)| k == key) {
-                format!("; use {advice}")
-            } else if let Some(close) = suggestion(key, allowed) {
-                format!("; did you mean {close}?")
-            } else {
-                format!("; the keys here are {}", allowed.join(", "))
-            };
-            // A key is echoed whole up to 60 characters, then shortened with its length.
-            let shown = if key.chars().count() > 60 {
-                let start: String = key.chars().take(40).collect();
-                format!("{start}… ({} characters)", key.chars().count())
-            } else {
-                key.clone()
-            };
-            return Err(ScenarioError::UnknownKey {
-                path: self.path_of(&shown),
-                hint,
-            });
-        }
-        Ok(())
-    }
-
-    fn get(&self, key: &str) -> Option<&'a Value> {
-        self.map.get(key)
-    }
-
-    /// One of the named `options` for the string at `key`, `None` when it is absent; another
-    /// string is out of range, with the options described by `allowed`.
-    fn choice<T: Copy>(
-        &self,
-        key: &str,
-        options: &[(&str, T)],
-        allowed: &str,
-    ) -> Result<Option<T>> {
-        let Some(given) = self.string(key)? else {
-            return Ok(None);
-        };
-        match options.iter().find(|(name, _)| *name == given) {
-            Some(&(_, value)) => Ok(Some(value)),
-            None => Err(ScenarioError::OutOfRange {
-                path: self.path_of(key),
-                value: format!("{given:?}"),
-                allowed: allowed.to_owned(),
-            }),
-        }
-    }
-
-    fn type_error(&self, key: &str, expected: &str, found: &Value) -> ScenarioError {
-        ScenarioError::Type {
-            path: self.path_of(key),
-            expected: expected.to_owned(),
-            found: type_name(found),
-        }
-    }
-
-    fn number(&self, key: &str) -> Result<Option<f64>> {
-        match self.get(key) {
-            None => Ok(None),
-            Some(Value::Number(n)) => Ok(n.as_f64()),
-            // Non-finite TOML floats (nan, inf) arrive as strings tagged by `toml_to_json`.
-            Some(other) => Err(self.type_error(key, "a number", other)),
-        }
-    }
-
-    fn integer(&self, key: &str, min: u32) -> Result<Option<u32>> {
-        let Some(value) = self.number(key)? else {
-            return Ok(None);
-        };
-        if value.fract() == 0.0 && value >= f64::from(min) && value <= f64::from(u32::MAX) {
-            Ok(Some(value as u32))
-        } else {
-            Err(ScenarioError::OutOfRange {
-                path: self.path_of(key),
-                value: number_text(value),
-                allowed: format!("a whole number >= {min}"),
-            })
-        }
-    }
-
-    fn string(&self, key: &str) -> Result<Option<&'a str>> {
-        match self.get(key) {
-            None => Ok(None),
-            Some(Value::String(s)) => Ok(Some(s)),
-            Some(other) => Err(self.type_error(key, "a string", other)),
-        }
-    }
-
-    fn boolean(&self, key: &str) -> Result<Option<bool>> {
-        match self.get(key) {
-            None => Ok(None),
-            Some(Value::Bool(b)) => Ok(Some(*b)),
-            Some(other) => Err(self.type_error(key, "true or false", other)),
-        }
-    }
-
-    fn optional_table(&self, key: &str) -> Result<Option<Table<'a>>> {
-        self.get(key)
-            .map(|value| Table::new(&self.path_of(key), value))
-            .transpose()
-    }
-
-    fn required_table(&self, key: &str) -> Result<Table<'a>> {
-        self.optional_table(key)?
-            .ok_or_else(|| ScenarioError::Missing {
-                path: self.path_of(key),
-                expected: format!("a [{key}] table"),
-            })
-    }
-
-    fn required_array(&self, key: &str) -> Result<&'a Vec<Value>> {
-        match self.get(key) {
-            None => Err(ScenarioError::Missing {
-                path: self.path_of(key),
-                expected: format!("one or more [[{key}]] tables"),
-            }),
-            Some(Value::Array(items)) => Ok(items),
-            Some(other) => {
-                Err(self.type_error(key, &format!("an array of [[{key}]] tables"), other))
-            }
-        }
-    }
-}
-
-fn type_name(value: &Value) -> &'static str {
-    match value {
-        Value::Null => "null",
-        Value::Bool(_) => "a boolean",
-        Value::Number(_) => "a number",
-        Value::String(_) => "a string",
-        Value::Array(_) => "an array",
-        Value::Object(_) => "a table",
     }
 }
 
