@@ -3,6 +3,7 @@ together, on the batch kernel (``bekker-study``'s columns, ``bekker-py/src/evalu
 
 from __future__ import annotations
 
+import collections.abc
 import json
 import numbers
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
@@ -55,7 +56,8 @@ def _split(
 ) -> None:
     """Puts ``values``' scalars into ``template`` and its arrays into ``arrays`` under their
     keys (``soil.kphi``, ``vehicle.wes.horsepower``)."""
-    if not isinstance(values, Mapping):
+    # collections.abc's Mapping, not typing's alias, whose isinstance costs microseconds.
+    if type(values) is not dict and not isinstance(values, collections.abc.Mapping):
         raise InputError(f"{table}: expected a dict of the scenario file's keys, found "
                          f"{type(values).__name__}", table)
     for key, value in values.items():
@@ -67,7 +69,7 @@ def _split(
         path = f"{table}.{key}"
         if not isinstance(key, str):
             raise InputError(f"{table}: a key must be a string, found {key!r}", table)
-        if isinstance(value, Mapping):
+        if type(value) is dict or isinstance(value, collections.abc.Mapping):
             inner: Dict[str, Any] = {}
             template[key] = inner
             _split(path, value, inner, arrays)
