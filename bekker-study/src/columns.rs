@@ -33,6 +33,8 @@ use bekker_wes::ConeTerms;
 use rayon::prelude::*;
 use thiserror::Error;
 
+use crate::study::lane_values;
+
 /// The elements a task evaluates: few enough that a task's columns stay in the cache, many
 /// enough that a lane's share of the task's setup is small.
 const CHUNK: usize = 2048;
@@ -857,19 +859,6 @@ fn constant_params(base: SoilParams, plan: &Plan, units: UnitSystem) -> SoilPara
 /// Lanes `range` of the soil value `k` (in [`LANE_FIELDS`]' order).
 fn lanes<'s>(soils: &'s [Vec<f64>; 7], k: usize, range: &std::ops::Range<usize>) -> &'s [f64] {
     &soils[k][range.clone()]
-}
-
-/// The values of `p` a lane reads, in [`LANE_FIELDS`]' order.
-fn lane_values(p: &SoilParams) -> [f64; 7] {
-    [
-        p.cohesion,
-        p.friction_angle_deg,
-        p.kc,
-        p.kphi,
-        p.n,
-        p.k1,
-        p.k2,
-    ]
 }
 
 /// `column`'s values at the elements `range` (in C order of `shape`) into `out`.

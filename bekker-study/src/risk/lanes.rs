@@ -19,6 +19,8 @@ use bekker_soil::SoilParams;
 use bekker_vehicle::Vehicle;
 use bekker_wes::ConeTerms;
 
+use crate::study::lane_values;
+
 use super::sample::{Chunk, Joint, Redraws, Refusal, Streams};
 use super::{Outcome, Risk, Tally};
 use bekker_report::inputs::{SoilField, SoilFields, SweepPath};
@@ -59,18 +61,6 @@ impl LaneVehicle {
     }
 }
 
-/// The values of `p` a lane reads, in the lanes' order: c, φ, kc, kφ, n, K1 and K2.
-fn lane_values(p: &SoilParams) -> [f64; 7] {
-    [
-        p.cohesion,
-        p.friction_angle_deg,
-        p.kc,
-        p.kphi,
-        p.n,
-        p.k1,
-        p.k2,
-    ]
-}
 
 /// Whether `path` is a soil value that the kernel's lanes and the shear curve read (and no
 /// row needs beyond its lane).

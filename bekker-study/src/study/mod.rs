@@ -12,6 +12,20 @@ use std::sync::Mutex;
 
 use rayon::prelude::*;
 
+/// The values of `p` a lane of soils reads, in the lanes' order: c, φ, kc, kφ, n, K1 and K2
+/// (a risk analysis's samples and an evaluation's columns lay them out so).
+pub(crate) fn lane_values(p: &bekker_soil::SoilParams) -> [f64; 7] {
+    [
+        p.cohesion,
+        p.friction_angle_deg,
+        p.kc,
+        p.kphi,
+        p.n,
+        p.k1,
+        p.k2,
+    ]
+}
+
 /// The window a run on `pool` (the current rayon pool where None) takes in parallel: four
 /// parts a thread, so that a part that runs long leaves the others work to steal, while a
 /// window's results stay few.
