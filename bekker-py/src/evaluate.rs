@@ -322,7 +322,7 @@ fn compute(
     } else {
         None
     };
-    evaluate_columns_into(columns, rows, (out, valid), pool.as_ref())
+    evaluate_columns_into(columns, rows, (out, valid), pool.as_deref())
         .map_err(|e| columns_failure(&e))?;
     if !nan && let Some(e) = valid.iter().position(|v| !v) {
         // The first refused element's own scenario says why (the reader's or the report's

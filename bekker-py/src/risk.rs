@@ -2,6 +2,7 @@
 //! design grid (`bdtm/src/cli/risk.rs`), computed with the GIL released.
 
 use std::sync::atomic::AtomicU64;
+use std::sync::{Arc, Mutex};
 
 use bekker_study::{Axis, Risk, RiskError, RiskOptions, SweepError};
 use pyo3::prelude::*;
@@ -55,9 +56,13 @@ fn axes(vary: &[(String, f64, f64, i64)]) -> Result<Vec<Axis>> {
         .collect()
 }
 
-/// The thread pool of `threads` workers (0: every core, as `bdtm risk --threads 0`), or
-/// None for rayon's global pool.
-pub(crate) fn pool(threads: Option<usize>) -> Result<Option<rayon::ThreadPool>> {
+/// The pools made so far, one a thread count: a call with `threads` takes the pool of that
+/// count made by an earlier call, so that a study's many calls start no threads of their own.
+static POOLS: Mutex<Vec<(usize, Arc<rayon::ThreadPool>)>> = Mutex::new(Vec::new());
+
+/// The thread pool of `threads` workers (0: every core, as `bdtm risk --threads 0`), made
+/// once a count for the life of the process, or None for rayon's global pool.
+pub(crate) fn pool(threads: Option<usize>) -> Result<Option<Arc<rayon::ThreadPool>>> {
     let Some(threads) = threads else {
         return Ok(None);
     };
@@ -75,11 +80,19 @@ pub(crate) fn pool(threads: Option<usize>) -> Result<Option<rayon::ThreadPool>> 
     } else {
         threads
     };
-    rayon::ThreadPoolBuilder::new()
+    let mut pools = POOLS
+        .lock()
+        .map_err(|_| Failure::input("the thread pools' lock is poisoned", "threads"))?;
+    if let Some((_, pool)) = pools.iter().find(|(c, _)| *c == count) {
+        return Ok(Some(Arc::clone(pool)));
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(count)
         .build()
-        .map(Some)
-        .map_err(|e| Failure::input(format!("cannot start {count} threads: {e}"), "threads"))
+        .map(Arc::new)
+        .map_err(|e| Failure::input(format!("cannot start {count} threads: {e}"), "threads"))?;
+    pools.push((count, Arc::clone(&pool)));
+    Ok(Some(pool))
 }
 
 /// The analysis's options as `bdtm risk` sets them from its arguments.
@@ -111,12 +124,12 @@ fn analyse(
     };
     if axes.is_empty() {
         let report = risk
-            .run(&options, pool.as_ref())
+            .run(&options, pool.as_deref())
             .map_err(|e| risk_failure(&e))?;
         json_text(&report)
     } else {
         let grid = risk
-            .run_grid(&axes, &options, pool.as_ref(), &AtomicU64::new(0))
+            .run_grid(&axes, &options, pool.as_deref(), &AtomicU64::new(0))
             .map_err(|e| risk_failure(&e))?;
         json_text(&grid)
     }

@@ -61,7 +61,6 @@ impl LaneVehicle {
     }
 }
 
-
 /// Whether `path` is a soil value that the kernel's lanes and the shear curve read (and no
 /// row needs beyond its lane).
 fn read_by_lanes(path: &SweepPath) -> bool {
