@@ -73,18 +73,14 @@ impl Inputs<'_> {
     /// there, the lanes' at a placeholder where `lanes` is false.
     fn tree(&self, e: usize, lanes: bool) -> Value {
         let index = self.index(e);
+        let arrays =
+            (self.inputs.iter().enumerate()).map(|(c, i)| (&i.key, &i.part, self.value(c, &index)));
+        let scalars = (self.scalars.iter()).map(|(key, part, [value])| (key, part, *value));
         let mut tree = self.template.clone();
-        for (c, input) in self.inputs.iter().enumerate() {
-            let value = match &input.part {
-                Part::Lane(field) if !lanes => placeholder(field),
-                _ => self.value(c, &index),
-            };
-            set(&mut tree, &input.key, value);
-        }
-        for (key, part, [value]) in &self.scalars {
+        for (key, part, value) in arrays.chain(scalars) {
             let value = match part {
                 Part::Lane(field) if !lanes => placeholder(field),
-                _ => *value,
+                _ => value,
             };
             set(&mut tree, key, value);
         }

@@ -21,7 +21,7 @@
 //! once per row of its last axes.
 
 use bekker_batch::{FactorLanes, Isa, RowLanes, SoilLanes};
-use bekker_report::inputs::{self, SoilField, SweepPath};
+use bekker_report::inputs::{self, SoilField, SoilFields, SweepPath};
 use bekker_report::stages::{
     Acceptance, Kinematics, LaneColumn, SoilContext, VehicleTerms, lane_columns, lanes_suffice,
     load_lanes,
@@ -206,15 +206,16 @@ struct Plan {
     /// whether a column sets each of c, φ, kc, kφ, n, K1 and K2.
     lane_index: Vec<Option<usize>>,
     moves: [bool; 7],
-    /// The lane columns of one value for every element (each stride 0): the lane and the
-    /// value, which the base's soil takes instead of a lane each.
-    constant: Vec<(usize, f64)>,
+    /// The lane columns of one value for every element (each stride 0), which the base's
+    /// soil takes instead of a lane each: their fields and their values, in that order.
+    constant: SoilFields,
+    constant_values: Vec<f64>,
     /// Whether lanes move K1 or K2, and n.
     moves_shear: bool,
     moves_n: bool,
-    /// The PATH columns' indices and PATHs, and the PATHs alone.
-    paths: Vec<(usize, SweepPath)>,
-    path_list: Vec<SweepPath>,
+    /// The PATH columns' indices, and their PATHs in the same order.
+    path_columns: Vec<usize>,
+    paths: Vec<SweepPath>,
     /// The indices of the columns that make a new scenario.
     scenario: Vec<usize>,
 }
@@ -224,40 +225,49 @@ impl Plan {
         let mut plan = Plan {
             lane_index: vec![None; columns.columns.len()],
             moves: [false; 7],
-            constant: Vec::new(),
+            constant: SoilFields::new(columns.units, &[]),
+            constant_values: Vec::new(),
             moves_shear: false,
             moves_n: false,
+            path_columns: Vec::new(),
             paths: Vec::new(),
-            path_list: Vec::new(),
             scenario: Vec::new(),
         };
+        let mut constant = Vec::new();
         for (c, (part, column)) in columns.columns.iter().enumerate() {
             match part {
                 Part::Lane(field) => {
                     let lane = LANE_FIELDS.iter().position(|f| f == field);
                     let one = column.strides.iter().all(|&s| s == 0);
                     match (lane, column.values.first()) {
-                        (Some(k), Some(&v)) if one => plan.constant.push((k, v)),
+                        (Some(k), Some(&v)) if one => constant.push((k, v)),
                         (Some(k), _) => plan.moves[k] = true,
                         _ => {}
                     }
                     plan.lane_index[c] = lane;
                 }
-                Part::Path(path) => plan.paths.push((c, path.clone())),
+                Part::Path(path) => {
+                    plan.path_columns.push(c);
+                    plan.paths.push(path.clone());
+                }
                 Part::Scenario => plan.scenario.push(c),
             }
         }
         if plan.moves[4] && columns.units != UnitSystem::Imperial {
             // kc and kφ given in SI convert with each lane's n: with n moving, they move.
             let modulus = |k: usize| matches!(LANE_FIELDS[k], SoilField::Kc | SoilField::Kphi);
-            for &(k, _) in plan.constant.iter().filter(|(k, _)| modulus(*k)) {
+            for &(k, _) in constant.iter().filter(|(k, _)| modulus(*k)) {
                 plan.moves[k] = true;
             }
-            plan.constant.retain(|(k, _)| !modulus(*k));
+            constant.retain(|(k, _)| !modulus(*k));
         }
         let [.., n, k1, k2] = plan.moves;
         (plan.moves_shear, plan.moves_n) = (k1 || k2, n);
-        plan.path_list = plan.paths.iter().map(|(_, p)| p.clone()).collect();
+        let fields: Vec<SweepPath> = (constant.iter())
+            .map(|&(k, _)| SweepPath::Soil(LANE_FIELDS[k]))
+            .collect();
+        plan.constant = SoilFields::new(columns.units, &fields);
+        plan.constant_values = constant.into_iter().map(|(_, v)| v).collect();
         plan
     }
 
@@ -436,10 +446,9 @@ impl Worker {
     /// only where its inputs differ from those the worker's are built of (a worker keeps
     /// them from task to task), or where there is no base.
     fn prepare(&mut self, columns: &Columns<'_>, plan: &Plan, e: usize, i: usize) {
-        let g = &self.gathered;
         let mut key = std::mem::take(&mut self.key);
         key.clear();
-        key.extend(plan.scenario.iter().map(|&c| g[c][i].to_bits()));
+        self.bits(&plan.scenario, i, &mut key);
         // A base the reader refused is tried again at the next loading: the element's
         // scenario holds its PATH values too, which the loadings set on a base.
         let rebuilt = self.base.is_none() || self.base_key.as_ref() != Some(&key);
@@ -447,8 +456,7 @@ impl Worker {
             self.base = (columns.scenario_at)(e).and_then(|s| Base::new(s, plan));
             self.base_key = Some(key.clone());
         }
-        let g = &self.gathered;
-        key.extend(plan.paths.iter().map(|&(c, _)| g[c][i].to_bits()));
+        self.bits(&plan.path_columns, i, &mut key);
         if rebuilt || self.loaded_key.as_ref() != Some(&key) {
             self.load(columns.units, plan, i);
             self.loaded_key = Some(key.clone());
@@ -468,12 +476,9 @@ impl Worker {
         let mut tried: Option<Vec<u64>> = None;
         for e in 0..n {
             self.gather(columns, plan, e, 1);
-            let key: Vec<u64> = (plan
-                .scenario
-                .iter()
-                .chain(plan.paths.iter().map(|(c, _)| c)))
-            .map(|&c| self.gathered[c][0].to_bits())
-            .collect();
+            let mut key = Vec::new();
+            self.bits(&plan.scenario, 0, &mut key);
+            self.bits(&plan.path_columns, 0, &mut key);
             if tried.as_ref() == Some(&key) {
                 continue;
             }
@@ -534,21 +539,22 @@ impl Worker {
         }
     }
 
+    /// The bits of the columns `of`'s values at the task's element `i`, onto `key`.
+    fn bits(&self, of: &[usize], i: usize, key: &mut Vec<u64>) {
+        key.extend(of.iter().map(|&c| self.gathered[c][i].to_bits()));
+    }
+
     /// Whether the task's elements `a` and `b` have the same values (bits) in `of`.
     fn same(&self, of: &[usize], a: usize, b: usize) -> bool {
         of.iter()
             .all(|&c| self.gathered[c][a].to_bits() == self.gathered[c][b].to_bits())
     }
 
-    fn same_paths(&self, plan: &Plan, a: usize, b: usize) -> bool {
-        let g = &self.gathered;
-        (plan.paths.iter()).all(|&(c, _)| g[c][a].to_bits() == g[c][b].to_bits())
-    }
-
     /// The end of the run of elements from `i` on whose scenario and loading inputs are
     /// those of element `i`.
     fn run_end(&self, plan: &Plan, i: usize, len: usize) -> usize {
-        let same = |j: usize| self.same(&plan.scenario, i, j) && self.same_paths(plan, i, j);
+        let same =
+            |j: usize| self.same(&plan.scenario, i, j) && self.same(&plan.path_columns, i, j);
         (i + 1..len).find(|&j| !same(j)).unwrap_or(len)
     }
 
@@ -556,9 +562,9 @@ impl Worker {
     fn load(&mut self, units: UnitSystem, plan: &Plan, i: usize) {
         self.values.clear();
         self.values
-            .extend(plan.paths.iter().map(|(c, _)| self.gathered[*c][i]));
+            .extend(plan.path_columns.iter().map(|&c| self.gathered[c][i]));
         let base = self.base.as_ref();
-        let (paths, values) = (&plan.path_list, &self.values);
+        let (paths, values) = (&plan.paths, &self.values);
         self.loaded = base.and_then(|base| Loaded::new(base, plan, units, paths, values));
     }
 
@@ -778,7 +784,8 @@ impl Base {
         if scenario.vehicles.is_empty() {
             return None;
         }
-        let params = constant_params(scenario.soil.params(), plan, scenario.units);
+        // The constant lanes' values, converted as a sweep's soil values are (n first).
+        let params = (plan.constant).params(scenario.soil.params(), &plan.constant_values);
         // A refused constant refuses every element; set_params is Soil::new's to the bit.
         scenario.soil.set_params(params).ok()?;
         let context = (!plan.moves_shear)
@@ -831,28 +838,6 @@ impl Loaded {
             janosi,
             kinematics,
         })
-    }
-}
-
-/// `base` with the plan's constant lane values set, converted from `units` (n first, which
-/// kc's and kφ's SI units depend on).
-fn constant_params(base: SoilParams, plan: &Plan, units: UnitSystem) -> SoilParams {
-    let mut values = lane_values(&base);
-    let n = (plan.constant.iter()).find(|(k, _)| LANE_FIELDS[*k] == SoilField::N);
-    let n = n.map_or(base.n, |&(_, v)| v);
-    for &(k, v) in &plan.constant {
-        values[k] = LANE_FIELDS[k].to_internal(v, n, units);
-    }
-    let [cohesion, friction_angle_deg, kc, kphi, n, k1, k2] = values;
-    SoilParams {
-        cohesion,
-        friction_angle_deg,
-        kc,
-        kphi,
-        n,
-        k1,
-        k2,
-        ..base
     }
 }
 
