@@ -72,10 +72,10 @@ pub use error::BatchError;
 pub use isa::Isa;
 pub use loading::{Compaction, Factors, Loading, LoadingSpec};
 pub use rows::{
-    FactorLanes, LaneRows, RowLanes, SOIL_INPUTS, SoilLanes, ValidLanes, evaluate, evaluate_one,
-    evaluate_valid, mark_valid, soil_valid, validate,
+    FactorLanes, LaneRows, RowLanes, SOIL_INPUTS, SoilLanes, ValidLanes, cone_terms, evaluate,
+    evaluate_one, evaluate_valid, mark_valid, soil_valid, validate,
 };
-pub use shear::{shear_curves, shear_factors};
+pub use shear::{lane_factors, shear_curves, shear_factors};
 pub use tally::{LaneTally, accepted, tally};
 
 /// e^x of every value, in place, on `isa` (where the CPU has it): at most 1 ulp from the

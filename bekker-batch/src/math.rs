@@ -28,7 +28,7 @@ const LN2_LO: f64 = f64::from_bits(0x3DEA_39EF_3579_3C76);
 /// the low bits of the sum's bit pattern.
 const SHIFT: f64 = 6_755_399_441_055_744.0;
 /// The widest |x| whose exp is computed by the polynomial.
-const EXP_FAST: f64 = 708.0;
+pub(crate) const EXP_FAST: f64 = 708.0;
 
 /// 1/(j + 2)! for j = 0..=11, lowest first.
 const EXP_COEFFICIENTS: [f64; 12] = {
@@ -88,7 +88,7 @@ const EXP52: u64 = 0x4330_0000_0000_0000;
 /// e^x of one value in the fast range (|x| ≤ 708); any other value gives a wrong result,
 /// which [`exp_into`] replaces.
 #[inline(always)]
-fn exp_fast<const FMA: bool>(x: f64) -> f64 {
+pub(crate) fn exp_fast<const FMA: bool>(x: f64) -> f64 {
     let t = mul_add::<FMA>(x, std::f64::consts::LOG2_E, SHIFT);
     let k = t - SHIFT;
     // k·LN2_HI is exact and close to x, so hi is exact.
@@ -109,7 +109,7 @@ fn exp_fast<const FMA: bool>(x: f64) -> f64 {
 /// steps: 2^k − 1 is exact for −53 ≤ k ≤ 53 and below half an ulp of the result otherwise,
 /// and at k = 0 the steps give p itself.
 #[inline(always)]
-fn expm1_fast<const FMA: bool>(x: f64) -> f64 {
+pub(crate) fn expm1_fast<const FMA: bool>(x: f64) -> f64 {
     let t = mul_add::<FMA>(x, std::f64::consts::LOG2_E, SHIFT);
     let k = t - SHIFT;
     let hi = mul_add::<FMA>(-k, LN2_HI, x);
@@ -154,7 +154,7 @@ fn log1p_inside(x: f64) -> bool {
 /// ln(1 + x) = ln u + ln(1 + c/u) = ln u + c/u to far below an ulp (|c/u| ≤ 2^-53). u is a
 /// positive normal number for every x > −1.
 #[inline(always)]
-fn log1p_fast<const FMA: bool>(x: f64) -> f64 {
+pub(crate) fn log1p_fast<const FMA: bool>(x: f64) -> f64 {
     let u = 1.0 + x;
     let c = if x.abs() <= 1.0 {
         x - (u - 1.0)

@@ -1,11 +1,12 @@
 //! The closed-form soil rows of one [`Loading`] over lanes of soils.
 
 use bekker_soil::{Soil, SoilInput};
-use bekker_wes::{ConeDepth, ConeTerms};
+use bekker_wes::{ConeDepth, ConeTerms, WesError};
 
 use crate::isa::{Isa, Kernel, dispatch};
 use crate::lane;
-use crate::math::{BLOCK, exp_into, exp_one, ln_into, ln_one};
+use crate::math::{BLOCK, EXP_FAST, exp_into, exp_one, ln_into, ln_one};
+use crate::shear::{Fast, Poly};
 use crate::{BatchError, Loading};
 
 /// A batch of soils, one lane an index: structure of arrays, every slice as long as the
@@ -648,7 +649,9 @@ impl Kernel for OneKernel<'_> {
         let depth = soil.cone_depth();
         let fitting = cone_terms
             .filter(|t| t.n().to_bits() == n.to_bits() && t.depth().to_bits() == depth.to_bits());
-        let terms = fitting.copied().or_else(|| ConeTerms::new(n, depth).ok());
+        let terms = fitting
+            .copied()
+            .or_else(|| cone_terms_of::<FMA>(n, depth).ok());
         let modulus = lane::modulus(loading, kc, kphi);
         let ln_modulus = ln_one::<FMA>(modulus);
         let [z, rc] = lane::exponents(loading, n, ln_modulus, bevameter.ln_n_plus_1());
@@ -786,12 +789,12 @@ impl Memo {
 
     /// Sets the memo to the lane's n.
     #[inline(always)]
-    fn set_n(&mut self, n: f64) {
+    fn set_n<const FMA: bool>(&mut self, n: f64) {
         let bits = n.to_bits();
         if bits != self.n[0].0 {
             self.n.swap(0, 1);
             if bits != self.n[0].0 {
-                let terms = self.depth.and_then(|depth| depth.terms(n).ok());
+                let terms = (self.depth).and_then(|d| d.terms_with::<Fast<FMA>>(n).ok());
                 self.n[0] = (bits, terms, (n + 1.0).ln());
             }
         }
@@ -807,6 +810,45 @@ impl Memo {
     #[inline(always)]
     fn ln_n1(&self) -> f64 {
         self.n[0].2
+    }
+}
+
+/// The cone index and ln(n + 1) of lanes of n that differ, at a depth where the integrals take
+/// their closed form: the integrals in one loop over the lanes (which vectorises), the memo's
+/// own bits wherever every exponential's argument lies in the fast range, (n + 2)·ln ≤ 708;
+/// the other lanes through the memo.
+#[inline(always)]
+fn per_lane_n<const FMA: bool>(
+    depth: ConeDepth,
+    n: &[f64],
+    [kc, kphi]: [&[f64]; 2],
+    [cone, ln_n1]: [&mut [f64]; 2],
+    memo: &mut Memo,
+) {
+    let len = n.len();
+    let (kc, kphi, cone, ln_n1) = (
+        &kc[..len],
+        &kphi[..len],
+        &mut cone[..len],
+        &mut ln_n1[..len],
+    );
+    for i in 0..len {
+        let integrals = depth.closed_integrals::<Poly<FMA>>(n[i]);
+        // The memo's terms are refused (NaN) where an integral is not finite.
+        let finite = integrals[0].abs() <= f64::MAX && integrals[1].abs() <= f64::MAX;
+        let index = ConeTerms::index_of(integrals, kc[i], kphi[i]);
+        cone[i] = if finite { index } else { f64::NAN };
+    }
+    let largest = depth.largest_log();
+    for i in 0..len {
+        let inside = (n[i] + 2.0) * largest <= EXP_FAST;
+        if !inside {
+            memo.set_n::<FMA>(n[i]);
+            cone[i] =
+                (memo.cone()).map_or(f64::NAN, |terms| terms.cone_index_unchecked(kc[i], kphi[i]));
+        }
+        // std's, as the memo's.
+        ln_n1[i] = (n[i] + 1.0).ln();
     }
 }
 
@@ -849,7 +891,7 @@ impl Kernel for RowsKernel<'_, '_> {
                 &soils.n[range.clone()],
             );
             scratch.per_phi(phi, &mut memo);
-            scratch.per_n(n, kc, kphi, &mut memo);
+            scratch.per_n::<FMA>(n, kc, kphi, &mut memo);
             scratch.exponentials::<FMA>(loading, kc, kphi, n);
             let (vectors, finite) = out.vectors();
             let rows = vectors.map(|v| {
@@ -945,7 +987,7 @@ impl<'a> Scratch<'a> {
     /// The cone index and ln(n + 1) of each lane: n's terms once where the block's lanes
     /// share n, else once a change of n.
     #[inline(always)]
-    fn per_n(&mut self, n: &[f64], kc: &[f64], kphi: &[f64], memo: &mut Memo) {
+    fn per_n<const FMA: bool>(&mut self, n: &[f64], kc: &[f64], kphi: &[f64], memo: &mut Memo) {
         let len = n.len();
         let (cone, ln_n1) = (&mut self.cone_index[..len], &mut self.ln_n1[..len]);
         match n.first() {
@@ -953,7 +995,7 @@ impl<'a> Scratch<'a> {
                 if n.iter()
                     .fold(true, |same, v| same & (v.to_bits() == first.to_bits())) =>
             {
-                memo.set_n(first);
+                memo.set_n::<FMA>(first);
                 ln_n1.fill(memo.ln_n1());
                 match memo.cone() {
                     Some(terms) => {
@@ -964,15 +1006,17 @@ impl<'a> Scratch<'a> {
                     None => cone.fill(f64::NAN),
                 }
             }
-            _ => {
-                for i in 0..len {
-                    memo.set_n(n[i]);
-                    cone[i] = memo
-                        .cone()
-                        .map_or(f64::NAN, |terms| terms.cone_index_unchecked(kc[i], kphi[i]));
-                    ln_n1[i] = memo.ln_n1();
+            _ => match memo.depth.filter(ConeDepth::closed_form) {
+                Some(depth) => per_lane_n::<FMA>(depth, n, [kc, kphi], [cone, ln_n1], memo),
+                None => {
+                    for i in 0..len {
+                        memo.set_n::<FMA>(n[i]);
+                        cone[i] = (memo.cone())
+                            .map_or(f64::NAN, |terms| terms.cone_index_unchecked(kc[i], kphi[i]));
+                        ln_n1[i] = memo.ln_n1();
+                    }
                 }
-            }
+            },
         }
     }
 
@@ -1166,4 +1210,43 @@ fn kinematic_rows(
             sums[i] += zeros([janosi_thrust[i], janosi_pull[i]]);
         }
     }
+}
+
+/// The cone index's integrals (eq. 25) of an exponent `n` > 0 at a cone depth `depth` ≥ 0 (in)
+/// by this crate's elementary functions, on `isa` where the CPU has it: what a batch computes
+/// for lanes whose integrals its caller does not give, so that a caller who gives them (the
+/// report, for its soil) has the batch's own bits. `bekker_wes::ConeTerms::new` computes the
+/// same with std's functions (to a few ulps).
+///
+/// ```
+/// use bekker_batch::{Isa, cone_terms};
+/// let terms = cone_terms(Isa::best(), 0.9, 1.0)?;
+/// let std = bekker_wes::ConeTerms::new(0.9, 1.0)?;
+/// let (a, b) = (terms.cone_index(20.0, 3.0)?, std.cone_index(20.0, 3.0)?);
+/// assert!((a - b).abs() <= 1e-13 * b);
+/// assert!(cone_terms(Isa::best(), 0.9, -1.0).is_err());
+/// # Ok::<(), bekker_wes::WesError>(())
+/// ```
+pub fn cone_terms(isa: Isa, n: f64, depth: f64) -> Result<ConeTerms, WesError> {
+    dispatch(isa, TermsKernel { n, depth })
+}
+
+struct TermsKernel {
+    n: f64,
+    depth: f64,
+}
+
+impl Kernel for TermsKernel {
+    type Output = Result<ConeTerms, WesError>;
+
+    #[inline(always)]
+    fn run<const FMA: bool>(self) -> Self::Output {
+        cone_terms_of::<FMA>(self.n, self.depth)
+    }
+}
+
+/// [`cone_terms`] in the build `FMA`.
+#[inline(always)]
+fn cone_terms_of<const FMA: bool>(n: f64, depth: f64) -> Result<ConeTerms, WesError> {
+    ConeDepth::new(depth)?.terms_with::<Fast<FMA>>(n)
 }

@@ -399,14 +399,14 @@ proptest! {
                 let (a, b) = (lane(&alone, 0), lane(rows, i));
                 prop_assert!(same(&a, &b), "{:?} lane {}: {:?} alone, {:?} in the batch", isa, i, a, b);
                 // evaluate_one on the validated soil gives the same bits, with and without
-                // the cone index's integrals given.
+                // the cone index's integrals given (the batch's own, which a caller gives).
                 let soil = Soil::new(SoilParams {
                     cohesion: soils[i][0], friction_angle_deg: soils[i][1], kc: soils[i][2],
                     kphi: soils[i][3], n: soils[i][4], k1: 1.0, k2: 1.0, shear_modulus_k: None,
                     unit_weight: None, cone_depth: DEPTH,
                 }).expect("valid");
                 let loading = Loading::new(spec).expect("valid");
-                let terms = bekker_wes::ConeTerms::new(soils[i][4], DEPTH).ok();
+                let terms = bekker_batch::cone_terms(*isa, soils[i][4], DEPTH).ok();
                 // RowLanes::lane reads the batch's lane back as evaluate_one gives it.
                 let from_batch = rows.lane(i).expect("a lane of the batch");
                 prop_assert!(rows.lane(soils.len()).is_none());

@@ -3,7 +3,8 @@
 //! about 1, the peak a length), the lanes the scalar curve refuses are refused, and the
 //! portable and AVX2 builds agree.
 
-use bekker_batch::{BatchError, Isa, shear_curves, shear_factors};
+use bekker_batch::{BatchError, Isa, lane_factors, shear_curves, shear_factors};
+use bekker_shear::PeakRule;
 use bekker_shear::ShearCurve;
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
@@ -79,6 +80,50 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(config())]
+
+    /// The lanes computed without a curve each are the curves' own factors, to the bit, on
+    /// every instruction set: the vectorised loop's lanes and the ones it leaves to a curve
+    /// (K2 = 1, short contacts and small slips, far tails, refused values) alike.
+    #[test]
+    fn lane_factors_are_the_curves_factors(
+        lanes in proptest::collection::vec(k1_k2(), 1..200),
+        slip in prop_oneof![0.0f64..=1.0, Just(0.0), Just(1.0), 1e-6f64..1e-3],
+        length in prop_oneof![0.1f64..500.0, 1e3f64..1e6],
+        at in 0.0f64..=1.0,
+    ) {
+        let k1: Vec<f64> = lanes.iter().map(|l| l.0).collect();
+        let k2: Vec<f64> = lanes.iter().map(|l| l.1).collect();
+        let at = [slip, at * length, length];
+        for isa in Isa::all_available() {
+            let mut curves = Vec::new();
+            shear_curves(isa, &k1, &k2, &mut curves).expect("equal lengths");
+            let ruled: Vec<_> = curves
+                .iter()
+                .map(|c| c.and_then(|c| c.with_peak_rule(PeakRule::Analytic).ok()))
+                .collect();
+            let valid: Vec<_> = ruled.iter().flatten().copied().collect();
+            let (mut force, mut mean) = (Vec::new(), Vec::new());
+            shear_factors(isa, &valid, at, &mut force, &mut mean).expect("valid point");
+            let (mut lane_force, mut lane_mean) = (Vec::new(), Vec::new());
+            lane_factors(isa, &k1, &k2, at, &mut lane_force, &mut lane_mean).expect("valid point");
+            let mut v = 0;
+            for (i, curve) in ruled.iter().enumerate() {
+                let expected = match curve {
+                    Some(_) => { v += 1; [force[v - 1], mean[v - 1]] }
+                    None => [f64::NAN; 2],
+                };
+                prop_assert_eq!(
+                    [lane_force[i].to_bits(), lane_mean[i].to_bits()],
+                    expected.map(f64::to_bits),
+                    "{:?} lane {} (K1 {}, K2 {})", isa, i, k1[i], k2[i]
+                );
+            }
+        }
+    }
+}
+
 #[test]
 fn a_bad_operating_point_or_length_is_named() {
     let mut curves = Vec::new();
@@ -101,6 +146,11 @@ fn a_bad_operating_point_or_length_is_named() {
         assert!(
             matches!(error, BatchError::Shared { field: f, .. } if f == field),
             "{at:?}: {error}"
+        );
+        let error = lane_factors(Isa::best(), &[0.3], &[2.0], at, &mut force, &mut mean);
+        assert!(
+            matches!(error, Err(BatchError::Shared { field: f, .. }) if f == field),
+            "{at:?}: {error:?}"
         );
     }
 }

@@ -2,6 +2,7 @@
 
 use crate::error::{ShearError, check_range};
 use crate::input::ShearInput;
+use crate::lane;
 use crate::slip::Slip;
 
 /// Largest K2 accepted. Above it the curve's rise is shorter than f64 can resolve against its
@@ -117,16 +118,8 @@ impl ShearCurve {
     pub fn new_with<M: Elementary>(k1: f64, k2: f64) -> Result<ShearCurve, ShearError> {
         let k1 = ShearInput::K1.check(k1)?;
         let k2 = ShearInput::K2.check(k2)?;
-        let r = (k2 - 1.0).sqrt() * (k2 + 1.0).sqrt();
-        let alpha = -1.0 / (k2 + r);
-        let beta = -(k2 + r);
-        // S_m = ln((K2 + r)/(K2 − r)) / (2·K1·r) = ln(K2 + r)/(K1·r), since (K2 + r)(K2 − r) = 1.
-        // ln(K2 + r) = ln_1p((K2 − 1) + r) keeps the digits near K2 = 1; the limit there is 1.
-        let u_peak = if r > 0.0 {
-            M::ln_1p((k2 - 1.0) + r) / r
-        } else {
-            1.0
-        };
+        let [r, alpha, beta] = lane::shape(k2);
+        let u_peak = lane::peak::<M>(k2, r);
         let mut curve = ShearCurve {
             k1,
             k2,
@@ -139,7 +132,7 @@ impl ShearCurve {
             h_ref: 0.0,
             growth_ref: 0.0,
         };
-        (curve.h_ref, curve.growth_ref) = curve.h_and_growth::<M>(u_peak);
+        [curve.h_ref, curve.growth_ref] = lane::h_and_growth::<M>(r, alpha, u_peak);
         // A K1 so small that the peak's displacement S_m = u/K1 overflows has no curve to
         // speak of (every report would print S_m = inf).
         if !curve.peak_displacement().is_finite() {
@@ -181,7 +174,7 @@ impl ShearCurve {
                 }
             }
         };
-        let (h_ref, growth_ref) = self.h_and_growth::<StdMath>(u_ref);
+        let [h_ref, growth_ref] = lane::h_and_growth::<StdMath>(self.r, self.alpha, u_ref);
         if !(h_ref > 0.0 && h_ref.is_finite()) {
             return Err(ShearError::OutOfRange {
                 field: "peak_step",
@@ -438,39 +431,13 @@ impl ShearCurve {
     /// The scaled bracket h(u) = y/(2r) = e^(α·u)·q(u).
     #[inline(always)]
     fn h<M: Elementary>(&self, u: f64) -> f64 {
-        M::exp(self.alpha * u) * self.q::<M>(u)
+        lane::h_and_growth::<M>(self.r, self.alpha, u)[0]
     }
 
-    /// h(u) and e^(−2r·u) − 1 (0 at r = 0): h computed exactly as [`ShearCurve::h`] does,
-    /// with the exponential it shares with [`ShearCurve::ratio`]'s denominator.
-    #[inline(always)]
-    fn h_and_growth<M: Elementary>(&self, u: f64) -> (f64, f64) {
-        if self.r > 0.0 {
-            let growth = M::exp_m1(-2.0 * self.r * u);
-            (M::exp(self.alpha * u) * (-growth / (2.0 * self.r)), growth)
-        } else {
-            (self.h::<M>(u), 0.0)
-        }
-    }
-
-    /// h(u) / h(u_ref), written as a product of two ratios that neither underflows nor
-    /// overflows.
+    /// h(u) / h(u_ref).
     #[inline(always)]
     fn ratio<M: Elementary>(&self, u: f64) -> f64 {
-        if u == 0.0 {
-            return 0.0;
-        }
-        let decay = M::exp(self.alpha * (u - self.u_ref));
-        if decay == 0.0 {
-            // The exact value is below the smallest f64; this also covers u = inf.
-            return 0.0;
-        }
-        let growth = if self.r > 0.0 {
-            M::exp_m1(-2.0 * self.r * u) / self.growth_ref
-        } else {
-            u / self.u_ref
-        };
-        decay * growth
+        lane::ratio::<M>(self.r, self.alpha, [self.u_ref, self.growth_ref], u)
     }
 
     /// (1/U)·∫₀^U h(u) du for a finite U > 0, accurate to a few ulps in every regime.
@@ -485,19 +452,14 @@ impl ShearCurve {
     #[inline(always)]
     fn mean_shape<M: Elementary>(&self, big_u: f64) -> f64 {
         let (alpha, beta, r, k2) = (self.alpha, self.beta, self.r, self.k2);
-        if -beta * big_u <= 1.0 {
+        if lane::takes_series(beta, big_u) {
             return series_mean_shape(alpha, beta, big_u);
         }
         // The difference form first: it is well conditioned unless r·U is small, and costs
-        // two expm1. Its condition number is E(α)/(E(α) − E(β)).
-        let ma = M::exp_m1(alpha * big_u);
-        let mb = M::exp_m1(beta * big_u);
-        if r > 0.0 {
-            let (ea, eb) = (ma / alpha, mb / beta);
-            let condition = ea / (ea - eb);
-            if condition <= 4.0 {
-                return (ea - eb) / (2.0 * r) / big_u;
-            }
+        // two expm1.
+        let [ma, mb, difference, condition] = lane::difference::<M>(alpha, beta, r, big_u);
+        if r > 0.0 && condition <= lane::DIFFERENCE_CONDITION {
+            return difference / big_u;
         }
         // The complement 1 − w, exact at r = 0, where the difference cancels:
         // w = e^(−K2·U)·(cosh(r·U) + K2·sinh(r·U)/r), every term positive.
@@ -507,8 +469,7 @@ impl ShearCurve {
         if r == 0.0 {
             return by_complement.0 / big_u;
         }
-        let (ea, eb) = (ma / alpha, mb / beta);
-        let by_difference = ((ea - eb) / (2.0 * r), ea / (ea - eb));
+        let by_difference = (difference, condition);
         let integral = if by_difference.1 <= by_complement.1 || w >= 1.0 {
             by_difference.0
         } else {

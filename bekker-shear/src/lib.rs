@@ -36,6 +36,7 @@
 mod curve;
 mod error;
 mod input;
+pub mod lane;
 mod quad;
 mod slip;
 

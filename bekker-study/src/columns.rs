@@ -667,42 +667,53 @@ impl Worker {
     /// where the model refuses its curve or a factor is not finite and ≥ 0), and Janosi's.
     fn lane_factors(&mut self, rule: PeakRule, loaded: &Loaded, range: std::ops::Range<usize>) {
         let (k1, k2) = (&self.soils[5][range.clone()], &self.soils[6][range]);
-        let curves = &mut self.curves;
-        if rule != PeakRule::Analytic {
+        let [force_of, mean_of] = &mut self.curve_factors;
+        let factored = if rule == PeakRule::Analytic {
+            // NaN where the curve is refused, which `usable` below refuses.
+            bekker_batch::lane_factors(Isa::best(), k1, k2, loaded.at, force_of, mean_of).is_ok()
+        } else {
             // The tabulated rule takes the grid point below or above S_m, which the last bit
             // of S_m can move: std's curves, as the report builds them.
+            let curves = &mut self.curves;
             curves.clear();
-            curves.extend(k1.iter().zip(k2).map(|(&a, &b)| ShearCurve::new(a, b).ok()));
-        } else if bekker_batch::shear_curves(Isa::best(), k1, k2, curves).is_err() {
-            // The two columns are laid out together: they have the same length.
-            curves.clear();
-            curves.resize(k1.len(), None);
-        }
-        for curve in curves.iter_mut() {
-            *curve = curve.and_then(|c| c.with_peak_rule(rule).ok());
-        }
-        self.valid_curves.clear();
-        self.valid_curves.extend(curves.iter().flatten());
-        let [force_of, mean_of] = &mut self.curve_factors;
-        let factored = bekker_batch::shear_factors(
-            Isa::best(),
-            &self.valid_curves,
-            loaded.at,
-            force_of,
-            mean_of,
-        )
-        .is_ok();
+            curves.extend(k1.iter().zip(k2).map(|(&a, &b)| {
+                ShearCurve::new(a, b)
+                    .and_then(|c| c.with_peak_rule(rule))
+                    .ok()
+            }));
+            self.valid_curves.clear();
+            self.valid_curves.extend(curves.iter().flatten());
+            let factored = bekker_batch::shear_factors(
+                Isa::best(),
+                &self.valid_curves,
+                loaded.at,
+                force_of,
+                mean_of,
+            )
+            .is_ok();
+            // Each lane's factors, NaN where its curve is refused.
+            let mut valid = self.valid_curves.len();
+            force_of.resize(curves.len(), f64::NAN);
+            mean_of.resize(curves.len(), f64::NAN);
+            for (lane, curve) in curves.iter().enumerate().rev() {
+                if curve.is_some() {
+                    valid -= 1;
+                    (force_of[lane], mean_of[lane]) = (force_of[valid], mean_of[valid]);
+                } else {
+                    (force_of[lane], mean_of[lane]) = (f64::NAN, f64::NAN);
+                }
+            }
+            factored
+        };
         let janosi = loaded.janosi.unwrap_or(0.0);
         let janosi_usable = janosi.is_finite() && janosi >= 0.0;
-        let usable = |v: f64| v.is_finite() && v >= 0.0;
+        let usable = |v: f64| factored && v.is_finite() && v >= 0.0;
         let [force, mean, janosi_column] = &mut self.factors;
         force.clear();
         mean.clear();
-        let mut next = 0;
-        for (takes, curve) in self.takes.iter_mut().zip(curves.iter()) {
-            let f = (curve.is_some() && factored).then(|| (force_of[next], mean_of[next]));
-            next += usize::from(curve.is_some());
-            let f = f.filter(|&(a, b)| usable(a) && usable(b) && janosi_usable);
+        for (lane, takes) in self.takes.iter_mut().enumerate() {
+            let (a, b) = (force_of[lane], mean_of[lane]);
+            let f = (usable(a) && usable(b) && janosi_usable).then_some((a, b));
             *takes &= f.is_some();
             let (a, b) = f.unwrap_or((0.0, 0.0));
             force.push(a);
@@ -792,7 +803,7 @@ impl Base {
             .then(|| SoilContext::new(&scenario.soil, &scenario.operating).ok())
             .flatten();
         let cone_terms = (!plan.moves_n)
-            .then(|| ConeTerms::new(params.n, params.cone_depth).ok())
+            .then(|| bekker_batch::cone_terms(Isa::best(), params.n, params.cone_depth).ok())
             .flatten();
         Some(Base {
             scenario,

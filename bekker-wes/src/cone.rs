@@ -1,5 +1,6 @@
 //! Janosi's conversion of Bevameter values to a WES cone index (eq. 25).
 
+use bekker_shear::{Elementary, StdMath};
 use bekker_soil::Bevameter;
 
 use crate::error::{WesError, check_min, finite};
@@ -81,7 +82,16 @@ impl ConeTerms {
     /// check their lanes' finiteness together (the result may be infinite).
     #[inline]
     pub fn cone_index_unchecked(&self, kc: f64, kphi: f64) -> f64 {
-        1.625 * (kc * self.single + 0.517 * kphi * self.double)
+        ConeTerms::index_of([self.single, self.double], kc, kphi)
+    }
+
+    /// 1.625·(kc·∫ζ^n + 0.517·kφ·∫∫t^n) of the `integrals` [∫ζ^n, ∫∫t^n] (in^(n+1), in^(n+2)),
+    /// unchecked: the weighing of [`ConeTerms::cone_index_unchecked`], for a batch kernel
+    /// that computes the integrals of its lanes itself
+    /// ([`ConeDepth::closed_integrals`]).
+    #[inline(always)]
+    pub fn index_of([single, double]: [f64; 2], kc: f64, kphi: f64) -> f64 {
+        1.625 * (kc * single + 0.517 * kphi * double)
     }
 }
 
@@ -125,22 +135,29 @@ impl ConeDepth {
     /// The cone index's integrals at this depth for an exponent `n` > 0 (finite); the error
     /// names the cone index when an integral overflows.
     pub fn terms(&self, n: f64) -> Result<ConeTerms, WesError> {
+        self.terms_with::<StdMath>(n)
+    }
+
+    /// [`ConeDepth::terms`] computed with the elementary functions `M` (a batch kernel's,
+    /// within 2 ulp of the exact values); the same formulas.
+    #[inline(always)]
+    pub fn terms_with<M: Elementary>(&self, n: f64) -> Result<ConeTerms, WesError> {
         let z = self.z;
-        let (single, double) = if z == 0.0 {
+        let [single, double] = if self.closed_form() {
+            self.closed_integrals::<M>(n)
+        } else if z == 0.0 {
             // ∫₀^1.5 ζ^n dζ and ∫₀^1.5 ζ^(n+1)/(n+1) dζ.
-            (
+            [
                 SPAN.powf(n + 1.0) / (n + 1.0),
                 SPAN.powf(n + 2.0) / ((n + 1.0) * (n + 2.0)),
-            )
+            ]
         } else {
-            // With t = 1.5/z: ∫ ζ^n = z^(n+1)·((1+t)^(n+1) − 1)/(n+1) and
-            // ∫∫ t^n = z^(n+2)·((1+t)^(n+2) − 1 − (n+2)·t)/((n+1)(n+2)).
             let t = SPAN / z;
             let (log_z, log_1p_t) = (self.log_z, self.log_1p_t);
-            let single = ((n + 1.0) * log_z).exp() * ((n + 1.0) * log_1p_t).exp_m1() / (n + 1.0);
-            let double = ((n + 2.0) * log_z).exp() * binomial_tail(n + 2.0, t, log_1p_t)
-                / ((n + 1.0) * (n + 2.0));
-            (single, double)
+            [
+                M::exp((n + 1.0) * log_z) * M::exp_m1((n + 1.0) * log_1p_t) / (n + 1.0),
+                M::exp((n + 2.0) * log_z) * binomial_series(n + 2.0, t) / ((n + 1.0) * (n + 2.0)),
+            ]
         };
         Ok(ConeTerms {
             n,
@@ -149,15 +166,39 @@ impl ConeDepth {
             double: finite("cone_index", double)?,
         })
     }
+
+    /// Whether the integrals take [`ConeDepth::closed_integrals`]' form: a depth z > 0 with
+    /// t = 1.5/z ≥ 1/4 (z ≤ 6 in), where (1 + t)^m − 1 − m·t does not cancel. Deeper readings
+    /// sum that tail's binomial series instead, and z = 0 takes the span's powers.
+    pub fn closed_form(&self) -> bool {
+        self.z > 0.0 && SPAN / self.z >= 0.25
+    }
+
+    /// ∫ ζ^n dζ and ∫∫ t^n dt dζ over the span at a depth where [`ConeDepth::closed_form`]
+    /// holds, unchecked (an integral may overflow): with t = 1.5/z, ∫ ζ^n =
+    /// z^(n+1)·((1+t)^(n+1) − 1)/(n+1) and ∫∫ t^n = z^(n+2)·((1+t)^(n+2) − 1 − (n+2)·t)/((n+1)(n+2)),
+    /// each power from the depth's logarithms. Every exponential's argument is at most
+    /// (n + 2)·[`ConeDepth::largest_log`] in magnitude.
+    #[inline(always)]
+    pub fn closed_integrals<M: Elementary>(&self, n: f64) -> [f64; 2] {
+        let t = SPAN / self.z;
+        let (log_z, log_1p_t) = (self.log_z, self.log_1p_t);
+        [
+            M::exp((n + 1.0) * log_z) * M::exp_m1((n + 1.0) * log_1p_t) / (n + 1.0),
+            M::exp((n + 2.0) * log_z) * (M::exp_m1((n + 2.0) * log_1p_t) - (n + 2.0) * t)
+                / ((n + 1.0) * (n + 2.0)),
+        ]
+    }
+
+    /// The larger of |ln z| and ln(1 + 1.5/z) (NaN at z = 0).
+    pub fn largest_log(&self) -> f64 {
+        self.log_z.abs().max(self.log_1p_t)
+    }
 }
 
-/// (1 + t)^m − 1 − m·t for t > 0, by its binomial series when t is small (where the direct
-/// form cancels) and directly otherwise, from ln(1 + t) = `log_1p_t` (which the depth
-/// holds).
-fn binomial_tail(m: f64, t: f64, log_1p_t: f64) -> f64 {
-    if t >= 0.25 {
-        return (m * log_1p_t).exp_m1() - m * t;
-    }
+/// (1 + t)^m − 1 − m·t for 0 < t < 1/4 by its binomial series, where the direct form
+/// cancels.
+fn binomial_series(m: f64, t: f64) -> f64 {
     // Σ_{k≥2} C(m, k)·t^k with C(m, k) = C(m, k−1)·(m − k + 1)/k.
     let mut coefficient = m * (m - 1.0) / 2.0;
     let mut power = t * t;

@@ -283,7 +283,13 @@ fn the_crate_graph_is_the_layering() {
         ("bekker-vehicle", &["serde", "thiserror"]),
         (
             "bekker-wes",
-            &["bekker-soil", "bekker-vehicle", "serde", "thiserror"],
+            &[
+                "bekker-shear",
+                "bekker-soil",
+                "bekker-vehicle",
+                "serde",
+                "thiserror",
+            ],
         ),
         (
             "bekker-batch",

@@ -59,7 +59,8 @@ impl SoilContext {
     pub fn new(soil: &Soil, operating: &Operating) -> Result<SoilContext, ReportError> {
         let shear = soil.shear().with_peak_rule(operating.peak_rule())?;
         let soil = soil.with_shear(shear);
-        let cone_terms = ConeTerms::new(soil.bevameter().n(), soil.cone_depth());
+        let cone_terms =
+            bekker_batch::cone_terms(Isa::best(), soil.bevameter().n(), soil.cone_depth());
         Ok(SoilContext {
             cone_index: SoilContext::cone_index_of(&soil, &cone_terms),
             soil,
@@ -138,7 +139,8 @@ impl SoilContext {
         let terms_hold = matches!(&self.cone_terms, Ok(terms)
             if same(terms.n(), bevameter.n()) && same(terms.depth(), self.soil.cone_depth()));
         if !terms_hold {
-            self.cone_terms = ConeTerms::new(bevameter.n(), self.soil.cone_depth());
+            self.cone_terms =
+                bekker_batch::cone_terms(Isa::best(), bevameter.n(), self.soil.cone_depth());
         }
         self.cone_index = SoilContext::cone_index_of(&self.soil, &self.cone_terms);
         true

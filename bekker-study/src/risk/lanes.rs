@@ -198,7 +198,7 @@ impl Lanes {
             in_place,
             fields: SoilFields::new(s.units, &risk.joint.paths),
             base: b,
-            cone_terms: ConeTerms::new(b.n, b.cone_depth).ok(),
+            cone_terms: bekker_batch::cone_terms(Isa::best(), b.n, b.cone_depth).ok(),
             rule: operating.peak_rule(),
             slip: operating.slip().get(),
             vehicles,
