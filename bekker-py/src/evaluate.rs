@@ -10,7 +10,7 @@
 
 use bekker_files::{FileFormat, ScenarioError, parse_scenario};
 use bekker_report::{Row, Scenario, SoilField, UnitSystem};
-use bekker_study::{Column, Columns, ColumnsError, Part, evaluate_columns_into, given_rows};
+use bekker_study::{Column, Columns, ColumnsError, Part, Prepared, evaluate_columns_into, prepare};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use std::sync::Mutex;
@@ -308,7 +308,7 @@ fn columns_of<'a>(inputs: &'a Inputs<'_>, zeros: &'a [usize]) -> Vec<(Part, Colu
 /// element's error where `nan` is false.
 fn compute(
     (columns, inputs): (&Columns<'_>, &Inputs<'_>),
-    rows: &[Row],
+    prepared: Prepared,
     (out, valid): (&mut [&mut [f64]], &mut [bool]),
     (threads, nan): (Option<usize>, bool),
 ) -> Result<()> {
@@ -318,7 +318,7 @@ fn compute(
     } else {
         None
     };
-    evaluate_columns_into(columns, rows, (out, valid), pool.as_deref())
+    evaluate_columns_into(columns, prepared, (out, valid), pool.as_deref())
         .map_err(|e| columns_failure(&e))?;
     if !nan && let Some(e) = valid.iter().position(|v| !v) {
         // The first refused element's own scenario says why (the reader's or the report's
@@ -390,8 +390,9 @@ pub fn evaluate<'py>(
         units: inputs.units,
         scenario_at: &scenario_at,
     };
-    let given = py.detach(|| given_rows(&columns, rows.as_deref()));
-    let given = raise(py, given.map_err(|e| columns_failure(&e)))?;
+    let prepared = py.detach(|| prepare(&columns, rows.as_deref()));
+    let prepared = raise(py, prepared.map_err(|e| columns_failure(&e)))?;
+    let given = prepared.rows().to_vec();
     let n: usize = inputs.shape.iter().product();
     // NumPy's own allocator (which maps large arrays in huge pages) holds the rows: one
     // block, a row an index of its first axis.
@@ -408,7 +409,7 @@ pub fn evaluate<'py>(
         // With no element there are no chunks: each row is then empty.
         out.resize_with(given.len(), Default::default);
         let work = (&columns, &inputs);
-        let done = py.detach(|| compute(work, &given, (&mut out, valid), (threads, nan)));
+        let done = py.detach(|| compute(work, prepared, (&mut out, valid), (threads, nan)));
         raise(py, done)?;
     }
     let keys: Vec<&'static str> = given.iter().map(|r| r.key()).collect();

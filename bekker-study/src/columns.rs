@@ -285,43 +285,68 @@ pub fn evaluate_columns(
     rows: Option<&[Row]>,
     pool: Option<&rayon::ThreadPool>,
 ) -> Result<Evaluated, ColumnsError> {
-    let selected = given_rows(columns, rows)?;
+    let prepared = prepare(columns, rows)?;
     let n = columns.elements()?;
+    let selected = prepared.rows.clone();
     let mut out: Vec<Vec<f64>> = selected.iter().map(|_| vec![0.0; n]).collect();
     let mut valid = vec![false; n];
     let mut slices: Vec<&mut [f64]> = out.iter_mut().map(Vec::as_mut_slice).collect();
-    evaluate_columns_into(columns, &selected, (&mut slices, &mut valid), pool)?;
+    evaluate_columns_into(columns, prepared, (&mut slices, &mut valid), pool)?;
     Ok(Evaluated {
         rows: selected.into_iter().zip(out).collect(),
         valid,
     })
 }
 
-/// The rows [`evaluate_columns`] gives for `columns` with `rows` asked for: those among the
-/// rows the vehicle gives, read from the first element the report takes (which rows a
-/// vehicle has depends on the keys of its scenario, not on their values), or all of those;
-/// `rows` itself where no element is taken.
-pub fn given_rows(columns: &Columns<'_>, rows: Option<&[Row]>) -> Result<Vec<Row>, ColumnsError> {
+/// An evaluation of columns made ready: the rows it gives, and a worker holding the scenario
+/// and loading of the first element the report takes, which the evaluation starts from (a
+/// call on a few elements is mostly that set-up).
+pub struct Prepared {
+    rows: Vec<Row>,
+    plan: Plan,
+    worker: Worker,
+}
+
+impl Prepared {
+    /// The rows [`evaluate_columns`] gives: those asked for among the rows the vehicle gives
+    /// (which depend on the keys of its scenario, not on their values), read from the first
+    /// element the report takes, or all of those; the rows asked for where no element is
+    /// taken.
+    pub fn rows(&self) -> &[Row] {
+        &self.rows
+    }
+}
+
+/// Prepares the evaluation of `columns` with `rows` asked for (None: every row the vehicle
+/// gives): an error where a row asked for is not given or the layout is refused.
+pub fn prepare(columns: &Columns<'_>, rows: Option<&[Row]>) -> Result<Prepared, ColumnsError> {
     let n = columns.elements()?;
     let plan = Plan::new(columns);
-    let given = match Worker::default().first_given(columns, &plan, n)? {
+    let mut worker = Worker::default();
+    let given = match worker.first_given(columns, &plan, n)? {
         Some(given) => given,
         None => rows.map(<[Row]>::to_vec).unwrap_or_default(),
     };
-    select(&given, rows)
+    Ok(Prepared {
+        rows: select(&given, rows)?,
+        plan,
+        worker,
+    })
 }
 
-/// [`evaluate_columns`] into the caller's memory: `rows` (from [`given_rows`]) into `out`,
-/// one slice a row, each as long as the shape has elements, and each element's validity
-/// into `valid` (an error where the lengths are not those). For a caller whose memory is
-/// its own (a NumPy array, which NumPy's allocator maps in huge pages).
+/// [`evaluate_columns`] into the caller's memory, from `prepared` (by [`prepare`], for these
+/// columns): its rows into `out`, one slice a row, each as long as the shape has elements,
+/// and each element's validity into `valid` (an error where the lengths are not those). For a
+/// caller whose memory is its own (a NumPy array, which NumPy's allocator maps in huge
+/// pages).
 pub fn evaluate_columns_into(
     columns: &Columns<'_>,
-    rows: &[Row],
+    prepared: Prepared,
     (out, valid): (&mut [&mut [f64]], &mut [bool]),
     pool: Option<&rayon::ThreadPool>,
 ) -> Result<(), ColumnsError> {
     let n = columns.elements()?;
+    let rows = &prepared.rows[..];
     let lengths = out.len() == rows.len() && valid.len() == n && out.iter().all(|o| o.len() == n);
     if !lengths {
         return Err(ColumnsError::Output {
@@ -329,7 +354,12 @@ pub fn evaluate_columns_into(
             elements: n,
         });
     }
-    let plan = Plan::new(columns);
+    // A plan of other columns (another layout) is made again, with a worker of its own.
+    let (plan, mut worker) = if prepared.plan.lane_index.len() == columns.columns.len() {
+        (prepared.plan, prepared.worker)
+    } else {
+        (Plan::new(columns), Worker::default())
+    };
     let mut tasks: Vec<Task<'_>> = (valid.chunks_mut(CHUNK).enumerate())
         .map(|(t, valid)| Task {
             start: t * CHUNK,
@@ -344,7 +374,6 @@ pub fn evaluate_columns_into(
     }
     let run = |worker: &mut Worker, task: Task<'_>| worker.run(columns, &plan, rows, task);
     if tasks.len() <= 1 {
-        let mut worker = Worker::default();
         tasks.into_iter().for_each(|task| run(&mut worker, task));
     } else {
         let parallel = || tasks.into_par_iter().for_each_init(Worker::default, run);

@@ -44,8 +44,8 @@ mod study;
 mod sweep;
 
 pub use columns::{
-    Column, Columns, ColumnsError, Evaluated, Part, evaluate_columns, evaluate_columns_into,
-    given_rows,
+    Column, Columns, ColumnsError, Evaluated, Part, Prepared, evaluate_columns,
+    evaluate_columns_into, prepare,
 };
 pub use risk::{
     Grid, GridPoint, Histogram, PointError, Quantiles, Risk, RiskError, RiskOption, RiskOptions,

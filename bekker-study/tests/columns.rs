@@ -207,7 +207,7 @@ fn the_bearing_capacity_needs_the_report() {
 
 #[test]
 fn into_the_callers_memory_is_the_same_and_checks_its_lengths() {
-    use bekker_study::{evaluate_columns_into, given_rows};
+    use bekker_study::{evaluate_columns_into, prepare};
     let scenario_at = |_: usize| Some(tracked());
     let kphi = [1.0, 3.0, 9.0];
     let columns = Columns {
@@ -222,19 +222,21 @@ fn into_the_callers_memory_is_the_same_and_checks_its_lengths() {
         units: UnitSystem::Imperial,
         scenario_at: &scenario_at,
     };
-    let rows = given_rows(&columns, None).expect("rows");
+    let prepared = prepare(&columns, None).expect("rows");
+    let rows = prepared.rows().to_vec();
     let owned = evaluate_columns(&columns, None, None).expect("rows");
     let mut block = vec![0.0; rows.len() * 3];
     let mut valid = [false; 3];
     let mut out: Vec<&mut [f64]> = block.chunks_mut(3).collect();
-    evaluate_columns_into(&columns, &rows, (&mut out, &mut valid), None).expect("written");
+    evaluate_columns_into(&columns, prepared, (&mut out, &mut valid), None).expect("written");
     for ((row, values), mine) in owned.rows.iter().zip(block.chunks(3)) {
         assert_eq!(values.as_slice(), mine, "{row:?}");
     }
     assert_eq!(valid.as_slice(), owned.valid.as_slice());
     let mut short = [0.0; 2];
     let mut one: Vec<&mut [f64]> = vec![&mut short];
-    let error = evaluate_columns_into(&columns, &rows[..1], (&mut one, &mut valid), None);
+    let prepared = prepare(&columns, Some(&rows[..1])).expect("rows");
+    let error = evaluate_columns_into(&columns, prepared, (&mut one, &mut valid), None);
     assert_eq!(
         error,
         Err(ColumnsError::Output {
