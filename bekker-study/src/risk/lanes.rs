@@ -385,9 +385,13 @@ impl Lanes {
         curve
     }
 
-    /// The chunk's shear curves, with the operating point's peak rule; the valid ones in
-    /// `valid`.
+    /// The chunk's shear curves, with the operating point's tabulated peak rule; the valid
+    /// ones in `valid` (the analytic rule's factors need no curve: `curve_factors`).
     fn build_curves(&mut self) {
+        if self.rule == PeakRule::Analytic {
+            // `curve_factors` computes the factors from the curves' K1 and K2 directly.
+            return;
+        }
         let [k1, k2] = &self.shear_inputs;
         let [fresh_k1, fresh_k2] = &mut self.fresh_inputs;
         fresh_k1.clear();
@@ -396,18 +400,12 @@ impl Lanes {
             fresh_k1.push(k1[c]);
             fresh_k2.push(k2[c]);
         }
+        // The tabulated rule takes the grid point below or above S_m, which the last bit of
+        // S_m can move: std's curves, as the per-sample evaluation builds them.
         let fresh = &mut self.fresh;
-        if self.rule != PeakRule::Analytic {
-            // The tabulated rule takes the grid point below or above S_m, which the last bit
-            // of S_m can move: std's curves, as the per-sample evaluation builds them.
-            fresh.clear();
-            let curves = fresh_k1.iter().zip(fresh_k2.iter());
-            fresh.extend(curves.map(|(&k1, &k2)| ShearCurve::new(k1, k2).ok()));
-        } else if bekker_batch::shear_curves(self.isa, fresh_k1, fresh_k2, fresh).is_err() {
-            // The two columns are laid out together: they have the same length.
-            fresh.clear();
-            fresh.resize(fresh_k1.len(), None);
-        }
+        fresh.clear();
+        let curves = fresh_k1.iter().zip(fresh_k2.iter());
+        fresh.extend(curves.map(|(&k1, &k2)| ShearCurve::new(k1, k2).ok()));
         self.curves.clear();
         let mut next = fresh.iter();
         for (c, base) in self.base_of.iter().enumerate() {
@@ -439,6 +437,25 @@ impl Lanes {
         };
         let [force, mean] = &mut self.curve_factors;
         let at = [self.slip, vehicle.x, vehicle.length];
+        if self.rule == PeakRule::Analytic {
+            // Each curve's factors from its K1 and K2 (NaN where the model refuses the
+            // curve), vectorised: the bits of the curves' own factors.
+            let [k1, k2] = &self.shear_inputs;
+            let [force_of, mean_of] = &mut self.factors_of;
+            if bekker_batch::lane_factors(self.isa, k1, k2, at, force_of, mean_of).is_err() {
+                return false;
+            }
+            let usable = |v: f64| v.is_finite() && v >= 0.0;
+            self.usable_of.clear();
+            for (force, mean) in force_of.iter_mut().zip(mean_of.iter_mut()) {
+                let ok = usable(*force) && usable(*mean);
+                self.usable_of.push(ok);
+                if !ok {
+                    (*force, *mean) = (0.0, 0.0);
+                }
+            }
+            return true;
+        }
         if bekker_batch::shear_factors(self.isa, &self.valid, at, force, mean).is_err() {
             // The vehicle's x lies on its contact (`evaluation_x`) and the slip in [0, 1].
             return false;
