@@ -8,47 +8,44 @@ use crate::BatchError;
 use crate::isa::{Isa, Kernel, dispatch};
 use crate::math::{EXP_FAST, exp_fast, exp_one, expm1_fast, expm1_one, log1p_fast, log1p_one};
 
-/// This crate's exp, e^x − 1 and ln(1 + x) (within 2 ulp, `tests/math.rs`), in the build
-/// `FMA`.
-pub(crate) struct Fast<const FMA: bool>;
+/// An [`Elementary`] of this crate's functions in the build `FMA`: `$exp`, `$expm1` and
+/// `$log1p`, each `#[inline(always)]` so that it is compiled into the kernel that calls it.
+macro_rules! elementary {
+    ($(#[$doc:meta])* $name:ident: $exp:ident, $expm1:ident, $log1p:ident) => {
+        $(#[$doc])*
+        pub(crate) struct $name<const FMA: bool>;
 
-impl<const FMA: bool> Elementary for Fast<FMA> {
-    #[inline(always)]
-    fn exp(x: f64) -> f64 {
-        exp_one::<FMA>(x)
-    }
+        impl<const FMA: bool> Elementary for $name<FMA> {
+            #[inline(always)]
+            fn exp(x: f64) -> f64 {
+                $exp::<FMA>(x)
+            }
 
-    #[inline(always)]
-    fn exp_m1(x: f64) -> f64 {
-        expm1_one::<FMA>(x)
-    }
+            #[inline(always)]
+            fn exp_m1(x: f64) -> f64 {
+                $expm1::<FMA>(x)
+            }
 
-    #[inline(always)]
-    fn ln_1p(x: f64) -> f64 {
-        log1p_one::<FMA>(x)
-    }
+            #[inline(always)]
+            fn ln_1p(x: f64) -> f64 {
+                $log1p::<FMA>(x)
+            }
+        }
+    };
 }
 
-/// This crate's exp, e^x − 1 and ln(1 + x) in their fast ranges alone, branch-free, so that
-/// a loop of the curve's formulas vectorises: [`Fast`]'s bits wherever every argument lies in
-/// those ranges (which [`lane_factors`] makes sure of before it takes a lane's values).
-pub(crate) struct Poly<const FMA: bool>;
+elementary! {
+    /// This crate's exp, e^x − 1 and ln(1 + x) (within 2 ulp, `tests/math.rs`), in the build
+    /// `FMA`.
+    Fast: exp_one, expm1_one, log1p_one
+}
 
-impl<const FMA: bool> Elementary for Poly<FMA> {
-    #[inline(always)]
-    fn exp(x: f64) -> f64 {
-        exp_fast::<FMA>(x)
-    }
-
-    #[inline(always)]
-    fn exp_m1(x: f64) -> f64 {
-        expm1_fast::<FMA>(x)
-    }
-
-    #[inline(always)]
-    fn ln_1p(x: f64) -> f64 {
-        log1p_fast::<FMA>(x)
-    }
+elementary! {
+    /// This crate's exp, e^x − 1 and ln(1 + x) in their fast ranges alone, branch-free, so
+    /// that a loop of the curve's formulas vectorises: [`Fast`]'s bits wherever every
+    /// argument lies in those ranges (which [`lane_factors`] makes sure of before it takes a
+    /// lane's values).
+    Poly: exp_fast, expm1_fast, log1p_fast
 }
 
 /// The shear curve of each lane of `k1` (1/in) and `k2` (dimensionless), with the analytic
@@ -71,13 +68,7 @@ pub fn shear_curves(
     k2: &[f64],
     out: &mut Vec<Option<ShearCurve>>,
 ) -> Result<(), BatchError> {
-    if k2.len() != k1.len() {
-        return Err(BatchError::Length {
-            field: "soil.k2",
-            len: k2.len(),
-            lanes: k1.len(),
-        });
-    }
+    check_lengths(k1, k2)?;
     out.clear();
     dispatch(isa, Curves { k1, k2, out });
     Ok(())
@@ -164,6 +155,18 @@ impl Kernel for Factors<'_> {
     }
 }
 
+/// Refuses lanes of K2 that are not as many as those of K1.
+fn check_lengths(k1: &[f64], k2: &[f64]) -> Result<(), BatchError> {
+    if k2.len() == k1.len() {
+        return Ok(());
+    }
+    Err(BatchError::Length {
+        field: "soil.k2",
+        len: k2.len(),
+        lanes: k1.len(),
+    })
+}
+
 /// Refuses an operating point outside slip in [0, 1], a contact length > 0 (in) and x in
 /// [0, length].
 fn check_at([slip, x, length]: [f64; 3]) -> Result<(), BatchError> {
@@ -229,13 +232,7 @@ pub fn lane_factors(
     force: &mut Vec<f64>,
     mean: &mut Vec<f64>,
 ) -> Result<(), BatchError> {
-    if k2.len() != k1.len() {
-        return Err(BatchError::Length {
-            field: "soil.k2",
-            len: k2.len(),
-            lanes: k1.len(),
-        });
-    }
+    check_lengths(k1, k2)?;
     check_at(at)?;
     force.resize(k1.len(), 0.0);
     mean.resize(k1.len(), 0.0);
