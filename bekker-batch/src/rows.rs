@@ -26,8 +26,9 @@ pub struct SoilLanes<'a> {
     /// Depth of the cone index (eq. 25), in, ≥ 0: the same for every lane.
     pub cone_depth: f64,
     /// The cone index's integrals for one n at `cone_depth`, when the caller has them (a
-    /// sweep over kc and kφ, a report): a lane of that n uses them, any other computes its
-    /// own (once a change of n).
+    /// sweep over kc and kφ, a report): every lane of that n uses them, any other computes
+    /// its own (once a change of n). Terms of [`cone_terms`] on the batch's instruction set
+    /// are the bits a lane computes; any others (std's `ConeTerms::new`) are taken as given.
     pub cone_terms: Option<&'a ConeTerms>,
     /// Each lane's kinematic factors, when each lane has its own shear curve (a risk
     /// analysis's samples of K1 and K2): they take the place of the loading's factors, which
@@ -758,19 +759,26 @@ struct Memo {
     /// The batch's cone depth with its logarithms (None where out of range, which the
     /// validation refuses first).
     depth: Option<ConeDepth>,
+    /// The caller's integrals (for one n at the batch's depth), which every lane of their n
+    /// takes, whichever path computes it.
+    given: Option<ConeTerms>,
 }
 
 impl Memo {
     /// An empty memo at a batch's cone depth, holding `terms` where they are for that depth.
     fn new(depth: f64, terms: Option<&ConeTerms>) -> Memo {
         let empty = (u64::MAX, None, f64::NAN);
+        let given = terms
+            .filter(|t| t.depth().to_bits() == depth.to_bits())
+            .copied();
         let mut memo = Memo {
             phi: [(u64::MAX, f64::NAN); 2],
             n: [empty; 2],
             depth: ConeDepth::new(depth).ok(),
+            given,
         };
-        if let Some(terms) = terms.filter(|t| t.depth().to_bits() == depth.to_bits()) {
-            memo.n[0] = (terms.n().to_bits(), Some(*terms), (terms.n() + 1.0).ln());
+        if let Some(terms) = given {
+            memo.n[0] = (terms.n().to_bits(), Some(terms), (terms.n() + 1.0).ln());
         }
         memo
     }
@@ -794,7 +802,10 @@ impl Memo {
         if bits != self.n[0].0 {
             self.n.swap(0, 1);
             if bits != self.n[0].0 {
-                let terms = (self.depth).and_then(|d| d.terms_with::<Fast<FMA>>(n).ok());
+                let terms = match self.given {
+                    Some(given) if given.n().to_bits() == bits => Some(given),
+                    _ => (self.depth).and_then(|d| d.terms_with::<Fast<FMA>>(n).ok()),
+                };
                 self.n[0] = (bits, terms, (n + 1.0).ln());
             }
         }
@@ -840,14 +851,16 @@ fn per_lane_n<const FMA: bool>(
         cone[i] = if finite { index } else { f64::NAN };
     }
     let largest = depth.largest_log();
+    let given = memo.given.map(|t| t.n().to_bits());
     for i in 0..len {
+        // A lane outside the polynomials' range, or of the caller's n, takes the memo's.
         let inside = (n[i] + 2.0) * largest <= EXP_FAST;
-        if !inside {
+        if !inside || given == Some(n[i].to_bits()) {
             memo.set_n::<FMA>(n[i]);
             cone[i] =
                 (memo.cone()).map_or(f64::NAN, |terms| terms.cone_index_unchecked(kc[i], kphi[i]));
         }
-        // std's, as the memo's.
+        // ln(n + 1) is std's, as the memo's and the soil's (`Bevameter::ln_n_plus_1`).
         ln_n1[i] = (n[i] + 1.0).ln();
     }
 }

@@ -291,8 +291,9 @@ fn plain_lane<const FMA: bool>(k1: f64, k2: f64, [slip, x, length]: [f64; 3]) ->
     let force = lane::ratio::<Poly<FMA>>(r, alpha, [u_peak, growth_ref], u);
     let [_, _, difference, condition] = lane::difference::<Poly<FMA>>(alpha, beta, r, big_u);
     let mean = difference / big_u / h_ref;
-    // Every exponential's argument is at most |β|·max(U, u_m) (|α| ≤ 1 ≤ |β|, r < |β|, u ≤ U),
-    // so twice that within the fast range leaves each inside it, rounding included.
+    // The largest exponential's argument is 2r·max(U, u_m) < 2|β|·max(U, u_m) (|α| ≤ 1 ≤
+    // |β|, r < |β|, u ≤ U; rounding is monotone), so the bound below keeps every argument
+    // inside the fast range.
     let inside = -beta * big_u.max(u_peak) * 2.0 <= EXP_FAST;
     let plain = (k1 > 0.0 && k1 <= f64::MAX)
         & (k2 > 1.0 && k2 <= K2_MAX)

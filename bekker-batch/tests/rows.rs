@@ -86,13 +86,28 @@ fn run(isa: Isa, spec: LoadingSpec, soils: &[[f64; 5]]) -> RowLanes {
 }
 
 fn run_at(isa: Isa, spec: LoadingSpec, soils: &[[f64; 5]], depth: f64) -> RowLanes {
+    run_given(isa, spec, soils, depth, None)
+}
+
+/// [`run_at`] with the cone index's integrals `given` by the caller.
+fn run_given(
+    isa: Isa,
+    spec: LoadingSpec,
+    soils: &[[f64; 5]],
+    depth: f64,
+    given: Option<&bekker_wes::ConeTerms>,
+) -> RowLanes {
     let loading = Loading::new(spec).expect("valid loading");
     let columns = Columns {
         depth,
         ..Columns::of(soils)
     };
     let mut out = RowLanes::default();
-    evaluate(isa, &loading, &columns.lanes(), &mut out).expect("valid soils");
+    let lanes = SoilLanes {
+        cone_terms: given,
+        ..columns.lanes()
+    };
+    evaluate(isa, &loading, &lanes, &mut out).expect("valid soils");
     out
 }
 
@@ -384,15 +399,27 @@ proptest! {
     #[test]
     fn the_builds_agree_and_blocks_and_the_memo_are_transparent(
         spec in loading(), soils in proptest::collection::vec(soil(), 1..600),
+        // The cone index's integrals in each of their forms: the span's powers (z = 0), the
+        // closed form's loop with every lane inside the polynomials' range (z = 1e-3 to 6)
+        // or none (z = 1e-300: (n + 2)·|ln z| > 708), and the binomial series (z > 6).
+        depth in prop_oneof![Just(0.0), Just(1e-300), Just(1e-3), Just(DEPTH), Just(6.0), Just(6.5), Just(100.0)],
     ) {
         let soils: Vec<[f64; 5]> = soils.into_iter().filter(|s| s[2] != 0.0 || s[3] != 0.0).collect();
         prop_assume!(!soils.is_empty());
         let isas = Isa::all_available();
+        let run = |isa, spec, soils: &[[f64; 5]]| run_at(isa, spec, soils, depth);
         let batches: Vec<RowLanes> = isas.iter().map(|&isa| run(isa, spec, &soils)).collect();
         for (isa, rows) in isas.iter().zip(&batches) {
             // Each lane alone (a batch of one: no memo carried over, no block shared) gives
             // the same bits as the lane inside the whole batch.
             let same = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()));
+            // Integrals a caller gives (std's, which differ from the batch's in their last
+            // bits) are every lane of their n's, in a block of one n or of many.
+            if let Ok(given) = bekker_wes::ConeTerms::new(soils[0][4], depth) {
+                let with = run_given(*isa, spec, &soils, depth, Some(&given));
+                let alone = run_given(*isa, spec, &soils[..1], depth, Some(&given));
+                prop_assert!(same(&lane(&with, 0), &lane(&alone, 0)), "{:?}: given terms", isa);
+            }
             for i in (0..soils.len()).step_by(7) {
                 let alone = run(*isa, spec, &soils[i..=i]);
                 prop_assert_eq!(alone.finite[0], rows.finite[i]);
@@ -403,10 +430,10 @@ proptest! {
                 let soil = Soil::new(SoilParams {
                     cohesion: soils[i][0], friction_angle_deg: soils[i][1], kc: soils[i][2],
                     kphi: soils[i][3], n: soils[i][4], k1: 1.0, k2: 1.0, shear_modulus_k: None,
-                    unit_weight: None, cone_depth: DEPTH,
+                    unit_weight: None, cone_depth: depth,
                 }).expect("valid");
                 let loading = Loading::new(spec).expect("valid");
-                let terms = bekker_batch::cone_terms(*isa, soils[i][4], DEPTH).ok();
+                let terms = bekker_batch::cone_terms(*isa, soils[i][4], depth).ok();
                 // RowLanes::lane reads the batch's lane back as evaluate_one gives it.
                 let from_batch = rows.lane(i).expect("a lane of the batch");
                 prop_assert!(rows.lane(soils.len()).is_none());

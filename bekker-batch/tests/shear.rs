@@ -19,16 +19,24 @@ fn config() -> ProptestConfig {
 }
 
 /// K1 and K2 across the published range and beyond, K2 = 1 (the critically damped curve)
-/// and just above it, K2 up to its bound, K1 values the scalar curve refuses.
+/// and just above it, K2 up to its bound (every decade alike), K1 and K2 values the scalar
+/// curve refuses (NaN and infinities among them).
 fn k1_k2() -> impl Strategy<Value = (f64, f64)> {
+    let refused = || prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(-1.0)];
     (
-        prop_oneof![0.001f64..10.0, 1e-300f64..1e-290, Just(0.0), Just(-1.0)],
         prop_oneof![
-            1.0f64..10.0,
-            Just(1.0),
-            1.0f64..1.000_001,
-            10.0f64..1e12,
-            Just(0.5)
+            8 => 0.001f64..10.0,
+            1 => 1e-300f64..1e-290,
+            1 => Just(0.0),
+            1 => refused(),
+        ],
+        prop_oneof![
+            4 => 1.0f64..10.0,
+            1 => Just(1.0),
+            1 => 1.0f64..1.000_001,
+            4 => (1.0f64..12.0).prop_map(|decade| 10f64.powf(decade)),
+            1 => Just(0.5),
+            1 => refused(),
         ],
     )
 }

@@ -307,8 +307,8 @@ fn columns_of<'a>(inputs: &'a Inputs<'_>, zeros: &'a [usize]) -> Vec<(Part, Colu
 /// The rows of every element into `out` (a row a slice) and `valid`, or the first refused
 /// element's error where `nan` is false.
 fn compute(
-    (columns, inputs): (&Columns<'_>, &Inputs<'_>),
-    prepared: Prepared,
+    inputs: &Inputs<'_>,
+    prepared: Prepared<'_, '_>,
     (out, valid): (&mut [&mut [f64]], &mut [bool]),
     (threads, nan): (Option<usize>, bool),
 ) -> Result<()> {
@@ -318,7 +318,7 @@ fn compute(
     } else {
         None
     };
-    evaluate_columns_into(columns, prepared, (out, valid), pool.as_deref())
+    evaluate_columns_into(prepared, (out, valid), pool.as_deref())
         .map_err(|e| columns_failure(&e))?;
     if !nan && let Some(e) = valid.iter().position(|v| !v) {
         // The first refused element's own scenario says why (the reader's or the report's
@@ -408,8 +408,7 @@ pub fn evaluate<'py>(
         let mut out: Vec<&mut [f64]> = values.chunks_mut(n.max(1)).collect();
         // With no element there are no chunks: each row is then empty.
         out.resize_with(given.len(), Default::default);
-        let work = (&columns, &inputs);
-        let done = py.detach(|| compute(work, prepared, (&mut out, valid), (threads, nan)));
+        let done = py.detach(|| compute(&inputs, prepared, (&mut out, valid), (threads, nan)));
         raise(py, done)?;
     }
     let keys: Vec<&'static str> = given.iter().map(|r| r.key()).collect();

@@ -291,23 +291,25 @@ pub fn evaluate_columns(
     let mut out: Vec<Vec<f64>> = selected.iter().map(|_| vec![0.0; n]).collect();
     let mut valid = vec![false; n];
     let mut slices: Vec<&mut [f64]> = out.iter_mut().map(Vec::as_mut_slice).collect();
-    evaluate_columns_into(columns, prepared, (&mut slices, &mut valid), pool)?;
+    evaluate_columns_into(prepared, (&mut slices, &mut valid), pool)?;
     Ok(Evaluated {
         rows: selected.into_iter().zip(out).collect(),
         valid,
     })
 }
 
-/// An evaluation of columns made ready: the rows it gives, and a worker holding the scenario
-/// and loading of the first element the report takes, which the evaluation starts from (a
-/// call on a few elements is mostly that set-up).
-pub struct Prepared {
+/// An evaluation of `columns` made ready: the rows it gives, and a worker holding the
+/// scenario and loading of the first element the report takes, which the evaluation's first
+/// task goes on from where it has one task (2048 elements or fewer: a call on a few elements
+/// is mostly that set-up).
+pub struct Prepared<'c, 'a> {
+    columns: &'c Columns<'a>,
     rows: Vec<Row>,
     plan: Plan,
     worker: Worker,
 }
 
-impl Prepared {
+impl Prepared<'_, '_> {
     /// The rows [`evaluate_columns`] gives: those asked for among the rows the vehicle gives
     /// (which depend on the keys of its scenario, not on their values), read from the first
     /// element the report takes, or all of those; the rows asked for where no element is
@@ -318,8 +320,13 @@ impl Prepared {
 }
 
 /// Prepares the evaluation of `columns` with `rows` asked for (None: every row the vehicle
-/// gives): an error where a row asked for is not given or the layout is refused.
-pub fn prepare(columns: &Columns<'_>, rows: Option<&[Row]>) -> Result<Prepared, ColumnsError> {
+/// gives): an error where a row asked for is not given, where the shape is refused
+/// (`TooLarge`, a column's length) or where the scenario asks for the bearing capacity,
+/// which no lane computes.
+pub fn prepare<'c, 'a>(
+    columns: &'c Columns<'a>,
+    rows: Option<&[Row]>,
+) -> Result<Prepared<'c, 'a>, ColumnsError> {
     let n = columns.elements()?;
     let plan = Plan::new(columns);
     let mut worker = Worker::default();
@@ -328,25 +335,30 @@ pub fn prepare(columns: &Columns<'_>, rows: Option<&[Row]>) -> Result<Prepared, 
         None => rows.map(<[Row]>::to_vec).unwrap_or_default(),
     };
     Ok(Prepared {
+        columns,
         rows: select(&given, rows)?,
         plan,
         worker,
     })
 }
 
-/// [`evaluate_columns`] into the caller's memory, from `prepared` (by [`prepare`], for these
-/// columns): its rows into `out`, one slice a row, each as long as the shape has elements,
-/// and each element's validity into `valid` (an error where the lengths are not those). For a
-/// caller whose memory is its own (a NumPy array, which NumPy's allocator maps in huge
-/// pages).
+/// [`evaluate_columns`] into the caller's memory, from `prepared` (by [`prepare`]): its rows
+/// into `out`, one slice a row, each as long as the shape has elements, and each element's
+/// validity into `valid` (an error where the lengths are not those). For a caller whose
+/// memory is its own (a NumPy array, which NumPy's allocator maps in huge pages).
 pub fn evaluate_columns_into(
-    columns: &Columns<'_>,
-    prepared: Prepared,
+    prepared: Prepared<'_, '_>,
     (out, valid): (&mut [&mut [f64]], &mut [bool]),
     pool: Option<&rayon::ThreadPool>,
 ) -> Result<(), ColumnsError> {
+    let Prepared {
+        columns,
+        rows,
+        plan,
+        mut worker,
+    } = prepared;
     let n = columns.elements()?;
-    let rows = &prepared.rows[..];
+    let rows = &rows[..];
     let lengths = out.len() == rows.len() && valid.len() == n && out.iter().all(|o| o.len() == n);
     if !lengths {
         return Err(ColumnsError::Output {
@@ -354,12 +366,6 @@ pub fn evaluate_columns_into(
             elements: n,
         });
     }
-    // A plan of other columns (another layout) is made again, with a worker of its own.
-    let (plan, mut worker) = if prepared.plan.lane_index.len() == columns.columns.len() {
-        (prepared.plan, prepared.worker)
-    } else {
-        (Plan::new(columns), Worker::default())
-    };
     let mut tasks: Vec<Task<'_>> = (valid.chunks_mut(CHUNK).enumerate())
         .map(|(t, valid)| Task {
             start: t * CHUNK,
@@ -699,7 +705,14 @@ impl Worker {
         let [force_of, mean_of] = &mut self.curve_factors;
         let factored = if rule == PeakRule::Analytic {
             // NaN where the curve is refused, which `usable` below refuses.
-            bekker_batch::lane_factors(Isa::best(), k1, k2, loaded.at, force_of, mean_of).is_ok()
+            let at = loaded.at;
+            let factored = bekker_batch::lane_factors(Isa::best(), k1, k2, at, force_of, mean_of);
+            if factored.is_err() {
+                // `Loaded::new` checked the slip, x and length; every lane is refused anyway.
+                *force_of = vec![f64::NAN; k1.len()];
+                *mean_of = vec![f64::NAN; k1.len()];
+            }
+            factored.is_ok()
         } else {
             // The tabulated rule takes the grid point below or above S_m, which the last bit
             // of S_m can move: std's curves, as the report builds them.

@@ -228,7 +228,7 @@ fn into_the_callers_memory_is_the_same_and_checks_its_lengths() {
     let mut block = vec![0.0; rows.len() * 3];
     let mut valid = [false; 3];
     let mut out: Vec<&mut [f64]> = block.chunks_mut(3).collect();
-    evaluate_columns_into(&columns, prepared, (&mut out, &mut valid), None).expect("written");
+    evaluate_columns_into(prepared, (&mut out, &mut valid), None).expect("written");
     for ((row, values), mine) in owned.rows.iter().zip(block.chunks(3)) {
         assert_eq!(values.as_slice(), mine, "{row:?}");
     }
@@ -236,7 +236,7 @@ fn into_the_callers_memory_is_the_same_and_checks_its_lengths() {
     let mut short = [0.0; 2];
     let mut one: Vec<&mut [f64]> = vec![&mut short];
     let prepared = prepare(&columns, Some(&rows[..1])).expect("rows");
-    let error = evaluate_columns_into(&columns, prepared, (&mut one, &mut valid), None);
+    let error = evaluate_columns_into(prepared, (&mut one, &mut valid), None);
     assert_eq!(
         error,
         Err(ColumnsError::Output {

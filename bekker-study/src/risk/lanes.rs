@@ -130,8 +130,9 @@ pub(super) struct Lanes {
     /// valid ones (None where the model refuses it), and the valid curves.
     shear_inputs: [Vec<f64>; 2],
     curve_of: Vec<usize>,
-    /// The curve each curve rescales to its own K1 (its sample's A's, where only K1 moved),
-    /// and the K1 and K2 of the others, built afresh, and their curves.
+    /// Under the tabulated peak rule (the analytic rule's factors need no curve): the curve
+    /// each curve rescales to its own K1 (its sample's A's, where only K1 moved), and the K1
+    /// and K2 of the others, built afresh, and their curves.
     base_of: Vec<Option<usize>>,
     fresh_inputs: [Vec<f64>; 2],
     fresh: Vec<Option<ShearCurve>>,
@@ -191,14 +192,15 @@ impl Lanes {
                     .all(|&j| !risk.joint.reaches(i, j))
             })
             .collect();
+        let isa = Isa::best();
         Some(Lanes {
             keeps_curve,
-            isa: Isa::best(),
+            isa,
             base_values,
             in_place,
             fields: SoilFields::new(s.units, &risk.joint.paths),
             base: b,
-            cone_terms: bekker_batch::cone_terms(Isa::best(), b.n, b.cone_depth).ok(),
+            cone_terms: bekker_batch::cone_terms(isa, b.n, b.cone_depth).ok(),
             rule: operating.peak_rule(),
             slip: operating.slip().get(),
             vehicles,
