@@ -48,7 +48,8 @@ pub use columns::{
     given_rows,
 };
 pub use risk::{
-    Grid, GridPoint, Histogram, PointError, Quantiles, Risk, RiskError, RiskOption, RiskOptions,
-    RiskReport, SobolIndex, Target, VehicleRisk,
+    CellResults, CellSpread, CellStatus, Cells, CellsError, Grid, GridPoint, Histogram, PointError,
+    Quantiles, Risk, RiskError, RiskOption, RiskOptions, RiskReport, SobolIndex, Target,
+    VehicleRisk, cell_seed, risk_cells,
 };
 pub use sweep::{Axis, CsvSink, Sweep, SweepError, SweepRun, SweepSummary, VehicleSummary};

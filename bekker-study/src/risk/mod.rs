@@ -38,11 +38,13 @@ use bekker_report::stages::{Geometry, Kinematics, Load, Pulls, SoilContext, Vehi
 use bekker_report::{Dimension, Operating, Scenario, UnitSystem};
 use bekker_report::{Distribution, Uncertain, Uncertainty};
 
+mod cells;
 mod lanes;
 mod render;
 mod sample;
 mod stats;
 
+pub use cells::{CellResults, CellSpread, CellStatus, Cells, CellsError, cell_seed, risk_cells};
 use sample::{Joint, Marginal, Redraws, Refusal};
 use stats::SobolSums;
 
@@ -663,23 +665,10 @@ impl Risk {
     ) -> Result<Grid, RiskError> {
         options.check()?;
         for axis in axes {
-            if let Some(entry) = self
-                .uncertainty
-                .inputs
-                .iter()
-                .find(|e| crate::sweep::overlap(&e.path, &axis.path))
-                && matches!(
-                    entry.distribution,
-                    Distribution::Uniform { .. } | Distribution::Triangular { .. }
-                )
-            {
+            if let Some(message) = fixed_ends(&self.uncertainty, &axis.path, "the axis") {
                 return Err(RiskError::Axis {
                     axis: axis.name.clone(),
-                    message: format!(
-                        "\"{}\" is uncertain with a {} distribution between fixed ends, which would not move with the axis: give it a normal or lognormal distribution, or vary another input",
-                        entry.name,
-                        entry.distribution.name()
-                    ),
+                    message,
                 });
             }
         }
@@ -717,31 +706,7 @@ impl Risk {
 
     /// This analysis on the scenario with `values` of `paths` (in the scenario's units).
     fn at(&self, paths: &[SweepPath], values: &[f64]) -> Result<Risk, PointError> {
-        let s = &self.scenario;
-        let units = s.units;
-        let fields = inputs::SoilFields::new(units, paths);
-        let soil = inputs::soil(
-            fields.params(s.soil.params(), values),
-            fields.wong_reece(s.soil.wong_reece(), values),
-        )
-        .map_err(PointError::Soil)?;
-        let operating =
-            inputs::operating(units, s.operating, paths, values).ok_or(PointError::Operating)?;
-        let mut vehicles = s.vehicles.clone();
-        for v in &mut vehicles {
-            if !inputs::apply_vehicle(units, v, paths, values, |_| false) {
-                return Err(PointError::Vehicle {
-                    vehicle: v.name().to_owned(),
-                });
-            }
-        }
-        let scenario = Scenario {
-            soil,
-            operating,
-            vehicles,
-            units,
-            notes: s.notes.clone(),
-        };
+        let scenario = scenario_at(&self.scenario, paths, values)?;
         let mut risk = Risk::new(scenario, &self.uncertainty).map_err(PointError::Analysis)?;
         risk.engine = self.engine;
         Ok(risk)
@@ -1083,6 +1048,64 @@ impl SampleScratch {
             xab: vec![0.0; d],
         }
     }
+}
+
+/// `s` with `values` of `paths` (in the scenario's units), each applied where
+/// [`bekker_report::inputs`] applies a PATH's value: what a point of a design grid or a cell
+/// of a map analyses.
+pub(crate) fn scenario_at(
+    s: &Scenario,
+    paths: &[SweepPath],
+    values: &[f64],
+) -> Result<Scenario, PointError> {
+    let units = s.units;
+    let fields = inputs::SoilFields::new(units, paths);
+    let soil = inputs::soil(
+        fields.params(s.soil.params(), values),
+        fields.wong_reece(s.soil.wong_reece(), values),
+    )
+    .map_err(PointError::Soil)?;
+    let operating =
+        inputs::operating(units, s.operating, paths, values).ok_or(PointError::Operating)?;
+    let mut vehicles = s.vehicles.clone();
+    for v in &mut vehicles {
+        if !inputs::apply_vehicle(units, v, paths, values, |_| false) {
+            return Err(PointError::Vehicle {
+                vehicle: v.name().to_owned(),
+            });
+        }
+    }
+    Ok(Scenario {
+        soil,
+        operating,
+        vehicles,
+        units,
+        notes: s.notes.clone(),
+    })
+}
+
+/// Why `path` cannot move the mean of an input of `uncertainty` (named `what` in the
+/// message): its entry is uniform or triangular, whose fixed ends would not move with it.
+pub(crate) fn fixed_ends(
+    uncertainty: &Uncertainty,
+    path: &SweepPath,
+    what: &str,
+) -> Option<String> {
+    let entry = uncertainty
+        .inputs
+        .iter()
+        .find(|e| crate::sweep::overlap(&e.path, path))?;
+    matches!(
+        entry.distribution,
+        Distribution::Uniform { .. } | Distribution::Triangular { .. }
+    )
+    .then(|| {
+        format!(
+            "\"{}\" is uncertain with a {} distribution between fixed ends, which would not move with {what}: give it a normal or lognormal distribution, or vary another input",
+            entry.name,
+            entry.distribution.name()
+        )
+    })
 }
 
 /// A design grid's results.
