@@ -15,7 +15,7 @@ const MAX_THREADS: usize = 256;
 
 /// A risk analysis's error, named by the argument or the `[uncertainty]` entry it is about
 /// (the calculator's fields, `bdtm/src/cli/serve/api.rs`).
-fn risk_failure(error: &RiskError) -> Failure {
+pub(crate) fn risk_failure(error: &RiskError) -> Failure {
     match error {
         RiskError::Entry { entry, .. } => {
             Failure::input(error.to_string(), format!("uncertainty.\"{entry}\""))

@@ -52,3 +52,18 @@ def evaluate(
     threads: Optional[int],
     nan: bool,
 ) -> Tuple[List[str], npt.NDArray[np.float64], npt.NDArray[np.bool_]]: ...
+def cell_seed(seed: int, index: int) -> int: ...
+def risk_cells(
+    scenario: Scenario,
+    values: List[Tuple[str, npt.NDArray[np.float64]]],
+    spreads: List[Tuple[str, str, npt.NDArray[np.float64]]],
+    indices: npt.NDArray[np.uint64],
+    samples: int,
+    seed: int,
+    threads: Optional[int],
+) -> Tuple[
+    List[str],
+    List[Tuple[str, npt.NDArray[np.float64]]],
+    npt.NDArray[np.uint8],
+    Optional[Tuple[int, str]],
+]: ...
