@@ -303,6 +303,20 @@ def test_the_command_writes_the_map_as_a_geotiff_and_a_picture(
     assert "it is an input" in capsys.readouterr().err
 
 
+def test_the_mobility_map_example_draws_its_figure(tmp_path: Path) -> None:
+    """examples/python/mobility_map.py (the README's picture) runs, at 16 cells a side, and
+    writes its PNG; each vehicle's line names its route."""
+    figure = tmp_path / "maps.png"
+    script = EXAMPLES / "python" / "mobility_map.py"
+    done = subprocess.run([sys.executable, str(script), str(figure), "16"], capture_output=True,
+                          text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    lines = done.stdout.splitlines()
+    assert [line.split(":")[0] for line in lines] == ["tracked", "wheeled"]
+    assert all("Route(" in line for line in lines)
+
+
 def test_import_bekker_imports_none_of_the_maps_extra() -> None:
     """``import bekker`` must work without the extra: it loads none of its packages."""
     code = ("import sys, bekker; heavy = ['xarray', 'dask', 'rioxarray', 'skimage']; "

@@ -32,7 +32,7 @@ def figure(mobility_map: Any, routes: Optional[Mapping[str, Any]] = None,
             ax.plot(route.path[:, 0] / 1000.0, route.path[:, 1] / 1000.0, color="#ff3b30",
                     linewidth=2.2, label=f"best route, P(cross) = {route.probability:.3g}")
             ax.plot(route.path[[0, -1], 0] / 1000.0, route.path[[0, -1], 1] / 1000.0, "o",
-                    color="white", markeredgecolor="black", markersize=7)
+                    color="white", markeredgecolor="black", markersize=7, label="start and goal")
             ax.legend(loc="lower right", fontsize=10, framealpha=0.9)
         ax.set_title(name, fontsize=13)
         ax.set_xlabel("x (km)", fontsize=11)

@@ -63,8 +63,8 @@ def route(mobility_map: Any, start: Tuple[float, float], goal: Tuple[float, floa
     probability of crossing for ``vehicle``: the least sum of −ln P(GO) weighted by the step
     length (scikit-image's ``graph.MCP_Geometric``, eight neighbours, the grid's spacing),
     with the product of the P(GO) of the path's cells recomputed from the path. Cells with
-    P(GO) = 0 or no value are impassable; a cell with P(GO) = 1 costs nothing (a path through
-    certain cells is as good as any, and the probability of the one returned is exact). A
+    P(GO) = 0 or no value are impassable; a cell with P(GO) = 1 costs only a floor of 1e-9 a
+    cell's length, which makes the shortest of equally likely paths the one returned. A
     Route without a path, with its reason, when the start or the goal is impassable or no
     path has P > 0.
     """
@@ -82,11 +82,15 @@ def route(mobility_map: Any, start: Tuple[float, float], goal: Tuple[float, floa
     for name, at in (("start", a), ("goal", b)):
         if not passable[at]:
             return Route(None, [], 0.0, f"the {name} cell {at} has P(GO) = {p[at]:g}")
-    # −ln P ≥ 0; impassable cells get −1, which MCP_Geometric never enters.
-    costs = np.full(p.shape, -1.0)
-    costs[passable] = -np.log(p[passable])
     sampling = (abs(_grid.spacing(mobility_map["y"], "y")),
                 abs(_grid.spacing(mobility_map["x"], "x")))
+    # −ln P ≥ 0, plus a floor of 1e-9 a cell's length: without it every path through cells of
+    # P(GO) = 1 costs 0, and the search may return one that wanders across them. The floor
+    # prefers the shortest of equally likely paths, and moves a path's cost by 1e-9 a step (a
+    # path of 10^5 steps by 1e-4 of −ln P), too little to trade probability for length.
+    # Impassable cells get −1, which MCP_Geometric never enters.
+    costs = np.full(p.shape, -1.0)
+    costs[passable] = -np.log(p[passable]) + 1e-9 / min(sampling)
     graph = MCP_Geometric(costs, fully_connected=True, sampling=sampling)
     cumulative, _ = graph.find_costs([a], [b])
     if not np.isfinite(cumulative[b]):
