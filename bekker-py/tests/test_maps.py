@@ -18,7 +18,7 @@ import xarray as xr
 
 import bekker
 import bekker.maps as maps
-from conftest import EXAMPLES
+from conftest import EXAMPLES, ROOT
 
 HEAVY = EXAMPLES / "maps" / "heavy-golden.toml"
 MASK = (1 << 64) - 1
@@ -315,6 +315,20 @@ def test_the_mobility_map_example_draws_its_figure(tmp_path: Path) -> None:
     lines = done.stdout.splitlines()
     assert [line.split(":")[0] for line in lines] == ["tracked", "wheeled"]
     assert all("Route(" in line for line in lines)
+
+
+def test_the_readmes_maps_example_prints_what_it_shows() -> None:
+    """The README's Mobility maps example, run from the repository's root, prints exactly
+    what the README shows under it."""
+    readme = (ROOT / "README.md").read_text()
+    section = readme.split("\n## Mobility maps\n", 1)[1].split("\n## ", 1)[0]
+    assert '```sh\npip install "./bekker-py[maps]"\n```' in section
+    code = section.split("```python\n", 1)[1].split("```", 1)[0]
+    shown = section.split("```python\n", 1)[1].split("```text\n", 1)[1].split("```", 1)[0]
+    printed = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
+                             text=True, timeout=600)
+    assert printed.returncode == 0, printed.stderr
+    assert printed.stdout == shown
 
 
 def test_import_bekker_imports_none_of_the_maps_extra() -> None:
