@@ -147,3 +147,41 @@ fn analyse(
         other => Failure::input(other.to_string(), "terrain"),
     })
 }
+
+/// The catalogue soil `name`'s values in the unit system of `scenario`, as the JSON object of
+/// a scenario file's `[soil]` table (bekker-files' `convert_scenario`, which writes a
+/// catalogue entry's values out, the paper's K1 and K2 with them, each converted number the
+/// shortest decimal within its tolerance of the exact conversion): what a map's soil class
+/// that names a catalogue soil sets.
+#[pyfunction]
+pub fn catalogue_soil(py: Python<'_>, name: &str, scenario: &Scenario) -> PyResult<String> {
+    let units = scenario.scenario.units;
+    let tree = serde_json::json!({ "units": units.as_str(), "soil": { "catalogue": name } });
+    // The catalogue's names, from its JSON (`bdtm soils --format json`'s entries).
+    let names: Vec<String> = serde_json::to_value(bekker_report::Catalogue)
+        .ok()
+        .and_then(|v| v.as_array().cloned())
+        .unwrap_or_default()
+        .iter()
+        .filter_map(|e| e["name"].as_str().map(str::to_owned))
+        .collect();
+    let soil = if names.iter().any(|n| n == name) {
+        bekker_files::convert_scenario(&tree, units, true)
+            .map_err(|e| Failure::input(e.to_string(), "soil_class"))
+            .map(|mut tree| {
+                if let Some(soil) = tree["soil"].as_object_mut() {
+                    soil.remove("catalogue");
+                }
+                tree["soil"].to_string()
+            })
+    } else {
+        Err(Failure::input(
+            format!(
+                "no catalogue soil named {name:?}: the catalogue has {}",
+                names.join(", ")
+            ),
+            "soil_class",
+        ))
+    };
+    raise(py, soil)
+}

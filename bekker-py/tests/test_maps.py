@@ -180,6 +180,40 @@ def test_no_data_and_out_of_range_cells_are_nan_and_counted() -> None:
     assert np.isfinite(m["p_go"].values).sum() == 2 * (30 - 3)
 
 
+def test_soil_classes_are_their_soils_laid_out_cell_by_cell() -> None:
+    """A soil_class layer whose classes are a catalogue soil with a spread ({"catalogue":
+    "dry-sand-lll", "kphi_cv": 0.3}: in an imperial scenario the catalogue's own values,
+    bekker.soils(), with the paper's K1 = 0.3 1/in and K2 = 2 that the converter writes out
+    with them) and a table gives the map of the terrain with those values written cell by
+    cell, to the bit; a cell of a class the mapping leaves out (7) has no data."""
+    scenario = bekker.Scenario.from_file(HEAVY)
+    codes = np.array([[1, 1, 2], [2, 1, 7], [2, 2, 1]], dtype=float)
+    sand = next(s for s in bekker.soils() if s["name"] == "dry-sand-lll")
+    sand = {**{k: sand[k] for k in ("cohesion", "friction_angle_deg", "kc", "kphi", "n")},
+            "k1": 0.3, "k2": 2.0, "kphi_cv": 0.3}
+    clay = {"cohesion": 0.6, "friction_angle_deg": 13.0, "kc": 12.0, "kphi": 16.0, "n": 0.5,
+            "k1": 0.3, "k2": 2.0, "kphi_cv": 0.3}
+    coords = {"y": [20.0, 10.0, 0.0], "x": [0.0, 10.0, 20.0]}
+    soils = {"1": {"catalogue": "dry-sand-lll", "kphi_cv": 0.3}, "2": clay}
+    classed = xr.Dataset({"soil_class": (("y", "x"), codes, {"soils": json.dumps(soils)})},
+                         coords=coords)
+    written = {key: (("y", "x"), np.where(codes == 7, np.nan,
+                                          np.where(codes == 1, sand[key], clay[key])))
+               for key in sand}
+    a = maps.mobility(classed, scenario, samples=10)
+    b = maps.mobility(xr.Dataset(written, coords=coords), scenario, samples=10)
+    for name in maps.OUTPUTS:
+        np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=name)
+    assert np.isnan(a["p_go"].values[:, 1, 2]).all() and a.attrs["no_data_cells"] == 1
+    # A class without the other's kφ cv is refused: every class gives the same keys.
+    classed["soil_class"].attrs["soils"] = json.dumps({**soils, "1": "dry-sand-lll"})
+    with pytest.raises(bekker.InputError, match="same keys"):
+        maps.mobility(classed, scenario, samples=10)
+    classed["soil_class"].attrs["soils"] = json.dumps({**soils, "1": "dry-sand"})
+    with pytest.raises(bekker.InputError, match='no catalogue soil named "dry-sand"'):
+        maps.mobility(classed, scenario, samples=10)
+
+
 def test_a_terrain_the_map_cannot_read_is_an_input_error() -> None:
     scenario = bekker.Scenario.from_file(HEAVY)
     terrain = maps.synthetic_terrain((4, 4), 10.0, seed=3)

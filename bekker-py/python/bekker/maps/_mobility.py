@@ -15,7 +15,7 @@ import numpy.typing as npt
 from bekker import _bekker
 from bekker._bekker import Scenario
 from bekker._errors import InputError
-from bekker.maps import _grid
+from bekker.maps import _classes, _grid
 
 Floats = npt.NDArray[np.float64]
 
@@ -119,7 +119,7 @@ def layout_of(terrain: Any, scenario: Scenario, run: Tuple[int, int]) -> Tuple[L
             allowed = ", ".join(SOIL_KEYS)
             raise InputError(
                 f"terrain.{name}: not a variable of a map: expected a soil key ({allowed}), "
-                "KEY_sd or KEY_cv (its spread) or elevation (m)", f"terrain.{name}")
+                "KEY_sd or KEY_cv (its spread), soil_class or elevation (m)", f"terrain.{name}")
     slope = "elevation" in terrain.data_vars
     order = names + spread_names + (["elevation"] if slope else [])
     vehicles = len(scenario.vehicles)
@@ -281,8 +281,14 @@ def mobility(terrain: Any, scenario: Scenario, samples: int = 200, seed: int = 0
     file (``cohesion``, ``friction_angle_deg``, ``kc``, ``kphi``, ``n``, ``k1``, ``k2``,
     ``theta_m_a0``, ``theta_m_a1``, ``slip_sinkage_n1``, in the scenario's units,
     ``scenario.units``), per-cell spreads ``KEY_sd`` (a standard deviation in the key's
-    unit) or ``KEY_cv`` (a coefficient of variation, a fraction) and ``elevation`` (m).
-    Values the terrain leaves out come from the scenario, uncertain as its
+    unit) or ``KEY_cv`` (a coefficient of variation, a fraction), ``elevation`` (m) and
+    ``soil_class``: integers whose ``attrs["soils"]`` (or the terrain's) maps each class to
+    a catalogue soil's name (``bekker.soils()``; its values in the scenario's units) or to a
+    table of soil keys and spreads (in the scenario's units; ``"catalogue": NAME`` in it
+    gives the keys it leaves out), every class the same keys,
+    each laid out as a layer after the terrain's own (a layer the terrain has wins; a cell
+    of no listed class has no data). Values the terrain leaves out come from the scenario,
+    uncertain as its
     ``[uncertainty]`` table says; a spread keeps the table's kind of distribution (normal or
     lognormal) for its key, or, for a key the table leaves out, makes it normal (``_sd``) or
     lognormal (``_cv``). The slope (degrees) from the elevation, steepest or along
@@ -310,6 +316,7 @@ def mobility(terrain: Any, scenario: Scenario, samples: int = 200, seed: int = 0
     if units is not None and str(units) != scenario.units:
         raise InputError(f"terrain: its values are in {units} units (attrs['units']) and the "
                          f"scenario's in {scenario.units}: give them in one system", "terrain")
+    terrain = _classes.expand(terrain, scenario, nodata_as_nan, SOIL_KEYS)
     samples = _whole("samples", samples, 0, 2**64 - 1, "[10, 100000000]")
     seed = _whole("seed", seed, 0, 2**64 - 1, "[0, 2^64 - 1]")
     layout, order = layout_of(terrain, scenario, (samples, seed))
