@@ -65,8 +65,8 @@ fn every_shell_command_of_the_readme_works_as_shown() {
     assert!(run.len() >= 3, "the README's shell blocks were not found");
     // The skips are few and each gives its reason (the set-up commands, the server that runs
     // until stopped, the browser tests that install a browser, fuzzing, the Python package's
-    // install, which `cargo xtask python-test` runs).
-    assert!(skipped.len() <= 5, "{skipped:?}");
+    // install and its maps extra's, which `cargo xtask python-test` runs).
+    assert!(skipped.len() <= 6, "{skipped:?}");
     assert!(
         skipped.iter().all(|(_, reason)| reason.len() > 20),
         "{skipped:?}"

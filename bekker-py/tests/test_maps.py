@@ -20,6 +20,10 @@ import bekker
 import bekker.maps as maps
 from conftest import EXAMPLES, ROOT
 
+# rioxarray 0.19 multiplies affine transforms with `*`, which affine deprecates: its noise,
+# not this package's.
+pytestmark = pytest.mark.filterwarnings("ignore:Use `@` matmul:PendingDeprecationWarning")
+
 HEAVY = EXAMPLES / "maps" / "heavy-golden.toml"
 MASK = (1 << 64) - 1
 
