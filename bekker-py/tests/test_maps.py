@@ -233,6 +233,10 @@ def test_a_terrain_the_map_cannot_read_is_an_input_error() -> None:
     with pytest.raises(bekker.InputError) as error:
         maps.mobility(terrain, scenario, samples=5)
     assert error.value.field == "samples"
+    # Variables laid out (x, y) are the same map as (y, x): each is read by its dimensions.
+    np.testing.assert_array_equal(
+        maps.mobility(terrain.transpose("x", "y"), scenario, samples=10)["p_go"].values,
+        maps.mobility(terrain, scenario, samples=10)["p_go"].values)
 
 
 def test_a_map_and_its_terrain_round_trip_through_geotiff(tmp_path: Path) -> None:

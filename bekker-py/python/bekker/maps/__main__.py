@@ -78,6 +78,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     with the reason on standard error)."""
     args = _parser().parse_args(argv)
     try:
+        if args.chunk < 2:
+            raise bekker.InputError(f"--chunk {args.chunk}: a chunk is at least 2 cells a side",
+                                    "chunk")
         scenario = bekker.Scenario.from_file(args.scenario)
         chunks = {"x": args.chunk, "y": args.chunk}
         terrain = maps.open_terrain(list(args.terrain), chunks=chunks)

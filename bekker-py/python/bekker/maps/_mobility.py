@@ -149,7 +149,8 @@ def nodata_as_nan(variable: Any) -> Any:
 def slope_layer(terrain: Any, heading_deg: Optional[float]) -> Any:
     """The slope (degrees) of the terrain's elevation, as the terrain's array type."""
     step = (_grid.spacing(terrain["y"], "y"), _grid.spacing(terrain["x"], "x"))
-    return _grid.slope(nodata_as_nan(terrain["elevation"]).data, step, heading_deg)
+    elevation = nodata_as_nan(terrain["elevation"]).transpose("y", "x")
+    return _grid.slope(elevation.data, step, heading_deg)
 
 
 def scenario_slope(scenario: Scenario) -> float:
