@@ -292,7 +292,7 @@ def mobility(terrain: Any, scenario: Scenario, samples: int = 200, seed: int = 0
     uncertain as its
     ``[uncertainty]`` table says; a spread keeps the table's kind of distribution (normal or
     lognormal) for its key, or, for a key the table leaves out, makes it normal (``_sd``) or
-    lognormal (``_cv``). The slope (degrees) from the elevation, steepest or along
+    lognormal (``_cv``), an entry after the table's own in the terrain's order. The slope (degrees) from the elevation, steepest or along
     ``heading_deg`` (clockwise from north, +y; a downhill grade counts as level), is the
     model's ``operating.slope_deg``; without an elevation the scenario's slope holds.
 
