@@ -4,7 +4,8 @@
 //! ([`cell_seed`]), so that a cell's numbers do not depend on how the map is cut into parts.
 //!
 //! A cell's result is, to the bit, `Risk::new(cell's scenario, cell's uncertainty)?.run(..)`
-//! with `sobol: false` and the cell's seed: it is that call. What is the same for every cell
+//! with `sobol: false` and the cell's seed: it is that run, less the summaries a map does not
+//! read (`Risk::run_cell`). What is the same for every cell
 //! (the PATHs, the template of the `[uncertainty]` table, the checks of both against the
 //! scenario) is done once; a cell only sets its values through [`bekker_report::inputs`]
 //! (by [`super::scenario_at`]) and its spreads in a copy of the template.
@@ -306,8 +307,8 @@ impl<'s> Plan<'s> {
             seed: cell_seed(seed, cells.indices[c]),
             ..self.options
         };
-        match Risk::new(scenario, &uncertainty).and_then(|risk| risk.run(&options, None)) {
-            Ok(report) => Outcome::Analysed(report.vehicles),
+        match Risk::new(scenario, &uncertainty).and_then(|risk| risk.run_cell(&options)) {
+            Ok(vehicles) => Outcome::Analysed(vehicles),
             Err(e) => Outcome::Refused(e.to_string()),
         }
     }

@@ -401,6 +401,16 @@ pub struct Risk {
     engine: Engine,
 }
 
+/// What a run summarises of each vehicle's kept values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Summary {
+    /// Every quantile and DP/W's histogram: a report.
+    Full,
+    /// DP/W's quantiles alone (the sinkage's and the drawbar pull's and the histogram
+    /// None): what a map's cell reads ([`cells`]).
+    DpPerWeight,
+}
+
 /// How a risk analysis evaluates its samples; every engine gives the same numbers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Engine {
@@ -622,8 +632,8 @@ impl Risk {
         let start = Instant::now();
         let mut options = *options;
         let run = |options: &RiskOptions| match pool {
-            Some(pool) => pool.install(|| self.run_once(options, progress)),
-            None => self.run_once(options, progress),
+            Some(pool) => pool.install(|| self.run_once(options, progress, Summary::Full)),
+            None => self.run_once(options, progress, Summary::Full),
         };
         let mut report = run(&options)?;
         // With a target width, as many samples again as the widest interval asks for, from
@@ -704,6 +714,15 @@ impl Risk {
         })
     }
 
+    /// [`Risk::run`] on the current rayon pool, of which a map's cell reads each vehicle's
+    /// P(GO), its interval, P(VCI1) and DP/W's quantiles: those are the report's, the
+    /// sinkage's and the drawbar pull's quantiles and the histogram left out (None).
+    pub(crate) fn run_cell(&self, options: &RiskOptions) -> Result<Vec<VehicleRisk>, RiskError> {
+        options.check()?;
+        let report = self.run_once(options, &AtomicU64::new(0), Summary::DpPerWeight)?;
+        Ok(report.vehicles)
+    }
+
     /// This analysis on the scenario with `values` of `paths` (in the scenario's units).
     fn at(&self, paths: &[SweepPath], values: &[f64]) -> Result<Risk, PointError> {
         let scenario = scenario_at(&self.scenario, paths, values)?;
@@ -717,6 +736,7 @@ impl Risk {
         &self,
         options: &RiskOptions,
         progress: &AtomicU64,
+        summary: Summary,
     ) -> Result<RiskReport, RiskError> {
         let n = options.samples;
         let vehicles = self.scenario.vehicles.len();
@@ -735,7 +755,9 @@ impl Risk {
             .par_iter()
             .zip(totals)
             .enumerate()
-            .map(|(v, (vehicle, totals))| self.vehicle_risk(options, (v, vehicle), totals))
+            .map(|(v, (vehicle, totals))| {
+                self.vehicle_risk((options, summary), (v, vehicle), totals)
+            })
             .collect();
         let redrawn_by = self
             .names
@@ -808,7 +830,7 @@ impl Risk {
     /// Vehicle `v`'s results from its tally, its kept values and its blocks' Sobol sums.
     fn vehicle_risk(
         &self,
-        options: &RiskOptions,
+        (options, summary): (&RiskOptions, Summary),
         (v, vehicle): (usize, &Vehicle),
         totals: VehicleTotals,
     ) -> VehicleRisk {
@@ -825,18 +847,23 @@ impl Risk {
         let units = self.scenario.units;
         // The three sorts (a selection each) side by side, the histogram after the DP/W one.
         let ps = [0.05, 0.25, 0.5, 0.75, 0.95];
-        let ((histogram, dpw_q), (sinkage_q, dp_q)) = rayon::join(
-            || {
-                let histogram = histogram(&mut dpw);
-                (histogram, stats::quantiles(&mut dpw, ps))
-            },
-            || {
-                rayon::join(
-                    || stats::quantiles(&mut sinkage, ps),
-                    || stats::quantiles(&mut dp, ps),
-                )
-            },
-        );
+        let ((histogram, dpw_q), (sinkage_q, dp_q)) = match summary {
+            // A quantile is the k-th smallest value, whatever order the histogram's selections
+            // leave the values in: DP/W's quantiles alone are the full report's.
+            Summary::DpPerWeight => ((None, stats::quantiles(&mut dpw, ps)), (None, None)),
+            Summary::Full => rayon::join(
+                || {
+                    let histogram = histogram(&mut dpw);
+                    (histogram, stats::quantiles(&mut dpw, ps))
+                },
+                || {
+                    rayon::join(
+                        || stats::quantiles(&mut sinkage, ps),
+                        || stats::quantiles(&mut dp, ps),
+                    )
+                },
+            ),
+        };
         let convert = |q: Option<[f64; 5]>, dimension: Dimension| {
             q.map(|q| Quantiles(q.map(|x| dimension.from_internal(x, units))))
         };
