@@ -21,6 +21,9 @@ from __future__ import annotations
 
 try:
     import xarray  # noqa: F401
+    # rioxarray registers the .rio accessor, by which a map writes back to a GeoTIFF
+    # (m.p_go.rio.to_raster(path)) and a terrain keeps its CRS.
+    import rioxarray  # noqa: F401
 except ImportError as missing:  # pragma: no cover - the tests run with the extra
     raise ImportError("bekker.maps needs the maps extra: pip install \"./bekker-py[maps]\" "
                       "(xarray, rioxarray, dask, distributed, scikit-image, matplotlib)"
