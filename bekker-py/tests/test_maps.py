@@ -256,6 +256,14 @@ def test_a_map_and_its_terrain_round_trip_through_geotiff(tmp_path: Path) -> Non
     assert opened.rio.transform() == terrain.rio.transform()
     for name in terrain.data_vars:
         np.testing.assert_array_equal(opened[name].values, terrain[name].values)
+    # One multi-band file whose bands are named reads as the same variables.
+    stack = terrain[["kc", "kphi", "elevation"]].to_array("band")
+    stack.attrs["long_name"] = ("kc", "kphi", "elevation")
+    stack.rio.to_raster(tmp_path / "stack.tif")
+    bands = maps.open_terrain(tmp_path / "stack.tif")
+    assert list(bands.data_vars) == ["kc", "kphi", "elevation"]
+    for name in bands.data_vars:
+        np.testing.assert_array_equal(bands[name].values, terrain[name].values)
     m = maps.mobility(opened, scenario, samples=10)
     out = tmp_path / "pgo.tif"
     m["p_go"].rio.to_raster(out)
