@@ -38,11 +38,13 @@ use bekker_report::stages::{Geometry, Kinematics, Load, Pulls, SoilContext, Vehi
 use bekker_report::{Dimension, Operating, Scenario, UnitSystem};
 use bekker_report::{Distribution, Uncertain, Uncertainty};
 
+mod cells;
 mod lanes;
 mod render;
 mod sample;
 mod stats;
 
+pub use cells::{CellResults, CellSpread, CellStatus, Cells, CellsError, cell_seed, risk_cells};
 use sample::{Joint, Marginal, Redraws, Refusal};
 use stats::SobolSums;
 
@@ -399,6 +401,16 @@ pub struct Risk {
     engine: Engine,
 }
 
+/// What a run summarises of each vehicle's kept values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Summary {
+    /// Every quantile and DP/W's histogram: a report.
+    Full,
+    /// DP/W's quantiles alone (the sinkage's and the drawbar pull's and the histogram
+    /// None): what a map's cell reads ([`cells`]).
+    DpPerWeight,
+}
+
 /// How a risk analysis evaluates its samples; every engine gives the same numbers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Engine {
@@ -620,8 +632,8 @@ impl Risk {
         let start = Instant::now();
         let mut options = *options;
         let run = |options: &RiskOptions| match pool {
-            Some(pool) => pool.install(|| self.run_once(options, progress)),
-            None => self.run_once(options, progress),
+            Some(pool) => pool.install(|| self.run_once(options, progress, Summary::Full)),
+            None => self.run_once(options, progress, Summary::Full),
         };
         let mut report = run(&options)?;
         // With a target width, as many samples again as the widest interval asks for, from
@@ -663,23 +675,10 @@ impl Risk {
     ) -> Result<Grid, RiskError> {
         options.check()?;
         for axis in axes {
-            if let Some(entry) = self
-                .uncertainty
-                .inputs
-                .iter()
-                .find(|e| crate::sweep::overlap(&e.path, &axis.path))
-                && matches!(
-                    entry.distribution,
-                    Distribution::Uniform { .. } | Distribution::Triangular { .. }
-                )
-            {
+            if let Some(message) = fixed_ends(&self.uncertainty, &axis.path, "the axis") {
                 return Err(RiskError::Axis {
                     axis: axis.name.clone(),
-                    message: format!(
-                        "\"{}\" is uncertain with a {} distribution between fixed ends, which would not move with the axis: give it a normal or lognormal distribution, or vary another input",
-                        entry.name,
-                        entry.distribution.name()
-                    ),
+                    message,
                 });
             }
         }
@@ -715,33 +714,18 @@ impl Risk {
         })
     }
 
+    /// [`Risk::run`] on the current rayon pool, of which a map's cell reads each vehicle's
+    /// P(GO), its interval, P(VCI1) and DP/W's quantiles: those are the report's, the
+    /// sinkage's and the drawbar pull's quantiles and the histogram left out (None).
+    pub(crate) fn run_cell(&self, options: &RiskOptions) -> Result<Vec<VehicleRisk>, RiskError> {
+        options.check()?;
+        let report = self.run_once(options, &AtomicU64::new(0), Summary::DpPerWeight)?;
+        Ok(report.vehicles)
+    }
+
     /// This analysis on the scenario with `values` of `paths` (in the scenario's units).
     fn at(&self, paths: &[SweepPath], values: &[f64]) -> Result<Risk, PointError> {
-        let s = &self.scenario;
-        let units = s.units;
-        let fields = inputs::SoilFields::new(units, paths);
-        let soil = inputs::soil(
-            fields.params(s.soil.params(), values),
-            fields.wong_reece(s.soil.wong_reece(), values),
-        )
-        .map_err(PointError::Soil)?;
-        let operating =
-            inputs::operating(units, s.operating, paths, values).ok_or(PointError::Operating)?;
-        let mut vehicles = s.vehicles.clone();
-        for v in &mut vehicles {
-            if !inputs::apply_vehicle(units, v, paths, values, |_| false) {
-                return Err(PointError::Vehicle {
-                    vehicle: v.name().to_owned(),
-                });
-            }
-        }
-        let scenario = Scenario {
-            soil,
-            operating,
-            vehicles,
-            units,
-            notes: s.notes.clone(),
-        };
+        let scenario = scenario_at(&self.scenario, paths, values)?;
         let mut risk = Risk::new(scenario, &self.uncertainty).map_err(PointError::Analysis)?;
         risk.engine = self.engine;
         Ok(risk)
@@ -752,6 +736,7 @@ impl Risk {
         &self,
         options: &RiskOptions,
         progress: &AtomicU64,
+        summary: Summary,
     ) -> Result<RiskReport, RiskError> {
         let n = options.samples;
         let vehicles = self.scenario.vehicles.len();
@@ -770,7 +755,9 @@ impl Risk {
             .par_iter()
             .zip(totals)
             .enumerate()
-            .map(|(v, (vehicle, totals))| self.vehicle_risk(options, (v, vehicle), totals))
+            .map(|(v, (vehicle, totals))| {
+                self.vehicle_risk((options, summary), (v, vehicle), totals)
+            })
             .collect();
         let redrawn_by = self
             .names
@@ -843,7 +830,7 @@ impl Risk {
     /// Vehicle `v`'s results from its tally, its kept values and its blocks' Sobol sums.
     fn vehicle_risk(
         &self,
-        options: &RiskOptions,
+        (options, summary): (&RiskOptions, Summary),
         (v, vehicle): (usize, &Vehicle),
         totals: VehicleTotals,
     ) -> VehicleRisk {
@@ -860,18 +847,23 @@ impl Risk {
         let units = self.scenario.units;
         // The three sorts (a selection each) side by side, the histogram after the DP/W one.
         let ps = [0.05, 0.25, 0.5, 0.75, 0.95];
-        let ((histogram, dpw_q), (sinkage_q, dp_q)) = rayon::join(
-            || {
-                let histogram = histogram(&mut dpw);
-                (histogram, stats::quantiles(&mut dpw, ps))
-            },
-            || {
-                rayon::join(
-                    || stats::quantiles(&mut sinkage, ps),
-                    || stats::quantiles(&mut dp, ps),
-                )
-            },
-        );
+        let ((histogram, dpw_q), (sinkage_q, dp_q)) = match summary {
+            // A quantile is the k-th smallest value, whatever order the histogram's selections
+            // leave the values in: DP/W's quantiles alone are the full report's.
+            Summary::DpPerWeight => ((None, stats::quantiles(&mut dpw, ps)), (None, None)),
+            Summary::Full => rayon::join(
+                || {
+                    let histogram = histogram(&mut dpw);
+                    (histogram, stats::quantiles(&mut dpw, ps))
+                },
+                || {
+                    rayon::join(
+                        || stats::quantiles(&mut sinkage, ps),
+                        || stats::quantiles(&mut dp, ps),
+                    )
+                },
+            ),
+        };
         let convert = |q: Option<[f64; 5]>, dimension: Dimension| {
             q.map(|q| Quantiles(q.map(|x| dimension.from_internal(x, units))))
         };
@@ -1083,6 +1075,64 @@ impl SampleScratch {
             xab: vec![0.0; d],
         }
     }
+}
+
+/// `s` with `values` of `paths` (in the scenario's units), each applied where
+/// [`bekker_report::inputs`] applies a PATH's value: what a point of a design grid or a cell
+/// of a map analyses.
+pub(crate) fn scenario_at(
+    s: &Scenario,
+    paths: &[SweepPath],
+    values: &[f64],
+) -> Result<Scenario, PointError> {
+    let units = s.units;
+    let fields = inputs::SoilFields::new(units, paths);
+    let soil = inputs::soil(
+        fields.params(s.soil.params(), values),
+        fields.wong_reece(s.soil.wong_reece(), values),
+    )
+    .map_err(PointError::Soil)?;
+    let operating =
+        inputs::operating(units, s.operating, paths, values).ok_or(PointError::Operating)?;
+    let mut vehicles = s.vehicles.clone();
+    for v in &mut vehicles {
+        if !inputs::apply_vehicle(units, v, paths, values, |_| false) {
+            return Err(PointError::Vehicle {
+                vehicle: v.name().to_owned(),
+            });
+        }
+    }
+    Ok(Scenario {
+        soil,
+        operating,
+        vehicles,
+        units,
+        notes: s.notes.clone(),
+    })
+}
+
+/// Why `path` cannot move the mean of an input of `uncertainty` (named `what` in the
+/// message): its entry is uniform or triangular, whose fixed ends would not move with it.
+pub(crate) fn fixed_ends(
+    uncertainty: &Uncertainty,
+    path: &SweepPath,
+    what: &str,
+) -> Option<String> {
+    let entry = uncertainty
+        .inputs
+        .iter()
+        .find(|e| crate::sweep::overlap(&e.path, path))?;
+    matches!(
+        entry.distribution,
+        Distribution::Uniform { .. } | Distribution::Triangular { .. }
+    )
+    .then(|| {
+        format!(
+            "\"{}\" is uncertain with a {} distribution between fixed ends, which would not move with {what}: give it a normal or lognormal distribution, or vary another input",
+            entry.name,
+            entry.distribution.name()
+        )
+    })
 }
 
 /// A design grid's results.
