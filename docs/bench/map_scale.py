@@ -5,6 +5,7 @@ and wheeled vehicles at 3000 lb (examples/maps/heavy-golden.toml), 100 samples a
 dask.distributed LocalCluster of 1 and of 2 worker processes (one thread each).
 
     python3 docs/bench/map_scale.py [--size 2000] [--samples 100] [--chunk 250] [--workers 1,2]
+                                    [--stream FOLDER]
 
 needs `bekker` with its maps extra, built as a user builds it (pip install
 "./bekker-py[maps]", the release profile: a dev build is several times slower). The terrain
@@ -14,6 +15,12 @@ cells·samples per second (each sample evaluates both vehicles), the speed-up ov
 the peak resident memory of each worker (its ru_maxrss, which holds its share of the
 terrain's chunks besides the chunks it computes), and from the rate the time a 10^8-cell
 region would take on that many workers and how many workers would do it in an hour.
+
+With ``--stream FOLDER`` the map is made as one too large for the cluster's memory is: the
+terrain is written to FOLDER as GeoTIFFs (one a variable) before the clock starts, the workers
+read it by chunks (``maps.open_terrain(files, chunks=...)``) and write P(GO) by chunks to
+FOLDER/pgo.tif (``.rio.to_raster`` with a cluster-wide lock), so that no worker holds more
+than the chunks it computes: its peak memory is then the chunk's, not the map's.
 """
 
 import argparse
@@ -56,12 +63,46 @@ def run(workers: int, terrain: Any, scenario: Any, args: argparse.Namespace) -> 
             "refused": int(m["refused"].sum())}
 
 
+def stream(workers: int, files: List[Path], scenario: Any,
+           args: argparse.Namespace) -> Dict[str, Any]:
+    """The map on a LocalCluster of ``workers`` processes, read from and written to GeoTIFFs
+    by chunks: its time and the workers' memory."""
+    distributed: Any = importlib.import_module("dask.distributed")
+    out = Path(args.stream) / "pgo.tif"
+    with distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                  dashboard_address=None, memory_limit="8GiB") as cluster, \
+            distributed.Client(cluster) as client:
+        start = time.perf_counter()
+        terrain = maps.open_terrain(files, chunks={"y": args.chunk, "x": args.chunk})
+        m = maps.mobility(terrain, scenario, samples=args.samples, seed=1)
+        m["p_go"].rio.to_raster(out, tiled=True, lock=distributed.Lock("pgo"))
+        seconds = time.perf_counter() - start
+        memory = sorted(client.run(peak_rss_mb).values())
+        cells = terrain.sizes["y"] * terrain.sizes["x"]
+    return {"workers": workers, "seconds": seconds, "rate": cells * args.samples / seconds,
+            "memory_mb": memory, "written": str(out)}
+
+
+def write_terrain(terrain: Any, folder: Path) -> List[Path]:
+    """The terrain's variables as GeoTIFFs in ``folder``, one a variable (its name the
+    file's stem, which ``open_terrain`` reads it back by)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    files = []
+    for name, variable in terrain.data_vars.items():
+        path = folder / f"{name}.tif"
+        variable.rio.to_raster(path, tiled=True)
+        files.append(path)
+    return files
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--size", type=int, default=2000, help="cells a side (default 2000)")
     parser.add_argument("--samples", type=int, default=100, help="samples a cell (default 100)")
     parser.add_argument("--chunk", type=int, default=250, help="cells a side of a chunk")
     parser.add_argument("--workers", default="1,2", help="cluster sizes, comma-separated")
+    parser.add_argument("--stream", help="read the terrain from and write P(GO) to GeoTIFFs "
+                        "in this folder, by chunks")
     args = parser.parse_args()
     scenario = bekker.Scenario.from_file(ROOT / "examples" / "maps" / "heavy-golden.toml")
     made = time.perf_counter()
@@ -69,9 +110,13 @@ def main() -> None:
     print(f"terrain: {args.size} x {args.size} cells, made in {time.perf_counter() - made:.1f} s; "
           f"chunks of {args.chunk} x {args.chunk} "
           f"({args.chunk**2 * 8 * len(terrain.data_vars) / 2**20:.1f} MB of inputs each)")
+    files = write_terrain(terrain, Path(args.stream)) if args.stream else []
     results: List[Dict[str, Any]] = []
     for workers in [int(w) for w in args.workers.split(",")]:
-        result = run(workers, terrain, scenario, args)
+        if args.stream:
+            result = stream(workers, files, scenario, args)
+        else:
+            result = run(workers, terrain, scenario, args)
         results.append(result)
         one = results[0]["rate"] / results[0]["workers"]
         # The seconds a 10^8-cell region takes at this cluster's rate.

@@ -25,7 +25,10 @@ Tasks:
                        target/browser/calculator.png or PATH
   python-test          the Python package: makes target/python-venv when missing, installs
                        the pinned bekker-py/requirements-test.txt, pip install ./bekker-py,
-                       builds bdtm and runs pytest on bekker-py/tests against it
+                       builds bdtm and runs pytest on bekker-py/tests against it (and
+                       mypy --strict beside it)
+  python-env           only the environment of python-test: target/python-venv with the
+                       pinned bekker-py/requirements-test.txt
   help                 print this message
 ";
 
@@ -107,6 +110,13 @@ fn main() -> ExitCode {
                 }
             }
         }
+        ["python-env"] => match xtask::python::environment(&root()) {
+            Ok(_) => ExitCode::SUCCESS,
+            Err(message) => {
+                eprintln!("python-env: error: {message}");
+                ExitCode::from(2)
+            }
+        },
         ["python-test"] => match xtask::python::run(&root()) {
             Ok(true) => ExitCode::SUCCESS,
             Ok(false) => ExitCode::from(1),

@@ -3,20 +3,26 @@
 //!
 //! Makes a virtual environment under `target/python-venv` when it is missing (`python3 -m
 //! venv`), installs the pinned test requirements of `bekker-py/requirements-test.txt`
-//! (maturin, pytest, hypothesis, numpy, mypy), then `pip install ./bekker-py`, checks the
-//! package's types and the tests' and examples' use of them (`mypy --strict`: its `.pyi`
-//! stubs and annotations), builds `bdtm` and runs `python -m pytest bekker-py/tests` with `BDTM_BIN`
-//! naming it.
+//! (maturin, pytest, hypothesis, numpy, mypy, matplotlib and the maps extra's packages: what
+//! `cargo xtask python-env` does alone), then `pip install ./bekker-py`, builds `bdtm` and runs
+//! `python -m pytest bekker-py/tests` with `BDTM_BIN` naming it, while it checks the package's
+//! types and the tests' and examples' use of them beside it (`mypy --strict`: its `.pyi`
+//! stubs and annotations).
 
 use crate::step;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// Runs the Python tests; `Ok(false)` when a test failed.
-pub fn run(root: &Path) -> Result<bool, String> {
-    let target =
-        std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from);
-    let venv = target.join("python-venv");
+/// The target folder: `CARGO_TARGET_DIR`, else the workspace's `target`.
+fn target(root: &Path) -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from)
+}
+
+/// `cargo xtask python-env`: the test environment alone, `target/python-venv` with the
+/// pinned requirements (mostly downloads and unpacking, which CI does while the workspace
+/// compiles); returns the environment's Python.
+pub fn environment(root: &Path) -> Result<PathBuf, String> {
+    let venv = target(root).join("python-venv");
     let python = venv.join("bin/python");
     if !python.is_file() {
         step(
@@ -29,17 +35,28 @@ pub fn run(root: &Path) -> Result<bool, String> {
         pip_install(&python).arg("-r").arg(&requirements),
         "pip install of bekker-py/requirements-test.txt",
     )?;
-    install(root, &target, &venv)?;
+    Ok(python)
+}
+
+/// Runs the Python tests; `Ok(false)` when a test failed.
+pub fn run(root: &Path) -> Result<bool, String> {
+    let python = environment(root)?;
+    let target = target(root);
+    install(root, &target, &target.join("python-venv"))?;
     let scratch = target.join("python-test");
     std::fs::create_dir_all(&scratch)
         .map_err(|e| format!("cannot create {}: {e}", scratch.display()))?;
-    types(root, &scratch, &python)?;
     step(
         Command::new(env!("CARGO"))
             .args(["build", "--quiet", "-p", "bdtm", "--bin", "bdtm"])
             .current_dir(root),
         "cargo build of bdtm",
     )?;
+    // mypy checks the types on one core while pytest runs on the other: each mostly one
+    // process, and one after the other they took a minute of CI's twenty.
+    let (types_root, types_scratch, types_python) =
+        (root.to_owned(), scratch.clone(), python.clone());
+    let checked = std::thread::spawn(move || types(&types_root, &types_scratch, &types_python));
     // pytest runs in a scratch folder, so that its cache and hypothesis's examples are
     // written there and not into the source tree.
     let status = Command::new(&python)
@@ -49,6 +66,9 @@ pub fn run(root: &Path) -> Result<bool, String> {
         .env("BDTM_BIN", target.join("debug/bdtm"))
         .status()
         .map_err(|e| format!("cannot run pytest: {e}"))?;
+    checked
+        .join()
+        .map_err(|_| "the mypy thread stopped".to_owned())??;
     Ok(status.success())
 }
 
