@@ -58,13 +58,18 @@ impl Marginal {
                         "a lognormal input needs a scenario value > 0, not {nominal}"
                     ));
                 }
-                let cv = match spread {
-                    Spread::Cv(cv) => cv,
-                    Spread::Sd(sd) => sd / nominal,
+                let (cv, given) = match spread {
+                    Spread::Cv(cv) => (cv, format!("cv = {cv}")),
+                    Spread::Sd(sd) => (sd / nominal, format!("sd = {sd}")),
                 };
+                // cv² would hide a negative spread, which no reader lets through but a
+                // caller that builds its own table (a map's cells) can give.
+                if !(cv > 0.0 && cv.is_finite()) {
+                    return Err(format!("{given} is out of range: allowed (0, inf)"));
+                }
                 let sigma2 = (cv * cv).ln_1p();
                 if !(sigma2 > 0.0 && sigma2.is_finite()) {
-                    return Err(format!("cv = {cv} gives no spread"));
+                    return Err(format!("{given} gives no spread"));
                 }
                 Marginal::Lognormal {
                     mu: nominal.ln() - sigma2 / 2.0,
@@ -594,6 +599,37 @@ pub(crate) fn cholesky(matrix: &[f64], d: usize) -> Result<Vec<f64>, usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A lognormal spread must be positive: its cv enters squared, which would hide the sign
+    /// (a map's cell may give sd = -1 for a kc the scenario spreads by a cv).
+    #[test]
+    fn a_negative_or_infinite_lognormal_spread_is_refused() {
+        for (spread, said) in [
+            (
+                Spread::Sd(-1.0),
+                "sd = -1 is out of range: allowed (0, inf)",
+            ),
+            (
+                Spread::Cv(-0.3),
+                "cv = -0.3 is out of range: allowed (0, inf)",
+            ),
+            (
+                Spread::Sd(f64::INFINITY),
+                "sd = inf is out of range: allowed (0, inf)",
+            ),
+            (Spread::Cv(0.0), "cv = 0 is out of range: allowed (0, inf)"),
+        ] {
+            let error = Marginal::new(Distribution::Lognormal(spread), 20.0);
+            assert_eq!(error, Err(said.to_owned()), "{spread:?}");
+        }
+        // An sd of 2 about 20 is a cv of 0.1: ln(1 + 0.01) = sigma².
+        let Ok(Marginal::Lognormal { sigma, .. }) =
+            Marginal::new(Distribution::Lognormal(Spread::Sd(2.0)), 20.0)
+        else {
+            panic!("a valid spread");
+        };
+        assert!((sigma * sigma - 0.01f64.ln_1p()).abs() < 1e-15);
+    }
 
     /// A kc and a kφ about the golden case's (20 and 3), each with its spread, for joints
     /// that correlate them.
