@@ -223,6 +223,23 @@ pub(crate) fn ln_into<const FMA: bool>(x: &[f64], out: &mut [f64]) {
     }
 }
 
+/// ln(x + 1) of every value of `x` into `out` (of the same length), x + 1 rounded first:
+/// [`ln_into`]'s lanes of the rounded sums, bit for bit, without a buffer for the sums.
+#[inline(always)]
+pub(crate) fn ln_plus_one_into<const FMA: bool>(x: &[f64], out: &mut [f64]) {
+    let out = &mut out[..x.len()];
+    for (o, &v) in out.iter_mut().zip(x) {
+        *o = ln_fast::<FMA>(v + 1.0);
+    }
+    let mut inside = true;
+    for &v in x {
+        inside &= ln_inside(v + 1.0);
+    }
+    if !inside {
+        outside(x, out, |v| !ln_inside(v + 1.0), |v| (v + 1.0).ln());
+    }
+}
+
 /// e^x − 1 of one value: the polynomial in its fast range, std's `exp_m1` outside it.
 #[inline(always)]
 pub(crate) fn expm1_one<const FMA: bool>(x: f64) -> f64 {

@@ -5,7 +5,7 @@ use bekker_wes::{ConeDepth, ConeTerms, WesError};
 
 use crate::isa::{Isa, Kernel, dispatch};
 use crate::lane;
-use crate::math::{BLOCK, EXP_FAST, exp_into, exp_one, ln_into, ln_one};
+use crate::math::{BLOCK, EXP_FAST, exp_into, exp_one, ln_into, ln_one, ln_plus_one_into};
 use crate::shear::{Fast, Poly};
 use crate::{BatchError, Loading};
 
@@ -655,7 +655,7 @@ impl Kernel for OneKernel<'_> {
             .or_else(|| cone_terms_of::<FMA>(n, depth).ok());
         let modulus = lane::modulus(loading, kc, kphi);
         let ln_modulus = ln_one::<FMA>(modulus);
-        let [z, rc] = lane::exponents(loading, n, ln_modulus, bevameter.ln_n_plus_1());
+        let [z, rc] = lane::exponents(loading, n, ln_modulus, ln_one::<FMA>(n + 1.0));
         let mohr_coulomb = soil.mohr_coulomb();
         let one = OneLane {
             c: mohr_coulomb.cohesion(),
@@ -766,7 +766,7 @@ struct Memo {
 
 impl Memo {
     /// An empty memo at a batch's cone depth, holding `terms` where they are for that depth.
-    fn new(depth: f64, terms: Option<&ConeTerms>) -> Memo {
+    fn new<const FMA: bool>(depth: f64, terms: Option<&ConeTerms>) -> Memo {
         let empty = (u64::MAX, None, f64::NAN);
         let given = terms
             .filter(|t| t.depth().to_bits() == depth.to_bits())
@@ -778,7 +778,11 @@ impl Memo {
             given,
         };
         if let Some(terms) = given {
-            memo.n[0] = (terms.n().to_bits(), Some(terms), (terms.n() + 1.0).ln());
+            memo.n[0] = (
+                terms.n().to_bits(),
+                Some(terms),
+                ln_one::<FMA>(terms.n() + 1.0),
+            );
         }
         memo
     }
@@ -806,7 +810,7 @@ impl Memo {
                     Some(given) if given.n().to_bits() == bits => Some(given),
                     _ => (self.depth).and_then(|d| d.terms_with::<Fast<FMA>>(n).ok()),
                 };
-                self.n[0] = (bits, terms, (n + 1.0).ln());
+                self.n[0] = (bits, terms, ln_one::<FMA>(n + 1.0));
             }
         }
     }
@@ -860,9 +864,9 @@ fn per_lane_n<const FMA: bool>(
             cone[i] =
                 (memo.cone()).map_or(f64::NAN, |terms| terms.cone_index_unchecked(kc[i], kphi[i]));
         }
-        // ln(n + 1) is std's, as the memo's and the soil's (`Bevameter::ln_n_plus_1`).
-        ln_n1[i] = (n[i] + 1.0).ln();
     }
+    // ln(n + 1) by the kernel's ln: each lane's bits those of the memo's `ln_one`.
+    ln_plus_one_into::<FMA>(n, ln_n1);
 }
 
 struct RowsKernel<'a, 'b> {
@@ -882,7 +886,7 @@ impl Kernel for RowsKernel<'_, '_> {
             out,
         } = self;
         let lanes = soils.cohesion.len();
-        let mut memo = Memo::new(soils.cone_depth, soils.cone_terms);
+        let mut memo = Memo::new::<FMA>(soils.cone_depth, soils.cone_terms);
         let factors = FactorSource::of(loading, soils);
         // The scratch space lives in `out` between batches, so that a small batch neither
         // allocates nor clears a block's worth of stack.

@@ -218,6 +218,12 @@ struct Plan {
     paths: Vec<SweepPath>,
     /// The indices of the columns that make a new scenario.
     scenario: Vec<usize>,
+    /// Whether each column has one value for every element (each stride 0): a worker
+    /// gathers that value once a task, and runs of elements are not cut by it.
+    fixed: Vec<bool>,
+    /// The PATH and scenario columns that are not fixed: the ones whose values can end a
+    /// run of elements on one scenario and loading.
+    moving: Vec<usize>,
 }
 
 impl Plan {
@@ -232,6 +238,10 @@ impl Plan {
             path_columns: Vec::new(),
             paths: Vec::new(),
             scenario: Vec::new(),
+            fixed: (columns.columns.iter())
+                .map(|(_, column)| column.strides.iter().all(|&s| s == 0))
+                .collect(),
+            moving: Vec::new(),
         };
         let mut constant = Vec::new();
         for (c, (part, column)) in columns.columns.iter().enumerate() {
@@ -261,6 +271,10 @@ impl Plan {
             }
             constant.retain(|(k, _)| !modulus(*k));
         }
+        plan.moving = (plan.path_columns.iter().chain(&plan.scenario))
+            .copied()
+            .filter(|&c| !plan.fixed[c])
+            .collect();
         let [.., n, k1, k2] = plan.moves;
         (plan.moves_shear, plan.moves_n) = (k1 || k2, n);
         let fields: Vec<SweepPath> = (constant.iter())
@@ -483,7 +497,7 @@ impl Worker {
     fn prepare(&mut self, columns: &Columns<'_>, plan: &Plan, e: usize, i: usize) {
         let mut key = std::mem::take(&mut self.key);
         key.clear();
-        self.bits(&plan.scenario, i, &mut key);
+        self.bits(plan, &plan.scenario, i, &mut key);
         // A base the reader refused is tried again at the next loading: the element's
         // scenario holds its PATH values too, which the loadings set on a base.
         let rebuilt = self.base.is_none() || self.base_key.as_ref() != Some(&key);
@@ -491,7 +505,7 @@ impl Worker {
             self.base = (columns.scenario_at)(e).and_then(|s| Base::new(s, plan));
             self.base_key = Some(key.clone());
         }
-        self.bits(&plan.path_columns, i, &mut key);
+        self.bits(plan, &plan.path_columns, i, &mut key);
         if rebuilt || self.loaded_key.as_ref() != Some(&key) {
             self.load(columns.units, plan, i);
             self.loaded_key = Some(key.clone());
@@ -512,8 +526,8 @@ impl Worker {
         for e in 0..n {
             self.gather(columns, plan, e, 1);
             let mut key = Vec::new();
-            self.bits(&plan.scenario, 0, &mut key);
-            self.bits(&plan.path_columns, 0, &mut key);
+            self.bits(plan, &plan.scenario, 0, &mut key);
+            self.bits(plan, &plan.path_columns, 0, &mut key);
             if tried.as_ref() == Some(&key) {
                 continue;
             }
@@ -559,45 +573,49 @@ impl Worker {
     }
 
     /// Each column's values at elements `start..start + len`: a lane column's into its
-    /// lanes' soil values, every other into `gathered`.
+    /// lanes' soil values, every other into `gathered` (a fixed column's one value alone).
     fn gather(&mut self, columns: &Columns<'_>, plan: &Plan, start: usize, len: usize) {
         self.gathered.resize_with(columns.columns.len(), Vec::new);
         for soil in &mut self.soils {
             soil.resize(len, 0.0);
         }
         for (c, (_, column)) in columns.columns.iter().enumerate() {
-            let out = match plan.lane_of(c) {
-                Some(k) => &mut self.soils[k],
-                None => &mut self.gathered[c],
+            let (out, len) = match plan.lane_of(c) {
+                Some(k) => (&mut self.soils[k], len),
+                None if plan.fixed[c] => (&mut self.gathered[c], len.min(1)),
+                None => (&mut self.gathered[c], len),
             };
             gather(column, columns.shape, start..start + len, out);
         }
     }
 
-    /// The bits of the columns `of`'s values at the task's element `i`, onto `key`.
-    fn bits(&self, of: &[usize], i: usize, key: &mut Vec<u64>) {
-        key.extend(of.iter().map(|&c| self.gathered[c][i].to_bits()));
+    /// Column `c`'s value (a PATH or scenario column's) at the task's element `i`.
+    fn gathered(&self, plan: &Plan, c: usize, i: usize) -> f64 {
+        self.gathered[c][if plan.fixed[c] { 0 } else { i }]
     }
 
-    /// Whether the task's elements `a` and `b` have the same values (bits) in `of`.
-    fn same(&self, of: &[usize], a: usize, b: usize) -> bool {
-        of.iter()
-            .all(|&c| self.gathered[c][a].to_bits() == self.gathered[c][b].to_bits())
+    /// The bits of the columns `of`'s values at the task's element `i`, onto `key`.
+    fn bits(&self, plan: &Plan, of: &[usize], i: usize, key: &mut Vec<u64>) {
+        key.extend(of.iter().map(|&c| self.gathered(plan, c, i).to_bits()));
     }
 
     /// The end of the run of elements from `i` on whose scenario and loading inputs are
-    /// those of element `i`.
+    /// those of element `i`: the first element after it where a moving column's value
+    /// (its bits) differs.
     fn run_end(&self, plan: &Plan, i: usize, len: usize) -> usize {
-        let same =
-            |j: usize| self.same(&plan.scenario, i, j) && self.same(&plan.path_columns, i, j);
+        let moving = &plan.moving;
+        let same = |j: usize| {
+            (moving.iter()).all(|&c| self.gathered[c][i].to_bits() == self.gathered[c][j].to_bits())
+        };
         (i + 1..len).find(|&j| !same(j)).unwrap_or(len)
     }
 
     /// The loading of the task's element `i` on the base.
     fn load(&mut self, units: UnitSystem, plan: &Plan, i: usize) {
-        self.values.clear();
-        self.values
-            .extend(plan.path_columns.iter().map(|&c| self.gathered[c][i]));
+        let mut values = std::mem::take(&mut self.values);
+        values.clear();
+        values.extend(plan.path_columns.iter().map(|&c| self.gathered(plan, c, i)));
+        self.values = values;
         let base = self.base.as_ref();
         let (paths, values) = (&plan.paths, &self.values);
         self.loaded = base.and_then(|base| Loaded::new(base, plan, units, paths, values));
