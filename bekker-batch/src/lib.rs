@@ -140,3 +140,20 @@ pub fn expm1(isa: Isa, values: &mut [f64]) {
 pub fn log1p(isa: Isa, values: &mut [f64]) {
     isa::dispatch(isa, math::InPlace(math::Function::Log1p, values));
 }
+
+/// tan φ of every angle φ in degrees, in place, on `isa` (where the CPU has it): tan of the
+/// radians `φ.to_radians()` rounds to (the argument std's tan is given), within 2 ulp of its
+/// exact value for φ in [0, 90) (`tests/math.rs`); std's `tan` of those radians elsewhere.
+///
+/// ```
+/// let mut v = [0.0, 30.0, 45.0, 89.0, -10.0];
+/// bekker_batch::tan_deg(bekker_batch::Isa::best(), &mut v);
+/// assert_eq!(v[0], 0.0);
+/// assert!((v[1] - 3f64.sqrt() / 3.0).abs() <= 2.0 * f64::EPSILON);
+/// assert!((v[2] - 1.0).abs() <= 2.0 * f64::EPSILON);
+/// assert!((v[3] / 89f64.to_radians().tan() - 1.0).abs() <= 4.0 * f64::EPSILON);
+/// assert_eq!(v[4], (-10f64).to_radians().tan());
+/// ```
+pub fn tan_deg(isa: Isa, values: &mut [f64]) {
+    isa::dispatch(isa, math::InPlace(math::Function::TanDeg, values));
+}

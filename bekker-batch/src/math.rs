@@ -17,6 +17,15 @@
 //!   10^-18 of the result). Fast range: the positive normal numbers.
 //! - e^x − 1 and ln(1 + x): the same reductions, written so that no digit is lost near
 //!   x = 0 (see [`expm1_fast`] and [`log1p_fast`]); fast ranges |x| ≤ 708 and x > −1.
+//! - tan φ of an angle in degrees, of its radians x = φ·(π/180) as std's `to_radians`
+//!   rounds them (the argument std's tan is given): for x ≤ π/4, tan x = x + x·w·D(w)/Q(w)
+//!   with w = x², and for π/4 < x < π/2, tan x = cot y = 1/y − y·D(w)/P(w) at y = π/2 − x
+//!   (w = y², π/2 in two parts so that y keeps its digits near π/2, and the rounding of y
+//!   corrected by its first-order term). P/Q is the convergent of Lambert's continued
+//!   fraction tan z = z/(1 − z²/(3 − z²/(5 − …))) of denominator 17 (integer
+//!   coefficients, exact in `f64`; its truncation error is below 10^-18 of tan on
+//!   [0, π/4]) and D = (P − Q)/w, so that the rounding errors enter only the smaller
+//!   term. Fast range: 0 ≤ x < π/2 (φ in [0, 90)).
 
 use crate::isa::mul_add;
 
@@ -55,6 +64,16 @@ const LN_COEFFICIENTS: [f64; 10] = {
     }
     c
 };
+
+/// π/2 − `FRAC_PI_2` (the double nearest π/2), rounded: FRAC_PI_2 + PIO2_LO is π/2 within
+/// 1.5·10^-33.
+const PIO2_LO: f64 = 6.123_233_995_736_766e-17;
+
+/// The polynomials of tan z = z·P(w)/Q(w), w = z², from Lambert's continued fraction cut
+/// after its denominator 17, lowest power first, and D(w) = (P(w) − Q(w))/w.
+const TAN_P: [f64; 5] = [34_459_425.0, -4_729_725.0, 135_135.0, -990.0, 1.0];
+const TAN_Q: [f64; 5] = [34_459_425.0, -16_216_200.0, 945_945.0, -13_860.0, 45.0];
+const TAN_D: [f64; 4] = [11_486_475.0, -810_810.0, 12_870.0, -44.0];
 
 /// Σ c[i]·x^i by Estrin's scheme: pairs c[2i] + c[2i+1]·x, then pairs of those in x², and so
 /// on, so that the longest chain of dependent operations is log2(N) fused multiply-adds
@@ -185,6 +204,80 @@ fn ln_fast<const FMA: bool>(x: f64) -> f64 {
         LN2_HI,
         f - (half_square - mul_add::<FMA>(s, half_square + r, k * LN2_LO)),
     )
+}
+
+/// Whether tan x is computed by [`tan_fast`]: 0 ≤ x < π/2.
+#[inline(always)]
+fn tan_inside(x: f64) -> bool {
+    (0.0..std::f64::consts::FRAC_PI_2).contains(&x)
+}
+
+/// tan x of one value in the fast range (0 ≤ x < π/2, see the module's text); any other value
+/// gives a wrong result, which [`tan_deg_into`] replaces. Branch-free: both forms are
+/// computed and one is chosen, so that a loop over lanes vectorises.
+#[inline(always)]
+pub(crate) fn tan_fast<const FMA: bool>(x: f64) -> f64 {
+    let near = x > std::f64::consts::FRAC_PI_4;
+    // π/2 − x for x in (π/4, π/2): FRAC_PI_2 − x is exact (Sterbenz's lemma), the sum with
+    // PIO2_LO rounds, and `rest` is what it rounded off (|difference| ≥ 2.2e-16 > PIO2_LO).
+    let difference = std::f64::consts::FRAC_PI_2 - x;
+    let y = difference + PIO2_LO;
+    let rest = (difference - y) + PIO2_LO;
+    let z = if near { y } else { x };
+    let w = z * z;
+    let d = polynomial::<FMA, 4>(w, &TAN_D);
+    let ratio = d / if near {
+        polynomial::<FMA, 5>(w, &TAN_P)
+    } else {
+        polynomial::<FMA, 5>(w, &TAN_Q)
+    };
+    let tan = mul_add::<FMA>(z * w, ratio, z);
+    // cot(y + rest) = 1/y − y·D/P − rest·(1 + cot² y) to first order (rest is below an ulp
+    // of y), its small terms summed before the one rounding of the difference. With FMA,
+    // 1 − r·y is exact, and r·(1 − r·y) is most of the rounding error of r = 1/y.
+    let r = 1.0 / z;
+    let residual = if FMA {
+        r * mul_add::<FMA>(-r, z, 1.0)
+    } else {
+        0.0
+    };
+    let small = mul_add::<FMA>(rest, mul_add::<FMA>(r, r, 1.0), z * ratio) - residual;
+    let cot = r - small;
+    if near { cot } else { tan }
+}
+
+/// tan φ of every angle of `phi_deg` (degrees) into `out` (of the same length), of its
+/// radians as std's `to_radians` rounds them: [`tan_fast`] in one loop, then std's tan where
+/// an angle is outside [0, 90) (negative, 90 or more, infinite, NaN).
+#[inline(always)]
+pub(crate) fn tan_deg_into<const FMA: bool>(phi_deg: &[f64], out: &mut [f64]) {
+    let out = &mut out[..phi_deg.len()];
+    for (o, &v) in out.iter_mut().zip(phi_deg) {
+        *o = tan_fast::<FMA>(v.to_radians());
+    }
+    let mut inside = true;
+    for &v in phi_deg {
+        inside &= tan_inside(v.to_radians());
+    }
+    if !inside {
+        outside(
+            phi_deg,
+            out,
+            |v| !tan_inside(v.to_radians()),
+            |v| v.to_radians().tan(),
+        );
+    }
+}
+
+/// tan φ of one angle in degrees: the bits of a lane of [`tan_deg_into`].
+#[inline(always)]
+pub(crate) fn tan_deg_one<const FMA: bool>(phi_deg: f64) -> f64 {
+    let x = phi_deg.to_radians();
+    if tan_inside(x) {
+        tan_fast::<FMA>(x)
+    } else {
+        x.tan()
+    }
 }
 
 /// e^x of every value of `x` into `out` (of the same length): the polynomial in one loop
@@ -327,9 +420,11 @@ pub(crate) enum Function {
     Ln,
     Expm1,
     Log1p,
+    TanDeg,
 }
 
-/// The kernel of [`crate::exp`], [`crate::ln`], [`crate::expm1`] and [`crate::log1p`]: the
+/// The kernel of [`crate::exp`], [`crate::ln`], [`crate::expm1`], [`crate::log1p`] and
+/// [`crate::tan_deg`]: the
 /// function applied in place to every value.
 pub(crate) struct InPlace<'a>(pub(crate) Function, pub(crate) &'a mut [f64]);
 
@@ -344,6 +439,12 @@ impl crate::isa::Kernel for InPlace<'_> {
             Function::Ln => in_place(values, ln_inside, ln_fast::<FMA>, ln_one::<FMA>),
             Function::Expm1 => in_place(values, exp_inside, expm1_fast::<FMA>, expm1_one::<FMA>),
             Function::Log1p => in_place(values, log1p_inside, log1p_fast::<FMA>, log1p_one::<FMA>),
+            Function::TanDeg => in_place(
+                values,
+                |v| tan_inside(v.to_radians()),
+                |v| tan_fast::<FMA>(v.to_radians()),
+                tan_deg_one::<FMA>,
+            ),
         }
     }
 }

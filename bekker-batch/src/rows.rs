@@ -5,7 +5,10 @@ use bekker_wes::{ConeDepth, ConeTerms, WesError};
 
 use crate::isa::{Isa, Kernel, dispatch};
 use crate::lane;
-use crate::math::{BLOCK, EXP_FAST, exp_into, exp_one, ln_into, ln_one, ln_plus_one_into};
+use crate::math::{
+    BLOCK, EXP_FAST, exp_into, exp_one, ln_into, ln_one, ln_plus_one_into, tan_deg_into,
+    tan_deg_one,
+};
 use crate::shear::{Fast, Poly};
 use crate::{BatchError, Loading};
 
@@ -659,7 +662,7 @@ impl Kernel for OneKernel<'_> {
         let mohr_coulomb = soil.mohr_coulomb();
         let one = OneLane {
             c: mohr_coulomb.cohesion(),
-            tan: mohr_coulomb.friction().tan(),
+            tan: tan_deg_one::<FMA>(mohr_coulomb.friction().degrees()),
             sinkage: exp_one::<FMA>(z),
             compaction: exp_one::<FMA>(rc),
             cone_index: terms.map_or(f64::NAN, |t| t.cone_index_unchecked(kc, kphi)),
@@ -787,13 +790,14 @@ impl Memo {
         memo
     }
 
+    /// tan φ (φ in degrees) by the kernel's tan, the bits of a lane of `tan_deg_into`.
     #[inline(always)]
-    fn tan(&mut self, phi_deg: f64) -> f64 {
+    fn tan<const FMA: bool>(&mut self, phi_deg: f64) -> f64 {
         let bits = phi_deg.to_bits();
         if bits != self.phi[0].0 {
             self.phi.swap(0, 1);
             if bits != self.phi[0].0 {
-                self.phi[0] = (bits, phi_deg.to_radians().tan());
+                self.phi[0] = (bits, tan_deg_one::<FMA>(phi_deg));
             }
         }
         self.phi[0].1
@@ -907,7 +911,7 @@ impl Kernel for RowsKernel<'_, '_> {
                 &soils.kphi[range.clone()],
                 &soils.n[range.clone()],
             );
-            scratch.per_phi(phi, &mut memo);
+            scratch.per_phi::<FMA>(phi, &mut memo);
             scratch.per_n::<FMA>(n, kc, kphi, &mut memo);
             scratch.exponentials::<FMA>(loading, kc, kphi, n);
             let (vectors, finite) = out.vectors();
@@ -981,9 +985,9 @@ impl<'a> Scratch<'a> {
     }
 
     /// tan φ of each lane: one tangent where the block's lanes share φ (a sweep's outer
-    /// axis, a fixed input of a risk analysis), else one a change of φ.
+    /// axis, a fixed input of a risk analysis), else the kernel's tan in one loop over them.
     #[inline(always)]
-    fn per_phi(&mut self, phi: &[f64], memo: &mut Memo) {
+    fn per_phi<const FMA: bool>(&mut self, phi: &[f64], memo: &mut Memo) {
         let tan = &mut self.tan[..phi.len()];
         match phi.first() {
             Some(&first)
@@ -991,13 +995,9 @@ impl<'a> Scratch<'a> {
                     .iter()
                     .fold(true, |same, v| same & (v.to_bits() == first.to_bits())) =>
             {
-                tan.fill(memo.tan(first));
+                tan.fill(memo.tan::<FMA>(first));
             }
-            _ => {
-                for (t, &phi) in tan.iter_mut().zip(phi) {
-                    *t = memo.tan(phi);
-                }
-            }
+            _ => tan_deg_into::<FMA>(phi, tan),
         }
     }
 

@@ -1,7 +1,8 @@
-//! The accuracy of the vector exp, ln, e^x − 1 and ln(1 + x): at most 1 ulp (exp, ln) and 2 ulp
-//! (the other two) from the exact value at 10^7 arguments each, on every instruction set this
-//! CPU has, measured against a double-double oracle (about 100 bits) that is itself checked
-//! against mpmath at 4,000 arguments (`tests/reference/make_reference.py` writes `mpmath.txt`).
+//! The accuracy of the vector exp, ln, e^x − 1, ln(1 + x) and tan: at most 1 ulp (exp, ln) and 2
+//! ulp (the other three) from the exact value at 10^7 arguments each, on every instruction set
+//! this CPU has, measured against a double-double oracle (about 100 bits) that is itself
+//! checked against mpmath at 5,000 arguments (`tests/reference/make_reference.py` writes
+//! `mpmath.txt`).
 //! Outside the fast range every lane is std's own value, bit for bit.
 
 use bekker_batch::Isa;
@@ -37,6 +38,13 @@ impl Dd {
     /// Times a power of two (exact).
     fn scale(self, k: f64) -> Dd {
         Dd(self.0 * k, self.1 * k)
+    }
+
+    /// Over a double-double d: q = hi/d.hi, then the remainder's quotient added.
+    fn over(self, d: Dd) -> Dd {
+        let q = self.0 / d.0;
+        let r = self.add(d.mul(Dd(-q, 0.0)));
+        two_sum(q, r.0 / d.0)
     }
 
     /// Over a double d, to double-double precision (1/d itself is not exact).
@@ -118,6 +126,46 @@ fn log1p_oracle(x: f64) -> (i32, Dd) {
     (0, Dd(y0, 0.0).add(t))
 }
 
+/// π/2 to about 160 bits, in three parts.
+const PIO2: [f64; 3] = [
+    std::f64::consts::FRAC_PI_2,
+    6.123_233_995_736_766e-17,
+    -1.497_384_904_859_169_8e-33,
+];
+
+/// sin y and cos y of a double-double y in [0, π/4 + 1e-16] by their Taylor series: y^31/31!
+/// is below 10^-37 there, and no term cancels more than a bit of the sum.
+fn sin_cos(y: Dd) -> (Dd, Dd) {
+    let square = y.mul(y);
+    let (mut sin, mut cos) = (y, Dd(1.0, 0.0));
+    let (mut odd, mut even) = (y, Dd(1.0, 0.0));
+    for k in 1..=16 {
+        let k = f64::from(k);
+        even = even.mul(square).div(-(2.0 * k - 1.0) * (2.0 * k));
+        odd = odd.mul(square).div(-(2.0 * k) * (2.0 * k + 1.0));
+        cos = cos.add(even);
+        sin = sin.add(odd);
+    }
+    (sin, cos)
+}
+
+/// tan of the radians of `phi_deg` as `to_radians` rounds them (the argument the kernel and
+/// std's tan are given): sin x / cos x up to π/4, cos y / sin y at y = π/2 − x in
+/// double-double beyond, so that nothing cancels near π/2.
+fn tan_oracle(phi_deg: f64) -> (i32, Dd) {
+    tan_of_radians(phi_deg.to_radians())
+}
+
+fn tan_of_radians(x: f64) -> (i32, Dd) {
+    if x <= std::f64::consts::FRAC_PI_4 {
+        let (sin, cos) = sin_cos(Dd(x, 0.0));
+        return (0, sin.over(cos));
+    }
+    let y = Dd(PIO2[0], PIO2[1]).add(Dd(-x, 0.0)).add(Dd(PIO2[2], 0.0));
+    let (sin, cos) = sin_cos(y);
+    (0, cos.over(sin))
+}
+
 fn pow2(e: i32) -> f64 {
     // 2^e for e in [-1022, 1023], exactly.
     f64::from_bits(((e + 1023) as u64) << 52)
@@ -175,6 +223,7 @@ fn the_oracle_agrees_with_mpmath() {
             "exp" => exp_oracle(x),
             "expm1" => expm1_oracle(x),
             "log1p" => log1p_oracle(x),
+            "tan" => tan_of_radians(x),
             _ => (0, ln_oracle(x)),
         };
         // The oracle's value scaled to the file's power: m·2^(k−e), exact.
@@ -186,7 +235,7 @@ fn the_oracle_agrees_with_mpmath() {
         assert!(error <= 1e-28, "{line}: oracle off by {error:e}");
         count += 1;
     }
-    assert_eq!(count, 3_999);
+    assert_eq!(count, 4_999);
 }
 
 /// Runs `f` on batches of `count` arguments drawn by `draw` and returns the largest error in
@@ -320,6 +369,30 @@ fn log1p_is_within_two_ulp_at_ten_million_arguments() {
         log1p_oracle,
     );
     assert_within("log1p", 2.0, results);
+}
+
+#[test]
+fn tan_is_within_two_ulp_at_ten_million_arguments() {
+    // Angles in degrees: 5·10^6 over [0, 90), 2·10^6 within 10^-6 of 45 (where the kernel
+    // changes from tan x to cot(π/2 − x)), 2·10^6 at 90 − 10^u for u in [−13, 0] (up to the
+    // largest angle below 90 whose radians stay below π/2, where tan reaches 10^15), 10^6 of
+    // magnitudes log-uniform from 1e-300 to 1.
+    let mut n = 0u64;
+    let results = worst(
+        10_000_000,
+        |s| {
+            n += 1;
+            match n % 10 {
+                0 | 1 => 45.0 + uniform(s, -1e-6, 1e-6),
+                2 | 3 => 90.0 - 10f64.powf(uniform(s, -13.0, 0.0)),
+                4 => 10f64.powf(uniform(s, -300.0, 0.0)),
+                _ => uniform(s, 0.0, 90.0),
+            }
+        },
+        bekker_batch::tan_deg,
+        tan_oracle,
+    );
+    assert_within("tan", 2.0, results);
 }
 
 #[test]

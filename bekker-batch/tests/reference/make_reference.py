@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Writes mpmath.txt: exp and ln at 2,000 arguments, e^x − 1 and ln(1 + x) at 2,000 more, to
-200 bits, as double-double pairs.
+"""Writes mpmath.txt: exp and ln at 2,000 arguments, e^x − 1 and ln(1 + x) at 2,000 more, tan
+at 1,000 more, to 200 bits, as double-double pairs.
 
 The accuracy test of the vector math (tests/math.rs) measures its error at 10^7 arguments
 against a double-double oracle written in the test; this file checks that oracle against
@@ -12,6 +12,7 @@ e^x reaches 1e-307).
 
 Run from this folder: python3 make_reference.py > mpmath.txt (mpmath 1.3 from PyPI).
 """
+import math
 import random
 import struct
 
@@ -50,6 +51,17 @@ def arguments_1p(rng: random.Random):
     return expm1_args, [x for x in log1p_args if x > -1.0]
 
 
+def arguments_tan(rng: random.Random):
+    """Arguments of tan: the radians of angles in degrees as `to_radians` rounds them
+    (Python's math.radians multiplies by the same rounded pi/180), over [0, 90), near 45
+    (where the kernel changes its form) and near 90 (where tan grows without bound)."""
+    degrees = [rng.uniform(0.0, 90.0) for _ in range(500)]
+    degrees += [45.0 + rng.uniform(-1e-6, 1e-6) for _ in range(200)]
+    degrees += [90.0 - 10.0 ** rng.uniform(-13.0, 0.0) for _ in range(200)]
+    degrees += [10.0 ** rng.uniform(-300.0, 0.0) for _ in range(100)]
+    return [math.radians(d) for d in degrees if 0.0 < d < 90.0]
+
+
 def write(name, f, args):
     for x in args:
         exact = f(mpmath.mpf(x))
@@ -73,6 +85,7 @@ def main() -> None:
     expm1_args, log1p_args = arguments_1p(random.Random(20261217))
     write("expm1", mpmath.expm1, expm1_args)
     write("log1p", mpmath.log1p, log1p_args)
+    write("tan", mpmath.tan, arguments_tan(random.Random(20261218)))
 
 
 if __name__ == "__main__":
