@@ -431,6 +431,20 @@ fn outside_the_fast_range_every_lane_is_std_s() {
         -2.0,
         -1e300,
     ];
+    // Angles in degrees whose radians are not in [0, π/2): 90 itself (to_radians gives the
+    // double nearest π/2), beyond it, below 0, not finite.
+    let tan_args = [
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        90.0,
+        90.000_000_1,
+        135.0,
+        -f64::MIN_POSITIVE,
+        -45.0,
+        1e300,
+    ];
+    let tan_deg = |x: f64| x.to_radians().tan();
     for isa in Isa::all_available() {
         // Each special value in each lane position, beside ordinary lanes.
         for (args, f, reference) in [
@@ -442,6 +456,7 @@ fn outside_the_fast_range_every_lane_is_std_s() {
             (&ln_args[..], bekker_batch::ln, f64::ln),
             (&exp_args[..], bekker_batch::expm1, f64::exp_m1),
             (&log1p_args[..], bekker_batch::log1p, f64::ln_1p),
+            (&tan_args[..], bekker_batch::tan_deg, tan_deg),
         ] {
             for &special in args {
                 for position in 0..5 {
