@@ -373,10 +373,15 @@ impl Lanes {
             Some(&c) => c,
             None => {
                 // A point that keeps A's or B's K2 rescales that curve (`ShearCurve::with_k1`,
-                // equal to the curve built afresh, without its transcendental functions).
+                // equal to the curve built afresh, without its transcendental functions),
+                // under the tabulated rule: the analytic rule's factors are the lanes' own
+                // (`curve_factors`), built of no curve.
                 let base_of = &self.base_of;
                 let rescales = |c: &usize| same(k2[*c], p_k2) && base_of[*c].is_none();
-                let base = shares.iter().flatten().copied().find(rescales);
+                let tabulated = self.rule != PeakRule::Analytic;
+                let base = (shares.iter().flatten().copied())
+                    .filter(|_| tabulated)
+                    .find(rescales);
                 k1.push(p_k1);
                 k2.push(p_k2);
                 self.base_of.push(base);
