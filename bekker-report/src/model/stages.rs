@@ -1422,84 +1422,109 @@ pub fn vehicle_rows(
 ) -> Result<(), VehicleProblem> {
     let (geometry, load, pulls) = closed_stages(context, operating, vehicle)?;
     closed_form_rows(&load, &pulls, rows);
-    let mut put = |row: Row, value: f64| {
-        if value.is_finite() {
-            rows.set(row, value);
-            Ok(())
-        } else {
-            Err(VehicleProblem::NotFinite { row: row.key() })
-        }
-    };
     if set == RowSet::All {
-        put(
-            Row::MaxSlopeDeg,
-            max_slope_deg(context, operating, vehicle, &geometry)?,
-        )?;
+        let slope = max_slope_deg(context, operating, vehicle, &geometry)?;
+        put(rows, Row::MaxSlopeDeg, slope)?;
         let optimum = Optimum::new(context, vehicle, &load)?;
-        put(Row::OptimumSlip, optimum.slip)?;
-        put(Row::DrawbarPullEffortMax, optimum.drawbar_pull)?;
+        put(rows, Row::OptimumSlip, optimum.slip)?;
+        put(rows, Row::DrawbarPullEffortMax, optimum.drawbar_pull)?;
     }
-    // Near φ = 90° the bulldozing resistance, which the rigid wheel's pulls subtract, needs
-    // factors that exceed f64: the rigid wheel's rows are left out with a warning.
-    let rigid = match RigidWheelRows::new(context, operating, vehicle, &load) {
-        Err(VehicleProblem::Soil(SoilError::BearingFactorsUndefined { .. })) => Err(()),
-        rigid => Ok(rigid?),
-    };
-    let rigid_left_out = rigid.is_err();
-    if let Ok(Some(wheel)) = rigid {
-        if let (Some(warnings), Some(warning)) = (warnings.as_deref_mut(), wheel.warning) {
-            warnings.push(warning);
-        }
-        put(Row::WheelSinkage, wheel.sinkage)?;
-        put(Row::WheelContactLength, wheel.contact_length)?;
-        put(Row::WheelCompactionResistance, wheel.resistance)?;
-        if let Some(b) = wheel.bulldozing {
-            put(Row::WheelBulldozingResistance, b)?;
-        }
-        put(Row::DrawbarPullRigidWheel, wheel.drawbar_pull)?;
-        if let Some((thrust, pull)) = wheel.janosi {
-            put(Row::WheelThrustJanosi, thrust)?;
-            put(Row::DrawbarPullRigidWheelJanosi, pull)?;
-        }
-    }
+    let stages = (context, operating, vehicle, &load);
+    let rigid_left_out = rigid_wheel_rows(stages, warnings.as_deref_mut(), rows)?;
     let driven = if set == RowSet::All {
         wong_reece_rows(context, operating, vehicle, &load, rows)?
     } else {
         Driven::default()
     };
-    let (no_efficiency, unsolved) = (driven.no_efficiency, driven.unsolved);
     if let Some(warnings) = warnings {
-        let phi_deg = context.soil.mohr_coulomb().friction().degrees();
-        if rigid_left_out {
-            warnings.push(Warning::RigidWheelLeftOut { phi_deg });
-        }
-        if unsolved {
-            warnings.push(Warning::WongReeceLeftOut { phi_deg });
-        }
-        if operating.bearing_capacity() && load.bearing.is_none() {
-            warnings.push(Warning::BearingCapacityLeftOut { phi_deg });
-        }
-        if let Some(drawbar_pull) = no_efficiency {
-            warnings.push(Warning::NoTractiveEfficiency { drawbar_pull });
-        }
-        if let Some(q) = load.bearing
-            && load.pressure > q
-        {
-            warnings.push(Warning::BearingFailure {
-                pressure: load.pressure,
-                capacity: q,
-            });
-        }
-        if let (VciConvention::Spreadsheet, Some(mi), Kind::Wheeled) = (
-            operating.vci(),
-            rows.get(Row::MobilityIndex),
-            vehicle.kind(),
-        ) && mi > bekker_wes::WHEELED_MI_FITTED_MAX
-        {
-            warnings.push(Warning::MobilityIndexBeyondFit { mobility_index: mi });
-        }
+        row_warnings(stages, (rigid_left_out, &driven), rows, warnings);
     }
     Ok(())
+}
+
+/// Sets `row` to `value` where it is finite, else the problem that names the row.
+fn put(rows: &mut Rows, row: Row, value: f64) -> Result<(), VehicleProblem> {
+    if value.is_finite() {
+        rows.set(row, value);
+        Ok(())
+    } else {
+        Err(VehicleProblem::NotFinite { row: row.key() })
+    }
+}
+
+/// A vehicle's stages: its soil context, its operating point, the vehicle and its load.
+type Stages<'a> = (&'a SoilContext, &'a Operating, &'a Vehicle, &'a Load);
+
+/// Bekker's rigid wheel's rows, where the vehicle has rigid wheels; true where they are left
+/// out: near φ = 90° the bulldozing resistance, which the rigid wheel's pulls subtract, needs
+/// factors that exceed f64 (a warning says so).
+fn rigid_wheel_rows(
+    (context, operating, vehicle, load): Stages<'_>,
+    warnings: Option<&mut Vec<Warning>>,
+    rows: &mut Rows,
+) -> Result<bool, VehicleProblem> {
+    let wheel = match RigidWheelRows::new(context, operating, vehicle, load) {
+        Err(VehicleProblem::Soil(SoilError::BearingFactorsUndefined { .. })) => return Ok(true),
+        wheel => wheel?,
+    };
+    let Some(wheel) = wheel else {
+        return Ok(false);
+    };
+    if let (Some(warnings), Some(warning)) = (warnings, wheel.warning) {
+        warnings.push(warning);
+    }
+    put(rows, Row::WheelSinkage, wheel.sinkage)?;
+    put(rows, Row::WheelContactLength, wheel.contact_length)?;
+    put(rows, Row::WheelCompactionResistance, wheel.resistance)?;
+    if let Some(b) = wheel.bulldozing {
+        put(rows, Row::WheelBulldozingResistance, b)?;
+    }
+    put(rows, Row::DrawbarPullRigidWheel, wheel.drawbar_pull)?;
+    if let Some((thrust, pull)) = wheel.janosi {
+        put(rows, Row::WheelThrustJanosi, thrust)?;
+        put(rows, Row::DrawbarPullRigidWheelJanosi, pull)?;
+    }
+    Ok(false)
+}
+
+/// The warnings of a vehicle's rows: the rows left out (the rigid wheel's, Wong and Reece's,
+/// the bearing capacity's), no tractive efficiency, a bearing failure, and a mobility index
+/// beyond the spreadsheet's fit.
+fn row_warnings(
+    (context, operating, vehicle, load): Stages<'_>,
+    (rigid_left_out, driven): (bool, &Driven),
+    rows: &Rows,
+    warnings: &mut Vec<Warning>,
+) {
+    let phi_deg = context.soil.mohr_coulomb().friction().degrees();
+    if rigid_left_out {
+        warnings.push(Warning::RigidWheelLeftOut { phi_deg });
+    }
+    if driven.unsolved {
+        warnings.push(Warning::WongReeceLeftOut { phi_deg });
+    }
+    if operating.bearing_capacity() && load.bearing.is_none() {
+        warnings.push(Warning::BearingCapacityLeftOut { phi_deg });
+    }
+    if let Some(drawbar_pull) = driven.no_efficiency {
+        warnings.push(Warning::NoTractiveEfficiency { drawbar_pull });
+    }
+    if let Some(q) = load.bearing
+        && load.pressure > q
+    {
+        warnings.push(Warning::BearingFailure {
+            pressure: load.pressure,
+            capacity: q,
+        });
+    }
+    if let (VciConvention::Spreadsheet, Some(mi), Kind::Wheeled) = (
+        operating.vci(),
+        rows.get(Row::MobilityIndex),
+        vehicle.kind(),
+    ) && mi > bekker_wes::WHEELED_MI_FITTED_MAX
+    {
+        warnings.push(Warning::MobilityIndexBeyondFit { mobility_index: mi });
+    }
 }
 
 /// What Wong and Reece's rows leave for the warnings.
