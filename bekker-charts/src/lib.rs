@@ -500,14 +500,10 @@ fn gear(vehicle: &Vehicle, units: bekker_report::UnitSystem) -> String {
     }
 }
 
-/// Figure 5: DP/W against the soil modulus. kc and kφ are scaled together (the soil's n and
-/// kc/kφ kept), the x axis shows kφ (kc when kφ = 0), from a quarter of the softest vehicle's
-/// break-even modulus to twice the largest of it and the scenario's. The chart stops at
-/// DP/W = −1 and says so; the CSV has every point.
-fn dpw_vs_k(scenario: &Scenario) -> Result<(String, LineChart, String), ReportError> {
-    let units = scenario.units;
-    let operating = &scenario.operating;
-    let params = scenario.soil.params();
+/// The span of dpw_vs_k's modulus scales: from a quarter of the softest vehicle's break-even
+/// scale to twice the largest of it and the scenario's own (1), or 0.05 to 2 where no vehicle
+/// breaks even.
+fn modulus_scales(scenario: &Scenario) -> Result<(f64, f64), ReportError> {
     let mut breaks = Vec::new();
     for vehicle in &scenario.vehicles {
         if let Some(s) = break_even_scale(scenario, vehicle)? {
@@ -516,37 +512,21 @@ fn dpw_vs_k(scenario: &Scenario) -> Result<(String, LineChart, String), ReportEr
     }
     let low = breaks.iter().copied().fold(f64::INFINITY, f64::min);
     let high = breaks.iter().copied().fold(1.0, f64::max);
-    let (s0, s1) = if low.is_finite() {
+    Ok(if low.is_finite() {
         (0.25 * low, 2.0 * high)
     } else {
         (0.05, 2.0)
-    };
-    let on_kphi = params.kphi > 0.0;
-    let (shown, internal) = if on_kphi {
-        (ModulusUnit::Kphi, params.kphi)
-    } else {
-        (ModulusUnit::Kc, params.kc)
-    };
-    let modulus = shown.from_internal(internal, params.n, units);
-    let unit = shown.unit(units);
-    // The CSV's header keeps the ASCII names (data for programs); the chart writes symbols.
-    let (name, symbol) = if on_kphi {
-        ("kphi", "kφ")
-    } else {
-        ("kc", "kc")
-    };
-    // Log-spaced, so that the soft end where the vehicles turn NO-GO is resolved.
-    let points = sample(0.0, 1.0, |t| -> Result<(f64, Vec<f64>), ReportError> {
-        let s = s0 * (s1 / s0).powf(t);
-        let context = SoilContext::new(&moduli_scaled(&scenario.soil, s)?, operating)?;
-        let ys = scenario
-            .vehicles
-            .iter()
-            .flat_map(|v| pulls_per_weight(&context, operating, v))
-            .collect();
-        Ok((s * modulus, ys))
-    })?;
-    let mut csv = format!("vehicle,{name} [{unit}],dp_per_weight [-],dp_tractive_per_weight [-]\n");
+    })
+}
+
+/// dpw_vs_k's curves of every vehicle (DP/W and DP_tractive/W at each sampled point) and its
+/// CSV after `header`, and whether every curve has a colour of its own.
+fn pull_series(
+    scenario: &Scenario,
+    points: &[(f64, f64, Vec<f64>)],
+    header: String,
+) -> (Vec<Series>, String, bool) {
+    let mut csv = header;
     let mut series: Vec<Series> = Vec::new();
     // Every curve its own colour while the palette lasts (three vehicles); beyond, each
     // vehicle its own colour, its two curves told apart by the dash, which the y axis's title
@@ -575,7 +555,7 @@ fn dpw_vs_k(scenario: &Scenario) -> Result<(String, LineChart, String), ReportEr
                 colour: if own_colours { 2 * i + j } else { i },
             });
         }
-        for (_, x, ys) in &points {
+        for (_, x, ys) in points {
             let _ = writeln!(
                 csv,
                 "{},{x},{},{}",
@@ -585,6 +565,45 @@ fn dpw_vs_k(scenario: &Scenario) -> Result<(String, LineChart, String), ReportEr
             );
         }
     }
+    (series, csv, own_colours)
+}
+
+/// Figure 5: DP/W against the soil modulus. kc and kφ are scaled together (the soil's n and
+/// kc/kφ kept), the x axis shows kφ (kc when kφ = 0), from a quarter of the softest vehicle's
+/// break-even modulus to twice the largest of it and the scenario's. The chart stops at
+/// DP/W = −1 and says so; the CSV has every point.
+fn dpw_vs_k(scenario: &Scenario) -> Result<(String, LineChart, String), ReportError> {
+    let units = scenario.units;
+    let operating = &scenario.operating;
+    let params = scenario.soil.params();
+    let (s0, s1) = modulus_scales(scenario)?;
+    let on_kphi = params.kphi > 0.0;
+    let (shown, internal) = if on_kphi {
+        (ModulusUnit::Kphi, params.kphi)
+    } else {
+        (ModulusUnit::Kc, params.kc)
+    };
+    let modulus = shown.from_internal(internal, params.n, units);
+    let unit = shown.unit(units);
+    // The CSV's header keeps the ASCII names (data for programs); the chart writes symbols.
+    let (name, symbol) = if on_kphi {
+        ("kphi", "kφ")
+    } else {
+        ("kc", "kc")
+    };
+    // Log-spaced, so that the soft end where the vehicles turn NO-GO is resolved.
+    let points = sample(0.0, 1.0, |t| -> Result<(f64, Vec<f64>), ReportError> {
+        let s = s0 * (s1 / s0).powf(t);
+        let context = SoilContext::new(&moduli_scaled(&scenario.soil, s)?, operating)?;
+        let ys = scenario
+            .vehicles
+            .iter()
+            .flat_map(|v| pulls_per_weight(&context, operating, v))
+            .collect();
+        Ok((s * modulus, ys))
+    })?;
+    let header = format!("vehicle,{name} [{unit}],dp_per_weight [-],dp_tractive_per_weight [-]\n");
+    let (series, csv, own_colours) = pull_series(scenario, &points, header);
     // kc/kφ in the shown units has the dimension of a length.
     let other = if on_kphi {
         let ratio = ModulusUnit::Kc.from_internal(params.kc, params.n, units)
