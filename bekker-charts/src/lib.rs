@@ -839,124 +839,148 @@ fn dp_vs_slip(scenario: &Scenario) -> Result<(String, LineChart, String), Report
 /// and its sinkage ratio z/D, all dimensionless on one axis. A slip at which the wheel would
 /// sink past its axle is a gap (an empty cell in the CSV).
 fn wheel_vs_slip(scenario: &Scenario) -> Result<Vec<(String, LineChart, String)>, ReportError> {
-    let units = scenario.units;
-    let (force, torque, length) = (
-        Dimension::Force.unit(units),
-        Dimension::Torque.unit(units),
-        Dimension::Length.unit(units),
-    );
     let context = SoilContext::new(&scenario.soil, &scenario.operating)?;
     let mut out = Vec::new();
     for vehicle in &scenario.vehicles {
-        let (Some(diameter), Some(axles)) = (vehicle.diameter(), vehicle.axles()) else {
-            continue;
-        };
-        if context.soil.shear_modulus_k().is_none() {
-            continue;
+        if let Some(chart) = wheel_chart(scenario, &context, vehicle)? {
+            out.push(chart);
         }
-        let in_vehicle = |problem| ReportError::Vehicle {
-            vehicle: vehicle.name().to_owned(),
-            problem,
-        };
-        let load = vehicle_load(&context, &scenario.operating, vehicle)?;
-        let wheel_load = load.soil_weight() / f64::from(2 * axles);
-        let r = diameter / 2.0;
-        let mut csv = format!(
-            "slip,wr_dp_per_weight [-],wr_torque [{torque}],wr_sinkage [{length}],torque_coefficient [-],sinkage_ratio [-]\n"
-        );
-        let names = ["DP/W (all wheels)", "torque T/(W₁·r)", "sinkage z/D"];
-        let styles = [SeriesStyle::Line, SeriesStyle::Dashed, SeriesStyle::Line];
-        let mut series: Vec<Series> = (0..3)
-            .map(|i| Series {
-                name: names[i].to_owned(),
-                points: Vec::new(),
-                style: styles[i],
-                colour: i,
-            })
-            .collect();
-        let mut gaps = 0;
-        let slips: Vec<f64> = grid(0.0, 1.0, SAMPLES).collect();
-        let solve = |&slip: &f64| {
-            Slip::new(slip)
-                .map_err(ReportError::Shear)
-                .and_then(|i| WongReeceRows::new(&context, i, vehicle, &load).map_err(in_vehicle))
-        };
-        // Each slip is a Wong-Reece solve (two quadratures in a root search), so the slips are
-        // solved in parallel on rayon's threads; the results are read in order, as
-        // a sequential loop would.
-        let solved: Vec<_> = {
-            use rayon::prelude::*;
-            slips.par_iter().map(solve).collect()
-        };
-        for (slip, rows) in slips.into_iter().zip(solved) {
-            match rows {
-                Ok(Some(rows)) => {
-                    let values = [
-                        rows.dp_per_weight(),
-                        rows.torque() / (wheel_load * r),
-                        rows.rut_depth() / diameter,
-                    ];
-                    for (s, v) in series.iter_mut().zip(values) {
-                        s.points.push((100.0 * slip, v));
-                    }
-                    let _ = writeln!(
-                        csv,
-                        "{slip},{},{},{},{},{}",
-                        values[0],
-                        Dimension::Torque.from_internal(rows.torque(), units),
-                        Dimension::Length.from_internal(rows.rut_depth(), units),
-                        values[1],
-                        values[2]
-                    );
-                }
-                Ok(None) => break,
-                Err(ReportError::Vehicle {
-                    problem: VehicleProblem::Soil(SoilError::SinksPastAxle),
-                    ..
-                }) => {
-                    gaps += 1;
-                    for s in &mut series {
-                        s.points.push((100.0 * slip, f64::NAN));
-                    }
-                    let _ = writeln!(csv, "{slip},,,,,");
-                }
-                Err(e) => return Err(e),
-            }
-        }
-        let operating = 100.0 * scenario.operating.slip().get();
-        let wr = context.soil.wong_reece();
-        let chart = LineChart {
-            title: format!(
-                "Driven rigid wheel (Wong-Reece): {}, D = {} {length}, load per wheel W₁ = {} {force}{}",
-                vehicle.name(),
-                short(Dimension::Length.from_internal(diameter, units)),
-                short(Dimension::Force.from_internal(wheel_load, units)),
-                if gaps > 0 {
-                    format!("; {gaps} slips sink past the axle (gaps)")
-                } else {
-                    String::new()
-                }
-            ),
-            x_label: format!(
-                "slip i (%); θₘ = ({} + {}·i)·θ₁",
-                short(wr.theta_m_a0()),
-                short(wr.theta_m_a1())
-            ),
-            y_label: "DP/W, T/(W₁·r), z/D (-)".to_owned(),
-            series,
-            vertical_marks: vec![(operating, format!("operating slip {} %", short(operating)))],
-            horizontal_marks: Vec::new(),
-            shade_below_zero: Some("DP < 0".to_owned()),
-            y_floor: None,
-            x_names: Vec::new(),
-        };
-        out.push((
-            format!("wheel-vs-slip-{}", file_name(vehicle.name())),
-            chart,
-            csv,
-        ));
     }
     Ok(unique_stems(out))
+}
+
+/// [`wheel_vs_slip`]'s chart of one vehicle, None where it has no rigid wheels (a diameter
+/// and axles) or the soil no Janosi K.
+fn wheel_chart(
+    scenario: &Scenario,
+    context: &SoilContext,
+    vehicle: &Vehicle,
+) -> Result<Option<(String, LineChart, String)>, ReportError> {
+    let units = scenario.units;
+    let (force, length) = (Dimension::Force.unit(units), Dimension::Length.unit(units));
+    let (Some(diameter), Some(axles)) = (vehicle.diameter(), vehicle.axles()) else {
+        return Ok(None);
+    };
+    if context.soil.shear_modulus_k().is_none() {
+        return Ok(None);
+    }
+    let load = vehicle_load(context, &scenario.operating, vehicle)?;
+    let wheel_load = load.soil_weight() / f64::from(2 * axles);
+    let (series, csv, gaps) =
+        wheel_curves(scenario, context, vehicle, (&load, diameter, wheel_load))?;
+    let operating = 100.0 * scenario.operating.slip().get();
+    let wr = context.soil.wong_reece();
+    let chart = LineChart {
+        title: format!(
+            "Driven rigid wheel (Wong-Reece): {}, D = {} {length}, load per wheel W₁ = {} {force}{}",
+            vehicle.name(),
+            short(Dimension::Length.from_internal(diameter, units)),
+            short(Dimension::Force.from_internal(wheel_load, units)),
+            if gaps > 0 {
+                format!("; {gaps} slips sink past the axle (gaps)")
+            } else {
+                String::new()
+            }
+        ),
+        x_label: format!(
+            "slip i (%); θₘ = ({} + {}·i)·θ₁",
+            short(wr.theta_m_a0()),
+            short(wr.theta_m_a1())
+        ),
+        y_label: "DP/W, T/(W₁·r), z/D (-)".to_owned(),
+        series,
+        vertical_marks: vec![(operating, format!("operating slip {} %", short(operating)))],
+        horizontal_marks: Vec::new(),
+        shade_below_zero: Some("DP < 0".to_owned()),
+        y_floor: None,
+        x_names: Vec::new(),
+    };
+    Ok(Some((
+        format!("wheel-vs-slip-{}", file_name(vehicle.name())),
+        chart,
+        csv,
+    )))
+}
+
+/// A rigid-wheeled vehicle's Wong-Reece curves against slip (DP/W, the torque coefficient
+/// T/(W₁·r), the sinkage ratio z/D) with their CSV, and the slips that sink past the axle
+/// (gaps): on its load, of wheels of `diameter` each carrying `wheel_load`.
+fn wheel_curves(
+    scenario: &Scenario,
+    context: &SoilContext,
+    vehicle: &Vehicle,
+    (load, diameter, wheel_load): (&Load, f64, f64),
+) -> Result<(Vec<Series>, String, usize), ReportError> {
+    let units = scenario.units;
+    let (torque, length) = (Dimension::Torque.unit(units), Dimension::Length.unit(units));
+    let in_vehicle = |problem| ReportError::Vehicle {
+        vehicle: vehicle.name().to_owned(),
+        problem,
+    };
+    let r = diameter / 2.0;
+    let mut csv = format!(
+        "slip,wr_dp_per_weight [-],wr_torque [{torque}],wr_sinkage [{length}],torque_coefficient [-],sinkage_ratio [-]\n"
+    );
+    let names = ["DP/W (all wheels)", "torque T/(W₁·r)", "sinkage z/D"];
+    let styles = [SeriesStyle::Line, SeriesStyle::Dashed, SeriesStyle::Line];
+    let mut series: Vec<Series> = (0..3)
+        .map(|i| Series {
+            name: names[i].to_owned(),
+            points: Vec::new(),
+            style: styles[i],
+            colour: i,
+        })
+        .collect();
+    let mut gaps = 0;
+    let slips: Vec<f64> = grid(0.0, 1.0, SAMPLES).collect();
+    let solve = |&slip: &f64| {
+        Slip::new(slip)
+            .map_err(ReportError::Shear)
+            .and_then(|i| WongReeceRows::new(context, i, vehicle, load).map_err(in_vehicle))
+    };
+    // Each slip is a Wong-Reece solve (two quadratures in a root search), so the slips are
+    // solved in parallel on rayon's threads; the results are read in order, as
+    // a sequential loop would.
+    let solved: Vec<_> = {
+        use rayon::prelude::*;
+        slips.par_iter().map(solve).collect()
+    };
+    for (slip, rows) in slips.into_iter().zip(solved) {
+        match rows {
+            Ok(Some(rows)) => {
+                let values = [
+                    rows.dp_per_weight(),
+                    rows.torque() / (wheel_load * r),
+                    rows.rut_depth() / diameter,
+                ];
+                for (s, v) in series.iter_mut().zip(values) {
+                    s.points.push((100.0 * slip, v));
+                }
+                let _ = writeln!(
+                    csv,
+                    "{slip},{},{},{},{},{}",
+                    values[0],
+                    Dimension::Torque.from_internal(rows.torque(), units),
+                    Dimension::Length.from_internal(rows.rut_depth(), units),
+                    values[1],
+                    values[2]
+                );
+            }
+            Ok(None) => break,
+            Err(ReportError::Vehicle {
+                problem: VehicleProblem::Soil(SoilError::SinksPastAxle),
+                ..
+            }) => {
+                gaps += 1;
+                for s in &mut series {
+                    s.points.push((100.0 * slip, f64::NAN));
+                }
+                let _ = writeln!(csv, "{slip},,,,,");
+            }
+            Err(e) => return Err(e),
+        }
+    }
+    Ok((series, csv, gaps))
 }
 
 /// A vehicle's load stage on the soil of `context`.
