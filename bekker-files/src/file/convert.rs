@@ -106,18 +106,7 @@ pub fn convert_scenario(tree: &Value, to: UnitSystem, expand_catalogue: bool) ->
     out.insert("units".to_owned(), Value::from(to.as_str()));
     let soil = root.optional_table("soil")?;
     let entry = match &soil {
-        Some(soil) => match soil.string("catalogue")? {
-            Some(name) => {
-                Some(
-                    CatalogueEntry::find(name).ok_or_else(|| ScenarioError::OutOfRange {
-                        path: soil.path_of("catalogue"),
-                        value: format!("{name:?}"),
-                        allowed: "a soil of the catalogue (bdtm soils lists them)".to_owned(),
-                    })?,
-                )
-            }
-            None => None,
-        },
+        Some(soil) => catalogue_entry(soil)?,
         None => None,
     };
     // The soil's n, which kc and kφ are converted with.
@@ -125,11 +114,61 @@ pub fn convert_scenario(tree: &Value, to: UnitSystem, expand_catalogue: bool) ->
         Some(soil) => soil.number("n")?.or(entry.map(|e| e.n)),
         None => None,
     };
-    let convert = |value: f64, unit: Unit, path: &str| -> Result<f64> {
+    let converter = Converter { from, to, n };
+    if let Some(soil) = &soil {
+        let mut map = converter.table(soil.map, "soil", &schema::units(Section::Soil))?;
+        if expand_catalogue && let Some(entry) = entry {
+            converter.expand(&mut map, entry);
+        }
+        out.insert("soil".to_owned(), Value::Object(map));
+    }
+    if let Some(operating) = root.optional_table("operating")? {
+        let units = schema::units(Section::Operating);
+        let map = converter.table(operating.map, "operating", &units)?;
+        out.insert("operating".to_owned(), Value::Object(map));
+    }
+    if let Some(Value::Array(vehicles)) = root.map.get("vehicle") {
+        out.insert("vehicle".to_owned(), converter.vehicles(vehicles)?);
+    }
+    if let Some(Value::Object(uncertainty)) = root.map.get("uncertainty") {
+        out.insert(
+            "uncertainty".to_owned(),
+            converter.uncertainty(uncertainty)?,
+        );
+    }
+    Ok(Value::Object(out))
+}
+
+/// The catalogue soil the `[soil]` table names, if it names one.
+fn catalogue_entry(soil: &Table<'_>) -> Result<Option<&'static CatalogueEntry>> {
+    let Some(name) = soil.string("catalogue")? else {
+        return Ok(None);
+    };
+    let entry = CatalogueEntry::find(name).ok_or_else(|| ScenarioError::OutOfRange {
+        path: soil.path_of("catalogue"),
+        value: format!("{name:?}"),
+        allowed: "a soil of the catalogue (bdtm soils lists them)".to_owned(),
+    })?;
+    Ok(Some(entry))
+}
+
+/// The conversion of a scenario's numbers from one unit system to another, kc and kφ with
+/// the soil's n (None where the scenario gives none).
+struct Converter {
+    from: UnitSystem,
+    to: UnitSystem,
+    n: Option<f64>,
+}
+
+impl Converter {
+    /// `value` of `unit` (at `path`, for the error) in the other system, rounded to the
+    /// shortest decimal within 5e-12 of it.
+    fn value(&self, value: f64, unit: Unit, path: &str) -> Result<f64> {
+        let (from, to) = (self.from, self.to);
         let converted = match unit {
             Unit::Of(d) => d.from_internal(d.to_internal(value, from), to),
             Unit::Modulus(m) => {
-                let n = n.ok_or_else(|| ScenarioError::Missing {
+                let n = self.n.ok_or_else(|| ScenarioError::Missing {
                     path: "soil.n".to_owned(),
                     expected: format!(
                         "a number: {path} is converted between unit systems with the soil's n"
@@ -139,62 +178,62 @@ pub fn convert_scenario(tree: &Value, to: UnitSystem, expand_catalogue: bool) ->
             }
         };
         Ok(rounded(converted))
-    };
-    let table = |map: &Map<String, Value>, path: &str, units: &[(&str, Unit)]| {
+    }
+
+    /// The table `map` (at `path`) with each number of a key of `units` converted.
+    fn table(
+        &self,
+        map: &Map<String, Value>,
+        path: &str,
+        units: &[(&str, Unit)],
+    ) -> Result<Map<String, Value>> {
         let mut map = map.clone();
         for (key, unit) in units {
             if let Some(Value::Number(number)) = map.get(*key)
                 && let Some(value) = number.as_f64()
                 && !matches!(unit, Unit::Of(Dimension::Ratio))
             {
-                let converted = convert(value, *unit, &format!("{path}.{key}"))?;
+                let converted = self.value(value, *unit, &format!("{path}.{key}"))?;
                 map.insert((*key).to_owned(), number_value(converted));
             }
         }
-        Ok::<_, ScenarioError>(map)
-    };
-    if let Some(soil) = &soil {
-        let mut map = table(soil.map, "soil", &schema::units(Section::Soil))?;
-        if expand_catalogue && let Some(entry) = entry {
-            let base = entry.params();
-            let internal = [
-                ("cohesion", Some(base.cohesion)),
-                ("friction_angle_deg", Some(base.friction_angle_deg)),
-                ("n", Some(base.n)),
-                ("kc", Some(base.kc)),
-                ("kphi", Some(base.kphi)),
-                ("k1", Some(PAPER_K1)),
-                ("k2", Some(PAPER_K2)),
-                ("shear_modulus_k", base.shear_modulus_k),
-            ];
-            let soil_units = schema::units(Section::Soil);
-            for (key, value) in internal {
-                let Some(value) = value else { continue };
-                if map.contains_key(key) {
-                    continue;
-                }
-                let unit = soil_units
-                    .iter()
-                    .find(|(k, _)| *k == key)
-                    .map_or(Unit::Of(Dimension::Ratio), |(_, unit)| *unit);
-                let shown = match unit {
-                    Unit::Of(d) => d.from_internal(value, to),
-                    Unit::Modulus(m) => m.from_internal(value, n.unwrap_or(base.n), to),
-                };
-                map.insert(key.to_owned(), number_value(rounded(shown)));
+        Ok(map)
+    }
+
+    /// The catalogue soil's values that the `[soil]` table `map` leaves out, written into it
+    /// in the target system.
+    fn expand(&self, map: &mut Map<String, Value>, entry: &CatalogueEntry) {
+        let base = entry.params();
+        let internal = [
+            ("cohesion", Some(base.cohesion)),
+            ("friction_angle_deg", Some(base.friction_angle_deg)),
+            ("n", Some(base.n)),
+            ("kc", Some(base.kc)),
+            ("kphi", Some(base.kphi)),
+            ("k1", Some(PAPER_K1)),
+            ("k2", Some(PAPER_K2)),
+            ("shear_modulus_k", base.shear_modulus_k),
+        ];
+        let soil_units = schema::units(Section::Soil);
+        for (key, value) in internal {
+            let Some(value) = value else { continue };
+            if map.contains_key(key) {
+                continue;
             }
+            let unit = soil_units
+                .iter()
+                .find(|(k, _)| *k == key)
+                .map_or(Unit::Of(Dimension::Ratio), |(_, unit)| *unit);
+            let shown = match unit {
+                Unit::Of(d) => d.from_internal(value, self.to),
+                Unit::Modulus(m) => m.from_internal(value, self.n.unwrap_or(base.n), self.to),
+            };
+            map.insert(key.to_owned(), number_value(rounded(shown)));
         }
-        out.insert("soil".to_owned(), Value::Object(map));
     }
-    if let Some(operating) = root.optional_table("operating")? {
-        let map = table(
-            operating.map,
-            "operating",
-            &schema::units(Section::Operating),
-        )?;
-        out.insert("operating".to_owned(), Value::Object(map));
-    }
-    if let Some(Value::Array(vehicles)) = root.map.get("vehicle") {
+
+    /// The `[[vehicle]]` list with each vehicle's numbers (and its `wes` table's) converted.
+    fn vehicles(&self, vehicles: &[Value]) -> Result<Value> {
         let mut list = Vec::with_capacity(vehicles.len());
         for (i, vehicle) in vehicles.iter().enumerate() {
             let Value::Object(map) = vehicle else {
@@ -202,16 +241,20 @@ pub fn convert_scenario(tree: &Value, to: UnitSystem, expand_catalogue: bool) ->
                 continue;
             };
             let path = format!("vehicle[{i}]");
-            let mut converted = table(map, &path, &schema::units(Section::Vehicle))?;
+            let mut converted = self.table(map, &path, &schema::units(Section::Vehicle))?;
             if let Some(Value::Object(wes)) = map.get("wes") {
-                let wes = table(wes, &format!("{path}.wes"), &schema::units(Section::Wes))?;
+                let units = schema::units(Section::Wes);
+                let wes = self.table(wes, &format!("{path}.wes"), &units)?;
                 converted.insert("wes".to_owned(), Value::Object(wes));
             }
             list.push(Value::Object(converted));
         }
-        out.insert("vehicle".to_owned(), Value::Array(list));
+        Ok(Value::Array(list))
     }
-    if let Some(Value::Object(uncertainty)) = root.map.get("uncertainty") {
+
+    /// The `[uncertainty]` table with each entry's sd, low, mode and high converted in its
+    /// input's unit.
+    fn uncertainty(&self, uncertainty: &Map<String, Value>) -> Result<Value> {
         let mut converted = uncertainty.clone();
         for (key, entry) in uncertainty {
             let (Ok(path), Value::Object(entry)) = (SweepPath::parse(key), entry) else {
@@ -226,15 +269,14 @@ pub fn convert_scenario(tree: &Value, to: UnitSystem, expand_catalogue: bool) ->
                     let path = format!("uncertainty.\"{key}\".{name}");
                     // A spread converts as a difference: without an offset, which no unit
                     // here has.
-                    let converted = convert(value, unit, &path)?;
+                    let converted = self.value(value, unit, &path)?;
                     entry.insert(name.to_owned(), number_value(converted));
                 }
             }
             converted.insert(key.clone(), Value::Object(entry));
         }
-        out.insert("uncertainty".to_owned(), Value::Object(converted));
+        Ok(Value::Object(converted))
     }
-    Ok(Value::Object(out))
 }
 
 /// The scenario `tree` as the text of a TOML scenario file: `units` first, then `[soil]`,
