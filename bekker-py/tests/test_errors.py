@@ -88,3 +88,32 @@ def test_a_report_error_names_the_vehicles_field() -> None:
             assert raised.value.field == "vehicle[1]"
             return
     pytest.fail("docs/errors.md has no wheel_sinkage case")
+
+
+def test_whole_numbers_may_be_numpy_integers_and_are_held_to_their_range() -> None:
+    # A NumPy integer is a whole number (arange and shape arithmetic give them), a flag is not,
+    # and every count names its range when refused: evaluate's threads as risk's.
+    import numpy as np
+
+    scenario = bekker.Scenario.from_file(EXAMPLES / "uncertain-clay.toml")
+    # The stubs ask for an int, which a NumPy integer is not to a type checker.
+    with_numpy = bekker.risk(scenario, samples=np.int64(50), seed=np.uint64(3),  # type: ignore[arg-type]
+                             threads=np.int32(1), sobol=False)  # type: ignore[arg-type]
+    with_int = bekker.risk(scenario, samples=50, seed=3, threads=1, sobol=False)
+    assert with_numpy["vehicles"] == with_int["vehicles"]
+    vehicle = {"kind": "track", "weight": 900, "width": 3, "length": 25, "count": 2}
+    soil = {"catalogue": "lete-sand"}
+    for call in (lambda: bekker.risk(scenario, samples=50, threads=True),
+                 lambda: bekker.risk(scenario, samples=50, threads=257),
+                 lambda: bekker.evaluate(vehicle, soil, {"slip": 0.2, "x": 9}, threads=257),
+                 lambda: bekker.evaluate(vehicle, soil, {"slip": 0.2, "x": 9}, threads=-1),
+                 lambda: bekker.evaluate(vehicle, soil, {"slip": 0.2, "x": 9},
+                                         threads=1.0),  # type: ignore[arg-type]
+                 ):
+        with pytest.raises(bekker.InputError) as error:
+            call()
+        assert error.value.field == "threads"
+        assert "[0, 256]" in str(error.value)
+    out = bekker.evaluate(vehicle, soil, {"slip": 0.2, "x": 9}, units="imperial",
+                          threads=np.int64(1))  # type: ignore[arg-type]
+    assert out["sinkage"].shape == ()

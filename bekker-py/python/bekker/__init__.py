@@ -24,6 +24,7 @@ from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
+from bekker import _errors
 from bekker._errors import FileError, InputError
 from bekker import _bekker
 from bekker._bekker import Scenario
@@ -43,6 +44,9 @@ __all__ = [
     "run",
     "soils",
 ]
+
+#: Whole-number arguments checked against their range (shared with bekker.maps).
+_whole = _errors.whole
 
 #: One axis of a design grid: (START, END, COUNT), COUNT values from START to END, ends
 #: included, in the scenario's units (``bdtm risk --vary PATH=START..END:COUNT``).
@@ -131,13 +135,6 @@ def run(scenario: Scenario, peak: Optional[str] = None) -> Report:
     ``InputError`` when the model refuses the scenario (the message ``bdtm run`` prints).
     """
     return Report(_bekker.run(scenario, peak))
-
-
-def _whole(name: str, value: object, low: int, high: int, allowed: str) -> int:
-    """``value`` as an int in [low, high], else an ``InputError`` naming ``name``."""
-    if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
-        raise InputError(f"{name} = {value!r} is out of range: allowed {allowed}", name)
-    return value
 
 
 def _axis(path: str, axis: object) -> Tuple[str, float, float, int]:

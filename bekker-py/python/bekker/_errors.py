@@ -4,6 +4,8 @@ They are written here rather than in Rust so that they carry their docstrings an
 ``field`` attribute as ordinary Python classes do.
 """
 
+import numbers
+
 __all__ = ["FileError", "InputError"]
 
 
@@ -27,3 +29,14 @@ class InputError(ValueError):
 class FileError(OSError):
     """A file that cannot be read (missing, a folder, no permission), with the operating
     system's reason: ``cannot read PATH: REASON``, as ``bdtm`` says it."""
+
+
+def whole(name: str, value: object, low: int, high: int, allowed: str) -> int:
+    """``value`` as an int in [low, high] (a Python or NumPy integer, not a flag), else an
+    ``InputError`` naming ``name`` with ``allowed``, the range as the caller states it."""
+    # A bool is an Integral, and True is not a count of anything (numpy.bool_ is not one).
+    if isinstance(value, numbers.Integral) and not isinstance(value, bool):
+        number = int(value)
+        if low <= number <= high:
+            return number
+    raise InputError(f"{name} = {value!r} is out of range: allowed {allowed}", name)

@@ -12,7 +12,7 @@ import numpy as np
 import numpy.typing as npt
 
 from bekker import _bekker
-from bekker._errors import InputError
+from bekker._errors import InputError, whole
 
 __all__ = ["evaluate"]
 
@@ -126,10 +126,8 @@ def _columns(
 def _threads(threads: Optional[int]) -> Optional[int]:
     if threads is None:
         return None
-    if isinstance(threads, bool) or not isinstance(threads, numbers.Integral) or threads < 0:
-        raise InputError(f"threads = {threads!r} is out of range: allowed a whole number "
-                         "in [0, 256] (0 takes every core, None the global pool)", "threads")
-    return int(threads)
+    return whole("threads", threads, 0, 256,
+                 "a whole number in [0, 256] (0 takes every core, None the global pool)")
 
 
 def _template(
