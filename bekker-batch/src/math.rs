@@ -1,11 +1,13 @@
-//! exp, ln, e^x − 1 and ln(1 + x) over slices of `f64`, branch-free where the argument is in the fast range (a
-//! loop LLVM vectorises to four lanes under AVX2), std's functions for the values outside it.
+//! exp, ln, e^x − 1, ln(1 + x) and tan φ over slices of `f64`, branch-free where the argument
+//! is in the fast range (a loop LLVM vectorises to four lanes under AVX2), std's functions for
+//! the values outside it.
 //!
 //! Each reduces the argument with the integer and bit operations AVX2 has (no conversion
-//! between `f64` and `i64`, which needs AVX-512) and evaluates a Taylor series whose
-//! truncation error is far below half an ulp, so that the error is that of the rounding
-//! steps: at most 1 ulp for exp and ln and 2 ulp for e^x − 1 and ln(1 + x) by the accuracy
-//! tests (`tests/math.rs`, 10^7 arguments each against a double-double oracle).
+//! between `f64` and `i64`, which needs AVX-512) and evaluates a Taylor series (tan: a
+//! convergent of a continued fraction) whose truncation error is far below half an ulp, so
+//! that the error is that of the rounding steps: at most 1 ulp for exp and ln and 2 ulp for
+//! e^x − 1, ln(1 + x) and tan by the accuracy tests (`tests/math.rs`, 10^7 arguments each
+//! against a double-double oracle).
 //!
 //! - exp: x = k·ln 2 + r with |r| ≤ ln 2 / 2 (Cody and Waite's two-part ln 2, whose high
 //!   part has 32 significant bits so that k·ln2_hi is exact), e^r = 1 + r + r²·Σ r^j/(j+2)!
@@ -241,7 +243,10 @@ pub(crate) fn tan_fast<const FMA: bool>(x: f64) -> f64 {
     } else {
         0.0
     };
-    let small = mul_add::<FMA>(rest, mul_add::<FMA>(r, r, 1.0), z * ratio) - residual;
+    let tail = z * ratio;
+    // cot² y from the uncorrected cotangent: 1/y² alone would be 2/3 too large at π/4.
+    let cot = r - tail;
+    let small = mul_add::<FMA>(rest, mul_add::<FMA>(cot, cot, 1.0), tail) - residual;
     let cot = r - small;
     if near { cot } else { tan }
 }

@@ -374,18 +374,21 @@ fn log1p_is_within_two_ulp_at_ten_million_arguments() {
 #[test]
 fn tan_is_within_two_ulp_at_ten_million_arguments() {
     // Angles in degrees: 5·10^6 over [0, 90), 2·10^6 within 10^-6 of 45 (where the kernel
-    // changes from tan x to cot(π/2 − x)), 2·10^6 at 90 − 10^u for u in [−13, 0] (up to the
-    // largest angle below 90 whose radians stay below π/2, where tan reaches 10^15), 10^6 of
-    // magnitudes log-uniform from 1e-300 to 1.
+    // changes from tan x to cot(π/2 − x)), 10^6 at 90 − 10^u for u in [−13, 0] (tan up to
+    // 6·10^14) and 10^6 among the 4,096 doubles just below 90 (the last of which has radians
+    // one ulp below π/2 and a tangent of 3.5·10^15), 5·10^5 of magnitudes log-uniform from
+    // 1e-300 to 1 and 5·10^5 subnormal ones.
     let mut n = 0u64;
     let results = worst(
         10_000_000,
         |s| {
             n += 1;
-            match n % 10 {
-                0 | 1 => 45.0 + uniform(s, -1e-6, 1e-6),
-                2 | 3 => 90.0 - 10f64.powf(uniform(s, -13.0, 0.0)),
-                4 => 10f64.powf(uniform(s, -300.0, 0.0)),
+            match n % 20 {
+                0..=3 => 45.0 + uniform(s, -1e-6, 1e-6),
+                4 | 5 => 90.0 - 10f64.powf(uniform(s, -13.0, 0.0)),
+                6 | 7 => f64::from_bits(90f64.to_bits() - 1 - splitmix(s) % 4096),
+                8 => 10f64.powf(uniform(s, -300.0, 0.0)),
+                9 => f64::from_bits(1 + splitmix(s) % (f64::MIN_POSITIVE.to_bits() - 1)),
                 _ => uniform(s, 0.0, 90.0),
             }
         },
