@@ -16,8 +16,9 @@
 //!   released.
 //! - [`risk`]: `risk`, the Monte Carlo of `bdtm risk` (`bekker-study`), with its design grid,
 //!   computed with the GIL released.
-//! - [`maps`]: `risk_cells`, `cell_seed` and `catalogue_soil`, the risk analyses of a
-//!   mobility map's cells over NumPy arrays (`bekker-study`), with the GIL released.
+//! - [`maps`]: `risk_cells`, `check_cells`, `cell_seed` and `catalogue_soil`, the risk
+//!   analyses of a mobility map's cells over NumPy arrays (`bekker-study`), with the GIL
+//!   released.
 //! - [`fit`]: `fit`, the soil fits of `bdtm fit` over columns of numbers.
 //! - [`catalogue`]: `soils` (`bdtm soils --format json`) and `chart` (`bdtm chart`'s SVG).
 //!
@@ -53,6 +54,7 @@ fn _bekker(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(risk::risk, module)?)?;
     module.add_function(wrap_pyfunction!(evaluate::evaluate, module)?)?;
     module.add_function(wrap_pyfunction!(maps::risk_cells, module)?)?;
+    module.add_function(wrap_pyfunction!(maps::check_cells, module)?)?;
     module.add_function(wrap_pyfunction!(maps::cell_seed, module)?)?;
     module.add_function(wrap_pyfunction!(maps::catalogue_soil, module)?)?;
     module.add_function(wrap_pyfunction!(fit::fit, module)?)?;

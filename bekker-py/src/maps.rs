@@ -21,12 +21,24 @@ pub fn cell_seed(seed: u64, index: u64) -> u64 {
 /// What `risk_cells` hands Python: the vehicles, each output of
 /// `bekker_study::CellResults::OUTPUTS` (its name and its values, vehicle-major: vehicle v's
 /// value at cell c at `v * cells + c`), each cell's status (0 analysed, 1 no data, 2
-/// refused) and the first refused cell with why.
+/// refused for its values, 3 failed in its run), the first refused cell with why and the
+/// first failed cell with why.
 type CellsOut<'py> = (
     Vec<String>,
     Vec<(&'static str, Bound<'py, PyArray1<f64>>)>,
     Bound<'py, PyArray1<u8>>,
     Option<(usize, String)>,
+    Option<(usize, String)>,
+);
+
+/// What `check_cells` hands Python: the refused cells, the cells without data and the first
+/// refused cell with why.
+type CheckOut = (usize, usize, Option<(usize, String)>);
+
+/// The cells' values and spreads, each (PATH, one number a cell), as `Python` hands them.
+type CellArrays<'py> = (
+    Vec<(String, PyReadonlyArray1<'py, f64>)>,
+    Vec<(String, String, PyReadonlyArray1<'py, f64>)>,
 );
 
 /// The risk analyses of the cells: `values` each (PATH, one mean a cell), `spreads` each
@@ -47,12 +59,75 @@ pub fn risk_cells<'py>(
     seed: u64,
     threads: Option<usize>,
 ) -> PyResult<CellsOut<'py>> {
+    let arrays = (values, spreads);
+    let cells = cells(py, &arrays, &indices)?;
+    let results = py.detach(|| analyse(scenario, &cells, (samples, seed), threads));
+    let results = raise(py, results)?;
+    let status: Vec<u8> = results
+        .status
+        .iter()
+        .map(|s| match s {
+            CellStatus::Analysed => 0,
+            CellStatus::NoData => 1,
+            CellStatus::Refused => 2,
+            CellStatus::Failed => 3,
+        })
+        .collect();
+    let outputs = bekker_study::CellResults::OUTPUTS
+        .into_iter()
+        .zip(results.outputs)
+        .map(|(name, values)| (name, PyArray1::from_vec(py, values)))
+        .collect();
+    Ok((
+        results.vehicles,
+        outputs,
+        PyArray1::from_vec(py, status),
+        results.first_refusal,
+        results.first_failure,
+    ))
+}
+
+/// The cells `risk_cells` would refuse for their values and those without data, found
+/// without drawing a sample (`bekker_study::check_cells`), with the GIL released: the
+/// refused cells, the cells without data and the first refused cell with why (the
+/// arguments are `risk_cells`'s).
+#[pyfunction]
+#[pyo3(signature = (scenario, values, spreads, indices, samples))]
+pub fn check_cells<'py>(
+    py: Python<'py>,
+    scenario: &Scenario,
+    values: Vec<(String, PyReadonlyArray1<'py, f64>)>,
+    spreads: Vec<(String, String, PyReadonlyArray1<'py, f64>)>,
+    indices: PyReadonlyArray1<'py, u64>,
+    samples: u64,
+) -> PyResult<CheckOut> {
+    let arrays = (values, spreads);
+    let cells = cells(py, &arrays, &indices)?;
+    let check = py.detach(|| {
+        bekker_study::check_cells(&scenario.scenario, &scenario.uncertainty, &cells, samples)
+            .map_err(cells_failure)
+    });
+    let check = raise(py, check)?;
+    Ok((
+        check.count(CellStatus::Refused),
+        check.count(CellStatus::NoData),
+        check.first_refusal,
+    ))
+}
+
+/// The `Cells` of Python's arrays, read without a copy, else the error naming the array
+/// that is not C-contiguous or the spread kind that is neither "sd" nor "cv".
+fn cells<'a>(
+    py: Python<'_>,
+    (values, spreads): &'a CellArrays<'_>,
+    indices: &'a PyReadonlyArray1<'_, u64>,
+) -> PyResult<Cells<'a>> {
     let mut cell_values = Vec::with_capacity(values.len());
-    for (key, array) in &values {
+    for (key, array) in values {
         cell_values.push((key.as_str(), contiguous(py, key, array)?));
     }
     let mut cell_spreads = Vec::with_capacity(spreads.len());
-    for (key, kind, array) in &spreads {
+    for (key, kind, array) in spreads {
         let kind = match kind.as_str() {
             "sd" => CellSpread::Sd,
             "cv" => CellSpread::Cv,
@@ -69,33 +144,11 @@ pub fn risk_cells<'py>(
             .as_slice()
             .map_err(|e| Failure::input(format!("indices: {e}"), "indices")),
     )?;
-    let cells = Cells {
+    Ok(Cells {
         values: cell_values,
         spreads: cell_spreads,
         indices,
-    };
-    let results = py.detach(|| analyse(scenario, &cells, (samples, seed), threads));
-    let results = raise(py, results)?;
-    let status: Vec<u8> = results
-        .status
-        .iter()
-        .map(|s| match s {
-            CellStatus::Analysed => 0,
-            CellStatus::NoData => 1,
-            _ => 2,
-        })
-        .collect();
-    let outputs = bekker_study::CellResults::OUTPUTS
-        .into_iter()
-        .zip(results.outputs)
-        .map(|(name, values)| (name, PyArray1::from_vec(py, values)))
-        .collect();
-    Ok((
-        results.vehicles,
-        outputs,
-        PyArray1::from_vec(py, status),
-        results.first_refusal,
-    ))
+    })
 }
 
 /// `array`'s values, read without a copy, or the error naming `key` of an array that is not
@@ -139,13 +192,19 @@ fn analyse(
         run,
         pool.as_deref(),
     )
-    .map_err(|e| match e {
+    .map_err(cells_failure)
+}
+
+/// The failure of a map's cells that no cell can run: the input it names, or the risk
+/// analysis's own.
+fn cells_failure(e: CellsError) -> Failure {
+    match e {
         CellsError::Length { ref input, .. } | CellsError::Input { ref input, .. } => {
             Failure::input(e.to_string(), input.clone())
         }
         CellsError::Risk(e) => risk_failure(&e),
         other => Failure::input(other.to_string(), "terrain"),
-    })
+    }
 }
 
 /// The catalogue soil `name`'s values in the unit system of `scenario`, as the JSON object of

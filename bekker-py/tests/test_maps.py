@@ -184,6 +184,76 @@ def test_no_data_and_out_of_range_cells_are_nan_and_counted() -> None:
     assert np.isfinite(m["p_go"].values).sum() == 2 * (30 - 3)
 
 
+def refusing_terrain() -> xr.Dataset:
+    """A 70 x 68 synthetic terrain with cells the map cannot analyse, in three of the four
+    64 x 64 chunks: kφ NaN at (1, 1) and at the raster's no-data value -9999 at (66, 2) (no
+    data); kφ = -1 at (3, 65) and at (65, 10) and a friction angle of 95° at (69, 67), out of
+    [0, 90] (refused). Row-major, (3, 65) comes first: index 3 · 68 + 65 = 269, before
+    (65, 10)'s 4430 and (69, 67)'s 4759."""
+    terrain: xr.Dataset = maps.synthetic_terrain((70, 68), 20.0, seed=2)
+    kphi = terrain["kphi"].values.copy()
+    kphi[1, 1] = np.nan
+    kphi[66, 2] = -9999.0
+    kphi[3, 65] = -1.0
+    kphi[65, 10] = -1.0
+    terrain["kphi"] = (("y", "x"), kphi, {"_FillValue": -9999.0})
+    terrain["friction_angle_deg"].values[69, 67] = 95.0
+    return terrain
+
+
+def test_a_lazy_map_counts_and_names_its_refusals_as_the_eager_map_does() -> None:
+    """The eager map and the lazy ones (64 x 64 chunks, one chunk) have the same counts (3
+    refused, 2 without data: `refusing_terrain`), the same one warning naming the first
+    refused cell, given when the lazy map is made (before it is computed; computing it warns
+    no more), and the same numbers."""
+    scenario = bekker.Scenario.from_file(HEAVY)
+    terrain = refusing_terrain()
+    expected = r"3 cell\(s\) refused.*\(y index 3, x index 65\) at x = 1310 m, y = 1330 m:.*kphi"
+    with pytest.warns(RuntimeWarning, match=expected) as eager_warnings:
+        eager = maps.mobility(terrain, scenario, samples=10, seed=5)
+    assert len(eager_warnings) == 1
+    assert eager.attrs["refused_cells"] == 3 and eager.attrs["no_data_cells"] == 2
+    assert int(eager["refused"].sum()) == 3 and not bool(eager["failed"].any())
+    for chunks in ({"y": 64, "x": 64}, {"y": -1, "x": -1}):
+        with pytest.warns(RuntimeWarning, match=expected) as lazy_warnings:
+            lazy = maps.mobility(terrain.chunk(chunks), scenario, samples=10, seed=5)
+        assert [str(w.message) for w in lazy_warnings] == [str(eager_warnings[0].message)]
+        assert {k: lazy.attrs[k] for k in ("refused_cells", "no_data_cells")} == {
+            "refused_cells": 3, "no_data_cells": 2}
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            computed = lazy.compute(scheduler="sync")
+        for name in eager.data_vars:
+            np.testing.assert_array_equal(computed[name].values, eager[name].values,
+                                          err_msg=f"{chunks}: {name}")
+
+
+def test_a_cell_whose_samples_cannot_be_drawn_is_failed_not_refused() -> None:
+    """A friction angle normal with sd 12,000° (about 90 / (12,000 · sqrt(2π)) = 3.0e-3 of
+    it in [0, 90]) and θm's a0 = 0.43 with sd 300 (about 1.3e-3 in (0, 1)): each alone is
+    allowed (a distribution needs 1e-3 in range), so the cell is not refused, but a draw
+    lands in both ranges with a chance of about 4e-6, so its samples cannot be drawn (10,000
+    tries a sample): the run fails it. It is NaN, marked in ``failed``, named in a warning
+    of its own, and counted in neither attribute."""
+    scenario = bekker.Scenario.from_file(HEAVY)
+    terrain = maps.synthetic_terrain((3, 4), 10.0, seed=3)
+    friction_sd = np.full((3, 4), 2.0)
+    friction_sd[1, 2] = 12_000.0
+    a0_sd = np.full((3, 4), 0.01)
+    a0_sd[1, 2] = 300.0
+    terrain["friction_angle_deg_sd"] = (("y", "x"), friction_sd)
+    terrain["theta_m_a0"] = (("y", "x"), np.full((3, 4), 0.43))
+    terrain["theta_m_a0_sd"] = (("y", "x"), a0_sd)
+    with pytest.warns(RuntimeWarning, match=r"1 cell\(s\) failed.*\(y index 1, x index 2\).*"
+                      "no sample inside the allowed ranges"):
+        m = maps.mobility(terrain, scenario, samples=10)
+    assert m.attrs["refused_cells"] == 0 and m.attrs["no_data_cells"] == 0
+    assert bool(m["failed"].values[1, 2]) and int(m["failed"].sum()) == 1
+    assert not bool(m["refused"].any())
+    assert np.isnan(m["p_go"].values[:, 1, 2]).all()
+    assert np.isfinite(m["p_go"].values).sum() == 2 * (12 - 1)
+
+
 def test_soil_classes_are_their_soils_laid_out_cell_by_cell() -> None:
     """A soil_class layer whose classes are a catalogue soil with a spread ({"catalogue":
     "dry-sand-lll", "kphi_cv": 0.3}: in an imperial scenario the catalogue's own values,

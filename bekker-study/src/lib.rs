@@ -48,8 +48,8 @@ pub use columns::{
     evaluate_columns_into, prepare,
 };
 pub use risk::{
-    CellResults, CellSpread, CellStatus, Cells, CellsError, Grid, GridPoint, Histogram, PointError,
-    Quantiles, Risk, RiskError, RiskOption, RiskOptions, RiskReport, SobolIndex, Target,
-    VehicleRisk, cell_seed, risk_cells,
+    CellCheck, CellResults, CellSpread, CellStatus, Cells, CellsError, Grid, GridPoint, Histogram,
+    PointError, Quantiles, Risk, RiskError, RiskOption, RiskOptions, RiskReport, SobolIndex,
+    Target, VehicleRisk, cell_seed, check_cells, risk_cells,
 };
 pub use sweep::{Axis, CsvSink, Sweep, SweepError, SweepRun, SweepSummary, VehicleSummary};

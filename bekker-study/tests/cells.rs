@@ -2,12 +2,14 @@
 //! are those of `Risk::new(the cell's scenario, its uncertainty)?.run(..)` with the cell's
 //! seed and no Sobol indices, the cell's scenario read afresh from a scenario file's text
 //! with the cell's values written in it, to the bit. Cells without data and cells out of
-//! range give NaN and are counted, and the numbers do not depend on the threads.
+//! range give NaN and are counted, and the numbers do not depend on the threads. The check
+//! without samples (`check_cells`) refuses exactly the cells the run refuses, and a cell whose
+//! samples cannot be drawn fails in the run only.
 
 use bekker_files::{FileFormat, parse_scenario_and_uncertainty};
 use bekker_study::{
     CellResults, CellSpread, CellStatus, Cells, CellsError, Risk, RiskOptions, cell_seed,
-    risk_cells,
+    check_cells, risk_cells,
 };
 
 /// The golden case in SI (examples/spreadsheet-si.toml: a tracked and a wheeled vehicle,
@@ -226,4 +228,69 @@ fn inputs_that_no_cell_can_use_are_errors_for_the_map() {
     // RiskOptions::MIN_SAMPLES is 10.
     let few = run(vec![("soil.kc", &three[..])], 9);
     assert!(matches!(few, Err(CellsError::Risk(_))), "{few:?}");
+}
+
+#[test]
+fn the_check_refuses_exactly_the_cells_the_run_refuses() {
+    let columns = columns();
+    let results = run(&columns, None);
+    let (scenario, uncertainty) =
+        parse_scenario_and_uncertainty(&text([1000.0, 564014.0, 0.0, 200.0]), FileFormat::Toml)
+            .unwrap();
+    let indices = indices();
+    let cells = Cells {
+        values: vec![
+            ("soil.cohesion", &columns[0][..]),
+            ("soil.kphi", &columns[1][..]),
+            ("operating.slope_deg", &columns[2][..]),
+        ],
+        spreads: vec![("soil.cohesion", CellSpread::Sd, &columns[3][..])],
+        indices: &indices,
+    };
+    let check = check_cells(&scenario, &uncertainty, &cells, 200).unwrap();
+    // `columns` sets cell 5 without data and cells 7 and 9 out of range; the run agrees.
+    assert_eq!(check.status, results.status);
+    assert_eq!(check.first_refusal, results.first_refusal);
+    assert_eq!(check.count(CellStatus::NoData), 1);
+    assert_eq!(check.count(CellStatus::Refused), 2);
+    // The options are the run's: too few samples are the map's error here too.
+    let few = check_cells(&scenario, &uncertainty, &cells, 9);
+    assert!(matches!(few, Err(CellsError::Risk(_))), "{few:?}");
+}
+
+#[test]
+fn a_cell_whose_samples_cannot_be_drawn_fails_in_the_run_only() {
+    let (scenario, uncertainty) =
+        parse_scenario_and_uncertainty(&text([1000.0, 564014.0, 0.0, 200.0]), FileFormat::Toml)
+            .unwrap();
+    // The friction angle (30°, allowed [0, 90]) normal with sd 12,000° keeps a mass of about
+    // 90 / (12,000 · sqrt(2π)) = 3.0e-3 in range, and θm's a0 (0.43, allowed (0, 1)) with
+    // sd 300 about 1 / (300 · sqrt(2π)) = 1.3e-3: each alone above the 1e-3 a distribution
+    // needs, so the check passes them, but a draw is in both ranges with a chance of about
+    // 4e-6, so a sample's 10,000 tries find one with a chance of about 4 %, and 200 samples
+    // all finding one is beyond chance. Cell 0 has ordinary spreads and runs.
+    let friction_sd = [2.0, 12_000.0];
+    let a0_sd = [0.01, 300.0];
+    let a0 = [0.43, 0.43];
+    let indices = [0, 1];
+    let cells = Cells {
+        values: vec![("soil.theta_m_a0", &a0[..])],
+        spreads: vec![
+            ("soil.friction_angle_deg", CellSpread::Sd, &friction_sd[..]),
+            ("soil.theta_m_a0", CellSpread::Sd, &a0_sd[..]),
+        ],
+        indices: &indices,
+    };
+    let check = check_cells(&scenario, &uncertainty, &cells, 200).unwrap();
+    assert_eq!(check.status, [CellStatus::Analysed, CellStatus::Analysed]);
+    let results = risk_cells(&scenario, &uncertainty, &cells, (200, 1), None).unwrap();
+    assert_eq!(results.status, [CellStatus::Analysed, CellStatus::Failed]);
+    assert_eq!(results.first_refusal, None);
+    let (first, message) = results.first_failure.unwrap();
+    assert_eq!(first, 1);
+    assert!(
+        message.contains("no sample inside the allowed ranges"),
+        "{message}"
+    );
+    assert!((0..7).all(|k| (0..2).all(|v| results.outputs[k][v * 2 + 1].is_nan())));
 }

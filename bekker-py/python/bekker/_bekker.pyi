@@ -66,5 +66,13 @@ def risk_cells(
     List[Tuple[str, npt.NDArray[np.float64]]],
     npt.NDArray[np.uint8],
     Optional[Tuple[int, str]],
+    Optional[Tuple[int, str]],
 ]: ...
+def check_cells(
+    scenario: Scenario,
+    values: List[Tuple[str, npt.NDArray[np.float64]]],
+    spreads: List[Tuple[str, str, npt.NDArray[np.float64]]],
+    indices: npt.NDArray[np.uint64],
+    samples: int,
+) -> Tuple[int, int, Optional[Tuple[int, str]]]: ...
 def catalogue_soil(name: str, scenario: Scenario) -> str: ...

@@ -68,8 +68,13 @@ pub enum CellStatus {
     Analysed,
     /// A NaN among its values or spreads: no analysis.
     NoData,
-    /// Its values or spreads are out of range, or its analysis was refused.
+    /// Its values or spreads are out of range: refused before any sample is drawn, so
+    /// [`check_cells`] finds it without running it.
     Refused,
+    /// Its values and spreads are in range, but its samples could not be drawn (the joint
+    /// distribution leaves the allowed ranges so often that a sample's redraws ran out,
+    /// [`RiskError::Support`]): known only by running it.
+    Failed,
 }
 
 /// The cells' results: per output of [`CellResults::OUTPUTS`], vehicle-major (vehicle v's
@@ -86,6 +91,8 @@ pub struct CellResults {
     pub status: Vec<CellStatus>,
     /// The first refused cell (by position in the cells given) and why.
     pub first_refusal: Option<(usize, String)>,
+    /// The first cell whose samples could not be drawn ([`CellStatus::Failed`]) and why.
+    pub first_failure: Option<(usize, String)>,
 }
 
 impl CellResults {
@@ -172,6 +179,7 @@ pub fn risk_cells(
         cells: n,
         status: Vec::with_capacity(n),
         first_refusal: None,
+        first_failure: None,
     };
     for (c, outcome) in outcomes.into_iter().enumerate() {
         let status = match outcome {
@@ -187,6 +195,10 @@ pub fn risk_cells(
             Outcome::Refused(message) => {
                 results.first_refusal.get_or_insert((c, message));
                 CellStatus::Refused
+            }
+            Outcome::Failed(message) => {
+                results.first_failure.get_or_insert((c, message));
+                CellStatus::Failed
             }
         };
         results.status.push(status);
@@ -208,11 +220,68 @@ fn outputs(v: &VehicleRisk) -> [f64; 7] {
     ]
 }
 
-/// One cell's analysis: each vehicle's risk, no data, or why it was refused.
+/// One cell's analysis: each vehicle's risk, no data, why it was refused (its values), or
+/// why its run failed (its samples).
 enum Outcome {
     Analysed(Vec<VehicleRisk>),
     NoData,
     Refused(String),
+    Failed(String),
+}
+
+/// What [`check_cells`] found: each cell's status before any sample is drawn
+/// ([`CellStatus::Analysed`] for a cell in range, which its run may still find
+/// [`CellStatus::Failed`]) and the first refused cell with why, as [`risk_cells`] gives them.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct CellCheck {
+    /// Each cell's status: analysed (in range), no data or refused.
+    pub status: Vec<CellStatus>,
+    /// The first refused cell (by position in the cells given) and why.
+    pub first_refusal: Option<(usize, String)>,
+}
+
+impl CellCheck {
+    /// The cells of `status`.
+    pub fn count(&self, status: CellStatus) -> usize {
+        self.status.iter().filter(|s| **s == status).count()
+    }
+}
+
+/// The cells [`risk_cells`] would refuse for their values and those without data, found
+/// without drawing a sample: the same plan and, per cell, the same test for no data, the
+/// same scenario and uncertainty and the same `Risk::new`, so that a cell is refused here
+/// exactly when it is refused there, with the same message. A map computed by parts (a Dask
+/// array's chunks) runs this first to count its refusals before any part runs.
+pub fn check_cells(
+    scenario: &Scenario,
+    uncertainty: &Uncertainty,
+    cells: &Cells<'_>,
+    samples: u64,
+) -> Result<CellCheck, CellsError> {
+    let plan = Plan::new(scenario, uncertainty, cells, samples)?;
+    let mut check = CellCheck {
+        status: Vec::with_capacity(cells.indices.len()),
+        first_refusal: None,
+    };
+    for c in 0..cells.indices.len() {
+        let status = match plan.prepare(cells, c) {
+            Prepared::NoData => CellStatus::NoData,
+            Prepared::Refused(message) => {
+                check.first_refusal.get_or_insert((c, message));
+                CellStatus::Refused
+            }
+            Prepared::Ready(_) => CellStatus::Analysed,
+        };
+        check.status.push(status);
+    }
+    Ok(check)
+}
+
+/// One cell made ready to run: no data, why its values are refused, or its analysis.
+enum Prepared {
+    NoData,
+    Refused(String),
+    Ready(Box<Risk>),
 }
 
 /// What every cell shares: the PATHs of the values, the template of the `[uncertainty]`
@@ -276,6 +345,26 @@ impl<'s> Plan<'s> {
 
     /// Cell `c`'s analysis with seed `cell_seed(seed, its index)`.
     fn cell(&self, cells: &Cells<'_>, c: usize, seed: u64) -> Outcome {
+        let risk = match self.prepare(cells, c) {
+            Prepared::Ready(risk) => risk,
+            Prepared::NoData => return Outcome::NoData,
+            Prepared::Refused(message) => return Outcome::Refused(message),
+        };
+        let options = RiskOptions {
+            seed: cell_seed(seed, cells.indices[c]),
+            ..self.options
+        };
+        // The options were checked in `Plan::new` (a seed is never out of range), so a run's
+        // error is its samples' own: the redraws ran out.
+        match risk.run_cell(&options) {
+            Ok(vehicles) => Outcome::Analysed(vehicles),
+            Err(e) => Outcome::Failed(e.to_string()),
+        }
+    }
+
+    /// Cell `c`'s analysis set up, not run: no data where a value or spread is NaN, its
+    /// refusal where its scenario or its uncertainty cannot be made.
+    fn prepare(&self, cells: &Cells<'_>, c: usize) -> Prepared {
         let values: Vec<f64> = cells.values.iter().map(|(_, v)| v[c]).collect();
         let spreads = cells.spreads.iter().map(|(_, _, v)| v[c]);
         if values
@@ -284,11 +373,11 @@ impl<'s> Plan<'s> {
             .chain(spreads.clone())
             .any(f64::is_nan)
         {
-            return Outcome::NoData;
+            return Prepared::NoData;
         }
         let scenario = match scenario_at(self.scenario, &self.paths, &values) {
             Ok(scenario) => scenario,
-            Err(e) => return Outcome::Refused(e.to_string()),
+            Err(e) => return Prepared::Refused(e.to_string()),
         };
         let mut uncertainty = self.template.clone();
         for ((&entry, (_, kind, _)), value) in self.entries.iter().zip(&cells.spreads).zip(spreads)
@@ -303,13 +392,9 @@ impl<'s> Plan<'s> {
                 _ => Distribution::Normal(spread),
             };
         }
-        let options = RiskOptions {
-            seed: cell_seed(seed, cells.indices[c]),
-            ..self.options
-        };
-        match Risk::new(scenario, &uncertainty).and_then(|risk| risk.run_cell(&options)) {
-            Ok(vehicles) => Outcome::Analysed(vehicles),
-            Err(e) => Outcome::Refused(e.to_string()),
+        match Risk::new(scenario, &uncertainty) {
+            Ok(risk) => Prepared::Ready(Box::new(risk)),
+            Err(e) => Prepared::Refused(e.to_string()),
         }
     }
 }

@@ -44,7 +44,10 @@ mod render;
 mod sample;
 mod stats;
 
-pub use cells::{CellResults, CellSpread, CellStatus, Cells, CellsError, cell_seed, risk_cells};
+pub use cells::{
+    CellCheck, CellResults, CellSpread, CellStatus, Cells, CellsError, cell_seed, check_cells,
+    risk_cells,
+};
 use sample::{Joint, Marginal, Redraws, Refusal};
 use stats::SobolSums;
 

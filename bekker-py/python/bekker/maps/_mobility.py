@@ -5,6 +5,7 @@ laid back on the raster as an ``xarray.Dataset``."""
 from __future__ import annotations
 
 import functools
+import importlib
 import json
 import warnings
 from typing import Any, Dict, List, Optional, Sequence, Tuple
@@ -28,8 +29,13 @@ SOIL_KEYS = ("cohesion", "friction_angle_deg", "kc", "kphi", "n", "k1", "k2",
 OUTPUTS = ("p_go", "p_go_low", "p_go_high", "dp_per_weight_q05", "dp_per_weight_q50",
            "dp_per_weight_q95", "p_vci1")
 
-#: A cell's status in the ``refused`` layout: analysed, no data, refused.
-ANALYSED, NO_DATA, REFUSED = 0, 1, 2
+#: A cell's status in a block's status layer: analysed, no data, refused (its values or
+#: spreads out of range, found before any sample is drawn), failed (in range, but its samples
+#: could not be drawn: found only by running it).
+ANALYSED, NO_DATA, REFUSED, FAILED = 0, 1, 2, 3
+
+#: A block's first refused or failed cell: its global (iy, ix) and why.
+Named = Optional[Tuple[Tuple[int, int], str]]
 
 
 class Layout:
@@ -58,44 +64,96 @@ def _scenario(text: str) -> Scenario:
     return Scenario.from_toml(text)
 
 
-def cells(layout: Layout, blocks: Sequence[Floats], offset: Tuple[int, int]
-          ) -> Tuple[Floats, Optional[Tuple[Tuple[int, int], str]]]:
-    """One block's analyses: ``blocks`` the terrain's variables over the block (in the
-    layout's order), ``offset`` its first cell (iy, ix) in the raster. Returns the stacked
-    layers (each output of each vehicle, then the status), shape (layers, by, bx), and the
-    block's first refused cell (its global (iy, ix)) with why."""
+def _arguments(layout: Layout, blocks: Sequence[Floats], offset: Tuple[int, int]
+               ) -> Tuple[List[Any], List[Any], npt.NDArray[np.uint64], Tuple[int, int]]:
+    """The compiled module's values, spreads and cell indices of one block (``blocks`` the
+    terrain's variables over it in the layout's order, ``offset`` its first cell (iy, ix) in
+    the raster), and the block's shape."""
     shape = np.shape(blocks[0]) if blocks else (0, 0)
     # C-contiguous and aligned: a block a distributed worker received may be neither.
     flat = [np.require(b, np.float64, ["C", "A"]).ravel() for b in blocks]
     n_values = len(layout.values)
-    values = list(zip(layout.values, flat[:n_values]))
-    spreads = [(path, kind, array) for (path, kind), array
-               in zip(layout.spreads, flat[n_values:n_values + len(layout.spreads)])]
+    values: List[Any] = list(zip(layout.values, flat[:n_values]))
+    spreads: List[Any] = [(path, kind, array) for (path, kind), array
+                          in zip(layout.spreads, flat[n_values:n_values + len(layout.spreads)])]
     if layout.slope:
         values.append(("operating.slope_deg", flat[-1]))
     indices = _grid.cell_indices(offset, (shape[0], shape[1]), layout.nx)
-    _, outputs, status, first = _bekker.risk_cells(
+    return values, spreads, indices, (int(shape[0]), int(shape[1]))
+
+
+def _named(first: Optional[Tuple[int, str]], indices: npt.NDArray[np.uint64], nx: int) -> Named:
+    """The cell at position ``first[0]`` of a block, by its global (iy, ix), with why."""
+    if first is None:
+        return None
+    at = divmod(int(indices[first[0]]), nx)
+    return (at[0], at[1]), first[1]
+
+
+def cells(layout: Layout, blocks: Sequence[Floats], offset: Tuple[int, int]
+          ) -> Tuple[Floats, Named, Named]:
+    """One block's analyses: ``blocks`` the terrain's variables over the block (in the
+    layout's order), ``offset`` its first cell (iy, ix) in the raster. Returns the stacked
+    layers (each output of each vehicle, then the status), shape (layers, by, bx), the
+    block's first refused cell (its global (iy, ix)) with why, and its first failed one."""
+    values, spreads, indices, (by, bx) = _arguments(layout, blocks, offset)
+    _, outputs, status, refused, failed = _bekker.risk_cells(
         _scenario(layout.scenario), values, spreads, indices, layout.samples, layout.seed, None)
-    by, bx = shape[0], shape[1]
     layers = [array.reshape(layout.vehicles, by, bx) for _, array in outputs]
     stacked = np.concatenate(layers + [status.astype(np.float64).reshape(1, by, bx)])
-    refused = None
-    if first is not None:
-        at = divmod(int(indices[first[0]]), layout.nx)
-        refused = ((at[0], at[1]), first[1])
-    return stacked, refused
+    return stacked, _named(refused, indices, layout.nx), _named(failed, indices, layout.nx)
 
 
 def block(layout: Layout, *blocks: Floats, block_info: Any = None) -> Floats:
-    """``cells`` of a Dask block, its offset from ``block_info``; its first refused cell,
-    if any, is named in a warning (on the worker that ran it)."""
+    """``cells`` of a Dask block, its offset from ``block_info``. Its refused cells were
+    counted and named before it ran (``check_lazy``); a cell that failed (which only its run
+    finds) is named in a warning on the worker that ran it."""
     location = block_info[0]["array-location"]
-    stacked, refused = cells(layout, blocks, (location[0][0], location[1][0]))
-    if refused is not None:
-        (iy, ix), why = refused
-        warnings.warn(f"mobility: cell (y index {iy}, x index {ix}) is refused: {why}",
+    stacked, _, failed = cells(layout, blocks, (location[0][0], location[1][0]))
+    if failed is not None:
+        (iy, ix), why = failed
+        warnings.warn(f"mobility: cell (y index {iy}, x index {ix}) failed: {why}",
                       RuntimeWarning, stacklevel=2)
     return stacked
+
+
+#: What ``check_block`` finds in a block or a map: its refused cells, its cells without data
+#: and its first refused cell (by its global index iy * nx + ix) with why.
+Checked = Tuple[int, int, Optional[Tuple[int, str]]]
+
+
+def check_block(layout: Layout, offset: Tuple[int, int], *blocks: Floats) -> Checked:
+    """The refused and no-data cells of one block, found without drawing a sample (the
+    compiled ``check_cells``: the cells ``risk_cells`` refuses for their values, exactly)."""
+    values, spreads, indices, _ = _arguments(layout, blocks, offset)
+    refused, no_data, first = _bekker.check_cells(
+        _scenario(layout.scenario), values, spreads, indices, layout.samples)
+    named = None if first is None else (int(indices[first[0]]), first[1])
+    return refused, no_data, named
+
+
+def combine(parts: Sequence[Checked]) -> Checked:
+    """The blocks' checks as one: the counts summed, the first refused cell the one of the
+    lowest global index (the first in row-major order, as in one block)."""
+    named = [p[2] for p in parts if p[2] is not None]
+    return (sum(p[0] for p in parts), sum(p[1] for p in parts),
+            min(named, key=lambda n: n[0]) if named else None)
+
+
+def check_lazy(layout: Layout, arrays: Sequence[Any]) -> Checked:
+    """``check_block`` of every block of the Dask ``arrays`` (on the same chunks), computed
+    at once on the active scheduler as one task a block and one that combines them: a map's
+    refusals counted before the map is computed."""
+    # Dask is untyped: its module is held as Any.
+    dask: Any = importlib.import_module("dask")
+    ys = np.cumsum((0,) + arrays[0].chunks[0])
+    xs = np.cumsum((0,) + arrays[0].chunks[1])
+    grids = [a.to_delayed() for a in arrays]
+    check = dask.delayed(check_block)
+    parts = [check(layout, (int(ys[i]), int(xs[j])), *[g[i, j] for g in grids])
+             for i in range(len(ys) - 1) for j in range(len(xs) - 1)]
+    checked: Checked = dask.delayed(combine)(parts).compute()
+    return checked
 
 
 def layout_of(terrain: Any, scenario: Scenario, run: Tuple[int, int]) -> Tuple[Layout, List[str]]:
@@ -228,6 +286,7 @@ def _dataset(terrain: Any, scenario: Scenario, layout: Layout, stacked: Any,
     best = p_go.argmax("vehicle").astype(np.float64)
     ds["best_vehicle"] = best.where(analysed & (p_go.max("vehicle") > 0.0))
     ds["refused"] = status == REFUSED
+    ds["failed"] = status == FAILED
     for name, coordinate in terrain.coords.items():
         if name not in ds.coords and not set(coordinate.dims) - {"y", "x"}:
             ds = ds.assign_coords({name: coordinate})
@@ -253,23 +312,36 @@ def _describe(ds: Any, scenario: Scenario, layout: Layout, heading_deg: Optional
         "slope_deg": "the slope the model took, degrees in [0, 90)",
         "best_vehicle": "the index in `vehicle` of the highest P(GO) (the first of equals; "
                         "NaN where no vehicle has P(GO) > 0)",
-        "refused": "whether the cell's values are out of range (its outputs NaN)",
+        "refused": "whether the cell's values or spreads are out of range, found before any "
+                   "sample is drawn (its outputs NaN)",
+        "failed": "whether the cell's samples could not be drawn, its values in range (its "
+                  "outputs NaN)",
     }
     for name, text in texts.items():
         ds[name].attrs["description"] = text
 
 
-def _refusals(ds: Any, first: Optional[Tuple[Tuple[int, int], str]]) -> None:
-    """For a computed map, the refused and no-data cells counted in its attributes and the
-    first refused cell named in a warning."""
-    refused = int(ds["refused"].sum())
+def _refusals(ds: Any, checked: Checked) -> None:
+    """The map's refused and no-data cells counted in its attributes and the first refused
+    cell named in a warning."""
+    refused, no_data, first = checked
     ds.attrs["refused_cells"] = refused
-    ds.attrs["no_data_cells"] = int(ds["slope_deg"].isnull().sum()) - refused
+    ds.attrs["no_data_cells"] = no_data
     if first is not None:
-        (iy, ix), why = first
+        (iy, ix), why = divmod(first[0], ds.sizes["x"]), first[1]
         x, y = float(ds["x"][ix]), float(ds["y"][iy])
         warnings.warn(f"mobility: {refused} cell(s) refused, their outputs NaN; the first, "
                       f"(y index {iy}, x index {ix}) at x = {x:g} m, y = {y:g} m: {why}",
+                      RuntimeWarning, stacklevel=3)
+
+
+def _failures(ds: Any, first: Named) -> None:
+    """A computed map's failed cells (in range, but their samples could not be drawn)
+    counted and the first named in a warning."""
+    if first is not None:
+        (iy, ix), why = first
+        warnings.warn(f"mobility: {int(ds['failed'].sum())} cell(s) failed, their outputs "
+                      f"NaN; the first, (y index {iy}, x index {ix}): {why}",
                       RuntimeWarning, stacklevel=3)
 
 
@@ -302,13 +374,24 @@ def mobility(terrain: Any, scenario: Scenario, samples: int = 200, seed: int = 0
 
     Returns an ``xarray.Dataset``: ``p_go``, ``p_go_low``, ``p_go_high`` (95 % Wilson),
     ``dp_per_weight_q05``, ``_q50``, ``_q95`` and ``p_vci1`` on (vehicle, y, x);
-    ``slope_deg``, ``best_vehicle`` and ``refused`` on (y, x); attributes ``samples``,
-    ``seed``, ``scenario`` (TOML), ``units``. A cell with no data (NaN or the raster's
-    no-data value) or out of range is NaN in every output, never an error. A Dask-backed
-    terrain gives a lazy map, one task per chunk; a NumPy one is computed at once, its
-    refused and no-data cells counted in ``refused_cells`` and ``no_data_cells`` and the
-    first refused cell named in a ``RuntimeWarning`` (a lazy map warns on the worker of
-    each chunk, and ``int(m.refused.sum())`` counts them).
+    ``slope_deg``, ``best_vehicle``, ``refused`` and ``failed`` on (y, x); attributes
+    ``samples``, ``seed``, ``scenario`` (TOML), ``units``, ``refused_cells`` and
+    ``no_data_cells``. A NumPy terrain gives a computed map, a Dask-backed one a lazy map,
+    one task per chunk, with the same numbers and the same attributes and warning.
+
+    A cell is NaN in every output, never an error, when it has no data, is refused or
+    fails. No data: a NaN (or the raster's no-data value) among its values or spreads, or
+    in its slope; ``no_data_cells`` counts them. Refused: a value or spread out of range
+    (the scenario or its ``[uncertainty]`` table cannot be made with it), found before any
+    sample is drawn; ``refused`` marks them, ``refused_cells`` counts them and a
+    ``RuntimeWarning`` names the first (row-major) with why, when the map is made: for a lazy
+    map a check that draws no sample runs over every chunk on the active scheduler at once
+    (reading the terrain once more; the map itself stays lazy). Failed: values and spreads in
+    range whose samples could not be drawn (the distributions leave the allowed ranges so
+    often together that a sample's 10,000 draws all miss), which only the cell's run finds;
+    ``failed`` marks them, no attribute counts them (``int(m.failed.sum())`` does, once
+    computed), and the run names the first of each chunk in a warning (a lazy map's on the
+    worker that ran the chunk).
     """
     from bekker import _whole
 
@@ -323,15 +406,23 @@ def mobility(terrain: Any, scenario: Scenario, samples: int = 200, seed: int = 0
     layout, order = layout_of(terrain, scenario, (samples, seed))
     arrays = _layers(terrain, order, heading_deg)
     slope = arrays[-1] if layout.slope else None
-    first = None
+    failed: Named = None
     if all(isinstance(a, np.ndarray) for a in arrays):
-        stacked, first = cells(layout, arrays, (0, 0))
+        stacked, refused, failed = cells(layout, arrays, (0, 0))
+        status = stacked[-1]
+        first = None if refused is None else (refused[0][0] * layout.nx + refused[0][1],
+                                              refused[1])
+        checked: Checked = (int((status == REFUSED).sum()), int((status == NO_DATA).sum()),
+                            first)
     else:
+        # The refusals are counted before the map runs, so that a lazy map has them as
+        # attributes as an eager one does; the check draws no sample, a few % of the map's work.
+        checked = check_lazy(layout, arrays)
         stacked = _grid.dask_array().map_blocks(
             functools.partial(block, layout), *arrays, dtype=np.float64, new_axis=0,
             chunks=((layout.layers,),) + arrays[0].chunks, meta=np.empty((0, 0, 0)))
     ds = _dataset(terrain, scenario, layout, stacked, slope)
     _describe(ds, scenario, layout, heading_deg)
-    if isinstance(stacked, np.ndarray):
-        _refusals(ds, first)
+    _refusals(ds, checked)
+    _failures(ds, failed)
     return ds
