@@ -5,28 +5,34 @@ and wheeled vehicles at 3000 lb (examples/maps/heavy-golden.toml), 100 samples a
 dask.distributed LocalCluster of 1 and of 2 worker processes (one thread each).
 
     python3 docs/bench/map_scale.py [--size 2000] [--samples 100] [--chunk 250] [--workers 1,2]
-                                    [--stream FOLDER]
+                                    [--stream FOLDER] [--gdal-cache MB]
 
 needs `bekker` with its maps extra, built as a user builds it (pip install
 "./bekker-py[maps]", the release profile: a dev build is several times slower). The terrain
 is made in this process, chunked and persisted on the cluster's workers before the clock
 starts, so that the time is the map's alone. Printed for each cluster: the wall time, the
 cells·samples per second (each sample evaluates both vehicles), the speed-up over one worker,
-the peak resident memory of each worker (its ru_maxrss, which holds its share of the
-terrain's chunks besides the chunks it computes), and from the rate the time a 10^8-cell
+the peak resident memory of each worker (its own: the VmHWM of its address space, not its
+ru_maxrss, which Linux carries over from the parent through fork and exec, so that a worker
+spawned by this process after it made the terrain "peaks" at this process's peak; it holds
+its share of the terrain's chunks besides the chunks it computes), and from the rate the time a 10^8-cell
 region would take on that many workers and how many workers would do it in an hour.
 
 With ``--stream FOLDER`` the map is made as one too large for the cluster's memory is: the
 terrain is written to FOLDER as GeoTIFFs (one a variable) before the clock starts, the workers
 read it by chunks (``maps.open_terrain(files, chunks=...)``) and write P(GO) by chunks to
 FOLDER/pgo.tif (``.rio.to_raster`` with a cluster-wide lock), so that no worker holds more
-than the chunks it computes: its peak memory is then the chunk's, not the map's.
+than the chunks it computes. GDAL's block cache (5 % of the machine's memory a process, by
+default) keeps the tiles a worker has read, so a worker's peak still grows with its share of
+the terrain until the cache is full; ``--gdal-cache MB`` sets GDAL_CACHEMAX in the workers'
+environment, which bounds it, and a worker's peak is then the chunk's, not the map's.
 """
 
 import argparse
 import importlib
 import json
 import math
+import os
 import resource
 import time
 from pathlib import Path
@@ -39,7 +45,16 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def peak_rss_mb() -> float:
-    """This process's peak resident memory, MB (Linux's ru_maxrss is in KB)."""
+    """This process's own peak resident memory, MB: the high-water mark of its address space
+    (VmHWM, in KB), which starts afresh at its exec; where /proc has none, ru_maxrss (KB),
+    which a spawned worker inherits from the process that started it."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as status:
+            for line in status:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) / 1024.0
+    except OSError:
+        pass
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
@@ -103,7 +118,13 @@ def main() -> None:
     parser.add_argument("--workers", default="1,2", help="cluster sizes, comma-separated")
     parser.add_argument("--stream", help="read the terrain from and write P(GO) to GeoTIFFs "
                         "in this folder, by chunks")
+    parser.add_argument("--gdal-cache", type=int, help="GDAL's block cache in each worker, "
+                        "MB (GDAL_CACHEMAX; default GDAL's own, 5 %% of the memory)")
     args = parser.parse_args()
+    if args.gdal_cache is not None:
+        # The workers are spawned after this, so they read it from the environment they
+        # inherit; GDAL reads it when a process first uses its block cache.
+        os.environ["GDAL_CACHEMAX"] = str(args.gdal_cache)
     scenario = bekker.Scenario.from_file(ROOT / "examples" / "maps" / "heavy-golden.toml")
     made = time.perf_counter()
     terrain = maps.synthetic_terrain((args.size, args.size), 10.0, seed=1)

@@ -6,6 +6,7 @@ transform; a progress bar shows the chunks done."""
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
 import os
 import sys
@@ -57,17 +58,25 @@ def _write(out: Path, inputs: Sequence[Path], write: Any) -> None:
             os.remove(temporary)
 
 
+def _client(scheduler: Optional[str]) -> Any:
+    """A client of the cluster of ``scheduler`` (a context manager that makes it the active
+    scheduler), or, without one, a context that leaves the local threads active."""
+    if scheduler:
+        distributed: Any = importlib.import_module("dask.distributed")
+        return distributed.Client(scheduler)
+    return contextlib.nullcontext()
+
+
 def _compute(m: Any, scheduler: Optional[str]) -> Any:
-    """The map computed with a progress bar: on the local threads, or on the cluster of
-    ``scheduler``."""
+    """The map computed with a progress bar: on the local threads, or on the active cluster
+    of ``scheduler``."""
     # Dask is untyped: its modules are held as Any.
     if scheduler:
         distributed: Any = importlib.import_module("dask.distributed")
-        with distributed.Client(scheduler) as client:
-            persisted = client.persist(m)
-            distributed.progress(persisted)
-            print(file=sys.stderr)
-            return persisted.compute()
+        persisted = distributed.get_client().persist(m)
+        distributed.progress(persisted)
+        print(file=sys.stderr)
+        return persisted.compute()
     diagnostics: Any = importlib.import_module("dask.diagnostics")
     with diagnostics.ProgressBar(out=sys.stderr):
         return m.compute()
@@ -84,9 +93,12 @@ def main(argv: Optional[List[str]] = None) -> int:
         scenario = bekker.Scenario.from_file(args.scenario)
         chunks = {"x": args.chunk, "y": args.chunk}
         terrain = maps.open_terrain(list(args.terrain), chunks=chunks)
-        m = maps.mobility(terrain, scenario, samples=args.samples, seed=args.seed,
-                          heading_deg=args.heading)
-        m = _compute(m, args.scheduler)
+        # The map's check of its cells runs when it is made, on the scheduler that computes
+        # it: the client is open first.
+        with _client(args.scheduler):
+            m = maps.mobility(terrain, scenario, samples=args.samples, seed=args.seed,
+                              heading_deg=args.heading)
+            m = _compute(m, args.scheduler)
         inputs = [Path(p) for p in [args.scenario, *args.terrain]]
         p_go = m["p_go"].rio.write_crs(terrain.rio.crs) if terrain.rio.crs else m["p_go"]
         p_go.attrs["long_name"] = tuple(str(v) for v in m["vehicle"].values)
@@ -96,9 +108,9 @@ def main(argv: Optional[List[str]] = None) -> int:
 
             fig = figure(m, title=f"P(GO), {args.samples} samples a cell")
             _write(Path(args.png), inputs, lambda path: fig.savefig(path, format="png", dpi=110))
-        refused = int(m["refused"].sum())
         print(f"wrote {args.out}: {m.sizes['y']} x {m.sizes['x']} cells, "
-              f"{len(m['vehicle'])} vehicles, {refused} cells refused", file=sys.stderr)
+              f"{len(m['vehicle'])} vehicles, {m.attrs['refused_cells']} cells refused, "
+              f"{int(m['failed'].sum())} failed", file=sys.stderr)
     except (bekker.InputError, bekker.FileError) as error:
         print(f"python -m bekker.maps: error: {error}", file=sys.stderr)
         return 2

@@ -50,7 +50,10 @@ def open_terrain(paths_or_dataset: Union[PathLike, Sequence[PathLike], Mapping[s
     ``elevation``, …), a list of files (each band named, or a one-band file by its stem:
     ``kphi.tif`` is ``kphi``) or a dict of variable name to file. The rasters must share
     their grid. No-data values read as NaN. ``chunks`` (e.g. ``{"x": 512, "y": 512}``) opens
-    them with Dask, for a lazy map.
+    them with Dask, for a lazy map: a worker then holds the chunks it computes, and GDAL's
+    block cache (``GDAL_CACHEMAX``, by default 5 % of the machine's memory in each process)
+    the tiles it has read, so that a map larger than a cluster's memory wants
+    ``GDAL_CACHEMAX`` (in MB) set in its workers' environment.
     """
     import xarray as xr
 
