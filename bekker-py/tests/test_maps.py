@@ -252,6 +252,15 @@ def test_a_cell_whose_samples_cannot_be_drawn_is_failed_not_refused() -> None:
     assert not bool(m["refused"].any())
     assert np.isnan(m["p_go"].values[:, 1, 2]).all()
     assert np.isfinite(m["p_go"].values).sum() == 2 * (12 - 1)
+    # A lazy map cannot know it when it is made (no warning then); its chunk's run names it.
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        lazy = maps.mobility(terrain.chunk({"y": 2, "x": 2}), scenario, samples=10)
+    assert lazy.attrs["refused_cells"] == 0 and lazy.attrs["no_data_cells"] == 0
+    with pytest.warns(RuntimeWarning, match=r"\(y index 1, x index 2\) failed"):
+        computed = lazy.compute(scheduler="sync")
+    for name in m.data_vars:
+        np.testing.assert_array_equal(computed[name].values, m[name].values, err_msg=name)
 
 
 def test_soil_classes_are_their_soils_laid_out_cell_by_cell() -> None:
