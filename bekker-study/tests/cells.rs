@@ -7,6 +7,7 @@
 //! samples cannot be drawn fails in the run only.
 
 use bekker_files::{FileFormat, parse_scenario_and_uncertainty};
+use bekker_report::{Scenario, Uncertainty};
 use bekker_study::{
     CellResults, CellSpread, CellStatus, Cells, CellsError, Risk, RiskOptions, cell_seed,
     check_cells, risk_cells,
@@ -98,20 +99,28 @@ fn indices() -> Vec<u64> {
     (0..24).map(|c| 1000 + 37 * c).collect()
 }
 
-fn run(columns: &[Vec<f64>; 4], pool: Option<&rayon::ThreadPool>) -> CellResults {
-    let (scenario, uncertainty) =
-        parse_scenario_and_uncertainty(&text([1000.0, 564014.0, 0.0, 200.0]), FileFormat::Toml)
-            .unwrap();
-    let indices = indices();
-    let cells = Cells {
+/// The scenario and uncertainty the cells of `columns` are set on.
+fn base() -> (Scenario, Uncertainty) {
+    parse_scenario_and_uncertainty(&text([1000.0, 564014.0, 0.0, 200.0]), FileFormat::Toml).unwrap()
+}
+
+/// The cells of `columns` (cohesion, kφ, slope and cohesion's sd a cell) at `indices`.
+fn cells_of<'a>(columns: &'a [Vec<f64>; 4], indices: &'a [u64]) -> Cells<'a> {
+    Cells {
         values: vec![
             ("soil.cohesion", &columns[0][..]),
             ("soil.kphi", &columns[1][..]),
             ("operating.slope_deg", &columns[2][..]),
         ],
         spreads: vec![("soil.cohesion", CellSpread::Sd, &columns[3][..])],
-        indices: &indices,
-    };
+        indices,
+    }
+}
+
+fn run(columns: &[Vec<f64>; 4], pool: Option<&rayon::ThreadPool>) -> CellResults {
+    let (scenario, uncertainty) = base();
+    let indices = indices();
+    let cells = cells_of(columns, &indices);
     risk_cells(&scenario, &uncertainty, &cells, (200, 42), pool).unwrap()
 }
 
@@ -234,19 +243,9 @@ fn inputs_that_no_cell_can_use_are_errors_for_the_map() {
 fn the_check_refuses_exactly_the_cells_the_run_refuses() {
     let columns = columns();
     let results = run(&columns, None);
-    let (scenario, uncertainty) =
-        parse_scenario_and_uncertainty(&text([1000.0, 564014.0, 0.0, 200.0]), FileFormat::Toml)
-            .unwrap();
+    let (scenario, uncertainty) = base();
     let indices = indices();
-    let cells = Cells {
-        values: vec![
-            ("soil.cohesion", &columns[0][..]),
-            ("soil.kphi", &columns[1][..]),
-            ("operating.slope_deg", &columns[2][..]),
-        ],
-        spreads: vec![("soil.cohesion", CellSpread::Sd, &columns[3][..])],
-        indices: &indices,
-    };
+    let cells = cells_of(&columns, &indices);
     let check = check_cells(&scenario, &uncertainty, &cells, 200).unwrap();
     // `columns` sets cell 5 without data and cells 7 and 9 out of range; the run agrees.
     assert_eq!(check.status, results.status);
