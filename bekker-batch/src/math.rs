@@ -251,37 +251,45 @@ pub(crate) fn tan_fast<const FMA: bool>(x: f64) -> f64 {
     if near { cot } else { tan }
 }
 
+/// Whether tan φ of an angle in degrees is computed by [`tan_fast`]: its radians, as std's
+/// `to_radians` rounds them, in [0, π/2).
+#[inline(always)]
+fn tan_deg_inside(phi_deg: f64) -> bool {
+    tan_inside(phi_deg.to_radians())
+}
+
+/// [`tan_fast`] of an angle in degrees (of its radians as `to_radians` rounds them).
+#[inline(always)]
+fn tan_deg_fast<const FMA: bool>(phi_deg: f64) -> f64 {
+    tan_fast::<FMA>(phi_deg.to_radians())
+}
+
+/// std's tan of an angle in degrees, of the same radians.
+fn tan_deg_std(phi_deg: f64) -> f64 {
+    phi_deg.to_radians().tan()
+}
+
 /// tan φ of every angle of `phi_deg` (degrees) into `out` (of the same length), of its
 /// radians as std's `to_radians` rounds them: [`tan_fast`] in one loop, then std's tan where
 /// an angle is outside [0, 90) (negative, 90 or more, infinite, NaN).
 #[inline(always)]
 pub(crate) fn tan_deg_into<const FMA: bool>(phi_deg: &[f64], out: &mut [f64]) {
-    let out = &mut out[..phi_deg.len()];
-    for (o, &v) in out.iter_mut().zip(phi_deg) {
-        *o = tan_fast::<FMA>(v.to_radians());
-    }
-    let mut inside = true;
-    for &v in phi_deg {
-        inside &= tan_inside(v.to_radians());
-    }
-    if !inside {
-        outside(
-            phi_deg,
-            out,
-            |v| !tan_inside(v.to_radians()),
-            |v| v.to_radians().tan(),
-        );
-    }
+    map_into(
+        phi_deg,
+        out,
+        tan_deg_inside,
+        tan_deg_fast::<FMA>,
+        tan_deg_std,
+    );
 }
 
 /// tan φ of one angle in degrees: the bits of a lane of [`tan_deg_into`].
 #[inline(always)]
 pub(crate) fn tan_deg_one<const FMA: bool>(phi_deg: f64) -> f64 {
-    let x = phi_deg.to_radians();
-    if tan_inside(x) {
-        tan_fast::<FMA>(x)
+    if tan_deg_inside(phi_deg) {
+        tan_deg_fast::<FMA>(phi_deg)
     } else {
-        x.tan()
+        tan_deg_std(phi_deg)
     }
 }
 
@@ -290,17 +298,7 @@ pub(crate) fn tan_deg_one<const FMA: bool>(phi_deg: f64) -> f64 {
 /// magnitudes, infinities, NaN).
 #[inline(always)]
 pub(crate) fn exp_into<const FMA: bool>(x: &[f64], out: &mut [f64]) {
-    let out = &mut out[..x.len()];
-    for (o, &v) in out.iter_mut().zip(x) {
-        *o = exp_fast::<FMA>(v);
-    }
-    let mut inside = true;
-    for &v in x {
-        inside &= exp_inside(v);
-    }
-    if !inside {
-        outside(x, out, |v| !exp_inside(v), f64::exp);
-    }
+    map_into(x, out, exp_inside, exp_fast::<FMA>, f64::exp);
 }
 
 /// ln x of every value of `x` into `out` (of the same length): the polynomial in one loop,
@@ -308,33 +306,62 @@ pub(crate) fn exp_into<const FMA: bool>(x: &[f64], out: &mut [f64]) {
 /// numbers, infinities, NaN).
 #[inline(always)]
 pub(crate) fn ln_into<const FMA: bool>(x: &[f64], out: &mut [f64]) {
-    let out = &mut out[..x.len()];
-    for (o, &v) in out.iter_mut().zip(x) {
-        *o = ln_fast::<FMA>(v);
-    }
-    let mut inside = true;
-    for &v in x {
-        inside &= ln_inside(v);
-    }
-    if !inside {
-        outside(x, out, |v| !ln_inside(v), f64::ln);
-    }
+    map_into(x, out, ln_inside, ln_fast::<FMA>, f64::ln);
 }
 
 /// ln(x + 1) of every value of `x` into `out` (of the same length), x + 1 rounded first:
 /// [`ln_into`]'s lanes of the rounded sums, bit for bit, without a buffer for the sums.
 #[inline(always)]
 pub(crate) fn ln_plus_one_into<const FMA: bool>(x: &[f64], out: &mut [f64]) {
+    map_into(
+        x,
+        out,
+        ln_plus_one_inside,
+        ln_plus_one_fast::<FMA>,
+        ln_plus_one_std,
+    );
+}
+
+/// Whether ln(x + 1) (x + 1 rounded first) is computed by [`ln_fast`].
+#[inline(always)]
+fn ln_plus_one_inside(x: f64) -> bool {
+    ln_inside(x + 1.0)
+}
+
+/// [`ln_fast`] of x + 1, rounded first.
+#[inline(always)]
+fn ln_plus_one_fast<const FMA: bool>(x: f64) -> f64 {
+    ln_fast::<FMA>(x + 1.0)
+}
+
+/// std's ln of x + 1, rounded first.
+fn ln_plus_one_std(x: f64) -> f64 {
+    (x + 1.0).ln()
+}
+
+/// `fast` of every value of `x` into `out` (of the same length) in one loop (which LLVM
+/// vectorises: `fast` is a branch-free polynomial, inlined), then `fallback` (std's function)
+/// where a value is not `inside` the fast range. Each argument is a function item, compiled
+/// into the kernel that calls this (a closure's body could be compiled outside it, without
+/// the kernel's instruction set).
+#[inline(always)]
+fn map_into(
+    x: &[f64],
+    out: &mut [f64],
+    inside: impl Fn(f64) -> bool + Copy,
+    fast: impl Fn(f64) -> f64,
+    fallback: fn(f64) -> f64,
+) {
     let out = &mut out[..x.len()];
     for (o, &v) in out.iter_mut().zip(x) {
-        *o = ln_fast::<FMA>(v + 1.0);
+        *o = fast(v);
     }
-    let mut inside = true;
+    let mut all = true;
     for &v in x {
-        inside &= ln_inside(v + 1.0);
+        all &= inside(v);
     }
-    if !inside {
-        outside(x, out, |v| !ln_inside(v + 1.0), |v| (v + 1.0).ln());
+    if !all {
+        outside(x, out, inside, fallback);
     }
 }
 
@@ -380,12 +407,12 @@ pub(crate) fn ln_one<const FMA: bool>(x: f64) -> f64 {
     }
 }
 
-/// Replaces the values outside a function's fast range by std's.
+/// Replaces the values outside a function's fast range (not `inside` it) by std's `f`.
 #[cold]
 #[inline(never)]
-fn outside(x: &[f64], out: &mut [f64], is_outside: fn(f64) -> bool, f: fn(f64) -> f64) {
+fn outside(x: &[f64], out: &mut [f64], inside: impl Fn(f64) -> bool, f: fn(f64) -> f64) {
     for (o, &v) in out.iter_mut().zip(x) {
-        if is_outside(v) {
+        if !inside(v) {
             *o = f(v);
         }
     }
@@ -446,8 +473,8 @@ impl crate::isa::Kernel for InPlace<'_> {
             Function::Log1p => in_place(values, log1p_inside, log1p_fast::<FMA>, log1p_one::<FMA>),
             Function::TanDeg => in_place(
                 values,
-                |v| tan_inside(v.to_radians()),
-                |v| tan_fast::<FMA>(v.to_radians()),
+                tan_deg_inside,
+                tan_deg_fast::<FMA>,
                 tan_deg_one::<FMA>,
             ),
         }
