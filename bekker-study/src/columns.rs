@@ -732,38 +732,8 @@ impl Worker {
             }
             factored.is_ok()
         } else {
-            // The tabulated rule takes the grid point below or above S_m, which the last bit
-            // of S_m can move: std's curves, as the report builds them.
-            let curves = &mut self.curves;
-            curves.clear();
-            curves.extend(k1.iter().zip(k2).map(|(&a, &b)| {
-                ShearCurve::new(a, b)
-                    .and_then(|c| c.with_peak_rule(rule))
-                    .ok()
-            }));
-            self.valid_curves.clear();
-            self.valid_curves.extend(curves.iter().flatten());
-            let factored = bekker_batch::shear_factors(
-                Isa::best(),
-                &self.valid_curves,
-                loaded.at,
-                force_of,
-                mean_of,
-            )
-            .is_ok();
-            // Each lane's factors, NaN where its curve is refused.
-            let mut valid = self.valid_curves.len();
-            force_of.resize(curves.len(), f64::NAN);
-            mean_of.resize(curves.len(), f64::NAN);
-            for (lane, curve) in curves.iter().enumerate().rev() {
-                if curve.is_some() {
-                    valid -= 1;
-                    (force_of[lane], mean_of[lane]) = (force_of[valid], mean_of[valid]);
-                } else {
-                    (force_of[lane], mean_of[lane]) = (f64::NAN, f64::NAN);
-                }
-            }
-            factored
+            let buffers = (&mut self.curves, &mut self.valid_curves);
+            tabulated_factors((rule, loaded.at), [k1, k2], buffers, [force_of, mean_of])
         };
         let janosi = loaded.janosi.unwrap_or(0.0);
         let janosi_usable = janosi.is_finite() && janosi >= 0.0;
@@ -824,6 +794,41 @@ impl Worker {
             }
         }
     }
+}
+
+/// Each lane's shear-curve factors under a tabulated peak rule `rule` at `at` (slip, x,
+/// length) into `force_of` and `mean_of`, NaN where its curve is refused; false where the
+/// factors are refused (then every lane is). The tabulated rule takes the grid point below or
+/// above S_m, which the last bit of S_m can move: std's curves, as the report builds them,
+/// with the valid ones' factors spread back to their lanes.
+fn tabulated_factors(
+    (rule, at): (PeakRule, [f64; 3]),
+    [k1, k2]: [&[f64]; 2],
+    (curves, valid_curves): (&mut Vec<Option<ShearCurve>>, &mut Vec<ShearCurve>),
+    [force_of, mean_of]: [&mut Vec<f64>; 2],
+) -> bool {
+    curves.clear();
+    curves.extend(k1.iter().zip(k2).map(|(&a, &b)| {
+        ShearCurve::new(a, b)
+            .and_then(|c| c.with_peak_rule(rule))
+            .ok()
+    }));
+    valid_curves.clear();
+    valid_curves.extend(curves.iter().flatten());
+    let factored =
+        bekker_batch::shear_factors(Isa::best(), valid_curves, at, force_of, mean_of).is_ok();
+    let mut valid = valid_curves.len();
+    force_of.resize(curves.len(), f64::NAN);
+    mean_of.resize(curves.len(), f64::NAN);
+    for (lane, curve) in curves.iter().enumerate().rev() {
+        if curve.is_some() {
+            valid -= 1;
+            (force_of[lane], mean_of[lane]) = (force_of[valid], mean_of[valid]);
+        } else {
+            (force_of[lane], mean_of[lane]) = (f64::NAN, f64::NAN);
+        }
+    }
+    factored
 }
 
 /// One row's values over a run's lanes, times `scale` (from the internal system to the

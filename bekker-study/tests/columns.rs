@@ -7,6 +7,7 @@
 use bekker_report::{
     OperatingField, Row, Scenario, SoilField, SweepPath, UnitSystem, VehicleField, evaluate,
 };
+use bekker_shear::PeakRule;
 use bekker_soil::{Soil, SoilParams};
 use bekker_study::{Column, Columns, ColumnsError, Evaluated, Part, evaluate_columns};
 
@@ -244,4 +245,56 @@ fn into_the_callers_memory_is_the_same_and_checks_its_lengths() {
             elements: 3
         })
     );
+}
+
+#[test]
+fn under_the_tabulated_peak_rule_every_element_is_the_report_of_its_scenario() {
+    // `bdtm run --peak spreadsheet`'s rule: the lanes build std's curves with it and spread
+    // the valid curves' factors back to their lanes; K2 = 0.5 refuses its curve (K2 ≥ 1), so
+    // that element is refused as the report refuses its scenario.
+    let rule = PeakRule::Tabulated { step: 0.1 };
+    let with_rule = || {
+        let mut scenario = tracked();
+        scenario.operating = scenario.operating.with_peak_rule(rule);
+        scenario
+    };
+    let scenario_at = |_: usize| Some(with_rule());
+    let k2 = [2.0, 0.5, 1.5, 3.0];
+    let columns = Columns {
+        shape: &[4],
+        columns: vec![(
+            Part::Lane(SoilField::K2),
+            Column {
+                values: &k2,
+                strides: &[1],
+            },
+        )],
+        units: UnitSystem::Imperial,
+        scenario_at: &scenario_at,
+    };
+    let out = evaluate_columns(&columns, None, None).expect("a valid layout");
+    assert_eq!(out.valid, [true, false, true, true]);
+    for (e, &k2) in k2.iter().enumerate() {
+        let mut scenario = with_rule();
+        let params = SoilParams {
+            k2,
+            ..scenario.soil.params()
+        };
+        let Ok(soil) = Soil::new(params) else {
+            assert!(out.rows.iter().all(|(_, v)| v[e].is_nan()), "{e}");
+            continue;
+        };
+        scenario.soil = soil;
+        let report = evaluate(&scenario).expect("the report takes it");
+        for (row, value) in report.vehicles[0].rows.iter() {
+            let Some((_, got)) = out.rows.iter().find(|(r, _)| *r == row) else {
+                continue;
+            };
+            assert!(
+                (got[e] - value).abs() <= 1e-12 * value.abs().max(1e-300),
+                "{row:?} {e}: {} against the report's {value}",
+                got[e]
+            );
+        }
+    }
 }
