@@ -34,8 +34,9 @@ OUTPUTS = ("p_go", "p_go_low", "p_go_high", "dp_per_weight_q05", "dp_per_weight_
 #: could not be drawn: found only by running it).
 ANALYSED, NO_DATA, REFUSED, FAILED = 0, 1, 2, 3
 
-#: A block's first refused or failed cell: its global (iy, ix) and why.
-Named = Optional[Tuple[Tuple[int, int], str]]
+#: A block's or a map's first refused or failed cell: its global index (iy * nx + ix, row
+#: major) and why.
+Named = Optional[Tuple[int, str]]
 
 
 class Layout:
@@ -82,12 +83,9 @@ def _arguments(layout: Layout, blocks: Sequence[Floats], offset: Tuple[int, int]
     return values, spreads, indices, (int(shape[0]), int(shape[1]))
 
 
-def _named(first: Optional[Tuple[int, str]], indices: npt.NDArray[np.uint64], nx: int) -> Named:
-    """The cell at position ``first[0]`` of a block, by its global (iy, ix), with why."""
-    if first is None:
-        return None
-    at = divmod(int(indices[first[0]]), nx)
-    return (at[0], at[1]), first[1]
+def _named(first: Optional[Tuple[int, str]], indices: npt.NDArray[np.uint64]) -> Named:
+    """The cell at position ``first[0]`` of a block, by its global index, with why."""
+    return None if first is None else (int(indices[first[0]]), first[1])
 
 
 def cells(layout: Layout, blocks: Sequence[Floats], offset: Tuple[int, int]
@@ -95,13 +93,13 @@ def cells(layout: Layout, blocks: Sequence[Floats], offset: Tuple[int, int]
     """One block's analyses: ``blocks`` the terrain's variables over the block (in the
     layout's order), ``offset`` its first cell (iy, ix) in the raster. Returns the stacked
     layers (each output of each vehicle, then the status), shape (layers, by, bx), the
-    block's first refused cell (its global (iy, ix)) with why, and its first failed one."""
+    block's first refused cell (by its global index) with why, and its first failed one."""
     values, spreads, indices, (by, bx) = _arguments(layout, blocks, offset)
     _, outputs, status, refused, failed = _bekker.risk_cells(
         _scenario(layout.scenario), values, spreads, indices, layout.samples, layout.seed, None)
     layers = [array.reshape(layout.vehicles, by, bx) for _, array in outputs]
     stacked = np.concatenate(layers + [status.astype(np.float64).reshape(1, by, bx)])
-    return stacked, _named(refused, indices, layout.nx), _named(failed, indices, layout.nx)
+    return stacked, _named(refused, indices), _named(failed, indices)
 
 
 def block(layout: Layout, *blocks: Floats, block_info: Any = None) -> Floats:
@@ -111,15 +109,15 @@ def block(layout: Layout, *blocks: Floats, block_info: Any = None) -> Floats:
     location = block_info[0]["array-location"]
     stacked, _, failed = cells(layout, blocks, (location[0][0], location[1][0]))
     if failed is not None:
-        (iy, ix), why = failed
+        (iy, ix), why = divmod(failed[0], layout.nx), failed[1]
         warnings.warn(f"mobility: cell (y index {iy}, x index {ix}) failed: {why}",
                       RuntimeWarning, stacklevel=2)
     return stacked
 
 
 #: What ``check_block`` finds in a block or a map: its refused cells, its cells without data
-#: and its first refused cell (by its global index iy * nx + ix) with why.
-Checked = Tuple[int, int, Optional[Tuple[int, str]]]
+#: and its first refused cell with why.
+Checked = Tuple[int, int, Named]
 
 
 def check_block(layout: Layout, offset: Tuple[int, int], *blocks: Floats) -> Checked:
@@ -128,8 +126,7 @@ def check_block(layout: Layout, offset: Tuple[int, int], *blocks: Floats) -> Che
     values, spreads, indices, _ = _arguments(layout, blocks, offset)
     refused, no_data, first = _bekker.check_cells(
         _scenario(layout.scenario), values, spreads, indices, layout.samples)
-    named = None if first is None else (int(indices[first[0]]), first[1])
-    return refused, no_data, named
+    return refused, no_data, _named(first, indices)
 
 
 def combine(parts: Sequence[Checked]) -> Checked:
@@ -339,7 +336,7 @@ def _failures(ds: Any, first: Named) -> None:
     """A computed map's failed cells (in range, but their samples could not be drawn)
     counted and the first named in a warning."""
     if first is not None:
-        (iy, ix), why = first
+        (iy, ix), why = divmod(first[0], ds.sizes["x"]), first[1]
         warnings.warn(f"mobility: {int(ds['failed'].sum())} cell(s) failed, their outputs "
                       f"NaN; the first, (y index {iy}, x index {ix}): {why}",
                       RuntimeWarning, stacklevel=3)
@@ -410,10 +407,8 @@ def mobility(terrain: Any, scenario: Scenario, samples: int = 200, seed: int = 0
     if all(isinstance(a, np.ndarray) for a in arrays):
         stacked, refused, failed = cells(layout, arrays, (0, 0))
         status = stacked[-1]
-        first = None if refused is None else (refused[0][0] * layout.nx + refused[0][1],
-                                              refused[1])
         checked: Checked = (int((status == REFUSED).sum()), int((status == NO_DATA).sum()),
-                            first)
+                            refused)
     else:
         # The refusals are counted before the map runs, so that a lazy map has them as
         # attributes as an eager one does; the check draws no sample, a few % of the map's work.
