@@ -36,13 +36,8 @@ import map_scale  # noqa: E402 - beside this file, not a package
 plugin: Any = importlib.import_module("distributed.diagnostics.plugin")
 
 
-def vmhwm_mb() -> float:
-    """This process's own peak resident memory (VmHWM), MB."""
-    with open("/proc/self/status", encoding="ascii") as status:
-        for line in status:
-            if line.startswith("VmHWM:"):
-                return int(line.split()[1]) / 1024.0
-    return float("nan")
+#: This process's own peak resident memory (VmHWM), MB: map_scale's measure.
+vmhwm_mb = map_scale.peak_rss_mb
 
 
 def maxrss_mb() -> float:
