@@ -393,7 +393,11 @@ pub fn evaluate_columns_into(
         }
     }
     let run = |worker: &mut Worker, task: Task<'_>| worker.run(columns, &plan, rows, task);
-    if tasks.len() <= 1 {
+    // One task, or a pool of one thread, runs on the calling thread: the same tasks in the
+    // same order, without waking another thread to run them while this one waits (handing
+    // them to a pool of one made a one-thread call 10-300 % slower on this kind of VM).
+    let one_thread = pool.is_some_and(|p| p.current_num_threads() == 1);
+    if tasks.len() <= 1 || one_thread {
         tasks.into_iter().for_each(|task| run(&mut worker, task));
     } else {
         let parallel = || tasks.into_par_iter().for_each_init(Worker::default, run);
