@@ -22,7 +22,7 @@ use crate::error::{Failure, Result, raise};
 /// What a lane's key holds in an element's scenario while the lanes set their own values:
 /// values every soil takes (kc and kφ not both 0, K2 ≥ 1), so that an element's own lane
 /// values out of range refuse that element alone.
-fn placeholder(field: &SoilField) -> f64 {
+pub(crate) fn placeholder(field: &SoilField) -> f64 {
     match field {
         SoilField::Cohesion | SoilField::FrictionAngleDeg => 0.0,
         _ => 1.0,
@@ -130,7 +130,7 @@ fn units_of(template: &Value) -> UnitSystem {
 }
 
 /// The rows asked for, by key.
-fn rows_of(keys: &[String]) -> Result<Vec<Row>> {
+pub(crate) fn rows_of(keys: &[String]) -> Result<Vec<Row>> {
     keys.iter()
         .map(|key| {
             Row::from_key(key).filter(|r| !r.is_iterative()).ok_or_else(|| {
@@ -259,7 +259,7 @@ const PARSED_KEPT: usize = 8;
 
 /// The scenario of the text `text` (a scenario file's JSON), from `PARSED` where it was read
 /// lately; None where the reader refuses it.
-fn parsed(text: String) -> Option<Scenario> {
+pub(crate) fn parsed(text: String) -> Option<Scenario> {
     if let Ok(kept) = PARSED.lock()
         && let Some((_, scenario)) = kept.iter().find(|(t, _)| *t == text)
     {
@@ -274,7 +274,7 @@ fn parsed(text: String) -> Option<Scenario> {
 }
 
 /// A layout or set-up error of the columns, as the package raises it.
-fn columns_failure(error: &ColumnsError) -> Failure {
+pub(crate) fn columns_failure(error: &ColumnsError) -> Failure {
     match error {
         ColumnsError::BearingCapacity => {
             Failure::input(error.to_string(), "operating.bearing_capacity")

@@ -14,6 +14,8 @@
 //! - [`evaluate`]: `evaluate`, the closed-form rows of one vehicle over NumPy arrays
 //!   broadcast together (`bekker-study`'s columns on the batch kernel), with the GIL
 //!   released.
+//! - [`scalars`]: `evaluate_scalars`, `evaluate` where every input is one value: the dicts
+//!   walked in Rust, no JSON made in Python (a call of microseconds).
 //! - [`risk`]: `risk`, the Monte Carlo of `bdtm risk` (`bekker-study`), with its design grid,
 //!   computed with the GIL released.
 //! - [`maps`]: `risk_cells`, `check_cells`, `cell_seed` and `catalogue_soil`, the risk
@@ -43,6 +45,7 @@ pub mod fit;
 pub mod maps;
 pub mod report;
 pub mod risk;
+pub mod scalars;
 pub mod scenario;
 
 /// The module `bekker._bekker`: the classes and functions the package wraps.
@@ -53,6 +56,7 @@ fn _bekker(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(report::run, module)?)?;
     module.add_function(wrap_pyfunction!(risk::risk, module)?)?;
     module.add_function(wrap_pyfunction!(evaluate::evaluate, module)?)?;
+    module.add_function(wrap_pyfunction!(scalars::evaluate_scalars, module)?)?;
     module.add_function(wrap_pyfunction!(maps::risk_cells, module)?)?;
     module.add_function(wrap_pyfunction!(maps::check_cells, module)?)?;
     module.add_function(wrap_pyfunction!(maps::cell_seed, module)?)?;

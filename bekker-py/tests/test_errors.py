@@ -3,7 +3,7 @@ FILE: ``, the field as the calculator names it, and never a panic."""
 
 import re
 from pathlib import Path
-from typing import List, Tuple
+from typing import Callable, List, Tuple
 
 import pytest
 
@@ -103,13 +103,15 @@ def test_whole_numbers_may_be_numpy_integers_and_are_held_to_their_range() -> No
     assert with_numpy["vehicles"] == with_int["vehicles"]
     vehicle = {"kind": "track", "weight": 900, "width": 3, "length": 25, "count": 2}
     soil = {"catalogue": "lete-sand"}
-    for call in (lambda: bekker.risk(scenario, samples=50, threads=True),
+    calls: List[Callable[[], object]] = [
+                 lambda: bekker.risk(scenario, samples=50, threads=True),
                  lambda: bekker.risk(scenario, samples=50, threads=257),
                  lambda: bekker.evaluate(vehicle, soil, {"slip": 0.2, "x": 9}, threads=257),
                  lambda: bekker.evaluate(vehicle, soil, {"slip": 0.2, "x": 9}, threads=-1),
                  lambda: bekker.evaluate(vehicle, soil, {"slip": 0.2, "x": 9},
                                          threads=1.0),  # type: ignore[arg-type]
-                 ):
+                 ]
+    for call in calls:
         with pytest.raises(bekker.InputError) as error:
             call()
         assert error.value.field == "threads"

@@ -136,7 +136,7 @@ def test_mixed_shapes_broadcast_as_numpy_broadcasts() -> None:
     assert close(float(out["sinkage"][0, 1, 2]), 0.5886546290452669)
 
 
-def test_a_scalar_call_gives_zero_dimensional_arrays() -> None:
+def test_a_scalar_call_is_the_report_of_its_scenario() -> None:
     vehicle, soil, operating = tables_of(EXAMPLES / "spreadsheet.toml")
     out = bekker.evaluate(vehicle, soil, operating, units="imperial")
     assert all(v.shape == () for v in out.values())

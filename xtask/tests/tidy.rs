@@ -359,7 +359,8 @@ fn the_crate_graph_is_the_layering() {
             ],
         ),
         // The Python package: a layer over the libraries the command calls, pyo3 and the
-        // numpy crate (evaluate's arrays).
+        // numpy crate (evaluate's arrays), and rustc-hash for the scalar walk's keys by
+        // address.
         (
             "bekker-py",
             &[
@@ -371,6 +372,7 @@ fn the_crate_graph_is_the_layering() {
                 "numpy",
                 "pyo3",
                 "rayon",
+                "rustc-hash",
                 "serde",
                 "serde_json",
             ],

@@ -2,7 +2,7 @@
 ``bekker`` wraps it; its functions take their arguments checked and converted there."""
 
 import os
-from typing import List, Optional, Tuple, Union
+from typing import List, Mapping, Optional, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -52,6 +52,14 @@ def evaluate(
     threads: Optional[int],
     nan: bool,
 ) -> Tuple[List[str], npt.NDArray[np.float64], npt.NDArray[np.bool_]]: ...
+def evaluate_scalars(
+    vehicle: Mapping[str, object],
+    soil: Mapping[str, object],
+    operating: Mapping[str, object],
+    units: str,
+    rows: Optional[List[str]],
+    nan: bool,
+) -> Optional[Tuple[List[str], npt.NDArray[np.float64], bool]]: ...
 def cell_seed(seed: int, index: int) -> int: ...
 def risk_cells(
     scenario: Scenario,

@@ -155,7 +155,7 @@ def evaluate(
     rows: Optional[Sequence[str]] = None,
     threads: Optional[int] = None,
     errors: str = "raise",
-) -> Dict[str, npt.NDArray[Any]]:
+) -> Dict[str, Any]:
     """The closed-form rows of one vehicle over arrays of inputs, broadcast as NumPy
     broadcasts them.
 
@@ -180,7 +180,8 @@ def evaluate(
     Every other key of the scenario file is accepted too, with the ranges of
     ``docs/errors.md``.
 
-    Returns a dict from row key to a float64 array of the broadcast shape, in ``units``:
+    Returns a dict from row key to a float64 array of the broadcast shape, in ``units`` (a
+    NumPy float64 scalar where every input is one value, as a NumPy ufunc gives for scalars):
     the rows ``bekker.run`` gives in closed form (``contact_area``, ``thrust_total``,
     ``soil_strength``, ``tractive_force``, ``sinkage``, ``compaction_resistance``,
     ``drawbar_pull``, ``dp_per_weight``, ``cone_index``, the WES rows where the vehicle has
@@ -193,7 +194,8 @@ def evaluate(
     element is refused where these closed-form rows are.
 
     Float64 C-contiguous arrays are read without a copy. The GIL is released while it
-    computes, on ``threads`` cores (None: all of them; 0: every core in a pool of its own).
+    computes, on ``threads`` cores (None: all of them; 0: every core in a pool of its own);
+    a call where every input is one value takes microseconds, with the GIL held.
 
     Errors: ``errors="raise"`` raises ``bekker.InputError`` for the first element (in C
     order) the model refuses, naming the key and the element's index in that key's array
@@ -211,15 +213,27 @@ def evaluate(
     if errors not in _ERRORS:
         raise InputError(f'errors = {errors!r} is out of range: allowed "raise" or "nan"',
                          "errors")
+    keys = None if rows is None else [rows] if isinstance(rows, str) else [str(r) for r in rows]
+    pool = _threads(threads)
+    nan = errors == "nan"
+    # Every input one value: the dicts are walked in Rust (None where it hands the call to
+    # the general path below, which converts, checks and words errors).
+    scalar = _bekker.evaluate_scalars(vehicle, soil, operating, units, keys, nan)
+    if scalar is not None:
+        names, row_values, taken = scalar
+        # Iterating a 1-d array gives NumPy float64 scalars, as a ufunc gives for scalars.
+        result: Dict[str, Any] = dict(zip(names, row_values))
+        if nan:
+            result["valid"] = np.bool_(taken)
+        return result
     template, arrays = _template(vehicle, soil, operating, units)
     shape = _shape(arrays) if arrays else ()
     columns = _columns(arrays, shape)
-    keys = None if rows is None else [rows] if isinstance(rows, str) else [str(r) for r in rows]
     names, values, valid = _bekker.evaluate(json.dumps(template), columns, list(shape), keys,
-                                            _threads(threads), errors == "nan")
-    # One block, a row an index of its first axis: each row a view of it.
-    block = values.reshape((len(names), *shape))
-    result: Dict[str, npt.NDArray[Any]] = {name: block[i, ...] for i, name in enumerate(names)}
-    if errors == "nan":
-        result["valid"] = valid.reshape(shape)
+                                            pool, nan)
+    # One block, a row an index of its first axis: each row a view of it (a NumPy scalar
+    # where the shape is ()).
+    result = dict(zip(names, values.reshape((len(names), *shape))))
+    if nan:
+        result["valid"] = valid.reshape(shape)[()]
     return result
