@@ -97,3 +97,96 @@ fn avx2_fma<K: Kernel>(kernel: K) -> K::Output {
 pub(crate) fn mul_add<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
     if FMA { a.mul_add(b, c) } else { a * b + c }
 }
+
+/// Writes `(values[i] − offset) · scale` (`values` Some) or `offset · scale` (None) into
+/// every `out[i]`: a row's lanes into the caller's memory, in its units. Where `stream` and
+/// the CPU has AVX2, with stores that bypass the cache, for an output far larger than the
+/// cache (a NumPy array of 10^6 rows' values), whose lines would otherwise each be read from
+/// memory before being written over; the same bits either way, each value the one
+/// subtraction and the one multiplication. Where `values` is shorter than `out`, every
+/// element of `out` is NaN instead.
+///
+/// ```
+/// let mut out = [0.0; 5];
+/// bekker_batch::store_lanes(Some(&[1.0, 2.0, 3.0, 4.0, 5.0]), (1.0, 2.0), &mut out, true);
+/// assert_eq!(out, [0.0, 2.0, 4.0, 6.0, 8.0]);
+/// bekker_batch::store_lanes(None, (1.5, 2.0), &mut out, false);
+/// assert_eq!(out, [3.0; 5]);
+/// ```
+pub fn store_lanes(
+    values: Option<&[f64]>,
+    (offset, scale): (f64, f64),
+    out: &mut [f64],
+    stream: bool,
+) {
+    if values.is_some_and(|v| v.len() < out.len()) {
+        out.fill(f64::NAN);
+        return;
+    }
+    #[cfg(target_arch = "x86_64")]
+    if stream && std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: `store_streaming` is compiled for AVX2, which the CPU has (checked on the
+        // line above), and needs `values`, where given, at least as long as `out` (checked
+        // above).
+        #[allow(unsafe_code)]
+        unsafe {
+            store_streaming(values, (offset, scale), out);
+        }
+        return;
+    }
+    let _ = stream;
+    for (i, out) in out.iter_mut().enumerate() {
+        *out = lane_value(values, (offset, scale), i);
+    }
+}
+
+/// Lane `i`'s value of [`store_lanes`].
+#[inline(always)]
+fn lane_value(values: Option<&[f64]>, (offset, scale): (f64, f64), i: usize) -> f64 {
+    match values {
+        Some(values) => (values[i] - offset) * scale,
+        None => offset * scale,
+    }
+}
+
+/// [`store_lanes`]'s streaming build: plain stores up to the first 32-byte boundary of `out` and
+/// after its last, non-temporal 256-bit stores between, and a fence so that they are seen
+/// before anything this thread stores after (the end of a task, which another thread
+/// waits on).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(unsafe_code)]
+unsafe fn store_streaming(values: Option<&[f64]>, (offset, scale): (f64, f64), out: &mut [f64]) {
+    use std::arch::x86_64::{
+        _mm_sfence, _mm256_loadu_pd, _mm256_mul_pd, _mm256_set1_pd, _mm256_stream_pd, _mm256_sub_pd,
+    };
+    let at = |i: usize| lane_value(values, (offset, scale), i);
+    let len = out.len();
+    // The elements before `out`'s first 32-byte boundary (f64 is 8-aligned, so a whole
+    // number of them), and the 4-element blocks after it.
+    let head = (out.as_ptr().align_offset(32)).min(len);
+    let blocks = (len - head) / 4;
+    for (i, out) in out[..head].iter_mut().enumerate() {
+        *out = at(i);
+    }
+    let (o, s) = (_mm256_set1_pd(offset), _mm256_set1_pd(scale));
+    for b in 0..blocks {
+        let i = head + 4 * b;
+        let value = match values {
+            // SAFETY: i + 3 < len ≤ values.len() (checked by `store_lanes`).
+            Some(values) => _mm256_mul_pd(
+                _mm256_sub_pd(unsafe { _mm256_loadu_pd(values.as_ptr().add(i)) }, o),
+                s,
+            ),
+            None => _mm256_mul_pd(o, s),
+        };
+        // SAFETY: out[i..i + 4] is in bounds (i + 3 < len) and 32-byte aligned (i ≥ head,
+        // i − head a multiple of 4).
+        unsafe { _mm256_stream_pd(out.as_mut_ptr().add(i), value) };
+    }
+    let tail = head + 4 * blocks;
+    for (i, out) in out.iter_mut().enumerate().skip(tail) {
+        *out = at(i);
+    }
+    _mm_sfence();
+}

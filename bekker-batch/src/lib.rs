@@ -69,7 +69,7 @@ mod shear;
 mod tally;
 
 pub use error::BatchError;
-pub use isa::Isa;
+pub use isa::{Isa, store_lanes};
 pub use loading::{Compaction, Factors, Loading, LoadingSpec};
 pub use rows::{
     FactorLanes, LaneRows, RowLanes, SOIL_INPUTS, SoilLanes, ValidLanes, cone_terms, evaluate,

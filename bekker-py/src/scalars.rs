@@ -41,6 +41,12 @@ static KEYS: Mutex<Option<FxHashMap<usize, Key>>> = Mutex::new(None);
 /// How many keys `KEYS` keeps before it starts again.
 const KEYS_KEPT: usize = 512;
 
+/// How deep the walk follows nested dicts (the top tables at 0).
+const MAX_DEPTH: usize = 8;
+
+/// The longest key the walk keeps (in bytes); a call with a longer one is handed back.
+const KEY_KEPT_BYTES: usize = 64;
+
 /// The three tables, in the order a scenario file's template has them.
 const TABLES: [&str; 3] = ["soil", "operating", "vehicle"];
 
@@ -54,7 +60,8 @@ struct Walked<'k> {
 }
 
 impl Walked<'_> {
-    /// The address of the key `key` in `keys`, met now or before; None where it is no str.
+    /// The address of the key `key` in `keys`, met now or before; None where it is no str
+    /// or longer than [`KEY_KEPT_BYTES`].
     fn key(&mut self, key: &Bound<'_, PyAny>) -> Option<usize> {
         let address = key.as_ptr() as usize;
         if self.keys.contains_key(&address) {
@@ -62,6 +69,9 @@ impl Walked<'_> {
         }
         let object = key.cast_exact::<PyString>().ok()?;
         let name = object.to_cow().ok()?.into_owned();
+        if name.len() > KEY_KEPT_BYTES {
+            return None;
+        }
         if self.keys.len() >= KEYS_KEPT {
             self.keys.clear();
         }
@@ -81,10 +91,15 @@ impl Walked<'_> {
     /// a loading sets taken out as well (as `evaluate`'s template takes them, nested
     /// tables' numbers never), the vehicle named `vehicle` where it has no name. False
     /// where a value is not one the walk takes.
-    fn table(&mut self, table: Option<usize>, values: &Bound<'_, PyAny>) -> bool {
+    fn table(&mut self, table: Option<usize>, values: &Bound<'_, PyAny>, depth: usize) -> bool {
+        // A scenario file nests a table or two (`vehicle.wes`): a deeper dict, or one that
+        // holds itself, is handed back, whose reader refuses it.
         let Ok(values) = values.cast_exact::<PyDict>() else {
             return false;
         };
+        if depth > MAX_DEPTH {
+            return false;
+        }
         self.text.push(b'{');
         let mut named = false;
         for (i, (key, value)) in values.iter().enumerate() {
@@ -99,7 +114,7 @@ impl Walked<'_> {
             self.text.extend_from_slice(entry.json.as_bytes());
             self.text.push(b':');
             let part = table.and_then(|t| entry.parts[t].clone());
-            if !self.value(part.unwrap_or(Part::Scenario), &value) {
+            if !self.value(part.unwrap_or(Part::Scenario), &value, depth) {
                 return false;
             }
         }
@@ -113,7 +128,7 @@ impl Walked<'_> {
     }
 
     /// Writes one value playing `part`; false where it is not one the walk takes.
-    fn value(&mut self, part: Part, value: &Bound<'_, PyAny>) -> bool {
+    fn value(&mut self, part: Part, value: &Bound<'_, PyAny>, depth: usize) -> bool {
         if let Ok(flag) = value.cast_exact::<PyBool>() {
             let text = if flag.is_true() { "true" } else { "false" };
             self.text.extend_from_slice(text.as_bytes());
@@ -126,7 +141,7 @@ impl Walked<'_> {
             return serde_json::to_writer(&mut self.text, &*text).is_ok();
         }
         if value.is_exact_instance_of::<PyDict>() {
-            return self.table(None, value);
+            return self.table(None, value, depth + 1);
         }
         // A NumPy float64 is a float: it is taken with Python's floats.
         let (number, integer) = if let Ok(float) = value.cast::<PyFloat>() {
@@ -183,7 +198,7 @@ fn walk(tables: [&Bound<'_, PyAny>; 3], units: &str) -> Option<(String, Scalars)
             if vehicle { "[" } else { "" }
         )
         .ok()?;
-        if !walked.table(Some(t), values) {
+        if !walked.table(Some(t), values, 0) {
             return None;
         }
         walked
@@ -219,7 +234,7 @@ fn row_keys<'py>(py: Python<'py>, rows: &[Row]) -> Vec<Bound<'py, PyString>> {
 }
 
 /// The closed-form rows of one vehicle where every input of the dicts `vehicle`, `soil` and
-/// `operating` (in `units`, `"si"` or `"imperial"`) is one value: the rows' keys, their
+/// `operating` (in `units`, `"si"` or `"imperial"`; anything else is handed back) is one value: the rows' keys, their
 /// values (NaN where refused) and whether the element was taken; `rows` the row keys asked
 /// for (None: every row the vehicle gives). None where the general path must take the call:
 /// a value this walk does not take, or an element refused while `nan` is false (the general
@@ -231,13 +246,14 @@ pub fn evaluate_scalars<'py>(
     vehicle: &Bound<'py, PyAny>,
     soil: &Bound<'py, PyAny>,
     operating: &Bound<'py, PyAny>,
-    units: &str,
+    units: &Bound<'py, PyAny>,
     rows: Option<Vec<String>>,
     nan: bool,
 ) -> PyResult<Option<Rows<'py>>> {
-    let system = match units {
-        "si" => UnitSystem::Si,
-        "imperial" => UnitSystem::Imperial,
+    let units = units.cast_exact::<PyString>().ok().map(|u| u.to_cow());
+    let (units, system) = match units.as_ref().and_then(|u| u.as_deref().ok()) {
+        Some("si") => ("si", UnitSystem::Si),
+        Some("imperial") => ("imperial", UnitSystem::Imperial),
         _ => return Ok(None),
     };
     let Some((text, scalars)) = walk([soil, operating, vehicle], units) else {

@@ -31,10 +31,10 @@ def tables_of(name: str, index: int = 0) -> Tuple[Tables, str]:
 
 
 def general(tables: Tables) -> Tables:
-    """The same inputs with the vehicle's weight as a 0-d array: the walk hands the call to
-    the general path, whose broadcast shape is still ()."""
+    """The same inputs with the slip as a 0-d array: the walk hands the call to the general
+    path, whose broadcast shape is still ()."""
     vehicle, soil, operating = tables
-    return {**vehicle, "weight": np.array(vehicle["weight"])}, soil, operating
+    return vehicle, soil, {**operating, "slip": np.array(operating["slip"])}
 
 
 def outcome(tables: Tables, units: str, errors: str) -> Tuple[Optional[Dict[str, Any]],
@@ -130,16 +130,80 @@ def test_a_scalar_call_gives_numpy_scalars() -> None:
                                      errors="nan"))
 
 
-def test_keys_made_afresh_on_every_call_give_the_same_rows() -> None:
-    """A caller whose keys are new string objects on every call (built, not literals), more
-    calls than the walk keeps keys for: every call's rows are the first's."""
+def test_keys_made_afresh_on_every_call_are_each_their_own() -> None:
+    """A caller whose keys are new string objects on every call (built, not literals), with
+    names of the same length taking turns at the same positions, more calls than the walk
+    keeps keys for: every call is the general path's for its own keys."""
     (vehicle, soil, operating), units = tables_of("spreadsheet.toml")
-    first = bekker.evaluate(vehicle, soil, operating, units=units)
 
-    def fresh(values: Dict[str, Any]) -> Dict[str, Any]:
-        return {"".join(list(k)): fresh(v) if isinstance(v, dict) else v
-                for k, v in values.items()}
+    def built(name: str) -> str:
+        return "".join(list(name))
 
-    for _ in range(600):
-        out = bekker.evaluate(fresh(vehicle), fresh(soil), fresh(operating), units=units)
-    assert_same(out, first)
+    for turn in range(300):
+        # kc, k1 and k2 (and x and n) change places: a stale key would give another row.
+        a, b, c = [("kc", "k1", "k2"), ("k1", "k2", "kc"), ("k2", "kc", "k1")][turn % 3]
+        values = {a: 20.0 + turn % 5, b: 0.3 + 0.01 * (turn % 7), c: 2.0 + 0.1 * (turn % 3)}
+        fresh_soil = {built(k): v for k, v in soil.items() if k not in ("kc", "k1", "k2")}
+        fresh_soil.update({built(k): v for k, v in values.items()})
+        tables = (vehicle, fresh_soil, {built(k): v for k, v in operating.items()})
+        fast, slow = outcome(tables, units, "nan"), outcome(general(tables), units, "nan")
+        assert fast[0] is not None and slow[0] is not None
+        assert_same(fast[0], slow[0])
+
+
+def nested(depth: int) -> Dict[str, Any]:
+    value: Any = 1.0
+    for _ in range(depth):
+        value = {"a": value}
+    return {"horsepower": 15, "deep": value}
+
+
+@pytest.mark.parametrize("errors", ["raise", "nan"])
+def test_unusual_plain_values_are_the_general_paths(errors: str) -> None:
+    """What a caller may well give, each against the general path: integers where the
+    operating point, the vehicle and its WES data have numbers, -0.0, a flag where a number
+    belongs, unicode and quoted keys and strings, a vehicle with no name and an empty one, a
+    string the reader refuses, more keys than the walk keeps, a key longer than it keeps,
+    dicts nested deeper than any table and one that holds itself, units that are no str."""
+    (vehicle, soil, operating), units = tables_of("spreadsheet.toml")
+    unnamed = {k: v for k, v in vehicle.items() if k != "name"}
+    many = {**soil, **{f"extra_{i}": float(i) for i in range(600)}}
+    selfish: Dict[str, Any] = {**vehicle}
+    selfish["wes"] = selfish
+    cases = [
+        ({**vehicle, "weight": 900, "wes": {**vehicle["wes"], "horsepower": 15}}, soil,
+         {"slip": 0.2, "x": 9}),
+        (vehicle, {**soil, "cohesion": -0.0}, operating),
+        (vehicle, {**soil, "kphi": True}, operating),
+        ({**vehicle, "name": "tr\u00e4ck \"1\"\n"}, soil, operating),
+        (vehicle, {**soil, "k\u00e9y": 1.0}, operating),
+        (unnamed, soil, operating),
+        ({}, soil, operating),
+        ({**vehicle, "kind": "hovercraft"}, soil, operating),
+        (vehicle, many, operating),
+        (vehicle, {**soil, "k" * 100: 1.0}, operating),
+        ({**vehicle, "wes": nested(5)}, soil, operating),
+        ({**vehicle, "wes": nested(200)}, soil, operating),
+        (selfish, soil, operating),
+    ]
+    for tables in cases:
+        fast, slow = outcome(tables, units, errors), outcome(general(tables), units, errors)
+        if fast[0] is not None and slow[0] is not None:
+            assert_same(fast[0], slow[0])
+        else:
+            assert fast == slow, tables[0].get("name")
+    for bad in [None, 1, b"si", "metric"]:
+        with pytest.raises(bekker.InputError) as error:
+            bekker.evaluate(vehicle, soil, operating, units=bad)  # type: ignore[arg-type]
+        assert error.value.field == "units"
+
+
+def test_a_bad_dict_is_named_before_a_bad_thread_count() -> None:
+    (vehicle, soil, operating), units = tables_of("spreadsheet.toml")
+    with pytest.raises(bekker.InputError) as error:
+        bekker.evaluate(vehicle, {1: 2.0}, operating, units=units,  # type: ignore[dict-item]
+                        threads=-1)
+    assert error.value.field == "soil"
+    with pytest.raises(bekker.InputError) as error:
+        bekker.evaluate(vehicle, soil, operating, units=units, threads=-1)
+    assert error.value.field == "threads"

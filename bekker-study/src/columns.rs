@@ -20,7 +20,7 @@
 //! microseconds) or one scenario a change of the others, which a broadcast grid changes
 //! once per row of its last axes.
 
-use bekker_batch::{FactorLanes, Isa, RowLanes, SoilLanes};
+use bekker_batch::{FactorLanes, Isa, RowLanes, SoilLanes, store_lanes};
 use bekker_report::inputs::{self, SoilField, SoilFields, SweepPath};
 use bekker_report::stages::{
     Acceptance, Kinematics, LaneColumn, SoilContext, VehicleTerms, lane_columns, lanes_suffice,
@@ -38,6 +38,12 @@ use crate::study::lane_values;
 /// The elements a task evaluates: few enough that a task's columns stay in the cache, many
 /// enough that a lane's share of the task's setup is small.
 const CHUNK: usize = 2048;
+
+/// The values of an output (rows times elements) from which its rows are written with
+/// stores that bypass the cache: 8 MiB, a quarter of this machine kind's L3, beyond which
+/// the output's lines would be evicted before anyone reads them (a caller of 10^6 elements
+/// gets its rows 6 % sooner; a small output stays in the cache for its caller).
+const STREAM_FROM: usize = 1 << 20;
 
 /// The soil values the kernel's lanes read, in their order.
 const LANE_FIELDS: [SoilField; 7] = [
@@ -385,6 +391,7 @@ pub fn evaluate_columns_into(
             start: t * CHUNK,
             rows: Vec::with_capacity(rows.len()),
             valid,
+            stream: n.saturating_mul(rows.len()) >= STREAM_FROM,
         })
         .collect();
     for row in out.iter_mut() {
@@ -432,6 +439,8 @@ struct Task<'a> {
     start: usize,
     rows: Vec<&'a mut [f64]>,
     valid: &'a mut [bool],
+    /// Whether the rows are written past the cache (the whole output far larger than it).
+    stream: bool,
 }
 
 /// The scenario a run of elements is built on, and what it gives every lane.
@@ -789,6 +798,7 @@ impl Worker {
                 columns[row.index()],
                 row.dimension().from_internal(1.0, units),
                 out,
+                task.stream,
             );
             if refused > 0 {
                 let lanes = out.iter_mut().zip(&task.valid[range.clone()]);
@@ -836,25 +846,14 @@ fn tabulated_factors(
 }
 
 /// One row's values over a run's lanes, times `scale` (from the internal system to the
-/// caller's), every lane's (the refused ones are set to NaN afterwards): one plain loop a
-/// kind of column, which the compiler vectorises.
-fn write_row(column: Option<LaneColumn<'_>>, scale: f64, out: &mut [f64]) {
+/// caller's), every lane's (the refused ones are set to NaN afterwards), streamed past the
+/// cache where `stream` (x − 0 is x to the bit, so a row of lanes is written as it is).
+fn write_row(column: Option<LaneColumn<'_>>, scale: f64, out: &mut [f64], stream: bool) {
     match column {
         None => out.fill(f64::NAN),
-        Some(LaneColumn::Lanes(values)) if scale == 1.0 => {
-            out.copy_from_slice(&values[..out.len()])
-        }
-        Some(LaneColumn::Lanes(values)) => {
-            for (out, &v) in out.iter_mut().zip(values) {
-                *out = v * scale;
-            }
-        }
-        Some(LaneColumn::Value(v)) => out.fill(v * scale),
-        Some(LaneColumn::ConeLess(cone, v)) => {
-            for (out, &c) in out.iter_mut().zip(cone) {
-                *out = (c - v) * scale;
-            }
-        }
+        Some(LaneColumn::Lanes(values)) => store_lanes(Some(values), (0.0, scale), out, stream),
+        Some(LaneColumn::Value(v)) => store_lanes(None, (v, scale), out, stream),
+        Some(LaneColumn::ConeLess(cone, v)) => store_lanes(Some(cone), (v, scale), out, stream),
     }
 }
 

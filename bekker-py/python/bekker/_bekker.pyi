@@ -56,7 +56,7 @@ def evaluate_scalars(
     vehicle: Mapping[str, object],
     soil: Mapping[str, object],
     operating: Mapping[str, object],
-    units: str,
+    units: object,
     rows: Optional[List[str]],
     nan: bool,
 ) -> Optional[Tuple[List[str], npt.NDArray[np.float64], bool]]: ...

@@ -51,8 +51,14 @@ def _plain(key: str, value: object) -> Any:
     return value
 
 
+#: How deep the dicts may nest (a scenario file nests a table or two, ``vehicle.wes``); the
+#: walk of ``bekker-py/src/scalars.rs`` follows them as deep.
+_MAX_DEPTH = 8
+
+
 def _split(
-    table: str, values: Mapping[str, object], template: Dict[str, Any], arrays: Dict[str, Any]
+    table: str, values: Mapping[str, object], template: Dict[str, Any], arrays: Dict[str, Any],
+    depth: int = 0,
 ) -> None:
     """Puts ``values``' scalars into ``template`` and its arrays into ``arrays`` under their
     keys (``soil.kphi``, ``vehicle.wes.horsepower``)."""
@@ -60,6 +66,11 @@ def _split(
     if type(values) is not dict and not isinstance(values, collections.abc.Mapping):
         raise InputError(f"{table}: expected a dict of the scenario file's keys, found "
                          f"{type(values).__name__}", table)
+    if depth > _MAX_DEPTH:
+        # A dict that holds itself would recurse for ever.
+        name = table.split(".", 1)[0]
+        raise InputError(f"{name}: its dicts nest deeper than {_MAX_DEPTH} tables (a scenario "
+                         "file nests one or two, such as vehicle.wes)", name)
     for key, value in values.items():
         if type(value) in _PLAIN and type(key) is str:
             # The common case first: a plain number, string or flag.
@@ -72,7 +83,7 @@ def _split(
         if type(value) is dict or isinstance(value, collections.abc.Mapping):
             inner: Dict[str, Any] = {}
             template[key] = inner
-            _split(path, value, inner, arrays)
+            _split(path, value, inner, arrays, depth + 1)
         elif _is_scalar(value):
             template[key] = _plain(path, value)
         else:
@@ -214,7 +225,12 @@ def evaluate(
         raise InputError(f'errors = {errors!r} is out of range: allowed "raise" or "nan"',
                          "errors")
     keys = None if rows is None else [rows] if isinstance(rows, str) else [str(r) for r in rows]
-    pool = _threads(threads)
+    try:
+        pool = _threads(threads)
+    except InputError:
+        # The dicts' own errors are raised first, as the general path raises them.
+        _template(vehicle, soil, operating, units)
+        raise
     nan = errors == "nan"
     # Every input one value: the dicts are walked in Rust (None where it hands the call to
     # the general path below, which converts, checks and words errors).
