@@ -171,70 +171,8 @@ fn check(index: usize, field: &'static str, value: f64, allow_zero: bool) -> Res
 /// # Ok::<(), bekker_soil::FitError>(())
 /// ```
 pub fn fit_bevameter(points: &[PlatePoint]) -> Result<BevameterFit, FitError> {
-    for (i, p) in points.iter().enumerate() {
-        check(i, "plate_width", p.plate_width, false)?;
-        check(i, "sinkage", p.sinkage, false)?;
-        check(i, "pressure", p.pressure, false)?;
-    }
-    if points.len() < 3 {
-        return Err(FitError::TooFewPoints {
-            points: points.len(),
-            parameters: 3,
-        });
-    }
-    // The distinct plate widths, sorted, and each point's plate: O(N log N) for any number
-    // of plates.
-    let mut widths: Vec<f64> = points.iter().map(|p| p.plate_width).collect();
-    widths.sort_by(f64::total_cmp);
-    widths.dedup();
-    if widths.len() < 2 {
-        return Err(FitError::IllPosed(
-            "all points have one plate width; kc and kphi need two or more",
-        ));
-    }
-    let m = widths.len();
-    let plate: Vec<usize> = points
-        .iter()
-        .map(|p| widths.partition_point(|&w| w < p.plate_width))
-        .collect();
-    // ln p = ln k_j + n·ln z, linear in (ln k_1 … ln k_m, n): its least squares in closed
-    // form. n is the pooled slope of ln p on ln z within the plates, and ln k_j the plate's
-    // mean of ln p − n·ln z (the normal equations of the indicator columns).
-    let mut sums = vec![(0usize, 0.0f64, 0.0f64); m];
-    for (p, &j) in points.iter().zip(&plate) {
-        let entry = &mut sums[j];
-        entry.0 += 1;
-        entry.1 += p.sinkage.ln();
-        entry.2 += p.pressure.ln();
-    }
-    let means: Vec<(f64, f64)> = sums
-        .iter()
-        .map(|&(count, z, p)| (z / count as f64, p / count as f64))
-        .collect();
-    let (mut sxy, mut sxx) = (0.0, 0.0);
-    for (p, &j) in points.iter().zip(&plate) {
-        let (dz, dp) = (p.sinkage.ln() - means[j].0, p.pressure.ln() - means[j].1);
-        sxy += dz * dp;
-        sxx += dz * dz;
-    }
-    // Relative to the spread of ln z, so that rounding in the means is not taken for data.
-    let spread = points
-        .iter()
-        .map(|p| p.sinkage.ln().abs())
-        .fold(0.0f64, f64::max)
-        .max(1.0);
-    if sxx.is_nan() || sxx <= 1e-24 * spread * spread * points.len() as f64 {
-        return Err(FitError::IllPosed(
-            "every plate has a single sinkage, so the exponent n is undetermined",
-        ));
-    }
-    let n0 = sxy / sxx;
-    let logs: Vec<f64> = means.iter().map(|&(z, p)| p - n0 * z).collect();
-    // k_j = kc/b_j + kφ, linear in (kc, kφ).
-    let moduli_design = DMatrix::from_fn(m, 2, |i, j| if j == 0 { 1.0 / widths[i] } else { 1.0 });
-    let moduli = DVector::from_iterator(m, logs.iter().map(|l| l.exp()));
-    let start = least_squares(&moduli_design, &moduli)?;
-
+    let (widths, plate) = plates(points)?;
+    let (n0, start) = bevameter_start(points, &widths, &plate)?;
     let model = |kc: f64, kphi: f64, n: f64, p: &PlatePoint| {
         (kc / p.plate_width + kphi) * p.sinkage.powf(n)
     };
@@ -248,26 +186,8 @@ pub fn fit_bevameter(points: &[PlatePoint]) -> Result<BevameterFit, FitError> {
         r.iter().all(|v| v.is_finite()).then_some(r)
     };
     let mut notes = Vec::new();
-    let mut x = levenberg_marquardt(&relative, DVector::from_vec(vec![start[0], start[1], n0]))?;
-    // Hold a negative modulus at zero and fit the other two.
-    for (index, name) in [(0usize, "kc"), (1, "kphi")] {
-        if x[index] < 0.0 {
-            notes.push(format!(
-                "{name} held at 0: the unconstrained fit gave {:.6} (the moduli of the plates do not support it)",
-                x[index]
-            ));
-            let other = 1 - index;
-            let reduced = |y: &DVector<f64>| {
-                let mut full = DVector::from_vec(vec![0.0, 0.0, y[1]]);
-                full[other] = y[0];
-                relative(&full)
-            };
-            let y =
-                levenberg_marquardt(&reduced, DVector::from_vec(vec![x[other].max(1e-12), x[2]]))?;
-            x = DVector::from_vec(vec![0.0, 0.0, y[1]]);
-            x[other] = y[0];
-        }
-    }
+    let x = levenberg_marquardt(&relative, DVector::from_vec(vec![start[0], start[1], n0]))?;
+    let x = hold_negative_moduli(&relative, x, &mut notes)?;
     if x[0] < 0.0 || x[1] < 0.0 || x[2] <= 0.0 {
         return Err(FitError::Unphysical(format!(
             "kc = {}, kphi = {}, n = {} (each must be >= 0 and n > 0)",
@@ -311,6 +231,109 @@ pub fn fit_bevameter(points: &[PlatePoint]) -> Result<BevameterFit, FitError> {
     })
 }
 
+/// The plate points' checks, their distinct plate widths (sorted) and each point's plate:
+/// three points or more on two plates or more, O(N log N) for any number of plates.
+fn plates(points: &[PlatePoint]) -> Result<(Vec<f64>, Vec<usize>), FitError> {
+    for (i, p) in points.iter().enumerate() {
+        check(i, "plate_width", p.plate_width, false)?;
+        check(i, "sinkage", p.sinkage, false)?;
+        check(i, "pressure", p.pressure, false)?;
+    }
+    if points.len() < 3 {
+        return Err(FitError::TooFewPoints {
+            points: points.len(),
+            parameters: 3,
+        });
+    }
+    let mut widths: Vec<f64> = points.iter().map(|p| p.plate_width).collect();
+    widths.sort_by(f64::total_cmp);
+    widths.dedup();
+    if widths.len() < 2 {
+        return Err(FitError::IllPosed(
+            "all points have one plate width; kc and kphi need two or more",
+        ));
+    }
+    let plate: Vec<usize> = points
+        .iter()
+        .map(|p| widths.partition_point(|&w| w < p.plate_width))
+        .collect();
+    Ok((widths, plate))
+}
+
+/// The start of the Bevameter fit: n and (kc, kφ) of the linear problem in logs.
+/// ln p = ln k_j + n·ln z is linear in (ln k_1 … ln k_m, n), and its least squares has a
+/// closed form: n is the pooled slope of ln p on ln z within the plates, and ln k_j the
+/// plate's mean of ln p − n·ln z (the normal equations of the indicator columns); then
+/// k_j = kc/b_j + kφ is linear in (kc, kφ).
+fn bevameter_start(
+    points: &[PlatePoint],
+    widths: &[f64],
+    plate: &[usize],
+) -> Result<(f64, DVector<f64>), FitError> {
+    let m = widths.len();
+    let mut sums = vec![(0usize, 0.0f64, 0.0f64); m];
+    for (p, &j) in points.iter().zip(plate) {
+        let entry = &mut sums[j];
+        entry.0 += 1;
+        entry.1 += p.sinkage.ln();
+        entry.2 += p.pressure.ln();
+    }
+    let means: Vec<(f64, f64)> = sums
+        .iter()
+        .map(|&(count, z, p)| (z / count as f64, p / count as f64))
+        .collect();
+    let (mut sxy, mut sxx) = (0.0, 0.0);
+    for (p, &j) in points.iter().zip(plate) {
+        let (dz, dp) = (p.sinkage.ln() - means[j].0, p.pressure.ln() - means[j].1);
+        sxy += dz * dp;
+        sxx += dz * dz;
+    }
+    // Relative to the spread of ln z, so that rounding in the means is not taken for data.
+    let spread = points
+        .iter()
+        .map(|p| p.sinkage.ln().abs())
+        .fold(0.0f64, f64::max)
+        .max(1.0);
+    if sxx.is_nan() || sxx <= 1e-24 * spread * spread * points.len() as f64 {
+        return Err(FitError::IllPosed(
+            "every plate has a single sinkage, so the exponent n is undetermined",
+        ));
+    }
+    let n0 = sxy / sxx;
+    let logs: Vec<f64> = means.iter().map(|&(z, p)| p - n0 * z).collect();
+    let moduli_design = DMatrix::from_fn(m, 2, |i, j| if j == 0 { 1.0 / widths[i] } else { 1.0 });
+    let moduli = DVector::from_iterator(m, logs.iter().map(|l| l.exp()));
+    Ok((n0, least_squares(&moduli_design, &moduli)?))
+}
+
+/// `x` (kc, kφ, n) with a negative modulus held at zero and the other two fitted again,
+/// each hold noted.
+fn hold_negative_moduli(
+    relative: &dyn Fn(&DVector<f64>) -> Option<DVector<f64>>,
+    mut x: DVector<f64>,
+    notes: &mut Vec<String>,
+) -> Result<DVector<f64>, FitError> {
+    for (index, name) in [(0usize, "kc"), (1, "kphi")] {
+        if x[index] < 0.0 {
+            notes.push(format!(
+                "{name} held at 0: the unconstrained fit gave {:.6} (the moduli of the plates do not support it)",
+                x[index]
+            ));
+            let other = 1 - index;
+            let reduced = |y: &DVector<f64>| {
+                let mut full = DVector::from_vec(vec![0.0, 0.0, y[1]]);
+                full[other] = y[0];
+                relative(&full)
+            };
+            let y =
+                levenberg_marquardt(&reduced, DVector::from_vec(vec![x[other].max(1e-12), x[2]]))?;
+            x = DVector::from_vec(vec![0.0, 0.0, y[1]]);
+            x[other] = y[0];
+        }
+    }
+    Ok(x)
+}
+
 fn pressures(points: &[PlatePoint]) -> DVector<f64> {
     DVector::from_iterator(points.len(), points.iter().map(|p| p.pressure))
 }
@@ -330,21 +353,7 @@ fn pressures(points: &[PlatePoint]) -> DVector<f64> {
 /// # Ok::<(), bekker_soil::FitError>(())
 /// ```
 pub fn fit_mohr_coulomb(points: &[(f64, f64)]) -> Result<MohrCoulombFit, FitError> {
-    for (i, &(p, tau)) in points.iter().enumerate() {
-        check(i, "normal_pressure", p, true)?;
-        check(i, "shear_strength", tau, true)?;
-    }
-    if points.len() < 2 {
-        return Err(FitError::TooFewPoints {
-            points: points.len(),
-            parameters: 2,
-        });
-    }
-    if points.iter().all(|&(p, _)| p == points[0].0) {
-        return Err(FitError::IllPosed(
-            "every point has the same normal pressure, so the slope tan(phi) is undetermined",
-        ));
-    }
+    check_mohr_points(points)?;
     // The fit runs in units of the largest pressure and strength, so that readings near the
     // ends of f64's range (1e-320, 1e300) neither overflow nor underflow its products.
     let original = points;
@@ -358,28 +367,9 @@ pub fn fit_mohr_coulomb(points: &[(f64, f64)]) -> Result<MohrCoulombFit, FitErro
         .map(|&(p, tau)| (p / pressure_scale, tau / strength_scale))
         .collect();
     let points = &scaled[..];
-    let count = points.len();
-    // Row weights 1/τ turn the problem into one on relative residuals.
-    let relative = points.iter().all(|&(_, tau)| tau > 0.0);
-    let weight = |tau: f64| if relative { 1.0 / tau } else { 1.0 };
-    let target = DVector::from_iterator(count, points.iter().map(|&(_, tau)| tau * weight(tau)));
-    let full = DMatrix::from_fn(count, 2, |i, j| {
-        weight(points[i].1) * if j == 0 { 1.0 } else { points[i].0 }
-    });
     let mut notes = Vec::new();
-    let mut line = least_squares(&full, &target)?;
-    let mut design = full.clone();
-    let through_origin = line[0] < 0.0;
-    if through_origin {
-        notes.push(format!(
-            "c held at 0: the unconstrained line crosses the axis at {:.6}",
-            line[0] * strength_scale
-        ));
-        design = full.columns(1, 1).into_owned();
-        let slope = least_squares(&design, &target)?;
-        line = DVector::from_vec(vec![0.0, slope[0]]);
-    }
-    let (c_scaled, slope_scaled) = (line[0], line[1]);
+    let line = mohr_line(points, strength_scale, &mut notes)?;
+    let (c_scaled, slope_scaled) = (line.coefficients[0], line.coefficients[1]);
     let (c, slope) = (
         c_scaled * strength_scale,
         slope_scaled * (strength_scale / pressure_scale),
@@ -389,40 +379,7 @@ pub fn fit_mohr_coulomb(points: &[(f64, f64)]) -> Result<MohrCoulombFit, FitErro
             "the shear strength falls with normal pressure (slope {slope:.6}): not a Mohr-Coulomb soil"
         )));
     }
-    // Standard errors: σ²·(XᵀX)⁻¹ of the weighted system.
-    let parameters = design.ncols();
-    let dof = count.saturating_sub(parameters);
-    let weighted_residuals = if through_origin {
-        &design * DVector::from_vec(vec![slope_scaled]) - &target
-    } else {
-        &design * &line - &target
-    };
-    let covariance = (dof > 0)
-        .then(|| (design.transpose() * &design).try_inverse())
-        .flatten()
-        .map(|inverse| inverse * (weighted_residuals.norm_squared() / dof as f64));
-    let slope_unit = strength_scale / pressure_scale;
-    // φ = atan(slope) rises with the slope, so to first order c and φ correlate as c and the
-    // slope do.
-    let correlations = match &covariance {
-        Some(cov) if !through_origin => {
-            let rho = cov[(0, 1)] / (cov[(0, 0)] * cov[(1, 1)]).sqrt();
-            if rho.is_finite() {
-                vec![("cohesion", "friction_angle_deg", rho.clamp(-1.0, 1.0))]
-            } else {
-                Vec::new()
-            }
-        }
-        _ => Vec::new(),
-    };
-    let (se_c, se_slope) = match covariance {
-        None => (None, None),
-        Some(cov) if through_origin => (None, Some(cov[(0, 0)].sqrt() * slope_unit)),
-        Some(cov) => (
-            Some(cov[(0, 0)].sqrt() * strength_scale),
-            Some(cov[(1, 1)].sqrt() * slope_unit),
-        ),
-    };
+    let (se_c, se_slope, correlations) = mohr_errors(&line, (pressure_scale, strength_scale));
     // φ = atan(slope); its standard error by the derivative 1/(1 + slope²), in degrees.
     let phi = slope.atan().to_degrees();
     let se_phi = se_slope.map(|s| (s / (1.0 + slope * slope)).to_degrees());
@@ -447,6 +404,124 @@ pub fn fit_mohr_coulomb(points: &[(f64, f64)]) -> Result<MohrCoulombFit, FitErro
     })
 }
 
+/// The shear-box points' checks: each pressure and strength in range, two points or more,
+/// at two normal pressures or more.
+fn check_mohr_points(points: &[(f64, f64)]) -> Result<(), FitError> {
+    for (i, &(p, tau)) in points.iter().enumerate() {
+        check(i, "normal_pressure", p, true)?;
+        check(i, "shear_strength", tau, true)?;
+    }
+    if points.len() < 2 {
+        return Err(FitError::TooFewPoints {
+            points: points.len(),
+            parameters: 2,
+        });
+    }
+    if points.iter().all(|&(p, _)| p == points[0].0) {
+        return Err(FitError::IllPosed(
+            "every point has the same normal pressure, so the slope tan(phi) is undetermined",
+        ));
+    }
+    Ok(())
+}
+
+/// The Mohr-Coulomb line fitted to scaled points: its coefficients (c, slope), the
+/// weighted system it solves and whether c was held at 0.
+struct MohrLine {
+    coefficients: DVector<f64>,
+    design: DMatrix<f64>,
+    target: DVector<f64>,
+    through_origin: bool,
+}
+
+/// The weighted least-squares line through the scaled points (row weights 1/τ make the
+/// problem one on relative residuals where every strength is above 0), held through the
+/// origin where its intercept is negative (noted, in the strengths' unit `strength_scale`).
+fn mohr_line(
+    points: &[(f64, f64)],
+    strength_scale: f64,
+    notes: &mut Vec<String>,
+) -> Result<MohrLine, FitError> {
+    let count = points.len();
+    let relative = points.iter().all(|&(_, tau)| tau > 0.0);
+    let weight = |tau: f64| if relative { 1.0 / tau } else { 1.0 };
+    let target = DVector::from_iterator(count, points.iter().map(|&(_, tau)| tau * weight(tau)));
+    let full = DMatrix::from_fn(count, 2, |i, j| {
+        weight(points[i].1) * if j == 0 { 1.0 } else { points[i].0 }
+    });
+    let mut line = least_squares(&full, &target)?;
+    let mut design = full.clone();
+    let through_origin = line[0] < 0.0;
+    if through_origin {
+        notes.push(format!(
+            "c held at 0: the unconstrained line crosses the axis at {:.6}",
+            line[0] * strength_scale
+        ));
+        design = full.columns(1, 1).into_owned();
+        let slope = least_squares(&design, &target)?;
+        line = DVector::from_vec(vec![0.0, slope[0]]);
+    }
+    Ok(MohrLine {
+        coefficients: line,
+        design,
+        target,
+        through_origin,
+    })
+}
+
+/// The standard errors of c and of the slope, and the correlation of c and φ, where the
+/// points leave degrees of freedom.
+type MohrErrors = (
+    Option<f64>,
+    Option<f64>,
+    Vec<(&'static str, &'static str, f64)>,
+);
+
+/// [`MohrErrors`] of a fitted line, in the points' own units, by σ²·(XᵀX)⁻¹ of the
+/// weighted system.
+fn mohr_errors(line: &MohrLine, (pressure_scale, strength_scale): (f64, f64)) -> MohrErrors {
+    let MohrLine {
+        coefficients,
+        design,
+        target,
+        through_origin,
+    } = line;
+    let parameters = design.ncols();
+    let dof = target.len().saturating_sub(parameters);
+    let weighted_residuals = if *through_origin {
+        design * DVector::from_vec(vec![coefficients[1]]) - target
+    } else {
+        design * coefficients - target
+    };
+    let covariance = (dof > 0)
+        .then(|| (design.transpose() * design).try_inverse())
+        .flatten()
+        .map(|inverse| inverse * (weighted_residuals.norm_squared() / dof as f64));
+    let slope_unit = strength_scale / pressure_scale;
+    // φ = atan(slope) rises with the slope, so to first order c and φ correlate as c and the
+    // slope do.
+    let correlations = match &covariance {
+        Some(cov) if !through_origin => {
+            let rho = cov[(0, 1)] / (cov[(0, 0)] * cov[(1, 1)]).sqrt();
+            if rho.is_finite() {
+                vec![("cohesion", "friction_angle_deg", rho.clamp(-1.0, 1.0))]
+            } else {
+                Vec::new()
+            }
+        }
+        _ => Vec::new(),
+    };
+    let (se_c, se_slope) = match covariance {
+        None => (None, None),
+        Some(cov) if *through_origin => (None, Some(cov[(0, 0)].sqrt() * slope_unit)),
+        Some(cov) => (
+            Some(cov[(0, 0)].sqrt() * strength_scale),
+            Some(cov[(1, 1)].sqrt() * slope_unit),
+        ),
+    };
+    (se_c, se_slope, correlations)
+}
+
 /// Fits Bekker's shear-displacement curve τ = τ_peak·y(S)/y_max (K1 > 0, K2 ≥ 1) and, for
 /// comparison, Janosi's τ = τmax·(1 − e^(−S/K)) to (displacement ≥ 0, shear stress ≥ 0)
 /// pairs measured at one normal pressure, by Levenberg-Marquardt from several starting
@@ -465,6 +540,68 @@ pub fn fit_mohr_coulomb(points: &[(f64, f64)]) -> Result<MohrCoulombFit, FitErro
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn fit_shear(points: &[(f64, f64)]) -> Result<ShearFit, FitError> {
+    let (s_peak, tau_peak) = shear_peak(points)?;
+    let measured: Vec<f64> = points.iter().map(|p| p.1).collect();
+    let bekker = fit_bekker_curve(points, (s_peak, tau_peak))?;
+    let janosi = fit_janosi_curve(points, (s_peak, tau_peak))?;
+    let (x, errors) = (&bekker.values, &bekker.errors);
+    let (jx, jerrors) = (&janosi.values, &janosi.errors);
+    let converged = janosi.converged;
+    Ok(ShearFit {
+        tau_peak: Estimate {
+            value: x[0],
+            std_error: errors[0],
+        },
+        k1: Estimate {
+            value: x[1],
+            std_error: errors[1],
+        },
+        k2: Estimate {
+            value: x[2],
+            std_error: errors[2],
+        },
+        quality: FitQuality {
+            correlations: named(bekker.correlations, &["tau_peak", "k1", "k2"]),
+            ..quality(&measured, bekker.residuals, bekker.notes)
+        },
+        janosi_tau_max: Estimate {
+            value: jx[0],
+            std_error: jerrors[0],
+        },
+        janosi_k: Estimate {
+            value: jx[1],
+            std_error: jerrors[1],
+        },
+        janosi_quality: FitQuality {
+            converged,
+            ..quality(
+                &measured,
+                janosi.residuals,
+                if converged {
+                    Vec::new()
+                } else {
+                    vec!["Janosi's curve did not converge in 500 iterations (its cost still fell): its K is ill-determined".to_owned()]
+                },
+            )
+        },
+    })
+}
+
+/// One curve fitted to the shear points: its parameters and their standard errors, the
+/// correlations between them, its residuals and its notes.
+struct CurveFit {
+    values: DVector<f64>,
+    errors: Vec<Option<f64>>,
+    correlations: Vec<(usize, usize, f64)>,
+    residuals: Vec<f64>,
+    notes: Vec<String>,
+    converged: bool,
+}
+
+/// The shear points' checks, and the displacement and stress of the largest stress: the
+/// points must be in range, three or more, with a stress above 0 away from S = 0, at three
+/// distinct displacements or more.
+fn shear_peak(points: &[(f64, f64)]) -> Result<(f64, f64), FitError> {
     for (i, &(s, tau)) in points.iter().enumerate() {
         check(i, "displacement", s, true)?;
         check(i, "shear_stress", tau, true)?;
@@ -498,17 +635,28 @@ pub fn fit_shear(points: &[(f64, f64)]) -> Result<ShearFit, FitError> {
             "fewer than three distinct displacements",
         ));
     }
-    let measured: Vec<f64> = points.iter().map(|p| p.1).collect();
+    Ok((s_peak, tau_peak))
+}
 
-    // Bekker: q = (ln τ_peak, ln K1, ln(K2 − 1)).
-    let bekker = |tau: f64, k1: f64, k2: f64| -> Option<DVector<f64>> {
-        let curve = ShearCurve::new(k1, k2).ok()?;
-        let r: Option<Vec<f64>> = points
-            .iter()
-            .map(|&(s, t)| curve.normalized(s).ok().map(|y| tau * y - t))
-            .collect();
-        Some(DVector::from_vec(r?))
-    };
+/// The residuals τ_peak·y(S)/y_max − τ of Bekker's curve with `tau`, K1 `k1` and K2 `k2`
+/// at the points, or None where the curve is refused.
+fn bekker_residuals(points: &[(f64, f64)], tau: f64, k1: f64, k2: f64) -> Option<DVector<f64>> {
+    let curve = ShearCurve::new(k1, k2).ok()?;
+    let r: Option<Vec<f64>> = points
+        .iter()
+        .map(|&(s, t)| curve.normalized(s).ok().map(|y| tau * y - t))
+        .collect();
+    Some(DVector::from_vec(r?))
+}
+
+/// Bekker's curve (τ_peak, K1, K2) by Levenberg-Marquardt on q = (ln τ_peak, ln K1,
+/// ln(K2 − 1)) from several starting shapes, the cheapest kept, with its notes (K2 at its
+/// bound 1, or run off toward Janosi's limit).
+fn fit_bekker_curve(
+    points: &[(f64, f64)],
+    (s_peak, tau_peak): (f64, f64),
+) -> Result<CurveFit, FitError> {
+    let bekker = |tau: f64, k1: f64, k2: f64| bekker_residuals(points, tau, k1, k2);
     let transformed = |q: &DVector<f64>| bekker(q[0].exp(), q[1].exp(), 1.0 + q[2].exp());
     let mut best: Option<(f64, DVector<f64>, bool)> = None;
     for k2 in [1.01, 1.2, 1.5, 2.0, 3.0, 5.0, 10.0, 30.0, 100.0] {
@@ -550,8 +698,25 @@ pub fn fit_shear(points: &[(f64, f64)]) -> Result<ShearFit, FitError> {
             x[2]
         ));
     }
+    Ok(CurveFit {
+        values: x,
+        errors,
+        correlations,
+        residuals,
+        notes,
+        converged: true,
+    })
+}
 
-    // Janosi: q = (ln τmax, ln K).
+/// Janosi's curve τmax·(1 − e^(−S/K)) for comparison, on q = (ln τmax, ln K) from the
+/// largest stress and the displacement where the stress first reaches 63 % of it. Beside a
+/// curve with a peak, Janosi's monotone one may run K off toward infinity without
+/// converging: it is kept as the comparison, flagged (`converged` false, no standard
+/// errors), not the fit's failure.
+fn fit_janosi_curve(
+    points: &[(f64, f64)],
+    (s_peak, tau_peak): (f64, f64),
+) -> Result<CurveFit, FitError> {
     let janosi = |tau: f64, k: f64| -> Option<DVector<f64>> {
         let r = DVector::from_iterator(
             points.len(),
@@ -565,8 +730,6 @@ pub fn fit_shear(points: &[(f64, f64)]) -> Result<ShearFit, FitError> {
         .map(|p| p.0)
         .fold(f64::INFINITY, f64::min)
         .max(s_peak * 1e-3);
-    // Janosi's monotone curve beside a curve with a peak may run K off toward infinity
-    // without converging: it is kept as the comparison, flagged, not the fit's failure.
     let (jq, converged) = match minimise(
         &|q: &DVector<f64>| janosi(q[0].exp(), q[1].exp()),
         DVector::from_vec(vec![tau_peak.ln(), rise.ln()]),
@@ -588,43 +751,13 @@ pub fn fit_shear(points: &[(f64, f64)]) -> Result<ShearFit, FitError> {
         .iter()
         .copied()
         .collect();
-    Ok(ShearFit {
-        tau_peak: Estimate {
-            value: x[0],
-            std_error: errors[0],
-        },
-        k1: Estimate {
-            value: x[1],
-            std_error: errors[1],
-        },
-        k2: Estimate {
-            value: x[2],
-            std_error: errors[2],
-        },
-        quality: FitQuality {
-            correlations: named(correlations, &["tau_peak", "k1", "k2"]),
-            ..quality(&measured, residuals, notes)
-        },
-        janosi_tau_max: Estimate {
-            value: jx[0],
-            std_error: jerrors[0],
-        },
-        janosi_k: Estimate {
-            value: jx[1],
-            std_error: jerrors[1],
-        },
-        janosi_quality: FitQuality {
-            converged,
-            ..quality(
-                &measured,
-                jresiduals,
-                if converged {
-                    Vec::new()
-                } else {
-                    vec!["Janosi's curve did not converge in 500 iterations (its cost still fell): its K is ill-determined".to_owned()]
-                },
-            )
-        },
+    Ok(CurveFit {
+        values: jx,
+        errors: jerrors,
+        correlations: Vec::new(),
+        residuals: jresiduals,
+        notes: Vec::new(),
+        converged,
     })
 }
 

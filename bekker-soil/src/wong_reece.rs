@@ -382,73 +382,9 @@ impl RigidWheel {
                 Ok(f64::MIN)
             }
         };
-        let top = FRAC_PI_2.ln();
-        let (mut b, mut fb) = (top, balance(top)?);
-        let mut iterations = 1;
-        if fb < 0.0 {
-            return Err(SoilError::SinksPastAxle);
-        }
-        // A first guess from W ∝ θ1^(2n+1) (the front region of a wheel with a small entry
-        // angle), then steps down until the balance is negative: the bracket [a, b].
         let power = 2.0 * (soil.bevameter().n() + soil.wong_reece().n1 * slip.get()) + 1.0;
-        let mut a = top - fb / power;
-        let mut fa = balance(a)?;
-        iterations += 1;
-        while fa >= 0.0 {
-            if fa == 0.0 {
-                (b, fb) = (a, 0.0);
-                break;
-            }
-            (b, fb) = (a, fa);
-            a -= 1.0;
-            fa = balance(a)?;
-            iterations += 1;
-            if a < -745.0 {
-                return Err(SoilError::Overflow {
-                    quantity: "wr_entry_angle_deg",
-                });
-            }
-        }
-        // Dekker's method: the secant through the last two iterates while it falls inside
-        // the bracket and shrinks the balance, else a bisection of the bracket; superlinear on
-        // this nearly straight line. The bracket is in ln θ1: its width times max(θ1, 1) bounds
-        // θ1's error both in radians and relative, and it is refined below 1e-12.
-        let (mut last, mut f_last) = (b, fb);
-        let (mut now, mut f_now) = (a, fa);
-        let mut slow = 0;
-        while (b - a) * b.exp().max(1.0) > 1e-12 && fb != 0.0 {
-            if iterations > 400 {
-                return Err(SoilError::Overflow {
-                    quantity: "wr_entry_angle_deg",
-                });
-            }
-            let secant = now - f_now * (now - last) / (f_now - f_last);
-            let x = if slow >= 2 || !(secant > a && secant < b) {
-                0.5 * (a + b)
-            } else {
-                secant
-            };
-            let fx = balance(x)?;
-            iterations += 1;
-            // A balance within 1e-12/max(θ1, 1) holds θ1 to that over 2n + 1 ≥ 1 (the slope of
-            // the line) relative, so to 1e-12 rad: as close as the quadrature can tell.
-            if fx.abs() * x.exp().max(1.0) <= 1e-12 {
-                (a, b, fb) = (x, x, 0.0);
-                break;
-            }
-            if fx < 0.0 {
-                a = x;
-            } else {
-                (b, fb) = (x, fx);
-            }
-            slow = if fx.abs() > 0.5 * f_now.abs() {
-                slow + 1
-            } else {
-                0
-            };
-            (last, f_last, now, f_now) = (now, f_now, x, fx);
-        }
-        let u = if fb == 0.0 { b } else { 0.5 * (a + b) };
+        let bracket = entry_bracket(&balance, power)?;
+        let (u, iterations) = entry_root(&balance, bracket)?;
         let theta1 = u.exp().min(FRAC_PI_2);
         let forces = self.wong_reece_forces(soil, slip, modulus_k, theta1)?;
         let r = self.diameter() / 2.0;
@@ -462,6 +398,89 @@ impl RigidWheel {
             iterations,
         })
     }
+}
+
+/// A bracket [a, b] of the wheel's balance in u = ln θ1 (negative at a, not at b), its
+/// values there and the balances taken: b at θ1 = π/2 (an error where even that carries
+/// less than the load: the wheel sinks past its axle), a from a first guess of W ∝ θ1^power
+/// (the front region of a wheel with a small entry angle), stepped down until the balance
+/// is negative.
+fn entry_bracket(
+    balance: &dyn Fn(f64) -> Result<f64, SoilError>,
+    power: f64,
+) -> Result<([f64; 4], u32), SoilError> {
+    let top = FRAC_PI_2.ln();
+    let (mut b, mut fb) = (top, balance(top)?);
+    let mut iterations = 1;
+    if fb < 0.0 {
+        return Err(SoilError::SinksPastAxle);
+    }
+    let mut a = top - fb / power;
+    let mut fa = balance(a)?;
+    iterations += 1;
+    while fa >= 0.0 {
+        if fa == 0.0 {
+            (b, fb) = (a, 0.0);
+            break;
+        }
+        (b, fb) = (a, fa);
+        a -= 1.0;
+        fa = balance(a)?;
+        iterations += 1;
+        if a < -745.0 {
+            return Err(SoilError::Overflow {
+                quantity: "wr_entry_angle_deg",
+            });
+        }
+    }
+    Ok(([a, fa, b, fb], iterations))
+}
+
+/// The root u = ln θ1 of the balance in the bracket, and the balances taken in all, by
+/// Dekker's method: the secant through the last two iterates while it falls inside the
+/// bracket and shrinks the balance, else a bisection of the bracket; superlinear on this
+/// nearly straight line. The bracket is in ln θ1: its width times max(θ1, 1) bounds θ1's
+/// error both in radians and relative, and it is refined below 1e-12.
+fn entry_root(
+    balance: &dyn Fn(f64) -> Result<f64, SoilError>,
+    ([mut a, fa, mut b, mut fb], mut iterations): ([f64; 4], u32),
+) -> Result<(f64, u32), SoilError> {
+    let (mut last, mut f_last) = (b, fb);
+    let (mut now, mut f_now) = (a, fa);
+    let mut slow = 0;
+    while (b - a) * b.exp().max(1.0) > 1e-12 && fb != 0.0 {
+        if iterations > 400 {
+            return Err(SoilError::Overflow {
+                quantity: "wr_entry_angle_deg",
+            });
+        }
+        let secant = now - f_now * (now - last) / (f_now - f_last);
+        let x = if slow >= 2 || !(secant > a && secant < b) {
+            0.5 * (a + b)
+        } else {
+            secant
+        };
+        let fx = balance(x)?;
+        iterations += 1;
+        // A balance within 1e-12/max(θ1, 1) holds θ1 to that over 2n + 1 ≥ 1 (the slope of
+        // the line) relative, so to 1e-12 rad: as close as the quadrature can tell.
+        if fx.abs() * x.exp().max(1.0) <= 1e-12 {
+            (a, b, fb) = (x, x, 0.0);
+            break;
+        }
+        if fx < 0.0 {
+            a = x;
+        } else {
+            (b, fb) = (x, fx);
+        }
+        slow = if fx.abs() > 0.5 * f_now.abs() {
+            slow + 1
+        } else {
+            0
+        };
+        (last, f_last, now, f_now) = (now, f_now, x, fx);
+    }
+    Ok((if fb == 0.0 { b } else { 0.5 * (a + b) }, iterations))
 }
 
 #[cfg(test)]
