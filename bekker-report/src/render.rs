@@ -102,6 +102,48 @@ struct Block {
     lines: Vec<Line>,
 }
 
+/// One line of the HTML table: its key as `data-row`, its label and unit, and its cells,
+/// a verdict's classed `go` or `nogo` and a negative CI − VCI `negative`.
+fn html_line(out: &mut String, line: &Line) {
+    match line.key {
+        Some(key) => {
+            let _ = write!(out, "<tr data-row=\"{key}\">");
+        }
+        None => out.push_str("<tr>"),
+    }
+    let _ = write!(
+        out,
+        "<th scope=\"row\">{}</th><td class=\"unit\">{}</td>",
+        html_escape(&line.label),
+        html_escape(line.unit)
+    );
+    let negative = matches!(line.key, Some("ci_minus_vci_1" | "ci_minus_vci_50"));
+    for (i, cell) in line.cells.iter().enumerate() {
+        let class = match cell.as_str() {
+            "GO" => " class=\"go\"",
+            "NO-GO" => " class=\"nogo\"",
+            c if negative && c.starts_with('-') && c != "-" => " class=\"negative\"",
+            _ => "",
+        };
+        let _ = write!(
+            out,
+            "<td{class} data-vehicle=\"{i}\">{}</td>",
+            html_escape(cell)
+        );
+    }
+    out.push_str("</tr>\n");
+}
+
+/// A line of the inputs (no key) with its label, unit and cells.
+fn line(label: &str, unit: &'static str, cells: Vec<String>) -> Line {
+    Line {
+        key: None,
+        label: label.to_owned(),
+        unit,
+        cells,
+    }
+}
+
 impl Report {
     /// A row's value for one vehicle in the report's unit system.
     pub fn value(&self, vehicle: &VehicleReport, row: Row) -> Option<f64> {
@@ -124,53 +166,55 @@ impl Report {
 
     /// The table's content, shared by the text and Markdown renderings.
     fn blocks(&self) -> Vec<Block> {
+        let mut blocks = vec![self.input_block()];
+        blocks.extend(self.row_blocks());
+        blocks.push(self.verdict_block());
+        blocks
+    }
+
+    /// One cell a vehicle, by `f`.
+    fn cells(&self, f: &dyn Fn(&VehicleReport) -> String) -> Vec<String> {
+        self.vehicles.iter().map(f).collect()
+    }
+
+    /// The vehicles' inputs: kind, footprint, weight, grouser and evaluation point.
+    fn input_block(&self) -> Block {
         let u = self.units;
-        let cells = |f: &dyn Fn(&VehicleReport) -> String| -> Vec<String> {
-            self.vehicles.iter().map(f).collect()
-        };
-        let line = |label: &str, unit: &'static str, cells: Vec<String>| Line {
-            key: None,
-            label: label.to_owned(),
-            unit,
-            cells,
-        };
         let length = Dimension::Length.unit(u);
-        let mut blocks = vec![Block {
+        let lengths = |f: &dyn Fn(&VehicleReport) -> f64| self.cells(&|v| self.length(f(v)));
+        Block {
             title: "Inputs",
             lines: vec![
-                line("Kind", "", cells(&|v| v.kind.as_str().to_owned())),
-                line(
-                    "Width b",
-                    length,
-                    cells(&|v| self.length(v.footprint.width)),
-                ),
+                line("Kind", "", self.cells(&|v| v.kind.as_str().to_owned())),
+                line("Width b", length, lengths(&|v| v.footprint.width)),
                 line(
                     "Length l (track/side)",
                     length,
-                    cells(&|v| self.length(v.footprint.length)),
+                    lengths(&|v| v.footprint.length),
                 ),
                 line(
                     "Number N (tracks/sides)",
                     "-",
-                    cells(&|v| v.footprint.count.to_string()),
+                    self.cells(&|v| v.footprint.count.to_string()),
                 ),
                 line(
                     "Weight W",
                     Dimension::Force.unit(u),
-                    cells(&|v| sig(Dimension::Force.from_internal(v.weight, u))),
+                    self.cells(&|v| sig(Dimension::Force.from_internal(v.weight, u))),
                 ),
-                line(
-                    "Grouser/Tread h",
-                    length,
-                    cells(&|v| self.length(v.grouser_height)),
-                ),
-                line("Evaluation x", length, cells(&|v| self.length(v.x))),
+                line("Grouser/Tread h", length, lengths(&|v| v.grouser_height)),
+                line("Evaluation x", length, lengths(&|v| v.x)),
             ],
-        }];
+        }
+    }
+
+    /// The rows, a block a section of the spreadsheet, in [`Row::ALL`]'s order; a row beyond
+    /// the spreadsheet that no vehicle has (no Janosi K, no rigid wheels, no bulldozing) is
+    /// left out.
+    fn row_blocks(&self) -> Vec<Block> {
+        let mut blocks: Vec<Block> = Vec::new();
         let mut section: Option<Section> = None;
         for row in Row::ALL {
-            // A row beyond the spreadsheet that no vehicle has (no Janosi K, no rigid
-            // wheels, no bulldozing) is left out.
             if !row.in_spreadsheet() && self.vehicles.iter().all(|v| v.rows.get(row).is_none()) {
                 continue;
             }
@@ -181,15 +225,20 @@ impl Report {
                     lines: Vec::new(),
                 });
             }
-            let values = cells(&|v| self.value(v, row).map_or_else(|| "-".to_owned(), sig));
+            let values = self.cells(&|v| self.value(v, row).map_or_else(|| "-".to_owned(), sig));
             if let Some(block) = blocks.last_mut() {
                 block.lines.push(Line {
                     key: Some(row.key()),
-                    ..line(row.label(), row.unit_in(u), values)
+                    ..line(row.label(), row.unit_in(self.units), values)
                 });
             }
         }
-        // The spreadsheet's three verdicts always; a wheel model's where a vehicle has it.
+        blocks
+    }
+
+    /// The verdicts: the spreadsheet's three always, a wheel model's where a vehicle has
+    /// it, and the gradeability.
+    fn verdict_block(&self) -> Block {
         let mut verdicts: Vec<Line> = (0..VERDICTS.len())
             .filter(|&i| i < 3 || self.vehicles.iter().any(|v| verdicts_of(v)[i].is_some()))
             .map(|i| Line {
@@ -202,17 +251,16 @@ impl Report {
             ..line(
                 "Gradeability (max slope)",
                 "deg",
-                cells(&|v| match v.rows.get(Row::MaxSlopeDeg) {
+                self.cells(&|v| match v.rows.get(Row::MaxSlopeDeg) {
                     Some(deg) if deg > 0.0 => format_significant(deg, 4),
                     _ => "NO-GO".to_owned(),
                 }),
             )
         });
-        blocks.push(Block {
+        Block {
             title: "Verdict",
             lines: verdicts,
-        });
-        blocks
+        }
     }
 
     fn soil_lines(&self) -> [String; 2] {
@@ -518,33 +566,7 @@ impl Report {
                 html_escape(block.title)
             );
             for line in block.lines {
-                match line.key {
-                    Some(key) => {
-                        let _ = write!(out, "<tr data-row=\"{key}\">");
-                    }
-                    None => out.push_str("<tr>"),
-                }
-                let _ = write!(
-                    out,
-                    "<th scope=\"row\">{}</th><td class=\"unit\">{}</td>",
-                    html_escape(&line.label),
-                    html_escape(line.unit)
-                );
-                let negative = matches!(line.key, Some("ci_minus_vci_1" | "ci_minus_vci_50"));
-                for (i, cell) in line.cells.iter().enumerate() {
-                    let class = match cell.as_str() {
-                        "GO" => " class=\"go\"",
-                        "NO-GO" => " class=\"nogo\"",
-                        c if negative && c.starts_with('-') && c != "-" => " class=\"negative\"",
-                        _ => "",
-                    };
-                    let _ = write!(
-                        out,
-                        "<td{class} data-vehicle=\"{i}\">{}</td>",
-                        html_escape(cell)
-                    );
-                }
-                out.push_str("</tr>\n");
+                html_line(&mut out, &line);
             }
             out.push_str("</tbody>\n");
         }
