@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use bekker_charts::{risk_charts, risk_grid_chart};
+use bekker_charts::{ChartFile, FigureSize, risk_charts, risk_grid_chart};
 use bekker_study::{Axis, Risk, RiskOptions};
 
 use super::args::{RiskArgs, RiskFormat, figure_size};
@@ -17,7 +17,6 @@ use super::output::{
 pub(crate) fn risk(args: &RiskArgs) -> Result<(String, Option<PathBuf>), Failure> {
     let format = args.resolved_format()?;
     let size = figure_size(&args.size)?;
-    let input = |e: &dyn std::fmt::Display| Failure::Input(e.to_string());
     let pool = thread_pool(args.threads)?;
     if let Some(output) = &args.output {
         not_an_input(output, &[&args.scenario])?;
@@ -45,59 +44,97 @@ pub(crate) fn risk(args: &RiskArgs) -> Result<(String, Option<PathBuf>), Failure
         .map(|spec| Axis::parse(spec))
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| Failure::Input(sweep_message(&e)))?;
-    let units = risk.scenario().units;
+    let charted = args.chart.is_some();
     let (text, charts) = if axes.is_empty() {
-        let report = with_progress(options.samples, "samples", |progress| {
-            risk.run_counted(&options, Some(&pool), progress)
-        })
-        .map_err(|e| Failure::Input(risk_message(&e)))?;
-        let text = match format {
-            RiskFormat::Table => report.render_text(),
-            RiskFormat::Json => json_text(&report)?,
-            RiskFormat::Csv => report.render_csv(),
-        };
-        let charts = match &args.chart {
-            Some(_) => risk_charts(&report).map_err(|e| input(&e))?,
-            None => Vec::new(),
-        };
-        (text, charts)
+        one_point(&risk, &options, &pool, format, charted)?
     } else {
-        // Saturating: the grid's own check refuses a product this large.
-        let points = axes
-            .iter()
-            .try_fold(1u64, |n, a| n.checked_mul(u64::from(a.count)))
-            .unwrap_or(u64::MAX);
-        let grid = with_progress(points, "points", |progress| {
-            risk.run_grid(&axes, &options, Some(&pool), progress)
-        })
-        .map_err(|e| Failure::Input(risk_message(&e)))?;
-        let axis_units: Vec<&str> = axes.iter().map(|a| a.path.unit(units)).collect();
-        let text = match format {
-            RiskFormat::Table => grid.render_text(),
-            RiskFormat::Json => json_text(&grid)?,
-            RiskFormat::Csv => grid.render_csv(&axis_units),
-        };
-        let charts = match &args.chart {
-            Some(_) => vec![risk_grid_chart(&grid, &axes, units).map_err(|e| input(&e))?],
-            None => Vec::new(),
-        };
-        (text, charts)
+        design_grid(&risk, &axes, (&options, &pool), format, charted)?
     };
-    let mut written = String::new();
     if let Some(dir) = &args.chart {
-        let output = ChartOutput {
-            dir,
-            prefix: String::new(),
-            format: args.chart_format,
-            size,
-            inputs: vec![&args.scenario],
-        };
-        for file in charts {
-            output.write(&file, &mut written)?;
-        }
+        write_charts(args, dir, size, charts)?;
+    }
+    Ok((text, args.output.clone()))
+}
+
+/// The analysis at the scenario's own point: its text in `format`, and its charts where
+/// `charted`.
+fn one_point(
+    risk: &Risk,
+    options: &RiskOptions,
+    pool: &rayon::ThreadPool,
+    format: RiskFormat,
+    charted: bool,
+) -> Result<(String, Vec<ChartFile>), Failure> {
+    let report = with_progress(options.samples, "samples", |progress| {
+        risk.run_counted(options, Some(pool), progress)
+    })
+    .map_err(|e| Failure::Input(risk_message(&e)))?;
+    let text = match format {
+        RiskFormat::Table => report.render_text(),
+        RiskFormat::Json => json_text(&report)?,
+        RiskFormat::Csv => report.render_csv(),
+    };
+    let charts = if charted {
+        risk_charts(&report).map_err(|e| Failure::Input(e.to_string()))?
+    } else {
+        Vec::new()
+    };
+    Ok((text, charts))
+}
+
+/// The analysis over the design grid of `axes`: its text in `format`, and its chart where
+/// `charted`.
+fn design_grid(
+    risk: &Risk,
+    axes: &[Axis],
+    (options, pool): (&RiskOptions, &rayon::ThreadPool),
+    format: RiskFormat,
+    charted: bool,
+) -> Result<(String, Vec<ChartFile>), Failure> {
+    let units = risk.scenario().units;
+    // Saturating: the grid's own check refuses a product this large.
+    let points = axes
+        .iter()
+        .try_fold(1u64, |n, a| n.checked_mul(u64::from(a.count)))
+        .unwrap_or(u64::MAX);
+    let grid = with_progress(points, "points", |progress| {
+        risk.run_grid(axes, options, Some(pool), progress)
+    })
+    .map_err(|e| Failure::Input(risk_message(&e)))?;
+    let axis_units: Vec<&str> = axes.iter().map(|a| a.path.unit(units)).collect();
+    let text = match format {
+        RiskFormat::Table => grid.render_text(),
+        RiskFormat::Json => json_text(&grid)?,
+        RiskFormat::Csv => grid.render_csv(&axis_units),
+    };
+    let charts = if charted {
+        vec![risk_grid_chart(&grid, axes, units).map_err(|e| Failure::Input(e.to_string()))?]
+    } else {
+        Vec::new()
+    };
+    Ok((text, charts))
+}
+
+/// Writes `charts` into the charts' folder `dir` and says on standard error what it wrote.
+fn write_charts(
+    args: &RiskArgs,
+    dir: &std::path::Path,
+    size: FigureSize,
+    charts: Vec<ChartFile>,
+) -> Result<(), Failure> {
+    let mut written = String::new();
+    let output = ChartOutput {
+        dir,
+        prefix: String::new(),
+        format: args.chart_format,
+        size,
+        inputs: vec![&args.scenario],
+    };
+    for file in charts {
+        output.write(&file, &mut written)?;
     }
     if !written.is_empty() {
         eprint!("{written}");
     }
-    Ok((text, args.output.clone()))
+    Ok(())
 }

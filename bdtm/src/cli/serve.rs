@@ -106,28 +106,7 @@ pub(crate) fn serve(args: &ServeArgs) -> Result<(String, Option<PathBuf>), Failu
             args.host
         );
     }
-    let stopping = Arc::new(AtomicBool::new(false));
-    {
-        let stopping = Arc::clone(&stopping);
-        // The accept loop wakes up on a connection: the handler makes one to itself.
-        let wake = if local.ip().is_unspecified() {
-            std::net::SocketAddr::new(
-                if local.is_ipv6() {
-                    std::net::Ipv6Addr::LOCALHOST.into()
-                } else {
-                    std::net::Ipv4Addr::LOCALHOST.into()
-                },
-                local.port(),
-            )
-        } else {
-            local
-        };
-        ctrlc::set_handler(move || {
-            stopping.store(true, Ordering::SeqCst);
-            let _ = TcpStream::connect_timeout(&wake, Duration::from_secs(1));
-        })
-        .map_err(|e| Failure::Io(format!("cannot handle Ctrl-C: {e}")))?;
-    }
+    let stopping = stop_on_ctrl_c(local)?;
     // The first line is the address, for a person and for a program that started the
     // server on port 0; it comes once Ctrl-C and SIGTERM stop the server cleanly, so that a
     // program may stop it as soon as it has read the line.
@@ -137,6 +116,51 @@ pub(crate) fn serve(args: &ServeArgs) -> Result<(String, Option<PathBuf>), Failu
     }
     let site = Arc::new((api::Site::new(&args.host, local.port()), Gate::new()));
     let active = Arc::new((Mutex::new(0_usize), Condvar::new()));
+    accept(&listener, &stopping, &site, &active);
+    // Let the answers under way finish, for a moment: a stop is prompt whatever the clients
+    // do, and the threads still reading end with the process.
+    let (count, freed) = &*active;
+    if let Ok(count) = count.lock() {
+        let _ = freed.wait_timeout_while(count, STOP_GRACE, |n| *n > 0);
+    }
+    Ok(("bdtm serve: stopped\n".to_owned(), None))
+}
+
+/// A flag that Ctrl-C and SIGTERM raise, waking the accept loop on `local` with a
+/// connection of the handler's own so that it sees the flag.
+fn stop_on_ctrl_c(local: std::net::SocketAddr) -> Result<Arc<AtomicBool>, Failure> {
+    let stopping = Arc::new(AtomicBool::new(false));
+    let flag = Arc::clone(&stopping);
+    // The accept loop wakes up on a connection: the handler makes one to itself.
+    let wake = if local.ip().is_unspecified() {
+        std::net::SocketAddr::new(
+            if local.is_ipv6() {
+                std::net::Ipv6Addr::LOCALHOST.into()
+            } else {
+                std::net::Ipv4Addr::LOCALHOST.into()
+            },
+            local.port(),
+        )
+    } else {
+        local
+    };
+    ctrlc::set_handler(move || {
+        flag.store(true, Ordering::SeqCst);
+        let _ = TcpStream::connect_timeout(&wake, Duration::from_secs(1));
+    })
+    .map_err(|e| Failure::Io(format!("cannot handle Ctrl-C: {e}")))?;
+    Ok(stopping)
+}
+
+/// The site and its gate, shared by the connections' threads.
+type SharedSite = Arc<(api::Site, Gate)>;
+
+/// The number of connections being answered, and the signal that one ended.
+type Active = Arc<(Mutex<usize>, Condvar)>;
+
+/// Accepts connections until `stopping`, each answered on a thread of its own, at most
+/// [`MAX_CONNECTIONS`] at once (the others answered 503 at once).
+fn accept(listener: &TcpListener, stopping: &AtomicBool, site: &SharedSite, active: &Active) {
     for stream in listener.incoming() {
         if stopping.load(Ordering::SeqCst) {
             break;
@@ -156,7 +180,7 @@ pub(crate) fn serve(args: &ServeArgs) -> Result<(String, Option<PathBuf>), Failu
             busy(stream);
             continue;
         }
-        let (shared, site) = (Arc::clone(&active), Arc::clone(&site));
+        let (shared, site) = (Arc::clone(active), Arc::clone(site));
         let spawned = std::thread::Builder::new().spawn(move || {
             connection(stream, &site.0, &site.1);
             let (count, freed) = &*shared;
@@ -171,13 +195,6 @@ pub(crate) fn serve(args: &ServeArgs) -> Result<(String, Option<PathBuf>), Failu
             *count -= 1;
         }
     }
-    // Let the answers under way finish, for a moment: a stop is prompt whatever the clients
-    // do, and the threads still reading end with the process.
-    let (count, freed) = &*active;
-    if let Ok(count) = count.lock() {
-        let _ = freed.wait_timeout_while(count, STOP_GRACE, |n| *n > 0);
-    }
-    Ok(("bdtm serve: stopped\n".to_owned(), None))
 }
 
 /// Answers a connection beyond [`MAX_CONNECTIONS`] with 503 and closes it, without reading
@@ -285,10 +302,43 @@ fn read_request(
     stream: &mut TcpStream,
     (site, deadline): (&api::Site, Instant),
 ) -> Result<Option<(Head, Vec<u8>)>, api::Reply> {
-    let mut buffer = Vec::with_capacity(8 << 10);
     let mut chunk = [0_u8; 8 << 10];
-    let (head, start) = loop {
-        let read = match read_before(stream, &mut chunk, deadline) {
+    let Some((head, start, mut buffer)) = read_head(stream, &mut chunk, deadline)? else {
+        return Ok(None);
+    };
+    if head.length > api::MAX_BODY {
+        return Err(too_large());
+    }
+    // A request the routes would refuse for its head alone is answered before its body is
+    // read (and before a client waiting for 100 Continue is told to send it).
+    if let Some(refusal) = site.refuses(
+        &head.method,
+        head.host.as_deref(),
+        head.origin.as_deref(),
+        head.content_type.as_deref(),
+    ) {
+        return Err(refusal);
+    }
+    let mut body = buffer.split_off(start);
+    body.truncate(head.length);
+    if body.len() < head.length && head.expects_continue {
+        // The client waits for this before it sends the body (curl does, for a second).
+        let _ = stream.write_all(b"HTTP/1.1 100 Continue\r\n\r\n");
+    }
+    read_body(stream, (&mut chunk, deadline), head.length, &mut body)?;
+    Ok(Some((head, body)))
+}
+
+/// The request's head, where its body starts and the bytes read so far (the head and the
+/// body's first bytes); None where the client sent nothing before it closed.
+fn read_head(
+    stream: &mut TcpStream,
+    chunk: &mut [u8],
+    deadline: Instant,
+) -> Result<Option<(Head, usize, Vec<u8>)>, api::Reply> {
+    let mut buffer = Vec::with_capacity(8 << 10);
+    loop {
+        let read = match read_before(stream, chunk, deadline) {
             Ok(0) | Err(_) if buffer.is_empty() => return Ok(None),
             Err(e)
                 if e.kind() == std::io::ErrorKind::TimedOut
@@ -312,32 +362,22 @@ fn read_request(
         let ended = buffer[from..].windows(2).any(|w| w == b"\n\n")
             || buffer[from..].windows(3).any(|w| w == b"\n\r\n");
         if (ended || buffer.len() > MAX_HEAD)
-            && let Some(parsed) = parse_head(&buffer)?
+            && let Some((head, start)) = parse_head(&buffer)?
         {
-            break parsed;
+            return Ok(Some((head, start, buffer)));
         }
-    };
-    if head.length > api::MAX_BODY {
-        return Err(too_large());
     }
-    // A request the routes would refuse for its head alone is answered before its body is
-    // read (and before a client waiting for 100 Continue is told to send it).
-    if let Some(refusal) = site.refuses(
-        &head.method,
-        head.host.as_deref(),
-        head.origin.as_deref(),
-        head.content_type.as_deref(),
-    ) {
-        return Err(refusal);
-    }
-    let mut body = buffer.split_off(start);
-    body.truncate(head.length);
-    if body.len() < head.length && head.expects_continue {
-        // The client waits for this before it sends the body (curl does, for a second).
-        let _ = stream.write_all(b"HTTP/1.1 100 Continue\r\n\r\n");
-    }
-    while body.len() < head.length {
-        let want = (head.length - body.len()).min(chunk.len());
+}
+
+/// Reads the rest of the body into `body`, up to `length` bytes, before `deadline`.
+fn read_body(
+    stream: &mut TcpStream,
+    (chunk, deadline): (&mut [u8], Instant),
+    length: usize,
+    body: &mut Vec<u8>,
+) -> Result<(), api::Reply> {
+    while body.len() < length {
+        let want = (length - body.len()).min(chunk.len());
         match read_before(stream, &mut chunk[..want], deadline) {
             Ok(0) => {
                 return Err(api::Reply::error(
@@ -362,7 +402,7 @@ fn read_request(
             }
         }
     }
-    Ok(Some((head, body)))
+    Ok(())
 }
 
 /// The head of the request in `buffer` and where its body starts, `None` while it is
