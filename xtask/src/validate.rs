@@ -453,22 +453,51 @@ fn crossover_claim(id: &str, claim: &str, paper_percent: f64, found: Option<f64>
 /// Every quantitative claim of Examples 1 and 2.
 pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, String> {
     let report = |s: &Scenario| evaluate(s).map_err(|e| e.to_string());
-    let clay = report(&examples.clay)?;
-    let clay_payload = report(&examples.clay_payload)?;
-    let sand = report(&examples.sand)?;
-    let sand_payload = report(&examples.sand_payload)?;
-    let sand_lighter = report(&examples.sand_lighter)?;
+    let reports = Reports {
+        examples,
+        evaluate,
+        clay: report(&examples.clay)?,
+        clay_payload: report(&examples.clay_payload)?,
+        sand: report(&examples.sand)?,
+        sand_payload: report(&examples.sand_payload)?,
+        sand_lighter: report(&examples.sand_lighter)?,
+    };
+    let mut out = Vec::new();
+    clay_loadings(&reports, &mut out)?;
+    clay_payload_and_six(&reports, &mut out)?;
+    clay_six_wheels(&reports, &mut out)?;
+    clay_track(&reports, &mut out)?;
+    sand_thrust(&reports, &mut out)?;
+    sand_lighter(&reports, &mut out)?;
+    Ok(out)
+}
+
+/// The reports of the examples' scenarios the claims read, and the examples and the
+/// evaluation themselves for the claims that evaluate a scenario again (the crossovers).
+struct Reports<'a> {
+    examples: &'a Examples,
+    evaluate: Evaluate<'a>,
+    clay: Report,
+    clay_payload: Report,
+    sand: Report,
+    sand_payload: Report,
+    sand_lighter: Report,
+}
+
+/// Example 1 (wet clay), E1.01 to E1.06: the four 3x4 wheels' pressure, area, sinkage and pull, and what 200 lb more does to them.
+fn clay_loadings(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), String> {
+    let Reports {
+        clay, clay_payload, ..
+    } = reports;
     let g = |r: &Report, v: &str, row_: Row| row(r, v, row_);
     let dp = Row::DrawbarPull;
-    let mut out = Vec::new();
-
     // Example 1: wet clay.
     out.push(value_claim(
         "E1.01",
         "four 3x4 wheels: ground pressure",
         21.0,
         0,
-        g(&clay, "four-3x4", Row::GroundPressure)?,
+        g(clay, "four-3x4", Row::GroundPressure)?,
         "psi",
     ));
     out.push(value_claim(
@@ -476,7 +505,7 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         "four 3x4 wheels: overall contact area",
         48.0,
         0,
-        g(&clay, "four-3x4", Row::ContactArea)?,
+        g(clay, "four-3x4", Row::ContactArea)?,
         "in^2",
     ));
     out.push(value_claim(
@@ -484,10 +513,10 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         "four 3x4 wheels: sinkage",
         2.3,
         1,
-        g(&clay, "four-3x4", Row::Sinkage)?,
+        g(clay, "four-3x4", Row::Sinkage)?,
         "in",
     ));
-    let v = g(&clay, "four-3x4", dp)?;
+    let v = g(clay, "four-3x4", dp)?;
     out.push(statement(
         "E1.04",
         "four 3x4 wheels: DP negative, cannot move",
@@ -497,8 +526,8 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         "sign of DP",
     ));
     let (before, after) = (
-        g(&clay, "four-3x4", Row::Sinkage)?,
-        g(&clay_payload, "four-3x4-payload", Row::Sinkage)?,
+        g(clay, "four-3x4", Row::Sinkage)?,
+        g(clay_payload, "four-3x4-payload", Row::Sinkage)?,
     );
     out.push(statement(
         "E1.05",
@@ -509,8 +538,8 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         "sinkage rises with the payload",
     ));
     let (before, after) = (
-        g(&clay, "four-3x4", Row::CompactionResistance)?,
-        g(&clay_payload, "four-3x4-payload", Row::CompactionResistance)?,
+        g(clay, "four-3x4", Row::CompactionResistance)?,
+        g(clay_payload, "four-3x4-payload", Row::CompactionResistance)?,
     );
     out.push(statement(
         "E1.06",
@@ -520,7 +549,17 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         format!("{} -> {} lb", num(before), num(after)),
         "compaction resistance rises with the payload",
     ));
-    let v = g(&clay_payload, "four-3x4-payload", dp)?;
+    Ok(())
+}
+
+/// E1.07 to E1.10: the payload's pull, and the four 3x6 wheels.
+fn clay_payload_and_six(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), String> {
+    let Reports {
+        clay, clay_payload, ..
+    } = reports;
+    let g = |r: &Report, v: &str, row_: Row| row(r, v, row_);
+    let dp = Row::DrawbarPull;
+    let v = g(clay_payload, "four-3x4-payload", dp)?;
     out.push(statement(
         "E1.07",
         "+200 lb on four 3x4: DP still negative",
@@ -534,7 +573,7 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         "four 3x6 wheels: overall contact area",
         72.0,
         0,
-        g(&clay, "four-3x6", Row::ContactArea)?,
+        g(clay, "four-3x6", Row::ContactArea)?,
         "in^2",
     ));
     out.push(value_claim(
@@ -542,10 +581,10 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         "four 3x6 wheels: sinkage",
         1.5,
         1,
-        g(&clay, "four-3x6", Row::Sinkage)?,
+        g(clay, "four-3x6", Row::Sinkage)?,
         "in",
     ));
-    let v = g(&clay, "four-3x6", dp)?;
+    let v = g(clay, "four-3x6", dp)?;
     let minimal = v > 0.0 && v < 0.02 * 1000.0;
     out.push(statement(
         "E1.10",
@@ -555,6 +594,14 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         format!("{} lb", num(v)),
         "DP in (0, 2 % of W); holds by the choice c = 2 psi (see the example file)",
     ));
+    Ok(())
+}
+
+/// E1.11 to E1.17: the per-side reading and the six 3x6 wheels.
+fn clay_six_wheels(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), String> {
+    let Reports { clay, .. } = reports;
+    let g = |r: &Report, v: &str, row_: Row| row(r, v, row_);
+    let dp = Row::DrawbarPull;
     let same = Row::ALL.iter().all(|&r| {
         clay.vehicles
             .iter()
@@ -583,7 +630,7 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         "six 3x6 wheels: overall contact area",
         108.0,
         0,
-        g(&clay, "six-3x6", Row::ContactArea)?,
+        g(clay, "six-3x6", Row::ContactArea)?,
         "in^2",
     ));
     out.push(value_claim(
@@ -591,7 +638,7 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         "six 3x6 wheels: ground pressure",
         9.1,
         1,
-        g(&clay, "six-3x6", Row::GroundPressure)?,
+        g(clay, "six-3x6", Row::GroundPressure)?,
         "psi",
     ));
     out.push(value_claim(
@@ -599,7 +646,7 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         "six 3x6 wheels: sinkage",
         1.0,
         0,
-        g(&clay, "six-3x6", Row::Sinkage)?,
+        g(clay, "six-3x6", Row::Sinkage)?,
         "in",
     ));
     out.push(ratio_claim(
@@ -607,8 +654,8 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         "six 3x6 vs four 3x6: DP doubled",
         2.0,
         0,
-        g(&clay, "six-3x6", dp)?,
-        g(&clay, "four-3x6", dp)?,
+        g(clay, "six-3x6", dp)?,
+        g(clay, "four-3x6", dp)?,
         "DP",
     ));
     out.push(value_claim(
@@ -616,7 +663,7 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         "track: ground pressure",
         6.0,
         0,
-        g(&clay, "track", Row::GroundPressure)?,
+        g(clay, "track", Row::GroundPressure)?,
         "psi",
     ));
     out.push(value_claim(
@@ -624,17 +671,27 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         "track: sinkage",
         0.6,
         1,
-        g(&clay, "track", Row::Sinkage)?,
+        g(clay, "track", Row::Sinkage)?,
         "in",
     ));
-    let track_dp = g(&clay, "track", dp)?;
+    Ok(())
+}
+
+/// E1.18 to E1.24: the track against the wheels, and its payload.
+fn clay_track(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), String> {
+    let Reports {
+        clay, clay_payload, ..
+    } = reports;
+    let g = |r: &Report, v: &str, row_: Row| row(r, v, row_);
+    let dp = Row::DrawbarPull;
+    let track_dp = g(clay, "track", dp)?;
     out.push(ratio_claim(
         "E1.18",
         "track DP vs four 3x4 wheels",
         14.0,
         0,
         track_dp,
-        g(&clay, "four-3x4", dp)?,
+        g(clay, "four-3x4", dp)?,
         "DP",
     ));
     out.push(ratio_claim(
@@ -643,7 +700,7 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         4.0,
         0,
         track_dp,
-        g(&clay, "four-3x6", dp)?,
+        g(clay, "four-3x6", dp)?,
         "DP",
     ));
     out.push(ratio_claim(
@@ -652,7 +709,7 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         4.0,
         0,
         track_dp,
-        g(&clay, "six-3x4", dp)?,
+        g(clay, "six-3x4", dp)?,
         "DP",
     ));
     out.push(ratio_claim(
@@ -661,12 +718,12 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         2.0,
         0,
         track_dp,
-        g(&clay, "six-3x6", dp)?,
+        g(clay, "six-3x6", dp)?,
         "DP",
     ));
     let (before, after) = (
-        g(&clay, "track", Row::TractiveEffort)?,
-        g(&clay_payload, "track-payload", Row::TractiveEffort)?,
+        g(clay, "track", Row::TractiveEffort)?,
+        g(clay_payload, "track-payload", Row::TractiveEffort)?,
     );
     let unchanged = (after - before).abs() <= 1e-12 * before.abs();
     out.push(statement(
@@ -677,7 +734,7 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         format!("{} -> {} psi", num(before), num(after)),
         "with phi = 0 the strength c does not depend on pressure",
     ));
-    let after_dp = g(&clay_payload, "track-payload", dp)?;
+    let after_dp = g(clay_payload, "track-payload", dp)?;
     out.push(statement(
         "E1.23",
         "+200 lb on the track: DP decreases",
@@ -687,8 +744,8 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         "the same thrust A*c against a larger compaction resistance",
     ));
     let (before, after) = (
-        g(&clay, "track", Row::Sinkage)?,
-        g(&clay_payload, "track-payload", Row::Sinkage)?,
+        g(clay, "track", Row::Sinkage)?,
+        g(clay_payload, "track-payload", Row::Sinkage)?,
     );
     out.push(statement(
         "E1.24",
@@ -699,13 +756,26 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         "sinkage rises with the payload",
     ));
 
+    Ok(())
+}
+
+/// Example 2 (dry sand), E2.01 to E2.07: grousers, the tractive force and the track against the wheels.
+fn sand_thrust(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), String> {
+    let Reports {
+        examples,
+        evaluate,
+        sand,
+        ..
+    } = reports;
+    let g = |r: &Report, v: &str, row_: Row| row(r, v, row_);
+    let dp = Row::DrawbarPull;
     // Example 2: dry sand.
     let tractive_total = |r: &Report, v: &str| -> Result<f64, String> {
         Ok(g(r, v, Row::TractiveForce)? * g(r, v, Row::ContactArea)?)
     };
     let (wheels_h, track_h) = (
-        g(&sand, "four-3x4", Row::ThrustTotal)?,
-        g(&sand, "track", Row::ThrustTotal)?,
+        g(sand, "four-3x4", Row::ThrustTotal)?,
+        g(sand, "track", Row::ThrustTotal)?,
     );
     out.push(statement(
         "E2.01",
@@ -716,8 +786,8 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         "within 20 %",
     ));
     let (wheels_t, track_t) = (
-        tractive_total(&sand, "four-3x4")?,
-        tractive_total(&sand, "track")?,
+        tractive_total(sand, "four-3x4")?,
+        tractive_total(sand, "track")?,
     );
     out.push(statement(
         "E2.02",
@@ -727,14 +797,14 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         format!("{}:1", num(wheels_t / track_t)),
         "tractive force times contact area, within 20 %",
     ));
-    let track_dp = g(&sand, "track", dp)?;
+    let track_dp = g(sand, "track", dp)?;
     out.push(ratio_claim(
         "E2.03",
         "track outperforms four 3x4 wheels",
         1.5,
         1,
         track_dp,
-        g(&sand, "four-3x4", dp)?,
+        g(sand, "four-3x4", dp)?,
         "DP",
     ));
     out.push(ratio_claim(
@@ -743,7 +813,7 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         1.2,
         1,
         track_dp,
-        g(&sand, "four-3x6", dp)?,
+        g(sand, "four-3x6", dp)?,
         "DP",
     ));
     out.push(ratio_claim(
@@ -752,7 +822,7 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         1.0,
         1,
         track_dp,
-        g(&sand, "six-3x6", dp)?,
+        g(sand, "six-3x6", dp)?,
         "DP",
     ));
     out.push(crossover_claim(
@@ -767,9 +837,24 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         24.0,
         crossover(&examples.sand, evaluate, "four-3x6", "track")?,
     ));
+    Ok(())
+}
+
+/// E2.08 to E2.11: the payload's and the lighter track's pulls.
+fn sand_lighter(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), String> {
+    let Reports {
+        sand,
+        sand_payload,
+        sand_lighter,
+        ..
+    } = reports;
+    // The track's pull on the sand, as E2.03 reads it.
+    let track_dp = row(sand, "track", Row::DrawbarPull)?;
+    let g = |r: &Report, v: &str, row_: Row| row(r, v, row_);
+    let dp = Row::DrawbarPull;
     let increased = [Row::TractiveForce, Row::ThrustTotal, dp]
         .iter()
-        .map(|&r| Ok(g(&sand_payload, "track-payload", r)? > g(&sand, "track", r)?))
+        .map(|&r| Ok(g(sand_payload, "track-payload", r)? > g(sand, "track", r)?))
         .collect::<Result<Vec<bool>, String>>()?;
     out.push(statement(
         "E2.08",
@@ -779,17 +864,17 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         format!(
             "DP {} -> {} lb",
             num(track_dp),
-            num(g(&sand_payload, "track-payload", dp)?)
+            num(g(sand_payload, "track-payload", dp)?)
         ),
         "W*tan(phi) grows faster than the compaction resistance",
     ));
     let up = [Row::TractiveForce, Row::ThrustTotal]
         .iter()
-        .map(|&r| Ok(g(&sand_payload, "four-3x4-payload", r)? > g(&sand, "four-3x4", r)?))
+        .map(|&r| Ok(g(sand_payload, "four-3x4-payload", r)? > g(sand, "four-3x4", r)?))
         .collect::<Result<Vec<bool>, String>>()?;
     let (before, after) = (
-        g(&sand, "four-3x4", dp)?,
-        g(&sand_payload, "four-3x4-payload", dp)?,
+        g(sand, "four-3x4", dp)?,
+        g(sand_payload, "four-3x4-payload", dp)?,
     );
     out.push(statement(
         "E2.09",
@@ -799,14 +884,14 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         format!("DP {} -> {} lb", num(before), num(after)),
         "on short prints compaction grows faster than W*tan(phi)",
     ));
-    let track_dp = g(&sand_lighter, "track", dp)?;
+    let track_dp = g(sand_lighter, "track", dp)?;
     out.push(ratio_claim(
         "E2.10",
         "800 lb four 3x4 wheels: track outperforms",
         1.3,
         1,
         track_dp,
-        g(&sand_lighter, "four-3x4-lighter", dp)?,
+        g(sand_lighter, "four-3x4-lighter", dp)?,
         "DP",
     ));
     out.push(ratio_claim(
@@ -815,10 +900,10 @@ pub fn claims(examples: &Examples, evaluate: Evaluate) -> Result<Vec<Claim>, Str
         1.1,
         1,
         track_dp,
-        g(&sand_lighter, "four-3x6-lighter", dp)?,
+        g(sand_lighter, "four-3x6-lighter", dp)?,
         "DP",
     ));
-    Ok(out)
+    Ok(())
 }
 
 /// The whole validation: both tables and the Markdown report.
