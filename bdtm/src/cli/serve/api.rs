@@ -852,10 +852,9 @@ mod tests {
 
     /// A page of another site can make a browser send requests here (a form's blind POST,
     /// or a name of that site resolved to this machine): only this calculator's names and
-    /// origin are answered, and a POST must say it sends a scenario (a form can send
-    /// text/plain without the browser asking first, never application/json).
+    /// origin are answered.
     #[test]
-    fn other_sites_and_other_content_types_are_refused() {
+    fn other_sites_are_refused() {
         let request = |host: Option<&'static str>, origin, content_type| {
             handle(
                 &site(),
@@ -905,6 +904,26 @@ mod tests {
             request(Some("127.0.0.1:8080"), Some("http://localhost:8080"), toml).status,
             200
         );
+    }
+
+    /// A POST must say it sends a scenario (a form can send text/plain without the browser
+    /// asking first, never application/json), and a server on another address answers
+    /// that name.
+    #[test]
+    fn other_content_types_are_refused_and_other_addresses_answered() {
+        let request = |host: Option<&'static str>, origin, content_type| {
+            handle(
+                &site(),
+                &Request {
+                    method: "POST",
+                    url: "/api/evaluate",
+                    host,
+                    origin,
+                    content_type,
+                    body: assets::DEFAULT_SCENARIO.as_bytes(),
+                },
+            )
+        };
         // A scenario's media types only (parameters allowed), whatever the body.
         for content_type in [
             None,
