@@ -571,6 +571,48 @@ fn long_functions(text: &str, limit: usize) -> Vec<(usize, usize, String)> {
     long
 }
 
+/// The physics crates, the report, the front ends and xtask read at once too: no function
+/// of their sources is over 80 lines, but for the one table below, which is data, one arm a
+/// row (each row's key, label, dimension and section), and reads best whole.
+#[test]
+fn the_other_crates_have_no_long_functions() {
+    let dirs = [
+        "bekker-soil/src",
+        "bekker-shear/src",
+        "bekker-vehicle/src",
+        "bekker-wes/src",
+        "bekker-report/src",
+        "bekker-py/src",
+        "bdtm/src",
+        "xtask/src",
+    ];
+    let tables = [("bekker-report/src/model/rows.rs", "fn meta(self)")];
+    let mut files = Vec::new();
+    for dir in dirs {
+        rust_files(&root().join(dir), &mut files);
+    }
+    assert!(files.len() >= 30, "{} files", files.len());
+    let mut long = Vec::new();
+    for file in &files {
+        for (line, length, signature) in long_functions(&read(file), 80) {
+            let table = tables
+                .iter()
+                .any(|(f, s)| file.ends_with(f) && signature.starts_with(s));
+            if !table {
+                long.push(format!(
+                    "{}:{line}: {length} lines: {signature}",
+                    file.display()
+                ));
+            }
+        }
+    }
+    assert!(
+        long.is_empty(),
+        "functions over 80 lines:\n{}",
+        long.join("\n")
+    );
+}
+
 /// The study engine and the batch kernel it calls read at once: no function of the
 /// sweeps, the risk analysis, the engine they share or the kernel is over 80 lines.
 #[test]
