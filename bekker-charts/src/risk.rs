@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use bekker_report::UnitSystem;
 use bekker_report::csv_field;
 use bekker_study::Axis;
-use bekker_study::{Grid, RiskReport};
+use bekker_study::{Grid, Histogram, RiskReport, SobolIndex, VehicleRisk};
 
 use super::{ChartError, ChartFile, LineChart, MAX_CHART_FILES, PALETTE_SIZE, Series};
 use super::{SeriesStyle, file_name, short, unique_stems};
@@ -61,116 +61,146 @@ pub fn risk_charts(report: &RiskReport) -> Result<Vec<ChartFile>, ChartError> {
         let Some(h) = &v.histogram else {
             continue;
         };
-        let total = v.evaluated.max(1) as f64;
-        let mut csv = String::from("vehicle,dp_per_weight_low,dp_per_weight_high,share\n");
-        let mut points = Vec::new();
-        for (k, &count) in h.counts.iter().enumerate() {
-            let low = h.low + h.width * k as f64;
-            let share = count as f64 / total;
-            let _ = writeln!(
-                csv,
-                "{},{low},{},{share}",
-                csv_field(&v.name),
-                low + h.width
-            );
-            points.push((low + h.width / 2.0, share));
+        plain.push(dpw_chart(v, h));
+        if !v.sobol.is_empty() {
+            plain.push(sobol_chart(v));
         }
-        let chart = LineChart {
-            title: format!(
-                "DP/W of '{}' over {} samples of the uncertain soil",
-                v.name, v.evaluated
-            ),
-            x_label: "DP/W (-)".to_owned(),
-            y_label: "share of the samples per bin (-)".to_owned(),
-            series: vec![Series {
-                name: format!(
-                    "P(GO) = {} (95 %: {} to {})",
-                    short(v.p_go),
-                    short(v.p_go_interval[0]),
-                    short(v.p_go_interval[1])
-                ),
-                points,
-                style: SeriesStyle::Bars(100),
-                colour: 0,
-            }],
-            vertical_marks: vec![(0.0, "GO line, DP = 0".to_owned())],
-            horizontal_marks: Vec::new(),
-            shade_below_zero: None,
-            y_floor: None,
-            x_names: Vec::new(),
-        };
-        let note = if h.outside.iter().sum::<u64>() > 0 {
-            format!(
-                "# {} samples below and {} above the bins (the 0.5 % tails) are not drawn\n",
-                h.outside[0], h.outside[1]
-            )
-        } else {
-            String::new()
-        };
-        plain.push((
-            format!("risk-dpw-{}", file_name(&v.name)),
-            chart,
-            note + &csv,
-        ));
-        if v.sobol.is_empty() {
-            continue;
-        }
-        let mut csv =
-            String::from("vehicle,input,first,first_low,first_high,total,total_low,total_high\n");
-        for (name, i) in &v.sobol {
-            let _ = writeln!(
-                csv,
-                "{},{},{},{},{},{},{},{}",
-                csv_field(&v.name),
-                csv_field(name),
-                i.first,
-                i.first_interval[0],
-                i.first_interval[1],
-                i.total,
-                i.total_interval[0],
-                i.total_interval[1]
-            );
-        }
-        let bars = |offset: f64, pick: fn(&bekker_study::SobolIndex) -> f64| {
-            v.sobol
-                .iter()
-                .enumerate()
-                .map(|(k, (_, i))| (k as f64 + 1.0 + offset, pick(i)))
-                .collect::<Vec<_>>()
-        };
-        let chart = LineChart {
-            title: format!(
-                "Sobol indices of DP/W for '{}': which input's spread drives DP/W's",
-                v.name
-            ),
-            x_label: input_axis(v.sobol.iter().map(|(name, _)| name.as_str())),
-            y_label: "share of the variance of DP/W (-)".to_owned(),
-            series: vec![
-                Series {
-                    name: "first order (the input alone)".to_owned(),
-                    points: bars(-0.2, |i| i.first),
-                    style: SeriesStyle::Bars(38),
-                    colour: 0,
-                },
-                Series {
-                    name: "total (with its interactions)".to_owned(),
-                    points: bars(0.2, |i| i.total),
-                    style: SeriesStyle::Bars(38),
-                    colour: 1,
-                },
-            ],
-            vertical_marks: Vec::new(),
-            horizontal_marks: Vec::new(),
-            shade_below_zero: None,
-            y_floor: None,
-            x_names: v.sobol.iter().map(|(name, _)| symbol(name)).collect(),
-        };
-        plain.push((format!("risk-sobol-{}", file_name(&v.name)), chart, csv));
     }
     unique_stems(plain)
         .into_iter()
         .map(ChartFile::drawn)
         .collect()
+}
+
+/// The bins of `v`'s histogram `h` as CSV rows (each bin's ends and share of the samples)
+/// and as the chart's bars (at each bin's middle), so that the two hold the same numbers.
+fn histogram_bins(v: &VehicleRisk, h: &Histogram) -> (String, Vec<(f64, f64)>) {
+    let total = v.evaluated.max(1) as f64;
+    let mut csv = String::from("vehicle,dp_per_weight_low,dp_per_weight_high,share\n");
+    let mut points = Vec::new();
+    for (k, &count) in h.counts.iter().enumerate() {
+        let low = h.low + h.width * k as f64;
+        let share = count as f64 / total;
+        let _ = writeln!(
+            csv,
+            "{},{low},{},{share}",
+            csv_field(&v.name),
+            low + h.width
+        );
+        points.push((low + h.width / 2.0, share));
+    }
+    (csv, points)
+}
+
+/// The CSV's opening comment on the samples outside `h`'s bins, or nothing where none
+/// are: the chart leaves them out, and the CSV's reader should know it.
+fn tails_note(h: &Histogram) -> String {
+    if h.outside.iter().sum::<u64>() > 0 {
+        format!(
+            "# {} samples below and {} above the bins (the 0.5 % tails) are not drawn\n",
+            h.outside[0], h.outside[1]
+        )
+    } else {
+        String::new()
+    }
+}
+
+/// `risk-dpw-NAME`: the histogram `h` of `v`'s DP/W as bars, the GO line at 0 and P(GO)
+/// with its interval in the legend, and the bins as CSV.
+fn dpw_chart(v: &VehicleRisk, h: &Histogram) -> (String, LineChart, String) {
+    let (csv, points) = histogram_bins(v, h);
+    let chart = LineChart {
+        title: format!(
+            "DP/W of '{}' over {} samples of the uncertain soil",
+            v.name, v.evaluated
+        ),
+        x_label: "DP/W (-)".to_owned(),
+        y_label: "share of the samples per bin (-)".to_owned(),
+        series: vec![Series {
+            name: format!(
+                "P(GO) = {} (95 %: {} to {})",
+                short(v.p_go),
+                short(v.p_go_interval[0]),
+                short(v.p_go_interval[1])
+            ),
+            points,
+            style: SeriesStyle::Bars(100),
+            colour: 0,
+        }],
+        vertical_marks: vec![(0.0, "GO line, DP = 0".to_owned())],
+        horizontal_marks: Vec::new(),
+        shade_below_zero: None,
+        y_floor: None,
+        x_names: Vec::new(),
+    };
+    (
+        format!("risk-dpw-{}", file_name(&v.name)),
+        chart,
+        tails_note(h) + &csv,
+    )
+}
+
+/// `v`'s Sobol indices as CSV, one row per input with both indices and their intervals,
+/// which the chart's bars leave out.
+fn sobol_csv(v: &VehicleRisk) -> String {
+    let mut csv =
+        String::from("vehicle,input,first,first_low,first_high,total,total_low,total_high\n");
+    for (name, i) in &v.sobol {
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{},{},{},{}",
+            csv_field(&v.name),
+            csv_field(name),
+            i.first,
+            i.first_interval[0],
+            i.first_interval[1],
+            i.total,
+            i.total_interval[0],
+            i.total_interval[1]
+        );
+    }
+    csv
+}
+
+/// `risk-sobol-NAME`: `v`'s first-order and total Sobol indices as pairs of bars, one pair
+/// per input at x = 1, 2, … (named by its symbol), with the indices as CSV.
+fn sobol_chart(v: &VehicleRisk) -> (String, LineChart, String) {
+    let csv = sobol_csv(v);
+    let bars = |offset: f64, pick: fn(&SobolIndex) -> f64| {
+        v.sobol
+            .iter()
+            .enumerate()
+            .map(|(k, (_, i))| (k as f64 + 1.0 + offset, pick(i)))
+            .collect::<Vec<_>>()
+    };
+    let chart = LineChart {
+        title: format!(
+            "Sobol indices of DP/W for '{}': which input's spread drives DP/W's",
+            v.name
+        ),
+        x_label: input_axis(v.sobol.iter().map(|(name, _)| name.as_str())),
+        y_label: "share of the variance of DP/W (-)".to_owned(),
+        series: vec![
+            Series {
+                name: "first order (the input alone)".to_owned(),
+                points: bars(-0.2, |i| i.first),
+                style: SeriesStyle::Bars(38),
+                colour: 0,
+            },
+            Series {
+                name: "total (with its interactions)".to_owned(),
+                points: bars(0.2, |i| i.total),
+                style: SeriesStyle::Bars(38),
+                colour: 1,
+            },
+        ],
+        vertical_marks: Vec::new(),
+        horizontal_marks: Vec::new(),
+        shade_below_zero: None,
+        y_floor: None,
+        x_names: v.sobol.iter().map(|(name, _)| symbol(name)).collect(),
+    };
+    (format!("risk-sobol-{}", file_name(&v.name)), chart, csv)
 }
 
 /// `risk-p-go`: P(GO) against the grid's first axis, one line per vehicle (and per value of
