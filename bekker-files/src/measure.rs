@@ -165,7 +165,36 @@ pub fn fit_measurements_delimited(
     delimiter: Option<u8>,
 ) -> Result<FitReport, MeasurementError> {
     let (lines, points) = read_csv(kind, text, delimiter)?;
-    let in_line = |error: FitError| match error {
+    let (parameters, quality, comparison, residual_unit) = match kind {
+        FitKind::Bevameter => bevameter_fit(&lines, &points, units)?,
+        FitKind::MohrCoulomb => mohr_coulomb_fit(&lines, &points, units)?,
+        FitKind::Shear => shear_fit(&lines, &points, units)?,
+    };
+    all_finite(&parameters, &quality, comparison.as_ref())?;
+    Ok(FitReport {
+        kind,
+        units,
+        parameters,
+        quality,
+        residual_unit,
+        comparison,
+        points,
+    })
+}
+
+/// A fit's parameters, the quality of its main fit and of its comparison fit, and the unit
+/// of its residuals: what [`FitReport`] holds of the fit itself.
+type Fitted = (
+    Vec<FittedParameter>,
+    FitQuality,
+    Option<FitQuality>,
+    &'static str,
+);
+
+/// The fit's error `error` with a bad point's index turned into its line of the file
+/// (`lines` holds each data row's line), so that the user is told where to look.
+fn in_line(lines: &[usize], error: FitError) -> MeasurementError {
+    match error {
         FitError::BadPoint {
             index,
             field,
@@ -176,11 +205,18 @@ pub fn fit_measurements_delimited(
             message: format!("{field} = {value} is out of range: allowed {allowed}"),
         },
         other => MeasurementError::Fit(other),
-    };
-    let length = Dimension::Length.unit(units);
-    let stress = Dimension::Pressure.unit(units);
-    // A zero is printed as 0, never -0.
-    let param = |key, estimate: Estimate, unit: String, scenario_field| FittedParameter {
+    }
+}
+
+/// The fitted parameter `key`, its estimate with any negative zero made a positive one, so
+/// that a zero is printed as 0, never -0.
+fn param(
+    key: &'static str,
+    estimate: Estimate,
+    unit: String,
+    scenario_field: bool,
+) -> FittedParameter {
+    FittedParameter {
         key,
         estimate: Estimate {
             value: estimate.value + 0.0,
@@ -188,76 +224,106 @@ pub fn fit_measurements_delimited(
         },
         unit,
         scenario_field,
-    };
-    let (parameters, quality, comparison, residual_unit) = match kind {
-        FitKind::Bevameter => {
-            let plates: Vec<PlatePoint> = points
-                .iter()
-                .map(|p| PlatePoint {
-                    plate_width: p[0],
-                    sinkage: p[1],
-                    pressure: p[2],
-                })
-                .collect();
-            let fit = fit_bevameter(&plates).map_err(in_line)?;
-            (
-                vec![
-                    param("kc", fit.kc, ModulusUnit::Kc.unit(units).to_owned(), true),
-                    param(
-                        "kphi",
-                        fit.kphi,
-                        ModulusUnit::Kphi.unit(units).to_owned(),
-                        true,
-                    ),
-                    param("n", fit.n, "-".to_owned(), true),
-                ],
-                fit.quality,
-                None,
-                stress,
-            )
-        }
-        FitKind::MohrCoulomb => {
-            let pairs: Vec<(f64, f64)> = points.iter().map(|p| (p[0], p[1])).collect();
-            let fit = fit_mohr_coulomb(&pairs).map_err(in_line)?;
-            (
-                vec![
-                    param("cohesion", fit.cohesion, stress.to_owned(), true),
-                    param(
-                        "friction_angle_deg",
-                        fit.friction_angle_deg,
-                        "deg".to_owned(),
-                        true,
-                    ),
-                ],
-                fit.quality,
-                None,
-                stress,
-            )
-        }
-        FitKind::Shear => {
-            let pairs: Vec<(f64, f64)> = points.iter().map(|p| (p[0], p[1])).collect();
-            let fit = fit_shear(&pairs).map_err(in_line)?;
-            (
-                vec![
-                    param("k1", fit.k1, format!("1/{length}"), true),
-                    param("k2", fit.k2, "-".to_owned(), true),
-                    param("shear_modulus_k", fit.janosi_k, length.to_owned(), true),
-                    param("tau_peak", fit.tau_peak, stress.to_owned(), false),
-                    param(
-                        "janosi_tau_max",
-                        fit.janosi_tau_max,
-                        stress.to_owned(),
-                        false,
-                    ),
-                ],
-                fit.quality,
-                Some(fit.janosi_quality),
-                stress,
-            )
-        }
-    };
-    // Every number the report prints is finite, or the data are refused (a fit of readings
-    // at the ends of f64's range can lose its way even with its data scaled).
+    }
+}
+
+/// The Bevameter fit of `points` (plate width, sinkage, pressure) read from `lines`:
+/// kc, kφ and n, in `units`.
+fn bevameter_fit(
+    lines: &[usize],
+    points: &[Vec<f64>],
+    units: UnitSystem,
+) -> Result<Fitted, MeasurementError> {
+    let stress = Dimension::Pressure.unit(units);
+    let plates: Vec<PlatePoint> = points
+        .iter()
+        .map(|p| PlatePoint {
+            plate_width: p[0],
+            sinkage: p[1],
+            pressure: p[2],
+        })
+        .collect();
+    let fit = fit_bevameter(&plates).map_err(|e| in_line(lines, e))?;
+    Ok((
+        vec![
+            param("kc", fit.kc, ModulusUnit::Kc.unit(units).to_owned(), true),
+            param(
+                "kphi",
+                fit.kphi,
+                ModulusUnit::Kphi.unit(units).to_owned(),
+                true,
+            ),
+            param("n", fit.n, "-".to_owned(), true),
+        ],
+        fit.quality,
+        None,
+        stress,
+    ))
+}
+
+/// The Mohr-Coulomb fit of `points` (normal pressure, shear strength) read from `lines`:
+/// the cohesion and the friction angle, in `units`.
+fn mohr_coulomb_fit(
+    lines: &[usize],
+    points: &[Vec<f64>],
+    units: UnitSystem,
+) -> Result<Fitted, MeasurementError> {
+    let stress = Dimension::Pressure.unit(units);
+    let pairs: Vec<(f64, f64)> = points.iter().map(|p| (p[0], p[1])).collect();
+    let fit = fit_mohr_coulomb(&pairs).map_err(|e| in_line(lines, e))?;
+    Ok((
+        vec![
+            param("cohesion", fit.cohesion, stress.to_owned(), true),
+            param(
+                "friction_angle_deg",
+                fit.friction_angle_deg,
+                "deg".to_owned(),
+                true,
+            ),
+        ],
+        fit.quality,
+        None,
+        stress,
+    ))
+}
+
+/// The shear fit of `points` (displacement, shear stress) read from `lines`: Bekker's K₁
+/// and K₂ with the peak stress, and Janosi's K and maximum stress as the comparison fit.
+fn shear_fit(
+    lines: &[usize],
+    points: &[Vec<f64>],
+    units: UnitSystem,
+) -> Result<Fitted, MeasurementError> {
+    let length = Dimension::Length.unit(units);
+    let stress = Dimension::Pressure.unit(units);
+    let pairs: Vec<(f64, f64)> = points.iter().map(|p| (p[0], p[1])).collect();
+    let fit = fit_shear(&pairs).map_err(|e| in_line(lines, e))?;
+    Ok((
+        vec![
+            param("k1", fit.k1, format!("1/{length}"), true),
+            param("k2", fit.k2, "-".to_owned(), true),
+            param("shear_modulus_k", fit.janosi_k, length.to_owned(), true),
+            param("tau_peak", fit.tau_peak, stress.to_owned(), false),
+            param(
+                "janosi_tau_max",
+                fit.janosi_tau_max,
+                stress.to_owned(),
+                false,
+            ),
+        ],
+        fit.quality,
+        Some(fit.janosi_quality),
+        stress,
+    ))
+}
+
+/// Refuses a fit any of whose printed numbers is not finite: a fit of readings at the ends
+/// of f64's range can lose its way even with its data scaled.
+fn all_finite(
+    parameters: &[FittedParameter],
+    quality: &FitQuality,
+    comparison: Option<&FitQuality>,
+) -> Result<(), MeasurementError> {
     let numbers = parameters
         .iter()
         .flat_map(|p| std::iter::once(p.estimate.value).chain(p.estimate.std_error))
@@ -267,15 +333,7 @@ pub fn fit_measurements_delimited(
     if numbers.clone().any(|v| !v.is_finite()) {
         return Err(MeasurementError::NotFinite);
     }
-    Ok(FitReport {
-        kind,
-        units,
-        parameters,
-        quality,
-        residual_unit,
-        comparison,
-        points,
-    })
+    Ok(())
 }
 
 /// The data rows of a measurement CSV with their line numbers.
