@@ -385,6 +385,9 @@ fn records(text: &str, delimiter: u8) -> Result<Vec<(usize, Vec<String>)>, Measu
     Ok(out)
 }
 
+/// The data rows of `text`, a measurement CSV of `kind`, in the order of
+/// [`FitKind::columns`] whatever the header's order, each checked to be a reading the fit
+/// can take, so that a bad line is named before any fit is tried.
 fn read_csv(kind: FitKind, text: &str, delimiter: Option<u8>) -> Result<Rows, MeasurementError> {
     let expected = kind.columns();
     let delimiter = delimiter.unwrap_or_else(|| sniffed_delimiter(text));
@@ -396,6 +399,43 @@ fn read_csv(kind: FitKind, text: &str, delimiter: Option<u8>) -> Result<Rows, Me
         )));
     };
     let names: Vec<&str> = names.iter().map(String::as_str).collect();
+    let order = column_order(expected, header_line, &names)?;
+    let mut numbers = Vec::new();
+    let mut line_numbers = Vec::new();
+    for (line, fields) in lines {
+        if fields.len() != names.len() {
+            return Err(MeasurementError::Line {
+                line,
+                message: format!(
+                    "{} fields where the header has {}",
+                    fields.len(),
+                    names.len()
+                ),
+            });
+        }
+        let mut row = Vec::with_capacity(expected.len());
+        for (&column, &index) in expected.iter().zip(&order) {
+            row.push(reading(kind, column, &fields[index], delimiter, line)?);
+        }
+        numbers.push(row);
+        line_numbers.push(line);
+    }
+    if numbers.is_empty() {
+        return Err(MeasurementError::Empty(
+            "the file has a header but no data lines".to_owned(),
+        ));
+    }
+    Ok((line_numbers, numbers))
+}
+
+/// Where each of the `expected` columns is in the header `names` (on line `header_line`),
+/// refusing a header that names a column twice, lacks one or has one the fit does not
+/// read, since any of them would leave a reading in doubt.
+fn column_order(
+    expected: &[&str],
+    header_line: usize,
+    names: &[&str],
+) -> Result<Vec<usize>, MeasurementError> {
     for (i, name) in names.iter().enumerate() {
         if names[..i].contains(name) {
             return Err(MeasurementError::Line {
@@ -427,62 +467,49 @@ fn read_csv(kind: FitKind, text: &str, delimiter: Option<u8>) -> Result<Rows, Me
             message: format!("unknown column `{unknown}`{hint}"),
         });
     }
-    let mut numbers = Vec::new();
-    let mut line_numbers = Vec::new();
-    for (line, fields) in lines {
-        if fields.len() != names.len() {
-            return Err(MeasurementError::Line {
-                line,
-                message: format!(
-                    "{} fields where the header has {}",
-                    fields.len(),
-                    names.len()
-                ),
-            });
-        }
-        let mut row = Vec::with_capacity(expected.len());
-        for (&column, &index) in expected.iter().zip(&order) {
-            let field = fields[index].as_str();
-            // With `;` between fields, a decimal comma is the locale's decimal mark.
-            let decimal = if delimiter == b';' && !field.contains('.') {
-                field.replace(',', ".")
+    Ok(order)
+}
+
+/// The number in `field`, the `column` of line `line`, refused unless it is finite and in
+/// the range a fit of `kind` takes (positive for a Bevameter fit, whose logarithms a zero
+/// breaks; else not negative).
+fn reading(
+    kind: FitKind,
+    column: &str,
+    field: &str,
+    delimiter: u8,
+    line: usize,
+) -> Result<f64, MeasurementError> {
+    // With `;` between fields, a decimal comma is the locale's decimal mark.
+    let decimal = if delimiter == b';' && !field.contains('.') {
+        field.replace(',', ".")
+    } else {
+        field.to_owned()
+    };
+    let value: f64 = decimal.parse().map_err(|_| MeasurementError::Line {
+        line,
+        message: format!("{column} = {field:?} is not a number"),
+    })?;
+    if !value.is_finite() {
+        return Err(MeasurementError::Line {
+            line,
+            message: format!("{column} = {field} is out of range: allowed a finite number"),
+        });
+    }
+    let positive = kind == FitKind::Bevameter;
+    if (positive && value <= 0.0) || value < 0.0 {
+        return Err(MeasurementError::Line {
+            line,
+            message: if positive {
+                format!(
+                    "{column} = {field} is out of range: allowed (0, inf) (a zero reading cannot be fitted in logarithms; drop the line)"
+                )
             } else {
-                field.to_owned()
-            };
-            let value: f64 = decimal.parse().map_err(|_| MeasurementError::Line {
-                line,
-                message: format!("{column} = {field:?} is not a number"),
-            })?;
-            if !value.is_finite() {
-                return Err(MeasurementError::Line {
-                    line,
-                    message: format!("{column} = {field} is out of range: allowed a finite number"),
-                });
-            }
-            let positive = kind == FitKind::Bevameter;
-            if (positive && value <= 0.0) || value < 0.0 {
-                return Err(MeasurementError::Line {
-                    line,
-                    message: if positive {
-                        format!(
-                            "{column} = {field} is out of range: allowed (0, inf) (a zero reading cannot be fitted in logarithms; drop the line)"
-                        )
-                    } else {
-                        format!("{column} = {field} is out of range: allowed [0, inf)")
-                    },
-                });
-            }
-            row.push(value);
-        }
-        numbers.push(row);
-        line_numbers.push(line);
+                format!("{column} = {field} is out of range: allowed [0, inf)")
+            },
+        });
     }
-    if numbers.is_empty() {
-        return Err(MeasurementError::Empty(
-            "the file has a header but no data lines".to_owned(),
-        ));
-    }
-    Ok((line_numbers, numbers))
+    Ok(value)
 }
 
 fn value_text(estimate: &Estimate) -> (String, String) {
