@@ -435,7 +435,7 @@ fn scenario_files_take_their_ranges_from_the_model_crates() {
 
 /// The scenario reader reads at once too: no function of the reader, its typed tables or
 /// the adapter serde reads them through is over 80 lines (the converter, `convert.rs`, is
-/// not held to it yet).
+/// held to it with the rest of the crate by `the_charts_and_files_have_no_long_functions`).
 #[test]
 fn the_scenario_reader_has_no_long_functions() {
     let files: Vec<PathBuf> = ["file.rs", "file/de.rs", "file/read.rs", "file/schema.rs"]
@@ -571,16 +571,15 @@ fn long_functions(text: &str, limit: usize) -> Vec<(usize, usize, String)> {
     long
 }
 
-/// The study engine and the batch kernel it calls read at once: no function of the
-/// sweeps, the risk analysis, the engine they share or the kernel is over 80 lines.
-#[test]
-fn the_study_engine_has_no_long_functions() {
-    let dirs = ["bekker-study/src", "bekker-batch/src"];
+/// The functions over 80 lines in the `.rs` files under `dirs` (relative to the root), each
+/// as `file:line: length lines: signature`; at least `least` files must be found, so that a
+/// moved directory fails the check rather than passing it empty.
+fn long_functions_under(dirs: &[&str], least: usize) -> Vec<String> {
     let mut files = Vec::new();
     for dir in dirs {
         rust_files(&root().join(dir), &mut files);
     }
-    assert!(files.len() >= 10, "{} files", files.len());
+    assert!(files.len() >= least, "{} files", files.len());
     let mut long = Vec::new();
     for file in &files {
         for (line, length, signature) in long_functions(&read(file), 80) {
@@ -590,6 +589,14 @@ fn the_study_engine_has_no_long_functions() {
             ));
         }
     }
+    long
+}
+
+/// The study engine and the batch kernel it calls read at once: no function of the
+/// sweeps, the risk analysis, the engine they share or the kernel is over 80 lines.
+#[test]
+fn the_study_engine_has_no_long_functions() {
+    let long = long_functions_under(&["bekker-study/src", "bekker-batch/src"], 10);
     assert!(
         long.is_empty(),
         "functions over 80 lines:\n{}",
@@ -616,4 +623,17 @@ fn the_study_engine_has_no_long_functions() {
         format!("trait T {{\n    fn a(\n        x: u8,\n    );\n    fn b() {{}}\n{eighty}}}\n");
     assert!(long_functions(&in_trait, 80).is_empty());
     assert_eq!(long_functions(&in_trait, 79).len(), 1);
+}
+
+/// The charts and the file formats read at once too: no function drawing a chart (the
+/// scenario's, the risk analysis's, a fit's) or reading and writing a file (scenarios,
+/// measurements and their fits) is over 80 lines, so that each can be checked by reading it.
+#[test]
+fn the_charts_and_files_have_no_long_functions() {
+    let long = long_functions_under(&["bekker-charts/src", "bekker-files/src"], 10);
+    assert!(
+        long.is_empty(),
+        "functions over 80 lines:\n{}",
+        long.join("\n")
+    );
 }
