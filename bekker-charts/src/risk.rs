@@ -11,8 +11,6 @@ use bekker_study::{Grid, Histogram, RiskReport, SobolIndex, VehicleRisk};
 use super::{ChartError, ChartFile, LineChart, MAX_CHART_FILES, PALETTE_SIZE, Series};
 use super::{SeriesStyle, file_name, short, unique_stems};
 
-/// An uncertain input's symbol for the Sobol chart's axis (`soil.kphi` as `kφ`), so that the
-/// names fit under their bars; an input without one keeps its PATH. The CSV keeps the PATH.
 /// The Sobol chart's x axis title: the symbols that are not the scenario file's own key
 /// (`c`, `φ`) said in words.
 fn input_axis<'a>(paths: impl Iterator<Item = &'a str>) -> String {
@@ -30,6 +28,8 @@ fn input_axis<'a>(paths: impl Iterator<Item = &'a str>) -> String {
     }
 }
 
+/// An uncertain input's symbol for the Sobol chart's axis (`soil.kphi` as `kφ`), so that the
+/// names fit under their bars; an input without one keeps its PATH. The CSV keeps the PATH.
 fn symbol(path: &str) -> String {
     match path {
         "soil.cohesion" => "c",
