@@ -165,7 +165,36 @@ pub fn fit_measurements_delimited(
     delimiter: Option<u8>,
 ) -> Result<FitReport, MeasurementError> {
     let (lines, points) = read_csv(kind, text, delimiter)?;
-    let in_line = |error: FitError| match error {
+    let (parameters, quality, comparison, residual_unit) = match kind {
+        FitKind::Bevameter => bevameter_fit(&lines, &points, units)?,
+        FitKind::MohrCoulomb => mohr_coulomb_fit(&lines, &points, units)?,
+        FitKind::Shear => shear_fit(&lines, &points, units)?,
+    };
+    all_finite(&parameters, &quality, comparison.as_ref())?;
+    Ok(FitReport {
+        kind,
+        units,
+        parameters,
+        quality,
+        residual_unit,
+        comparison,
+        points,
+    })
+}
+
+/// A fit's parameters, the quality of its main fit and of its comparison fit, and the unit
+/// of its residuals: what [`FitReport`] holds of the fit itself.
+type Fitted = (
+    Vec<FittedParameter>,
+    FitQuality,
+    Option<FitQuality>,
+    &'static str,
+);
+
+/// The fit's error `error` with a bad point's index turned into its line of the file
+/// (`lines` holds each data row's line), so that the user is told where to look.
+fn in_line(lines: &[usize], error: FitError) -> MeasurementError {
+    match error {
         FitError::BadPoint {
             index,
             field,
@@ -176,11 +205,18 @@ pub fn fit_measurements_delimited(
             message: format!("{field} = {value} is out of range: allowed {allowed}"),
         },
         other => MeasurementError::Fit(other),
-    };
-    let length = Dimension::Length.unit(units);
-    let stress = Dimension::Pressure.unit(units);
-    // A zero is printed as 0, never -0.
-    let param = |key, estimate: Estimate, unit: String, scenario_field| FittedParameter {
+    }
+}
+
+/// The fitted parameter `key`, its estimate with any negative zero made a positive one, so
+/// that a zero is printed as 0, never -0.
+fn param(
+    key: &'static str,
+    estimate: Estimate,
+    unit: String,
+    scenario_field: bool,
+) -> FittedParameter {
+    FittedParameter {
         key,
         estimate: Estimate {
             value: estimate.value + 0.0,
@@ -188,76 +224,106 @@ pub fn fit_measurements_delimited(
         },
         unit,
         scenario_field,
-    };
-    let (parameters, quality, comparison, residual_unit) = match kind {
-        FitKind::Bevameter => {
-            let plates: Vec<PlatePoint> = points
-                .iter()
-                .map(|p| PlatePoint {
-                    plate_width: p[0],
-                    sinkage: p[1],
-                    pressure: p[2],
-                })
-                .collect();
-            let fit = fit_bevameter(&plates).map_err(in_line)?;
-            (
-                vec![
-                    param("kc", fit.kc, ModulusUnit::Kc.unit(units).to_owned(), true),
-                    param(
-                        "kphi",
-                        fit.kphi,
-                        ModulusUnit::Kphi.unit(units).to_owned(),
-                        true,
-                    ),
-                    param("n", fit.n, "-".to_owned(), true),
-                ],
-                fit.quality,
-                None,
-                stress,
-            )
-        }
-        FitKind::MohrCoulomb => {
-            let pairs: Vec<(f64, f64)> = points.iter().map(|p| (p[0], p[1])).collect();
-            let fit = fit_mohr_coulomb(&pairs).map_err(in_line)?;
-            (
-                vec![
-                    param("cohesion", fit.cohesion, stress.to_owned(), true),
-                    param(
-                        "friction_angle_deg",
-                        fit.friction_angle_deg,
-                        "deg".to_owned(),
-                        true,
-                    ),
-                ],
-                fit.quality,
-                None,
-                stress,
-            )
-        }
-        FitKind::Shear => {
-            let pairs: Vec<(f64, f64)> = points.iter().map(|p| (p[0], p[1])).collect();
-            let fit = fit_shear(&pairs).map_err(in_line)?;
-            (
-                vec![
-                    param("k1", fit.k1, format!("1/{length}"), true),
-                    param("k2", fit.k2, "-".to_owned(), true),
-                    param("shear_modulus_k", fit.janosi_k, length.to_owned(), true),
-                    param("tau_peak", fit.tau_peak, stress.to_owned(), false),
-                    param(
-                        "janosi_tau_max",
-                        fit.janosi_tau_max,
-                        stress.to_owned(),
-                        false,
-                    ),
-                ],
-                fit.quality,
-                Some(fit.janosi_quality),
-                stress,
-            )
-        }
-    };
-    // Every number the report prints is finite, or the data are refused (a fit of readings
-    // at the ends of f64's range can lose its way even with its data scaled).
+    }
+}
+
+/// The Bevameter fit of `points` (plate width, sinkage, pressure) read from `lines`:
+/// kc, kφ and n, in `units`.
+fn bevameter_fit(
+    lines: &[usize],
+    points: &[Vec<f64>],
+    units: UnitSystem,
+) -> Result<Fitted, MeasurementError> {
+    let stress = Dimension::Pressure.unit(units);
+    let plates: Vec<PlatePoint> = points
+        .iter()
+        .map(|p| PlatePoint {
+            plate_width: p[0],
+            sinkage: p[1],
+            pressure: p[2],
+        })
+        .collect();
+    let fit = fit_bevameter(&plates).map_err(|e| in_line(lines, e))?;
+    Ok((
+        vec![
+            param("kc", fit.kc, ModulusUnit::Kc.unit(units).to_owned(), true),
+            param(
+                "kphi",
+                fit.kphi,
+                ModulusUnit::Kphi.unit(units).to_owned(),
+                true,
+            ),
+            param("n", fit.n, "-".to_owned(), true),
+        ],
+        fit.quality,
+        None,
+        stress,
+    ))
+}
+
+/// The Mohr-Coulomb fit of `points` (normal pressure, shear strength) read from `lines`:
+/// the cohesion and the friction angle, in `units`.
+fn mohr_coulomb_fit(
+    lines: &[usize],
+    points: &[Vec<f64>],
+    units: UnitSystem,
+) -> Result<Fitted, MeasurementError> {
+    let stress = Dimension::Pressure.unit(units);
+    let pairs: Vec<(f64, f64)> = points.iter().map(|p| (p[0], p[1])).collect();
+    let fit = fit_mohr_coulomb(&pairs).map_err(|e| in_line(lines, e))?;
+    Ok((
+        vec![
+            param("cohesion", fit.cohesion, stress.to_owned(), true),
+            param(
+                "friction_angle_deg",
+                fit.friction_angle_deg,
+                "deg".to_owned(),
+                true,
+            ),
+        ],
+        fit.quality,
+        None,
+        stress,
+    ))
+}
+
+/// The shear fit of `points` (displacement, shear stress) read from `lines`: Bekker's K₁
+/// and K₂ with the peak stress, and Janosi's K and maximum stress as the comparison fit.
+fn shear_fit(
+    lines: &[usize],
+    points: &[Vec<f64>],
+    units: UnitSystem,
+) -> Result<Fitted, MeasurementError> {
+    let length = Dimension::Length.unit(units);
+    let stress = Dimension::Pressure.unit(units);
+    let pairs: Vec<(f64, f64)> = points.iter().map(|p| (p[0], p[1])).collect();
+    let fit = fit_shear(&pairs).map_err(|e| in_line(lines, e))?;
+    Ok((
+        vec![
+            param("k1", fit.k1, format!("1/{length}"), true),
+            param("k2", fit.k2, "-".to_owned(), true),
+            param("shear_modulus_k", fit.janosi_k, length.to_owned(), true),
+            param("tau_peak", fit.tau_peak, stress.to_owned(), false),
+            param(
+                "janosi_tau_max",
+                fit.janosi_tau_max,
+                stress.to_owned(),
+                false,
+            ),
+        ],
+        fit.quality,
+        Some(fit.janosi_quality),
+        stress,
+    ))
+}
+
+/// Refuses a fit any of whose printed numbers is not finite: a fit of readings at the ends
+/// of f64's range can lose its way even with its data scaled.
+fn all_finite(
+    parameters: &[FittedParameter],
+    quality: &FitQuality,
+    comparison: Option<&FitQuality>,
+) -> Result<(), MeasurementError> {
     let numbers = parameters
         .iter()
         .flat_map(|p| std::iter::once(p.estimate.value).chain(p.estimate.std_error))
@@ -267,15 +333,7 @@ pub fn fit_measurements_delimited(
     if numbers.clone().any(|v| !v.is_finite()) {
         return Err(MeasurementError::NotFinite);
     }
-    Ok(FitReport {
-        kind,
-        units,
-        parameters,
-        quality,
-        residual_unit,
-        comparison,
-        points,
-    })
+    Ok(())
 }
 
 /// The data rows of a measurement CSV with their line numbers.
@@ -327,6 +385,9 @@ fn records(text: &str, delimiter: u8) -> Result<Vec<(usize, Vec<String>)>, Measu
     Ok(out)
 }
 
+/// The data rows of `text`, a measurement CSV of `kind`, in the order of
+/// [`FitKind::columns`] whatever the header's order, each checked to be a reading the fit
+/// can take, so that a bad line is named before any fit is tried.
 fn read_csv(kind: FitKind, text: &str, delimiter: Option<u8>) -> Result<Rows, MeasurementError> {
     let expected = kind.columns();
     let delimiter = delimiter.unwrap_or_else(|| sniffed_delimiter(text));
@@ -338,6 +399,43 @@ fn read_csv(kind: FitKind, text: &str, delimiter: Option<u8>) -> Result<Rows, Me
         )));
     };
     let names: Vec<&str> = names.iter().map(String::as_str).collect();
+    let order = column_order(expected, header_line, &names)?;
+    let mut numbers = Vec::new();
+    let mut line_numbers = Vec::new();
+    for (line, fields) in lines {
+        if fields.len() != names.len() {
+            return Err(MeasurementError::Line {
+                line,
+                message: format!(
+                    "{} fields where the header has {}",
+                    fields.len(),
+                    names.len()
+                ),
+            });
+        }
+        let mut row = Vec::with_capacity(expected.len());
+        for (&column, &index) in expected.iter().zip(&order) {
+            row.push(reading(kind, column, &fields[index], delimiter, line)?);
+        }
+        numbers.push(row);
+        line_numbers.push(line);
+    }
+    if numbers.is_empty() {
+        return Err(MeasurementError::Empty(
+            "the file has a header but no data lines".to_owned(),
+        ));
+    }
+    Ok((line_numbers, numbers))
+}
+
+/// Where each of the `expected` columns is in the header `names` (on line `header_line`),
+/// refusing a header that names a column twice, lacks one or has one the fit does not
+/// read, since any of them would leave a reading in doubt.
+fn column_order(
+    expected: &[&str],
+    header_line: usize,
+    names: &[&str],
+) -> Result<Vec<usize>, MeasurementError> {
     for (i, name) in names.iter().enumerate() {
         if names[..i].contains(name) {
             return Err(MeasurementError::Line {
@@ -369,62 +467,49 @@ fn read_csv(kind: FitKind, text: &str, delimiter: Option<u8>) -> Result<Rows, Me
             message: format!("unknown column `{unknown}`{hint}"),
         });
     }
-    let mut numbers = Vec::new();
-    let mut line_numbers = Vec::new();
-    for (line, fields) in lines {
-        if fields.len() != names.len() {
-            return Err(MeasurementError::Line {
-                line,
-                message: format!(
-                    "{} fields where the header has {}",
-                    fields.len(),
-                    names.len()
-                ),
-            });
-        }
-        let mut row = Vec::with_capacity(expected.len());
-        for (&column, &index) in expected.iter().zip(&order) {
-            let field = fields[index].as_str();
-            // With `;` between fields, a decimal comma is the locale's decimal mark.
-            let decimal = if delimiter == b';' && !field.contains('.') {
-                field.replace(',', ".")
+    Ok(order)
+}
+
+/// The number in `field`, the `column` of line `line`, refused unless it is finite and in
+/// the range a fit of `kind` takes (positive for a Bevameter fit, whose logarithms a zero
+/// breaks; else not negative).
+fn reading(
+    kind: FitKind,
+    column: &str,
+    field: &str,
+    delimiter: u8,
+    line: usize,
+) -> Result<f64, MeasurementError> {
+    // With `;` between fields, a decimal comma is the locale's decimal mark.
+    let decimal = if delimiter == b';' && !field.contains('.') {
+        field.replace(',', ".")
+    } else {
+        field.to_owned()
+    };
+    let value: f64 = decimal.parse().map_err(|_| MeasurementError::Line {
+        line,
+        message: format!("{column} = {field:?} is not a number"),
+    })?;
+    if !value.is_finite() {
+        return Err(MeasurementError::Line {
+            line,
+            message: format!("{column} = {field} is out of range: allowed a finite number"),
+        });
+    }
+    let positive = kind == FitKind::Bevameter;
+    if (positive && value <= 0.0) || value < 0.0 {
+        return Err(MeasurementError::Line {
+            line,
+            message: if positive {
+                format!(
+                    "{column} = {field} is out of range: allowed (0, inf) (a zero reading cannot be fitted in logarithms; drop the line)"
+                )
             } else {
-                field.to_owned()
-            };
-            let value: f64 = decimal.parse().map_err(|_| MeasurementError::Line {
-                line,
-                message: format!("{column} = {field:?} is not a number"),
-            })?;
-            if !value.is_finite() {
-                return Err(MeasurementError::Line {
-                    line,
-                    message: format!("{column} = {field} is out of range: allowed a finite number"),
-                });
-            }
-            let positive = kind == FitKind::Bevameter;
-            if (positive && value <= 0.0) || value < 0.0 {
-                return Err(MeasurementError::Line {
-                    line,
-                    message: if positive {
-                        format!(
-                            "{column} = {field} is out of range: allowed (0, inf) (a zero reading cannot be fitted in logarithms; drop the line)"
-                        )
-                    } else {
-                        format!("{column} = {field} is out of range: allowed [0, inf)")
-                    },
-                });
-            }
-            row.push(value);
-        }
-        numbers.push(row);
-        line_numbers.push(line);
+                format!("{column} = {field} is out of range: allowed [0, inf)")
+            },
+        });
     }
-    if numbers.is_empty() {
-        return Err(MeasurementError::Empty(
-            "the file has a header but no data lines".to_owned(),
-        ));
-    }
-    Ok((line_numbers, numbers))
+    Ok(value)
 }
 
 fn value_text(estimate: &Estimate) -> (String, String) {
