@@ -850,24 +850,31 @@ mod tests {
         );
     }
 
+    /// The default scenario POSTed to /api/evaluate with these Host, Origin and
+    /// Content-Type headers.
+    fn request(
+        host: Option<&'static str>,
+        origin: Option<&'static str>,
+        content_type: Option<&'static str>,
+    ) -> Reply {
+        handle(
+            &site(),
+            &Request {
+                method: "POST",
+                url: "/api/evaluate",
+                host,
+                origin,
+                content_type,
+                body: assets::DEFAULT_SCENARIO.as_bytes(),
+            },
+        )
+    }
+
     /// A page of another site can make a browser send requests here (a form's blind POST,
     /// or a name of that site resolved to this machine): only this calculator's names and
     /// origin are answered.
     #[test]
     fn other_sites_are_refused() {
-        let request = |host: Option<&'static str>, origin, content_type| {
-            handle(
-                &site(),
-                &Request {
-                    method: "POST",
-                    url: "/api/evaluate",
-                    host,
-                    origin,
-                    content_type,
-                    body: assets::DEFAULT_SCENARIO.as_bytes(),
-                },
-            )
-        };
         let toml = Some("application/toml");
         for host in [
             "127.0.0.1:8080",
@@ -911,19 +918,6 @@ mod tests {
     /// that name.
     #[test]
     fn other_content_types_are_refused_and_other_addresses_answered() {
-        let request = |host: Option<&'static str>, origin, content_type| {
-            handle(
-                &site(),
-                &Request {
-                    method: "POST",
-                    url: "/api/evaluate",
-                    host,
-                    origin,
-                    content_type,
-                    body: assets::DEFAULT_SCENARIO.as_bytes(),
-                },
-            )
-        };
         // A scenario's media types only (parameters allowed), whatever the body.
         for content_type in [
             None,
