@@ -489,15 +489,13 @@ fn clay_loadings(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), Stri
     let Reports {
         clay, clay_payload, ..
     } = reports;
-    let g = |r: &Report, v: &str, row_: Row| row(r, v, row_);
     let dp = Row::DrawbarPull;
-    // Example 1: wet clay.
     out.push(value_claim(
         "E1.01",
         "four 3x4 wheels: ground pressure",
         21.0,
         0,
-        g(clay, "four-3x4", Row::GroundPressure)?,
+        row(clay, "four-3x4", Row::GroundPressure)?,
         "psi",
     ));
     out.push(value_claim(
@@ -505,7 +503,7 @@ fn clay_loadings(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), Stri
         "four 3x4 wheels: overall contact area",
         48.0,
         0,
-        g(clay, "four-3x4", Row::ContactArea)?,
+        row(clay, "four-3x4", Row::ContactArea)?,
         "in^2",
     ));
     out.push(value_claim(
@@ -513,10 +511,10 @@ fn clay_loadings(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), Stri
         "four 3x4 wheels: sinkage",
         2.3,
         1,
-        g(clay, "four-3x4", Row::Sinkage)?,
+        row(clay, "four-3x4", Row::Sinkage)?,
         "in",
     ));
-    let v = g(clay, "four-3x4", dp)?;
+    let v = row(clay, "four-3x4", dp)?;
     out.push(statement(
         "E1.04",
         "four 3x4 wheels: DP negative, cannot move",
@@ -526,8 +524,8 @@ fn clay_loadings(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), Stri
         "sign of DP",
     ));
     let (before, after) = (
-        g(clay, "four-3x4", Row::Sinkage)?,
-        g(clay_payload, "four-3x4-payload", Row::Sinkage)?,
+        row(clay, "four-3x4", Row::Sinkage)?,
+        row(clay_payload, "four-3x4-payload", Row::Sinkage)?,
     );
     out.push(statement(
         "E1.05",
@@ -538,8 +536,8 @@ fn clay_loadings(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), Stri
         "sinkage rises with the payload",
     ));
     let (before, after) = (
-        g(clay, "four-3x4", Row::CompactionResistance)?,
-        g(clay_payload, "four-3x4-payload", Row::CompactionResistance)?,
+        row(clay, "four-3x4", Row::CompactionResistance)?,
+        row(clay_payload, "four-3x4-payload", Row::CompactionResistance)?,
     );
     out.push(statement(
         "E1.06",
@@ -557,9 +555,8 @@ fn clay_payload_and_six(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(
     let Reports {
         clay, clay_payload, ..
     } = reports;
-    let g = |r: &Report, v: &str, row_: Row| row(r, v, row_);
     let dp = Row::DrawbarPull;
-    let v = g(clay_payload, "four-3x4-payload", dp)?;
+    let v = row(clay_payload, "four-3x4-payload", dp)?;
     out.push(statement(
         "E1.07",
         "+200 lb on four 3x4: DP still negative",
@@ -573,7 +570,7 @@ fn clay_payload_and_six(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(
         "four 3x6 wheels: overall contact area",
         72.0,
         0,
-        g(clay, "four-3x6", Row::ContactArea)?,
+        row(clay, "four-3x6", Row::ContactArea)?,
         "in^2",
     ));
     out.push(value_claim(
@@ -581,10 +578,10 @@ fn clay_payload_and_six(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(
         "four 3x6 wheels: sinkage",
         1.5,
         1,
-        g(clay, "four-3x6", Row::Sinkage)?,
+        row(clay, "four-3x6", Row::Sinkage)?,
         "in",
     ));
-    let v = g(clay, "four-3x6", dp)?;
+    let v = row(clay, "four-3x6", dp)?;
     let minimal = v > 0.0 && v < 0.02 * 1000.0;
     out.push(statement(
         "E1.10",
@@ -600,7 +597,6 @@ fn clay_payload_and_six(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(
 /// E1.11 to E1.17: the per-side reading and the six 3x6 wheels.
 fn clay_six_wheels(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), String> {
     let Reports { clay, .. } = reports;
-    let g = |r: &Report, v: &str, row_: Row| row(r, v, row_);
     let dp = Row::DrawbarPull;
     let same = Row::ALL.iter().all(|&r| {
         clay.vehicles
@@ -630,7 +626,7 @@ fn clay_six_wheels(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), St
         "six 3x6 wheels: overall contact area",
         108.0,
         0,
-        g(clay, "six-3x6", Row::ContactArea)?,
+        row(clay, "six-3x6", Row::ContactArea)?,
         "in^2",
     ));
     out.push(value_claim(
@@ -638,7 +634,7 @@ fn clay_six_wheels(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), St
         "six 3x6 wheels: ground pressure",
         9.1,
         1,
-        g(clay, "six-3x6", Row::GroundPressure)?,
+        row(clay, "six-3x6", Row::GroundPressure)?,
         "psi",
     ));
     out.push(value_claim(
@@ -646,7 +642,7 @@ fn clay_six_wheels(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), St
         "six 3x6 wheels: sinkage",
         1.0,
         0,
-        g(clay, "six-3x6", Row::Sinkage)?,
+        row(clay, "six-3x6", Row::Sinkage)?,
         "in",
     ));
     out.push(ratio_claim(
@@ -654,8 +650,8 @@ fn clay_six_wheels(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), St
         "six 3x6 vs four 3x6: DP doubled",
         2.0,
         0,
-        g(clay, "six-3x6", dp)?,
-        g(clay, "four-3x6", dp)?,
+        row(clay, "six-3x6", dp)?,
+        row(clay, "four-3x6", dp)?,
         "DP",
     ));
     out.push(value_claim(
@@ -663,7 +659,7 @@ fn clay_six_wheels(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), St
         "track: ground pressure",
         6.0,
         0,
-        g(clay, "track", Row::GroundPressure)?,
+        row(clay, "track", Row::GroundPressure)?,
         "psi",
     ));
     out.push(value_claim(
@@ -671,7 +667,7 @@ fn clay_six_wheels(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), St
         "track: sinkage",
         0.6,
         1,
-        g(clay, "track", Row::Sinkage)?,
+        row(clay, "track", Row::Sinkage)?,
         "in",
     ));
     Ok(())
@@ -682,16 +678,15 @@ fn clay_track(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), String>
     let Reports {
         clay, clay_payload, ..
     } = reports;
-    let g = |r: &Report, v: &str, row_: Row| row(r, v, row_);
     let dp = Row::DrawbarPull;
-    let track_dp = g(clay, "track", dp)?;
+    let track_dp = row(clay, "track", dp)?;
     out.push(ratio_claim(
         "E1.18",
         "track DP vs four 3x4 wheels",
         14.0,
         0,
         track_dp,
-        g(clay, "four-3x4", dp)?,
+        row(clay, "four-3x4", dp)?,
         "DP",
     ));
     out.push(ratio_claim(
@@ -700,7 +695,7 @@ fn clay_track(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), String>
         4.0,
         0,
         track_dp,
-        g(clay, "four-3x6", dp)?,
+        row(clay, "four-3x6", dp)?,
         "DP",
     ));
     out.push(ratio_claim(
@@ -709,7 +704,7 @@ fn clay_track(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), String>
         4.0,
         0,
         track_dp,
-        g(clay, "six-3x4", dp)?,
+        row(clay, "six-3x4", dp)?,
         "DP",
     ));
     out.push(ratio_claim(
@@ -718,12 +713,12 @@ fn clay_track(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), String>
         2.0,
         0,
         track_dp,
-        g(clay, "six-3x6", dp)?,
+        row(clay, "six-3x6", dp)?,
         "DP",
     ));
     let (before, after) = (
-        g(clay, "track", Row::TractiveEffort)?,
-        g(clay_payload, "track-payload", Row::TractiveEffort)?,
+        row(clay, "track", Row::TractiveEffort)?,
+        row(clay_payload, "track-payload", Row::TractiveEffort)?,
     );
     let unchanged = (after - before).abs() <= 1e-12 * before.abs();
     out.push(statement(
@@ -734,7 +729,7 @@ fn clay_track(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), String>
         format!("{} -> {} psi", num(before), num(after)),
         "with phi = 0 the strength c does not depend on pressure",
     ));
-    let after_dp = g(clay_payload, "track-payload", dp)?;
+    let after_dp = row(clay_payload, "track-payload", dp)?;
     out.push(statement(
         "E1.23",
         "+200 lb on the track: DP decreases",
@@ -744,8 +739,8 @@ fn clay_track(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), String>
         "the same thrust A*c against a larger compaction resistance",
     ));
     let (before, after) = (
-        g(clay, "track", Row::Sinkage)?,
-        g(clay_payload, "track-payload", Row::Sinkage)?,
+        row(clay, "track", Row::Sinkage)?,
+        row(clay_payload, "track-payload", Row::Sinkage)?,
     );
     out.push(statement(
         "E1.24",
@@ -759,7 +754,8 @@ fn clay_track(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), String>
     Ok(())
 }
 
-/// Example 2 (dry sand), E2.01 to E2.07: grousers, the tractive force and the track against the wheels.
+/// Example 2 (dry sand), E2.01 to E2.07: grousers, the tractive force and the track against
+/// the wheels.
 fn sand_thrust(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), String> {
     let Reports {
         examples,
@@ -767,15 +763,13 @@ fn sand_thrust(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), String
         sand,
         ..
     } = reports;
-    let g = |r: &Report, v: &str, row_: Row| row(r, v, row_);
     let dp = Row::DrawbarPull;
-    // Example 2: dry sand.
     let tractive_total = |r: &Report, v: &str| -> Result<f64, String> {
-        Ok(g(r, v, Row::TractiveForce)? * g(r, v, Row::ContactArea)?)
+        Ok(row(r, v, Row::TractiveForce)? * row(r, v, Row::ContactArea)?)
     };
     let (wheels_h, track_h) = (
-        g(sand, "four-3x4", Row::ThrustTotal)?,
-        g(sand, "track", Row::ThrustTotal)?,
+        row(sand, "four-3x4", Row::ThrustTotal)?,
+        row(sand, "track", Row::ThrustTotal)?,
     );
     out.push(statement(
         "E2.01",
@@ -797,14 +791,14 @@ fn sand_thrust(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), String
         format!("{}:1", num(wheels_t / track_t)),
         "tractive force times contact area, within 20 %",
     ));
-    let track_dp = g(sand, "track", dp)?;
+    let track_dp = row(sand, "track", dp)?;
     out.push(ratio_claim(
         "E2.03",
         "track outperforms four 3x4 wheels",
         1.5,
         1,
         track_dp,
-        g(sand, "four-3x4", dp)?,
+        row(sand, "four-3x4", dp)?,
         "DP",
     ));
     out.push(ratio_claim(
@@ -813,7 +807,7 @@ fn sand_thrust(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), String
         1.2,
         1,
         track_dp,
-        g(sand, "four-3x6", dp)?,
+        row(sand, "four-3x6", dp)?,
         "DP",
     ));
     out.push(ratio_claim(
@@ -822,7 +816,7 @@ fn sand_thrust(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), String
         1.0,
         1,
         track_dp,
-        g(sand, "six-3x6", dp)?,
+        row(sand, "six-3x6", dp)?,
         "DP",
     ));
     out.push(crossover_claim(
@@ -850,11 +844,10 @@ fn sand_lighter(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), Strin
     } = reports;
     // The track's pull on the sand, as E2.03 reads it.
     let track_dp = row(sand, "track", Row::DrawbarPull)?;
-    let g = |r: &Report, v: &str, row_: Row| row(r, v, row_);
     let dp = Row::DrawbarPull;
     let increased = [Row::TractiveForce, Row::ThrustTotal, dp]
         .iter()
-        .map(|&r| Ok(g(sand_payload, "track-payload", r)? > g(sand, "track", r)?))
+        .map(|&r| Ok(row(sand_payload, "track-payload", r)? > row(sand, "track", r)?))
         .collect::<Result<Vec<bool>, String>>()?;
     out.push(statement(
         "E2.08",
@@ -864,17 +857,17 @@ fn sand_lighter(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), Strin
         format!(
             "DP {} -> {} lb",
             num(track_dp),
-            num(g(sand_payload, "track-payload", dp)?)
+            num(row(sand_payload, "track-payload", dp)?)
         ),
         "W*tan(phi) grows faster than the compaction resistance",
     ));
     let up = [Row::TractiveForce, Row::ThrustTotal]
         .iter()
-        .map(|&r| Ok(g(sand_payload, "four-3x4-payload", r)? > g(sand, "four-3x4", r)?))
+        .map(|&r| Ok(row(sand_payload, "four-3x4-payload", r)? > row(sand, "four-3x4", r)?))
         .collect::<Result<Vec<bool>, String>>()?;
     let (before, after) = (
-        g(sand, "four-3x4", dp)?,
-        g(sand_payload, "four-3x4-payload", dp)?,
+        row(sand, "four-3x4", dp)?,
+        row(sand_payload, "four-3x4-payload", dp)?,
     );
     out.push(statement(
         "E2.09",
@@ -884,14 +877,14 @@ fn sand_lighter(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), Strin
         format!("DP {} -> {} lb", num(before), num(after)),
         "on short prints compaction grows faster than W*tan(phi)",
     ));
-    let track_dp = g(sand_lighter, "track", dp)?;
+    let track_dp = row(sand_lighter, "track", dp)?;
     out.push(ratio_claim(
         "E2.10",
         "800 lb four 3x4 wheels: track outperforms",
         1.3,
         1,
         track_dp,
-        g(sand_lighter, "four-3x4-lighter", dp)?,
+        row(sand_lighter, "four-3x4-lighter", dp)?,
         "DP",
     ));
     out.push(ratio_claim(
@@ -900,7 +893,7 @@ fn sand_lighter(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), Strin
         1.1,
         1,
         track_dp,
-        g(sand_lighter, "four-3x6-lighter", dp)?,
+        row(sand_lighter, "four-3x6-lighter", dp)?,
         "DP",
     ));
     Ok(())
