@@ -484,7 +484,8 @@ struct Reports<'a> {
     sand_lighter: Report,
 }
 
-/// Example 1 (wet clay), E1.01 to E1.06: the four 3x4 wheels' pressure, area, sinkage and pull, and what 200 lb more does to them.
+/// Example 1 (wet clay), E1.01 to E1.06: the four 3x4 wheels' pressure, area, sinkage and
+/// pull, and what 200 lb more does to them.
 fn clay_loadings(reports: &Reports<'_>, out: &mut Vec<Claim>) -> Result<(), String> {
     let Reports {
         clay, clay_payload, ..
