@@ -103,8 +103,9 @@ pub(crate) fn mul_add<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
 /// the CPU has AVX2, with stores that bypass the cache, for an output far larger than the
 /// cache (a NumPy array of 10^6 rows' values), whose lines would otherwise each be read from
 /// memory before being written over; the same bits either way, each value the one
-/// subtraction and the one multiplication. Where `values` is shorter than `out`, every
-/// element of `out` is NaN instead.
+/// subtraction and the one multiplication, or, where `offset` is +0 and `scale` 1, the
+/// value itself (a copy, bit for bit: a signalling NaN stays one). Where `values` is shorter
+/// than `out`, every element of `out` is NaN instead.
 ///
 /// ```
 /// let mut out = [0.0; 5];
@@ -144,9 +145,16 @@ pub fn store_lanes(
 #[inline(always)]
 fn lane_value(values: Option<&[f64]>, (offset, scale): (f64, f64), i: usize) -> f64 {
     match values {
+        Some(values) if copies(offset, scale) => values[i],
         Some(values) => (values[i] - offset) * scale,
         None => offset * scale,
     }
+}
+
+/// Whether [`store_lanes`] copies its values as they are: an offset of +0 and a scale of 1.
+#[inline(always)]
+fn copies(offset: f64, scale: f64) -> bool {
+    offset.to_bits() == 0 && scale == 1.0
 }
 
 /// [`store_lanes`]'s streaming build: plain stores up to the first 32-byte boundary of `out` and
@@ -170,14 +178,19 @@ unsafe fn store_streaming(values: Option<&[f64]>, (offset, scale): (f64, f64), o
         *out = at(i);
     }
     let (o, s) = (_mm256_set1_pd(offset), _mm256_set1_pd(scale));
+    let copy = copies(offset, scale);
     for b in 0..blocks {
         let i = head + 4 * b;
         let value = match values {
             // SAFETY: i + 3 < len ≤ values.len() (checked by `store_lanes`).
-            Some(values) => _mm256_mul_pd(
-                _mm256_sub_pd(unsafe { _mm256_loadu_pd(values.as_ptr().add(i)) }, o),
-                s,
-            ),
+            Some(values) => {
+                let v = unsafe { _mm256_loadu_pd(values.as_ptr().add(i)) };
+                if copy {
+                    v
+                } else {
+                    _mm256_mul_pd(_mm256_sub_pd(v, o), s)
+                }
+            }
             None => _mm256_mul_pd(o, s),
         };
         // SAFETY: out[i..i + 4] is in bounds (i + 3 < len) and 32-byte aligned (i ≥ head,

@@ -847,7 +847,7 @@ fn tabulated_factors(
 
 /// One row's values over a run's lanes, times `scale` (from the internal system to the
 /// caller's), every lane's (the refused ones are set to NaN afterwards), streamed past the
-/// cache where `stream` (x − 0 is x to the bit, so a row of lanes is written as it is).
+/// cache where `stream` (an offset of +0 and a scale of 1 copy the lanes as they are).
 fn write_row(column: Option<LaneColumn<'_>>, scale: f64, out: &mut [f64], stream: bool) {
     match column {
         None => out.fill(f64::NAN),
