@@ -17,7 +17,7 @@ imported (python3 -m venv target/numba-venv && target/numba-venv/bin/pip install
 runs every side once, in turn, the ratios are taken within a round, and the medians over the
 rounds are printed (docs/bench/pairs.py does the same for bdtm). Also printed: a broadcast
 grid of kphi x n (where NumPy computes a row that depends on neither axis once), and the
-overhead of one scalar call.
+overhead of one scalar call (the median of 11 batches' means).
 """
 
 import argparse
@@ -213,15 +213,20 @@ def report(times: Dict[str, List[float]], n: int, base: str) -> None:
                   f"(rounds: {', '.join(f'{r:.2f}' for r in ratios)})")
 
 
-def scalar_overhead() -> float:
+def scalar_overhead(batches: int = 11) -> List[float]:
+    """The time of one call with scalars: a batch of 2,000 calls' mean, for each of
+    `batches` batches (the VM's speed moves from batch to batch)."""
     vehicle, soil, operating = tables()
     for _ in range(100):
         bekker.evaluate(vehicle, soil, operating, units="imperial")
     calls = 2000
-    start = time.perf_counter()
-    for _ in range(calls):
-        bekker.evaluate(vehicle, soil, operating, units="imperial")
-    return (time.perf_counter() - start) / calls
+    means = []
+    for _ in range(batches):
+        start = time.perf_counter()
+        for _ in range(calls):
+            bekker.evaluate(vehicle, soil, operating, units="imperial")
+        means.append((time.perf_counter() - start) / calls)
+    return means
 
 
 def main() -> None:
@@ -266,7 +271,9 @@ def main() -> None:
     print(f"a broadcast grid of kphi ({side}, 1) x n (1, {side}), the rest scalars "
           "(NumPy computes a row that depends on neither axis once):")
     report(rounds(grid_sides, grid, args.rounds), side * side, "NumPy")
-    print(f"one scalar call: {scalar_overhead() * 1e6:.1f} us")
+    means = scalar_overhead()
+    print(f"one scalar call: median {statistics.median(means) * 1e6:.1f} us over {len(means)} "
+          f"batches of 2000 calls (fastest {min(means) * 1e6:.1f}, slowest {max(means) * 1e6:.1f})")
 
 
 if __name__ == "__main__":
