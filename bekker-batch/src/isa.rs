@@ -136,8 +136,13 @@ pub fn store_lanes(
         return;
     }
     let _ = stream;
-    for (i, out) in out.iter_mut().enumerate() {
-        *out = lane_value(values, (offset, scale), i);
+    match values {
+        Some(values) if copies(offset, scale) => out.copy_from_slice(&values[..out.len()]),
+        _ => {
+            for (i, out) in out.iter_mut().enumerate() {
+                *out = lane_value(values, (offset, scale), i);
+            }
+        }
     }
 }
 

@@ -1,7 +1,8 @@
 //! `store_lanes` against its formula, `(values[i] − offset) · scale` or `offset · scale`
-//! (a copy of `values[i]` where the offset is +0 and the scale 1), bit for bit: streamed or not, at every alignment of the output (its first element at
-//! each of the four 8-byte positions of a 32-byte line) and every length through several
-//! 4-element blocks, on values that carry signs, NaN, infinities and subnormals.
+//! (a copy of `values[i]` where the offset is +0 and the scale 1), bit for bit: streamed or
+//! not, at every alignment of the output (its first element at each of the four 8-byte
+//! positions of a 32-byte line) and every length through several 4-element blocks, on values
+//! that carry signs, NaN (a signalling one too), infinities and subnormals.
 
 use bekker_batch::store_lanes;
 

@@ -386,12 +386,13 @@ pub fn evaluate_columns_into(
             elements: n,
         });
     }
+    let stream = n.saturating_mul(rows.len()) >= STREAM_FROM;
     let mut tasks: Vec<Task<'_>> = (valid.chunks_mut(CHUNK).enumerate())
         .map(|(t, valid)| Task {
             start: t * CHUNK,
             rows: Vec::with_capacity(rows.len()),
             valid,
-            stream: n.saturating_mul(rows.len()) >= STREAM_FROM,
+            stream,
         })
         .collect();
     for row in out.iter_mut() {
