@@ -353,16 +353,29 @@ fn tolerance(spec: &LoadingSpec, s: [f64; 5]) -> f64 {
 }
 
 /// Whether two evaluations of a lane's rows agree to its [`tolerance`], each row relative to
-/// the larger of 1 and its magnitude, a pull also to the Rc it subtracts (whose absolute error
-/// it inherits).
+/// the larger of 1 and its magnitude, a pull also to the thrust and the Rc it is the
+/// difference of (whose absolute errors it inherits).
 fn agree(spec: &LoadingSpec, soil: [f64; 5], a: &[f64], b: &[f64]) -> bool {
     let tol = tolerance(spec, soil);
-    let rc = a[5].abs().max(b[5].abs());
+    let larger = |k: usize| a[k].abs().max(b[k].abs());
+    let rc = larger(5);
+    // A pull is its thrust less its resistances: where they nearly cancel (a heavy vehicle
+    // on a steep slope), the thrust's own error of a few ulp is carried whole into the
+    // difference. The grousers' thrust is at most (1 + 2h/b) times the plain one.
+    let grousers = 1.0 + 2.0 * spec.grouser_height / spec.width;
+    let area = f64::from(spec.count) * spec.width * spec.length;
+    let thrust = |k: usize| match k {
+        6 | 7 => larger(2),
+        8 | 9 => larger(2) * grousers,
+        13 | 14 => larger(11) * area,
+        16 => larger(15),
+        _ => 0.0,
+    };
     a.len() == b.len()
         && a.iter().zip(b).enumerate().all(|(k, (&x, &y))| {
             let carried = match k {
-                6 | 8 | 13 | 16 => rc,
-                7 | 9 | 14 => rc / spec.weight,
+                6 | 8 | 13 | 16 => rc + thrust(k),
+                7 | 9 | 14 => (rc + thrust(k)) / spec.weight,
                 _ => 0.0,
             };
             (x - y).abs() <= tol * (x.abs().max(y.abs()).max(1.0) + carried)
