@@ -395,8 +395,9 @@ pub fn evaluate<'py>(
     let given = prepared.rows().to_vec();
     let n: usize = inputs.shape.iter().product();
     // NumPy's own allocator (which maps large arrays in huge pages) holds the rows: one
-    // block, a row an index of its first axis.
-    let block = PyArray2::<f64>::zeros(py, [given.len(), n], false);
+    // block, a row an index of its first axis, the spare of an earlier call where there is
+    // one of this shape that nothing else holds.
+    let block = crate::spare::block(py, given.len(), n);
     let flags = PyArray1::<bool>::zeros(py, n, false);
     {
         let mut values = block.readwrite();

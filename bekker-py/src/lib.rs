@@ -47,6 +47,7 @@ pub mod report;
 pub mod risk;
 pub mod scalars;
 pub mod scenario;
+pub mod spare;
 
 /// The module `bekker._bekker`: the classes and functions the package wraps.
 #[pymodule]

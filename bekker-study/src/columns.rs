@@ -30,7 +30,7 @@ use bekker_report::{Row, Scenario, UnitSystem};
 use bekker_shear::{PeakRule, ShearCurve};
 use bekker_soil::SoilParams;
 use bekker_wes::ConeTerms;
-use rayon::prelude::*;
+use std::sync::Mutex;
 use thiserror::Error;
 
 use crate::study::lane_values;
@@ -365,7 +365,9 @@ pub fn prepare<'c, 'a>(
 /// [`evaluate_columns`] into the caller's memory, from `prepared` (by [`prepare`]): its rows
 /// into `out`, one slice a row, each as long as the shape has elements, and each element's
 /// validity into `valid` (an error where the lengths are not those). For a caller whose
-/// memory is its own (a NumPy array, which NumPy's allocator maps in huge pages).
+/// memory is its own (a NumPy array, which NumPy's allocator maps in huge pages). Every
+/// element of every row is written (NaN where refused), so `out` may hold anything before:
+/// memory reused from an earlier call gives the same values as fresh memory.
 pub fn evaluate_columns_into(
     prepared: Prepared<'_, '_>,
     (out, valid): (&mut [&mut [f64]], &mut [bool]),
@@ -408,13 +410,52 @@ pub fn evaluate_columns_into(
     if tasks.len() <= 1 || one_thread {
         tasks.into_iter().for_each(|task| run(&mut worker, task));
     } else {
-        let parallel = || tasks.into_par_iter().for_each_init(Worker::default, run);
-        match pool {
-            Some(pool) => pool.install(parallel),
-            None => parallel(),
-        }
+        run_shared(tasks, worker, pool, &run);
     }
     Ok(())
+}
+
+/// Runs `tasks` on every thread of `pool` (the current rayon pool where None), each thread
+/// taking the next task as it ends one, with a worker of its own (`first`, which holds the
+/// first element's scenario, for one of them). A parallel iterator would split the tasks
+/// in a few runs, one a thread: where one core is slowed (another process, the host), its
+/// run ends last and the other threads wait (two threads were 1.53x one; the slowed core's
+/// tasks took 25 % longer in one call of three). Taken one by one, a slowed core takes
+/// fewer; every element's rows are its own, whichever thread computes them.
+fn run_shared<'t, F>(tasks: Vec<Task<'t>>, first: Worker, pool: Option<&rayon::ThreadPool>, run: &F)
+where
+    F: Fn(&mut Worker, Task<'t>) + Sync,
+{
+    let queue = Mutex::new(tasks.into_iter());
+    let first = Mutex::new(Some(first));
+    // The queue's guard is let go in here, before the task runs (a `while let` on the lock
+    // itself would hold it through the loop's body).
+    let next = || lock(&queue).next();
+    let work = || {
+        let mut worker = lock(&first).take().unwrap_or_default();
+        while let Some(task) = next() {
+            run(&mut worker, task);
+        }
+    };
+    let spawn = |threads: usize| {
+        rayon::scope(|s| {
+            for _ in 0..threads {
+                s.spawn(|_| work());
+            }
+        });
+    };
+    match pool {
+        Some(pool) => pool.install(|| spawn(pool.current_num_threads())),
+        None => spawn(rayon::current_num_threads()),
+    }
+}
+
+/// `mutex`'s guard, also where a thread that held it panicked (the queue and the worker
+/// stay whole: a task is taken or it is not).
+fn lock<T>(mutex: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    mutex
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
 }
 
 /// The rows asked for among those `given`, or all of them.

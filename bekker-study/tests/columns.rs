@@ -298,3 +298,97 @@ fn under_the_tabulated_peak_rule_every_element_is_the_report_of_its_scenario() {
         }
     }
 }
+
+/// A value no element's row takes: a NaN with a payload of its own (a refused element's
+/// rows are the canonical NaN), to find an element left unwritten.
+const UNWRITTEN: u64 = 0x7ff8_dead_beef_0001;
+
+#[test]
+fn every_element_is_written_whatever_the_threads() {
+    use bekker_study::{evaluate_columns_into, prepare};
+    // Five tasks of 2048 elements and a part of one, so that threads share them; kφ moves
+    // every element and is refused at every 101st; the weight changes every 700 elements,
+    // across the tasks' ends, so that each thread builds its loading again.
+    let n = 5 * 2048 + 300;
+    let kphi: Vec<f64> = (0..n)
+        .map(|i| {
+            if i % 101 == 7 {
+                -1.0
+            } else {
+                0.5 + (i % 97) as f64 * 0.1
+            }
+        })
+        .collect();
+    let weight: Vec<f64> = (0..n).map(|i| [600.0, 450.0][i / 700 % 2]).collect();
+    let scenario_at = |_: usize| Some(tracked());
+    let slip = [0.2];
+    let columns = Columns {
+        shape: &[n],
+        columns: vec![
+            (
+                Part::Lane(SoilField::Kphi),
+                Column {
+                    values: &kphi,
+                    strides: &[1],
+                },
+            ),
+            (
+                Part::Path(SweepPath::Vehicle(None, VehicleField::Weight)),
+                Column {
+                    values: &weight,
+                    strides: &[1],
+                },
+            ),
+            (
+                Part::Path(SweepPath::Operating(OperatingField::Slip)),
+                Column {
+                    values: &slip,
+                    strides: &[0],
+                },
+            ),
+        ],
+        units: UnitSystem::Imperial,
+        scenario_at: &scenario_at,
+    };
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build();
+        let pool = pool.expect("a pool");
+        let prepared = prepare(&columns, None).expect("rows");
+        let rows = prepared.rows().len();
+        // The memory a reused block hands back: every value a stale one, every element
+        // valid where it is refused and refused where it is taken.
+        let mut block = vec![f64::from_bits(UNWRITTEN); rows * n];
+        let mut valid: Vec<bool> = kphi.iter().map(|&k| k < 0.0).collect();
+        let mut out: Vec<&mut [f64]> = block.chunks_mut(n).collect();
+        evaluate_columns_into(prepared, (&mut out, &mut valid), Some(&pool)).expect("written");
+        (block, valid)
+    };
+    let (one, valid) = run(1);
+    assert!(one.iter().all(|v| v.to_bits() != UNWRITTEN));
+    assert!(valid.iter().zip(&kphi).all(|(&ok, &k)| ok == (k >= 0.0)));
+    for threads in [2, 3] {
+        let (many, many_valid) = run(threads);
+        let same = one
+            .iter()
+            .zip(&many)
+            .all(|(a, b)| a.to_bits() == b.to_bits());
+        assert!(same && many_valid == valid, "{threads} threads");
+    }
+    // The values are the report's, element by element (a sample of them; to 1e-12, as
+    // every_element_is_the_report_of_its_scenario holds them).
+    let rows = prepare(&columns, None).expect("rows").rows().to_vec();
+    for e in (0..n).step_by(997) {
+        let expected = report_rows(kphi[e], weight[e], 0.2);
+        assert_eq!(expected.is_some(), valid[e], "element {e}");
+        for (row, value) in expected.into_iter().flatten() {
+            let Some(r) = rows.iter().position(|&own| own == row) else {
+                continue;
+            };
+            let got = one[r * n + e];
+            assert!(
+                (got - value).abs() <= 1e-12 * value.abs().max(1e-300),
+                "{row:?} at {e}"
+            );
+        }
+    }
+}

@@ -1,0 +1,80 @@
+//! The rows' block of a large `evaluate` call, kept once its caller has let go of it, for
+//! the next call of the same shape.
+//!
+//! A study calls `evaluate` in a loop on arrays of one shape and drops each result before
+//! the next. Without a spare, each call's block is memory the process has just been given:
+//! NumPy maps a large array afresh and unmaps it when it is freed, so every call pays the
+//! kernel for clearing every page of its rows before the rows are written (23 % of a
+//! one-thread call on 10^6 soils, by `perf`). On this project's virtual machines, whose
+//! balloon reports freed memory to the host (virtio's free page reporting), clearing the
+//! same 95 huge pages took from 8 to 72 ms of system time from one call to the next, and
+//! more on two threads than on one. In docs/bench/python_evaluate.py's rounds there, one
+//! thread went from 3.2x to 3.9x NumPy with the spare, and two threads from 1.36x to 1.53x
+//! one (to 1.82x with the tasks shared one by one, `bekker_study`'s `run_shared`).
+//!
+//! The block is reused only while nothing but the spare holds it: every row `evaluate`
+//! hands out, and every view of one, holds the block (NumPy's `base`), so a result the
+//! caller still holds is never written into by a later call. Every element of a reused
+//! block is written again, as in a fresh one (`bekker_study::evaluate_columns_into` writes
+//! each element of each row, NaN where refused).
+
+use numpy::{PyArray2, PyArrayMethods};
+use pyo3::prelude::*;
+use std::sync::{Mutex, PoisonError};
+
+/// The block kept for the next call, if any.
+static SPARE: Mutex<Option<Py<PyArray2<f64>>>> = Mutex::new(None);
+
+/// The fewest values a block is kept at (1 MiB): a smaller one comes from the allocator's
+/// own free lists, already mapped, and must not take the place of a large spare.
+pub(crate) const KEEP_FROM: usize = 1 << 17;
+
+/// The most values a block is kept at (1 GiB): what the process holds beyond the caller's
+/// arrays is at most one block of that size.
+pub(crate) const KEEP_UP_TO: usize = 1 << 27;
+
+/// A block of `rows` rows of `n` values for a call's rows to be written into: the spare
+/// where it has that shape and nothing else holds it, else a new block of zeros (which
+/// becomes the spare where its size is kept).
+pub(crate) fn block(py: Python<'_>, rows: usize, n: usize) -> Bound<'_, PyArray2<f64>> {
+    let values = rows.saturating_mul(n);
+    if !(KEEP_FROM..=KEEP_UP_TO).contains(&values) {
+        return PyArray2::zeros(py, [rows, n], false);
+    }
+    // The spare is taken out before any Python object is made or freed, so that no
+    // deallocation that runs Python code can find the lock held.
+    let kept = SPARE.lock().unwrap_or_else(PoisonError::into_inner).take();
+    let reusable = kept
+        .as_ref()
+        .is_some_and(|b| only_holder(py, b) && b.bind(py).dims() == [rows, n]);
+    let block = match kept {
+        Some(kept) if reusable => kept.into_bound(py),
+        other => {
+            // A spare of another shape, or one a caller still holds, is let go here: freed
+            // in the first case, left to its holder in the second.
+            drop(other);
+            PyArray2::zeros(py, [rows, n], false)
+        }
+    };
+    let previous = SPARE
+        .lock()
+        .unwrap_or_else(PoisonError::into_inner)
+        .replace(block.clone().unbind());
+    // The GIL is held from the take to here, so no other call has kept a block meanwhile;
+    // were one kept, it would be let go here, outside the lock.
+    drop(previous);
+    block
+}
+
+/// Whether `block` is held by nothing but this reference. Its reference count is exact
+/// here: the GIL is held (the package is built for CPython with a GIL, abi3), so no other
+/// thread takes or lets go of a reference meanwhile, and NumPy's views, buffers and ufuncs
+/// each hold a counted reference to the array they read.
+fn only_holder(py: Python<'_>, block: &Py<PyArray2<f64>>) -> bool {
+    // pyo3 deprecates reading the count because a free-threaded build's count can be
+    // behind; its own replacement is an unsafe call to the same C function, which this
+    // crate forbids.
+    #[expect(deprecated, reason = "the GIL makes the count exact (see above)")]
+    let count = block.get_refcnt(py);
+    count == 1
+}
