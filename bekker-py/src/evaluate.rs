@@ -320,12 +320,22 @@ fn compute(
     };
     evaluate_columns_into(prepared, (out, valid), pool.as_deref())
         .map_err(|e| columns_failure(&e))?;
-    if !nan && let Some(e) = valid.iter().position(|v| !v) {
+    if !nan && let Some(e) = first_refused(valid) {
         // The first refused element's own scenario says why (the reader's or the report's
         // message), built with its lane values, which the columns' scenarios leave out.
         return Err(element_failure(inputs, e));
     }
     Ok(())
+}
+
+/// The first element not taken, found 256 elements at a time by a fold without an early
+/// exit, which the compiler vectorises (a plain `position` took 0.33 ms of a 42 ms call on
+/// 10^6 elements, on the calling thread after the others had ended).
+fn first_refused(valid: &[bool]) -> Option<usize> {
+    const BLOCK: usize = 256;
+    let block = (valid.chunks(BLOCK)).position(|c| !c.iter().fold(true, |all, &v| all & v))?;
+    let start = block * BLOCK;
+    valid[start..].iter().position(|v| !v).map(|i| start + i)
 }
 
 /// What `evaluate` hands Python: the rows' keys, their values (one block: a row an index of

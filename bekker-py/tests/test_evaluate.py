@@ -192,6 +192,20 @@ def test_a_bad_element_is_named_with_its_index() -> None:
     assert error.value.field == "vehicle.width"
 
 
+def test_the_first_bad_element_is_named_wherever_it_is() -> None:
+    """The first refused element in C order, among 5,000 (three tasks of 2,048), wherever
+    it falls against the blocks of 256 the search goes by, with later ones refused too, each
+    alone in its block (so that a search that missed one would name a later one)."""
+    vehicle, soil, operating = tables_of(EXAMPLES / "spreadsheet.toml")
+    for first in (0, 255, 256, 257, 2047, 2048, 4999):
+        kphi = np.full(5000, 3.0)
+        kphi[first] = -1.0
+        kphi[first + 300::300] = -2.0
+        with pytest.raises(bekker.InputError) as error:
+            bekker.evaluate(vehicle, {**soil, "kphi": kphi}, operating, units="imperial")
+        assert str(error.value).startswith(f"soil.kphi[{first}] = -1 is out of range"), first
+
+
 def test_errors_nan_marks_the_refused_elements() -> None:
     vehicle, soil, operating = tables_of(EXAMPLES / "spreadsheet.toml")
     kphi = np.array([3.0, -1.0, 0.0, 2.0])
