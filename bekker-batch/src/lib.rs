@@ -11,7 +11,7 @@
 //! (eq. 2 to 10) over lanes of K1 and K2 ([`shear_curves`], [`shear_factors`]), by
 //! `bekker-shear`'s own formulas; and what a study reads of a batch's rows in the same
 //! build, the lanes a vehicle accepts (finite rows and cone-index margins) with their GO
-//! count and highest DP/W ([`tally`]).
+//! count and highest DP/W ([`tally()`]).
 //!
 //! The transcendental functions are this crate's own vectorised [`exp`] and [`ln`] (at most
 //! 1 ulp from the exact value) and [`expm1`] and [`log1p`] (at most 2 ulp), measured at 10^7

@@ -2,9 +2,10 @@
 //! scenarios (the calculator page): its numbers converted from one unit system to the other,
 //! a catalogue soil's values written out, and the tree as TOML text.
 //!
-//! The conversions are those of [`Dimension`] and [`ModulusUnit`], the same that read a file;
-//! which key has which unit is stated once per table below, and a test reads every example
-//! in both systems to prove the table right (`tests/scenario_files.rs`).
+//! The conversions are those of [`Dimension`] and
+//! [`ModulusUnit`](bekker_report::ModulusUnit), the same that read a file; which key has
+//! which unit is stated once per table below, and a test reads every example in both
+//! systems to prove the table right (`tests/scenario_files.rs`).
 
 use bekker_soil::{CatalogueEntry, PAPER_K1, PAPER_K2};
 use serde_json::{Map, Value};

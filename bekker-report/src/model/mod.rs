@@ -2,7 +2,7 @@
 //! BDTM with their units, the verdicts, and the staged kernel that composes the rows.
 //!
 //! This module is the only place where rows are composed: [`stages`] holds the one
-//! composition, [`evaluate`] fills its stages once per vehicle, and every front end (the text
+//! composition, [`evaluate()`] fills its stages once per vehicle, and every front end (the text
 //! and JSON rendering, scenario files, charts, sweeps, the `bdtm` binary) calls it. The module
 //! imports no front end; `xtask`'s tidy tests check both.
 

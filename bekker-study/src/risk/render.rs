@@ -166,7 +166,7 @@ impl RiskReport {
         }
     }
 
-    /// The CSV header of [`RiskReport::csv_line`], with `axes` (name and unit) first.
+    /// The CSV header of [`RiskReport::csv_lines`], with `axes` (name and unit) first.
     pub(crate) fn csv_header(&self, axes: &[(String, &str)]) -> String {
         let units = self.units;
         let mut header = String::new();

@@ -292,13 +292,13 @@ impl Joint {
     }
 
     /// Input `j`'s value of latent scores: its marginal at the correlated score
-    /// Σ_k L[j][k]·latent[k] (the latent score itself for independent inputs).
+    /// Σ_k L\[j\]\[k\]·latent\[k\] (the latent score itself for independent inputs).
     #[inline]
     fn value(&self, latent: &[f64], j: usize) -> f64 {
         self.marginals[j].at(self.score(latent, j))
     }
 
-    /// Input `j`'s correlated score Σ_k L[j][k]·latent[k], over the non-zero L[j][k].
+    /// Input `j`'s correlated score Σ_k L\[j\]\[k\]·latent\[k\], over the non-zero L\[j\]\[k\].
     #[inline]
     fn score(&self, latent: &[f64], j: usize) -> f64 {
         match &self.cholesky {

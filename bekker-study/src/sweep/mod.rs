@@ -5,7 +5,7 @@
 //! numbers are `bdtm run`'s to the bit. What depends only on the soil (tan φ, the shear
 //! curve's r, S_m and y_max, the cone index) is prepared once per distinct soil; the rest of a
 //! vehicle's closed-form rows is split into stages by the inputs they depend on (see
-//! [`stages`]), and the iteration recomputes a stage only when it moves one of those inputs.
+//! [`stages`](bekker_report::stages)), and the iteration recomputes a stage only when it moves one of those inputs.
 //! Rigid wheels, per-track compaction and the iterative rows take the report's own code for
 //! every configuration. Vehicles are changed in place, and nothing allocates per
 //! configuration.
@@ -540,7 +540,7 @@ fn feeds(path: &SweepPath, stage: StageKind) -> bool {
     }
 }
 
-/// A vehicle's stages (see [`stages`]).
+/// A vehicle's stages (see [`stages`](bekker_report::stages)).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum StageKind {
     /// The [`VehicleTerms`] that its load takes from the vehicle and the slope.
