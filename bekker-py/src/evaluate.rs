@@ -406,15 +406,18 @@ pub fn evaluate<'py>(
     let n: usize = inputs.shape.iter().product();
     // NumPy's own allocator (which maps large arrays in huge pages) holds the rows: one
     // block, a row an index of its first axis, the spare of an earlier call where there is
-    // one of this shape that nothing else holds.
+    // one of these dimensions that nothing else holds.
     let block = crate::spare::block(py, given.len(), n);
     let flags = PyArray1::<bool>::zeros(py, n, false);
     {
-        let mut values = block.readwrite();
-        let mut valid = flags.readwrite();
-        let (values, valid) = (values.as_slice_mut(), valid.as_slice_mut());
-        let (Ok(values), Ok(valid)) = (values, valid) else {
-            return Err(Failure::input("cannot write the rows' arrays", "(output)").into_py_err(py));
+        // Both arrays are new or checked by `spare::block`, so neither borrow can fail; were
+        // one to, the call says so rather than panic.
+        let unwritable = || Failure::input("cannot write the rows' arrays", "(output)");
+        let (Ok(mut values), Ok(mut valid)) = (block.try_readwrite(), flags.try_readwrite()) else {
+            return Err(unwritable().into_py_err(py));
+        };
+        let (Ok(values), Ok(valid)) = (values.as_slice_mut(), valid.as_slice_mut()) else {
+            return Err(unwritable().into_py_err(py));
         };
         let mut out: Vec<&mut [f64]> = values.chunks_mut(n.max(1)).collect();
         // With no element there are no chunks: each row is then empty.

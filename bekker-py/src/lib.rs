@@ -49,8 +49,11 @@ pub mod scalars;
 pub mod scenario;
 pub mod spare;
 
-/// The module `bekker._bekker`: the classes and functions the package wraps.
-#[pymodule]
+/// The module `bekker._bekker`: the classes and functions the package wraps. It needs the
+/// GIL: an interpreter without one (a free-threaded build, which pyo3 builds for without
+/// abi3) turns it back on to import the module, as `spare.rs`' count of references, among
+/// others, counts on it.
+#[pymodule(gil_used = true)]
 fn _bekker(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<scenario::Scenario>()?;
     module.add_class::<report::Report>()?;

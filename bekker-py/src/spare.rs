@@ -1,5 +1,5 @@
 //! The rows' block of a large `evaluate` call, kept once its caller has let go of it, for
-//! the next call of the same shape.
+//! the next call with as many rows and elements.
 //!
 //! A study calls `evaluate` in a loop on arrays of one shape and drops each result before
 //! the next. Without a spare, each call's block is memory the process has just been given:
@@ -10,15 +10,17 @@
 //! same 95 huge pages took from 8 to 72 ms of system time from one call to the next, and
 //! more on two threads than on one. In docs/bench/python_evaluate.py's rounds there, one
 //! thread went from 3.2x to 3.9x NumPy with the spare, and two threads from 1.36x to 1.53x
-//! one (to 1.82x with the tasks shared one by one, `bekker_study`'s `run_shared`).
+//! one (to 1.7-1.8x with the tasks shared one by one, `bekker_study`'s `run_shared`).
 //!
 //! The block is reused only while nothing but the spare holds it: every row `evaluate`
 //! hands out, and every view of one, holds the block (NumPy's `base`), so a result the
-//! caller still holds is never written into by a later call. Every element of a reused
-//! block is written again, as in a fresh one (`bekker_study::evaluate_columns_into` writes
-//! each element of each row, NaN where refused).
+//! caller still holds is never written into by a later call. A raw pointer to its memory
+//! (`row.ctypes.data`) holds nothing, as it would not keep a freed block either. Every
+//! element of a reused block is written again, as in a fresh one
+//! (`bekker_study::evaluate_columns_into` writes each element of each row, NaN where
+//! refused).
 
-use numpy::{PyArray2, PyArrayMethods};
+use numpy::{PyArray2, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use std::sync::{Mutex, PoisonError};
 
@@ -44,9 +46,7 @@ pub(crate) fn block(py: Python<'_>, rows: usize, n: usize) -> Bound<'_, PyArray2
     // The spare is taken out before any Python object is made or freed, so that no
     // deallocation that runs Python code can find the lock held.
     let kept = SPARE.lock().unwrap_or_else(PoisonError::into_inner).take();
-    let reusable = kept
-        .as_ref()
-        .is_some_and(|b| only_holder(py, b) && b.bind(py).dims() == [rows, n]);
+    let reusable = kept.as_ref().is_some_and(|b| reusable(py, b, [rows, n]));
     let block = match kept {
         Some(kept) if reusable => kept.into_bound(py),
         other => {
@@ -66,14 +66,27 @@ pub(crate) fn block(py: Python<'_>, rows: usize, n: usize) -> Bound<'_, PyArray2
     block
 }
 
+/// Whether `block` can take a call's rows of `dims`: nothing else holds it, and it is still
+/// what it was made (a caller may have reached it through a row's `base` and set its
+/// `writeable` flag, its shape or its dtype before letting go of it).
+fn reusable(py: Python<'_>, block: &Py<PyArray2<f64>>, dims: [usize; 2]) -> bool {
+    let bound = block.bind(py);
+    only_holder(py, block)
+        && bound.as_any().cast::<PyArray2<f64>>().is_ok()
+        && bound.dims() == dims
+        && bound.is_c_contiguous()
+        && bound.try_readwrite().is_ok()
+}
+
 /// Whether `block` is held by nothing but this reference. Its reference count is exact
 /// here: the GIL is held (the package is built for CPython with a GIL, abi3), so no other
 /// thread takes or lets go of a reference meanwhile, and NumPy's views, buffers and ufuncs
 /// each hold a counted reference to the array they read.
 fn only_holder(py: Python<'_>, block: &Py<PyArray2<f64>>) -> bool {
-    // pyo3 deprecates reading the count because a free-threaded build's count can be
-    // behind; its own replacement is an unsafe call to the same C function, which this
-    // crate forbids.
+    // pyo3 deprecates reading the count, which immortal objects (PEP 683) and free-threaded
+    // builds make unreliable in general; neither applies to an array here (the module asks
+    // for the GIL), and pyo3's replacement is an unsafe call to the same C function, which
+    // this crate forbids.
     #[expect(deprecated, reason = "the GIL makes the count exact (see above)")]
     let count = block.get_refcnt(py);
     count == 1

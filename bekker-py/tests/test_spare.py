@@ -16,9 +16,9 @@ from conftest import EXAMPLES
 
 Tables = Tuple[Dict[str, Any], Dict[str, Any], Dict[str, Any]]
 
-# 60,000 elements of the tracked vehicle's 25 rows: 1.5 million values, above the 2^17 a
-# block is kept from.
-N = 60_000
+# 80,000 elements of the tracked vehicle's 25 rows: 2 million values, above the 2^17 a
+# block is kept from; two rows of them (160,000 values) are above it too.
+N = 80_000
 
 
 def tables() -> Tables:
@@ -61,12 +61,16 @@ def test_a_result_still_held_is_never_written_into() -> None:
     second = rows(np.linspace(9.0, 0.5, N))
     assert same(first, kept)
     assert not np.array_equal(first["sinkage"], second["sinkage"])
-    # A view alone holds the block too: a few elements of one row, the rest let go.
-    view = first["sinkage"][5:9]
+    # A view alone holds the block too: a few elements of one row of the block kept last
+    # (the second's: the first was held when the second was made), the rest let go.
+    view = second["sinkage"][5:9]
+    view_was = view.copy()
+    block = block_of(second)
     del first, second
     release()
-    rows(np.linspace(2.0, 3.0, N))
-    assert np.array_equal(view, kept["sinkage"][5:9])
+    third = rows(np.linspace(2.0, 3.0, N))
+    assert third["sinkage"].base is not block()
+    assert np.array_equal(view, view_was)
 
 
 def test_a_dropped_block_is_written_again_in_full() -> None:
@@ -100,13 +104,38 @@ def test_small_calls_leave_the_spare_and_another_shape_frees_it() -> None:
     assert block() is not None
     assert rows(np.linspace(0.5, 9.0, N))["sinkage"].base is block()
     release()
-    # Another shape, and a subset of the rows, each take a block of their own: the spare of
-    # the old shape is freed, so the process holds one block beyond its results at most.
+    # A subset of the rows, and another number of elements, each take a block of their own
+    # and free the kept one, so that the process holds one block beyond its results at most.
+    subset = rows(np.linspace(0.5, 9.0, N), rows=["sinkage", "drawbar_pull"])
+    assert subset["sinkage"].base.shape == (2, N)
+    release()
+    assert block() is None
+    block = block_of(subset)
+    del subset
+    release()
     rows(np.linspace(0.5, 9.0, N + 1))
     release()
     assert block() is None
-    subset = rows(np.linspace(0.5, 9.0, N + 1), rows=["sinkage", "drawbar_pull"])
-    assert subset["sinkage"].base.shape == (2, N + 1)
+
+
+def test_a_block_changed_through_a_base_is_not_taken_again() -> None:
+    """A caller who reached the block through a row's ``base`` and made it read-only, or
+    gave it another shape, before letting go: the next call makes a block of its own."""
+    kphi = np.linspace(0.5, 9.0, N)
+    expected = copied(rows(kphi))
+    for change in ("writeable", "shape"):
+        result = rows(kphi)
+        base = result["sinkage"].base
+        if change == "writeable":
+            base.flags.writeable = False
+        else:
+            base.shape = (base.shape[1], base.shape[0])
+        block = weakref.ref(base)
+        del result, base
+        release()
+        again = rows(kphi)
+        assert again["sinkage"].base is not block()
+        assert same(again, expected)
 
 
 def test_calls_from_several_threads_each_get_their_own_rows() -> None:
@@ -114,12 +143,16 @@ def test_calls_from_several_threads_each_get_their_own_rows() -> None:
     inputs of their own: each result is that of the same inputs computed alone."""
     inputs = [np.linspace(0.5 + t, 9.0 - t, N) for t in range(4)]
     expected = [copied(rows(kphi)) for kphi in inputs]
-    failures: List[int] = []
+    failures: List[str] = []
 
     def work(t: int) -> None:
-        for _ in range(5):
-            if not same(rows(inputs[t], threads=2), expected[t]):
-                failures.append(t)
+        # An exception in a thread would end it unseen: it is a failure of its own here.
+        try:
+            for _ in range(5):
+                if not same(rows(inputs[t], threads=2), expected[t]):
+                    failures.append(f"thread {t}: other rows")
+        except BaseException as error:
+            failures.append(f"thread {t}: {error!r}")
 
     threads = [threading.Thread(target=work, args=(t,)) for t in range(4)]
     for thread in threads:

@@ -415,13 +415,14 @@ pub fn evaluate_columns_into(
     Ok(())
 }
 
-/// Runs `tasks` on every thread of `pool` (the current rayon pool where None), each thread
-/// taking the next task as it ends one, with a worker of its own (`first`, which holds the
-/// first element's scenario, for one of them). A parallel iterator would split the tasks
-/// in a few runs, one a thread: where one core is slowed (another process, the host), its
-/// run ends last and the other threads wait (two threads were 1.53x one; the slowed core's
-/// tasks took 25 % longer in one call of three). Taken one by one, a slowed core takes
-/// fewer; every element's rows are its own, whichever thread computes them.
+/// Runs `tasks` on as many threads as `pool` has (the current rayon pool where None): the
+/// calling thread and all but one of the pool's, each taking the next task as it ends one,
+/// with a worker of its own (`first`, which holds the first element's scenario, for one of
+/// them). A parallel iterator would split the tasks in a few runs, one a thread: where one
+/// core is slowed (another process, the host), its run ends last and the other threads wait
+/// (two threads were 1.53x one; the slowed core's tasks took 25 % longer in one call of
+/// three). Taken one by one, a slowed core takes fewer; every element's rows are its own,
+/// whichever thread computes them.
 fn run_shared<'t, F>(tasks: Vec<Task<'t>>, first: Worker, pool: Option<&rayon::ThreadPool>, run: &F)
 where
     F: Fn(&mut Worker, Task<'t>) + Sync,
@@ -437,17 +438,21 @@ where
             run(&mut worker, task);
         }
     };
-    let spawn = |threads: usize| {
-        rayon::scope(|s| {
-            for _ in 0..threads {
-                s.spawn(|_| work());
-            }
-        });
-    };
+    // The calling thread takes tasks too, beside one job a pool thread for the others: it
+    // is running already, so only they are woken.
+    let threads = pool.map_or_else(rayon::current_num_threads, |p| p.current_num_threads());
     match pool {
-        Some(pool) => pool.install(|| spawn(pool.current_num_threads())),
-        None => spawn(rayon::current_num_threads()),
+        Some(pool) => pool.in_place_scope(|s| spawn_and_work(s, threads, &work)),
+        None => rayon::in_place_scope(|s| spawn_and_work(s, threads, &work)),
     }
+}
+
+/// Spawns `work` on `threads` - 1 of the scope's pool threads, and runs it on this one.
+fn spawn_and_work<'s, W: Fn() + Sync>(s: &rayon::Scope<'s>, threads: usize, work: &'s W) {
+    for _ in 1..threads {
+        s.spawn(|_| work());
+    }
+    work();
 }
 
 /// `mutex`'s guard, also where a thread that held it panicked (the queue and the worker
@@ -540,8 +545,10 @@ impl Worker {
         while i < len {
             let end = self.run_end(plan, i, len);
             self.prepare(columns, plan, task.start + i, i);
-            self.evaluate_run((plan, columns.units), i..end);
-            self.write(columns.units, selected, i..end, &mut task);
+            // A run the kernel did not evaluate is refused whole, so that no lanes of the
+            // run before it are written in its place.
+            let evaluated = self.evaluate_run((plan, columns.units), i..end);
+            self.write((columns.units, evaluated), selected, i..end, &mut task);
             i = end;
         }
     }
@@ -808,18 +815,17 @@ impl Worker {
         janosi_column.resize(force.len(), if janosi_usable { janosi } else { 0.0 });
     }
 
-    /// The run's rows into the task's output, converted to `units`; NaN where refused.
+    /// The run's rows into the task's output, converted to `units`; NaN where refused, and
+    /// throughout where the run was not `evaluated`.
     fn write(
         &self,
-        units: UnitSystem,
+        (units, evaluated): (UnitSystem, bool),
         selected: &[Row],
         range: std::ops::Range<usize>,
         task: &mut Task<'_>,
     ) {
-        let evaluated = self
-            .loaded
-            .as_ref()
-            .filter(|_| self.rows.len() == range.len());
+        let evaluated =
+            (self.loaded.as_ref()).filter(|_| evaluated && self.rows.len() == range.len());
         let columns = evaluated.and_then(|l| Some((l, lane_columns(&l.terms, &self.rows)?)));
         let Some((loaded, columns)) = columns.filter(|_| self.base.is_some()) else {
             for row in &mut task.rows {

@@ -306,10 +306,11 @@ const UNWRITTEN: u64 = 0x7ff8_dead_beef_0001;
 #[test]
 fn every_element_is_written_whatever_the_threads() {
     use bekker_study::{evaluate_columns_into, prepare};
-    // Five tasks of 2048 elements and a part of one, so that threads share them; kφ moves
-    // every element and is refused at every 101st; the weight changes every 700 elements,
-    // across the tasks' ends, so that each thread builds its loading again.
-    let n = 5 * 2048 + 300;
+    // 21 tasks of 2048 elements and a part of one (of a length no multiple of the four
+    // lanes of a vector), so that threads share them; kφ moves every element and is refused
+    // at every 101st; the weight changes every 700 elements, across the tasks' ends, so that
+    // each thread builds its loading again.
+    let n = 21 * 2048 + 301;
     let kphi: Vec<f64> = (0..n)
         .map(|i| {
             if i % 101 == 7 {
@@ -355,6 +356,9 @@ fn every_element_is_written_whatever_the_threads() {
         let pool = pool.expect("a pool");
         let prepared = prepare(&columns, None).expect("rows");
         let rows = prepared.rows().len();
+        // Past 2^20 values the rows go past the cache (`columns.rs`' STREAM_FROM): the path
+        // every large NumPy block takes.
+        assert!(rows * n >= 1 << 20, "{rows} rows");
         // The memory a reused block hands back: every value a stale one, every element
         // valid where it is refused and refused where it is taken.
         let mut block = vec![f64::from_bits(UNWRITTEN); rows * n];

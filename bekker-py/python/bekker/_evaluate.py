@@ -208,13 +208,14 @@ def evaluate(
     computes, on ``threads`` cores (None: all of them; 0: every core in a pool of its own);
     a call where every input is one value takes microseconds, with the GIL held.
 
-    The rows of one call are views of one block. Once nothing holds a large block (2^17 to
-    2^27 values: 1 MiB to 1 GiB) any longer, it is kept for the next call of the same shape
-    and rows, which writes every element into it again: a loop of calls then writes into
-    memory the process already holds, without the kernel clearing new pages each time. A
-    block a result, a row or any view of one still holds is never written into, and a call
-    of another shape frees the kept block (the process holds one such block beyond its
-    results at most).
+    The rows of one call are views of one block (rows x elements). Once nothing holds a
+    large block (2^17 to 2^27 values: 1 MiB to 1 GiB) any longer, it is kept for the next
+    call with as many rows and elements, which writes every element into it again: a loop of
+    calls then writes into memory the process already holds, without the kernel clearing new
+    pages each time. A block that a result, a row or any view of one still holds is never
+    written into (a raw pointer to its memory, such as ``row.ctypes.data``, does not hold
+    it). A call in that range with other dimensions frees the kept block, so the process
+    holds one such block beyond its results at most, until then.
 
     Errors: ``errors="raise"`` raises ``bekker.InputError`` for the first element (in C
     order) the model refuses, naming the key and the element's index in that key's array
