@@ -10,7 +10,7 @@
 //! same 95 huge pages took from 8 to 72 ms of system time from one call to the next, and
 //! more on two threads than on one. In docs/bench/python_evaluate.py's rounds there, one
 //! thread went from 3.2x to 3.9x NumPy with the spare, and two threads from 1.36x to 1.53x
-//! one (to 1.7-1.8x with the tasks shared one by one, `bekker_study`'s `run_shared`).
+//! one (to 1.7-1.9x with the tasks shared one by one, `bekker_study`'s `run_shared`).
 //!
 //! The block is reused only while nothing but the spare holds it: every row `evaluate`
 //! hands out, and every view of one, holds the block (NumPy's `base`), so a result the

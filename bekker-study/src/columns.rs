@@ -439,7 +439,8 @@ where
         }
     };
     // The calling thread takes tasks too, beside one job a pool thread for the others: it
-    // is running already, so only they are woken.
+    // is running already, so only they are woken (two threads gave 1.71-1.88x one in four
+    // runs of docs/bench/python_evaluate.py, against 1.69-1.77x with the caller waiting).
     let threads = pool.map_or_else(rayon::current_num_threads, |p| p.current_num_threads());
     match pool {
         Some(pool) => pool.in_place_scope(|s| spawn_and_work(s, threads, &work)),
