@@ -512,6 +512,8 @@ fn reading(
     Ok(value)
 }
 
+/// An estimate's value (7 significant digits) and standard error (3, or `-` where the fit
+/// has none), as the text table and the TOML fragment write them.
 fn value_text(estimate: &Estimate) -> (String, String) {
     (
         format_significant(estimate.value, 7),
