@@ -163,10 +163,30 @@ fn shown(index: &[usize]) -> String {
     format!("[{}]", parts.join(", "))
 }
 
+/// The first array input whose value at element `e` is NaN or infinite, as the reader words
+/// one in a file (`soil.kphi = NaN is out of range: allowed a finite number`), with the
+/// element's index in the input's own array: the element's scenario, as JSON, could only
+/// hold it as null.
+fn non_finite(inputs: &Inputs<'_>, e: usize) -> Option<Failure> {
+    let index = inputs.index(e);
+    (0..inputs.inputs.len()).find_map(|c| {
+        let value = inputs.value(c, &index);
+        let key = &inputs.inputs[c].key;
+        let own = shown(&own_index(inputs, c, &index));
+        (!value.is_finite()).then(|| {
+            let message = format!("{key}{own} = {value} is out of range: allowed a finite number");
+            Failure::input(message, key.clone())
+        })
+    })
+}
+
 /// Why element `e` is refused: its scenario's error from the reader, or the report's; the
 /// key named as the dicts name it (`vehicle.width`, not `vehicle[0]`) and the element's
 /// index in the input's own array where the key is an array, else in the broadcast shape.
 fn element_failure(inputs: &Inputs<'_>, e: usize) -> Failure {
+    if let Some(failure) = non_finite(inputs, e) {
+        return failure;
+    }
     let (message, field, name) = match inputs.scenario(e, true) {
         Err(error) => {
             let name = vehicle_name(&inputs.template);
@@ -314,7 +334,7 @@ fn compute(
 ) -> Result<()> {
     // A pool only where there is more than one task's work (a scalar call stays cheap).
     let pool = if valid.len() > 2048 {
-        crate::risk::pool(threads)?
+        crate::pools::pool(threads)?
     } else {
         None
     };
@@ -407,8 +427,8 @@ pub fn evaluate<'py>(
     // NumPy's own allocator (which maps large arrays in huge pages) holds the rows: one
     // block, a row an index of its first axis, the spare of an earlier call where there is
     // one of these dimensions that nothing else holds.
-    let block = crate::spare::block(py, given.len(), n);
-    let flags = PyArray1::<bool>::zeros(py, n, false);
+    let block = crate::spare::block(py, given.len(), n)?;
+    let flags = crate::spare::zeros::<bool, numpy::Ix1>(py, &[n])?;
     {
         // Both arrays are new or checked by `spare::block`, so neither borrow can fail; were
         // one to, the call says so rather than panic.

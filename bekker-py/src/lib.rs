@@ -43,6 +43,7 @@ pub mod error;
 pub mod evaluate;
 pub mod fit;
 pub mod maps;
+pub mod pools;
 pub mod report;
 pub mod risk;
 pub mod scalars;

@@ -8,7 +8,8 @@ use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 
 use crate::error::{Failure, Result, raise};
-use crate::risk::{pool, risk_failure};
+use crate::pools::pool;
+use crate::risk::risk_failure;
 use crate::scenario::Scenario;
 
 /// The seed of the cell whose index in the whole map is `index` (row-major, `iy * nx +

@@ -2,16 +2,13 @@
 //! design grid (`bdtm/src/cli/risk.rs`), computed with the GIL released.
 
 use std::sync::atomic::AtomicU64;
-use std::sync::{Arc, Mutex};
 
 use bekker_study::{Axis, Risk, RiskError, RiskOptions, SweepError};
 use pyo3::prelude::*;
 
 use crate::error::{Failure, Result, json_text, raise};
+use crate::pools::pool;
 use crate::scenario::Scenario;
-
-/// The most worker threads a run starts, as `bdtm risk --threads` allows.
-const MAX_THREADS: usize = 256;
 
 /// A risk analysis's error, named by the argument or the `[uncertainty]` entry it is about
 /// (the calculator's fields, `bdtm/src/cli/serve/api.rs`).
@@ -54,45 +51,6 @@ fn axes(vary: &[(String, f64, f64, i64)]) -> Result<Vec<Axis>> {
             Axis::parse(&format!("{path}={start}..{end}:{count}")).map_err(|e| axis_failure(&e))
         })
         .collect()
-}
-
-/// The pools made so far, one a thread count: a call with `threads` takes the pool of that
-/// count made by an earlier call, so that a study's many calls start no threads of their own.
-static POOLS: Mutex<Vec<(usize, Arc<rayon::ThreadPool>)>> = Mutex::new(Vec::new());
-
-/// The thread pool of `threads` workers (0: every core, as `bdtm risk --threads 0`), made
-/// once a count for the life of the process, or None for rayon's global pool.
-pub(crate) fn pool(threads: Option<usize>) -> Result<Option<Arc<rayon::ThreadPool>>> {
-    let Some(threads) = threads else {
-        return Ok(None);
-    };
-    if threads > MAX_THREADS {
-        return Err(Failure::input(
-            format!(
-                "threads = {threads} is out of range: allowed [0, {MAX_THREADS}] (0 takes every core, None the global pool)"
-            ),
-            "threads",
-        ));
-    }
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let count = if threads == 0 {
-        cores.min(MAX_THREADS)
-    } else {
-        threads
-    };
-    let mut pools = POOLS
-        .lock()
-        .map_err(|_| Failure::input("the thread pools' lock is poisoned", "threads"))?;
-    if let Some((_, pool)) = pools.iter().find(|(c, _)| *c == count) {
-        return Ok(Some(Arc::clone(pool)));
-    }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(count)
-        .build()
-        .map(Arc::new)
-        .map_err(|e| Failure::input(format!("cannot start {count} threads: {e}"), "threads"))?;
-    pools.push((count, Arc::clone(&pool)));
-    Ok(Some(pool))
 }
 
 /// The analysis's options as `bdtm risk` sets them from its arguments.

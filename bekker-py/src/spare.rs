@@ -15,13 +15,16 @@
 //! The block is reused only while nothing but the spare holds it: every row `evaluate`
 //! hands out, and every view of one, holds the block (NumPy's `base`), so a result the
 //! caller still holds is never written into by a later call. A raw pointer to its memory
-//! (`row.ctypes.data`) holds nothing, as it would not keep a freed block either. Every
+//! (`row.ctypes.data`) or a weak reference to the block holds nothing, as neither would
+//! keep a freed block either. Every
 //! element of a reused block is written again, as in a fresh one
 //! (`bekker_study::evaluate_columns_into` writes each element of each row, NaN where
 //! refused).
 
-use numpy::{PyArray2, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::ndarray::Dimension;
+use numpy::{Element, PyArray, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
+use pyo3::types::PyTuple;
 use std::sync::{Mutex, PoisonError};
 
 /// The block kept for the next call, if any.
@@ -37,11 +40,12 @@ pub(crate) const KEEP_UP_TO: usize = 1 << 27;
 
 /// A block of `rows` rows of `n` values for a call's rows to be written into: the spare
 /// where it has that shape and nothing else holds it, else a new block of zeros (which
-/// becomes the spare where its size is kept).
-pub(crate) fn block(py: Python<'_>, rows: usize, n: usize) -> Bound<'_, PyArray2<f64>> {
+/// becomes the spare where its size is kept); NumPy's MemoryError where there is no memory
+/// for it.
+pub(crate) fn block(py: Python<'_>, rows: usize, n: usize) -> PyResult<Bound<'_, PyArray2<f64>>> {
     let values = rows.saturating_mul(n);
     if !(KEEP_FROM..=KEEP_UP_TO).contains(&values) {
-        return PyArray2::zeros(py, [rows, n], false);
+        return zeros(py, &[rows, n]);
     }
     // The spare is taken out before any Python object is made or freed, so that no
     // deallocation that runs Python code can find the lock held.
@@ -53,7 +57,7 @@ pub(crate) fn block(py: Python<'_>, rows: usize, n: usize) -> Bound<'_, PyArray2
             // A spare of another shape, or one a caller still holds, is let go here: freed
             // in the first case, left to its holder in the second.
             drop(other);
-            PyArray2::zeros(py, [rows, n], false)
+            zeros(py, &[rows, n])?
         }
     };
     let previous = SPARE
@@ -63,19 +67,32 @@ pub(crate) fn block(py: Python<'_>, rows: usize, n: usize) -> Bound<'_, PyArray2
     // The GIL is held from the take to here, so no other call has kept a block meanwhile;
     // were one kept, it would be let go here, outside the lock.
     drop(previous);
-    block
+    Ok(block)
+}
+
+/// A new array of zeros of `shape`, made by NumPy's own `zeros`, which raises a MemoryError
+/// naming the size where the memory cannot be had (the numpy crate's constructors panic
+/// there instead).
+pub(crate) fn zeros<'py, T: Element, D: Dimension>(
+    py: Python<'py>,
+    shape: &[usize],
+) -> PyResult<Bound<'py, PyArray<T, D>>> {
+    let zeros = py.import("numpy")?.getattr("zeros")?;
+    let array = zeros.call1((PyTuple::new(py, shape)?, numpy::dtype::<T>(py)))?;
+    Ok(array.cast_into::<PyArray<T, D>>()?)
 }
 
 /// Whether `block` can take a call's rows of `dims`: nothing else holds it, and it is still
-/// what it was made (a caller may have reached it through a row's `base` and set its
-/// `writeable` flag, its shape or its dtype before letting go of it).
+/// what it was made, f64, C-contiguous, of `dims` and writable as one slice, as `evaluate`
+/// writes it (a caller may have reached it through a row's `base` and set its `writeable`
+/// or `aligned` flag, its shape, strides or dtype before letting go of it).
 fn reusable(py: Python<'_>, block: &Py<PyArray2<f64>>, dims: [usize; 2]) -> bool {
     let bound = block.bind(py);
     only_holder(py, block)
         && bound.as_any().cast::<PyArray2<f64>>().is_ok()
         && bound.dims() == dims
         && bound.is_c_contiguous()
-        && bound.try_readwrite().is_ok()
+        && (bound.try_readwrite()).is_ok_and(|mut w| w.as_slice_mut().is_ok())
 }
 
 /// Whether `block` is held by nothing but this reference. Its reference count is exact

@@ -206,6 +206,37 @@ def test_the_first_bad_element_is_named_wherever_it_is() -> None:
         assert str(error.value).startswith(f"soil.kphi[{first}] = -1 is out of range"), first
 
 
+def test_arguments_of_the_wrong_kind_and_sizes_past_memory_are_named() -> None:
+    vehicle, soil, operating = tables_of(EXAMPLES / "spreadsheet.toml")
+    cases: List[Tuple[Dict[str, Any], str, str]] = [
+        ({"rows": 5}, "rows", "rows = 5 is out of range: allowed a row key or a list"),
+        ({"units": np.array("si")}, "units", "units = array('si'"),
+        ({"errors": np.array("nan")}, "errors", "errors = array('nan'"),
+    ]
+    for options, field, start in cases:
+        with pytest.raises(bekker.InputError) as error:
+            bekker.evaluate(vehicle, soil, operating, **{"units": "imperial", **options})
+        assert error.value.field == field and str(error.value).startswith(start), options
+    # NaN and infinities in an array, named as the reader names one in a file.
+    kphi = np.array([1.0, np.nan, 3.0])
+    with pytest.raises(bekker.InputError) as error:
+        bekker.evaluate(vehicle, {**soil, "kphi": kphi}, operating, units="imperial")
+    assert str(error.value) == "soil.kphi[1] = NaN is out of range: allowed a finite number"
+    slip = np.array([[0.2], [np.inf]])
+    with pytest.raises(bekker.InputError) as error:
+        bekker.evaluate(vehicle, {**soil, "kphi": np.array([1.0, 2.0])},
+                        {**operating, "slip": slip}, units="imperial")
+    assert str(error.value) == "operating.slip[1, 0] = inf is out of range: allowed a finite number"
+    with pytest.raises(bekker.InputError) as error:
+        bekker.evaluate(vehicle, {**soil, "kphi": np.ones((1,) * 33)}, operating, units="imperial")
+    assert error.value.field == "soil.kphi" and "allowed at most 32" in str(error.value)
+    # 2^40 elements of 25 rows: 200 TiB, more than any address space holds. NumPy's own
+    # MemoryError, as np.zeros raises it, and no panic.
+    with pytest.raises(MemoryError):
+        bekker.evaluate(vehicle, {**soil, "kphi": np.ones((2**20, 1))},
+                        {**operating, "slip": np.full((1, 2**20), 0.2)}, units="imperial")
+
+
 def test_errors_nan_marks_the_refused_elements() -> None:
     vehicle, soil, operating = tables_of(EXAMPLES / "spreadsheet.toml")
     kphi = np.array([3.0, -1.0, 0.0, 2.0])

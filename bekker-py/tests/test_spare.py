@@ -119,15 +119,18 @@ def test_small_calls_leave_the_spare_and_another_shape_frees_it() -> None:
 
 
 def test_a_block_changed_through_a_base_is_not_taken_again() -> None:
-    """A caller who reached the block through a row's ``base`` and made it read-only, or
-    gave it another shape, before letting go: the next call makes a block of its own."""
+    """A caller who reached the block through a row's ``base`` and made it read-only or
+    unaligned, or gave it another shape, before letting go: the next call makes a block of
+    its own."""
     kphi = np.linspace(0.5, 9.0, N)
     expected = copied(rows(kphi))
-    for change in ("writeable", "shape"):
+    for change in ("writeable", "aligned", "shape"):
         result = rows(kphi)
         base = result["sinkage"].base
         if change == "writeable":
             base.flags.writeable = False
+        elif change == "aligned":
+            base.setflags(align=False)
         else:
             base.shape = (base.shape[1], base.shape[0])
         block = weakref.ref(base)

@@ -17,6 +17,8 @@ from bekker._errors import InputError, whole
 __all__ = ["evaluate"]
 
 _UNITS = ("si", "imperial")
+# NumPy's broadcasting takes at most 32 arrays' dimensions (np.broadcast_shapes).
+_MAX_DIMENSIONS = 32
 _ERRORS = ("raise", "nan")
 
 
@@ -110,7 +112,25 @@ def _array(path: str, value: object) -> npt.NDArray[np.float64]:
                          path) from None
 
 
+def _keys(rows: object) -> Optional[List[str]]:
+    """The row keys asked for: None for every row, one key, or a sequence of keys (each
+    checked against the rows the vehicle gives by the compiled module)."""
+    if rows is None:
+        return None
+    if isinstance(rows, str):
+        return [rows]
+    keys = list(rows) if isinstance(rows, collections.abc.Iterable) else None
+    if keys is not None and all(isinstance(r, str) for r in keys):
+        return [str(r) for r in keys]
+    raise InputError(f"rows = {rows!r} is out of range: allowed a row key or a list of row "
+                     "keys (None for every row)", "rows")
+
+
 def _shape(arrays: Mapping[str, npt.NDArray[np.float64]]) -> Tuple[int, ...]:
+    if any(a.ndim > _MAX_DIMENSIONS for a in arrays.values()):
+        key = next(k for k, a in arrays.items() if a.ndim > _MAX_DIMENSIONS)
+        raise InputError(f"{key} has {arrays[key].ndim} dimensions: allowed at most "
+                         f"{_MAX_DIMENSIONS}, as NumPy broadcasts", key)
     try:
         return tuple(np.broadcast_shapes(*(a.shape for a in arrays.values())))
     except ValueError:
@@ -145,7 +165,8 @@ def _template(
     vehicle: Mapping[str, object], soil: Mapping[str, object],
     operating: Mapping[str, object], units: str,
 ) -> Tuple[Dict[str, Any], Dict[str, npt.NDArray[np.float64]]]:
-    if units not in _UNITS:
+    # A str alone: a 0-d array "si" compares equal to one and would pass.
+    if not isinstance(units, str) or units not in _UNITS:
         raise InputError(f'units = {units!r} is out of range: allowed "imperial" (in, lb, psi, '
                          'deg) or "si" (m, N, Pa, deg)', "units")
     arrays: Dict[str, npt.NDArray[np.float64]] = {}
@@ -213,8 +234,8 @@ def evaluate(
     call with as many rows and elements, which writes every element into it again: a loop of
     calls then writes into memory the process already holds, without the kernel clearing new
     pages each time. A block that a result, a row or any view of one still holds is never
-    written into (a raw pointer to its memory, such as ``row.ctypes.data``, does not hold
-    it). A call in that range with other dimensions frees the kept block, so the process
+    written into (a raw pointer to its memory, such as ``row.ctypes.data``, or a weak
+    reference to the block does not hold it). A call in that range with other dimensions frees the kept block, so the process
     holds one such block beyond its results at most, until then.
 
     Errors: ``errors="raise"`` raises ``bekker.InputError`` for the first element (in C
@@ -230,10 +251,10 @@ def evaluate(
     >>> out["dp_per_weight"].shape
     (4,)
     """
-    if errors not in _ERRORS:
+    if not isinstance(errors, str) or errors not in _ERRORS:
         raise InputError(f'errors = {errors!r} is out of range: allowed "raise" or "nan"',
                          "errors")
-    keys = None if rows is None else [rows] if isinstance(rows, str) else [str(r) for r in rows]
+    keys = _keys(rows)
     try:
         pool = _threads(threads)
     except InputError:
