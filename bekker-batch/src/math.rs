@@ -77,9 +77,9 @@ const TAN_P: [f64; 5] = [34_459_425.0, -4_729_725.0, 135_135.0, -990.0, 1.0];
 const TAN_Q: [f64; 5] = [34_459_425.0, -16_216_200.0, 945_945.0, -13_860.0, 45.0];
 const TAN_D: [f64; 4] = [11_486_475.0, -810_810.0, 12_870.0, -44.0];
 
-/// Σ c\[i\]·x^i by Estrin's scheme: pairs c\[2i\] + c\[2i+1\]·x, then pairs of those in x², and so
-/// on, so that the longest chain of dependent operations is log2(N) fused multiply-adds
-/// instead of Horner's N (the loops over lanes are bound by that latency).
+/// Σ c\[i\]·x^i by Estrin's scheme: pairs c\[2i\] + c\[2i+1\]·x, then pairs of those in
+/// x², and so on, so that the longest chain of dependent operations is log2(N) fused
+/// multiply-adds instead of Horner's N (the loops over lanes are bound by that latency).
 #[inline(always)]
 fn polynomial<const FMA: bool, const N: usize>(x: f64, c: &[f64; N]) -> f64 {
     let mut terms = *c;

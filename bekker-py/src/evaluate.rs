@@ -169,15 +169,11 @@ fn shown(index: &[usize]) -> String {
 /// hold it as null.
 fn non_finite(inputs: &Inputs<'_>, e: usize) -> Option<Failure> {
     let index = inputs.index(e);
-    (0..inputs.inputs.len()).find_map(|c| {
-        let value = inputs.value(c, &index);
-        let key = &inputs.inputs[c].key;
-        let own = shown(&own_index(inputs, c, &index));
-        (!value.is_finite()).then(|| {
-            let message = format!("{key}{own} = {value} is out of range: allowed a finite number");
-            Failure::input(message, key.clone())
-        })
-    })
+    let c = (0..inputs.inputs.len()).find(|&c| !inputs.value(c, &index).is_finite())?;
+    let (key, value) = (&inputs.inputs[c].key, inputs.value(c, &index));
+    let own = shown(&own_index(inputs, c, &index));
+    let message = format!("{key}{own} = {value} is out of range: allowed a finite number");
+    Some(Failure::input(message, key.clone()))
 }
 
 /// Why element `e` is refused: its scenario's error from the reader, or the report's; the

@@ -236,9 +236,10 @@ fn row_keys<'py>(py: Python<'py>, rows: &[Row]) -> Vec<Bound<'py, PyString>> {
 /// The closed-form rows of one vehicle where every input of the dicts `vehicle`, `soil` and
 /// `operating` (in `units`, `"si"` or `"imperial"`; anything else is handed back) is one
 /// value: the rows' keys, their values (NaN where refused) and whether the element was
-/// taken; `rows` the row keys asked for (None: every row the vehicle gives). None where the general path must take the call:
-/// a value this walk does not take, or an element refused while `nan` is false (the general
-/// path words its error). Computed with the GIL held: the call takes microseconds.
+/// taken; `rows` the row keys asked for (None: every row the vehicle gives). None where the
+/// general path must take the call: a value this walk does not take, or an element refused
+/// while `nan` is false (the general path words its error). Computed with the GIL held: the
+/// call takes microseconds.
 #[pyfunction]
 #[pyo3(signature = (vehicle, soil, operating, units, rows, nan))]
 pub fn evaluate_scalars<'py>(

@@ -16,10 +16,9 @@
 //! hands out, and every view of one, holds the block (NumPy's `base`), so a result the
 //! caller still holds is never written into by a later call. A raw pointer to its memory
 //! (`row.ctypes.data`) or a weak reference to the block holds nothing, as neither would
-//! keep a freed block either. Every
-//! element of a reused block is written again, as in a fresh one
-//! (`bekker_study::evaluate_columns_into` writes each element of each row, NaN where
-//! refused).
+//! keep a freed block either. Every element of a reused block is written again, as in a
+//! fresh one (`bekker_study::evaluate_columns_into` writes each element of each row, NaN
+//! where refused).
 
 use numpy::ndarray::Dimension;
 use numpy::{Element, PyArray, PyArray2, PyArrayMethods, PyUntypedArrayMethods};

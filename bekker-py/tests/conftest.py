@@ -10,12 +10,23 @@ import json
 import os
 import subprocess
 from pathlib import Path
-from typing import Any, List
+from typing import Any, Dict, List, Tuple
 
 import pytest
 
+import bekker
+
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "examples"
+
+Tables = Tuple[Dict[str, Any], Dict[str, Any], Dict[str, Any]]
+
+
+def tables_of(path: Path, index: int = 0) -> Tables:
+    """The vehicle ``index``, the soil and the operating point of a scenario file, as dicts
+    of its keys (its own units): what ``bekker.evaluate`` takes."""
+    tree = json.loads(bekker.Scenario.from_file(path).to_json())
+    return tree["vehicle"][index], tree["soil"], tree["operating"]
 
 
 def bdtm_bin() -> str:

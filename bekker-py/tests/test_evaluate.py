@@ -15,17 +15,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import bekker
-from conftest import EXAMPLES
-
-Tables = Tuple[Dict[str, Any], Dict[str, Any], Dict[str, Any]]
-
-
-def tables_of(path: Path, index: int = 0) -> Tables:
-    """The vehicle ``index``, the soil and the operating point of a scenario file, as dicts
-    of its keys (its own units)."""
-    tree = json.loads(bekker.Scenario.from_file(path).to_json())
-    return tree["vehicle"][index], tree["soil"], tree["operating"]
-
+from conftest import EXAMPLES, Tables, tables_of
 
 def units_of(path: Path) -> str:
     return bekker.Scenario.from_file(path).units

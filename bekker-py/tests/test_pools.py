@@ -3,29 +3,23 @@ ran calls on them (``multiprocessing``'s default start method on Linux) makes it
 the parent's would wait for threads it does not have; and a loop over thread counts keeps a
 bounded number of pools, not one a count."""
 
-import json
 import multiprocessing
 import os
 import time
-from typing import Any, Dict, List, Optional, Tuple
+from typing import List, Optional, Tuple
 
 import numpy as np
 import pytest
 
 import bekker
-from conftest import EXAMPLES
+from conftest import EXAMPLES, tables_of
 
 # Two tasks' worth of elements and more, so that every call below runs on a pool.
 N = 20_000
 
 
-def tables() -> Tuple[Dict[str, Any], Dict[str, Any], Dict[str, Any]]:
-    tree = json.loads(bekker.Scenario.from_file(EXAMPLES / "spreadsheet.toml").to_json())
-    return tree["vehicle"][0], tree["soil"], tree["operating"]
-
-
 def sinkage(threads: Optional[int]) -> List[float]:
-    vehicle, soil, operating = tables()
+    vehicle, soil, operating = tables_of(EXAMPLES / "spreadsheet.toml")
     kphi = np.linspace(0.5, 9.0, N)
     out = bekker.evaluate(vehicle, {**soil, "kphi": kphi}, operating, units="imperial",
                           threads=threads)

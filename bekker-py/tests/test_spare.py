@@ -1,33 +1,26 @@
 """The rows' block a large ``bekker.evaluate`` call keeps once its caller lets go of it
-(``bekker-py/src/spare.rs``): a later call of the same shape writes into it, never into a
-block a caller still holds, and writes every element again, as into a fresh block."""
+(``bekker-py/src/spare.rs``): a later call with as many rows and elements writes into it,
+never into a block a caller still holds, and writes every element again, as into a fresh
+block."""
 
 import gc
 import threading
-import json
 import weakref
-from typing import Any, Dict, List, Tuple
+from typing import Any, Dict, List
 
 import numpy as np
 import numpy.typing as npt
 
 import bekker
-from conftest import EXAMPLES
-
-Tables = Tuple[Dict[str, Any], Dict[str, Any], Dict[str, Any]]
+from conftest import EXAMPLES, tables_of
 
 # 80,000 elements of the tracked vehicle's 25 rows: 2 million values, above the 2^17 a
 # block is kept from; two rows of them (160,000 values) are above it too.
 N = 80_000
 
 
-def tables() -> Tables:
-    tree = json.loads(bekker.Scenario.from_file(EXAMPLES / "spreadsheet.toml").to_json())
-    return tree["vehicle"][0], tree["soil"], tree["operating"]
-
-
 def rows(kphi: npt.NDArray[np.float64], **options: Any) -> Dict[str, Any]:
-    vehicle, soil, operating = tables()
+    vehicle, soil, operating = tables_of(EXAMPLES / "spreadsheet.toml")
     return bekker.evaluate(vehicle, {**soil, "kphi": kphi}, operating, units="imperial",
                            **options)
 
@@ -99,7 +92,7 @@ def test_small_calls_leave_the_spare_and_another_shape_frees_it() -> None:
     del first
     release()
     rows(np.linspace(0.5, 9.0, 10))
-    vehicle, soil, operating = tables()
+    vehicle, soil, operating = tables_of(EXAMPLES / "spreadsheet.toml")
     bekker.evaluate(vehicle, soil, operating, units="imperial")
     assert block() is not None
     assert rows(np.linspace(0.5, 9.0, N))["sinkage"].base is block()

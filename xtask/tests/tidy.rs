@@ -452,11 +452,7 @@ fn the_scenario_reader_has_no_long_functions() {
             ));
         }
     }
-    assert!(
-        long.is_empty(),
-        "functions over 80 lines:\n{}",
-        long.join("\n")
-    );
+    assert_none_long(&long);
 }
 
 #[test]
@@ -592,16 +588,22 @@ fn long_functions_under(dirs: &[&str], least: usize) -> Vec<String> {
     long
 }
 
-/// The study engine and the batch kernel it calls read at once: no function of the
-/// sweeps, the risk analysis, the engine they share or the kernel is over 80 lines.
-#[test]
-fn the_study_engine_has_no_long_functions() {
-    let long = long_functions_under(&["bekker-study/src", "bekker-batch/src"], 10);
+/// Fails with the list of `long` functions (`long_functions_under`'s lines) unless it is
+/// empty.
+fn assert_none_long(long: &[String]) {
     assert!(
         long.is_empty(),
         "functions over 80 lines:\n{}",
         long.join("\n")
     );
+}
+
+/// The study engine and the batch kernel it calls read at once: no function of the
+/// sweeps, the risk analysis, the engine they share or the kernel is over 80 lines.
+#[test]
+fn the_study_engine_has_no_long_functions() {
+    let long = long_functions_under(&["bekker-study/src", "bekker-batch/src"], 10);
+    assert_none_long(&long);
     // The check finds a long function where there is one, whatever its qualifiers, and
     // neither a declaration nor an empty body runs on into the next function.
     let body = "    let x = 1;\n".repeat(81);
@@ -631,11 +633,7 @@ fn the_study_engine_has_no_long_functions() {
 #[test]
 fn the_charts_and_files_have_no_long_functions() {
     let long = long_functions_under(&["bekker-charts/src", "bekker-files/src"], 10);
-    assert!(
-        long.is_empty(),
-        "functions over 80 lines:\n{}",
-        long.join("\n")
-    );
+    assert_none_long(&long);
 }
 
 /// The physics crates, the report, the front ends and xtask read at once too: no function
@@ -658,9 +656,5 @@ fn the_other_crates_have_no_long_functions() {
         .into_iter()
         .filter(|l| !(l.contains(table.0) && l.contains(table.1)))
         .collect();
-    assert!(
-        long.is_empty(),
-        "functions over 80 lines:\n{}",
-        long.join("\n")
-    );
+    assert_none_long(&long);
 }

@@ -127,8 +127,8 @@ def _keys(rows: object) -> Optional[List[str]]:
 
 
 def _shape(arrays: Mapping[str, npt.NDArray[np.float64]]) -> Tuple[int, ...]:
-    if any(a.ndim > _MAX_DIMENSIONS for a in arrays.values()):
-        key = next(k for k, a in arrays.items() if a.ndim > _MAX_DIMENSIONS)
+    key = next((k for k, a in arrays.items() if a.ndim > _MAX_DIMENSIONS), None)
+    if key is not None:
         raise InputError(f"{key} has {arrays[key].ndim} dimensions: allowed at most "
                          f"{_MAX_DIMENSIONS}, as NumPy broadcasts", key)
     try:
@@ -235,8 +235,9 @@ def evaluate(
     calls then writes into memory the process already holds, without the kernel clearing new
     pages each time. A block that a result, a row or any view of one still holds is never
     written into (a raw pointer to its memory, such as ``row.ctypes.data``, or a weak
-    reference to the block does not hold it). A call in that range with other dimensions frees the kept block, so the process
-    holds one such block beyond its results at most, until then.
+    reference to the block does not hold it). A call in that range with other dimensions
+    frees the kept block, so the process holds one such block beyond its results at most,
+    until then.
 
     Errors: ``errors="raise"`` raises ``bekker.InputError`` for the first element (in C
     order) the model refuses, naming the key and the element's index in that key's array

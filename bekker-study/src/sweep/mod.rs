@@ -5,10 +5,10 @@
 //! numbers are `bdtm run`'s to the bit. What depends only on the soil (tan φ, the shear
 //! curve's r, S_m and y_max, the cone index) is prepared once per distinct soil; the rest of a
 //! vehicle's closed-form rows is split into stages by the inputs they depend on (see
-//! [`stages`](bekker_report::stages)), and the iteration recomputes a stage only when it moves one of those inputs.
-//! Rigid wheels, per-track compaction and the iterative rows take the report's own code for
-//! every configuration. Vehicles are changed in place, and nothing allocates per
-//! configuration.
+//! [`stages`](bekker_report::stages)), and the iteration recomputes a stage only when it
+//! moves one of those inputs. Rigid wheels, per-track compaction and the iterative rows take
+//! the report's own code for every configuration. Vehicles are changed in place, and nothing
+//! allocates per configuration.
 
 use std::fmt::Write as _;
 use std::sync::atomic::{AtomicU64, Ordering};
